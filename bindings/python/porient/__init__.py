@@ -1,0 +1,23 @@
+"""porient: photogrammetric orientation (Förstner's procedures) — Python binding.
+
+A thin ctypes layer over libporient: numpy arrays in and out, exceptions from the status
+codes. The library is found through $PORIENT_LIBRARY, then a build*/ tree beside the
+sources, then the system SONAME. Conventions (row-major matrices, x1ᵀ F x2 = 0, Plücker
+order, T(i,j,k)) are those of the C library: see README.md.
+"""
+
+import ctypes as _ctypes
+
+from ._lib import *  # noqa: F401,F403  (the exception hierarchy)
+from ._lib import fn as _fn, strerror  # noqa: F401
+from .geometry import *  # noqa: F401,F403
+
+_version = _fn("po_version", _ctypes.c_char_p)
+
+
+def version():
+    """The library's version string "MAJOR.MINOR.PATCH"."""
+    return _version().decode("ascii")
+
+
+__version__ = version()

@@ -1,0 +1,194 @@
+"""Loading of libporient and the shared helpers of the binding (ctypes, numpy)."""
+
+import ctypes
+import os
+import pathlib
+
+import numpy as np
+
+__all__ = [
+    "Error", "InvalidArgumentError", "NonFiniteError", "TooFewError", "DegenerateError",
+    "NoConvergenceError", "OutOfMemoryError", "LapackError", "ParseError", "PorientIOError",
+    "CheiralityError", "CancelledError", "WorkspaceError", "UnsupportedError",
+]
+
+SONAME = "libporient.so.0"
+
+
+def _candidates():
+    env = os.environ.get("PORIENT_LIBRARY")
+    if env:
+        yield env
+        return
+    here = pathlib.Path(__file__).resolve()
+    root = here.parents[3]  # bindings/python/porient/_lib.py -> source tree
+    for build in sorted(root.glob("build*")):
+        lib = build / "src" / SONAME
+        if lib.exists():
+            yield str(lib)
+    yield SONAME
+
+
+def _load():
+    errors = []
+    for path in _candidates():
+        try:
+            return ctypes.CDLL(path)
+        except OSError as e:  # try the next place
+            errors.append(f"{path}: {e}")
+    raise ImportError("cannot load libporient (set PORIENT_LIBRARY): " + "; ".join(errors))
+
+
+lib = _load()
+
+c_double_p = ctypes.POINTER(ctypes.c_double)
+c_size = ctypes.c_size_t
+c_int = ctypes.c_int
+c_int_p = ctypes.POINTER(ctypes.c_int)
+
+
+class Error(Exception):
+    """A porient status code other than PO_OK. `status` holds the code."""
+
+    status = None
+
+    def __init__(self, message, status=None):
+        super().__init__(message)
+        if status is not None:
+            self.status = status
+
+
+class InvalidArgumentError(Error, ValueError):
+    status = 1
+
+
+class NonFiniteError(Error, ValueError):
+    status = 2
+
+
+class TooFewError(Error, ValueError):
+    status = 3
+
+
+class DegenerateError(Error):
+    status = 4
+
+
+class NoConvergenceError(Error):
+    status = 5
+
+
+class OutOfMemoryError(Error, MemoryError):
+    status = 6
+
+
+class LapackError(Error):
+    status = 7
+
+
+class ParseError(Error, ValueError):
+    status = 8
+
+
+class PorientIOError(Error, OSError):
+    status = 9
+
+
+class CheiralityError(Error):
+    status = 10
+
+
+class CancelledError(Error):
+    status = 11
+
+
+class WorkspaceError(Error):
+    status = 12
+
+
+class UnsupportedError(Error):
+    status = 13
+
+
+_BY_STATUS = {cls.status: cls for cls in (
+    InvalidArgumentError, NonFiniteError, TooFewError, DegenerateError, NoConvergenceError,
+    OutOfMemoryError, LapackError, ParseError, PorientIOError, CheiralityError,
+    CancelledError, WorkspaceError, UnsupportedError)}
+
+
+def fn(name, restype, *argtypes):
+    """Declare the C function `name` and return it."""
+    f = getattr(lib, name)
+    f.restype = restype
+    f.argtypes = list(argtypes)
+    return f
+
+
+_strerror = fn("po_strerror", ctypes.c_char_p, c_int)
+
+
+def strerror(status):
+    """The library's description of a status code."""
+    return _strerror(int(status)).decode("utf-8")
+
+
+def check(status, what=""):
+    """Raise the exception of a status code (no-op for PO_OK)."""
+    if status != 0:
+        cls = _BY_STATUS.get(status, Error)
+        msg = strerror(status)
+        raise cls(f"{what}: {msg}" if what else msg, status)
+
+
+def ptr(a):
+    """Pointer to the data of a C-contiguous float64 array (None for None)."""
+    if a is None:
+        return None
+    return a.ctypes.data_as(c_double_p)
+
+
+def vec(x, n, name="argument"):
+    """A contiguous float64 copy of x with exactly n elements (any shape of that size)."""
+    a = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
+    if a.size != n:
+        raise InvalidArgumentError(f"{name} must have {n} elements, got {a.size}", 1)
+    return a.copy()
+
+
+def mat(x, rows, cols, name="argument"):
+    """A contiguous float64 (rows, cols) copy of x (flat input of rows·cols is accepted)."""
+    return vec(x, rows * cols, name).reshape(rows, cols)
+
+
+def points2(x, name="points"):
+    """Image points (n,2) Euclidean or (n,3) homogeneous -> contiguous (n,3) float64."""
+    a = np.asarray(x, dtype=np.float64)
+    if a.ndim == 1:
+        a = a.reshape(1, -1)
+    if a.ndim != 2 or a.shape[1] not in (2, 3):
+        raise InvalidArgumentError(f"{name} must be (n,2) or (n,3), got {a.shape}", 1)
+    if a.shape[1] == 2:
+        a = np.hstack([a, np.ones((a.shape[0], 1))])
+    return np.ascontiguousarray(a)
+
+
+def points3(X, name="object points"):
+    """Object points (n,3) Euclidean or (n,4) homogeneous -> contiguous (n,4) float64."""
+    a = np.asarray(X, dtype=np.float64)
+    if a.ndim == 1:
+        a = a.reshape(1, -1)
+    if a.ndim != 2 or a.shape[1] not in (3, 4):
+        raise InvalidArgumentError(f"{name} must be (n,3) or (n,4), got {a.shape}", 1)
+    if a.shape[1] == 3:
+        a = np.hstack([a, np.ones((a.shape[0], 1))])
+    return np.ascontiguousarray(a)
+
+
+def rows(x, width, name="argument"):
+    """An (n, width) contiguous float64 array (a single row is accepted as (width,))."""
+    a = np.asarray(x, dtype=np.float64)
+    if a.ndim == 1:
+        a = a.reshape(1, -1)
+    if a.ndim != 2 or a.shape[1] != width:
+        raise InvalidArgumentError(f"{name} must be (n,{width}), got {a.shape}", 1)
+    return np.ascontiguousarray(a)

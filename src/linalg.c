@@ -1,0 +1,68 @@
+/*
+ * LAPACKE back end of the linear algebra layer (see linalg.h). The only file that
+ * includes lapacke.h. Only the _work routines, column-major, stack workspaces.
+ */
+#include <string.h>
+
+#include <lapacke.h>
+
+#include "linalg.h"
+
+/* enough for the unblocked paths of dgesvd, dsyev and dgeev at n ≤ POI_MAXN (3.4 KiB) */
+#define LWORK_SVD (16 * POI_MAXN)
+
+po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *Vt)
+{
+    /* Row-major A (m×n) is column-major At (n×m). SVD At = V S Uᵀ: LAPACK's "U" of At is
+     * V (n×n, column-major = Vt row-major) and its "VT" is Uᵀ (m×m, column-major = U
+     * row-major). So no transposition is needed on either side. */
+    double a[POI_MAXN * POI_MAXN], work[LWORK_SVD];
+    double uu[POI_MAXN * POI_MAXN], vv[POI_MAXN * POI_MAXN];
+    lapack_int info;
+    if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
+        return PO_EINVAL;
+    memcpy(a, A, sizeof(double) * (size_t)m * (size_t)n);
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, Vt ? 'A' : 'N', U ? 'A' : 'N', n, m, a, n, s,
+                               Vt ? vv : NULL, n, U ? uu : NULL, m, work, LWORK_SVD);
+    if (info != 0)
+        return PO_ELAPACK;
+    if (Vt)
+        memcpy(Vt, vv, sizeof(double) * (size_t)n * (size_t)n);
+    if (U)
+        memcpy(U, uu, sizeof(double) * (size_t)m * (size_t)m);
+    return PO_OK;
+}
+
+po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
+{
+    /* Symmetric: row-major = column-major. Eigenvectors come back in the columns of the
+     * column-major result, i.e. in the rows of the row-major view. */
+    double a[POI_MAXN * POI_MAXN], work[LWORK_SVD];
+    lapack_int info;
+    if (n < 1 || n > POI_MAXN || !A || !w)
+        return PO_EINVAL;
+    memcpy(a, A, sizeof(double) * (size_t)n * (size_t)n);
+    info = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, Z ? 'V' : 'N', 'L', n, a, n, w, work, LWORK_SVD);
+    if (info != 0)
+        return PO_ELAPACK;
+    if (Z)
+        memcpy(Z, a, sizeof(double) * (size_t)n * (size_t)n);
+    return PO_OK;
+}
+
+po_status poi_eig_general(int n, const double *A, double *wr, double *wi)
+{
+    double a[POI_MAXN * POI_MAXN], work[LWORK_SVD];
+    lapack_int info;
+    int i, j;
+    if (n < 1 || n > POI_MAXN || !A || !wr || !wi)
+        return PO_EINVAL;
+    for (i = 0; i < n; i++) /* transpose to column-major: eigenvalues need the true A */
+        for (j = 0; j < n; j++)
+            a[j * n + i] = A[i * n + j];
+    info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, 1, NULL, 1,
+                              work, LWORK_SVD);
+    if (info != 0)
+        return PO_ELAPACK;
+    return PO_OK;
+}

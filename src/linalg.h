@@ -1,0 +1,86 @@
+/*
+ * The linear algebra layer. linalg.c is the only file that includes lapacke.h; it calls
+ * only LAPACKE's _work routines in column-major order with workspaces on the stack, so
+ * nothing here allocates. A row-major m×n matrix *is* the column-major n×m matrix Aᵀ:
+ * instead of transposing, the code takes the singular vectors of Aᵀ.
+ *
+ * All matrices in this interface are row-major. Sizes are bounded by POI_MAXN (the
+ * largest system the estimators reduce to after accumulating observations: 27 columns
+ * for the trifocal tensor); callers with many rows accumulate them first (poi_qr_*).
+ * When built with -Dlapack=disabled the same functions run on built-in kernels.
+ */
+#ifndef PORIENT_LINALG_H
+#define PORIENT_LINALG_H
+
+#include "porient.h"
+
+#define POI_MAXN 27
+
+/*
+ * SVD A = U diag(s) Vt of a row-major m×n matrix, 1 ≤ m, n ≤ POI_MAXN.
+ * s: min(m, n) singular values, descending. U: m×m (row-major, may be NULL),
+ * Vt: n×n (row-major, rows are the right singular vectors, may be NULL).
+ * Returns PO_OK, PO_EINVAL (size), PO_ELAPACK.
+ */
+po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *Vt);
+
+/*
+ * Null vector of a row-major m×n matrix (1 ≤ m, n ≤ POI_MAXN, m < n allowed): the
+ * unit right singular vector v of the smallest singular value. sv (may be NULL) gets n
+ * singular values, descending, padded with zeros when m < n, for rank and condition
+ * checks. vt2 (may be NULL) gets the right singular vector of the second smallest.
+ */
+po_status poi_nullvec(int m, int n, const double *A, double *v, double *sv, double *vt2);
+
+/*
+ * Eigen decomposition of a symmetric n×n matrix (upper and lower triangle both read as
+ * given; n ≤ POI_MAXN): w ascending, Z (may be NULL) row i = unit eigenvector of w[i].
+ */
+po_status poi_eig_sym(int n, const double *A, double *w, double *Z);
+
+/* Eigenvalues wr + i·wi of a general real n×n matrix (n ≤ POI_MAXN). */
+po_status poi_eig_general(int n, const double *A, double *wr, double *wi);
+
+/*
+ * Real roots of the polynomial c[0] xᵈ + … + c[d] (1 ≤ d ≤ 20, c[0] ≠ 0 after trimming
+ * leading zeros) by the eigenvalues of the companion matrix, each polished by Newton
+ * steps; roots ascending, *nroots their count. A root is taken as real when its
+ * imaginary part is tiny relative to its modulus (≤ 1e-8·(1 + |z|)).
+ */
+po_status poi_poly_real_roots(int d, const double *c, double *roots, int *nroots);
+
+/*
+ * Real roots of a x³ + b x² + c x + d (closed form, then Newton polishing; also handles
+ * the degree dropping when a is tiny). Roots ascending; returns their count (0..3).
+ */
+int poi_cubic_real_roots(double a, double b, double c, double d, double roots[3]);
+
+/*
+ * RQ decomposition of a 3×3 matrix: M = K Q with K upper triangular, K[0] ≥ 0, K[4] ≥ 0,
+ * and Q a proper rotation (det Q = +1), so K[8] carries the sign of det M. Givens
+ * rotations, no LAPACK. The caller fixes further signs as its convention needs.
+ */
+void poi_rq3(const double M[9], double K[9], double Q[9]);
+
+/* Solve A x = b for n×n row-major A (n ≤ POI_MAXN) by LU with partial pivoting.
+ * A and b are overwritten (b by x). Returns PO_OK or PO_EDEGENERATE (singular). */
+po_status poi_solve(int n, double *A, double *b);
+
+/*
+ * Streaming least squares: the upper-triangular factor R of the QR decomposition of a
+ * tall matrix, fed one row at a time (Givens rotations). The singular values and right
+ * singular vectors of R equal those of the stacked rows, so a null vector of n ≥ 10⁴
+ * rows costs O(n) time and no memory beyond this struct.
+ */
+typedef struct poi_qr {
+    int n;                           /* number of columns, ≤ POI_MAXN */
+    long rows;                       /* rows fed so far */
+    double R[POI_MAXN * POI_MAXN];   /* row-major n×n upper triangle, stride n */
+} poi_qr;
+
+void poi_qr_init(poi_qr *q, int n);
+void poi_qr_add(poi_qr *q, const double *row);
+/* Null vector of the accumulated rows, as poi_nullvec on R (at most n rows used). */
+po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2);
+
+#endif /* PORIENT_LINALG_H */

@@ -1,0 +1,43 @@
+porient_sources = files(
+  'status.c',
+  'geometry.c',
+  'linalg_common.c',
+)
+if use_lapack
+  porient_sources += files('linalg.c')
+else
+  porient_sources += files('linalg_builtin.c')
+endif
+
+map_file = files('porient.map')[0]
+map_path = meson.current_source_dir() / 'porient.map'
+
+porient_c_args = ['-DPORIENT_BUILDING_DLL']
+porient_link_args = cc.get_supported_link_arguments([
+  '-Wl,--version-script=' + map_path, '-Wl,--no-undefined'])
+
+porient_lib = both_libraries('porient', porient_sources,
+  include_directories : inc,
+  c_args : porient_c_args,
+  gnu_symbol_visibility : 'hidden',
+  link_args : porient_link_args,
+  link_depends : map_file,
+  dependencies : [lapack_deps, m_dep],
+  version : meson.project_version(),
+  soversion : abi_major,
+  install : true)
+
+porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
+  include_directories : inc)
+porient_static_dep = declare_dependency(link_with : porient_lib.get_static_lib(),
+  include_directories : inc, dependencies : [lapack_deps, m_dep])
+# tests of internals (linalg) link the static library and include src/
+porient_internal_inc = include_directories('.')
+
+
+pkg = import('pkgconfig')
+pkg.generate(porient_lib.get_shared_lib(),
+  name : 'porient',
+  description : 'Photogrammetric orientation: DLT, fundamental/essential matrix, trifocal tensor',
+  libraries_private : lapack_deps,
+  filebase : 'porient')

@@ -1,0 +1,22 @@
+sh = find_program('sh')
+shared_lib = porient_lib.get_shared_lib()
+test('abi-exports', sh,
+  args : [files('check_exports.sh'), shared_lib, map_file, meson.project_source_root() / 'include'],
+  suite : 'abi', depends : shared_lib)
+cxx_cmd = ''
+if add_languages('cpp', required : false, native : false)
+  cxx_cmd = ' '.join(meson.get_compiler('cpp').cmd_array())
+endif
+test('abi-headers', sh,
+  args : [files('check_headers.sh'), meson.project_source_root() / 'include',
+          ' '.join(cc.cmd_array()), cxx_cmd],
+  suite : 'abi')
+test('abi-install', sh,
+  args : [files('check_install.sh'), meson.project_build_root(), meson.project_source_root(),
+          ' '.join(cc.cmd_array())],
+  suite : 'abi', depends : shared_lib, is_parallel : false)
+if get_option('b_sanitize') == 'none' and find_program('abidiff', required : false).found()
+  test('abi-baseline', sh,
+    args : [files('check_abidiff.sh'), shared_lib, meson.project_source_root()],
+    suite : 'abi', depends : shared_lib)
+endif

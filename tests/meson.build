@@ -1,0 +1,32 @@
+cmocka_dep = dependency('cmocka')
+test_env = environment()
+test_env.set('CMOCKA_MESSAGE_OUTPUT', 'stdout')
+test_env.set('PORIENT_TEST_DATA', meson.current_source_dir() / 'data')
+
+testutil = static_library('testutil', 'testutil.c',
+  include_directories : inc, dependencies : [cmocka_dep, m_dep])
+
+# One CMocka program per source file. Public-API tests link the shared library (what
+# users get); tests of internals link the static one.
+public_tests = {
+  'status' : 'test_status.c',
+  'geometry' : 'test_geometry.c',
+}
+internal_tests = {
+  'linalg' : 'test_linalg.c',
+}
+
+foreach name, src : public_tests
+  exe = executable('test_' + name, src,
+    c_args : ['-DPORIENT_MESON_VERSION="' + meson.project_version() + '"'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep])
+  test(name, exe, env : test_env, suite : 'c', timeout : 120)
+endforeach
+foreach name, src : internal_tests
+  exe = executable('test_' + name, src,
+    include_directories : porient_internal_inc,
+    link_with : testutil, dependencies : [porient_static_dep, cmocka_dep, m_dep])
+  test(name, exe, env : test_env, suite : 'c', timeout : 120)
+endforeach
+
+subdir('abi')

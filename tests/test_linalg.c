@@ -1,0 +1,261 @@
+/* The private linear algebra layer, tested on its own (linked statically). */
+#include <string.h>
+
+#include "internal.h"
+#include "linalg.h"
+#include "testutil.h"
+
+static void rand_mat(tu_rng *r, double *A, int n)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        A[i] = tu_uniform(r, -1, 1);
+}
+
+static void svd_reconstructs(void **state)
+{
+    tu_rng r;
+    int dims[][2] = {{3, 3}, {9, 9}, {7, 9}, {12, 12}, {27, 27}, {20, 12}, {2, 5}};
+    size_t t;
+    (void)state;
+    tu_seed(&r, 11);
+    for (t = 0; t < sizeof dims / sizeof dims[0]; t++) {
+        int m = dims[t][0], n = dims[t][1], mn = m < n ? m : n, i, j, k;
+        double A[27 * 27], s[27], U[27 * 27], Vt[27 * 27];
+        rand_mat(&r, A, m * n);
+        assert_int_equal(poi_svd(m, n, A, s, U, Vt), PO_OK);
+        for (k = 1; k < mn; k++)
+            assert_true(s[k - 1] >= s[k]);
+        for (i = 0; i < m; i++)
+            for (j = 0; j < n; j++) {
+                double a = 0;
+                for (k = 0; k < mn; k++)
+                    a += U[i * m + k] * s[k] * Vt[k * n + j];
+                assert_near(a, A[i * n + j], 1e-13);
+            }
+        /* Vt orthogonal */
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) {
+                double d = 0;
+                for (k = 0; k < n; k++)
+                    d += Vt[i * n + k] * Vt[j * n + k];
+                assert_near(d, i == j ? 1 : 0, 1e-13);
+            }
+    }
+    assert_int_equal(poi_svd(28, 3, NULL, NULL, NULL, NULL), PO_EINVAL);
+}
+
+static void nullvec_of_rank_deficient(void **state)
+{
+    tu_rng r;
+    double A[8 * 9], v[9], sv[9], v2[9], x[9];
+    int i, k;
+    (void)state;
+    tu_seed(&r, 12);
+    /* 8×9 random: the null vector is exact */
+    rand_mat(&r, A, 72);
+    assert_int_equal(poi_nullvec(8, 9, A, v, sv, v2), PO_OK);
+    for (i = 0; i < 8; i++) {
+        double d = 0;
+        for (k = 0; k < 9; k++)
+            d += A[i * 9 + k] * v[k];
+        assert_near(d, 0, 1e-14);
+    }
+    assert_near(sv[8], 0, 0);
+    assert_true(sv[7] > 1e-3);
+    /* 7×9: padded singular values, two null vectors */
+    assert_int_equal(poi_nullvec(7, 9, A, v, sv, v2), PO_OK);
+    assert_near(sv[7], 0, 0);
+    assert_near(sv[8], 0, 0);
+    for (i = 0; i < 7; i++) {
+        double d = 0, d2 = 0;
+        for (k = 0; k < 9; k++) {
+            d += A[i * 9 + k] * v[k];
+            d2 += A[i * 9 + k] * v2[k];
+        }
+        assert_near(d, 0, 1e-14);
+        assert_near(d2, 0, 1e-14);
+    }
+    /* a 12×9 matrix built with a known null vector */
+    for (k = 0; k < 9; k++)
+        x[k] = tu_uniform(&r, -1, 1);
+    {
+        double B[12 * 9], nx = 0, w[9];
+        rand_mat(&r, B, 108);
+        for (k = 0; k < 9; k++)
+            nx += x[k] * x[k];
+        for (i = 0; i < 12; i++) {
+            double d = 0;
+            for (k = 0; k < 9; k++)
+                d += B[i * 9 + k] * x[k];
+            for (k = 0; k < 9; k++)
+                B[i * 9 + k] -= d * x[k] / nx;
+        }
+        assert_int_equal(poi_nullvec(12, 9, B, w, sv, NULL), PO_OK);
+        assert_up_to_scale(w, x, 9, 1e-13);
+    }
+}
+
+static void eig_sym_decomposes(void **state)
+{
+    tu_rng r;
+    double A[12 * 12], w[12], Z[12 * 12];
+    int i, j, k, n = 12;
+    (void)state;
+    tu_seed(&r, 13);
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++)
+            A[i * n + j] = A[j * n + i] = tu_uniform(&r, -1, 1);
+    assert_int_equal(poi_eig_sym(n, A, w, Z), PO_OK);
+    for (k = 1; k < n; k++)
+        assert_true(w[k - 1] <= w[k]);
+    for (k = 0; k < n; k++)
+        for (i = 0; i < n; i++) {
+            double a = 0;
+            for (j = 0; j < n; j++)
+                a += A[i * n + j] * Z[k * n + j];
+            assert_near(a, w[k] * Z[k * n + i], 1e-13);
+        }
+}
+
+static void cubic_roots(void **state)
+{
+    double r[3];
+    int n;
+    (void)state;
+    /* (x − 1)(x − 2)(x − 3) */
+    n = poi_cubic_real_roots(1, -6, 11, -6, r);
+    assert_int_equal(n, 3);
+    assert_near(r[0], 1, 1e-14); assert_near(r[1], 2, 1e-14); assert_near(r[2], 3, 1e-14);
+    /* one real root: (x − 2)(x² + 1) */
+    n = poi_cubic_real_roots(2, -4, 2, -4, r);
+    assert_int_equal(n, 1);
+    assert_near(r[0], 2, 1e-14);
+    /* widely spread roots 1e-4, 1, 1e4 */
+    n = poi_cubic_real_roots(1, -(1e-4 + 1 + 1e4), 1e-4 + 1e4 * 1e-4 + 1e4, -1, r);
+    assert_int_equal(n, 3);
+    assert_rel(r[0], 1e-4, 1e-12); assert_rel(r[1], 1, 1e-12); assert_rel(r[2], 1e4, 1e-12);
+    /* degree drop: 1e-20 x³ + x² − 3x + 2 has the finite roots 1, 2 */
+    n = poi_cubic_real_roots(1e-20, 1, -3, 2, r);
+    assert_int_equal(n, 2);
+    assert_near(r[0], 1, 1e-12); assert_near(r[1], 2, 1e-12);
+    /* triple root */
+    n = poi_cubic_real_roots(1, -3, 3, -1, r);
+    assert_true(n >= 1);
+    assert_near(r[0], 1, 1e-5);
+    /* all zero / non-finite */
+    assert_int_equal(poi_cubic_real_roots(0, 0, 0, 0, r), 0);
+    assert_int_equal(poi_cubic_real_roots(NAN, 1, 1, 1, r), 0);
+}
+
+static void poly_roots_degree10(void **state)
+{
+    /* ∏ (x − k), k = 1..10, as a coefficient vector */
+    double c[11] = {1}, roots[10];
+    int d, k, nr;
+    (void)state;
+    for (d = 1; d <= 10; d++) {
+        for (k = d; k >= 1; k--)
+            c[k] -= d * c[k - 1];
+    }
+    assert_int_equal(poi_poly_real_roots(10, c, roots, &nr), PO_OK);
+    assert_int_equal(nr, 10);
+    for (k = 0; k < 10; k++)
+        assert_rel(roots[k], k + 1, 1e-9);
+    /* x⁴ + 1 has no real root */
+    {
+        double q[5] = {1, 0, 0, 0, 1};
+        assert_int_equal(poi_poly_real_roots(4, q, roots, &nr), PO_OK);
+        assert_int_equal(nr, 0);
+    }
+    assert_int_equal(poi_poly_real_roots(0, c, roots, &nr), PO_EINVAL);
+}
+
+static void rq3_factors(void **state)
+{
+    tu_rng r;
+    int t;
+    (void)state;
+    tu_seed(&r, 14);
+    for (t = 0; t < 100; t++) {
+        double M[9], K[9], Q[9], KQ[9], QQt[9], I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        int i, j, k;
+        rand_mat(&r, M, 9);
+        poi_rq3(M, K, Q);
+        poi_matmul(3, 3, 3, K, Q, KQ);
+        assert_vec_near(KQ, M, 9, 1e-14);
+        assert_near(K[3], 0, 0); assert_near(K[6], 0, 0); assert_near(K[7], 0, 0);
+        assert_true(K[0] >= 0 && K[4] >= 0);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                QQt[3 * i + j] = 0;
+                for (k = 0; k < 3; k++)
+                    QQt[3 * i + j] += Q[3 * i + k] * Q[3 * j + k];
+            }
+        assert_vec_near(QQt, I, 9, 1e-14);
+        assert_near(poi_det3(Q), 1, 1e-14);
+        assert_true(K[8] * poi_det3(M) >= 0);
+    }
+}
+
+static void solve_small(void **state)
+{
+    double A[9] = {2, 1, 0, 1, 3, 1, 0, 1, 4}, b[3] = {3, 5, 5};
+    double S[9] = {1, 2, 3, 2, 4, 6, 0, 1, 1}, c[3] = {1, 2, 3};
+    (void)state;
+    assert_int_equal(poi_solve(3, A, b), PO_OK);
+    assert_near(b[0], 1, 1e-15); assert_near(b[1], 1, 1e-15); assert_near(b[2], 1, 1e-15);
+    assert_int_equal(poi_solve(3, S, c), PO_EDEGENERATE);
+}
+
+static void qr_accumulation_equals_svd(void **state)
+{
+    tu_rng r;
+    poi_qr q;
+    static double A[400 * 12];
+    double v[12], w[12], sv[12], sw[12];
+    int i;
+    (void)state;
+    tu_seed(&r, 15);
+    rand_mat(&r, A, 400 * 12);
+    /* scale one column down to give a small singular value */
+    for (i = 0; i < 400; i++)
+        A[12 * i + 5] = 1e-3 * A[12 * i + 5] + 1e-4 * A[12 * i + 2];
+    poi_qr_init(&q, 12);
+    for (i = 0; i < 400; i++)
+        poi_qr_add(&q, A + 12 * i);
+    assert_int_equal(poi_qr_nullvec(&q, v, sv, NULL), PO_OK);
+    /* reference: the SVD of the normal matrix AᵀA, whose eigenvectors are the same */
+    {
+        double N[144], ev[12], Z[144];
+        int j, k;
+        memset(N, 0, sizeof N);
+        for (i = 0; i < 400; i++)
+            for (j = 0; j < 12; j++)
+                for (k = 0; k < 12; k++)
+                    N[12 * j + k] += A[12 * i + j] * A[12 * i + k];
+        assert_int_equal(poi_eig_sym(12, N, ev, Z), PO_OK);
+        memcpy(w, Z, sizeof w);
+        for (k = 0; k < 12; k++)
+            sw[k] = sqrt(fmax(ev[11 - k], 0));
+    }
+    assert_up_to_scale(v, w, 12, 1e-9);
+    for (i = 0; i < 12; i++)
+        assert_rel(sv[i], sw[i], 1e-9);
+    assert_int_equal(q.rows, 400);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(svd_reconstructs),
+        cmocka_unit_test(nullvec_of_rank_deficient),
+        cmocka_unit_test(eig_sym_decomposes),
+        cmocka_unit_test(cubic_roots),
+        cmocka_unit_test(poly_roots_degree10),
+        cmocka_unit_test(rq3_factors),
+        cmocka_unit_test(solve_small),
+        cmocka_unit_test(qr_accumulation_equals_svd),
+    };
+    return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
+}

@@ -1,0 +1,257 @@
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void tu_assert_near(double a, double b, double tol, const char *sa, const char *sb,
+                    const char *file, int line)
+{
+    if (!(fabs(a - b) <= tol)) {
+        print_error("%s = %.17g\n%s = %.17g\n|diff| = %.3g > %.3g\n", sa, a, sb, b,
+                    fabs(a - b), tol);
+        _fail(file, line);
+    }
+}
+
+void tu_assert_rel(double a, double b, double tol, const char *sa, const char *sb,
+                   const char *file, int line)
+{
+    double m = fmax(fmax(fabs(a), fabs(b)), 1e-300);
+    if (!(fabs(a - b) <= tol * m)) {
+        print_error("%s = %.17g\n%s = %.17g\nrel diff = %.3g > %.3g\n", sa, a, sb, b,
+                    fabs(a - b) / m, tol);
+        _fail(file, line);
+    }
+}
+
+void tu_assert_vec_near(const double *a, const double *b, size_t n, double tol, const char *sa,
+                        const char *sb, const char *file, int line)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!(fabs(a[i] - b[i]) <= tol)) {
+            print_error("%s[%zu] = %.17g\n%s[%zu] = %.17g\n|diff| = %.3g > %.3g\n", sa, i, a[i],
+                        sb, i, b[i], fabs(a[i] - b[i]), tol);
+            _fail(file, line);
+        }
+}
+
+double tu_scale_free_dist(const double *a, const double *b, size_t n)
+{
+    double na = 0, nb = 0, dp = 0, dm = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        na += a[i] * a[i];
+        nb += b[i] * b[i];
+    }
+    na = sqrt(na);
+    nb = sqrt(nb);
+    if (!(na > 0) || !(nb > 0))
+        return 2.0;
+    for (i = 0; i < n; i++) {
+        double p = a[i] / na - b[i] / nb, m = a[i] / na + b[i] / nb;
+        dp += p * p;
+        dm += m * m;
+    }
+    return sqrt(fmin(dp, dm));
+}
+
+void tu_assert_up_to_scale(const double *a, const double *b, size_t n, double tol,
+                           const char *sa, const char *sb, const char *file, int line)
+{
+    double d = tu_scale_free_dist(a, b, n);
+    if (!(d <= tol)) {
+        size_t i;
+        print_error("%s and %s differ beyond scale: distance %.3g > %.3g\n", sa, sb, d, tol);
+        for (i = 0; i < n; i++)
+            print_error("  [%zu] %.17g  %.17g\n", i, a[i], b[i]);
+        _fail(file, line);
+    }
+}
+
+/* ---- scenes ---- */
+
+void tu_seed(tu_rng *r, unsigned long long seed)
+{
+    r->s = seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
+}
+
+static unsigned long long next(tu_rng *r)
+{
+    /* splitmix64 */
+    unsigned long long z = (r->s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+double tu_uniform(tu_rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * ((double)(next(r) >> 11) * (1.0 / 9007199254740992.0));
+}
+
+double tu_gauss(tu_rng *r)
+{
+    double u = tu_uniform(r, 1e-300, 1.0), v = tu_uniform(r, 0.0, 1.0);
+    return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
+}
+
+void tu_random_rotation(tu_rng *r, double R[9])
+{
+    /* unit quaternion from four normals */
+    double q[4], n = 0, w, x, y, z;
+    int i;
+    for (i = 0; i < 4; i++) {
+        q[i] = tu_gauss(r);
+        n += q[i] * q[i];
+    }
+    n = sqrt(n);
+    w = q[0] / n; x = q[1] / n; y = q[2] / n; z = q[3] / n;
+    R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
+    R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
+    R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
+}
+
+void tu_random_K(tu_rng *r, double K[9])
+{
+    double c = tu_uniform(r, 500, 1500), s = tu_uniform(r, -0.02, 0.02);
+    double m = tu_uniform(r, -0.05, 0.05);
+    K[0] = c; K[1] = c * s; K[2] = 320 + tu_uniform(r, -20, 20);
+    K[3] = 0; K[4] = c * (1 + m); K[5] = 240 + tu_uniform(r, -20, 20);
+    K[6] = 0; K[7] = 0; K[8] = 1;
+}
+
+void tu_compose(const double K[9], const double R[9], const double X0[3], double P[12])
+{
+    double KR[9];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            KR[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                KR[3 * i + j] += K[3 * i + k] * R[3 * k + j];
+        }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++)
+            P[4 * i + j] = KR[3 * i + j];
+        P[4 * i + 3] = -(KR[3 * i] * X0[0] + KR[3 * i + 1] * X0[1] + KR[3 * i + 2] * X0[2]);
+    }
+}
+
+void tu_look_at(const double X0[3], const double target[3], double roll, double R[9])
+{
+    double z[3], x[3], y[3], up[3] = {0, 0, 1}, n;
+    int i;
+    for (i = 0; i < 3; i++)
+        z[i] = target[i] - X0[i];
+    n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    for (i = 0; i < 3; i++)
+        z[i] /= n;
+    if (fabs(z[2]) > 0.9) {
+        up[0] = 1;
+        up[2] = 0;
+    }
+    /* x = up × z normalised, y = z × x */
+    x[0] = up[1] * z[2] - up[2] * z[1];
+    x[1] = up[2] * z[0] - up[0] * z[2];
+    x[2] = up[0] * z[1] - up[1] * z[0];
+    n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    for (i = 0; i < 3; i++)
+        x[i] /= n;
+    y[0] = z[1] * x[2] - z[2] * x[1];
+    y[1] = z[2] * x[0] - z[0] * x[2];
+    y[2] = z[0] * x[1] - z[1] * x[0];
+    for (i = 0; i < 3; i++) {
+        double xr = cos(roll) * x[i] + sin(roll) * y[i];
+        double yr = -sin(roll) * x[i] + cos(roll) * y[i];
+        R[i] = xr;
+        R[3 + i] = yr;
+        R[6 + i] = z[i];
+    }
+}
+
+void tu_random_points(tu_rng *r, size_t n, const double c[3], const double h[3], double *X)
+{
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 3; k++)
+            X[4 * i + k] = c[k] + tu_uniform(r, -h[k], h[k]);
+        X[4 * i + 3] = 1.0;
+    }
+}
+
+void tu_project(const double P[12], size_t n, const double *X, double sigma, tu_rng *r,
+                double *x)
+{
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++) {
+        double u[3];
+        for (k = 0; k < 3; k++)
+            u[k] = P[4 * k] * X[4 * i] + P[4 * k + 1] * X[4 * i + 1] +
+                   P[4 * k + 2] * X[4 * i + 2] + P[4 * k + 3] * X[4 * i + 3];
+        x[3 * i] = u[0] / u[2];
+        x[3 * i + 1] = u[1] / u[2];
+        x[3 * i + 2] = 1.0;
+        if (sigma > 0 && r) {
+            x[3 * i] += sigma * tu_gauss(r);
+            x[3 * i + 1] += sigma * tu_gauss(r);
+        }
+    }
+}
+
+double tu_reproj_rms(const double P[12], size_t n, const double *X, const double *x)
+{
+    double ss = 0;
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++) {
+        double u[3];
+        for (k = 0; k < 3; k++)
+            u[k] = P[4 * k] * X[4 * i] + P[4 * k + 1] * X[4 * i + 1] +
+                   P[4 * k + 2] * X[4 * i + 2] + P[4 * k + 3] * X[4 * i + 3];
+        ss += pow(u[0] / u[2] - x[3 * i] / x[3 * i + 2], 2) +
+              pow(u[1] / u[2] - x[3 * i + 1] / x[3 * i + 2], 2);
+    }
+    return sqrt(ss / (double)n);
+}
+
+const char *tu_data_path(const char *rel)
+{
+    static char buf[4096];
+    const char *d = getenv("PORIENT_TEST_DATA");
+    snprintf(buf, sizeof buf, "%s/%s", d ? d : "tests/data", rel);
+    return buf;
+}
+
+long tu_read_doubles(const char *path, double **out)
+{
+    FILE *f = fopen(path, "r");
+    size_t cap = 1024, n = 0;
+    double *v, t;
+    if (!f)
+        return -1;
+    v = malloc(cap * sizeof *v);
+    if (!v) {
+        fclose(f);
+        return -1;
+    }
+    while (fscanf(f, "%lf", &t) == 1) {
+        if (n == cap) {
+            double *w = realloc(v, 2 * cap * sizeof *v);
+            if (!w) {
+                free(v);
+                fclose(f);
+                return -1;
+            }
+            v = w;
+            cap *= 2;
+        }
+        v[n++] = t;
+    }
+    fclose(f);
+    *out = v;
+    return (long)n;
+}

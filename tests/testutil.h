@@ -1,0 +1,67 @@
+/*
+ * Test helpers: double and up-to-scale assertions that print both values (Debian's
+ * CMocka 1.1.5 has only a float-casting assert_float_equal).
+ */
+#ifndef PORIENT_TESTUTIL_H
+#define PORIENT_TESTUTIL_H
+
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+
+#include <cmocka.h>
+
+/* |a − b| ≤ tol */
+#define assert_near(a, b, tol) tu_assert_near((a), (b), (tol), #a, #b, __FILE__, __LINE__)
+/* |a − b| ≤ tol · max(|a|, |b|, tiny) */
+#define assert_rel(a, b, tol) tu_assert_rel((a), (b), (tol), #a, #b, __FILE__, __LINE__)
+/* elementwise |a_i − b_i| ≤ tol */
+#define assert_vec_near(a, b, n, tol) tu_assert_vec_near((a), (b), (n), (tol), #a, #b, __FILE__, __LINE__)
+/* a ≅ b up to a nonzero scale (either sign): ‖â ∓ b̂‖ ≤ tol with unit-normalised â, b̂ */
+#define assert_up_to_scale(a, b, n, tol) tu_assert_up_to_scale((a), (b), (n), (tol), #a, #b, __FILE__, __LINE__)
+
+void tu_assert_near(double a, double b, double tol, const char *sa, const char *sb,
+                    const char *file, int line);
+void tu_assert_rel(double a, double b, double tol, const char *sa, const char *sb,
+                   const char *file, int line);
+void tu_assert_vec_near(const double *a, const double *b, size_t n, double tol, const char *sa,
+                        const char *sb, const char *file, int line);
+void tu_assert_up_to_scale(const double *a, const double *b, size_t n, double tol,
+                           const char *sa, const char *sb, const char *file, int line);
+/* the scale-free distance used by assert_up_to_scale (in [0, √2]) */
+double tu_scale_free_dist(const double *a, const double *b, size_t n);
+
+/* ---- seeded synthetic scenes (shared by all test files) ---- */
+
+typedef struct tu_rng {
+    unsigned long long s;
+} tu_rng;
+
+void tu_seed(tu_rng *r, unsigned long long seed);
+double tu_uniform(tu_rng *r, double lo, double hi); /* uniform in [lo, hi) */
+double tu_gauss(tu_rng *r);                         /* standard normal */
+void tu_random_rotation(tu_rng *r, double R[9]);    /* uniform proper rotation */
+/* K with c in [500, 1500], skew s, aspect m and principal point near (320, 240) */
+void tu_random_K(tu_rng *r, double K[9]);
+/* P = K R [I | −X0], computed directly (independent of the library's composer) */
+void tu_compose(const double K[9], const double R[9], const double X0[3], double P[12]);
+/* A camera at X0 looking at the point target (R world→camera, +z forward). */
+void tu_look_at(const double X0[3], const double target[3], double roll, double R[9]);
+/* n homogeneous points (n×4, last coordinate 1) uniform in the box c ± h */
+void tu_random_points(tu_rng *r, size_t n, const double c[3], const double h[3], double *X);
+/* x = P X (n×3, homogeneous, normalised to w = 1); noise σ (pixels) added if sigma > 0 */
+void tu_project(const double P[12], size_t n, const double *X, double sigma, tu_rng *r,
+                double *x);
+/* reprojection RMS (pixels) of n points through P against observed x (n×3) */
+double tu_reproj_rms(const double P[12], size_t n, const double *X, const double *x);
+
+/* ---- data files ---- */
+
+/* path of a file below tests/data (PORIENT_TEST_DATA, set by meson); static buffer */
+const char *tu_data_path(const char *rel);
+/* read whitespace-separated doubles of a text file; returns count, −1 on error; *out
+ * malloc'ed (free it) */
+long tu_read_doubles(const char *path, double **out);
+
+#endif
