@@ -11,6 +11,29 @@
 
 #include "porient.h"
 
+/*
+ * Build configuration for embedded users (meson options set these macros):
+ * PORIENT_NO_MALLOC compiles out every malloc/free (functions that need memory then take a
+ * caller-provided workspace only and return PO_EUNSUPPORTED without one);
+ * PORIENT_NO_STDIO compiles out the FILE*-based conveniences (parse from memory instead).
+ * Use only poi_malloc/poi_free below, never malloc directly, so the no-malloc build holds.
+ */
+#ifdef PORIENT_NO_MALLOC
+#define POI_HAVE_MALLOC 0
+#define poi_malloc(n) ((void *)0)
+#define poi_free(p) ((void)(p))
+#else
+#include <stdlib.h>
+#define POI_HAVE_MALLOC 1
+#define poi_malloc(n) malloc(n)
+#define poi_free(p) free(p)
+#endif
+#ifdef PORIENT_NO_STDIO
+#define POI_HAVE_STDIO 0
+#else
+#define POI_HAVE_STDIO 1
+#endif
+
 /* 1 if all n values are finite (no NaN, no Inf). */
 static inline int poi_finite(const double *v, size_t n)
 {
