@@ -13,8 +13,12 @@ map_file = files('porient.map')[0]
 map_path = meson.current_source_dir() / 'porient.map'
 
 porient_c_args = ['-DPORIENT_BUILDING_DLL']
-porient_link_args = cc.get_supported_link_arguments([
-  '-Wl,--version-script=' + map_path, '-Wl,--no-undefined'])
+porient_link_args = cc.get_supported_link_arguments(['-Wl,--version-script=' + map_path])
+# --no-undefined always, except under sanitizers: clang does not link its ASan runtime
+# into shared libraries, the executable provides it.
+if get_option('b_sanitize') == 'none'
+  porient_link_args += cc.get_supported_link_arguments(['-Wl,--no-undefined'])
+endif
 
 porient_lib = both_libraries('porient', porient_sources,
   include_directories : inc,

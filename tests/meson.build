@@ -3,6 +3,10 @@ test_env = environment()
 test_env.set('CMOCKA_MESSAGE_OUTPUT', 'stdout')
 test_env.set('PORIENT_TEST_DATA', meson.current_source_dir() / 'data')
 
+# NAN and INFINITY are float constants: clang's -Wdouble-promotion flags every use in a
+# double context. The library itself keeps the warning; the tests use the macros freely.
+test_c_args = cc.get_supported_arguments(['-Wno-double-promotion'])
+
 testutil = static_library('testutil', 'testutil.c',
   include_directories : inc, dependencies : [cmocka_dep, m_dep])
 
@@ -18,13 +22,13 @@ internal_tests = {
 
 foreach name, src : public_tests
   exe = executable('test_' + name, src,
-    c_args : ['-DPORIENT_MESON_VERSION="' + meson.project_version() + '"'],
+    c_args : test_c_args + ['-DPORIENT_MESON_VERSION="' + meson.project_version() + '"'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
 foreach name, src : internal_tests
   exe = executable('test_' + name, src,
-    include_directories : porient_internal_inc,
+    include_directories : porient_internal_inc, c_args : test_c_args,
     link_with : testutil, dependencies : [porient_static_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
