@@ -12,3 +12,7 @@ if python.found() and get_option('tests')
     env : py_env, suite : 'python', timeout : 600,
     depends : porient_lib.get_shared_lib(), is_parallel : false)
 endif
+
+# `python3 -c "import porient"` from the build tree: a link to the package in build/
+run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
+  meson.project_build_root() / 'porient', check : false)

@@ -3,6 +3,9 @@ shared_lib = porient_lib.get_shared_lib()
 test('abi-exports', sh,
   args : [files('check_exports.sh'), shared_lib, map_file, meson.project_source_root() / 'include'],
   suite : 'abi', depends : shared_lib)
+test('abi-static', sh,
+  args : [files('check_static.sh'), porient_lib.get_static_lib()],
+  suite : 'abi', depends : porient_lib.get_static_lib())
 cxx_cmd = ''
 if add_languages('cpp', required : false, native : false)
   cxx_cmd = ' '.join(meson.get_compiler('cpp').cmd_array())
