@@ -16,3 +16,4 @@ endif
 # `python3 -c "import porient"` from the build tree: a link to the package in build/
 run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
   meson.project_build_root() / 'porient', check : false)
+subdir('fortran')

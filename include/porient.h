@@ -9,5 +9,13 @@
 
 #include "porient/common.h"      /* status codes, version, conventions */
 #include "porient/geometry.h"    /* spec §2: homogeneous geometry, Plücker lines */
+#include "porient/camera.h"      /* spec §3: calibration K, rotations */
+#include "porient/one_image.h"   /* spec §3-4: projection, DLT, K R X0 decomposition */
+#include "porient/two_images.h"  /* spec §5.1-5.2: fundamental matrix, 7/8-point, focal lengths */
+#include "porient/relative.h"    /* spec §5.1-5.2: essential matrix, 5-point, relative orientation, triangulation */
+#include "porient/three_images.h" /* spec §6: trifocal tensor, transfer, estimation */
+
+#include "porient/exchange.h"    /* German §3.1.2: P-matrix exchange format, camera files */
+#include "porient/robust.h"      /* spec §7: robust estimation over every model */
 
 #endif /* PORIENT_H */

@@ -190,6 +190,16 @@ double poi_det4(const double a[4], const double b[4], const double c[4], const d
     return s01 * c23 - s02 * c13 + s03 * c12 + s12 * c03 - s13 * c02 + s23 * c01;
 }
 
+/* |w| tiny against the largest coordinate (a max, not a norm: no sqrt per point) */
+static int at_infinity(const double *p, size_t dim)
+{
+    double m = 0.0;
+    size_t k;
+    for (k = 0; k + 1 < dim; k++)
+        m = fmax(m, fabs(p[k]));
+    return !(fabs(p[dim - 1]) > 1e-12 * m);
+}
+
 /*
  * Hartley conditioning of the finite points among n homogeneous points of dimension
  * dim = 3 (2D) or 4 (3D): centroid c and scale s such that the RMS distance becomes
@@ -210,7 +220,7 @@ static po_status conditioning(size_t n, size_t dim, const double *x, double *c, 
     for (i = 0; i < n; i++) {
         const double *p = x + i * dim;
         double w = p[e];
-        if (!(fabs(w) > 1e-12 * poi_norm(p, dim)))
+        if (at_infinity(p, dim))
             continue; /* at infinity: no place in a centroid */
         for (k = 0; k < e; k++)
             c[k] += p[k] / w;
@@ -223,7 +233,7 @@ static po_status conditioning(size_t n, size_t dim, const double *x, double *c, 
     for (i = 0; i < n; i++) {
         const double *p = x + i * dim;
         double w = p[e];
-        if (!(fabs(w) > 1e-12 * poi_norm(p, dim)))
+        if (at_infinity(p, dim))
             continue;
         for (k = 0; k < e; k++) {
             double d = p[k] / w - c[k];

@@ -1,12 +1,36 @@
+# Embedded configurations (issue 8), set for the whole project so that the tests see
+# what the library lacks: -Dmalloc=disabled, -Dstdio=disabled (see src/internal.h).
+if get_option('malloc').disabled()
+  add_project_arguments('-DPORIENT_NO_MALLOC', language : 'c')
+endif
+if get_option('stdio').disabled()
+  add_project_arguments('-DPORIENT_NO_STDIO', language : 'c')
+endif
+
 porient_sources = files(
   'status.c',
   'geometry.c',
+  'camera.c',
+  'one_image.c',
+  'two_images.c',
+  'relative.c',
+  'three_images.c',
   'linalg_common.c',
+  'robust.c',
+  'robust_models.c',
+  'exchange.c',
+  'exchange_scan.c',
+  'exchange_grid.c',
+  'exchange_formats.c',
+  'exchange_print.c',
+  'linalg_builtin.c',
 )
+# linalg_builtin.c (poi_jacobi_svd, poi_jacobi_eig_sym, poi_hqr_eig_general) is always
+# built; poi_svd/poi_eig_* come from LAPACKE (linalg.c) or from those kernels.
 if use_lapack
   porient_sources += files('linalg.c')
 else
-  porient_sources += files('linalg_builtin.c')
+  porient_sources += files('linalg_nolapack.c')
 endif
 
 map_file = files('porient.map')[0]

@@ -13,11 +13,19 @@ testutil = static_library('testutil', 'testutil.c',
 # One CMocka program per source file. Public-API tests link the shared library (what
 # users get); tests of internals link the static one.
 public_tests = {
+  'three_images' : 'test_three_images.c',
   'status' : 'test_status.c',
   'geometry' : 'test_geometry.c',
+  'camera' : 'test_camera.c',
+  'two_images' : 'test_two_images.c',
+  'relative' : 'test_relative.c',
+  'robust' : 'test_robust.c',
+  'exchange' : 'test_exchange.c',
 }
 internal_tests = {
+  'one_image' : 'test_one_image.c',
   'linalg' : 'test_linalg.c',
+  'kernels' : 'embedded/test_kernels.c',
 }
 
 foreach name, src : public_tests
@@ -34,3 +42,7 @@ foreach name, src : internal_tests
 endforeach
 
 subdir('abi')
+if get_option('fuzz') and cc.get_id() == 'clang'
+  subdir('fuzz')
+endif
+subdir('embedded')

@@ -1,14 +1,87 @@
 /*
  * porient — the command-line tool. One binary with subcommands (PROJ cs2cs style): reads
- * files or stdin, writes stdout, errors on stderr; sysexits-style exit codes.
+ * files or stdin, writes stdout, '#' comments, one observation per line, errors on stderr
+ * naming file and line; sysexits-style exit codes.
+ *
+ * The commands are in porient_cmds.c; this file has main, the help texts and the shared
+ * input/output helpers (porient_tool.h).
  */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "porient.h"
+#include "porient_tool.h"
 
-#define EX_OK 0
-#define EX_USAGE 2 /* command line usage error */
+static const char *const cmd_help[] = {
+    "dlt",
+    "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
+    "                   [--json] [FILE]\n"
+    "\n"
+    "Resect one camera by the DLT (spec §4.2) from lines 'x y X Y Z' (an image point in\n"
+    "pixels and its object point); at least 6 points. Writes the camera in the exchange\n"
+    "format (docs/exchange-format.md) with the derived K, R, X0 (unless --no-derived) and the\n"
+    "reprojection RMS as a comment after the end marker.\n"
+    "  --name NAME   image name (default: the file name without directory and extension)\n"
+    "  --size W H    image size in pixels (default 0 0: unknown)\n"
+    "  --origin O    the points' image origin: corner, centre (default), image-centre\n"
+    "  --yaxis Y     down (default) or up\n"
+    "  --json        a JSON object instead: name, n, rms, P, K, R, X0\n",
+    "decompose",
+    "usage: porient decompose [--from pcam|vgg] [--radians] [--json] [FILE...]\n"
+    "\n"
+    "Decompose each camera P = lambda K R [I | -X0] (spec eq. 13): prints K, R (world to\n"
+    "camera), X0, the angles omega, phi, kappa with R = (Rx(omega) Ry(phi) Rz(kappa))^T (the\n"
+    "camera frame x right, y down, z viewing direction) and c, s, m, xH, yH of K.\n"
+    "  --from F    input format: pcam (exchange format, default) or vgg (.P files)\n"
+    "  --radians   angles in radians (default degrees)\n"
+    "  --json      a JSON array of objects\n",
+    "convert",
+    "usage: porient convert --from F --to F [options] FILE...\n"
+    "\n"
+    "Convert camera files. Formats F: pcam (the exchange format), vgg (.P, one per image),\n"
+    "pix4d (pmatrix.txt, with --offset offset.xyz), colmap (cameras.txt images.txt, PINHOLE\n"
+    "and SIMPLE_PINHOLE only). Writes stdout, except vgg with several images and colmap,\n"
+    "which write files into --output-dir.\n"
+    "  --offset FILE       pix4d input: the offset.xyz of the project\n"
+    "  --offset-out FILE   pix4d output: write the offset there\n"
+    "  --origin O          image origin of the pcam output for vgg/pix4d/colmap input:\n"
+    "                      corner, centre, image-centre (default: vgg centre, pix4d corner,\n"
+    "                      colmap centre)\n"
+    "  --yaxis Y           down (default) or up\n"
+    "  --size W H          image size for vgg/pix4d input (default 0 0: unknown)\n"
+    "  --drop-skew         colmap output: set a nonzero skew to zero (lossy)\n"
+    "  --output-dir DIR    where vgg (NAME.P) and colmap (cameras.txt, images.txt) go\n"
+    "What each conversion loses is listed in include/porient/exchange.h.\n",
+    "fundamental",
+    "usage: porient fundamental [--ransac] [--threshold T] [--seed S] [--json] [FILE]\n"
+    "\n"
+    "Fundamental matrix (spec §5.2, x1^T F x2 = 0; OpenCV's F is its transpose) from lines\n"
+    "'x1 y1 x2 y2'. Prints F as three rows; with --ransac also the inlier count and one line\n"
+    "per observation with its inlier flag (1/0).\n"
+    "  --ransac        robust estimate (7-point RANSAC, Sampson distance)\n"
+    "  --threshold T   inlier threshold in pixels (default 1)\n"
+    "  --seed S        random seed (default: the library's)\n"
+    "  --json          a JSON object: F, n, and with --ransac inliers and mask\n",
+    "relori",
+    "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--json] [FILE]\n"
+    "\n"
+    "Relative orientation (spec §5.2) from lines 'x1 y1 x2 y2' in pixels and the calibration\n"
+    "K (9 numbers, row-major; --K2 for a second camera): E by the linear 8-point method on\n"
+    "reduced coordinates, then R and the unit base T chosen by cheirality. P1 = [I | 0],\n"
+    "P2 = R [I | -T].\n",
+    "trifocal",
+    "usage: porient trifocal [--json] [FILE]\n"
+    "\n"
+    "Linear trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers)\n"
+    "and line triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines), mixed in\n"
+    "one file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n",
+    "transfer",
+    "usage: porient transfer --tensor FILE [--json] [FILE]\n"
+    "\n"
+    "Point transfer into image 3 (spec eq. 7) with the tensor of FILE (27 numbers, as\n"
+    "'porient trifocal' writes them) of lines 'x1 y1 x2 y2'; prints 'x3 y3' per line.\n",
+    NULL};
 
 static void usage(FILE *f)
 {
@@ -16,14 +89,51 @@ static void usage(FILE *f)
             "usage: porient [--version] [--help] COMMAND [ARGS]\n"
             "\n"
             "Photogrammetric orientation from points and lines (Förstner's procedures).\n"
+            "Reads files (or stdin without FILE, or '-'), writes stdout; '#' starts a comment;\n"
+            "one observation per line.\n"
+            "\n"
+            "commands:\n"
+            "  dlt          resect a camera from 'x y X Y Z' lines (exchange format out)\n"
+            "  decompose    camera file -> K, R, X0, omega-phi-kappa\n"
+            "  convert      between the exchange format and VGG, Pix4D, COLMAP files\n"
+            "  fundamental  fundamental matrix from 'x1 y1 x2 y2' (--ransac)\n"
+            "  relori       relative orientation with known K\n"
+            "  trifocal     trifocal tensor from point and line triplets\n"
+            "  transfer     point transfer into a third image\n"
             "\n"
             "options:\n"
             "  --version   print the library version and exit\n"
-            "  --help      print this help and exit\n");
+            "  --help      print this help and exit ('porient COMMAND --help' for a command)\n"
+            "\n"
+            "exit status: 0 success, 2 usage, 65 bad data, 66 missing input, 70 internal\n"
+            "error, 74 input/output error.\n");
+}
+
+int pt_help(const char *cmd, FILE *f)
+{
+    size_t i;
+    for (i = 0; cmd_help[i]; i += 2)
+        if (strcmp(cmd_help[i], cmd) == 0) {
+            fputs(cmd_help[i + 1], f);
+            return 1;
+        }
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
+    static const struct {
+        const char *name;
+        int (*run)(int, char **);
+    } cmds[] = {{"dlt", pt_cmd_dlt},
+                {"decompose", pt_cmd_decompose},
+                {"convert", pt_cmd_convert},
+                {"fundamental", pt_cmd_fundamental},
+                {"relori", pt_cmd_relori},
+                {"trifocal", pt_cmd_trifocal},
+                {"transfer", pt_cmd_transfer}};
+    size_t i;
+    int k;
     if (argc < 2) {
         usage(stderr);
         return EX_USAGE;
@@ -36,6 +146,223 @@ int main(int argc, char **argv)
         usage(stdout);
         return EX_OK;
     }
+    for (i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (strcmp(argv[1], cmds[i].name) == 0) {
+            for (k = 2; k < argc; k++)
+                if (strcmp(argv[k], "--help") == 0 || strcmp(argv[k], "-h") == 0) {
+                    pt_help(argv[1], stdout);
+                    return EX_OK;
+                }
+            return cmds[i].run(argc - 1, argv + 1);
+        }
     fprintf(stderr, "porient: unknown command '%s' (try 'porient --help')\n", argv[1]);
     return EX_USAGE;
+}
+
+/* ---- shared helpers --------------------------------------------------------------------- */
+
+int pt_usage_error(const char *cmd, const char *fmt, const char *arg)
+{
+    fprintf(stderr, "porient %s: ", cmd);
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, " (try 'porient %s --help')\n", cmd);
+    return EX_USAGE;
+}
+
+int pt_exit_code(po_status st)
+{
+    switch (st) {
+    case PO_OK:
+        return EX_OK;
+    case PO_EIO:
+        return EX_IOERR;
+    case PO_EPARSE:
+    case PO_ENONFINITE:
+    case PO_ETOOFEW:
+    case PO_EDEGENERATE:
+    case PO_ECHEIRALITY:
+    case PO_ENOCONVERGE:
+    case PO_EUNSUPPORTED:
+    case PO_EINVAL:
+        return EX_DATAERR;
+    default:
+        return EX_SOFTWARE;
+    }
+}
+
+int pt_load(const char *cmd, const char *path, pt_input *in)
+{
+    FILE *f;
+    size_t cap = 65536;
+    int is_stdin = !path || strcmp(path, "-") == 0;
+    in->name = is_stdin ? "<stdin>" : path;
+    in->len = 0;
+    in->buf = malloc(cap);
+    if (!in->buf) {
+        fprintf(stderr, "porient %s: out of memory\n", cmd);
+        return EX_SOFTWARE;
+    }
+    f = is_stdin ? stdin : fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "porient %s: %s: cannot open\n", cmd, path);
+        free(in->buf);
+        in->buf = NULL;
+        return EX_NOINPUT;
+    }
+    for (;;) {
+        size_t got = fread(in->buf + in->len, 1, cap - in->len, f);
+        in->len += got;
+        if (in->len == cap) {
+            char *nb = realloc(in->buf, 2 * cap);
+            if (!nb) {
+                fprintf(stderr, "porient %s: out of memory\n", cmd);
+                free(in->buf);
+                in->buf = NULL;
+                if (!is_stdin)
+                    fclose(f);
+                return EX_SOFTWARE;
+            }
+            in->buf = nb;
+            cap *= 2;
+        } else if (got == 0 || feof(f) || ferror(f)) {
+            break;
+        }
+    }
+    if (ferror(f)) {
+        fprintf(stderr, "porient %s: %s: read error\n", cmd, in->name);
+        if (!is_stdin)
+            fclose(f);
+        free(in->buf);
+        in->buf = NULL;
+        return EX_IOERR;
+    }
+    if (!is_stdin)
+        fclose(f);
+    return EX_OK;
+}
+
+/* a strict decimal number (no hex, NaN, Inf, commas) in the C locale the tool runs in */
+int pt_number(const char *s, size_t n, double *v)
+{
+    char tmp[80];
+    char *end;
+    size_t i;
+    if (n == 0 || n >= sizeof tmp)
+        return 0;
+    for (i = 0; i < n; i++) {
+        char c = s[i];
+        if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' ||
+              c == 'E'))
+            return 0;
+    }
+    memcpy(tmp, s, n);
+    tmp[n] = '\0';
+    *v = strtod(tmp, &end);
+    return end == tmp + n && *v == *v && *v - *v == 0.0;
+}
+
+int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size_t nwidths,
+                 pt_rows *out)
+{
+    size_t pos = 0, line = 0, cap = 0;
+    memset(out, 0, sizeof *out);
+    while (pos < in->len) {
+        const char *s = in->buf + pos;
+        size_t n = 0, k = 0, w;
+        double vals[16];
+        line++;
+        while (pos + n < in->len && s[n] != '\n')
+            n++;
+        pos += n + 1;
+        for (w = 0; w < n && s[w] != '#'; w++)
+            ;
+        n = w;
+        for (w = 0; w < n;) {
+            size_t e;
+            while (w < n && (s[w] == ' ' || s[w] == '\t' || s[w] == '\r'))
+                w++;
+            if (w >= n)
+                break;
+            e = w;
+            while (e < n && s[e] != ' ' && s[e] != '\t' && s[e] != '\r')
+                e++;
+            if (k >= 16 || !pt_number(s + w, e - w, &vals[k])) {
+                fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, in->name, (unsigned long)line,
+                        k >= 16 ? "too many numbers" : "not a number");
+                pt_rows_free(out);
+                return EX_DATAERR;
+            }
+            k++;
+            w = e;
+        }
+        if (k == 0)
+            continue;
+        for (w = 0; w < nwidths && widths[w] != k; w++)
+            ;
+        if (w == nwidths) {
+            fprintf(stderr, "porient %s: %s:%lu: expected %lu numbers, found %lu\n", cmd,
+                    in->name, (unsigned long)line, (unsigned long)widths[0], (unsigned long)k);
+            pt_rows_free(out);
+            return EX_DATAERR;
+        }
+        if (out->n == cap) {
+            size_t nc = cap ? 2 * cap : 256;
+            double *nv = realloc(out->v, nc * 16 * sizeof(double));
+            size_t *nw = realloc(out->width, nc * sizeof(size_t));
+            size_t *nl = realloc(out->line, nc * sizeof(size_t));
+            if (nv)
+                out->v = nv;
+            if (nw)
+                out->width = nw;
+            if (nl)
+                out->line = nl;
+            if (!nv || !nw || !nl) {
+                fprintf(stderr, "porient %s: out of memory\n", cmd);
+                pt_rows_free(out);
+                return EX_SOFTWARE;
+            }
+            cap = nc;
+        }
+        memcpy(out->v + 16 * out->n, vals, k * sizeof(double));
+        out->width[out->n] = k;
+        out->line[out->n] = line;
+        out->n++;
+    }
+    return EX_OK;
+}
+
+void pt_rows_free(pt_rows *r)
+{
+    free(r->v);
+    free(r->width);
+    free(r->line);
+    memset(r, 0, sizeof *r);
+}
+
+void pt_print_doubles(FILE *f, const double *v, size_t n, const char *sep)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        fprintf(f, "%s%.17g", i ? sep : "", v[i]);
+}
+
+void pt_json_array(FILE *f, const char *key, const double *v, size_t n)
+{
+    fprintf(f, "\"%s\": [", key);
+    pt_print_doubles(f, v, n, ", ");
+    fprintf(f, "]");
+}
+
+void pt_json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            fprintf(f, "\\%c", *s);
+        else if ((unsigned char)*s < 0x20)
+            fprintf(f, "\\u%04x", (unsigned char)*s);
+        else
+            fputc(*s, f);
+    }
+    fputc('"', f);
 }

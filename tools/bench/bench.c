@@ -74,5 +74,15 @@ int main(int argc, char **argv)
     printf("porient %s benchmark (median ns per operation, [quartiles])\n", po_version());
     if (!only || strcmp(only, "geometry") == 0)
         bench_geometry();
+    if (!only || strcmp(only, "one_image") == 0)
+        bench_one_image();
+    if (!only || strcmp(only, "two_images") == 0)
+        bench_two_images();
+    if (!only || strcmp(only, "relative") == 0)
+        bench_relative();
+    if (!only || strcmp(only, "three_images") == 0)
+        bench_three_images();
+    if (!only || strcmp(only, "robust") == 0)
+        bench_robust();
     return 0;
 }

@@ -14,5 +14,10 @@ double bench_uniform(unsigned long long *state, double lo, double hi);
 
 /* one function per part of the library, registered in bench.c */
 void bench_geometry(void);
+void bench_one_image(void);
+void bench_two_images(void);
+void bench_relative(void);
+void bench_three_images(void);
+void bench_robust(void);
 
 #endif

@@ -11,6 +11,13 @@ import ctypes as _ctypes
 from ._lib import *  # noqa: F401,F403  (the exception hierarchy)
 from ._lib import fn as _fn, strerror  # noqa: F401
 from .geometry import *  # noqa: F401,F403
+from .exchange import *  # noqa: F401,F403
+from .camera import *  # noqa: F401,F403
+from .one_image import *  # noqa: F401,F403
+from .robust import *  # noqa: F401,F403
+from .two_images import *  # noqa: F401,F403
+from .relative import *  # noqa: F401,F403
+from .three_images import *  # noqa: F401,F403
 
 _version = _fn("po_version", _ctypes.c_char_p)
 

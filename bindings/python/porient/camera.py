@@ -1,0 +1,85 @@
+"""Spec §3: calibration matrix K (eq. 2) and rotations (ω-φ-κ, quaternion, axis-angle).
+
+R is world → camera as used in P = λ K R [I | −X0]; see include/porient/camera.h.
+"""
+
+import ctypes
+
+import numpy as np
+
+from ._lib import c_double_p, c_int, check, fn, ptr, vec
+
+__all__ = [
+    "calibration_from_params", "calibration_to_params", "rotation_from_opk",
+    "rotation_to_opk", "rotation_from_quaternion", "rotation_to_quaternion",
+    "rotation_from_axis_angle", "rotation_to_axis_angle",
+]
+
+_d = ctypes.c_double
+_cal_from = fn("po_calibration_from_params", c_int, _d, _d, _d, _d, _d, c_double_p)
+_cal_to = fn("po_calibration_to_params", c_int, c_double_p, c_double_p)
+_opk_from = fn("po_rotation_from_opk", None, _d, _d, _d, c_double_p)
+_opk_to = fn("po_rotation_to_opk", c_int, c_double_p, c_double_p)
+_q_from = fn("po_rotation_from_quaternion", c_int, c_double_p, c_double_p)
+_q_to = fn("po_rotation_to_quaternion", c_int, c_double_p, c_double_p)
+_aa_from = fn("po_rotation_from_axis_angle", None, c_double_p, c_double_p)
+_aa_to = fn("po_rotation_to_axis_angle", c_int, c_double_p, c_double_p)
+
+
+def calibration_from_params(c, s=0.0, m=0.0, xH=0.0, yH=0.0):
+    """K = [[c, c·s, xH], [0, c(1+m), yH], [0, 0, 1]] (eq. 2): principal distance c, shear s,
+    scale difference m, principal point (xH, yH)."""
+    K = np.empty((3, 3))
+    check(_cal_from(float(c), float(s), float(m), float(xH), float(yH), ptr(K)),
+          "calibration_from_params")
+    return K
+
+
+def calibration_to_params(K):
+    """(c, s, m, xH, yH) of an upper triangular K of any scale (divided by K33 first)."""
+    k, q = vec(K, 9, "K"), np.empty(5)
+    check(_cal_to(ptr(k), ptr(q)), "calibration_to_params")
+    return q
+
+
+def rotation_from_opk(omega, phi, kappa):
+    """World → camera R = (R_x(ω) R_y(φ) R_z(κ))ᵀ (the camera → world rotation is
+    R_x(ω) R_y(φ) R_z(κ), active elementary rotations; radians)."""
+    R = np.empty((3, 3))
+    _opk_from(float(omega), float(phi), float(kappa), ptr(R))
+    return R
+
+
+def rotation_to_opk(R):
+    """(ω, φ, κ) of a world → camera rotation; κ = 0 at gimbal lock (φ = ±π/2)."""
+    r, a = vec(R, 9, "R"), np.empty(3)
+    check(_opk_to(ptr(r), ptr(a)), "rotation_to_opk")
+    return a
+
+
+def rotation_from_quaternion(q):
+    """R of the quaternion q = (w, x, y, z), scalar part first, normalised internally."""
+    a, R = vec(q, 4, "q"), np.empty((3, 3))
+    check(_q_from(ptr(a), ptr(R)), "rotation_from_quaternion")
+    return R
+
+
+def rotation_to_quaternion(R):
+    """Unit quaternion (w, x, y, z) with w ≥ 0 of a proper rotation R."""
+    r, q = vec(R, 9, "R"), np.empty(4)
+    check(_q_to(ptr(r), ptr(q)), "rotation_to_quaternion")
+    return q
+
+
+def rotation_from_axis_angle(r):
+    """Rodrigues: R = exp(S(r)) for the axis-angle vector r (axis · angle)."""
+    a, R = vec(r, 3, "r"), np.empty((3, 3))
+    _aa_from(ptr(a), ptr(R))
+    return R
+
+
+def rotation_to_axis_angle(R):
+    """Axis-angle vector r (‖r‖ ∈ [0, π]) of a proper rotation R."""
+    a, r = vec(R, 9, "R"), np.empty(3)
+    check(_aa_to(ptr(a), ptr(r)), "rotation_to_axis_angle")
+    return r

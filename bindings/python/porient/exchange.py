@@ -1,0 +1,355 @@
+"""German spec §3.1.2: the P-matrix exchange format (docs/exchange-format.md), correction
+grids, and the VGG / Pix4D / COLMAP converters.
+
+A camera is a dict: ``name`` (str), ``size`` ((width, height), (0, 0) = unknown), ``P``
+((3, 4) array), optionally ``cov`` ((12, 12)), ``grid`` (dict with ``nx, ny, x0, y0, dx, dy``
+and ``d`` of shape (ny, nx, 2)), ``K``, ``R`` ((3, 3)) and ``X0`` ((3,)) — derived, never
+authoritative. Parse errors raise ``porient.ParseError`` whose message starts with
+``line N:``.
+"""
+
+import ctypes
+
+import numpy as np
+
+from ._lib import (InvalidArgumentError, ParseError, c_double_p, c_int, c_size, check, fn,
+                   ptr, vec)
+
+__all__ = [
+    "read_cameras", "write_cameras", "parse_cameras", "format_cameras", "grid_eval",
+    "correct_point", "uncorrect_point", "convention_matrix", "camera_remove_offset",
+    "read_vgg", "write_vgg", "read_pix4d", "write_pix4d", "read_colmap", "write_colmap",
+]
+
+NAME_MAX, UNITS_MAX = 256, 16
+ORIGINS = {"corner": 0, "centre": 1, "image-centre": 2}
+YAXES = {"down": 0, "up": 1}
+
+
+class _ParseError(ctypes.Structure):
+    _fields_ = [("line", c_size), ("message", ctypes.c_char * 128)]
+
+
+class _Header(ctypes.Structure):
+    _fields_ = [("version_major", c_int), ("version_minor", c_int),
+                ("units", ctypes.c_char * UNITS_MAX), ("has_offset", c_int),
+                ("offset", ctypes.c_double * 3), ("origin", c_int), ("yaxis", c_int)]
+
+
+class _Grid(ctypes.Structure):
+    _fields_ = [("nx", c_size), ("ny", c_size), ("x0", ctypes.c_double),
+                ("y0", ctypes.c_double), ("dx", ctypes.c_double), ("dy", ctypes.c_double),
+                ("d", c_double_p)]
+
+
+class _Camera(ctypes.Structure):
+    _fields_ = [("name", ctypes.c_char * NAME_MAX), ("width", c_size), ("height", c_size),
+                ("P", ctypes.c_double * 12), ("has_cov", c_int),
+                ("cov", ctypes.c_double * 144), ("has_grid", c_int), ("grid", _Grid),
+                ("has_krx", c_int), ("K", ctypes.c_double * 9), ("R", ctypes.c_double * 9),
+                ("X0", ctypes.c_double * 3)]
+
+
+_cam_p = ctypes.POINTER(_Camera)
+_err_p = ctypes.POINTER(_ParseError)
+_hdr_p = ctypes.POINTER(_Header)
+_grid_p = ctypes.POINTER(_Grid)
+_size_p = ctypes.POINTER(c_size)
+
+_header_init = fn("po_exchange_header_init", None, _hdr_p)
+_read = fn("po_exchange_read", c_int, ctypes.c_char_p, c_size, _hdr_p, _cam_p, c_size,
+           c_double_p, c_size, _size_p, _size_p, _err_p)
+_write = fn("po_exchange_write", c_int, _hdr_p, c_size, _cam_p, ctypes.c_uint,
+            ctypes.c_char_p, c_size, _size_p)
+_grid_eval = fn("po_grid_eval", c_int, _grid_p, ctypes.c_double, ctypes.c_double, c_double_p)
+_correct = fn("po_correct_point", c_int, _grid_p, c_double_p, c_double_p)
+_uncorrect = fn("po_uncorrect_point", c_int, _grid_p, c_double_p, c_double_p)
+_convention = fn("po_convention_matrix", c_int, c_int, c_int, c_size, c_size, c_double_p)
+_remove_offset = fn("po_camera_remove_offset", c_int, c_double_p, c_double_p, c_double_p)
+_vgg_read = fn("po_vgg_read", c_int, ctypes.c_char_p, c_size, c_double_p, _err_p)
+_vgg_write = fn("po_vgg_write", c_int, c_double_p, ctypes.c_char_p, c_size, _size_p)
+_pix_offset = fn("po_pix4d_read_offset", c_int, ctypes.c_char_p, c_size, c_double_p, _err_p)
+_pix_read = fn("po_pix4d_read_pmatrix", c_int, ctypes.c_char_p, c_size, _cam_p, c_size,
+               _size_p, _err_p)
+_pix_write = fn("po_pix4d_write_pmatrix", c_int, c_size, _cam_p, ctypes.c_char_p, c_size,
+                _size_p)
+_pix_write_offset = fn("po_pix4d_write_offset", c_int, c_double_p, ctypes.c_char_p, c_size,
+                       _size_p)
+_colmap_read = fn("po_colmap_read", c_int, ctypes.c_char_p, c_size, ctypes.c_char_p, c_size,
+                  c_int, c_int, _cam_p, c_size, _size_p, _err_p)
+_colmap_write = fn("po_colmap_write", c_int, c_size, _cam_p, c_int, c_int, ctypes.c_uint,
+                   ctypes.c_char_p, c_size, _size_p, ctypes.c_char_p, c_size, _size_p)
+
+PO_EPARSE, PO_EWORKSPACE = 8, 12
+
+
+def _parse_check(status, err, what):
+    if status == PO_EPARSE:
+        msg = err.message.decode("utf-8", "replace")
+        raise ParseError(f"{what}: line {err.line}: {msg}", PO_EPARSE)
+    check(status, what)
+
+
+def _bytes(text):
+    return text.encode("utf-8") if isinstance(text, str) else bytes(text)
+
+
+def _to_dict(c):
+    d = {"name": c.name.decode("utf-8"), "size": (int(c.width), int(c.height)),
+         "P": np.array(c.P[:]).reshape(3, 4)}
+    if c.has_cov:
+        d["cov"] = np.array(c.cov[:]).reshape(12, 12)
+    if c.has_grid:
+        g = c.grid
+        n = 2 * g.nx * g.ny
+        d["grid"] = {"nx": int(g.nx), "ny": int(g.ny), "x0": g.x0, "y0": g.y0, "dx": g.dx,
+                     "dy": g.dy,
+                     "d": np.ctypeslib.as_array(g.d, (n,)).copy().reshape(g.ny, g.nx, 2)}
+    if c.has_krx:
+        d["K"] = np.array(c.K[:]).reshape(3, 3)
+        d["R"] = np.array(c.R[:]).reshape(3, 3)
+        d["X0"] = np.array(c.X0[:])
+    return d
+
+
+def _grid_struct(g, keep):
+    d = np.ascontiguousarray(g["d"], dtype=np.float64).reshape(-1)
+    keep.append(d)
+    s = _Grid()
+    s.nx, s.ny = int(g["nx"]), int(g["ny"])
+    if d.size != 2 * s.nx * s.ny:
+        raise InvalidArgumentError("grid d must have ny·nx·2 values", 1)
+    s.x0, s.y0, s.dx, s.dy = float(g["x0"]), float(g["y0"]), float(g["dx"]), float(g["dy"])
+    s.d = ptr(d)
+    return s
+
+
+def _to_struct(cam, keep):
+    c = _Camera()
+    name = cam["name"].encode("utf-8")
+    if len(name) >= NAME_MAX:
+        raise InvalidArgumentError("image name too long", 1)
+    c.name = name
+    w, h = cam.get("size", (0, 0))
+    c.width, c.height = int(w), int(h)
+    c.P[:] = list(vec(cam["P"], 12, "P"))
+    if cam.get("cov") is not None:
+        c.has_cov = 1
+        c.cov[:] = list(vec(cam["cov"], 144, "cov"))
+    if cam.get("grid") is not None:
+        c.has_grid = 1
+        c.grid = _grid_struct(cam["grid"], keep)
+    if cam.get("K") is not None and cam.get("R") is not None and cam.get("X0") is not None:
+        c.has_krx = 1
+        c.K[:] = list(vec(cam["K"], 9, "K"))
+        c.R[:] = list(vec(cam["R"], 9, "R"))
+        c.X0[:] = list(vec(cam["X0"], 3, "X0"))
+    return c
+
+
+def _cam_array(cameras, keep):
+    arr = (_Camera * max(1, len(cameras)))()
+    for i, cam in enumerate(cameras):
+        arr[i] = _to_struct(cam, keep)
+    return arr
+
+
+def _call_text(call, what):
+    """call(buf, cap, needed_p) -> status, run twice: size query, then the text."""
+    need = c_size(0)
+    st = call(None, 0, ctypes.byref(need))
+    if st != PO_EWORKSPACE:
+        check(st, what)
+    buf = ctypes.create_string_buffer(need.value + 1)
+    check(call(buf, need.value + 1, ctypes.byref(need)), what)
+    return buf.raw[:need.value].decode("utf-8")
+
+
+def parse_cameras(text, with_header=False):
+    """Cameras of an exchange file's text (str or bytes); with_header: (header, cameras),
+    the header a dict (units, offset or None, origin, yaxis, version)."""
+    data = _bytes(text)
+    err, hdr = _ParseError(), _Header()
+    n, ng = c_size(0), c_size(0)
+    st = _read(data, len(data), None, None, 0, None, 0, ctypes.byref(n), ctypes.byref(ng),
+               ctypes.byref(err))
+    _parse_check(st, err, "exchange file")
+    cams = (_Camera * max(1, n.value))()
+    grid = np.zeros(max(1, ng.value))
+    st = _read(data, len(data), ctypes.byref(hdr), cams, n.value, ptr(grid), ng.value,
+               ctypes.byref(n), ctypes.byref(ng), ctypes.byref(err))
+    _parse_check(st, err, "exchange file")
+    out = [_to_dict(cams[i]) for i in range(n.value)]
+    if not with_header:
+        return out
+    inv_o = {v: k for k, v in ORIGINS.items()}
+    inv_y = {v: k for k, v in YAXES.items()}
+    header = {"version": (hdr.version_major, hdr.version_minor),
+              "units": hdr.units.decode("ascii"),
+              "offset": np.array(hdr.offset[:]) if hdr.has_offset else None,
+              "origin": inv_o[hdr.origin], "yaxis": inv_y[hdr.yaxis]}
+    return header, out
+
+
+def read_cameras(path, with_header=False):
+    """porient.read_cameras(path) -> list of camera dicts (see the module doc)."""
+    with open(path, "rb") as f:
+        return parse_cameras(f.read(), with_header)
+
+
+def format_cameras(cameras, units="m", offset=None, origin="centre", yaxis="down",
+                   derived=False):
+    """The exchange-format text of the cameras (derived: add K, R, X0 lines)."""
+    hdr = _Header()
+    _header_init(ctypes.byref(hdr))
+    hdr.units = units.encode("ascii")
+    if offset is not None:
+        hdr.has_offset = 1
+        hdr.offset[:] = list(vec(offset, 3, "offset"))
+    hdr.origin, hdr.yaxis = ORIGINS[origin], YAXES[yaxis]
+    keep = []
+    arr = _cam_array(cameras, keep)
+    return _call_text(lambda b, c, n: _write(ctypes.byref(hdr), len(cameras), arr,
+                                             1 if derived else 0, b, c, n), "write_cameras")
+
+
+def write_cameras(path, cameras, **kw):
+    """porient.write_cameras(path, cameras, units=, offset=, origin=, yaxis=, derived=)."""
+    text = format_cameras(cameras, **kw)
+    with open(path, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+
+
+def grid_eval(grid, x, y):
+    """(Δx', Δy') of a correction grid dict at (x, y), bilinear, clamped."""
+    keep = []
+    g = _grid_struct(grid, keep)
+    out = np.empty(2)
+    check(_grid_eval(ctypes.byref(g), float(x), float(y), ptr(out)), "grid_eval")
+    return out
+
+
+def _grid_map(f, name):
+    def call(grid, xy):
+        keep = []
+        g = _grid_struct(grid, keep)
+        a, out = vec(xy, 2, "point"), np.empty(2)
+        check(f(ctypes.byref(g), ptr(a), ptr(out)), name)
+        return out
+    return call
+
+
+correct_point = _grid_map(_correct, "correct_point")
+correct_point.__doc__ = "Observed → projective: x = x_a − Δ(x_a) (P_a = dK · P)."
+uncorrect_point = _grid_map(_uncorrect, "uncorrect_point")
+uncorrect_point.__doc__ = "Projective → observed: solves x_a = x + Δ(x_a) (Newton)."
+
+
+def convention_matrix(origin, yaxis, width=0, height=0):
+    """H (3, 3): x_conv = H x_corner_down (origin 'corner'/'centre'/'image-centre')."""
+    H = np.empty(9)
+    check(_convention(ORIGINS[origin], YAXES[yaxis], int(width), int(height), ptr(H)),
+          "convention_matrix")
+    return H.reshape(3, 3)
+
+
+def camera_remove_offset(P, offset):
+    """P_world = P · [[I, −offset], [0, 1]]."""
+    P, o, out = vec(P, 12, "P"), vec(offset, 3, "offset"), np.empty(12)
+    check(_remove_offset(ptr(P), ptr(o), ptr(out)), "camera_remove_offset")
+    return out.reshape(3, 4)
+
+
+def read_vgg(path):
+    """P (3, 4) of a VGG .P file (no name, size or convention in the file)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    P, err = np.empty(12), _ParseError()
+    _parse_check(_vgg_read(data, len(data), ptr(P), ctypes.byref(err)), err, str(path))
+    return P.reshape(3, 4)
+
+
+def write_vgg(path, P):
+    """Writes P as a VGG .P file (loses everything but P)."""
+    P = vec(P, 12, "P")
+    text = _call_text(lambda b, c, n: _vgg_write(ptr(P), b, c, n), "write_vgg")
+    with open(path, "w", encoding="ascii", newline="\n") as f:
+        f.write(text)
+
+
+def read_pix4d(pmatrix_path, offset_path=None):
+    """(cameras, offset or None) of a Pix4D pmatrix.txt (+ offset.xyz). P holds for object
+    coordinates minus the offset; pixels: corner origin, y down; sizes unknown (0, 0)."""
+    with open(pmatrix_path, "rb") as f:
+        data = f.read()
+    err, n = _ParseError(), c_size(0)
+    _parse_check(_pix_read(data, len(data), None, 0, ctypes.byref(n), ctypes.byref(err)), err,
+                 str(pmatrix_path))
+    cams = (_Camera * max(1, n.value))()
+    _parse_check(_pix_read(data, len(data), cams, n.value, ctypes.byref(n), ctypes.byref(err)),
+                 err, str(pmatrix_path))
+    offset = None
+    if offset_path is not None:
+        with open(offset_path, "rb") as f:
+            od = f.read()
+        offset = np.empty(3)
+        _parse_check(_pix_offset(od, len(od), ptr(offset), ctypes.byref(err)), err,
+                     str(offset_path))
+    return [_to_dict(cams[i]) for i in range(n.value)], offset
+
+
+def write_pix4d(pmatrix_path, cameras, offset=None, offset_path=None):
+    """Writes pmatrix.txt (and offset.xyz if both offset and offset_path are given).
+    Loses sizes, convention, covariance, grids, K/R/X0."""
+    keep = []
+    arr = _cam_array(cameras, keep)
+    text = _call_text(lambda b, c, n: _pix_write(len(cameras), arr, b, c, n), "write_pix4d")
+    with open(pmatrix_path, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+    if offset is not None and offset_path is not None:
+        o = vec(offset, 3, "offset")
+        t = _call_text(lambda b, c, n: _pix_write_offset(ptr(o), b, c, n), "write_pix4d")
+        with open(offset_path, "w", encoding="ascii", newline="\n") as f:
+            f.write(t)
+
+
+def read_colmap(cameras_path, images_path, origin="centre", yaxis="down"):
+    """Cameras of a COLMAP text model (PINHOLE / SIMPLE_PINHOLE), P in the convention asked
+    for (COLMAP's own is corner, down: 'centre' applies the half-pixel shift)."""
+    with open(cameras_path, "rb") as f:
+        cd = f.read()
+    with open(images_path, "rb") as f:
+        idata = f.read()
+    err, n = _ParseError(), c_size(0)
+    o, y = ORIGINS[origin], YAXES[yaxis]
+    st = _colmap_read(cd, len(cd), idata, len(idata), o, y, None, 0, ctypes.byref(n),
+                      ctypes.byref(err))
+    _parse_check(st, err, "colmap")
+    cams = (_Camera * max(1, n.value))()
+    st = _colmap_read(cd, len(cd), idata, len(idata), o, y, cams, n.value, ctypes.byref(n),
+                      ctypes.byref(err))
+    _parse_check(st, err, "colmap")
+    return [_to_dict(cams[i]) for i in range(n.value)]
+
+
+def write_colmap(cameras_path, images_path, cameras, origin="centre", yaxis="down",
+                 drop_skew=False):
+    """Writes COLMAP cameras.txt and images.txt (sizes must be known; skew refused unless
+    drop_skew). Loses the scale of P, covariance and grids."""
+    keep = []
+    arr = _cam_array(cameras, keep)
+    o, y, fl = ORIGINS[origin], YAXES[yaxis], 1 if drop_skew else 0
+    n1, n2 = c_size(0), c_size(0)
+    st = _colmap_write(len(cameras), arr, o, y, fl, None, 0, ctypes.byref(n1), None, 0,
+                       ctypes.byref(n2))
+    if st != PO_EWORKSPACE:
+        check(st, "write_colmap")
+    b1 = ctypes.create_string_buffer(n1.value + 1)
+    b2 = ctypes.create_string_buffer(n2.value + 1)
+    check(_colmap_write(len(cameras), arr, o, y, fl, b1, n1.value + 1, ctypes.byref(n1), b2,
+                        n2.value + 1, ctypes.byref(n2)), "write_colmap")
+    with open(cameras_path, "wb") as f:
+        f.write(b1.raw[:n1.value])
+    with open(images_path, "wb") as f:
+        f.write(b2.raw[:n2.value])
+

@@ -1,0 +1,229 @@
+"""Spec §6: the trifocal tensor — from cameras, transfer, trilinear constraints, estimation.
+
+T is returned as a (3, 3, 3) array with T[i, j, k] = T(i,j,k) (C index 9i + 3j + k), the tensor
+T_i^{jk} of Hartley & Zisserman. Fundamental matrices follow porient: x1ᵀ F12 x2 = 0 (the
+transpose of H&Z's F21 and OpenCV's F).
+"""
+
+import numpy as np
+
+from ._lib import c_double_p, c_int, c_size, check, fn, points2, ptr, rows, vec
+
+__all__ = [
+    "trifocal_from_projections", "trifocal_transfer", "trifocal_transfer_line",
+    "trifocal_residual_ppp", "trifocal_residual_pll", "trifocal_residual_lll",
+    "trifocal_residual_det_points", "trifocal_residual_det_lines", "trifocal_linear",
+    "trifocal_algebraic", "trifocal_epipoles", "trifocal_fundamental", "trifocal_projections",
+    "trifocal_orientation", "trifocal_euclidean",
+]
+
+_from_p = fn("po_trifocal_from_projections", c_int, c_double_p, c_double_p, c_double_p,
+             c_double_p)
+_transfer = fn("po_trifocal_transfer", c_int, c_double_p, c_double_p, c_double_p, c_double_p)
+_transfer_line = fn("po_trifocal_transfer_line", c_int, c_double_p, c_double_p, c_double_p,
+                    c_double_p)
+_ppp = fn("po_trifocal_residual_ppp", c_int, c_double_p, c_double_p, c_double_p, c_double_p,
+          c_double_p)
+_pll = fn("po_trifocal_residual_pll", c_int, c_double_p, c_double_p, c_double_p, c_double_p,
+          c_double_p)
+_lll = fn("po_trifocal_residual_lll", c_int, c_double_p, c_double_p, c_double_p, c_double_p,
+          c_double_p)
+_det_p = fn("po_trifocal_residual_det_points", c_int, c_double_p, c_double_p, c_double_p,
+            c_double_p, c_double_p, c_double_p, c_double_p)
+_det_l = fn("po_trifocal_residual_det_lines", c_int, c_double_p, c_double_p, c_double_p,
+            c_double_p, c_double_p, c_double_p, c_double_p)
+_est_args = (c_size, c_double_p, c_double_p, c_double_p, c_size, c_double_p, c_double_p,
+             c_double_p, c_double_p)
+_linear = fn("po_trifocal_linear", c_int, *_est_args)
+_euclidean = fn("po_trifocal_euclidean", c_int, *_est_args[:-1], c_double_p, c_double_p,
+                c_double_p, c_double_p, c_double_p, c_double_p, c_double_p, c_double_p)
+_algebraic = fn("po_trifocal_algebraic", c_int, *_est_args)
+_epipoles = fn("po_trifocal_epipoles", c_int, c_double_p, c_double_p, c_double_p)
+_fundamental = fn("po_trifocal_fundamental", c_int, c_double_p, c_double_p, c_double_p)
+_projections = fn("po_trifocal_projections", c_int, c_double_p, c_double_p, c_double_p)
+_orientation = fn("po_trifocal_orientation", c_int, c_double_p, c_double_p, c_double_p,
+                  c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
+                  c_double_p, c_double_p)
+
+
+def _tensor(T):
+    return vec(T, 27, "T")
+
+
+def _cam(P, name):
+    return vec(P, 12, name)
+
+
+def trifocal_from_projections(P1, P2, P3):
+    """Trifocal tensor (3,3,3) of three 3×4 cameras (P1 need not be [I|0]), eq. (5)."""
+    T = np.empty(27)
+    check(_from_p(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")), ptr(T)),
+          "trifocal_from_projections")
+    return T.reshape(3, 3, 3)
+
+
+def _points_each(x, name):
+    a = points2(x, name)
+    return a, a.shape[0]
+
+
+def trifocal_transfer(T, x1, x2):
+    """Transfer points into image 3, eq. (7): x1, x2 (n,2)/(n,3) or one point -> (n,2) or (2,).
+
+    The line through x2 perpendicular to the epipolar line of x1 is used (works for
+    collinear projection centres)."""
+    t = _tensor(T)
+    single = np.asarray(x1).ndim == 1
+    a, n = _points_each(x1, "x1")
+    b, m = _points_each(x2, "x2")
+    if n != m:
+        raise ValueError("x1 and x2 must have the same number of points")
+    out = np.empty((n, 3))
+    for i in range(n):
+        check(_transfer(ptr(t), ptr(a[i]), ptr(b[i]), ptr(out[i])), "trifocal_transfer")
+    out = out[:, :2] / out[:, 2:]
+    return out[0] if single else out
+
+
+def trifocal_transfer_line(T, l2, l3):
+    """Line transfer into image 1, eq. (6): l1 = (l2ᵀ T_i l3)_i, unit 3-vector."""
+    l1 = np.empty(3)
+    check(_transfer_line(ptr(_tensor(T)), ptr(vec(l2, 3, "l2")), ptr(vec(l3, 3, "l3")),
+                         ptr(l1)), "trifocal_transfer_line")
+    return l1
+
+
+def _hom(x, name):
+    a = np.asarray(x, dtype=np.float64).reshape(-1)
+    if a.size == 2:
+        a = np.append(a, 1.0)
+    return vec(a, 3, name)
+
+
+def trifocal_residual_ppp(T, x1, x2, x3):
+    """The 4 independent point–point–point residuals a_sᵀ(Σ x1_i T_i) b_t (4,)."""
+    r = np.empty(4)
+    check(_ppp(ptr(_tensor(T)), ptr(_hom(x1, "x1")), ptr(_hom(x2, "x2")), ptr(_hom(x3, "x3")),
+               ptr(r)), "trifocal_residual_ppp")
+    return r
+
+
+def trifocal_residual_pll(T, x1, l2, l3):
+    """Point–line–line residual l2ᵀ(Σ x1_i T_i) l3 (a float)."""
+    r = np.empty(1)
+    check(_pll(ptr(_tensor(T)), ptr(_hom(x1, "x1")), ptr(vec(l2, 3, "l2")), ptr(vec(l3, 3, "l3")),
+               ptr(r)), "trifocal_residual_pll")
+    return float(r[0])
+
+
+def trifocal_residual_lll(T, l1, l2, l3):
+    """Line–line–line residuals l1 × (l2ᵀ T_i l3)_i (3,), two independent."""
+    r = np.empty(3)
+    check(_lll(ptr(_tensor(T)), ptr(vec(l1, 3, "l1")), ptr(vec(l2, 3, "l2")),
+               ptr(vec(l3, 3, "l3")), ptr(r)), "trifocal_residual_lll")
+    return r
+
+
+def trifocal_residual_det_points(P1, P2, P3, x1, x2, x3):
+    """Förstner's determinants |A1,B1,A2,B2|, |A1,B1,A2,A3|, |A1,B1,A2,B3| (German eq. 24)."""
+    r = np.empty(3)
+    check(_det_p(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")),
+                 ptr(_hom(x1, "x1")), ptr(_hom(x2, "x2")), ptr(_hom(x3, "x3")), ptr(r)),
+          "trifocal_residual_det_points")
+    return r
+
+
+def trifocal_residual_det_lines(P1, P2, P3, l1, l2, l3):
+    """The determinants |i, P1ᵀl1, P2ᵀl2, P3ᵀl3| of eq. (4)/(21), i the rows of P1 (3,)."""
+    r = np.empty(3)
+    check(_det_l(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")),
+                 ptr(vec(l1, 3, "l1")), ptr(vec(l2, 3, "l2")), ptr(vec(l3, 3, "l3")), ptr(r)),
+          "trifocal_residual_det_lines")
+    return r
+
+
+def _inputs(x1, x2, x3, lines):
+    if x1 is None:
+        pts = [None, None, None]
+        npts = 0
+    else:
+        pts = [points2(x, n) for x, n in ((x1, "x1"), (x2, "x2"), (x3, "x3"))]
+        npts = pts[0].shape[0]
+        if any(p.shape[0] != npts for p in pts):
+            raise ValueError("x1, x2, x3 must have the same number of points")
+    if lines is None:
+        ls = [None, None, None]
+        nl = 0
+    else:
+        ls = [rows(l, 3, "lines") for l in lines]
+        if len(ls) != 3:
+            raise ValueError("lines must be (l1, l2, l3)")
+        nl = ls[0].shape[0]
+        if any(l.shape[0] != nl for l in ls):
+            raise ValueError("l1, l2, l3 must have the same number of lines")
+    return (npts, ptr(pts[0]), ptr(pts[1]), ptr(pts[2]), nl, ptr(ls[0]), ptr(ls[1]),
+            ptr(ls[2])), (pts, ls)
+
+
+def _estimate(f, what, x1, x2, x3, lines):
+    args, keep = _inputs(x1, x2, x3, lines)
+    T = np.empty(27)
+    check(f(*args, ptr(T)), what)
+    return T.reshape(3, 3, 3)
+
+
+def trifocal_linear(x1=None, x2=None, x3=None, lines=None):
+    """Linear trifocal tensor (3,3,3), unit norm, from point triplets (n,2)/(n,3) and/or
+    line triplets lines=(l1, l2, l3), each (m,3); at least 26 constraints (4 a point,
+    2 a line). Conditioned per image, constraints weighted by their precision."""
+    return _estimate(_linear, "trifocal_linear", x1, x2, x3, lines)
+
+
+def trifocal_algebraic(x1=None, x2=None, x3=None, lines=None):
+    """Geometrically consistent tensor by Hartley's algebraic minimisation (same input)."""
+    return _estimate(_algebraic, "trifocal_algebraic", x1, x2, x3, lines)
+
+
+def trifocal_epipoles(T):
+    """Epipoles (e2, e3) of camera 1's centre in images 2 and 3 (unit 3-vectors)."""
+    e2, e3 = np.empty(3), np.empty(3)
+    check(_epipoles(ptr(_tensor(T)), ptr(e2), ptr(e3)), "trifocal_epipoles")
+    return e2, e3
+
+
+def trifocal_fundamental(T):
+    """(F12, F13) with x1ᵀ F12 x2 = 0, x1ᵀ F13 x3 = 0 (porient's orientation), unit norm."""
+    F12, F13 = np.empty(9), np.empty(9)
+    check(_fundamental(ptr(_tensor(T)), ptr(F12), ptr(F13)), "trifocal_fundamental")
+    return F12.reshape(3, 3), F13.reshape(3, 3)
+
+
+def trifocal_projections(T):
+    """(P2, P3), 3×4 each, with P1 = [I|0] reproducing T up to scale (H&Z 15.1.4)."""
+    P2, P3 = np.empty(12), np.empty(12)
+    check(_projections(ptr(_tensor(T)), ptr(P2), ptr(P3)), "trifocal_projections")
+    return P2.reshape(3, 4), P3.reshape(3, 4)
+
+
+
+def trifocal_orientation(T, K1, K2, K3, x1, x2):
+    """Relative orientation of the triplet with known K: (R2, X02, R3, X03) in camera 1's
+    frame (camera 1 = K1[I|0]), ‖X02‖ = 1; the point pairs x1, x2 fix the sign of the base."""
+    a, b = points2(x1, "x1"), points2(x2, "x2")
+    if a.shape[0] != b.shape[0]:
+        raise ValueError("x1 and x2 must have the same number of points")
+    R2, X02, R3, X03 = np.empty(9), np.empty(3), np.empty(9), np.empty(3)
+    check(_orientation(ptr(_tensor(T)), ptr(vec(K1, 9, "K1")), ptr(vec(K2, 9, "K2")),
+                       ptr(vec(K3, 9, "K3")), a.shape[0], ptr(a), ptr(b), ptr(R2), ptr(X02),
+                       ptr(R3), ptr(X03)), "trifocal_orientation")
+    return R2.reshape(3, 3), X02, R3.reshape(3, 3), X03
+
+
+def trifocal_euclidean(x1, x2, x3, K1, K2, K3, lines=None):
+    """Euclidean tensor with the 11 orientation parameters (known K): (T, R2, X02, R3, X03),
+    T (3,3,3) of K1[I|0], K2 R2[I|−X02], K3 R3[I|−X03], ‖X02‖ = 1."""
+    args, keep = _inputs(x1, x2, x3, lines)
+    T, R2, X02, R3, X03 = np.empty(27), np.empty(9), np.empty(3), np.empty(9), np.empty(3)
+    check(_euclidean(*args, ptr(vec(K1, 9, "K1")), ptr(vec(K2, 9, "K2")), ptr(vec(K3, 9, "K3")),
+                     ptr(T), ptr(R2), ptr(X02), ptr(R3), ptr(X03)), "trifocal_euclidean")
+    return T.reshape(3, 3, 3), R2.reshape(3, 3), X02, R3.reshape(3, 3), X03

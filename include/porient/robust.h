@@ -1,0 +1,313 @@
+/*
+ * Robust estimation (spec English §7, German §1 and §3.2: the direct solutions exist
+ * "because robust estimators need them"; RANSAC after Fischler & Bolles 1981, M-estimators
+ * and LMedS after Rousseeuw & Leroy 1987).
+ *
+ * One generic engine, po_ransac, runs over a small model interface (po_robust_model): a
+ * minimal solver, the squared residual of one observation, an optional non-minimal (weighted)
+ * refit and optional degeneracy hooks. That interface is the library's plug-in point: the
+ * built-in models (P by the DLT, F from 7 points, E from 5 points, the trifocal tensor from
+ * 7 point triplets) are instances of it, and a caller may plug in a model of its own.
+ *
+ * The engine: uniform or PROSAC sampling from its own seeded PRNG (xoshiro256**, seeded by
+ * splitmix64 from opt->seed: the same input and options give bit-identical output; no global
+ * state, no threads), MSAC scoring (truncated quadratic) by default, RANSAC counting or LMedS
+ * as alternatives, Wald's SPRT to reject bad hypotheses after a few observations, adaptive
+ * termination k = log(1 − confidence) / log(1 − εᵐ (1 − 1/A)) from the best inlier ratio ε
+ * (A the SPRT threshold), capped by max_iterations (a hard bound on the samples drawn),
+ * LO-RANSAC (least squares on the inliers, inner RANSAC with the non-minimal solver, an
+ * iteratively reweighted least-squares polish) on each new best model and once more at the
+ * end, then least squares on the inliers iterated to a stable inlier set and a final
+ * M-estimator refinement (Tukey by default; Huber, Cauchy) over all observations.
+ *
+ * Memory: every entry point needs a workspace of po_robust_workspace_size(model, n) bytes.
+ * The caller may pass one in the options; without, the function allocates it once and frees
+ * it before returning (PO_ENOMEM if that fails; PO_EUNSUPPORTED in a build without malloc).
+ */
+#ifndef PORIENT_ROBUST_H
+#define PORIENT_ROBUST_H
+
+#include "porient/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- the plug-in model interface ---- */
+
+/**
+ * A model for the robust engine. Every callback receives the caller's opaque `user` pointer;
+ * observations are indices 0..n−1 into the caller's data. Fill all fields (zero the struct
+ * first: a NULL optional callback is simply not used).
+ *
+ * size         sizeof(po_robust_model): later versions may append fields.
+ * sample_size  m, the number of observations of a minimal sample (1 ≤ m ≤ 64).
+ * model_dim    doubles per model (1..256).
+ * max_models   the most models the minimal solver can return (1..64).
+ * min_refit    the fewest observations the refit accepts (≥ m; 0 means m).
+ * minimal      required: the models of the minimal sample idx[0..m−1], written one after
+ *              the other into models (max_models·model_dim doubles); returns their count
+ *              0..max_models (0 or a negative value: no model from this sample).
+ * residual     required: squared residual of observation i under the model, in the units
+ *              of threshold² (pixels² for the built-in models). NaN counts as an outlier.
+ * refit        optional: the (weighted) non-minimal estimate from the k ≥ min_refit
+ *              observations idx[0..k−1] with weights w (w NULL: all 1); on entry model holds
+ *              the current estimate (a start for iterative refits), on success it is
+ *              overwritten. Returns 0 on success, nonzero if no estimate (model untouched).
+ *              Without refit, local optimisation and the M-estimator are skipped.
+ * degenerate   optional: nonzero if the minimal sample idx[0..m−1] is degenerate (skipped).
+ * improve      optional: called when the model from sample idx became the best so far; may
+ *              replace it by a better one (DEGENSAC's plane-and-parallax for F) and returns
+ *              nonzero if it did; the engine scores the replacement and keeps the better.
+ *              threshold is the inlier threshold (residual ≤ threshold² is an inlier).
+ */
+typedef struct po_robust_model {
+    size_t size;
+    size_t sample_size;
+    size_t model_dim;
+    size_t max_models;
+    size_t min_refit;
+    int (*minimal)(void *user, const size_t *idx, double *models);
+    double (*residual)(void *user, const double *model, size_t i);
+    int (*refit)(void *user, size_t k, const size_t *idx, const double *w, double *model);
+    int (*degenerate)(void *user, const size_t *idx);
+    int (*improve)(void *user, const size_t *idx, double threshold, double *model);
+} po_robust_model;
+
+/* ---- options and statistics ---- */
+
+/** Scoring of a hypothesis (po_robust_options.scoring). */
+enum po_robust_scoring {
+    PO_SCORE_MSAC = 0,   /* Σ min(r², t²): truncated quadratic (default) */
+    PO_SCORE_RANSAC = 1, /* number of residuals r² ≤ t² */
+    PO_SCORE_LMEDS = 2   /* median of r² (needs < 50% outliers; inliers still r² ≤ t²) */
+};
+
+/** M-estimator of the refinement (po_robust_options.mestimator, po_robust_refine). */
+enum po_mestimator {
+    PO_MEST_NONE = 0,    /* no final M-estimation (least squares on the inliers only) */
+    PO_MEST_HUBER = 1,   /* w = 1 for |r| ≤ c, c/|r| beyond */
+    PO_MEST_CAUCHY = 2,  /* w = 1 / (1 + (r/c)²) (Lorentz) */
+    PO_MEST_TUKEY = 3    /* w = (1 − (r/c)²)² for |r| ≤ c, 0 beyond (biweight) */
+};
+
+/** Why the sampling stopped (po_robust_info.stop_reason). */
+enum po_robust_stop {
+    PO_STOP_CONFIDENCE = 0,     /* the adaptive bound for the requested confidence was met */
+    PO_STOP_MAX_ITERATIONS = 1, /* max_iterations samples were drawn */
+    PO_STOP_CANCELLED = 2,      /* the progress callback returned nonzero */
+    PO_STOP_NO_MODEL = 3        /* no sample gave a model (degenerate data) */
+};
+
+/**
+ * Statistics of a robust run. Set size = sizeof(po_robust_info) before the call; the library
+ * writes only the fields that size covers. Written on success and on PO_ECANCELLED,
+ * PO_EDEGENERATE from the sampling (untouched on argument errors).
+ */
+typedef struct po_robust_info {
+    size_t size;
+    size_t iterations;        /* minimal samples drawn (≤ max_iterations) */
+    size_t models;            /* hypotheses scored */
+    size_t local_optimizations; /* LO runs */
+    size_t n_inliers;         /* final inliers (residual ≤ threshold²) */
+    double rms;               /* sqrt of the mean squared residual of the final inliers */
+    double score;             /* final MSAC cost Σ min(r², t²) over all observations */
+    int stop_reason;          /* enum po_robust_stop */
+} po_robust_info;
+
+/**
+ * Options of the robust estimators. Fill with po_robust_options_init, then change fields.
+ * The first field is the struct's size: the library reads only the fields that size covers
+ * (defaults for the rest), so the struct may grow in later versions without breaking callers.
+ *
+ * threshold     inlier threshold t in pixels (default 1): Sampson distance for F and E,
+ *               reprojection error for P, point transfer error into image 3 for T.
+ * confidence    probability of having drawn one all-inlier sample (default 0.999), in (0, 1).
+ * max_iterations  hard upper bound on the minimal samples drawn (default 10000, ≥ 1).
+ * seed          PRNG seed (default 0x5eed): equal seeds, equal results, bit for bit.
+ * scoring       enum po_robust_scoring (default MSAC).
+ * local_optimization  nonzero (default): LO-RANSAC on each new best model.
+ * mestimator    enum po_mestimator of the final refinement by IRLS over all observations
+ *               (default Tukey: with the default scale it takes the tail of the inliers
+ *               beyond t back in with small weights, which the hard inlier set cuts off —
+ *               on test_robust's scenes the F from exact points improved by 10–25%);
+ *               PO_MEST_NONE: least squares on the inliers only. Huber and Cauchy do not
+ *               redescend: every outlier keeps some weight, use them on clean data only.
+ * mestimator_scale  the constant c in pixels (0, the default: c = 3·threshold, the
+ *               threshold multiplier of LO+). At very low inlier ratios the outliers
+ *               within 3t pull the estimate (E at 80% outliers: error 2.3 times that of
+ *               the estimate from the true inliers); set PO_MEST_NONE there.
+ * degeneracy    nonzero (default): use the model's degeneracy hooks (DEGENSAC for F).
+ * quality       optional n match qualities (larger is better): PROSAC sampling, which draws
+ *               from the best matches first and grows to uniform sampling. NULL: uniform.
+ * progress      optional callback, called once per sample with the iteration count, the
+ *               current bound on iterations and the best inlier count; returning nonzero
+ *               cancels the run (PO_ECANCELLED, model outputs untouched).
+ * progress_user passed to progress.
+ * workspace, workspace_size  optional caller memory (≥ po_robust_workspace_size bytes,
+ *               aligned for double); NULL: allocate once and free.
+ * info          optional statistics output (its size field set by the caller).
+ * sprt          nonzero (default): Wald's sequential probability ratio test (Chum & Matas
+ *               2008) rejects a bad hypothesis after a few observations (ε the best
+ *               model's inlier ratio, δ estimated from the rejected ones), and the
+ *               adaptive bound accounts for the good models it rejects; MSAC/RANSAC only.
+ */
+typedef struct po_robust_options {
+    size_t size;
+    double threshold;
+    double confidence;
+    size_t max_iterations;
+    unsigned long seed;
+    int scoring;
+    int local_optimization;
+    int mestimator;
+    double mestimator_scale;
+    int degeneracy;
+    const double *quality;
+    int (*progress)(void *progress_user, size_t iteration, size_t bound, size_t inliers);
+    void *progress_user;
+    void *workspace;
+    size_t workspace_size;
+    po_robust_info *info;
+    int sprt;
+} po_robust_options;
+
+/** Fill opt with the defaults (and opt->size = sizeof *opt). NULL is ignored. */
+PO_API void po_robust_options_init(po_robust_options *opt);
+
+/**
+ * Bytes of workspace a robust run over n observations needs: for the caller's model, or,
+ * with model NULL, enough for every built-in model (po_ransac_fundamental, _essential,
+ * _dlt, _trifocal and po_robust_refine over them). Returns 0 for an invalid model.
+ */
+PO_API size_t po_robust_workspace_size(const po_robust_model *model, size_t n);
+
+/* ---- the generic engine ---- */
+
+/**
+ * Robust estimate of the caller's model over n observations (see the file comment).
+ *
+ * model_out   out: model_dim doubles, the best model after LO and the final refinement.
+ * inliers     optional out: n flags, 1 for residual ≤ threshold², else 0.
+ * n_inliers   optional out: their count.
+ * returns PO_OK; PO_EINVAL (NULL model, user callbacks or out, bad model fields, bad
+ * options: threshold ≤ 0 or not finite, confidence outside (0, 1), max_iterations 0,
+ * unknown scoring or M-estimator), PO_ENONFINITE (a quality is NaN/Inf), PO_ETOOFEW
+ * (n < sample_size), PO_EDEGENERATE (no sample gave a model), PO_ECANCELLED, PO_EWORKSPACE
+ * (workspace_size too small), PO_ENOMEM, PO_EUNSUPPORTED (no workspace, no-malloc build).
+ * Outputs are untouched on error.
+ */
+PO_API po_status po_ransac(const po_robust_model *model, void *user, size_t n,
+                           const po_robust_options *opt, double *model_out,
+                           unsigned char *inliers, size_t *n_inliers);
+
+/**
+ * M-estimator refinement by iteratively reweighted least squares over all n observations
+ * (Rousseeuw & Leroy): weights from the residuals r_i = sqrt(residual) under the current
+ * model, w_i = ψ(r_i)/r_i of the estimator with constant c (pixels), then model->refit,
+ * `iterations` times (stops early when the weighted cost no longer decreases; a step that
+ * increases it is undone). model holds the start on entry and the refinement on return.
+ * workspace: NULL (allocates n·(sizeof(size_t) + sizeof(double)) once) or ≥ that many bytes.
+ * returns PO_OK, PO_EINVAL (NULL, no refit callback, c ≤ 0, unknown estimator,
+ * iterations < 1), PO_ETOOFEW (fewer than min_refit observations of nonzero weight),
+ * PO_EDEGENERATE (the refit failed at the first step), PO_EWORKSPACE, PO_ENOMEM,
+ * PO_EUNSUPPORTED. model is untouched on error.
+ */
+PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size_t n,
+                                  int mestimator, double c, int iterations, void *workspace,
+                                  size_t workspace_size, double *model_inout);
+
+/* ---- the built-in models ---- */
+
+/**
+ * Robust fundamental matrix (spec §5.2) from n ≥ 7 correspondences: the 7-point solver
+ * (po_fundamental_7pt) in the engine, residual the Sampson distance in pixels, refit a
+ * weighted, Sampson-reweighted 8-point estimate (rank 2 by SVD), DEGENSAC's plane-and-parallax
+ * when a sample is dominated by a plane (opt->degeneracy).
+ *
+ * x1, x2     n×3 homogeneous image points (pixels), x1[i] ↔ x2[i]; points at infinity
+ *            count as outliers
+ * opt        options (NULL: defaults); opt->info receives the statistics
+ * F          out: 3×3, x1ᵀ F x2 = 0 (spec eq. 17; OpenCV's F is Fᵀ), unit Frobenius norm,
+ *            entry of largest magnitude positive
+ * inliers    optional out: n flags (Sampson distance ≤ threshold); n_inliers optional count
+ * returns PO_OK, PO_EINVAL (NULL, bad options), PO_ETOOFEW (n < 7), PO_ENONFINITE (NaN/Inf
+ * in the points or qualities), PO_EDEGENERATE (no sample gave an F), PO_ECANCELLED,
+ * PO_EWORKSPACE, PO_ENOMEM, PO_EUNSUPPORTED. Allocates po_robust_workspace_size(NULL, n)
+ * bytes once unless a workspace is given.
+ */
+PO_API po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
+                                       const po_robust_options *opt, double F[9],
+                                       unsigned char *inliers, size_t *n_inliers);
+
+/**
+ * Robust essential matrix (spec §5.2, German §4.2) from n ≥ 5 correspondences in pixels with
+ * known calibrations: Nistér's 5-point solver (po_essential_5pt) on the reduced points
+ * K⁻¹ x, residual the Sampson distance in PIXELS under F = K1⁻ᵀ E K2⁻¹ (so the threshold
+ * keeps its meaning), refit a weighted linear estimate from ≥ 8 reduced points projected
+ * to the nearest essential matrix (po_essential_project).
+ *
+ * x1, x2  n×3 homogeneous image points (pixels); K1, K2 the calibration matrices
+ * E       out: n1ᵀ E n2 = 0 for n = K⁻¹ x, ‖E‖_F = √2, entry of largest magnitude positive
+ * returns as po_ransac_fundamental (PO_ETOOFEW for n < 5) and PO_EDEGENERATE for a
+ * singular K. Allocates as po_ransac_fundamental.
+ */
+PO_API po_status po_ransac_essential(size_t n, const double *x1, const double *x2,
+                                     const double K1[9], const double K2[9],
+                                     const po_robust_options *opt, double E[9],
+                                     unsigned char *inliers, size_t *n_inliers);
+
+/**
+ * Robust projection matrix (spec §4.2, German §3.2) from n ≥ 6 correspondences x ↔ X: the
+ * DLT from 6 points (po_dlt), residual the reprojection error ‖x − P X‖ in pixels, refit a
+ * weighted, conditioned DLT over ≥ 6 points.
+ *
+ * x  n×3 homogeneous image points (pixels); X n×4 homogeneous object points
+ * P  out: 3×4, ‖P‖_F = 1, sign arbitrary (as po_dlt's)
+ * returns as po_ransac_fundamental (PO_ETOOFEW for n < 6). Allocates as there.
+ */
+PO_API po_status po_ransac_dlt(size_t n, const double *x, const double *X,
+                               const po_robust_options *opt, double P[12],
+                               unsigned char *inliers, size_t *n_inliers);
+
+/**
+ * Robust trifocal tensor (spec §6.2) from n ≥ 7 point triplets: the linear estimate from 7
+ * triplets (po_trifocal_linear), residual the point transfer error into image 3 (eq. 7,
+ * po_trifocal_transfer) in pixels, refit po_trifocal_linear over the inliers. That estimate
+ * takes no weights: in IRLS (LO polish, M-estimator) the triplets of weight ≥ 0.5 are used.
+ *
+ * x1, x2, x3  n×3 homogeneous image points (pixels), x1[i] ↔ x2[i] ↔ x3[i]
+ * T           out: T(i,j,k) at 9i + 3j + k, unit norm (as po_trifocal_linear)
+ * returns as po_ransac_fundamental (PO_ETOOFEW for n < 7). Allocates as there.
+ */
+PO_API po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2,
+                                    const double *x3, const po_robust_options *opt,
+                                    double T[27], unsigned char *inliers, size_t *n_inliers);
+
+/*
+ * M-estimation of the built-in models over all n observations (IRLS as po_robust_refine,
+ * with the model's residual and weighted refit as in the po_ransac_* functions above):
+ * start in the last argument, refined in place. mestimator PO_MEST_*, c its constant in
+ * pixels (> 0), iterations ≥ 1. Each allocates po_robust_workspace_size(NULL, n) bytes once.
+ * returns PO_OK, PO_EINVAL (NULL, bad mestimator, c or iterations), PO_ETOOFEW (n below the
+ * refit's minimum: 8 for F, 6 for E and P, 7 for T; or fewer of nonzero weight),
+ * PO_ENONFINITE (NaN/Inf in the points or the start), PO_EDEGENERATE (the first refit
+ * failed; singular K for E), PO_ENOMEM, PO_EUNSUPPORTED (no-malloc build). The model is
+ * untouched on error.
+ */
+PO_API po_status po_refine_fundamental(size_t n, const double *x1, const double *x2,
+                                       int mestimator, double c, int iterations, double F[9]);
+PO_API po_status po_refine_essential(size_t n, const double *x1, const double *x2,
+                                     const double K1[9], const double K2[9], int mestimator,
+                                     double c, int iterations, double E[9]);
+PO_API po_status po_refine_dlt(size_t n, const double *x, const double *X, int mestimator,
+                               double c, int iterations, double P[12]);
+PO_API po_status po_refine_trifocal(size_t n, const double *x1, const double *x2,
+                                    const double *x3, int mestimator, double c, int iterations,
+                                    double T[27]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PORIENT_ROBUST_H */

@@ -1,0 +1,256 @@
+/*
+ * Spec §6 (English "Three images", German §5): the trifocal tensor of an image triplet —
+ * from the projection matrices, point and line transfer, the trilinear constraints as
+ * residuals, linear estimation from points and lines, a geometrically consistent tensor
+ * (Hartley's algebraic minimisation), the extraction of epipoles, fundamental matrices and
+ * projection matrices, and the relative orientation of the triplet when K is known.
+ *
+ * Convention (spec eq. 5 / German 22): with P1 = [I | 0], P2 = (r1 r2 r3 r4) and
+ * P3 = (s1 s2 s3 s4) (columns), T_i = r_i s4ᵀ − r4 s_iᵀ, stored as T(i,j,k) = (T_i)_jk at
+ * index 9i + 3j + k. This is the tensor T_i^{jk} of Hartley & Zisserman (2nd ed., ch. 15).
+ * Line transfer (eq. 6 / 23): l1_i = Σ_jk l2_j l3_k T_ijk = l2ᵀ T_i l3. Point transfer
+ * (eq. 7 / 25): x3_k = Σ_ij x1_i l2_j T_ijk for any line l2 through x2.
+ *
+ * Fundamental matrices follow porient's convention (spec eq. 17): x1ᵀ F12 x2 = 0 and
+ * x1ᵀ F13 x3 = 0, the TRANSPOSE of Hartley & Zisserman's F21 and F31 (x2ᵀ F21 x1 = 0).
+ *
+ * Image points and lines are homogeneous 3-vectors (n×3 rows for sets), matrices
+ * row-major. Nothing here allocates; every function is reentrant and leaves its outputs
+ * untouched on error.
+ */
+#ifndef PORIENT_THREE_IMAGES_H
+#define PORIENT_THREE_IMAGES_H
+
+#include "porient/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- spec §6.1: the tensor, prediction (transfer) and constraints ---- */
+
+/**
+ * Trifocal tensor of three cameras. P1 need not be [I | 0]: the space is first transformed
+ * by H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] (P1 = [M | p4]) so that P1 H = [I | 0], and T follows from
+ * P2 H, P3 H by eq. (5). For P1 = [I | 0] exactly, T_i = r_i s4ᵀ − r4 s_iᵀ unscaled;
+ * otherwise T equals Hartley & Zisserman's determinant form up to scale.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (P1 not a finite camera:
+ * its left 3×3 M is singular).
+ */
+PO_API po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
+                                              const double P3[12], double T[27]);
+
+/**
+ * Point transfer into image 3, eq. (7): x3 = (Σ_i x1_i T_i)ᵀ l2 for the line l2 through x2
+ * PERPENDICULAR to the epipolar line of x1 in image 2 (Hartley & Zisserman 15.2.1). The
+ * epipolar line is the left null vector of G = Σ_i x1_i T_i, taken directly from the
+ * tensor (the best conditioned cross product of two columns of G), so no fundamental
+ * matrix is needed. This choice replaces the free indices i, j of eq. (7) robustly: l2
+ * crosses the epipolar line at a right angle, so the plane back-projected from l2 cuts the
+ * ray of x1 transversally (the epipolar line itself would contain it). It works for
+ * collinear projection centres (a strip, a video sequence), where intersecting epipolar
+ * lines fails, and for points in the trifocal plane. x2 must be finite (x2[2] ≠ 0). x3 is
+ * scaled to x3[2] = 1, or to unit norm if it is at infinity. About 55 ns a point.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (x1 at the epipole of image 1 or
+ * T zero: no epipolar line; or the transferred point vanishes).
+ */
+PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
+                                      const double x2[3], double x3[3]);
+
+/**
+ * Line transfer into image 1, eq. (6): l1_i = l2ᵀ T_i l3, unit-normalised.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (the spec's exceptions, when
+ * ‖l1‖ ≤ 1e-11·‖T‖‖l2‖‖l3‖: the 3D line lies in an epipolar plane of cameras 2 and 3, so
+ * that the planes P2ᵀl2 and P3ᵀl3 coincide; or it passes through O', the centre of camera
+ * 1, so that l2 and l3 pass through the epipoles e2 and e3).
+ */
+PO_API po_status po_trifocal_transfer_line(const double T[27], const double l2[3],
+                                           const double l3[3], double l1[3]);
+
+/*
+ * Trilinear constraints as residuals (algebraic values, zero for exact homologous
+ * features; not normalised: scale the inputs as you need).
+ */
+
+/**
+ * Point–point–point: the four independent of the nine entries of
+ * [x2]× (Σ_i x1_i T_i) [x3]× = 0, r[2s + t] = a_sᵀ (Σ_i x1_i T_i) b_t with a_0 = (0, −w2, v2)
+ * and a_1 = (w2, 0, −u2) the lines through x2 = (u2, v2, w2) parallel to the x and y axes
+ * (Förstner's y- and x-coordinate planes, German eq. 10), b_t likewise through x3.
+ * Points should be finite (w ≠ 0), else the four are not independent.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ */
+PO_API po_status po_trifocal_residual_ppp(const double T[27], const double x1[3],
+                                          const double x2[3], const double x3[3],
+                                          double r[4]);
+
+/**
+ * Point–line–line: r = l2ᵀ (Σ_i x1_i T_i) l3 = x1ᵀ l1(l2, l3), zero when x1 lies on the
+ * line transferred from l2, l3 (one constraint).
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ */
+PO_API po_status po_trifocal_residual_pll(const double T[27], const double x1[3],
+                                          const double l2[3], const double l3[3], double *r);
+
+/**
+ * Line–line–line (eq. 4 / 21 expanded with the tensor): r = l1 × (l2ᵀ T_i l3)_i; the three
+ * entries are the three determinants |e_i, P1ᵀl1, P2ᵀl2, P3ᵀl3| for P1 = [I | 0], two of
+ * them independent.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ */
+PO_API po_status po_trifocal_residual_lll(const double T[27], const double l1[3],
+                                          const double l2[3], const double l3[3],
+                                          double r[3]);
+
+/**
+ * Förstner's determinant form for points (German eq. 24, English §6.1) from the cameras:
+ * r = (|A1,B1,A2,B2|, |A1,B1,A2,A3|, |A1,B1,A2,B3|) with the x- and y-coordinate planes
+ * A = u·3 − w·1, B = v·3 − w·2 of each image point (German eq. 10; 1, 2, 3 the rows of P).
+ * Evaluated with the §2 primitives: the ray L = A1 ∩ B1, its point X = L ∩ A2, then
+ * r = (B2ᵀX, A3ᵀX, B3ᵀX) — the same 4×4 determinants up to one common sign. The first is
+ * the epipolar constraint of images 1, 2. Points should be finite.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ */
+PO_API po_status po_trifocal_residual_det_points(const double P1[12], const double P2[12],
+                                                 const double P3[12], const double x1[3],
+                                                 const double x2[3], const double x3[3],
+                                                 double r[3]);
+
+/**
+ * The line constraints of eq. (4) / (21) from the cameras: r_i = |i, P1ᵀl1, P2ᵀl2, P3ᵀl3|
+ * with i the rows of P1, evaluated as X = (P1ᵀl1) ∩ ((P2ᵀl2) ∩ (P3ᵀl3)) and r_i = (P1 X)_i,
+ * equal to the determinants up to one common sign (two of the three independent).
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ */
+PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12],
+                                                const double P3[12], const double l1[3],
+                                                const double l2[3], const double l3[3],
+                                                double r[3]);
+
+/* ---- spec §6.2: estimation ---- */
+
+/**
+ * Linear estimate of the trifocal tensor from npts point triplets (x1, x2, x3: npts×3) and
+ * nlines line triplets (l1, l2, l3: nlines×3), mixed freely; pass NULL where a count is 0.
+ * Each point gives the 4 constraints of po_trifocal_residual_ppp, each line 2 of
+ * po_trifocal_residual_lll (the transferred line must contain two points of l1); at least
+ * 26 are needed (7 points, 13 lines, or e.g. 4 points + 5 lines — lines through points
+ * already used count less: a line through a used point adds only one constraint).
+ * Conditioning: per image, points by Hartley's T_k (centroid to 0, RMS distance √2, as
+ * po_conditioning2; for an image with fewer than 2 points, from the foot points of its
+ * lines), lines by T_k⁻ᵀ; the tensor is de-conditioned at the end and unit-normalised.
+ * Solution: the rows are streamed into a compact 27×27 normal matrix (exploiting their
+ * Kronecker structure), whose smallest eigenvector is found by inverse iteration; when that
+ * matrix is ill-conditioned (λ2 ≤ 1e-5 tr N, e.g. minimal sets), the rows are streamed
+ * again into a QR factor instead, so that exact data is reproduced to ~1e-12 either way.
+ * About 22–27 µs for 100 points (the benchmark), O(npts + nlines), no allocation.
+ * Weighting (points and lines in one estimate): when lines are given (with or without
+ * points), the tensor is first estimated from the kind with enough constraints alone
+ * (points first; points alone are not reweighted); then every constraint is weighted by the inverse of its first-order variance under the
+ * observation noise (a Sampson-type weight, bounded), all image points having one
+ * isotropic σ and each line being a segment whose two end points have that σ: THE LENGTH
+ * OF A SEGMENT IS TAKEN FROM THE NORM OF ITS LINE, ‖(l_1, l_2)‖, which is the length in
+ * pixels for l = xa × xb of its end points with xa[2] = xb[2] = 1 (pass lines so; a
+ * unit-normalised line counts as a 1-pixel segment, its direction as imprecise; a line
+ * with l_1 = l_2 = 0 is ignored). The lines' variance factor relative to the points is estimated from their residuals against the
+ * first estimate, and the weighted system is solved three times (mixed input is therefore
+ * slower: about 140 µs for 50 points + 50 lines, more when the weighted system is
+ * ill-conditioned and takes the QR path). Exact data stays exact.
+ * On the VGG Corridor triplet 0–2, ten points plus its 69 lines give a median point
+ * transfer error 0.83 times that of the ten points alone (median of 20 random choices of
+ * ten; single choices range from 0.4 to 2.1 times).
+ * returns PO_OK, PO_EINVAL (NULL with a nonzero count), PO_ENONFINITE, PO_ETOOFEW (fewer
+ * than 26 constraints), PO_EDEGENERATE (a point at infinity; conditioning impossible, e.g.
+ * all points coincide; or the solution is not unique, σ26 ≤ 1e-9 σ1 of the conditioned
+ * system, e.g. all points on one plane), PO_ELAPACK.
+ */
+PO_API po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
+                                    const double *x3, size_t nlines, const double *l1,
+                                    const double *l2, const double *l3, double T[27]);
+
+/**
+ * Geometrically consistent tensor by Hartley's algebraic minimisation (Hartley & Zisserman
+ * Alg. 16.2, without the final iteration over the epipoles): the linear estimate of
+ * po_trifocal_linear (same input, conditioning and weights), its epipoles e2, e3, then
+ * T_i = a_i e3ᵀ − e2 b_iᵀ with the 18 camera entries a, b minimising the same algebraic
+ * error subject to ‖T‖ = 1. The result is the tensor of three cameras (18 dof).
+ * returns the codes of po_trifocal_linear.
+ */
+PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
+                                       const double *x3, size_t nlines, const double *l1,
+                                       const double *l2, const double *l3, double T[27]);
+
+/* ---- spec §6.2 "Determining the orientation parameters": extraction ---- */
+
+/**
+ * Epipoles e2 (image of the centre O' of camera 1 in image 2) and e3 (in image 3), unit
+ * vectors: e2 ⟂ the left null vectors of T_1, T_2, T_3, e3 ⟂ their right null vectors
+ * (Hartley & Zisserman 15.1.3). For P1 = [I | 0]: e2 ≅ r4, e3 ≅ s4. Either output may be
+ * NULL. Sign: the largest entry in absolute value is positive.
+ * returns PO_OK, PO_EINVAL (T NULL), PO_ENONFINITE, PO_EDEGENERATE (T zero), PO_ELAPACK.
+ */
+PO_API po_status po_trifocal_epipoles(const double T[27], double e2[3], double e3[3]);
+
+/**
+ * Fundamental matrices of the pairs (1, 2) and (1, 3) in porient's orientation:
+ * x1ᵀ F12 x2 = 0 and x1ᵀ F13 x3 = 0, i.e. F12 = ([e2]× [T_1 e3, T_2 e3, T_3 e3])ᵀ and
+ * F13 = ([e3]× [T_1ᵀe2, T_2ᵀe2, T_3ᵀe2])ᵀ — the transposes of H&Z's F21, F31 (and of
+ * OpenCV's). Unit Frobenius norm. Either output may be NULL.
+ * returns the codes of po_trifocal_epipoles.
+ */
+PO_API po_status po_trifocal_fundamental(const double T[27], double F12[9], double F13[9]);
+
+/**
+ * Projection matrices with P1 = [I | 0] whose tensor equals T up to scale (H&Z 15.1.4):
+ * P2 = [[T_1 e3, T_2 e3, T_3 e3] | e2], P3 = [(e3 e3ᵀ − I)[T_1ᵀe2, T_2ᵀe2, T_3ᵀe2] | e3].
+ * For an exact (consistent) T, po_trifocal_from_projections(I|0, P2, P3) ≅ T; for a linear
+ * estimate, pass it through po_trifocal_algebraic first.
+ * returns the codes of po_trifocal_epipoles.
+ */
+PO_API po_status po_trifocal_projections(const double T[27], double P2[12], double P3[12]);
+
+/**
+ * Relative orientation of the triplet when the calibrations K1, K2, K3 are known (spec
+ * §6.2, Euclidean case): camera 1 is K1 [I | 0]; R2, R3 are the rotations of cameras 2, 3
+ * (camera 1's frame to theirs, proper) and X02, X03 their centres in camera 1's frame,
+ * scaled so that ‖X02‖ = 1 (the triplet's 5 + 6 = 11 parameters). From a consistent T
+ * (exact, or po_trifocal_algebraic): the tensor of the normalised coordinates K⁻¹x gives
+ * the projective cameras [I|0], [Q2|e2], [Q3|e3]; the rotation of camera 2 is one of the
+ * two of E = [e2]× Q2, the one for which Q2 + e2 vᵀ is a scaled rotation (the tensor tells
+ * the twisted pair apart); the same v upgrades camera 3, whose base then has the scale of
+ * camera 2's. The sign of the bases follows from n ≥ 1 point pairs x1, x2 (n×3, pixels):
+ * most must triangulate in front of cameras 1 and 2.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE, PO_EDEGENERATE (a K
+ * singular, T zero, E not of rank 2, or no rotation fits), PO_ECHEIRALITY (neither sign
+ * puts a majority of the points in front: e.g. a mirrored reconstruction, as the VGG sets),
+ * PO_ELAPACK. Allocates nothing.
+ */
+PO_API po_status po_trifocal_orientation(const double T[27], const double K1[9],
+                                         const double K2[9], const double K3[9], size_t n,
+                                         const double *x1, const double *x2, double R2[9],
+                                         double X02[3], double R3[9], double X03[3]);
+
+/**
+ * Euclidean (metric) trifocal tensor with the 11 orientation parameters when K1, K2, K3 are
+ * known (spec §6.2, German 5.2.3): 5 for the relative orientation of images 1, 2 (R2 and
+ * the unit base X02) and 6 for image 3 (R3, X03), as in po_trifocal_orientation. Input as
+ * po_trifocal_linear (with npts ≥ 1: the points fix the sign of the base). The approximate
+ * values come from po_trifocal_algebraic and po_trifocal_orientation; then Levenberg–
+ * Marquardt (numerical Jacobian, at most 50 iterations) minimises the same conditioned,
+ * weighted algebraic error over the 11 parameters. T (unit norm) is the tensor of K1[I|0],
+ * K2 R2[I|−X02], K3 R3[I|−X03].
+ * returns the codes of po_trifocal_linear and po_trifocal_orientation; PO_EINVAL also for
+ * a NULL K or output, PO_ETOOFEW also for npts = 0.
+ */
+PO_API po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
+                                       const double *x3, size_t nlines, const double *l1,
+                                       const double *l2, const double *l3, const double K1[9],
+                                       const double K2[9], const double K3[9], double T[27],
+                                       double R2[9], double X02[3], double R3[9],
+                                       double X03[3]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PORIENT_THREE_IMAGES_H */

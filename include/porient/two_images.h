@@ -1,0 +1,199 @@
+/*
+ * Spec §5 (English "Two images", German §4): the fundamental matrix of an image pair —
+ * from the projection matrices, from the orientation parameters, from 7 or ≥ 8 point
+ * correspondences — its epipoles and epipolar lines, canonical cameras, residuals of a
+ * correspondence, and the two principal distances from F (Bougnoux).
+ *
+ * Convention (spec eq. 17, English eq. 3): x1ᵀ F x2 = 0 for corresponding points x1 in
+ * image 1 and x2 in image 2; the epipolar line of x2 in image 1 is l1 = F x2, that of x1 in
+ * image 2 is l2 = Fᵀ x1. This F is the TRANSPOSE of the one of Hartley & Zisserman and of
+ * OpenCV (x2ᵀ F_cv x1 = 0): F_cv = Fᵀ.
+ *
+ * Matrices are row-major (P[12] 3×4, F[9] 3×3), image points homogeneous 3-vectors or n×3
+ * rows. None of these functions allocates; all are reentrant. On error every output is
+ * left untouched.
+ */
+#ifndef PORIENT_TWO_IMAGES_H
+#define PORIENT_TWO_IMAGES_H
+
+#include "porient/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- spec §5.1: geometry of the image pair ---- */
+
+/**
+ * Fundamental matrix of two cameras by the determinant form of spec §5.1: with the rows
+ * 1, 2, 3 of P1 and 4, 5, 6 of P2, F_ij = |two rows of P1 ; two rows of P2| (4×4
+ * determinants), the rows of P1 being (2,3), (3,1), (1,2) for i = 1, 2, 3 and those of P2
+ * (5,6), (6,4), (4,5) for j = 1, 2, 3. Valid for any two cameras with distinct centres
+ * (finite or not); x1ᵀ F x2 = 0. F is the transpose of Hartley & Zisserman's / OpenCV's.
+ *
+ * P1, P2  3×4 projection matrices
+ * F       out: 3×3, scaled to unit Frobenius norm (sign as given by the determinants)
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (F = 0: equal centres or
+ *         a camera of rank < 3).
+ */
+PO_API po_status po_fundamental_from_projections(const double P1[12], const double P2[12],
+                                                 double F[9]);
+
+/**
+ * Fundamental matrix from the orientation parameters, spec eq. (3) / German §4.1:
+ * F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ for the cameras P1 = K1 R1 [I | 0] and P2 = K2 R2 [I | −T]
+ * (R world→camera, T the base: the centre of camera 2 minus that of camera 1, in object
+ * coordinates). x1ᵀ F x2 = 0; OpenCV's F is the transpose.
+ *
+ * K1, K2  3×3 calibration matrices (invertible, not necessarily upper triangular)
+ * R1, R2  3×3 rotations
+ * T       base vector (any nonzero length)
+ * F       out: 3×3, unit Frobenius norm, sign as the formula gives
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (K singular or T = 0).
+ */
+PO_API po_status po_fundamental_from_orientation(const double K1[9], const double R1[9],
+                                                 const double K2[9], const double R2[9],
+                                                 const double T[3], double F[9]);
+
+/**
+ * Epipoles of F as its null vectors: e1 in image 1 with e1ᵀ F = 0 (all epipolar lines
+ * l1 = F x2 pass through it; the image of the second centre, spec's e'_2) and e2 in image 2
+ * with F e2 = 0 (spec's e''_1). (Spec §5.1 prints "F e'_2 = 0, Fᵀ e''_1 = 0", which
+ * contradicts l1 = F x2; we follow eq. 17.) In OpenCV's transposed convention e1 is the
+ * right and e2 the left null vector.
+ *
+ * F       3×3 of rank 2 (a full-rank F is treated as its nearest rank-2 matrix)
+ * e1, e2  out: unit 3-vectors (either may be NULL), sign: last coordinate ≥ 0
+ * returns PO_OK, PO_EINVAL (NULL F), PO_ENONFINITE, PO_EDEGENERATE (rank of F < 2), PO_ELAPACK.
+ */
+PO_API po_status po_epipoles_from_fundamental(const double F[9], double e1[3], double e2[3]);
+
+/**
+ * Epipoles as the images of the projection centres, spec §5.1: with X01 = 1∩2∩3 and
+ * X02 = 4∩5∩6 (the centres as 4×4 cofactors of the rows), e1 = P1 X02 =
+ * (|1,4,5,6|, |2,4,5,6|, |3,4,5,6|)ᵀ in image 1 and e2 = P2 X01 = (|4,1,2,3|, |5,1,2,3|,
+ * |6,1,2,3|)ᵀ in image 2. (The spec prints these two determinant lists under each other's
+ * names; the definitions e'_2 = P1 X02, e''_1 = P2 X01 decide.) e1ᵀ F = 0 and F e2 = 0
+ * for F of po_fundamental_from_projections.
+ *
+ * e1, e2  out: 3-vectors, unit norm (either may be NULL)
+ * returns PO_OK, PO_EINVAL (NULL P), PO_ENONFINITE, PO_EDEGENERATE (an epipole is 0: equal
+ *         centres or a rank-deficient camera).
+ */
+PO_API po_status po_epipoles_from_projections(const double P1[12], const double P2[12],
+                                              double e1[3], double e2[3]);
+
+/**
+ * Epipolar line in image 1 of the point x2 of image 2: l1 = F x2 (spec §5.1).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ */
+PO_API po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3]);
+
+/**
+ * Epipolar line in image 2 of the point x1 of image 1: l2 = Fᵀ x1 (spec §5.1; with OpenCV's
+ * F_cv this is F_cv x1).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ */
+PO_API po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3]);
+
+/**
+ * Canonical cameras of F: P1 = [I | 0], P2 = [S(e2) Fᵀ | e2] with e2 the epipole of image 2
+ * (F e2 = 0). This is Hartley & Zisserman's P' = [[e']× F_hz | e'] written for F_hz = Fᵀ;
+ * the pair reproduces F: po_fundamental_from_projections(P1, P2) ≅ F (up to scale).
+ *
+ * P1, P2  out: 3×4 (either may be NULL)
+ * returns PO_OK, PO_EINVAL (NULL F), PO_ENONFINITE, PO_EDEGENERATE (rank F < 2), PO_ELAPACK.
+ */
+PO_API po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P2[12]);
+
+/**
+ * Sampson distance of a correspondence (pixels): the first-order approximation of the
+ * distance of (x1, x2) to the nearest pair satisfying x1ᵀ F x2 = 0,
+ * d = |x1ᵀ F x2| / √((F x2)_1² + (F x2)_2² + (Fᵀ x1)_1² + (Fᵀ x1)_2²) with x1, x2 scaled to
+ * last coordinate 1. d² is Hartley & Zisserman's "Sampson error" and OpenCV's
+ * cv::sampsonDistance (with its F transposed).
+ *
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
+ *         both epipolar lines at infinity / undefined: the gradient vanishes).
+ */
+PO_API po_status po_sampson_distance(const double F[9], const double x1[3],
+                                     const double x2[3], double *d);
+
+/**
+ * Symmetric epipolar distance of a correspondence (pixels): d = √(d1² + d2²) with d1 the
+ * distance of x1 from its epipolar line l1 = F x2 and d2 that of x2 from l2 = Fᵀ x1
+ * (x1, x2 scaled to last coordinate 1). d² is Hartley & Zisserman's symmetric epipolar error.
+ *
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
+ *         an epipolar line undefined / at infinity).
+ */
+PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
+                                                const double x2[3], double *d);
+
+/* ---- spec §5.2: estimation from correspondences ---- */
+
+/**
+ * Fundamental matrix from n ≥ 8 correspondences (the "8-point algorithm", spec §5.2): both
+ * point sets Hartley-conditioned (centroid 0, mean distance √2, as Hartley 1997 and
+ * OpenCV), f = vec F as the eigenvector of the smallest eigenvalue of AᵀA with the rows
+ * (x1 ⊗ x2)ᵀ — streamed into a 9×9 accumulator in two passes over the points, O(n) time —
+ * then rank 2 enforced by the spec's three SVD steps (F̂ → U diag(λ1, λ2, 0) V) and the
+ * conditioning undone. x1ᵀ F x2 = 0; OpenCV's FM_8POINT returns Fᵀ (on the same points the
+ * two agree to ~1e-12, measured).
+ *
+ * n       number of correspondences, ≥ 8
+ * x1, x2  n×3 homogeneous image points each, x1[i] ↔ x2[i], all finite (last coordinate
+ *         nonzero)
+ * F       out: 3×3, unit Frobenius norm, rank 2; sign: the entry of largest magnitude > 0
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 8), PO_ENONFINITE (NaN/Inf),
+ *         PO_EDEGENERATE (a point at infinity, all points of an image coincide, or the
+ *         system has rank < 8: repeated, collinear, or coplanar points with a camera motion
+ *         that leaves F undetermined).
+ * Allocates nothing.
+ */
+PO_API po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2,
+                                    double F[9]);
+
+/**
+ * Fundamental matrix from exactly 7 correspondences (spec §5.2): F1, F2 an orthonormal basis
+ * of the null space of the 7×9 system of the conditioned points (Gaussian elimination with
+ * complete pivoting), and the cubic det(s F1 + (1 − s) F2) = 0 (closed form, Newton-polished
+ * roots) gives 1 or 3 real solutions; a root at s = ∞ (F1 − F2 singular) is included. No
+ * solution is pruned: the oriented epipolar constraint is NOT applied (callers such as RANSAC
+ * score every candidate anyway, and the test needs correctly signed homogeneous points,
+ * which callers often do not keep). x1ᵀ F x2 = 0; OpenCV's FM_7POINT returns the transposes.
+ *
+ * x1, x2  7×3 homogeneous image points each, finite
+ * F       out: F[9k … 9k+8] for k < *nsol, each unit Frobenius norm with its entry of largest
+ *         magnitude > 0, ordered by ascending s (s = ∞ last)
+ * nsol    out: number of solutions, 1 … 3
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
+ *         the 7×9 system has rank < 7, or no real root).
+ * Allocates nothing.
+ */
+PO_API po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[27],
+                                    int *nsol);
+
+/**
+ * The two principal distances (focal lengths, pixels) from F, Bougnoux's closed form, for
+ * cameras with zero skew, unit aspect ratio and the given principal points. Written for
+ * x1ᵀ F x2 = 0 (F is transposed internally to the Hartley–Zisserman form the formula is
+ * usually printed in).
+ *
+ * F          3×3 of rank 2
+ * pp1, pp2   principal points (x, y) of image 1 and image 2, pixels
+ * f1, f2     out: the principal distances of camera 1 and 2 (> 0)
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a critical
+ *         configuration: the optical axes coplanar with the base — e.g. parallel axes or
+ *         axes meeting in a point — makes the formula 0/0; or f² ≤ 0 from noise or from a
+ *         camera that violates the model), PO_ELAPACK.
+ */
+PO_API po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[2],
+                                                   const double pp2[2], double *f1,
+                                                   double *f2);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PORIENT_TWO_IMAGES_H */

@@ -1,0 +1,39 @@
+/*
+ * Built-in dense kernels (linalg_builtin.c), compiled in every configuration. With
+ * -Dlapack=disabled they are the back end of linalg.h (linalg_nolapack.c forwards
+ * poi_svd, poi_eig_sym, poi_eig_general to them); with LAPACK they are still there for
+ * callers that want the small sizes fast (a 9×9 Jacobi SVD costs microseconds, without
+ * LAPACK's call overhead). Same conventions as linalg.h: row-major, sizes ≤ POI_MAXN,
+ * no allocation, stack use a few KiB (one POI_MAXN² scratch matrix).
+ */
+#ifndef PORIENT_LINALG_BUILTIN_H
+#define PORIENT_LINALG_BUILTIN_H
+
+#include "linalg.h"
+
+/*
+ * SVD A = U diag(s) Vt of a row-major m×n matrix (1 ≤ m, n ≤ POI_MAXN, m < n allowed) by
+ * one-sided Jacobi rotations (Hestenes) on the shorter side: s gets min(m, n) values,
+ * descending; U (m×m) and Vt (n×n) are full and orthogonal, may be NULL. Singular vectors
+ * of zero singular values and the extra columns of U (m > n) or rows of Vt (m < n) are
+ * completed to an orthonormal basis. Returns PO_OK, PO_EINVAL (size, NULL A or s),
+ * PO_ENONFINITE, PO_ELAPACK (no convergence; not seen in practice).
+ */
+po_status poi_jacobi_svd(int m, int n, const double *A, double *s, double *U, double *Vt);
+
+/*
+ * Symmetric eigen decomposition by cyclic Jacobi rotations (n ≤ POI_MAXN; the upper
+ * triangle is read): w ascending, Z (may be NULL) row i = unit eigenvector of w[i].
+ * Returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_ELAPACK (no convergence).
+ */
+po_status poi_jacobi_eig_sym(int n, const double *A, double *w, double *Z);
+
+/*
+ * Eigenvalues wr + i·wi of a general real n×n matrix (n ≤ POI_MAXN): balancing,
+ * Householder reduction to Hessenberg form and Francis double-shift QR. Complex pairs
+ * are adjacent, positive imaginary part first; otherwise no particular order.
+ * Returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_ELAPACK (no convergence).
+ */
+po_status poi_hqr_eig_general(int n, const double *A, double *wr, double *wi);
+
+#endif /* PORIENT_LINALG_BUILTIN_H */

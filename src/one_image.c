@@ -1,0 +1,1176 @@
+/*
+ * One image (English §3–4, German §3): projection of points and lines, rays and planes,
+ * the DLT from points, from lines and from both, and the decomposition P → K, R, X0.
+ * Conventions in include/porient/one_image.h.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+#include "linalg.h"
+
+/* singular-value ratio σ_min'/σ_max below which a system counts as degenerate */
+#define DEGENERATE_RATIO 1e-6
+
+/* ---- §3.1: points ---------------------------------------------------------------------- */
+
+void po_compose_krx(const double K[9], const double R[9], const double X0[3], double P[12])
+{
+    double KR[9];
+    int i;
+    poi_matmul(3, 3, 3, K, R, KR);
+    for (i = 0; i < 3; i++) {
+        /* eq. (7): P = K R (I | −X0) */
+        P[4 * i + 0] = KR[3 * i + 0];
+        P[4 * i + 1] = KR[3 * i + 1];
+        P[4 * i + 2] = KR[3 * i + 2];
+        P[4 * i + 3] = -poi_dot3(KR + 3 * i, X0);
+    }
+}
+
+void po_project_points(const double P[12], size_t n, const double *X, double *x)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const double *Xi = X + 4 * i;
+        double u = poi_dot4(P, Xi), v = poi_dot4(P + 4, Xi), w = poi_dot4(P + 8, Xi);
+        x[3 * i] = u;
+        x[3 * i + 1] = v;
+        x[3 * i + 2] = w;
+    }
+}
+
+po_status po_projection_centre(const double P[12], double X0[4])
+{
+    double c[4], cols[4][3], n;
+    int k, i;
+    if (!P || !X0)
+        return PO_EINVAL;
+    if (!poi_finite(P, 12))
+        return PO_ENONFINITE;
+    for (k = 0; k < 4; k++)
+        for (i = 0; i < 3; i++)
+            cols[k][i] = P[4 * i + k];
+    /* P X0 = 0: X0_k = (−1)^k det(P without column k) (Cramer / the 3×3 minors) */
+    {
+        double t[3];
+        poi_cross3(cols[2], cols[3], t);
+        c[0] = poi_dot3(cols[1], t);
+        c[1] = -poi_dot3(cols[0], t);
+        poi_cross3(cols[0], cols[1], t);
+        c[2] = poi_dot3(cols[3], t);
+        c[3] = -poi_dot3(cols[2], t);
+    }
+    n = poi_norm(c, 4);
+    {
+        double np = poi_norm(P, 12);
+        if (!(n > 1e-12 * np * np * np))
+            return PO_EDEGENERATE;
+    }
+    if (c[3] < 0.0)
+        n = -n;
+    for (k = 0; k < 4; k++)
+        X0[k] = c[k] / n;
+    return PO_OK;
+}
+
+/* ---- §3.2–3.3: lines ------------------------------------------------------------------- */
+
+void po_line_projection_matrix(const double P[12], double Pbar[18])
+{
+    /* German eq. (11): rows 2∧3, 3∧1, 1∧2 with the point-join formula of eq. (1) */
+    po_join_points3(P + 4, P + 8, Pbar);
+    po_join_points3(P + 8, P, Pbar + 6);
+    po_join_points3(P, P + 4, Pbar + 12);
+}
+
+void po_project_line(const double P[12], const double L[6], double l[3])
+{
+    double Pb[18];
+    int i, k;
+    po_line_projection_matrix(P, Pb);
+    for (i = 0; i < 3; i++) {
+        double s = 0.0;
+        for (k = 0; k < 6; k++)
+            s += Pb[6 * i + k] * L[k];
+        l[i] = s;
+    }
+}
+
+void po_projection_ray(const double P[12], const double x[3], double L[6])
+{
+    double Pb[18], Lbar[6];
+    int k;
+    po_line_projection_matrix(P, Pb);
+    /* §3.3: L̄' = P̄ᵀ x' = u'·(2∧3) + v'·(3∧1) + w'·(1∧2), the ray in dual coordinates */
+    for (k = 0; k < 6; k++)
+        Lbar[k] = Pb[k] * x[0] + Pb[6 + k] * x[1] + Pb[12 + k] * x[2];
+    po_line_dual(Lbar, L);
+}
+
+void po_projection_plane(const double P[12], const double l[3], double A[4])
+{
+    int k;
+    /* §3.3: A' = Pᵀ l' = a'·1 + b'·2 + c'·3 */
+    for (k = 0; k < 4; k++)
+        A[k] = P[k] * l[0] + P[4 + k] * l[1] + P[8 + k] * l[2];
+}
+
+void po_coordinate_planes(const double P[12], const double x[3], double A[4], double B[4])
+{
+    int k;
+    for (k = 0; k < 4; k++) {
+        /* German eq. (10): A = u'·3 − w'·1, B = v'·3 − w'·2 */
+        A[k] = x[0] * P[8 + k] - x[2] * P[k];
+        B[k] = x[1] * P[8 + k] - x[2] * P[4 + k];
+    }
+}
+
+void po_line_conditions(const double P[12], const double l[3], double Abar[6], double Bbar[6])
+{
+    double Pb[18];
+    int k;
+    po_line_projection_matrix(P, Pb);
+    for (k = 0; k < 6; k++) {
+        /* German eq. (12): Ā = a'·3̄ − c'·1̄, B̄ = b'·3̄ − c'·2̄ */
+        Abar[k] = l[0] * Pb[12 + k] - l[2] * Pb[k];
+        Bbar[k] = l[1] * Pb[12 + k] - l[2] * Pb[6 + k];
+    }
+}
+
+/* ---- decomposition, German eqs. (13)–(16) ----------------------------------------------- */
+
+po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], double R[9],
+                              double X0[3], double *lambda)
+{
+    double M[9], Kq[9], Q[9], A[9], p4[3], X[3], Ko[9], Ro[9], det, nm, lam, sg;
+    int i, j;
+    if (!P || (flags & ~PO_KRX_PHOTOGRAMMETRIC) != 0)
+        return PO_EINVAL;
+    if (!poi_finite(P, 12))
+        return PO_ENONFINITE;
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++)
+            M[3 * i + j] = P[4 * i + j];
+        p4[i] = P[4 * i + 3];
+    }
+    det = poi_det3(M);
+    nm = poi_norm(M, 9);
+    if (!(fabs(det) > 1e-12 * nm * nm * nm))
+        return PO_EDEGENERATE; /* camera at infinity, or rank P < 3 */
+    /* eq. (13): X0 = −M⁻¹ p4 = −adj(M) p4 / det M */
+    poi_adj3(M, A);
+    for (i = 0; i < 3; i++)
+        X[i] = -poi_dot3(A + 3 * i, p4) / det;
+    /*
+     * M = λ K R. The RQ decomposition M = Kq Q (Q proper, Kq11, Kq22 ≥ 0) is unique up to
+     * Kq D, D Q with D = diag(±1, ±1, ±1), det D = +1. K33 = 1 and K11, K22 > 0 leave one
+     * choice: λ = Kq33, which has the sign of det M (det K > 0, det R = 1), and
+     * D = diag(sign λ, sign λ, 1), so K = Kq D / λ has a positive diagonal and R = D Q stays
+     * proper. (The Cholesky route of eqs. 14–15, K Kᵀ = M Mᵀ, gives the same K, R but
+     * squares the condition number of M.)
+     */
+    poi_rq3(M, Kq, Q);
+    lam = Kq[8];
+    sg = lam < 0.0 ? -1.0 : 1.0;
+    if (flags & PO_KRX_PHOTOGRAMMETRIC)
+        sg = -sg; /* c < 0: K D' and D' R with D' = diag(−1, −1, 1) on top of the above */
+    for (i = 0; i < 3; i++) {
+        Ko[3 * i + 0] = Kq[3 * i + 0] * sg / lam;
+        Ko[3 * i + 1] = Kq[3 * i + 1] * sg / lam;
+        Ko[3 * i + 2] = Kq[3 * i + 2] / lam;
+        Ro[i] = Q[i] * sg;
+        Ro[3 + i] = Q[3 + i] * sg;
+        Ro[6 + i] = Q[6 + i];
+    }
+    Ko[3] = Ko[6] = Ko[7] = 0.0;
+    Ko[8] = 1.0;
+    if (K)
+        memcpy(K, Ko, sizeof Ko);
+    if (R)
+        memcpy(R, Ro, sizeof Ro);
+    if (X0)
+        memcpy(X0, X, sizeof X);
+    if (lambda)
+        *lambda = lam;
+    return PO_OK;
+}
+
+po_status po_decompose_krx(const double P[12], double K[9], double R[9], double X0[3])
+{
+    if (!K || !R || !X0)
+        return PO_EINVAL;
+    return po_decompose_krx_ex(P, 0u, K, R, X0, NULL);
+}
+
+/* ---- conditioning helpers ------------------------------------------------------------------ */
+
+/*
+ * Streaming centroid and RMS distance of Euclidean points of dimension e (2 or 3), shifted
+ * by the first point so that the variance formula Σ|d|²/n − |Σd/n|² does not cancel.
+ */
+typedef struct cond_acc {
+    int e;
+    long n;
+    double o[3], s[3], ss;
+} cond_acc;
+
+static void cond_init(cond_acc *a, int e)
+{
+    memset(a, 0, sizeof *a);
+    a->e = e;
+}
+
+static void cond_add(cond_acc *a, const double *p)
+{
+    int k;
+    if (a->n == 0)
+        for (k = 0; k < a->e; k++)
+            a->o[k] = p[k];
+    for (k = 0; k < a->e; k++) {
+        double d = p[k] - a->o[k];
+        a->s[k] += d;
+        a->ss += d * d;
+    }
+    a->n++;
+}
+
+/* centroid c and scale s (RMS distance √e after scaling); PO_EDEGENERATE if no spread */
+static po_status cond_finish(const cond_acc *a, double c[3], double *s)
+{
+    double var = a->ss, nn = (double)a->n;
+    int k;
+    if (a->n == 0)
+        return PO_EDEGENERATE;
+    for (k = 0; k < a->e; k++) {
+        double m = a->s[k] / nn;
+        c[k] = a->o[k] + m;
+        var -= nn * m * m;
+    }
+    if (!(var > 1e-24 * (a->ss + 1e-300)) || !(var > 0.0))
+        return PO_EDEGENERATE;
+    *s = sqrt((double)a->e * nn / var);
+    return PO_OK;
+}
+
+/* 1 if the last coordinate of the homogeneous p (dimension dim) is not (nearly) zero */
+static int is_finite_point(const double *p, int dim)
+{
+    double mx = 0.0;
+    int k;
+    for (k = 0; k < dim - 1; k++)
+        mx = fmax(mx, fabs(p[k]));
+    return fabs(p[dim - 1]) > 1e-12 * mx;
+}
+
+/* conditioned object point Xc = S X (S: scale s3, centroid c3), with Xc4 = 1 for finite X and
+ * ‖Xc‖ = 2 (the RMS norm of conditioned finite points) for a point at infinity */
+static void condition_point3(const double X[4], const double c3[3], double s3, double Xc[4])
+{
+    int k;
+    if (is_finite_point(X, 4)) {
+        double iw = 1.0 / X[3];
+        for (k = 0; k < 3; k++)
+            Xc[k] = s3 * (X[k] * iw - c3[k]);
+        Xc[3] = 1.0;
+    } else {
+        double nr = poi_norm(X, 3);
+        for (k = 0; k < 3; k++)
+            Xc[k] = 2.0 * X[k] / nr;
+        Xc[3] = 0.0;
+    }
+}
+
+/* P = T⁻¹ Pc S for the similarity conditionings T (s2, c2) of the image and S (s3, c3) */
+static void uncondition(const double Pc[12], const double c2[2], double s2, const double c3[3],
+                        double s3, double P[12])
+{
+    double Q[12];
+    int i, k;
+    /* T⁻¹ = (1/s2 0 c2x; 0 1/s2 c2y; 0 0 1) */
+    for (k = 0; k < 4; k++) {
+        Q[k] = Pc[k] / s2 + c2[0] * Pc[8 + k];
+        Q[4 + k] = Pc[4 + k] / s2 + c2[1] * Pc[8 + k];
+        Q[8 + k] = Pc[8 + k];
+    }
+    /* S = (s3 I  −s3 c3; 0ᵀ 1) */
+    for (i = 0; i < 3; i++) {
+        double *q = Q + 4 * i, t = 0.0;
+        for (k = 0; k < 3; k++) {
+            t += q[k] * c3[k];
+            q[k] *= s3;
+        }
+        q[3] -= s3 * t;
+    }
+    {
+        double nq = poi_norm(Q, 12);
+        for (k = 0; k < 12; k++)
+            P[k] = Q[k] / nq;
+    }
+}
+
+/* ---- small symmetric eigenproblems ------------------------------------------------------- */
+
+/*
+ * Cyclic Jacobi for a symmetric 4×4 A: w ascending, row i of V the unit eigenvector of w[i].
+ * W (may be NULL) is a warm start, an orthonormal basis (rows) close to the eigenvectors:
+ * the sweeps then run on W A Wᵀ, nearly diagonal, and take one or two rounds.
+ */
+static void eig4_sym(const double Ain[16], const double *W, double w[4], double V[16])
+{
+    double A[16], Z[16];
+    int sweep, p, q, i, j, order[4] = {0, 1, 2, 3};
+    if (W) {
+        double T[16];
+        poi_matmul(4, 4, 4, W, Ain, T);
+        for (i = 0; i < 4; i++) /* A = T Wᵀ */
+            for (j = 0; j < 4; j++)
+                A[4 * i + j] = poi_dot4(T + 4 * i, W + 4 * j);
+        memcpy(Z, W, sizeof Z);
+    } else {
+        memcpy(A, Ain, sizeof A);
+        memset(Z, 0, sizeof Z);
+        for (i = 0; i < 4; i++)
+            Z[5 * i] = 1.0;
+    }
+    for (sweep = 0; sweep < 30; sweep++) {
+        double off = 0.0, dg = 0.0;
+        for (p = 0; p < 4; p++) {
+            dg += A[5 * p] * A[5 * p];
+            for (q = p + 1; q < 4; q++)
+                off += A[4 * p + q] * A[4 * p + q];
+        }
+        if (!(off > 1e-33 * dg)) /* off-diagonal below rounding of the diagonal */
+            break;
+        for (p = 0; p < 3; p++)
+            for (q = p + 1; q < 4; q++) {
+                double apq = A[4 * p + q], th, t, c, s;
+                if (apq == 0.0)
+                    continue;
+                th = (A[5 * q] - A[5 * p]) / (2.0 * apq);
+                t = (th >= 0.0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                s = t * c;
+                for (i = 0; i < 4; i++) { /* A := A G (columns p, q) */
+                    double aip = A[4 * i + p], aiq = A[4 * i + q];
+                    A[4 * i + p] = c * aip - s * aiq;
+                    A[4 * i + q] = s * aip + c * aiq;
+                }
+                for (i = 0; i < 4; i++) { /* A := Gᵀ A (rows p, q) */
+                    double api = A[4 * p + i], aqi = A[4 * q + i];
+                    A[4 * p + i] = c * api - s * aqi;
+                    A[4 * q + i] = s * api + c * aqi;
+                }
+                A[4 * p + q] = A[4 * q + p] = 0.0;
+                for (i = 0; i < 4; i++) { /* rows of Z are the eigenvectors */
+                    double zp = Z[4 * p + i], zq = Z[4 * q + i];
+                    Z[4 * p + i] = c * zp - s * zq;
+                    Z[4 * q + i] = s * zp + c * zq;
+                }
+            }
+    }
+    for (i = 1; i < 4; i++) /* sort ascending */
+        for (j = i; j > 0 && A[5 * order[j - 1]] > A[5 * order[j]]; j--) {
+            int t = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = t;
+        }
+    for (i = 0; i < 4; i++) {
+        w[i] = A[5 * order[i]];
+        for (j = 0; j < 4; j++)
+            V[4 * i + j] = Z[4 * order[i] + j];
+    }
+}
+
+/* Cholesky of a symmetric positive definite 4×4 (lower L, row-major); 0 if not SPD. */
+static int chol4(const double A[16], double L[16])
+{
+    int i, j, k;
+    memset(L, 0, sizeof(double) * 16);
+    for (j = 0; j < 4; j++) {
+        double d = A[5 * j];
+        for (k = 0; k < j; k++)
+            d -= L[4 * j + k] * L[4 * j + k];
+        if (!(d > 0.0))
+            return 0;
+        L[5 * j] = sqrt(d);
+        for (i = j + 1; i < 4; i++) {
+            double s = A[4 * i + j];
+            for (k = 0; k < j; k++)
+                s -= L[4 * i + k] * L[4 * j + k];
+            L[4 * i + j] = s / L[5 * j];
+        }
+    }
+    return 1;
+}
+
+/* Y = (L Lᵀ)⁻¹ C for 4×4 C (column by column). */
+static void chol4_solve(const double L[16], const double C[16], double Y[16])
+{
+    int col, i, k;
+    for (col = 0; col < 4; col++) {
+        double z[4];
+        for (i = 0; i < 4; i++) {
+            double s = C[4 * i + col];
+            for (k = 0; k < i; k++)
+                s -= L[4 * i + k] * z[k];
+            z[i] = s / L[5 * i];
+        }
+        for (i = 3; i >= 0; i--) {
+            double s = z[i];
+            for (k = i + 1; k < 4; k++)
+                s -= L[4 * k + i] * z[k];
+            z[i] = s / L[5 * i];
+        }
+        for (i = 0; i < 4; i++)
+            Y[4 * i + col] = z[i];
+    }
+}
+
+/*
+ * Smallest eigenvalue of a symmetric positive semidefinite 4×4 M (an estimate from above,
+ * within a small factor: the Rayleigh quotient after four inverse iterations; exact
+ * enough for a rank test and the safeguard below, and much cheaper than Jacobi).
+ * 0 when M is not positive definite.
+ */
+static double lambda_min_spd4(const double M[16])
+{
+    double L[16], z[4] = {0.5, 0.5, 0.5, 0.5}, rq = 0.0;
+    int it, i, k;
+    if (!chol4(M, L))
+        return 0.0;
+    for (it = 0; it < 4; it++) {
+        double nz;
+        for (i = 0; i < 4; i++) { /* z := (L Lᵀ)⁻¹ z */
+            for (k = 0; k < i; k++)
+                z[i] -= L[4 * i + k] * z[k];
+            z[i] /= L[5 * i];
+        }
+        for (i = 3; i >= 0; i--) {
+            for (k = i + 1; k < 4; k++)
+                z[i] -= L[4 * k + i] * z[k];
+            z[i] /= L[5 * i];
+        }
+        nz = poi_norm(z, 4);
+        if (!(nz > 0.0) || !isfinite(nz))
+            return 0.0;
+        for (i = 0; i < 4; i++)
+            z[i] /= nz;
+    }
+    for (i = 0; i < 4; i++)
+        rq += z[i] * poi_dot4(M + 4 * i, z);
+    return rq;
+}
+
+/* ---- DLT from points ---------------------------------------------------------------------- */
+
+/*
+ * The normal matrix N = Cᵀ C of the conditioned DLT system (rows (−Xᵀ, 0ᵀ, u Xᵀ) and
+ * (0ᵀ, −Xᵀ, v Xᵀ) per point, spec §4.2) has the block structure
+ *     N = ( M  0  −Cu ;  0  M  −Cv ;  −Cu  −Cv  D )
+ * with the 4×4 moments M = Σ X Xᵀ, Cu = Σ u X Xᵀ, Cv = Σ v X Xᵀ, D = Σ (u² + v²) X Xᵀ.
+ * Packed upper triangles, 10 entries each.
+ */
+typedef struct dlt_moments {
+    double M[10], Cu[10], Cv[10], D[10];
+} dlt_moments;
+
+static void unpack4(const double p[10], double A[16])
+{
+    int i, j, k = 0;
+    for (i = 0; i < 4; i++)
+        for (j = i; j < 4; j++, k++)
+            A[4 * i + j] = A[4 * j + i] = p[k];
+}
+
+/* N as a full 12×12 row-major matrix (for the fallback eigen solver) */
+static void dlt_normal_matrix(const dlt_moments *mo, double N[144])
+{
+    double M[16], Cu[16], Cv[16], D[16];
+    int i, j;
+    unpack4(mo->M, M);
+    unpack4(mo->Cu, Cu);
+    unpack4(mo->Cv, Cv);
+    unpack4(mo->D, D);
+    memset(N, 0, sizeof(double) * 144);
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++) {
+            N[12 * i + j] = M[4 * i + j];
+            N[12 * (4 + i) + 4 + j] = M[4 * i + j];
+            N[12 * i + 8 + j] = N[12 * (8 + j) + i] = -Cu[4 * i + j];
+            N[12 * (4 + i) + 8 + j] = N[12 * (8 + j) + 4 + i] = -Cv[4 * i + j];
+            N[12 * (8 + i) + 8 + j] = D[4 * i + j];
+        }
+}
+
+/*
+ * Smallest eigenpair of N via its Schur complement: for N u = λ u with u = (p1, p2, p3),
+ * p1 = (M − λI)⁻¹ Cu p3, p2 = (M − λI)⁻¹ Cv p3 and S(λ) p3 = 0 with
+ * S(λ) = D − λI − Cu (M − λI)⁻¹ Cu − Cv (M − λI)⁻¹ Cv. The smallest eigenvalue of N lies
+ * below λmin(M) (interlacing), where S(λ) is well defined; the update
+ * λ ← λ + μmin(S(λ)) / (1 + ‖p1‖² + ‖p2‖²) is the Rayleigh quotient of N at u (so it never
+ * undershoots) and Newton's step on μmin(S(λ)) = 0: two or three steps suffice.
+ * Returns 1 on success with u (unit) and ratio2 = (second eigenvalue of S)/tr N, an estimate
+ * of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
+ */
+static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double u[12],
+                           double *ratio2)
+{
+    double M[16], Cu[16], Cv[16], D[16], L[16], Yu[16], Yv[16], S[16], w[4], V[16];
+    double lam = 0.0, p1[4], p2[4], p3[4];
+    int it, i, j, k;
+    unpack4(mo->M, M);
+    unpack4(mo->Cu, Cu);
+    unpack4(mo->Cv, Cv);
+    unpack4(mo->D, D);
+    for (it = 0; it < 20; it++) {
+        double Ml[16], g, step;
+        memcpy(Ml, M, sizeof M);
+        for (i = 0; i < 4; i++)
+            Ml[5 * i] -= lam;
+        if (!chol4(Ml, L))
+            return 0;
+        chol4_solve(L, Cu, Yu);
+        chol4_solve(L, Cv, Yv);
+        for (i = 0; i < 4; i++)
+            for (j = i; j < 4; j++) {
+                double s = D[4 * i + j] - (i == j ? lam : 0.0);
+                for (k = 0; k < 4; k++)
+                    s -= Cu[4 * i + k] * Yu[4 * k + j] + Cv[4 * i + k] * Yv[4 * k + j];
+                S[4 * i + j] = S[4 * j + i] = s;
+            }
+        eig4_sym(S, it > 0 ? V : NULL, w, V);
+        memcpy(p3, V, sizeof p3);
+        g = 1.0;
+        for (i = 0; i < 4; i++) {
+            p1[i] = p2[i] = 0.0;
+            for (k = 0; k < 4; k++) {
+                p1[i] += Yu[4 * i + k] * p3[k];
+                p2[i] += Yv[4 * i + k] * p3[k];
+            }
+            g += p1[i] * p1[i] + p2[i] * p2[i];
+        }
+        step = w[0] / g;
+        *ratio2 = w[1] / trN;
+        /* the vector moves by about |δλ| / gap with gap ≈ w[1]: stop when that is 1e-10,
+         * far below any statistical significance (exact data stop at the first step) */
+        if (fabs(step) <= 1e-10 * fabs(w[1]) + 4.0 * DBL_EPSILON * trN)
+            break;
+        if (lam + step < 0.0)
+            break; /* μmin(S(0)) < 0 by rounding only: exact data, λ = 0 */
+        lam += step;
+        if (!(lam < 0.5 * lmin_M))
+            return 0;
+    }
+    if (it == 20)
+        return 0;
+    {
+        double nu = 0.0;
+        for (i = 0; i < 4; i++) {
+            u[i] = p1[i];
+            u[4 + i] = p2[i];
+            u[8 + i] = p3[i];
+        }
+        for (i = 0; i < 12; i++)
+            nu += u[i] * u[i];
+        nu = sqrt(nu);
+        for (i = 0; i < 12; i++)
+            u[i] /= nu;
+    }
+    return 1;
+}
+
+/* Smallest eigenvector of the whole N by LAPACK (the safe path); ratio2 = λ11/λ1 */
+static po_status dlt_full_solve(const dlt_moments *mo, double u[12], double *ratio2)
+{
+    double N[144], w[12], Z[144];
+    po_status st;
+    dlt_normal_matrix(mo, N);
+    st = poi_eig_sym(12, N, w, Z);
+    if (st != PO_OK)
+        return st;
+    memcpy(u, Z, sizeof(double) * 12);
+    *ratio2 = w[11] > 0.0 ? w[1] / w[11] : 0.0;
+    return PO_OK;
+}
+
+po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
+{
+    dlt_moments mo;
+    double c2[3], c3[3], s2, s3, u[12], Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    size_t i;
+    int k;
+    po_status st;
+    if (!x || !X || !P)
+        return PO_EINVAL;
+    if (n < 6)
+        return PO_ETOOFEW;
+    /* pass 1: Hartley conditioning of both point sets, the same T, S as po_conditioning2/3,
+     * in one fused pass: sums shifted by the first point (no cancellation in the variance),
+     * and the finiteness check folded in (v·0 is 0 for finite v, NaN otherwise) */
+    {
+        double o2[2] = {0, 0}, o3[3] = {0, 0, 0}, m2[2] = {0, 0}, m3[3] = {0, 0, 0};
+        double ss2 = 0.0, ss3 = 0.0, chk = 0.0, var, nn = (double)n, n3 = 0.0;
+        for (i = 0; i < n; i++) {
+            const double *xi = x + 3 * i, *Xi = X + 4 * i;
+            double iw, ex, ey, dx, dy;
+            chk += xi[0] * 0.0 + xi[1] * 0.0 + xi[2] * 0.0 + Xi[0] * 0.0 + Xi[1] * 0.0 +
+                   Xi[2] * 0.0 + Xi[3] * 0.0;
+            if (!(fabs(xi[2]) > 1e-12 * (fabs(xi[0]) + fabs(xi[1]))))
+                /* the two constraints need w' ≠ 0: an image point at infinity */
+                return poi_finite(x, 3 * n) && poi_finite(X, 4 * n) ? PO_EDEGENERATE
+                                                                    : PO_ENONFINITE;
+            iw = 1.0 / xi[2];
+            ex = xi[0] * iw;
+            ey = xi[1] * iw;
+            if (i == 0) {
+                o2[0] = ex;
+                o2[1] = ey;
+            }
+            dx = ex - o2[0];
+            dy = ey - o2[1];
+            m2[0] += dx;
+            m2[1] += dy;
+            ss2 += dx * dx + dy * dy;
+            if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+                double iW = 1.0 / Xi[3], d[3];
+                if (n3 == 0.0)
+                    for (k = 0; k < 3; k++)
+                        o3[k] = Xi[k] * iW;
+                for (k = 0; k < 3; k++) {
+                    d[k] = Xi[k] * iW - o3[k];
+                    m3[k] += d[k];
+                }
+                ss3 += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                n3 += 1.0;
+            }
+        }
+        if (chk != 0.0)
+            return PO_ENONFINITE;
+        if (n3 == 0.0)
+            return PO_EDEGENERATE;
+        var = ss2;
+        for (k = 0; k < 2; k++) {
+            double mk = m2[k] / nn;
+            c2[k] = o2[k] + mk;
+            var -= nn * mk * mk;
+        }
+        if (!(var > 1e-24 * ss2))
+            return PO_EDEGENERATE;
+        s2 = sqrt(2.0 * nn / var);
+        var = ss3;
+        for (k = 0; k < 3; k++) {
+            double mk = m3[k] / n3;
+            c3[k] = o3[k] + mk;
+            var -= n3 * mk * mk;
+        }
+        if (!(var > 1e-24 * ss3))
+            return PO_EDEGENERATE;
+        s3 = sqrt(3.0 * n3 / var);
+    }
+    /* pass 2: the four moment matrices of the conditioned points (~50 flops a point) */
+    memset(&mo, 0, sizeof mo);
+    {
+        double sc2[2], sc3[3];
+        sc2[0] = s2 * c2[0];
+        sc2[1] = s2 * c2[1];
+        for (k = 0; k < 3; k++)
+            sc3[k] = s3 * c3[k];
+        /* four points per round: the 40 sums are loaded and stored a quarter as often */
+        for (i = 0; i < n; i += 4) {
+            double pr[4][10], wu[4], wv[4], wr[4];
+            int h;
+            for (h = 0; h < 4; h++) {
+                size_t ih = i + (size_t)h < n ? i + (size_t)h : i;
+                const double *xi = x + 3 * ih, *Xi = X + 4 * ih;
+                double Xc[4], f = s2 / xi[2], uu, vv, *q = pr[h];
+                uu = xi[0] * f - sc2[0];
+                vv = xi[1] * f - sc2[1];
+                if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+                    double g = s3 / Xi[3];
+                    Xc[0] = Xi[0] * g - sc3[0];
+                    Xc[1] = Xi[1] * g - sc3[1];
+                    Xc[2] = Xi[2] * g - sc3[2];
+                    Xc[3] = 1.0;
+                } else {
+                    condition_point3(Xi, c3, s3, Xc);
+                }
+                q[0] = Xc[0] * Xc[0]; q[1] = Xc[0] * Xc[1]; q[2] = Xc[0] * Xc[2];
+                q[3] = Xc[0] * Xc[3]; q[4] = Xc[1] * Xc[1]; q[5] = Xc[1] * Xc[2];
+                q[6] = Xc[1] * Xc[3]; q[7] = Xc[2] * Xc[2]; q[8] = Xc[2] * Xc[3];
+                q[9] = Xc[3] * Xc[3];
+                if (i + (size_t)h >= n) /* past the end: a duplicate that weighs 0 */
+                    for (k = 0; k < 10; k++)
+                        q[k] = 0.0;
+                wu[h] = uu;
+                wv[h] = vv;
+                wr[h] = uu * uu + vv * vv;
+            }
+            for (k = 0; k < 10; k++) {
+                mo.M[k] += (pr[0][k] + pr[1][k]) + (pr[2][k] + pr[3][k]);
+                mo.Cu[k] += (wu[0] * pr[0][k] + wu[1] * pr[1][k]) +
+                            (wu[2] * pr[2][k] + wu[3] * pr[3][k]);
+                mo.Cv[k] += (wv[0] * pr[0][k] + wv[1] * pr[1][k]) +
+                            (wv[2] * pr[2][k] + wv[3] * pr[3][k]);
+                mo.D[k] += (wr[0] * pr[0][k] + wr[1] * pr[1][k]) +
+                           (wr[2] * pr[2][k] + wr[3] * pr[3][k]);
+            }
+        }
+    }
+    /* object points coplanar or collinear: Σ X Xᵀ rank-deficient (σ ratio of the n×4
+     * matrix of conditioned points below DEGENERATE_RATIO) */
+    unpack4(mo.M, Mf);
+    trM = mo.M[0] + mo.M[4] + mo.M[7] + mo.M[9];
+    lminM = lambda_min_spd4(Mf);
+    if (!(lminM > DEGENERATE_RATIO * DEGENERATE_RATIO * trM))
+        return PO_EDEGENERATE;
+    trN = 2.0 * trM + mo.D[0] + mo.D[4] + mo.D[7] + mo.D[9];
+    if (!dlt_schur_solve(&mo, lminM, trN, u, &ratio2)) {
+        st = dlt_full_solve(&mo, u, &ratio2);
+        if (st != PO_OK)
+            return st;
+    }
+    /* repeated points, or points and centre on a twisted cubic: a second (near) null vector */
+    if (!(ratio2 > DEGENERATE_RATIO * DEGENERATE_RATIO))
+        return PO_EDEGENERATE;
+    if (!poi_finite(u, 12))
+        return PO_EDEGENERATE;
+    uncondition(u, c2, s2, c3, s3, P);
+    return PO_OK;
+}
+
+/* ---- DLT from lines ------------------------------------------------------------------------ */
+
+/* Image line conditioning: foot point of l on the normal through the origin, Euclidean */
+static int line_foot2(const double l[3], double e[2])
+{
+    double n2 = l[0] * l[0] + l[1] * l[1];
+    if (!(n2 > 1e-24 * l[2] * l[2]) || !(n2 > 0.0))
+        return 0; /* the line at infinity */
+    e[0] = -l[0] * l[2] / n2;
+    e[1] = -l[1] * l[2] / n2;
+    return 1;
+}
+
+/* Object line L = (d; m): the point of L closest to the origin, d × m / ‖d‖² */
+static int line_foot3(const double L[6], double e[3])
+{
+    double d2 = poi_dot3(L, L), t[3];
+    int k;
+    if (!(d2 > 1e-24 * poi_dot3(L + 3, L + 3)) || !(d2 > 0.0))
+        return 0; /* a line at infinity */
+    poi_cross3(L, L + 3, t);
+    for (k = 0; k < 3; k++)
+        e[k] = t[k] / d2;
+    return 1;
+}
+
+/* conditioned image line T⁻ᵀ l = (a/s, b/s, cx·a + cy·b + c), unit norm */
+static void condition_line2(const double l[3], const double c2[2], double s2, double lc[3])
+{
+    double n;
+    int k;
+    lc[0] = l[0] / s2;
+    lc[1] = l[1] / s2;
+    lc[2] = c2[0] * l[0] + c2[1] * l[1] + l[2];
+    n = poi_norm(lc, 3);
+    for (k = 0; k < 3; k++)
+        lc[k] /= n;
+}
+
+/* conditioned object line: under X ↦ (s(X − c), 1), (d; m) ↦ (d; s(m − c × d)), unit norm */
+static void condition_line3(const double L[6], const double c3[3], double s3, double Lc[6])
+{
+    double t[3], n;
+    int k;
+    poi_cross3(c3, L, t);
+    for (k = 0; k < 3; k++) {
+        Lc[k] = L[k];
+        Lc[3 + k] = s3 * (L[3 + k] - t[k]);
+    }
+    n = poi_norm(Lc, 6);
+    for (k = 0; k < 6; k++)
+        Lc[k] /= n;
+}
+
+/* two orthonormal vectors e1, e2 orthogonal to the unit vector l */
+static void orth_complement(const double l[3], double e1[3], double e2[3])
+{
+    double a[3] = {0.0, 0.0, 0.0}, n;
+    int k, kmin = 0;
+    for (k = 1; k < 3; k++)
+        if (fabs(l[k]) < fabs(l[kmin]))
+            kmin = k;
+    a[kmin] = 1.0;
+    poi_cross3(l, a, e1);
+    n = poi_norm(e1, 3);
+    for (k = 0; k < 3; k++)
+        e1[k] /= n;
+    poi_cross3(l, e1, e2);
+}
+
+/*
+ * Plane through two rays given in dual coordinates (rows of P̄): the null vector of
+ * (B(D1); B(D2)) (8×4), as B(L̄) A = 0 iff the plane A contains L (A ∩ L = −B(L̄) A, §2).
+ * Returns 0 when the two rays do not span one plane (second singular value ≈ 0).
+ */
+static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
+{
+    double B[32], sv[4];
+    po_join_matrix_line(D1, B);
+    po_join_matrix_line(D2, B + 16);
+    if (poi_nullvec(8, 4, B, A, sv, NULL) != PO_OK)
+        return 0;
+    return sv[2] > DEGENERATE_RATIO * sv[0];
+}
+
+/*
+ * P from an estimated P̄ (English end of §4.2): each row of P is the plane of two principal
+ * rays, 1 = (3∩1) ∧ (1∩2), 2 = (1∩2) ∧ (2∩3), 3 = (2∩3) ∧ (3∩1); the planes come with
+ * unknown scales α_k, fixed by P̄ = (2∧3, 3∧1, 1∧2): α2 α3 = μ σ1, α3 α1 = μ σ2,
+ * α1 α2 = μ σ3 with σ_k the least-squares ratio of row k of P̄ to the join of the unit
+ * planes, μ = ±1 chosen so that all αk² = μ σi σj / σk are positive.
+ */
+static int p_from_pbar(const double Pb[18], double P[12])
+{
+    double pl[3][4], J[6], sig[3], al[3], mu;
+    int k, i;
+    if (!plane_of_rays(Pb + 6, Pb + 12, pl[0]) || !plane_of_rays(Pb + 12, Pb, pl[1]) ||
+        !plane_of_rays(Pb, Pb + 6, pl[2]))
+        return 0;
+    for (k = 0; k < 3; k++) {
+        double nj;
+        po_join_points3(pl[(k + 1) % 3], pl[(k + 2) % 3], J);
+        nj = 0.0;
+        sig[k] = 0.0;
+        for (i = 0; i < 6; i++) {
+            sig[k] += Pb[6 * k + i] * J[i];
+            nj += J[i] * J[i];
+        }
+        if (!(nj > 0.0))
+            return 0;
+        sig[k] /= nj;
+    }
+    if (!(fabs(sig[0] * sig[1] * sig[2]) > 0.0))
+        return 0;
+    mu = sig[0] * sig[1] * sig[2] > 0.0 ? 1.0 : -1.0;
+    al[0] = sqrt(mu * sig[1] * sig[2] / sig[0]);
+    al[1] = copysign(sqrt(mu * sig[2] * sig[0] / sig[1]), mu * sig[2]); /* α1 α2 = μ σ3 */
+    al[2] = copysign(sqrt(mu * sig[0] * sig[1] / sig[2]), mu * sig[1]); /* α3 α1 = μ σ2 */
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < 4; i++)
+            P[4 * k + i] = al[k] * pl[k][i];
+    return 1;
+}
+
+po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
+{
+    cond_acc a2, a3;
+    poi_qr q;
+    double c2[3], c3[3], s2, s3, pb[18], sv[18], Pc[12];
+    size_t i;
+    int k, j;
+    po_status st;
+    if (!l || !L || !P)
+        return PO_EINVAL;
+    if (n < 9)
+        return PO_ETOOFEW;
+    if (!poi_finite(l, 3 * n) || !poi_finite(L, 6 * n))
+        return PO_ENONFINITE;
+    cond_init(&a2, 2);
+    cond_init(&a3, 3);
+    for (i = 0; i < n; i++) {
+        double e2[2], e3[3];
+        if (!line_foot2(l + 3 * i, e2) || !line_foot3(L + 6 * i, e3))
+            return PO_EDEGENERATE; /* a line at infinity, or a zero vector */
+        cond_add(&a2, e2);
+        cond_add(&a3, e3);
+    }
+    if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+        return PO_EDEGENERATE;
+    /* the constraints e_kᵀ P̄ L = 0, k = 1, 2, of the conditioned line pair */
+    poi_qr_init(&q, 18);
+    for (i = 0; i < n; i++) {
+        double lc[3], Lc[6], e1[3], e2[3], r1[18], r2[18];
+        condition_line2(l + 3 * i, c2, s2, lc);
+        condition_line3(L + 6 * i, c3, s3, Lc);
+        orth_complement(lc, e1, e2);
+        for (k = 0; k < 3; k++)
+            for (j = 0; j < 6; j++) {
+                r1[6 * k + j] = e1[k] * Lc[j];
+                r2[6 * k + j] = e2[k] * Lc[j];
+            }
+        poi_qr_add(&q, r1);
+        poi_qr_add(&q, r2);
+    }
+    st = poi_qr_nullvec(&q, pb, sv, NULL);
+    if (st != PO_OK)
+        return st;
+    if (!(sv[16] > DEGENERATE_RATIO * sv[0]))
+        return PO_EDEGENERATE;
+    if (!p_from_pbar(pb, Pc))
+        return PO_EDEGENERATE;
+    uncondition(Pc, c2, s2, c3, s3, P);
+    return PO_OK;
+}
+
+/* ---- DLT from points and lines together ------------------------------------------------------ */
+
+po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_t nl,
+                              const double *l, const double *YZ, const double *w,
+                              double P[12])
+{
+    cond_acc a2, a3;
+    poi_qr q;
+    double c2[3], c3[3], s2, s3, u[12], sv[12];
+    size_t i;
+    int k;
+    po_status st;
+    if (!P || (np > 0 && (!x || !X)) || (nl > 0 && (!l || !YZ)))
+        return PO_EINVAL;
+    if (2 * np + 2 * nl < 11 || np + nl < 4)
+        return PO_ETOOFEW;
+    if ((np > 0 && (!poi_finite(x, 3 * np) || !poi_finite(X, 4 * np))) ||
+        (nl > 0 && (!poi_finite(l, 3 * nl) || !poi_finite(YZ, 8 * nl))) ||
+        (w && nl > 0 && !poi_finite(w, nl)))
+        return PO_ENONFINITE;
+    if (w)
+        for (i = 0; i < nl; i++)
+            if (!(w[i] > 0.0))
+                return PO_EINVAL;
+    /* conditioning from the image points and the foot points of the image lines, the
+     * object points and the points of the object lines */
+    cond_init(&a2, 2);
+    cond_init(&a3, 3);
+    for (i = 0; i < np; i++) {
+        const double *xi = x + 3 * i, *Xi = X + 4 * i;
+        double e[3];
+        if (!is_finite_point(xi, 3))
+            return PO_EDEGENERATE;
+        e[0] = xi[0] / xi[2];
+        e[1] = xi[1] / xi[2];
+        cond_add(&a2, e);
+        if (is_finite_point(Xi, 4)) {
+            for (k = 0; k < 3; k++)
+                e[k] = Xi[k] / Xi[3];
+            cond_add(&a3, e);
+        }
+    }
+    for (i = 0; i < nl; i++) {
+        double e[3];
+        int h;
+        if (!line_foot2(l + 3 * i, e))
+            return PO_EDEGENERATE;
+        cond_add(&a2, e);
+        for (h = 0; h < 2; h++) {
+            const double *Yi = YZ + 8 * i + 4 * h;
+            if (is_finite_point(Yi, 4)) {
+                for (k = 0; k < 3; k++)
+                    e[k] = Yi[k] / Yi[3];
+                cond_add(&a3, e);
+            }
+        }
+    }
+    if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+        return PO_EDEGENERATE;
+    poi_qr_init(&q, 12);
+    for (i = 0; i < np; i++) {
+        const double *xi = x + 3 * i;
+        double Xc[4], r1[12], r2[12], uu, vv;
+        uu = s2 * (xi[0] / xi[2] - c2[0]);
+        vv = s2 * (xi[1] / xi[2] - c2[1]);
+        condition_point3(X + 4 * i, c3, s3, Xc);
+        for (k = 0; k < 4; k++) {
+            /* spec §4.2: (−Xᵀ, 0ᵀ, x' Xᵀ) and (0ᵀ, −Xᵀ, y' Xᵀ) */
+            r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
+            r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
+        }
+        poi_qr_add(&q, r1);
+        poi_qr_add(&q, r2);
+    }
+    for (i = 0; i < nl; i++) {
+        double lc[3], nab, wi = w ? w[i] : 1.0;
+        int h;
+        lc[0] = l[3 * i] / s2;
+        lc[1] = l[3 * i + 1] / s2;
+        lc[2] = c2[0] * l[3 * i] + c2[1] * l[3 * i + 1] + l[3 * i + 2];
+        /* scale: lᵀ x = signed distance for x = (x, y, 1), like one point coordinate */
+        nab = hypot(lc[0], lc[1]);
+        for (k = 0; k < 3; k++)
+            lc[k] *= wi / nab;
+        for (h = 0; h < 2; h++) {
+            double Yc[4], r[12];
+            condition_point3(YZ + 8 * i + 4 * h, c3, s3, Yc);
+            for (k = 0; k < 4; k++) {
+                /* lᵀ P Y = l1 (1·Y) + l2 (2·Y) + l3 (3·Y) */
+                r[k] = lc[0] * Yc[k];
+                r[4 + k] = lc[1] * Yc[k];
+                r[8 + k] = lc[2] * Yc[k];
+            }
+            poi_qr_add(&q, r);
+        }
+    }
+    st = poi_qr_nullvec(&q, u, sv, NULL);
+    if (st != PO_OK)
+        return st;
+    if (!(sv[10] > DEGENERATE_RATIO * sv[0]))
+        return PO_EDEGENERATE;
+    uncondition(u, c2, s2, c3, s3, P);
+    return PO_OK;
+}
+
+/* ---- geometric refinement (reprojection error) ------------------------------------------- */
+
+/*
+ * Gauss-Newton / Levenberg-Marquardt on the reprojection error, in conditioned
+ * coordinates (a similarity of the image: the same minimiser as in pixels). The Jacobian
+ * of (a/c, b/c), a, b, c = 1·X, 2·X, 3·X, has the same block structure as the DLT:
+ * JᵀJ = (M/c², 0, −a M/c³; 0, M/c², −b M/c³; …, (a² + b²) M/c⁴) with M = X Xᵀ per point,
+ * so it is streamed in O(n) without allocation. The gauge ‖P‖ = 1 is fixed by a penalty on
+ * the step along P, and P is renormalised after each step.
+ */
+static double refine_cost(size_t n, const double *x, const double *X, const double c2[2],
+                          double s2, const double c3[3], double s3, const double Pc[12],
+                          double JtJ[144], double Jtr[12])
+{
+    double cost = 0.0;
+    size_t i;
+    int k, j;
+    if (JtJ) {
+        memset(JtJ, 0, sizeof(double) * 144);
+        memset(Jtr, 0, sizeof(double) * 12);
+    }
+    for (i = 0; i < n; i++) {
+        const double *xi = x + 3 * i;
+        double Xc[4], a, b, c, u, v, rx, ry, ic;
+        condition_point3(X + 4 * i, c3, s3, Xc);
+        u = s2 * (xi[0] / xi[2] - c2[0]);
+        v = s2 * (xi[1] / xi[2] - c2[1]);
+        a = poi_dot4(Pc, Xc);
+        b = poi_dot4(Pc + 4, Xc);
+        c = poi_dot4(Pc + 8, Xc);
+        if (!(fabs(c) > 1e-300))
+            return HUGE_VAL;
+        ic = 1.0 / c;
+        rx = a * ic - u;
+        ry = b * ic - v;
+        cost += rx * rx + ry * ry;
+        if (JtJ) {
+            /* rows of J: (X/c, 0, −a X/c²) and (0, X/c, −b X/c²) */
+            double w11 = ic * ic, w13 = -a * ic * ic * ic, w23 = -b * ic * ic * ic;
+            double w33 = (a * a + b * b) * ic * ic * ic * ic;
+            for (k = 0; k < 4; k++) {
+                for (j = 0; j < 4; j++) {
+                    double m = Xc[k] * Xc[j];
+                    JtJ[12 * k + j] += w11 * m;
+                    JtJ[12 * (4 + k) + 4 + j] += w11 * m;
+                    JtJ[12 * k + 8 + j] += w13 * m;
+                    JtJ[12 * (4 + k) + 8 + j] += w23 * m;
+                    JtJ[12 * (8 + k) + 8 + j] += w33 * m;
+                }
+                Jtr[k] += rx * ic * Xc[k];
+                Jtr[4 + k] += ry * ic * Xc[k];
+                Jtr[8 + k] -= (a * rx + b * ry) * ic * ic * Xc[k];
+            }
+        }
+    }
+    if (JtJ) /* the lower blocks by symmetry */
+        for (k = 0; k < 12; k++)
+            for (j = 0; j < k; j++)
+                JtJ[12 * k + j] = JtJ[12 * j + k];
+    return cost;
+}
+
+po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12])
+{
+    double c2[3], c3[3], s2, s3, Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
+    size_t i;
+    int k, j, it;
+    if (!x || !X || !P)
+        return PO_EINVAL;
+    if (n < 6)
+        return PO_ETOOFEW;
+    if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n) || !poi_finite(P, 12))
+        return PO_ENONFINITE;
+    {
+        cond_acc a2, a3;
+        cond_init(&a2, 2);
+        cond_init(&a3, 3);
+        for (i = 0; i < n; i++) {
+            const double *xi = x + 3 * i, *Xi = X + 4 * i;
+            double e[3];
+            if (!is_finite_point(xi, 3))
+                return PO_EDEGENERATE;
+            e[0] = xi[0] / xi[2];
+            e[1] = xi[1] / xi[2];
+            cond_add(&a2, e);
+            if (is_finite_point(Xi, 4)) {
+                for (k = 0; k < 3; k++)
+                    e[k] = Xi[k] / Xi[3];
+                cond_add(&a3, e);
+            }
+        }
+        if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+            return PO_EDEGENERATE;
+    }
+    /* Pc = T P S⁻¹, T = (s2 I, −s2 c2; 0 1), S⁻¹ = (I/s3, c3; 0 1) */
+    for (k = 0; k < 4; k++) {
+        Q[k] = s2 * (P[k] - c2[0] * P[8 + k]);
+        Q[4 + k] = s2 * (P[4 + k] - c2[1] * P[8 + k]);
+        Q[8 + k] = P[8 + k];
+    }
+    for (k = 0; k < 3; k++) {
+        double *q = Q + 4 * k, t = 0.0;
+        for (j = 0; j < 3; j++) {
+            t += q[j] * c3[j];
+            q[j] /= s3;
+        }
+        q[3] += t;
+    }
+    {
+        double nq = poi_norm(Q, 12);
+        for (k = 0; k < 12; k++)
+            Pc[k] = Q[k] / nq;
+    }
+    cost = refine_cost(n, x, X, c2, s2, c3, s3, Pc, NULL, NULL);
+    if (!isfinite(cost))
+        return PO_EDEGENERATE; /* a point on the principal plane 3 of P */
+    for (it = 0; it < 50; it++) {
+        double A[144], d[12], Pn[12], cn, tr = 0.0, nn;
+        refine_cost(n, x, X, c2, s2, c3, s3, Pc, JtJ, Jtr);
+        for (k = 0; k < 12; k++)
+            tr += JtJ[13 * k];
+        for (;;) {
+            memcpy(A, JtJ, sizeof A);
+            for (k = 0; k < 12; k++) {
+                A[13 * k] += mu * JtJ[13 * k];
+                for (j = 0; j < 12; j++) /* gauge: no step along P itself */
+                    A[12 * k + j] += tr * Pc[k] * Pc[j];
+                d[k] = -Jtr[k];
+            }
+            if (poi_solve(12, A, d) != PO_OK)
+                return PO_EDEGENERATE;
+            for (k = 0; k < 12; k++)
+                Pn[k] = Pc[k] + d[k];
+            nn = poi_norm(Pn, 12);
+            for (k = 0; k < 12; k++)
+                Pn[k] /= nn;
+            cn = refine_cost(n, x, X, c2, s2, c3, s3, Pn, NULL, NULL);
+            if (cn <= cost)
+                break;
+            mu *= 10.0;
+            if (mu > 1e8)
+                break;
+        }
+        if (!(cn <= cost))
+            break; /* no descent any more: at the minimum */
+        memcpy(Pc, Pn, sizeof Pc);
+        mu = fmax(mu / 10.0, 1e-8);
+        if (cost - cn <= 1e-12 * cost)
+            break;
+        cost = cn;
+    }
+    uncondition(Pc, c2, s2, c3, s3, P);
+    return PO_OK;
+}

@@ -1,0 +1,866 @@
+/*
+ * The robust engine (spec English §7, German §1, §3.2): RANSAC / MSAC / LMedS over the
+ * plug-in model interface of robust.h, with PROSAC sampling, LO-RANSAC and M-estimator IRLS.
+ * The built-in models (F, E, P, T) live in robust_models.c.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "internal.h"
+#include "robust_internal.h"
+
+#define MAX_SAMPLE 64
+#define MAX_DIM 256
+#define MAX_MODELS 64
+#define LO_REPS 8          /* inner RANSAC samples per local optimisation */
+#define LO_POLISH 2        /* IRLS steps after each inner refit */
+#define ALIGN 16
+
+/* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+void poi_rng_seed(poi_rng *r, unsigned long seed)
+{
+    uint64_t x = (uint64_t)seed;
+    int i;
+    for (i = 0; i < 4; i++)
+        r->s[i] = splitmix64(&x);
+}
+
+static uint64_t rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+static uint64_t rng_next(poi_rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return result;
+}
+
+/* uniform integer in [0, n), n ≥ 1 (53-bit fraction times n: bias below 2^-40 for n < 2^13) */
+size_t poi_rng_below(poi_rng *r, size_t n)
+{
+    double u = (double)(rng_next(r) >> 11) * (1.0 / 9007199254740992.0);
+    size_t k = (size_t)(u * (double)n);
+    return k < n ? k : n - 1;
+}
+
+/* ---- options ---- */
+
+void po_robust_options_init(po_robust_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
+    opt->threshold = 1.0;
+    opt->confidence = 0.999;
+    opt->max_iterations = 10000;
+    opt->seed = 0x5eedUL;
+    opt->scoring = PO_SCORE_MSAC;
+    opt->local_optimization = 1;
+    opt->mestimator = PO_MEST_TUKEY;
+    opt->mestimator_scale = 0.0;
+    opt->degeneracy = 1;
+    opt->sprt = 1;
+}
+
+/* Defaults overwritten by the fields the caller's size covers (ABI growth, robust.h). */
+po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *o)
+{
+    po_robust_options_init(o);
+    if (in) {
+        size_t s = in->size < sizeof *o ? in->size : sizeof *o;
+        if (in->size < sizeof(size_t))
+            return PO_EINVAL;
+        memcpy(o, in, s);
+        o->size = sizeof *o;
+    }
+    if (!(o->threshold > 0.0) || !isfinite(o->threshold) || !(o->confidence > 0.0) ||
+        !(o->confidence < 1.0) || o->max_iterations == 0 || o->scoring < PO_SCORE_MSAC ||
+        o->scoring > PO_SCORE_LMEDS || o->mestimator < PO_MEST_NONE ||
+        o->mestimator > PO_MEST_TUKEY || !(o->mestimator_scale >= 0.0) ||
+        !isfinite(o->mestimator_scale))
+        return PO_EINVAL;
+    return PO_OK;
+}
+
+static int model_valid(const po_robust_model *m)
+{
+    return m && m->size >= sizeof(po_robust_model) && m->sample_size >= 1 &&
+           m->sample_size <= MAX_SAMPLE && m->model_dim >= 1 && m->model_dim <= MAX_DIM &&
+           m->max_models >= 1 && m->max_models <= MAX_MODELS && m->minimal && m->residual &&
+           (m->min_refit == 0 || m->min_refit >= m->sample_size);
+}
+
+static size_t round_up(size_t b)
+{
+    return (b + ALIGN - 1) / ALIGN * ALIGN;
+}
+
+/* workspace of the engine: doubles first (w, res, models), then the index arrays */
+size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
+{
+    return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
+           round_up(sizeof(size_t) * 3 * n) + ALIGN;
+}
+
+size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
+{
+    if (!model)
+        return poi_builtin_workspace(n);
+    if (!model_valid(model))
+        return 0;
+    return poi_engine_workspace(model->model_dim, model->max_models, n);
+}
+
+/* ---- M-estimators (Rousseeuw & Leroy): ρ(r) and the IRLS weight ψ(r)/r, r ≥ 0 ---- */
+
+static double m_rho(int est, double r2, double c)
+{
+    double c2 = c * c, u2 = r2 / c2;
+    switch (est) {
+    case PO_MEST_HUBER:
+        return u2 <= 1.0 ? 0.5 * r2 : c * sqrt(r2) - 0.5 * c2;
+    case PO_MEST_CAUCHY:
+        return 0.5 * c2 * log1p(u2);
+    case PO_MEST_TUKEY:
+        if (u2 >= 1.0)
+            return c2 / 6.0;
+        return c2 / 6.0 * (1.0 - (1.0 - u2) * (1.0 - u2) * (1.0 - u2));
+    default:
+        return 0.5 * r2;
+    }
+}
+
+static double m_weight(int est, double r2, double c)
+{
+    double u2 = r2 / (c * c);
+    switch (est) {
+    case PO_MEST_HUBER:
+        return u2 <= 1.0 ? 1.0 : 1.0 / sqrt(u2);
+    case PO_MEST_CAUCHY:
+        return 1.0 / (1.0 + u2);
+    case PO_MEST_TUKEY:
+        return u2 >= 1.0 ? 0.0 : (1.0 - u2) * (1.0 - u2);
+    default:
+        return 1.0;
+    }
+}
+
+static double m_cost(const po_robust_model *m, void *user, size_t n, int est, double c,
+                     const double *model)
+{
+    double s = 0.0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double r2 = m->residual(user, model, i);
+        s += isfinite(r2) ? m_rho(est, r2, c) : m_rho(est, 1e300, c);
+    }
+    return s;
+}
+
+/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. */
+po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,
+                   int iterations, size_t *idx, double *w, double *model)
+{
+    double tmp[MAX_DIM], cost = m_cost(m, user, n, est, c, model);
+    size_t min_refit = m->min_refit ? m->min_refit : m->sample_size;
+    int it;
+    for (it = 0; it < iterations; it++) {
+        size_t i, k = 0;
+        double cnew;
+        for (i = 0; i < n; i++) {
+            double r2 = m->residual(user, model, i);
+            double wi = isfinite(r2) ? m_weight(est, r2, c) : 0.0;
+            if (wi > 0.0) {
+                idx[k] = i;
+                w[k++] = wi;
+            }
+        }
+        if (k < min_refit)
+            return it == 0 ? PO_ETOOFEW : PO_OK;
+        memcpy(tmp, model, sizeof(double) * m->model_dim);
+        if (m->refit(user, k, idx, w, tmp) != 0)
+            return it == 0 ? PO_EDEGENERATE : PO_OK;
+        cnew = m_cost(m, user, n, est, c, tmp);
+        if (!(cnew < cost))
+            break; /* the weighted algebraic refit did not lower ρ: keep the better model */
+        memcpy(model, tmp, sizeof(double) * m->model_dim);
+        if (cnew > cost * (1.0 - 1e-10)) /* converged */
+            break;
+        cost = cnew;
+    }
+    return PO_OK;
+}
+
+/* ---- the engine ---- */
+
+typedef struct engine {
+    const po_robust_model *m;
+    void *user;
+    size_t n, dim, min_refit;
+    po_robust_options o;
+    double t, t2;
+    poi_rng rng;
+    double *w, *res, *cand, *best, *tmp, *lo;
+    size_t *perm, *inl, *idx;
+    double best_cost;
+    size_t best_count;
+    int have_best;
+    size_t models, los;
+    /* SPRT (Chum & Matas 2008): ε the inlier ratio of a good model, δ that of a bad one,
+     * A the decision threshold; δ estimated from the rejected models */
+    int sprt;
+    double eps, delta, A, delta_sum, rej_frac;
+    size_t delta_n;
+} engine;
+
+/* the k-th smallest of a[0..n−1] (k < n; a is reordered): Hoare's FIND, in Wirth's form */
+double poi_kth_smallest(double *a, size_t n, size_t k)
+{
+    long l = 0, m = (long)n - 1, kk = (long)k;
+    while (l < m) {
+        double x = a[kk];
+        long i = l, j = m;
+        do {
+            while (a[i] < x)
+                i++;
+            while (x < a[j])
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+                i++;
+                j--;
+            }
+        } while (i <= j);
+        if (j < kk)
+            l = i;
+        if (kk < i)
+            m = j;
+    }
+    return a[kk];
+}
+
+/*
+ * Cost of a model (lower is better) and its inlier count. MSAC: Σ min(r², t²) (truncated
+ * quadratic); RANSAC: the number of outliers; LMedS: the median r². MSAC and RANSAC stop
+ * early once the cost exceeds bail (the count is then meaningless, the cost > bail).
+ */
+static double score(engine *e, const double *model, double bail, size_t *count)
+{
+    const po_robust_model *m = e->m;
+    double cost = 0.0, t2 = e->t2;
+    size_t i, c = 0, n = e->n;
+    switch (e->o.scoring) {
+    case PO_SCORE_RANSAC:
+        for (i = 0; i < n; i++) {
+            double r2 = m->residual(e->user, model, i);
+            if (r2 <= t2)
+                c++;
+            else if ((cost += 1.0) > bail)
+                break;
+        }
+        break;
+    case PO_SCORE_LMEDS:
+        for (i = 0; i < n; i++) {
+            double r2 = m->residual(e->user, model, i);
+            if (r2 <= t2)
+                c++;
+            e->res[i] = isfinite(r2) ? r2 : HUGE_VAL;
+        }
+        cost = poi_kth_smallest(e->res, n, n / 2);
+        break;
+    default:
+        for (i = 0; i < n; i++) {
+            double r2 = m->residual(e->user, model, i);
+            if (r2 <= t2) {
+                c++;
+                cost += r2;
+            } else {
+                cost += t2;
+            }
+            if (cost > bail)
+                break;
+        }
+        break;
+    }
+    *count = c;
+    return cost;
+}
+
+/*
+ * The SPRT decision threshold: A = K + 1 + log A (fixed point) with K = t_M C / m_S, C the
+ * Kullback–Leibler divergence of the two Bernoulli laws, t_M = 500 residuals per minimal
+ * solve (the 7-point solver costs about that many Sampson distances), m_S = 2 models per
+ * sample (Chum & Matas 2008, eq. 9–11).
+ */
+static void sprt_threshold(engine *e)
+{
+    double eps = e->eps, del = e->delta, C, K, A;
+    int i;
+    if (!(eps > 2.0 * del)) {
+        /* bad models that explain half as much as the best (a dominant plane, a weakly
+         * determined pair): the test would reject good models too often, score fully */
+        e->A = HUGE_VAL;
+        return;
+    }
+    C = (1.0 - del) * log((1.0 - del) / (1.0 - eps)) + del * log(del / eps);
+    K = 500.0 * C / 2.0;
+    A = K + 1.0;
+    for (i = 0; i < 10; i++)
+        A = K + 1.0 + log(A);
+    e->A = A;
+}
+
+/* the step of the evaluation walk: a prime that does not divide n, so i ↦ i + step mod n
+ * visits every observation once in an order unrelated to the caller's */
+static size_t walk_step(size_t n)
+{
+    static const size_t primes[4] = {7919, 104729, 1299709, 15485863};
+    int k;
+    for (k = 0; k < 4; k++)
+        if (n % primes[k] != 0)
+            return primes[k] % n;
+    return 1;
+}
+
+/*
+ * Wald's sequential test of a hypothesis: the likelihood ratio λ of "bad model" to "good"
+ * over the observations in a pseudo-random walk, rejected as soon as λ > A. Returns 1 if the
+ * model passed (evaluated on all n); a rejected model updates the estimate of δ.
+ */
+static int sprt_pass(engine *e, const double *model)
+{
+    const po_robust_model *m = e->m;
+    double lambda = 1.0, up = e->delta / e->eps, down = (1.0 - e->delta) / (1.0 - e->eps);
+    size_t n = e->n, step = walk_step(n), i = poi_rng_below(&e->rng, n), k, c = 0;
+    if (!isfinite(e->A))
+        return 1;
+    for (k = 0; k < n; k++) {
+        if (m->residual(e->user, model, i) <= e->t2) {
+            c++;
+            lambda *= up;
+        } else {
+            lambda *= down;
+        }
+        if (lambda > e->A) {
+            double frac = (double)c / (double)(k + 1);
+            if (!e->have_best && frac > e->rej_frac) {
+                /* kept in case every hypothesis of a short run is rejected */
+                e->rej_frac = frac;
+                memcpy(e->lo, model, sizeof(double) * e->dim);
+            }
+            e->delta_sum += frac;
+            e->delta_n++;
+            if (e->delta_n % 16 == 0) { /* re-estimate δ and A now and then */
+                double d = e->delta_sum / (double)e->delta_n;
+                e->delta = d < 1e-3 ? 1e-3 : d > 0.5 ? 0.5 : d;
+                sprt_threshold(e);
+            }
+            return 0;
+        }
+        i += step;
+        if (i >= n)
+            i -= n;
+    }
+    return 1;
+}
+
+static size_t collect(engine *e, const double *model, double t2, size_t *idx)
+{
+    size_t i, k = 0;
+    for (i = 0; i < e->n; i++)
+        if (e->m->residual(e->user, model, i) <= t2)
+            idx[k++] = i;
+    return k;
+}
+
+/* score a candidate; keep it as the best if it is better (or equal, with or_equal) */
+static int try_accept(engine *e, const double *model, int or_equal)
+{
+    size_t count;
+    double cost = score(e, model, e->have_best ? e->best_cost : HUGE_VAL, &count);
+    e->models++;
+    if (!isfinite(cost))
+        return 0;
+    if (!e->have_best || cost < e->best_cost || (or_equal && cost <= e->best_cost)) {
+        memcpy(e->best, model, sizeof(double) * e->dim);
+        e->best_cost = cost;
+        e->best_count = count;
+        e->have_best = 1;
+        return 1;
+    }
+    return 0;
+}
+
+/* IRLS polish of model in place: Tukey weights with c = 3t (the threshold multiplier of
+ * Lebeda et al.'s LO+; c = 2t overfits a tight core of the inliers at σ = t/2) */
+static void polish(engine *e, double *model)
+{
+    int it;
+    for (it = 0; it < LO_POLISH; it++) {
+        size_t i, k = 0;
+        for (i = 0; i < e->n; i++) {
+            double r2 = e->m->residual(e->user, model, i);
+            if (r2 < 9.0 * e->t2) {
+                e->idx[k] = i;
+                e->w[k++] = m_weight(PO_MEST_TUKEY, r2, 3.0 * e->t);
+            }
+        }
+        if (k < e->min_refit || e->m->refit(e->user, k, e->idx, e->w, model) != 0)
+            return;
+    }
+}
+
+/*
+ * LO-RANSAC (Chum, Matas & Kittler 2003; Lebeda et al. 2012): least squares on all inliers
+ * of the new best model (polished by IRLS), then an inner RANSAC drawing non-minimal samples
+ * from the inliers, each refitted, and the IRLS polish of the best. Every result is scored;
+ * the best is kept.
+ */
+static void local_optimize(engine *e)
+{
+    size_t k, s, rep, j;
+    if (!e->m->refit)
+        return;
+    e->los++;
+    k = collect(e, e->best, e->t2, e->inl);
+    if (k < e->min_refit)
+        return;
+    memcpy(e->lo, e->best, sizeof(double) * e->dim);
+    if (e->m->refit(e->user, k, e->inl, NULL, e->lo) == 0) {
+        polish(e, e->lo);
+        try_accept(e, e->lo, 0);
+    }
+    /* inner samples of size min(k/2, 12m), at least min_refit */
+    s = k / 2 < 12 * e->m->sample_size ? k / 2 : 12 * e->m->sample_size;
+    if (s < e->min_refit || s >= k)
+        return;
+    k = collect(e, e->best, e->t2, e->inl);
+    for (rep = 0; rep < LO_REPS; rep++) {
+        for (j = 0; j < s; j++) { /* partial Fisher-Yates inside the inlier set */
+            size_t r = j + poi_rng_below(&e->rng, k - j), t = e->inl[j];
+            e->inl[j] = e->inl[r];
+            e->inl[r] = t;
+        }
+        memcpy(e->lo, e->best, sizeof(double) * e->dim);
+        if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == 0)
+            try_accept(e, e->lo, 0);
+    }
+    /* the IRLS polish once, on the winner of the inner samples (LO+: each inner model
+     * polished cost five times as much for the same result on test_robust's scenes) */
+    memcpy(e->lo, e->best, sizeof(double) * e->dim);
+    polish(e, e->lo);
+    try_accept(e, e->lo, 0);
+}
+
+/* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ) */
+static size_t iteration_bound(const engine *e)
+{
+    double eps = (double)e->best_count / (double)e->n;
+    double pm = pow(eps, (double)e->m->sample_size), k;
+    if (pm >= 1.0)
+        return 1;
+    if (pm <= 0.0)
+        return e->o.max_iterations;
+    if (e->sprt && isfinite(e->A))
+        pm *= 1.0 - 1.0 / e->A; /* a good sample's model survives the SPRT with 1 − 1/A */
+    k = log(1.0 - e->o.confidence) / log1p(-pm);
+    if (!(k < (double)e->o.max_iterations))
+        return e->o.max_iterations;
+    return k < 1.0 ? 1 : (size_t)ceil(k);
+}
+
+/* PROSAC order: indices by quality descending, ties by index (heap sort: deterministic) */
+static int sorts_before(const double *q, size_t a, size_t b)
+{
+    return q[a] > q[b] || (q[a] == q[b] && a < b);
+}
+
+static void sift(const double *q, size_t *p, size_t root, size_t n)
+{
+    for (;;) {
+        size_t c = 2 * root + 1, t;
+        if (c >= n)
+            return;
+        if (c + 1 < n && sorts_before(q, p[c], p[c + 1]))
+            c++;
+        if (!sorts_before(q, p[root], p[c]))
+            return;
+        t = p[root];
+        p[root] = p[c];
+        p[c] = t;
+        root = c;
+    }
+}
+
+static void sort_by_quality(const double *q, size_t *p, size_t n)
+{
+    size_t i;
+    if (n < 2)
+        return;
+    for (i = n / 2; i-- > 0;)
+        sift(q, p, i, n);
+    for (i = n - 1; i > 0; i--) {
+        size_t t = p[0];
+        p[0] = p[i];
+        p[i] = t;
+        sift(q, p, 0, i);
+    }
+}
+
+/* draw s distinct indices from perm[0..len−1] by a partial Fisher-Yates shuffle */
+static void draw(engine *e, size_t len, size_t s, size_t *smp)
+{
+    size_t j;
+    for (j = 0; j < s; j++) {
+        size_t r = j + poi_rng_below(&e->rng, len - j), t = e->perm[j];
+        e->perm[j] = e->perm[r];
+        e->perm[r] = t;
+        smp[j] = e->perm[j];
+    }
+}
+
+typedef struct prosac {
+    size_t nprime;  /* size of the current subset of best matches */
+    double Tn;      /* T_n of Chum & Matas (2005) */
+    double Tprime;  /* T'_n */
+} prosac;
+
+static void prosac_init(prosac *p, size_t m, size_t N, size_t T_N)
+{
+    size_t i;
+    p->nprime = m;
+    p->Tn = (double)T_N;
+    for (i = 0; i < m; i++)
+        p->Tn *= (double)(m - i) / (double)(N - i);
+    p->Tprime = 1.0;
+}
+
+/* the PROSAC sample of iteration t (1-based): m−1 from the n'−1 best plus the n'-th */
+static void prosac_draw(engine *e, prosac *p, size_t t, size_t *smp)
+{
+    size_t m = e->m->sample_size;
+    if ((double)t > p->Tprime && p->nprime < e->n) {
+        double Tnew = p->Tn * (double)(p->nprime + 1) / (double)(p->nprime + 1 - m);
+        p->nprime++;
+        p->Tprime += ceil(Tnew - p->Tn);
+        p->Tn = Tnew;
+    }
+    if (p->nprime >= e->n || p->Tprime < (double)t) {
+        draw(e, p->nprime, m, smp);
+    } else {
+        draw(e, p->nprime - 1, m - 1, smp);
+        smp[m - 1] = e->perm[p->nprime - 1];
+    }
+}
+
+static void fill_info(const engine *e, po_robust_info *info, size_t iterations, int stop,
+                      size_t n_in, double rms, double msac)
+{
+    po_robust_info r;
+    size_t s;
+    if (!info || info->size < sizeof(size_t))
+        return;
+    memset(&r, 0, sizeof r);
+    r.size = info->size;
+    r.iterations = iterations;
+    r.models = e->models;
+    r.local_optimizations = e->los;
+    r.n_inliers = n_in;
+    r.rms = rms;
+    r.score = msac;
+    r.stop_reason = stop;
+    s = info->size < sizeof r ? info->size : sizeof r;
+    memcpy(info, &r, s);
+}
+
+/* carve the engine's arrays out of the workspace */
+static void engine_layout(engine *e, void *ws)
+{
+    unsigned char *p = (unsigned char *)ws;
+    size_t off = (size_t)((uintptr_t)p % ALIGN);
+    double *d;
+    if (off)
+        p += ALIGN - off;
+    d = (double *)(void *)p;
+    e->w = d;
+    e->res = d + e->n;
+    e->cand = d + 2 * e->n;
+    e->best = e->cand + e->m->max_models * e->dim;
+    e->tmp = e->best + e->dim;
+    e->lo = e->tmp + e->dim;
+    p += round_up(sizeof(double) * (2 * e->n + (e->m->max_models + 4) * e->dim));
+    e->perm = (size_t *)(void *)p;
+    e->inl = e->perm + e->n;
+    e->idx = e->inl + e->n;
+}
+
+/* the sampling loop, the final refit and the M-estimation; ws is big enough */
+static po_status run(engine *e, void *ws, double *model_out, unsigned char *inliers,
+                     size_t *n_inliers)
+{
+    const po_robust_model *m = e->m;
+    size_t smp[MAX_SAMPLE], it, bound = e->o.max_iterations, i, n = e->n, k, n_in;
+    int stop;
+    double ss, msac;
+    prosac ps = {0, 0.0, 0.0};
+
+    engine_layout(e, ws);
+    for (i = 0; i < n; i++)
+        e->perm[i] = i;
+    if (e->o.quality) {
+        sort_by_quality(e->o.quality, e->perm, n);
+        prosac_init(&ps, m->sample_size, n, e->o.max_iterations);
+    }
+    poi_rng_seed(&e->rng, e->o.seed);
+    e->sprt = e->o.sprt && e->o.scoring != PO_SCORE_LMEDS;
+    e->eps = 0.1;
+    e->delta = 0.01;
+    e->delta_sum = 0.0;
+    e->delta_n = 0;
+    e->rej_frac = -1.0;
+    sprt_threshold(e);
+    e->have_best = 0;
+    e->best_cost = HUGE_VAL;
+    e->best_count = 0;
+
+    for (it = 0; it < bound; it++) {
+        int nm, j;
+        if (e->o.progress && e->o.progress(e->o.progress_user, it, bound, e->best_count)) {
+            fill_info(e, e->o.info, it, PO_STOP_CANCELLED, e->best_count, 0.0, e->best_cost);
+            return PO_ECANCELLED;
+        }
+        if (e->o.quality)
+            prosac_draw(e, &ps, it + 1, smp);
+        else
+            draw(e, n, m->sample_size, smp);
+        if (e->o.degeneracy && m->degenerate && m->degenerate(e->user, smp))
+            continue;
+        nm = m->minimal(e->user, smp, e->cand);
+        if (nm > (int)m->max_models)
+            nm = (int)m->max_models;
+        for (j = 0; j < nm; j++) {
+            const double *c = e->cand + (size_t)j * e->dim;
+            if (!poi_finite(c, e->dim))
+                continue;
+            if (e->sprt && !sprt_pass(e, c)) {
+                e->models++;
+                continue;
+            }
+            if (!try_accept(e, c, 0))
+                continue;
+            if (e->o.degeneracy && m->improve) {
+                memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+                if (m->improve(e->user, smp, e->t, e->tmp))
+                    try_accept(e, e->tmp, 0);
+            }
+            if (e->o.local_optimization)
+                local_optimize(e);
+            if (e->sprt) { /* ε of the test: the inlier ratio of the best model (after LO) */
+                double eps = (double)e->best_count / (double)n;
+                e->eps = eps > 0.01 ? (eps < 0.99 ? eps : 0.99) : 0.01;
+                sprt_threshold(e);
+            }
+            bound = iteration_bound(e);
+        }
+    }
+    stop = it >= e->o.max_iterations ? PO_STOP_MAX_ITERATIONS : PO_STOP_CONFIDENCE;
+    /* every hypothesis fell to the SPRT (a short run): the one that looked best */
+    if (!e->have_best && e->rej_frac >= 0.0) {
+        memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
+        try_accept(e, e->tmp, 0);
+    }
+    /* one more local optimisation of the final best (the SPRT makes new bests, and so LO
+     * runs, rarer; the best may have come straight from a minimal sample) */
+    if (e->have_best && e->o.local_optimization)
+        local_optimize(e);
+    if (!e->have_best) {
+        fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
+        return PO_EDEGENERATE;
+    }
+
+    /*
+     * Final least squares on the inliers, iterated while the inlier set changes (up to four
+     * refits, each from the previous model: the Sampson reweighting of the built-in refits
+     * converges this way). Accepted like every RANSAC's final fit, without a score test: the
+     * truncated MSAC cost is a poor judge between nearly equal models; reverted only if it
+     * loses more than 10% of the inliers (a refit that broke down).
+     */
+    if (m->refit) {
+        size_t k0 = collect(e, e->best, e->t2, e->inl), pass;
+        int ok = 0;
+        k = k0;
+        memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+        for (pass = 0; pass < 4 && k >= e->min_refit; pass++) {
+            size_t knew;
+            if (m->refit(e->user, k, e->inl, NULL, e->tmp) != 0 || !poi_finite(e->tmp, e->dim))
+                break;
+            memcpy(e->lo, e->tmp, sizeof(double) * e->dim);
+            ok = 1;
+            knew = collect(e, e->tmp, e->t2, e->inl);
+            if (knew == k)
+                break;
+            k = knew;
+        }
+        if (ok && (double)collect(e, e->lo, e->t2, e->idx) >= 0.9 * (double)k0)
+            memcpy(e->best, e->lo, sizeof(double) * e->dim);
+        if (e->o.mestimator != PO_MEST_NONE) {
+            double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
+            memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+            if (poi_irls(m, e->user, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
+                    PO_OK &&
+                poi_finite(e->tmp, e->dim))
+                memcpy(e->best, e->tmp, sizeof(double) * e->dim);
+        }
+    }
+
+    /* inliers, RMS and MSAC cost of the final model */
+    n_in = 0;
+    ss = 0.0;
+    msac = 0.0;
+    for (i = 0; i < n; i++) {
+        double r2 = m->residual(e->user, e->best, i);
+        int in = r2 <= e->t2;
+        if (in) {
+            n_in++;
+            ss += r2;
+        }
+        msac += in ? r2 : e->t2;
+        if (inliers)
+            inliers[i] = (unsigned char)in;
+    }
+    memcpy(model_out, e->best, sizeof(double) * e->dim);
+    if (n_inliers)
+        *n_inliers = n_in;
+    fill_info(e, e->o.info, it, stop, n_in, n_in ? sqrt(ss / (double)n_in) : 0.0, msac);
+    return PO_OK;
+}
+
+po_status poi_workspace_get(const po_robust_options *o, size_t need, void **ws, void **mem)
+{
+    *mem = NULL;
+    *ws = o->workspace;
+    if (*ws)
+        return o->workspace_size < need ? PO_EWORKSPACE : PO_OK;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    *mem = poi_malloc(need);
+    if (!*mem)
+        return PO_ENOMEM;
+    *ws = *mem;
+    return PO_OK;
+}
+
+void *poi_ws_after_engine(void *ws, size_t dim, size_t max_models, size_t n)
+{
+    unsigned char *p = (unsigned char *)ws;
+    if ((uintptr_t)p % ALIGN)
+        p += ALIGN - (uintptr_t)p % ALIGN;
+    return p + poi_engine_workspace(dim, max_models, n) - ALIGN;
+}
+
+po_status poi_ransac_run(const po_robust_model *model, void *user, size_t n,
+                         const po_robust_options *o, void *ws, double *model_out,
+                         unsigned char *inliers, size_t *n_inliers)
+{
+    engine e;
+    memset(&e, 0, sizeof e);
+    e.m = model;
+    e.user = user;
+    e.n = n;
+    e.dim = model->model_dim;
+    e.min_refit = model->min_refit ? model->min_refit : model->sample_size;
+    e.o = *o;
+    e.t = o->threshold;
+    e.t2 = o->threshold * o->threshold;
+    return run(&e, ws, model_out, inliers, n_inliers);
+}
+
+int poi_model_valid(const po_robust_model *m)
+{
+    return model_valid(m);
+}
+
+po_status po_ransac(const po_robust_model *model, void *user, size_t n,
+                    const po_robust_options *opt, double *model_out, unsigned char *inliers,
+                    size_t *n_inliers)
+{
+    po_robust_options o;
+    void *ws, *mem;
+    po_status st;
+    if (!model_valid(model) || !model_out)
+        return PO_EINVAL;
+    st = poi_robust_resolve(opt, &o);
+    if (st != PO_OK)
+        return st;
+    if (n < model->sample_size)
+        return PO_ETOOFEW;
+    if (o.quality && !poi_finite(o.quality, n))
+        return PO_ENONFINITE;
+    st = poi_workspace_get(&o, poi_engine_workspace(model->model_dim, model->max_models, n),
+                           &ws, &mem);
+    if (st != PO_OK)
+        return st;
+    st = poi_ransac_run(model, user, n, &o, ws, model_out, inliers, n_inliers);
+    poi_free(mem);
+    return st;
+}
+
+po_status po_robust_refine(const po_robust_model *model, void *user, size_t n, int mestimator,
+                           double c, int iterations, void *workspace, size_t workspace_size,
+                           double *model_inout)
+{
+    size_t need = n * (sizeof(size_t) + sizeof(double)) + ALIGN;
+    void *mem = NULL;
+    unsigned char *p;
+    double *w, tmp[MAX_DIM];
+    po_status st;
+    if (!model_valid(model) || !model->refit || !model_inout || !(c > 0.0) || !isfinite(c) ||
+        mestimator < PO_MEST_NONE || mestimator > PO_MEST_TUKEY || iterations < 1)
+        return PO_EINVAL;
+    if (n < (model->min_refit ? model->min_refit : model->sample_size))
+        return PO_ETOOFEW;
+    if (!poi_finite(model_inout, model->model_dim))
+        return PO_ENONFINITE;
+    if (workspace) {
+        if (workspace_size < need)
+            return PO_EWORKSPACE;
+        p = (unsigned char *)workspace;
+    } else {
+        if (!POI_HAVE_MALLOC)
+            return PO_EUNSUPPORTED;
+        mem = poi_malloc(need);
+        if (!mem)
+            return PO_ENOMEM;
+        p = (unsigned char *)mem;
+    }
+    if ((uintptr_t)p % ALIGN)
+        p += ALIGN - (uintptr_t)p % ALIGN;
+    w = (double *)(void *)p;
+    memcpy(tmp, model_inout, sizeof(double) * model->model_dim);
+    st = poi_irls(model, user, n, mestimator, c, iterations, (size_t *)(void *)(w + n), w, tmp);
+    if (st == PO_OK)
+        memcpy(model_inout, tmp, sizeof(double) * model->model_dim);
+    poi_free(mem);
+    return st;
+}

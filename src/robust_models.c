@@ -1,0 +1,1278 @@
+/*
+ * The built-in models of the robust engine (robust.h): P by the DLT (6 points), F from 7
+ * points with DEGENSAC, E from 5 points, the trifocal tensor from 7 point triplets. Each is
+ * a po_robust_model over a small struct of the caller's arrays.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "internal.h"
+#include "porient/relative.h"
+#include "porient/one_image.h"
+#include "porient/three_images.h"
+#include "porient/two_images.h"
+#include "linalg.h"
+#include "robust_internal.h"
+
+#define ALIGN 16
+#define BUILTIN_DIM 27
+#define BUILTIN_MODELS 10
+
+/* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
+ * (F: 4n + n indices + n; E: 10n; P: 2n + 7n; T: 2n + 9n) */
+size_t poi_builtin_workspace(size_t n)
+{
+    return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 12 * n +
+           sizeof(size_t) * n + 2 * ALIGN;
+}
+
+/* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
+
+/* resolve options, take the workspace and hand its tail to the model as scratch */
+static po_status builtin_begin(const po_robust_options *opt, size_t n, po_robust_options *o,
+                               void **ws, void **mem, double **scratch)
+{
+    po_status st = poi_robust_resolve(opt, o);
+    unsigned char *p;
+    if (st != PO_OK)
+        return st;
+    if (o->quality && !poi_finite(o->quality, n))
+        return PO_ENONFINITE;
+    st = poi_workspace_get(o, poi_builtin_workspace(n), ws, mem);
+    if (st != PO_OK)
+        return st;
+    p = (unsigned char *)poi_ws_after_engine(*ws, BUILTIN_DIM, BUILTIN_MODELS, n);
+    *scratch = (double *)(void *)p;
+    return PO_OK;
+}
+
+/* unit Frobenius norm, the entry of largest magnitude positive (the library's F sign) */
+static int normalize_signed(double *v, size_t k)
+{
+    double s = poi_norm(v, k), big = 0.0;
+    size_t i;
+    if (!(s > 0.0) || !isfinite(s))
+        return 0;
+    for (i = 0; i < k; i++)
+        if (fabs(v[i]) > fabs(big))
+            big = v[i];
+    if (big < 0)
+        s = -s;
+    for (i = 0; i < k; i++)
+        v[i] /= s;
+    return 1;
+}
+
+/* x Euclidean from a homogeneous row; NaN for a point at infinity (an outlier then) */
+static void euclid2(const double *x, double *u)
+{
+    if (x[2] != 0.0) {
+        u[0] = x[0] / x[2];
+        u[1] = x[1] / x[2];
+    } else {
+        u[0] = u[1] = (double)NAN;
+    }
+}
+
+/*
+ * Sampson distance², spec §5.1 / Hartley & Zisserman (11.9) in the convention x1ᵀ F x2 = 0:
+ * e = x1ᵀ F x2, l1 = F x2, l2 = Fᵀ x1, d² = e² / (l1₁² + l1₂² + l2₁² + l2₂²), x Euclidean.
+ */
+static double sampson2(const double F[9], const double *p)
+{
+    double u1 = p[0], v1 = p[1], u2 = p[2], v2 = p[3];
+    double l10 = F[0] * u2 + F[1] * v2 + F[2];
+    double l11 = F[3] * u2 + F[4] * v2 + F[5];
+    double l12 = F[6] * u2 + F[7] * v2 + F[8];
+    double l20 = F[0] * u1 + F[3] * v1 + F[6];
+    double l21 = F[1] * u1 + F[4] * v1 + F[7];
+    double e = u1 * l10 + v1 * l11 + l12;
+    double g = l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21;
+    return e * e / g;
+}
+
+/* Hartley conditioning of the subset: x̃ = s (x − m) with RMS distance √2 */
+typedef struct cond {
+    double mx, my, s;
+} cond;
+
+static int subset_cond(const double *uv, size_t stride, size_t off, size_t k,
+                       const size_t *idx, cond *c)
+{
+    double mx = 0, my = 0, d2 = 0;
+    size_t j;
+    for (j = 0; j < k; j++) {
+        mx += uv[stride * idx[j] + off];
+        my += uv[stride * idx[j] + off + 1];
+    }
+    mx /= (double)k;
+    my /= (double)k;
+    for (j = 0; j < k; j++) {
+        double dx = uv[stride * idx[j] + off] - mx, dy = uv[stride * idx[j] + off + 1] - my;
+        d2 += dx * dx + dy * dy;
+    }
+    if (!(d2 > 0.0) || !isfinite(d2))
+        return 0;
+    c->mx = mx;
+    c->my = my;
+    c->s = sqrt(2.0 * (double)k / d2);
+    return 1;
+}
+
+/* undo the conditioning of x1ᵀ F x2 = 0: F = T1ᵀ F̃ T2 with T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
+static void uncondition(const cond *c1, const cond *c2, const double Fc[9], double F[9])
+{
+    double T1[9], T2[9], tmp[9];
+    int i;
+    memset(T1, 0, sizeof T1);
+    memset(T2, 0, sizeof T2);
+    T1[0] = T1[4] = c1->s;
+    T1[2] = -c1->s * c1->mx;
+    T1[5] = -c1->s * c1->my;
+    T2[0] = T2[4] = c2->s;
+    T2[2] = -c2->s * c2->mx;
+    T2[5] = -c2->s * c2->my;
+    T1[8] = T2[8] = 1.0;
+    poi_matmul(3, 3, 3, Fc, T2, tmp);
+    for (i = 0; i < 9; i++) {
+        int r = i / 3, c = i % 3;
+        F[i] = T1[r] * tmp[c] + T1[3 + r] * tmp[3 + c] + T1[6 + r] * tmp[6 + c];
+    }
+}
+
+/* add ω r rᵀ to the upper triangle of the 9×9 normal matrix, r = a ⊗ b (x1ᵀ F x2 rows) */
+static void add_kron(double M[81], const double a[3], const double b[3], double omega)
+{
+    double r[9];
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            r[3 * i + j] = a[i] * b[j];
+    for (i = 0; i < 9; i++) {
+        double ri = omega * r[i];
+        for (j = i; j < 9; j++)
+            M[9 * i + j] += ri * r[j];
+    }
+}
+
+/* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
+static int solve_normal9(double M[81], double f[9])
+{
+    double w[9], Z[81];
+    int i, j;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < i; j++)
+            M[9 * i + j] = M[9 * j + i];
+    if (poi_eig_sym(9, M, w, Z) != PO_OK || !(w[1] > 1e-12 * w[8]))
+        return 0;
+    memcpy(f, Z, sizeof(double) * 9);
+    return 1;
+}
+
+/* nearest matrix with singular values (s1, s2, 0), or (1, 1, 0) when `essential` */
+static int project_rank2(double F[9], int essential)
+{
+    double s[3], U[9], Vt[9];
+    int i, j;
+    if (poi_svd(3, 3, F, s, U, Vt) != PO_OK || !(s[1] > 1e-12 * s[0]))
+        return 0;
+    if (essential)
+        s[0] = s[1] = 1.0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] = U[3 * i] * s[0] * Vt[j] + U[3 * i + 1] * s[1] * Vt[3 + j];
+    return 1;
+}
+
+/* ---- F from 7 points (spec §5.2) with DEGENSAC ---- */
+
+typedef struct fdata {
+    size_t n;
+    const double *x1, *x2; /* n×3 homogeneous */
+    double *uv;            /* scratch n×4: u1 v1 u2 v2 (Euclidean) */
+    size_t *idx;           /* scratch n: off-plane candidates of DEGENSAC */
+    double *err;           /* scratch n: homography errors of the planarity test */
+    size_t *idx2;          /* scratch n: the planarity test's trimmed subset */
+    poi_rng rng;           /* DEGENSAC's own stream (seeded from the options) */
+    double t2;             /* inlier threshold² (for DEGENSAC's scoring) */
+} fdata;
+
+static int f_minimal(void *user, const size_t *idx, double *models)
+{
+    const fdata *d = (const fdata *)user;
+    double a[21], b[21];
+    int k, nsol = 0;
+    for (k = 0; k < 7; k++) {
+        memcpy(a + 3 * k, d->x1 + 3 * idx[k], sizeof(double) * 3);
+        memcpy(b + 3 * k, d->x2 + 3 * idx[k], sizeof(double) * 3);
+    }
+    if (po_fundamental_7pt(a, b, models, &nsol) != PO_OK)
+        return 0;
+    return nsol;
+}
+
+static double f_residual(void *user, const double *F, size_t i)
+{
+    return sampson2(F, ((const fdata *)user)->uv + 4 * i);
+}
+
+/*
+ * Weighted 8-point refit (spec §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
+ * conditioned over the subset, streamed into the 9×9 normal matrix; rank 2 by SVD. (A Sampson
+ * reweighting by 1/g_i² of the current F, tried here, made F from exact points 2.5 times
+ * worse on the synthetic scenes of test_robust: Sampson's fixed-point scheme is biased.)
+ */
+static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
+{
+    const fdata *d = (const fdata *)user;
+    double M[81], Fc[9], G[9];
+    cond c1, c2;
+    size_t j;
+    if (k < 8 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
+        return 1;
+    memset(M, 0, sizeof M);
+    for (j = 0; j < k; j++) {
+        const double *p = d->uv + 4 * idx[j];
+        double a[3], b[3];
+        a[0] = c1.s * (p[0] - c1.mx);
+        a[1] = c1.s * (p[1] - c1.my);
+        a[2] = 1.0;
+        b[0] = c2.s * (p[2] - c2.mx);
+        b[1] = c2.s * (p[3] - c2.my);
+        b[2] = 1.0;
+        add_kron(M, a, b, w ? w[j] : 1.0);
+    }
+    if (!solve_normal9(M, Fc) || !project_rank2(Fc, 0))
+        return 1;
+    uncondition(&c1, &c2, Fc, G);
+    if (!normalize_signed(G, 9) || !poi_finite(G, 9))
+        return 1;
+    memcpy(F, G, sizeof G);
+    return 0;
+}
+
+/* H x2 → Euclidean point of image 1, squared distance to x1 (NaN-safe: +∞) */
+static double h_err2(const double H[9], const double *p)
+{
+    double x = H[0] * p[2] + H[1] * p[3] + H[2], y = H[3] * p[2] + H[4] * p[3] + H[5];
+    double z = H[6] * p[2] + H[7] * p[3] + H[8], dx, dy, r;
+    if (z == 0.0)
+        return HUGE_VAL;
+    dx = x / z - p[0];
+    dy = y / z - p[1];
+    r = dx * dx + dy * dy;
+    return isfinite(r) ? r : HUGE_VAL;
+}
+
+/*
+ * The homography x1 ≅ H x2 of the plane through three correspondences compatible with F
+ * (Hartley & Zisserman result 13.6 written for x1ᵀ F x2 = 0): A = [e1]× F with the epipole
+ * e1 of image 1 (Fᵀ e1 = 0), b_i = (x1 × A x2)·(x1 × e1) / ‖x1 × e1‖², H = A − e1 (M⁻¹ b)ᵀ
+ * with M the rows x2_iᵀ.
+ */
+static int h_from_f(const double F[9], const double e1[3], const double *uv, const size_t *t3,
+                    double H[9])
+{
+    double A[9], M[9], b[3], S[9];
+    int i, j;
+    po_skew(e1, S);
+    poi_matmul(3, 3, 3, S, F, A);
+    for (i = 0; i < 3; i++) {
+        const double *p = uv + 4 * t3[i];
+        double x1[3] = {p[0], p[1], 1.0}, x2[3] = {p[2], p[3], 1.0}, Ax[3], c1[3], c2[3], q;
+        poi_matmul(3, 3, 1, A, x2, Ax);
+        poi_cross3(x1, Ax, c1);
+        poi_cross3(x1, e1, c2);
+        q = poi_dot3(c2, c2);
+        if (!(q > 0.0))
+            return 0;
+        b[i] = poi_dot3(c1, c2) / q;
+        memcpy(M + 3 * i, x2, sizeof x2);
+    }
+    if (poi_solve(3, M, b) != PO_OK) /* b := M⁻¹ b */
+        return 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            H[3 * i + j] = A[3 * i + j] - e1[i] * b[j];
+    return poi_finite(H, 9);
+}
+
+static double f_msac(const fdata *d, const double F[9], double bail)
+{
+    double s = 0.0;
+    size_t i;
+    for (i = 0; i < d->n && s <= bail; i++) {
+        double r2 = sampson2(F, d->uv + 4 * i);
+        s += r2 <= d->t2 ? r2 : d->t2;
+    }
+    return s;
+}
+
+/* least-squares homography x1 ≅ H x2 of the correspondences idx (conditioned DLT, two rows
+ * per point into a 9×9 normal matrix) */
+static int h_fit(const fdata *d, size_t k, const size_t *idx, double H[9])
+{
+    double M[81], h[9], A[9], Ti[9], T2[9];
+    cond c1, c2;
+    size_t j;
+    int i, l;
+    if (k < 4 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
+        return 0;
+    memset(M, 0, sizeof M);
+    for (j = 0; j < k; j++) {
+        const double *p = d->uv + 4 * idx[j];
+        double u = c1.s * (p[0] - c1.mx), v = c1.s * (p[1] - c1.my);
+        double x = c2.s * (p[2] - c2.mx), y = c2.s * (p[3] - c2.my);
+        double r1[9] = {0, 0, 0, -x, -y, -1, v * x, v * y, v};
+        double r2[9] = {x, y, 1, 0, 0, 0, -u * x, -u * y, -u};
+        for (i = 0; i < 9; i++)
+            for (l = i; l < 9; l++)
+                M[9 * i + l] += r1[i] * r1[l] + r2[i] * r2[l];
+    }
+    if (!solve_normal9(M, h))
+        return 0;
+    /* H = T1⁻¹ H̃ T2 */
+    memset(Ti, 0, sizeof Ti);
+    memset(T2, 0, sizeof T2);
+    Ti[0] = Ti[4] = 1.0 / c1.s;
+    Ti[2] = c1.mx;
+    Ti[5] = c1.my;
+    T2[0] = T2[4] = c2.s;
+    T2[2] = -c2.s * c2.mx;
+    T2[5] = -c2.s * c2.my;
+    Ti[8] = T2[8] = 1.0;
+    poi_matmul(3, 3, 3, h, T2, A);
+    poi_matmul(3, 3, 3, Ti, A, H);
+    return poi_finite(H, 9);
+}
+
+/*
+ * The share of the inliers of F that a homography fitted to them carries; F explains nothing
+ * beyond a plane (f_planar) when it is 90% or more (the rest may be outliers that fall into the epipolar bands of the arbitrary
+ * F). All points on one plane leave a 3-parameter family of F undetermined (spec §5.2: the
+ * critical configurations), and any F of the family has all of them as inliers. The fit is
+ * trimmed: least squares on all inliers, again on the half closer to it (a few gross
+ * outliers in the F bands would spoil a plain fit), then twice on its points within 2t.
+ */
+static double planar_share(fdata *d, const double F[9], double threshold, double H[9])
+{
+    double th2 = 4.0 * threshold * threshold, med;
+    size_t i, k = 0, in, on = 0, pass, *S = d->idx, *sub;
+    for (i = 0; i < d->n; i++)
+        if (sampson2(F, d->uv + 4 * i) <= d->t2)
+            S[k++] = i;
+    /* at most 256 of them, evenly spread: the share is a ratio, the sample estimates it */
+    if (k > 256) {
+        for (i = 0; i < 256; i++)
+            S[i] = S[i * k / 256];
+        k = 256;
+    }
+    in = k;
+    sub = d->idx2;
+    if (in < 8 || !h_fit(d, k, S, H))
+        return 0.0;
+    for (i = 0; i < k; i++)
+        d->err[i] = h_err2(H, d->uv + 4 * S[i]);
+    med = poi_kth_smallest(d->err, k, k / 2);
+    for (i = 0, on = 0; i < in; i++)
+        if (h_err2(H, d->uv + 4 * S[i]) <= med)
+            sub[on++] = S[i];
+    k = on;
+    for (pass = 0; pass < 3; pass++) {
+        if (!h_fit(d, k, sub, H))
+            return 0.0;
+        for (i = 0, k = 0; i < in; i++)
+            if (h_err2(H, d->uv + 4 * S[i]) <= th2)
+                sub[k++] = S[i];
+    }
+    return (double)k / (double)in;
+}
+
+static int f_planar(fdata *d, const double F[9], double threshold)
+{
+    double H[9];
+    return planar_share(d, F, threshold, H) >= 0.9;
+}
+
+/*
+ * DEGENSAC (Chum, Werner & Matas 2005): if five or more of the seven sample points lie on
+ * one plane (a homography H through three of them, compatible with F, carries five within
+ * the threshold) — or a plane carries 70% of the inliers of F —, the 7-point F is one of a
+ * family [e1]× H and unreliable. Then the
+ * plane-and-parallax algorithm: e1 = (x1a × H x2a) × (x1b × H x2b) from two correspondences
+ * off the plane, F = [e1]× H (x1ᵀ F x2 = det(x1, e1, H x2) = 0 for the parallax), drawn at
+ * random and scored by MSAC; the best replaces F if it scores better.
+ */
+static int f_improve(void *user, const size_t *smp, double threshold, double *F)
+{
+    static const size_t trip[5][3] = {{0, 1, 2}, {3, 4, 5}, {0, 1, 6}, {3, 4, 6}, {2, 5, 6}};
+    fdata *d = (fdata *)user;
+    double e1[3], H[9], Hbest[9], th2 = 4.0 * threshold * threshold, best, cur;
+    size_t k, i, nh, ncand, it, iters = 200, best_on = 0;
+    int found = 0;
+    d->t2 = threshold * threshold;
+    if (po_epipoles_from_fundamental(F, e1, NULL) != PO_OK)
+        return 0;
+    for (k = 0; k < 5; k++) {
+        size_t t3[3], on = 0;
+        for (i = 0; i < 3; i++)
+            t3[i] = smp[trip[k][i]];
+        if (!h_from_f(F, e1, d->uv, t3, H))
+            continue;
+        for (i = 0; i < 7; i++)
+            on += h_err2(H, d->uv + 4 * smp[i]) <= th2;
+        if (on >= 5 && on > best_on) {
+            best_on = on;
+            memcpy(Hbest, H, sizeof H);
+            found = 1;
+        }
+    }
+    /* the sample test misses planes when the 7-point F is poor: then ask whether a plane
+     * carries 70% or more of the inliers of F */
+    if (!found && planar_share(d, F, threshold, Hbest) >= 0.7)
+        found = 1;
+    if (!found)
+        return 0;
+    /* the correspondences off the plane: candidates for the parallax */
+    ncand = 0;
+    nh = 0;
+    for (i = 0; i < d->n; i++) {
+        if (h_err2(Hbest, d->uv + 4 * i) > th2)
+            d->idx[ncand++] = i;
+        else
+            nh++;
+    }
+    if (ncand < 2)
+        return 0;
+    best = cur = f_msac(d, F, HUGE_VAL);
+    found = 0;
+    for (it = 0; it < iters; it++) {
+        size_t a = poi_rng_below(&d->rng, ncand), b = poi_rng_below(&d->rng, ncand - 1);
+        const double *pa, *pb;
+        double xa[3], xb[3], ha[3], hb[3], la[3], lb[3], e[3], S[9], G[9];
+        if (b >= a)
+            b++;
+        pa = d->uv + 4 * d->idx[a];
+        pb = d->uv + 4 * d->idx[b];
+        xa[0] = pa[2];
+        xa[1] = pa[3];
+        xb[0] = pb[2];
+        xb[1] = pb[3];
+        xa[2] = xb[2] = 1.0;
+        poi_matmul(3, 3, 1, Hbest, xa, ha);
+        poi_matmul(3, 3, 1, Hbest, xb, hb);
+        xa[0] = pa[0];
+        xa[1] = pa[1];
+        xb[0] = pb[0];
+        xb[1] = pb[1];
+        poi_cross3(xa, ha, la);
+        poi_cross3(xb, hb, lb);
+        poi_cross3(la, lb, e);
+        po_skew(e, S);
+        poi_matmul(3, 3, 3, S, Hbest, G);
+        if (!normalize_signed(G, 9))
+            continue;
+        cur = f_msac(d, G, best);
+        if (cur < best) {
+            size_t nin = 0;
+            best = cur;
+            memcpy(F, G, sizeof G);
+            found = 1;
+            /* adaptive: two-point samples from the off-plane set */
+            for (i = 0; i < ncand; i++)
+                nin += sampson2(G, d->uv + 4 * d->idx[i]) <= d->t2;
+            if (nin >= 2) {
+                double eps = (double)nin / (double)ncand, need;
+                need = log(1e-3) / log1p(-eps * eps);
+                if (need < (double)iters)
+                    iters = need < (double)it + 1 ? it + 1 : (size_t)need + 1;
+            }
+        }
+    }
+    (void)nh;
+    return found;
+}
+
+static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, double *scratch,
+                    const po_robust_options *o)
+{
+    size_t i;
+    d->n = n;
+    d->x1 = x1;
+    d->x2 = x2;
+    d->uv = scratch;
+    d->idx = (size_t *)(void *)(scratch + 4 * n);
+    d->err = scratch + 4 * n + n * (sizeof(size_t) + sizeof(double) - 1) / sizeof(double);
+    d->idx2 = (size_t *)(void *)(scratch + 7 * n); /* 8n of the 12n doubles (size_t ≤ 8 B) */
+    d->t2 = o->threshold * o->threshold;
+    poi_rng_seed(&d->rng, o->seed ^ 0xde6e5acUL);
+    for (i = 0; i < n; i++) {
+        euclid2(x1 + 3 * i, d->uv + 4 * i);
+        euclid2(x2 + 3 * i, d->uv + 4 * i + 2);
+    }
+}
+
+static void f_model(po_robust_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 7;
+    m->model_dim = 9;
+    m->max_models = 3;
+    m->min_refit = 8;
+    m->minimal = f_minimal;
+    m->residual = f_residual;
+    m->refit = f_refit;
+    m->improve = f_improve;
+}
+
+po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
+                                const po_robust_options *opt, double F[9],
+                                unsigned char *inliers, size_t *n_inliers)
+{
+    po_robust_options o;
+    po_robust_model m;
+    fdata d;
+    void *ws, *mem;
+    double *scratch, G[9];
+    size_t i;
+    po_status st;
+    if (!x1 || !x2 || !F)
+        return PO_EINVAL;
+    if (n < 7)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
+        return PO_ENONFINITE;
+    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
+    if (st != PO_OK)
+        return st;
+    f_setup(&d, n, x1, x2, scratch, &o);
+    f_model(&m);
+    st = poi_ransac_run(&m, &d, n, &o, ws, G, NULL, NULL);
+    if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
+        st = PO_EDEGENERATE;
+    if (st == PO_OK) {
+        size_t k = 0;
+        for (i = 0; i < n; i++) {
+            int in = sampson2(G, d.uv + 4 * i) <= d.t2;
+            k += (size_t)in;
+            if (inliers)
+                inliers[i] = (unsigned char)in;
+        }
+        memcpy(F, G, sizeof G);
+        if (n_inliers)
+            *n_inliers = k;
+    }
+    poi_free(mem);
+    return st;
+}
+
+/* ---- E from 5 points (spec §5.2, German §4.2) ---- */
+
+/* K⁻¹ of a calibration matrix; 0 if singular */
+static int invert3(const double K[9], double Ki[9])
+{
+    double A[9], d = poi_det3(K);
+    int i;
+    if (!(fabs(d) > 0.0) || !isfinite(d))
+        return 0;
+    poi_adj3(K, A);
+    for (i = 0; i < 9; i++)
+        Ki[i] = A[i] / d;
+    return poi_finite(Ki, 9);
+}
+
+typedef struct edata {
+    size_t n;
+    double *uv;      /* n×4 pixels: u1 v1 u2 v2 */
+    double *nn;      /* n×6 reduced: n1 = K1⁻¹ x1, n2 = K2⁻¹ x2 (homogeneous, w = 1 before) */
+    double K1i[9], K2i[9];
+} edata;
+
+/* the model is (E, F) with F = K1⁻ᵀ E K2⁻¹, the pixel F of the Sampson residual */
+static void e_to_f(const edata *d, const double E[9], double F[9])
+{
+    double A[9], K1iT[9];
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            K1iT[3 * i + j] = d->K1i[3 * j + i];
+    poi_matmul(3, 3, 3, E, d->K2i, A);
+    poi_matmul(3, 3, 3, K1iT, A, F);
+}
+
+static int e_minimal(void *user, const size_t *idx, double *models)
+{
+    const edata *d = (const edata *)user;
+    double a[15], b[15], E[90];
+    int k, nsol = 0;
+    for (k = 0; k < 5; k++) {
+        memcpy(a + 3 * k, d->nn + 6 * idx[k], sizeof(double) * 3);
+        memcpy(b + 3 * k, d->nn + 6 * idx[k] + 3, sizeof(double) * 3);
+    }
+    if (po_essential_5pt(a, b, E, &nsol) != PO_OK)
+        return 0;
+    for (k = 0; k < nsol; k++) {
+        memcpy(models + 18 * k, E + 9 * k, sizeof(double) * 9);
+        e_to_f(d, E + 9 * k, models + 18 * k + 9);
+    }
+    return nsol;
+}
+
+static double e_residual(void *user, const double *EF, size_t i)
+{
+    return sampson2(EF + 9, ((const edata *)user)->uv + 4 * i);
+}
+
+/* weighted Σ w d² of the Sampson distances in pixels of E over the subset */
+static double e_cost(const edata *d, size_t k, const size_t *idx, const double *w,
+                     const double E[9])
+{
+    double F[9], c = 0.0;
+    size_t j;
+    e_to_f(d, E, F);
+    for (j = 0; j < k; j++)
+        c += (w ? w[j] : 1.0) * sampson2(F, d->uv + 4 * idx[j]);
+    return c;
+}
+
+/* R = exp(S(ω)) (Rodrigues) */
+static void rot_exp(const double om[3], double R[9])
+{
+    double th = sqrt(poi_dot3(om, om)), S[9], S2[9], a, b;
+    int i;
+    po_skew(om, S);
+    poi_matmul(3, 3, 3, S, S, S2);
+    a = th > 1e-12 ? sin(th) / th : 1.0;
+    b = th > 1e-6 ? (1.0 - cos(th)) / (th * th) : 0.5;
+    for (i = 0; i < 9; i++)
+        R[i] = a * S[i] + b * S2[i] + (i % 4 == 0 ? 1.0 : 0.0);
+}
+
+/* E(p) = S(t(p)) R(p): R = exp(S(ω)) R0, t = normalised t0 + a b1 + b b2 (5 parameters) */
+static void e_param(const double R0[9], const double t0[3], const double b1[3],
+                    const double b2[3], const double p[5], double E[9])
+{
+    double dR[9], R[9], t[3], S[9], q;
+    int i;
+    rot_exp(p, dR);
+    poi_matmul(3, 3, 3, dR, R0, R);
+    for (i = 0; i < 3; i++)
+        t[i] = t0[i] + p[3] * b1[i] + p[4] * b2[i];
+    q = sqrt(poi_dot3(t, t));
+    for (i = 0; i < 3; i++)
+        t[i] /= q;
+    po_skew(t, S);
+    poi_matmul(3, 3, 3, S, R, E);
+}
+
+/*
+ * Refit of E: Levenberg–Marquardt on the essential manifold (E = S(t) R, 5 parameters)
+ * minimising Σ w d² of the Sampson distances in PIXELS, from the current E (a linear
+ * estimate projected to singular values (1, 1, 0) distorts the epipolar geometry in pixels;
+ * measured on test_robust's scenes 2–5 times the error of this refit). Jacobian by forward
+ * differences of the k signed residuals.
+ */
+static int e_refit(void *user, size_t k, const size_t *idx, const double *w, double *EF)
+{
+    const edata *d = (const edata *)user;
+    double U[9], Vt[9], sv[3], W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, R0[9], t0[3], b1[3],
+           b2[3], A[9], E[9], cost, lambda = 1e-3, p0[5] = {0, 0, 0, 0, 0};
+    int it, i, j, l;
+    if (k < 6 || po_essential_project(EF, E) != PO_OK ||
+        poi_svd(3, 3, E, sv, U, Vt) != PO_OK)
+        return 1;
+    /* E = U diag(1,1,0) Vᵀ = S(t) R with t = u3, R = U W Vᵀ (det +1), up to sign */
+    for (i = 0; i < 3; i++)
+        t0[i] = U[3 * i + 2];
+    poi_matmul(3, 3, 3, U, W, A);
+    poi_matmul(3, 3, 3, A, Vt, R0);
+    if (poi_det3(R0) < 0)
+        for (i = 0; i < 9; i++)
+            R0[i] = -R0[i];
+    /* a basis of the tangent plane of t0 */
+    b1[0] = fabs(t0[0]) < 0.9 ? 1.0 : 0.0;
+    b1[1] = 1.0 - b1[0];
+    b1[2] = 0.0;
+    poi_cross3(t0, b1, b2);
+    poi_cross3(b2, t0, b1);
+    {
+        double q1 = sqrt(poi_dot3(b1, b1)), q2 = sqrt(poi_dot3(b2, b2));
+        for (i = 0; i < 3; i++) {
+            b1[i] /= q1;
+            b2[i] /= q2;
+        }
+    }
+    e_param(R0, t0, b1, b2, p0, E);
+    cost = e_cost(d, k, idx, w, E);
+    for (it = 0; it < 8 && isfinite(cost); it++) {
+        double JtJ[25] = {0}, Jtr[25] = {0}, F[9], Fp[5][9], p[5], h = 1e-7;
+        size_t jj;
+        e_to_f(d, E, F);
+        for (l = 0; l < 5; l++) {
+            double Ep[9];
+            memcpy(p, p0, sizeof p);
+            p[l] += h;
+            e_param(R0, t0, b1, b2, p, Ep);
+            e_to_f(d, Ep, Fp[l]);
+        }
+        for (jj = 0; jj < k; jj++) {
+            const double *q = d->uv + 4 * idx[jj];
+            double sw = sqrt(w ? w[jj] : 1.0), r, J[5];
+            /* signed Sampson residual e / √g */
+            double g, e2 = sampson2(F, q);
+            double x1[3] = {q[0], q[1], 1}, x2[3] = {q[2], q[3], 1}, Fx[3];
+            poi_matmul(3, 3, 1, F, x2, Fx);
+            g = poi_dot3(x1, Fx);
+            r = (g >= 0 ? 1.0 : -1.0) * sqrt(e2);
+            for (l = 0; l < 5; l++) {
+                double e2p = sampson2(Fp[l], q), gp;
+                poi_matmul(3, 3, 1, Fp[l], x2, Fx);
+                gp = poi_dot3(x1, Fx);
+                J[l] = sw * (((gp >= 0 ? 1.0 : -1.0) * sqrt(e2p)) - r) / h;
+            }
+            r *= sw;
+            for (i = 0; i < 5; i++) {
+                Jtr[i] += J[i] * r;
+                for (j = 0; j < 5; j++)
+                    JtJ[5 * i + j] += J[i] * J[j];
+            }
+        }
+        for (l = 0; l < 6; l++) { /* LM: raise λ until a step lowers the cost */
+            double Md[25], dlt[5], En[9], cn;
+            memcpy(Md, JtJ, sizeof Md);
+            for (i = 0; i < 5; i++) {
+                Md[6 * i] += lambda * (JtJ[6 * i] + 1e-12);
+                dlt[i] = -Jtr[i];
+            }
+            if (poi_solve(5, Md, dlt) != PO_OK)
+                break;
+            for (i = 0; i < 5; i++)
+                p[i] = p0[i] + dlt[i];
+            e_param(R0, t0, b1, b2, p, En);
+            cn = e_cost(d, k, idx, w, En);
+            if (cn < cost) {
+                memcpy(p0, p, sizeof p0);
+                memcpy(E, En, sizeof E);
+                lambda = lambda > 1e-9 ? lambda * 0.1 : lambda;
+                if (cn > cost * (1.0 - 1e-10)) {
+                    cost = cn;
+                    it = 100; /* converged */
+                    break;
+                }
+                cost = cn;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if (l == 6)
+            break;
+    }
+    if (!normalize_signed(E, 9) || !poi_finite(E, 9))
+        return 1;
+    for (i = 0; i < 9; i++)
+        E[i] *= sqrt(2.0);
+    memcpy(EF, E, sizeof E);
+    e_to_f(d, E, EF + 9);
+    return 0;
+}
+
+/* the reduced points and the model; K1i, K2i already set */
+static void e_setup(edata *d, po_robust_model *m, size_t n, const double *x1, const double *x2,
+                    double *scratch)
+{
+    size_t i;
+    int v;
+    d->n = n;
+    d->uv = scratch;
+    d->nn = scratch + 4 * n;
+    for (i = 0; i < n; i++) {
+        double *u = d->uv + 4 * i, *q = d->nn + 6 * i;
+        double h1[3] = {0, 0, 1}, h2[3] = {0, 0, 1};
+        euclid2(x1 + 3 * i, u);
+        euclid2(x2 + 3 * i, u + 2);
+        h1[0] = u[0];
+        h1[1] = u[1];
+        h2[0] = u[2];
+        h2[1] = u[3];
+        poi_matmul(3, 3, 1, d->K1i, h1, q);
+        poi_matmul(3, 3, 1, d->K2i, h2, q + 3);
+        for (v = 0; v < 2; v++) /* reduced points with third coordinate 1 (any K) */
+            if (q[3 * v + 2] != 0.0) {
+                q[3 * v] /= q[3 * v + 2];
+                q[3 * v + 1] /= q[3 * v + 2];
+                q[3 * v + 2] = 1.0;
+            }
+        for (v = 0; v < 6; v++) /* a point at infinity: NaN, an outlier (not sampled well) */
+            if (!isfinite(q[v]))
+                q[v] = 0.0;
+    }
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 5;
+    m->model_dim = 18;
+    m->max_models = 10;
+    m->min_refit = 6;
+    m->minimal = e_minimal;
+    m->residual = e_residual;
+    m->refit = e_refit;
+}
+
+po_status po_ransac_essential(size_t n, const double *x1, const double *x2, const double K1[9],
+                              const double K2[9], const po_robust_options *opt, double E[9],
+                              unsigned char *inliers, size_t *n_inliers)
+{
+    po_robust_options o;
+    po_robust_model m;
+    edata d;
+    void *ws, *mem;
+    double *scratch, EF[18];
+    po_status st;
+    if (!x1 || !x2 || !K1 || !K2 || !E)
+        return PO_EINVAL;
+    if (n < 5)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
+        !poi_finite(K2, 9))
+        return PO_ENONFINITE;
+    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+        return PO_EDEGENERATE;
+    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
+    if (st != PO_OK)
+        return st;
+    e_setup(&d, &m, n, x1, x2, scratch);
+    st = poi_ransac_run(&m, &d, n, &o, ws, EF, inliers, n_inliers);
+    if (st == PO_OK)
+        memcpy(E, EF, sizeof(double) * 9);
+    poi_free(mem);
+    return st;
+}
+
+/* ---- P by the DLT from 6 points (spec §4.2, German §3.2) ---- */
+
+typedef struct pdata {
+    size_t n;
+    const double *x, *X; /* n×3, n×4 */
+    double *uv;          /* n×2 pixels */
+} pdata;
+
+static int p_minimal(void *user, const size_t *idx, double *P)
+{
+    const pdata *d = (const pdata *)user;
+    double a[18], b[24];
+    int k;
+    for (k = 0; k < 6; k++) {
+        memcpy(a + 3 * k, d->x + 3 * idx[k], sizeof(double) * 3);
+        memcpy(b + 4 * k, d->X + 4 * idx[k], sizeof(double) * 4);
+    }
+    return po_dlt(6, a, b, P) == PO_OK ? 1 : 0;
+}
+
+/* reprojection error²: ‖(P X)₁₂ / (P X)₃ − x‖² (spec eq. 2) */
+static double p_residual(void *user, const double *P, size_t i)
+{
+    const pdata *d = (const pdata *)user;
+    const double *X = d->X + 4 * i, *u = d->uv + 2 * i;
+    double z = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3], dx, dy, r;
+    if (z == 0.0)
+        return HUGE_VAL;
+    dx = (P[0] * X[0] + P[1] * X[1] + P[2] * X[2] + P[3] * X[3]) / z - u[0];
+    dy = (P[4] * X[0] + P[5] * X[1] + P[6] * X[2] + P[7] * X[3]) / z - u[1];
+    r = dx * dx + dy * dy;
+    return isfinite(r) ? r : HUGE_VAL;
+}
+
+/*
+ * Weighted DLT (spec §4.2 with weights): image points conditioned over the subset (x̃ = s(x
+ * − m)), object points likewise in 3D (X̃ = (s₃(X − m₃), 1), X Euclidean; points at infinity
+ * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) streamed into
+ * the 12×12 normal matrix, P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
+ */
+static int p_refit(void *user, size_t k, const size_t *idx, const double *w, double *P)
+{
+    const pdata *d = (const pdata *)user;
+    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0;
+    cond c2;
+    size_t j, nf = 0;
+    int a, b;
+    if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &c2))
+        return 1;
+    for (j = 0; j < k; j++) {
+        const double *X = d->X + 4 * idx[j];
+        if (X[3] != 0.0) {
+            for (a = 0; a < 3; a++)
+                m3[a] += X[a] / X[3];
+            nf++;
+        }
+    }
+    if (nf == 0)
+        return 1;
+    for (a = 0; a < 3; a++)
+        m3[a] /= (double)nf;
+    for (j = 0; j < k; j++) {
+        const double *X = d->X + 4 * idx[j];
+        if (X[3] != 0.0)
+            for (a = 0; a < 3; a++)
+                s3 += (X[a] / X[3] - m3[a]) * (X[a] / X[3] - m3[a]);
+    }
+    if (!(s3 > 0.0))
+        return 1;
+    s3 = sqrt(3.0 * (double)nf / s3);
+    memset(M, 0, sizeof M);
+    for (j = 0; j < k; j++) {
+        const double *X = d->X + 4 * idx[j], *u = d->uv + 2 * idx[j];
+        double Xt[4], r1[12], r2[12], uu = c2.s * (u[0] - c2.mx), vv = c2.s * (u[1] - c2.my);
+        double wj = w ? w[j] : 1.0;
+        if (X[3] != 0.0) {
+            for (a = 0; a < 3; a++)
+                Xt[a] = s3 * (X[a] / X[3] - m3[a]);
+            Xt[3] = 1.0;
+        } else {
+            for (a = 0; a < 3; a++)
+                Xt[a] = s3 * X[a];
+            Xt[3] = 0.0;
+        }
+        for (a = 0; a < 4; a++) {
+            r1[a] = Xt[a];
+            r1[4 + a] = 0.0;
+            r1[8 + a] = -uu * Xt[a];
+            r2[a] = 0.0;
+            r2[4 + a] = Xt[a];
+            r2[8 + a] = -vv * Xt[a];
+        }
+        for (a = 0; a < 12; a++)
+            for (b = a; b < 12; b++)
+                M[12 * a + b] += wj * (r1[a] * r1[b] + r2[a] * r2[b]);
+    }
+    for (a = 0; a < 12; a++)
+        for (b = 0; b < a; b++)
+            M[12 * a + b] = M[12 * b + a];
+    if (poi_eig_sym(12, M, ev, Z) != PO_OK || !(ev[1] > 1e-12 * ev[11]))
+        return 1;
+    /* P = T₂⁻¹ P̃ T₃ with T₂⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1], T₃ = [s₃ I, −s₃ m₃; 0 1] */
+    for (a = 0; a < 3; a++) {
+        const double *row = Z + 4 * a;
+        for (b = 0; b < 3; b++)
+            A[4 * a + b] = s3 * row[b];
+        A[4 * a + 3] = row[3] - s3 * (row[0] * m3[0] + row[1] * m3[1] + row[2] * m3[2]);
+    }
+    for (b = 0; b < 4; b++) {
+        Pt[b] = A[b] / c2.s + c2.mx * A[8 + b];
+        Pt[4 + b] = A[4 + b] / c2.s + c2.my * A[8 + b];
+        Pt[8 + b] = A[8 + b];
+    }
+    q = poi_norm(Pt, 12);
+    if (!(q > 0.0) || !poi_finite(Pt, 12))
+        return 1;
+    for (a = 0; a < 12; a++)
+        dot += Pt[a] * P[a];
+    if (dot < 0.0)
+        q = -q;
+    for (a = 0; a < 12; a++)
+        P[a] = Pt[a] / q;
+    return 0;
+}
+
+static void p_setup(pdata *d, po_robust_model *m, size_t n, const double *x, const double *X,
+                    double *scratch)
+{
+    size_t i;
+    d->n = n;
+    d->x = x;
+    d->X = X;
+    d->uv = scratch;
+    for (i = 0; i < n; i++)
+        euclid2(x + 3 * i, d->uv + 2 * i);
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 6;
+    m->model_dim = 12;
+    m->max_models = 1;
+    m->min_refit = 6;
+    m->minimal = p_minimal;
+    m->residual = p_residual;
+    m->refit = p_refit;
+}
+
+po_status po_ransac_dlt(size_t n, const double *x, const double *X,
+                        const po_robust_options *opt, double P[12], unsigned char *inliers,
+                        size_t *n_inliers)
+{
+    po_robust_options o;
+    po_robust_model m;
+    pdata d;
+    void *ws, *mem;
+    double *scratch;
+    po_status st;
+    if (!x || !X || !P)
+        return PO_EINVAL;
+    if (n < 6)
+        return PO_ETOOFEW;
+    if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n))
+        return PO_ENONFINITE;
+    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
+    if (st != PO_OK)
+        return st;
+    p_setup(&d, &m, n, x, X, scratch);
+    st = poi_ransac_run(&m, &d, n, &o, ws, P, inliers, n_inliers);
+    poi_free(mem);
+    return st;
+}
+
+/* ---- the trifocal tensor from 7 point triplets (spec §6.2) ---- */
+
+typedef struct tdata {
+    size_t n;
+    const double *x1, *x2, *x3; /* n×3 each */
+    double *uv3;                /* n×2 pixels of image 3 */
+    double *g;                  /* gather buffer 9n: the refit's subset of x1, x2, x3 */
+} tdata;
+
+static int t_minimal(void *user, const size_t *idx, double *T)
+{
+    const tdata *d = (const tdata *)user;
+    double a[21], b[21], c[21];
+    int k;
+    for (k = 0; k < 7; k++) {
+        memcpy(a + 3 * k, d->x1 + 3 * idx[k], sizeof(double) * 3);
+        memcpy(b + 3 * k, d->x2 + 3 * idx[k], sizeof(double) * 3);
+        memcpy(c + 3 * k, d->x3 + 3 * idx[k], sizeof(double) * 3);
+    }
+    return po_trifocal_linear(7, a, b, c, 0, NULL, NULL, NULL, T) == PO_OK ? 1 : 0;
+}
+
+/* transfer error²: x1, x2 transferred into image 3 (eq. 7, po_trifocal_transfer) vs x3 */
+static double t_residual(void *user, const double *T, size_t i)
+{
+    const tdata *d = (const tdata *)user;
+    double x3[3], dx, dy, r;
+    if (po_trifocal_transfer(T, d->x1 + 3 * i, d->x2 + 3 * i, x3) != PO_OK || x3[2] == 0.0)
+        return HUGE_VAL;
+    dx = x3[0] / x3[2] - d->uv3[2 * i];
+    dy = x3[1] / x3[2] - d->uv3[2 * i + 1];
+    r = dx * dx + dy * dy;
+    return isfinite(r) ? r : HUGE_VAL;
+}
+
+/* po_trifocal_linear on the subset. It takes no weights: with weights, the triplets of
+ * weight ≥ 0.5 are used (IRLS becomes iterated least squares on the well-fitting points) */
+static int t_refit(void *user, size_t k, const size_t *idx, const double *w, double *T)
+{
+    const tdata *d = (const tdata *)user;
+    double *a = d->g, *b = d->g + 3 * k, *c = d->g + 6 * k, Tn[27];
+    size_t j, m = 0;
+    for (j = 0; j < k; j++) {
+        if (w && w[j] < 0.5)
+            continue;
+        memcpy(a + 3 * m, d->x1 + 3 * idx[j], sizeof(double) * 3);
+        memcpy(b + 3 * m, d->x2 + 3 * idx[j], sizeof(double) * 3);
+        memcpy(c + 3 * m, d->x3 + 3 * idx[j], sizeof(double) * 3);
+        m++;
+    }
+    if (m < 7 || po_trifocal_linear(m, a, b, c, 0, NULL, NULL, NULL, Tn) != PO_OK)
+        return 1;
+    memcpy(T, Tn, sizeof Tn);
+    return 0;
+}
+
+static void t_setup(tdata *d, po_robust_model *m, size_t n, const double *x1,
+                    const double *x2, const double *x3, double *scratch)
+{
+    size_t i;
+    d->n = n;
+    d->x1 = x1;
+    d->x2 = x2;
+    d->x3 = x3;
+    d->uv3 = scratch;
+    d->g = scratch + 2 * n;
+    for (i = 0; i < n; i++)
+        euclid2(x3 + 3 * i, d->uv3 + 2 * i);
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 7;
+    m->model_dim = 27;
+    m->max_models = 1;
+    m->min_refit = 7;
+    m->minimal = t_minimal;
+    m->residual = t_residual;
+    m->refit = t_refit;
+}
+
+po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
+                             const po_robust_options *opt, double T[27],
+                             unsigned char *inliers, size_t *n_inliers)
+{
+    po_robust_options o;
+    po_robust_model m;
+    tdata d;
+    void *ws, *mem;
+    double *scratch;
+    po_status st;
+    if (!x1 || !x2 || !x3 || !T)
+        return PO_EINVAL;
+    if (n < 7)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(x3, 3 * n))
+        return PO_ENONFINITE;
+    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
+    if (st != PO_OK)
+        return st;
+    t_setup(&d, &m, n, x1, x2, x3, scratch);
+    st = poi_ransac_run(&m, &d, n, &o, ws, T, inliers, n_inliers);
+    poi_free(mem);
+    return st;
+}
+
+/* ---- M-estimation of the built-in models over all observations ---- */
+
+/* IRLS of a set-up built-in model: the weights and indices in the engine part of ws */
+static po_status builtin_irls(const po_robust_model *m, void *d, size_t n, int est, double c,
+                              int iterations, void *ws, double *model)
+{
+    unsigned char *p = (unsigned char *)ws;
+    double *w;
+    if ((uintptr_t)p % ALIGN)
+        p += ALIGN - (uintptr_t)p % ALIGN;
+    w = (double *)(void *)p;
+    return poi_irls(m, d, n, est, c, iterations, (size_t *)(void *)(w + n), w, model);
+}
+
+static po_status refine_args(int est, double c, int iterations)
+{
+    if (est < PO_MEST_NONE || est > PO_MEST_TUKEY || !(c > 0.0) || !isfinite(c) ||
+        iterations < 1)
+        return PO_EINVAL;
+    return PO_OK;
+}
+
+/* workspace of a refinement (allocated: these functions take none) */
+static po_status refine_begin(size_t n, void **ws, double **scratch)
+{
+    po_robust_options o;
+    void *mem;
+    po_status st;
+    po_robust_options_init(&o);
+    st = poi_workspace_get(&o, poi_builtin_workspace(n), ws, &mem);
+    if (st != PO_OK)
+        return st;
+    *scratch = (double *)poi_ws_after_engine(*ws, BUILTIN_DIM, BUILTIN_MODELS, n);
+    return PO_OK;
+}
+
+po_status po_refine_fundamental(size_t n, const double *x1, const double *x2, int mestimator,
+                                double c, int iterations, double F[9])
+{
+    po_robust_options o;
+    po_robust_model m;
+    fdata d;
+    void *ws;
+    double *scratch, G[9];
+    po_status st;
+    if (!x1 || !x2 || !F)
+        return PO_EINVAL;
+    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
+        return st;
+    if (n < 8)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(F, 9))
+        return PO_ENONFINITE;
+    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
+        return st;
+    po_robust_options_init(&o);
+    f_setup(&d, n, x1, x2, scratch, &o);
+    f_model(&m);
+    memcpy(G, F, sizeof G);
+    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, G);
+    if (st == PO_OK)
+        memcpy(F, G, sizeof G);
+    poi_free(ws);
+    return st;
+}
+
+po_status po_refine_essential(size_t n, const double *x1, const double *x2, const double K1[9],
+                              const double K2[9], int mestimator, double c, int iterations,
+                              double E[9])
+{
+    po_robust_model m;
+    edata d;
+    void *ws;
+    double *scratch, EF[18];
+    po_status st;
+    if (!x1 || !x2 || !K1 || !K2 || !E)
+        return PO_EINVAL;
+    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
+        return st;
+    if (n < 6)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
+        !poi_finite(K2, 9) || !poi_finite(E, 9))
+        return PO_ENONFINITE;
+    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+        return PO_EDEGENERATE;
+    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
+        return st;
+    e_setup(&d, &m, n, x1, x2, scratch);
+    memcpy(EF, E, sizeof(double) * 9);
+    e_to_f(&d, E, EF + 9);
+    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, EF);
+    if (st == PO_OK)
+        memcpy(E, EF, sizeof(double) * 9);
+    poi_free(ws);
+    return st;
+}
+
+po_status po_refine_dlt(size_t n, const double *x, const double *X, int mestimator, double c,
+                        int iterations, double P[12])
+{
+    po_robust_model m;
+    pdata d;
+    void *ws;
+    double *scratch, Q[12];
+    po_status st;
+    if (!x || !X || !P)
+        return PO_EINVAL;
+    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
+        return st;
+    if (n < 6)
+        return PO_ETOOFEW;
+    if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n) || !poi_finite(P, 12))
+        return PO_ENONFINITE;
+    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
+        return st;
+    p_setup(&d, &m, n, x, X, scratch);
+    memcpy(Q, P, sizeof Q);
+    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, Q);
+    if (st == PO_OK)
+        memcpy(P, Q, sizeof Q);
+    poi_free(ws);
+    return st;
+}
+
+po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
+                             int mestimator, double c, int iterations, double T[27])
+{
+    po_robust_model m;
+    tdata d;
+    void *ws;
+    double *scratch, U[27];
+    po_status st;
+    if (!x1 || !x2 || !x3 || !T)
+        return PO_EINVAL;
+    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
+        return st;
+    if (n < 7)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(x3, 3 * n) ||
+        !poi_finite(T, 27))
+        return PO_ENONFINITE;
+    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
+        return st;
+    t_setup(&d, &m, n, x1, x2, x3, scratch);
+    memcpy(U, T, sizeof U);
+    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, U);
+    if (st == PO_OK)
+        memcpy(T, U, sizeof U);
+    poi_free(ws);
+    return st;
+}

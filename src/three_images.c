@@ -1,0 +1,1576 @@
+/*
+ * Spec §6 (German §5): the trifocal tensor. T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ
+ * for P1 = [I | 0] (eq. 5 / 22), Hartley & Zisserman's T_i^{jk}.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+#include "linalg.h"
+
+#define N27 27 /* entries of the tensor */
+
+/* ---- small helpers ---- */
+
+static double dot27(const double *a, const double *b)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < N27; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+static double sq(double a)
+{
+    return a * a;
+}
+
+/* G = Σ_i x_i T_i (3×3 row-major): the contraction of T with a point of image 1 */
+static void contract1(const double T[27], const double x[3], double G[9])
+{
+    int m;
+    for (m = 0; m < 9; m++)
+        G[m] = x[0] * T[m] + x[1] * T[9 + m] + x[2] * T[18 + m];
+}
+
+/* l1_i = aᵀ T_i b: line transfer, eq. (6) */
+static void transfer_line(const double T[27], const double a[3], const double b[3], double l[3])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        const double *Ti = T + 9 * i;
+        l[i] = a[0] * poi_dot3(Ti, b) + a[1] * poi_dot3(Ti + 3, b) + a[2] * poi_dot3(Ti + 6, b);
+    }
+}
+
+/* aᵀ G b for a 3×3 G */
+static double bilinear(const double a[3], const double G[9], const double b[3])
+{
+    return a[0] * poi_dot3(G, b) + a[1] * poi_dot3(G + 3, b) + a[2] * poi_dot3(G + 6, b);
+}
+
+/* the two lines through x parallel to the image axes: rows 0 and 1 of [x]× */
+static void axis_lines(const double x[3], double a[2][3])
+{
+    a[0][0] = 0.0;   a[0][1] = -x[2]; a[0][2] = x[1];
+    a[1][0] = x[2];  a[1][1] = 0.0;   a[1][2] = -x[0];
+}
+
+static void scale_to_unit(double *v, int n)
+{
+    double s = poi_norm(v, (size_t)n);
+    int i;
+    if (s > 0.0)
+        for (i = 0; i < n; i++)
+            v[i] /= s;
+}
+
+/* ---- spec §6.1 ---- */
+
+po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
+                                       const double P3[12], double T[27])
+{
+    double M[9], Ai[9], det, Minv[9], c[3], R[12], S[12], out[27];
+    const double *Pk[2];
+    double *Qk[2];
+    int i, j, k, n;
+    if (!P1 || !P2 || !P3 || !T)
+        return PO_EINVAL;
+    if (!poi_finite(P1, 12) || !poi_finite(P2, 12) || !poi_finite(P3, 12))
+        return PO_ENONFINITE;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            M[3 * i + j] = P1[4 * i + j];
+    det = poi_det3(M);
+    if (!(fabs(det) > 1e-14 * pow(poi_norm(M, 9), 3.0)))
+        return PO_EDEGENERATE;
+    /* H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] maps P1 to [I | 0]; P2 H, P3 H give r and s */
+    poi_adj3(M, Ai);
+    for (i = 0; i < 9; i++)
+        Minv[i] = Ai[i] / det;
+    for (i = 0; i < 3; i++)
+        c[i] = -(Minv[3 * i] * P1[3] + Minv[3 * i + 1] * P1[7] + Minv[3 * i + 2] * P1[11]);
+    Pk[0] = P2; Pk[1] = P3; Qk[0] = R; Qk[1] = S;
+    for (n = 0; n < 2; n++)
+        for (i = 0; i < 3; i++) {
+            const double *p = Pk[n] + 4 * i;
+            for (j = 0; j < 3; j++)
+                Qk[n][4 * i + j] = p[0] * Minv[j] + p[1] * Minv[3 + j] + p[2] * Minv[6 + j];
+            Qk[n][4 * i + 3] = p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3];
+        }
+    /* eq. (5): T_ijk = r_ji s_k4 − r_j4 s_ki (r_i the i-th column of R) */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                out[9 * i + 3 * j + k] = R[4 * j + i] * S[4 * k + 3] - R[4 * j + 3] * S[4 * k + i];
+    memcpy(T, out, sizeof out);
+    return PO_OK;
+}
+
+po_status po_trifocal_transfer(const double T[27], const double x1[3], const double x2[3],
+                               double x3[3])
+{
+    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny;
+    int a, k;
+    if (!T || !x1 || !x2 || !x3)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
+        return PO_ENONFINITE;
+    contract1(T, x1, G);
+    /* epipolar line of x1 in image 2: the left null vector of G, the largest cross product
+     * of two of its columns (G has rank 2 for a consistent T) */
+    for (a = 0; a < 3; a++) {
+        int b = (a + 1) % 3;
+        const double ca[3] = {G[a], G[3 + a], G[6 + a]};
+        const double cb[3] = {G[b], G[3 + b], G[6 + b]};
+        double c[3], nc = poi_dot3(ca, ca), nrm;
+        poi_cross3(ca, cb, c);
+        nrm = poi_dot3(c, c);
+        if (nc > cmax)
+            cmax = nc;
+        if (nrm > best) {
+            best = nrm;
+            le[0] = c[0]; le[1] = c[1]; le[2] = c[2];
+        }
+    }
+    if (!(best > 1e-24 * cmax * cmax) || !(fabs(le[0]) + fabs(le[1]) > 0.0))
+        return PO_EDEGENERATE;
+    /* the line through x2 perpendicular to le = (a, b, c): (b·w, −a·w, a·v − b·u) */
+    l2[0] = le[1] * x2[2];
+    l2[1] = -le[0] * x2[2];
+    l2[2] = le[0] * x2[1] - le[1] * x2[0];
+    /* eq. (7): x3_k = Σ_ij x1_i l2_j T_ijk = (Gᵀ l2)_k */
+    for (k = 0; k < 3; k++)
+        y[k] = l2[0] * G[k] + l2[1] * G[3 + k] + l2[2] * G[6 + k];
+    ny = poi_norm(y, 3);
+    if (!(ny > 1e-14 * poi_norm(l2, 3) * sqrt(cmax)))
+        return PO_EDEGENERATE;
+    if (fabs(y[2]) > 1e-15 * ny) {
+        x3[0] = y[0] / y[2]; x3[1] = y[1] / y[2]; x3[2] = 1.0;
+    } else {
+        x3[0] = y[0] / ny; x3[1] = y[1] / ny; x3[2] = y[2] / ny;
+    }
+    return PO_OK;
+}
+
+po_status po_trifocal_transfer_line(const double T[27], const double l2[3], const double l3[3],
+                                    double l1[3])
+{
+    double l[3], n;
+    if (!T || !l2 || !l3 || !l1)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
+        return PO_ENONFINITE;
+    transfer_line(T, l2, l3, l); /* eq. (6) */
+    n = poi_norm(l, 3);
+    if (!(n > 1e-11 * poi_norm(T, 27) * poi_norm(l2, 3) * poi_norm(l3, 3)))
+        return PO_EDEGENERATE;
+    l1[0] = l[0] / n; l1[1] = l[1] / n; l1[2] = l[2] / n;
+    return PO_OK;
+}
+
+po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const double x2[3],
+                                   const double x3[3], double r[4])
+{
+    double G[9], a[2][3], b[2][3];
+    int s, t;
+    if (!T || !x1 || !x2 || !x3 || !r)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(x2, 3) || !poi_finite(x3, 3))
+        return PO_ENONFINITE;
+    contract1(T, x1, G);
+    axis_lines(x2, a);
+    axis_lines(x3, b);
+    for (s = 0; s < 2; s++)
+        for (t = 0; t < 2; t++)
+            r[2 * s + t] = bilinear(a[s], G, b[t]);
+    return PO_OK;
+}
+
+po_status po_trifocal_residual_pll(const double T[27], const double x1[3], const double l2[3],
+                                   const double l3[3], double *r)
+{
+    double G[9];
+    if (!T || !x1 || !l2 || !l3 || !r)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
+        return PO_ENONFINITE;
+    contract1(T, x1, G);
+    *r = bilinear(l2, G, l3);
+    return PO_OK;
+}
+
+po_status po_trifocal_residual_lll(const double T[27], const double l1[3], const double l2[3],
+                                   const double l3[3], double r[3])
+{
+    double l[3];
+    if (!T || !l1 || !l2 || !l3 || !r)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27) || !poi_finite(l1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
+        return PO_ENONFINITE;
+    transfer_line(T, l2, l3, l);
+    poi_cross3(l1, l, r); /* eq. (4) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
+    return PO_OK;
+}
+
+/* the plane Pᵀ l back-projecting the image line l */
+static void back_project_line(const double P[12], const double l[3], double A[4])
+{
+    int j;
+    for (j = 0; j < 4; j++)
+        A[j] = P[j] * l[0] + P[4 + j] * l[1] + P[8 + j] * l[2];
+}
+
+/* German eq. (10): x-coordinate plane A = u·3 − w·1, y-coordinate plane B = v·3 − w·2 */
+static void coordinate_planes(const double P[12], const double x[3], double A[4], double B[4])
+{
+    const double la[3] = {-x[2], 0.0, x[0]}, lb[3] = {0.0, -x[2], x[1]};
+    back_project_line(P, la, A);
+    back_project_line(P, lb, B);
+}
+
+static int finite_cams(const double *P1, const double *P2, const double *P3)
+{
+    return poi_finite(P1, 12) && poi_finite(P2, 12) && poi_finite(P3, 12);
+}
+
+po_status po_trifocal_residual_det_points(const double P1[12], const double P2[12],
+                                          const double P3[12], const double x1[3],
+                                          const double x2[3], const double x3[3], double r[3])
+{
+    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4];
+    if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3 || !r)
+        return PO_EINVAL;
+    if (!finite_cams(P1, P2, P3) || !poi_finite(x1, 3) || !poi_finite(x2, 3) ||
+        !poi_finite(x3, 3))
+        return PO_ENONFINITE;
+    coordinate_planes(P1, x1, A1, B1);
+    coordinate_planes(P2, x2, A2, B2);
+    coordinate_planes(P3, x3, A3, B3);
+    /* eq. (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
+    po_meet_planes(A1, B1, L);
+    po_meet_line_plane(L, A2, X);
+    r[0] = poi_dot4(B2, X);
+    r[1] = poi_dot4(A3, X);
+    r[2] = poi_dot4(B3, X);
+    return PO_OK;
+}
+
+po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12],
+                                         const double P3[12], const double l1[3],
+                                         const double l2[3], const double l3[3], double r[3])
+{
+    double E1[4], E2[4], E3[4], L[6], X[4];
+    int i;
+    if (!P1 || !P2 || !P3 || !l1 || !l2 || !l3 || !r)
+        return PO_EINVAL;
+    if (!finite_cams(P1, P2, P3) || !poi_finite(l1, 3) || !poi_finite(l2, 3) ||
+        !poi_finite(l3, 3))
+        return PO_ENONFINITE;
+    back_project_line(P1, l1, E1);
+    back_project_line(P2, l2, E2);
+    back_project_line(P3, l3, E3);
+    /* eq. (21): the planes i (rows of P1), E1, E2, E3 meet in a point: X = E1 ∩ (E2 ∩ E3) */
+    po_meet_planes(E2, E3, L);
+    po_meet_line_plane(L, E1, X);
+    for (i = 0; i < 3; i++)
+        r[i] = poi_dot4(P1 + 4 * i, X);
+    return PO_OK;
+}
+
+/* ---- spec §6.2: linear estimation ---- */
+
+/* conditioning of one image: x̃ = C x with C = [s 0 tx; 0 s ty; 0 0 1] */
+typedef struct cond2 {
+    double s, tx, ty;
+} cond2;
+
+static void cond_point(const cond2 *c, const double x[3], double y[3])
+{
+    /* conditioned and Euclidean-normalised (w = 1): the constraint rows then measure
+     * coordinates, all points on one scale */
+    double w = x[2];
+    y[0] = c->s * x[0] / w + c->tx;
+    y[1] = c->s * x[1] / w + c->ty;
+    y[2] = 1.0;
+}
+
+/* l̃ = C⁻ᵀ l, scaled so that its normal (l̃0, l̃1) is a unit vector */
+static int cond_line(const cond2 *c, const double l[3], double y[3])
+{
+    double a = l[0] / c->s, b = l[1] / c->s, d = l[2] - a * c->tx - b * c->ty;
+    double n = sqrt(a * a + b * b);
+    if (!(n > 0.0))
+        return 0;
+    y[0] = a / n; y[1] = b / n; y[2] = d / n;
+    return 1;
+}
+
+/*
+ * Hartley conditioning of one image (as po_conditioning2: centroid to the origin, RMS
+ * distance √2), from its points (all finite with w ≠ 0, checked before; two passes, no
+ * per-point norm), or, with fewer than two points, from the foot points of its lines.
+ */
+static po_status make_cond(size_t np, const double *x, size_t nl, const double *l, cond2 *c)
+{
+    po_status st = PO_ETOOFEW;
+    if (np >= 2) {
+        double su = 0.0, sv = 0.0, ss = 0.0, cu, cv;
+        size_t i;
+        for (i = 0; i < np; i++) {
+            const double *p = x + 3 * i;
+            su += p[0] / p[2];
+            sv += p[1] / p[2];
+        }
+        cu = su / (double)np;
+        cv = sv / (double)np;
+        for (i = 0; i < np; i++) {
+            const double *p = x + 3 * i;
+            double du = p[0] / p[2] - cu, dv = p[1] / p[2] - cv;
+            ss += du * du + dv * dv;
+        }
+        if (ss > 0.0 && isfinite(ss)) {
+            c->s = sqrt(2.0 * (double)np / ss);
+            c->tx = -c->s * cu;
+            c->ty = -c->s * cv;
+            return PO_OK;
+        }
+        st = PO_EDEGENERATE;
+    }
+    {
+        double sx = 0, sy = 0, sr = 0, fx, fy;
+        size_t i, m = 0;
+        for (i = 0; i < nl; i++) {
+            const double *li = l + 3 * i;
+            double n2 = li[0] * li[0] + li[1] * li[1];
+            if (!(n2 > 0.0))
+                continue;
+            sx += -li[0] * li[2] / n2;
+            sy += -li[1] * li[2] / n2;
+            m++;
+        }
+        if (m < 2)
+            return np > 0 ? st : PO_EDEGENERATE;
+        fx = sx / (double)m;
+        fy = sy / (double)m;
+        for (i = 0; i < nl; i++) {
+            const double *li = l + 3 * i;
+            double n2 = li[0] * li[0] + li[1] * li[1];
+            if (!(n2 > 0.0))
+                continue;
+            sr += sq(-li[0] * li[2] / n2 - fx) + sq(-li[1] * li[2] / n2 - fy);
+        }
+        sr = sqrt(sr / (double)m);
+        if (!(sr > 0.0))
+            return PO_EDEGENERATE;
+        c->s = sqrt(2.0) / sr;
+        c->tx = -c->s * fx;
+        c->ty = -c->s * fy;
+    }
+    return PO_OK;
+}
+
+/*
+ * The normal matrix of rows p ⊗ q (p a 3-vector, q a 9-vector, the rank-one structure of
+ * every trilinear constraint) is Σ (p pᵀ) ⊗ (q qᵀ): its distinct entries are the products
+ * of the 6 distinct entries of a symmetric 3×3 A and the 45 of a symmetric 9×9 M, summed
+ * in S (6×48, the 45 padded: one contiguous outer product per observation);
+ * expand_compact builds N.
+ */
+#define NM 48 /* the 45 entries of M, padded so that the loops vectorise */
+#define NS (6 * NM)
+
+static void add_compact(double *S, const double A[6], const double M[NM])
+{
+    int a, m;
+    for (a = 0; a < 6; a++) {
+        double *row = S + NM * a;
+        const double Aa = A[a];
+        for (m = 0; m < NM; m++)
+            row[m] += Aa * M[m];
+    }
+}
+
+/*
+ * When M = Ma ⊗ Mb itself factors (lines: q = l̃2 ⊗ l̃3; unweighted points: the sums over
+ * the two lines through x̃2 and through x̃3), the distinct entries are A_a Ma_b Mb_c, summed
+ * in S3 (6 × 36: one 36-vector A ⊗ Ma per entry of Mb) at a third of the cost.
+ */
+static void add_factored(double *S3, const double A[6], const double Ma[6], const double Mb[6])
+{
+    double AM[36];
+    int a, b, c;
+    for (a = 0; a < 6; a++)
+        for (b = 0; b < 6; b++)
+            AM[6 * a + b] = A[a] * Ma[b];
+    for (c = 0; c < 6; c++) {
+        double *row = S3 + 36 * c;
+        const double m = Mb[c];
+        for (a = 0; a < 36; a++)
+            row[a] += m * AM[a];
+    }
+}
+
+/* the 6 distinct entries (upper triangle, row by row) of v vᵀ + w·u uᵀ */
+static void sym6(const double v[3], const double u[3], double w, double out[6])
+{
+    int i, j, m = 0;
+    for (i = 0; i < 3; i++)
+        for (j = i; j < 3; j++)
+            out[m++] = v[i] * v[j] + w * u[i] * u[j];
+}
+
+static void expand_compact(const double *S, const double *S3, double *N)
+{
+    int idx3[3][3], idx9[9][9], i, ip, J, Jp, m;
+    for (m = 0, i = 0; i < 3; i++)
+        for (ip = i; ip < 3; ip++)
+            idx3[i][ip] = idx3[ip][i] = m++;
+    for (m = 0, J = 0; J < 9; J++)
+        for (Jp = J; Jp < 9; Jp++)
+            idx9[J][Jp] = idx9[Jp][J] = m++;
+    for (i = 0; i < 3; i++)
+        for (J = 0; J < 9; J++)
+            for (ip = 0; ip < 3; ip++)
+                for (Jp = 0; Jp < 9; Jp++) {
+                    int a = idx3[i][ip], b = idx3[J / 3][Jp / 3], c = idx3[J % 3][Jp % 3];
+                    N[(9 * i + J) * N27 + 9 * ip + Jp] =
+                        S[NM * a + idx9[J][Jp]] + S3[36 * c + 6 * a + b];
+                }
+}
+
+/*
+ * Where the constraint rows go: the compact 27×27 normal matrix (fast, with the Kronecker
+ * structure of the rows) or the streaming QR factor (accurate when the system is
+ * ill-conditioned). Weighted residuals of the weighting tensor are summed per kind for the
+ * variance components.
+ */
+typedef struct sink {
+    double *S;         /* compact normal matrix (6×48, see add_compact), or NULL */
+    double *S3;        /* its factored part (6×36, see add_factored) */
+    poi_qr *qr;        /* streaming QR, or NULL */
+    double fline;      /* variance factor of the lines relative to the points */
+    double ssq[2];     /* Σ w r² of the points' and the lines' constraints */
+    double cnt[2];     /* their numbers */
+} sink;
+
+/* No constraint may weigh more than (1/CAP_SIGMA)² times a nominal one of its row size:
+ * near the epipoles the first-order variance vanishes while the weighting tensor is still
+ * uncertain, and an unbounded weight would then let one observation decide. */
+#define CAP_SIGMA 0.1
+
+static double weight(double var, double sig, double rownorm)
+{
+    double floor_sd = CAP_SIGMA * sig * rownorm;
+    return 1.0 / (var + floor_sd * floor_sd);
+}
+
+/* rows p_e ⊗ q_e (e < n) with weights w_e into the sink; for the (compact) normal
+ * matrix either all p_e are equal (same_p) or all q_e are: then Σ w_e (p⊗q_e)(p⊗q_e)ᵀ =
+ * (p pᵀ) ⊗ (Σ w_e q_e q_eᵀ) — or (Σ w_e p_e p_eᵀ) ⊗ (q qᵀ) — one Kronecker product */
+static void sink_rows(sink *sk, int n, const double p[][3], const double q[][9],
+                      const double *w, int same_p)
+{
+    int e, i, J;
+    if (sk->S) {
+        double A[6], M[NM];
+        int m;
+        memset(A, 0, sizeof A);
+        memset(M, 0, sizeof M);
+        for (e = 0; e < n; e++) {
+            double wp = same_p ? (e == 0) : w[e], wq = same_p ? w[e] : (e == 0);
+            for (m = 0, i = 0; i < 3; i++)
+                for (J = i; J < 3; J++)
+                    A[m++] += wp * p[e][i] * p[e][J];
+            for (m = 0, i = 0; i < 9; i++) {
+                double wqi = wq * q[e][i];
+                for (J = i; J < 9; J++)
+                    M[m++] += wqi * q[e][J];
+            }
+        }
+        add_compact(sk->S, A, M);
+        return;
+    }
+    for (e = 0; e < n; e++) {
+        double row[N27], sw = sqrt(w[e]);
+        for (i = 0; i < 3; i++)
+            for (J = 0; J < 9; J++)
+                row[9 * i + J] = sw * p[e][i] * q[e][J];
+        poi_qr_add(sk->qr, row);
+    }
+}
+
+static void kron33(const double a[3], const double b[3], double q[9])
+{
+    int J;
+    for (J = 0; J < 9; J++)
+        q[J] = a[J / 3] * b[J % 3];
+}
+
+/*
+ * One point triplet: rows x̃1 ⊗ a_s ⊗ b_t (po_trifocal_residual_ppp). With T (the previous
+ * estimate, conditioned) each row is weighted by 1/σ_r², σ_r² its first-order variance,
+ * the points having σ_k (the conditioning scale of image k: 1 pixel).
+ */
+static void acc_point(sink *sk, const double y1[3], const double y2[3], const double y3[3],
+                      const double *T, const double sig[3])
+{
+    double p[4][3], q[4][9], w[4], a[2][3], b[2][3], G[9];
+    int s, t;
+    if (T)
+        contract1(T, y1, G);
+    axis_lines(y2, a);
+    axis_lines(y3, b);
+    for (s = 0; s < 2; s++)
+        for (t = 0; t < 2; t++) {
+            int e = 2 * s + t;
+            memcpy(p[e], y1, sizeof p[e]);
+            kron33(a[s], b[t], q[e]);
+            w[e] = 1.0;
+            if (T) {
+                double g0 = bilinear(a[s], T, b[t]);       /* ∂r/∂u1 */
+                double g1 = bilinear(a[s], T + 9, b[t]);   /* ∂r/∂v1 */
+                double h = poi_dot3(G + 6, b[t]);          /* ∂r/∂(coordinate of x2) */
+                double m = a[s][0] * G[2] + a[s][1] * G[5] + a[s][2] * G[8]; /* of x3 */
+                double r = bilinear(a[s], G, b[t]);
+                double v = sig[0] * sig[0] * (g0 * g0 + g1 * g1) + sig[1] * sig[1] * h * h +
+                           sig[2] * sig[2] * m * m;
+                w[e] = weight(v, sig[0], sqrt(poi_dot3(y1, y1) * (poi_dot3(a[s], a[s]) *
+                                                                  poi_dot3(b[t], b[t]))));
+                sk->ssq[0] += w[e] * r * r;
+                sk->cnt[0] += 1.0;
+            }
+        }
+    if (!T && sk->S) {
+        /* unweighted: Σ_st (a_s ⊗ b_t)(a_s ⊗ b_t)ᵀ = (Σ a_s a_sᵀ) ⊗ (Σ b_t b_tᵀ) */
+        double A6[6], Ma[6], Mb[6];
+        sym6(y1, y1, 0.0, A6);
+        sym6(a[0], a[1], 1.0, Ma);
+        sym6(b[0], b[1], 1.0, Mb);
+        add_factored(sk->S3, A6, Ma, Mb);
+        return;
+    }
+    sink_rows(sk, 4, (const double(*)[3])p, (const double(*)[9])q, w, 1);
+}
+
+/*
+ * One line triplet: rows p± ⊗ l̃2 ⊗ l̃3 with p± = f ± d the points of l̃1 at distance 1 from
+ * its foot point f (d its direction): the transferred line must contain them. Weighted
+ * like points, each line being the segment p−p+ whose end points have σ_k, times the
+ * lines' variance factor.
+ */
+static void acc_line(sink *sk, const double m1[3], const double m2[3], const double m3[3],
+                     const double *T, const double sig[3], const double h[3])
+{
+    double p[2][3], q[2][9], w[2];
+    int e, i;
+    for (i = 0; i < 3; i++) {
+        const double f = i < 2 ? -m1[i] * m1[2] : 1.0;  /* foot point of l̃1 */
+        const double d = i == 0 ? -m1[1] : i == 1 ? m1[0] : 0.0; /* its direction */
+        p[0][i] = f + h[0] * d;
+        p[1][i] = f - h[0] * d;
+    }
+    kron33(m2, m3, q[0]);
+    memcpy(q[1], q[0], sizeof q[0]);
+    for (e = 0; e < 2; e++) {
+        w[e] = 1.0;
+        if (T) {
+            /* l̃2 moves by an offset (0,0,1) and a rotation about its foot (−b, a, 0), each
+             * with variance σ²/2 (a segment of half-length 1); likewise l̃3; p± moves normal
+             * to l̃1 with σ */
+            const double e3[3] = {0.0, 0.0, 1.0};
+            const double r2[3] = {-m2[1], m2[0], 0.0}, r3[3] = {-m3[1], m3[0], 0.0};
+            double lam[3], t1[3], v, nu, r;
+            transfer_line(T, m2, m3, lam);
+            r = poi_dot3(p[e], lam);
+            nu = m1[0] * lam[0] + m1[1] * lam[1];
+            v = sig[0] * sig[0] * nu * nu;
+            transfer_line(T, e3, m3, t1);
+            v += 0.5 * sig[1] * sig[1] * sq(poi_dot3(p[e], t1));
+            transfer_line(T, r2, m3, t1);
+            v += 0.5 * sig[1] * sig[1] * sq(poi_dot3(p[e], t1) / h[1]);
+            transfer_line(T, m2, e3, t1);
+            v += 0.5 * sig[2] * sig[2] * sq(poi_dot3(p[e], t1));
+            transfer_line(T, m2, r3, t1);
+            v += 0.5 * sig[2] * sig[2] * sq(poi_dot3(p[e], t1) / h[2]);
+            w[e] = weight(v, sig[0], sqrt(poi_dot3(p[e], p[e])));
+            sk->ssq[1] += w[e] * r * r;
+            sk->cnt[1] += 1.0;
+            w[e] *= sk->fline;
+        }
+    }
+    if (sk->S) {
+        /* (Σ w p pᵀ) ⊗ (l̃2 l̃2ᵀ) ⊗ (l̃3 l̃3ᵀ) */
+        double A6[6], M2[6], M3[6];
+        int m = 0, j;
+        for (i = 0; i < 3; i++)
+            for (j = i; j < 3; j++)
+                A6[m++] = w[0] * p[0][i] * p[0][j] + w[1] * p[1][i] * p[1][j];
+        sym6(m2, m2, 0.0, M2);
+        sym6(m3, m3, 0.0, M3);
+        add_factored(sk->S3, A6, M2, M3);
+        return;
+    }
+    sink_rows(sk, 2, (const double(*)[3])p, (const double(*)[9])q, w, 0);
+}
+
+typedef struct tri_input {
+    size_t np, nl;
+    const double *x[3], *l[3];
+    cond2 c[3];
+} tri_input;
+
+/* the points (pts) and/or lines into the sink, weighted with T (NULL: unweighted) */
+static void accumulate(const tri_input *in, int pts, int lines, const double *T, sink *sk)
+{
+    double sig[3];
+    size_t n;
+    int k;
+    for (k = 0; k < 3; k++)
+        sig[k] = in->c[k].s;
+    if (pts)
+        for (n = 0; n < in->np; n++) {
+            double y[3][3];
+            for (k = 0; k < 3; k++)
+                cond_point(&in->c[k], in->x[k] + 3 * n, y[k]);
+            acc_point(sk, y[0], y[1], y[2], T, sig);
+        }
+    if (lines)
+        for (n = 0; n < in->nl; n++) {
+            double m[3][3], h[3];
+            int ok = 1;
+            for (k = 0; k < 3; k++) {
+                const double *lk = in->l[k] + 3 * n;
+                ok &= cond_line(&in->c[k], lk, m[k]);
+                /* half the segment length, conditioned: ‖(l1, l2)‖ of xa × xb is |xa xb| */
+                h[k] = 0.5 * in->c[k].s * sqrt(lk[0] * lk[0] + lk[1] * lk[1]);
+            }
+            if (ok)
+                acc_line(sk, m[0], m[1], m[2], T, sig, h);
+        }
+}
+
+/* Cholesky factor N = L Lᵀ (L lower, row-major); 0 if N is not positive definite */
+static int cholesky(const double *N, double *L)
+{
+    int i, j, k;
+    memset(L, 0, sizeof(double) * N27 * N27);
+    for (j = 0; j < N27; j++) {
+        double d = N[j * N27 + j];
+        for (k = 0; k < j; k++)
+            d -= L[j * N27 + k] * L[j * N27 + k];
+        if (!(d > 0.0))
+            return 0;
+        d = sqrt(d);
+        L[j * N27 + j] = d;
+        for (i = j + 1; i < N27; i++) {
+            double v = N[i * N27 + j];
+            for (k = 0; k < j; k++)
+                v -= L[i * N27 + k] * L[j * N27 + k];
+            L[i * N27 + j] = v / d;
+        }
+    }
+    return 1;
+}
+
+/* x := (L Lᵀ)⁻¹ x, with R = Lᵀ: both triangular solves by columns (axpy form, contiguous
+ * rows of R and L, no serial dot products) */
+static void chol_solve(const double *L, const double *R, double *x)
+{
+    int i, k;
+    for (k = 0; k < N27; k++) {
+        const double *r = R + k * N27; /* column k of L */
+        double xk = x[k] / r[k];
+        x[k] = xk;
+        for (i = k + 1; i < N27; i++)
+            x[i] -= r[i] * xk;
+    }
+    for (i = N27 - 1; i >= 0; i--) {
+        const double *row = L + i * N27; /* column i of R = Lᵀ */
+        double xi = x[i] / row[i];
+        x[i] = xi;
+        for (k = 0; k < i; k++)
+            x[k] -= row[k] * xi;
+    }
+}
+
+/* vᵀ N v */
+static double rayleigh(const double *N, const double *v)
+{
+    double q = 0.0;
+    int i;
+    for (i = 0; i < N27; i++) {
+        double r = 0.0;
+        int j;
+        for (j = 0; j < N27; j++)
+            r += N[i * N27 + j] * v[j];
+        q += v[i] * r;
+    }
+    return q;
+}
+
+/*
+ * The smallest eigenvector t of the normal matrix N by inverse iteration with the Cholesky
+ * factor of N + δI (δ = 1e-13 tr N keeps it positive definite and leaves the eigenvectors
+ * unchanged), much cheaper than a full eigendecomposition; *lam2 gets the Rayleigh
+ * quotient of the next eigenvector (deflated inverse iteration: an estimate of λ2 from
+ * above), *tr the trace (≥ λmax). R = Lᵀ, so RᵀR = N + δI. 0 if N is not usable.
+ */
+static int smallest_eigvec(const double *N, double t[27], double *lam2, double *tr,
+                           double *R)
+{
+    double L[N27 * N27], v[N27], u[N27], delta = 0.0, c, d;
+    int i, j, it;
+    for (i = 0; i < N27; i++)
+        delta += N[i * N27 + i];
+    *tr = delta;
+    if (!(delta > 0.0) || !isfinite(delta))
+        return 0;
+    delta *= 1e-13;
+    memcpy(L, N, sizeof L);
+    for (i = 0; i < N27; i++)
+        L[i * N27 + i] += delta;
+    memcpy(R, L, sizeof L);
+    if (!cholesky(R, L))
+        return 0;
+    for (i = 0; i < N27; i++)
+        for (j = 0; j < N27; j++)
+            R[i * N27 + j] = L[j * N27 + i];
+    for (i = 0; i < N27; i++)
+        v[i] = sin(1.0 + 0.7 * i); /* a fixed start, in general position */
+    scale_to_unit(v, N27);
+    for (it = 0; it < 100; it++) {
+        memcpy(u, v, sizeof v);
+        chol_solve(L, R, u);
+        scale_to_unit(u, N27);
+        c = dot27(u, v) < 0.0 ? -1.0 : 1.0;
+        for (i = 0, d = 0.0; i < N27; i++)
+            d += sq(u[i] - c * v[i]);
+        memcpy(v, u, sizeof v);
+        if (d < 1e-26) /* converged: the step is below 1e-13 */
+            break;
+    }
+    memcpy(t, v, sizeof v);
+    /* λ2: a few steps of inverse iteration orthogonal to t */
+    for (i = 0; i < N27; i++)
+        u[i] = cos(0.3 + 1.3 * i);
+    for (it = 0; it < 5; it++) {
+        double ut = dot27(u, t);
+        for (i = 0; i < N27; i++)
+            u[i] -= ut * t[i];
+        scale_to_unit(u, N27);
+        if (it < 4)
+            chol_solve(L, R, u);
+    }
+    *lam2 = rayleigh(N, u);
+    return 1;
+}
+
+/*
+ * The unit null vector t of the (weighted) constraint rows and a 27×27 factor R with RᵀR =
+ * their normal matrix up to a multiple of I (for the algebraic minimisation, where ‖t‖ = 1
+ * makes that irrelevant). The normal matrix is used when it is well conditioned (λ2 >
+ * 1e-5 tr N ≥ 1e-5 λmax: the eigenvector error ≈ ε λmax/λ2 stays below 1e-10); otherwise
+ * the rows are streamed again into a QR factor, whose null vector is accurate to
+ * ε σmax/σ26. PO_EDEGENERATE when σ26 ≤ 1e-9 σmax (not unique).
+ */
+static po_status solve_rows(const tri_input *in, int pts, int lines, const double *T,
+                            double fline, double t[27], double R[N27 * N27], double ssq[2],
+                            double cnt[2])
+{
+    double N[N27 * N27], S[NS], S3[6 * 36], lam2, tr;
+    sink sk;
+    po_status st;
+    memset(&sk, 0, sizeof sk);
+    memset(S, 0, sizeof S);
+    memset(S3, 0, sizeof S3);
+    sk.S = S;
+    sk.S3 = S3;
+    sk.fline = fline;
+    accumulate(in, pts, lines, T, &sk);
+    expand_compact(S, S3, N);
+    if (!smallest_eigvec(N, t, &lam2, &tr, R) || !(lam2 > 1e-5 * tr)) {
+        poi_qr qr;
+        double sv[N27];
+        poi_qr_init(&qr, N27);
+        memset(&sk, 0, sizeof sk);
+        sk.qr = &qr;
+        sk.fline = fline;
+        accumulate(in, pts, lines, T, &sk);
+        if ((st = poi_qr_nullvec(&qr, t, sv, NULL)) != PO_OK)
+            return st;
+        if (!(sv[N27 - 2] > 1e-9 * sv[0]))
+            return PO_EDEGENERATE;
+        memcpy(R, qr.R, sizeof(double) * N27 * N27);
+    }
+    if (ssq) {
+        ssq[0] = sk.ssq[0]; ssq[1] = sk.ssq[1];
+        cnt[0] = sk.cnt[0]; cnt[1] = sk.cnt[1];
+    }
+    return PO_OK;
+}
+
+/* T = T̃ ×1 C1ᵀ ×2 C2⁻¹ ×3 C3⁻¹: T_a = Σ_i C1_ia C2⁻¹ T̃_i C3⁻ᵀ (undo the conditioning) */
+static void decondition(const double Tc[27], const cond2 c[3], double T[27])
+{
+    double U[27];
+    double C2i[9] = {0}, C3i[9] = {0};
+    int i, j, k, a;
+    C2i[0] = C2i[4] = 1.0 / c[1].s; C2i[2] = -c[1].tx / c[1].s; C2i[5] = -c[1].ty / c[1].s;
+    C2i[8] = 1.0;
+    C3i[0] = C3i[4] = 1.0 / c[2].s; C3i[2] = -c[2].tx / c[2].s; C3i[5] = -c[2].ty / c[2].s;
+    C3i[8] = 1.0;
+    /* U_i = C2⁻¹ T̃_i C3⁻ᵀ */
+    for (i = 0; i < 3; i++) {
+        double X[9];
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                X[3 * j + k] = C2i[3 * j] * Tc[9 * i + k] + C2i[3 * j + 1] * Tc[9 * i + 3 + k] +
+                               C2i[3 * j + 2] * Tc[9 * i + 6 + k];
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                U[9 * i + 3 * j + k] = poi_dot3(X + 3 * j, C3i + 3 * k);
+    }
+    /* C1 = [s 0 tx; 0 s ty; 0 0 1]: T_0 = s U_0, T_1 = s U_1, T_2 = tx U_0 + ty U_1 + U_2 */
+    for (a = 0; a < 9; a++) {
+        double u0 = U[a], u1 = U[9 + a], u2 = U[18 + a];
+        T[a] = c[0].s * u0;
+        T[9 + a] = c[0].s * u1;
+        T[18 + a] = c[0].tx * u0 + c[0].ty * u1 + u2;
+    }
+    scale_to_unit(T, 27);
+}
+
+static po_status check_input(size_t npts, const double *x1, const double *x2, const double *x3,
+                             size_t nlines, const double *l1, const double *l2,
+                             const double *l3, const double *T)
+{
+    size_t i;
+    if (!T || (npts > 0 && (!x1 || !x2 || !x3)) || (nlines > 0 && (!l1 || !l2 || !l3)))
+        return PO_EINVAL;
+    if (npts > ((size_t)-1) / 64 || nlines > ((size_t)-1) / 64)
+        return PO_EINVAL;
+    if (4 * npts + 2 * nlines < 26)
+        return PO_ETOOFEW;
+    if (npts > 0 && (!poi_finite(x1, 3 * npts) || !poi_finite(x2, 3 * npts) ||
+                     !poi_finite(x3, 3 * npts)))
+        return PO_ENONFINITE;
+    if (nlines > 0 && (!poi_finite(l1, 3 * nlines) || !poi_finite(l2, 3 * nlines) ||
+                       !poi_finite(l3, 3 * nlines)))
+        return PO_ENONFINITE;
+    for (i = 0; i < npts; i++)
+        if (x1[3 * i + 2] == 0.0 || x2[3 * i + 2] == 0.0 || x3[3 * i + 2] == 0.0)
+            return PO_EDEGENERATE; /* a point at infinity has no pixel coordinates */
+    return PO_OK;
+}
+
+/*
+ * The conditioned linear estimate Tc and the factor R of its weighted normal matrix. With
+ * lines (alone or with points): weights from the previous estimate (first-order
+ * variances; the plain linear estimate from points alone is kept as it is), and the
+ * lines' variance factor relative to the points from the weighted residuals of each kind
+ * (variance components, each sum divided by its share of the redundancy).
+ */
+static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
+{
+    double ssq[2], cnt[2], fline = 1.0, Tn[27];
+    po_status st;
+    int k, it;
+    for (k = 0; k < 3; k++) {
+        st = make_cond(in->np, in->x[k], in->nl, in->l[k], &in->c[k]);
+        if (st != PO_OK)
+            return PO_EDEGENERATE;
+    }
+    /* points alone, or lines alone, or (neither suffices alone) the unweighted mix */
+    if (in->np >= 7)
+        st = solve_rows(in, 1, 0, NULL, 1.0, Tc, R, NULL, NULL);
+    else if (in->nl >= 13)
+        st = solve_rows(in, 0, 1, NULL, 1.0, Tc, R, NULL, NULL);
+    else
+        st = solve_rows(in, 1, 1, NULL, 1.0, Tc, R, NULL, NULL);
+    if (st != PO_OK || in->nl == 0)
+        return st;
+    for (it = 0; it < 3; it++) {
+        double tot, vp, vl;
+        if ((st = solve_rows(in, 1, 1, Tc, fline, Tn, R, ssq, cnt)) != PO_OK)
+            return st;
+        memcpy(Tc, Tn, sizeof Tn);
+        tot = cnt[0] + cnt[1];
+        vp = ssq[0] / fmax(cnt[0] - 26.0 * cnt[0] / tot, 1.0);
+        vl = ssq[1] / fmax(cnt[1] - 26.0 * cnt[1] / tot, 1.0);
+        /* the lines' factor from their residuals against the first estimate (a
+         * prediction, as from points alone): lines inconsistent with the points get little
+         * weight; it is not re-estimated from fitted residuals, which would let lines
+         * that determine the tensor poorly (few directions) pull it away */
+        if (it == 0 && vp > 0.0 && vl > 0.0)
+            fline = fmin(fmax(vp / vl, 1e-6), 1e6);
+    }
+    return PO_OK;
+}
+
+static void set_input(tri_input *in, size_t npts, const double *x1, const double *x2,
+                      const double *x3, size_t nlines, const double *l1, const double *l2,
+                      const double *l3)
+{
+    in->np = npts;
+    in->nl = nlines;
+    in->x[0] = x1; in->x[1] = x2; in->x[2] = x3;
+    in->l[0] = l1; in->l[1] = l2; in->l[2] = l3;
+}
+
+po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
+                             const double *x3, size_t nlines, const double *l1,
+                             const double *l2, const double *l3, double T[27])
+{
+    tri_input in;
+    double R[N27 * N27], Tc[27];
+    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
+    if (st != PO_OK)
+        return st;
+    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
+    st = linear_conditioned(&in, R, Tc);
+    if (st != PO_OK)
+        return st;
+    decondition(Tc, in.c, T);
+    return PO_OK;
+}
+
+/* ---- extraction ---- */
+
+/* fix the sign of a vector so that its largest entry is positive */
+static void sign_fix(double *v, int n)
+{
+    int i, m = 0;
+    for (i = 1; i < n; i++)
+        if (fabs(v[i]) > fabs(v[m]))
+            m = i;
+    if (v[m] < 0)
+        for (i = 0; i < n; i++)
+            v[i] = -v[i];
+}
+
+static po_status epipoles(const double T[27], double e2[3], double e3[3])
+{
+    double U[9], V[9], Ti[9], TiT[9];
+    po_status st;
+    int i, j, k;
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++) {
+                Ti[3 * j + k] = T[9 * i + 3 * j + k];
+                TiT[3 * k + j] = T[9 * i + 3 * j + k];
+            }
+        if ((st = poi_nullvec(3, 3, TiT, U + 3 * i, NULL, NULL)) != PO_OK) /* uᵀ T_i = 0 */
+            return st;
+        if ((st = poi_nullvec(3, 3, Ti, V + 3 * i, NULL, NULL)) != PO_OK) /* T_i v = 0 */
+            return st;
+    }
+    if ((st = poi_nullvec(3, 3, U, e2, NULL, NULL)) != PO_OK)
+        return st;
+    if ((st = poi_nullvec(3, 3, V, e3, NULL, NULL)) != PO_OK)
+        return st;
+    sign_fix(e2, 3);
+    sign_fix(e3, 3);
+    return PO_OK;
+}
+
+static po_status check_tensor(const double *T)
+{
+    if (!T)
+        return PO_EINVAL;
+    if (!poi_finite(T, 27))
+        return PO_ENONFINITE;
+    if (!(poi_norm(T, 27) > 0.0))
+        return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+po_status po_trifocal_epipoles(const double T[27], double e2[3], double e3[3])
+{
+    double a[3], b[3], Tn[27];
+    po_status st = check_tensor(T);
+    if (st != PO_OK)
+        return st;
+    memcpy(Tn, T, sizeof Tn);
+    scale_to_unit(Tn, 27);
+    if ((st = epipoles(Tn, a, b)) != PO_OK)
+        return st;
+    if (e2)
+        memcpy(e2, a, sizeof a);
+    if (e3)
+        memcpy(e3, b, sizeof b);
+    return PO_OK;
+}
+
+/* columns T_i e3 (c = 0) or T_iᵀ e2 (c = 1) as a 3×3 matrix X (column i) */
+static void tensor_columns(const double T[27], const double e[3], int transposed, double X[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            X[3 * j + i] = transposed ? T[9 * i + j] * e[0] + T[9 * i + 3 + j] * e[1] +
+                                            T[9 * i + 6 + j] * e[2]
+                                      : poi_dot3(T + 9 * i + 3 * j, e);
+}
+
+po_status po_trifocal_fundamental(const double T[27], double F12[9], double F13[9])
+{
+    double e2[3], e3[3], X[9], S[9], F[9], A[9], B[9], Tn[27];
+    int i, j;
+    po_status st = check_tensor(T);
+    if (st != PO_OK)
+        return st;
+    memcpy(Tn, T, sizeof Tn);
+    scale_to_unit(Tn, 27);
+    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
+        return st;
+    /* H&Z: F21 = [e2]× [T_1 e3, T_2 e3, T_3 e3]; porient's F12 = F21ᵀ */
+    tensor_columns(Tn, e3, 0, X);
+    po_skew(e2, S);
+    poi_matmul(3, 3, 3, S, X, F);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            A[3 * i + j] = F[3 * j + i];
+    tensor_columns(Tn, e2, 1, X);
+    po_skew(e3, S);
+    poi_matmul(3, 3, 3, S, X, F);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            B[3 * i + j] = F[3 * j + i];
+    if (!(poi_norm(A, 9) > 0.0) || !(poi_norm(B, 9) > 0.0))
+        return PO_EDEGENERATE;
+    scale_to_unit(A, 9);
+    scale_to_unit(B, 9);
+    if (F12)
+        memcpy(F12, A, sizeof A);
+    if (F13)
+        memcpy(F13, B, sizeof B);
+    return PO_OK;
+}
+
+po_status po_trifocal_projections(const double T[27], double P2[12], double P3[12])
+{
+    double e2[3], e3[3], X[9], Y[9], Q2[12], Q3[12], Tn[27];
+    int i, j;
+    po_status st;
+    if (!P2 || !P3)
+        return PO_EINVAL;
+    if ((st = check_tensor(T)) != PO_OK)
+        return st;
+    memcpy(Tn, T, sizeof Tn);
+    scale_to_unit(Tn, 27);
+    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
+        return st;
+    /* H&Z 15.1.4: P2 = [[T_i e3] | e2], P3 = [(e3 e3ᵀ − I)[T_iᵀ e2] | e3] */
+    tensor_columns(Tn, e3, 0, X);
+    tensor_columns(Tn, e2, 1, Y);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            double y = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
+                       Y[3 * i + j];
+            Q2[4 * i + j] = X[3 * i + j];
+            Q3[4 * i + j] = y;
+        }
+        Q2[4 * i + 3] = e2[i];
+        Q3[4 * i + 3] = e3[i];
+    }
+    memcpy(P2, Q2, sizeof Q2);
+    memcpy(P3, Q3, sizeof Q3);
+    return PO_OK;
+}
+
+/* ---- consistent tensor: Hartley's algebraic minimisation ---- */
+
+/* the algebraic minimisation on the conditioned problem: Tc (linear) and the factor R in,
+ * the consistent conditioned tensor t out */
+static po_status algebraic_conditioned(const double R[N27 * N27], const double Tc[27],
+                                       double t[27])
+{
+    double e2[3], e3[3], E[N27 * 18], s[18], U[N27 * N27];
+    double Up[N27 * 18], RU[N27 * 18], y[18], sv[18];
+    int i, j, k, r, m, c;
+    po_status st;
+    if ((st = epipoles(Tc, e2, e3)) != PO_OK)
+        return st;
+    /* t = E a: T_ijk = a_ij e3_k − e2_j b_ik, a the 9 entries of P2's left 3×3 (a_i its
+     * column i), b likewise of P3 */
+    memset(E, 0, sizeof E);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++) {
+                E[(9 * i + 3 * j + k) * 18 + 3 * i + j] = e3[k];
+                E[(9 * i + 3 * j + k) * 18 + 9 + 3 * i + k] = -e2[j];
+            }
+    if ((st = poi_svd(N27, 18, E, s, U, NULL)) != PO_OK)
+        return st;
+    /* the range U' of E, rank 15 (a_i + λ e2, b_i + λ e3 give the same T_i) */
+    for (r = 0; r < 18 && s[r] > 1e-10 * s[0]; r++)
+        ;
+    for (m = 0; m < N27; m++)
+        for (c = 0; c < r; c++)
+            Up[m * r + c] = U[m * N27 + c];
+    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1): H&Z Alg. 16.2 */
+    poi_matmul(N27, N27, (size_t)r, R, Up, RU);
+    if ((st = poi_nullvec(N27, r, RU, y, sv, NULL)) != PO_OK)
+        return st;
+    if (!(sv[r - 2] > 1e-9 * sv[0]))
+        return PO_EDEGENERATE;
+    for (m = 0; m < N27; m++) {
+        double v = 0;
+        for (c = 0; c < r; c++)
+            v += Up[m * r + c] * y[c];
+        t[m] = v;
+    }
+    return PO_OK;
+}
+
+po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
+                                const double *x3, size_t nlines, const double *l1,
+                                const double *l2, const double *l3, double T[27])
+{
+    tri_input in;
+    double R[N27 * N27], Tc[27], t[27];
+    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
+    if (st != PO_OK)
+        return st;
+    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
+    if ((st = linear_conditioned(&in, R, Tc)) != PO_OK)
+        return st;
+    if ((st = algebraic_conditioned(R, Tc, t)) != PO_OK)
+        return st;
+    decondition(t, in.c, T);
+    return PO_OK;
+}
+
+/* ---- relative orientation of the triplet with known calibrations ---- */
+
+/* out_abc = Σ_ijk A_ia B_bj C_ck T_ijk */
+static void tensor_transform(const double T[27], const double A[9], const double B[9],
+                             const double C[9], double out[27])
+{
+    double U[27];
+    int i, j, k, a, b, c;
+    for (i = 0; i < 3; i++) /* U_i = B T_i Cᵀ */
+        for (b = 0; b < 3; b++)
+            for (c = 0; c < 3; c++) {
+                double v = 0.0;
+                for (j = 0; j < 3; j++)
+                    for (k = 0; k < 3; k++)
+                        v += B[3 * b + j] * T[9 * i + 3 * j + k] * C[3 * c + k];
+                U[9 * i + 3 * b + c] = v;
+            }
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 9; b++)
+            out[9 * a + b] = A[a] * U[b] + A[3 + a] * U[9 + b] + A[6 + a] * U[18 + b];
+}
+
+static int invert3(const double M[9], double Mi[9])
+{
+    double d = poi_det3(M), A[9];
+    int i;
+    if (!(fabs(d) > 1e-14 * pow(poi_norm(M, 9), 3.0)))
+        return 0;
+    poi_adj3(M, A);
+    for (i = 0; i < 9; i++)
+        Mi[i] = A[i] / d;
+    return 1;
+}
+
+/* the proper rotation nearest to ±M and the signed scale: M ≈ mu R */
+static po_status nearest_rotation(const double M[9], double R[9], double *mu)
+{
+    double s[3], U[9], Vt[9], sg = poi_det3(M) < 0.0 ? -1.0 : 1.0;
+    po_status st = poi_svd(3, 3, M, s, U, Vt);
+    if (st != PO_OK)
+        return st;
+    poi_matmul(3, 3, 3, U, Vt, R);
+    if (poi_det3(R) < 0.0) { /* then det M < 0: −M is the scaled rotation */
+        int i;
+        for (i = 0; i < 9; i++)
+            R[i] = -R[i];
+    }
+    *mu = sg * (s[0] + s[1] + s[2]) / 3.0;
+    return PO_OK;
+}
+
+/* least squares Q + e vᵀ = mu R for (v, mu); returns the relative residual */
+static double fit_upgrade(const double Q[9], const double e[3], const double R[9], double v[3],
+                          double *mu)
+{
+    double A[36], b[9], N[16], r[4], res = 0.0;
+    int j, k, a, c;
+    for (j = 0; j < 3; j++)
+        for (k = 0; k < 3; k++) {
+            double *row = A + 4 * (3 * j + k);
+            row[0] = row[1] = row[2] = 0.0;
+            row[k] = e[j];
+            row[3] = -R[3 * j + k];
+            b[3 * j + k] = -Q[3 * j + k];
+        }
+    for (a = 0; a < 4; a++) {
+        r[a] = 0.0;
+        for (c = 0; c < 4; c++) {
+            N[4 * a + c] = 0.0;
+            for (j = 0; j < 9; j++)
+                N[4 * a + c] += A[4 * j + a] * A[4 * j + c];
+        }
+        for (j = 0; j < 9; j++)
+            r[a] += A[4 * j + a] * b[j];
+    }
+    if (poi_solve(4, N, r) != PO_OK)
+        return HUGE_VAL;
+    for (j = 0; j < 9; j++) {
+        double d = A[4 * j] * r[0] + A[4 * j + 1] * r[1] + A[4 * j + 2] * r[2] +
+                   A[4 * j + 3] * r[3] - b[j];
+        res += d * d;
+    }
+    v[0] = r[0]; v[1] = r[1]; v[2] = r[2];
+    *mu = r[3];
+    return sqrt(res) / poi_norm(Q, 9);
+}
+
+/* how many of the n point pairs triangulate in front of both cameras [I|0], [R|t]
+ * (normalised coordinates): *front with the base t, *back with −t (all depths flip) */
+static void cheirality(size_t n, const double *x1, const double *x2, const double K1i[9],
+                       const double K2i[9], const double R[9], const double t[3],
+                       size_t *nfront, size_t *nback)
+{
+    size_t i, front = 0, back = 0;
+    for (i = 0; i < n; i++) {
+        double a[3], b[3], u[3], Ru[3], N11, N12, N22, r1, r2, d, l1, l2;
+        int k;
+        for (k = 0; k < 3; k++) {
+            a[k] = x1[3 * i + k] / x1[3 * i + 2];
+            b[k] = x2[3 * i + k] / x2[3 * i + 2];
+        }
+        for (k = 0; k < 3; k++) {
+            u[k] = poi_dot3(K1i + 3 * k, a);
+            Ru[k] = poi_dot3(K2i + 3 * k, b); /* n2, stored temporarily */
+        }
+        memcpy(b, Ru, sizeof b);
+        for (k = 0; k < 3; k++)
+            Ru[k] = poi_dot3(R + 3 * k, u);
+        /* l1 R n1 − l2 n2 = −t in least squares */
+        N11 = poi_dot3(Ru, Ru); N12 = -poi_dot3(Ru, b); N22 = poi_dot3(b, b);
+        r1 = -poi_dot3(Ru, t); r2 = poi_dot3(b, t);
+        d = N11 * N22 - N12 * N12;
+        if (!(fabs(d) > 1e-14 * N11 * N22))
+            continue; /* on the base line: no depth */
+        l1 = (N22 * r1 - N12 * r2) / d;
+        l2 = (N11 * r2 - N12 * r1) / d;
+        if (l1 * u[2] > 0.0 && l2 * b[2] > 0.0)
+            front++;
+        else if (l1 * u[2] < 0.0 && l2 * b[2] < 0.0)
+            back++;
+    }
+    *nfront = front;
+    *nback = back;
+}
+
+po_status po_trifocal_orientation(const double T[27], const double K1[9], const double K2[9],
+                                  const double K3[9], size_t n, const double *x1,
+                                  const double *x2, double R2[9], double X02[3], double R3[9],
+                                  double X03[3])
+{
+    double K1i[9], K2i[9], K3i[9], Tn[27], e2[3], e3[3], Q2[9], Y[9], Q3[9], S[9], E[9];
+    double s[3], U[9], Vt[9], W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, UW[9], Rc[2][9];
+    double v[3] = {0, 0, 0}, vb[3], mu2 = 1.0, mub, mu3, Ra[9], Rb[9], t2[3], t3[3], M3[9];
+    size_t best;
+    int i, j, c, sign = 0, fitted = 0;
+    po_status st;
+    if (!T || !K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03 || (n > 0 && (!x1 || !x2)))
+        return PO_EINVAL;
+    if (n == 0)
+        return PO_ETOOFEW;
+    if (!poi_finite(T, 27) || !poi_finite(K1, 9) || !poi_finite(K2, 9) ||
+        !poi_finite(K3, 9) || !poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
+        return PO_ENONFINITE;
+    if (!invert3(K1, K1i) || !invert3(K2, K2i) || !invert3(K3, K3i))
+        return PO_EDEGENERATE;
+    /* the tensor of the normalised coordinates n_k = K_k⁻¹ x_k */
+    tensor_transform(T, K1, K2i, K3i, Tn);
+    if (!(poi_norm(Tn, 27) > 0.0))
+        return PO_EDEGENERATE;
+    scale_to_unit(Tn, 27);
+    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
+        return st;
+    /* projective cameras [I|0], [Q2 | e2], [Q3 | e3] (H&Z 15.1.4); the metric ones are
+     * [Q2 + e2 vᵀ | k e2] = [mu2 R2 | t2-part] for one v and k (P1 = [I|0] fixed) */
+    tensor_columns(Tn, e3, 0, Q2);
+    tensor_columns(Tn, e2, 1, Y);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            Q3[3 * i + j] = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
+                            Y[3 * i + j];
+    /* the two rotations of E = [e2]× Q2 (x2ᵀ E x1 = 0): U W Vᵀ and U Wᵀ Vᵀ */
+    po_skew(e2, S);
+    poi_matmul(3, 3, 3, S, Q2, E);
+    if ((st = poi_svd(3, 3, E, s, U, Vt)) != PO_OK)
+        return st;
+    if (!(s[1] > 1e-8 * s[0]))
+        return PO_EDEGENERATE;
+    for (c = 0; c < 2; c++) {
+        if (c == 1)
+            for (i = 0; i < 3; i++) /* Wᵀ */
+                for (j = 0; j < 3; j++)
+                    UW[3 * i + j] = W[3 * j + i];
+        else
+            memcpy(UW, W, sizeof W);
+        poi_matmul(3, 3, 3, U, UW, Y);
+        poi_matmul(3, 3, 3, Y, Vt, Rc[c]);
+        if (poi_det3(Rc[c]) < 0.0)
+            for (i = 0; i < 9; i++)
+                Rc[c][i] = -Rc[c][i];
+    }
+    /* of the four solutions (two rotations, two signs of the base) the one with the points
+     * in front of cameras 1 and 2, as for an image pair; Q2 + e2 vᵀ = mu2 R2 fits both
+     * rotations (the twisted pair differs by −R + e2 wᵀ), so the tensor cannot choose */
+    best = 0;
+    for (c = 0; c < 2; c++) {
+        size_t nf, nb;
+        double res = fit_upgrade(Q2, e2, Rc[c], vb, &mub);
+        if (!(res < 0.3) || !(fabs(mub) > 0.0))
+            continue;
+        fitted = 1;
+        for (i = 0; i < 3; i++)
+            t2[i] = e2[i] * fabs(mub) / mub;
+        cheirality(n, x1, x2, K1i, K2i, Rc[c], t2, &nf, &nb);
+        if (nf > best || nb > best) {
+            best = nf > nb ? nf : nb;
+            sign = nf > nb ? 1 : -1;
+            memcpy(Ra, Rc[c], sizeof Ra);
+            memcpy(v, vb, sizeof v);
+            mu2 = mub;
+        }
+    }
+    if (2 * best <= n)
+        return fitted ? PO_ECHEIRALITY : PO_EDEGENERATE;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            M3[3 * i + j] = Q3[3 * i + j] + e3[i] * v[j];
+    if ((st = nearest_rotation(M3, Rb, &mu3)) != PO_OK)
+        return st;
+    if (!(fabs(mu3) > 0.0))
+        return PO_EDEGENERATE;
+    /* k = |mu2|·sign: ‖t2‖ = 1, t3 on the same scale */
+    for (i = 0; i < 3; i++) {
+        t2[i] = sign * e2[i] * fabs(mu2) / mu2;
+        t3[i] = sign * e3[i] * fabs(mu2) / mu3;
+    }
+    /* X0 = −Rᵀ t */
+    for (i = 0; i < 3; i++) {
+        X02[i] = -(Ra[i] * t2[0] + Ra[3 + i] * t2[1] + Ra[6 + i] * t2[2]);
+        X03[i] = -(Rb[i] * t3[0] + Rb[3 + i] * t3[1] + Rb[6 + i] * t3[2]);
+    }
+    memcpy(R2, Ra, sizeof Ra);
+    memcpy(R3, Rb, sizeof Rb);
+    return PO_OK;
+}
+
+/* ---- Euclidean parametrisation: 11 orientation parameters (spec §6.2) ---- */
+
+/* R(ω) = exp([ω]×) (Rodrigues) */
+static void rotation_vector(const double w[3], double R[9])
+{
+    double th = sqrt(poi_dot3(w, w)), S[9], S2[9], a, b;
+    int i;
+    po_skew(w, S);
+    poi_matmul(3, 3, 3, S, S, S2);
+    a = th > 1e-8 ? sin(th) / th : 1.0 - th * th / 6.0;
+    b = th > 1e-8 ? (1.0 - cos(th)) / (th * th) : 0.5 - th * th / 24.0;
+    for (i = 0; i < 9; i++)
+        R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
+}
+
+/* the Euclidean state: cameras K1[I|0], K2 R2 [I | −X02], K3 R3 [I | −X03], ‖X02‖ = 1 */
+typedef struct euclid {
+    double R2[9], X02[3], R3[9], X03[3];
+} euclid;
+
+/* the state moved by the 11 parameters p: rotation vectors of cameras 2, 3 (applied on the
+ * left), a step of X02 in its tangent plane (basis B), a step of X03 */
+static void euclid_step(const euclid *e, const double B[6], const double p[11], euclid *out)
+{
+    double dR[9];
+    int i;
+    rotation_vector(p, dR);
+    poi_matmul(3, 3, 3, dR, e->R2, out->R2);
+    rotation_vector(p + 3, dR);
+    poi_matmul(3, 3, 3, dR, e->R3, out->R3);
+    for (i = 0; i < 3; i++) {
+        out->X02[i] = e->X02[i] + p[6] * B[i] + p[7] * B[3 + i];
+        out->X03[i] = e->X03[i] + p[8 + i];
+    }
+    scale_to_unit(out->X02, 3);
+}
+
+static void euclid_projection(const double K[9], const double R[9], const double X0[3],
+                              double P[12])
+{
+    double KR[9];
+    int i;
+    poi_matmul(3, 3, 3, K, R, KR);
+    for (i = 0; i < 3; i++) {
+        P[4 * i] = KR[3 * i]; P[4 * i + 1] = KR[3 * i + 1]; P[4 * i + 2] = KR[3 * i + 2];
+        P[4 * i + 3] = -poi_dot3(KR + 3 * i, X0);
+    }
+}
+
+/* the tensor of the state in image coordinates (unit norm) */
+static po_status euclid_tensor(const euclid *e, const double K[27], double T[27])
+{
+    double P1[12] = {0}, P2[12], P3[12];
+    int i;
+    po_status st;
+    for (i = 0; i < 3; i++) {
+        P1[4 * i] = K[3 * i]; P1[4 * i + 1] = K[3 * i + 1]; P1[4 * i + 2] = K[3 * i + 2];
+    }
+    euclid_projection(K + 9, e->R2, e->X02, P2);
+    euclid_projection(K + 18, e->R3, e->X03, P3);
+    if ((st = po_trifocal_from_projections(P1, P2, P3, T)) != PO_OK)
+        return st;
+    scale_to_unit(T, 27);
+    return PO_OK;
+}
+
+/* the algebraic residual R t̃ / ‖t̃‖ of the state, t̃ its tensor in conditioned coordinates */
+static po_status euclid_residual(const euclid *e, const double K[27], const cond2 c[3],
+                                 const double *R, double r[27])
+{
+    double T[27], Tc[27], C1i[9] = {0}, C2[9] = {0}, C3[9] = {0};
+    int i, j;
+    po_status st = euclid_tensor(e, K, T);
+    if (st != PO_OK)
+        return st;
+    /* t̃ = T ×1 C1⁻ᵀ ×2 C2 ×3 C3, the inverse of decondition */
+    C1i[0] = C1i[4] = 1.0 / c[0].s; C1i[2] = -c[0].tx / c[0].s; C1i[5] = -c[0].ty / c[0].s;
+    C1i[8] = 1.0;
+    C2[0] = C2[4] = c[1].s; C2[2] = c[1].tx; C2[5] = c[1].ty; C2[8] = 1.0;
+    C3[0] = C3[4] = c[2].s; C3[2] = c[2].tx; C3[5] = c[2].ty; C3[8] = 1.0;
+    tensor_transform(T, C1i, C2, C3, Tc);
+    scale_to_unit(Tc, 27);
+    for (i = 0; i < N27; i++) {
+        double v = 0.0;
+        for (j = 0; j < N27; j++)
+            v += R[i * N27 + j] * Tc[j];
+        r[i] = v;
+    }
+    return PO_OK;
+}
+
+po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
+                                const double *x3, size_t nlines, const double *l1,
+                                const double *l2, const double *l3, const double K1[9],
+                                const double K2[9], const double K3[9], double T[27],
+                                double R2[9], double X02[3], double R3[9], double X03[3])
+{
+    tri_input in;
+    double R[N27 * N27], Tc[27], t[27], Ta[27], K[27], Ki[9], B[6], r[27], cost;
+    double lambda = 1e-3;
+    euclid e;
+    int it, i, j, k;
+    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
+    if (st != PO_OK)
+        return st;
+    if (!K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03)
+        return PO_EINVAL;
+    if (npts == 0)
+        return PO_ETOOFEW; /* the sign of the base needs points */
+    if (!poi_finite(K1, 9) || !poi_finite(K2, 9) || !poi_finite(K3, 9))
+        return PO_ENONFINITE;
+    memcpy(K, K1, 9 * sizeof(double));
+    memcpy(K + 9, K2, 9 * sizeof(double));
+    memcpy(K + 18, K3, 9 * sizeof(double));
+    for (k = 0; k < 3; k++)
+        if (!invert3(K + 9 * k, Ki))
+            return PO_EDEGENERATE;
+    /* approximate values: the algebraic tensor and its orientation */
+    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
+    if ((st = linear_conditioned(&in, R, Tc)) != PO_OK)
+        return st;
+    if ((st = algebraic_conditioned(R, Tc, t)) != PO_OK)
+        return st;
+    decondition(t, in.c, Ta);
+    if ((st = po_trifocal_orientation(Ta, K1, K2, K3, npts, x1, x2, e.R2, e.X02, e.R3,
+                                      e.X03)) != PO_OK)
+        return st;
+    /* Levenberg–Marquardt over the 11 parameters on the same algebraic error */
+    if ((st = euclid_residual(&e, K, in.c, R, r)) != PO_OK)
+        return st;
+    cost = dot27(r, r);
+    for (it = 0; it < 50; it++) {
+        double J[N27 * 11], N[121], g[11], p[11], rn[27], cn;
+        euclid en;
+        const double h = 1e-7;
+        /* the tangent basis of X02 */
+        {
+            double a[3] = {1, 0, 0};
+            if (fabs(e.X02[0]) > 0.6) {
+                a[0] = 0; a[1] = 1;
+            }
+            poi_cross3(e.X02, a, B);
+            scale_to_unit(B, 3);
+            poi_cross3(e.X02, B, B + 3);
+        }
+        for (j = 0; j < 11; j++) {
+            double pj[11] = {0}, rj[27];
+            pj[j] = h;
+            euclid_step(&e, B, pj, &en);
+            if ((st = euclid_residual(&en, K, in.c, R, rj)) != PO_OK)
+                return st;
+            for (i = 0; i < N27; i++)
+                J[i * 11 + j] = (rj[i] - r[i]) / h;
+        }
+        for (i = 0; i < 11; i++) {
+            g[i] = 0.0;
+            for (k = 0; k < N27; k++)
+                g[i] -= J[k * 11 + i] * r[k];
+            for (j = 0; j < 11; j++) {
+                double v = 0.0;
+                for (k = 0; k < N27; k++)
+                    v += J[k * 11 + i] * J[k * 11 + j];
+                N[11 * i + j] = v;
+            }
+        }
+        for (;;) {
+            double A[121];
+            memcpy(A, N, sizeof A);
+            memcpy(p, g, sizeof p);
+            for (i = 0; i < 11; i++)
+                A[12 * i] *= 1.0 + lambda;
+            if (poi_solve(11, A, p) != PO_OK) {
+                lambda *= 10.0;
+            } else {
+                euclid_step(&e, B, p, &en);
+                if ((st = euclid_residual(&en, K, in.c, R, rn)) != PO_OK)
+                    return st;
+                cn = dot27(rn, rn);
+                if (cn <= cost)
+                    break;
+                lambda *= 10.0;
+            }
+            if (lambda > 1e8)
+                break;
+        }
+        if (lambda > 1e8)
+            break; /* no descent any more: converged */
+        {
+            double dec = cost - cn;
+            e = en;
+            memcpy(r, rn, sizeof r);
+            cost = cn;
+            lambda = lambda > 1e-6 ? lambda / 10.0 : lambda;
+            if (dec <= 1e-12 * cost || cost == 0.0)
+                break;
+        }
+    }
+    if ((st = euclid_tensor(&e, K, t)) != PO_OK)
+        return st;
+    memcpy(T, t, sizeof t);
+    memcpy(R2, e.R2, sizeof e.R2);
+    memcpy(X02, e.X02, sizeof e.X02);
+    memcpy(R3, e.R3, sizeof e.R3);
+    memcpy(X03, e.X03, sizeof e.X03);
+    return PO_OK;
+}

@@ -1,0 +1,998 @@
+/*
+ * Spec §5.1–5.2 (German §4): the fundamental matrix of an image pair, x1ᵀ F x2 = 0
+ * (eq. 17) — the transpose of Hartley & Zisserman's and OpenCV's F.
+ */
+#include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "internal.h"
+#include "linalg.h"
+
+/* ---- small helpers -------------------------------------------------------------- */
+
+/* Scale a 3×3 matrix to unit Frobenius norm, sign so that the largest entry is positive.
+ * Returns 0 when M = 0. */
+static int normalize_signed(double *M, int n)
+{
+    double nrm = poi_norm(M, (size_t)n), big = 0.0;
+    int i, ib = 0;
+    if (!(nrm > 0.0))
+        return 0;
+    for (i = 0; i < n; i++)
+        if (fabs(M[i]) > big) {
+            big = fabs(M[i]);
+            ib = i;
+        }
+    if (M[ib] < 0.0)
+        nrm = -nrm;
+    for (i = 0; i < n; i++)
+        M[i] /= nrm;
+    return 1;
+}
+
+static void transpose3(const double A[9], double At[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            At[3 * j + i] = A[3 * i + j];
+}
+
+static void matvec3(const double M[9], const double x[3], double y[3])
+{
+    y[0] = M[0] * x[0] + M[1] * x[1] + M[2] * x[2];
+    y[1] = M[3] * x[0] + M[4] * x[1] + M[5] * x[2];
+    y[2] = M[6] * x[0] + M[7] * x[1] + M[8] * x[2];
+}
+
+static void matTvec3(const double M[9], const double x[3], double y[3])
+{
+    y[0] = M[0] * x[0] + M[3] * x[1] + M[6] * x[2];
+    y[1] = M[1] * x[0] + M[4] * x[1] + M[7] * x[2];
+    y[2] = M[2] * x[0] + M[5] * x[1] + M[8] * x[2];
+}
+
+static void skew3(const double x[3], double S[9])
+{
+    S[0] = 0.0;   S[1] = -x[2]; S[2] = x[1];
+    S[3] = x[2];  S[4] = 0.0;   S[5] = -x[0];
+    S[6] = -x[1]; S[7] = x[0];  S[8] = 0.0;
+}
+
+/* ---- spec §5.1: F from P ------------------------------------------------------------ */
+
+/* row pairs (2,3), (3,1), (1,2) of a camera, 0-based: the line of image coordinate i */
+static const int pair_a[3] = {1, 2, 0}, pair_b[3] = {2, 0, 1};
+
+po_status po_fundamental_from_projections(const double P1[12], const double P2[12], double F[9])
+{
+    double G[9];
+    int i, j;
+    if (!P1 || !P2 || !F)
+        return PO_EINVAL;
+    if (!poi_finite(P1, 12) || !poi_finite(P2, 12))
+        return PO_ENONFINITE;
+    /* §5.1: F_ij = |rows a_i, b_i of P1; rows a_j, b_j of P2| */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            G[3 * i + j] = poi_det4(P1 + 4 * pair_a[i], P1 + 4 * pair_b[i], P2 + 4 * pair_a[j],
+                                    P2 + 4 * pair_b[j]);
+    {
+        /* F = 0 (up to rounding) when the centres coincide or a camera is rank-deficient */
+        double scale = poi_norm(P1, 12) * poi_norm(P1, 12) * poi_norm(P2, 12) * poi_norm(P2, 12);
+        double nrm = poi_norm(G, 9);
+        if (!(nrm > 1e-13 * scale))
+            return PO_EDEGENERATE;
+        for (i = 0; i < 9; i++)
+            F[i] = G[i] / nrm;
+    }
+    return PO_OK;
+}
+
+po_status po_fundamental_from_orientation(const double K1[9], const double R1[9],
+                                          const double K2[9], const double R2[9],
+                                          const double T[3], double F[9])
+{
+    double K1i[9], K2i[9], S[9], A[9], B[9], C[9], G[9], d1, d2, nrm;
+    int i;
+    if (!K1 || !R1 || !K2 || !R2 || !T || !F)
+        return PO_EINVAL;
+    if (!poi_finite(K1, 9) || !poi_finite(R1, 9) || !poi_finite(K2, 9) || !poi_finite(R2, 9) ||
+        !poi_finite(T, 3))
+        return PO_ENONFINITE;
+    d1 = poi_det3(K1);
+    d2 = poi_det3(K2);
+    if (!(fabs(d1) > 1e-14 * pow(poi_norm(K1, 9), 3)) ||
+        !(fabs(d2) > 1e-14 * pow(poi_norm(K2, 9), 3)) || !(poi_norm(T, 3) > 0.0))
+        return PO_EDEGENERATE;
+    /* K⁻¹ ∝ adj(K): the scale is irrelevant for F */
+    poi_adj3(K1, K1i);
+    poi_adj3(K2, K2i);
+    skew3(T, S);
+    /* eq. (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
+    transpose3(K1i, A);
+    poi_matmul(3, 3, 3, A, R1, B);   /* K1⁻ᵀ R1 */
+    poi_matmul(3, 3, 3, B, S, C);    /* · S_T */
+    transpose3(R2, A);
+    poi_matmul(3, 3, 3, C, A, B);    /* · R2ᵀ */
+    poi_matmul(3, 3, 3, B, K2i, G);  /* · K2⁻¹ */
+    if (d1 * d2 < 0.0) /* keep the sign of the formula with the true inverses */
+        for (i = 0; i < 9; i++)
+            G[i] = -G[i];
+    nrm = poi_norm(G, 9);
+    if (!(nrm > 0.0))
+        return PO_EDEGENERATE;
+    for (i = 0; i < 9; i++)
+        F[i] = G[i] / nrm;
+    return PO_OK;
+}
+
+/* ---- epipoles, lines, cameras ------------------------------------------------------- */
+
+/* Unit null vectors of a 3×3 F: e1ᵀ F = 0, F e2 = 0; PO_EDEGENERATE if rank F < 2. */
+static po_status null_vectors3(const double F[9], double e1[3], double e2[3])
+{
+    double s[3], U[9], Vt[9];
+    po_status st = poi_svd(3, 3, F, s, U, Vt);
+    int i;
+    if (st != PO_OK)
+        return st;
+    if (!(s[1] > 1e-12 * s[0]))
+        return PO_EDEGENERATE;
+    for (i = 0; i < 3; i++) {
+        e1[i] = U[3 * i + 2];
+        e2[i] = Vt[6 + i];
+    }
+    return PO_OK;
+}
+
+static void sign_last_nonneg(double e[3])
+{
+    if (e[2] < 0.0 || (e[2] == 0.0 && (e[1] < 0.0 || (e[1] == 0.0 && e[0] < 0.0)))) {
+        e[0] = -e[0];
+        e[1] = -e[1];
+        e[2] = -e[2];
+    }
+}
+
+po_status po_epipoles_from_fundamental(const double F[9], double e1[3], double e2[3])
+{
+    double a[3], b[3];
+    po_status st;
+    if (!F)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9))
+        return PO_ENONFINITE;
+    st = null_vectors3(F, a, b);
+    if (st != PO_OK)
+        return st;
+    sign_last_nonneg(a);
+    sign_last_nonneg(b);
+    if (e1)
+        memcpy(e1, a, sizeof a);
+    if (e2)
+        memcpy(e2, b, sizeof b);
+    return PO_OK;
+}
+
+/* the image of the centre of camera Q in camera P: P X0 with X0 = null vector of Q, whose
+ * i-th coordinate is P_i · X0 = |P_i; Q_1; Q_2; Q_3| (4×4 cofactor expansion) */
+static void image_of_centre(const double P[12], const double Q[12], double e[3])
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        e[i] = poi_det4(P + 4 * i, Q, Q + 4, Q + 8);
+}
+
+po_status po_epipoles_from_projections(const double P1[12], const double P2[12], double e1[3],
+                                       double e2[3])
+{
+    double a[3], b[3], n1, n2, scale;
+    int i;
+    if (!P1 || !P2)
+        return PO_EINVAL;
+    if (!poi_finite(P1, 12) || !poi_finite(P2, 12))
+        return PO_ENONFINITE;
+    image_of_centre(P1, P2, a); /* e1 = P1 X02 */
+    image_of_centre(P2, P1, b); /* e2 = P2 X01 */
+    n1 = poi_norm(a, 3);
+    n2 = poi_norm(b, 3);
+    /* e1 is of degree 1 in P1 and 3 in P2, e2 the other way round: scale-free tests */
+    scale = poi_norm(P1, 12) * poi_norm(P2, 12);
+    if (!(n1 > 1e-13 * scale * poi_norm(P2, 12) * poi_norm(P2, 12)) ||
+        !(n2 > 1e-13 * scale * poi_norm(P1, 12) * poi_norm(P1, 12)))
+        return PO_EDEGENERATE;
+    for (i = 0; i < 3; i++) {
+        a[i] /= n1;
+        b[i] /= n2;
+    }
+    if (e1)
+        memcpy(e1, a, sizeof a);
+    if (e2)
+        memcpy(e2, b, sizeof b);
+    return PO_OK;
+}
+
+po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
+{
+    double l[3];
+    if (!F || !x2 || !l1)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9) || !poi_finite(x2, 3))
+        return PO_ENONFINITE;
+    matvec3(F, x2, l); /* l1 = F x2 */
+    memcpy(l1, l, sizeof l);
+    return PO_OK;
+}
+
+po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
+{
+    double l[3];
+    if (!F || !x1 || !l2)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9) || !poi_finite(x1, 3))
+        return PO_ENONFINITE;
+    matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
+    memcpy(l2, l, sizeof l);
+    return PO_OK;
+}
+
+po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P2[12])
+{
+    double e1[3], e2[3], S[9], Ft[9], M[9], Q1[12], Q2[12];
+    po_status st;
+    int i, j;
+    if (!F)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9))
+        return PO_ENONFINITE;
+    st = null_vectors3(F, e1, e2);
+    if (st != PO_OK)
+        return st;
+    /* H&Z (9.14) P' = [[e']× F_hz | e'] with F_hz = Fᵀ and e' = e2 (F e2 = 0) */
+    skew3(e2, S);
+    transpose3(F, Ft);
+    poi_matmul(3, 3, 3, S, Ft, M);
+    memset(Q1, 0, sizeof Q1);
+    for (i = 0; i < 3; i++) {
+        Q1[5 * i] = 1.0;
+        for (j = 0; j < 3; j++)
+            Q2[4 * i + j] = M[3 * i + j];
+        Q2[4 * i + 3] = e2[i];
+    }
+    if (P1)
+        memcpy(P1, Q1, sizeof Q1);
+    if (P2)
+        memcpy(P2, Q2, sizeof Q2);
+    return PO_OK;
+}
+
+/* x scaled to last coordinate 1; 0 if at infinity */
+static int euclidean(const double x[3], double u[3])
+{
+    if (!(fabs(x[2]) > 1e-15 * poi_norm(x, 3)))
+        return 0;
+    u[0] = x[0] / x[2];
+    u[1] = x[1] / x[2];
+    u[2] = 1.0;
+    return 1;
+}
+
+po_status po_sampson_distance(const double F[9], const double x1[3], const double x2[3],
+                              double *d)
+{
+    double u1[3], u2[3], l1[3], l2[3], r, g;
+    if (!F || !x1 || !x2 || !d)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
+        return PO_ENONFINITE;
+    if (!euclidean(x1, u1) || !euclidean(x2, u2))
+        return PO_EDEGENERATE;
+    matvec3(F, u2, l1);
+    matTvec3(F, u1, l2);
+    r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
+    g = l1[0] * l1[0] + l1[1] * l1[1] + l2[0] * l2[0] + l2[1] * l2[1];
+    if (!(g > 0.0))
+        return PO_EDEGENERATE;
+    *d = fabs(r) / sqrt(g);
+    return PO_OK;
+}
+
+po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
+                                         const double x2[3], double *d)
+{
+    double u1[3], u2[3], l1[3], l2[3], r, g1, g2;
+    if (!F || !x1 || !x2 || !d)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
+        return PO_ENONFINITE;
+    if (!euclidean(x1, u1) || !euclidean(x2, u2))
+        return PO_EDEGENERATE;
+    matvec3(F, u2, l1);
+    matTvec3(F, u1, l2);
+    r = poi_dot3(u1, l1);
+    g1 = l1[0] * l1[0] + l1[1] * l1[1];
+    g2 = l2[0] * l2[0] + l2[1] * l2[1];
+    if (!(g1 > 0.0) || !(g2 > 0.0))
+        return PO_EDEGENERATE;
+    *d = fabs(r) * sqrt(1.0 / g1 + 1.0 / g2);
+    return PO_OK;
+}
+
+/* ---- spec §5.2: estimation -------------------------------------------------------- */
+
+/* Hartley conditioning of one image, as Hartley (1997) and OpenCV: centroid to the origin,
+ * MEAN distance √2. (The RMS scaling of po_conditioning2 saves the square roots; measured on
+ * the VGG pairs it gave a Sampson RMS lower than OpenCV's on 9 corridor pairs but 0.2 %
+ * higher on one, so we keep the classical scaling, which ties with OpenCV everywhere.)
+ * Centroid with sums shifted by the first point: no cancellation for pixel coordinates far
+ * from the origin. Points must be finite (last coordinate not ≈ 0). */
+typedef struct cond2 {
+    double cx, cy, s; /* x_c = s (u − cx), y_c = s (v − cy) */
+} cond2;
+
+/* u = x / w (a branch instead of a division for the usual w = 1) */
+static void dehomogenize(const double *p, double *u, double *v)
+{
+    if (p[2] == 1.0) {
+        *u = p[0];
+        *v = p[1];
+    } else {
+        double w = 1.0 / p[2];
+        *u = p[0] * w;
+        *v = p[1] * w;
+    }
+}
+
+/* Pass 1 over both images: finiteness (x·0 is 0 for finite x, NaN for ±Inf and NaN: no
+ * branch per value), points at infinity, centroids (sums shifted by the first point). */
+static po_status centroids(size_t n, const double *x1, const double *x2, cond2 *c1, cond2 *c2)
+{
+    double z = 0, u1, v1, u2, v2, su1 = 0, sv1 = 0, su2 = 0, sv2 = 0;
+    double u10 = x1[0] / x1[2], v10 = x1[1] / x1[2], u20 = x2[0] / x2[2], v20 = x2[1] / x2[2];
+    int atinf = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const double *p = x1 + 3 * i, *q = x2 + 3 * i;
+        z += (p[0] * 0.0 + p[1] * 0.0 + p[2] * 0.0) + (q[0] * 0.0 + q[1] * 0.0 + q[2] * 0.0);
+        atinf |= !(fabs(p[2]) > 1e-15 * (fabs(p[0]) + fabs(p[1]))) |
+                 !(fabs(q[2]) > 1e-15 * (fabs(q[0]) + fabs(q[1])));
+        dehomogenize(p, &u1, &v1);
+        dehomogenize(q, &u2, &v2);
+        su1 += u1 - u10;
+        sv1 += v1 - v10;
+        su2 += u2 - u20;
+        sv2 += v2 - v20;
+    }
+    if (!(z == 0.0))
+        return PO_ENONFINITE;
+    if (atinf)
+        return PO_EDEGENERATE; /* a point at infinity */
+    c1->cx = u10 + su1 / (double)n;
+    c1->cy = v10 + sv1 / (double)n;
+    c2->cx = u20 + su2 / (double)n;
+    c2->cy = v20 + sv2 / (double)n;
+    return PO_OK;
+}
+
+/* the scale s = √2 n / Σ d from the summed distances; PO_EDEGENERATE if all points coincide */
+static po_status set_scale(size_t n, double sd, cond2 *c)
+{
+    double span = fabs(c->cx) + fabs(c->cy);
+    if (!(sd > 1e-13 * (double)n * span) || !(sd > 0.0))
+        return PO_EDEGENERATE;
+    c->s = sqrt(2.0) * (double)n / sd;
+    return PO_OK;
+}
+
+/* monomials (u², uv, u, v², v, 1) of a point; the product a_i a_k of two coordinates of
+ * (u, v, 1) is monomial mono_of[i][k], of degree mono_deg in (u, v) */
+static const int mono_of[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+static const int mono_deg[6] = {2, 2, 1, 2, 1, 0};
+
+/*
+ * Points are processed in blocks: their monomials go to a small stack array (no heap), then
+ * S += Σ m1 m2ᵀ over the block. With SSE2 (every x86-64) the 6-wide rows are summed as
+ * pairs of doubles; the portable loop computes the same sums.
+ */
+#define NBLOCK 64
+
+static void outer_sum6(size_t nb, const double (*m1)[6], const double (*m2)[6], double S[36])
+{
+    size_t i;
+    int a;
+#if defined(__SSE2__)
+    for (a = 0; a < 6; a += 2) {
+        __m128d s00 = _mm_setzero_pd(), s01 = _mm_setzero_pd(), s02 = _mm_setzero_pd();
+        __m128d s10 = _mm_setzero_pd(), s11 = _mm_setzero_pd(), s12 = _mm_setzero_pd();
+        double out[12];
+        int b;
+        for (i = 0; i < nb; i++) {
+            __m128d q0 = _mm_loadu_pd(m2[i]), q1 = _mm_loadu_pd(m2[i] + 2);
+            __m128d q2 = _mm_loadu_pd(m2[i] + 4);
+            __m128d ua = _mm_set1_pd(m1[i][a]), ub = _mm_set1_pd(m1[i][a + 1]);
+            s00 = _mm_add_pd(s00, _mm_mul_pd(ua, q0));
+            s01 = _mm_add_pd(s01, _mm_mul_pd(ua, q1));
+            s02 = _mm_add_pd(s02, _mm_mul_pd(ua, q2));
+            s10 = _mm_add_pd(s10, _mm_mul_pd(ub, q0));
+            s11 = _mm_add_pd(s11, _mm_mul_pd(ub, q1));
+            s12 = _mm_add_pd(s12, _mm_mul_pd(ub, q2));
+        }
+        _mm_storeu_pd(out, s00);
+        _mm_storeu_pd(out + 2, s01);
+        _mm_storeu_pd(out + 4, s02);
+        _mm_storeu_pd(out + 6, s10);
+        _mm_storeu_pd(out + 8, s11);
+        _mm_storeu_pd(out + 10, s12);
+        for (b = 0; b < 12; b++)
+            S[6 * a + b] += out[b];
+    }
+#else
+    for (i = 0; i < nb; i++)
+        for (a = 0; a < 6; a++) {
+            int b;
+            for (b = 0; b < 6; b++)
+                S[6 * a + b] += m1[i][a] * m2[i][b];
+        }
+#endif
+}
+
+/*
+ * Pass 2: the mean distances from the centroids (→ the conditioning scales) and, when S is
+ * not NULL, the moment sums S = Σ m1 m2ᵀ of the centred points. Centred but not yet scaled:
+ * each monomial is homogeneous in the scale, so S is scaled afterwards, exactly, by
+ * s1^deg · s2^deg — one pass over the points instead of two.
+ */
+static po_status spread_and_moments(size_t n, const double *x1, const double *x2, cond2 *c1,
+                                    cond2 *c2, double S[36])
+{
+    double m1[NBLOCK][6], m2[NBLOCK][6], sd1 = 0, sd2 = 0, pw1[3], pw2[3];
+    size_t k, i;
+    po_status st;
+    int a, b;
+    if (S)
+        memset(S, 0, 36 * sizeof(double));
+    for (k = 0; k < n; k += NBLOCK) {
+        size_t nb = n - k < NBLOCK ? n - k : NBLOCK;
+        for (i = 0; i < nb; i++) {
+            double p0, p1, q0, q1;
+            dehomogenize(x1 + 3 * (k + i), &p0, &p1);
+            dehomogenize(x2 + 3 * (k + i), &q0, &q1);
+            p0 -= c1->cx;
+            p1 -= c1->cy;
+            q0 -= c2->cx;
+            q1 -= c2->cy;
+            sd1 += sqrt(p0 * p0 + p1 * p1);
+            sd2 += sqrt(q0 * q0 + q1 * q1);
+            m1[i][0] = p0 * p0; m1[i][1] = p0 * p1; m1[i][2] = p0;
+            m1[i][3] = p1 * p1; m1[i][4] = p1;      m1[i][5] = 1.0;
+            m2[i][0] = q0 * q0; m2[i][1] = q0 * q1; m2[i][2] = q0;
+            m2[i][3] = q1 * q1; m2[i][4] = q1;      m2[i][5] = 1.0;
+        }
+        if (S)
+            outer_sum6(nb, (const double(*)[6])m1, (const double(*)[6])m2, S);
+    }
+    if ((st = set_scale(n, sd1, c1)) != PO_OK || (st = set_scale(n, sd2, c2)) != PO_OK)
+        return st;
+    if (S) {
+        pw1[0] = 1.0;
+        pw1[1] = c1->s;
+        pw1[2] = c1->s * c1->s;
+        pw2[0] = 1.0;
+        pw2[1] = c2->s;
+        pw2[2] = c2->s * c2->s;
+        for (a = 0; a < 6; a++)
+            for (b = 0; b < 6; b++)
+                S[6 * a + b] *= pw1[mono_deg[a]] * pw2[mono_deg[b]];
+    }
+    return PO_OK;
+}
+
+static void conditioned(const cond2 *c, const double *p, double q[3])
+{
+    double u, v;
+    dehomogenize(p, &u, &v);
+    q[0] = c->s * (u - c->cx);
+    q[1] = c->s * (v - c->cy);
+    q[2] = 1.0;
+}
+
+/* F = T1ᵀ Fc T2 for the conditioning transforms T = [[s,0,−s cx],[0,s,−s cy],[0,0,1]]:
+ * x1ᵀ F x2 = (T1 x1)ᵀ Fc (T2 x2). */
+static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], double F[9])
+{
+    double T1[9] = {0}, T2[9] = {0}, A[9], T1t[9];
+    T1[0] = T1[4] = c1->s;
+    T1[2] = -c1->s * c1->cx;
+    T1[5] = -c1->s * c1->cy;
+    T1[8] = 1.0;
+    T2[0] = T2[4] = c2->s;
+    T2[2] = -c2->s * c2->cx;
+    T2[5] = -c2->s * c2->cy;
+    T2[8] = 1.0;
+    transpose3(T1, T1t);
+    poi_matmul(3, 3, 3, T1t, Fc, A);
+    poi_matmul(3, 3, 3, A, T2, F);
+}
+
+/* ---- small dense kernels (no LAPACK: a LAPACK call on a 9×9 or 3×3 problem costs
+ * microseconds; measured against LAPACK's dsyev/dgesvd, these agree to rounding) ---- */
+
+/*
+ * Spec §5.2 steps 1–3 on a 3×3 F̂: F̂ = U diag(λ1, λ2, λmin) V → U diag(λ1, λ2, 0) V. Only
+ * the smallest singular triple is needed: F̂ − λmin u3 v3ᵀ = F̂ (I − v3 v3ᵀ), with v3 from a
+ * one-sided (Hestenes) Jacobi SVD: rotations V orthogonalise the columns of G = F̂ V, whose
+ * norms are the singular values (relative accuracy, quadratic convergence).
+ */
+static void enforce_rank2(double F[9])
+{
+    double G[9], V[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, n2[3], v[3], Fv[3];
+    int sweep, p, q, k, j, jmin;
+    memcpy(G, F, sizeof G);
+    for (sweep = 0; sweep < 30; sweep++) {
+        double off = 0.0;
+        for (p = 0; p < 2; p++)
+            for (q = p + 1; q < 3; q++) {
+                double a = 0, b = 0, g = 0, zeta, t, c, s;
+                for (k = 0; k < 3; k++) {
+                    a += G[3 * k + p] * G[3 * k + p];
+                    b += G[3 * k + q] * G[3 * k + q];
+                    g += G[3 * k + p] * G[3 * k + q];
+                }
+                if (g == 0.0 || fabs(g) <= 1e-17 * sqrt(a * b))
+                    continue;
+                off = fmax(off, fabs(g) / sqrt(a * b));
+                zeta = (b - a) / (2.0 * g);
+                t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+                c = 1.0 / sqrt(1.0 + t * t);
+                s = c * t;
+                for (k = 0; k < 3; k++) {
+                    double gp = G[3 * k + p], gq = G[3 * k + q];
+                    double vp = V[3 * k + p], vq = V[3 * k + q];
+                    G[3 * k + p] = c * gp - s * gq;
+                    G[3 * k + q] = s * gp + c * gq;
+                    V[3 * k + p] = c * vp - s * vq;
+                    V[3 * k + q] = s * vp + c * vq;
+                }
+            }
+        if (off < 1e-15)
+            break;
+    }
+    for (j = 0; j < 3; j++)
+        n2[j] = G[j] * G[j] + G[3 + j] * G[3 + j] + G[6 + j] * G[6 + j];
+    jmin = n2[0] <= n2[1] ? (n2[0] <= n2[2] ? 0 : 2) : (n2[1] <= n2[2] ? 1 : 2);
+    for (k = 0; k < 3; k++)
+        v[k] = V[3 * k + jmin];
+    matvec3(F, v, Fv);
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 3; j++)
+            F[3 * k + j] -= Fv[k] * v[j];
+}
+
+/* Cholesky factorisation P M Pᵀ = L D Lᵀ of a symmetric positive semidefinite 9×9 matrix
+ * with diagonal pivoting (|L_ij| ≤ 1); pivots below `floor` are raised to it, which
+ * perturbs M by at most `floor` and keeps the solves finite on exactly singular M. */
+typedef struct ldl9 {
+    double L[81], d[9];
+    int perm[9];
+} ldl9;
+
+static void ldl9_factor(const double M[81], double floor, ldl9 *f)
+{
+    double A[81];
+    int i, j, k;
+    memcpy(A, M, sizeof A);
+    for (i = 0; i < 9; i++)
+        f->perm[i] = i;
+    memset(f->L, 0, sizeof f->L);
+    for (k = 0; k < 9; k++) {
+        int p = k;
+        double dk;
+        for (i = k + 1; i < 9; i++)
+            if (A[9 * i + i] > A[9 * p + p])
+                p = i;
+        if (p != k) { /* symmetric swap of rows and columns k, p (and of L's rows < k) */
+            int t = f->perm[k];
+            f->perm[k] = f->perm[p];
+            f->perm[p] = t;
+            for (j = 0; j < 9; j++) {
+                double a = A[9 * k + j];
+                A[9 * k + j] = A[9 * p + j];
+                A[9 * p + j] = a;
+            }
+            for (j = 0; j < 9; j++) {
+                double a = A[9 * j + k];
+                A[9 * j + k] = A[9 * j + p];
+                A[9 * j + p] = a;
+            }
+            for (j = 0; j < k; j++) {
+                double a = f->L[9 * k + j];
+                f->L[9 * k + j] = f->L[9 * p + j];
+                f->L[9 * p + j] = a;
+            }
+        }
+        dk = A[9 * k + k] > floor ? A[9 * k + k] : floor;
+        f->d[k] = dk;
+        f->L[9 * k + k] = 1.0;
+        for (i = k + 1; i < 9; i++)
+            f->L[9 * i + k] = A[9 * i + k] / dk;
+        for (i = k + 1; i < 9; i++)
+            for (j = k + 1; j < 9; j++)
+                A[9 * i + j] -= f->L[9 * i + k] * A[9 * k + j];
+    }
+}
+
+/* x = M⁻¹ b with the factorisation (b and x may alias) */
+static void ldl9_solve(const ldl9 *f, const double b[9], double x[9])
+{
+    double y[9];
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        double s = b[f->perm[i]];
+        for (j = 0; j < i; j++)
+            s -= f->L[9 * i + j] * y[j];
+        y[i] = s;
+    }
+    for (i = 0; i < 9; i++)
+        y[i] /= f->d[i];
+    for (i = 8; i >= 0; i--) {
+        double s = y[i];
+        for (j = i + 1; j < 9; j++)
+            s -= f->L[9 * j + i] * y[j];
+        y[i] = s;
+    }
+    for (i = 0; i < 9; i++)
+        x[f->perm[i]] = y[i];
+}
+
+static double unit9(double v[9])
+{
+    double s = 0;
+    int i;
+    for (i = 0; i < 9; i++)
+        s += v[i] * v[i];
+    s = sqrt(s);
+    for (i = 0; i < 9; i++)
+        v[i] /= s;
+    return s;
+}
+
+static double quad9(const double M[81], const double v[9])
+{
+    double s = 0;
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        double r = 0;
+        for (j = 0; j < 9; j++)
+            r += M[9 * i + j] * v[j];
+        s += v[i] * r;
+    }
+    return s;
+}
+
+/*
+ * The unit eigenvector v of the smallest eigenvalue of the normal matrix M = AᵀA (9×9),
+ * by inverse iteration on its pivoted Cholesky factors — the first step from the last
+ * pivot's unit vector is the classical "fix the best-determined coordinate" solution — and
+ * *lam2 = a Rayleigh quotient ≥ λ8 (the second smallest eigenvalue) from a few steps of
+ * inverse iteration deflated by v: tiny exactly when the rank of A is below 8. Falls back
+ * to LAPACK's eigensolver if the iteration stalls (λ9 ≈ λ8).
+ */
+static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
+{
+    ldl9 f;
+    double w[9], tr = 0, dv;
+    int i, it;
+    for (i = 0; i < 9; i++)
+        tr += M[10 * i];
+    ldl9_factor(M, 1e-15 * tr, &f);
+    memset(v, 0, 9 * sizeof(double));
+    v[f.perm[8]] = 1.0;
+    ldl9_solve(&f, v, v);
+    unit9(v);
+    for (it = 0; it < 60; it++) {
+        ldl9_solve(&f, v, w);
+        unit9(w);
+        dv = 0;
+        if (poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6) < 0)
+            for (i = 0; i < 9; i++)
+                w[i] = -w[i];
+        for (i = 0; i < 9; i++) {
+            dv = fmax(dv, fabs(w[i] - v[i]));
+            v[i] = w[i];
+        }
+        if (dv < 1e-15)
+            break;
+    }
+    if (it == 60) { /* no clear gap between λ9 and λ8: leave it to LAPACK */
+        double ev[9], Z[81];
+        po_status st = poi_eig_sym(9, M, ev, Z);
+        if (st != PO_OK)
+            return st;
+        memcpy(v, Z, 9 * sizeof(double));
+        *lam2 = ev[1];
+        return PO_OK;
+    }
+    /* λ8: inverse iteration in the orthogonal complement of v */
+    memset(w, 0, sizeof w);
+    w[f.perm[7]] = 1.0;
+    for (it = 0; it < 4; it++) {
+        double c;
+        ldl9_solve(&f, w, w);
+        c = poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6);
+        for (i = 0; i < 9; i++)
+            w[i] -= c * v[i];
+        unit9(w);
+    }
+    *lam2 = quad9(M, w);
+    return PO_OK;
+}
+
+/* ---- the 8-point algorithm ---------------------------------------------------------- */
+
+po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, double F[9])
+{
+    double S[36], M[81], f[9], G[9], lam2, tr = 0;
+    cond2 c1, c2;
+    int i, j;
+    po_status st;
+    if (!x1 || !x2 || !F)
+        return PO_EINVAL;
+    if (n < 8)
+        return PO_ETOOFEW;
+    if ((st = centroids(n, x1, x2, &c1, &c2)) != PO_OK)
+        return st;
+    /*
+     * The normal matrix AᵀA of the rows (x1 ⊗ x2)ᵀ (§5.2) streamed in O(n) without memory:
+     * its entry ((i,j),(k,l)) is Σ x1_i x1_k · x2_j x2_l, a sum of products of a degree-2
+     * monomial of x1 and one of x2, so 36 sums S = Σ m1 m2ᵀ hold all 45 distinct entries.
+     */
+    if ((st = spread_and_moments(n, x1, x2, &c1, &c2, S)) != PO_OK)
+        return st;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            M[9 * i + j] = S[6 * mono_of[i / 3][j / 3] + mono_of[i % 3][j % 3]];
+    for (i = 0; i < 9; i++)
+        tr += M[10 * i];
+    /* f̂ = vec F̂: the eigenvector of the smallest eigenvalue */
+    if ((st = smallest_eigvec9(M, f, &lam2)) != PO_OK)
+        return st;
+    /* rank of A below 8 ⇔ the second smallest eigenvalue vanishes (relative to trace AᵀA) */
+    if (!(lam2 > 1e-12 * tr))
+        return PO_EDEGENERATE;
+    enforce_rank2(f);
+    uncondition(&c1, &c2, f, G);
+    if (!normalize_signed(G, 9))
+        return PO_EDEGENERATE;
+    memcpy(F, G, sizeof G);
+    return PO_OK;
+}
+
+/* ---- the 7-point algorithm ---------------------------------------------------------- */
+
+/* The row (x1 ⊗ x2)ᵀ of the coplanarity condition for vec F (row-major F), §5.2 */
+static void kron_row(const double a[3], const double b[3], double r[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            r[3 * i + j] = a[i] * b[j];
+}
+
+/*
+ * Orthonormal basis f1, f2 of the null space of the 7×9 matrix A (overwritten): Gaussian
+ * elimination with complete pivoting to echelon form, back substitution for the two free
+ * unknowns, Gram–Schmidt. PO_EDEGENERATE when a pivot falls below 1e-10 of the first (rank
+ * of A < 7: repeated points, too many on a line or plane…).
+ */
+static po_status nullspace7x9(double A[63], double f1[9], double f2[9])
+{
+    int col[9], i, j, k, t;
+    double amax0 = 0, x[2][9], c;
+    for (j = 0; j < 9; j++)
+        col[j] = j;
+    for (k = 0; k < 7; k++) {
+        int pi = k, pj = k;
+        double amax = 0;
+        for (i = k; i < 7; i++)
+            for (j = k; j < 9; j++)
+                if (fabs(A[9 * i + j]) > amax) {
+                    amax = fabs(A[9 * i + j]);
+                    pi = i;
+                    pj = j;
+                }
+        if (k == 0)
+            amax0 = amax;
+        if (!(amax > 1e-10 * amax0) || amax0 == 0.0)
+            return PO_EDEGENERATE;
+        if (pi != k)
+            for (j = 0; j < 9; j++) {
+                double a = A[9 * k + j];
+                A[9 * k + j] = A[9 * pi + j];
+                A[9 * pi + j] = a;
+            }
+        if (pj != k) {
+            int tc = col[k];
+            col[k] = col[pj];
+            col[pj] = tc;
+            for (i = 0; i < 7; i++) {
+                double a = A[9 * i + k];
+                A[9 * i + k] = A[9 * i + pj];
+                A[9 * i + pj] = a;
+            }
+        }
+        for (i = k + 1; i < 7; i++) {
+            double m = A[9 * i + k] / A[9 * k + k];
+            for (j = k + 1; j < 9; j++)
+                A[9 * i + j] -= m * A[9 * k + j];
+        }
+    }
+    for (t = 0; t < 2; t++) {
+        double y[9];
+        y[7] = t == 0 ? 1.0 : 0.0;
+        y[8] = t == 0 ? 0.0 : 1.0;
+        for (k = 6; k >= 0; k--) {
+            double s = 0;
+            for (j = k + 1; j < 9; j++)
+                s += A[9 * k + j] * y[j];
+            y[k] = -s / A[9 * k + k];
+        }
+        for (j = 0; j < 9; j++)
+            x[t][col[j]] = y[j];
+    }
+    unit9(x[0]);
+    c = poi_dot3(x[0], x[1]) + poi_dot3(x[0] + 3, x[1] + 3) + poi_dot3(x[0] + 6, x[1] + 6);
+    for (j = 0; j < 9; j++)
+        x[1][j] -= c * x[0][j];
+    unit9(x[1]);
+    memcpy(f1, x[0], 9 * sizeof(double));
+    memcpy(f2, x[1], 9 * sizeof(double));
+    return PO_OK;
+}
+
+/* the cubic det(A + s B) = det A + s tr(adj(A) B) + s² tr(adj(B) A) + s³ det B */
+static void det_pencil_cubic(const double A[9], const double B[9], double c[4])
+{
+    double adjA[9], adjB[9], t1 = 0, t2 = 0;
+    int i, j;
+    poi_adj3(A, adjA);
+    poi_adj3(B, adjB);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            t1 += adjA[3 * i + j] * B[3 * j + i];
+            t2 += adjB[3 * i + j] * A[3 * j + i];
+        }
+    c[0] = poi_det3(B);
+    c[1] = t2;
+    c[2] = t1;
+    c[3] = poi_det3(A);
+}
+
+po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[27], int *nsol)
+{
+    double A[63], f1[9], f2[9], B[9], c[4], roots[3], out[27], cmax;
+    cond2 c1, c2;
+    int i, k, nr, ns = 0;
+    po_status st;
+    if (!x1 || !x2 || !F || !nsol)
+        return PO_EINVAL;
+    if ((st = centroids(7, x1, x2, &c1, &c2)) != PO_OK ||
+        (st = spread_and_moments(7, x1, x2, &c1, &c2, NULL)) != PO_OK)
+        return st;
+    for (k = 0; k < 7; k++) {
+        double a[3], b[3];
+        conditioned(&c1, x1 + 3 * k, a);
+        conditioned(&c2, x2 + 3 * k, b);
+        kron_row(a, b, A + 9 * k);
+    }
+    /* F1, F2 span the null space of the 7×9 system */
+    if ((st = nullspace7x9(A, f1, f2)) != PO_OK)
+        return st;
+    /* §5.2: det(s F1 + (1 − s) F2) = det(F2 + s (F1 − F2)) = 0 */
+    for (i = 0; i < 9; i++)
+        B[i] = f1[i] - f2[i];
+    det_pencil_cubic(f2, B, c);
+    nr = poi_cubic_real_roots(c[0], c[1], c[2], c[3], roots);
+    for (k = 0; k < nr; k++) {
+        double Fc[9];
+        for (i = 0; i < 9; i++)
+            Fc[i] = f2[i] + roots[k] * B[i];
+        uncondition(&c1, &c2, Fc, out + 9 * ns);
+        if (normalize_signed(out + 9 * ns, 9))
+            ns++;
+    }
+    /* the degree drops when det(F1 − F2) ≈ 0 (poi_cubic_real_roots' test): s = ∞ and
+     * F = F1 − F2 is a solution */
+    cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
+    if (ns < 3 && fabs(c[0]) < 1e-14 * cmax) {
+        uncondition(&c1, &c2, B, out + 9 * ns);
+        if (normalize_signed(out + 9 * ns, 9))
+            ns++;
+    }
+    if (ns == 0)
+        return PO_EDEGENERATE;
+    memcpy(F, out, sizeof(double) * 9 * (size_t)ns);
+    *nsol = ns;
+    return PO_OK;
+}
+
+/* ---- focal lengths (Bougnoux) -------------------------------------------------------- */
+
+/* aᵀ M b */
+static double bilinear(const double a[3], const double M[9], const double b[3])
+{
+    double Mb[3];
+    matvec3(M, b, Mb);
+    return poi_dot3(a, Mb);
+}
+
+/*
+ * Bougnoux's f² of the camera whose principal point is p (here e3) in the Hartley–Zisserman
+ * form x'ᵀ Fh x = 0 with e' the epipole of the other image (Fhᵀ e' = 0), Ĩ = diag(1, 1, 0):
+ *   f² = −(p'ᵀ [e']× Ĩ Fh p)(pᵀ Fhᵀ p') / (p'ᵀ [e']× Ĩ Fh Ĩ Fhᵀ p').
+ * With p = p' = e3 the factor pᵀ Fhᵀ p' = Fh33 vanishes exactly when the optical axes meet
+ * (are coplanar with the base); the denominator then vanishes too.
+ */
+static int bougnoux_f2(const double Fh[9], const double ep[3], double *f2)
+{
+    static const double p[3] = {0.0, 0.0, 1.0};
+    double S[9], SI[9], SIF[9], IFt[9], A[9], Fht[9], num1, num2, den, fn = poi_norm(Fh, 9);
+    int i;
+    skew3(ep, S);
+    memcpy(SI, S, sizeof S);
+    for (i = 0; i < 3; i++)
+        SI[3 * i + 2] = 0.0; /* [e']× Ĩ */
+    poi_matmul(3, 3, 3, SI, Fh, SIF);
+    transpose3(Fh, Fht);
+    memcpy(IFt, Fht, sizeof Fht);
+    IFt[6] = IFt[7] = IFt[8] = 0.0; /* Ĩ Fhᵀ */
+    poi_matmul(3, 3, 3, SIF, IFt, A);
+    num1 = bilinear(p, SIF, p);
+    num2 = bilinear(p, Fht, p);
+    den = bilinear(p, A, p);
+    /* critical: the axes' coplanarity with the base makes both vanish (0/0) */
+    if (!(fabs(num2) > 1e-10 * fn) || !(fabs(den) > 1e-10 * fn * fn * fn))
+        return 0;
+    *f2 = -num1 * num2 / den;
+    return isfinite(*f2) && *f2 > 0.0;
+}
+
+po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[2],
+                                            const double pp2[2], double *f1, double *f2)
+{
+    double H1[9] = {0}, H2[9] = {0}, A[9], Ft[9], Fh[9], Fht[9], e1[3], e2[3], L, g1, g2;
+    po_status st;
+    if (!F || !pp1 || !pp2 || !f1 || !f2)
+        return PO_EINVAL;
+    if (!poi_finite(F, 9) || !poi_finite(pp1, 2) || !poi_finite(pp2, 2))
+        return PO_ENONFINITE;
+    /* centre each image on its principal point and scale by a nominal length L (pixels) so
+     * that f is of order one in the new units and the thresholds are meaningful:
+     * x = Hi x̃ with Hi = [[L, 0, px], [0, L, py], [0, 0, 1]], F̃ = H1ᵀ F H2 */
+    L = fmax(1.0, fmax(fmax(fabs(pp1[0]), fabs(pp1[1])), fmax(fabs(pp2[0]), fabs(pp2[1]))));
+    H1[0] = H1[4] = L;
+    H1[2] = pp1[0];
+    H1[5] = pp1[1];
+    H1[8] = 1.0;
+    H2[0] = H2[4] = L;
+    H2[2] = pp2[0];
+    H2[5] = pp2[1];
+    H2[8] = 1.0;
+    transpose3(H1, A);
+    poi_matmul(3, 3, 3, A, F, Ft);
+    poi_matmul(3, 3, 3, Ft, H2, Fht); /* F̃ (our convention) */
+    if (!normalize_signed(Fht, 9))
+        return PO_EDEGENERATE;
+    st = null_vectors3(Fht, e1, e2);
+    if (st != PO_OK)
+        return st;
+    /* camera 1: Fh = F̃ᵀ (x2ᵀ Fh x1 = 0), e' = e2; camera 2: the roles swap, Fh = F̃, e' = e1 */
+    transpose3(Fht, Fh);
+    if (!bougnoux_f2(Fh, e2, &g1) || !bougnoux_f2(Fht, e1, &g2))
+        return PO_EDEGENERATE;
+    *f1 = L * sqrt(g1);
+    *f2 = L * sqrt(g2);
+    return PO_OK;
+}

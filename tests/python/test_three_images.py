@@ -1,0 +1,261 @@
+"""Binding tests for spec §6, the trifocal tensor: values checked against independent numpy
+code (Hartley & Zisserman's determinant form, a numpy linear estimate) and OpenCV's F."""
+
+import numpy as np
+import pytest
+
+import porient
+
+rng = np.random.default_rng(11)
+
+
+def look_at(C, target, f=800.0):
+    z = target - C
+    z = z / np.linalg.norm(z)
+    x = np.cross([0.0, 1.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    K = np.array([[f, 0.0, 320.0], [0.0, 1.02 * f, 240.0], [0.0, 0.0, 1.0]])
+    return K @ np.vstack([x, y, z]) @ np.hstack([np.eye(3), -C[:, None]])
+
+
+def scene(collinear=False):
+    if collinear:
+        d = np.array([1.0, 0.1, 0.3])
+        Cs = [-1.0 * d, 0.4 * d, 1.3 * d]
+    else:
+        Cs = [rng.uniform(-2, 2, 3) for _ in range(3)]
+    return [look_at(C, np.array([0.0, 0.0, 10.0]) + rng.uniform(-0.5, 0.5, 3)) for C in Cs]
+
+
+def points(n):
+    return np.hstack([rng.uniform(-3, 3, (n, 2)), rng.uniform(8, 12, (n, 1)), np.ones((n, 1))])
+
+
+def project(P, X):
+    x = X @ P.T
+    return x / x[:, 2:]
+
+
+def hz_tensor(P1, P2, P3):
+    """H&Z (17.12): T_i^{qr} = (−1)^{i+1} det[~a^i; b^q; c^r]."""
+    T = np.empty((3, 3, 3))
+    for i in range(3):
+        rows = np.delete(P1, i, axis=0)
+        for q in range(3):
+            for r in range(3):
+                T[i, q, r] = (-1) ** i * np.linalg.det(np.vstack([rows, P2[q], P3[r]]))
+    return T
+
+
+def same_up_to_scale(A, B, tol):
+    a, b = np.ravel(A) / np.linalg.norm(A), np.ravel(B) / np.linalg.norm(B)
+    return min(np.linalg.norm(a - b), np.linalg.norm(a + b)) <= tol
+
+
+def numpy_linear(x1, x2, x3):
+    """A careful numpy linear estimate: Hartley conditioning per image (RMS distance √2),
+    the 4 constraints a_sᵀ(Σ x1_i T_i) b_t of each point (a_s, b_t the lines through x2, x3
+    parallel to the axes), the SVD null vector, de-conditioning."""
+    def cond(x):
+        c = x[:, :2].mean(0)
+        s = np.sqrt(2.0 * len(x) / ((x[:, :2] - c) ** 2).sum())
+        return np.array([[s, 0, -s * c[0]], [0, s, -s * c[1]], [0, 0, 1.0]])
+    C = [cond(x) for x in (x1, x2, x3)]
+    y1, y2, y3 = [(Ck @ x.T).T for Ck, x in zip(C, (x1, x2, x3))]
+    n = len(x1)
+    z, o = np.zeros(n), np.ones(n)
+    a = [np.stack([z, -o, y2[:, 1]], 1), np.stack([o, z, -y2[:, 0]], 1)]
+    b = [np.stack([z, -o, y3[:, 1]], 1), np.stack([o, z, -y3[:, 0]], 1)]
+    A = np.concatenate([np.einsum("ni,nj,nk->nijk", y1, a_s, b_t).reshape(n, 27)
+                        for a_s in a for b_t in b])
+    Tc = np.linalg.svd(A, full_matrices=False)[2][-1].reshape(3, 3, 3)
+    C2i, C3i = np.linalg.inv(C[1]), np.linalg.inv(C[2])
+    T = np.einsum("ia,ijk,bj,ck->abc", C[0], Tc, C2i, C3i)
+    return T / np.linalg.norm(T)
+
+
+@pytest.mark.parametrize("collinear", [False, True])
+def test_from_projections_is_hz(collinear):
+    P = scene(collinear)
+    T = porient.trifocal_from_projections(*P)
+    assert T.shape == (3, 3, 3)
+    assert same_up_to_scale(T, hz_tensor(*P), 1e-12)
+    # P1 = [I|0]: eq. (5) with sign, T_i = r_i s4ᵀ − r4 s_iᵀ
+    I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    T0 = porient.trifocal_from_projections(I34, P[1], P[2])
+    E = np.stack([np.outer(P[1][:, i], P[2][:, 3]) - np.outer(P[1][:, 3], P[2][:, i])
+                  for i in range(3)])
+    np.testing.assert_allclose(T0, E, rtol=0, atol=1e-12 * abs(E).max())
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_from_projections(P[0], P[1] * np.nan, P[2])
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_from_projections(P[0], P[1][:2], P[2])
+
+
+@pytest.mark.parametrize("collinear", [False, True])
+def test_point_and_line_transfer(collinear):
+    P = scene(collinear)
+    T = porient.trifocal_from_projections(*P)
+    X, Y = points(50), points(50)
+    x = [project(Pk, X) for Pk in P]
+    x3 = porient.trifocal_transfer(T, x[0][:, :2], x[1][:, :2])
+    np.testing.assert_allclose(x3, x[2][:, :2], atol=1e-8)
+    one = porient.trifocal_transfer(T, x[0][0], x[1][0])
+    np.testing.assert_allclose(one, x[2][0, :2], atol=1e-8)
+    y = [project(Pk, Y) for Pk in P]
+    for n in range(10):
+        l = [np.cross(a[n], b[n]) for a, b in zip(x, y)]
+        l1 = porient.trifocal_transfer_line(T, l[1], l[2])
+        assert same_up_to_scale(l1, l[0], 1e-12)
+    # a line through camera 1's centre: the spec's exception
+    C1 = np.linalg.svd(P[0])[2][-1]
+    l = [np.cross(project(Pk, X[:1])[0], (Pk @ C1) / (Pk @ C1)[2]) for Pk in P]
+    with pytest.raises(porient.DegenerateError):
+        porient.trifocal_transfer_line(T, l[1], l[2])
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_transfer(T, [np.inf, 0], x[1][0])
+
+
+def test_residuals():
+    P = scene()
+    T = porient.trifocal_from_projections(*P)
+    X, Y = points(2), points(2)
+    x, y = [project(Pk, X) for Pk in P], [project(Pk, Y) for Pk in P]
+    l = [np.cross(a[0], b[0]) for a, b in zip(x, y)]
+    r = porient.trifocal_residual_ppp(T, x[0][0], x[1][0], x[2][0])
+    rbad = porient.trifocal_residual_ppp(T, x[0][0], x[1][0], x[2][0] + [2, -1, 0])
+    assert r.shape == (4,) and abs(r).max() < 1e-9 * abs(rbad).max()
+    rl = porient.trifocal_residual_lll(T, l[0], l[1], l[2])
+    rlbad = porient.trifocal_residual_lll(T, l[0] + [0, 0, 300], l[1], l[2])
+    assert abs(rl).max() < 1e-9 * abs(rlbad).max()
+    assert abs(porient.trifocal_residual_pll(T, x[0][0], l[1], l[2])) < 1e-9 * abs(
+        porient.trifocal_residual_pll(T, x[0][1], l[1], l[2]))
+    d = porient.trifocal_residual_det_points(*P, x[0][0], x[1][0], x[2][0])
+    dbad = porient.trifocal_residual_det_points(*P, x[0][0], x[1][0], x[2][0] + [2, -1, 0])
+    assert abs(d).max() < 1e-9 * abs(dbad).max()
+    dl = porient.trifocal_residual_det_lines(*P, *l)
+    dlbad = porient.trifocal_residual_det_lines(*P, l[0] + [0, 0, 300], l[1], l[2])
+    assert abs(dl).max() < 1e-9 * abs(dlbad).max()
+
+
+@pytest.mark.parametrize("collinear", [False, True])
+def test_linear_matches_numpy_reference(collinear):
+    P = scene(collinear)
+    T = porient.trifocal_from_projections(*P)
+    X = points(40)
+    x = [project(Pk, X) for Pk in P]
+    # exact data: 7 points, and the numpy reference
+    assert same_up_to_scale(porient.trifocal_linear(*[a[:7] for a in x]), T, 1e-9)
+    # noisy data: porient's linear estimate from points is the numpy one
+    xn = [a + np.hstack([rng.normal(0, 0.5, (40, 2)), np.zeros((40, 1))]) for a in x]
+    Tp = porient.trifocal_linear(*[a[:, :2] for a in xn])
+    Tn = numpy_linear(*xn)
+    assert same_up_to_scale(Tp, Tn, 1e-8)
+    assert abs(np.linalg.norm(Tp) - 1) < 1e-12
+
+
+def test_linear_lines_and_mixed():
+    P = scene()
+    T = porient.trifocal_from_projections(*P)
+    X, Y, Z = points(20), points(20), points(20)
+    x = [project(Pk, X) for Pk in P]
+    l = [np.cross(project(Pk, Y), project(Pk, Z)) for Pk in P]
+    assert same_up_to_scale(porient.trifocal_linear(lines=[a[:13] for a in l]), T, 1e-9)
+    assert same_up_to_scale(
+        porient.trifocal_linear(*[a[:4] for a in x], lines=[a[:5] for a in l]), T, 1e-9)
+    Ta = porient.trifocal_algebraic(*x, lines=l)
+    assert same_up_to_scale(Ta, T, 1e-9)
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_linear(*[a[:6] for a in x])
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_linear(lines=[a[:12] for a in l])
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_linear(x[0] * np.nan, x[1], x[2])
+    with pytest.raises(ValueError):
+        porient.trifocal_linear(x[0], x[1][:5], x[2])
+
+
+def test_algebraic_is_consistent_and_extraction():
+    P = scene()
+    X = points(40)
+    x = [project(Pk, X) + np.hstack([rng.normal(0, 0.5, (40, 2)), np.zeros((40, 1))])
+         for Pk in P]
+    Ta = porient.trifocal_algebraic(*x)
+    P2, P3 = porient.trifocal_projections(Ta)
+    I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), Ta, 1e-9)
+    Tl = porient.trifocal_linear(*x)
+    P2, P3 = porient.trifocal_projections(Tl)
+    assert not same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), Tl, 1e-6)
+
+
+def test_epipoles_and_fundamental_against_opencv():
+    cv2 = pytest.importorskip("cv2")
+    P = scene()
+    T = porient.trifocal_from_projections(*P)
+    C1 = np.linalg.svd(P[0])[2][-1]
+    e2, e3 = porient.trifocal_epipoles(T)
+    assert same_up_to_scale(e2, P[1] @ C1, 1e-10)
+    assert same_up_to_scale(e3, P[2] @ C1, 1e-10)
+    F12, F13 = porient.trifocal_fundamental(T)
+    X = points(30)
+    x = [project(Pk, X) for Pk in P]
+    assert abs(np.einsum("ni,ij,nj->n", x[0], F12, x[1])).max() < 1e-8
+    # OpenCV's F satisfies x2ᵀ F_cv x1 = 0: F_cv = F12ᵀ
+    Fcv, _ = cv2.findFundamentalMat(x[0][:, :2], x[1][:, :2], cv2.FM_8POINT)
+    assert same_up_to_scale(Fcv, F12.T, 1e-6)
+    Fcv3, _ = cv2.findFundamentalMat(x[0][:, :2], x[2][:, :2], cv2.FM_8POINT)
+    assert same_up_to_scale(Fcv3, F13.T, 1e-6)
+    P2, P3 = porient.trifocal_projections(T)
+    I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), T, 1e-10)
+    with pytest.raises(porient.DegenerateError):
+        porient.trifocal_epipoles(np.zeros(27))
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_projections(np.zeros(26))
+
+
+def test_orientation_with_known_K():
+    P = scene()
+    K = [np.array([[800.0, 0, 320], [0, 816.0, 240], [0, 0, 1]]) for _ in P]
+    X = points(30)
+    x = [project(Pk, X) for Pk in P]
+    T = porient.trifocal_from_projections(*P)
+    R2, X02, R3, X03 = porient.trifocal_orientation(T, *K, x[0], x[1])
+    Rw = [np.linalg.inv(Kk) @ Pk[:, :3] for Kk, Pk in zip(K, P)]  # world -> camera rotations
+    C = [np.linalg.svd(Pk)[2][-1] for Pk in P]
+    C = [c[:3] / c[3] for c in C]
+    b = np.linalg.norm(C[1] - C[0])
+    np.testing.assert_allclose(R2, Rw[1] @ Rw[0].T, atol=1e-9)
+    np.testing.assert_allclose(R3, Rw[2] @ Rw[0].T, atol=1e-9)
+    np.testing.assert_allclose(X02, Rw[0] @ (C[1] - C[0]) / b, atol=1e-9)
+    np.testing.assert_allclose(X03, Rw[0] @ (C[2] - C[0]) / b, atol=1e-9)
+    # from noisy points through the consistent tensor: close to the truth
+    xn = [a + np.hstack([rng.normal(0, 0.3, (30, 2)), np.zeros((30, 1))]) for a in x]
+    Ta = porient.trifocal_algebraic(*xn)
+    R2n, X02n, R3n, X03n = porient.trifocal_orientation(Ta, *K, xn[0], xn[1])
+    assert np.linalg.norm(R2n - R2) < 0.05 and np.linalg.norm(X03n - X03) < 0.1
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_orientation(T, *K, x[0][:0], x[1][:0])
+
+
+def test_euclidean_with_known_K():
+    P = scene(collinear=True)
+    K = [np.array([[800.0, 0, 320], [0, 816.0, 240], [0, 0, 1]]) for _ in P]
+    X = points(40)
+    x = [project(Pk, X) for Pk in P]
+    T = porient.trifocal_from_projections(*P)
+    Te, R2, X02, R3, X03 = porient.trifocal_euclidean(*x, *K)
+    assert same_up_to_scale(Te, T, 1e-9)
+    assert abs(np.linalg.norm(X02) - 1) < 1e-12 and abs(np.linalg.det(R3) - 1) < 1e-12
+    xn = [a + np.hstack([rng.normal(0, 1.0, (40, 2)), np.zeros((40, 1))]) for a in x]
+    Te, *_ = porient.trifocal_euclidean(*xn, *K)
+    Xh = points(200)
+    xh = [project(Pk, Xh) for Pk in P]
+    def err(T):
+        return np.median(np.linalg.norm(porient.trifocal_transfer(T, xh[0], xh[1]) -
+                                        xh[2][:, :2], axis=1))
+    assert err(Te) < err(porient.trifocal_algebraic(*xn))
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_euclidean(*x, K[0], K[1], np.eye(2))

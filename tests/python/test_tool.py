@@ -1,0 +1,203 @@
+"""End-to-end tests of the porient tool ($PORIENT_TOOL): exit codes, help, the main job
+(resect a Model House view), conversions, the two- and three-image commands."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import porient
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DATA = pathlib.Path(os.environ.get("PORIENT_TEST_DATA", ROOT / "tests" / "data"))
+HOUSE = DATA / "vgg" / "model_house"
+
+
+def tool_path():
+    env = os.environ.get("PORIENT_TOOL")
+    if env and pathlib.Path(env).exists():
+        return env
+    for b in sorted(ROOT.glob("build*/tools/porient")):
+        return str(b)
+    pytest.skip("porient tool not built")
+
+
+def run(*args, stdin=None):
+    return subprocess.run([tool_path(), *map(str, args)], input=stdin, capture_output=True,
+                          text=True, timeout=120)
+
+
+def house_tracks():
+    """3D points and, per view, the corner index (or -1) of each."""
+    X = np.loadtxt(HOUSE / "3D" / "house.p3d")
+    idx = np.array([[-1 if t in ("*", "-1") else int(t) for t in l.split()]
+                    for l in (HOUSE / "2D" / "house.nview-corners").read_text().splitlines()])
+    corners = [np.loadtxt(HOUSE / "2D" / f"house.{v:03d}.corners") for v in range(10)]
+    return X, idx, corners
+
+
+def project(P, X):
+    h = (P @ np.hstack([X, np.ones((len(X), 1))]).T).T
+    return h[:, :2] / h[:, 2:]
+
+
+def test_help_and_exit_codes(tmp_path):
+    r = run("--help")
+    assert r.returncode == 0 and "usage: porient" in r.stdout and "dlt" in r.stdout
+    for cmd in ("dlt", "decompose", "convert", "fundamental", "relori", "trifocal",
+                "transfer"):
+        r = run(cmd, "--help")
+        assert r.returncode == 0 and r.stdout.startswith(f"usage: porient {cmd}"), cmd
+    assert run("--version").stdout.startswith("porient ")
+    assert run().returncode == 2
+    assert run("frobnicate").returncode == 2
+    assert run("dlt", "--bogus").returncode == 2
+    assert run("dlt", "--size", "3").returncode == 2
+    r = run("dlt", tmp_path / "missing.xyz")
+    assert r.returncode == 66 and "missing.xyz" in r.stderr
+    bad = tmp_path / "bad.xyz"
+    bad.write_text("# header\n1 2 3 4 5\n1 2 3 4\n")
+    r = run("dlt", bad)
+    assert r.returncode == 65 and f"{bad}:3:" in r.stderr
+    bad.write_text("1 2 3 4 0x5\n")
+    r = run("dlt", bad)
+    assert r.returncode == 65 and f"{bad}:1:" in r.stderr
+    bad.write_text("1 2 3 4 5\n" * 3)
+    assert run("dlt", bad).returncode == 65  # too few points
+    # a bad exchange file: the reader's line number on stderr
+    r = run("decompose", DATA / "exchange" / "bad" / "nan.pcam")
+    assert r.returncode == 65 and "nan.pcam:9:" in r.stderr
+
+
+def test_main_job_resects_model_house():
+    sample = DATA / "samples" / "house-000.xyz"
+    r = run("dlt", sample)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("porient-cameras 1.0\n") and "\nend\n" in r.stdout
+    cam = porient.parse_cameras(r.stdout)[0]
+    assert cam["name"] == "house-000" and "K" in cam
+    P = cam["P"]
+    Pgiven = np.loadtxt(HOUSE / "3D" / "house.000.P")
+    X, idx, corners = house_tracks()
+    seen = idx[:, 0] >= 0
+    x = corners[0][idx[seen, 0]]
+    rms = np.sqrt(np.mean(np.sum((project(P, X[seen]) - x) ** 2, axis=1)))
+    rms_given = np.sqrt(np.mean(np.sum((project(Pgiven, X[seen]) - x) ** 2, axis=1)))
+    # the resected camera explains the corners as well as the given P (VGG README: ±0.01 px)
+    assert abs(rms - rms_given) < 0.02, (rms, rms_given)
+    # and reprojects the points close to where the given P does
+    d = np.linalg.norm(project(P, X[seen]) - project(Pgiven, X[seen]), axis=1)
+    assert np.sqrt(np.mean(d ** 2)) < 0.5
+    # stdin and --json
+    r = run("dlt", "--json", "--name", "v0", "--size", "768", "576", stdin=sample.read_text())
+    j = json.loads(r.stdout)
+    assert j["name"] == "v0" and j["n"] == int(seen.sum())
+    np.testing.assert_allclose(np.array(j["P"]).reshape(3, 4), P, rtol=0, atol=1e-15)
+
+
+def test_decompose_and_convert(tmp_path):
+    files = [HOUSE / "3D" / f"house.{v:03d}.P" for v in range(3)]
+    r = run("convert", "--from", "vgg", "--to", "pcam", "--size", "768", "576", *files)
+    assert r.returncode == 0, r.stderr
+    pcam = tmp_path / "h.pcam"
+    pcam.write_text(r.stdout)
+    cams = porient.read_cameras(pcam)
+    assert [c["name"] for c in cams] == ["house.000", "house.001", "house.002"]
+    assert all(np.array_equal(c["P"], np.loadtxt(f)) for c, f in zip(cams, files))
+    r = run("decompose", "--json", pcam)
+    out = json.loads(r.stdout)
+    K, R, X0 = porient.decompose_krx(cams[1]["P"])
+    np.testing.assert_allclose(np.array(out[1]["K"]).reshape(3, 3), K, rtol=1e-14)
+    np.testing.assert_allclose(out[1]["omega_phi_kappa"],
+                               np.degrees(porient.rotation_to_opk(R)), atol=1e-12)
+    # COLMAP has no skew: refused (65) unless dropped; then back to pcam, close to VGG's P
+    out_dir = tmp_path / "colmap"
+    out_dir.mkdir()
+    assert run("convert", "--from", "pcam", "--to", "colmap", "--output-dir", out_dir,
+               pcam).returncode == 65
+    r = run("convert", "--from", "pcam", "--to", "colmap", "--drop-skew", "--output-dir",
+            out_dir, pcam)
+    assert r.returncode == 0, r.stderr
+    r = run("convert", "--from", "colmap", "--to", "pcam", out_dir / "cameras.txt",
+            out_dir / "images.txt")
+    back = porient.parse_cameras(r.stdout)
+    X, idx, _ = house_tracks()
+    for a, b in zip(cams, back):
+        d = np.linalg.norm(project(a["P"], X) - project(b["P"], X), axis=1)
+        assert d.max() < 3.0  # only the (small) skew is lost
+    # Pix4D keeps the P; vgg output of one camera to stdout
+    r = run("convert", "--from", "pcam", "--to", "pix4d", pcam)
+    assert r.stdout.splitlines()[0].startswith("house.000 ")
+    r = run("convert", "--from", "vgg", "--to", "vgg", files[0])
+    assert np.array_equal(np.array(r.stdout.split(), float).reshape(3, 4), np.loadtxt(files[0]))
+
+
+def test_fundamental_ransac_rejects_outliers(tmp_path):
+    X, idx, corners = house_tracks()
+    both = (idx[:, 0] >= 0) & (idx[:, 2] >= 0)
+    x1 = corners[0][idx[both, 0]]
+    x2 = corners[2][idx[both, 2]]
+    rng = np.random.default_rng(3)
+    n = len(x1)
+    bad = rng.choice(n, n // 5, replace=False)
+    x2o = x2.copy()
+    x2o[bad] += rng.uniform(40, 120, size=(len(bad), 2)) * rng.choice([-1, 1], (len(bad), 2))
+    f = tmp_path / "pairs.txt"
+    np.savetxt(f, np.hstack([x1, x2o]), header="x1 y1 x2 y2: Model House views 0 and 2")
+    r = run("fundamental", "--ransac", "--threshold", "1.5", "--seed", "7", "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    mask = np.array(j["mask"], bool)
+    assert not mask[bad].any()
+    good = np.setdiff1d(np.arange(n), bad)
+    assert mask[good].mean() > 0.85
+    F = np.array(j["F"]).reshape(3, 3)
+    # x1^T F x2 = 0: epipolar distance in image 1 of the inliers
+    h1, h2 = np.hstack([x1, np.ones((n, 1))]), np.hstack([x2, np.ones((n, 1))])
+    l1 = (F @ h2[good].T).T
+    dist = np.abs(np.sum(h1[good] * l1, axis=1)) / np.hypot(l1[:, 0], l1[:, 1])
+    assert np.median(dist) < 1.0
+    r = run("fundamental", f)  # plain 8-point on the contaminated data still runs
+    assert r.returncode == 0 and len(r.stdout.splitlines()) == 4
+
+
+def test_trifocal_and_transfer(tmp_path):
+    X, idx, corners = house_tracks()
+    s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
+    x = [corners[v][idx[s, v]] for v in range(3)]
+    f = tmp_path / "triplets.txt"
+    np.savetxt(f, np.hstack(x))
+    r = run("trifocal", f)
+    assert r.returncode == 0, r.stderr
+    tf = tmp_path / "T.txt"
+    tf.write_text(r.stdout)
+    pairs = tmp_path / "pairs.txt"
+    np.savetxt(pairs, np.hstack(x[:2]))
+    r = run("transfer", "--tensor", tf, pairs)
+    assert r.returncode == 0, r.stderr
+    x3 = np.array(r.stdout.split(), float).reshape(-1, 2)
+    err = np.linalg.norm(x3 - x[2], axis=1)
+    assert np.median(err) < 1.0
+    assert run("transfer", pairs).returncode == 2  # --tensor missing
+
+
+def test_relori_synthetic(tmp_path):
+    rng = np.random.default_rng(5)
+    K = np.array([[800, 0, 320], [0, 800, 240], [0, 0, 1.0]])
+    R = porient.rotation_from_opk(0.05, -0.1, 0.2)
+    T = np.array([1.0, 0.2, 0.1])
+    T /= np.linalg.norm(T)
+    Xc = rng.uniform([-1, -1, 4], [1, 1, 8], size=(50, 3))
+    P1 = K @ np.hstack([np.eye(3), np.zeros((3, 1))])
+    P2 = K @ R @ np.hstack([np.eye(3), -T[:, None]])
+    f = tmp_path / "pairs.txt"
+    np.savetxt(f, np.hstack([project(P1, Xc), project(P2, Xc)]))
+    r = run("relori", "--K", " ".join(map(str, K.ravel())), "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    np.testing.assert_allclose(np.array(j["R"]).reshape(3, 3), R, atol=1e-9)
+    np.testing.assert_allclose(j["T"], T, atol=1e-9)
+    assert run("relori", f).returncode == 2  # --K missing

@@ -1,0 +1,912 @@
+/*
+ * One image (spec §3–4, German §3): projection identities, DLT from points, lines and both,
+ * decomposition into K, R, X0; real data from tests/data/vgg. The full-SVD reference DLT is
+ * computed here with poi_svd (this test links the static library and sees src/).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "linalg.h"
+#include "porient.h"
+#include "testutil.h"
+
+#define MAXN 10000
+
+static double gX[4 * MAXN], gx[3 * MAXN];
+
+/* a random camera looking at the unit box around the origin from distance 4..8 */
+static void random_camera(tu_rng *r, double K[9], double R[9], double X0[3], double P[12])
+{
+    double target[3] = {0, 0, 0}, dir[3], n = 0, dist = tu_uniform(r, 4, 8);
+    int k;
+    for (k = 0; k < 3; k++) {
+        dir[k] = tu_gauss(r);
+        n += dir[k] * dir[k];
+    }
+    n = sqrt(n);
+    for (k = 0; k < 3; k++) {
+        X0[k] = dist * dir[k] / n;
+        target[k] = tu_uniform(r, -0.2, 0.2);
+    }
+    tu_random_K(r, K);
+    tu_look_at(X0, target, tu_uniform(r, -3, 3), R);
+    tu_compose(K, R, X0, P);
+}
+
+static void scene(tu_rng *r, size_t n, double P[12], double sigma)
+{
+    double K[9], R[9], X0[3], c[3] = {0, 0, 0}, h[3] = {1, 1, 1};
+    random_camera(r, K, R, X0, P);
+    tu_random_points(r, n, c, h, gX);
+    tu_project(P, n, gX, sigma, r, gx);
+}
+
+static double det3(const double M[9])
+{
+    return M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
+           M[2] * (M[3] * M[7] - M[4] * M[6]);
+}
+
+/* ---- composition and decomposition ---- */
+
+static void compose_matches_testutil(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], Q[12];
+    int t;
+    (void)state;
+    tu_seed(&r, 1);
+    for (t = 0; t < 20; t++) {
+        random_camera(&r, K, R, X0, P);
+        po_compose_krx(K, R, X0, Q);
+        assert_vec_near(Q, P, 12, 1e-12 * 1e4);
+    }
+}
+
+static void decompose_round_trip(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], K2[9], R2[9], X2[3], lam;
+    int t, k;
+    (void)state;
+    tu_seed(&r, 2);
+    for (t = 0; t < 200; t++) {
+        double l0 = (t % 2 ? -1.0 : 1.0) * tu_uniform(&r, 1e-3, 1e3);
+        random_camera(&r, K, R, X0, P);
+        for (k = 0; k < 12; k++)
+            P[k] *= l0;
+        assert_int_equal(po_decompose_krx_ex(P, 0, K2, R2, X2, &lam), PO_OK);
+        for (k = 0; k < 9; k++) {
+            assert_near(K2[k], K[k], 1e-10 * 1500);
+            assert_near(R2[k], R[k], 1e-10);
+        }
+        for (k = 0; k < 3; k++)
+            assert_near(X2[k], X0[k], 1e-10 * 8);
+        assert_rel(lam, l0, 1e-10);
+        assert_true(K2[0] > 0 && K2[4] > 0 && K2[8] == 1.0);
+        assert_near(det3(R2), 1.0, 1e-12);
+        /* the plain variant gives the same */
+        assert_int_equal(po_decompose_krx(P, K2, R2, X2), PO_OK);
+        assert_near(K2[1], K[1], 1e-10 * 1500);
+    }
+}
+
+static void decompose_photogrammetric(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], Kp[9], Rp[9], Xp[3], lam, Q[12], q[5], q2[5];
+    int k;
+    (void)state;
+    tu_seed(&r, 3);
+    random_camera(&r, K, R, X0, P);
+    for (k = 0; k < 12; k++)
+        P[k] *= -2.5;
+    assert_int_equal(po_decompose_krx_ex(P, PO_KRX_PHOTOGRAMMETRIC, Kp, Rp, Xp, &lam), PO_OK);
+    assert_true(Kp[0] < 0 && Kp[4] < 0 && Kp[8] == 1.0);
+    assert_near(det3(Rp), 1.0, 1e-12);
+    assert_rel(lam, -2.5, 1e-12);
+    /* R' = diag(−1, −1, 1) R: same viewing axis row, x and y flipped */
+    for (k = 0; k < 3; k++) {
+        assert_near(Rp[k], -R[k], 1e-12);
+        assert_near(Rp[3 + k], -R[3 + k], 1e-12);
+        assert_near(Rp[6 + k], R[6 + k], 1e-12);
+    }
+    /* P = λ K' R' [I | −X0] and the same s, m, xH, yH with c' = −c */
+    po_compose_krx(Kp, Rp, Xp, Q);
+    for (k = 0; k < 12; k++)
+        assert_near(lam * Q[k], P[k], 1e-9 * 1e4);
+    assert_int_equal(po_calibration_to_params(K, q), PO_OK);
+    assert_int_equal(po_calibration_to_params(Kp, q2), PO_OK);
+    assert_near(q2[0], -q[0], 1e-9);
+    for (k = 1; k < 5; k++)
+        assert_near(q2[k], q[k], 1e-9);
+}
+
+static void decompose_bad_input(void **state)
+{
+    double P[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}, K[9], R[9], X0[3], lam = 7;
+    double Pinf[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1}; /* affine camera: M singular */
+    double K0[9];
+    (void)state;
+    memset(K, 0, sizeof K);
+    memcpy(K0, K, sizeof K);
+    assert_int_equal(po_decompose_krx(NULL, K, R, X0), PO_EINVAL);
+    assert_int_equal(po_decompose_krx(P, NULL, R, X0), PO_EINVAL);
+    assert_int_equal(po_decompose_krx_ex(P, 4u, K, R, X0, &lam), PO_EINVAL);
+    assert_int_equal(po_decompose_krx(Pinf, K, R, X0), PO_EDEGENERATE);
+    assert_memory_equal(K, K0, sizeof K);
+    P[5] = NAN;
+    assert_int_equal(po_decompose_krx(P, K, R, X0), PO_ENONFINITE);
+    P[5] = INFINITY;
+    assert_int_equal(po_decompose_krx_ex(P, 0, K, R, X0, &lam), PO_ENONFINITE);
+    assert_near(lam, 7, 0);
+    memset(P, 0, sizeof P);
+    assert_int_equal(po_decompose_krx(P, K, R, X0), PO_EDEGENERATE);
+    /* optional outputs NULL */
+    {
+        double Q[12] = {2, 0, 0, 1, 0, 2, 0, 1, 0, 0, 1, 3};
+        assert_int_equal(po_decompose_krx_ex(Q, 0, NULL, NULL, X0, NULL), PO_OK);
+        assert_near(X0[2], -3, 1e-15);
+    }
+}
+
+/* ---- projection of points and lines, rays, planes ---- */
+
+static void centre_is_null_space(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], C[4], PC[3];
+    double Pr[12] = {1, 2, 3, 4, 2, 4, 6, 8, 0, 0, 1, 1};
+    int t;
+    (void)state;
+    tu_seed(&r, 4);
+    for (t = 0; t < 20; t++) {
+        random_camera(&r, K, R, X0, P);
+        assert_int_equal(po_projection_centre(P, C), PO_OK);
+        po_project_points(P, 1, C, PC);
+        assert_near(fabs(PC[0]) + fabs(PC[1]) + fabs(PC[2]), 0, 1e-11 * 1e4);
+        assert_near(C[0] / C[3], X0[0], 1e-10 * 8);
+        assert_near(C[1] / C[3], X0[1], 1e-10 * 8);
+        assert_near(C[2] / C[3], X0[2], 1e-10 * 8);
+    }
+    assert_int_equal(po_projection_centre(Pr, C), PO_EDEGENERATE); /* rank 2 */
+    assert_int_equal(po_projection_centre(NULL, C), PO_EINVAL);
+    Pr[0] = NAN;
+    assert_int_equal(po_projection_centre(Pr, C), PO_ENONFINITE);
+}
+
+static void line_projection_identities(void **state)
+{
+    tu_rng r;
+    double P[12], Pb[18], X[4], Y[4], L[6], l[3], x[3], y[3], xy[3], C[4];
+    int t, k;
+    (void)state;
+    tu_seed(&r, 5);
+    for (t = 0; t < 50; t++) {
+        scene(&r, 2, P, 0);
+        memcpy(X, gX, sizeof X);
+        memcpy(Y, gX + 4, sizeof Y);
+        X[3] = tu_uniform(&r, 0.5, 2); /* not only X4 = 1 */
+        po_join_points3(X, Y, L);
+        po_line_projection_matrix(P, Pb);
+        po_project_line(P, L, l);
+        po_project_points(P, 1, X, x);
+        po_project_points(P, 1, Y, y);
+        po_join_points2(x, y, xy);
+        /* DESIGN: P̄ (X ∧ Y) = (P X) × (P Y), exactly (not only up to scale) */
+        for (k = 0; k < 3; k++)
+            assert_near(l[k], xy[k], 1e-10 * fmax(1.0, fabs(xy[k])));
+        /* the rows of P̄ are the principal rays: each passes through the centre */
+        assert_int_equal(po_projection_centre(P, C), PO_OK);
+        for (k = 0; k < 3; k++) {
+            double Lr[6];
+            po_line_dual(Pb + 6 * k, Lr);
+            assert_true(po_incident_point_line3(C, Lr, 1e-12));
+        }
+    }
+}
+
+static void rays_and_planes(void **state)
+{
+    tu_rng r;
+    double P[12], Pb[18], C[4], x[3], Lr[6], A[4], l[3], y[3];
+    int t, i, j;
+    (void)state;
+    tu_seed(&r, 6);
+    for (t = 0; t < 50; t++) {
+        scene(&r, 3, P, 0);
+        assert_int_equal(po_projection_centre(P, C), PO_OK);
+        po_project_points(P, 1, gX, x);
+        po_projection_ray(P, x, Lr);
+        /* the ray L' = P̄ᵀ x' (dual) contains the centre and the object point */
+        assert_true(po_incident_point_line3(C, Lr, 1e-12));
+        assert_true(po_incident_point_line3(gX, Lr, 1e-12));
+        /* the projection plane of an image line holds the centre and both object points */
+        po_project_points(P, 1, gX + 4, y);
+        po_join_points2(x, y, l);
+        po_projection_plane(P, l, A);
+        assert_true(po_incident_point_plane(C, A, 1e-12));
+        assert_true(po_incident_point_plane(gX, A, 1e-12));
+        assert_true(po_incident_point_plane(gX + 4, A, 1e-12));
+        assert_false(po_incident_point_plane(gX + 8, A, 1e-6));
+        /* §3.3: P̄ᵀ P = A(X0) (as a map X ↦ X0 ∧ X, the ray of the image of X), up to one
+         * scale for the whole 6×4 matrix: compare dual(P̄ᵀ P) with A(X0) */
+        {
+            double PtP[24], D[24], AX[24], col[6], dcol[6];
+            po_line_projection_matrix(P, Pb);
+            for (i = 0; i < 6; i++)
+                for (j = 0; j < 4; j++)
+                    PtP[4 * i + j] = Pb[i] * P[j] + Pb[6 + i] * P[4 + j] + Pb[12 + i] * P[8 + j];
+            for (j = 0; j < 4; j++) {
+                for (i = 0; i < 6; i++)
+                    col[i] = PtP[4 * i + j];
+                po_line_dual(col, dcol);
+                for (i = 0; i < 6; i++)
+                    D[4 * i + j] = dcol[i];
+            }
+            po_join_matrix_point(C, AX);
+            assert_up_to_scale(D, AX, 24, 1e-10);
+        }
+    }
+}
+
+static void coordinate_planes_and_line_conditions(void **state)
+{
+    tu_rng r;
+    double P[12], C[4], x[3], A[4], B[4], L[6], Lr[6], AB[6], l[3], y[3], Ab[6], Bb[6];
+    int t;
+    (void)state;
+    tu_seed(&r, 7);
+    for (t = 0; t < 50; t++) {
+        scene(&r, 3, P, 0);
+        assert_int_equal(po_projection_centre(P, C), PO_OK);
+        po_project_points(P, 1, gX, x);
+        x[0] *= 3.0; x[1] *= 3.0; x[2] *= 3.0; /* homogeneous scale is irrelevant */
+        po_coordinate_planes(P, x, A, B);
+        /* German eq. (10): Aᵀ X = 0 and Bᵀ X = 0; both planes hold the centre */
+        assert_true(po_incident_point_plane(gX, A, 1e-12));
+        assert_true(po_incident_point_plane(gX, B, 1e-12));
+        assert_true(po_incident_point_plane(C, A, 1e-12));
+        assert_true(po_incident_point_plane(C, B, 1e-12));
+        assert_false(po_incident_point_plane(gX + 4, A, 1e-6));
+        /* A ∩ B is the projection ray */
+        po_meet_planes(A, B, AB);
+        po_projection_ray(P, x, Lr);
+        assert_up_to_scale(AB, Lr, 6, 1e-10);
+        /* German eq. (12): Āᵀ L = 0, B̄ᵀ L = 0 for the image line of L */
+        po_join_points3(gX, gX + 4, L);
+        po_project_points(P, 1, gX + 4, y);
+        po_join_points2(x, y, l);
+        po_line_conditions(P, l, Ab, Bb);
+        {
+            double na = sqrt(Ab[0] * Ab[0] + Ab[1] * Ab[1] + Ab[2] * Ab[2] + Ab[3] * Ab[3] +
+                             Ab[4] * Ab[4] + Ab[5] * Ab[5]);
+            double nl = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2] + L[3] * L[3] +
+                             L[4] * L[4] + L[5] * L[5]);
+            double ra = 0, rb = 0, M[6];
+            int k;
+            for (k = 0; k < 6; k++) {
+                ra += Ab[k] * L[k];
+                rb += Bb[k] * L[k];
+            }
+            assert_near(ra / (na * nl), 0, 1e-12);
+            assert_true(fabs(rb) <= 1e-11 * na * nl * 10);
+            /* …and not for another line */
+            po_join_points3(gX, gX + 8, M);
+            ra = 0;
+            for (k = 0; k < 6; k++)
+                ra += Ab[k] * M[k];
+            rb = 0;
+            for (k = 0; k < 6; k++)
+                rb += Bb[k] * M[k];
+            assert_true(fabs(ra) + fabs(rb) > 1e-6 * na * nl);
+        }
+    }
+}
+
+/* ---- DLT from points ---- */
+
+static void dlt_exact(void **state)
+{
+    static const size_t ns[] = {6, 7, 10, 100, 1000, 10000};
+    tu_rng r;
+    double P[12], Q[12];
+    size_t i;
+    int t;
+    (void)state;
+    tu_seed(&r, 8);
+    for (i = 0; i < sizeof ns / sizeof ns[0]; i++)
+        for (t = 0; t < (ns[i] > 1000 ? 2 : 20); t++) {
+            scene(&r, ns[i], P, 0);
+            assert_int_equal(po_dlt(ns[i], gx, gX, Q), PO_OK);
+            assert_up_to_scale(Q, P, 12, 1e-10);
+        }
+    /* homogeneous input of any scale, and object points at infinity (directions) */
+    for (t = 0; t < 20; t++) {
+        size_t j;
+        scene(&r, 12, P, 0);
+        for (j = 0; j < 3; j++)
+            gX[4 * j + 3] = 0.0;
+        tu_project(P, 12, gX, 0, &r, gx);
+        for (j = 0; j < 12; j++) {
+            double f = tu_uniform(&r, 0.1, 10) * (j % 2 ? -1 : 1);
+            int k;
+            for (k = 0; k < 3; k++)
+                gx[3 * j + k] *= f;
+            for (k = 0; k < 4; k++)
+                gX[4 * j + k] *= -f;
+        }
+        assert_int_equal(po_dlt(12, gx, gX, Q), PO_OK);
+        assert_up_to_scale(Q, P, 12, 1e-10);
+    }
+}
+
+/* Reference: the full SVD of the conditioned 2n×12 matrix (po_conditioning2/3), n ≤ 13. */
+static void dlt_full_svd(size_t n, const double *x, const double *X, double P[12])
+{
+    double T[9], S[16], A[26 * 12], s[12], Vt[144], Pc[12], Ti[9], tmp[12];
+    size_t i;
+    int k, j;
+    assert_true(n <= 13);
+    assert_int_equal(po_conditioning2(n, x, T), PO_OK);
+    assert_int_equal(po_conditioning3(n, X, S), PO_OK);
+    for (i = 0; i < n; i++) {
+        double xc[3], Xc[4];
+        for (k = 0; k < 3; k++)
+            xc[k] = T[3 * k] * x[3 * i] + T[3 * k + 1] * x[3 * i + 1] + T[3 * k + 2] * x[3 * i + 2];
+        for (k = 0; k < 4; k++) {
+            Xc[k] = 0;
+            for (j = 0; j < 4; j++)
+                Xc[k] += S[4 * k + j] * X[4 * i + j];
+        }
+        for (k = 0; k < 4; k++) {
+            double *r1 = A + 24 * i, *r2 = r1 + 12;
+            r1[k] = -xc[2] * Xc[k]; r1[4 + k] = 0;              r1[8 + k] = xc[0] * Xc[k];
+            r2[k] = 0;              r2[4 + k] = -xc[2] * Xc[k]; r2[8 + k] = xc[1] * Xc[k];
+        }
+    }
+    assert_int_equal(poi_svd((int)(2 * n), 12, A, s, NULL, Vt), PO_OK);
+    memcpy(Pc, Vt + 11 * 12, sizeof Pc);
+    /* P = T⁻¹ Pc S */
+    Ti[0] = 1 / T[0]; Ti[1] = 0; Ti[2] = -T[2] / T[0];
+    Ti[3] = 0; Ti[4] = 1 / T[4]; Ti[5] = -T[5] / T[4];
+    Ti[6] = 0; Ti[7] = 0; Ti[8] = 1;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 4; j++)
+            tmp[4 * k + j] = Ti[3 * k] * Pc[j] + Ti[3 * k + 1] * Pc[4 + j] + Ti[3 * k + 2] * Pc[8 + j];
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 4; j++) {
+            P[4 * k + j] = 0;
+            for (i = 0; i < 4; i++)
+                P[4 * k + j] += tmp[4 * k + i] * S[4 * i + j];
+        }
+}
+
+static void dlt_noisy_matches_full_svd(void **state)
+{
+    static const size_t ns[] = {6, 7, 9, 13};
+    tu_rng r;
+    double P[12], Q[12], Ref[12];
+    size_t i;
+    int t;
+    (void)state;
+    tu_seed(&r, 9);
+    for (i = 0; i < sizeof ns / sizeof ns[0]; i++)
+        for (t = 0; t < 50; t++) {
+            double rq, rr;
+            scene(&r, ns[i], P, 0.5);
+            assert_int_equal(po_dlt(ns[i], gx, gX, Q), PO_OK);
+            dlt_full_svd(ns[i], gx, gX, Ref);
+            rq = tu_reproj_rms(Q, ns[i], gX, gx);
+            rr = tu_reproj_rms(Ref, ns[i], gX, gx);
+            /* the same estimate: reprojection RMS equal to 0.1 %, P itself to ~1e-8 */
+            assert_true(fabs(rq - rr) <= 1e-3 * rr + 1e-12);
+            assert_up_to_scale(Q, Ref, 12, 1e-7);
+        }
+}
+
+/* image points unrelated to the object points (pure noise): the smallest eigenvalue of the
+ * normal matrix is then not small against Σ X Xᵀ, the Schur iteration does not apply and the
+ * full 12×12 eigen solver takes over; still the SVD's answer */
+static void dlt_garbage_matches_full_svd(void **state)
+{
+    tu_rng r;
+    double Q[12], Ref[12], c[3] = {0, 0, 0}, h[3] = {1, 1, 1};
+    size_t i;
+    int t;
+    (void)state;
+    tu_seed(&r, 16);
+    for (t = 0; t < 20; t++) {
+        tu_random_points(&r, 13, c, h, gX);
+        for (i = 0; i < 13; i++) {
+            gx[3 * i] = tu_uniform(&r, 0, 640);
+            gx[3 * i + 1] = tu_uniform(&r, 0, 480);
+            gx[3 * i + 2] = 1;
+        }
+        assert_int_equal(po_dlt(13, gx, gX, Q), PO_OK);
+        dlt_full_svd(13, gx, gX, Ref);
+        assert_up_to_scale(Q, Ref, 12, 1e-8);
+    }
+}
+
+static void dlt_bad_input(void **state)
+{
+    tu_rng r;
+    double P[12], Q[12], Q0[12];
+    size_t i;
+    (void)state;
+    tu_seed(&r, 10);
+    scene(&r, 20, P, 0);
+    memset(Q, 0, sizeof Q);
+    memcpy(Q0, Q, sizeof Q);
+    assert_int_equal(po_dlt(20, NULL, gX, Q), PO_EINVAL);
+    assert_int_equal(po_dlt(20, gx, NULL, Q), PO_EINVAL);
+    assert_int_equal(po_dlt(20, gx, gX, NULL), PO_EINVAL);
+    assert_int_equal(po_dlt(5, gx, gX, Q), PO_ETOOFEW);
+    assert_int_equal(po_dlt(0, gx, gX, Q), PO_ETOOFEW);
+    gx[7] = NAN;
+    assert_int_equal(po_dlt(20, gx, gX, Q), PO_ENONFINITE);
+    gx[7] = 1;
+    gX[9] = INFINITY;
+    assert_int_equal(po_dlt(20, gx, gX, Q), PO_ENONFINITE);
+    scene(&r, 20, P, 0);
+    gx[3 * 4 + 2] = 0.0; /* an image point at infinity */
+    assert_int_equal(po_dlt(20, gx, gX, Q), PO_EDEGENERATE);
+    /* coplanar object points (a tilted plane) */
+    scene(&r, 20, P, 0);
+    for (i = 0; i < 20; i++)
+        gX[4 * i + 2] = 0.3 * gX[4 * i] - 0.2 * gX[4 * i + 1] + 0.1;
+    tu_project(P, 20, gX, 0.5, &r, gx);
+    assert_int_equal(po_dlt(20, gx, gX, Q), PO_EDEGENERATE);
+    /* collinear object points */
+    for (i = 0; i < 20; i++) {
+        double t = tu_uniform(&r, -1, 1);
+        gX[4 * i] = 0.1 + t; gX[4 * i + 1] = -0.2 + 2 * t; gX[4 * i + 2] = 0.3 - t;
+        gX[4 * i + 3] = 1;
+    }
+    tu_project(P, 20, gX, 0, &r, gx);
+    assert_int_equal(po_dlt(20, gx, gX, Q), PO_EDEGENERATE);
+    /* repeated points: 12 observations of only 5 distinct points */
+    scene(&r, 5, P, 0);
+    for (i = 5; i < 12; i++) {
+        memcpy(gX + 4 * i, gX + 4 * (i % 5), 4 * sizeof(double));
+        memcpy(gx + 3 * i, gx + 3 * (i % 5), 3 * sizeof(double));
+    }
+    assert_int_equal(po_dlt(12, gx, gX, Q), PO_EDEGENERATE);
+    assert_memory_equal(Q, Q0, sizeof Q);
+}
+
+static void dlt_twisted_cubic(void **state)
+{
+    /* points and the projection centre on one twisted cubic X(t) = H (1, t, t², t³):
+     * the DLT system has a second null vector (Faugeras 1993, German §3.2) */
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], Q[12], H[16];
+    size_t i;
+    int j, k, t;
+    (void)state;
+    tu_seed(&r, 11);
+    for (t = 0; t < 5; t++) {
+        random_camera(&r, K, R, X0, P);
+        for (k = 0; k < 16; k++)
+            H[k] = tu_uniform(&r, -0.5, 0.5);
+        for (k = 0; k < 3; k++) /* column 0 = X(0) = the centre */
+            H[4 * k] = X0[k];
+        H[12] = 1.0;
+        H[13] = H[14] = H[15] = 0.1 * tu_uniform(&r, -1, 1);
+        for (i = 0; i < 12; i++) {
+            double tt = -1.0 + 2.0 * ((double)i + 0.5) / 12.0, m[4] = {1, tt, tt * tt, tt * tt * tt};
+            for (k = 0; k < 4; k++) {
+                gX[4 * i + k] = 0;
+                for (j = 0; j < 4; j++)
+                    gX[4 * i + k] += H[4 * k + j] * m[j];
+            }
+        }
+        tu_project(P, 12, gX, 0, &r, gx);
+        assert_int_equal(po_dlt(12, gx, gX, Q), PO_EDEGENERATE);
+    }
+}
+
+/* ---- DLT from lines and from points and lines ---- */
+
+static void make_lines(tu_rng *r, const double P[12], size_t n, double *L, double *l,
+                       double *YZ, double sigma)
+{
+    double c[3] = {0, 0, 0}, h[3] = {1, 1, 1}, E[8], e[6];
+    size_t i;
+    for (i = 0; i < n; i++) {
+        tu_random_points(r, 2, c, h, E);
+        po_join_points3(E, E + 4, L + 6 * i);
+        tu_project(P, 2, E, sigma, r, e);
+        po_join_points2(e, e + 3, l + 3 * i);
+        if (YZ) {
+            /* two other points of the same 3D line */
+            double a = tu_uniform(r, -0.3, 0.3), b = tu_uniform(r, 0.7, 1.3);
+            int k;
+            for (k = 0; k < 4; k++) {
+                YZ[8 * i + k] = (1 - a) * E[k] + a * E[4 + k];
+                YZ[8 * i + 4 + k] = (1 - b) * E[k] + b * E[4 + k];
+            }
+        }
+    }
+}
+
+static double gL[6 * 2000], gl[3 * 2000], gYZ[8 * 2000];
+
+static void dlt_lines_exact(void **state)
+{
+    static const size_t ns[] = {9, 10, 20, 2000};
+    tu_rng r;
+    double P[12], Q[12];
+    size_t i;
+    int t;
+    (void)state;
+    tu_seed(&r, 12);
+    for (i = 0; i < sizeof ns / sizeof ns[0]; i++)
+        for (t = 0; t < 20; t++) {
+            scene(&r, 0, P, 0);
+            make_lines(&r, P, ns[i], gL, gl, NULL, 0);
+            assert_int_equal(po_dlt_lines(ns[i], gl, gL, Q), PO_OK);
+            assert_up_to_scale(Q, P, 12, 1e-9);
+        }
+}
+
+static void dlt_lines_noisy_and_bad(void **state)
+{
+    tu_rng r;
+    double P[12], Q[12], Q0[12];
+    size_t i;
+    (void)state;
+    tu_seed(&r, 13);
+    /* noisy: the estimate reprojects independent points to about the noise level */
+    scene(&r, 200, P, 0);
+    make_lines(&r, P, 100, gL, gl, NULL, 0.5);
+    assert_int_equal(po_dlt_lines(100, gl, gL, Q), PO_OK);
+    assert_true(tu_reproj_rms(Q, 200, gX, gx) < 3.0);
+    memset(Q, 0, sizeof Q);
+    memcpy(Q0, Q, sizeof Q);
+    assert_int_equal(po_dlt_lines(9, NULL, gL, Q), PO_EINVAL);
+    assert_int_equal(po_dlt_lines(9, gl, gL, NULL), PO_EINVAL);
+    assert_int_equal(po_dlt_lines(8, gl, gL, Q), PO_ETOOFEW);
+    gl[4] = NAN;
+    assert_int_equal(po_dlt_lines(20, gl, gL, Q), PO_ENONFINITE);
+    /* all lines through one point */
+    scene(&r, 0, P, 0);
+    for (i = 0; i < 20; i++) {
+        double E[8] = {0.1, 0.2, 0.3, 1, 0, 0, 0, 1}, e[6];
+        E[4] = tu_uniform(&r, -1, 1); E[5] = tu_uniform(&r, -1, 1); E[6] = tu_uniform(&r, -1, 1);
+        po_join_points3(E, E + 4, gL + 6 * i);
+        tu_project(P, 2, E, 0, &r, e);
+        po_join_points2(e, e + 3, gl + 3 * i);
+    }
+    assert_int_equal(po_dlt_lines(20, gl, gL, Q), PO_EDEGENERATE);
+    /* a zero line */
+    make_lines(&r, P, 20, gL, gl, NULL, 0);
+    memset(gl + 6, 0, 3 * sizeof(double));
+    assert_int_equal(po_dlt_lines(20, gl, gL, Q), PO_EDEGENERATE);
+    assert_memory_equal(Q, Q0, sizeof Q);
+}
+
+static void dlt_points_lines(void **state)
+{
+    tu_rng r;
+    double P[12], Q[12], w[50];
+    size_t i;
+    int t;
+    (void)state;
+    tu_seed(&r, 14);
+    for (t = 0; t < 20; t++) {
+        /* exact: 3 points + 4 lines (14 constraints), and lines alone (6 lines) */
+        scene(&r, 3, P, 0);
+        make_lines(&r, P, 6, gL, gl, gYZ, 0);
+        assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, gl, gYZ, NULL, Q), PO_OK);
+        assert_up_to_scale(Q, P, 12, 1e-10);
+        assert_int_equal(po_dlt_points_lines(0, NULL, NULL, 6, gl, gYZ, NULL, Q), PO_OK);
+        assert_up_to_scale(Q, P, 12, 1e-10);
+        /* points only: the same as po_dlt */
+        scene(&r, 8, P, 0.5);
+        {
+            double Pd[12];
+            assert_int_equal(po_dlt(8, gx, gX, Pd), PO_OK);
+            assert_int_equal(po_dlt_points_lines(8, gx, gX, 0, NULL, NULL, NULL, Q), PO_OK);
+            assert_up_to_scale(Q, Pd, 12, 1e-8);
+        }
+    }
+    /* noisy: adding 30 lines to 8 points does not hurt (checked on 200 other points) */
+    {
+        double Pp[12], rp, rpl;
+        int better = 0;
+        for (t = 0; t < 20; t++) {
+            scene(&r, 208, P, 0);
+            tu_project(P, 8, gX, 0.5, &r, gx);
+            make_lines(&r, P, 30, gL, gl, gYZ, 0.5);
+            assert_int_equal(po_dlt(8, gx, gX, Pp), PO_OK);
+            assert_int_equal(po_dlt_points_lines(8, gx, gX, 30, gl, gYZ, NULL, Q), PO_OK);
+            rp = tu_reproj_rms(Pp, 200, gX + 32, gx + 24);
+            rpl = tu_reproj_rms(Q, 200, gX + 32, gx + 24);
+            better += rpl < rp;
+        }
+        assert_true(better >= 15);
+    }
+    for (i = 0; i < 4; i++)
+        w[i] = 1.0;
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, gl, gYZ, w, NULL), PO_EINVAL);
+    assert_int_equal(po_dlt_points_lines(3, NULL, gX, 4, gl, gYZ, w, Q), PO_EINVAL);
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, NULL, gYZ, w, Q), PO_EINVAL);
+    w[2] = 0.0;
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, gl, gYZ, w, Q), PO_EINVAL);
+    w[2] = NAN;
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, gl, gYZ, w, Q), PO_ENONFINITE);
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 2, gl, gYZ, NULL, Q), PO_ETOOFEW);
+    gYZ[3] = NAN;
+    assert_int_equal(po_dlt_points_lines(3, gx, gX, 4, gl, gYZ, NULL, Q), PO_ENONFINITE);
+    /* coplanar object points and lines */
+    scene(&r, 10, P, 0);
+    for (i = 0; i < 10; i++)
+        gX[4 * i + 2] = 0.5;
+    tu_project(P, 10, gX, 0, &r, gx);
+    assert_int_equal(po_dlt_points_lines(10, gx, gX, 0, gl, gYZ, NULL, Q), PO_EDEGENERATE);
+}
+
+static void refine_projection(void **state)
+{
+    tu_rng r;
+    double P[12], Q[12], Q0[12], Pt[12];
+    int t, better = 0;
+    (void)state;
+    tu_seed(&r, 15);
+    for (t = 0; t < 20; t++) {
+        double rd, rr, rt;
+        /* exact data: the refinement keeps the exact camera */
+        scene(&r, 20, P, 0);
+        assert_int_equal(po_dlt(20, gx, gX, Q), PO_OK);
+        assert_int_equal(po_refine_projection(20, gx, gX, Q), PO_OK);
+        assert_up_to_scale(Q, P, 12, 1e-10);
+        /* noisy data (2 px): a lower reprojection RMS than the DLT on the fitted points, and
+         * no higher than the true camera's (it is the least-squares optimum) */
+        scene(&r, 30, P, 2.0);
+        assert_int_equal(po_dlt(30, gx, gX, Q), PO_OK);
+        rd = tu_reproj_rms(Q, 30, gX, gx);
+        assert_int_equal(po_refine_projection(30, gx, gX, Q), PO_OK);
+        rr = tu_reproj_rms(Q, 30, gX, gx);
+        rt = tu_reproj_rms(P, 30, gX, gx);
+        assert_true(rr <= rd * (1 + 1e-12));
+        assert_true(rr <= rt * (1 + 1e-9));
+        better += rr < rd * (1 - 1e-4);
+        /* from a perturbed start far from the DLT it reaches the same optimum */
+        memcpy(Pt, P, sizeof Pt);
+        Pt[0] *= 1.01;
+        Pt[7] += 0.02 * fabs(Pt[7]);
+        assert_int_equal(po_refine_projection(30, gx, gX, Pt), PO_OK);
+        assert_near(tu_reproj_rms(Pt, 30, gX, gx), rr, 1e-6 * rr);
+    }
+    assert_true(better >= 15);
+    memset(Q, 0, sizeof Q);
+    memcpy(Q0, Q, sizeof Q);
+    assert_int_equal(po_refine_projection(30, NULL, gX, Q), PO_EINVAL);
+    assert_int_equal(po_refine_projection(5, gx, gX, Q), PO_ETOOFEW);
+    Q[3] = NAN;
+    assert_int_equal(po_refine_projection(30, gx, gX, Q), PO_ENONFINITE);
+    Q[3] = 0;
+    /* P = 0: every point on the principal plane */
+    assert_int_equal(po_refine_projection(30, gx, gX, Q), PO_EDEGENERATE);
+    assert_memory_equal(Q, Q0, sizeof Q);
+}
+
+/* ---- real data: Oxford VGG Model House and Corridor ---- */
+
+static double *read_file(const char *rel, long *n)
+{
+    double *v = NULL;
+    *n = tu_read_doubles(tu_data_path(rel), &v);
+    assert_true(*n > 0);
+    return v;
+}
+
+/* nview-corners with '*' for "not seen": parse the integers by hand */
+static long read_nview(const char *rel, int nviews, int *idx, long maxrows)
+{
+    FILE *f = fopen(tu_data_path(rel), "r");
+    long row = 0;
+    char tok[64];
+    int col = 0;
+    assert_non_null(f);
+    while (fscanf(f, "%63s", tok) == 1) {
+        idx[row * nviews + col] = (tok[0] == '*') ? -1 : atoi(tok);
+        if (++col == nviews) {
+            col = 0;
+            if (++row == maxrows)
+                break;
+        }
+    }
+    fclose(f);
+    return row;
+}
+
+static void vgg_set(const char *dir, const char *prefix, int nviews)
+{
+    static int idx[800 * 11];
+    char path[256];
+    double *p3d, *corners, K[9], R[9], X0[3], lam, Pd[12];
+    long np, nc, rows, i;
+    int v, k;
+    snprintf(path, sizeof path, "vgg/%s/3D/%sp3d", dir, prefix);
+    p3d = read_file(path, &np);
+    np /= 3;
+    snprintf(path, sizeof path, "vgg/%s/2D/%snview-corners", dir, prefix);
+    rows = read_nview(path, nviews, idx, np);
+    assert_int_equal(rows, np);
+    for (v = 0; v < nviews; v++) {
+        double *Pv, rms_given, rms_dlt, rms_ref;
+        long n12;
+        size_t m = 0;
+        snprintf(path, sizeof path, "vgg/%s/3D/%s%03d.P", dir, prefix, v);
+        Pv = read_file(path, &n12);
+        assert_int_equal(n12, 12);
+        snprintf(path, sizeof path, "vgg/%s/2D/%s%03d.corners", dir, prefix, v);
+        corners = read_file(path, &nc);
+        for (i = 0; i < np; i++) {
+            int c = idx[i * nviews + v];
+            if (c < 0 || 2 * c + 1 >= nc)
+                continue;
+            for (k = 0; k < 3; k++)
+                gX[4 * m + k] = p3d[3 * i + k];
+            gX[4 * m + 3] = 1;
+            gx[3 * m] = corners[2 * c];
+            gx[3 * m + 1] = corners[2 * c + 1];
+            gx[3 * m + 2] = 1;
+            m++;
+        }
+        assert_true(m >= 6);
+        rms_given = tu_reproj_rms(Pv, m, gX, gx);
+        assert_int_equal(po_dlt(m, gx, gX, Pd), PO_OK);
+        rms_dlt = tu_reproj_rms(Pd, m, gX, gx);
+        /* The linear DLT minimises an algebraic error: on Corridor it is 1–13 % above the
+         * given (bundle-adjusted) cameras, as a numpy full-SVD DLT is too (the Python test
+         * checks po_dlt against that one on these data). Its geometric refinement
+         * reproduces the given camera's reprojection RMS within 1 %. */
+        assert_true(rms_dlt >= rms_given * (1 - 1e-3) && rms_dlt <= 1.15 * rms_given);
+        assert_int_equal(po_refine_projection(m, gx, gX, Pd), PO_OK);
+        rms_ref = tu_reproj_rms(Pd, m, gX, gx);
+        if (!(fabs(rms_ref - rms_given) <= 0.01 * rms_given))
+            print_message("%s view %d: n = %zu, RMS given %.4f, DLT %.4f, refined %.4f\n", dir,
+                          v, m, rms_given, rms_dlt, rms_ref);
+        assert_true(fabs(rms_ref - rms_given) <= 0.01 * rms_given);
+        assert_true(rms_ref <= rms_dlt);
+        /* the given P decompose into a proper rotation with λ < 0 (mirrored scene) */
+        assert_int_equal(po_decompose_krx_ex(Pv, 0, K, R, X0, &lam), PO_OK);
+        assert_true(lam < 0);
+        assert_near(det3(R), 1.0, 1e-12);
+        assert_true(K[0] > 0 && K[4] > 0);
+        {
+            double Q[12];
+            po_compose_krx(K, R, X0, Q);
+            for (k = 0; k < 12; k++)
+                assert_near(lam * Q[k], Pv[k], 1e-9 * 1e3);
+        }
+        free(Pv);
+        free(corners);
+    }
+    free(p3d);
+}
+
+/* DESIGN.md: lines must help, or at least never hurt. Per Corridor view, ten points alone
+ * against the same ten points plus all the view's lines (each 3D line by its two end points,
+ * the image line through the segment's end points): the reprojection RMS over all points. */
+static void vgg_corridor_lines_help(void **state)
+{
+    static int idx[800 * 11], lidx[100 * 11];
+    double *p3d, *l3d, *corners, *segs;
+    long np, nl3, nc, ns, i;
+    int v, k, t;
+    (void)state;
+    p3d = read_file("vgg/corridor/3D/bt.p3d", &np);
+    np /= 3;
+    l3d = read_file("vgg/corridor/3D/bt.l3d", &nl3);
+    nl3 /= 6;
+    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
+    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
+    for (v = 0; v < 11; v++) {
+        char path[128];
+        size_t m = 0, ml = 0;
+        tu_rng r;
+        int wins = 0;
+        snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
+        corners = read_file(path, &nc);
+        snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
+        segs = read_file(path, &ns);
+        for (i = 0; i < np; i++) {
+            int c = idx[i * 11 + v];
+            if (c < 0 || 2 * c + 1 >= nc)
+                continue;
+            for (k = 0; k < 3; k++)
+                gX[4 * m + k] = p3d[3 * i + k];
+            gX[4 * m + 3] = 1;
+            gx[3 * m] = corners[2 * c];
+            gx[3 * m + 1] = corners[2 * c + 1];
+            gx[3 * m + 2] = 1;
+            m++;
+        }
+        for (i = 0; i < nl3; i++) {
+            int c = lidx[i * 11 + v];
+            double a[3], b[3];
+            if (c < 0 || 4 * c + 3 >= ns)
+                continue;
+            a[0] = segs[4 * c]; a[1] = segs[4 * c + 1]; a[2] = 1;
+            b[0] = segs[4 * c + 2]; b[1] = segs[4 * c + 3]; b[2] = 1;
+            po_join_points2(a, b, gl + 3 * ml);
+            for (k = 0; k < 3; k++) {
+                gYZ[8 * ml + k] = l3d[6 * i + k];
+                gYZ[8 * ml + 4 + k] = l3d[6 * i + 3 + k];
+            }
+            gYZ[8 * ml + 3] = gYZ[8 * ml + 7] = 1;
+            ml++;
+        }
+        assert_true(ml >= 30);
+        tu_seed(&r, 100 + (unsigned long long)v);
+        for (t = 0; t < 11; t++) {
+            double xs[30], Xs[40], Pp[12], Pl[12];
+            for (k = 0; k < 10; k++) {
+                size_t j = (size_t)tu_uniform(&r, 0, (double)m);
+                memcpy(xs + 3 * k, gx + 3 * j, 3 * sizeof(double));
+                memcpy(Xs + 4 * k, gX + 4 * j, 4 * sizeof(double));
+            }
+            if (po_dlt(10, xs, Xs, Pp) != PO_OK)
+                continue; /* a rare degenerate draw: counts as a loss */
+            assert_int_equal(po_dlt_points_lines(10, xs, Xs, ml, gl, gYZ, NULL, Pl), PO_OK);
+            wins += tu_reproj_rms(Pl, m, gX, gx) < tu_reproj_rms(Pp, m, gX, gx);
+        }
+        assert_true(wins >= 8); /* lines help in most draws of every view */
+        {
+            double Pp[12], Pl[12];
+            assert_int_equal(po_dlt(m, gx, gX, Pp), PO_OK);
+            assert_int_equal(po_dlt_points_lines(m, gx, gX, ml, gl, gYZ, NULL, Pl), PO_OK);
+            /* with all points, the lines do not hurt */
+            assert_true(tu_reproj_rms(Pl, m, gX, gx) <= 1.02 * tu_reproj_rms(Pp, m, gX, gx));
+        }
+        free(corners);
+        free(segs);
+    }
+    free(p3d);
+    free(l3d);
+}
+
+static void vgg_model_house(void **state)
+{
+    (void)state;
+    vgg_set("model_house", "house.", 10);
+}
+
+static void vgg_corridor(void **state)
+{
+    (void)state;
+    vgg_set("corridor", "bt.", 11);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(compose_matches_testutil),
+        cmocka_unit_test(decompose_round_trip),
+        cmocka_unit_test(decompose_photogrammetric),
+        cmocka_unit_test(decompose_bad_input),
+        cmocka_unit_test(centre_is_null_space),
+        cmocka_unit_test(line_projection_identities),
+        cmocka_unit_test(rays_and_planes),
+        cmocka_unit_test(coordinate_planes_and_line_conditions),
+        cmocka_unit_test(dlt_exact),
+        cmocka_unit_test(dlt_noisy_matches_full_svd),
+        cmocka_unit_test(dlt_garbage_matches_full_svd),
+        cmocka_unit_test(dlt_bad_input),
+        cmocka_unit_test(dlt_twisted_cubic),
+        cmocka_unit_test(dlt_lines_exact),
+        cmocka_unit_test(dlt_lines_noisy_and_bad),
+        cmocka_unit_test(dlt_points_lines),
+        cmocka_unit_test(refine_projection),
+        cmocka_unit_test(vgg_model_house),
+        cmocka_unit_test(vgg_corridor),
+        cmocka_unit_test(vgg_corridor_lines_help),
+    };
+    return cmocka_run_group_tests_name("one_image", tests, NULL, NULL);
+}

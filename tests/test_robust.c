@@ -1,0 +1,1198 @@
+/*
+ * Robust estimation (spec English §7): the engine through the public plug-in interface with
+ * a toy model (a 2D line), and the built-in models on seeded synthetic scenes with 0–80%
+ * outliers, real VGG data with injected outliers, reproducibility and bad input.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "porient.h"
+#include "testutil.h"
+
+/* ---- the toy plug-in model: a 2D line l (l0 x + l1 y + l2 = 0, l0² + l1² = 1) ---- */
+
+typedef struct line_data {
+    const double *p; /* n×2 points */
+    int calls;       /* minimal-solver calls */
+} line_data;
+
+static int line_minimal(void *user, const size_t *idx, double *models)
+{
+    line_data *d = (line_data *)user;
+    const double *a = d->p + 2 * idx[0], *b = d->p + 2 * idx[1];
+    double l0 = a[1] - b[1], l1 = b[0] - a[0], s = hypot(l0, l1);
+    d->calls++;
+    if (!(s > 0.0))
+        return 0;
+    models[0] = l0 / s;
+    models[1] = l1 / s;
+    models[2] = (a[0] * b[1] - a[1] * b[0]) / s;
+    return 1;
+}
+
+static double line_residual(void *user, const double *l, size_t i)
+{
+    const double *p = ((line_data *)user)->p + 2 * i;
+    double r = l[0] * p[0] + l[1] * p[1] + l[2];
+    return r * r;
+}
+
+/* weighted total least squares: normal = eigenvector of the smallest eigenvalue of the
+ * weighted scatter about the weighted centroid */
+static int line_refit(void *user, size_t k, const size_t *idx, const double *w, double *l)
+{
+    const double *p = ((line_data *)user)->p;
+    double sw = 0, cx = 0, cy = 0, sxx = 0, sxy = 0, syy = 0, th, s;
+    size_t j;
+    for (j = 0; j < k; j++) {
+        double wj = w ? w[j] : 1.0;
+        sw += wj;
+        cx += wj * p[2 * idx[j]];
+        cy += wj * p[2 * idx[j] + 1];
+    }
+    if (!(sw > 0))
+        return 1;
+    cx /= sw;
+    cy /= sw;
+    for (j = 0; j < k; j++) {
+        double wj = w ? w[j] : 1.0, dx = p[2 * idx[j]] - cx, dy = p[2 * idx[j] + 1] - cy;
+        sxx += wj * dx * dx;
+        sxy += wj * dx * dy;
+        syy += wj * dy * dy;
+    }
+    /* direction angle θ of the largest eigenvector; the normal is perpendicular */
+    th = 0.5 * atan2(2 * sxy, sxx - syy);
+    s = -sin(th) * l[0] + cos(th) * l[1] < 0 ? -1.0 : 1.0; /* keep the sign of the start */
+    l[0] = -s * sin(th);
+    l[1] = s * cos(th);
+    l[2] = -(l[0] * cx + l[1] * cy);
+    return 0;
+}
+
+static int line_degenerate(void *user, const size_t *idx)
+{
+    const double *p = ((line_data *)user)->p;
+    return p[2 * idx[0]] == p[2 * idx[1]] && p[2 * idx[0] + 1] == p[2 * idx[1] + 1];
+}
+
+static void line_model(po_robust_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 2;
+    m->model_dim = 3;
+    m->max_models = 1;
+    m->min_refit = 2;
+    m->minimal = line_minimal;
+    m->residual = line_residual;
+    m->refit = line_refit;
+    m->degenerate = line_degenerate;
+}
+
+/* n points, the first n_in on y = 0.5 x + 3 (noise σ across the line), the rest uniform in
+ * the box [−100, 100]² */
+static void line_scene(tu_rng *r, size_t n, size_t n_in, double sigma, double *p)
+{
+    const double l[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 3 / sqrt(1.25)};
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (i < n_in) {
+            double t = tu_uniform(r, -100, 100), e = sigma * tu_gauss(r);
+            p[2 * i] = t + e * l[0];
+            p[2 * i + 1] = 0.5 * t + 3 + e * l[1];
+        } else {
+            p[2 * i] = tu_uniform(r, -100, 100);
+            p[2 * i + 1] = tu_uniform(r, -100, 100);
+        }
+    }
+}
+
+/*
+ * Recall and precision of the marks. Recall: of the true inliers well inside the threshold
+ * (residual under the TRUE model ≤ 0.8 t) at least 99% must be marked — near t the marks of
+ * any estimate differ from the true model's by its own small error, and with σ = t/2 a 1-D
+ * residual leaves 4.6%, a 2-D one 13.5% of the true inliers beyond t —, and of all true
+ * inliers at least min_recall (about those expected fractions, less a margin). Precision:
+ * an outlier that happens to fit the true model within t counts as correct (uniform
+ * outliers fall into a 2 px epipolar band at a rate no estimator can lower).
+ */
+static void check_marks(const unsigned char *mask, size_t n, size_t n_in,
+                        const double *r2_true, double t, double min_recall,
+                        double min_precision)
+{
+    size_t i, tp = 0, inside = 0, tp_inside = 0, marked = 0, wrong = 0;
+    for (i = 0; i < n_in; i++) {
+        tp += mask[i] != 0;
+        if (r2_true[i] <= 0.64 * t * t) {
+            inside++;
+            tp_inside += mask[i] != 0;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        if (!mask[i])
+            continue;
+        marked++;
+        if (i >= n_in && !(r2_true[i] <= t * t))
+            wrong++;
+    }
+    if ((double)tp_inside < 0.99 * (double)inside || (double)tp < min_recall * (double)n_in ||
+        (double)(marked - wrong) < min_precision * (double)marked)
+        fail_msg("recall %zu/%zu (inside 0.8t: %zu/%zu), precision %zu/%zu", tp, n_in,
+                 tp_inside, inside, marked - wrong, marked);
+}
+
+static void line_outlier_levels(void **state)
+{
+    static const double outl[] = {0.0, 0.3, 0.6, 0.8};
+    const double ltrue[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 3 / sqrt(1.25)};
+    size_t k, n = 500;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double p[1000], l[3], lall[3], r2[500];
+        unsigned char mask[500];
+        size_t n_in = (size_t)((1.0 - outl[k]) * (double)n + 0.5), cnt, i, idx[500];
+        line_data d = {p, 0};
+        po_robust_model m;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        tu_seed(&r, 100 + k);
+        line_scene(&r, n, n_in, 0.5, p);
+        line_model(&m);
+        po_robust_options_init(&opt);
+        info.size = sizeof info;
+        opt.info = &info;
+        assert_int_equal(po_ransac(&m, &d, n, &opt, l, mask, &cnt), PO_OK);
+        for (i = 0; i < n; i++)
+            r2[i] = line_residual(&d, ltrue, i);
+        check_marks(mask, n, n_in, r2, 1.0, 0.93, 0.99);
+        assert_int_equal(info.n_inliers, cnt);
+        assert_true(info.iterations <= opt.max_iterations);
+        assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
+        /* as accurate as the least-squares line through the true inliers */
+        for (i = 0; i < n_in; i++)
+            idx[i] = i;
+        memcpy(lall, l, sizeof l);
+        line_refit(&d, n_in, idx, NULL, lall);
+        if (lall[0] * l[0] + lall[1] * l[1] < 0) {
+            lall[0] = -lall[0];
+            lall[1] = -lall[1];
+            lall[2] = -lall[2];
+        }
+        assert_near(atan2(l[1], l[0]), atan2(lall[1], lall[0]), 2e-3);
+        assert_near(l[2], lall[2], 0.1);
+        assert_true(info.rms > 0.3 && info.rms < 0.6);
+    }
+}
+
+static void line_scorings_and_mestimators(void **state)
+{
+    static const int scoring[] = {PO_SCORE_MSAC, PO_SCORE_RANSAC, PO_SCORE_LMEDS};
+    static const int mest[] = {PO_MEST_NONE, PO_MEST_HUBER, PO_MEST_CAUCHY, PO_MEST_TUKEY};
+    const double ltrue[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 3 / sqrt(1.25)};
+    double p[800], l[3], r2[400];
+    unsigned char mask[400];
+    size_t n = 400, n_in = 280, i, s, j;
+    line_data d = {p, 0};
+    po_robust_model m;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 7);
+    line_scene(&r, n, n_in, 0.5, p);
+    line_model(&m);
+    for (i = 0; i < n; i++)
+        r2[i] = line_residual(&d, ltrue, i);
+    for (s = 0; s < 3; s++)
+        for (j = 0; j < 4; j++) {
+            po_robust_options opt;
+            size_t cnt;
+            po_robust_options_init(&opt);
+            opt.scoring = scoring[s];
+            opt.mestimator = mest[j];
+            opt.local_optimization = (int)(j % 2);
+            assert_int_equal(po_ransac(&m, &d, n, &opt, l, mask, &cnt), PO_OK);
+            check_marks(mask, n, n_in, r2, 1.0, 0.93, 0.99);
+            assert_near(fabs(l[0] * ltrue[0] + l[1] * ltrue[1]), 1.0, 1e-5);
+        }
+}
+
+static void line_prosac_and_reproducible(void **state)
+{
+    double p[1200], q[600], l1[3], l2[3], l3[3];
+    unsigned char m1[600], m2[600];
+    size_t n = 600, n_in = 180, i, c1, c2;
+    line_data d = {p, 0};
+    po_robust_model m;
+    po_robust_options opt;
+    po_robust_info i1, i2;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 11);
+    line_scene(&r, n, n_in, 0.5, p);
+    /* quality: higher for the true inliers, with overlap */
+    for (i = 0; i < n; i++)
+        q[i] = (i < n_in ? 1.0 : 0.0) + tu_uniform(&r, 0, 1.5);
+    line_model(&m);
+    po_robust_options_init(&opt);
+    i1.size = i2.size = sizeof i1;
+    opt.info = &i1;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l1, m1, &c1), PO_OK);
+    opt.info = &i2;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l2, m2, &c2), PO_OK);
+    /* same seed: bit-identical */
+    assert_memory_equal(l1, l2, sizeof l1);
+    assert_memory_equal(m1, m2, n);
+    assert_int_equal(i1.iterations, i2.iterations);
+    /* PROSAC: the same line (termination uses the global inlier ratio, so the bound is
+     * that of uniform sampling) */
+    opt.quality = q;
+    opt.info = &i2;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l3, m2, &c2), PO_OK);
+    assert_true(i2.iterations <= opt.max_iterations);
+    assert_near(fabs(l3[0] * l1[0] + l3[1] * l1[1]), 1.0, 1e-6);
+    /* another seed: a valid result too */
+    opt.quality = NULL;
+    opt.seed = 12345;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l3, m2, &c2), PO_OK);
+    assert_near(fabs(l3[0] * l1[0] + l3[1] * l1[1]), 1.0, 1e-6);
+}
+
+static int cancel_after(void *u, size_t it, size_t bound, size_t inl)
+{
+    (void)bound;
+    (void)inl;
+    return it >= *(size_t *)u;
+}
+
+static void line_bounds_cancel_workspace(void **state)
+{
+    double p[400], l[3] = {9, 9, 9}, lref[3];
+    unsigned char mask[200];
+    size_t n = 200, cnt = 77, stopat = 5, need;
+    line_data d = {p, 0};
+    po_robust_model m;
+    po_robust_options opt;
+    po_robust_info info;
+    tu_rng r;
+    void *ws;
+    (void)state;
+    tu_seed(&r, 3);
+    line_scene(&r, n, 20, 0.5, p); /* 90% outliers: the adaptive bound exceeds the cap */
+    line_model(&m);
+    po_robust_options_init(&opt);
+    info.size = sizeof info;
+    opt.info = &info;
+    opt.max_iterations = 50;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l, mask, &cnt), PO_OK);
+    assert_true(info.iterations <= 50);
+    assert_true(d.calls <= 50);
+    /* cancellation: status, outputs untouched */
+    memcpy(lref, l, sizeof l);
+    opt.max_iterations = 1000;
+    opt.progress = cancel_after;
+    opt.progress_user = &stopat;
+    cnt = 77;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l, mask, &cnt), PO_ECANCELLED);
+    assert_memory_equal(l, lref, sizeof l);
+    assert_int_equal(cnt, 77);
+    assert_int_equal(info.stop_reason, PO_STOP_CANCELLED);
+    assert_int_equal(info.iterations, 5);
+    /* workspace given: same result as allocated; too small: PO_EWORKSPACE */
+    opt.progress = NULL;
+    need = po_robust_workspace_size(&m, n);
+    assert_true(need > 0);
+    ws = malloc(need);
+    assert_non_null(ws);
+    assert_int_equal(po_ransac(&m, &d, n, &opt, lref, NULL, NULL), PO_OK);
+    opt.workspace = ws;
+    opt.workspace_size = need;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l, NULL, NULL), PO_OK);
+    assert_memory_equal(l, lref, sizeof l);
+    opt.workspace_size = need - 1;
+    assert_int_equal(po_ransac(&m, &d, n, &opt, l, NULL, NULL), PO_EWORKSPACE);
+    free(ws);
+    assert_true(po_robust_workspace_size(NULL, n) > 0);
+}
+
+static void line_bad_input(void **state)
+{
+    double p[40], l[3], q[20];
+    size_t i;
+    line_data d = {p, 0};
+    po_robust_model m;
+    po_robust_options opt;
+    po_robust_info info;
+    (void)state;
+    for (i = 0; i < 40; i++)
+        p[i] = 1.0; /* all duplicates */
+    line_model(&m);
+    po_robust_options_init(&opt);
+    info.size = sizeof info;
+    opt.info = &info;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EDEGENERATE);
+    assert_int_equal(info.stop_reason, PO_STOP_NO_MODEL);
+    assert_int_equal(po_ransac(&m, &d, 1, &opt, l, NULL, NULL), PO_ETOOFEW);
+    assert_int_equal(po_ransac(NULL, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, NULL, NULL, NULL), PO_EINVAL);
+    m.residual = NULL;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    line_model(&m);
+    m.size = 8;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    line_model(&m);
+    opt.threshold = -1;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    opt.threshold = NAN;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    po_robust_options_init(&opt);
+    opt.confidence = 1.0;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    po_robust_options_init(&opt);
+    opt.max_iterations = 0;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    po_robust_options_init(&opt);
+    opt.scoring = 9;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    po_robust_options_init(&opt);
+    opt.size = 0;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
+    /* an old, shorter options struct: the fields beyond its size take the defaults */
+    po_robust_options_init(&opt);
+    opt.size = offsetof(po_robust_options, max_iterations);
+    opt.scoring = 9; /* not covered by size: ignored */
+    for (i = 0; i < 20; i++) {
+        p[2 * i] = (double)i;
+        p[2 * i + 1] = 2.0 * (double)i;
+    }
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_OK);
+    assert_near(l[0] + 2 * l[1], 0, 1e-12);
+    /* NaN data: those observations are outliers, never a crash */
+    p[0] = NAN;
+    p[7] = INFINITY;
+    po_robust_options_init(&opt);
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, &i), PO_OK);
+    assert_int_equal(i, 18);
+    /* NaN quality */
+    for (i = 0; i < 20; i++)
+        q[i] = 1;
+    q[3] = NAN;
+    opt.quality = q;
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_ENONFINITE);
+    /* NULL options: the defaults */
+    assert_int_equal(po_ransac(&m, &d, 20, NULL, l, NULL, NULL), PO_OK);
+}
+
+static void line_refine(void **state)
+{
+    const double ltrue[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 3 / sqrt(1.25)};
+    double p[600], l[3], l0[3], ws[1000];
+    size_t n = 300, i, j;
+    line_data d = {p, 0};
+    po_robust_model m;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 5);
+    line_scene(&r, n, 240, 0.5, p);
+    line_model(&m);
+    /* a start 2 px off: Tukey with c = 2 px pulls it onto the line despite 20% outliers;
+     * plain least squares (NONE) is dragged away by the outliers */
+    for (j = 1; j <= 3; j++) {
+        memcpy(l, ltrue, sizeof l);
+        l[2] += 2.0;
+        assert_int_equal(po_robust_refine(&m, &d, n, (int)j, 2.0, 20, NULL, 0, l), PO_OK);
+        assert_near(fabs(l[0] * ltrue[0] + l[1] * ltrue[1]), 1.0, j == 1 ? 1e-3 : 1e-5);
+        if (j != PO_MEST_HUBER)
+            assert_near(l[2], ltrue[2], 0.2);
+    }
+    memcpy(l0, ltrue, sizeof l0);
+    assert_int_equal(po_robust_refine(&m, &d, n, PO_MEST_NONE, 2.0, 1, NULL, 0, l0), PO_OK);
+    assert_true(fabs(l0[2] - ltrue[2]) > fabs(l[2] - ltrue[2]));
+    /* caller workspace, errors */
+    memcpy(l0, ltrue, sizeof l0);
+    assert_int_equal(po_robust_refine(&m, &d, n, PO_MEST_TUKEY, 2.0, 20, ws, 100, l0),
+                     PO_EWORKSPACE);
+    memcpy(l0, ltrue, sizeof l0);
+    l0[2] += 2.0;
+    assert_int_equal(po_robust_refine(&m, &d, 50, PO_MEST_TUKEY, 2.0, 20, ws, sizeof ws, l0),
+                     PO_OK);
+    assert_int_equal(po_robust_refine(&m, &d, n, 7, 2.0, 20, NULL, 0, l0), PO_EINVAL);
+    assert_int_equal(po_robust_refine(&m, &d, n, PO_MEST_TUKEY, 0.0, 20, NULL, 0, l0),
+                     PO_EINVAL);
+    assert_int_equal(po_robust_refine(&m, &d, 1, PO_MEST_TUKEY, 1.0, 20, NULL, 0, l0),
+                     PO_ETOOFEW);
+    l0[0] = NAN;
+    assert_int_equal(po_robust_refine(&m, &d, n, PO_MEST_TUKEY, 1.0, 20, NULL, 0, l0),
+                     PO_ENONFINITE);
+    m.refit = NULL;
+    assert_int_equal(po_robust_refine(&m, &d, n, PO_MEST_TUKEY, 1.0, 20, NULL, 0, l),
+                     PO_EINVAL);
+    for (i = 0; i < 3; i++)
+        assert_true(isfinite(l[i]));
+}
+
+/* ---- scenes of two and three views ---- */
+
+typedef struct scene {
+    size_t n, n_in;
+    double K[9], P[3][12], R[3][9], X0[3][3];
+    double X[4 * 1200], x[3][3 * 1200];
+} scene;
+
+/* inliers uniform in the box around (0, 0, 12) (the first n_plane of them on the plane
+ * Z = 12), seen by up to three cameras with noise σ; the outliers (index ≥ n_in) uniform in
+ * the bounding box of the inliers' image points, independently per view */
+static void make_scene(tu_rng *r, scene *s, size_t n, size_t n_in, size_t n_plane,
+                       double sigma)
+{
+    static const double C[3][3] = {{-2, 0, 0}, {2, 0.5, 0.3}, {0.3, 2.2, -0.5}};
+    const double c[3] = {0, 0, 12}, h[3] = {4, 3, 3}, hp[3] = {4, 3, 0};
+    size_t v, i;
+    s->n = n;
+    s->n_in = n_in;
+    tu_random_K(r, s->K);
+    tu_random_points(r, n_plane, c, hp, s->X);
+    tu_random_points(r, n - n_plane, c, h, s->X + 4 * n_plane);
+    for (v = 0; v < 3; v++) {
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+        memcpy(s->X0[v], C[v], sizeof C[v]);
+        tu_look_at(s->X0[v], c, 0.1 * (double)v, s->R[v]);
+        tu_compose(s->K, s->R[v], s->X0[v], s->P[v]);
+        tu_project(s->P[v], n, s->X, sigma, r, s->x[v]);
+        for (i = 0; i < n_in; i++) {
+            int k;
+            for (k = 0; k < 2; k++) {
+                lo[k] = fmin(lo[k], s->x[v][3 * i + k]);
+                hi[k] = fmax(hi[k], s->x[v][3 * i + k]);
+            }
+        }
+        for (i = n_in; i < n; i++) {
+            s->x[v][3 * i] = tu_uniform(r, lo[0], hi[0]);
+            s->x[v][3 * i + 1] = tu_uniform(r, lo[1], hi[1]);
+            s->x[v][3 * i + 2] = 1.0;
+        }
+    }
+}
+
+/* match qualities that favour the inliers (PROSAC): inlier 1 + U(0, 1.5), outlier U(0, 1.5) */
+static void make_quality(tu_rng *r, size_t n, size_t n_in, double *q)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        q[i] = (i < n_in ? 1.0 : 0.0) + tu_uniform(r, 0, 1.5);
+}
+
+static double norm9(const double *v)
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3] + v[4] * v[4] +
+                v[5] * v[5] + v[6] * v[6] + v[7] * v[7] + v[8] * v[8]);
+}
+
+static double sampson_rms(const double F[9], size_t n, const double *x1, const double *x2)
+{
+    double s = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double d;
+        assert_int_equal(po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d), PO_OK);
+        s += d * d;
+    }
+    return sqrt(s / (double)n);
+}
+
+static void sampson_r2(const double F[9], size_t n, const double *x1, const double *x2,
+                       double *r2)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double d = HUGE_VAL;
+        po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d);
+        r2[i] = d * d;
+    }
+}
+
+static size_t count_true(const unsigned char *mask, size_t n_in)
+{
+    size_t i, k = 0;
+    for (i = 0; i < n_in; i++)
+        k += mask[i] != 0;
+    return k;
+}
+
+/* ---- F ---- */
+
+static void fundamental_outlier_levels(void **state)
+{
+    static const double outl[] = {0.0, 0.3, 0.6, 0.7, 0.8};
+    /* precision: at 70–80% outliers, 3–4 uniform outliers per inlier fall into the band
+     * of ± t around an epipolar line estimated to ± 0.1–0.2 px (measured 97.9% at 70%) */
+    static const double min_prec[] = {0.99, 0.99, 0.99, 0.97, 0.96};
+    static scene s;
+    size_t k, n = 500;
+    (void)state;
+    for (k = 0; k < 5; k++) {
+        double F[9], Ft[9], Fall[9], r2[1200], q[1200], rms_all, rms;
+        unsigned char mask[1200];
+        size_t n_in = (size_t)((1.0 - outl[k]) * (double)n + 0.5), cnt;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        tu_seed(&r, 200 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
+        po_robust_options_init(&opt);
+        info.size = sizeof info;
+        opt.info = &info;
+        if (outl[k] > 0.65) { /* 7-point samples at ≥ 70% outliers: PROSAC with qualities */
+            make_quality(&r, n, n_in, q);
+            opt.quality = q;
+        }
+        assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt), PO_OK);
+        sampson_r2(Ft, n, s.x[0], s.x[1], r2);
+        check_marks(mask, n, n_in, r2, 1.0, 0.93, min_prec[k]);
+        assert_true(info.iterations <= opt.max_iterations);
+        assert_int_equal(info.n_inliers, cnt);
+        /* as accurate as the all-inlier estimate */
+        assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
+        rms_all = sampson_rms(Fall, n_in, s.x[0], s.x[1]);
+        rms = sampson_rms(F, n_in, s.x[0], s.x[1]);
+        if (rms > 1.02 * rms_all)
+            fail_msg("outliers %.0f%%: true-inlier Sampson RMS %.4f vs all-inlier 8-point %.4f",
+                     100 * outl[k], rms, rms_all);
+        /* the model itself: Sampson RMS of the noise-free image points under F (the error of
+         * F), within 25% of the all-inlier 8-point estimate's (an oracle that knows the
+         * inliers; measured ratios 1.03, 0.79, 1.17, 1.05 from 0% to 70%), 50% at 80%
+         * (100 inliers: the ratio moved between 1.0 and 1.41 with the sampling path) */
+        {
+            static double y1[3 * 1200], y2[3 * 1200];
+            double e, e_all;
+            tu_project(s.P[0], n_in, s.X, 0, NULL, y1);
+            tu_project(s.P[1], n_in, s.X, 0, NULL, y2);
+            e = sampson_rms(F, n_in, y1, y2);
+            e_all = sampson_rms(Fall, n_in, y1, y2);
+            if (e > (outl[k] > 0.75 ? 1.5 : 1.25) * e_all)
+                fail_msg("outliers %.0f%%: F error %.4f px vs all-inlier 8-point %.4f px",
+                         100 * outl[k], e, e_all);
+        }
+        assert_true(info.rms > 0.25 && info.rms < 0.6);
+    }
+}
+
+static void fundamental_reproducible(void **state)
+{
+    static scene s;
+    double F1[9], F2[9];
+    unsigned char m1[400], m2[400];
+    size_t n = 400, c1, c2, need;
+    po_robust_options opt;
+    void *ws;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 31);
+    make_scene(&r, &s, n, 200, 0, 0.5);
+    po_robust_options_init(&opt);
+    opt.seed = 99;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F1, m1, &c1), PO_OK);
+    need = po_robust_workspace_size(NULL, n);
+    ws = malloc(need);
+    assert_non_null(ws);
+    opt.workspace = ws;
+    opt.workspace_size = need;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F2, m2, &c2), PO_OK);
+    assert_memory_equal(F1, F2, sizeof F1);
+    assert_memory_equal(m1, m2, n);
+    assert_int_equal(c1, c2);
+    opt.workspace_size = need - 1;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F2, m2, &c2),
+                     PO_EWORKSPACE);
+    free(ws);
+}
+
+/* a dominant plane: 150 of 180 inliers on Z = 12, 40% outliers; DEGENSAC keeps the 30 off
+ * the plane */
+static void fundamental_dominant_plane(void **state)
+{
+    static scene s;
+    double F[9], Ft[9], r2[300];
+    unsigned char mask[300];
+    size_t n = 300, n_in = 180, cnt, i, off = 0;
+    po_robust_options opt;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 41);
+    make_scene(&r, &s, n, n_in, 150, 0.5);
+    assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
+    po_robust_options_init(&opt);
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt), PO_OK);
+    sampson_r2(Ft, n, s.x[0], s.x[1], r2);
+    check_marks(mask, n, n_in, r2, 1.0, 0.93, 0.99);
+    for (i = 150; i < n_in; i++)
+        off += mask[i] != 0;
+    assert_true(off >= 27);
+    /* the epipolar geometry, not just the plane: the true F explains the estimate's inliers */
+    assert_true(sampson_rms(F, 30, s.x[0] + 450, s.x[1] + 450) < 0.8);
+}
+
+static void fundamental_degenerate_input(void **state)
+{
+    static scene s;
+    double F[9] = {0}, Fref[9], q[100];
+    unsigned char mask[100];
+    size_t n = 100, cnt = 5, i;
+    po_robust_options opt;
+    po_robust_info info;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 51);
+    /* all points on a plane: F is not determined */
+    make_scene(&r, &s, n, 70, 70, 0.5);
+    po_robust_options_init(&opt);
+    info.size = sizeof info;
+    opt.info = &info;
+    memcpy(Fref, F, sizeof F);
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
+                     PO_EDEGENERATE);
+    assert_memory_equal(F, Fref, sizeof F);
+    assert_int_equal(cnt, 5);
+    /* duplicates: every sample degenerate */
+    for (i = 0; i < n; i++) {
+        memcpy(s.x[0] + 3 * i, s.x[0], 3 * sizeof(double));
+        memcpy(s.x[1] + 3 * i, s.x[1], 3 * sizeof(double));
+    }
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
+                     PO_EDEGENERATE);
+    assert_true(info.iterations <= opt.max_iterations);
+    /* the iteration bound holds at 90% outliers */
+    make_scene(&r, &s, n, 10, 0, 0.5);
+    opt.max_iterations = 20;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt), PO_OK);
+    assert_int_equal(info.iterations, 20);
+    assert_int_equal(info.stop_reason, PO_STOP_MAX_ITERATIONS);
+    /* too few, NULL, NaN, bad options */
+    po_robust_options_init(&opt);
+    assert_int_equal(po_ransac_fundamental(6, s.x[0], s.x[1], &opt, F, mask, &cnt),
+                     PO_ETOOFEW);
+    assert_int_equal(po_ransac_fundamental(n, NULL, s.x[1], &opt, F, mask, &cnt), PO_EINVAL);
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, NULL, mask, &cnt),
+                     PO_EINVAL);
+    opt.threshold = 0;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
+                     PO_EINVAL);
+    po_robust_options_init(&opt);
+    for (i = 0; i < n; i++)
+        q[i] = 1.0;
+    q[5] = INFINITY;
+    opt.quality = q;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
+                     PO_ENONFINITE);
+    s.x[1][7] = NAN;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], NULL, F, mask, &cnt),
+                     PO_ENONFINITE);
+    /* a point at infinity is an outlier, not an error */
+    s.x[1][7] = 1.0;
+    s.x[1][8] = 0.0;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], NULL, F, mask, &cnt), PO_OK);
+    assert_int_equal(mask[2], 0);
+}
+
+/* ---- real data: VGG model house, corner correspondences with injected outliers ---- */
+
+/* correspondences of the views va, vb (pixels, homogeneous); returns their count */
+static size_t vgg_pairs(int va, int vb, int vc, double *xa, double *xb, double *xc,
+                        size_t cap)
+{
+    char rel[128];
+    double *ca = NULL, *cb = NULL, *cc = NULL;
+    long na, nb, nc;
+    FILE *f;
+    char line[512];
+    size_t k = 0;
+    snprintf(rel, sizeof rel, "vgg/model_house/2D/house.%03d.corners", va);
+    na = tu_read_doubles(tu_data_path(rel), &ca);
+    snprintf(rel, sizeof rel, "vgg/model_house/2D/house.%03d.corners", vb);
+    nb = tu_read_doubles(tu_data_path(rel), &cb);
+    snprintf(rel, sizeof rel, "vgg/model_house/2D/house.%03d.corners", vc);
+    nc = tu_read_doubles(tu_data_path(rel), &cc);
+    f = fopen(tu_data_path("vgg/model_house/2D/house.nview-corners"), "r");
+    assert_true(na > 0 && nb > 0 && nc > 0 && f != NULL);
+    while (k < cap && fgets(line, sizeof line, f)) {
+        long id[10];
+        int v = 0;
+        char *p = line, *end;
+        while (v < 10) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (*p == '*') {
+                id[v++] = -1;
+                p++;
+                continue;
+            }
+            id[v] = strtol(p, &end, 10);
+            if (end == p)
+                break;
+            p = end;
+            v++;
+        }
+        if (v < 10 || id[va] < 0 || id[vb] < 0 || id[vc] < 0)
+            continue;
+        xa[3 * k] = ca[2 * id[va]];
+        xa[3 * k + 1] = ca[2 * id[va] + 1];
+        xb[3 * k] = cb[2 * id[vb]];
+        xb[3 * k + 1] = cb[2 * id[vb] + 1];
+        xc[3 * k] = cc[2 * id[vc]];
+        xc[3 * k + 1] = cc[2 * id[vc] + 1];
+        xa[3 * k + 2] = xb[3 * k + 2] = xc[3 * k + 2] = 1.0;
+        k++;
+    }
+    fclose(f);
+    free(ca);
+    free(cb);
+    free(cc);
+    return k;
+}
+
+/* replace the correspondences from n_in on by random points in the images' extent */
+static void inject_outliers(tu_rng *r, size_t n_in, size_t n, double *x)
+{
+    size_t i;
+    for (i = n_in; i < n; i++) {
+        x[3 * i] = tu_uniform(r, 0, 768);
+        x[3 * i + 1] = tu_uniform(r, 0, 576);
+        x[3 * i + 2] = 1.0;
+    }
+}
+
+static void read_P(const char *rel, double P[12])
+{
+    double *v = NULL;
+    long k = tu_read_doubles(tu_data_path(rel), &v);
+    assert_int_equal(k, 12);
+    memcpy(P, v, sizeof(double) * 12);
+    free(v);
+}
+
+/* keep the correspondences within 1 px (Sampson) of the F of the given cameras: the
+ * "true inliers" of the real data (a few VGG corners are mismatched by several pixels) */
+static size_t keep_consistent(const double F[9], size_t n, double *x1, double *x2, double *x3)
+{
+    size_t i, k = 0;
+    for (i = 0; i < n; i++) {
+        double d;
+        if (po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d) != PO_OK || !(d <= 1.0))
+            continue;
+        memmove(x1 + 3 * k, x1 + 3 * i, 3 * sizeof(double));
+        memmove(x2 + 3 * k, x2 + 3 * i, 3 * sizeof(double));
+        memmove(x3 + 3 * k, x3 + 3 * i, 3 * sizeof(double));
+        k++;
+    }
+    return k;
+}
+
+/*
+ * Real data, five VGG model house pairs with ≥ 150 correspondences consistent with the
+ * given cameras, as many random outliers injected (50%): ≥ 95% of the true correspondences
+ * marked, few false marks, and the true-inlier Sampson RMS within 10% of the 8-point
+ * estimate from exactly the true correspondences (an oracle; measured ratios 0.99–1.04: on
+ * these weakly determined pairs a couple of outliers inside the 1 px bands move F).
+ */
+static void fundamental_vgg(void **state)
+{
+    static const int pairs[5][2] = {{0, 1}, {0, 3}, {2, 3}, {2, 5}, {4, 5}};
+    static double x1[3 * 1200], x2[3 * 1200], x3[3 * 1200];
+    int p;
+    (void)state;
+    for (p = 0; p < 5; p++) {
+        double F[9], Fall[9], Fgt[9], P1[12], P2[12], rms, rms_all;
+        unsigned char mask[1200];
+        char ra[64], rb[64];
+        size_t n_in, n, cnt, tp;
+        tu_rng r;
+        n_in = vgg_pairs(pairs[p][0], pairs[p][1], pairs[p][1], x1, x2, x3, 600);
+        snprintf(ra, sizeof ra, "vgg/model_house/3D/house.%03d.P", pairs[p][0]);
+        snprintf(rb, sizeof rb, "vgg/model_house/3D/house.%03d.P", pairs[p][1]);
+        read_P(ra, P1);
+        read_P(rb, P2);
+        assert_int_equal(po_fundamental_from_projections(P1, P2, Fgt), PO_OK);
+        n_in = keep_consistent(Fgt, n_in, x1, x2, x3);
+        assert_true(n_in >= 150);
+        n = 2 * n_in;
+        tu_seed(&r, 61);
+        inject_outliers(&r, n_in, n, x1);
+        inject_outliers(&r, n_in, n, x2);
+        assert_int_equal(po_ransac_fundamental(n, x1, x2, NULL, F, mask, &cnt), PO_OK);
+        assert_int_equal(po_fundamental_8pt(n_in, x1, x2, Fall), PO_OK);
+        rms_all = sampson_rms(Fall, n_in, x1, x2);
+        rms = sampson_rms(F, n_in, x1, x2);
+        tp = count_true(mask, n_in);
+        if (!((double)tp >= 0.95 * (double)n_in) || rms > 1.10 * rms_all || cnt - tp > n_in / 50)
+            fail_msg("VGG %d-%d: %zu of %zu true marked (%zu in all), Sampson RMS %.3f vs %.3f",
+                     pairs[p][0], pairs[p][1], tp, n_in, cnt, rms, rms_all);
+    }
+}
+
+/* ---- E, P, T on the same scenes ---- */
+
+static void invK(const double K[9], double Ki[9])
+{
+    /* K upper triangular: back substitution */
+    memset(Ki, 0, 9 * sizeof(double));
+    Ki[0] = 1 / K[0];
+    Ki[4] = 1 / K[4];
+    Ki[8] = 1;
+    Ki[1] = -K[1] / (K[0] * K[4]);
+    Ki[5] = -K[5] / K[4];
+    Ki[2] = -(Ki[0] * K[2] + Ki[1] * K[5]);
+}
+
+/* F = K⁻ᵀ E K⁻¹ */
+static void f_of_e(const double Ki[9], const double E[9], double F[9])
+{
+    double A[9];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            A[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                A[3 * i + j] += E[3 * i + k] * Ki[3 * k + j];
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            F[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                F[3 * i + j] += Ki[3 * k + i] * A[3 * k + j];
+        }
+}
+
+static const double levels[] = {0.0, 0.3, 0.6, 0.8};
+
+static void essential_outlier_levels(void **state)
+{
+    static scene s;
+    static double y1[3 * 1200], y2[3 * 1200];
+    size_t k, n = 400;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double E[9], Eall[9], F[9], Fall[9], Ft[9], Ki[9], r2[1200], q[1200], e, e_all;
+        unsigned char mask[1200];
+        size_t n_in = (size_t)((1.0 - levels[k]) * (double)n + 0.5), cnt;
+        po_robust_options opt;
+        tu_rng r;
+        tu_seed(&r, 300 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        invK(s.K, Ki);
+        po_robust_options_init(&opt);
+        if (levels[k] > 0.65) {
+            make_quality(&r, n, n_in, q);
+            opt.quality = q;
+        }
+        assert_int_equal(po_ransac_essential(n, s.x[0], s.x[1], s.K, s.K, &opt, E, mask, &cnt),
+                         PO_OK);
+        assert_near(norm9(E), sqrt(2.0), 1e-9);
+        assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
+        sampson_r2(Ft, n, s.x[0], s.x[1], r2);
+        check_marks(mask, n, n_in, r2, 1.0, 0.93, levels[k] > 0.65 ? 0.96 : 0.99);
+        /* accuracy against the same estimator on exactly the true inliers (the linear
+         * po_essential_8pt is no yardstick here: its F errs by 0.5–1 px on these scenes,
+         * this refit by 0.07–0.15 px) */
+        assert_int_equal(po_ransac_essential(n_in, s.x[0], s.x[1], s.K, s.K, NULL, Eall, NULL,
+                                             NULL), PO_OK);
+        f_of_e(Ki, E, F);
+        f_of_e(Ki, Eall, Fall);
+        /* at 80% (80 inliers, 320 outliers) four outliers lie within the bands of the true
+         * geometry and pull E: measured 1.03 there */
+        if (sampson_rms(F, n_in, s.x[0], s.x[1]) >
+            (levels[k] > 0.65 ? 1.04 : 1.02) * sampson_rms(Fall, n_in, s.x[0], s.x[1]))
+            fail_msg("E at %.0f%%: true-inlier Sampson RMS %.4f vs %.4f", 100 * levels[k],
+                     sampson_rms(F, n_in, s.x[0], s.x[1]),
+                     sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+        tu_project(s.P[0], n_in, s.X, 0, NULL, y1);
+        tu_project(s.P[1], n_in, s.X, 0, NULL, y2);
+        e = sampson_rms(F, n_in, y1, y2);
+        e_all = sampson_rms(Fall, n_in, y1, y2);
+        /* at 80% outliers the final Tukey step (c = 3t) takes in the outliers within 3 px:
+         * measured 2.3 (0.15 px; 1.45 without the M-estimator) */
+        if (e > (levels[k] > 0.65 ? 2.5 : 1.25) * e_all || e > 0.2)
+            fail_msg("E at %.0f%%: error %.4f px vs all-inlier %.4f px", 100 * levels[k], e, e_all);
+    }
+}
+
+static void essential_bad_input(void **state)
+{
+    static scene s;
+    double E[9], K0[9] = {0};
+    size_t cnt;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 310);
+    make_scene(&r, &s, 60, 40, 0, 0.5);
+    assert_int_equal(po_ransac_essential(4, s.x[0], s.x[1], s.K, s.K, NULL, E, NULL, &cnt),
+                     PO_ETOOFEW);
+    assert_int_equal(po_ransac_essential(60, s.x[0], s.x[1], NULL, s.K, NULL, E, NULL, &cnt),
+                     PO_EINVAL);
+    assert_int_equal(po_ransac_essential(60, s.x[0], s.x[1], s.K, K0, NULL, E, NULL, &cnt),
+                     PO_EDEGENERATE);
+    s.x[0][4] = NAN;
+    assert_int_equal(po_ransac_essential(60, s.x[0], s.x[1], s.K, s.K, NULL, E, NULL, &cnt),
+                     PO_ENONFINITE);
+}
+
+static double reproj_r2(const double P[12], const double *X, const double *x)
+{
+    double y[3];
+    int i;
+    for (i = 0; i < 3; i++)
+        y[i] = P[4 * i] * X[0] + P[4 * i + 1] * X[1] + P[4 * i + 2] * X[2] + P[4 * i + 3] * X[3];
+    return (y[0] / y[2] - x[0]) * (y[0] / y[2] - x[0]) + (y[1] / y[2] - x[1]) * (y[1] / y[2] - x[1]);
+}
+
+static void dlt_outlier_levels(void **state)
+{
+    static scene s;
+    static double y[3 * 1200];
+    size_t k, n = 400;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double P[12], Pall[12], r2[1200], q[1200], e, e_all;
+        unsigned char mask[1200];
+        size_t n_in = (size_t)((1.0 - levels[k]) * (double)n + 0.5), cnt, i;
+        po_robust_options opt;
+        tu_rng r;
+        tu_seed(&r, 400 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        /* outliers: wrong image points for the object points */
+        po_robust_options_init(&opt);
+        if (levels[k] > 0.65) {
+            make_quality(&r, n, n_in, q);
+            opt.quality = q;
+        }
+        assert_int_equal(po_ransac_dlt(n, s.x[0], s.X, &opt, P, mask, &cnt), PO_OK);
+        for (i = 0; i < n; i++)
+            r2[i] = reproj_r2(s.P[0], s.X + 4 * i, s.x[0] + 3 * i);
+        check_marks(mask, n, n_in, r2, 1.0, 0.84, 0.99);
+        assert_int_equal(po_dlt(n_in, s.x[0], s.X, Pall), PO_OK);
+        if (tu_reproj_rms(P, n_in, s.X, s.x[0]) > 1.02 * tu_reproj_rms(Pall, n_in, s.X, s.x[0]))
+            fail_msg("P at %.0f%%: true-inlier reprojection RMS %.4f vs %.4f", 100 * levels[k],
+                     tu_reproj_rms(P, n_in, s.X, s.x[0]), tu_reproj_rms(Pall, n_in, s.X, s.x[0]));
+        tu_project(s.P[0], n_in, s.X, 0, NULL, y);
+        e = tu_reproj_rms(P, n_in, s.X, y);
+        e_all = tu_reproj_rms(Pall, n_in, s.X, y);
+        if (e > 1.25 * e_all)
+            fail_msg("P at %.0f%%: error %.4f px vs all-inlier %.4f px", 100 * levels[k], e, e_all);
+    }
+}
+
+static void dlt_bad_input(void **state)
+{
+    static scene s;
+    double P[12];
+    size_t cnt, i;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 410);
+    make_scene(&r, &s, 60, 60, 60, 0.5); /* coplanar object points: the DLT is degenerate */
+    assert_int_equal(po_ransac_dlt(60, s.x[0], s.X, NULL, P, NULL, &cnt), PO_EDEGENERATE);
+    assert_int_equal(po_ransac_dlt(5, s.x[0], s.X, NULL, P, NULL, &cnt), PO_ETOOFEW);
+    assert_int_equal(po_ransac_dlt(60, s.x[0], NULL, NULL, P, NULL, &cnt), PO_EINVAL);
+    s.X[9] = INFINITY;
+    assert_int_equal(po_ransac_dlt(60, s.x[0], s.X, NULL, P, NULL, &cnt), PO_ENONFINITE);
+    for (i = 0; i < 60; i++) { /* duplicates */
+        memcpy(s.X + 4 * i, s.X, 4 * sizeof(double));
+        memcpy(s.x[0] + 3 * i, s.x[0], 3 * sizeof(double));
+    }
+    assert_int_equal(po_ransac_dlt(60, s.x[0], s.X, NULL, P, NULL, &cnt), PO_EDEGENERATE);
+}
+
+static double transfer_rms(const double T[27], size_t n, const double *x1, const double *x2,
+                           const double *x3)
+{
+    double s = 0, y[3];
+    size_t i;
+    for (i = 0; i < n; i++) {
+        assert_int_equal(po_trifocal_transfer(T, x1 + 3 * i, x2 + 3 * i, y), PO_OK);
+        s += (y[0] / y[2] - x3[3 * i]) * (y[0] / y[2] - x3[3 * i]) +
+             (y[1] / y[2] - x3[3 * i + 1]) * (y[1] / y[2] - x3[3 * i + 1]);
+    }
+    return sqrt(s / (double)n);
+}
+
+/* the trifocal tensor: transfer error with noise in three images (σ = 0.5 px each) is about
+ * 1 px RMS, so the threshold is 2 px here (t = 1 px would keep under half the inliers) */
+static void trifocal_outlier_levels(void **state)
+{
+    static scene s;
+    static double y1[3 * 1200], y2[3 * 1200], y3[3 * 1200];
+    size_t k, n = 400;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        double T[27], Tall[27], Tt[27], r2[1200], q[1200], e, e_all, y[3];
+        unsigned char mask[1200];
+        size_t n_in = (size_t)((1.0 - levels[k]) * (double)n + 0.5), cnt, i;
+        po_robust_options opt;
+        tu_rng r;
+        tu_seed(&r, 500 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], s.P[2], Tt), PO_OK);
+        po_robust_options_init(&opt);
+        opt.threshold = 2.0;
+        if (levels[k] > 0.65) {
+            make_quality(&r, n, n_in, q);
+            opt.quality = q;
+        }
+        assert_int_equal(po_ransac_trifocal(n, s.x[0], s.x[1], s.x[2], &opt, T, mask, &cnt),
+                         PO_OK);
+        for (i = 0; i < n; i++) {
+            r2[i] = HUGE_VAL;
+            if (po_trifocal_transfer(Tt, s.x[0] + 3 * i, s.x[1] + 3 * i, y) == PO_OK)
+                r2[i] = (y[0] / y[2] - s.x[2][3 * i]) * (y[0] / y[2] - s.x[2][3 * i]) +
+                        (y[1] / y[2] - s.x[2][3 * i + 1]) * (y[1] / y[2] - s.x[2][3 * i + 1]);
+        }
+        check_marks(mask, n, n_in, r2, 2.0, 0.84, 0.99);
+        assert_int_equal(po_trifocal_linear(n_in, s.x[0], s.x[1], s.x[2], 0, NULL, NULL, NULL,
+                                            Tall), PO_OK);
+        if (transfer_rms(T, n_in, s.x[0], s.x[1], s.x[2]) >
+            1.02 * transfer_rms(Tall, n_in, s.x[0], s.x[1], s.x[2]))
+            fail_msg("T at %.0f%%: true-inlier transfer RMS %.4f vs %.4f", 100 * levels[k],
+                     transfer_rms(T, n_in, s.x[0], s.x[1], s.x[2]),
+                     transfer_rms(Tall, n_in, s.x[0], s.x[1], s.x[2]));
+        tu_project(s.P[0], n_in, s.X, 0, NULL, y1);
+        tu_project(s.P[1], n_in, s.X, 0, NULL, y2);
+        tu_project(s.P[2], n_in, s.X, 0, NULL, y3);
+        e = transfer_rms(T, n_in, y1, y2, y3);
+        e_all = transfer_rms(Tall, n_in, y1, y2, y3);
+        if (e > 1.25 * e_all)
+            fail_msg("T at %.0f%%: error %.4f px vs all-inlier %.4f px", 100 * levels[k], e, e_all);
+    }
+}
+
+static void trifocal_bad_input(void **state)
+{
+    static scene s;
+    double T[27];
+    size_t cnt, i;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 510);
+    make_scene(&r, &s, 60, 40, 0, 0.5);
+    assert_int_equal(po_ransac_trifocal(6, s.x[0], s.x[1], s.x[2], NULL, T, NULL, &cnt),
+                     PO_ETOOFEW);
+    assert_int_equal(po_ransac_trifocal(60, s.x[0], NULL, s.x[2], NULL, T, NULL, &cnt),
+                     PO_EINVAL);
+    for (i = 0; i < 60; i++) {
+        memcpy(s.x[0] + 3 * i, s.x[0], 3 * sizeof(double));
+        memcpy(s.x[1] + 3 * i, s.x[1], 3 * sizeof(double));
+        memcpy(s.x[2] + 3 * i, s.x[2], 3 * sizeof(double));
+    }
+    assert_int_equal(po_ransac_trifocal(60, s.x[0], s.x[1], s.x[2], NULL, T, NULL, &cnt),
+                     PO_EDEGENERATE);
+    s.x[2][0] = NAN;
+    assert_int_equal(po_ransac_trifocal(60, s.x[0], s.x[1], s.x[2], NULL, T, NULL, &cnt),
+                     PO_ENONFINITE);
+}
+
+/* the M-estimators of the built-in models: from a start contaminated by outliers (least
+ * squares over the inliers and 4 outliers: F off by 10 px), Cauchy IRLS (c = 1 px) over all
+ * 400 points comes back to the accuracy of the estimate from the true inliers alone (Tukey
+ * with c = 3 px does not from there: its weights vanish beyond c, a start that far off
+ * needs the non-redescending Cauchy or a small c) */
+static void refine_builtin_models(void **state)
+{
+    static scene s;
+    double F[9], Fall[9], P[12], Pall[12], T[27], Tall[27], E[9], Eall[9], Ki[9], FE[9],
+        FEall[9];
+    size_t n = 400, n_in = 280, m = 284;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 600);
+    make_scene(&r, &s, n, n_in, 0, 0.5);
+    /* F */
+    assert_int_equal(po_fundamental_8pt(m, s.x[0], s.x[1], F), PO_OK);
+    assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
+    assert_true(sampson_rms(F, n_in, s.x[0], s.x[1]) > 1.5 * sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_CAUCHY, 1.0, 30, F), PO_OK);
+    assert_true(sampson_rms(F, n_in, s.x[0], s.x[1]) <= 1.02 * sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+    /* P */
+    assert_int_equal(po_dlt(m, s.x[0], s.X, P), PO_OK);
+    assert_int_equal(po_dlt(n_in, s.x[0], s.X, Pall), PO_OK);
+    assert_true(tu_reproj_rms(P, n_in, s.X, s.x[0]) > 1.5 * tu_reproj_rms(Pall, n_in, s.X, s.x[0]));
+    assert_int_equal(po_refine_dlt(n, s.x[0], s.X, PO_MEST_CAUCHY, 1.0, 30, P), PO_OK);
+    assert_true(tu_reproj_rms(P, n_in, s.X, s.x[0]) <= 1.02 * tu_reproj_rms(Pall, n_in, s.X, s.x[0]));
+    /* T (its refit takes the triplets of weight ≥ 0.5: iterated least squares, which needs
+     * a start near the solution: the robust estimate without M-estimation here) */
+    {
+        po_robust_options opt;
+        po_robust_options_init(&opt);
+        opt.mestimator = PO_MEST_NONE;
+        opt.threshold = 2.0;
+        assert_int_equal(po_ransac_trifocal(n, s.x[0], s.x[1], s.x[2], &opt, T, NULL, NULL),
+                         PO_OK);
+    }
+    assert_int_equal(po_trifocal_linear(n_in, s.x[0], s.x[1], s.x[2], 0, NULL, NULL, NULL, Tall),
+                     PO_OK);
+    assert_int_equal(po_refine_trifocal(n, s.x[0], s.x[1], s.x[2], PO_MEST_CAUCHY, 2.0, 30, T),
+                     PO_OK);
+    assert_true(transfer_rms(T, n_in, s.x[0], s.x[1], s.x[2]) <=
+                1.05 * transfer_rms(Tall, n_in, s.x[0], s.x[1], s.x[2]));
+    /* E: from the robust estimate without M-estimation, compared with the robust E of the
+     * true inliers alone */
+    {
+        po_robust_options opt;
+        po_robust_options_init(&opt);
+        opt.mestimator = PO_MEST_NONE;
+        invK(s.K, Ki);
+        assert_int_equal(po_ransac_essential(n, s.x[0], s.x[1], s.K, s.K, &opt, E, NULL, NULL),
+                         PO_OK);
+        assert_int_equal(po_ransac_essential(n_in, s.x[0], s.x[1], s.K, s.K, NULL, Eall, NULL,
+                                             NULL), PO_OK);
+        assert_int_equal(po_refine_essential(n, s.x[0], s.x[1], s.K, s.K, PO_MEST_CAUCHY, 1.0,
+                                             10, E), PO_OK);
+        f_of_e(Ki, E, FE);
+        f_of_e(Ki, Eall, FEall);
+        assert_true(sampson_rms(FE, n_in, s.x[0], s.x[1]) <=
+                    1.02 * sampson_rms(FEall, n_in, s.x[0], s.x[1]));
+    }
+    /* bad input: outputs untouched */
+    memcpy(Fall, F, sizeof F);
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], 9, 3.0, 20, F), PO_EINVAL);
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_HUBER, 0.0, 20, F),
+                     PO_EINVAL);
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_HUBER, 1.0, 0, F),
+                     PO_EINVAL);
+    assert_int_equal(po_refine_fundamental(7, s.x[0], s.x[1], PO_MEST_HUBER, 1.0, 5, F),
+                     PO_ETOOFEW);
+    assert_int_equal(po_refine_dlt(n, s.x[0], NULL, PO_MEST_HUBER, 1.0, 5, P), PO_EINVAL);
+    assert_int_equal(po_refine_trifocal(6, s.x[0], s.x[1], s.x[2], PO_MEST_HUBER, 1.0, 5, T),
+                     PO_ETOOFEW);
+    assert_int_equal(po_refine_essential(n, s.x[0], s.x[1], s.K, NULL, PO_MEST_HUBER, 1.0, 5, E),
+                     PO_EINVAL);
+    F[3] = NAN;
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_HUBER, 1.0, 5, F),
+                     PO_ENONFINITE);
+    assert_true(isnan(F[3]));
+    F[3] = Fall[3];
+    assert_memory_equal(F, Fall, sizeof F);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(line_outlier_levels),
+        cmocka_unit_test(line_scorings_and_mestimators),
+        cmocka_unit_test(line_prosac_and_reproducible),
+        cmocka_unit_test(line_bounds_cancel_workspace),
+        cmocka_unit_test(line_bad_input),
+        cmocka_unit_test(line_refine),
+        cmocka_unit_test(fundamental_outlier_levels),
+        cmocka_unit_test(fundamental_reproducible),
+        cmocka_unit_test(fundamental_dominant_plane),
+        cmocka_unit_test(fundamental_degenerate_input),
+        cmocka_unit_test(fundamental_vgg),
+        cmocka_unit_test(essential_outlier_levels),
+        cmocka_unit_test(essential_bad_input),
+        cmocka_unit_test(dlt_outlier_levels),
+        cmocka_unit_test(dlt_bad_input),
+        cmocka_unit_test(trifocal_outlier_levels),
+        cmocka_unit_test(trifocal_bad_input),
+        cmocka_unit_test(refine_builtin_models),
+    };
+    return cmocka_run_group_tests_name("robust", tests, NULL, NULL);
+}

@@ -1,0 +1,1072 @@
+/*
+ * Spec §6 (German §5): the trifocal tensor. Values are checked another way: Hartley &
+ * Zisserman's determinant form of T, projection of 3D points and lines through the
+ * cameras, Förstner's determinant constraints against the tensor forms, and the measured
+ * VGG triplets in tests/data/vgg (Model House, and Corridor with nearly collinear centres).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "porient.h"
+#include "testutil.h"
+
+/* ---- scenes ---- */
+
+typedef struct scene {
+    double P[3][12];  /* cameras, P1 general (not [I|0]) */
+    double C[3][4];   /* their centres, homogeneous */
+    double K[3][9], R[3][9]; /* P_k = K_k R_k [I | −X0_k] */
+} scene;
+
+/* three cameras looking at the box around (0, 0, 10); collinear: centres on one line
+ * (a strip, spacing varied), else in general position */
+static void make_scene(tu_rng *r, int collinear, scene *s)
+{
+    const double target[3] = {0.0, 0.0, 10.0};
+    double dir[3] = {1.0, 0.15, 0.3};
+    int k, i;
+    for (k = 0; k < 3; k++) {
+        double K[9], R[9], X0[3], tg[3];
+        for (i = 0; i < 3; i++) {
+            if (collinear)
+                X0[i] = (k == 0 ? -1.0 : k == 1 ? 0.3 : 1.5) * dir[i];
+            else
+                X0[i] = tu_uniform(r, -2.0, 2.0);
+            tg[i] = target[i] + tu_uniform(r, -0.5, 0.5);
+        }
+        tu_random_K(r, K);
+        tu_look_at(X0, tg, tu_uniform(r, -0.3, 0.3), R);
+        tu_compose(K, R, X0, s->P[k]);
+        memcpy(s->K[k], K, sizeof K);
+        memcpy(s->R[k], R, sizeof R);
+        for (i = 0; i < 3; i++)
+            s->C[k][i] = X0[i];
+        s->C[k][3] = 1.0;
+    }
+}
+
+static void random_points(tu_rng *r, size_t n, double *X)
+{
+    const double c[3] = {0.0, 0.0, 10.0}, h[3] = {3.0, 3.0, 2.0};
+    tu_random_points(r, n, c, h, X);
+}
+
+static void project(const double P[12], const double X[4], double x[3])
+{
+    int i;
+    double w;
+    for (i = 0; i < 3; i++)
+        x[i] = P[4 * i] * X[0] + P[4 * i + 1] * X[1] + P[4 * i + 2] * X[2] + P[4 * i + 3] * X[3];
+    w = x[2];
+    for (i = 0; i < 3; i++)
+        x[i] /= w;
+}
+
+static double absmax(const double *v, int n)
+{
+    double m = 0.0;
+    int i;
+    for (i = 0; i < n; i++)
+        if (fabs(v[i]) > m)
+            m = fabs(v[i]);
+    return m;
+}
+
+static double dot4(const double a[4], const double b[4])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double det4(const double *a, const double *b, const double *c, const double *d)
+{
+    /* Laplace expansion along the rows of the 4×4 matrix with rows a, b, c, d */
+    double M[16];
+    int i;
+    double s = 0.0;
+    for (i = 0; i < 4; i++) {
+        M[i] = a[i]; M[4 + i] = b[i]; M[8 + i] = c[i]; M[12 + i] = d[i];
+    }
+    for (i = 0; i < 4; i++) {
+        double m[9];
+        int r, cc, k = 0;
+        for (r = 1; r < 4; r++)
+            for (cc = 0; cc < 4; cc++)
+                if (cc != i)
+                    m[k++] = M[4 * r + cc];
+        s += (i % 2 ? -1.0 : 1.0) * M[i] *
+             (m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+              m[2] * (m[3] * m[7] - m[4] * m[6]));
+    }
+    return s;
+}
+
+/* Hartley & Zisserman (17.12): T_i^{qr} = (−1)^{i+1} det[~a^i; b^q; c^r], ~a^i = P1 without
+ * row i; the rows (i+1, i+2) in cyclic order absorb the sign */
+static void hz_tensor(const double P1[12], const double P2[12], const double P3[12],
+                      double T[27])
+{
+    int i, q, r;
+    for (i = 0; i < 3; i++)
+        for (q = 0; q < 3; q++)
+            for (r = 0; r < 3; r++)
+                T[9 * i + 3 * q + r] = det4(P1 + 4 * ((i + 1) % 3), P1 + 4 * ((i + 2) % 3),
+                                            P2 + 4 * q, P3 + 4 * r);
+}
+
+static void true_tensor(const scene *s, double T[27])
+{
+    assert_int_equal(po_trifocal_from_projections(s->P[0], s->P[1], s->P[2], T), PO_OK);
+}
+
+/* camera [I|0] and the other two transformed by H with P1 H = [I|0] */
+static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
+/* ---- §6.1 tensor from projections ---- */
+
+static void from_projections_equals_hz(void **state)
+{
+    tu_rng r;
+    int trial;
+    (void)state;
+    tu_seed(&r, 501);
+    for (trial = 0; trial < 20; trial++) {
+        scene s;
+        double T[27], H[27];
+        make_scene(&r, trial % 2, &s);
+        true_tensor(&s, T);
+        hz_tensor(s.P[0], s.P[1], s.P[2], H);
+        assert_up_to_scale(T, H, 27, 1e-12);
+    }
+}
+
+static void canonical_is_eq5_with_sign(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], H[27], E[27];
+    int i, j, k;
+    (void)state;
+    tu_seed(&r, 502);
+    make_scene(&r, 0, &s);
+    assert_int_equal(po_trifocal_from_projections(I34, s.P[1], s.P[2], T), PO_OK);
+    hz_tensor(I34, s.P[1], s.P[2], H);
+    /* eq. (5) literally: T_ijk = r_ji s_k4 − r_j4 s_ki, unscaled, and H&Z's form equal to it
+     * with sign (same tensor, not just up to scale) */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                E[9 * i + 3 * j + k] = s.P[1][4 * j + i] * s.P[2][4 * k + 3] -
+                                       s.P[1][4 * j + 3] * s.P[2][4 * k + i];
+    for (i = 0; i < 27; i++) {
+        assert_near(T[i], E[i], 1e-14 * absmax(E, 27));
+        assert_near(H[i], E[i], 1e-12 * absmax(E, 27));
+    }
+}
+
+static void from_projections_bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], keep[27], P[12];
+    (void)state;
+    tu_seed(&r, 503);
+    make_scene(&r, 0, &s);
+    memset(keep, 0, sizeof keep);
+    memcpy(T, keep, sizeof T);
+    assert_int_equal(po_trifocal_from_projections(NULL, s.P[1], s.P[2], T), PO_EINVAL);
+    assert_int_equal(po_trifocal_from_projections(s.P[0], NULL, s.P[2], T), PO_EINVAL);
+    assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], NULL, T), PO_EINVAL);
+    assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], s.P[2], NULL), PO_EINVAL);
+    memcpy(P, s.P[2], sizeof P);
+    P[5] = NAN;
+    assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], P, T), PO_ENONFINITE);
+    /* an affine-at-infinity P1 (singular left 3×3) is not a finite camera */
+    memcpy(P, s.P[0], sizeof P);
+    P[8] = P[0] + P[4]; P[9] = P[1] + P[5]; P[10] = P[2] + P[6];
+    assert_int_equal(po_trifocal_from_projections(P, s.P[1], s.P[2], T), PO_EDEGENERATE);
+    assert_memory_equal(T, keep, sizeof T);
+}
+
+/* ---- §6.1 transfer ---- */
+
+static void point_transfer_exact(void **state)
+{
+    tu_rng r;
+    int col;
+    (void)state;
+    tu_seed(&r, 511);
+    for (col = 0; col < 2; col++) {
+        scene s;
+        double T[27], X[4 * 60];
+        size_t n;
+        make_scene(&r, col, &s);
+        true_tensor(&s, T);
+        random_points(&r, 60, X);
+        if (!col) {
+            /* points in the trifocal plane, where intersecting epipolar lines fails */
+            double e1[3], e2[3];
+            int i;
+            for (i = 0; i < 3; i++) {
+                e1[i] = s.C[1][i] - s.C[0][i];
+                e2[i] = s.C[2][i] - s.C[0][i];
+            }
+            for (n = 0; n < 10; n++) {
+                double a = tu_uniform(&r, 2.0, 4.0), b = tu_uniform(&r, 2.0, 4.0);
+                for (i = 0; i < 3; i++)
+                    X[4 * n + i] = s.C[0][i] + a * e1[i] + b * e2[i];
+            }
+        }
+        for (n = 0; n < 60; n++) {
+            double x1[3], x2[3], x3[3], y[3];
+            project(s.P[0], X + 4 * n, x1);
+            project(s.P[1], X + 4 * n, x2);
+            project(s.P[2], X + 4 * n, x3);
+            assert_int_equal(po_trifocal_transfer(T, x1, x2, y), PO_OK);
+            assert_near(y[2], 1.0, 0.0);
+            assert_near(y[0], x3[0], 1e-8);
+            assert_near(y[1], x3[1], 1e-8);
+        }
+    }
+}
+
+static void point_transfer_bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], X[4], x1[3], x2[3], y[3] = {7, 7, 7}, Z[27] = {0}, e[4];
+    int i;
+    (void)state;
+    tu_seed(&r, 512);
+    make_scene(&r, 0, &s);
+    true_tensor(&s, T);
+    random_points(&r, 1, X);
+    project(s.P[0], X, x1);
+    project(s.P[1], X, x2);
+    assert_int_equal(po_trifocal_transfer(NULL, x1, x2, y), PO_EINVAL);
+    assert_int_equal(po_trifocal_transfer(T, NULL, x2, y), PO_EINVAL);
+    assert_int_equal(po_trifocal_transfer(T, x1, NULL, y), PO_EINVAL);
+    assert_int_equal(po_trifocal_transfer(T, x1, x2, NULL), PO_EINVAL);
+    x2[1] = INFINITY;
+    assert_int_equal(po_trifocal_transfer(T, x1, x2, y), PO_ENONFINITE);
+    project(s.P[1], X, x2);
+    assert_int_equal(po_trifocal_transfer(Z, x1, x2, y), PO_EDEGENERATE);
+    /* x1 at the epipole of image 1 (image of camera 2's centre): no epipolar line */
+    for (i = 0; i < 3; i++)
+        e[i] = s.P[0][4 * i] * s.C[1][0] + s.P[0][4 * i + 1] * s.C[1][1] +
+               s.P[0][4 * i + 2] * s.C[1][2] + s.P[0][4 * i + 3];
+    assert_int_equal(po_trifocal_transfer(T, e, x2, y), PO_EDEGENERATE);
+    assert_near(y[0], 7, 0);
+    assert_near(y[2], 7, 0);
+}
+
+static void project_line(const double P[12], const double X[4], const double Y[4], double l[3])
+{
+    double x[3], y[3];
+    project(P, X, x);
+    project(P, Y, y);
+    cross(x, y, l);
+}
+
+static void line_transfer_exact_and_exceptions(void **state)
+{
+    tu_rng r;
+    int col;
+    (void)state;
+    tu_seed(&r, 521);
+    for (col = 0; col < 2; col++) {
+        scene s;
+        double T[27], X[8], l[3][3], l1[3] = {5, 5, 5}, Y[4];
+        int n, i;
+        make_scene(&r, col, &s);
+        true_tensor(&s, T);
+        for (n = 0; n < 40; n++) {
+            random_points(&r, 2, X);
+            for (i = 0; i < 3; i++)
+                project_line(s.P[i], X, X + 4, l[i]);
+            assert_int_equal(po_trifocal_transfer_line(T, l[1], l[2], l1), PO_OK);
+            assert_up_to_scale(l1, l[0], 3, 1e-12);
+        }
+        /* the 3D line through O' (camera 1's centre): l2, l3 pass through the epipoles */
+        for (i = 0; i < 3; i++)
+            project_line(s.P[i], X, s.C[0], l[i]);
+        memcpy(Y, l1, sizeof l1);
+        assert_int_equal(po_trifocal_transfer_line(T, l[1], l[2], l1), PO_EDEGENERATE);
+        assert_memory_equal(Y, l1, sizeof l1);
+        /* a line in an epipolar plane of cameras 2 and 3: parallel to their base */
+        for (i = 0; i < 3; i++)
+            Y[i] = X[i] + 2.0 * (s.C[2][i] - s.C[1][i]);
+        Y[3] = 1.0;
+        for (i = 0; i < 3; i++)
+            project_line(s.P[i], X, Y, l[i]);
+        assert_int_equal(po_trifocal_transfer_line(T, l[1], l[2], l1), PO_EDEGENERATE);
+        /* bad input */
+        assert_int_equal(po_trifocal_transfer_line(NULL, l[1], l[2], l1), PO_EINVAL);
+        assert_int_equal(po_trifocal_transfer_line(T, NULL, l[2], l1), PO_EINVAL);
+        assert_int_equal(po_trifocal_transfer_line(T, l[1], NULL, l1), PO_EINVAL);
+        assert_int_equal(po_trifocal_transfer_line(T, l[1], l[2], NULL), PO_EINVAL);
+        l[2][0] = NAN;
+        assert_int_equal(po_trifocal_transfer_line(T, l[1], l[2], l1), PO_ENONFINITE);
+    }
+}
+
+/* ---- §6.1 trilinear constraints ---- */
+
+static void residuals_vanish_and_match_determinants(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], X[8], ratio_p = 0.0, ratio_l = 0.0;
+    int n, i;
+    (void)state;
+    tu_seed(&r, 531);
+    make_scene(&r, 0, &s);
+    /* P1 = [I|0] so that the tensor forms and the determinant forms share one scale */
+    memcpy(s.P[0], I34, sizeof I34);
+    true_tensor(&s, T);
+    for (n = 0; n < 20; n++) {
+        double x[3][3], y[3][3], l[3][3], rp[4], rd[3], rl[3], rdl[3], rpl;
+        double ep[4], ed[3], el[3], edl[3], epl;
+        random_points(&r, 2, X);
+        for (i = 0; i < 3; i++) {
+            project(s.P[i], X, x[i]);
+            project(s.P[i], X + 4, y[i]);
+            cross(x[i], y[i], l[i]);
+        }
+        /* exact homologous features */
+        assert_int_equal(po_trifocal_residual_ppp(T, x[0], x[1], x[2], ep), PO_OK);
+        assert_int_equal(po_trifocal_residual_pll(T, x[0], l[1], l[2], &epl), PO_OK);
+        assert_int_equal(po_trifocal_residual_lll(T, l[0], l[1], l[2], el), PO_OK);
+        assert_int_equal(po_trifocal_residual_det_points(s.P[0], s.P[1], s.P[2], x[0], x[1],
+                                                         x[2], ed), PO_OK);
+        assert_int_equal(po_trifocal_residual_det_lines(s.P[0], s.P[1], s.P[2], l[0], l[1],
+                                                        l[2], edl), PO_OK);
+        /* perturbed by pixels (not homologous) */
+        x[2][0] += tu_uniform(&r, 1.0, 3.0);
+        x[2][1] -= tu_uniform(&r, 1.0, 3.0);
+        x[1][1] += tu_uniform(&r, 1.0, 3.0);
+        l[0][2] += tu_uniform(&r, 1.0, 3.0) * sqrt(l[0][0] * l[0][0] + l[0][1] * l[0][1]);
+        assert_int_equal(po_trifocal_residual_ppp(T, x[0], x[1], x[2], rp), PO_OK);
+        assert_int_equal(po_trifocal_residual_det_points(s.P[0], s.P[1], s.P[2], x[0], x[1],
+                                                         x[2], rd), PO_OK);
+        assert_int_equal(po_trifocal_residual_lll(T, l[0], l[1], l[2], rl), PO_OK);
+        assert_int_equal(po_trifocal_residual_det_lines(s.P[0], s.P[1], s.P[2], l[0], l[1],
+                                                        l[2], rdl), PO_OK);
+        assert_int_equal(po_trifocal_residual_pll(T, x[2], l[1], l[2], &rpl), PO_OK);
+        /* the exact residuals are rounding noise against the perturbed ones */
+        assert_true(absmax(ep, 4) <= 1e-9 * absmax(rp, 4));
+        assert_true(absmax(ed, 3) <= 1e-9 * absmax(rd, 3));
+        assert_true(absmax(el, 3) <= 1e-9 * absmax(rl, 3));
+        assert_true(absmax(edl, 3) <= 1e-9 * absmax(rdl, 3));
+        assert_true(fabs(epl) <= 1e-9 * fabs(rpl));
+        /* the determinant forms equal the tensor forms up to one constant factor:
+         * |A1,B1,A2,A3| ∝ ppp r[3], |A1,B1,A2,B3| ∝ −ppp r[2], |i,P1ᵀl1,..| ∝ l1 × l1(l2,l3) */
+        if (n == 0) {
+            ratio_p = rd[1] / rp[3];
+            ratio_l = rdl[0] / rl[0];
+        }
+        assert_rel(rd[1] / rp[3], ratio_p, 1e-9);
+        assert_rel(-rd[2] / rp[2], ratio_p, 1e-9);
+        for (i = 0; i < 3; i++)
+            assert_near(rdl[i], ratio_l * rl[i], 1e-9 * absmax(rdl, 3));
+    }
+}
+
+static void residuals_bad_input(void **state)
+{
+    double T[27] = {0}, x[3] = {1, 2, 1}, r[4] = {9, 9, 9, 9}, bad[3] = {1, NAN, 1};
+    double P[12] = {0};
+    (void)state;
+    T[0] = 1.0;
+    P[0] = P[5] = P[10] = 1.0;
+    assert_int_equal(po_trifocal_residual_ppp(NULL, x, x, x, r), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_ppp(T, x, x, x, NULL), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_ppp(T, x, bad, x, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_pll(T, NULL, x, x, r), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_pll(T, x, x, bad, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_lll(T, x, NULL, x, r), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_lll(T, bad, x, x, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_det_points(P, P, NULL, x, x, x, r), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_det_points(P, P, P, x, x, bad, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_det_lines(P, P, P, x, x, NULL, r), PO_EINVAL);
+    assert_int_equal(po_trifocal_residual_det_lines(P, P, P, bad, x, x, r), PO_ENONFINITE);
+    T[3] = INFINITY;
+    assert_int_equal(po_trifocal_residual_ppp(T, x, x, x, r), PO_ENONFINITE);
+    assert_near(r[0], 9, 0);
+}
+
+/* ---- §6.2 estimation ---- */
+
+#define MAXC 512
+
+typedef struct corr {
+    size_t np, nl;
+    double x[3][3 * MAXC], l[3][3 * MAXC];
+} corr;
+
+/* np point and nl line triplets of the scene (lines through points of their own), pixel
+ * noise sigma on the points and on the lines' end points */
+static void make_corr(tu_rng *r, const scene *s, size_t np, size_t nl, double sigma, corr *c)
+{
+    double X[4 * MAXC], Y[4 * MAXC], Z[4 * MAXC];
+    size_t n;
+    int k;
+    c->np = np;
+    c->nl = nl;
+    random_points(r, np, X);
+    random_points(r, nl, Y);
+    random_points(r, nl, Z);
+    for (k = 0; k < 3; k++) {
+        for (n = 0; n < np; n++) {
+            project(s->P[k], X + 4 * n, c->x[k] + 3 * n);
+            c->x[k][3 * n] += sigma * tu_gauss(r);
+            c->x[k][3 * n + 1] += sigma * tu_gauss(r);
+        }
+        for (n = 0; n < nl; n++) {
+            double a[3], b[3];
+            project(s->P[k], Y + 4 * n, a);
+            project(s->P[k], Z + 4 * n, b);
+            a[0] += sigma * tu_gauss(r); a[1] += sigma * tu_gauss(r);
+            b[0] += sigma * tu_gauss(r); b[1] += sigma * tu_gauss(r);
+            cross(a, b, c->l[k] + 3 * n); /* ‖(l1, l2)‖ = the segment's length */
+        }
+    }
+}
+
+static po_status estimate(const corr *c, int algebraic, double T[27])
+{
+    const double *x[3], *l[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = c->np ? c->x[k] : NULL;
+        l[k] = c->nl ? c->l[k] : NULL;
+    }
+    return (algebraic ? po_trifocal_algebraic : po_trifocal_linear)(
+        c->np, x[0], x[1], x[2], c->nl, l[0], l[1], l[2], T);
+}
+
+static corr g_corr; /* large: not on the stack */
+
+static void linear_exact(void **state)
+{
+    static const size_t cases[][2] = {{7, 0}, {0, 13}, {4, 5}, {6, 1}, {2, 9}, {30, 20},
+                                      {100, 0}};
+    tu_rng r;
+    int col, c;
+    (void)state;
+    tu_seed(&r, 541);
+    for (col = 0; col < 2; col++)
+        for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
+            scene s;
+            double T[27], Te[27];
+            make_scene(&r, col, &s);
+            true_tensor(&s, T);
+            make_corr(&r, &s, cases[c][0], cases[c][1], 0.0, &g_corr);
+            assert_int_equal(estimate(&g_corr, 0, Te), PO_OK);
+            assert_up_to_scale(Te, T, 27, 1e-9);
+            assert_int_equal(estimate(&g_corr, 1, Te), PO_OK);
+            assert_up_to_scale(Te, T, 27, 1e-9);
+        }
+}
+
+static double median(double *v, size_t n)
+{
+    size_t i, j;
+    for (i = 1; i < n; i++)
+        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* median point transfer error (pixels) of T on the point triplets of c */
+static double transfer_error(const double T[27], const corr *c)
+{
+    double e[MAXC];
+    size_t n, m = 0;
+    for (n = 0; n < c->np; n++) {
+        double y[3];
+        if (po_trifocal_transfer(T, c->x[0] + 3 * n, c->x[1] + 3 * n, y) != PO_OK)
+            continue;
+        e[m++] = hypot(y[0] - c->x[2][3 * n], y[1] - c->x[2][3 * n + 1]);
+    }
+    assert_true(m > c->np / 2);
+    return median(e, m);
+}
+
+static void noisy_and_consistent(void **state)
+{
+    tu_rng r;
+    int col;
+    (void)state;
+    tu_seed(&r, 542);
+    for (col = 0; col < 2; col++) {
+        scene s;
+        double T[27], Tl[27], Ta[27], P2[12], P3[12], Tp[27];
+        corr test;
+        double el, ea, eg;
+        make_scene(&r, col, &s);
+        true_tensor(&s, T);
+        make_corr(&r, &s, 40, 0, 0.5, &g_corr);
+        make_corr(&r, &s, 100, 0, 0.5, &test);
+        assert_int_equal(estimate(&g_corr, 0, Tl), PO_OK);
+        assert_int_equal(estimate(&g_corr, 1, Ta), PO_OK);
+        el = transfer_error(Tl, &test);
+        ea = transfer_error(Ta, &test);
+        eg = transfer_error(T, &test);
+        /* noise of 0.5 px: transfer errors of the order of a pixel, close to the truth's */
+        assert_true(eg < 1.5 && el < 1.5 * eg + 0.3 && ea < 1.5 * eg + 0.3);
+        /* the algebraic tensor is that of three cameras; the linear one is not */
+        assert_int_equal(po_trifocal_projections(Ta, P2, P3), PO_OK);
+        assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
+        assert_up_to_scale(Tp, Ta, 27, 1e-9);
+        assert_int_equal(po_trifocal_projections(Tl, P2, P3), PO_OK);
+        assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
+        assert_true(tu_scale_free_dist(Tp, Tl, 27) > 1e-6);
+    }
+}
+
+static void linear_bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], keep[27];
+    const double *x0, *x1, *x2, *l0, *l1, *l2;
+    int k;
+    (void)state;
+    tu_seed(&r, 543);
+    make_scene(&r, 0, &s);
+    make_corr(&r, &s, 10, 13, 0.0, &g_corr);
+    x0 = g_corr.x[0]; x1 = g_corr.x[1]; x2 = g_corr.x[2];
+    l0 = g_corr.l[0]; l1 = g_corr.l[1]; l2 = g_corr.l[2];
+    memset(keep, 0, sizeof keep);
+    memcpy(T, keep, sizeof T);
+    for (k = 0; k < 2; k++) {
+        po_status (*f)(size_t, const double *, const double *, const double *, size_t,
+                       const double *, const double *, const double *, double *) =
+            k ? po_trifocal_algebraic : po_trifocal_linear;
+        assert_int_equal(f(10, x0, x1, x2, 0, NULL, NULL, NULL, NULL), PO_EINVAL);
+        assert_int_equal(f(10, NULL, x1, x2, 0, NULL, NULL, NULL, T), PO_EINVAL);
+        assert_int_equal(f(10, x0, x1, x2, 13, l0, NULL, l2, T), PO_EINVAL);
+        /* fewer than 26 constraints: 6 points = 24, 12 lines = 24, 5 points + 2 lines = 24 */
+        assert_int_equal(f(6, x0, x1, x2, 0, NULL, NULL, NULL, T), PO_ETOOFEW);
+        assert_int_equal(f(0, NULL, NULL, NULL, 12, l0, l1, l2, T), PO_ETOOFEW);
+        assert_int_equal(f(5, x0, x1, x2, 2, l0, l1, l2, T), PO_ETOOFEW);
+        assert_int_equal(f(0, NULL, NULL, NULL, 0, NULL, NULL, NULL, T), PO_ETOOFEW);
+        assert_memory_equal(T, keep, sizeof T);
+    }
+    g_corr.x[1][7] = NAN;
+    assert_int_equal(po_trifocal_linear(10, x0, x1, x2, 0, NULL, NULL, NULL, T), PO_ENONFINITE);
+    g_corr.x[1][7] = 1.0;
+    g_corr.l[2][4] = INFINITY;
+    assert_int_equal(po_trifocal_linear(10, x0, x1, x2, 13, l0, l1, l2, T), PO_ENONFINITE);
+    g_corr.l[2][4] = 1.0;
+    /* a point at infinity has no pixel coordinates */
+    g_corr.x[0][5] = 0.0;
+    assert_int_equal(po_trifocal_linear(10, x0, x1, x2, 0, NULL, NULL, NULL, T), PO_EDEGENERATE);
+    assert_memory_equal(T, keep, sizeof T);
+}
+
+static void linear_degenerate(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], keep[27] = {0}, X[4 * 20];
+    size_t n;
+    int k;
+    (void)state;
+    tu_seed(&r, 544);
+    make_scene(&r, 0, &s);
+    memcpy(T, keep, sizeof T);
+    /* all points identical: the conditioning fails */
+    random_points(&r, 1, X);
+    for (n = 0; n < 10; n++)
+        for (k = 0; k < 3; k++)
+            project(s.P[k], X, g_corr.x[k] + 3 * n);
+    assert_int_equal(po_trifocal_linear(10, g_corr.x[0], g_corr.x[1], g_corr.x[2], 0, NULL,
+                                        NULL, NULL, T), PO_EDEGENERATE);
+    /* ten points on one plane: the tensor is not determined (a homography family) */
+    random_points(&r, 20, X);
+    for (n = 0; n < 20; n++) {
+        X[4 * n + 2] = 10.0 + 0.3 * X[4 * n] - 0.2 * X[4 * n + 1];
+        for (k = 0; k < 3; k++)
+            project(s.P[k], X + 4 * n, g_corr.x[k] + 3 * n);
+    }
+    assert_int_equal(po_trifocal_linear(20, g_corr.x[0], g_corr.x[1], g_corr.x[2], 0, NULL,
+                                        NULL, NULL, T), PO_EDEGENERATE);
+    assert_int_equal(po_trifocal_algebraic(20, g_corr.x[0], g_corr.x[1], g_corr.x[2], 0, NULL,
+                                           NULL, NULL, T), PO_EDEGENERATE);
+    assert_memory_equal(T, keep, sizeof T);
+}
+
+/* ---- extraction ---- */
+
+static void extraction_exact(void **state)
+{
+    tu_rng r;
+    int col, trial;
+    (void)state;
+    tu_seed(&r, 551);
+    for (trial = 0; trial < 10; trial++) {
+        scene s;
+        double T[27], e2[3], e3[3], E2[3], E3[3], F12[9], F13[9], P2[12], P3[12], Tp[27];
+        double X[4 * 20];
+        int i, n;
+        col = trial % 2;
+        make_scene(&r, col, &s);
+        true_tensor(&s, T);
+        /* the epipoles: images of camera 1's centre */
+        assert_int_equal(po_trifocal_epipoles(T, e2, e3), PO_OK);
+        for (i = 0; i < 3; i++) {
+            E2[i] = dot4(s.P[1] + 4 * i, s.C[0]);
+            E3[i] = dot4(s.P[2] + 4 * i, s.C[0]);
+        }
+        assert_up_to_scale(e2, E2, 3, 1e-10);
+        assert_up_to_scale(e3, E3, 3, 1e-10);
+        /* F12, F13 in porient's orientation: x1ᵀ F12 x2 = 0, x1ᵀ F13 x3 = 0 */
+        assert_int_equal(po_trifocal_fundamental(T, F12, F13), PO_OK);
+        random_points(&r, 20, X);
+        for (n = 0; n < 20; n++) {
+            double x[3][3], Fx[3];
+            for (i = 0; i < 3; i++) {
+                project(s.P[i], X + 4 * n, x[i]);
+                po_normalize(3, x[i]);
+            }
+            for (i = 0; i < 3; i++)
+                Fx[i] = F12[3 * i] * x[1][0] + F12[3 * i + 1] * x[1][1] + F12[3 * i + 2] * x[1][2];
+            assert_near(x[0][0] * Fx[0] + x[0][1] * Fx[1] + x[0][2] * Fx[2], 0.0, 1e-10);
+            for (i = 0; i < 3; i++)
+                Fx[i] = F13[3 * i] * x[2][0] + F13[3 * i + 1] * x[2][1] + F13[3 * i + 2] * x[2][2];
+            assert_near(x[0][0] * Fx[0] + x[0][1] * Fx[1] + x[0][2] * Fx[2], 0.0, 1e-10);
+        }
+        /* cameras with P1 = [I|0] reproducing T */
+        assert_int_equal(po_trifocal_projections(T, P2, P3), PO_OK);
+        assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
+        assert_up_to_scale(Tp, T, 27, 1e-10);
+    }
+}
+
+static void extraction_bad_input(void **state)
+{
+    double T[27] = {0}, e[3] = {4, 4, 4}, F[9], P[12], Q[12];
+    (void)state;
+    assert_int_equal(po_trifocal_epipoles(NULL, e, e), PO_EINVAL);
+    assert_int_equal(po_trifocal_fundamental(NULL, F, F), PO_EINVAL);
+    assert_int_equal(po_trifocal_projections(NULL, P, Q), PO_EINVAL);
+    assert_int_equal(po_trifocal_projections(T, NULL, Q), PO_EINVAL);
+    assert_int_equal(po_trifocal_epipoles(T, e, e), PO_EDEGENERATE);
+    assert_int_equal(po_trifocal_fundamental(T, F, NULL), PO_EDEGENERATE);
+    assert_int_equal(po_trifocal_projections(T, P, Q), PO_EDEGENERATE);
+    T[4] = NAN;
+    assert_int_equal(po_trifocal_epipoles(T, e, NULL), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_fundamental(T, NULL, F), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_projections(T, P, Q), PO_ENONFINITE);
+    assert_near(e[0], 4, 0);
+}
+
+/* ---- relative orientation with known K ---- */
+
+static void orientation_exact(void **state)
+{
+    tu_rng r;
+    int trial;
+    (void)state;
+    tu_seed(&r, 561);
+    for (trial = 0; trial < 10; trial++) {
+        scene s;
+        double T[27], X[4 * 20], x1[3 * 20], x2[3 * 20], R2[9], R3[9], X02[3], X03[3];
+        double Rt2[9], Rt3[9], B2[3], B3[3], b = 0.0;
+        int i, j, n;
+        make_scene(&r, trial % 2, &s);
+        true_tensor(&s, T);
+        random_points(&r, 20, X);
+        for (n = 0; n < 20; n++) {
+            project(s.P[0], X + 4 * n, x1 + 3 * n);
+            project(s.P[1], X + 4 * n, x2 + 3 * n);
+        }
+        assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 20, x1, x2, R2,
+                                                 X02, R3, X03), PO_OK);
+        /* truth in camera 1's frame: R_k R1ᵀ, R1 (X0_k − X0_1) / |X0_2 − X0_1| */
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                int m;
+                Rt2[3 * i + j] = Rt3[3 * i + j] = 0.0;
+                for (m = 0; m < 3; m++) {
+                    Rt2[3 * i + j] += s.R[1][3 * i + m] * s.R[0][3 * j + m];
+                    Rt3[3 * i + j] += s.R[2][3 * i + m] * s.R[0][3 * j + m];
+                }
+            }
+        for (i = 0; i < 3; i++) {
+            B2[i] = B3[i] = 0.0;
+            for (j = 0; j < 3; j++) {
+                B2[i] += s.R[0][3 * i + j] * (s.C[1][j] - s.C[0][j]);
+                B3[i] += s.R[0][3 * i + j] * (s.C[2][j] - s.C[0][j]);
+            }
+            b += B2[i] * B2[i];
+        }
+        b = sqrt(b);
+        for (i = 0; i < 3; i++) {
+            B2[i] /= b;
+            B3[i] /= b;
+        }
+        assert_vec_near(R2, Rt2, 9, 1e-9);
+        assert_vec_near(R3, Rt3, 9, 1e-9);
+        assert_vec_near(X02, B2, 3, 1e-9);
+        assert_vec_near(X03, B3, 3, 1e-9);
+        /* the tensor's sign does not matter */
+        for (i = 0; i < 27; i++)
+            T[i] = -T[i];
+        assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 20, x1, x2, R2,
+                                                 X02, R3, X03), PO_OK);
+        assert_vec_near(X03, B3, 3, 1e-9);
+    }
+}
+
+static void orientation_bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], X[8], x1[6], x2[6], R2[9], R3[9], X02[3] = {3, 3, 3}, X03[3], K[9] = {0};
+    int n, i;
+    (void)state;
+    tu_seed(&r, 562);
+    make_scene(&r, 0, &s);
+    true_tensor(&s, T);
+    random_points(&r, 2, X);
+    /* the second point mirrored through camera 1's centre: behind both cameras */
+    for (i = 0; i < 3; i++)
+        X[4 + i] = 2.0 * s.C[0][i] - X[4 + i];
+    for (n = 0; n < 2; n++) {
+        project(s.P[0], X + 4 * n, x1 + 3 * n);
+        project(s.P[1], X + 4 * n, x2 + 3 * n);
+    }
+    assert_int_equal(po_trifocal_orientation(NULL, s.K[0], s.K[1], s.K[2], 1, x1, x2, R2, X02,
+                                             R3, X03), PO_EINVAL);
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 1, NULL, x2, R2, X02,
+                                             R3, X03), PO_EINVAL);
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 1, x1, x2, R2, NULL,
+                                             R3, X03), PO_EINVAL);
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 0, x1, x2, R2, X02,
+                                             R3, X03), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_orientation(T, K, s.K[1], s.K[2], 1, x1, x2, R2, X02, R3,
+                                             X03), PO_EDEGENERATE);
+    /* one point in front, one behind: no majority */
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 2, x1, x2, R2, X02,
+                                             R3, X03), PO_ECHEIRALITY);
+    x1[1] = NAN;
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 2, x1, x2, R2, X02,
+                                             R3, X03), PO_ENONFINITE);
+    memset(T, 0, sizeof T);
+    x1[1] = 1.0;
+    assert_int_equal(po_trifocal_orientation(T, s.K[0], s.K[1], s.K[2], 1, x1, x2, R2, X02,
+                                             R3, X03), PO_EDEGENERATE);
+    assert_near(X02[0], 3, 0);
+}
+
+/* the Euclidean tensor: exact data stays exact; with noise it is metric (its orientation
+ * is the returned one) and transfers better than the projective estimates */
+static void euclidean_estimate(void **state)
+{
+    tu_rng r;
+    int col;
+    (void)state;
+    tu_seed(&r, 571);
+    for (col = 0; col < 2; col++) {
+        scene s;
+        double T[27], Te[27], Ta[27], Tl[27], R2[9], X02[3], R3[9], X03[3];
+        double Q2[9], Y02[3], Q3[9], Y03[3], el, ea, ee;
+        static corr test;
+        make_scene(&r, col, &s);
+        true_tensor(&s, T);
+        make_corr(&r, &s, 40, 10, 0.0, &g_corr);
+        assert_int_equal(po_trifocal_euclidean(g_corr.np, g_corr.x[0], g_corr.x[1],
+                                               g_corr.x[2], g_corr.nl, g_corr.l[0],
+                                               g_corr.l[1], g_corr.l[2], s.K[0], s.K[1],
+                                               s.K[2], Te, R2, X02, R3, X03), PO_OK);
+        assert_up_to_scale(Te, T, 27, 1e-9);
+        make_corr(&r, &s, 40, 0, 1.0, &g_corr);
+        make_corr(&r, &s, 200, 0, 0.0, &test);
+        assert_int_equal(po_trifocal_euclidean(g_corr.np, g_corr.x[0], g_corr.x[1],
+                                               g_corr.x[2], 0, NULL, NULL, NULL, s.K[0],
+                                               s.K[1], s.K[2], Te, R2, X02, R3, X03), PO_OK);
+        assert_int_equal(po_trifocal_orientation(Te, s.K[0], s.K[1], s.K[2], g_corr.np,
+                                                 g_corr.x[0], g_corr.x[1], Q2, Y02, Q3, Y03),
+                         PO_OK);
+        assert_vec_near(Q2, R2, 9, 1e-8);
+        assert_vec_near(Y03, X03, 3, 1e-8);
+        assert_int_equal(estimate(&g_corr, 0, Tl), PO_OK);
+        assert_int_equal(estimate(&g_corr, 1, Ta), PO_OK);
+        el = transfer_error(Tl, &test);
+        ea = transfer_error(Ta, &test);
+        ee = transfer_error(Te, &test);
+        print_message("1 px noise, 40 points (%s centres): transfer error on exact points "
+                      "%.3f px linear, %.3f algebraic, %.3f Euclidean\n",
+                      col ? "collinear" : "general", el, ea, ee);
+        assert_true(ee < ea && ee < el);
+        /* bad input */
+        assert_int_equal(po_trifocal_euclidean(g_corr.np, g_corr.x[0], g_corr.x[1],
+                                               g_corr.x[2], 0, NULL, NULL, NULL, NULL,
+                                               s.K[1], s.K[2], Te, R2, X02, R3, X03),
+                         PO_EINVAL);
+        assert_int_equal(po_trifocal_euclidean(0, NULL, NULL, NULL, 13, g_corr.l[0],
+                                               g_corr.l[1], g_corr.l[2], s.K[0], s.K[1],
+                                               s.K[2], Te, R2, X02, R3, X03), PO_ETOOFEW);
+        assert_int_equal(po_trifocal_euclidean(6, g_corr.x[0], g_corr.x[1], g_corr.x[2], 0,
+                                               NULL, NULL, NULL, s.K[0], s.K[1], s.K[2], Te,
+                                               R2, X02, R3, X03), PO_ETOOFEW);
+        s.K[2][4] = NAN;
+        assert_int_equal(po_trifocal_euclidean(g_corr.np, g_corr.x[0], g_corr.x[1],
+                                               g_corr.x[2], 0, NULL, NULL, NULL, s.K[0],
+                                               s.K[1], s.K[2], Te, R2, X02, R3, X03),
+                         PO_ENONFINITE);
+    }
+}
+
+/* ---- real data: VGG Model House and Corridor, views 0, 1, 2 ---- */
+
+typedef struct vgg {
+    double P[3][12];
+    corr c;           /* all point and line triplets seen in the three views */
+    double seg[3][4 * MAXC]; /* the line segments' end points */
+} vgg;
+
+static vgg g_vgg;
+
+/* count the text lines of a file */
+static long count_lines(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    long n = 0;
+    int ch, last = '\n';
+    if (!f)
+        return -1;
+    while ((ch = fgetc(f)) != EOF) {
+        if (ch == '\n')
+            n++;
+        last = ch;
+    }
+    if (last != '\n')
+        n++;
+    fclose(f);
+    return n;
+}
+
+/* the nview index table (rows × nviews; '*' and -1 mean "not seen"); malloc'ed */
+static int *read_nview(const char *path, int nviews, long *rows)
+{
+    FILE *f = fopen(path, "r");
+    long cap = 1024, n = 0;
+    int *v = malloc((size_t)cap * sizeof *v);
+    char tok[64];
+    assert_non_null(f);
+    assert_non_null(v);
+    while (fscanf(f, "%63s", tok) == 1) {
+        if (n == cap) {
+            cap *= 2;
+            v = realloc(v, (size_t)cap * sizeof *v);
+            assert_non_null(v);
+        }
+        v[n++] = (tok[0] == '*') ? -1 : atoi(tok);
+    }
+    fclose(f);
+    assert_int_equal(n % nviews, 0);
+    *rows = n / nviews;
+    return v;
+}
+
+static void load_vgg(const char *set, const char *prefix, int nviews, vgg *g)
+{
+    char rel[256];
+    double *pts[3], *segs[3];
+    long npts[3], ncols[3], nr, nrl, i;
+    int *idx, *idxl, k;
+    for (k = 0; k < 3; k++) {
+        double *P;
+        long m, nl;
+        snprintf(rel, sizeof rel, "vgg/%s/3D/%s.%03d.P", set, prefix, k);
+        assert_int_equal(tu_read_doubles(tu_data_path(rel), &P), 12);
+        memcpy(g->P[k], P, sizeof g->P[k]);
+        free(P);
+        snprintf(rel, sizeof rel, "vgg/%s/2D/%s.%03d.corners", set, prefix, k);
+        npts[k] = tu_read_doubles(tu_data_path(rel), &pts[k]) / 2;
+        assert_true(npts[k] > 0);
+        snprintf(rel, sizeof rel, "vgg/%s/2D/%s.%03d.lines", set, prefix, k);
+        m = tu_read_doubles(tu_data_path(rel), &segs[k]);
+        nl = count_lines(tu_data_path(rel));
+        assert_true(m > 0 && nl > 0 && m % nl == 0);
+        ncols[k] = m / nl; /* 4, or 6 for the model house (two columns to ignore) */
+    }
+    snprintf(rel, sizeof rel, "vgg/%s/2D/%s.nview-corners", set, prefix);
+    idx = read_nview(tu_data_path(rel), nviews, &nr);
+    snprintf(rel, sizeof rel, "vgg/%s/2D/%s.nview-lines", set, prefix);
+    idxl = read_nview(tu_data_path(rel), nviews, &nrl);
+    g->c.np = g->c.nl = 0;
+    for (i = 0; i < nr && g->c.np < MAXC; i++) {
+        const int *row = idx + i * nviews;
+        if (row[0] < 0 || row[1] < 0 || row[2] < 0)
+            continue;
+        for (k = 0; k < 3; k++) {
+            double *x = g->c.x[k] + 3 * g->c.np;
+            assert_true(row[k] < npts[k]);
+            x[0] = pts[k][2 * row[k]];
+            x[1] = pts[k][2 * row[k] + 1];
+            x[2] = 1.0;
+        }
+        g->c.np++;
+    }
+    for (i = 0; i < nrl && g->c.nl < MAXC; i++) {
+        const int *row = idxl + i * nviews;
+        if (row[0] < 0 || row[1] < 0 || row[2] < 0)
+            continue;
+        for (k = 0; k < 3; k++) {
+            const double *sg = segs[k] + ncols[k] * row[k];
+            double a[3] = {sg[0], sg[1], 1.0}, b[3] = {sg[2], sg[3], 1.0};
+            memcpy(g->seg[k] + 4 * g->c.nl, sg, 4 * sizeof(double));
+            cross(a, b, g->c.l[k] + 3 * g->c.nl);
+        }
+        g->c.nl++;
+    }
+    for (k = 0; k < 3; k++) {
+        free(pts[k]);
+        free(segs[k]);
+    }
+    free(idx);
+    free(idxl);
+}
+
+/* median line transfer error (pixels): mean distance of the two end points of the segment
+ * in image 1 from the line transferred from images 2 and 3 */
+static double line_transfer_error(const double T[27], const vgg *g)
+{
+    double e[MAXC];
+    size_t n, m = 0;
+    for (n = 0; n < g->c.nl; n++) {
+        double l1[3], d0, d1, h;
+        const double *sg = g->seg[0] + 4 * n;
+        if (po_trifocal_transfer_line(T, g->c.l[1] + 3 * n, g->c.l[2] + 3 * n, l1) != PO_OK)
+            continue;
+        h = hypot(l1[0], l1[1]);
+        d0 = fabs(l1[0] * sg[0] + l1[1] * sg[1] + l1[2]) / h;
+        d1 = fabs(l1[0] * sg[2] + l1[1] * sg[3] + l1[2]) / h;
+        e[m++] = 0.5 * (d0 + d1);
+    }
+    assert_true(m > g->c.nl / 2);
+    return median(e, m);
+}
+
+/* the first n point triplets of g, and optionally all its lines */
+static po_status estimate_subset(const vgg *g, size_t step, size_t n, int lines,
+                                 double T[27])
+{
+    static double x[3][3 * MAXC];
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++)
+            memcpy(x[k] + 3 * i, g->c.x[k] + 3 * (i * step), 3 * sizeof(double));
+    return po_trifocal_linear(n, x[0], x[1], x[2], lines ? g->c.nl : 0, g->c.l[0], g->c.l[1],
+                              g->c.l[2], T);
+}
+
+static void vgg_triplet(const char *set, const char *prefix, int nviews, int lines_ok)
+{
+    double Tg[27], Tl[27], Ta[27], Tm[27], eg, el, ea, em, lg, ll, lm;
+    size_t nl;
+    load_vgg(set, prefix, nviews, &g_vgg);
+    assert_true(g_vgg.c.np > 100 && g_vgg.c.nl >= 20);
+    assert_int_equal(po_trifocal_from_projections(g_vgg.P[0], g_vgg.P[1], g_vgg.P[2], Tg),
+                     PO_OK);
+    nl = g_vgg.c.nl;
+    g_vgg.c.nl = 0; /* points alone */
+    assert_int_equal(estimate(&g_vgg.c, 0, Tl), PO_OK);
+    assert_int_equal(estimate(&g_vgg.c, 1, Ta), PO_OK);
+    g_vgg.c.nl = nl;
+    eg = transfer_error(Tg, &g_vgg.c);
+    el = transfer_error(Tl, &g_vgg.c);
+    ea = transfer_error(Ta, &g_vgg.c);
+    print_message("%s: median point transfer %.3f px (given cameras), %.3f (linear), "
+                  "%.3f (algebraic)\n", set, eg, el, ea);
+    assert_true(eg < 1.0);
+    assert_true(el <= 1.1 * eg);
+    assert_true(ea <= 1.1 * eg);
+    /* points and lines in one estimate: lines never make the point transfer worse, and
+     * (Corridor) the line transfer is that of the given cameras */
+    assert_int_equal(estimate_subset(&g_vgg, 1, g_vgg.c.np, 1, Tm), PO_OK);
+    em = transfer_error(Tm, &g_vgg.c);
+    lg = line_transfer_error(Tg, &g_vgg);
+    ll = line_transfer_error(Tl, &g_vgg);
+    lm = line_transfer_error(Tm, &g_vgg);
+    print_message("%s: %zu points + %zu lines: point transfer %.3f px; line transfer %.3f px "
+                  "(given), %.3f (points), %.3f (points and lines)\n", set, g_vgg.c.np,
+                  g_vgg.c.nl, em, lg, ll, lm);
+    assert_true(em <= 1.02 * el);
+    if (lines_ok)
+        assert_true(lm <= 1.1 * lg);
+}
+
+static void vgg_model_house(void **state)
+{
+    (void)state;
+    vgg_triplet("model_house", "house", 10, 0);
+}
+
+static void vgg_corridor(void **state)
+{
+    (void)state;
+    vgg_triplet("corridor", "bt", 11, 1);
+}
+
+/* DESIGN.md "Points and lines in one estimate": Corridor views 0–2, ten points (evenly
+ * spread over the triplets) and all 69 lines: the lines must not make it worse */
+static void vgg_corridor_ten_points_and_lines(void **state)
+{
+    double Tp[27], Tm[27], ep, em;
+    size_t step;
+    (void)state;
+    load_vgg("corridor", "bt", 11, &g_vgg);
+    assert_int_equal(g_vgg.c.nl, 69);
+    step = g_vgg.c.np / 10;
+    assert_int_equal(estimate_subset(&g_vgg, step, 10, 0, Tp), PO_OK);
+    assert_int_equal(estimate_subset(&g_vgg, step, 10, 1, Tm), PO_OK);
+    ep = transfer_error(Tp, &g_vgg.c);
+    em = transfer_error(Tm, &g_vgg.c);
+    print_message("corridor, 10 points: median transfer %.3f px; with the 69 lines %.3f px\n",
+                  ep, em);
+    assert_true(em <= ep);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(from_projections_equals_hz),
+        cmocka_unit_test(canonical_is_eq5_with_sign),
+        cmocka_unit_test(from_projections_bad_input),
+        cmocka_unit_test(point_transfer_exact),
+        cmocka_unit_test(point_transfer_bad_input),
+        cmocka_unit_test(line_transfer_exact_and_exceptions),
+        cmocka_unit_test(residuals_vanish_and_match_determinants),
+        cmocka_unit_test(residuals_bad_input),
+        cmocka_unit_test(linear_exact),
+        cmocka_unit_test(noisy_and_consistent),
+        cmocka_unit_test(linear_bad_input),
+        cmocka_unit_test(linear_degenerate),
+        cmocka_unit_test(extraction_exact),
+        cmocka_unit_test(extraction_bad_input),
+        cmocka_unit_test(orientation_exact),
+        cmocka_unit_test(orientation_bad_input),
+        cmocka_unit_test(euclidean_estimate),
+        cmocka_unit_test(vgg_model_house),
+        cmocka_unit_test(vgg_corridor),
+        cmocka_unit_test(vgg_corridor_ten_points_and_lines),
+    };
+    return cmocka_run_group_tests_name("three_images", tests, NULL, NULL);
+}

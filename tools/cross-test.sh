@@ -1,0 +1,100 @@
+#!/bin/sh
+# Cross builds of issue 8, end to end (for .ci/run):
+#  1. 32-bit ARM Linux (cross/arm-linux-gnueabihf.txt), no LAPACK, no malloc: builds the
+#     library and the C test suite and runs the suites 'c' and 'embedded' under qemu-arm.
+#  2. Bare-metal Cortex-M7 and Cortex-M4F (cross/cortex-m*.txt), no LAPACK, no malloc, no
+#     stdio: builds the static library, checks with nm that it references neither the
+#     allocator nor stdio, links examples/baremetal, runs it on the emulated MPS2 board
+#     (qemu-system-arm, semihosting) and reports the code sizes.
+# Installs the Debian packages it needs when they are missing (as root).
+# usage: tools/cross-test.sh [BUILD-PREFIX]   (default: build-cross → build-cross-arm, …)
+# ARM_OPTIONS overrides the meson options of the ARM Linux build (default
+# "-Dlapack=disabled -Dmalloc=disabled").
+set -eu
+src=$(cd "$(dirname "$0")/.." && pwd)
+prefix=${1:-$src/build-cross}
+case $prefix in /*) ;; *) prefix=$(pwd)/$prefix ;; esac
+jobs=${CROSS_JOBS:-2}
+
+need_pkgs=
+have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
+for p in gcc-arm-linux-gnueabihf qemu-user qemu-system-arm gcc-arm-none-eabi \
+         libnewlib-arm-none-eabi libcmocka-dev:armhf; do
+  have "$p" || need_pkgs="$need_pkgs $p"
+done
+if [ -n "$need_pkgs" ]; then
+  echo "== installing:$need_pkgs"
+  dpkg --print-foreign-architectures | grep -qx armhf || dpkg --add-architecture armhf
+  apt-get update -q >/dev/null
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $need_pkgs >/dev/null
+fi
+
+setup() { # dir, meson options...
+  d=$1; shift
+  if [ -d "$d" ]; then
+    meson setup --reconfigure "$d" "$src" "$@" >/dev/null
+  else
+    meson setup "$d" "$src" "$@" >/dev/null
+  fi
+}
+
+arm=$prefix-arm
+# shellcheck disable=SC2086
+set -- ${ARM_OPTIONS:--Dlapack=disabled -Dmalloc=disabled}
+echo "== ARM Linux (armhf), $*, tests under qemu-arm"
+setup "$arm" --cross-file "$src/cross/arm-linux-gnueabihf.txt" --werror \
+  "$@" -Dtools=false
+ninja -C "$arm" -j "$jobs" >/dev/null
+failed=
+meson test -C "$arm" --suite c --suite embedded --print-errorlogs --num-processes "$jobs" \
+  --timeout-multiplier 4 ||
+  failed="$failed armhf-tests"
+
+sizes=
+for cpu in m7 m4; do
+  echo "== bare-metal Cortex-${cpu}, -Dlapack=disabled -Dmalloc=disabled -Dstdio=disabled"
+  d=$prefix-$cpu
+  setup "$d" --cross-file "$src/cross/cortex-$cpu.txt" --werror \
+    -Dlapack=disabled -Dmalloc=disabled -Dstdio=disabled -Dtests=false -Dtools=false
+  # the static library only: a shared library means nothing without an OS
+  ninja -C "$d" -j "$jobs" src/libporient.a >/dev/null
+  for kind in malloc stdio; do
+    sh "$src/tests/embedded/check_symbols.sh" arm-none-eabi-nm "$d/src/libporient.a" "$kind" ||
+      failed="$failed cortex-$cpu-no-$kind"
+  done
+  arch=$(sed -n "s/^arch = \[\(.*\)\]/\1/p" "$src/cross/cortex-$cpu.txt" | tr -d "',")
+  # shellcheck disable=SC2086
+  arm-none-eabi-gcc $arch -std=c99 -O2 -Wall -Wextra -pedantic -Werror -ffreestanding \
+    -ffunction-sections -fdata-sections -I"$src/include" \
+    "$src/examples/baremetal/main.c" "$d/src/libporient.a" -lm \
+    --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -o "$d/baremetal.elf"
+  # the same example on the emulated MPS2 board of this core, result by semihosting
+  board=mps2-an500
+  [ "$cpu" = m4 ] && board=mps2-an386
+  # shellcheck disable=SC2086
+  arm-none-eabi-gcc $arch -std=c99 -O2 -Wall -Wextra -pedantic -Werror -ffreestanding \
+    -ffunction-sections -fdata-sections -I"$src/include" -nostartfiles \
+    -T "$src/examples/baremetal/mps2.ld" "$src/examples/baremetal/main.c" \
+    "$src/examples/baremetal/startup_mps2.c" "$d/src/libporient.a" -lm \
+    --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -o "$d/baremetal-$board.elf"
+  if timeout 60 qemu-system-arm -M "$board" -cpu "cortex-$cpu" -nographic -monitor none \
+       -serial none -semihosting-config enable=on,target=native \
+       -kernel "$d/baremetal-$board.elf"; then
+    echo "ran $d/baremetal-$board.elf on qemu-system-arm -M $board"
+  else
+    failed="$failed cortex-$cpu-run"
+  fi
+  lib=$(arm-none-eabi-size -t "$d/src/libporient.a" | awk 'END {print $1 + $2}')
+  elf=$(arm-none-eabi-size "$d/baremetal.elf" | awk 'NR == 2 {print $1 + $2}')
+  echo "linked $d/baremetal.elf"
+  sizes="$sizes
+cortex-$cpu  libporient.a text+data $lib bytes; example (with newlib-nano, libm) $elf bytes"
+done
+armlib=$(arm-linux-gnueabihf-size -t "$arm/src/libporient.a" | awk 'END {print $1 + $2}')
+echo "== code size"
+echo "armhf       libporient.a text+data $armlib bytes (-O2, no LAPACK, no malloc)$sizes"
+if [ -n "$failed" ]; then
+  echo "cross-test: FAILED:$failed"
+  exit 1
+fi
+echo "cross-test: OK"

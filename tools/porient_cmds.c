@@ -1,0 +1,1039 @@
+/*
+ * The subcommands of the porient tool: each parses its options, reads its input with the
+ * helpers of porient.c, calls the library and prints text or JSON on stdout.
+ */
+#define _POSIX_C_SOURCE 200809L /* isatty, fileno */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "porient.h"
+#include "porient_tool.h"
+
+#define MAXPOS 64 /* positional arguments */
+
+/* the common option loop: returns 1 if argv[*i] is opt and takes nval values into val */
+static int opt(int argc, char **argv, int *i, const char *name, int nval, char **val,
+               int *err)
+{
+    int k;
+    if (strcmp(argv[*i], name) != 0)
+        return 0;
+    if (*i + nval >= argc) {
+        *err = 1;
+        return 1;
+    }
+    for (k = 0; k < nval; k++)
+        val[k] = argv[*i + 1 + k];
+    *i += nval;
+    return 1;
+}
+
+static int word(const char *s, const char *const *words)
+{
+    int i;
+    for (i = 0; words[i]; i++)
+        if (strcmp(s, words[i]) == 0)
+            return i;
+    return -1;
+}
+
+static const char *const origins[] = {"corner", "centre", "image-centre", NULL};
+static const char *const yaxes[] = {"down", "up", NULL};
+
+static int parse_size(const char *cmd, char **v, size_t *w, size_t *h)
+{
+    char *e1, *e2;
+    unsigned long a = strtoul(v[0], &e1, 10), b = strtoul(v[1], &e2, 10);
+    if (*e1 || *e2 || !*v[0] || !*v[1] || (a == 0) != (b == 0) || a > 999999999 ||
+        b > 999999999)
+        return pt_usage_error(cmd, "bad --size '%s' (two integers W H)", v[0]);
+    *w = a;
+    *h = b;
+    return EX_OK;
+}
+
+/* n numbers from one argument string ("k11 k12 ... k33") */
+static int parse_numbers(const char *s, double *v, size_t n)
+{
+    size_t k = 0;
+    while (*s && k <= n) {
+        size_t len;
+        while (*s == ' ' || *s == '\t' || *s == ',')
+            s++;
+        if (!*s)
+            break;
+        len = strcspn(s, " \t,");
+        if (k == n || !pt_number(s, len, &v[k]))
+            return 0;
+        k++;
+        s += len;
+    }
+    return k == n;
+}
+
+static void basename_noext(const char *path, char *out, size_t cap)
+{
+    const char *b = strrchr(path, '/');
+    size_t n;
+    const char *dot;
+    b = b ? b + 1 : path;
+    dot = strrchr(b, '.');
+    n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(out, b, n);
+    out[n] = '\0';
+    for (dot = out; *dot; dot++)
+        if ((unsigned char)*dot <= 0x20 || *dot == '#')
+            out[dot - out] = '_';
+    if (!out[0])
+        snprintf(out, cap, "camera");
+}
+
+static int library_error(const char *cmd, const char *what, po_status st)
+{
+    fprintf(stderr, "porient %s: %s: %s\n", cmd, what, po_strerror(st));
+    return pt_exit_code(st);
+}
+
+/* writes an exchange file to stdout */
+static int print_exchange(const char *cmd, const po_exchange_header *h, size_t n,
+                          const po_camera *c, unsigned flags)
+{
+    size_t need;
+    char *buf;
+    po_status st = po_exchange_write(h, n, c, flags, NULL, 0, &need);
+    if (st != PO_EWORKSPACE)
+        return library_error(cmd, "cannot write the exchange format", st);
+    buf = malloc(need + 1);
+    if (!buf)
+        return EX_SOFTWARE;
+    st = po_exchange_write(h, n, c, flags, buf, need + 1, &need);
+    if (st == PO_OK && fwrite(buf, 1, need, stdout) != need)
+        st = PO_EIO;
+    free(buf);
+    return st ? library_error(cmd, "cannot write the exchange format", st) : EX_OK;
+}
+
+/* ---- dlt ------------------------------------------------------------------------------ */
+
+int pt_cmd_dlt(int argc, char **argv)
+{
+    const char *cmd = "dlt", *file = NULL, *units = "unitless";
+    char *v[2], name[PO_NAME_MAX] = "";
+    int i, err = 0, json = 0, derived = 1, rc;
+    size_t width = 0, height = 0, k, widths[1] = {5};
+    po_exchange_header h;
+    po_camera cam;
+    pt_input in;
+    pt_rows rows;
+    double *x, *X, sum = 0.0, emax = 0.0, rms;
+    po_status st;
+    po_exchange_header_init(&h);
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--name", 1, v, &err)) {
+            if (!err)
+                snprintf(name, sizeof name, "%s", v[0]);
+        } else if (opt(argc, argv, &i, "--size", 2, v, &err)) {
+            if (!err && (rc = parse_size(cmd, v, &width, &height)))
+                return rc;
+        } else if (opt(argc, argv, &i, "--origin", 1, v, &err)) {
+            if (!err && (h.origin = word(v[0], origins)) < 0)
+                return pt_usage_error(cmd, "unknown --origin '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--yaxis", 1, v, &err)) {
+            if (!err && (h.yaxis = word(v[0], yaxes)) < 0)
+                return pt_usage_error(cmd, "unknown --yaxis '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--units", 1, v, &err)) {
+            if (!err)
+                units = v[0];
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--no-derived") == 0) {
+            derived = 0;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if (strlen(units) >= sizeof h.units)
+        return pt_usage_error(cmd, "unknown --units '%s'", units);
+    strcpy(h.units, units);
+    if (!name[0])
+        basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);
+    if ((rc = pt_load(cmd, file, &in)))
+        return rc;
+    rc = pt_read_rows(cmd, &in, widths, 1, &rows);
+    free(in.buf);
+    if (rc)
+        return rc;
+    if (rows.n < 6) {
+        fprintf(stderr, "porient %s: %s: %lu points, the DLT needs at least 6\n", cmd,
+                in.name, (unsigned long)rows.n);
+        pt_rows_free(&rows);
+        return EX_DATAERR;
+    }
+    x = malloc(rows.n * 3 * sizeof *x);
+    X = malloc(rows.n * 4 * sizeof *X);
+    if (!x || !X) {
+        free(x), free(X), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    for (k = 0; k < rows.n; k++) {
+        const double *r = rows.v + 16 * k;
+        x[3 * k] = r[0], x[3 * k + 1] = r[1], x[3 * k + 2] = 1.0;
+        X[4 * k] = r[2], X[4 * k + 1] = r[3], X[4 * k + 2] = r[4], X[4 * k + 3] = 1.0;
+    }
+    po_camera_init(&cam);
+    snprintf(cam.name, sizeof cam.name, "%s", name);
+    cam.width = width;
+    cam.height = height;
+    st = po_dlt(rows.n, x, X, cam.P);
+    if (st == PO_OK) {
+        for (k = 0; k < rows.n; k++) {
+            const double *P = cam.P, *Xk = X + 4 * k;
+            double u = P[0] * Xk[0] + P[1] * Xk[1] + P[2] * Xk[2] + P[3];
+            double w = P[8] * Xk[0] + P[9] * Xk[1] + P[10] * Xk[2] + P[11];
+            double vv = P[4] * Xk[0] + P[5] * Xk[1] + P[6] * Xk[2] + P[7];
+            double e2 = (u / w - x[3 * k]) * (u / w - x[3 * k]) +
+                        (vv / w - x[3 * k + 1]) * (vv / w - x[3 * k + 1]);
+            sum += e2;
+            if (e2 > emax)
+                emax = e2;
+        }
+        cam.has_krx = derived && po_decompose_krx(cam.P, cam.K, cam.R, cam.X0) == PO_OK;
+    }
+    free(x), free(X);
+    if (st) {
+        fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, in.name, po_strerror(st));
+        pt_rows_free(&rows);
+        return pt_exit_code(st);
+    }
+    rms = sqrt(sum / (double)rows.n);
+    if (json) {
+        printf("{\"name\": ");
+        pt_json_string(stdout, cam.name);
+        printf(", \"n\": %lu, \"rms\": %.17g, ", (unsigned long)rows.n, rms);
+        pt_json_array(stdout, "P", cam.P, 12);
+        if (cam.has_krx) {
+            printf(", ");
+            pt_json_array(stdout, "K", cam.K, 9);
+            printf(", ");
+            pt_json_array(stdout, "R", cam.R, 9);
+            printf(", ");
+            pt_json_array(stdout, "X0", cam.X0, 3);
+        }
+        printf("}\n");
+        rc = EX_OK;
+    } else {
+        rc = print_exchange(cmd, &h, 1, &cam, 0);
+        if (rc == EX_OK)
+            printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px\n",
+                   (unsigned long)rows.n, in.name, rms, sqrt(emax));
+    }
+    pt_rows_free(&rows);
+    return rc;
+}
+
+/* ---- reading cameras of any supported format ---------------------------------------- */
+
+enum { F_PCAM, F_VGG, F_PIX4D, F_COLMAP };
+static const char *const formats[] = {"pcam", "vgg", "pix4d", "colmap", NULL};
+
+typedef struct camset {
+    po_exchange_header h;
+    po_camera *cams; /* one block: the cameras, then their grids */
+    size_t n;
+} camset;
+
+static void camset_free(camset *s)
+{
+    free(s->cams);
+    s->cams = NULL;
+    s->n = 0;
+}
+
+static int parse_failed(const char *cmd, const char *file, const po_parse_error *e,
+                        po_status st)
+{
+    if (st == PO_EPARSE)
+        fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, file, (unsigned long)e->line,
+                e->message);
+    else
+        fprintf(stderr, "porient %s: %s: %s\n", cmd, file, po_strerror(st));
+    return pt_exit_code(st);
+}
+
+/* files[0 … nfiles) in format fmt into s; origin/yaxis < 0: the format's default */
+static int read_cameras(const char *cmd, int fmt, char **files, int nfiles,
+                        const char *offset_file, int origin, int yaxis, size_t width,
+                        size_t height, camset *s)
+{
+    po_parse_error e;
+    pt_input in;
+    po_status st;
+    int rc, k;
+    memset(s, 0, sizeof *s);
+    memset(&e, 0, sizeof e);
+    po_exchange_header_init(&s->h);
+    strcpy(s->h.units, "unitless");
+    s->h.yaxis = yaxis < 0 ? PO_YAXIS_DOWN : yaxis;
+    if (fmt == F_PCAM) {
+        if (nfiles > 1)
+            return pt_usage_error(cmd, "one exchange file at a time ('%s')", files[1]);
+        if ((rc = pt_load(cmd, nfiles ? files[0] : NULL, &in)))
+            return rc;
+        {
+            /* caller buffers (not po_exchange_read_alloc: the tool works in no-malloc
+             * builds of the library too) */
+            size_t ng, n2, ng2;
+            st = po_exchange_read(in.buf, in.len, NULL, NULL, 0, NULL, 0, &s->n, &ng, &e);
+            if (st == PO_OK) {
+                s->cams = malloc(s->n * sizeof *s->cams + ng * sizeof(double) + 1);
+                st = !s->cams ? PO_ENOMEM
+                              : po_exchange_read(in.buf, in.len, &s->h, s->cams, s->n,
+                                                 (double *)(void *)(s->cams + s->n), ng, &n2,
+                                                 &ng2, &e);
+            }
+        }
+        free(in.buf);
+        if (st) {
+            camset_free(s);
+            return parse_failed(cmd, in.name, &e, st);
+        }
+        return EX_OK;
+    }
+    if (fmt == F_VGG) {
+        s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
+        if (nfiles == 0)
+            return pt_usage_error(cmd, "vgg input needs .P files%s", "");
+        s->cams = calloc((size_t)nfiles, sizeof *s->cams);
+        if (!s->cams)
+            return EX_SOFTWARE;
+        for (k = 0; k < nfiles; k++) {
+            po_camera *c = &s->cams[k];
+            size_t j;
+            if ((rc = pt_load(cmd, files[k], &in)))
+                return camset_free(s), rc;
+            st = po_vgg_read(in.buf, in.len, c->P, &e);
+            free(in.buf);
+            if (st)
+                return camset_free(s), parse_failed(cmd, in.name, &e, st);
+            basename_noext(files[k], c->name, sizeof c->name);
+            c->width = width;
+            c->height = height;
+            for (j = 0; j < (size_t)k; j++)
+                if (strcmp(s->cams[j].name, c->name) == 0) {
+                    fprintf(stderr, "porient %s: %s: duplicate image name '%s'\n", cmd,
+                            files[k], c->name);
+                    return camset_free(s), EX_DATAERR;
+                }
+            s->n++;
+        }
+        return EX_OK;
+    }
+    if (fmt == F_PIX4D) {
+        size_t n, j;
+        s->h.origin = origin < 0 ? PO_ORIGIN_CORNER : origin;
+        if (nfiles != 1)
+            return pt_usage_error(cmd, "pix4d input: one pmatrix.txt (and --offset FILE)%s",
+                                  "");
+        if (offset_file) {
+            if ((rc = pt_load(cmd, offset_file, &in)))
+                return rc;
+            st = po_pix4d_read_offset(in.buf, in.len, s->h.offset, &e);
+            free(in.buf);
+            if (st)
+                return parse_failed(cmd, in.name, &e, st);
+            s->h.has_offset = 1;
+        }
+        if ((rc = pt_load(cmd, files[0], &in)))
+            return rc;
+        st = po_pix4d_read_pmatrix(in.buf, in.len, NULL, 0, &n, &e);
+        if (st == PO_OK) {
+            s->cams = calloc(n ? n : 1, sizeof *s->cams);
+            st = s->cams ? po_pix4d_read_pmatrix(in.buf, in.len, s->cams, n, &s->n, &e)
+                         : PO_ENOMEM;
+        }
+        free(in.buf);
+        if (st)
+            return camset_free(s), parse_failed(cmd, in.name, &e, st);
+        for (j = 0; j < s->n; j++)
+            s->cams[j].width = width, s->cams[j].height = height;
+        return EX_OK;
+    }
+    /* COLMAP: cameras.txt images.txt */
+    {
+        pt_input ci;
+        size_t n;
+        s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
+        if (nfiles != 2)
+            return pt_usage_error(cmd, "colmap input: cameras.txt images.txt%s", "");
+        if ((rc = pt_load(cmd, files[0], &ci)))
+            return rc;
+        if ((rc = pt_load(cmd, files[1], &in)))
+            return free(ci.buf), rc;
+        st = po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin, s->h.yaxis, NULL, 0,
+                            &n, &e);
+        if (st == PO_OK) {
+            s->cams = calloc(n ? n : 1, sizeof *s->cams);
+            st = s->cams ? po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin,
+                                          s->h.yaxis, s->cams, n, &s->n, &e)
+                         : PO_ENOMEM;
+        }
+        free(ci.buf);
+        free(in.buf);
+        if (st) {
+            const char *where = strncmp(e.message, "cameras.txt", 11) == 0 ? ci.name : in.name;
+            return camset_free(s), parse_failed(cmd, where, &e, st);
+        }
+        return EX_OK;
+    }
+}
+
+/* ---- decompose ------------------------------------------------------------------------ */
+
+int pt_cmd_decompose(int argc, char **argv)
+{
+    const char *cmd = "decompose";
+    char *v[1], *files[MAXPOS];
+    int i, err = 0, json = 0, radians = 0, fmt = F_PCAM, nfiles = 0, rc;
+    size_t k;
+    camset s;
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--from", 1, v, &err)) {
+            if (!err && ((fmt = word(v[0], formats)) < 0 || fmt > F_VGG))
+                return pt_usage_error(cmd, "--from must be pcam or vgg, not '%s'", v[0]);
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--radians") == 0) {
+            radians = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        } else if (nfiles < MAXPOS) {
+            files[nfiles++] = argv[i];
+        } else {
+            return pt_usage_error(cmd, "too many files%s", "");
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if ((rc = read_cameras(cmd, fmt, files, nfiles, NULL, -1, -1, 0, 0, &s)))
+        return rc;
+    if (json)
+        printf("[");
+    for (k = 0; k < s.n; k++) {
+        double K[9], R[9], X0[3], opk[3], q[5], f = radians ? 1.0 : 45.0 / atan(1.0);
+        po_status st = po_decompose_krx(s.cams[k].P, K, R, X0);
+        if (st == PO_OK)
+            st = po_rotation_to_opk(R, opk);
+        if (st == PO_OK)
+            st = po_calibration_to_params(K, q);
+        if (st) {
+            fprintf(stderr, "porient %s: image '%s': %s\n", cmd, s.cams[k].name, po_strerror(st));
+            camset_free(&s);
+            return pt_exit_code(st);
+        }
+        opk[0] *= f, opk[1] *= f, opk[2] *= f;
+        if (json) {
+            printf("%s{\"name\": ", k ? ", " : "");
+            pt_json_string(stdout, s.cams[k].name);
+            printf(", ");
+            pt_json_array(stdout, "K", K, 9);
+            printf(", ");
+            pt_json_array(stdout, "R", R, 9);
+            printf(", ");
+            pt_json_array(stdout, "X0", X0, 3);
+            printf(", ");
+            pt_json_array(stdout, "omega_phi_kappa", opk, 3);
+            printf(", \"angle_unit\": \"%s\", ", radians ? "rad" : "deg");
+            pt_json_array(stdout, "c_s_m_xH_yH", q, 5);
+            printf("}");
+        } else {
+            printf("image %s\nK ", s.cams[k].name);
+            pt_print_doubles(stdout, K, 9, " ");
+            printf("\nR ");
+            pt_print_doubles(stdout, R, 9, " ");
+            printf("\nX0 ");
+            pt_print_doubles(stdout, X0, 3, " ");
+            printf("\nomega_phi_kappa_%s ", radians ? "rad" : "deg");
+            pt_print_doubles(stdout, opk, 3, " ");
+            printf("\nc_s_m_xH_yH ");
+            pt_print_doubles(stdout, q, 5, " ");
+            printf("\n\n");
+        }
+    }
+    if (json)
+        printf("]\n");
+    camset_free(&s);
+    return EX_OK;
+}
+
+/* ---- convert -------------------------------------------------------------------------- */
+
+/* P from convention (o1, y1) into (o2, y2): H2 · H1⁻¹ · P */
+static po_status reconvention(po_camera *c, int o1, int y1, int o2, int y2)
+{
+    double H1[9], H2[9], A[9], Hi[9], P[12];
+    int i, j, k;
+    po_status st;
+    if (o1 == o2 && y1 == y2)
+        return PO_OK;
+    if ((st = po_convention_matrix(o1, y1, c->width, c->height, H1)) ||
+        (st = po_convention_matrix(o2, y2, c->width, c->height, H2)))
+        return st;
+    /* H1 is affine with unit or −1 diagonal: invert directly */
+    Hi[0] = 1, Hi[1] = 0, Hi[2] = -H1[2];
+    Hi[3] = 0, Hi[4] = H1[4], Hi[5] = -H1[5] * H1[4];
+    Hi[6] = 0, Hi[7] = 0, Hi[8] = 1;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (A[3 * i + j] = 0, k = 0; k < 3; k++)
+                A[3 * i + j] += H2[3 * i + k] * Hi[3 * k + j];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 4; j++)
+            for (P[4 * i + j] = 0, k = 0; k < 3; k++)
+                P[4 * i + j] += A[3 * i + k] * c->P[4 * k + j];
+    memcpy(c->P, P, sizeof P);
+    return PO_OK;
+}
+
+static int write_file(const char *cmd, const char *path, const char *buf, size_t n)
+{
+    FILE *f = fopen(path, "wb");
+    int bad;
+    if (!f) {
+        fprintf(stderr, "porient %s: %s: cannot create\n", cmd, path);
+        return EX_IOERR;
+    }
+    bad = fwrite(buf, 1, n, f) != n;
+    bad |= fclose(f) != 0;
+    if (bad) {
+        fprintf(stderr, "porient %s: %s: write error\n", cmd, path);
+        return EX_IOERR;
+    }
+    return EX_OK;
+}
+
+static int drop_offset(const char *cmd, camset *s, const char *to)
+{
+    size_t k;
+    if (!s->h.has_offset)
+        return EX_OK;
+    fprintf(stderr, "porient %s: %s has no offset: it is folded into P (digits may be lost)\n",
+            cmd, to);
+    for (k = 0; k < s->n; k++)
+        po_camera_remove_offset(s->cams[k].P, s->h.offset, s->cams[k].P);
+    s->h.has_offset = 0;
+    return EX_OK;
+}
+
+int pt_cmd_convert(int argc, char **argv)
+{
+    const char *cmd = "convert", *offset_in = NULL, *offset_out = NULL, *outdir = NULL;
+    char *v[2], *files[MAXPOS], path[4096];
+    int i, err = 0, from = -1, to = -1, nfiles = 0, origin = -1, yaxis = -1, drop_skew = 0, rc;
+    size_t width = 0, height = 0, k, need, need2;
+    camset s;
+    char *buf = NULL, *buf2 = NULL;
+    po_status st;
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--from", 1, v, &err)) {
+            if (!err && (from = word(v[0], formats)) < 0)
+                return pt_usage_error(cmd, "unknown format '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--to", 1, v, &err)) {
+            if (!err && (to = word(v[0], formats)) < 0)
+                return pt_usage_error(cmd, "unknown format '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--offset", 1, v, &err)) {
+            offset_in = v[0];
+        } else if (opt(argc, argv, &i, "--offset-out", 1, v, &err)) {
+            offset_out = v[0];
+        } else if (opt(argc, argv, &i, "--output-dir", 1, v, &err)) {
+            outdir = v[0];
+        } else if (opt(argc, argv, &i, "--origin", 1, v, &err)) {
+            if (!err && (origin = word(v[0], origins)) < 0)
+                return pt_usage_error(cmd, "unknown --origin '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--yaxis", 1, v, &err)) {
+            if (!err && (yaxis = word(v[0], yaxes)) < 0)
+                return pt_usage_error(cmd, "unknown --yaxis '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--size", 2, v, &err)) {
+            if (!err && (rc = parse_size(cmd, v, &width, &height)))
+                return rc;
+        } else if (strcmp(argv[i], "--drop-skew") == 0) {
+            drop_skew = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        } else if (nfiles < MAXPOS) {
+            files[nfiles++] = argv[i];
+        } else {
+            return pt_usage_error(cmd, "too many files%s", "");
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if (from < 0 || to < 0)
+        return pt_usage_error(cmd, "--from and --to are required%s", "");
+    if ((rc = read_cameras(cmd, from, files, nfiles, offset_in, origin, yaxis, width, height,
+                           &s)))
+        return rc;
+    rc = EX_OK;
+    switch (to) {
+    case F_PCAM:
+        rc = print_exchange(cmd, &s.h, s.n, s.cams, 0);
+        break;
+    case F_VGG:
+        drop_offset(cmd, &s, "vgg");
+        if (s.n != 1 && !outdir) {
+            rc = pt_usage_error(cmd, "vgg output of several images needs --output-dir%s", "");
+            break;
+        }
+        for (k = 0; k < s.n && rc == EX_OK; k++) {
+            char one[512];
+            if ((st = po_vgg_write(s.cams[k].P, one, sizeof one, &need))) {
+                rc = library_error(cmd, s.cams[k].name, st);
+            } else if (outdir) {
+                snprintf(path, sizeof path, "%s/%s.P", outdir, s.cams[k].name);
+                rc = write_file(cmd, path, one, need);
+            } else {
+                fputs(one, stdout);
+            }
+        }
+        break;
+    case F_PIX4D:
+        for (k = 0; k < s.n && rc == EX_OK; k++)
+            if ((st = reconvention(&s.cams[k], s.h.origin, s.h.yaxis, PO_ORIGIN_CORNER,
+                                   PO_YAXIS_DOWN)))
+                rc = library_error(cmd, s.cams[k].name, st);
+        if (rc)
+            break;
+        if (s.h.has_offset && !offset_out) {
+            drop_offset(cmd, &s, "pmatrix.txt without --offset-out");
+        } else if (s.h.has_offset) {
+            char ob[128];
+            if ((st = po_pix4d_write_offset(s.h.offset, ob, sizeof ob, &need)) ||
+                (rc = write_file(cmd, offset_out, ob, need)))
+                rc = rc ? rc : library_error(cmd, "offset", st);
+            if (rc)
+                break;
+        }
+        st = po_pix4d_write_pmatrix(s.n, s.cams, NULL, 0, &need);
+        if (st == PO_EWORKSPACE && (buf = malloc(need + 1)) != NULL)
+            st = po_pix4d_write_pmatrix(s.n, s.cams, buf, need + 1, &need);
+        if (st)
+            rc = library_error(cmd, "pmatrix", st);
+        else
+            fwrite(buf, 1, need, stdout);
+        break;
+    case F_COLMAP: {
+        unsigned fl = drop_skew ? PO_COLMAP_DROP_SKEW : 0u;
+        if (!outdir) {
+            rc = pt_usage_error(cmd, "colmap output needs --output-dir%s", "");
+            break;
+        }
+        drop_offset(cmd, &s, "colmap");
+        st = po_colmap_write(s.n, s.cams, s.h.origin, s.h.yaxis, fl, NULL, 0, &need, NULL, 0,
+                             &need2);
+        if (st == PO_EWORKSPACE) {
+            buf = malloc(need + 1);
+            buf2 = malloc(need2 + 1);
+            st = buf && buf2 ? po_colmap_write(s.n, s.cams, s.h.origin, s.h.yaxis, fl, buf,
+                                               need + 1, &need, buf2, need2 + 1, &need2)
+                             : PO_ENOMEM;
+        }
+        if (st == PO_EUNSUPPORTED) {
+            fprintf(stderr, "porient %s: a camera has skew, which COLMAP's PINHOLE cannot hold "
+                            "(--drop-skew sets it to zero)\n", cmd);
+            rc = EX_DATAERR;
+        } else if (st == PO_EINVAL) {
+            fprintf(stderr, "porient %s: COLMAP needs the image sizes (--size W H)\n", cmd);
+            rc = EX_DATAERR;
+        } else if (st) {
+            rc = library_error(cmd, "colmap", st);
+        } else {
+            snprintf(path, sizeof path, "%s/cameras.txt", outdir);
+            rc = write_file(cmd, path, buf, need);
+            snprintf(path, sizeof path, "%s/images.txt", outdir);
+            if (rc == EX_OK)
+                rc = write_file(cmd, path, buf2, need2);
+        }
+        break;
+    }
+    }
+    free(buf);
+    free(buf2);
+    camset_free(&s);
+    if (rc == EX_OK && fflush(stdout) != 0)
+        rc = EX_IOERR;
+    return rc;
+}
+
+/* ---- two and three images --------------------------------------------------------------- */
+
+/* common: options --json and one input file; rows of the given widths */
+static int simple_input(const char *cmd, const char *file, const size_t *widths, size_t nw,
+                        pt_rows *rows, const char **name)
+{
+    pt_input in;
+    int rc = pt_load(cmd, file, &in);
+    if (rc)
+        return rc;
+    rc = pt_read_rows(cmd, &in, widths, nw, rows);
+    *name = in.name;
+    free(in.buf);
+    return rc;
+}
+
+static void split_pairs(const pt_rows *r, double *x1, double *x2)
+{
+    size_t k;
+    for (k = 0; k < r->n; k++) {
+        const double *v = r->v + 16 * k;
+        x1[3 * k] = v[0], x1[3 * k + 1] = v[1], x1[3 * k + 2] = 1;
+        x2[3 * k] = v[2], x2[3 * k + 1] = v[3], x2[3 * k + 2] = 1;
+    }
+}
+
+static int progress(void *user, size_t iteration, size_t bound, size_t inliers)
+{
+    (void)user;
+    fprintf(stderr, "\rporient fundamental: iteration %lu of %lu, %lu inliers   ",
+            (unsigned long)iteration, (unsigned long)bound, (unsigned long)inliers);
+    return 0;
+}
+
+int pt_cmd_fundamental(int argc, char **argv)
+{
+    const char *cmd = "fundamental", *file = NULL, *name;
+    char *v[1];
+    int i, err = 0, json = 0, ransac = 0, rc;
+    double threshold = 1.0, F[9], *x1, *x2;
+    unsigned long seed = 0;
+    int have_seed = 0;
+    size_t widths[1] = {4}, k, nin = 0;
+    unsigned char *mask = NULL;
+    pt_rows rows;
+    po_status st;
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--threshold", 1, v, &err)) {
+            if (!err && (!pt_number(v[0], strlen(v[0]), &threshold) || !(threshold > 0)))
+                return pt_usage_error(cmd, "bad --threshold '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--seed", 1, v, &err)) {
+            char *e;
+            if (!err) {
+                seed = strtoul(v[0], &e, 10);
+                if (*e || !*v[0])
+                    return pt_usage_error(cmd, "bad --seed '%s'", v[0]);
+                have_seed = 1;
+            }
+        } else if (strcmp(argv[i], "--ransac") == 0) {
+            ransac = 1;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+        return rc;
+    x1 = malloc(rows.n * 3 * sizeof *x1 + 1);
+    x2 = malloc(rows.n * 3 * sizeof *x2 + 1);
+    mask = malloc(rows.n + 1);
+    if (!x1 || !x2 || !mask) {
+        free(x1), free(x2), free(mask), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    split_pairs(&rows, x1, x2);
+    if (ransac) {
+        po_robust_options o;
+        po_robust_options_init(&o);
+        o.threshold = threshold;
+        if (have_seed)
+            o.seed = seed;
+        if (isatty(fileno(stderr)))
+            o.progress = progress;
+        st = po_ransac_fundamental(rows.n, x1, x2, &o, F, mask, &nin);
+        if (o.progress)
+            fprintf(stderr, "\n");
+    } else {
+        st = po_fundamental_8pt(rows.n, x1, x2, F);
+    }
+    free(x1), free(x2);
+    if (st) {
+        fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
+                po_strerror(st), (unsigned long)rows.n);
+        free(mask), pt_rows_free(&rows);
+        return pt_exit_code(st);
+    }
+    if (json) {
+        printf("{\"n\": %lu, ", (unsigned long)rows.n);
+        pt_json_array(stdout, "F", F, 9);
+        if (ransac) {
+            printf(", \"inliers\": %lu, \"mask\": [", (unsigned long)nin);
+            for (k = 0; k < rows.n; k++)
+                printf("%s%d", k ? ", " : "", mask[k] ? 1 : 0);
+            printf("]");
+        }
+        printf("}\n");
+    } else {
+        printf("# fundamental matrix, x1^T F x2 = 0, row-major (OpenCV's F is F^T)\n");
+        for (k = 0; k < 3; k++) {
+            pt_print_doubles(stdout, F + 3 * k, 3, " ");
+            printf("\n");
+        }
+        if (ransac) {
+            printf("# inliers %lu of %lu (threshold %g px); one flag per observation:\n",
+                   (unsigned long)nin, (unsigned long)rows.n, threshold);
+            for (k = 0; k < rows.n; k++)
+                printf("%d\n", mask[k] ? 1 : 0);
+        }
+    }
+    free(mask);
+    pt_rows_free(&rows);
+    return EX_OK;
+}
+
+/* reduced coordinates n = K⁻¹ x of (x, y, 1) */
+static int reduce(const double K[9], double *x, size_t n)
+{
+    double a = K[0], b = K[1], c = K[2], d = K[4], e = K[5];
+    size_t k;
+    if (!(a != 0 && d != 0) || K[3] != 0 || K[6] != 0 || K[7] != 0 || K[8] != 1)
+        return 0;
+    for (k = 0; k < n; k++) {
+        double y = (x[3 * k + 1] - e) / d;
+        x[3 * k] = (x[3 * k] - c - b * y) / a;
+        x[3 * k + 1] = y;
+    }
+    return 1;
+}
+
+int pt_cmd_relori(int argc, char **argv)
+{
+    const char *cmd = "relori", *file = NULL, *name;
+    char *v[1];
+    int i, err = 0, json = 0, haveK = 0, haveK2 = 0, rc;
+    double K1[9], K2[9], E[9], R[9], T[3], *x1, *x2;
+    size_t widths[1] = {4}, k;
+    pt_rows rows;
+    po_status st;
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--K", 1, v, &err)) {
+            if (!err && !(haveK = parse_numbers(v[0], K1, 9)))
+                return pt_usage_error(cmd, "--K needs 9 numbers, not '%s'", v[0]);
+        } else if (opt(argc, argv, &i, "--K2", 1, v, &err)) {
+            if (!err && !(haveK2 = parse_numbers(v[0], K2, 9)))
+                return pt_usage_error(cmd, "--K2 needs 9 numbers, not '%s'", v[0]);
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        } else if (!file) {
+            file = argv[i];
+        } else {
+            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if (!haveK)
+        return pt_usage_error(cmd, "--K is required%s", "");
+    if (!haveK2)
+        memcpy(K2, K1, sizeof K1);
+    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+        return rc;
+    x1 = malloc(rows.n * 3 * sizeof *x1 + 1);
+    x2 = malloc(rows.n * 3 * sizeof *x2 + 1);
+    if (!x1 || !x2) {
+        free(x1), free(x2), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    split_pairs(&rows, x1, x2);
+    if (!reduce(K1, x1, rows.n) || !reduce(K2, x2, rows.n)) {
+        free(x1), free(x2), pt_rows_free(&rows);
+        return pt_usage_error(cmd, "K must be upper triangular with K33 = 1%s", "");
+    }
+    st = po_essential_8pt(rows.n, x1, x2, E);
+    if (st == PO_OK)
+        st = po_relative_orientation(E, rows.n, x1, x2, R, T);
+    free(x1), free(x2);
+    if (st) {
+        fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
+                po_strerror(st), (unsigned long)rows.n);
+        pt_rows_free(&rows);
+        return pt_exit_code(st);
+    }
+    if (json) {
+        printf("{\"n\": %lu, ", (unsigned long)rows.n);
+        pt_json_array(stdout, "E", E, 9);
+        printf(", ");
+        pt_json_array(stdout, "R", R, 9);
+        printf(", ");
+        pt_json_array(stdout, "T", T, 3);
+        printf("}\n");
+    } else {
+        printf("# relative orientation: P1 = [I | 0], P2 = R [I | -T], n1^T E n2 = 0\nE ");
+        pt_print_doubles(stdout, E, 9, " ");
+        printf("\nR ");
+        pt_print_doubles(stdout, R, 9, " ");
+        printf("\nT ");
+        pt_print_doubles(stdout, T, 3, " ");
+        printf("\n");
+    }
+    (void)k;
+    pt_rows_free(&rows);
+    return EX_OK;
+}
+
+int pt_cmd_trifocal(int argc, char **argv)
+{
+    const char *cmd = "trifocal", *file = NULL, *name;
+    int i, json = 0, rc;
+    double T[27], *p, *l;
+    size_t widths[2] = {6, 9}, k, np = 0, nl = 0;
+    pt_rows rows;
+    po_status st;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (argv[i][0] == '-' && argv[i][1])
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        else if (!file)
+            file = argv[i];
+        else
+            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+    }
+    if ((rc = simple_input(cmd, file, widths, 2, &rows, &name)))
+        return rc;
+    p = malloc(rows.n * 9 * sizeof *p + 1);
+    l = malloc(rows.n * 9 * sizeof *l + 1);
+    if (!p || !l) {
+        free(p), free(l), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    /* p: x1 block, x2 block, x3 block of np rows each after counting */
+    for (k = 0; k < rows.n; k++)
+        rows.width[k] == 6 ? np++ : nl++;
+    {
+        size_t ip = 0, il = 0, j;
+        for (k = 0; k < rows.n; k++) {
+            const double *v = rows.v + 16 * k;
+            if (rows.width[k] == 6) {
+                for (j = 0; j < 3; j++) {
+                    p[3 * (j * np + ip)] = v[2 * j];
+                    p[3 * (j * np + ip) + 1] = v[2 * j + 1];
+                    p[3 * (j * np + ip) + 2] = 1;
+                }
+                ip++;
+            } else {
+                for (j = 0; j < 3; j++)
+                    memcpy(l + 3 * (j * nl + il), v + 3 * j, 3 * sizeof *v);
+                il++;
+            }
+        }
+    }
+    st = po_trifocal_linear(np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL,
+                            nl, nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
+    free(p), free(l);
+    if (st) {
+        fprintf(stderr, "porient %s: %s: %s (%lu points, %lu lines)\n", cmd, name,
+                po_strerror(st), (unsigned long)np, (unsigned long)nl);
+        pt_rows_free(&rows);
+        return pt_exit_code(st);
+    }
+    if (json) {
+        printf("{\"points\": %lu, \"lines\": %lu, ", (unsigned long)np, (unsigned long)nl);
+        pt_json_array(stdout, "T", T, 27);
+        printf("}\n");
+    } else {
+        printf("# trifocal tensor, T(i,j,k) at 9i + 3j + k; %lu points, %lu lines\n",
+               (unsigned long)np, (unsigned long)nl);
+        for (k = 0; k < 3; k++) {
+            pt_print_doubles(stdout, T + 9 * k, 9, " ");
+            printf("\n");
+        }
+    }
+    pt_rows_free(&rows);
+    return EX_OK;
+}
+
+int pt_cmd_transfer(int argc, char **argv)
+{
+    const char *cmd = "transfer", *file = NULL, *tensor = NULL, *name;
+    char *v[1];
+    int i, err = 0, json = 0, rc;
+    double T[27];
+    size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0;
+    pt_rows rows, trows;
+    pt_input in;
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--tensor", 1, v, &err))
+            tensor = v[0];
+        else if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (argv[i][0] == '-' && argv[i][1])
+            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
+        else if (!file)
+            file = argv[i];
+        else
+            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if (!tensor)
+        return pt_usage_error(cmd, "--tensor FILE is required%s", "");
+    if ((rc = pt_load(cmd, tensor, &in)))
+        return rc;
+    rc = pt_read_rows(cmd, &in, tw, 3, &trows);
+    free(in.buf);
+    if (rc)
+        return rc;
+    for (k = 0; k < trows.n; k++) {
+        if (nt + trows.width[k] > 27)
+            break;
+        memcpy(T + nt, trows.v + 16 * k, trows.width[k] * sizeof(double));
+        nt += trows.width[k];
+    }
+    if (k != trows.n || nt != 27) {
+        fprintf(stderr, "porient %s: %s: expected 27 numbers of a trifocal tensor\n", cmd,
+                tensor);
+        pt_rows_free(&trows);
+        return EX_DATAERR;
+    }
+    pt_rows_free(&trows);
+    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+        return rc;
+    if (json)
+        printf("[");
+    for (k = 0; k < rows.n; k++) {
+        const double *r = rows.v + 16 * k;
+        double x1[3] = {r[0], r[1], 1}, x2[3] = {r[2], r[3], 1}, x3[3];
+        po_status st = po_trifocal_transfer(T, x1, x2, x3);
+        if (st) {
+            fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, name, (unsigned long)rows.line[k],
+                    po_strerror(st));
+            pt_rows_free(&rows);
+            return pt_exit_code(st);
+        }
+        if (json)
+            printf("%s[%.17g, %.17g]", k ? ", " : "", x3[0] / x3[2], x3[1] / x3[2]);
+        else
+            printf("%.17g %.17g\n", x3[0] / x3[2], x3[1] / x3[2]);
+    }
+    if (json)
+        printf("]\n");
+    pt_rows_free(&rows);
+    return EX_OK;
+}
