@@ -41,6 +41,11 @@ foreach name, src : internal_tests
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
 
+# README's first example in C, built and run so it cannot rot (tests/python/test_readme.py
+# runs the Python one)
+test('example-first', executable('example_first', '../examples/first.c',
+  dependencies : [porient_dep]), suite : 'c')
+
 subdir('abi')
 if get_option('fuzz') and cc.get_id() == 'clang'
   subdir('fuzz')
