@@ -15,22 +15,16 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
 {
     /* Row-major A (m×n) is column-major At (n×m). SVD At = V S Uᵀ: LAPACK's "U" of At is
      * V (n×n, column-major = Vt row-major) and its "VT" is Uᵀ (m×m, column-major = U
-     * row-major). So no transposition is needed on either side. */
+     * row-major). So no transposition is needed on either side, and LAPACK writes straight
+     * into the caller's arrays (no copies on the stack). */
     double a[POI_MAXN * POI_MAXN], work[LWORK_SVD];
-    double uu[POI_MAXN * POI_MAXN], vv[POI_MAXN * POI_MAXN];
     lapack_int info;
     if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
         return PO_EINVAL;
     memcpy(a, A, sizeof(double) * (size_t)m * (size_t)n);
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, Vt ? 'A' : 'N', U ? 'A' : 'N', n, m, a, n, s,
-                               Vt ? vv : NULL, n, U ? uu : NULL, m, work, LWORK_SVD);
-    if (info != 0)
-        return PO_ELAPACK;
-    if (Vt)
-        memcpy(Vt, vv, sizeof(double) * (size_t)n * (size_t)n);
-    if (U)
-        memcpy(U, uu, sizeof(double) * (size_t)m * (size_t)m);
-    return PO_OK;
+                               Vt, n, U, m, work, LWORK_SVD);
+    return info == 0 ? PO_OK : PO_ELAPACK;
 }
 
 po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
