@@ -58,6 +58,32 @@ def test_round_trip_bit_identical(tmp_path):
         path.read_text()
 
 
+def test_readers_agree_and_io_errors(tmp_path):
+    """read_cameras (po_exchange_read_path), parse_cameras (two-call po_exchange_read) and
+    parse_cameras_alloc (po_exchange_read_alloc) give the same cameras; a missing file is an
+    I/O error, a bad file a ParseError with its line, through every reader."""
+    cams = random_cameras(5)
+    path = tmp_path / "c.pcam"
+    porient.write_cameras(path, cams)
+    text = path.read_bytes()
+    assert text == porient.format_cameras(cams).encode()  # write_path = buffer writer
+    a = porient.read_cameras(path)
+    b = porient.parse_cameras(text)
+    c = porient.parse_cameras_alloc(text)
+    for x, y, z in zip(a, b, c):
+        assert x["name"] == y["name"] == z["name"]
+        assert np.array_equal(x["P"], y["P"]) and np.array_equal(x["P"], z["P"])
+        if "grid" in x:
+            assert np.array_equal(x["grid"]["d"], z["grid"]["d"])
+    with pytest.raises(porient.PorientIOError):
+        porient.read_cameras(tmp_path / "missing.pcam")
+    with pytest.raises(porient.PorientIOError):
+        porient.write_cameras(tmp_path / "no" / "such" / "dir.pcam", cams)
+    bad = text.replace(b"end", b"", 1)
+    with pytest.raises(porient.ParseError, match="line"):
+        porient.parse_cameras_alloc(bad)
+
+
 def test_derived_krx_match_decomposition():
     P = vgg_P(3)
     text = porient.format_cameras([{"name": "h3", "size": (768, 576), "P": P}], derived=True)
@@ -81,9 +107,10 @@ def test_parse_errors_carry_line():
     for row in index:
         if not row or row.startswith("#"):
             continue
-        name, line = row.split()
-        with pytest.raises(porient.ParseError, match=f"line {line}:"):
+        name, line, why = row.split(" ", 2)
+        with pytest.raises(porient.ParseError, match=f"line {line}:") as e:
             porient.read_cameras(DATA / "exchange" / "bad" / name)
+        assert why in str(e.value), (name, str(e.value))
 
 
 def test_grid_correct_uncorrect():

@@ -16,7 +16,8 @@ from ._lib import (InvalidArgumentError, ParseError, c_double_p, c_int, c_size, 
                    ptr, vec)
 
 __all__ = [
-    "read_cameras", "write_cameras", "parse_cameras", "format_cameras", "grid_eval",
+    "read_cameras", "write_cameras", "parse_cameras", "parse_cameras_alloc", "format_cameras",
+    "grid_eval",
     "correct_point", "uncorrect_point", "convention_matrix", "camera_remove_offset",
     "read_vgg", "write_vgg", "read_pix4d", "write_pix4d", "read_colmap", "write_colmap",
 ]
@@ -57,6 +58,15 @@ _grid_p = ctypes.POINTER(_Grid)
 _size_p = ctypes.POINTER(c_size)
 
 _header_init = fn("po_exchange_header_init", None, _hdr_p)
+_camera_init = fn("po_camera_init", None, _cam_p)
+_cam_pp = ctypes.POINTER(_cam_p)
+_read_alloc = fn("po_exchange_read_alloc", c_int, ctypes.c_char_p, c_size, _hdr_p, _cam_pp,
+                 ctypes.POINTER(c_size), _err_p)
+_read_path = fn("po_exchange_read_path", c_int, ctypes.c_char_p, _hdr_p, _cam_pp,
+                ctypes.POINTER(c_size), _err_p)
+_exchange_free = fn("po_exchange_free", None, _cam_p)
+_write_path = fn("po_exchange_write_path", c_int, ctypes.c_char_p, _hdr_p, c_size, _cam_p,
+                 ctypes.c_uint)
 _read = fn("po_exchange_read", c_int, ctypes.c_char_p, c_size, _hdr_p, _cam_p, c_size,
            c_double_p, c_size, _size_p, _size_p, _err_p)
 _write = fn("po_exchange_write", c_int, _hdr_p, c_size, _cam_p, ctypes.c_uint,
@@ -126,6 +136,7 @@ def _grid_struct(g, keep):
 
 def _to_struct(cam, keep):
     c = _Camera()
+    _camera_init(ctypes.byref(c))  # the library's defaults for every field
     name = cam["name"].encode("utf-8")
     if len(name) >= NAME_MAX:
         raise InvalidArgumentError("image name too long", 1)
@@ -165,9 +176,34 @@ def _call_text(call, what):
     return buf.raw[:need.value].decode("utf-8")
 
 
+def _header_dict(hdr):
+    inv_o = {v: k for k, v in ORIGINS.items()}
+    inv_y = {v: k for k, v in YAXES.items()}
+    return {"version": (hdr.version_major, hdr.version_minor),
+            "units": hdr.units.decode("ascii"),
+            "offset": np.array(hdr.offset[:]) if hdr.has_offset else None,
+            "origin": inv_o[hdr.origin], "yaxis": inv_y[hdr.yaxis]}
+
+
+def _read_allocated(call, what, with_header):
+    """call(hdr_p, cams_pp, n_p, err_p) -> status with a library-allocated camera block,
+    converted to dicts and freed with po_exchange_free."""
+    err, hdr = _ParseError(), _Header()
+    cams, n = _cam_p(), c_size(0)
+    st = call(ctypes.byref(hdr), ctypes.byref(cams), ctypes.byref(n), ctypes.byref(err))
+    try:
+        _parse_check(st, err, what)
+        out = [_to_dict(cams[i]) for i in range(n.value)]  # copies, grids included
+    finally:
+        _exchange_free(cams)
+    return (_header_dict(hdr), out) if with_header else out
+
+
 def parse_cameras(text, with_header=False):
     """Cameras of an exchange file's text (str or bytes); with_header: (header, cameras),
-    the header a dict (units, offset or None, origin, yaxis, version)."""
+    the header a dict (units, offset or None, origin, yaxis, version).
+    Uses the allocation-free two-call reader (po_exchange_read), so it also works with a
+    library built with -Dmalloc=disabled."""
     data = _bytes(text)
     err, hdr = _ParseError(), _Header()
     n, ng = c_size(0), c_size(0)
@@ -180,26 +216,35 @@ def parse_cameras(text, with_header=False):
                ctypes.byref(n), ctypes.byref(ng), ctypes.byref(err))
     _parse_check(st, err, "exchange file")
     out = [_to_dict(cams[i]) for i in range(n.value)]
-    if not with_header:
-        return out
-    inv_o = {v: k for k, v in ORIGINS.items()}
-    inv_y = {v: k for k, v in YAXES.items()}
-    header = {"version": (hdr.version_major, hdr.version_minor),
-              "units": hdr.units.decode("ascii"),
-              "offset": np.array(hdr.offset[:]) if hdr.has_offset else None,
-              "origin": inv_o[hdr.origin], "yaxis": inv_y[hdr.yaxis]}
-    return header, out
+    return (_header_dict(hdr), out) if with_header else out
+
+
+def parse_cameras_alloc(text, with_header=False):
+    """As parse_cameras, through the library's allocating reader po_exchange_read_alloc."""
+    data = _bytes(text)
+    return _read_allocated(lambda h, c, n, e: _read_alloc(data, len(data), h, c, n, e),
+                           "exchange file", with_header)
 
 
 def read_cameras(path, with_header=False):
-    """porient.read_cameras(path) -> list of camera dicts (see the module doc)."""
-    with open(path, "rb") as f:
-        return parse_cameras(f.read(), with_header)
+    """porient.read_cameras(path) -> list of camera dicts (see the module doc), read by the
+    library (po_exchange_read_path); errors: ParseError (with the line), PorientIOError."""
+    p = str(path).encode()
+    return _read_allocated(lambda h, c, n, e: _read_path(p, h, c, n, e), str(path),
+                           with_header)
 
 
 def format_cameras(cameras, units="m", offset=None, origin="centre", yaxis="down",
                    derived=False):
     """The exchange-format text of the cameras (derived: add K, R, X0 lines)."""
+    hdr = _header_struct(units, offset, origin, yaxis)
+    keep = []
+    arr = _cam_array(cameras, keep)
+    return _call_text(lambda b, c, n: _write(ctypes.byref(hdr), len(cameras), arr,
+                                             1 if derived else 0, b, c, n), "write_cameras")
+
+
+def _header_struct(units="m", offset=None, origin="centre", yaxis="down"):
     hdr = _Header()
     _header_init(ctypes.byref(hdr))
     hdr.units = units.encode("ascii")
@@ -207,17 +252,18 @@ def format_cameras(cameras, units="m", offset=None, origin="centre", yaxis="down
         hdr.has_offset = 1
         hdr.offset[:] = list(vec(offset, 3, "offset"))
     hdr.origin, hdr.yaxis = ORIGINS[origin], YAXES[yaxis]
+    return hdr
+
+
+def write_cameras(path, cameras, units="m", offset=None, origin="centre", yaxis="down",
+                  derived=False):
+    """porient.write_cameras(path, cameras, units=, offset=, origin=, yaxis=, derived=),
+    written by the library (po_exchange_write_path)."""
+    hdr = _header_struct(units, offset, origin, yaxis)
     keep = []
     arr = _cam_array(cameras, keep)
-    return _call_text(lambda b, c, n: _write(ctypes.byref(hdr), len(cameras), arr,
-                                             1 if derived else 0, b, c, n), "write_cameras")
-
-
-def write_cameras(path, cameras, **kw):
-    """porient.write_cameras(path, cameras, units=, offset=, origin=, yaxis=, derived=)."""
-    text = format_cameras(cameras, **kw)
-    with open(path, "w", encoding="utf-8", newline="\n") as f:
-        f.write(text)
+    check(_write_path(str(path).encode(), ctypes.byref(hdr), len(cameras), arr,
+                      1 if derived else 0), f"write_cameras {path}")
 
 
 def grid_eval(grid, x, y):
