@@ -281,7 +281,9 @@ po_status po_uncorrect_point(const po_grid *grid, const double x[2], double xa[2
                     return PO_OK;
                 }
             }
-    return PO_ENOCONVERGE; /* not reached for finite data but for rounding at fold lines */
+    /* only for corrections of some 10⁷ grid spacings and more: the closed forms lose the
+     * solution in the rounding of their coefficients (overflow beyond 10¹⁵⁴) */
+    return PO_ENOCONVERGE;
 }
 
 po_status po_convention_matrix(int origin, int yaxis, size_t width, size_t height,

@@ -238,7 +238,9 @@ static void test_bad_corpus(void **state)
     (void)state;
     for (; line; line = strtok(NULL, "\n")) {
         char name[128], rel[192];
+        const char *why;
         unsigned long want;
+        int off = 0;
         size_t len, n = 7, ng = 7;
         char *text;
         po_parse_error err;
@@ -246,7 +248,11 @@ static void test_bad_corpus(void **state)
         double grid[64];
         if (line[0] == '#')
             continue;
-        assert_int_equal(sscanf(line, "%127s %lu", name, &want), 2);
+        /* "file line message-substring" */
+        assert_int_equal(sscanf(line, "%127s %lu %n", name, &want, &off), 2);
+        assert_true(off > 0);
+        why = line + off;
+        assert_true(why[0] != '\0');
         snprintf(rel, sizeof rel, "exchange/bad/%s", name);
         text = slurp(tu_data_path(rel), &len);
         memset(&err, 0, sizeof err);
@@ -255,17 +261,82 @@ static void test_bad_corpus(void **state)
             assert_int_equal(po_exchange_read(text, len, NULL, cams, 4, grid, 64, &n, &ng, &err),
                              PO_EPARSE);
         }
-        if (err.line != want || err.message[0] == '\0')
-            print_error("%s: line %lu (%s), expected %lu\n", name, (unsigned long)err.line,
-                        err.message, want);
+        if (err.line != want || !strstr(err.message, why))
+            print_error("%s: line %lu (%s), expected %lu (%s)\n", name,
+                        (unsigned long)err.line, err.message, want, why);
         assert_int_equal(err.line, want);
+        assert_non_null(strstr(err.message, why)); /* refused for the right reason */
         assert_int_equal(read_all(text, len, NULL, &alloc, &n, &err), PO_EPARSE);
         assert_null(alloc);
         free(text);
         count++;
     }
-    assert_true(count >= 60);
+    assert_true(count >= 88);
     free(index);
+}
+
+/* What the reader accepts at the edges of its rules: CR LF line ends, no newline after the
+ * end marker, a line of exactly PO_LINE_MAX bytes, tabs and trailing comments, and unknown
+ * keys in a file of a newer minor version; each gives the good file's cameras. */
+static void test_good_variants(void **state)
+{
+    size_t len, n, ng, i, k;
+    char *good = slurp(tu_data_path("exchange/good.pcam"), &len);
+    char *text = malloc(2 * len + 2 * PO_LINE_MAX);
+    po_camera ref[2], cams[2];
+    double gref[12], grid[12];
+    po_parse_error err;
+    (void)state;
+    assert_non_null(text);
+    assert_int_equal(po_exchange_read(good, len, NULL, ref, 2, gref, 12, &n, &ng, &err), PO_OK);
+    for (k = 0; k < 5; k++) {
+        size_t m = 0;
+        const char *p = good, *nl;
+        if (k == 3) { /* a newer minor version may add keys this reader skips */
+            const char *v = "porient-cameras 1.7\ndatum WGS84 # new in 1.7\n";
+            memcpy(text, v, strlen(v));
+            m = strlen(v);
+            p = strchr(good, '\n') + 1;
+        }
+        for (; (nl = memchr(p, '\n', len - (size_t)(p - good))) != NULL; p = nl + 1) {
+            size_t l = (size_t)(nl - p);
+            memcpy(text + m, p, l);
+            m += l;
+            if (k == 2 && l == 0) { /* blank lines become tabs and a trailing comment */
+                memcpy(text + m, "\t \t# tab", 8);
+                m += 8;
+            }
+            if (k == 3 && l > 0 && p[0] == 'P') {
+                memcpy(text + m, "\nfocal 1000", 11);
+                m += 11;
+            }
+            if (k == 0)
+                text[m++] = '\r';
+            text[m++] = '\n';
+        }
+        if (k == 1)
+            m--; /* no newline after "end" */
+        if (k == 4) { /* a comment line of exactly PO_LINE_MAX bytes */
+            text[m] = '#';
+            memset(text + m + 1, 'x', PO_LINE_MAX - 1);
+            m += PO_LINE_MAX;
+            text[m++] = '\n';
+        }
+        memset(cams, 0, sizeof cams);
+        if (po_exchange_read(text, m, NULL, cams, 2, grid, 12, &n, &ng, &err) != PO_OK)
+            print_error("variant %lu: line %lu: %s\n", (unsigned long)k,
+                        (unsigned long)err.line, err.message);
+        assert_int_equal(po_exchange_read(text, m, NULL, cams, 2, grid, 12, &n, &ng, &err),
+                         PO_OK);
+        assert_int_equal(n, 2);
+        for (i = 0; i < 2; i++) {
+            assert_string_equal(cams[i].name, ref[i].name);
+            assert_int_equal(memcmp(cams[i].P, ref[i].P, sizeof ref[i].P), 0);
+        }
+        assert_int_equal(memcmp(grid, gref, sizeof grid), 0);
+    }
+    free(text);
+    free(good);
 }
 
 /* The allocating and path conveniences, or PO_EUNSUPPORTED in builds without them. */
@@ -546,7 +617,7 @@ static void test_grid(void **state)
     }
     /* corrections of up to 10⁶ grid spacings (and points as far): solved to the rounding of
      * the coordinates, where 1e-12 of a spacing is below their last digit */
-    for (i = 0; i < 2000; i++) {
+    for (i = 0; i < 5000; i++) {
         size_t n = 2 + i % 3, k;
         double s = i % 2 ? 1e6 : 1.0;
         g.nx = g.ny = n, g.dx = g.dy = 1, g.x0 = g.y0 = 0;
@@ -766,7 +837,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),   cmocka_unit_test(test_read_buffers),
-        cmocka_unit_test(test_bad_corpus),   cmocka_unit_test(test_numbers),
+        cmocka_unit_test(test_bad_corpus),   cmocka_unit_test(test_good_variants),
+        cmocka_unit_test(test_numbers),
         cmocka_unit_test(test_locale),       cmocka_unit_test(test_write_errors),
         cmocka_unit_test(test_derived),      cmocka_unit_test(test_grid),
         cmocka_unit_test(test_format_g),     cmocka_unit_test(test_alloc_and_path),

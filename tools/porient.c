@@ -52,6 +52,10 @@ static const char *const cmd_help[] = {
     "  --size W H          image size for vgg/pix4d input (default 0 0: unknown)\n"
     "  --drop-skew         colmap output: set a nonzero skew to zero (lossy)\n"
     "  --output-dir DIR    where vgg (NAME.P) and colmap (cameras.txt, images.txt) go\n"
+    "  --json              a JSON object instead of the text on stdout: from, to, n,\n"
+    "                      units, origin, yaxis, offset, cameras (name, size, P as handed\n"
+    "                      to the target format), files (those written), output (the text\n"
+    "                      or null)\n"
     "What each conversion loses is listed in include/porient/exchange.h.\n",
     "fundamental",
     "usage: porient fundamental [--ransac] [--threshold T] [--seed S] [--json] [FILE]\n"
@@ -62,25 +66,34 @@ static const char *const cmd_help[] = {
     "  --ransac        robust estimate (7-point RANSAC, Sampson distance)\n"
     "  --threshold T   inlier threshold in pixels (default 1)\n"
     "  --seed S        random seed (default: the library's)\n"
-    "  --json          a JSON object: F, n, and with --ransac inliers and mask\n",
+    "  --json          a JSON object: F, n, and with --ransac inliers and mask\n"
+    "When standard error is a terminal, --ransac shows its progress there (samples drawn,\n"
+    "the current bound, the best inlier count) and a summary line at the end.\n",
     "relori",
     "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--json] [FILE]\n"
     "\n"
     "Relative orientation (spec §5.2) from lines 'x1 y1 x2 y2' in pixels and the calibration\n"
     "K (9 numbers, row-major; --K2 for a second camera): E by the linear 8-point method on\n"
     "reduced coordinates, then R and the unit base T chosen by cheirality. P1 = [I | 0],\n"
-    "P2 = R [I | -T].\n",
+    "P2 = R [I | -T].\n"
+    "  --K '9 numbers'   calibration of camera 1 (and 2 without --K2), upper triangular\n"
+    "  --K2 '9 numbers'  calibration of camera 2\n"
+    "  --json            a JSON object: n, E, R, T\n",
     "trifocal",
     "usage: porient trifocal [--json] [FILE]\n"
     "\n"
     "Linear trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers)\n"
     "and line triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines), mixed in\n"
-    "one file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n",
+    "one file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n"
+    "  --json   a JSON object: points, lines, T (27 numbers)\n",
     "transfer",
     "usage: porient transfer --tensor FILE [--json] [FILE]\n"
     "\n"
     "Point transfer into image 3 (spec eq. 7) with the tensor of FILE (27 numbers, as\n"
-    "'porient trifocal' writes them) of lines 'x1 y1 x2 y2'; prints 'x3 y3' per line.\n",
+    "'porient trifocal' writes them, or on one line, or in lines of 3) of lines\n"
+    "'x1 y1 x2 y2'; prints 'x3 y3' per line.\n"
+    "  --tensor FILE   the trifocal tensor\n"
+    "  --json          a JSON array of [x3, y3] pairs\n",
     NULL};
 
 static void usage(FILE *f)
@@ -153,7 +166,15 @@ int main(int argc, char **argv)
                     pt_help(argv[1], stdout);
                     return EX_OK;
                 }
-            return cmds[i].run(argc - 1, argv + 1);
+            {
+                int rc = cmds[i].run(argc - 1, argv + 1);
+                /* output is buffered: a full disk or closed pipe shows only here */
+                if ((fflush(stdout) != 0 || ferror(stdout)) && rc == EX_OK) {
+                    fprintf(stderr, "porient %s: error writing the output\n", argv[1]);
+                    rc = EX_IOERR;
+                }
+                return rc;
+            }
         }
     fprintf(stderr, "porient: unknown command '%s' (try 'porient --help')\n", argv[1]);
     return EX_USAGE;
@@ -264,12 +285,17 @@ int pt_number(const char *s, size_t n, double *v)
 int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size_t nwidths,
                  pt_rows *out)
 {
-    size_t pos = 0, line = 0, cap = 0;
+    size_t pos = 0, line = 0, cap = 0, stride = 0, i;
     memset(out, 0, sizeof *out);
+    for (i = 0; i < nwidths; i++)
+        stride = widths[i] > stride ? widths[i] : stride;
+    if (stride == 0 || stride > PT_ROW_MAX)
+        return EX_SOFTWARE;
+    out->stride = stride;
     while (pos < in->len) {
         const char *s = in->buf + pos;
         size_t n = 0, k = 0, w;
-        double vals[16];
+        double vals[PT_ROW_MAX + 1]; /* the last: numbers beyond the widest row */
         line++;
         while (pos + n < in->len && s[n] != '\n')
             n++;
@@ -286,9 +312,10 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
             e = w;
             while (e < n && s[e] != ' ' && s[e] != '\t' && s[e] != '\r')
                 e++;
-            if (k >= 16 || !pt_number(s + w, e - w, &vals[k])) {
-                fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, in->name, (unsigned long)line,
-                        k >= 16 ? "too many numbers" : "not a number");
+            if (!pt_number(s + w, e - w, &vals[k < stride ? k : stride])) {
+                /* pt_number takes decimal numbers only: no NaN, Inf, hex or commas */
+                fprintf(stderr, "porient %s: %s:%lu: not a decimal number: '%.*s'\n", cmd,
+                        in->name, (unsigned long)line, (int)(e - w < 40 ? e - w : 40), s + w);
                 pt_rows_free(out);
                 return EX_DATAERR;
             }
@@ -300,14 +327,20 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
         for (w = 0; w < nwidths && widths[w] != k; w++)
             ;
         if (w == nwidths) {
-            fprintf(stderr, "porient %s: %s:%lu: expected %lu numbers, found %lu\n", cmd,
-                    in->name, (unsigned long)line, (unsigned long)widths[0], (unsigned long)k);
+            char list[64];
+            size_t used = 0;
+            for (w = 0; w < nwidths && used < sizeof list; w++)
+                used += (size_t)snprintf(list + used, sizeof list - used, "%s%lu",
+                                         w == 0 ? "" : w + 1 == nwidths ? " or " : ", ",
+                                         (unsigned long)widths[w]);
+            fprintf(stderr, "porient %s: %s:%lu: expected %s numbers, found %lu\n", cmd,
+                    in->name, (unsigned long)line, list, (unsigned long)k);
             pt_rows_free(out);
             return EX_DATAERR;
         }
         if (out->n == cap) {
             size_t nc = cap ? 2 * cap : 256;
-            double *nv = realloc(out->v, nc * 16 * sizeof(double));
+            double *nv = realloc(out->v, nc * stride * sizeof(double));
             size_t *nw = realloc(out->width, nc * sizeof(size_t));
             size_t *nl = realloc(out->line, nc * sizeof(size_t));
             if (nv)
@@ -323,7 +356,7 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
             }
             cap = nc;
         }
-        memcpy(out->v + 16 * out->n, vals, k * sizeof(double));
+        memcpy(out->v + stride * out->n, vals, k * sizeof(double));
         out->width[out->n] = k;
         out->line[out->n] = line;
         out->n++;
@@ -353,16 +386,51 @@ void pt_json_array(FILE *f, const char *key, const double *v, size_t n)
     fprintf(f, "]");
 }
 
+/* bytes of the valid UTF-8 sequence at s (NUL-terminated), 0 if invalid */
+static size_t utf8_seq(const unsigned char *s)
+{
+    unsigned long cp;
+    size_t k, i;
+    if (s[0] < 0x80)
+        return 1;
+    if (s[0] >= 0xC2 && s[0] <= 0xDF)
+        k = 2, cp = s[0] & 0x1Fu;
+    else if (s[0] >= 0xE0 && s[0] <= 0xEF)
+        k = 3, cp = s[0] & 0x0Fu;
+    else if (s[0] >= 0xF0 && s[0] <= 0xF4)
+        k = 4, cp = s[0] & 0x07u;
+    else
+        return 0;
+    for (i = 1; i < k; i++) {
+        if ((s[i] & 0xC0) != 0x80) /* also stops at the NUL */
+            return 0;
+        cp = (cp << 6) | (s[i] & 0x3Fu);
+    }
+    if ((k == 3 && cp < 0x800) || (k == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+        return 0;
+    return k;
+}
+
+/* a JSON string: quotes, backslashes and control characters escaped, bytes that are not
+ * UTF-8 (a file name may have any) replaced by U+FFFD so that the output stays JSON */
 void pt_json_string(FILE *f, const char *s)
 {
+    const unsigned char *u = (const unsigned char *)s;
     fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\')
-            fprintf(f, "\\%c", *s);
-        else if ((unsigned char)*s < 0x20)
-            fprintf(f, "\\u%04x", (unsigned char)*s);
-        else
-            fputc(*s, f);
+    while (*u) {
+        size_t k = utf8_seq(u);
+        if (k == 0) {
+            fputs("\\ufffd", f);
+            u++;
+        } else if (*u == '"' || *u == '\\') {
+            fprintf(f, "\\%c", *u++);
+        } else if (*u < 0x20) {
+            fprintf(f, "\\u%04x", *u++);
+        } else {
+            fwrite(u, 1, k, f);
+            u += k;
+        }
     }
     fputc('"', f);
 }

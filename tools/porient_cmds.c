@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "porient.h"
@@ -99,23 +100,42 @@ static int library_error(const char *cmd, const char *what, po_status st)
     return pt_exit_code(st);
 }
 
-/* writes an exchange file to stdout */
-static int print_exchange(const char *cmd, const po_exchange_header *h, size_t n,
-                          const po_camera *c, unsigned flags)
+/* an exchange file into a malloc'ed text *out of *len bytes (NUL-terminated) */
+static int exchange_text(const char *cmd, const po_exchange_header *h, size_t n,
+                         const po_camera *c, unsigned flags, char **out, size_t *len)
 {
     size_t need;
     char *buf;
     po_status st = po_exchange_write(h, n, c, flags, NULL, 0, &need);
+    *out = NULL;
     if (st != PO_EWORKSPACE)
         return library_error(cmd, "cannot write the exchange format", st);
     buf = malloc(need + 1);
-    if (!buf)
+    if (!buf) {
+        fprintf(stderr, "porient %s: out of memory\n", cmd);
         return EX_SOFTWARE;
+    }
     st = po_exchange_write(h, n, c, flags, buf, need + 1, &need);
-    if (st == PO_OK && fwrite(buf, 1, need, stdout) != need)
-        st = PO_EIO;
+    if (st) {
+        free(buf);
+        return library_error(cmd, "cannot write the exchange format", st);
+    }
+    *out = buf;
+    *len = need;
+    return EX_OK;
+}
+
+/* writes an exchange file to stdout (write errors: main's final flush) */
+static int print_exchange(const char *cmd, const po_exchange_header *h, size_t n,
+                          const po_camera *c, unsigned flags)
+{
+    char *buf;
+    size_t len;
+    int rc = exchange_text(cmd, h, n, c, flags, &buf, &len);
+    if (rc == EX_OK)
+        fwrite(buf, 1, len, stdout);
     free(buf);
-    return st ? library_error(cmd, "cannot write the exchange format", st) : EX_OK;
+    return rc;
 }
 
 /* ---- dlt ------------------------------------------------------------------------------ */
@@ -187,7 +207,7 @@ int pt_cmd_dlt(int argc, char **argv)
         return EX_SOFTWARE;
     }
     for (k = 0; k < rows.n; k++) {
-        const double *r = rows.v + 16 * k;
+        const double *r = rows.v + rows.stride * k;
         x[3 * k] = r[0], x[3 * k + 1] = r[1], x[3 * k + 2] = 1.0;
         X[4 * k] = r[2], X[4 * k + 1] = r[3], X[4 * k + 2] = r[4], X[4 * k + 3] = 1.0;
     }
@@ -535,14 +555,97 @@ static int drop_offset(const char *cmd, camset *s, const char *to)
     return EX_OK;
 }
 
+/* the text convert writes to stdout, collected so that --json can carry it instead */
+typedef struct text_buf {
+    char *s;
+    size_t n, cap;
+    int failed; /* out of memory */
+} text_buf;
+
+static void text_add(text_buf *t, const char *s, size_t n)
+{
+    if (t->failed)
+        return;
+    if (t->n + n + 1 > t->cap) {
+        size_t cap = t->cap ? t->cap : 4096;
+        char *ns;
+        while (cap < t->n + n + 1)
+            cap *= 2;
+        ns = realloc(t->s, cap);
+        if (!ns) {
+            t->failed = 1;
+            return;
+        }
+        t->s = ns;
+        t->cap = cap;
+    }
+    memcpy(t->s + t->n, s, n);
+    t->n += n;
+    t->s[t->n] = '\0';
+}
+
+/* the files convert wrote, for --json */
+typedef struct file_list {
+    char *path[MAXPOS + 3];
+    size_t n;
+} file_list;
+
+static int write_listed(const char *cmd, file_list *fl, const char *path, const char *buf,
+                        size_t n)
+{
+    int rc = write_file(cmd, path, buf, n);
+    if (rc == EX_OK && fl->n < sizeof fl->path / sizeof fl->path[0])
+        fl->path[fl->n++] = strdup(path);
+    return rc;
+}
+
+/* the cameras as handed to the target format, for --json */
+static void json_cameras(const camset *s, int origin, int yaxis)
+{
+    size_t k, j;
+    printf("\"units\": ");
+    pt_json_string(stdout, s->h.units);
+    printf(", \"origin\": \"%s\", \"yaxis\": \"%s\", ", origins[origin], yaxes[yaxis]);
+    if (s->h.has_offset)
+        pt_json_array(stdout, "offset", s->h.offset, 3);
+    else
+        printf("\"offset\": null");
+    printf(", \"cameras\": [");
+    for (k = 0; k < s->n; k++) {
+        const po_camera *c = &s->cams[k];
+        printf("%s{\"name\": ", k ? ", " : "");
+        pt_json_string(stdout, c->name);
+        printf(", \"size\": [%lu, %lu], ", (unsigned long)c->width, (unsigned long)c->height);
+        pt_json_array(stdout, "P", c->P, 12);
+        if (c->has_cov) {
+            printf(", ");
+            pt_json_array(stdout, "cov", c->cov, 144);
+        }
+        if (c->has_grid) {
+            const po_grid *g = &c->grid;
+            printf(", \"grid\": {\"nx\": %lu, \"ny\": %lu, \"x0\": %.17g, \"y0\": %.17g, "
+                   "\"dx\": %.17g, \"dy\": %.17g, \"d\": [",
+                   (unsigned long)g->nx, (unsigned long)g->ny, g->x0, g->y0, g->dx, g->dy);
+            for (j = 0; j < 2 * g->nx * g->ny; j++)
+                printf("%s%.17g", j ? ", " : "", g->d[j]);
+            printf("]}");
+        }
+        printf("}");
+    }
+    printf("]");
+}
+
 int pt_cmd_convert(int argc, char **argv)
 {
     const char *cmd = "convert", *offset_in = NULL, *offset_out = NULL, *outdir = NULL;
     char *v[2], *files[MAXPOS], path[4096];
-    int i, err = 0, from = -1, to = -1, nfiles = 0, origin = -1, yaxis = -1, drop_skew = 0, rc;
+    int i, err = 0, from = -1, to = -1, nfiles = 0, origin = -1, yaxis = -1, drop_skew = 0;
+    int json = 0, out_origin, out_yaxis, rc;
     size_t width = 0, height = 0, k, need, need2;
     camset s;
     char *buf = NULL, *buf2 = NULL;
+    text_buf out;
+    file_list written;
     po_status st;
     for (i = 1; i < argc; i++) {
         if (opt(argc, argv, &i, "--from", 1, v, &err)) {
@@ -568,6 +671,8 @@ int pt_cmd_convert(int argc, char **argv)
                 return rc;
         } else if (strcmp(argv[i], "--drop-skew") == 0) {
             drop_skew = 1;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
         } else if (argv[i][0] == '-' && argv[i][1]) {
             return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
         } else if (nfiles < MAXPOS) {
@@ -584,9 +689,15 @@ int pt_cmd_convert(int argc, char **argv)
                            &s)))
         return rc;
     rc = EX_OK;
+    memset(&out, 0, sizeof out);
+    memset(&written, 0, sizeof written);
+    out_origin = s.h.origin;
+    out_yaxis = s.h.yaxis;
     switch (to) {
     case F_PCAM:
-        rc = print_exchange(cmd, &s.h, s.n, s.cams, 0);
+        rc = exchange_text(cmd, &s.h, s.n, s.cams, 0, &buf, &need);
+        if (rc == EX_OK)
+            text_add(&out, buf, need);
         break;
     case F_VGG:
         drop_offset(cmd, &s, "vgg");
@@ -600,9 +711,9 @@ int pt_cmd_convert(int argc, char **argv)
                 rc = library_error(cmd, s.cams[k].name, st);
             } else if (outdir) {
                 snprintf(path, sizeof path, "%s/%s.P", outdir, s.cams[k].name);
-                rc = write_file(cmd, path, one, need);
+                rc = write_listed(cmd, &written, path, one, need);
             } else {
-                fputs(one, stdout);
+                text_add(&out, one, need);
             }
         }
         break;
@@ -613,12 +724,14 @@ int pt_cmd_convert(int argc, char **argv)
                 rc = library_error(cmd, s.cams[k].name, st);
         if (rc)
             break;
+        out_origin = PO_ORIGIN_CORNER;
+        out_yaxis = PO_YAXIS_DOWN;
         if (s.h.has_offset && !offset_out) {
             drop_offset(cmd, &s, "pmatrix.txt without --offset-out");
         } else if (s.h.has_offset) {
             char ob[128];
             if ((st = po_pix4d_write_offset(s.h.offset, ob, sizeof ob, &need)) ||
-                (rc = write_file(cmd, offset_out, ob, need)))
+                (rc = write_listed(cmd, &written, offset_out, ob, need)))
                 rc = rc ? rc : library_error(cmd, "offset", st);
             if (rc)
                 break;
@@ -629,7 +742,7 @@ int pt_cmd_convert(int argc, char **argv)
         if (st)
             rc = library_error(cmd, "pmatrix", st);
         else
-            fwrite(buf, 1, need, stdout);
+            text_add(&out, buf, need);
         break;
     case F_COLMAP: {
         unsigned fl = drop_skew ? PO_COLMAP_DROP_SKEW : 0u;
@@ -658,19 +771,42 @@ int pt_cmd_convert(int argc, char **argv)
             rc = library_error(cmd, "colmap", st);
         } else {
             snprintf(path, sizeof path, "%s/cameras.txt", outdir);
-            rc = write_file(cmd, path, buf, need);
+            rc = write_listed(cmd, &written, path, buf, need);
             snprintf(path, sizeof path, "%s/images.txt", outdir);
             if (rc == EX_OK)
-                rc = write_file(cmd, path, buf2, need2);
+                rc = write_listed(cmd, &written, path, buf2, need2);
         }
         break;
     }
     }
+    if (rc == EX_OK && out.failed) {
+        fprintf(stderr, "porient %s: out of memory\n", cmd);
+        rc = EX_SOFTWARE;
+    }
+    if (rc == EX_OK && json) {
+        printf("{\"from\": \"%s\", \"to\": \"%s\", \"n\": %lu, ", formats[from], formats[to],
+               (unsigned long)s.n);
+        json_cameras(&s, out_origin, out_yaxis);
+        printf(", \"files\": [");
+        for (k = 0; k < written.n; k++) {
+            printf("%s", k ? ", " : "");
+            pt_json_string(stdout, written.path[k] ? written.path[k] : "");
+        }
+        printf("], \"output\": ");
+        if (out.n)
+            pt_json_string(stdout, out.s);
+        else
+            printf("null");
+        printf("}\n");
+    } else if (rc == EX_OK && out.n) {
+        fwrite(out.s, 1, out.n, stdout);
+    }
+    for (k = 0; k < written.n; k++)
+        free(written.path[k]);
+    free(out.s);
     free(buf);
     free(buf2);
     camset_free(&s);
-    if (rc == EX_OK && fflush(stdout) != 0)
-        rc = EX_IOERR;
     return rc;
 }
 
@@ -694,17 +830,38 @@ static void split_pairs(const pt_rows *r, double *x1, double *x2)
 {
     size_t k;
     for (k = 0; k < r->n; k++) {
-        const double *v = r->v + 16 * k;
+        const double *v = r->v + r->stride * k;
         x1[3 * k] = v[0], x1[3 * k + 1] = v[1], x1[3 * k + 2] = 1;
         x2[3 * k] = v[2], x2[3 * k + 1] = v[3], x2[3 * k + 2] = 1;
     }
 }
 
+/* Progress of a robust run on stderr, only when stderr is a terminal (the caller checks):
+ * the first sample at once, then at most ten updates a second, on one line ('\r'). */
+typedef struct progress_state {
+    double last; /* seconds of the last update (CLOCK_MONOTONIC) */
+    int shown;
+} progress_state;
+
+static double seconds(void)
+{
+    struct timespec t;
+    if (clock_gettime(CLOCK_MONOTONIC, &t) != 0)
+        return 0.0;
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static int progress(void *user, size_t iteration, size_t bound, size_t inliers)
 {
-    (void)user;
-    fprintf(stderr, "\rporient fundamental: iteration %lu of %lu, %lu inliers   ",
+    progress_state *p = (progress_state *)user;
+    double now = seconds();
+    if (p->shown && now - p->last < 0.1)
+        return 0;
+    p->shown = 1;
+    p->last = now;
+    fprintf(stderr, "\rporient fundamental: %lu samples drawn (bound %lu), best %lu inliers   ",
             (unsigned long)iteration, (unsigned long)bound, (unsigned long)inliers);
+    fflush(stderr);
     return 0;
 }
 
@@ -758,15 +915,23 @@ int pt_cmd_fundamental(int argc, char **argv)
     split_pairs(&rows, x1, x2);
     if (ransac) {
         po_robust_options o;
+        po_robust_info info;
+        progress_state ps = {0.0, 0};
         po_robust_options_init(&o);
         o.threshold = threshold;
         if (have_seed)
             o.seed = seed;
-        if (isatty(fileno(stderr)))
+        memset(&info, 0, sizeof info);
+        info.size = sizeof info;
+        o.info = &info;
+        if (isatty(fileno(stderr))) {
             o.progress = progress;
+            o.progress_user = &ps;
+        }
         st = po_ransac_fundamental(rows.n, x1, x2, &o, F, mask, &nin);
-        if (o.progress)
-            fprintf(stderr, "\n");
+        if (ps.shown)
+            fprintf(stderr, "\rporient fundamental: %lu samples drawn, %lu inliers%30s\n",
+                    (unsigned long)info.iterations, (unsigned long)info.n_inliers, "");
     } else {
         st = po_fundamental_8pt(rows.n, x1, x2, F);
     }
@@ -929,7 +1094,7 @@ int pt_cmd_trifocal(int argc, char **argv)
     {
         size_t ip = 0, il = 0, j;
         for (k = 0; k < rows.n; k++) {
-            const double *v = rows.v + 16 * k;
+            const double *v = rows.v + rows.stride * k;
             if (rows.width[k] == 6) {
                 for (j = 0; j < 3; j++) {
                     p[3 * (j * np + ip)] = v[2 * j];
@@ -1003,7 +1168,7 @@ int pt_cmd_transfer(int argc, char **argv)
     for (k = 0; k < trows.n; k++) {
         if (nt + trows.width[k] > 27)
             break;
-        memcpy(T + nt, trows.v + 16 * k, trows.width[k] * sizeof(double));
+        memcpy(T + nt, trows.v + trows.stride * k, trows.width[k] * sizeof(double));
         nt += trows.width[k];
     }
     if (k != trows.n || nt != 27) {
@@ -1018,9 +1183,16 @@ int pt_cmd_transfer(int argc, char **argv)
     if (json)
         printf("[");
     for (k = 0; k < rows.n; k++) {
-        const double *r = rows.v + 16 * k;
+        const double *r = rows.v + rows.stride * k;
         double x1[3] = {r[0], r[1], 1}, x2[3] = {r[2], r[3], 1}, x3[3];
         po_status st = po_trifocal_transfer(T, x1, x2, x3);
+        if (st == PO_OK && !(isfinite(x3[0] / x3[2]) && isfinite(x3[1] / x3[2]))) {
+            /* no pixel to print */
+            fprintf(stderr, "porient %s: %s:%lu: the transferred point lies at infinity in "
+                            "image 3\n", cmd, name, (unsigned long)rows.line[k]);
+            pt_rows_free(&rows);
+            return EX_DATAERR;
+        }
         if (st) {
             fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, name, (unsigned long)rows.line[k],
                     po_strerror(st));

@@ -21,9 +21,12 @@ typedef struct pt_input {
     size_t len;
 } pt_input;
 
-/* rows of numbers: row i has width[i] values at v[16 i], from line[i] of the input */
+#define PT_ROW_MAX 27 /* most numbers on an observation line (a trifocal tensor) */
+
+/* rows of numbers: row i has width[i] values at v[stride i], from line[i] of the input;
+ * stride is the largest width allowed */
 typedef struct pt_rows {
-    size_t n;
+    size_t n, stride;
     double *v;
     size_t *width;
     size_t *line;

@@ -186,10 +186,14 @@ PO_API po_status po_correct_point(const po_grid *grid, const double xa[2], doubl
 
 /**
  * Projective → observed: solves x_a = x + Δ(x_a) by Newton's method on the bilinear patch,
- * to 1e-12 of the grid spacing. Where steep corrections fold the map and Newton from x does
- * not converge, every grid cell within max|Δ| of x is solved in closed form (a quadratic);
- * of several solutions (a fold) the first found is returned. No allocation.
- * returns as po_grid_eval, or PO_ENOCONVERGE (only by rounding exactly on a fold line).
+ * to 1e-12 of the grid spacing (or to the rounding of the coordinates where they, or the
+ * corrections, exceed some 10⁴ grid spacings). Where steep corrections fold the map and
+ * Newton from x does not converge, every grid cell within max|Δ| of x is solved in closed
+ * form (a quadratic); of several solutions (a fold) the first found is returned. xa is
+ * untouched on error. No allocation.
+ * returns as po_grid_eval, or PO_ENOCONVERGE for corrections of some 10⁷ grid spacings
+ *         and more (tested without a failure up to 10⁶), so steep that double precision
+ *         cannot place the solution inside a cell; no lens or sensor does this.
  */
 PO_API po_status po_uncorrect_point(const po_grid *grid, const double x[2], double xa[2]);
 

@@ -201,3 +201,236 @@ def test_relori_synthetic(tmp_path):
     np.testing.assert_allclose(np.array(j["R"]).reshape(3, 3), R, atol=1e-9)
     np.testing.assert_allclose(j["T"], T, atol=1e-9)
     assert run("relori", f).returncode == 2  # --K missing
+
+
+def run_bytes(*args, stdin=None, stderr=subprocess.PIPE):
+    return subprocess.run([tool_path(), *map(str, args)], input=stdin, stdout=subprocess.PIPE,
+                          stderr=stderr, timeout=120)
+
+
+def house_pairs(v1=0, v2=2):
+    X, idx, corners = house_tracks()
+    both = (idx[:, v1] >= 0) & (idx[:, v2] >= 0)
+    return corners[v1][idx[both, v1]], corners[v2][idx[both, v2]]
+
+
+def test_every_command_writes_valid_json(tmp_path):
+    """--json on every command parses with json.loads and has the documented keys."""
+    x1, x2 = house_pairs()
+    X, idx, corners = house_tracks()
+    pairs = tmp_path / "pairs.txt"
+    np.savetxt(pairs, np.hstack([x1, x2]))
+    s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
+    trip = tmp_path / "trip.txt"
+    np.savetxt(trip, np.hstack([corners[v][idx[s, v]] for v in range(3)]))
+    tensor = tmp_path / "T.txt"
+    tensor.write_text(run("trifocal", trip).stdout)
+    p01 = tmp_path / "p01.txt"
+    np.savetxt(p01, np.hstack([corners[0][idx[s, 0]], corners[1][idx[s, 1]]]))
+    vgg = [HOUSE / "3D" / f"house.{v:03d}.P" for v in range(2)]
+    pcam = tmp_path / "h.pcam"
+    pcam.write_text(run("convert", "--from", "vgg", "--to", "pcam", *vgg).stdout)
+    K = "670 0 390 0 670 290 0 0 1"
+    cases = {
+        "dlt": (["dlt", "--json", DATA / "samples" / "house-000.xyz"],
+                {"name", "n", "rms", "P", "K", "R", "X0"}),
+        "decompose": (["decompose", "--json", pcam], None),
+        "convert": (["convert", "--json", "--from", "pcam", "--to", "pix4d", pcam],
+                    {"from", "to", "n", "units", "origin", "yaxis", "offset", "cameras",
+                     "files", "output"}),
+        "fundamental": (["fundamental", "--json", pairs], {"n", "F"}),
+        "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
+                               {"n", "F", "inliers", "mask"}),
+        "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T"}),
+        "trifocal": (["trifocal", "--json", trip], {"points", "lines", "T"}),
+        "transfer": (["transfer", "--tensor", tensor, "--json", p01], None),
+    }
+    for name, (args, keys) in cases.items():
+        r = run(*args)
+        assert r.returncode == 0, (name, r.stderr)
+        j = json.loads(r.stdout)
+        if keys is not None:
+            assert set(j) == keys, (name, set(j))
+    # the details: decompose is an array of cameras, transfer one [x3, y3] per line
+    dec = json.loads(run("decompose", "--json", pcam).stdout)
+    assert [d["name"] for d in dec] == ["house.000", "house.001"]
+    tr = np.array(json.loads(run("transfer", "--tensor", tensor, "--json", p01).stdout))
+    assert tr.shape == (int(s.sum()), 2)
+    # convert: the text it would print is in "output"; P as handed to the target (Pix4D's
+    # corner origin: the half-pixel shift of the VGG centre convention)
+    j = json.loads(run("convert", "--json", "--from", "pcam", "--to", "pix4d", pcam).stdout)
+    assert j["output"] == run("convert", "--from", "pcam", "--to", "pix4d", pcam).stdout
+    assert j["origin"] == "corner" and j["offset"] is None and j["files"] == []
+    Pvgg = np.loadtxt(vgg[1])
+    Hc = np.array([[1, 0, 0.5], [0, 1, 0.5], [0, 0, 1]])  # centre -> corner
+    np.testing.assert_allclose(np.array(j["cameras"][1]["P"]).reshape(3, 4), Hc @ Pvgg,
+                               rtol=1e-15, atol=1e-12)
+    # files written (COLMAP) are listed, output null
+    out = tmp_path / "colmap"
+    out.mkdir()
+    r = run("convert", "--json", "--from", "pcam", "--to", "colmap", "--drop-skew",
+            "--size", "768", "576", "--output-dir", out, pcam)
+    assert r.returncode == 65  # the pcam has size 0 0 (vgg input without --size)
+    pcam2 = tmp_path / "h2.pcam"
+    pcam2.write_text(run("convert", "--from", "vgg", "--to", "pcam", "--size", "768", "576",
+                         *vgg).stdout)
+    r = run("convert", "--json", "--from", "pcam", "--to", "colmap", "--drop-skew",
+            "--output-dir", out, pcam2)
+    j = json.loads(r.stdout)
+    assert j["output"] is None
+    assert j["files"] == [str(out / "cameras.txt"), str(out / "images.txt")]
+    assert (out / "images.txt").read_text().count("house.00") == 2
+    # pcam → pcam keeps grids and covariances in the JSON
+    j = json.loads(run("convert", "--json", "--from", "pcam", "--to", "pcam",
+                       DATA / "exchange" / "good.pcam").stdout)
+    assert j["cameras"][1]["grid"]["nx"] == 3 and len(j["cameras"][1]["grid"]["d"]) == 12
+    assert j["cameras"][1]["grid"]["d"][-1] == -2e-3
+
+
+def test_json_names_stay_json():
+    """A name that is not UTF-8, with quotes and a backslash, still gives valid JSON."""
+    r = subprocess.run([tool_path(), "dlt", "--json", "--name", b'caf\xe9"q"\\',
+                        str(DATA / "samples" / "house-000.xyz")], capture_output=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout.decode("utf-8"))["name"] == 'caf\ufffd"q"\\'
+
+
+def bad_data_cases(tmp_path):
+    """Per command reading observations: args with {f} for the bad file, the bad text,
+    the line to be named."""
+    X, idx, corners = house_tracks()
+    s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
+    trip = tmp_path / "trip.txt"
+    np.savetxt(trip, np.hstack([corners[v][idx[s, v]] for v in range(3)]))
+    tensor = tmp_path / "T.txt"
+    tensor.write_text(run("trifocal", trip).stdout)
+    K = "670 0 390 0 670 290 0 0 1"
+    return [
+        (["dlt", "{f}"], "# x y X Y Z\n1 2 3 4 5\n1 2 3 4 nan\n", 3),
+        (["dlt", "{f}"], "1 2 3 4 5\n\n1 2 3,5 4 5\n", 3),
+        (["fundamental", "{f}"], "1 2 3 4\n1 2 3\n", 2),
+        (["fundamental", "--ransac", "{f}"], "1 2 3 4\n# c\n1 2 3 0x4\n", 3),
+        (["relori", "--K", K, "{f}"], "1 2 3 4 # ok\n1 2 3 4 5\n", 2),
+        (["relori", "--K", K, "{f}"], "1 2 3 inf\n", 1),
+        (["trifocal", "{f}"], "1 2 3 4 5 6\n1 2 3 4 5 6 7 8\n", 2),
+        (["trifocal", "{f}"], "1 2 3 4 5 6\n1 2 3 4 5 6 7 8 1e999\n", 2),
+        (["transfer", "--tensor", tensor, "{f}"], "1 2 3 4\n\n\n1 2 3\n", 4),
+        (["transfer", "--tensor", "{f}", trip], "# T\n1 2 3 4 5 6 7 8 9\n1 2 3 x\n", 3),
+        (["transfer", "--tensor", "{f}", trip], " ".join(["1"] * 28) + "\n", 1),
+    ]
+
+
+def test_bad_data_names_file_and_line(tmp_path):
+    """Every command that reads observations: exit 65 and 'FILE:LINE:' on stderr; the same
+    text on stdin names <stdin>."""
+    for k, (args, text, line) in enumerate(bad_data_cases(tmp_path)):
+        f = tmp_path / f"bad{k}.txt"
+        f.write_text(text)
+        r = run(*[str(a).replace("{f}", str(f)) for a in args])
+        assert r.returncode == 65, (args, r.returncode, r.stderr)
+        assert f"porient {args[0]}: {f}:{line}: " in r.stderr, (args, r.stderr)
+        assert r.stdout == "", (args, r.stdout)
+        if "{f}" == args[-1]:
+            r = run(*[a for a in args[:-1]], "-", stdin=text)
+            assert r.returncode == 65 and f"<stdin>:{line}: " in r.stderr, (args, r.stderr)
+
+
+def test_exit_codes_of_every_command(tmp_path):
+    """sysexits: usage 2, bad data 65 (too few, degenerate), missing input 66, output
+    error 74."""
+    missing = tmp_path / "nope.txt"
+    K = "670 0 390 0 670 290 0 0 1"
+    tensor = tmp_path / "T.txt"
+    tensor.write_text(" ".join(["0"] * 26 + ["1"]) + "\n")
+    few = tmp_path / "few.txt"
+    few.write_text("1 2 3 4\n5 6 7 8\n")
+    per_cmd = {
+        "dlt": [], "decompose": [], "fundamental": [], "relori": ["--K", K],
+        "trifocal": [], "transfer": ["--tensor", tensor],
+        "convert": ["--from", "pcam", "--to", "pcam"],
+    }
+    for cmd, extra in per_cmd.items():
+        r = run(cmd, *extra, "--frobnicate")
+        assert r.returncode == 2 and "--help" in r.stderr, (cmd, r.stderr)
+        r = run(cmd, *extra, missing)
+        assert r.returncode == 66 and str(missing) in r.stderr, (cmd, r.stderr)
+    assert run("relori", "--K", "1 2 3", few).returncode == 2
+    assert run("transfer", "--tensor", missing, few).returncode == 66
+    assert run("fundamental", "--threshold", "-1", few).returncode == 2
+    assert run("convert", "--from", "pcam", few).returncode == 2  # --to missing
+    assert run("convert", "--from", "x", "--to", "pcam", few).returncode == 2
+    for args in (["fundamental", few], ["fundamental", "--ransac", few],
+                 ["relori", "--K", K, few]):
+        r = run(*args)
+        assert r.returncode == 65 and str(few) in r.stderr, (args, r.stderr)
+    pts = tmp_path / "plane.xyz"  # coplanar object points: the DLT is degenerate
+    rng = np.random.default_rng(1)
+    XY = rng.uniform(-1, 1, (20, 2))
+    np.savetxt(pts, np.hstack([XY * 100 + 300, XY, np.zeros((20, 1))]))
+    r = run("dlt", pts)
+    assert r.returncode == 65 and str(pts) in r.stderr, r.stderr
+    # a bad exchange file names its line for decompose and convert
+    bad = DATA / "exchange" / "bad" / "hex-float.pcam"
+    for args in (["decompose", bad], ["convert", "--from", "pcam", "--to", "vgg", bad]):
+        r = run(*args)
+        assert r.returncode == 65 and f"{bad}:9: " in r.stderr, (args, r.stderr)
+    # a tensor whose transfer has w = 0 (T(i,j,3) = 0): no pixel, an error at the line
+    tinf = tmp_path / "Tinf.txt"
+    tinf.write_text(" ".join("0" if k % 3 == 2 else str(1 + k % 5) for k in range(27)))
+    r = run("transfer", "--tensor", tinf, "-", stdin="# pairs\n10 20 30 40\n")
+    assert r.returncode == 65 and "<stdin>:2: " in r.stderr and "infinity" in r.stderr
+    if os.path.exists("/dev/full"):
+        with open("/dev/full", "w") as full:
+            r = subprocess.run([tool_path(), "dlt", str(DATA / "samples" / "house-000.xyz")],
+                               stdout=full, stderr=subprocess.PIPE, text=True, timeout=60)
+        assert r.returncode == 74 and "error writing" in r.stderr
+
+
+def ransac_input(tmp_path):
+    x1, x2 = house_pairs()
+    f = tmp_path / "pairs.txt"
+    x2 = x2.copy()
+    x2[::4] += 50.0
+    np.savetxt(f, np.hstack([x1, x2]))
+    return f
+
+
+def test_no_progress_without_terminal(tmp_path):
+    """stderr a pipe or a file: not one byte of progress."""
+    f = ransac_input(tmp_path)
+    r = run_bytes("fundamental", "--ransac", "--seed", "1", f)
+    assert r.returncode == 0 and r.stderr == b""
+    log = tmp_path / "err.log"
+    with open(log, "wb") as e:
+        r = run_bytes("fundamental", "--ransac", "--seed", "1", f, stderr=e)
+    assert r.returncode == 0 and log.read_bytes() == b""
+
+
+def test_progress_on_a_terminal(tmp_path):
+    """stderr a pseudo-terminal: progress lines ('\\r') and a final summary; stdout the same
+    as without a terminal."""
+    pty = pytest.importorskip("pty")
+    f = ransac_input(tmp_path)
+    master, slave = pty.openpty()
+    try:
+        r = subprocess.run([tool_path(), "fundamental", "--ransac", "--seed", "1", str(f)],
+                           stdout=subprocess.PIPE, stderr=slave, timeout=120)
+    finally:
+        os.close(slave)
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:  # EIO once the terminal's other end is closed
+            break
+        if not chunk:
+            break
+        seen += chunk
+    os.close(master)
+    assert r.returncode == 0
+    text = seen.decode()
+    assert "\rporient fundamental: 0 samples drawn (bound " in text
+    last = text.strip().split("\r")[-1]
+    assert "samples drawn," in last and "inliers" in last
+    assert r.stdout == run_bytes("fundamental", "--ransac", "--seed", "1", f).stdout
