@@ -457,8 +457,26 @@ typedef struct sink {
 
 /* No constraint may weigh more than (1/CAP_SIGMA)² times a nominal one of its row size:
  * near the epipoles the first-order variance vanishes while the weighting tensor is still
- * uncertain, and an unbounded weight would then let one observation decide. */
-#define CAP_SIGMA 0.1
+ * uncertain, and an unbounded weight would then let one observation decide. (0.1 let the
+ * weights of a tensor from ten points spoil its own points: Corridor, ten random points,
+ * up to 1.4 times the plain estimate; 0.3 keeps that within 1.07.) */
+#define CAP_SIGMA 0.3
+
+/*
+ * The lines' variance factor relative to the points (an upper bound; less when their
+ * residuals against the first estimate say so). Variance components from the residuals
+ * find ≈ 0.5–1 on the VGG sets — the lines fit their first-order model — yet lines with
+ * that weight make the point transfer worse: Corridor 0–2, 20 random choices of ten points
+ * with the 69 lines, up to 3.2 times the points alone with the factor 1, 1.6 with 0.1;
+ * with 0.03 at most 1.06 and 0.88 in the median (the test's choices: median 0.89, one of
+ * 20 at 1.25). Even with the weights from the given cameras' tensor the factor 1 reached
+ * 1.5 times and 0.1 about 1.0: the linear line constraints carry errors their residuals
+ * do not show (the segment's position on its line is unknown, see LINE_SPREAD2; a
+ * near-epipolar line's first-order variance hangs on the epipoles). The full sets are
+ * insensitive to it between 0.01 and 0.1 (Model House 0–2, 1–3, 3–5, Corridor 0–2, 3–5,
+ * 6–8, 0–2–4: point transfer within 2%).
+ */
+#define LINE_FACTOR 0.03
 
 static double weight(double var, double sig, double rownorm)
 {
@@ -555,16 +573,45 @@ static void acc_point(sink *sk, const double y1[3], const double y2[3], const do
 }
 
 /*
- * One line triplet: rows p± ⊗ l̃2 ⊗ l̃3 with p± = f ± d the points of l̃1 at distance 1 from
- * its foot point f (d its direction): the transferred line must contain them. Weighted
- * like points, each line being the segment p−p+ whose end points have σ_k, times the
- * lines' variance factor.
+ * Where on its line a segment lies is not known (a line l = xa × xb keeps only its length):
+ * its centre is taken at the foot point, with a spread D (LINE_SPREAD², conditioned units:
+ * about the half-extent of the image) along the line. Rotating the line by dθ about its
+ * true centre moves it at the foot by D·dθ, which adds D²·σ²/(2h²) to the variance of its
+ * offset there (σ²/2 for the offset at the centre, σ²/(2h²) for the direction, h the half
+ * length): without it, short segments far from the foot point of their line would weigh as
+ * if they were measured there (for the 25–50 px segments of the VGG sets D²/h² ≈ 100–400).
+ */
+#define LINE_SPREAD2 1.0
+
+/* variance of the offset (at the foot point) and of the direction of a line whose segment
+ * has half length h and end points with σ */
+static void line_variances(double sig, double h, double *var_off, double *var_rot)
+{
+    *var_rot = 0.5 * sig * sig / (h * h);
+    *var_off = 0.5 * sig * sig + LINE_SPREAD2 * *var_rot;
+}
+
+/* C += v·j jᵀ for the 2×2 symmetric C = (C00, C01, C11) */
+static void add_cov2(double C[3], double j0, double j1, double v)
+{
+    C[0] += v * j0 * j0;
+    C[1] += v * j0 * j1;
+    C[2] += v * j1 * j1;
+}
+
+/*
+ * One line triplet: rows p± ⊗ l̃2 ⊗ l̃3 with p± = f ± h d the points of l̃1 at the half
+ * length h of its segment from its foot point f (d its direction): the transferred line
+ * must contain them. With T (the previous estimate, conditioned) the pair is whitened by
+ * its 2×2 first-order covariance (Sampson-type, both constraints share the noise of l̃2 and
+ * l̃3 and are therefore correlated): each line l̃k varies by an offset and a rotation about
+ * its foot point (line_variances), then times the lines' variance factor.
  */
 static void acc_line(sink *sk, const double m1[3], const double m2[3], const double m3[3],
                      const double *T, const double sig[3], const double h[3])
 {
-    double p[2][3], q[2][9], w[2];
-    int e, i;
+    double p[2][3], q[2][9], pw[2][3], W[3] = {1.0, 0.0, 1.0}, w[2] = {1.0, 1.0};
+    int i;
     for (i = 0; i < 3; i++) {
         const double f = i < 2 ? -m1[i] * m1[2] : 1.0;  /* foot point of l̃1 */
         const double d = i == 0 ? -m1[1] : i == 1 ? m1[0] : 0.0; /* its direction */
@@ -573,46 +620,66 @@ static void acc_line(sink *sk, const double m1[3], const double m2[3], const dou
     }
     kron33(m2, m3, q[0]);
     memcpy(q[1], q[0], sizeof q[0]);
-    for (e = 0; e < 2; e++) {
-        w[e] = 1.0;
-        if (T) {
-            /* l̃2 moves by an offset (0,0,1) and a rotation about its foot (−b, a, 0), each
-             * with variance σ²/2 (a segment of half-length 1); likewise l̃3; p± moves normal
-             * to l̃1 with σ */
-            const double e3[3] = {0.0, 0.0, 1.0};
-            const double r2[3] = {-m2[1], m2[0], 0.0}, r3[3] = {-m3[1], m3[0], 0.0};
-            double lam[3], t1[3], v, nu, r;
-            transfer_line(T, m2, m3, lam);
-            r = poi_dot3(p[e], lam);
-            nu = m1[0] * lam[0] + m1[1] * lam[1];
-            v = sig[0] * sig[0] * nu * nu;
-            transfer_line(T, e3, m3, t1);
-            v += 0.5 * sig[1] * sig[1] * sq(poi_dot3(p[e], t1));
-            transfer_line(T, r2, m3, t1);
-            v += 0.5 * sig[1] * sig[1] * sq(poi_dot3(p[e], t1) / h[1]);
-            transfer_line(T, m2, e3, t1);
-            v += 0.5 * sig[2] * sig[2] * sq(poi_dot3(p[e], t1));
-            transfer_line(T, m2, r3, t1);
-            v += 0.5 * sig[2] * sig[2] * sq(poi_dot3(p[e], t1) / h[2]);
-            w[e] = weight(v, sig[0], sqrt(poi_dot3(p[e], p[e])));
-            sk->ssq[1] += w[e] * r * r;
-            sk->cnt[1] += 1.0;
-            w[e] *= sk->fline;
+    if (T) {
+        /* l̃2 moves by an offset (0,0,1) and a rotation about its foot (−b, a, 0); likewise
+         * l̃3; l̃1's offset and rotation move p± along its normal by dρ ± h dθ */
+        const double e3[3] = {0.0, 0.0, 1.0};
+        const double r2[3] = {-m2[1], m2[0], 0.0}, r3[3] = {-m3[1], m3[0], 0.0};
+        const double *dl[4], *base[4];
+        double lam[3], t1[3], C[3] = {0.0, 0.0, 0.0}, vo, vr, nu, r[2], det, fl;
+        int k;
+        transfer_line(T, m2, m3, lam);
+        r[0] = poi_dot3(p[0], lam);
+        r[1] = poi_dot3(p[1], lam);
+        nu = m1[0] * lam[0] + m1[1] * lam[1];
+        line_variances(sig[0], h[0], &vo, &vr);
+        add_cov2(C, nu, nu, vo);
+        add_cov2(C, nu * h[0], -nu * h[0], vr);
+        dl[0] = e3; dl[1] = r2; dl[2] = e3; dl[3] = r3;
+        base[0] = base[1] = m3; base[2] = base[3] = m2;
+        for (k = 0; k < 4; k++) {
+            int img = k < 2 ? 1 : 2;
+            if (k < 2)
+                transfer_line(T, dl[k], base[k], t1);
+            else
+                transfer_line(T, base[k], dl[k], t1);
+            line_variances(sig[img], h[img], &vo, &vr);
+            add_cov2(C, poi_dot3(p[0], t1), poi_dot3(p[1], t1), k % 2 ? vr : vo);
         }
+        /* the bound on the weight (CAP_SIGMA), per constraint */
+        fl = CAP_SIGMA * sig[0];
+        C[0] += fl * fl * poi_dot3(p[0], p[0]);
+        C[2] += fl * fl * poi_dot3(p[1], p[1]);
+        det = C[0] * C[2] - C[1] * C[1];
+        W[0] = C[2] / det; W[1] = -C[1] / det; W[2] = C[0] / det;
+        sk->ssq[1] += W[0] * r[0] * r[0] + 2.0 * W[1] * r[0] * r[1] + W[2] * r[1] * r[1];
+        sk->cnt[1] += 2.0;
+        for (k = 0; k < 3; k++)
+            W[k] *= sk->fline;
     }
     if (sk->S) {
-        /* (Σ w p pᵀ) ⊗ (l̃2 l̃2ᵀ) ⊗ (l̃3 l̃3ᵀ) */
+        /* (P W Pᵀ) ⊗ (l̃2 l̃2ᵀ) ⊗ (l̃3 l̃3ᵀ), P = [p+ p−] */
         double A6[6], M2[6], M3[6];
         int m = 0, j;
         for (i = 0; i < 3; i++)
             for (j = i; j < 3; j++)
-                A6[m++] = w[0] * p[0][i] * p[0][j] + w[1] * p[1][i] * p[1][j];
+                A6[m++] = W[0] * p[0][i] * p[0][j] + W[1] * (p[0][i] * p[1][j] +
+                          p[1][i] * p[0][j]) + W[2] * p[1][i] * p[1][j];
         sym6(m2, m2, 0.0, M2);
         sym6(m3, m3, 0.0, M3);
         add_factored(sk->S3, A6, M2, M3);
         return;
     }
-    sink_rows(sk, 2, (const double(*)[3])p, (const double(*)[9])q, w, 0);
+    /* rows (P G)_e ⊗ q with G Gᵀ = W (Cholesky) */
+    {
+        double g00 = sqrt(W[0]), g10 = g00 > 0.0 ? W[1] / g00 : 0.0;
+        double g11 = sqrt(fmax(W[2] - g10 * g10, 0.0));
+        for (i = 0; i < 3; i++) {
+            pw[0][i] = g00 * p[0][i] + g10 * p[1][i];
+            pw[1][i] = g11 * p[1][i];
+        }
+    }
+    sink_rows(sk, 2, (const double(*)[3])pw, (const double(*)[9])q, w, 0);
 }
 
 typedef struct tri_input {
@@ -869,12 +936,13 @@ static po_status check_input(size_t npts, const double *x1, const double *x2, co
  * The conditioned linear estimate Tc and the factor R of its weighted normal matrix. With
  * lines (alone or with points): weights from the previous estimate (first-order
  * variances; the plain linear estimate from points alone is kept as it is), and the
- * lines' variance factor relative to the points from the weighted residuals of each kind
- * (variance components, each sum divided by its share of the redundancy).
+ * lines' variance factor relative to the points LINE_FACTOR, or less from the weighted
+ * residuals of each kind (variance components, each sum divided by its share of the
+ * redundancy).
  */
 static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
 {
-    double ssq[2], cnt[2], fline = 1.0, Tn[27];
+    double ssq[2], cnt[2], fline, Tn[27];
     po_status st;
     int k, it;
     for (k = 0; k < 3; k++) {
@@ -891,6 +959,7 @@ static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
         st = solve_rows(in, 1, 1, NULL, 1.0, Tc, R, NULL, NULL);
     if (st != PO_OK || in->nl == 0)
         return st;
+    fline = LINE_FACTOR;
     for (it = 0; it < 3; it++) {
         double tot, vp, vl;
         if ((st = solve_rows(in, 1, 1, Tc, fline, Tn, R, ssq, cnt)) != PO_OK)
@@ -899,12 +968,12 @@ static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
         tot = cnt[0] + cnt[1];
         vp = ssq[0] / fmax(cnt[0] - 26.0 * cnt[0] / tot, 1.0);
         vl = ssq[1] / fmax(cnt[1] - 26.0 * cnt[1] / tot, 1.0);
-        /* the lines' factor from their residuals against the first estimate (a
-         * prediction, as from points alone): lines inconsistent with the points get little
-         * weight; it is not re-estimated from fitted residuals, which would let lines
-         * that determine the tensor poorly (few directions) pull it away */
+        /* lines inconsistent with the points (variance components from the residuals
+         * against the first estimate, a prediction) get even less; not re-estimated from
+         * fitted residuals, which would let lines that determine the tensor poorly (few
+         * directions) pull it away */
         if (it == 0 && vp > 0.0 && vl > 0.0)
-            fline = fmin(fmax(vp / vl, 1e-6), 1e6);
+            fline = fmax(fmin(LINE_FACTOR, vp / vl), 1e-6);
     }
     return PO_OK;
 }
@@ -1082,45 +1151,181 @@ po_status po_trifocal_projections(const double T[27], double P2[12], double P3[1
 
 /* ---- consistent tensor: Hartley's algebraic minimisation ---- */
 
-/* the algebraic minimisation on the conditioned problem: Tc (linear) and the factor R in,
- * the consistent conditioned tensor t out */
+/* f, g: an orthonormal basis of the plane orthogonal to the unit vector e */
+static void complement(const double e[3], double f[3], double g[3])
+{
+    double a[3] = {0.0, 0.0, 0.0};
+    int i, m = 0;
+    for (i = 1; i < 3; i++)
+        if (fabs(e[i]) < fabs(e[m]))
+            m = i;
+    a[m] = 1.0;
+    poi_cross3(e, a, f);
+    scale_to_unit(f, 3);
+    poi_cross3(e, f, g);
+}
+
+/*
+ * For fixed unit epipoles e2, e3: the tensor T_i = a_i e3ᵀ − e2 b_iᵀ (a, b the 18 camera
+ * entries) minimising ‖R t‖ subject to ‖t‖ = 1 (H&Z Alg. 16.2, steps (ii)–(iii)). The
+ * tensors of that form span, per T_i, the 5 orthonormal matrices e2 e3ᵀ, f1 e3ᵀ, f2 e3ᵀ,
+ * e2 g1ᵀ, e2 g2ᵀ (f, g completing e2, e3 to orthonormal bases; a_i + λ e2, b_i + λ e3 give
+ * the same T_i): the orthonormal basis U' (27×15) of H&Z's range of E, built directly;
+ * then t = U' y with y the unit null vector of R U'. t's sign follows ref (may be NULL).
+ */
+static po_status algebraic_fixed_epipoles(const double R[N27 * N27], const double e2[3],
+                                          const double e3[3], const double *ref, double t[27])
+{
+    double Up[N27 * 15], RU[N27 * 15], y[15], sv[15], u[3][3], v[3][3], B[5][9];
+    int i, j, k, m, c;
+    po_status st;
+    memcpy(u[0], e2, sizeof u[0]);
+    memcpy(v[0], e3, sizeof v[0]);
+    complement(e2, u[1], u[2]);
+    complement(e3, v[1], v[2]);
+    for (j = 0; j < 3; j++)
+        for (k = 0; k < 3; k++) {
+            B[0][3 * j + k] = u[0][j] * v[0][k];
+            B[1][3 * j + k] = u[1][j] * v[0][k];
+            B[2][3 * j + k] = u[2][j] * v[0][k];
+            B[3][3 * j + k] = u[0][j] * v[1][k];
+            B[4][3 * j + k] = u[0][j] * v[2][k];
+        }
+    memset(Up, 0, sizeof Up);
+    for (i = 0; i < 3; i++)
+        for (m = 0; m < 5; m++)
+            for (j = 0; j < 9; j++)
+                Up[(9 * i + j) * 15 + 5 * i + m] = B[m][j];
+    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1); U' is block diagonal */
+    for (k = 0; k < N27; k++)
+        for (i = 0; i < 3; i++)
+            for (m = 0; m < 5; m++) {
+                const double *Rk = R + k * N27 + 9 * i;
+                double w = 0.0;
+                for (j = 0; j < 9; j++)
+                    w += Rk[j] * B[m][j];
+                RU[k * 15 + 5 * i + m] = w;
+            }
+    if ((st = poi_nullvec(N27, 15, RU, y, sv, NULL)) != PO_OK)
+        return st;
+    if (!(sv[13] > 1e-9 * sv[0]))
+        return PO_EDEGENERATE;
+    for (m = 0; m < N27; m++) {
+        double w = 0;
+        for (c = 0; c < 15; c++)
+            w += Up[m * 15 + c] * y[c];
+        t[m] = w;
+    }
+    if (ref && dot27(t, ref) < 0.0)
+        for (m = 0; m < N27; m++)
+            t[m] = -t[m];
+    return PO_OK;
+}
+
+/* the residual vector R t of the best tensor for the epipoles (e2, e3) = e[0..5] */
+static po_status epipole_residual(const double R[N27 * N27], const double e[6],
+                                  const double *ref, double t[27], double res[27])
+{
+    double a[3], b[3];
+    int i;
+    po_status st;
+    for (i = 0; i < 3; i++) {
+        a[i] = e[i];
+        b[i] = e[3 + i];
+    }
+    if (!(poi_norm(a, 3) > 0.0) || !(poi_norm(b, 3) > 0.0))
+        return PO_EDEGENERATE;
+    scale_to_unit(a, 3);
+    scale_to_unit(b, 3);
+    if ((st = algebraic_fixed_epipoles(R, a, b, ref, t)) != PO_OK)
+        return st;
+    for (i = 0; i < N27; i++) {
+        double v = 0.0;
+        int j;
+        for (j = 0; j < N27; j++)
+            v += R[i * N27 + j] * t[j];
+        res[i] = v;
+    }
+    return PO_OK;
+}
+
+#define EPI_LM_ITERS 30
+
+/*
+ * The algebraic minimisation on the conditioned problem (H&Z Alg. 16.2 with its final
+ * iteration): Tc (linear) and the factor R in, the consistent conditioned tensor t out.
+ * Starting from the epipoles of Tc, Levenberg–Marquardt over the 6 entries of e2, e3
+ * (each normalised to unit length inside the residual, so the scale directions are left
+ * to the damping; numerical Jacobian) minimises ‖R t(e2, e3)‖, t(e2, e3) from
+ * algebraic_fixed_epipoles. Never worse than the first pass: steps are taken only when
+ * they lower the error.
+ */
 static po_status algebraic_conditioned(const double R[N27 * N27], const double Tc[27],
                                        double t[27])
 {
-    double e2[3], e3[3], E[N27 * 18], s[18], U[N27 * N27];
-    double Up[N27 * 18], RU[N27 * 18], y[18], sv[18];
-    int i, j, k, r, m, c;
+    double e[6], res[27], cost, lambda = 1e-3, tt[27];
+    int it, i, j, k;
     po_status st;
-    if ((st = epipoles(Tc, e2, e3)) != PO_OK)
+    if ((st = epipoles(Tc, e, e + 3)) != PO_OK)
         return st;
-    /* t = E a: T_ijk = a_ij e3_k − e2_j b_ik, a the 9 entries of P2's left 3×3 (a_i its
-     * column i), b likewise of P3 */
-    memset(E, 0, sizeof E);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++) {
-                E[(9 * i + 3 * j + k) * 18 + 3 * i + j] = e3[k];
-                E[(9 * i + 3 * j + k) * 18 + 9 + 3 * i + k] = -e2[j];
+    if ((st = epipole_residual(R, e, Tc, t, res)) != PO_OK)
+        return st;
+    cost = dot27(res, res);
+    for (it = 0; it < EPI_LM_ITERS && cost > 0.0; it++) {
+        double J[N27 * 6], N[36], g[6], p[6], en[6], rn[27], cn = HUGE_VAL;
+        const double h = 1e-7;
+        int stepped = 0;
+        for (j = 0; j < 6; j++) {
+            double ej[6], rj[27];
+            memcpy(ej, e, sizeof ej);
+            ej[j] += h;
+            if ((st = epipole_residual(R, ej, t, tt, rj)) != PO_OK)
+                return st;
+            for (i = 0; i < N27; i++)
+                J[i * 6 + j] = (rj[i] - res[i]) / h;
+        }
+        for (i = 0; i < 6; i++) {
+            g[i] = 0.0;
+            for (k = 0; k < N27; k++)
+                g[i] -= J[k * 6 + i] * res[k];
+            for (j = 0; j < 6; j++) {
+                double v = 0.0;
+                for (k = 0; k < N27; k++)
+                    v += J[k * 6 + i] * J[k * 6 + j];
+                N[6 * i + j] = v;
             }
-    if ((st = poi_svd(N27, 18, E, s, U, NULL)) != PO_OK)
-        return st;
-    /* the range U' of E, rank 15 (a_i + λ e2, b_i + λ e3 give the same T_i) */
-    for (r = 0; r < 18 && s[r] > 1e-10 * s[0]; r++)
-        ;
-    for (m = 0; m < N27; m++)
-        for (c = 0; c < r; c++)
-            Up[m * r + c] = U[m * N27 + c];
-    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1): H&Z Alg. 16.2 */
-    poi_matmul(N27, N27, (size_t)r, R, Up, RU);
-    if ((st = poi_nullvec(N27, r, RU, y, sv, NULL)) != PO_OK)
-        return st;
-    if (!(sv[r - 2] > 1e-9 * sv[0]))
-        return PO_EDEGENERATE;
-    for (m = 0; m < N27; m++) {
-        double v = 0;
-        for (c = 0; c < r; c++)
-            v += Up[m * r + c] * y[c];
-        t[m] = v;
+        }
+        while (lambda <= 1e8) {
+            double A[36];
+            memcpy(A, N, sizeof A);
+            memcpy(p, g, sizeof p);
+            for (i = 0; i < 6; i++)
+                A[7 * i] += lambda * (N[7 * i] > 0.0 ? N[7 * i] : 1.0);
+            if (poi_solve(6, A, p) == PO_OK) {
+                for (i = 0; i < 6; i++)
+                    en[i] = e[i] + p[i];
+                if (epipole_residual(R, en, t, tt, rn) == PO_OK &&
+                    (cn = dot27(rn, rn)) < cost) {
+                    stepped = 1;
+                    break;
+                }
+            }
+            lambda *= 10.0;
+        }
+        if (!stepped)
+            break; /* no descent any more: converged */
+        {
+            double dec = cost - cn;
+            memcpy(e, en, sizeof e);
+            scale_to_unit(e, 3);
+            scale_to_unit(e + 3, 3);
+            memcpy(t, tt, sizeof tt);
+            memcpy(res, rn, sizeof res);
+            cost = cn;
+            lambda = lambda > 1e-6 ? lambda / 10.0 : lambda;
+            if (dec <= 1e-12 * cost)
+                break;
+        }
     }
     return PO_OK;
 }

@@ -1008,11 +1008,19 @@ static void vgg_triplet(const char *set, const char *prefix, int nviews, int lin
     print_message("%s: %zu points + %zu lines: point transfer %.3f px; line transfer %.3f px "
                   "(given), %.3f (points), %.3f (points and lines)\n", set, g_vgg.c.np,
                   g_vgg.c.nl, em, lg, ll, lm);
-    assert_true(em <= 1.02 * el);
+    assert_true(em <= el);
     if (lines_ok)
-        assert_true(lm <= 1.1 * lg);
+        assert_true(lm <= lg);
+    else /* Model House 0–2: see vgg_model_house */
+        assert_true(lm <= 1.07 * ll);
 }
 
+/* Model House 0–2 (sideways motion): with the lines the point transfer improves (0.487 px
+ * against 0.500 from the points alone) but the median line transfer does not (0.451 px
+ * against 0.423; 0.543 before the lines' weights modelled their unknown segment
+ * position): it is the mean of the 15th and 16th of 30 values, which fall in the gap
+ * between the well-determined lines (≤ 0.26 px with the given cameras) and the
+ * near-epipolar ones (≥ 0.43 px), where a tiny change of the tensor moves a line across. */
 static void vgg_model_house(void **state)
 {
     (void)state;
@@ -1041,7 +1049,52 @@ static void vgg_corridor_ten_points_and_lines(void **state)
     em = transfer_error(Tm, &g_vgg.c);
     print_message("corridor, 10 points: median transfer %.3f px; with the 69 lines %.3f px\n",
                   ep, em);
-    assert_true(em <= ep);
+    assert_true(em <= 0.75 * ep); /* measured 0.726 / 1.027 */
+}
+
+/* the same over NCHOICE seeded random choices of ten points. Measured: median ratio 0.891 to
+ * the points alone, 19 of the 20 better (≤ 0.98), one 1.25 times worse (there the weighted
+ * points alone give 0.49: the ten leave a weak direction of the tensor, which any weight of
+ * the lines decides). Before (lines' segment position ignored, weights capped at 0.1 σ,
+ * factor from variance components) 20 other random choices ranged from 0.27 to 2.2. */
+#define NCHOICE 20
+static void vgg_corridor_random_ten_points_and_lines(void **state)
+{
+    static double x[3][3 * 10];
+    double ratio[NCHOICE], worst = 0.0, med;
+    tu_rng r;
+    int c, k, nworse = 0;
+    (void)state;
+    load_vgg("corridor", "bt", 11, &g_vgg);
+    tu_seed(&r, 1705);
+    for (c = 0; c < NCHOICE; c++) {
+        size_t pick[10], i, j;
+        double Tp[27], Tm[27];
+        for (i = 0; i < 10; i++) { /* ten distinct triplets */
+            int fresh;
+            do {
+                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g_vgg.c.np);
+                for (fresh = 1, j = 0; j < i; j++)
+                    fresh &= pick[j] != pick[i];
+            } while (!fresh || pick[i] >= g_vgg.c.np);
+            for (k = 0; k < 3; k++)
+                memcpy(x[k] + 3 * i, g_vgg.c.x[k] + 3 * pick[i], 3 * sizeof(double));
+        }
+        assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tp),
+                         PO_OK);
+        assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], g_vgg.c.nl, g_vgg.c.l[0],
+                                            g_vgg.c.l[1], g_vgg.c.l[2], Tm), PO_OK);
+        ratio[c] = transfer_error(Tm, &g_vgg.c) / transfer_error(Tp, &g_vgg.c);
+        if (ratio[c] > worst)
+            worst = ratio[c];
+        nworse += ratio[c] > 1.0;
+    }
+    med = median(ratio, NCHOICE);
+    print_message("corridor, 20 random choices of 10 points + 69 lines: transfer ratio to the "
+                  "points alone median %.3f, worst %.3f\n", med, worst);
+    assert_true(med <= 0.9);
+    assert_true(nworse <= 1);
+    assert_true(worst <= 1.3);
 }
 
 int main(void)
@@ -1067,6 +1120,7 @@ int main(void)
         cmocka_unit_test(vgg_model_house),
         cmocka_unit_test(vgg_corridor),
         cmocka_unit_test(vgg_corridor_ten_points_and_lines),
+        cmocka_unit_test(vgg_corridor_random_ten_points_and_lines),
     };
     return cmocka_run_group_tests_name("three_images", tests, NULL, NULL);
 }

@@ -146,19 +146,29 @@ PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const doubl
  * About 22–27 µs for 100 points (the benchmark), O(npts + nlines), no allocation.
  * Weighting (points and lines in one estimate): when lines are given (with or without
  * points), the tensor is first estimated from the kind with enough constraints alone
- * (points first; points alone are not reweighted); then every constraint is weighted by the inverse of its first-order variance under the
- * observation noise (a Sampson-type weight, bounded), all image points having one
- * isotropic σ and each line being a segment whose two end points have that σ: THE LENGTH
- * OF A SEGMENT IS TAKEN FROM THE NORM OF ITS LINE, ‖(l_1, l_2)‖, which is the length in
- * pixels for l = xa × xb of its end points with xa[2] = xb[2] = 1 (pass lines so; a
- * unit-normalised line counts as a 1-pixel segment, its direction as imprecise; a line
- * with l_1 = l_2 = 0 is ignored). The lines' variance factor relative to the points is estimated from their residuals against the
- * first estimate, and the weighted system is solved three times (mixed input is therefore
- * slower: about 140 µs for 50 points + 50 lines, more when the weighted system is
- * ill-conditioned and takes the QR path). Exact data stays exact.
- * On the VGG Corridor triplet 0–2, ten points plus its 69 lines give a median point
- * transfer error 0.83 times that of the ten points alone (median of 20 random choices of
- * ten; single choices range from 0.4 to 2.1 times).
+ * (points first; points alone are not reweighted); then each point's four constraints are
+ * weighted by the inverse of their first-order variances and each line's two are whitened
+ * by their 2×2 first-order covariance under the observation noise (Sampson-type, weights
+ * bounded at (1/0.3)² times nominal), all image points having one isotropic σ and each
+ * line being a segment whose two end points have that σ: THE LENGTH OF A SEGMENT IS TAKEN
+ * FROM THE NORM OF ITS LINE, ‖(l_1, l_2)‖, which is the length in pixels for l = xa × xb
+ * of its end points with xa[2] = xb[2] = 1 (pass lines so; a unit-normalised line counts
+ * as a 1-pixel segment, its direction as imprecise; a line with l_1 = l_2 = 0 is ignored).
+ * Where on its line the segment lies is not known from l: its centre is taken at the
+ * line's foot point (nearest the centroid of the image's points) with an uncertain
+ * position along the line (spread ≈ the half-extent of the points), which makes short
+ * segments weigh less. The lines' variance factor relative to the points is 0.03, or less
+ * when their residuals against the first estimate show them inconsistent with the points
+ * (variance components): with the factor the residuals suggest (≈ 0.5–1 on the VGG sets)
+ * lines made the point transfer worse. The weighted system is solved three times (mixed
+ * input is therefore slower: about 115 µs for 50 points + 50 lines, more when the
+ * weighted system is ill-conditioned and takes the QR path). Exact data stays exact.
+ * Measured on the VGG sets (median transfer errors, points alone → points and lines):
+ * Model House 0–2 (298 points, 30 lines) point 0.500 → 0.487 px, line 0.423 → 0.451 px
+ * (given cameras: 0.476, 0.346); Corridor 0–2 (409, 69) point 0.350 → 0.319 px, line
+ * 0.194 → 0.173 px (given: 0.347, 0.177). Corridor 0–2 with ten points and its 69 lines:
+ * ten evenly spread points 1.027 → 0.726 px; over 20 random choices of ten the ratio to the
+ * points alone has median 0.89, 19 choices below 0.98 and one at 1.25.
  * returns PO_OK, PO_EINVAL (NULL with a nonzero count), PO_ENONFINITE, PO_ETOOFEW (fewer
  * than 26 constraints), PO_EDEGENERATE (a point at infinity; conditioning impossible, e.g.
  * all points coincide; or the solution is not unique, σ26 ≤ 1e-9 σ1 of the conditioned
@@ -170,10 +180,13 @@ PO_API po_status po_trifocal_linear(size_t npts, const double *x1, const double 
 
 /**
  * Geometrically consistent tensor by Hartley's algebraic minimisation (Hartley & Zisserman
- * Alg. 16.2, without the final iteration over the epipoles): the linear estimate of
+ * Alg. 16.2 with its iteration over the epipoles): the linear estimate of
  * po_trifocal_linear (same input, conditioning and weights), its epipoles e2, e3, then
  * T_i = a_i e3ᵀ − e2 b_iᵀ with the 18 camera entries a, b minimising the same algebraic
- * error subject to ‖T‖ = 1. The result is the tensor of three cameras (18 dof).
+ * error subject to ‖T‖ = 1; then Levenberg–Marquardt over the 6 entries of e2, e3
+ * (numerical Jacobian, at most 30 iterations) minimises that error further, each step
+ * solving for a, b again. The result is the tensor of three cameras (18 dof); its
+ * algebraic error is never above that of the single pass. About 0.8 ms for 100 points.
  * returns the codes of po_trifocal_linear.
  */
 PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,

@@ -249,13 +249,83 @@ def test_euclidean_with_known_K():
     Te, R2, X02, R3, X03 = porient.trifocal_euclidean(*x, *K)
     assert same_up_to_scale(Te, T, 1e-9)
     assert abs(np.linalg.norm(X02) - 1) < 1e-12 and abs(np.linalg.det(R3) - 1) < 1e-12
-    xn = [a + np.hstack([rng.normal(0, 1.0, (40, 2)), np.zeros((40, 1))]) for a in x]
-    Te, *_ = porient.trifocal_euclidean(*xn, *K)
     Xh = points(200)
     xh = [project(Pk, Xh) for Pk in P]
     def err(T):
         return np.median(np.linalg.norm(porient.trifocal_transfer(T, xh[0], xh[1]) -
                                         xh[2][:, :2], axis=1))
-    assert err(Te) < err(porient.trifocal_algebraic(*xn))
+    # the 11-parameter tensor transfers better than the 18-parameter algebraic one, on
+    # average over noise draws (single draws can go either way, about 1 in 6)
+    ee, ea = [], []
+    for _ in range(6):
+        xn = [a + np.hstack([rng.normal(0, 1.0, (40, 2)), np.zeros((40, 1))]) for a in x]
+        Te, *_ = porient.trifocal_euclidean(*xn, *K)
+        ee.append(err(Te))
+        ea.append(err(porient.trifocal_algebraic(*xn)))
+    assert np.mean(ee) < np.mean(ea)
     with pytest.raises(porient.InvalidArgumentError):
         porient.trifocal_euclidean(*x, K[0], K[1], np.eye(2))
+
+
+def _conditioned_design(x):
+    """Hartley conditioning C_k per image and the unweighted constraint rows (4 per point,
+    as po_trifocal_linear builds them for points alone) in conditioned coordinates."""
+    C = []
+    for xk in x:
+        u = xk[:, :2] / xk[:, 2:]
+        c = u.mean(0)
+        s = np.sqrt(2.0 / ((u - c) ** 2).sum(1).mean())
+        C.append(np.array([[s, 0, -s * c[0]], [0, s, -s * c[1]], [0, 0, 1.0]]))
+    y = [(Ck @ (xk / xk[:, 2:]).T).T for Ck, xk in zip(C, x)]
+    rows = []
+    for y1, y2, y3 in zip(*y):
+        a = [np.array([0, -y2[2], y2[1]]), np.array([y2[2], 0, -y2[0]])]
+        b = [np.array([0, -y3[2], y3[1]]), np.array([y3[2], 0, -y3[0]])]
+        rows += [np.kron(y1, np.kron(a_s, b_t)) for a_s in a for b_t in b]
+    return C, np.array(rows)
+
+
+def _conditioned(T, C):
+    """T̃_ijk = Σ C1⁻¹_ai C2_jb C3_kc T_abc, unit norm (the inverse of de-conditioning)."""
+    Tc = np.einsum("ai,jb,kc,abc->ijk", np.linalg.inv(C[0]), C[1], C[2], np.reshape(T, (3, 3, 3)))
+    return Tc.ravel() / np.linalg.norm(Tc)
+
+
+def _one_pass(A, Tc):
+    """H&Z Alg. 16.2 without the iteration: the epipoles of the linear tensor Tc, then the
+    18 camera entries minimising ‖A E a‖ subject to ‖E a‖ = 1."""
+    T = Tc.reshape(3, 3, 3)
+    u = np.array([np.linalg.svd(T[i].T)[2][-1] for i in range(3)])  # uᵀ T_i = 0
+    v = np.array([np.linalg.svd(T[i])[2][-1] for i in range(3)])    # T_i v = 0
+    e2, e3 = np.linalg.svd(u)[2][-1], np.linalg.svd(v)[2][-1]
+    E = np.zeros((27, 18))
+    for i in range(3):
+        for j in range(3):
+            for k in range(3):
+                E[9 * i + 3 * j + k, 3 * i + j] = e3[k]
+                E[9 * i + 3 * j + k, 9 + 3 * i + k] = -e2[j]
+    U, s, _ = np.linalg.svd(E)
+    Up = U[:, :np.sum(s > 1e-10 * s[0])]
+    y = np.linalg.svd(A @ Up)[2][-1]
+    return Up @ y
+
+
+def test_algebraic_iterates_over_the_epipoles():
+    # (last in the file: it draws from the shared rng)
+    # H&Z Alg. 16.2 with the final Levenberg–Marquardt over the epipoles: the algebraic
+    # error of the result is below that of the single pass from the linear tensor's
+    # epipoles (computed here independently), and the result is a consistent tensor
+    for collinear in (False, True):
+        P = scene(collinear)
+        X = points(30)
+        x = [project(Pk, X) + np.hstack([rng.normal(0, 1.0, (30, 2)), np.zeros((30, 1))])
+             for Pk in P]
+        C, A = _conditioned_design(x)
+        t1 = _one_pass(A, _conditioned(porient.trifocal_linear(*x), C))
+        Ta = porient.trifocal_algebraic(*x)
+        ta = _conditioned(Ta, C)
+        e1, ea = np.linalg.norm(A @ t1), np.linalg.norm(A @ ta)
+        assert ea < e1 and ea >= np.linalg.svd(A)[1][-1]  # lower, not below the linear one
+        I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+        P2, P3 = porient.trifocal_projections(Ta)
+        assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), Ta, 1e-9)

@@ -175,12 +175,15 @@ def _estimate(f, what, x1, x2, x3, lines):
 def trifocal_linear(x1=None, x2=None, x3=None, lines=None):
     """Linear trifocal tensor (3,3,3), unit norm, from point triplets (n,2)/(n,3) and/or
     line triplets lines=(l1, l2, l3), each (m,3); at least 26 constraints (4 a point,
-    2 a line). Conditioned per image, constraints weighted by their precision."""
+    2 a line). Conditioned per image, constraints weighted by their precision; pass each
+    line as the cross product of its segment's end points (x, y, 1): its norm gives the
+    segment length, which sets the line's weight."""
     return _estimate(_linear, "trifocal_linear", x1, x2, x3, lines)
 
 
 def trifocal_algebraic(x1=None, x2=None, x3=None, lines=None):
-    """Geometrically consistent tensor by Hartley's algebraic minimisation (same input)."""
+    """Geometrically consistent tensor by Hartley's algebraic minimisation (same input),
+    with the Levenberg–Marquardt iteration over the epipoles."""
     return _estimate(_algebraic, "trifocal_algebraic", x1, x2, x3, lines)
 
 
