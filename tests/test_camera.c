@@ -12,17 +12,6 @@
 #include "porient.h"
 #include "testutil.h"
 
-static void matmul3(const double A[9], const double B[9], double C[9])
-{
-    int i, j, k;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            C[3 * i + j] = 0;
-            for (k = 0; k < 3; k++)
-                C[3 * i + j] += A[3 * i + k] * B[3 * k + j];
-        }
-}
-
 static void elementary(int axis, double a, double E[9])
 {
     int i = (axis + 1) % 3, j = (axis + 2) % 3;
@@ -98,8 +87,8 @@ static void opk_sequence_and_direction(void **state)
     elementary(0, o, Rx);
     elementary(1, p, Ry);
     elementary(2, k, Rz);
-    matmul3(Rx, Ry, T);
-    matmul3(T, Rz, Rcw);
+    tu_mat3_mul(Rx, Ry, T);
+    tu_mat3_mul(T, Rz, Rcw);
     po_rotation_from_opk(o, p, k, R);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)

@@ -42,12 +42,6 @@ static void scene(tu_rng *r, size_t n, double P[12], double sigma)
     tu_project(P, n, gX, sigma, r, gx);
 }
 
-static double det3(const double M[9])
-{
-    return M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
-           M[2] * (M[3] * M[7] - M[4] * M[6]);
-}
-
 /* ---- composition and decomposition ---- */
 
 static void compose_matches_testutil(void **state)
@@ -85,7 +79,7 @@ static void decompose_round_trip(void **state)
             assert_near(X2[k], X0[k], 1e-10 * 8);
         assert_rel(lam, l0, 1e-10);
         assert_true(K2[0] > 0 && K2[4] > 0 && K2[8] == 1.0);
-        assert_near(det3(R2), 1.0, 1e-12);
+        assert_near(tu_det3(R2), 1.0, 1e-12);
         /* the plain variant gives the same */
         assert_int_equal(po_decompose_krx(P, K2, R2, X2), PO_OK);
         assert_near(K2[1], K[1], 1e-10 * 1500);
@@ -104,7 +98,7 @@ static void decompose_photogrammetric(void **state)
         P[k] *= -2.5;
     assert_int_equal(po_decompose_krx_ex(P, PO_KRX_PHOTOGRAMMETRIC, Kp, Rp, Xp, &lam), PO_OK);
     assert_true(Kp[0] < 0 && Kp[4] < 0 && Kp[8] == 1.0);
-    assert_near(det3(Rp), 1.0, 1e-12);
+    assert_near(tu_det3(Rp), 1.0, 1e-12);
     assert_rel(lam, -2.5, 1e-12);
     /* R' = diag(−1, −1, 1) R: same viewing axis row, x and y flipped */
     for (k = 0; k < 3; k++) {
@@ -777,7 +771,7 @@ static void vgg_set(const char *dir, const char *prefix, int nviews)
         /* the given P decompose into a proper rotation with λ < 0 (mirrored scene) */
         assert_int_equal(po_decompose_krx_ex(Pv, 0, K, R, X0, &lam), PO_OK);
         assert_true(lam < 0);
-        assert_near(det3(R), 1.0, 1e-12);
+        assert_near(tu_det3(R), 1.0, 1e-12);
         assert_true(K[0] > 0 && K[4] > 0);
         {
             double Q[12];

@@ -16,45 +16,6 @@
 
 /* ---- small linear algebra of the test's own (independent of the library) ---- */
 
-static void mat3mul(const double *A, const double *B, double *C)
-{
-    int i, j, k;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            C[3 * i + j] = 0;
-            for (k = 0; k < 3; k++)
-                C[3 * i + j] += A[3 * i + k] * B[3 * k + j];
-        }
-}
-
-static void transpose(const double *A, double *At)
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            At[3 * j + i] = A[3 * i + j];
-}
-
-static double det3(const double *M)
-{
-    return M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
-           M[2] * (M[3] * M[7] - M[4] * M[6]);
-}
-
-static void inv3(const double *M, double *Mi)
-{
-    double d = det3(M);
-    Mi[0] = (M[4] * M[8] - M[5] * M[7]) / d;
-    Mi[1] = (M[2] * M[7] - M[1] * M[8]) / d;
-    Mi[2] = (M[1] * M[5] - M[2] * M[4]) / d;
-    Mi[3] = (M[5] * M[6] - M[3] * M[8]) / d;
-    Mi[4] = (M[0] * M[8] - M[2] * M[6]) / d;
-    Mi[5] = (M[2] * M[3] - M[0] * M[5]) / d;
-    Mi[6] = (M[3] * M[7] - M[4] * M[6]) / d;
-    Mi[7] = (M[1] * M[6] - M[0] * M[7]) / d;
-    Mi[8] = (M[0] * M[4] - M[1] * M[3]) / d;
-}
-
 static double nrm(const double *v, int n)
 {
     double s = 0;
@@ -88,7 +49,7 @@ static void centre(const double *P, double C[4])
                 if (j != k)
                     M[3 * i + c++] = P[4 * i + j];
         }
-        C[k] = ((k % 2) ? -1.0 : 1.0) * det3(M);
+        C[k] = ((k % 2) ? -1.0 : 1.0) * tu_det3(M);
     }
 }
 
@@ -108,7 +69,7 @@ static void hz_fundamental(const double *P1, const double *P2, double Fhz[9])
             for (k = 0; k < 4; k++)
                 PPt[3 * i + j] += P1[4 * i + k] * P1[4 * j + k];
         }
-    inv3(PPt, PPti);
+    tu_inv3(PPt, PPti);
     for (i = 0; i < 4; i++) /* Pp (4×3) = P1ᵀ PPti */
         for (j = 0; j < 3; j++) {
             Pp[3 * i + j] = 0;
@@ -121,7 +82,7 @@ static void hz_fundamental(const double *P1, const double *P2, double Fhz[9])
             for (k = 0; k < 4; k++)
                 P2Pp[3 * i + j] += P2[4 * i + k] * Pp[3 * k + j];
         }
-    mat3mul(S, P2Pp, Fhz);
+    tu_mat3_mul(S, P2Pp, Fhz);
 }
 
 /* ---- scenes ---- */
@@ -184,7 +145,7 @@ static void true_F(double F[9])
 {
     double Fhz[9];
     hz_fundamental(S.P1, S.P2, Fhz);
-    transpose(Fhz, F);
+    tu_mat3_transpose(Fhz, F);
 }
 
 /* largest symmetric epipolar distance over the scene's correspondences (pixels) */
@@ -404,7 +365,7 @@ static void eight_point_exact(void **state)
                 true_F(Ft);
                 assert_up_to_scale(F, Ft, 9, 1e-9);
                 assert_near(nrm(F, 9), 1, 1e-14);
-                assert_near(det3(F), 0, 1e-15);
+                assert_near(tu_det3(F), 0, 1e-15);
                 assert_true(max_epi_dist(F, S.n, S.x1, S.x2) < 1e-6);
             }
     /* homogeneous input: any nonzero scale of each point (either sign) gives the same F */
@@ -523,7 +484,7 @@ static void seven_point_exact(void **state)
                 /* every root satisfies all seven constraints */
                 assert_true(max_epi_dist(F + 9 * k, 7, S.x1, S.x2) < 1e-6);
                 assert_near(nrm(F + 9 * k, 9), 1, 1e-14);
-                assert_near(det3(F + 9 * k), 0, 1e-12);
+                assert_near(tu_det3(F + 9 * k), 0, 1e-12);
                 if (tu_scale_free_dist(F + 9 * k, Ft, 9) < 1e-8)
                     found++;
             }

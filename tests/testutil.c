@@ -70,6 +70,61 @@ void tu_assert_up_to_scale(const double *a, const double *b, size_t n, double to
     }
 }
 
+/* ---- 3×3 ---- */
+
+void tu_mat3_mul(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            T[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                T[3 * i + j] += A[3 * i + k] * B[3 * k + j];
+        }
+    memcpy(C, T, sizeof T);
+}
+
+void tu_mat3_transpose(const double A[9], double At[9])
+{
+    double T[9];
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            T[3 * j + i] = A[3 * i + j];
+    memcpy(At, T, sizeof T);
+}
+
+void tu_mat3_vec(const double A[9], const double x[3], double y[3])
+{
+    double t[3];
+    int i;
+    for (i = 0; i < 3; i++)
+        t[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+    memcpy(y, t, sizeof t);
+}
+
+double tu_det3(const double M[9])
+{
+    return M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
+           M[2] * (M[3] * M[7] - M[4] * M[6]);
+}
+
+void tu_inv3(const double M[9], double Mi[9])
+{
+    double d = tu_det3(M), T[9];
+    T[0] = (M[4] * M[8] - M[5] * M[7]) / d;
+    T[1] = (M[2] * M[7] - M[1] * M[8]) / d;
+    T[2] = (M[1] * M[5] - M[2] * M[4]) / d;
+    T[3] = (M[5] * M[6] - M[3] * M[8]) / d;
+    T[4] = (M[0] * M[8] - M[2] * M[6]) / d;
+    T[5] = (M[2] * M[3] - M[0] * M[5]) / d;
+    T[6] = (M[3] * M[7] - M[4] * M[6]) / d;
+    T[7] = (M[1] * M[6] - M[0] * M[7]) / d;
+    T[8] = (M[0] * M[4] - M[1] * M[3]) / d;
+    memcpy(Mi, T, sizeof T);
+}
+
 /* ---- scenes ---- */
 
 void tu_seed(tu_rng *r, unsigned long long seed)

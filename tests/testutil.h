@@ -32,6 +32,14 @@ void tu_assert_up_to_scale(const double *a, const double *b, size_t n, double to
 /* the scale-free distance used by assert_up_to_scale (in [0, √2]) */
 double tu_scale_free_dist(const double *a, const double *b, size_t n);
 
+/* ---- small 3×3 linear algebra of the tests' own (independent of the library) ---- */
+
+void tu_mat3_mul(const double A[9], const double B[9], double C[9]); /* C = A B */
+void tu_mat3_transpose(const double A[9], double At[9]);
+void tu_mat3_vec(const double A[9], const double x[3], double y[3]); /* y = A x */
+double tu_det3(const double M[9]);
+void tu_inv3(const double M[9], double Mi[9]); /* by the adjugate; M must be regular */
+
 /* ---- seeded synthetic scenes (shared by all test files) ---- */
 
 typedef struct tu_rng {
