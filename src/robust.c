@@ -15,7 +15,9 @@
 #define MAX_MODELS 64
 #define LO_REPS 8          /* inner RANSAC samples per local optimisation */
 #define LO_POLISH 2        /* IRLS steps after each inner refit */
+#define LO_ITER 10         /* most least-squares refits of the inliers per lo_iterate */
 #define ALIGN 16
+#define CHUNK 64           /* residuals computed per batch in the scoring passes */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -164,42 +166,47 @@ static double m_weight(int est, double r2, double c)
     }
 }
 
-static double m_cost(const po_robust_model *m, void *user, size_t n, int est, double c,
-                     const double *model)
+/* Σ ρ(r_i) of the model and, in the same pass, its IRLS weights of nonzero value into
+ * idx/w (*k of them) */
+static double m_cost_weights(const po_robust_model *m, void *user, size_t n, int est, double c,
+                             const double *model, size_t *idx, double *w, size_t *k)
 {
     double s = 0.0;
-    size_t i;
+    size_t i, j = 0;
     for (i = 0; i < n; i++) {
-        double r2 = m->residual(user, model, i);
-        s += isfinite(r2) ? m_rho(est, r2, c) : m_rho(est, 1e300, c);
+        double r2 = m->residual(user, model, i), wi;
+        if (!isfinite(r2)) {
+            s += m_rho(est, 1e300, c);
+            continue;
+        }
+        s += m_rho(est, r2, c);
+        wi = m_weight(est, r2, c);
+        if (wi > 0.0) {
+            idx[j] = i;
+            w[j++] = wi;
+        }
     }
+    *k = j;
     return s;
 }
 
-/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. */
+/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. The
+ * residuals of each model give both its cost and the weights of the next step. */
 po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,
                    int iterations, size_t *idx, double *w, double *model)
 {
-    double tmp[MAX_DIM], cost = m_cost(m, user, n, est, c, model);
-    size_t min_refit = m->min_refit ? m->min_refit : m->sample_size;
+    double tmp[MAX_DIM], cost;
+    size_t min_refit = m->min_refit ? m->min_refit : m->sample_size, k;
     int it;
+    cost = m_cost_weights(m, user, n, est, c, model, idx, w, &k);
     for (it = 0; it < iterations; it++) {
-        size_t i, k = 0;
         double cnew;
-        for (i = 0; i < n; i++) {
-            double r2 = m->residual(user, model, i);
-            double wi = isfinite(r2) ? m_weight(est, r2, c) : 0.0;
-            if (wi > 0.0) {
-                idx[k] = i;
-                w[k++] = wi;
-            }
-        }
         if (k < min_refit)
             return it == 0 ? PO_ETOOFEW : PO_OK;
         memcpy(tmp, model, sizeof(double) * m->model_dim);
         if (m->refit(user, k, idx, w, tmp) != 0)
             return it == 0 ? PO_EDEGENERATE : PO_OK;
-        cnew = m_cost(m, user, n, est, c, tmp);
+        cnew = m_cost_weights(m, user, n, est, c, tmp, idx, w, &k);
         if (!(cnew < cost))
             break; /* the weighted algebraic refit did not lower ρ: keep the better model */
         memcpy(model, tmp, sizeof(double) * m->model_dim);
@@ -215,6 +222,7 @@ po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, doub
 typedef struct engine {
     const po_robust_model *m;
     void *user;
+    poi_residuals_fn batch; /* optional: the residuals of a run of observations at once */
     size_t n, dim, min_refit;
     po_robust_options o;
     double t, t2;
@@ -231,6 +239,19 @@ typedef struct engine {
     double eps, delta, A, delta_sum, rej_frac;
     size_t delta_n;
 } engine;
+
+/* the residuals of observations i0..i0+cnt−1 under the model into r2 (the model's batch
+ * function if it has one: no call per observation) */
+static void residuals(const engine *e, const double *model, size_t i0, size_t cnt, double *r2)
+{
+    size_t j;
+    if (e->batch) {
+        e->batch(e->user, model, i0, cnt, r2);
+        return;
+    }
+    for (j = 0; j < cnt; j++)
+        r2[j] = e->m->residual(e->user, model, i0 + j);
+}
 
 /* the k-th smallest of a[0..n−1] (k < n; a is reordered): Hoare's FIND, in Wirth's form */
 double poi_kth_smallest(double *a, size_t n, size_t k)
@@ -267,42 +288,48 @@ double poi_kth_smallest(double *a, size_t n, size_t k)
  */
 static double score(engine *e, const double *model, double bail, size_t *count)
 {
-    const po_robust_model *m = e->m;
-    double cost = 0.0, t2 = e->t2;
-    size_t i, c = 0, n = e->n;
-    switch (e->o.scoring) {
-    case PO_SCORE_RANSAC:
-        for (i = 0; i < n; i++) {
-            double r2 = m->residual(e->user, model, i);
-            if (r2 <= t2)
-                c++;
-            else if ((cost += 1.0) > bail)
-                break;
-        }
-        break;
-    case PO_SCORE_LMEDS:
-        for (i = 0; i < n; i++) {
-            double r2 = m->residual(e->user, model, i);
-            if (r2 <= t2)
-                c++;
-            e->res[i] = isfinite(r2) ? r2 : HUGE_VAL;
-        }
-        cost = poi_kth_smallest(e->res, n, n / 2);
-        break;
-    default:
-        for (i = 0; i < n; i++) {
-            double r2 = m->residual(e->user, model, i);
-            if (r2 <= t2) {
-                c++;
-                cost += r2;
-            } else {
-                cost += t2;
+    double cost = 0.0, t2 = e->t2, r[CHUNK];
+    size_t i0, j, c = 0, n = e->n;
+    int done = 0;
+    for (i0 = 0; i0 < n && !done; i0 += CHUNK) {
+        size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
+        residuals(e, model, i0, cnt, r);
+        switch (e->o.scoring) {
+        case PO_SCORE_RANSAC:
+            for (j = 0; j < cnt; j++) {
+                if (r[j] <= t2)
+                    c++;
+                else if ((cost += 1.0) > bail) {
+                    done = 1;
+                    break;
+                }
             }
-            if (cost > bail)
-                break;
+            break;
+        case PO_SCORE_LMEDS:
+            for (j = 0; j < cnt; j++) {
+                if (r[j] <= t2)
+                    c++;
+                e->res[i0 + j] = isfinite(r[j]) ? r[j] : HUGE_VAL;
+            }
+            break;
+        default:
+            for (j = 0; j < cnt; j++) {
+                if (r[j] <= t2) {
+                    c++;
+                    cost += r[j];
+                } else {
+                    cost += t2;
+                }
+                if (cost > bail) {
+                    done = 1;
+                    break;
+                }
+            }
+            break;
         }
-        break;
     }
+    if (e->o.scoring == PO_SCORE_LMEDS)
+        cost = poi_kth_smallest(e->res, n, n / 2);
     *count = c;
     return cost;
 }
@@ -387,10 +414,15 @@ static int sprt_pass(engine *e, const double *model)
 
 static size_t collect(engine *e, const double *model, double t2, size_t *idx)
 {
-    size_t i, k = 0;
-    for (i = 0; i < e->n; i++)
-        if (e->m->residual(e->user, model, i) <= t2)
-            idx[k++] = i;
+    double r[CHUNK];
+    size_t i0, j, k = 0;
+    for (i0 = 0; i0 < e->n; i0 += CHUNK) {
+        size_t cnt = e->n - i0 < CHUNK ? e->n - i0 : CHUNK;
+        residuals(e, model, i0, cnt, r);
+        for (j = 0; j < cnt; j++)
+            if (r[j] <= t2)
+                idx[k++] = i0 + j;
+    }
     return k;
 }
 
@@ -412,19 +444,56 @@ static int try_accept(engine *e, const double *model, int or_equal)
     return 0;
 }
 
+/* try_accept without the early bail, collecting the model's inliers into idx (*k) in the
+ * same pass (the idx scratch is overwritten also when the model loses) */
+static int try_accept_collect(engine *e, const double *model, size_t *idx, size_t *k)
+{
+    double cost = 0.0, t2 = e->t2, r[CHUNK];
+    size_t i0, c = 0;
+    if (e->o.scoring == PO_SCORE_LMEDS) { /* the median needs the residual array */
+        int won = try_accept(e, model, 0);
+        *k = won ? collect(e, model, t2, idx) : 0;
+        return won;
+    }
+    e->models++;
+    for (i0 = 0; i0 < e->n; i0 += CHUNK) {
+        size_t cnt = e->n - i0 < CHUNK ? e->n - i0 : CHUNK, j;
+        residuals(e, model, i0, cnt, r);
+        for (j = 0; j < cnt; j++) {
+            if (r[j] <= t2) {
+                idx[c++] = i0 + j;
+                cost += e->o.scoring == PO_SCORE_MSAC ? r[j] : 0.0;
+            } else {
+                cost += e->o.scoring == PO_SCORE_MSAC ? t2 : 1.0;
+            }
+        }
+    }
+    *k = c;
+    if (!isfinite(cost) || !(cost < e->best_cost))
+        return 0;
+    memcpy(e->best, model, sizeof(double) * e->dim);
+    e->best_cost = cost;
+    e->best_count = c;
+    e->have_best = 1;
+    return 1;
+}
+
 /* IRLS polish of model in place: Tukey weights with c = 3t (the threshold multiplier of
  * Lebeda et al.'s LO+; c = 2t overfits a tight core of the inliers at σ = t/2) */
 static void polish(engine *e, double *model)
 {
     int it;
     for (it = 0; it < LO_POLISH; it++) {
-        size_t i, k = 0;
-        for (i = 0; i < e->n; i++) {
-            double r2 = e->m->residual(e->user, model, i);
-            if (r2 < 9.0 * e->t2) {
-                e->idx[k] = i;
-                e->w[k++] = m_weight(PO_MEST_TUKEY, r2, 3.0 * e->t);
-            }
+        size_t i0, j, k = 0;
+        double r[CHUNK];
+        for (i0 = 0; i0 < e->n; i0 += CHUNK) {
+            size_t cnt = e->n - i0 < CHUNK ? e->n - i0 : CHUNK;
+            residuals(e, model, i0, cnt, r);
+            for (j = 0; j < cnt; j++)
+                if (r[j] < 9.0 * e->t2) {
+                    e->idx[k] = i0 + j;
+                    e->w[k++] = m_weight(PO_MEST_TUKEY, r[j], 3.0 * e->t);
+                }
         }
         if (k < e->min_refit || e->m->refit(e->user, k, e->idx, e->w, model) != 0)
             return;
@@ -432,30 +501,57 @@ static void polish(engine *e, double *model)
 }
 
 /*
- * LO-RANSAC (Chum, Matas & Kittler 2003; Lebeda et al. 2012): least squares on all inliers
- * of the new best model (polished by IRLS), then an inner RANSAC drawing non-minimal samples
- * from the inliers, each refitted, and the IRLS polish of the best. Every result is scored;
- * the best is kept.
+ * Least squares on the inliers of the best model, iterated while the inlier set grows (up
+ * to LO_ITER refits) and the MSAC cost falls, then polished by IRLS. The adaptive bound is
+ * taken from the result: a single refit from a 7-point F's inliers typically leaves
+ * 10–20% of the final inliers outside (measured on bench_robust's scenes), and the bound
+ * then asks for up to twice the samples at 60% outliers.
  */
-static void local_optimize(engine *e)
+static void lo_iterate(engine *e)
+{
+    size_t k = collect(e, e->best, e->t2, e->inl), it;
+    for (it = 0; it < LO_ITER && k >= e->min_refit; it++) {
+        size_t knew, *t;
+        memcpy(e->lo, e->best, sizeof(double) * e->dim);
+        if (e->m->refit(e->user, k, e->inl, NULL, e->lo) != 0 ||
+            !try_accept_collect(e, e->lo, e->idx, &knew))
+            break;
+        t = e->inl; /* the new best's inliers are in idx: swap the two scratch arrays */
+        e->inl = e->idx;
+        e->idx = t;
+        if (knew <= k)
+            break;
+        k = knew;
+    }
+    memcpy(e->lo, e->best, sizeof(double) * e->dim);
+    polish(e, e->lo);
+    try_accept(e, e->lo, 0);
+}
+
+/*
+ * LO-RANSAC (Chum, Matas & Kittler 2003; Lebeda et al. 2012): the iterated least squares
+ * of lo_iterate; with `full`, then an inner RANSAC drawing non-minimal samples from the
+ * inliers, each refitted, and if one of them wins, lo_iterate once more on it. Every
+ * result is scored; the best is kept. The sampling loop runs the short form on each new
+ * best (it sets the adaptive bound; the inner samples, scored over all observations, were
+ * half the cost of a run at 30% outliers), the full one runs once on the final best.
+ */
+static void local_optimize(engine *e, int full)
 {
     size_t k, s, rep, j;
+    double before;
     if (!e->m->refit)
         return;
     e->los++;
-    k = collect(e, e->best, e->t2, e->inl);
-    if (k < e->min_refit)
+    lo_iterate(e);
+    if (!full)
         return;
-    memcpy(e->lo, e->best, sizeof(double) * e->dim);
-    if (e->m->refit(e->user, k, e->inl, NULL, e->lo) == 0) {
-        polish(e, e->lo);
-        try_accept(e, e->lo, 0);
-    }
+    k = collect(e, e->best, e->t2, e->inl);
     /* inner samples of size min(k/2, 12m), at least min_refit */
     s = k / 2 < 12 * e->m->sample_size ? k / 2 : 12 * e->m->sample_size;
     if (s < e->min_refit || s >= k)
         return;
-    k = collect(e, e->best, e->t2, e->inl);
+    before = e->best_cost;
     for (rep = 0; rep < LO_REPS; rep++) {
         for (j = 0; j < s; j++) { /* partial Fisher-Yates inside the inlier set */
             size_t r = j + poi_rng_below(&e->rng, k - j), t = e->inl[j];
@@ -466,11 +562,10 @@ static void local_optimize(engine *e)
         if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == 0)
             try_accept(e, e->lo, 0);
     }
-    /* the IRLS polish once, on the winner of the inner samples (LO+: each inner model
-     * polished cost five times as much for the same result on test_robust's scenes) */
-    memcpy(e->lo, e->best, sizeof(double) * e->dim);
-    polish(e, e->lo);
-    try_accept(e, e->lo, 0);
+    /* the winner of the inner samples iterated as above (LO+: each inner model polished
+     * cost five times as much for the same result on test_robust's scenes) */
+    if (e->best_cost < before)
+        lo_iterate(e);
 }
 
 /* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ) */
@@ -675,7 +770,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                     try_accept(e, e->tmp, 0);
             }
             if (e->o.local_optimization)
-                local_optimize(e);
+                local_optimize(e, 0);
             if (e->sprt) { /* ε of the test: the inlier ratio of the best model (after LO) */
                 double eps = (double)e->best_count / (double)n;
                 e->eps = eps > 0.01 ? (eps < 0.99 ? eps : 0.99) : 0.01;
@@ -690,10 +785,11 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
         try_accept(e, e->tmp, 0);
     }
-    /* one more local optimisation of the final best (the SPRT makes new bests, and so LO
-     * runs, rarer; the best may have come straight from a minimal sample) */
+    /* the full local optimisation of the final best (the SPRT makes new bests, and so LO
+     * runs, rarer; the best may have come straight from a minimal sample; and on weakly
+     * determined pairs the inner samples still gain: VGG 0-3 of test_robust) */
     if (e->have_best && e->o.local_optimization)
-        local_optimize(e);
+        local_optimize(e, 1);
     if (!e->have_best) {
         fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
         return PO_EDEGENERATE;
@@ -704,9 +800,12 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
      * refits, each from the previous model: the Sampson reweighting of the built-in refits
      * converges this way). Accepted like every RANSAC's final fit, without a score test: the
      * truncated MSAC cost is a poor judge between nearly equal models; reverted only if it
-     * loses more than 10% of the inliers (a refit that broke down).
+     * loses more than 10% of the inliers (a refit that broke down). Skipped after a local
+     * optimisation when an M-estimator follows: lo_iterate has just done the same, and the
+     * M-estimator starts from its result (the same accuracy on test_robust's and
+     * bench_robust's scenes, four refits fewer).
      */
-    if (m->refit) {
+    if (m->refit && !(e->o.local_optimization && e->o.mestimator != PO_MEST_NONE)) {
         size_t k0 = collect(e, e->best, e->t2, e->inl), pass;
         int ok = 0;
         k = k0;
@@ -724,6 +823,8 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         }
         if (ok && (double)collect(e, e->lo, e->t2, e->idx) >= 0.9 * (double)k0)
             memcpy(e->best, e->lo, sizeof(double) * e->dim);
+    }
+    if (m->refit) {
         if (e->o.mestimator != PO_MEST_NONE) {
             double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
             memcpy(e->tmp, e->best, sizeof(double) * e->dim);
@@ -783,10 +884,18 @@ po_status poi_ransac_run(const po_robust_model *model, void *user, size_t n,
                          const po_robust_options *o, void *ws, double *model_out,
                          unsigned char *inliers, size_t *n_inliers)
 {
+    return poi_ransac_run_batch(model, user, NULL, n, o, ws, model_out, inliers, n_inliers);
+}
+
+po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_residuals_fn batch,
+                               size_t n, const po_robust_options *o, void *ws,
+                               double *model_out, unsigned char *inliers, size_t *n_inliers)
+{
     engine e;
     memset(&e, 0, sizeof e);
     e.m = model;
     e.user = user;
+    e.batch = batch;
     e.n = n;
     e.dim = model->model_dim;
     e.min_refit = model->min_refit ? model->min_refit : model->sample_size;

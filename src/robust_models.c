@@ -20,7 +20,7 @@
 #define BUILTIN_MODELS 10
 
 /* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
- * (F: 4n + n indices + n; E: 10n; P: 2n + 7n; T: 2n + 9n) */
+ * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n) */
 size_t poi_builtin_workspace(size_t n)
 {
     return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 12 * n +
@@ -141,21 +141,6 @@ static void uncondition(const cond *c1, const cond *c2, const double Fc[9], doub
     }
 }
 
-/* add ω r rᵀ to the upper triangle of the 9×9 normal matrix, r = a ⊗ b (x1ᵀ F x2 rows) */
-static void add_kron(double M[81], const double a[3], const double b[3], double omega)
-{
-    double r[9];
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            r[3 * i + j] = a[i] * b[j];
-    for (i = 0; i < 9; i++) {
-        double ri = omega * r[i];
-        for (j = i; j < 9; j++)
-            M[9 * i + j] += ri * r[j];
-    }
-}
-
 /* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
 static int solve_normal9(double M[81], double f[9])
 {
@@ -168,6 +153,146 @@ static int solve_normal9(double M[81], double f[9])
         return 0;
     memcpy(f, Z, sizeof(double) * 9);
     return 1;
+}
+
+/* Cholesky factor of the symmetric positive definite 9×9 S (lower triangle of L, the
+ * reciprocals of its diagonal in dinv); 0 if a pivot is not positive */
+static int chol9(const double S[81], double L[81], double dinv[9])
+{
+    int i, j, k;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j <= i; j++) {
+            double s = S[9 * i + j];
+            for (k = 0; k < j; k++)
+                s -= L[9 * i + k] * L[9 * j + k];
+            if (i == j) {
+                if (!(s > 0.0))
+                    return 0;
+                L[9 * i + i] = sqrt(s);
+                dinv[i] = 1.0 / L[9 * i + i];
+            } else {
+                L[9 * i + j] = s * dinv[j];
+            }
+        }
+    return 1;
+}
+
+/* x := (L Lᵀ)⁻¹ x, then normalised; returns the norm before normalising */
+static double chol9_solve_unit(const double L[81], const double dinv[9], double x[9])
+{
+    double q = 0.0;
+    int i, k;
+    for (i = 0; i < 9; i++) {
+        double s = x[i];
+        for (k = 0; k < i; k++)
+            s -= L[9 * i + k] * x[k];
+        x[i] = s * dinv[i];
+    }
+    for (i = 8; i >= 0; i--) {
+        double s = x[i];
+        for (k = i + 1; k < 9; k++)
+            s -= L[9 * k + i] * x[k];
+        x[i] = s * dinv[i];
+        q += x[i] * x[i];
+    }
+    q = sqrt(q);
+    if (q > 0.0 && isfinite(q))
+        for (i = 0; i < 9; i++)
+            x[i] /= q;
+    return q;
+}
+
+static double rayleigh9(const double M[81], const double v[9])
+{
+    double r = 0.0;
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        double s = 0.0;
+        for (j = 0; j < 9; j++)
+            s += M[9 * i + j] * v[j];
+        r += v[i] * s;
+    }
+    return r;
+}
+
+/*
+ * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
+ * (σ = 1e-12 trace: a Cholesky factor also for exact data) from the start f0 (the current
+ * model: a refit moves it little), converged when a step changes the unit vector by less
+ * than 1e-13. The rank test of solve_normal9 (λ2 > 1e-12 λmax) on a second vector iterated
+ * in the complement; anything doubtful (no factor, no convergence in 16 steps, a small λ2)
+ * goes to solve_normal9's full eigendecomposition. The 9×9 eigensolver cost ten times as
+ * much and was the largest single cost of LO-RANSAC on 30% outliers.
+ */
+static int solve_normal9_warm(double M[81], const double f0[9], double f[9])
+{
+    double S[81], L[81], dinv[9], v[9], u[9], tr = 0.0, q = 0.0, c;
+    int i, it, conv = 0;
+    for (i = 0; i < 9; i++) {
+        tr += M[10 * i];
+        q += f0[i] * f0[i];
+    }
+    if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
+        return solve_normal9(M, f);
+    memcpy(S, M, sizeof S);
+    for (i = 0; i < 9; i++)
+        S[10 * i] += 1e-12 * tr;
+    if (!chol9(S, L, dinv))
+        return solve_normal9(M, f);
+    q = 1.0 / sqrt(q);
+    for (i = 0; i < 9; i++)
+        v[i] = f0[i] * q;
+    for (it = 0; it < 16 && !conv; it++) {
+        double x[9], dd = 0.0, sg;
+        memcpy(x, v, sizeof x);
+        if (!(chol9_solve_unit(L, dinv, x) > 0.0))
+            return solve_normal9(M, f);
+        sg = poi_dot3(x, v) + poi_dot3(x + 3, v + 3) + poi_dot3(x + 6, v + 6) < 0.0 ? -1.0 : 1.0;
+        for (i = 0; i < 9; i++) {
+            double t = sg * x[i] - v[i];
+            dd += t * t;
+            v[i] = sg * x[i];
+        }
+        conv = dd < 1e-26;
+    }
+    if (!conv)
+        return solve_normal9(M, f);
+    /* λ2: three steps in the complement of v from a fixed start */
+    for (i = 0; i < 9; i++)
+        u[i] = (i % 2 ? -1.0 : 1.0) + 0.1 * (double)i;
+    for (it = 0; it < 3; it++) {
+        c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
+        for (i = 0; i < 9; i++)
+            u[i] -= c * v[i];
+        if (!(chol9_solve_unit(L, dinv, u) > 0.0))
+            return solve_normal9(M, f);
+    }
+    c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
+    for (i = 0; i < 9; i++)
+        u[i] -= c * v[i];
+    q = sqrt(poi_dot3(u, u) + poi_dot3(u + 3, u + 3) + poi_dot3(u + 6, u + 6));
+    if (!(q > 0.0) || !(rayleigh9(M, u) / (q * q) > 1e-11 * tr))
+        return solve_normal9(M, f);
+    memcpy(f, v, sizeof(double) * 9);
+    return 1;
+}
+
+/* F̃ = T1⁻ᵀ F T2⁻¹: F in the coordinates x̃ = T x of the conditioning (the inverse of
+ * uncondition) */
+static void condition_f(const cond *c1, const cond *c2, const double F[9], double Fc[9])
+{
+    double G[9];
+    int i;
+    for (i = 0; i < 3; i++) { /* G = F T2⁻¹, T⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1] */
+        G[3 * i] = F[3 * i] / c2->s;
+        G[3 * i + 1] = F[3 * i + 1] / c2->s;
+        G[3 * i + 2] = F[3 * i] * c2->mx + F[3 * i + 1] * c2->my + F[3 * i + 2];
+    }
+    for (i = 0; i < 3; i++) { /* F̃ = T1⁻ᵀ G */
+        Fc[i] = G[i] / c1->s;
+        Fc[3 + i] = G[3 + i] / c1->s;
+        Fc[6 + i] = c1->mx * G[i] + c1->my * G[3 + i] + G[6 + i];
+    }
 }
 
 /* nearest matrix with singular values (s1, s2, 0), or (1, 1, 0) when `essential` */
@@ -185,12 +310,78 @@ static int project_rank2(double F[9], int essential)
     return 1;
 }
 
+/*
+ * The nearest rank-2 matrix F − (F v) vᵀ with v the right singular vector of the smallest
+ * singular value, v from the eigenvector of FᵀF by the closed form of a symmetric 3×3
+ * (Smith 1961) and a cross product of two rows of FᵀF − λ3 I. Squaring costs accuracy
+ * where λ2 − λ3 is small against λ1: below 1e-4 λ1 (v then good to less than 1e-12), and
+ * for the rank test, project_rank2's SVD decides. The 3×3 SVD by LAPACK cost as much as
+ * the rest of a refit on 100 points.
+ */
+static int project_rank2_fast(double F[9])
+{
+    double A[9], a[3], b[3], c[3], x[3], v[3], q, p1, p2, p, r, phi, l1, l3, l2, best = 0.0;
+    double Bm[9], Fv[3];
+    int i, j;
+    for (i = 0; i < 3; i++) /* A = FᵀF */
+        for (j = 0; j < 3; j++)
+            A[3 * i + j] = F[i] * F[j] + F[3 + i] * F[3 + j] + F[6 + i] * F[6 + j];
+    p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+    q = (A[0] + A[4] + A[8]) / 3.0;
+    p2 = (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
+    p = sqrt(p2 / 6.0);
+    if (!(p > 0.0) || !isfinite(p))
+        return project_rank2(F, 0);
+    for (i = 0; i < 9; i++)
+        Bm[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
+    r = 0.5 * poi_det3(Bm);
+    phi = acos(fmax(-1.0, fmin(1.0, r))) / 3.0;
+    l1 = q + 2.0 * p * cos(phi);
+    l3 = q + 2.0 * p * cos(phi + 2.0943951023931957);
+    l2 = 3.0 * q - l1 - l3;
+    if (!(l2 - l3 > 1e-4 * l1))
+        return project_rank2(F, 0);
+    for (j = 0; j < 3; j++) {
+        a[j] = A[j] - (j == 0 ? l3 : 0.0);
+        b[j] = A[3 + j] - (j == 1 ? l3 : 0.0);
+        c[j] = A[6 + j] - (j == 2 ? l3 : 0.0);
+    }
+    poi_cross3(a, b, x);
+    if ((q = poi_dot3(x, x)) > best) {
+        best = q;
+        memcpy(v, x, sizeof x);
+    }
+    poi_cross3(a, c, x);
+    if ((q = poi_dot3(x, x)) > best) {
+        best = q;
+        memcpy(v, x, sizeof x);
+    }
+    poi_cross3(b, c, x);
+    if ((q = poi_dot3(x, x)) > best) {
+        best = q;
+        memcpy(v, x, sizeof x);
+    }
+    if (!(best > 0.0) || !isfinite(best))
+        return project_rank2(F, 0);
+    q = 1.0 / sqrt(best);
+    for (j = 0; j < 3; j++)
+        v[j] *= q;
+    for (i = 0; i < 3; i++)
+        Fv[i] = poi_dot3(F + 3 * i, v);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] -= Fv[i] * v[j];
+    return 1;
+}
+
 /* ---- F from 7 points (spec §5.2) with DEGENSAC ---- */
 
 typedef struct fdata {
     size_t n;
     const double *x1, *x2; /* n×3 homogeneous */
     double *uv;            /* scratch n×4: u1 v1 u2 v2 (Euclidean) */
+    double *cuv;           /* scratch n×4: the same conditioned over all points (7-point) */
+    cond c1, c2;           /* that conditioning of image 1 and image 2 */
     size_t *idx;           /* scratch n: off-plane candidates of DEGENSAC */
     double *err;           /* scratch n: homography errors of the planarity test */
     size_t *idx2;          /* scratch n: the planarity test's trimmed subset */
@@ -198,52 +389,363 @@ typedef struct fdata {
     double t2;             /* inlier threshold² (for DEGENSAC's scoring) */
 } fdata;
 
+/*
+ * The null space of the 7×9 system of a minimal sample (spec §5.2): Gaussian elimination
+ * with row pivoting (a column swap when a whole column has no pivot left), back
+ * substitution for the two free unknowns. 0 when a pivot falls below 1e-10 of the first
+ * (rank < 7: repeated points, or too many on a line).
+ */
+#define W7 10 /* row stride of the 7×9 system: padded so the row updates have a fixed,
+                  even length (the compiler vectorises them) */
+static int null2_7x9(double A[7 * W7], double f1[9], double f2[9])
+{
+    int col[9], i, j, k, t;
+    double amax0 = 0.0, dinv[7], *R[7]; /* R: the rows in pivot order (swapped as pointers) */
+    for (j = 0; j < 9; j++)
+        col[j] = j;
+    for (i = 0; i < 7; i++)
+        R[i] = A + W7 * i;
+    for (k = 0; k < 7; k++) {
+        int pi = k, pj = k;
+        double amax = 0.0, inv, *rk;
+        for (i = k; i < 7; i++) { /* branch-free: the winner is data-dependent */
+            double a = fabs(R[i][k]);
+            int better = a > amax;
+            pi = better ? i : pi;
+            amax = better ? a : amax;
+        }
+        if (k == 0)
+            amax0 = amax;
+        if (!(amax > 1e-10 * amax0)) { /* column k is spent: pivot in a later column */
+            for (j = k + 1; j < 9; j++)
+                for (i = k; i < 7; i++)
+                    if (fabs(R[i][j]) > amax) {
+                        amax = fabs(R[i][j]);
+                        pi = i;
+                        pj = j;
+                    }
+            if (!(amax > 1e-10 * amax0))
+                return 0;
+            t = col[k];
+            col[k] = col[pj];
+            col[pj] = t;
+            for (i = 0; i < 7; i++) {
+                double a = R[i][k];
+                R[i][k] = R[i][pj];
+                R[i][pj] = a;
+            }
+        }
+        if (!(amax0 > 0.0))
+            return 0;
+        rk = R[pi];
+        R[pi] = R[k];
+        R[k] = rk;
+        inv = 1.0 / rk[k];
+        dinv[k] = inv;
+        /* whole rows: the columns before k are zero in row k, so they stay as they are
+         * (the pivot row copied: no aliasing, the update vectorises) */
+        {
+            double prow[W7];
+            memcpy(prow, rk, sizeof prow);
+            for (i = k + 1; i < 7; i++) {
+                double m = R[i][k] * inv, *row = R[i];
+                for (j = 0; j < W7; j++)
+                    row[j] -= m * prow[j];
+            }
+        }
+    }
+    { /* both null vectors at once: y7 = 1, y8 = 0 and y7 = 0, y8 = 1 */
+        double y[9], z[9], qy = 1.0, qz = 1.0;
+        y[7] = z[8] = 1.0;
+        y[8] = z[7] = 0.0;
+        for (k = 6; k >= 0; k--) {
+            const double *a = R[k];
+            double sy = a[7], sz = a[8];
+            for (j = k + 1; j < 7; j++) {
+                sy += a[j] * y[j];
+                sz += a[j] * z[j];
+            }
+            y[k] = -sy * dinv[k];
+            z[k] = -sz * dinv[k];
+            qy += y[k] * y[k];
+            qz += z[k] * z[k];
+        }
+        qy = 1.0 / sqrt(qy);
+        qz = 1.0 / sqrt(qz);
+        for (j = 0; j < 9; j++) {
+            f1[col[j]] = y[j] * qy;
+            f2[col[j]] = z[j] * qz;
+        }
+    }
+    return 1;
+}
+
+/* one Newton step on c0 s³ + c1 s² + c2 s + c3 (kept only if it lowers the residual) */
+static double cubic_newton(const double c[4], double x)
+{
+    double p = ((c[0] * x + c[1]) * x + c[2]) * x + c[3];
+    double dp = (3.0 * c[0] * x + 2.0 * c[1]) * x + c[2], xn, pn;
+    if (!(dp != 0.0))
+        return x;
+    xn = x - p / dp;
+    pn = ((c[0] * xn + c[1]) * xn + c[2]) * xn + c[3];
+    return fabs(pn) < fabs(p) ? xn : x;
+}
+
+/*
+ * Real roots of c0 s³ + c1 s² + c2 s + c3 for the sampling loop (the closed form of
+ * poi_cubic_real_roots, Cardano or the trigonometric form, with one Newton step instead
+ * of a polishing loop: a hypothesis needs no more). Returns 0..3 roots in no order; a
+ * vanishing c0 (relative 1e-14) leaves the quadratic.
+ */
+static int f_cubic_roots(const double c[4], double r[3])
+{
+    double cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
+    double B, C, D, sh, p, q, disc;
+    int k, n;
+    if (!(cmax > 0.0) || !isfinite(cmax))
+        return 0;
+    if (fabs(c[0]) < 1e-14 * cmax) { /* b s² + c s + d */
+        double a2 = c[1], b2 = c[2], c2 = c[3], dq, qq;
+        if (fabs(a2) < 1e-14 * cmax) {
+            if (b2 == 0.0)
+                return 0;
+            r[0] = -c2 / b2;
+            return 1;
+        }
+        dq = b2 * b2 - 4.0 * a2 * c2;
+        if (dq < 0.0)
+            return 0;
+        qq = -0.5 * (b2 + copysign(sqrt(dq), b2));
+        if (qq == 0.0) {
+            r[0] = 0.0;
+            return 1;
+        }
+        r[0] = qq / a2;
+        r[1] = c2 / qq;
+        return 2;
+    }
+    B = c[1] / c[0];
+    C = c[2] / c[0];
+    D = c[3] / c[0];
+    sh = B / 3.0;
+    p = C - B * sh;
+    q = 2.0 * sh * sh * sh - sh * C + D;
+    disc = 0.25 * q * q + p * p * p / 27.0;
+    if (disc >= 0.0) {
+        double sq = sqrt(disc), u = cbrt(-0.5 * q + (q <= 0.0 ? sq : -sq));
+        r[0] = (u != 0.0 ? u - p / (3.0 * u) : 0.0) - sh;
+        n = 1;
+    } else { /* three real roots: t = 2ρ cos((φ − 2πk)/3) by one cosine and a sine */
+        double rho = sqrt(-p / 3.0), phi, cs, sn;
+        phi = acos(fmax(-1.0, fmin(1.0, -q / (2.0 * rho * rho * rho))));
+        cs = cos(phi / 3.0);
+        sn = sqrt(fmax(0.0, 1.0 - cs * cs));
+        r[0] = 2.0 * rho * cs - sh;
+        r[1] = rho * (-cs + 1.7320508075688772 * sn) - sh;
+        r[2] = rho * (-cs - 1.7320508075688772 * sn) - sh;
+        n = 3;
+    }
+    for (k = 0; k < n; k++)
+        r[k] = cubic_newton(c, r[k]);
+    return n;
+}
+
+/*
+ * The oriented epipolar constraint (Chum, Werner & Matas 2004) of the sample, in the
+ * convention x1ᵀ F x2 = 0: with the epipole e1 of image 1 (Fᵀ e1 = 0), e1 × x1 and the
+ * epipolar line F x2 of a correspondence seen in front of both cameras are equal up to a
+ * scale of one sign for all of them. The seven points satisfy x1ᵀ F x2 = 0 exactly, so
+ * the two lines are parallel and the sign is well defined (also in conditioned
+ * coordinates). A root that violates it cannot come from an all-inlier sample: dropped
+ * before it is scored.
+ */
+static int f_oriented(const double F[9], const double *p[7])
+{
+    double c0[3] = {F[0], F[3], F[6]}, c1[3] = {F[1], F[4], F[7]}, c2[3] = {F[2], F[5], F[8]};
+    double e[3], a[3], q0, q1, q2;
+    int k, sgn = 0;
+    poi_cross3(c0, c1, e);
+    poi_cross3(c0, c2, a);
+    q0 = poi_dot3(e, e);
+    q1 = poi_dot3(a, a);
+    if (q1 > q0) {
+        memcpy(e, a, sizeof a);
+        q0 = q1;
+    }
+    poi_cross3(c1, c2, a);
+    q2 = poi_dot3(a, a);
+    if (q2 > q0)
+        memcpy(e, a, sizeof a);
+    for (k = 0; k < 7; k++) {
+        const double *u = p[k];
+        /* (e × x1) · (F x2) with x1 = (u0, u1, 1), x2 = (u2, u3, 1) */
+        double l0 = e[1] - e[2] * u[1], l1 = e[2] * u[0] - e[0], l2 = e[0] * u[1] - e[1] * u[0];
+        double m0 = F[0] * u[2] + F[1] * u[3] + F[2], m1 = F[3] * u[2] + F[4] * u[3] + F[5];
+        double m2 = F[6] * u[2] + F[7] * u[3] + F[8], d = l0 * m0 + l1 * m1 + l2 * m2;
+        int sd = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+        if (sd == 0)
+            continue;
+        if (sgn == 0)
+            sgn = sd;
+        else if (sd != sgn)
+            return 0;
+    }
+    return 1;
+}
+
+/* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
+static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
+{
+    double G[9], s1 = d->c1.s, s2 = d->c2.s;
+    int i;
+    for (i = 0; i < 3; i++) { /* G = F̃ T2 */
+        G[3 * i] = s2 * Fc[3 * i];
+        G[3 * i + 1] = s2 * Fc[3 * i + 1];
+        G[3 * i + 2] = Fc[3 * i + 2] - d->c2.mx * G[3 * i] - d->c2.my * G[3 * i + 1];
+    }
+    for (i = 0; i < 3; i++) { /* F = T1ᵀ G */
+        F[i] = s1 * G[i];
+        F[3 + i] = s1 * G[3 + i];
+        F[6 + i] = G[6 + i] - d->c1.mx * F[i] - d->c1.my * F[3 + i];
+    }
+}
+
+/*
+ * The 7-point solver of the sampling loop (spec §5.2, the algorithm of po_fundamental_7pt):
+ * the points come conditioned over ALL observations once (f_setup), not per sample, the
+ * null space by Gaussian elimination, det(F1 + s F2) = 0 by the closed-form cubic
+ * (f_cubic_roots); roots
+ * failing the oriented epipolar constraint are dropped; each F in pixels, scaled to a
+ * largest entry of magnitude one (the Sampson distance does not depend on the scale).
+ */
 static int f_minimal(void *user, const size_t *idx, double *models)
 {
     const fdata *d = (const fdata *)user;
-    double a[21], b[21];
-    int k, nsol = 0;
+    const double *p[7];
+    double A[7 * W7], f1[9], f2[9], adj1[9], adj2[9], c[4], roots[3], t1 = 0.0, t2 = 0.0;
+    double cmax;
+    int k, i, j, nr, ns = 0;
     for (k = 0; k < 7; k++) {
-        memcpy(a + 3 * k, d->x1 + 3 * idx[k], sizeof(double) * 3);
-        memcpy(b + 3 * k, d->x2 + 3 * idx[k], sizeof(double) * 3);
+        const double *u = d->cuv + 4 * idx[k];
+        double *r = A + W7 * k;
+        p[k] = u;
+        r[0] = u[0] * u[2];
+        r[1] = u[0] * u[3];
+        r[2] = u[0];
+        r[3] = u[1] * u[2];
+        r[4] = u[1] * u[3];
+        r[5] = u[1];
+        r[6] = u[2];
+        r[7] = u[3];
+        r[8] = 1.0;
+        r[9] = 0.0;
     }
-    if (po_fundamental_7pt(a, b, models, &nsol) != PO_OK)
+    if (!null2_7x9(A, f1, f2)) /* a point at infinity (NaN) ends as a NaN F, dropped below */
         return 0;
-    return nsol;
+    /* det(F1 + s F2) = det F1 + s tr(adj(F1) F2) + s² tr(adj(F2) F1) + s³ det F2 */
+    poi_adj3(f1, adj1);
+    poi_adj3(f2, adj2);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            t1 += adj1[3 * i + j] * f2[3 * j + i];
+            t2 += adj2[3 * i + j] * f1[3 * j + i];
+        }
+    c[0] = poi_det3(f2);
+    c[1] = t2;
+    c[2] = t1;
+    c[3] = poi_det3(f1);
+    nr = f_cubic_roots(c, roots);
+    /* the degree drops when det F2 ≈ 0: s = ∞, F = F2 is a solution */
+    cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
+    if (nr < 3 && fabs(c[0]) < 1e-14 * cmax)
+        roots[nr++] = HUGE_VAL;
+    for (k = 0; k < nr; k++) {
+        double Fc[9], *F = models + 9 * ns, big = 0.0, s = roots[k], a = 1.0, b = s;
+        if (fabs(s) > 1.0) { /* F1 + s F2, scaled by 1/s */
+            a = isfinite(s) ? 1.0 / s : 0.0;
+            b = 1.0;
+        }
+        for (i = 0; i < 9; i++)
+            Fc[i] = a * f1[i] + b * f2[i];
+        if (!f_oriented(Fc, p))
+            continue;
+        f_uncondition(d, Fc, F);
+        for (i = 0; i < 9; i++)
+            if (fabs(F[i]) > big)
+                big = fabs(F[i]);
+        if (!(big > 0.0) || !isfinite(big))
+            continue;
+        for (i = 0; i < 9; i++)
+            F[i] /= big;
+        ns++;
+    }
+    return ns;
 }
 
+/* sampson2 written out: the engine calls it for every observation of every scored model,
+ * and the extra call level cost a quarter of it */
 static double f_residual(void *user, const double *F, size_t i)
 {
-    return sampson2(F, ((const fdata *)user)->uv + 4 * i);
+    const double *p = ((const fdata *)user)->uv + 4 * i;
+    double u1 = p[0], v1 = p[1], u2 = p[2], v2 = p[3];
+    double l10 = F[0] * u2 + F[1] * v2 + F[2];
+    double l11 = F[3] * u2 + F[4] * v2 + F[5];
+    double l12 = F[6] * u2 + F[7] * v2 + F[8];
+    double l20 = F[0] * u1 + F[3] * v1 + F[6];
+    double l21 = F[1] * u1 + F[4] * v1 + F[7];
+    double e = u1 * l10 + v1 * l11 + l12;
+    return e * e / (l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21);
 }
 
 /*
  * Weighted 8-point refit (spec §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
- * conditioned over the subset, streamed into the 9×9 normal matrix; rank 2 by SVD. (A Sampson
+ * conditioned over the subset, streamed into the 9×9 normal matrix as its 36 distinct
+ * monomial sums, its null vector by inverse iteration from the current F
+ * (solve_normal9_warm), rank 2 by the nearest singular matrix (project_rank2_fast). (A Sampson
  * reweighting by 1/g_i² of the current F, tried here, made F from exact points 2.5 times
  * worse on the synthetic scenes of test_robust: Sampson's fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
 {
+    static const int pid[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     const fdata *d = (const fdata *)user;
-    double M[81], Fc[9], G[9];
+    double M[81], S[36], Fc[9], G[9], F0[9];
     cond c1, c2;
     size_t j;
+    int i, l;
     if (k < 8 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
         return 1;
-    memset(M, 0, sizeof M);
+    /* the normal matrix Σ w (a ⊗ b)(a ⊗ b)ᵀ has entries Σ w a_i a_k b_j b_l: accumulate the
+     * 6 × 6 products of the monomials a_i a_k and b_j b_l, then spread them into M */
+    memset(S, 0, sizeof S);
     for (j = 0; j < k; j++) {
         const double *p = d->uv + 4 * idx[j];
-        double a[3], b[3];
-        a[0] = c1.s * (p[0] - c1.mx);
-        a[1] = c1.s * (p[1] - c1.my);
-        a[2] = 1.0;
-        b[0] = c2.s * (p[2] - c2.mx);
-        b[1] = c2.s * (p[3] - c2.my);
-        b[2] = 1.0;
-        add_kron(M, a, b, w ? w[j] : 1.0);
+        double x = c1.s * (p[0] - c1.mx), y = c1.s * (p[1] - c1.my);
+        double u = c2.s * (p[2] - c2.mx), v = c2.s * (p[3] - c2.my), om = w ? w[j] : 1.0;
+        double P[6], Q[6];
+        P[0] = om * x * x;
+        P[1] = om * x * y;
+        P[2] = om * x;
+        P[3] = om * y * y;
+        P[4] = om * y;
+        P[5] = om;
+        Q[0] = u * u;
+        Q[1] = u * v;
+        Q[2] = u;
+        Q[3] = v * v;
+        Q[4] = v;
+        Q[5] = 1.0;
+        for (i = 0; i < 6; i++)
+            for (l = 0; l < 6; l++)
+                S[6 * i + l] += P[i] * Q[l];
     }
-    if (!solve_normal9(M, Fc) || !project_rank2(Fc, 0))
+    for (i = 0; i < 9; i++)
+        for (l = 0; l < 9; l++)
+            M[9 * i + l] = S[6 * pid[i / 3][l / 3] + pid[i % 3][l % 3]];
+    /* the current F, conditioned, starts the inverse iteration */
+    condition_f(&c1, &c2, F, F0);
+    if (!solve_normal9_warm(M, F0, Fc) || !project_rank2_fast(Fc))
         return 1;
     uncondition(&c1, &c2, Fc, G);
     if (!normalize_signed(G, 9) || !poi_finite(G, 9))
@@ -311,9 +813,9 @@ static double f_msac(const fdata *d, const double F[9], double bail)
 
 /* least-squares homography x1 ≅ H x2 of the correspondences idx (conditioned DLT, two rows
  * per point into a 9×9 normal matrix) */
-static int h_fit(const fdata *d, size_t k, const size_t *idx, double H[9])
+static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H[9])
 {
-    double M[81], h[9], A[9], Ti[9], T2[9];
+    double M[81], h[9], A[9], Ti[9], T2[9], h0[9];
     cond c1, c2;
     size_t j;
     int i, l;
@@ -330,9 +832,9 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, double H[9])
             for (l = i; l < 9; l++)
                 M[9 * i + l] += r1[i] * r1[l] + r2[i] * r2[l];
     }
-    if (!solve_normal9(M, h))
-        return 0;
-    /* H = T1⁻¹ H̃ T2 */
+    for (i = 0; i < 9; i++)
+        for (l = 0; l < i; l++)
+            M[9 * i + l] = M[9 * l + i];
     memset(Ti, 0, sizeof Ti);
     memset(T2, 0, sizeof T2);
     Ti[0] = Ti[4] = 1.0 / c1.s;
@@ -342,6 +844,21 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, double H[9])
     T2[2] = -c2.s * c2.mx;
     T2[5] = -c2.s * c2.my;
     Ti[8] = T2[8] = 1.0;
+    if (warm) { /* the previous H (in H) starts the inverse iteration: H̃0 = T1 H T2⁻¹ */
+        double T1[9] = {0}, T2i[9] = {0}, B[9];
+        T1[0] = T1[4] = c1.s;
+        T1[2] = -c1.s * c1.mx;
+        T1[5] = -c1.s * c1.my;
+        T2i[0] = T2i[4] = 1.0 / c2.s;
+        T2i[2] = c2.mx;
+        T2i[5] = c2.my;
+        T1[8] = T2i[8] = 1.0;
+        poi_matmul(3, 3, 3, H, T2i, B);
+        poi_matmul(3, 3, 3, T1, B, h0);
+    }
+    if (!(warm ? solve_normal9_warm(M, h0, h) : solve_normal9(M, h)))
+        return 0;
+    /* H = T1⁻¹ H̃ T2 */
     poi_matmul(3, 3, 3, h, T2, A);
     poi_matmul(3, 3, 3, Ti, A, H);
     return poi_finite(H, 9);
@@ -370,7 +887,7 @@ static double planar_share(fdata *d, const double F[9], double threshold, double
     }
     in = k;
     sub = d->idx2;
-    if (in < 8 || !h_fit(d, k, S, H))
+    if (in < 8 || !h_fit(d, k, S, 0, H))
         return 0.0;
     for (i = 0; i < k; i++)
         d->err[i] = h_err2(H, d->uv + 4 * S[i]);
@@ -380,7 +897,7 @@ static double planar_share(fdata *d, const double F[9], double threshold, double
             sub[on++] = S[i];
     k = on;
     for (pass = 0; pass < 3; pass++) {
-        if (!h_fit(d, k, sub, H))
+        if (!h_fit(d, k, sub, 1, H))
             return 0.0;
         for (i = 0, k = 0; i < in; i++)
             if (h_err2(H, d->uv + 4 * S[i]) <= th2)
@@ -494,6 +1011,53 @@ static int f_improve(void *user, const size_t *smp, double threshold, double *F)
     return found;
 }
 
+/* f_residual over observations i0..i0+cnt−1 (the engine's scoring passes) */
+static void f_residuals(void *user, const double *F, size_t i0, size_t cnt, double *r2)
+{
+    const double *p = ((const fdata *)user)->uv + 4 * i0;
+    size_t j;
+    for (j = 0; j < cnt; j++, p += 4) {
+        double u1 = p[0], v1 = p[1], u2 = p[2], v2 = p[3];
+        double l10 = F[0] * u2 + F[1] * v2 + F[2];
+        double l11 = F[3] * u2 + F[4] * v2 + F[5];
+        double l12 = F[6] * u2 + F[7] * v2 + F[8];
+        double l20 = F[0] * u1 + F[3] * v1 + F[6];
+        double l21 = F[1] * u1 + F[4] * v1 + F[7];
+        double e = u1 * l10 + v1 * l11 + l12;
+        r2[j] = e * e / (l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21);
+    }
+}
+
+/* Hartley conditioning of image off/2 over its finite points (identity if there are none) */
+static void global_cond(const double *uv, size_t n, size_t off, cond *c)
+{
+    double mx = 0.0, my = 0.0, d2 = 0.0;
+    size_t i, k = 0;
+    for (i = 0; i < n; i++) {
+        const double *u = uv + 4 * i + off;
+        if (isfinite(u[0]) && isfinite(u[1])) {
+            mx += u[0];
+            my += u[1];
+            k++;
+        }
+    }
+    c->mx = c->my = 0.0;
+    c->s = 1.0;
+    if (k == 0)
+        return;
+    mx /= (double)k;
+    my /= (double)k;
+    for (i = 0; i < n; i++) {
+        const double *u = uv + 4 * i + off;
+        if (isfinite(u[0]) && isfinite(u[1]))
+            d2 += (u[0] - mx) * (u[0] - mx) + (u[1] - my) * (u[1] - my);
+    }
+    c->mx = mx;
+    c->my = my;
+    if (d2 > 0.0 && isfinite(d2))
+        c->s = sqrt(2.0 * (double)k / d2);
+}
+
 static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, double *scratch,
                     const po_robust_options *o)
 {
@@ -510,6 +1074,18 @@ static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, doub
     for (i = 0; i < n; i++) {
         euclid2(x1 + 3 * i, d->uv + 4 * i);
         euclid2(x2 + 3 * i, d->uv + 4 * i + 2);
+    }
+    /* Hartley conditioning over all finite points, once: the 7-point samples use it */
+    d->cuv = scratch + 8 * n;
+    global_cond(d->uv, n, 0, &d->c1);
+    global_cond(d->uv, n, 2, &d->c2);
+    for (i = 0; i < n; i++) {
+        const double *u = d->uv + 4 * i;
+        double *c = d->cuv + 4 * i;
+        c[0] = d->c1.s * (u[0] - d->c1.mx);
+        c[1] = d->c1.s * (u[1] - d->c1.my);
+        c[2] = d->c2.s * (u[2] - d->c2.mx);
+        c[3] = d->c2.s * (u[3] - d->c2.my);
     }
 }
 
@@ -549,8 +1125,10 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
         return st;
     f_setup(&d, n, x1, x2, scratch, &o);
     f_model(&m);
-    st = poi_ransac_run(&m, &d, n, &o, ws, G, NULL, NULL);
+    st = poi_ransac_run_batch(&m, &d, f_residuals, n, &o, ws, G, NULL, NULL);
     if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
+        st = PO_EDEGENERATE;
+    if (st == PO_OK && !normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
         st = PO_EDEGENERATE;
     if (st == PO_OK) {
         size_t k = 0;

@@ -608,6 +608,76 @@ static void fundamental_reproducible(void **state)
     free(ws);
 }
 
+/* the same seed gives bit-identical results at 60% outliers too (a run of thousands of
+ * samples, SPRT and LO), statistics included; another seed takes another path */
+static void fundamental_reproducible_long(void **state)
+{
+    static scene s;
+    double F1[9], F2[9];
+    unsigned char m1[500], m2[500];
+    size_t n = 500, c1, c2;
+    po_robust_options opt;
+    po_robust_info i1, i2;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 33);
+    make_scene(&r, &s, n, 200, 0, 0.5);
+    po_robust_options_init(&opt);
+    i1.size = i2.size = sizeof i1;
+    opt.info = &i1;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F1, m1, &c1), PO_OK);
+    opt.info = &i2;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F2, m2, &c2), PO_OK);
+    assert_memory_equal(F1, F2, sizeof F1);
+    assert_memory_equal(m1, m2, n);
+    assert_int_equal(c1, c2);
+    assert_int_equal(i1.iterations, i2.iterations);
+    assert_int_equal(i1.models, i2.models);
+    assert_int_equal(i1.local_optimizations, i2.local_optimizations);
+    assert_memory_equal(&i1.rms, &i2.rms, sizeof i1.rms);
+    assert_memory_equal(&i1.score, &i2.score, sizeof i1.score);
+    assert_true(i1.iterations > 1000); /* a long run: 0.4⁷ of the samples are clean */
+    opt.seed = 12345;
+    assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F2, m2, &c2), PO_OK);
+    assert_true(i2.iterations != i1.iterations || memcmp(F1, F2, sizeof F1) != 0);
+}
+
+/*
+ * The adaptive bound follows the final inlier count: the local optimisation iterates its
+ * least squares until the inlier set stops growing, so the bound it sets is within a few
+ * percent of k = log(1 − p) / log(1 − εᵐ) of the FINAL inlier ratio ε (one refit from a
+ * 7-point F's inliers left 10–20% outside: 331 samples instead of 108 on bench_robust's
+ * scene at 30% outliers; at most four refits still drew 575 against a bound of 101 on this
+ * test's 30% scene). Checked against 1.25 k (the SPRT's factor 1 − 1/A and a bound set
+ * before the last LO gains add a little).
+ */
+static void fundamental_bound_follows_lo(void **state)
+{
+    static const double outl[] = {0.0, 0.3, 0.5};
+    static scene s;
+    size_t k, n = 500;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        double F[9], eps, kb;
+        size_t n_in = (size_t)((1.0 - outl[k]) * (double)n + 0.5), cnt;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        tu_seed(&r, 300 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        po_robust_options_init(&opt);
+        info.size = sizeof info;
+        opt.info = &info;
+        assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, NULL, &cnt), PO_OK);
+        eps = (double)cnt / (double)n;
+        kb = log(1.0 - opt.confidence) / log(1.0 - pow(eps, 7.0));
+        assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
+        if (!((double)info.iterations <= 1.25 * kb + 2.0))
+            fail_msg("outliers %.0f%%: %zu samples drawn, bound from the final %zu inliers %.1f",
+                     100 * outl[k], info.iterations, cnt, kb);
+    }
+}
+
 /* a dominant plane: 150 of 180 inliers on Z = 12, 40% outliers; DEGENSAC keeps the 30 off
  * the plane */
 static void fundamental_dominant_plane(void **state)
@@ -1183,6 +1253,8 @@ int main(void)
         cmocka_unit_test(line_refine),
         cmocka_unit_test(fundamental_outlier_levels),
         cmocka_unit_test(fundamental_reproducible),
+        cmocka_unit_test(fundamental_reproducible_long),
+        cmocka_unit_test(fundamental_bound_follows_lo),
         cmocka_unit_test(fundamental_dominant_plane),
         cmocka_unit_test(fundamental_degenerate_input),
         cmocka_unit_test(fundamental_vgg),

@@ -15,10 +15,12 @@
  * as alternatives, Wald's SPRT to reject bad hypotheses after a few observations, adaptive
  * termination k = log(1 − confidence) / log(1 − εᵐ (1 − 1/A)) from the best inlier ratio ε
  * (A the SPRT threshold), capped by max_iterations (a hard bound on the samples drawn),
- * LO-RANSAC (least squares on the inliers, inner RANSAC with the non-minimal solver, an
- * iteratively reweighted least-squares polish) on each new best model and once more at the
- * end, then least squares on the inliers iterated to a stable inlier set and a final
- * M-estimator refinement (Tukey by default; Huber, Cauchy) over all observations.
+ * LO-RANSAC on each new best model (least squares on the inliers iterated while the inlier
+ * set grows, then an iteratively reweighted least-squares polish: the bound is taken from
+ * its inlier count) and once more at the end with an inner RANSAC of non-minimal samples
+ * from the inliers, then a final M-estimator refinement (Tukey by default; Huber, Cauchy)
+ * over all observations (without an M-estimator or LO: least squares on the inliers
+ * iterated to a stable inlier set).
  *
  * Memory: every entry point needs a workspace of po_robust_workspace_size(model, n) bytes.
  * The caller may pass one in the options; without, the function allocates it once and frees
@@ -220,10 +222,13 @@ PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size
 /* ---- the built-in models ---- */
 
 /**
- * Robust fundamental matrix (spec §5.2) from n ≥ 7 correspondences: the 7-point solver
- * (po_fundamental_7pt) in the engine, residual the Sampson distance in pixels, refit a
- * weighted, Sampson-reweighted 8-point estimate (rank 2 by SVD), DEGENSAC's plane-and-parallax
- * when a sample is dominated by a plane (opt->degeneracy).
+ * Robust fundamental matrix (spec §5.2) from n ≥ 7 correspondences: the 7-point algorithm
+ * of po_fundamental_7pt in the engine (on points conditioned once over all n, the roots
+ * that violate the oriented epipolar constraint of Chum, Werner & Matas 2004 on their
+ * sample dropped before scoring: they cannot come from seven inliers in front of both
+ * cameras), residual the Sampson distance in pixels, refit a weighted 8-point estimate
+ * (rank 2 by SVD), DEGENSAC's plane-and-parallax when a sample is dominated by a plane
+ * (opt->degeneracy).
  *
  * x1, x2     n×3 homogeneous image points (pixels), x1[i] ↔ x2[i]; points at infinity
  *            count as outliers

@@ -4,6 +4,12 @@
  * findFundamentalMat(USAC_MAGSAC, 1 px, 0.999, 10000) when built with it: the same-run time
  * ratio, the true-inlier Sampson RMS of both and the share of true inliers marked
  * (issue 6: goal ≥ 2× faster, RMS within 2%, ≥ 90% marked).
+ *
+ * On these four scenes OpenCV's USAC_MAGSAC draws 138, 5030, 101 and 5731 samples (counted
+ * by interposing cv::solveCubic, which its 7-point solver calls once per sample): uniform
+ * sampling, SPRT at 2.5 px, the oriented epipolar constraint on every root and the
+ * SPRT-corrected standard bound, so about as many as porient (printed below). The speed
+ * difference is the cost per sample and the fixed cost of LO and the final refinement.
  */
 #include <math.h>
 #include <stdio.h>
