@@ -136,6 +136,16 @@ po_status po_essential_project(const double M[9], double E[9])
     return PO_OK;
 }
 
+/* the largest magnitude of c[0 .. n-1] */
+static double max_abs(const double *c, int n)
+{
+    double m = 0.0;
+    int i;
+    for (i = 0; i < n; i++)
+        m = fabs(c[i]) > m ? fabs(c[i]) : m;
+    return m;
+}
+
 /* ---- spec §5.2: five-point solver (Nistér 2004) --------------------------------------- */
 
 /*
@@ -151,8 +161,7 @@ static int nullspace5(const double x1[15], const double x2[15], double N[4][9])
     for (r = 0; r < 5; r++) {
         const double *a = x1 + 3 * r, *b = x2 + 3 * r;
         /* any positive scale will do: the largest magnitude (no square root) */
-        double na = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
-        double nb = fmax(fabs(b[0]), fmax(fabs(b[1]), fabs(b[2])));
+        double na = max_abs(a, 3), nb = max_abs(b, 3); /* not fmax: a call at -O2 */
         if (!(na > 0.0) || !(nb > 0.0))
             return 0;
         for (i = 0; i < 3; i++)
@@ -270,13 +279,16 @@ static void constraints5(double N[4][9], double M[10][20])
     for (i = 0; i < 3; i++)
         for (k = 0; k < 10; k++)
             tr[k] += EEt[i][i][k];
-    /* rows 0..8: (2 E E^T E - tr(E E^T) E)_ij */
+    /* rows 0..8: (2 E E^T E - tr(E E^T) E)_ij = 2 ((E E^T - tr/2 I) E)_ij: the trace
+     * folded into the diagonal saves a quarter of the products */
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 10; k++)
+            EEt[i][i][k] -= 0.5 * tr[k];
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             double *row = M[3 * i + j];
             for (k = 0; k < 3; k++)
                 mul21(EEt[i][k], e[3 * k + j], 2.0, row);
-            mul21(tr, e[3 * i + j], -1.0, row);
         }
     /* row 9: det E by the cofactors of the first row */
     mul11(e[4], e[8], 1.0, cof[0]);
@@ -376,25 +388,47 @@ static void bz_row(const double *be, const double *bf, double px[4], double py[4
  */
 #define ROOT_MAXD 10
 
+/*
+ * p(x) by Horner's scheme split into the even and the odd coefficients (in x²): two
+ * independent chains of half the length. The evaluations are the critical path of the
+ * root finder (each Newton step waits for one), so their latency is what counts.
+ */
 static double peval(const double *c, int d, double x)
 {
-    double s = c[d];
+    double x2 = x * x, e = 0.0, o = 0.0;
     int i;
-    for (i = d - 1; i >= 0; i--)
-        s = s * x + c[i];
-    return s;
+    for (i = d & ~1; i >= 0; i -= 2)
+        e = e * x2 + c[i];
+    for (i = (d - 1) | 1; i >= 1; i -= 2)
+        o = o * x2 + c[i];
+    return e + x * o;
 }
 
-/* p(x) and p'(x) by Horner's scheme */
+/* p(x) and p'(x), each split as peval: four independent chains */
 static double peval_d(const double *c, int d, double x, double *dp)
 {
-    double s = c[d], g = 0.0;
+    double x2 = x * x, e = 0.0, o = 0.0, ge = 0.0, go = 0.0;
     int i;
-    for (i = d - 1; i >= 0; i--) {
-        g = g * x + s;
-        s = s * x + c[i];
-    }
-    *dp = g;
+    for (i = d & ~1; i >= 0; i -= 2)
+        e = e * x2 + c[i];
+    for (i = (d - 1) | 1; i >= 1; i -= 2)
+        o = o * x2 + c[i];
+    /* p' = sum_i i c_i x^(i-1): its even powers come from the odd i, and conversely */
+    for (i = (d - 1) | 1; i >= 1; i -= 2)
+        ge = ge * x2 + (double)i * c[i];
+    for (i = d & ~1; i >= 2; i -= 2)
+        go = go * x2 + (double)i * c[i];
+    *dp = ge + x * go;
+    return e + x * o;
+}
+
+/* sum |c_i| x^i for x >= 0: the scale of the rounding error of peval at ±x */
+static double peval_abs(const double *c, int d, double x)
+{
+    double s = fabs(c[d]);
+    int i;
+    for (i = d - 1; i >= 0; i--)
+        s = s * x + fabs(c[i]);
     return s;
 }
 
@@ -410,8 +444,10 @@ static double bracket_newton(const double *p, int d, double a, double b, double 
         x = 0.5 * (a + b);
     for (it = 0; it < 200; it++) {
         double g, f = peval_d(p, d, x, &g), xn;
-        if (f == 0.0)
-            return x;
+        /* f at the level of its rounding error (a bound on it: eps d sum |c_i| |x|^i):
+         * the root to working precision; further steps would only follow the noise */
+        if (fabs(f) <= 2.0 * DBL_EPSILON * (double)d * peval_abs(p, d, fabs(x)))
+            return g != 0.0 && fabs(f / g) < b - a ? x - f / g : x;
         if ((f > 0.0) == (fa > 0.0))
             a = x;
         else
@@ -474,13 +510,192 @@ static int roots_in(const double *p, int d, double lo, double hi, double *out)
     return nc;
 }
 
-/* All real roots of the degree-10 polynomial a (ascending), sorted ascending. */
+/*
+ * Sturm sequence of p (degree d): S0 = p, S1 = p', S(k+1) = -rem(S(k-1), S(k)) / c(k+1)
+ * with c > 0 (a scale, which keeps the signs), stored as the recurrence
+ *     S(k-1)(x) = (al[k] x + be[k]) S(k)(x) - c[k+1] S(k+1)(x),
+ * so that the number of sign changes V(x) of the sequence costs 4 flops per member
+ * (Nistér 2004 counts the roots this way). Returns 0 when the sequence is not the
+ * generic one — a remainder whose degree drops by more than one or that vanishes to
+ * rounding (near-multiple roots): the caller then uses the derivative cascade.
+ */
+typedef struct sturm_seq {
+    int d;
+    double al[ROOT_MAXD + 1], be[ROOT_MAXD + 1], c[ROOT_MAXD + 2];
+    double last0, last1[2]; /* S(d) (a constant) and S(d-1) (linear, ascending) */
+    double lead[ROOT_MAXD + 1]; /* the leading coefficient of each S(k) */
+} sturm_seq;
+
+static int sturm_build(const double *p, int d, sturm_seq *S)
+{
+    double prev[ROOT_MAXD + 1], cur[ROOT_MAXD + 1], rem[ROOT_MAXD + 1], m;
+    int i, k, n;
+    m = max_abs(p, d + 1);
+    for (i = 0; i <= d; i++)
+        prev[i] = p[i] / m;
+    for (i = 1; i <= d; i++)
+        cur[i - 1] = (double)i * p[i];
+    m = max_abs(cur, d);
+    for (i = 0; i < d; i++)
+        cur[i] /= m;
+    S->d = d;
+    S->lead[0] = prev[d];
+    S->lead[1] = cur[d - 1];
+    /* k: S(k) = cur has degree n = d - k; divide S(k-1) = prev (degree n + 1) by it */
+    for (k = 1; k < d; k++) {
+        double al, be, mr;
+        n = d - k;
+        al = prev[n + 1] / cur[n];
+        be = (prev[n] - al * cur[n - 1]) / cur[n];
+        for (i = 0; i < n; i++)
+            rem[i] = prev[i] - be * cur[i] - (i > 0 ? al * cur[i - 1] : 0.0);
+        mr = max_abs(rem, n);
+        /* the remainder must be of degree n - 1 and well above the rounding of prev */
+        if (!(mr > 1e-13) || !(fabs(rem[n - 1]) > 1e-9 * mr) || !(fabs(al) < 1e12))
+            return 0;
+        S->al[k] = al;
+        S->be[k] = be;
+        S->c[k + 1] = mr;
+        memcpy(prev, cur, sizeof(double) * (size_t)(n + 1));
+        for (i = 0; i < n; i++)
+            cur[i] = -rem[i] / mr;
+        S->lead[k + 1] = cur[n - 1];
+    }
+    /* now prev = S(d-1) (linear) and cur = S(d) (constant) */
+    S->last1[0] = prev[0];
+    S->last1[1] = prev[1];
+    S->last0 = cur[0];
+    return 1;
+}
+
+/* number of sign changes of S(0)(x) ... S(d)(x), zeros skipped */
+static int sturm_changes(const sturm_seq *S, double x)
+{
+    double s2 = S->last0, s1 = S->last1[1] * x + S->last1[0];
+    int k, v = 0, sg = s2 > 0.0 ? 1 : -1;
+    if (s1 != 0.0) {
+        v += (s1 > 0.0 ? 1 : -1) != sg;
+        sg = s1 > 0.0 ? 1 : -1;
+    }
+    for (k = S->d - 1; k >= 1; k--) {
+        double s0 = (S->al[k] * x + S->be[k]) * s1 - S->c[k + 1] * s2;
+        if (s0 != 0.0) {
+            int t = s0 > 0.0 ? 1 : -1;
+            v += t != sg;
+            sg = t;
+        }
+        s2 = s1;
+        s1 = s0;
+    }
+    return v;
+}
+
+/*
+ * All real roots of p (degree d >= 2) by the Sturm sequence: the interval (-B, B] of the
+ * Cauchy bound B is bisected until each piece holds at most one root (V(a) - V(b) roots
+ * in (a, b]), whose root is then found by bracket_newton on p. Returns the number of
+ * roots, ascending, or -1 when this does not apply (non-generic sequence, a huge bound, a
+ * cluster of roots closer than the bisection resolves, a root without a sign change) —
+ * the caller falls back to the derivative cascade then.
+ */
+static int sturm_roots(const double *p, int d, double *out)
+{
+    sturm_seq S;
+    double B = 0.0, lo[ROOT_MAXD + 2], hi[ROOT_MAXD + 2];
+    int vlo[ROOT_MAXD + 2], vhi[ROOT_MAXD + 2], top = 0, nr = 0, i, vinf, vminf, total;
+    for (i = 0; i < d; i++)
+        B = fabs(p[i]) > B ? fabs(p[i]) : B;
+    B = 1.0 + B / fabs(p[d]);
+    if (!(B < 1e8) || !sturm_build(p, d, &S))
+        return -1;
+    /* V(+inf) and V(-inf) from the leading coefficients */
+    vinf = vminf = 0;
+    {
+        int sp = S.lead[0] > 0.0 ? 1 : -1, sm = (d & 1) ? -sp : sp;
+        for (i = 1; i <= d; i++) {
+            int tp = S.lead[i] > 0.0 ? 1 : -1, tm = ((d - i) & 1) ? -tp : tp;
+            vinf += tp != sp;
+            vminf += tm != sm;
+            sp = tp;
+            sm = tm;
+        }
+    }
+    total = vminf - vinf;
+    if (total <= 0)
+        return total == 0 ? 0 : -1;
+    lo[0] = -B;
+    hi[0] = B;
+    vlo[0] = sturm_changes(&S, -B);
+    vhi[0] = sturm_changes(&S, B);
+    if (vlo[0] - vhi[0] != total)
+        return -1;
+    top = 1;
+    while (top > 0) { /* depth first, left half first: the roots come out ascending */
+        double a, b, m;
+        int va, vb, vm, cnt;
+        top--;
+        a = lo[top];
+        b = hi[top];
+        va = vlo[top];
+        vb = vhi[top];
+        cnt = va - vb;
+        m = 0.5 * (a + b);
+        /* one root: Newton on p, once the piece is short (in a long one it wanders) */
+        if (cnt == 1 && b - a <= 0.0625 * (fabs(m) > 1.0 ? fabs(m) : 1.0)) {
+            double fa = peval(p, d, a), fb = peval(p, d, b);
+            if (fb == 0.0)
+                out[nr++] = b;
+            else if ((fa > 0.0) != (fb > 0.0) && fa != 0.0)
+                out[nr++] = bracket_newton(p, d, a, b, fa, fb, 1e-14);
+            else
+                return -1; /* a root of even multiplicity */
+            continue;
+        }
+        if (cnt < 1)
+            continue;
+        if (!(b - a > 1e-10 * (fabs(m) > 1.0 ? fabs(m) : 1.0)))
+            return -1;
+        vm = sturm_changes(&S, m);
+        if (vm > va || vm < vb)
+            return -1; /* V must decrease: rounding broke the sequence */
+        /* push the right half first so that the left one is processed next; only pieces
+         * with roots, so that at most `total` are pending (the stack cannot overflow) */
+        if (vm > vb) {
+            lo[top] = m;
+            hi[top] = b;
+            vlo[top] = vm;
+            vhi[top] = vb;
+            top++;
+        }
+        if (va > vm) {
+            lo[top] = a;
+            hi[top] = m;
+            vlo[top] = va;
+            vhi[top] = vm;
+            top++;
+        }
+    }
+    return nr == total ? nr : -1;
+}
+
+/*
+ * All real roots of the degree-10 polynomial a (ascending), sorted ascending: by the Sturm
+ * sequence (sturm_roots), or, where that does not apply, by the derivative cascade above
+ * (roots_in on [-1, 1) for a and for its reversal).
+ */
 static void real_roots10(const double a[11], double *roots, int *nroots)
 {
     double rev[11], r[10], w[10];
     int d = 10, i, n, nw, k = 0, dr = 10;
     while (d > 0 && a[d] == 0.0)
         d--;
+    if (d >= 2) { /* the common case: Sturm bisection, far fewer evaluations */
+        n = sturm_roots(a, d, roots);
+        if (n >= 0) {
+            *nroots = n;
+            return;
+        }
+    }
     for (i = 0; i <= 10; i++)
         rev[i] = a[10 - i];
     while (dr > 0 && rev[dr] == 0.0)
@@ -507,13 +722,25 @@ static void real_roots10(const double a[11], double *roots, int *nroots)
 }
 
 /*
+ * The derivatives of the monomials: d(m_i)/dv_k = e * m_j for the ten monomials i with a
+ * nonzero exponent e of v_k, j the monomial with that exponent lowered (in NIS_EXP).
+ */
+static const unsigned char DMONO[3][10][3] = {
+    {{0, 3, 5}, {2, 2, 9}, {3, 1, 7}, {4, 2, 11}, {5, 2, 12},
+     {8, 1, 14}, {9, 1, 15}, {10, 1, 17}, {11, 1, 18}, {12, 1, 19}},
+    {{1, 3, 7}, {2, 1, 5}, {3, 2, 9}, {6, 2, 14}, {7, 2, 15},
+     {8, 1, 11}, {9, 1, 12}, {13, 1, 17}, {14, 1, 18}, {15, 1, 19}},
+    {{4, 1, 5}, {6, 1, 7}, {8, 1, 9}, {10, 2, 11}, {11, 1, 12},
+     {13, 2, 14}, {14, 1, 15}, {16, 3, 17}, {17, 2, 18}, {18, 1, 19}}};
+
+/*
  * One Gauss-Newton step on the ten cubic constraints M0 m(x, y, z) = 0 (the coefficient
  * matrix before elimination): the elimination and the degree-10 polynomial lose a few
  * digits in ill-conditioned cases such as forward motion; the step restores them.
  */
 static void refine_xyz(double M0[10][20], double *x, double *y, double *z)
 {
-    double pw[3][4], v[3] = {*x, *y, *z}, mono[20], dmono[20][3], r[10], J[10][3];
+    double pw[3][4], v[3] = {*x, *y, *z}, mono[20], dm[3][10], r[10];
     double N[9] = {0}, g[3] = {0}, rmax = 0.0, scale = 0.0;
     int i, k, c, q;
     for (k = 0; k < 3; k++) {
@@ -528,41 +755,31 @@ static void refine_xyz(double M0[10][20], double *x, double *y, double *z)
     for (q = 0; q < 10; q++) {
         double rq = 0.0, sq = 0.0;
         for (i = 0; i < 20; i++) {
-            rq += M0[q][i] * mono[i];
-            sq += fabs(M0[q][i] * mono[i]);
+            double t = M0[q][i] * mono[i];
+            rq += t;
+            sq += fabs(t);
         }
         r[q] = rq;
-        rmax = fmax(rmax, fabs(rq));
-        scale = fmax(scale, sq);
+        rmax = fabs(rq) > rmax ? fabs(rq) : rmax;
+        scale = sq > scale ? sq : scale;
     }
     if (!(rmax > 1e-15 * scale))
         return; /* exact to a few ulps already: the common case, skip the step */
-    for (i = 0; i < 20; i++) {
-        const int *e = NIS_EXP[i];
-        for (k = 0; k < 3; k++) {
-            int ek[3] = {e[0], e[1], e[2]};
-            if (ek[k] == 0) {
-                dmono[i][k] = 0.0;
-                continue;
-            }
-            ek[k]--;
-            dmono[i][k] = (double)e[k] * pw[0][ek[0]] * pw[1][ek[1]] * pw[2][ek[2]];
-        }
-    }
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < 10; i++)
+            dm[k][i] = (double)DMONO[k][i][1] * mono[DMONO[k][i][2]];
     for (q = 0; q < 10; q++) {
-        double j0 = 0.0, j1 = 0.0, j2 = 0.0;
-        for (i = 0; i < 20; i++) {
-            j0 += M0[q][i] * dmono[i][0];
-            j1 += M0[q][i] * dmono[i][1];
-            j2 += M0[q][i] * dmono[i][2];
-        }
-        J[q][0] = j0;
-        J[q][1] = j1;
-        J[q][2] = j2;
+        double Jq[3];
         for (k = 0; k < 3; k++) {
-            g[k] += J[q][k] * r[q];
+            double jk = 0.0;
+            for (i = 0; i < 10; i++)
+                jk += M0[q][DMONO[k][i][0]] * dm[k][i];
+            Jq[k] = jk;
+        }
+        for (k = 0; k < 3; k++) {
+            g[k] += Jq[k] * r[q];
             for (c = 0; c < 3; c++)
-                N[3 * k + c] += J[q][k] * J[q][c];
+                N[3 * k + c] += Jq[k] * Jq[c];
         }
     }
     {
@@ -819,6 +1036,25 @@ po_status po_relative_orientation(const double E[9], size_t n, const double *x1,
 /* ---- triangulation -------------------------------------------------------------------- */
 
 /*
+ * poi_finite for long arrays: v * 0 is 0 for finite v and NaN for NaN and ±Inf, so four
+ * independent sums of them tell without a branch per element.
+ */
+static int all_finite(const double *v, size_t n)
+{
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    size_t i;
+    for (i = 0; i + 4 <= n; i += 4) {
+        s0 += v[i] * 0.0;
+        s1 += v[i + 1] * 0.0;
+        s2 += v[i + 2] * 0.0;
+        s3 += v[i + 3] * 0.0;
+    }
+    for (; i < n; i++)
+        s0 += v[i] * 0.0;
+    return s0 + s1 + s2 + s3 == 0.0;
+}
+
+/*
  * A camera prepared for triangulation: its rows divided by ‖m3‖ (the depth scale: hoisted
  * out of the per-point loop), and sign(det M).
  */
@@ -853,9 +1089,10 @@ static void tri_cam_init(const double P[12], tri_cam *c)
  * images weigh alike whatever the scale of P or x (as the usual DLT rows of OpenCV and
  * Hartley & Zisserman for points with w = 1). For a point at (or near) infinity in the
  * image, the row of S(x) of its largest coordinate is dropped instead (sum_k x_k row_k = 0
- * makes it the dependent one).
+ * makes it the dependent one). Row k, element j goes to A[(4 k + j) st]. Returns 2 for a
+ * finite point, 1 for one at infinity, 0 for x = 0.
  */
-static int ray_rows(const tri_cam *c, const double x[3], double A[8])
+static inline int ray_rows(const tri_cam *c, const double x[3], double *A, int st)
 {
     const double *q = c->q;
     double u = x[0], v = x[1], w = x[2], nx = fabs(u) + fabs(v) + fabs(w), f;
@@ -867,28 +1104,24 @@ static int ray_rows(const tri_cam *c, const double x[3], double A[8])
     f = 1.0 / x[drop];
     if (drop == 2) { /* the common case: rows 0 and 1 */
         double ub = u * f, vb = v * f;
-        A[0] = vb * q[8] - q[4];
-        A[1] = vb * q[9] - q[5];
-        A[2] = vb * q[10] - q[6];
-        A[3] = vb * q[11] - q[7];
-        A[4] = q[0] - ub * q[8];
-        A[5] = q[1] - ub * q[9];
-        A[6] = q[2] - ub * q[10];
-        A[7] = q[3] - ub * q[11];
-        return 1;
+        for (k = 0; k < 4; k++) {
+            A[k * st] = vb * q[8 + k] - q[4 + k];
+            A[(4 + k) * st] = q[k] - ub * q[8 + k];
+        }
+        return 2;
     }
     for (k = 0; k < 4; k++) {
         double r0 = (v * q[8 + k] - w * q[4 + k]) * f;
         double r1 = (w * q[k] - u * q[8 + k]) * f;
         double r2 = (u * q[4 + k] - v * q[k]) * f;
-        A[k] = drop == 0 ? r1 : r0;
-        A[4 + k] = r2;
+        A[k * st] = drop == 0 ? r1 : r0;
+        A[(4 + k) * st] = r2;
     }
     return 1;
 }
 
 /* Adjugate of a 4×4 matrix (row-major): adj(A) A = det(A) I. */
-static void adj4(const double *m, double *a)
+static inline void adj4(const double *m, double *a)
 {
     /* 2×2 minors of rows 0,1 (s) and rows 2,3 (c) */
     double s0 = m[0] * m[5] - m[4] * m[1], s1 = m[0] * m[6] - m[4] * m[2];
@@ -915,59 +1148,49 @@ static void adj4(const double *m, double *a)
     a[15] = m[8] * s3 - m[9] * s1 + m[10] * s0;
 }
 
-/* y = J^T x and y = J x for a 4×4 J (unrolled: these run once per point and step) */
-static void mul4t(const double J[16], const double x[4], double y[4])
-{
-    y[0] = J[0] * x[0] + J[4] * x[1] + J[8] * x[2] + J[12] * x[3];
-    y[1] = J[1] * x[0] + J[5] * x[1] + J[9] * x[2] + J[13] * x[3];
-    y[2] = J[2] * x[0] + J[6] * x[1] + J[10] * x[2] + J[14] * x[3];
-    y[3] = J[3] * x[0] + J[7] * x[1] + J[11] * x[2] + J[15] * x[3];
-}
-
-static void mul4s(const double J[16], const double x[4], double s, double y[4])
-{
-    y[0] = (J[0] * x[0] + J[1] * x[1] + J[2] * x[2] + J[3] * x[3]) * s;
-    y[1] = (J[4] * x[0] + J[5] * x[1] + J[6] * x[2] + J[7] * x[3]) * s;
-    y[2] = (J[8] * x[0] + J[9] * x[1] + J[10] * x[2] + J[11] * x[3]) * s;
-    y[3] = (J[12] * x[0] + J[13] * x[1] + J[14] * x[2] + J[15] * x[3]) * s;
-}
-
 /*
  * Least-squares null vector of the 4×4 system A X = 0. adj(A) = Σ_j (Π_k σ_k / σ_j) v_j u_j^T
  * is dominated by the smallest right singular vector v_4: its largest column has an error
  * O(σ4/σ3); two steps of inverse iteration X := A^-1 A^-T X = adj(A) adj(A)^T X (up to
  * scale) reduce it to O((σ4/σ3)^5): the least-squares vector for any realistic noise.
- * The scale 1/‖column‖² is applied after the first product (not to the start) so that
- * its division runs beside it. X is left unnormalised (the caller scales and signs it).
+ * With H = adj(A)^T adj(A) and column b the start, the two steps are
+ *     adj adj^T adj adj^T adj e_b = adj H H e_b = adj (H h_b),   h_b = column b of H,
+ * and the squared column norms of adj(A) are the diagonal of H: three short products in a
+ * row instead of five (the latency of this chain is the cost of a point). Scaled by
+ * 1/‖column b‖² = 1/H_bb twice so that X stays O(‖adj‖). X is left unnormalised.
  * Returns 0 if rank A < 3 (adj(A) vanishes: the rays do not fix a point).
  */
-static int nullvec4(const double A[16], double X[4])
+static inline int nullvec4(const double A[16], double X[4])
 {
-    double J[16], y[4], z[4], col[4], best, amax, inv;
-    int b = 0, c;
-    amax = fmax(fmax(poi_dot4(A, A), poi_dot4(A + 4, A + 4)),
-                fmax(poi_dot4(A + 8, A + 8), poi_dot4(A + 12, A + 12)));
+    double J[16], H[16], u[4], best, amax, inv;
+    double r0 = poi_dot4(A, A), r1 = poi_dot4(A + 4, A + 4), r2 = poi_dot4(A + 8, A + 8);
+    double r3 = poi_dot4(A + 12, A + 12);
+    const double *h;
+    int b = 0, i, j;
+    r0 = r0 > r1 ? r0 : r1; /* not fmax: a library call at -O2 */
+    r2 = r2 > r3 ? r2 : r3;
+    amax = r0 > r2 ? r0 : r2;
     adj4(A, J);
-    for (c = 0; c < 4; c++)
-        col[c] = J[c] * J[c] + J[4 + c] * J[4 + c] + J[8 + c] * J[8 + c] + J[12 + c] * J[12 + c];
-    best = col[0];
-    for (c = 1; c < 4; c++)
-        if (col[c] > best) {
-            best = col[c];
-            b = c;
+    /* row i of H = sum_k J_ki (row k of J): a form the compiler vectorises */
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++)
+            H[4 * i + j] = J[i] * J[j] + J[4 + i] * J[4 + j] + J[8 + i] * J[8 + j] +
+                           J[12 + i] * J[12 + j];
+    best = H[0];
+    for (i = 1; i < 4; i++)
+        if (H[5 * i] > best) {
+            best = H[5 * i];
+            b = i;
         }
     /* |cofactor| ≤ product of three row norms ≤ amax^(3/2): rank < 3 below rounding */
     if (!(best > 1e-26 * amax * amax * amax))
         return 0;
-    inv = 1.0 / best; /* each step scaled by 1/‖col‖²: the iterates stay O(‖adj‖) */
-    z[0] = J[b];
-    z[1] = J[4 + b];
-    z[2] = J[8 + b];
-    z[3] = J[12 + b];
-    mul4t(J, z, y);      /* step 1: y = adj(A)^T X */
-    mul4s(J, y, inv, z); /*         X = adj(A) y */
-    mul4t(J, z, y);      /* step 2 */
-    mul4s(J, y, inv, X);
+    inv = 1.0 / best;
+    h = H + 4 * b; /* H is symmetric: row b = column b */
+    for (j = 0; j < 4; j++)
+        u[j] = (h[0] * H[j] + h[1] * H[4 + j] + h[2] * H[8 + j] + h[3] * H[12 + j]) * inv;
+    for (i = 0; i < 4; i++)
+        X[i] = poi_dot4(J + 4 * i, u) * inv;
     return 1;
 }
 
@@ -975,7 +1198,7 @@ static int nullvec4(const double A[16], double X[4])
  * Normalise X to unit length with the sign X4 > 0, or for a point at infinity (X4 = 0 to
  * rounding) the direction in front of camera 1. Returns 0 if X is zero or not finite.
  */
-static int normalise_sign(const tri_cam *c1, double X[4])
+static inline int normalise_sign(const tri_cam *c1, double X[4])
 {
     const double *P1 = c1->P;
     double nx = poi_dot4(X, X), r, s;
@@ -994,14 +1217,104 @@ static int normalise_sign(const tri_cam *c1, double X[4])
     return 1;
 }
 
+/* The linear solution, unnormalised (see nullvec4); 0 if degenerate. */
+/*
+ * The same least-squares null vector for points that are clearly finite, by the Schur
+ * complement of N = A^T A = [N11 n; n^T n44] (N11 3×3): fewer operations than the
+ * adjugate of A, and for TRI_LANES points at once in one loop without branches, which the
+ * compiler turns into vector instructions (a point alone is a chain of dependent
+ * operations: its latency, not the operation count, is its cost). X = (x, 1) is the
+ * eigenvector of the smallest eigenvalue λ of N:
+ *     (N11 - λ I) x = -n,   λ = n44 + n^T x.
+ * With x0 = -N11^-1 n (the inhomogeneous solution, λ = 0) and y_k = N11^-k x0,
+ *     x(λ) = x0 + λ y1 + λ² y2 + λ³ y3 + O((λ/μ)⁴)     (μ the smallest eigenvalue of N11),
+ * and λ is the Rayleigh quotient of (x, 1), twice: λ1 of x0, λ2 of x1 = x0 + λ1 y1 (the
+ * quotient squares the error of its vector). So X deviates from the least-squares vector by
+ * O((λ/μ)⁴) = O((σ4/σ3)^8): below 1e-12 where it is used (λ1 <= 1e-3 μ), and below the
+ * adjugate's O((σ4/σ3)^5). All is computed scaled by d = det N11 (x' = d x, so that no
+ * division waits for d):
+ *     x0' = -adj(N11) n,  λ1 = d (n^T x0' + n44 d) / (d² + |x0'|²),  x1' = x0' + λ1 y1',
+ *     y(k+1)' = adj(N11) yk' / d  (y0' = x0'),
+ *     λ2 = (λ1 x1'^T x0' + d n^T x1' + n44 d²) / (d² + |x1'|²),
+ *     X = (x0' + λ2 y1' + λ2² y2' + λ2³ y3', d),
+ * the division of λ2 replaced by its second-order expansion around 1 / (d² + |x0'|²)
+ * (relative change e = O(λ/μ): an error O(e³) in λ2, O((λ/μ)⁴) in X).
+ * ok[p] = 0 — the caller then takes the adjugate — when the expansion does not apply:
+ * N11 ill-conditioned (a point far away: μ below 4e-10 of tr N11; μ >= 4 d / tr², as the
+ * other two eigenvalues have a product <= (tr/2)²) or λ1 > 1e-3 · 4 d / tr² (the rays far
+ * from meeting). X is left unnormalised (X4 = d > 0).
+ */
+#define TRI_LANES 8
+
+/* schur_lanes for TRI_LANES points at once, schur_one for a single point: one template */
+#define SCHUR_NAME schur_lanes
+#define SCHUR_NL TRI_LANES
+#include "relative_schur.h"
+#define SCHUR_NAME schur_one
+#define SCHUR_NL 1
+#include "relative_schur.h"
+
+/*
+ * The linear solution, unnormalised (normalise_sign scales and signs it); 0 if degenerate.
+ * Both image points finite: the Schur complement (schur_one: the same arithmetic as
+ * schur_lanes in po_triangulate_points), else — or when that does not
+ * apply — the adjugate (nullvec4), which also decides degeneracy.
+ */
+static int triangulate_raw(const tri_cam *c1, const tri_cam *c2, const double x1[3],
+                           const double x2[3], double X[4])
+{
+    double A[16], XL[4][1];
+    int k1 = ray_rows(c1, x1, A, 1), k2 = ray_rows(c2, x2, A + 8, 1), ok, k;
+    if (!k1 || !k2)
+        return 0;
+    if (k1 == 2 && k2 == 2) {
+        schur_one((double(*)[1])A, XL, &ok);
+        if (ok) {
+            for (k = 0; k < 4; k++)
+                X[k] = XL[k][0];
+            return 1;
+        }
+    }
+    return nullvec4(A, X);
+}
+
 static int triangulate_linear(const tri_cam *c1, const tri_cam *c2, const double x1[3],
                               const double x2[3], double X[4])
 {
-    double A[16];
-    if (!ray_rows(c1, x1, A) || !ray_rows(c2, x2, A + 8) || !nullvec4(A, X))
-        return 0;
-    return normalise_sign(c1, X);
+    return triangulate_raw(c1, c2, x1, x2, X) && normalise_sign(c1, X);
 }
+
+/*
+ * TRI_LANES points at once (as triangulate_raw for each); a group with an image point at
+ * infinity goes through triangulate_raw point by point. bad[p] = 1 for a degenerate point.
+ */
+static void triangulate_raw_lanes(const tri_cam *c1, const tri_cam *c2, const double *x1[],
+                                  const double *x2[], double *X[], int bad[])
+{
+    double A[16], AL[16][TRI_LANES], XL[4][TRI_LANES];
+    int ok[TRI_LANES], k, p, fin = 1;
+    for (p = 0; p < TRI_LANES; p++) /* the rows straight into the lanes */
+        fin &= ray_rows(c1, x1[p], &AL[0][p], TRI_LANES) == 2 &&
+               ray_rows(c2, x2[p], &AL[8][p], TRI_LANES) == 2;
+    if (!fin) {
+        for (p = 0; p < TRI_LANES; p++)
+            bad[p] = !triangulate_raw(c1, c2, x1[p], x2[p], X[p]);
+        return;
+    }
+    schur_lanes(AL, XL, ok);
+    for (p = 0; p < TRI_LANES; p++) {
+        if (ok[p]) {
+            for (k = 0; k < 4; k++)
+                X[p][k] = XL[k][p];
+            bad[p] = 0;
+        } else {
+            for (k = 0; k < 16; k++)
+                A[k] = AL[k][p];
+            bad[p] = !nullvec4(A, X[p]);
+        }
+    }
+}
+
 
 po_status po_triangulate(const double P1[12], const double P2[12], const double x1[3],
                          const double x2[3], double X[4])
@@ -1056,9 +1369,9 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     y2[0] = u2[0] - lam * n2[0]; y2[1] = u2[1] - lam * n2[1]; y2[2] = 1.0;
 }
 
-static int triangulate_optimal(const tri_cam *c1, const tri_cam *c2, const double F[9],
-                               const double x1[3], const double x2[3], double X[4],
-                               double y1[3], double y2[3])
+/* The image points corrected by niter2 (points at infinity in an image: as given). */
+static void correct_points(const double F[9], const double x1[3], const double x2[3],
+                           double y1[3], double y2[3])
 {
     if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
         niter2(F, x1, x2, y1, y2);
@@ -1067,6 +1380,13 @@ static int triangulate_optimal(const tri_cam *c1, const tri_cam *c2, const doubl
         memcpy(y1, x1, 3 * sizeof(double));
         memcpy(y2, x2, 3 * sizeof(double));
     }
+}
+
+static int triangulate_optimal(const tri_cam *c1, const tri_cam *c2, const double F[9],
+                               const double x1[3], const double x2[3], double X[4],
+                               double y1[3], double y2[3])
+{
+    correct_points(F, x1, x2, y1, y2);
     return triangulate_linear(c1, c2, y1, y2, X);
 }
 
@@ -1100,7 +1420,7 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
                                 const double *x1, const double *x2, int optimal, double *X,
                                 size_t *ndegenerate)
 {
-    double F[9], y1[3], y2[3];
+    double F[9], y1[TRI_LANES][3], y2[TRI_LANES][3];
     tri_cam c1, c2;
     size_t i, bad = 0;
     po_status st;
@@ -1108,8 +1428,8 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
-    if (!poi_finite(P1, 12) || !poi_finite(P2, 12) || !poi_finite(x1, 3 * n) ||
-        !poi_finite(x2, 3 * n))
+    if (!poi_finite(P1, 12) || !poi_finite(P2, 12) || !all_finite(x1, 3 * n) ||
+        !all_finite(x2, 3 * n))
         return PO_ENONFINITE;
     if (optimal) {
         st = po_fundamental_from_projections(P1, P2, F);
@@ -1118,15 +1438,35 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     }
     tri_cam_init(P1, &c1);
     tri_cam_init(P2, &c2);
-    for (i = 0; i < n; i++) {
-        int ok = optimal ? triangulate_optimal(&c1, &c2, F, x1 + 3 * i, x2 + 3 * i, X + 4 * i, y1,
-                                               y2)
-                         : triangulate_linear(&c1, &c2, x1 + 3 * i, x2 + 3 * i, X + 4 * i);
-        if (!ok) {
+    /* Two passes: the unnormalised solutions first (a degenerate row marked by NaN), then
+     * the scale and sign of each: the square root and division of the normalisation are
+     * then off the chain of dependent operations that a point is, and overlap each other
+     * (about an eighth of the time). */
+    for (i = 0; i < n; i += TRI_LANES) {
+        const double *a[TRI_LANES], *b[TRI_LANES];
+        double *Xp[TRI_LANES], Xd[TRI_LANES][4];
+        int p, bad_p[TRI_LANES], m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
+        for (p = 0; p < TRI_LANES; p++) {
+            size_t j = i + (size_t)(p < m ? p : 0); /* a short last group repeats a point */
+            a[p] = x1 + 3 * j;
+            b[p] = x2 + 3 * j;
+            Xp[p] = p < m ? X + 4 * j : Xd[p];
+            if (optimal) {
+                correct_points(F, a[p], b[p], y1[p], y2[p]);
+                a[p] = y1[p];
+                b[p] = y2[p];
+            }
+        }
+        triangulate_raw_lanes(&c1, &c2, a, b, Xp, bad_p);
+        for (p = 0; p < m; p++)
+            if (bad_p[p])
+                Xp[p][0] = Xp[p][1] = Xp[p][2] = Xp[p][3] = (double)NAN;
+    }
+    for (i = 0; i < n; i++)
+        if (!normalise_sign(&c1, X + 4 * i)) { /* NaN, 0 or overflow: degenerate */
             X[4 * i] = X[4 * i + 1] = X[4 * i + 2] = X[4 * i + 3] = 0.0;
             bad++;
         }
-    }
     if (ndegenerate)
         *ndegenerate = bad;
     return PO_OK;

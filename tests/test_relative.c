@@ -326,6 +326,55 @@ static void essential_5pt_exact(void **state)
     print_message("5-point: worst distance of the best root to the true E: %.2e\n", worst);
 }
 
+/*
+ * Many five-point sets (300, every kind of motion): the real roots of the degree-10
+ * polynomial are found by Sturm bisection, or — for a non-generic Sturm sequence or a huge
+ * root bound — by the derivative cascade. Either way: the true E among the roots, an even
+ * count (complex roots come in pairs, so a lost real root shows), the true root on the
+ * essential manifold (2 E E^T E - tr(E E^T) E = 0 and det E = 0, checked here directly)
+ * and the roots distinct (no root found twice).
+ */
+static void essential_5pt_many_sets(void **state)
+{
+    double worst = 0, worst_c = 0;
+    int kind, seed;
+    (void)state;
+    for (kind = GENERAL; kind <= SIDEWAYS; kind++)
+        for (seed = 0; seed < 100; seed++) {
+            pair_scene s;
+            double Es[90], d;
+            int nsol = -1, k, j, b = 0, first = (seed * 3) % (NPT - 5);
+            make_scene(&s, kind, 5000 + (unsigned)(17 * seed + kind));
+            assert_int_equal(po_essential_5pt(s.n1 + 3 * first, s.n2 + 3 * first, Es, &nsol),
+                             PO_OK);
+            assert_true(nsol >= 1 && nsol <= 10 && nsol % 2 == 0);
+            d = best_root_distance(Es, nsol, s.E, &b);
+            assert_true(d <= 1e-8);
+            worst = fmax(worst, d);
+            {
+                /* the true root: on the essential manifold to rounding (the others may be
+                 * ill-conditioned, e.g. in forward motion; their fit is tested above) */
+                const double *E = Es + 9 * b;
+                double Et[9], EEt[9], EEtE[9], tr, c = 0, det;
+                mat3t(E, Et);
+                mat3mul(E, Et, EEt);
+                mat3mul(EEt, E, EEtE);
+                tr = EEt[0] + EEt[4] + EEt[8];
+                for (j = 0; j < 9; j++)
+                    c = fmax(c, fabs(2 * EEtE[j] - tr * E[j]));
+                det = E[0] * (E[4] * E[8] - E[5] * E[7]) - E[1] * (E[3] * E[8] - E[5] * E[6]) +
+                      E[2] * (E[3] * E[7] - E[4] * E[6]);
+                assert_true(c < 1e-9 && fabs(det) < 1e-9);
+                worst_c = fmax(worst_c, fmax(c, fabs(det)));
+            }
+            for (k = 0; k < nsol; k++)
+                for (j = 0; j < k; j++) /* distinct roots */
+                    assert_true(best_root_distance(Es + 9 * j, 1, Es + 9 * k, NULL) > 1e-6);
+        }
+    print_message("5-point, 300 sets: worst best-root distance %.1e, worst constraint %.1e\n",
+                  worst, worst_c);
+}
+
 static void essential_5pt_scale_and_sign_invariant(void **state)
 {
     pair_scene s;
@@ -694,6 +743,216 @@ static void triangulate_optimal_noisy(void **state)
     }
 }
 
+/*
+ * Reference for the linear triangulation, computed another way: the rows documented in
+ * relative.h (for w != 0: (v p3 - w p2) / (w |m3|), (w p1 - u p3) / (w |m3|)), N = A^T A,
+ * and its smallest eigenvector by 60 steps of inverse iteration with a Gauss-eliminated
+ * (N + tiny I) — no adjugate, no Schur complement. Unit length, sign X4 >= 0.
+ */
+static void ref_rows(const double P[12], const double x[3], double A[8])
+{
+    double n3 = sqrt(P[8] * P[8] + P[9] * P[9] + P[10] * P[10]), f = 1.0 / (x[2] * n3);
+    int k;
+    for (k = 0; k < 4; k++) {
+        A[k] = (x[1] * P[8 + k] - x[2] * P[4 + k]) * f;
+        A[4 + k] = (x[2] * P[k] - x[0] * P[8 + k]) * f;
+    }
+}
+
+static void solve4(const double M[16], const double b[4], double y[4])
+{
+    double a[4][5];
+    int i, j, k;
+    for (i = 0; i < 4; i++) {
+        for (j = 0; j < 4; j++)
+            a[i][j] = M[4 * i + j];
+        a[i][4] = b[i];
+    }
+    for (k = 0; k < 4; k++) {
+        int piv = k;
+        for (i = k + 1; i < 4; i++)
+            if (fabs(a[i][k]) > fabs(a[piv][k]))
+                piv = i;
+        for (j = 0; j < 5; j++) {
+            double t = a[k][j];
+            a[k][j] = a[piv][j];
+            a[piv][j] = t;
+        }
+        for (i = k + 1; i < 4; i++) {
+            double f = a[i][k] / a[k][k];
+            for (j = k; j < 5; j++)
+                a[i][j] -= f * a[k][j];
+        }
+    }
+    for (i = 3; i >= 0; i--) {
+        double t = a[i][4];
+        for (j = i + 1; j < 4; j++)
+            t -= a[i][j] * y[j];
+        y[i] = t / a[i][i];
+    }
+}
+
+static void ref_triangulate(const double P1[12], const double P2[12], const double x1[3],
+                            const double x2[3], double X[4], double *ratio)
+{
+    double A[16], N[16], y[4] = {0.3, -0.2, 0.5, 0.8}, y3[4] = {0.5, 0.1, -0.4, 0.2}, tr = 0;
+    double Ny[4], l4, l3;
+    int i, j, r, it;
+    ref_rows(P1, x1, A);
+    ref_rows(P2, x2, A + 8);
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++) {
+            N[4 * i + j] = 0;
+            for (r = 0; r < 4; r++)
+                N[4 * i + j] += A[4 * r + i] * A[4 * r + j];
+        }
+    for (i = 0; i < 4; i++)
+        tr += N[5 * i];
+    for (i = 0; i < 4; i++)
+        N[5 * i] += 1e-15 * tr; /* keeps the exact-data case solvable; shifts no vector */
+    for (it = 0; it < 60; it++) {
+        double z[4], nz;
+        solve4(N, y, z);
+        nz = sqrt(dot(z, z, 4));
+        for (i = 0; i < 4; i++)
+            y[i] = z[i] / nz;
+    }
+    /* the next eigenvector: inverse iteration kept orthogonal to y */
+    for (it = 0; it < 60; it++) {
+        double z[4], nz, c = dot(y3, y, 4);
+        for (i = 0; i < 4; i++)
+            y3[i] -= c * y[i];
+        solve4(N, y3, z);
+        c = dot(z, y, 4);
+        for (i = 0; i < 4; i++)
+            z[i] -= c * y[i];
+        nz = sqrt(dot(z, z, 4));
+        for (i = 0; i < 4; i++)
+            y3[i] = z[i] / nz;
+    }
+    for (i = 0; i < 4; i++)
+        Ny[i] = dot(N + 4 * i, y, 4);
+    l4 = dot(y, Ny, 4);
+    for (i = 0; i < 4; i++)
+        Ny[i] = dot(N + 4 * i, y3, 4);
+    l3 = dot(y3, Ny, 4);
+    *ratio = sqrt(fmax(l4, 0) / l3); /* σ4 / σ3 of the system */
+    if (y[3] < 0)
+        for (i = 0; i < 4; i++)
+            y[i] = -y[i];
+    memcpy(X, y, sizeof y);
+}
+
+/* |X - Y| for unit vectors, up to sign */
+static double unit_dist(const double X[4], const double Y[4])
+{
+    double dp = 0, dm = 0;
+    int k;
+    for (k = 0; k < 4; k++) {
+        dp += (X[k] - Y[k]) * (X[k] - Y[k]);
+        dm += (X[k] + Y[k]) * (X[k] + Y[k]);
+    }
+    return sqrt(dp < dm ? dp : dm);
+}
+
+/*
+ * The least-squares vector on noisy data, through both paths of the implementation: the
+ * Schur complement (ordinary points, 1 px noise) and the adjugate, which takes over for
+ * points far away (N11 ill-conditioned: depth 1e6 units), for rays far from meeting (a
+ * correspondence off by 300 px) and for groups with an image point at infinity.
+ * po_triangulate_points (four points per group, a short last group) equals po_triangulate.
+ */
+static void triangulate_least_squares_paths(void **state)
+{
+    pair_scene s;
+    tu_rng r;
+    enum { M = 23 };
+    double Xw[4 * M], x1[3 * M], x2[3 * M], Xs[4 * M], X[4], Y[4], worst = 0, q;
+    double dir[3];
+    size_t i, nd = 9;
+    int k;
+    (void)state;
+    make_scene(&s, GENERAL, 740);
+    tu_seed(&r, 741);
+    for (i = 0; i < M; i++)
+        for (k = 0; k < 4; k++)
+            Xw[4 * i + k] = s.X[4 * i + k];
+    /* far points along camera 1's viewing direction */
+    for (k = 0; k < 3; k++)
+        dir[k] = s.R1[6 + k];
+    for (i = 8; i < 12; i++) {
+        double depth = 1e6 * (1.0 + 0.1 * (double)i);
+        for (k = 0; k < 3; k++)
+            Xw[4 * i + k] = s.C1[k] + depth * dir[k] + tu_uniform(&r, -1e4, 1e4);
+    }
+    tu_project(s.P1, M, Xw, 1.0, &r, x1);
+    tu_project(s.P2, M, Xw, 1.0, &r, x2);
+    /* rays far from meeting */
+    x2[3 * 14] += 300.0;
+    x2[3 * 15] -= 300.0;
+    /* an object point at infinity, the direction dir: finite image points (the vanishing
+     * points), X4 = 0 (N11 singular: the adjugate), and an image point at infinity */
+    for (k = 0; k < 3; k++) {
+        x1[3 * 17 + k] = s.P1[4 * k] * dir[0] + s.P1[4 * k + 1] * dir[1] +
+                         s.P1[4 * k + 2] * dir[2];
+        x2[3 * 17 + k] = s.P2[4 * k] * dir[0] + s.P2[4 * k + 1] * dir[1] +
+                         s.P2[4 * k + 2] * dir[2];
+    }
+    x2[3 * 18 + 2] = 0.0;
+    assert_int_equal(po_triangulate_points(s.P1, s.P2, M, x1, x2, 0, Xs, &nd), PO_OK);
+    assert_int_equal(nd, 0);
+    for (i = 0; i < M; i++) {
+        double e;
+        assert_int_equal(po_triangulate(s.P1, s.P2, x1 + 3 * i, x2 + 3 * i, X), PO_OK);
+        assert_vec_near(X, Xs + 4 * i, 4, 1e-15);
+        assert_near(sqrt(dot(X, X, 4)), 1.0, 1e-14);
+        assert_true(X[3] >= 0 || fabs(X[3]) <= 1e-15); /* X4 = 0: in front of camera 1 */
+        if (i == 18)
+            continue; /* w2 = 0: no reference rows (checked below) */
+        ref_triangulate(s.P1, s.P2, x1 + 3 * i, x2 + 3 * i, Y, &q);
+        e = unit_dist(X, Y);
+        /* the documented accuracy: O((σ4/σ3)^5) at worst (the adjugate, two steps) */
+        assert_true(e < 1e-10 + 10.0 * pow(q, 5.0));
+        if (i == 14 || i == 15)
+            assert_true(q > 0.05); /* the far-off rays: the Schur expansion does not apply */
+        else
+            assert_true(e < 1e-10);
+        if (i == 17)
+            assert_true(fabs(X[3]) < 1e-12 && fabs(dot(X, dir, 3)) > 1 - 1e-12);
+        worst = fmax(worst, e);
+    }
+    /* the point with w2 = 0: the rows of S(x2) P2 without its third row, least squares */
+    {
+        double A[16], N[16], v[4], Nv[4], lam, res = 0;
+        int a, b, c2;
+        ref_rows(s.P1, x1 + 3 * 18, A);
+        for (k = 0; k < 4; k++) { /* rows 0 and 1 of S(x) P for x = (u, v, 0), / |m3| */
+            double n3 = norm3(s.P2 + 8), u = x2[3 * 18], w = x2[3 * 18 + 1];
+            double big = fabs(u) >= fabs(w) ? u : w;
+            double r0 = (w * s.P2[8 + k]) / (big * n3), r1 = (-u * s.P2[8 + k]) / (big * n3);
+            double r2 = (u * s.P2[4 + k] - w * s.P2[k]) / (big * n3);
+            A[8 + k] = fabs(u) >= fabs(w) ? r1 : r0;
+            A[12 + k] = r2;
+        }
+        for (a = 0; a < 4; a++)
+            for (b = 0; b < 4; b++) {
+                N[4 * a + b] = 0;
+                for (c2 = 0; c2 < 4; c2++)
+                    N[4 * a + b] += A[4 * c2 + a] * A[4 * c2 + b];
+            }
+        /* Xs row 18 is an eigenvector of N: N X = (X^T N X) X */
+        memcpy(v, Xs + 4 * 18, sizeof v);
+        for (a = 0; a < 4; a++)
+            Nv[a] = dot(N + 4 * a, v, 4);
+        lam = dot(v, Nv, 4);
+        for (a = 0; a < 4; a++)
+            res = fmax(res, fabs(Nv[a] - lam * v[a]));
+        assert_true(res < 1e-9 * (N[0] + N[5] + N[10] + N[15]));
+    }
+    print_message("linear triangulation vs inverse iteration: worst %.1e (rays off by 300 px)\n",
+                  worst);
+}
+
 static void triangulate_bad_input(void **state)
 {
     pair_scene s;
@@ -944,6 +1203,7 @@ int main(void)
         cmocka_unit_test(essential_from_orientation_bad_input),
         cmocka_unit_test(essential_project_values),
         cmocka_unit_test(essential_5pt_exact),
+        cmocka_unit_test(essential_5pt_many_sets),
         cmocka_unit_test(essential_5pt_scale_and_sign_invariant),
         cmocka_unit_test(essential_5pt_bad_input),
         cmocka_unit_test(essential_8pt_exact_and_noisy),
@@ -954,6 +1214,7 @@ int main(void)
         cmocka_unit_test(triangulate_exact),
         cmocka_unit_test(triangulate_point_at_infinity),
         cmocka_unit_test(triangulate_optimal_noisy),
+        cmocka_unit_test(triangulate_least_squares_paths),
         cmocka_unit_test(triangulate_bad_input),
         cmocka_unit_test(vgg_real_data),
     };

@@ -79,8 +79,9 @@ PO_API po_status po_essential_project(const double M[9], double E[9]);
  * solver, 2004): the 4-dimensional null space of the five constraints n1^T E n2 = 0
  * (Householder QR), the ten cubic constraints det E = 0 and 2 E E^T E - tr(E E^T) E = 0,
  * Gauss-Jordan elimination of the 10×20 coefficient matrix, the real roots z of the
- * degree-10 polynomial det B(z) (isolated by the roots of its derivatives, refined by
- * bracketed Newton steps), x and y from the null vector of B(z), and one Gauss-Newton step
+ * degree-10 polynomial det B(z) (isolated by a Sturm sequence and bisection, refined by
+ * bracketed Newton steps; the roots of the derivatives isolate them where the sequence is
+ * irregular), x and y from the null vector of B(z), and one Gauss-Newton step
  * on the ten cubics when a root is not exact to rounding (forward motion loses digits).
  *
  * x1, x2  5×3 reduced (K^-1 x) homogeneous image points each, x1[i] <-> x2[i]
@@ -155,8 +156,10 @@ PO_API po_status po_relative_orientation(const double E[9], size_t n, const doub
  * with ‖m3‖ = 1, e.g. K R [I | -X0] with K33 = 1, these are exactly the rows of OpenCV's
  * cv::triangulatePoints, and so is the result). For a point at infinity in the image, the
  * row of S(x) of its largest coordinate is the dropped one.
- * Computed in closed form (adjugate plus two steps of inverse iteration), no SVD. Object
- * points at infinity are allowed.
+ * Computed without an SVD: for finite image points from the 3×3 Schur complement of AᵀA
+ * (the solution with X4 = 1, corrected by Rayleigh-quotient steps), otherwise (image
+ * points at infinity, points near infinity, rays that nearly miss) by the adjugate plus two
+ * steps of inverse iteration. Object points at infinity are allowed.
  *
  * P1, P2  3×4 projection matrices (any scale and sign)
  * x1, x2  homogeneous image points

@@ -150,6 +150,36 @@ def test_noisy_pose_no_worse_than_opencv():
     assert np.median(ours) <= np.median(theirs)
 
 
+def test_triangulate_is_the_svd_null_vector():
+    """Linear triangulation = the smallest right singular vector (numpy SVD) of the
+    documented rows, on noisy points, points at infinity seen at finite image points (the
+    adjugate path) and rays that miss each other."""
+    rng = np.random.default_rng(11)
+    s = scene(rng, n=203, sigma=2.0)
+    x1, x2 = s["x1"].copy(), s["x2"].copy()
+    D = np.column_stack([rng.uniform(-1, 1, 20), rng.uniform(-1, 1, 20), np.ones(20)])
+    x1[:20] = D @ s["P1"][:, :3].T  # the vanishing points of the directions D
+    x2[:20] = D @ s["P2"][:, :3].T
+    x2[20:25, 0] += 150.0  # rays far from meeting
+    X, nd = porient.triangulate_points(s["P1"], s["P2"], x1, x2)
+    assert nd == 0
+    for i in range(len(x1)):
+        rows = []
+        for P, x in ((s["P1"], x1[i]), (s["P2"], x2[i])):
+            P = P / np.linalg.norm(P[2, :3])
+            rows += [(x[1] * P[2] - x[2] * P[1]) / x[2], (x[2] * P[0] - x[0] * P[2]) / x[2]]
+        _, sv, Vt = np.linalg.svd(np.array(rows))
+        v = Vt[3] * np.sign(Vt[3, 3])
+        q = sv[3] / sv[2]
+        d = min(np.linalg.norm(X[i] - v), np.linalg.norm(X[i] + v))
+        # the documented accuracy: the adjugate with two steps is O((σ4/σ3)^5)
+        assert d < 1e-10 + 10 * q ** 5, (i, d, q)
+        if i >= 25:  # ordinary points: the least-squares vector to rounding
+            assert d < 1e-10, (i, d, q)
+        np.testing.assert_allclose(porient.triangulate(s["P1"], s["P2"], x1[i], x2[i]), X[i],
+                                   atol=1e-15)
+
+
 def test_triangulate_against_opencv():
     rng = np.random.default_rng(7)
     s = scene(rng)
