@@ -10,6 +10,49 @@
 #include "porient.h"
 #include "testutil.h"
 
+#ifdef PORIENT_NO_MALLOC
+/*
+ * The no-malloc build has no allocator, so every run takes caller memory: here each run
+ * gets a static workspace, as an embedded caller would give it. The conveniences
+ * po_refine_*, which take no workspace, must then say PO_EUNSUPPORTED (tested below).
+ */
+static unsigned char static_ws[1 << 22];
+static void options_init_with_workspace(po_robust_options *opt)
+{
+    po_robust_options_init(opt);
+    opt->workspace = static_ws;
+    opt->workspace_size = sizeof static_ws;
+}
+#define po_robust_options_init options_init_with_workspace
+static void *ws_or_static(void *ws)
+{
+    return ws ? ws : (void *)static_ws;
+}
+static size_t ws_size_or_static(const void *ws, size_t size)
+{
+    return ws ? size : sizeof static_ws;
+}
+/* NULL options mean the defaults: here the defaults plus the static workspace */
+static const po_robust_options *opt_or_default(const po_robust_options *opt)
+{
+    static po_robust_options def;
+    if (opt)
+        return opt;
+    options_init_with_workspace(&def);
+    return &def;
+}
+#define po_ransac_fundamental(n, x1, x2, opt, F, in, nin)                                      \
+    (po_ransac_fundamental)(n, x1, x2, opt_or_default(opt), F, in, nin)
+#define po_ransac_essential(n, x1, x2, K1, K2, opt, E, in, nin)                                \
+    (po_ransac_essential)(n, x1, x2, K1, K2, opt_or_default(opt), E, in, nin)
+#define po_ransac_dlt(n, x, X, opt, P, in, nin) (po_ransac_dlt)(n, x, X, opt_or_default(opt), P, in, nin)
+#define po_ransac_trifocal(n, x1, x2, x3, opt, T, in, nin)                                     \
+    (po_ransac_trifocal)(n, x1, x2, x3, opt_or_default(opt), T, in, nin)
+#define po_ransac(m, d, n, opt, out, in, nin) (po_ransac)(m, d, n, opt_or_default(opt), out, in, nin)
+#define po_robust_refine(m, d, n, me, c, it, ws, wss, l)                                        \
+    (po_robust_refine)(m, d, n, me, c, it, ws_or_static(ws), ws_size_or_static(ws, wss), l)
+#endif
+
 /* ---- the toy plug-in model: a 2D line l (l0 x + l1 y + l2 = 0, l0² + l1² = 1) ---- */
 
 typedef struct line_data {
@@ -365,6 +408,11 @@ static void line_bad_input(void **state)
         p[2 * i] = (double)i;
         p[2 * i + 1] = 2.0 * (double)i;
     }
+#ifdef PORIENT_NO_MALLOC
+    /* without an allocator, a struct too short to carry a workspace is refused */
+    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EUNSUPPORTED);
+    po_robust_options_init(&opt);
+#endif
     assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_OK);
     assert_near(l[0] + 2 * l[1], 0, 1e-12);
     /* NaN data: those observations are outliers, never a crash */
@@ -1174,6 +1222,21 @@ static void refine_builtin_models(void **state)
     (void)state;
     tu_seed(&r, 600);
     make_scene(&r, &s, n, n_in, 0, 0.5);
+#ifdef PORIENT_NO_MALLOC
+    /* without an allocator the workspace-less conveniences refuse, outputs untouched */
+    assert_int_equal(po_fundamental_8pt(m, s.x[0], s.x[1], F), PO_OK);
+    memcpy(Fall, F, sizeof F);
+    assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_CAUCHY, 1.0, 30, F),
+                     PO_EUNSUPPORTED);
+    assert_int_equal(po_refine_dlt(n, s.x[0], s.X, PO_MEST_CAUCHY, 1.0, 30, P), PO_EUNSUPPORTED);
+    assert_int_equal(po_refine_trifocal(n, s.x[0], s.x[1], s.x[2], PO_MEST_CAUCHY, 2.0, 30, T),
+                     PO_EUNSUPPORTED);
+    assert_int_equal(po_refine_essential(n, s.x[0], s.x[1], s.K, s.K, PO_MEST_CAUCHY, 1.0, 30,
+                                         E), PO_EUNSUPPORTED);
+    assert_memory_equal(Fall, F, sizeof F);
+    (void)Pall; (void)Tall; (void)Eall; (void)Ki; (void)FE; (void)FEall;
+    skip();
+#endif
     /* F */
     assert_int_equal(po_fundamental_8pt(m, s.x[0], s.x[1], F), PO_OK);
     assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);

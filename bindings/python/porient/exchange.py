@@ -12,8 +12,8 @@ import ctypes
 
 import numpy as np
 
-from ._lib import (InvalidArgumentError, ParseError, c_double_p, c_int, c_size, check, fn,
-                   ptr, vec)
+from ._lib import (InvalidArgumentError, ParseError, UnsupportedError, c_double_p, c_int,
+                   c_size, check, fn, ptr, vec)
 
 __all__ = [
     "read_cameras", "write_cameras", "parse_cameras", "parse_cameras_alloc", "format_cameras",
@@ -90,7 +90,7 @@ _colmap_read = fn("po_colmap_read", c_int, ctypes.c_char_p, c_size, ctypes.c_cha
 _colmap_write = fn("po_colmap_write", c_int, c_size, _cam_p, c_int, c_int, ctypes.c_uint,
                    ctypes.c_char_p, c_size, _size_p, ctypes.c_char_p, c_size, _size_p)
 
-PO_EPARSE, PO_EWORKSPACE = 8, 12
+PO_EPARSE, PO_EWORKSPACE, PO_EUNSUPPORTED = 8, 12, 13
 
 
 def _parse_check(status, err, what):
@@ -230,8 +230,12 @@ def read_cameras(path, with_header=False):
     """porient.read_cameras(path) -> list of camera dicts (see the module doc), read by the
     library (po_exchange_read_path); errors: ParseError (with the line), PorientIOError."""
     p = str(path).encode()
-    return _read_allocated(lambda h, c, n, e: _read_path(p, h, c, n, e), str(path),
-                           with_header)
+    try:
+        return _read_allocated(lambda h, c, n, e: _read_path(p, h, c, n, e), str(path),
+                               with_header)
+    except UnsupportedError:  # a library built without malloc/stdio: read here, parse there
+        with open(path, "rb") as f:
+            return parse_cameras(f.read(), with_header)
 
 
 def format_cameras(cameras, units="m", offset=None, origin="centre", yaxis="down",
@@ -262,8 +266,14 @@ def write_cameras(path, cameras, units="m", offset=None, origin="centre", yaxis=
     hdr = _header_struct(units, offset, origin, yaxis)
     keep = []
     arr = _cam_array(cameras, keep)
-    check(_write_path(str(path).encode(), ctypes.byref(hdr), len(cameras), arr,
-                      1 if derived else 0), f"write_cameras {path}")
+    st = _write_path(str(path).encode(), ctypes.byref(hdr), len(cameras), arr,
+                     1 if derived else 0)
+    if st == PO_EUNSUPPORTED:  # a library built without stdio: format there, write here
+        text = format_cameras(cameras, units, offset, origin, yaxis, derived)
+        with open(path, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        return
+    check(st, f"write_cameras {path}")
 
 
 def grid_eval(grid, x, y):
