@@ -880,48 +880,18 @@ po_status po_essential_5pt(const double x1[15], const double x2[15], double E[90
 
 po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double E[9])
 {
-    double T1[9], T2[9], T1t[9], f[9], sv[9], A[9], G[9];
-    poi_qr q;
-    size_t i;
-    int a, b;
+    /* The linear estimate is the conditioned 8-point F of the reduced points: projecting its
+     * rank-2 truncation onto the essential manifold gives the same E as projecting the
+     * unconstrained estimate (both have the same singular vectors), so po_fundamental_8pt
+     * does all the work, with its degeneracy checks. */
+    double F[9];
     po_status st;
     if (!x1 || !x2 || !E)
         return PO_EINVAL;
-    if (n < 8)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
-        return PO_ENONFINITE;
-    for (i = 0; i < n; i++)
-        if (!(fabs(x1[3 * i + 2]) > 1e-12 * poi_norm(x1 + 3 * i, 3)) ||
-            !(fabs(x2[3 * i + 2]) > 1e-12 * poi_norm(x2 + 3 * i, 3)))
-            return PO_EDEGENERATE;
-    /* Hartley conditioning of both sets: u = T n */
-    st = po_conditioning2(n, x1, T1);
-    if (st == PO_OK)
-        st = po_conditioning2(n, x2, T2);
-    if (st != PO_OK)
-        return st == PO_ETOOFEW ? PO_EDEGENERATE : st;
-    poi_qr_init(&q, 9);
-    for (i = 0; i < n; i++) {
-        double u1[3], u2[3], row[9];
-        poi_matmul(3, 3, 1, T1, x1 + 3 * i, u1);
-        poi_matmul(3, 3, 1, T2, x2 + 3 * i, u2);
-        /* (u1 (x) u2)^T vec F' = 0, spec §5.2, each row with w1 = w2 = 1 */
-        for (a = 0; a < 3; a++)
-            for (b = 0; b < 3; b++)
-                row[3 * a + b] = (u1[a] / u1[2]) * (u2[b] / u2[2]);
-        poi_qr_add(&q, row);
-    }
-    st = poi_qr_nullvec(&q, f, sv, NULL);
+    st = po_fundamental_8pt(n, x1, x2, F);
     if (st != PO_OK)
         return st;
-    if (!(sv[7] > 1e-10 * sv[0]))
-        return PO_EDEGENERATE; /* rank < 8: planar scene, repeated points, … */
-    /* undo the conditioning: n1^T (T1^T F' T2) n2 = u1^T F' u2 */
-    transpose3(T1, T1t);
-    poi_matmul(3, 3, 3, T1t, f, A);
-    poi_matmul(3, 3, 3, A, T2, G);
-    return po_essential_project(G, E);
+    return po_essential_project(F, E);
 }
 
 /* ---- spec §5.2: relative orientation ------------------------------------------------- */

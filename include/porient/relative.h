@@ -99,9 +99,9 @@ PO_API po_status po_essential_5pt(const double x1[15], const double x2[15], doub
 
 /**
  * Essential matrix from n >= 8 calibrated correspondences: the linear estimate of
- * spec §5.2 (rows (n1 (x) n2)^T, both sets Hartley-conditioned, streamed into a 9×9
- * accumulator, O(n)), the conditioning undone, then projected onto the essential manifold
- * as po_essential_project does (singular values 1, 1, 0).
+ * spec §5.2 (po_fundamental_8pt on the reduced points: Hartley-conditioned, O(n), no
+ * allocation), projected onto the essential manifold as po_essential_project does
+ * (singular values 1, 1, 0; the same E as projecting the estimate before its rank-2 step).
  *
  * n       number of correspondences, >= 8
  * x1, x2  n×3 reduced homogeneous image points each (third coordinate nonzero)
