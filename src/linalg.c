@@ -27,6 +27,18 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
     return info == 0 ? PO_OK : PO_ELAPACK;
 }
 
+po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt)
+{
+    /* the LAPACK call of poi_svd, working on A itself */
+    double work[LWORK_SVD];
+    lapack_int info;
+    if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
+        return PO_EINVAL;
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, Vt ? 'A' : 'N', U ? 'A' : 'N', n, m, A, n, s,
+                               Vt, n, U, m, work, LWORK_SVD);
+    return info == 0 ? PO_OK : PO_ELAPACK;
+}
+
 po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
 {
     /* Symmetric: row-major = column-major. Eigenvectors come back in the columns of the

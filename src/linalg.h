@@ -25,6 +25,13 @@
 po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *Vt);
 
 /*
+ * poi_svd for a caller that no longer needs A: A (row-major m×n, 1 ≤ m, n ≤ POI_MAXN) is
+ * destroyed, used as the working matrix, so no copy of it goes on the stack (issue 8: a
+ * 27×27 copy is 5.8 KiB). s, U, Vt as for poi_svd (U, Vt may be NULL), the same values.
+ */
+po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt);
+
+/*
  * Null vector of a row-major m×n matrix (1 ≤ m, n ≤ POI_MAXN, m < n allowed): the
  * unit right singular vector v of the smallest singular value. sv (may be NULL) gets n
  * singular values, descending, padded with zeros when m < n, for rank and condition
@@ -80,6 +87,9 @@ typedef struct poi_qr {
 
 void poi_qr_init(poi_qr *q, int n);
 void poi_qr_add(poi_qr *q, const double *row);
+/* As poi_qr_add, for a row the caller no longer needs: r (n entries) is destroyed, so no
+ * copy of it goes on the stack. */
+void poi_qr_add_inplace(poi_qr *q, double *r);
 /* Null vector of the accumulated rows, as poi_nullvec on R (at most n rows used). */
 po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2);
 

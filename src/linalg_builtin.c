@@ -5,7 +5,8 @@
  *
  * Everything works on one POI_MAXN² scratch matrix on the stack (frames of 6.0–6.4 KiB
  * on x86-64 and Cortex-M, measured by tools/stack-usage.sh) and the
- * caller's outputs; nothing allocates. Inputs are first scaled by a power of two so that
+ * caller's outputs, or for poi_jacobi_svd_inplace on the caller's matrix itself; nothing
+ * allocates. Inputs are first scaled by a power of two so that
  * the largest entry lies in [0.5, 1): exact, and it keeps squared norms clear of overflow
  * and underflow for matrices of any magnitude.
  */
@@ -191,24 +192,17 @@ static void complete_basis(int d, int have, double *B)
     }
 }
 
-po_status poi_jacobi_svd(int m, int n, const double *A, double *s, double *U, double *Vt)
+/*
+ * The SVD from the c = min(m, n) rows of G (each of length r = max(m, n)): the rows of Aᵀ
+ * (m ≥ n) or of A (m < n), scaled by 2⁻ᵉ. Orthogonalizing them, G = Q G₀ = diag(s) Bᵀ:
+ * for m ≥ n, Q = Vt and the normalized rows of G are the columns of U; for m < n, Q = Uᵀ
+ * and the normalized rows of G are the rows of Vt. G is overwritten.
+ */
+static po_status svd_of_rows(int m, int n, double *G, int e, double *s, double *U, double *Vt)
 {
-    /* Work on the shorter side: G holds the c = min(m, n) rows of Aᵀ (m ≥ n) or of A
-     * (m < n), each of length r = max(m, n). Orthogonalizing them, G = Q G₀ = diag(s) Bᵀ:
-     * for m ≥ n, Q = Vt and the normalized rows of G are the columns of U; for m < n,
-     * Q = Uᵀ and the normalized rows of G are the rows of Vt. */
-    double G[POI_MAXN * POI_MAXN];
     const int tall = m >= n, r = tall ? m : n, c = tall ? n : m;
     double *Q = tall ? Vt : U, *B = tall ? U : Vt;
-    int i, j, k, e, have;
-    if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
-        return PO_EINVAL;
-    if (!poi_finite(A, (size_t)m * (size_t)n))
-        return PO_ENONFINITE;
-    e = scale_exponent(A, m * n);
-    for (i = 0; i < m; i++)
-        for (j = 0; j < n; j++)
-            G[tall ? j * r + i : i * r + j] = ldexp(A[i * n + j], -e);
+    int j, k, have;
     if (Q)
         set_identity(c, Q);
     if (orthogonalize_rows(c, r, G, Q) != 0)
@@ -243,6 +237,67 @@ po_status poi_jacobi_svd(int m, int n, const double *A, double *s, double *U, do
     for (k = 0; k < c; k++)
         s[k] = ldexp(s[k], e);
     return PO_OK;
+}
+
+po_status poi_jacobi_svd(int m, int n, const double *A, double *s, double *U, double *Vt)
+{
+    double G[POI_MAXN * POI_MAXN];
+    const int tall = m >= n, r = tall ? m : n;
+    int i, j, e;
+    if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
+        return PO_EINVAL;
+    if (!poi_finite(A, (size_t)m * (size_t)n))
+        return PO_ENONFINITE;
+    e = scale_exponent(A, m * n);
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++)
+            G[tall ? j * r + i : i * r + j] = ldexp(A[i * n + j], -e);
+    return svd_of_rows(m, n, G, e, s, U, Vt);
+}
+
+/* Transpose the row-major m×n matrix A in place into the row-major n×m Aᵀ: entry k = i n + j
+ * moves to j m + i; each cycle of that permutation is followed once (a bit per entry). */
+static void transpose_in_place(int m, int n, double *A)
+{
+    unsigned char moved[(POI_MAXN * POI_MAXN + 7) / 8];
+    const int mn = m * n;
+    int k0;
+    if (m == n) {
+        transpose_square(n, A);
+        return;
+    }
+    memset(moved, 0, sizeof moved);
+    for (k0 = 1; k0 < mn - 1; k0++) { /* entries 0 and mn − 1 stay */
+        double v;
+        int k = k0;
+        if (moved[k0 >> 3] & (1u << (k0 & 7)))
+            continue;
+        v = A[k0];
+        do {
+            int dst = (k % n) * m + k / n;
+            double t = A[dst];
+            A[dst] = v;
+            v = t;
+            moved[dst >> 3] |= (unsigned char)(1u << (dst & 7));
+            k = dst;
+        } while (k != k0);
+    }
+}
+
+po_status poi_jacobi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt)
+{
+    int k, e;
+    if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
+        return PO_EINVAL;
+    if (!poi_finite(A, (size_t)m * (size_t)n))
+        return PO_ENONFINITE;
+    e = scale_exponent(A, m * n);
+    /* the rows to orthogonalize, as poi_jacobi_svd builds them in its scratch G */
+    if (m >= n)
+        transpose_in_place(m, n, A);
+    for (k = 0; k < m * n; k++)
+        A[k] = ldexp(A[k], -e);
+    return svd_of_rows(m, n, A, e, s, U, Vt);
 }
 
 /* ---- symmetric eigenproblem ------------------------------------------------------------- */

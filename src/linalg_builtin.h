@@ -22,6 +22,12 @@
 po_status poi_jacobi_svd(int m, int n, const double *A, double *s, double *U, double *Vt);
 
 /*
+ * poi_jacobi_svd in place: A is destroyed (it holds the rotated rows), so the frame has no
+ * POI_MAXN² scratch matrix. The same values and return codes as poi_jacobi_svd.
+ */
+po_status poi_jacobi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt);
+
+/*
  * Symmetric eigen decomposition by cyclic Jacobi rotations (n ≤ POI_MAXN; the upper
  * triangle is read): w ascending, Z (may be NULL) row i = unit eigenvector of w[i].
  * Returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_ELAPACK (no convergence).

@@ -289,8 +289,13 @@ void poi_qr_init(poi_qr *q, int n)
 void poi_qr_add(poi_qr *q, const double *row)
 {
     double r[POI_MAXN];
+    memcpy(r, row, sizeof(double) * (size_t)q->n);
+    poi_qr_add_inplace(q, r);
+}
+
+void poi_qr_add_inplace(poi_qr *q, double *r)
+{
     int n = q->n, k, j;
-    memcpy(r, row, sizeof(double) * (size_t)n);
     for (k = 0; k < n; k++) {
         double *Rk = q->R + (size_t)k * (size_t)n;
         double a = Rk[k], b = r[k], h, c, s;

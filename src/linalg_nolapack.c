@@ -9,6 +9,11 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
     return poi_jacobi_svd(m, n, A, s, U, Vt);
 }
 
+po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt)
+{
+    return poi_jacobi_svd_inplace(m, n, A, s, U, Vt);
+}
+
 po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
 {
     return poi_jacobi_eig_sym(n, A, w, Z);

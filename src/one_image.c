@@ -817,11 +817,13 @@ static void orth_complement(const double l[3], double e1[3], double e2[3])
  */
 static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
 {
-    double B[32], sv[4];
+    double B[32], sv[4], Vt[16];
     po_join_matrix_line(D1, B);
     po_join_matrix_line(D2, B + 16);
-    if (poi_nullvec(8, 4, B, A, sv, NULL) != PO_OK)
+    /* the null vector as poi_nullvec, without its 27×27 scratch on the stack (issue 8) */
+    if (poi_svd_inplace(8, 4, B, sv, NULL, Vt) != PO_OK)
         return 0;
+    memcpy(A, Vt + 12, sizeof(double) * 4);
     return sv[2] > DEGENERATE_RATIO * sv[0];
 }
 
@@ -868,7 +870,8 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
 {
     cond_acc a2, a3;
     poi_qr q;
-    double c2[3], c3[3], s2, s3, pb[18], sv[18], Pc[12];
+    double c2[3], c3[3], s2, s3, Vt[18 * 18], sv[18], Pc[12];
+    const double *pb = Vt + 17 * 18;
     size_t i;
     int k, j;
     po_status st;
@@ -904,7 +907,9 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         poi_qr_add(&q, r1);
         poi_qr_add(&q, r2);
     }
-    st = poi_qr_nullvec(&q, pb, sv, NULL);
+    /* the null vector pb (last row of Vt) of the factor, which the SVD destroys: no copy of
+     * it on the stack (issue 8) */
+    st = poi_svd_inplace(18, 18, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
     if (!(sv[16] > DEGENERATE_RATIO * sv[0]))
@@ -923,7 +928,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
 {
     cond_acc a2, a3;
     poi_qr q;
-    double c2[3], c3[3], s2, s3, u[12], sv[12];
+    double c2[3], c3[3], s2, s3, Vt[12 * 12], sv[12];
+    const double *u = Vt + 11 * 12;
     size_t i;
     int k;
     po_status st;
@@ -1011,7 +1017,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
             poi_qr_add(&q, r);
         }
     }
-    st = poi_qr_nullvec(&q, u, sv, NULL);
+    /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (issue 8) */
+    st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
     if (!(sv[10] > DEGENERATE_RATIO * sv[0]))

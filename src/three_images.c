@@ -515,7 +515,7 @@ static void sink_rows(sink *sk, int n, const double p[][3], const double q[][9],
         for (i = 0; i < 3; i++)
             for (J = 0; J < 9; J++)
                 row[9 * i + J] = sw * p[e][i] * q[e][J];
-        poi_qr_add(sk->qr, row);
+        poi_qr_add_inplace(sk->qr, row);
     }
 }
 
@@ -718,33 +718,41 @@ static void accumulate(const tri_input *in, int pts, int lines, const double *T,
         }
 }
 
-/* Cholesky factor N = L Lᵀ (L lower, row-major); 0 if N is not positive definite */
-static int cholesky(const double *N, double *L)
+/*
+ * Cholesky factor N = L Lᵀ in place (row-major): the lower triangle of N is overwritten by
+ * L, column by column, and then mirrored into the upper one, so that A holds L in its
+ * lower and Lᵀ in its upper triangle (both, with contiguous rows, for chol_solve; no
+ * second 27×27 matrix on the stack). 0 if N is not positive definite.
+ */
+static int cholesky_in_place(double *A)
 {
     int i, j, k;
-    memset(L, 0, sizeof(double) * N27 * N27);
     for (j = 0; j < N27; j++) {
-        double d = N[j * N27 + j];
+        double d = A[j * N27 + j];
         for (k = 0; k < j; k++)
-            d -= L[j * N27 + k] * L[j * N27 + k];
+            d -= A[j * N27 + k] * A[j * N27 + k];
         if (!(d > 0.0))
             return 0;
         d = sqrt(d);
-        L[j * N27 + j] = d;
+        A[j * N27 + j] = d;
         for (i = j + 1; i < N27; i++) {
-            double v = N[i * N27 + j];
+            double v = A[i * N27 + j];
             for (k = 0; k < j; k++)
-                v -= L[i * N27 + k] * L[j * N27 + k];
-            L[i * N27 + j] = v / d;
+                v -= A[i * N27 + k] * A[j * N27 + k];
+            A[i * N27 + j] = v / d;
         }
     }
+    for (i = 0; i < N27; i++)
+        for (j = i + 1; j < N27; j++)
+            A[i * N27 + j] = A[j * N27 + i];
     return 1;
 }
 
-/* x := (L Lᵀ)⁻¹ x, with R = Lᵀ: both triangular solves by columns (axpy form, contiguous
- * rows of R and L, no serial dot products) */
-static void chol_solve(const double *L, const double *R, double *x)
+/* x := (L Lᵀ)⁻¹ x, LR holding L (lower triangle) and Lᵀ (upper): both triangular solves
+ * by columns (axpy form, contiguous rows of Lᵀ and L, no serial dot products) */
+static void chol_solve(const double *LR, double *x)
 {
+    const double *L = LR, *R = LR;
     int i, k;
     for (k = 0; k < N27; k++) {
         const double *r = R + k * N27; /* column k of L */
@@ -782,12 +790,13 @@ static double rayleigh(const double *N, const double *v)
  * factor of N + δI (δ = 1e-13 tr N keeps it positive definite and leaves the eigenvectors
  * unchanged), much cheaper than a full eigendecomposition; *lam2 gets the Rayleigh
  * quotient of the next eigenvector (deflated inverse iteration: an estimate of λ2 from
- * above), *tr the trace (≥ λmax). R = Lᵀ, so RᵀR = N + δI. 0 if N is not usable.
+ * above), *tr the trace (≥ λmax). R = Lᵀ (upper triangular), so RᵀR = N + δI; it holds
+ * both factors during the iteration. 0 if N is not usable.
  */
 static int smallest_eigvec(const double *N, double t[27], double *lam2, double *tr,
                            double *R)
 {
-    double L[N27 * N27], v[N27], u[N27], delta = 0.0, c, d;
+    double v[N27], u[N27], delta = 0.0, c, d;
     int i, j, it;
     for (i = 0; i < N27; i++)
         delta += N[i * N27 + i];
@@ -795,21 +804,17 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
     if (!(delta > 0.0) || !isfinite(delta))
         return 0;
     delta *= 1e-13;
-    memcpy(L, N, sizeof L);
+    memcpy(R, N, sizeof(double) * N27 * N27);
     for (i = 0; i < N27; i++)
-        L[i * N27 + i] += delta;
-    memcpy(R, L, sizeof L);
-    if (!cholesky(R, L))
+        R[i * N27 + i] += delta;
+    if (!cholesky_in_place(R))
         return 0;
-    for (i = 0; i < N27; i++)
-        for (j = 0; j < N27; j++)
-            R[i * N27 + j] = L[j * N27 + i];
     for (i = 0; i < N27; i++)
         v[i] = sin(1.0 + 0.7 * i); /* a fixed start, in general position */
     scale_to_unit(v, N27);
     for (it = 0; it < 100; it++) {
         memcpy(u, v, sizeof v);
-        chol_solve(L, R, u);
+        chol_solve(R, u);
         scale_to_unit(u, N27);
         c = dot27(u, v) < 0.0 ? -1.0 : 1.0;
         for (i = 0, d = 0.0; i < N27; i++)
@@ -828,48 +833,125 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
             u[i] -= ut * t[i];
         scale_to_unit(u, N27);
         if (it < 4)
-            chol_solve(L, R, u);
+            chol_solve(R, u);
     }
     *lam2 = rayleigh(N, u);
+    for (i = 1; i < N27; i++) /* R = Lᵀ: clear L */
+        for (j = 0; j < i; j++)
+            R[i * N27 + j] = 0.0;
     return 1;
 }
 
+/* the Euclidean state: cameras K1[I|0], K2 R2 [I | −X02], K3 R3 [I | −X03], ‖X02‖ = 1 */
+typedef struct euclid {
+    double R2[9], X02[3], R3[9], X03[3];
+} euclid;
+
 /*
- * The unit null vector t of the (weighted) constraint rows and a 27×27 factor R with RᵀR =
- * their normal matrix up to a multiple of I (for the algebraic minimisation, where ‖t‖ = 1
- * makes that irrelevant). The normal matrix is used when it is well conditioned (λ2 >
- * 1e-5 tr N ≥ 1e-5 λmax: the eigenvector error ≈ ε λmax/λ2 stays below 1e-10); otherwise
- * the rows are streamed again into a QR factor, whose null vector is accurate to
- * ε σmax/σ26. PO_EDEGENERATE when σ26 ≤ 1e-9 σmax (not unique).
+ * The big scratch of the estimators, one per public call, passed down (issue 8: stack use,
+ * no 27×27 matrix copied down the calls). R is the factor of the normal matrix (the
+ * linear estimate's result, kept for the algebraic and Euclidean ones; before that it
+ * holds the compact sums S, S3). It is upper triangular, and packed (pack_upper) for
+ * those two: the rest of R (R + NPACK) is then free for the algebraic minimisation's
+ * Jacobian, and then for the Euclidean one's and the algebraic tensor. The union is used by one stage at a time:
+ * the linear estimate's normal matrix N (in qr.R) or, for an ill-conditioned system, its
+ * streaming QR factor; then the algebraic minimisation's R U' and its SVD; then the
+ * Euclidean one's normal equations.
+ */
+typedef struct tri_work {
+    double R[N27 * N27 + 1]; /* + 1: the union starts 16-byte aligned (vector loads) */
+    union {
+        poi_qr qr;
+        struct {
+            double RU[N27 * 15], Vt[15 * 15];
+        } alg;
+        struct {
+            double N[121], A[121], r[27], rn[27], rj[27], Ta[27], K[27];
+            double g[11], p[11], pj[11], B[6];
+            euclid e, en;
+        } lm;
+    } u;
+} tri_work;
+
+#define NPACK (N27 * (N27 + 1) / 2) /* entries of a packed upper triangular 27×27 matrix */
+
+/* the Euclidean estimate's Jacobian and tensor fit behind the packed R (a compile-time check) */
+typedef char poi_tri_tail_fits[NPACK + N27 * 11 + N27 <= N27 * N27 ? 1 : -1];
+
+/* where row k of a packed upper triangular matrix starts (its entries from the diagonal) */
+static int packed_row(int k)
+{
+    return k * N27 - k * (k - 1) / 2;
+}
+
+/* the upper triangle of the row-major 27×27 R packed row by row into R[0..NPACK) (in
+ * place: no entry is overwritten before it is read) */
+static void pack_upper(double *R)
+{
+    int k, j, o = 0;
+    for (k = 0; k < N27; k++)
+        for (j = k; j < N27; j++)
+            R[o++] = R[k * N27 + j];
+}
+
+/* r = R t for the packed upper triangular R (the zeros below the diagonal skipped) */
+static void packed_mul(const double *Rp, const double t[27], double r[27])
+{
+    int i, j;
+    for (i = 0; i < N27; i++) {
+        const double *row = Rp + packed_row(i) - i; /* row[j], j ≥ i */
+        double v = 0.0;
+        for (j = i; j < N27; j++)
+            v += row[j] * t[j];
+        r[i] = v;
+    }
+}
+
+/*
+ * The unit null vector t of the (weighted) constraint rows and an upper triangular 27×27
+ * factor w->R with RᵀR = their normal matrix up to a multiple of I (for the algebraic
+ * minimisation, where ‖t‖ = 1 makes that irrelevant). The normal matrix (in w->u.qr.R)
+ * is used when it is well conditioned (λ2 > 1e-5 tr N ≥ 1e-5 λmax: the eigenvector error
+ * ≈ ε λmax/λ2 stays below 1e-10); otherwise the rows are streamed again into a QR
+ * factor, whose null vector is accurate to ε σmax/σ26. PO_EDEGENERATE when σ26 ≤ 1e-9
+ * σmax (not unique). Without want_R, w->R is left undefined on that path.
  */
 static po_status solve_rows(const tri_input *in, int pts, int lines, const double *T,
-                            double fline, double t[27], double R[N27 * N27], double ssq[2],
-                            double cnt[2])
+                            double fline, int want_R, double t[27], tri_work *w,
+                            double ssq[2], double cnt[2])
 {
-    double N[N27 * N27], S[NS], S3[6 * 36], lam2, tr;
+    double *S = w->R, *S3 = w->R + NS, *N = w->u.qr.R, lam2, tr;
     sink sk;
     po_status st;
     memset(&sk, 0, sizeof sk);
-    memset(S, 0, sizeof S);
-    memset(S3, 0, sizeof S3);
+    memset(S, 0, sizeof(double) * (NS + 6 * 36));
     sk.S = S;
     sk.S3 = S3;
     sk.fline = fline;
     accumulate(in, pts, lines, T, &sk);
     expand_compact(S, S3, N);
-    if (!smallest_eigvec(N, t, &lam2, &tr, R) || !(lam2 > 1e-5 * tr)) {
-        poi_qr qr;
+    if (!smallest_eigvec(N, t, &lam2, &tr, w->R) || !(lam2 > 1e-5 * tr)) {
         double sv[N27];
-        poi_qr_init(&qr, N27);
+        poi_qr_init(&w->u.qr, N27);
         memset(&sk, 0, sizeof sk);
-        sk.qr = &qr;
+        sk.qr = &w->u.qr;
         sk.fline = fline;
         accumulate(in, pts, lines, T, &sk);
-        if ((st = poi_qr_nullvec(&qr, t, sv, NULL)) != PO_OK)
+        /* t: the last row of Vᵀ in the SVD of the QR factor, which it destroys (Vᵀ in R) */
+        if ((st = poi_svd_inplace(N27, N27, w->u.qr.R, sv, NULL, w->R)) != PO_OK)
             return st;
         if (!(sv[N27 - 2] > 1e-9 * sv[0]))
             return PO_EDEGENERATE;
-        memcpy(R, qr.R, sizeof(double) * N27 * N27);
+        memcpy(t, w->R + (N27 - 1) * N27, sizeof(double) * N27);
+        if (want_R) {
+            /* R: the QR factor, streamed once more (no third 27×27 matrix to keep it in) */
+            poi_qr_init(&w->u.qr, N27);
+            memset(&sk, 0, sizeof sk);
+            sk.qr = &w->u.qr;
+            sk.fline = fline;
+            accumulate(in, pts, lines, T, &sk);
+            memcpy(w->R, w->u.qr.R, sizeof(double) * N27 * N27);
+        }
     }
     if (ssq) {
         ssq[0] = sk.ssq[0]; ssq[1] = sk.ssq[1];
@@ -933,14 +1015,15 @@ static po_status check_input(size_t npts, const double *x1, const double *x2, co
 }
 
 /*
- * The conditioned linear estimate Tc and the factor R of its weighted normal matrix. With
+ * The conditioned linear estimate Tc and (want_R) the upper triangular factor w->R of its
+ * weighted normal matrix, row-major (w is scratch otherwise). With
  * lines (alone or with points): weights from the previous estimate (first-order
  * variances; the plain linear estimate from points alone is kept as it is), and the
  * lines' variance factor relative to the points LINE_FACTOR, or less from the weighted
  * residuals of each kind (variance components, each sum divided by its share of the
  * redundancy).
  */
-static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
+static po_status linear_conditioned(tri_input *in, int want_R, tri_work *w, double Tc[27])
 {
     double ssq[2], cnt[2], fline, Tn[27];
     po_status st;
@@ -952,17 +1035,17 @@ static po_status linear_conditioned(tri_input *in, double *R, double Tc[27])
     }
     /* points alone, or lines alone, or (neither suffices alone) the unweighted mix */
     if (in->np >= 7)
-        st = solve_rows(in, 1, 0, NULL, 1.0, Tc, R, NULL, NULL);
+        st = solve_rows(in, 1, 0, NULL, 1.0, want_R, Tc, w, NULL, NULL);
     else if (in->nl >= 13)
-        st = solve_rows(in, 0, 1, NULL, 1.0, Tc, R, NULL, NULL);
+        st = solve_rows(in, 0, 1, NULL, 1.0, want_R, Tc, w, NULL, NULL);
     else
-        st = solve_rows(in, 1, 1, NULL, 1.0, Tc, R, NULL, NULL);
+        st = solve_rows(in, 1, 1, NULL, 1.0, want_R, Tc, w, NULL, NULL);
     if (st != PO_OK || in->nl == 0)
         return st;
     fline = LINE_FACTOR;
     for (it = 0; it < 3; it++) {
         double tot, vp, vl;
-        if ((st = solve_rows(in, 1, 1, Tc, fline, Tn, R, ssq, cnt)) != PO_OK)
+        if ((st = solve_rows(in, 1, 1, Tc, fline, want_R, Tn, w, ssq, cnt)) != PO_OK)
             return st;
         memcpy(Tc, Tn, sizeof Tn);
         tot = cnt[0] + cnt[1];
@@ -993,12 +1076,13 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
                              const double *l2, const double *l3, double T[27])
 {
     tri_input in;
-    double R[N27 * N27], Tc[27];
+    tri_work w;
+    double Tc[27];
     po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
         return st;
     set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    st = linear_conditioned(&in, R, Tc);
+    st = linear_conditioned(&in, 0, &w, Tc);
     if (st != PO_OK)
         return st;
     decondition(Tc, in.c, T);
@@ -1019,6 +1103,17 @@ static void sign_fix(double *v, int n)
             v[i] = -v[i];
 }
 
+/* the null vector v of a 3×3 matrix A, which is destroyed (as poi_nullvec, without its
+ * 27×27 scratch matrices on the stack) */
+static po_status nullvec3(double A[9], double v[3])
+{
+    double s[3], Vt[9];
+    po_status st = poi_svd_inplace(3, 3, A, s, NULL, Vt);
+    if (st == PO_OK)
+        memcpy(v, Vt + 6, sizeof(double) * 3);
+    return st;
+}
+
 static po_status epipoles(const double T[27], double e2[3], double e3[3])
 {
     double U[9], V[9], Ti[9], TiT[9];
@@ -1030,14 +1125,14 @@ static po_status epipoles(const double T[27], double e2[3], double e3[3])
                 Ti[3 * j + k] = T[9 * i + 3 * j + k];
                 TiT[3 * k + j] = T[9 * i + 3 * j + k];
             }
-        if ((st = poi_nullvec(3, 3, TiT, U + 3 * i, NULL, NULL)) != PO_OK) /* uᵀ T_i = 0 */
+        if ((st = nullvec3(TiT, U + 3 * i)) != PO_OK) /* uᵀ T_i = 0 */
             return st;
-        if ((st = poi_nullvec(3, 3, Ti, V + 3 * i, NULL, NULL)) != PO_OK) /* T_i v = 0 */
+        if ((st = nullvec3(Ti, V + 3 * i)) != PO_OK) /* T_i v = 0 */
             return st;
     }
-    if ((st = poi_nullvec(3, 3, U, e2, NULL, NULL)) != PO_OK)
+    if ((st = nullvec3(U, e2)) != PO_OK)
         return st;
-    if ((st = poi_nullvec(3, 3, V, e3, NULL, NULL)) != PO_OK)
+    if ((st = nullvec3(V, e3)) != PO_OK)
         return st;
     sign_fix(e2, 3);
     sign_fix(e3, 3);
@@ -1170,14 +1265,18 @@ static void complement(const double e[3], double f[3], double g[3])
  * entries) minimising ‖R t‖ subject to ‖t‖ = 1 (H&Z Alg. 16.2, steps (ii)–(iii)). The
  * tensors of that form span, per T_i, the 5 orthonormal matrices e2 e3ᵀ, f1 e3ᵀ, f2 e3ᵀ,
  * e2 g1ᵀ, e2 g2ᵀ (f, g completing e2, e3 to orthonormal bases; a_i + λ e2, b_i + λ e3 give
- * the same T_i): the orthonormal basis U' (27×15) of H&Z's range of E, built directly;
- * then t = U' y with y the unit null vector of R U'. t's sign follows ref (may be NULL).
+ * the same T_i): the orthonormal basis U' (27×15) of H&Z's range of E, built directly
+ * (block diagonal: the blocks B are all of it that is stored); then t = U' y with y the
+ * unit null vector of R U'. t's sign follows ref (may be NULL). wk: R, and the scratch
+ * for R U'.
  */
-static po_status algebraic_fixed_epipoles(const double R[N27 * N27], const double e2[3],
+static po_status algebraic_fixed_epipoles(tri_work *wk, const double e2[3],
                                           const double e3[3], const double *ref, double t[27])
 {
-    double Up[N27 * 15], RU[N27 * 15], y[15], sv[15], u[3][3], v[3][3], B[5][9];
-    int i, j, k, m, c;
+    const double *R = wk->R;
+    double *RU = wk->u.alg.RU, *Vt = wk->u.alg.Vt, sv[15], u[3][3], v[3][3], B[5][9];
+    const double *y = Vt + 14 * 15;
+    int i, j, k, m;
     po_status st;
     memcpy(u[0], e2, sizeof u[0]);
     memcpy(v[0], e3, sizeof v[0]);
@@ -1191,31 +1290,28 @@ static po_status algebraic_fixed_epipoles(const double R[N27 * N27], const doubl
             B[3][3 * j + k] = u[0][j] * v[1][k];
             B[4][3 * j + k] = u[0][j] * v[2][k];
         }
-    memset(Up, 0, sizeof Up);
-    for (i = 0; i < 3; i++)
-        for (m = 0; m < 5; m++)
-            for (j = 0; j < 9; j++)
-                Up[(9 * i + j) * 15 + 5 * i + m] = B[m][j];
-    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1); U' is block diagonal */
+    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1); U' is block diagonal, R
+     * packed upper triangular: row k of R from column k on */
     for (k = 0; k < N27; k++)
         for (i = 0; i < 3; i++)
             for (m = 0; m < 5; m++) {
-                const double *Rk = R + k * N27 + 9 * i;
+                const double *Rk = R + packed_row(k) - k + 9 * i; /* Rk[j], 9i + j ≥ k */
                 double w = 0.0;
-                for (j = 0; j < 9; j++)
+                for (j = k > 9 * i ? k - 9 * i : 0; j < 9; j++)
                     w += Rk[j] * B[m][j];
                 RU[k * 15 + 5 * i + m] = w;
             }
-    if ((st = poi_nullvec(N27, 15, RU, y, sv, NULL)) != PO_OK)
+    if ((st = poi_svd_inplace(N27, 15, RU, sv, NULL, Vt)) != PO_OK) /* RU no longer needed */
         return st;
     if (!(sv[13] > 1e-9 * sv[0]))
         return PO_EDEGENERATE;
-    for (m = 0; m < N27; m++) {
-        double w = 0;
-        for (c = 0; c < 15; c++)
-            w += Up[m * 15 + c] * y[c];
-        t[m] = w;
-    }
+    for (i = 0; i < 3; i++) /* t = U' y, block by block */
+        for (j = 0; j < 9; j++) {
+            double w = 0;
+            for (m = 0; m < 5; m++)
+                w += B[m][j] * y[5 * i + m];
+            t[9 * i + j] = w;
+        }
     if (ref && dot27(t, ref) < 0.0)
         for (m = 0; m < N27; m++)
             t[m] = -t[m];
@@ -1223,8 +1319,8 @@ static po_status algebraic_fixed_epipoles(const double R[N27 * N27], const doubl
 }
 
 /* the residual vector R t of the best tensor for the epipoles (e2, e3) = e[0..5] */
-static po_status epipole_residual(const double R[N27 * N27], const double e[6],
-                                  const double *ref, double t[27], double res[27])
+static po_status epipole_residual(tri_work *w, const double e[6], const double *ref,
+                                  double t[27], double res[27])
 {
     double a[3], b[3];
     int i;
@@ -1237,15 +1333,9 @@ static po_status epipole_residual(const double R[N27 * N27], const double e[6],
         return PO_EDEGENERATE;
     scale_to_unit(a, 3);
     scale_to_unit(b, 3);
-    if ((st = algebraic_fixed_epipoles(R, a, b, ref, t)) != PO_OK)
+    if ((st = algebraic_fixed_epipoles(w, a, b, ref, t)) != PO_OK)
         return st;
-    for (i = 0; i < N27; i++) {
-        double v = 0.0;
-        int j;
-        for (j = 0; j < N27; j++)
-            v += R[i * N27 + j] * t[j];
-        res[i] = v;
-    }
+    packed_mul(w->R, t, res);
     return PO_OK;
 }
 
@@ -1258,28 +1348,27 @@ static po_status epipole_residual(const double R[N27 * N27], const double e[6],
  * (each normalised to unit length inside the residual, so the scale directions are left
  * to the damping; numerical Jacobian) minimises ‖R t(e2, e3)‖, t(e2, e3) from
  * algebraic_fixed_epipoles. Never worse than the first pass: steps are taken only when
- * they lower the error.
+ * they lower the error. R is w->R; the rest of w is scratch.
  */
-static po_status algebraic_conditioned(const double R[N27 * N27], const double Tc[27],
-                                       double t[27])
+static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double t[27])
 {
-    double e[6], res[27], cost, lambda = 1e-3, tt[27];
+    double e[6], res[27], cost, lambda = 1e-3, tt[27], *J = w->R + NPACK; /* R packed */
     int it, i, j, k;
     po_status st;
     if ((st = epipoles(Tc, e, e + 3)) != PO_OK)
         return st;
-    if ((st = epipole_residual(R, e, Tc, t, res)) != PO_OK)
+    if ((st = epipole_residual(w, e, Tc, t, res)) != PO_OK)
         return st;
     cost = dot27(res, res);
     for (it = 0; it < EPI_LM_ITERS && cost > 0.0; it++) {
-        double J[N27 * 6], N[36], g[6], p[6], en[6], rn[27], cn = HUGE_VAL;
+        double N[36], g[6], p[6], en[6], rn[27], cn = HUGE_VAL;
         const double h = 1e-7;
         int stepped = 0;
         for (j = 0; j < 6; j++) {
             double ej[6], rj[27];
             memcpy(ej, e, sizeof ej);
             ej[j] += h;
-            if ((st = epipole_residual(R, ej, t, tt, rj)) != PO_OK)
+            if ((st = epipole_residual(w, ej, t, tt, rj)) != PO_OK)
                 return st;
             for (i = 0; i < N27; i++)
                 J[i * 6 + j] = (rj[i] - res[i]) / h;
@@ -1304,7 +1393,7 @@ static po_status algebraic_conditioned(const double R[N27 * N27], const double T
             if (poi_solve(6, A, p) == PO_OK) {
                 for (i = 0; i < 6; i++)
                     en[i] = e[i] + p[i];
-                if (epipole_residual(R, en, t, tt, rn) == PO_OK &&
+                if (epipole_residual(w, en, t, tt, rn) == PO_OK &&
                     (cn = dot27(rn, rn)) < cost) {
                     stepped = 1;
                     break;
@@ -1335,14 +1424,16 @@ po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
                                 const double *l2, const double *l3, double T[27])
 {
     tri_input in;
-    double R[N27 * N27], Tc[27], t[27];
+    tri_work w;
+    double Tc[27], t[27];
     po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
         return st;
     set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    if ((st = linear_conditioned(&in, R, Tc)) != PO_OK)
+    if ((st = linear_conditioned(&in, 1, &w, Tc)) != PO_OK)
         return st;
-    if ((st = algebraic_conditioned(R, Tc, t)) != PO_OK)
+    pack_upper(w.R);
+    if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
         return st;
     decondition(t, in.c, T);
     return PO_OK;
@@ -1385,8 +1476,10 @@ static int invert3(const double M[9], double Mi[9])
 /* the proper rotation nearest to ±M and the signed scale: M ≈ mu R */
 static po_status nearest_rotation(const double M[9], double R[9], double *mu)
 {
-    double s[3], U[9], Vt[9], sg = poi_det3(M) < 0.0 ? -1.0 : 1.0;
-    po_status st = poi_svd(3, 3, M, s, U, Vt);
+    double s[3], U[9], Vt[9], A[9], sg = poi_det3(M) < 0.0 ? -1.0 : 1.0;
+    po_status st;
+    memcpy(A, M, sizeof A);
+    st = poi_svd_inplace(3, 3, A, s, U, Vt); /* not poi_svd: no 27×27 copy on the stack */
     if (st != PO_OK)
         return st;
     poi_matmul(3, 3, 3, U, Vt, R);
@@ -1478,9 +1571,9 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
                                   const double *x2, double R2[9], double X02[3], double R3[9],
                                   double X03[3])
 {
-    double K1i[9], K2i[9], K3i[9], Tn[27], e2[3], e3[3], Q2[9], Y[9], Q3[9], S[9], E[9];
-    double s[3], U[9], Vt[9], W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, UW[9], Rc[2][9];
-    double v[3] = {0, 0, 0}, vb[3], mu2 = 1.0, mub, mu3, Ra[9], Rb[9], t2[3], t3[3], M3[9];
+    /* the temporaries in blocks, whose stack slots the compiler can share (issue 8) */
+    double K1i[9], K2i[9], Tn[27], e2[3], e3[3], Q2[9], Q3[9], Rc[2][9];
+    double v[3] = {0, 0, 0}, vb[3], mu2 = 1.0, mub, mu3, Ra[9], Rb[9], t2[3], t3[3];
     size_t best;
     int i, j, c, sign = 0, fitted = 0;
     po_status st;
@@ -1491,10 +1584,14 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     if (!poi_finite(T, 27) || !poi_finite(K1, 9) || !poi_finite(K2, 9) ||
         !poi_finite(K3, 9) || !poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
         return PO_ENONFINITE;
-    if (!invert3(K1, K1i) || !invert3(K2, K2i) || !invert3(K3, K3i))
+    if (!invert3(K1, K1i) || !invert3(K2, K2i))
         return PO_EDEGENERATE;
-    /* the tensor of the normalised coordinates n_k = K_k⁻¹ x_k */
-    tensor_transform(T, K1, K2i, K3i, Tn);
+    { /* the tensor of the normalised coordinates n_k = K_k⁻¹ x_k */
+        double K3i[9];
+        if (!invert3(K3, K3i))
+            return PO_EDEGENERATE;
+        tensor_transform(T, K1, K2i, K3i, Tn);
+    }
     if (!(poi_norm(Tn, 27) > 0.0))
         return PO_EDEGENERATE;
     scale_to_unit(Tn, 27);
@@ -1503,30 +1600,36 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     /* projective cameras [I|0], [Q2 | e2], [Q3 | e3] (H&Z 15.1.4); the metric ones are
      * [Q2 + e2 vᵀ | k e2] = [mu2 R2 | t2-part] for one v and k (P1 = [I|0] fixed) */
     tensor_columns(Tn, e3, 0, Q2);
-    tensor_columns(Tn, e2, 1, Y);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            Q3[3 * i + j] = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
-                            Y[3 * i + j];
-    /* the two rotations of E = [e2]× Q2 (x2ᵀ E x1 = 0): U W Vᵀ and U Wᵀ Vᵀ */
-    po_skew(e2, S);
-    poi_matmul(3, 3, 3, S, Q2, E);
-    if ((st = poi_svd(3, 3, E, s, U, Vt)) != PO_OK)
-        return st;
-    if (!(s[1] > 1e-8 * s[0]))
-        return PO_EDEGENERATE;
-    for (c = 0; c < 2; c++) {
-        if (c == 1)
-            for (i = 0; i < 3; i++) /* Wᵀ */
-                for (j = 0; j < 3; j++)
-                    UW[3 * i + j] = W[3 * j + i];
-        else
-            memcpy(UW, W, sizeof W);
-        poi_matmul(3, 3, 3, U, UW, Y);
-        poi_matmul(3, 3, 3, Y, Vt, Rc[c]);
-        if (poi_det3(Rc[c]) < 0.0)
-            for (i = 0; i < 9; i++)
-                Rc[c][i] = -Rc[c][i];
+    {
+        double Y[9];
+        tensor_columns(Tn, e2, 1, Y);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                Q3[3 * i + j] = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
+                                Y[3 * i + j];
+    }
+    { /* the two rotations of E = [e2]× Q2 (x2ᵀ E x1 = 0): U W Vᵀ and U Wᵀ Vᵀ */
+        const double W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+        double S[9], E[9], s[3], U[9], Vt[9], UW[9], Y[9];
+        po_skew(e2, S);
+        poi_matmul(3, 3, 3, S, Q2, E);
+        if ((st = poi_svd_inplace(3, 3, E, s, U, Vt)) != PO_OK) /* E not needed any more */
+            return st;
+        if (!(s[1] > 1e-8 * s[0]))
+            return PO_EDEGENERATE;
+        for (c = 0; c < 2; c++) {
+            if (c == 1)
+                for (i = 0; i < 3; i++) /* Wᵀ */
+                    for (j = 0; j < 3; j++)
+                        UW[3 * i + j] = W[3 * j + i];
+            else
+                memcpy(UW, W, sizeof W);
+            poi_matmul(3, 3, 3, U, UW, Y);
+            poi_matmul(3, 3, 3, Y, Vt, Rc[c]);
+            if (poi_det3(Rc[c]) < 0.0)
+                for (i = 0; i < 9; i++)
+                    Rc[c][i] = -Rc[c][i];
+        }
     }
     /* of the four solutions (two rotations, two signs of the base) the one with the points
      * in front of cameras 1 and 2, as for an image pair; Q2 + e2 vᵀ = mu2 R2 fits both
@@ -1551,10 +1654,10 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     }
     if (2 * best <= n)
         return fitted ? PO_ECHEIRALITY : PO_EDEGENERATE;
-    for (i = 0; i < 3; i++)
+    for (i = 0; i < 3; i++) /* Q3 + e3 vᵀ = mu3 R3 */
         for (j = 0; j < 3; j++)
-            M3[3 * i + j] = Q3[3 * i + j] + e3[i] * v[j];
-    if ((st = nearest_rotation(M3, Rb, &mu3)) != PO_OK)
+            Q3[3 * i + j] += e3[i] * v[j];
+    if ((st = nearest_rotation(Q3, Rb, &mu3)) != PO_OK)
         return st;
     if (!(fabs(mu3) > 0.0))
         return PO_EDEGENERATE;
@@ -1587,11 +1690,6 @@ static void rotation_vector(const double w[3], double R[9])
     for (i = 0; i < 9; i++)
         R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
 }
-
-/* the Euclidean state: cameras K1[I|0], K2 R2 [I | −X02], K3 R3 [I | −X03], ‖X02‖ = 1 */
-typedef struct euclid {
-    double R2[9], X02[3], R3[9], X03[3];
-} euclid;
 
 /* the state moved by the 11 parameters p: rotation vectors of cameras 2, 3 (applied on the
  * left), a step of X02 in its tangent plane (basis B), a step of X03 */
@@ -1639,12 +1737,12 @@ static po_status euclid_tensor(const euclid *e, const double K[27], double T[27]
     return PO_OK;
 }
 
-/* the algebraic residual R t̃ / ‖t̃‖ of the state, t̃ its tensor in conditioned coordinates */
+/* the algebraic residual R t̃ / ‖t̃‖ of the state, t̃ its tensor in conditioned coordinates
+ * (R packed upper triangular) */
 static po_status euclid_residual(const euclid *e, const double K[27], const cond2 c[3],
                                  const double *R, double r[27])
 {
     double T[27], Tc[27], C1i[9] = {0}, C2[9] = {0}, C3[9] = {0};
-    int i, j;
     po_status st = euclid_tensor(e, K, T);
     if (st != PO_OK)
         return st;
@@ -1655,12 +1753,7 @@ static po_status euclid_residual(const euclid *e, const double K[27], const cond
     C3[0] = C3[4] = c[2].s; C3[2] = c[2].tx; C3[5] = c[2].ty; C3[8] = 1.0;
     tensor_transform(T, C1i, C2, C3, Tc);
     scale_to_unit(Tc, 27);
-    for (i = 0; i < N27; i++) {
-        double v = 0.0;
-        for (j = 0; j < N27; j++)
-            v += R[i * N27 + j] * Tc[j];
-        r[i] = v;
-    }
+    packed_mul(R, Tc, r);
     return PO_OK;
 }
 
@@ -1671,9 +1764,13 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
                                 double R2[9], double X02[3], double R3[9], double X03[3])
 {
     tri_input in;
-    double R[N27 * N27], Tc[27], t[27], Ta[27], K[27], Ki[9], B[6], r[27], cost;
+    tri_work w;
+    const double *R = w.R;
+    /* after the algebraic estimate: in the scratch of the earlier stages */
+    double *Ta = w.u.lm.Ta, *r = w.u.lm.r, *K = w.u.lm.K, *B = w.u.lm.B, *J = w.R + NPACK;
+    euclid *e = &w.u.lm.e;
+    double Tc[27], *t = w.R + NPACK + N27 * 11, Ki[9], cost; /* t: after R is packed */
     double lambda = 1e-3;
-    euclid e;
     int it, i, j, k;
     po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
@@ -1684,45 +1781,47 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
         return PO_ETOOFEW; /* the sign of the base needs points */
     if (!poi_finite(K1, 9) || !poi_finite(K2, 9) || !poi_finite(K3, 9))
         return PO_ENONFINITE;
+    if (!invert3(K1, Ki) || !invert3(K2, Ki) || !invert3(K3, Ki))
+        return PO_EDEGENERATE;
+    /* approximate values: the algebraic tensor and its orientation */
+    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
+    if ((st = linear_conditioned(&in, 1, &w, Tc)) != PO_OK)
+        return st;
+    pack_upper(w.R);
+    if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
+        return st;
+    decondition(t, in.c, Ta);
     memcpy(K, K1, 9 * sizeof(double));
     memcpy(K + 9, K2, 9 * sizeof(double));
     memcpy(K + 18, K3, 9 * sizeof(double));
-    for (k = 0; k < 3; k++)
-        if (!invert3(K + 9 * k, Ki))
-            return PO_EDEGENERATE;
-    /* approximate values: the algebraic tensor and its orientation */
-    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    if ((st = linear_conditioned(&in, R, Tc)) != PO_OK)
-        return st;
-    if ((st = algebraic_conditioned(R, Tc, t)) != PO_OK)
-        return st;
-    decondition(t, in.c, Ta);
-    if ((st = po_trifocal_orientation(Ta, K1, K2, K3, npts, x1, x2, e.R2, e.X02, e.R3,
-                                      e.X03)) != PO_OK)
+    if ((st = po_trifocal_orientation(Ta, K1, K2, K3, npts, x1, x2, e->R2, e->X02, e->R3,
+                                      e->X03)) != PO_OK)
         return st;
     /* Levenberg–Marquardt over the 11 parameters on the same algebraic error */
-    if ((st = euclid_residual(&e, K, in.c, R, r)) != PO_OK)
+    if ((st = euclid_residual(e, K, in.c, R, r)) != PO_OK)
         return st;
     cost = dot27(r, r);
     for (it = 0; it < 50; it++) {
-        double J[N27 * 11], N[121], g[11], p[11], rn[27], cn;
-        euclid en;
+        double *N = w.u.lm.N, *g = w.u.lm.g, *p = w.u.lm.p;
+        double *rn = w.u.lm.rn, cn;
+        euclid *en = &w.u.lm.en;
         const double h = 1e-7;
         /* the tangent basis of X02 */
         {
             double a[3] = {1, 0, 0};
-            if (fabs(e.X02[0]) > 0.6) {
+            if (fabs(e->X02[0]) > 0.6) {
                 a[0] = 0; a[1] = 1;
             }
-            poi_cross3(e.X02, a, B);
+            poi_cross3(e->X02, a, B);
             scale_to_unit(B, 3);
-            poi_cross3(e.X02, B, B + 3);
+            poi_cross3(e->X02, B, B + 3);
         }
         for (j = 0; j < 11; j++) {
-            double pj[11] = {0}, rj[27];
+            double *pj = w.u.lm.pj, *rj = w.u.lm.rj;
+            memset(pj, 0, sizeof(double) * 11);
             pj[j] = h;
-            euclid_step(&e, B, pj, &en);
-            if ((st = euclid_residual(&en, K, in.c, R, rj)) != PO_OK)
+            euclid_step(e, B, pj, en);
+            if ((st = euclid_residual(en, K, in.c, R, rj)) != PO_OK)
                 return st;
             for (i = 0; i < N27; i++)
                 J[i * 11 + j] = (rj[i] - r[i]) / h;
@@ -1739,16 +1838,16 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
             }
         }
         for (;;) {
-            double A[121];
-            memcpy(A, N, sizeof A);
-            memcpy(p, g, sizeof p);
+            double *A = w.u.lm.A;
+            memcpy(A, N, sizeof(double) * 121);
+            memcpy(p, g, sizeof(double) * 11);
             for (i = 0; i < 11; i++)
                 A[12 * i] *= 1.0 + lambda;
             if (poi_solve(11, A, p) != PO_OK) {
                 lambda *= 10.0;
             } else {
-                euclid_step(&e, B, p, &en);
-                if ((st = euclid_residual(&en, K, in.c, R, rn)) != PO_OK)
+                euclid_step(e, B, p, en);
+                if ((st = euclid_residual(en, K, in.c, R, rn)) != PO_OK)
                     return st;
                 cn = dot27(rn, rn);
                 if (cn <= cost)
@@ -1762,20 +1861,20 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
             break; /* no descent any more: converged */
         {
             double dec = cost - cn;
-            e = en;
-            memcpy(r, rn, sizeof r);
+            *e = *en;
+            memcpy(r, rn, sizeof(double) * N27);
             cost = cn;
             lambda = lambda > 1e-6 ? lambda / 10.0 : lambda;
             if (dec <= 1e-12 * cost || cost == 0.0)
                 break;
         }
     }
-    if ((st = euclid_tensor(&e, K, t)) != PO_OK)
+    if ((st = euclid_tensor(e, K, t)) != PO_OK)
         return st;
-    memcpy(T, t, sizeof t);
-    memcpy(R2, e.R2, sizeof e.R2);
-    memcpy(X02, e.X02, sizeof e.X02);
-    memcpy(R3, e.R3, sizeof e.R3);
-    memcpy(X03, e.X03, sizeof e.X03);
+    memcpy(T, t, sizeof(double) * N27);
+    memcpy(R2, e->R2, sizeof e->R2);
+    memcpy(X02, e->X02, sizeof e->X02);
+    memcpy(R3, e->R3, sizeof e->R3);
+    memcpy(X03, e->X03, sizeof e->X03);
     return PO_OK;
 }

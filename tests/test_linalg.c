@@ -45,6 +45,69 @@ static void svd_reconstructs(void **state)
     assert_int_equal(poi_svd(28, 3, NULL, NULL, NULL, NULL), PO_EINVAL);
 }
 
+/* poi_svd_inplace: the singular values and vectors of poi_svd (tall, square and wide shapes:
+ * the tall ones are transposed in place), the null space of a rank-deficient matrix */
+static void svd_inplace_matches_svd(void **state)
+{
+    tu_rng r;
+    int dims[][2] = {{3, 3}, {27, 27}, {27, 15}, {20, 12}, {8, 4}, {18, 18}, {7, 9}, {2, 5},
+                     {27, 26}, {5, 27}};
+    size_t t;
+    (void)state;
+    tu_seed(&r, 21);
+    for (t = 0; t < sizeof dims / sizeof dims[0]; t++) {
+        int m = dims[t][0], n = dims[t][1], mn = m < n ? m : n, i, j, k;
+        double A[27 * 27], W[27 * 27], s[27], s2[27], Vt[27 * 27], V2[27 * 27], U[27 * 27];
+        rand_mat(&r, A, m * n);
+        if (m >= n) /* rank n − 1: the last column a combination of two others */
+            for (i = 0; i < m; i++)
+                A[i * n + n - 1] = 0.5 * A[i * n] - 2.0 * A[i * n + 1];
+        assert_int_equal(poi_svd(m, n, A, s, NULL, Vt), PO_OK);
+        memcpy(W, A, sizeof(double) * (size_t)(m * n));
+        assert_int_equal(poi_svd_inplace(m, n, W, s2, NULL, V2), PO_OK);
+        for (k = 0; k < mn; k++)
+            assert_near(s2[k], s[k], 1e-13);
+        /* the vectors of the nonzero singular values, up to sign; all rows orthonormal */
+        for (k = 0; k < (m >= n ? n - 1 : m); k++)
+            assert_up_to_scale(V2 + k * n, Vt + k * n, (size_t)n, 1e-11);
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) {
+                double d = 0;
+                for (k = 0; k < n; k++)
+                    d += V2[i * n + k] * V2[j * n + k];
+                assert_near(d, i == j ? 1 : 0, 1e-13);
+            }
+        /* the last row spans the null space: A v = 0 */
+        for (i = 0; i < m; i++) {
+            double d = 0;
+            for (j = 0; j < n; j++)
+                d += A[i * n + j] * V2[(n - 1) * n + j];
+            assert_near(d, 0, 1e-13);
+        }
+        /* without vectors: the same singular values */
+        memcpy(W, A, sizeof(double) * (size_t)(m * n));
+        assert_int_equal(poi_svd_inplace(m, n, W, s2, NULL, NULL), PO_OK);
+        for (k = 0; k < mn; k++)
+            assert_near(s2[k], s[k], 1e-13);
+        /* with U and Vt: A = U diag(s) Vt */
+        memcpy(W, A, sizeof(double) * (size_t)(m * n));
+        assert_int_equal(poi_svd_inplace(m, n, W, s2, U, V2), PO_OK);
+        for (i = 0; i < m; i++)
+            for (j = 0; j < n; j++) {
+                double a = 0;
+                for (k = 0; k < mn; k++)
+                    a += U[i * m + k] * s2[k] * V2[k * n + j];
+                assert_near(a, A[i * n + j], 1e-13);
+            }
+    }
+    {
+        double A[4] = {1, 2, 3, 4}, s[2];
+        assert_int_equal(poi_svd_inplace(28, 3, A, s, NULL, NULL), PO_EINVAL);
+        assert_int_equal(poi_svd_inplace(2, 2, NULL, s, NULL, NULL), PO_EINVAL);
+        assert_int_equal(poi_svd_inplace(2, 2, A, NULL, NULL, NULL), PO_EINVAL);
+    }
+}
+
 static void nullvec_of_rank_deficient(void **state)
 {
     tu_rng r;
@@ -225,6 +288,17 @@ static void qr_accumulation_equals_svd(void **state)
     for (i = 0; i < 400; i++)
         poi_qr_add(&q, A + 12 * i);
     assert_int_equal(poi_qr_nullvec(&q, v, sv, NULL), PO_OK);
+    { /* poi_qr_add_inplace: the same factor, bit for bit, the row consumed */
+        static poi_qr q2;
+        double row[12];
+        poi_qr_init(&q2, 12);
+        for (i = 0; i < 400; i++) {
+            memcpy(row, A + 12 * i, sizeof row);
+            poi_qr_add_inplace(&q2, row);
+        }
+        assert_memory_equal(q2.R, q.R, sizeof(double) * 144);
+        assert_int_equal(q2.rows, 400);
+    }
     /* reference: the SVD of the normal matrix AᵀA, whose eigenvectors are the same */
     {
         double N[144], ev[12], Z[144];
@@ -249,6 +323,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(svd_reconstructs),
+        cmocka_unit_test(svd_inplace_matches_svd),
         cmocka_unit_test(nullvec_of_rank_deficient),
         cmocka_unit_test(eig_sym_decomposes),
         cmocka_unit_test(cubic_roots),

@@ -125,6 +125,45 @@ static void svd_random_shapes(void **state)
     }
 }
 
+/* poi_jacobi_svd_inplace does the arithmetic of poi_jacobi_svd on the caller's matrix (the
+ * tall ones transposed in place): the same bits, for every shape and with or without U, Vt */
+static void svd_inplace_is_svd(void **state)
+{
+    static const int dims[][2] = {{1, 1}, {1, 9}, {9, 1}, {2, 5}, {5, 2}, {3, 3}, {8, 4},
+                                  {12, 12}, {18, 18}, {27, 15}, {20, 12}, {7, 27}, {27, 26},
+                                  {27, 27}};
+    tu_rng r;
+    size_t t;
+    int with;
+    (void)state;
+    tu_seed(&r, 809);
+    for (t = 0; t < sizeof dims / sizeof dims[0]; t++)
+        for (with = 0; with < 4; with++) {
+            const int m = dims[t][0], n = dims[t][1], mn = m < n ? m : n;
+            double A[NMAX * NMAX], W[NMAX * NMAX], s[NMAX], s2[NMAX];
+            double U[NMAX * NMAX], U2[NMAX * NMAX], Vt[NMAX * NMAX], V2[NMAX * NMAX];
+            double *u = with & 1 ? U : NULL, *v = with & 2 ? Vt : NULL;
+            rand_mat(&r, A, m * n);
+            if (t % 2 == 0 && m > 1)
+                A[n] = 1e-3 * A[0]; /* some entries of very different size */
+            memcpy(W, A, sizeof(double) * (size_t)(m * n));
+            assert_int_equal(poi_jacobi_svd(m, n, A, s, u, v), PO_OK);
+            assert_int_equal(poi_jacobi_svd_inplace(m, n, W, s2, u ? U2 : NULL, v ? V2 : NULL),
+                             PO_OK);
+            assert_memory_equal(s, s2, sizeof(double) * (size_t)mn);
+            if (u)
+                assert_memory_equal(U, U2, sizeof(double) * (size_t)(m * m));
+            if (v)
+                assert_memory_equal(Vt, V2, sizeof(double) * (size_t)(n * n));
+        }
+    {
+        double A[4] = {1, 2, 3, HUGE_VAL}, s[2];
+        assert_int_equal(poi_jacobi_svd_inplace(2, 2, A, s, NULL, NULL), PO_ENONFINITE);
+        assert_int_equal(poi_jacobi_svd_inplace(0, 2, A, s, NULL, NULL), PO_EINVAL);
+        assert_int_equal(poi_jacobi_svd_inplace(2, 2, NULL, s, NULL, NULL), PO_EINVAL);
+    }
+}
+
 static void svd_rank_deficient_and_repeated(void **state)
 {
     tu_rng r;
@@ -499,6 +538,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(svd_random_shapes),
+        cmocka_unit_test(svd_inplace_is_svd),
         cmocka_unit_test(svd_rank_deficient_and_repeated),
         cmocka_unit_test(svd_extreme_scaling),
         cmocka_unit_test(svd_bad_input),
