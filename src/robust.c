@@ -18,6 +18,9 @@
 #define LO_ITER 10         /* most least-squares refits of the inliers per lo_iterate */
 #define ALIGN 16
 #define CHUNK 64           /* residuals computed per batch in the scoring passes */
+#define PROSAC_BETA 0.05   /* PROSAC: chance that a random match supports a wrong model */
+#define PROSAC_PSI 0.05    /* PROSAC: admitted chance that the support is random */
+#define PROSAC_EXACT 128   /* PROSAC: exact binomial tail up to this many points */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -116,11 +119,12 @@ static size_t round_up(size_t b)
     return (b + ALIGN - 1) / ALIGN * ALIGN;
 }
 
-/* workspace of the engine: doubles first (w, res, models), then the index arrays */
+/* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
+ * inl, idx and PROSAC's quality order) */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
 {
     return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
-           round_up(sizeof(size_t) * 3 * n) + ALIGN;
+           round_up(sizeof(size_t) * 4 * n) + ALIGN;
 }
 
 size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
@@ -167,38 +171,59 @@ static double m_weight(int est, double r2, double c)
 }
 
 /* Σ ρ(r_i) of the model and, in the same pass, its IRLS weights of nonzero value into
- * idx/w (*k of them) */
-static double m_cost_weights(const po_robust_model *m, void *user, size_t n, int est, double c,
-                             const double *model, size_t *idx, double *w, size_t *k)
+ * idx/w (*k of them); the residuals from batch if given (the same values), else the
+ * model's callback */
+static double m_cost_weights(const po_robust_model *m, void *user, poi_residuals_fn batch,
+                             size_t n, int est, double c, const double *model, size_t *idx,
+                             double *w, size_t *k)
 {
-    double s = 0.0;
-    size_t i, j = 0;
-    for (i = 0; i < n; i++) {
-        double r2 = m->residual(user, model, i), wi;
-        if (!isfinite(r2)) {
-            s += m_rho(est, 1e300, c);
-            continue;
-        }
-        s += m_rho(est, r2, c);
-        wi = m_weight(est, r2, c);
-        if (wi > 0.0) {
-            idx[j] = i;
-            w[j++] = wi;
+    double s = 0.0, r[CHUNK];
+    size_t i0, i, j = 0;
+    for (i0 = 0; i0 < n; i0 += CHUNK) {
+        size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
+        if (batch)
+            batch(user, model, i0, cnt, r);
+        else
+            for (i = 0; i < cnt; i++)
+                r[i] = m->residual(user, model, i0 + i);
+        for (i = 0; i < cnt; i++) {
+            double r2 = r[i], wi;
+            if (!isfinite(r2)) {
+                s += m_rho(est, 1e300, c);
+                continue;
+            }
+            s += m_rho(est, r2, c);
+            wi = m_weight(est, r2, c);
+            if (wi > 0.0) {
+                idx[j] = i0 + i;
+                w[j++] = wi;
+            }
         }
     }
     *k = j;
     return s;
 }
 
-/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. The
- * residuals of each model give both its cost and the weights of the next step. */
+static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn batch, size_t n,
+                      int est, double c, int iterations, size_t *idx, double *w,
+                      double *model);
+
 po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,
                    int iterations, size_t *idx, double *w, double *model)
+{
+    return irls(m, user, NULL, n, est, c, iterations, idx, w, model);
+}
+
+/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. The
+ * residuals of each model give both its cost and the weights of the next step. */
+static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn batch, size_t n,
+                      int est, double c, int iterations, size_t *idx, double *w,
+                      double *model)
 {
     double tmp[MAX_DIM], cost;
     size_t min_refit = m->min_refit ? m->min_refit : m->sample_size, k;
     int it;
-    cost = m_cost_weights(m, user, n, est, c, model, idx, w, &k);
+    cost = m_cost_weights(m, user, batch, n, est, c, model, idx, w, &k);
     for (it = 0; it < iterations; it++) {
         double cnew;
         if (k < min_refit)
@@ -206,7 +231,7 @@ po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, doub
         memcpy(tmp, model, sizeof(double) * m->model_dim);
         if (m->refit(user, k, idx, w, tmp) != 0)
             return it == 0 ? PO_EDEGENERATE : PO_OK;
-        cnew = m_cost_weights(m, user, n, est, c, tmp, idx, w, &k);
+        cnew = m_cost_weights(m, user, batch, n, est, c, tmp, idx, w, &k);
         if (!(cnew < cost))
             break; /* the weighted algebraic refit did not lower ρ: keep the better model */
         memcpy(model, tmp, sizeof(double) * m->model_dim);
@@ -229,10 +254,14 @@ typedef struct engine {
     poi_rng rng;
     double *w, *res, *cand, *best, *tmp, *lo;
     size_t *perm, *inl, *idx;
+    size_t *order; /* PROSAC: the observations by quality, best first (never shuffled) */
+    unsigned short imin[PROSAC_EXACT + 1]; /* PROSAC: I_min of n ≤ PROSAC_EXACT, eq. (8) */
     double best_cost;
     size_t best_count;
     int have_best;
     size_t models, los;
+    size_t accepts;  /* new bests so far */
+    size_t lo_stamp; /* accepts when lo_iterate last finished: its result is still the best */
     /* SPRT (Chum & Matas 2008): ε the inlier ratio of a good model, δ that of a bad one,
      * A the decision threshold; δ estimated from the rejected models */
     int sprt;
@@ -372,21 +401,29 @@ static size_t walk_step(size_t n)
 
 /*
  * Wald's sequential test of a hypothesis: the likelihood ratio λ of "bad model" to "good"
- * over the observations in a pseudo-random walk, rejected as soon as λ > A. Returns 1 if the
- * model passed (evaluated on all n); a rejected model updates the estimate of δ.
+ * over the observations in a pseudo-random walk, rejected as soon as λ > A. Returns 0 if
+ * rejected (a rejected model updates the estimate of δ); 1 if the model passed, evaluated
+ * on all n (the walk visits each once), with its cost and inlier count as score computes
+ * them, summed in the walk's order (*cost, *count: the scoring pass of the model is then
+ * saved); 2 if the test is off (nothing evaluated).
  */
-static int sprt_pass(engine *e, const double *model)
+static int sprt_pass(engine *e, const double *model, double *cost, size_t *count)
 {
     const po_robust_model *m = e->m;
     double lambda = 1.0, up = e->delta / e->eps, down = (1.0 - e->delta) / (1.0 - e->eps);
+    double t2 = e->t2, s = 0.0;
     size_t n = e->n, step = walk_step(n), i = poi_rng_below(&e->rng, n), k, c = 0;
+    int msac = e->o.scoring == PO_SCORE_MSAC;
     if (!isfinite(e->A))
-        return 1;
+        return 2;
     for (k = 0; k < n; k++) {
-        if (m->residual(e->user, model, i) <= e->t2) {
+        double r2 = m->residual(e->user, model, i);
+        if (r2 <= t2) {
             c++;
+            s += msac ? r2 : 0.0;
             lambda *= up;
         } else {
+            s += msac ? t2 : 1.0;
             lambda *= down;
         }
         if (lambda > e->A) {
@@ -409,6 +446,8 @@ static int sprt_pass(engine *e, const double *model)
         if (i >= n)
             i -= n;
     }
+    *cost = s;
+    *count = c;
     return 1;
 }
 
@@ -426,11 +465,10 @@ static size_t collect(engine *e, const double *model, double t2, size_t *idx)
     return k;
 }
 
-/* score a candidate; keep it as the best if it is better (or equal, with or_equal) */
-static int try_accept(engine *e, const double *model, int or_equal)
+/* keep a scored candidate as the best if it is better (or equal, with or_equal) */
+static int accept_scored(engine *e, const double *model, double cost, size_t count,
+                         int or_equal)
 {
-    size_t count;
-    double cost = score(e, model, e->have_best ? e->best_cost : HUGE_VAL, &count);
     e->models++;
     if (!isfinite(cost))
         return 0;
@@ -439,9 +477,18 @@ static int try_accept(engine *e, const double *model, int or_equal)
         e->best_cost = cost;
         e->best_count = count;
         e->have_best = 1;
+        e->accepts++;
         return 1;
     }
     return 0;
+}
+
+/* score a candidate; keep it as the best if it is better (or equal, with or_equal) */
+static int try_accept(engine *e, const double *model, int or_equal)
+{
+    size_t count;
+    double cost = score(e, model, e->have_best ? e->best_cost : HUGE_VAL, &count);
+    return accept_scored(e, model, cost, count, or_equal);
 }
 
 /* try_accept without the early bail, collecting the model's inliers into idx (*k) in the
@@ -475,6 +522,7 @@ static int try_accept_collect(engine *e, const double *model, size_t *idx, size_
     e->best_cost = cost;
     e->best_count = c;
     e->have_best = 1;
+    e->accepts++;
     return 1;
 }
 
@@ -526,6 +574,7 @@ static void lo_iterate(engine *e)
     memcpy(e->lo, e->best, sizeof(double) * e->dim);
     polish(e, e->lo);
     try_accept(e, e->lo, 0);
+    e->lo_stamp = e->accepts;
 }
 
 /*
@@ -543,7 +592,12 @@ static void local_optimize(engine *e, int full)
     if (!e->m->refit)
         return;
     e->los++;
-    lo_iterate(e);
+    /* not again on a best that lo_iterate left as it was: its least squares and polish
+     * would start from their own result (skipping them saves about a tenth of the scoring
+     * passes of a run at 30% outliers, with the same accuracy on test_robust's and
+     * bench_robust's scenes) */
+    if (!(full && e->accepts == e->lo_stamp))
+        lo_iterate(e);
     if (!full)
         return;
     k = collect(e, e->best, e->t2, e->inl);
@@ -651,22 +705,113 @@ static void prosac_init(prosac *p, size_t m, size_t N, size_t T_N)
     p->Tprime = 1.0;
 }
 
+/* n' → n' + 1: T_{n'+1} = T_n' (n' + 1)/(n' + 1 − m), T'_{n'+1} = T'_n' + ⌈T_{n'+1} − T_n'⌉ */
+static void prosac_grow(prosac *p, size_t m)
+{
+    double Tnew = p->Tn * (double)(p->nprime + 1) / (double)(p->nprime + 1 - m);
+    p->nprime++;
+    p->Tprime += ceil(Tnew - p->Tn);
+    p->Tn = Tnew;
+}
+
 /* the PROSAC sample of iteration t (1-based): m−1 from the n'−1 best plus the n'-th */
 static void prosac_draw(engine *e, prosac *p, size_t t, size_t *smp)
 {
     size_t m = e->m->sample_size;
-    if ((double)t > p->Tprime && p->nprime < e->n) {
-        double Tnew = p->Tn * (double)(p->nprime + 1) / (double)(p->nprime + 1 - m);
-        p->nprime++;
-        p->Tprime += ceil(Tnew - p->Tn);
-        p->Tn = Tnew;
-    }
+    if ((double)t > p->Tprime && p->nprime < e->n)
+        prosac_grow(p, m);
     if (p->nprime >= e->n || p->Tprime < (double)t) {
         draw(e, p->nprime, m, smp);
     } else {
         draw(e, p->nprime - 1, m - 1, smp);
         smp[m - 1] = e->perm[p->nprime - 1];
     }
+}
+
+/*
+ * PROSAC's non-randomness bound (Chum & Matas 2005, eq. 7–8): the support of a wrong model
+ * among the n best matches is m (its sample) plus Binomial(n − m, β) random matches;
+ * I_min(n) is the smallest j with P(support ≥ j) < ψ. Exact for n ≤ PROSAC_EXACT (into
+ * e->imin once per run), beyond by the normal approximation with continuity correction
+ * (there (n − m) β (1 − β) ≥ 5).
+ */
+static void prosac_imin_table(engine *e)
+{
+    size_t m = e->m->sample_size, n;
+    double b = PROSAC_BETA, pmf[PROSAC_EXACT + 1];
+    for (n = 0; n <= PROSAC_EXACT; n++) {
+        size_t r, j, jmin;
+        double acc = 0.0;
+        if (n < m) {
+            e->imin[n] = (unsigned short)(n + 1);
+            continue;
+        }
+        r = n - m;
+        pmf[0] = pow(1.0 - b, (double)r); /* P(X = j), X ~ Binomial(r, β) */
+        for (j = 0; j < r; j++)
+            pmf[j + 1] = pmf[j] * b / (1.0 - b) * (double)(r - j) / (double)(j + 1);
+        jmin = r + 1;
+        for (j = r + 1; j-- > 0;) {
+            acc += pmf[j];
+            if (!(acc < PROSAC_PSI))
+                break;
+            jmin = j;
+        }
+        e->imin[n] = (unsigned short)(m + jmin);
+    }
+}
+
+static double prosac_imin(const engine *e, size_t n)
+{
+    double r, mu, sd;
+    if (n <= PROSAC_EXACT)
+        return (double)e->imin[n];
+    r = (double)(n - e->m->sample_size);
+    mu = r * PROSAC_BETA;
+    sd = sqrt(r * PROSAC_BETA * (1.0 - PROSAC_BETA));
+    return (double)e->m->sample_size + floor(mu + 0.5 + 1.6448536269514722 * sd) + 1.0;
+}
+
+/*
+ * PROSAC's own stopping rule (Chum & Matas 2005, §2.2): among the termination lengths n
+ * whose support I_n (the best model's inliers among the n best matches) is non-random
+ * (I_n ≥ I_min(n)), the bound k_n = log(1 − confidence) / log(1 − P_n) with P_n =
+ * Π_{j<m} (I_n − j)/(n − j), the chance that a sample from the n best is all-inlier
+ * (maximality: a model with more support in U_n is missed with at most 1 − confidence),
+ * counting only the samples that lie in U_n: those drawn while n' ≤ n, the first T'_n (the
+ * sampler's schedule, replayed here), so a k_n > T'_n gives no stop. Returns the smallest
+ * k_n over n ≥ 2m (fewer matches say too little) and the standard bound (n = N); only
+ * where I_n grows can k_n fall, so only those n are tried.
+ */
+static size_t prosac_bound(engine *e, size_t bound)
+{
+    size_t m = e->m->sample_size, n = e->n, i0, k, I = 0;
+    double logc = log(1.0 - e->o.confidence), surv = 1.0;
+    prosac ps;
+    if (e->sprt && isfinite(e->A))
+        surv = 1.0 - 1.0 / e->A; /* as in iteration_bound */
+    for (i0 = 0; i0 < n; i0 += CHUNK)
+        residuals(e, e->best, i0, n - i0 < CHUNK ? n - i0 : CHUNK, e->res + i0);
+    prosac_init(&ps, m, n, e->o.max_iterations);
+    for (k = 1; k < n; k++) {
+        double pm = surv, kn;
+        size_t j;
+        if (k > ps.nprime)
+            prosac_grow(&ps, m); /* now ps.Tprime = T'_k */
+        if (!(e->res[e->order[k - 1]] <= e->t2))
+            continue;
+        I++;
+        if (k < 2 * m || (double)I < prosac_imin(e, k))
+            continue;
+        for (j = 0; j < m; j++)
+            pm *= (double)(I - j) / (double)(k - j);
+        kn = pm >= 1.0 ? 1.0 : ceil(logc / log1p(-pm));
+        if (kn < 1.0)
+            kn = 1.0;
+        if (kn <= ps.Tprime && kn < (double)bound)
+            bound = (size_t)kn;
+    }
+    return bound;
 }
 
 static void fill_info(const engine *e, po_robust_info *info, size_t iterations, int stop,
@@ -708,6 +853,7 @@ static void engine_layout(engine *e, void *ws)
     e->perm = (size_t *)(void *)p;
     e->inl = e->perm + e->n;
     e->idx = e->inl + e->n;
+    e->order = e->idx + e->n;
 }
 
 /* the sampling loop, the final refit and the M-estimation; ws is big enough */
@@ -725,7 +871,9 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         e->perm[i] = i;
     if (e->o.quality) {
         sort_by_quality(e->o.quality, e->perm, n);
+        memcpy(e->order, e->perm, sizeof(size_t) * n);
         prosac_init(&ps, m->sample_size, n, e->o.max_iterations);
+        prosac_imin_table(e);
     }
     poi_rng_seed(&e->rng, e->o.seed);
     e->sprt = e->o.sprt && e->o.scoring != PO_SCORE_LMEDS;
@@ -756,13 +904,17 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             nm = (int)m->max_models;
         for (j = 0; j < nm; j++) {
             const double *c = e->cand + (size_t)j * e->dim;
+            double cost;
+            size_t count;
+            int sp;
             if (!poi_finite(c, e->dim))
                 continue;
-            if (e->sprt && !sprt_pass(e, c)) {
+            sp = e->sprt ? sprt_pass(e, c, &cost, &count) : 2;
+            if (sp == 0) {
                 e->models++;
                 continue;
             }
-            if (!try_accept(e, c, 0))
+            if (!(sp == 1 ? accept_scored(e, c, cost, count, 0) : try_accept(e, c, 0)))
                 continue;
             if (e->o.degeneracy && m->improve) {
                 memcpy(e->tmp, e->best, sizeof(double) * e->dim);
@@ -777,6 +929,8 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                 sprt_threshold(e);
             }
             bound = iteration_bound(e);
+            if (e->o.quality)
+                bound = prosac_bound(e, bound);
         }
     }
     stop = it >= e->o.max_iterations ? PO_STOP_MAX_ITERATIONS : PO_STOP_CONFIDENCE;
@@ -828,7 +982,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         if (e->o.mestimator != PO_MEST_NONE) {
             double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
             memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-            if (poi_irls(m, e->user, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
+            if (irls(m, e->user, e->batch, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
                     PO_OK &&
                 poi_finite(e->tmp, e->dim))
                 memcpy(e->best, e->tmp, sizeof(double) * e->dim);
@@ -840,8 +994,12 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     ss = 0.0;
     msac = 0.0;
     for (i = 0; i < n; i++) {
-        double r2 = m->residual(e->user, e->best, i);
-        int in = r2 <= e->t2;
+        double r2;
+        int in;
+        if (i % CHUNK == 0)
+            residuals(e, e->best, i, n - i < CHUNK ? n - i : CHUNK, e->res + i);
+        r2 = e->res[i];
+        in = r2 <= e->t2;
         if (in) {
             n_in++;
             ss += r2;

@@ -676,8 +676,9 @@ static int f_minimal(void *user, const size_t *idx, double *models)
                 big = fabs(F[i]);
         if (!(big > 0.0) || !isfinite(big))
             continue;
+        big = 1.0 / big; /* one division: the scale is arbitrary */
         for (i = 0; i < 9; i++)
-            F[i] /= big;
+            F[i] *= big;
         ns++;
     }
     return ns;
@@ -700,11 +701,14 @@ static double f_residual(void *user, const double *F, size_t i)
 
 /*
  * Weighted 8-point refit (spec §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
- * conditioned over the subset, streamed into the 9×9 normal matrix as its 36 distinct
- * monomial sums, its null vector by inverse iteration from the current F
- * (solve_normal9_warm), rank 2 by the nearest singular matrix (project_rank2_fast). (A Sampson
- * reweighting by 1/g_i² of the current F, tried here, made F from exact points 2.5 times
- * worse on the synthetic scenes of test_robust: Sampson's fixed-point scheme is biased.)
+ * conditioned once over all observations (f_setup, as the 7-point samples: the refits see
+ * inlier sets spread over the images, whose own conditioning differs little, and it saved
+ * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
+ * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
+ * iteration from the current F (solve_normal9_warm), rank 2 by the nearest singular matrix
+ * (project_rank2_fast). (A Sampson reweighting by 1/g_i² of the current F, tried here, made
+ * F from exact points 2.5 times worse on the synthetic scenes of test_robust: Sampson's
+ * fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
 {
@@ -714,31 +718,32 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     cond c1, c2;
     size_t j;
     int i, l;
-    if (k < 8 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
+    if (k < 8)
         return 1;
+    c1 = d->c1;
+    c2 = d->c2;
     /* the normal matrix Σ w (a ⊗ b)(a ⊗ b)ᵀ has entries Σ w a_i a_k b_j b_l: accumulate the
      * 6 × 6 products of the monomials a_i a_k and b_j b_l, then spread them into M */
     memset(S, 0, sizeof S);
     for (j = 0; j < k; j++) {
-        const double *p = d->uv + 4 * idx[j];
-        double x = c1.s * (p[0] - c1.mx), y = c1.s * (p[1] - c1.my);
-        double u = c2.s * (p[2] - c2.mx), v = c2.s * (p[3] - c2.my), om = w ? w[j] : 1.0;
-        double P[6], Q[6];
+        const double *p = d->cuv + 4 * idx[j];
+        double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
+        double P[6], uu = u * u, uv = u * v, vv = v * v;
         P[0] = om * x * x;
         P[1] = om * x * y;
         P[2] = om * x;
         P[3] = om * y * y;
         P[4] = om * y;
         P[5] = om;
-        Q[0] = u * u;
-        Q[1] = u * v;
-        Q[2] = u;
-        Q[3] = v * v;
-        Q[4] = v;
-        Q[5] = 1.0;
-        for (i = 0; i < 6; i++)
-            for (l = 0; l < 6; l++)
-                S[6 * i + l] += P[i] * Q[l];
+        for (i = 0; i < 6; i++) { /* times (u², uv, u, v², v, 1), written out */
+            double *Si = S + 6 * i, pi = P[i];
+            Si[0] += pi * uu;
+            Si[1] += pi * uv;
+            Si[2] += pi * u;
+            Si[3] += pi * vv;
+            Si[4] += pi * v;
+            Si[5] += pi;
+        }
     }
     for (i = 0; i < 9; i++)
         for (l = 0; l < 9; l++)
@@ -815,26 +820,50 @@ static double f_msac(const fdata *d, const double F[9], double bail)
  * per point into a 9×9 normal matrix) */
 static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H[9])
 {
-    double M[81], h[9], A[9], Ti[9], T2[9], h0[9];
+    double M[81], Sw[24], h[9], A[9], Ti[9], T2[9], h0[9];
     cond c1, c2;
     size_t j;
     int i, l;
     if (k < 4 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
         return 0;
-    memset(M, 0, sizeof M);
+    /* the rows r1 = (0ᵀ, −Xᵀ, v Xᵀ), r2 = (Xᵀ, 0ᵀ, −u Xᵀ) with X = (x, y, 1) give the normal
+     * matrix in 3×3 blocks of the sums Σ ω X Xᵀ, ω ∈ {1, u, v, u² + v²}:
+     * M = [A1 0 −Au; 0 A1 −Av; −Au −Av Auv] (the 6 distinct entries of X Xᵀ, 4 weights:
+     * 24 products per point instead of 90) */
+    memset(Sw, 0, sizeof Sw);
     for (j = 0; j < k; j++) {
         const double *p = d->uv + 4 * idx[j];
         double u = c1.s * (p[0] - c1.mx), v = c1.s * (p[1] - c1.my);
         double x = c2.s * (p[2] - c2.mx), y = c2.s * (p[3] - c2.my);
-        double r1[9] = {0, 0, 0, -x, -y, -1, v * x, v * y, v};
-        double r2[9] = {x, y, 1, 0, 0, 0, -u * x, -u * y, -u};
-        for (i = 0; i < 9; i++)
-            for (l = i; l < 9; l++)
-                M[9 * i + l] += r1[i] * r1[l] + r2[i] * r2[l];
+        double e[6], om[4];
+        e[0] = x * x;
+        e[1] = x * y;
+        e[2] = x;
+        e[3] = y * y;
+        e[4] = y;
+        e[5] = 1.0;
+        om[0] = 1.0;
+        om[1] = u;
+        om[2] = v;
+        om[3] = u * u + v * v;
+        for (i = 0; i < 4; i++)
+            for (l = 0; l < 6; l++)
+                Sw[6 * i + l] += om[i] * e[l];
     }
-    for (i = 0; i < 9; i++)
-        for (l = 0; l < i; l++)
-            M[9 * i + l] = M[9 * l + i];
+    {
+        static const int sym[9] = {0, 1, 2, 1, 3, 4, 2, 4, 5}; /* X Xᵀ entry → e index */
+        static const int wb[9] = {0, -1, 1, -1, 0, 2, 1, 2, 3}; /* block → ω (−1: zero) */
+        static const double sb[9] = {1, 0, -1, 0, 1, -1, -1, -1, 1}; /* block → sign */
+        int bi, bj, r, c;
+        for (bi = 0; bi < 3; bi++)
+            for (bj = 0; bj < 3; bj++) {
+                int w = wb[3 * bi + bj];
+                for (r = 0; r < 3; r++)
+                    for (c = 0; c < 3; c++)
+                        M[9 * (3 * bi + r) + 3 * bj + c] =
+                            w < 0 ? 0.0 : sb[3 * bi + bj] * Sw[6 * w + sym[3 * r + c]];
+            }
+    }
     memset(Ti, 0, sizeof Ti);
     memset(T2, 0, sizeof T2);
     Ti[0] = Ti[4] = 1.0 / c1.s;

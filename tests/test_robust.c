@@ -287,12 +287,13 @@ static void line_prosac_and_reproducible(void **state)
     assert_memory_equal(l1, l2, sizeof l1);
     assert_memory_equal(m1, m2, n);
     assert_int_equal(i1.iterations, i2.iterations);
-    /* PROSAC: the same line (termination uses the global inlier ratio, so the bound is
-     * that of uniform sampling) */
+    /* PROSAC: the same line, found after fewer samples (its own stopping rule: the best
+     * matches are mostly inliers) */
     opt.quality = q;
     opt.info = &i2;
     assert_int_equal(po_ransac(&m, &d, n, &opt, l3, m2, &c2), PO_OK);
-    assert_true(i2.iterations <= opt.max_iterations);
+    assert_int_equal(i2.stop_reason, PO_STOP_CONFIDENCE);
+    assert_true(i2.iterations < i1.iterations);
     assert_near(fabs(l3[0] * l1[0] + l3[1] * l1[1]), 1.0, 1e-6);
     /* another seed: a valid result too */
     opt.quality = NULL;
@@ -623,6 +624,80 @@ static void fundamental_outlier_levels(void **state)
                          100 * outl[k], e, e_all);
         }
         assert_true(info.rms > 0.25 && info.rms < 0.6);
+    }
+}
+
+/*
+ * PROSAC's stopping rule (non-randomness and maximality on the best matches): with qualities
+ * that rank the inliers first (overlapping: make_quality), PROSAC stops after far fewer
+ * samples than uniform sampling at the same outlier rate, with the same accuracy (both
+ * within 2% of the all-inlier 8-point estimate's true-inlier Sampson RMS, the same marks
+ * within 1%),
+ * and the same seed gives the same result bit for bit. Uniform sampling gets the samples its
+ * bound asks for (tens of thousands at 70% outliers: max_iterations raised), so that both
+ * stop by confidence.
+ */
+static void fundamental_prosac_stops_early(void **state)
+{
+    static const double outl[] = {0.5, 0.6, 0.7};
+    static scene s;
+    size_t k, n = 1000;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        double F[2][9], F2[9], Ft[9], Fall[9], r2[1000], q[1000], rms_all, rms[2];
+        unsigned char mask[2][1000], mask2[1000];
+        size_t n_in = (size_t)((1.0 - outl[k]) * (double)n + 0.5), it[2], v;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        tu_seed(&r, 700 + k);
+        make_scene(&r, &s, n, n_in, 0, 0.5);
+        make_quality(&r, n, n_in, q);
+        assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
+        sampson_r2(Ft, n, s.x[0], s.x[1], r2);
+        assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
+        rms_all = sampson_rms(Fall, n_in, s.x[0], s.x[1]);
+        for (v = 0; v < 2; v++) { /* 0: uniform, 1: PROSAC */
+            po_robust_options_init(&opt);
+            info.size = sizeof info;
+            opt.info = &info;
+            opt.quality = v ? q : NULL;
+            opt.max_iterations = 200000;
+            assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F[v], mask[v], NULL),
+                             PO_OK);
+            it[v] = info.iterations;
+            assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
+            rms[v] = sampson_rms(F[v], n_in, s.x[0], s.x[1]);
+            if (v == 0)
+                check_marks(mask[v], n, n_in, r2, 1.0, 0.93, outl[k] > 0.65 ? 0.97 : 0.99);
+            if (rms[v] > 1.02 * rms_all)
+                fail_msg("outliers %.0f%%, %s: true-inlier Sampson RMS %.4f vs all-inlier "
+                         "8-point %.4f", 100 * outl[k], v ? "PROSAC" : "uniform", rms[v], rms_all);
+        }
+        /* PROSAC's result as good as uniform sampling's: the true-inlier Sampson RMS within
+         * 1% (both within 2% of the oracle above; measured differences 0.1–0.6%), the true
+         * inliers marked within 1% of n_in, the precision of check_marks */
+        {
+            size_t tp0 = count_true(mask[0], n_in), tp1 = count_true(mask[1], n_in), i,
+                   wrong = 0;
+            for (i = n_in; i < n; i++)
+                wrong += mask[1][i] && !(r2[i] <= 1.0);
+            if (rms[1] > 1.01 * rms[0] || tp1 + n_in / 100 < tp0 ||
+                (double)wrong > (outl[k] > 0.65 ? 0.03 : 0.01) * (double)(tp1 + wrong))
+                fail_msg("outliers %.0f%%: PROSAC RMS %.4f, %zu true inliers, %zu wrong; "
+                         "uniform RMS %.4f, %zu true inliers", 100 * outl[k], rms[1], tp1,
+                         wrong, rms[0], tp0);
+        }
+        /* PROSAC stopped by its own rule, after a tenth of the uniform samples or fewer */
+        if (10 * it[1] > it[0])
+            fail_msg("outliers %.0f%%: PROSAC %zu samples, uniform %zu", 100 * outl[k], it[1],
+                     it[0]);
+        /* same seed, same qualities: bit-identical */
+        assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F2, mask2, NULL), PO_OK);
+        assert_memory_equal(F2, F[1], sizeof F2);
+        assert_memory_equal(mask2, mask[1], n);
+        assert_int_equal(info.iterations, it[1]);
+        printf("PROSAC %.0f%% outliers: %zu samples, uniform %zu\n", 100 * outl[k], it[1], it[0]);
     }
 }
 
@@ -1315,6 +1390,7 @@ int main(void)
         cmocka_unit_test(line_bad_input),
         cmocka_unit_test(line_refine),
         cmocka_unit_test(fundamental_outlier_levels),
+        cmocka_unit_test(fundamental_prosac_stops_early),
         cmocka_unit_test(fundamental_reproducible),
         cmocka_unit_test(fundamental_reproducible_long),
         cmocka_unit_test(fundamental_bound_follows_lo),

@@ -14,7 +14,8 @@
  * state, no threads), MSAC scoring (truncated quadratic) by default, RANSAC counting or LMedS
  * as alternatives, Wald's SPRT to reject bad hypotheses after a few observations, adaptive
  * termination k = log(1 − confidence) / log(1 − εᵐ (1 − 1/A)) from the best inlier ratio ε
- * (A the SPRT threshold), capped by max_iterations (a hard bound on the samples drawn),
+ * (A the SPRT threshold; with PROSAC its own rule, see quality), capped by max_iterations
+ * (a hard bound on the samples drawn),
  * LO-RANSAC on each new best model (least squares on the inliers iterated while the inlier
  * set grows, then an iteratively reweighted least-squares polish: the bound is taken from
  * its inlier count) and once more at the end with an inner RANSAC of non-minimal samples
@@ -140,8 +141,19 @@ typedef struct po_robust_info {
  *               within 3t pull the estimate (E at 80% outliers: error 2.3 times that of
  *               the estimate from the true inliers); set PO_MEST_NONE there.
  * degeneracy    nonzero (default): use the model's degeneracy hooks (DEGENSAC for F).
- * quality       optional n match qualities (larger is better): PROSAC sampling, which draws
- *               from the best matches first and grows to uniform sampling. NULL: uniform.
+ * quality       optional n match qualities (larger is better): PROSAC (Chum & Matas 2005),
+ *               NULL: uniform sampling. Sampling draws from the best matches first and
+ *               grows to uniform sampling; it stops by PROSAC's own rule: for a termination
+ *               length n* (≥ 2m) of the best matches on which the best model's support
+ *               I_n* is non-random (I_n* ≥ I_min(n*): fewer than 5% of wrong models reach
+ *               it, with a 5% chance that a match supports a wrong model; eq. 7–8) the bound
+ *               k = log(1 − confidence) / log(1 − Π_{j<m} (I_n* − j)/(n* − j)) (maximality;
+ *               the SPRT correction as above), met once k of the samples lie among the n*
+ *               best (those drawn while the sampler's subset is at most n*); the smallest
+ *               such k over n* and the standard bound on all n. Qualities that rank the
+ *               inliers first thus stop it after a few samples (test_robust: 2–5 against
+ *               1164–38649 uniform ones at 50–70% outliers); random ones draw about as
+ *               many as uniform sampling.
  * progress      optional callback, called once per sample with the iteration count, the
  *               current bound on iterations and the best inlier count; returning nonzero
  *               cancels the run (PO_ECANCELLED, model outputs untouched).

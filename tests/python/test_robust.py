@@ -65,6 +65,26 @@ def test_ransac_fundamental_against_opencv(outliers):
     assert abs(np.sqrt(np.mean(sampson(F, x1, x2)[info["inliers"]] ** 2)) - info["rms"]) < 1e-9
 
 
+def test_ransac_fundamental_prosac_stops_early():
+    """Qualities that rank the inliers first: PROSAC's own stopping rule ends the run after a
+    small fraction of the uniform samples, with the accuracy of uniform sampling and of
+    OpenCV's USAC_MAGSAC (true-inlier Sampson RMS within 2%)."""
+    rng = np.random.default_rng(21)
+    n, n_in = 800, 320
+    _, _, _, (x1, x2) = scene(rng, n, n_in)
+    q = np.r_[np.ones(n_in), np.zeros(n - n_in)] + rng.uniform(0, 1.5, n)
+    Fu, iu = porient.ransac_fundamental(x1, x2)
+    Fp, ip = porient.ransac_fundamental(x1, x2, quality=q)
+    assert ip["stop_reason"] == "confidence" and iu["stop_reason"] == "confidence"
+    assert 10 * ip["iterations"] <= iu["iterations"]
+    Fcv, _ = cv2.findFundamentalMat(x1, x2, cv2.USAC_MAGSAC, 1.0, 0.999, 10000)
+    rms = [np.sqrt(np.mean(sampson(F, x1[:n_in], x2[:n_in]) ** 2)) for F in (Fp, Fu, Fcv.T)]
+    assert rms[0] <= 1.02 * rms[1] and rms[0] <= 1.02 * rms[2]
+    assert ip["inliers"][:n_in].mean() >= 0.93
+    Fp2, ip2 = porient.ransac_fundamental(x1, x2, quality=q)
+    assert np.array_equal(Fp, Fp2) and ip2["iterations"] == ip["iterations"]
+
+
 def test_ransac_fundamental_reproducible_and_options():
     rng = np.random.default_rng(3)
     _, _, _, (x1, x2) = scene(rng, 300, 150)
