@@ -128,7 +128,7 @@ typedef struct po_robust_info {
  * confidence    probability of having drawn one all-inlier sample (default 0.999), in (0, 1).
  * max_iterations  hard upper bound on the minimal samples drawn (default 10000, ≥ 1).
  * seed          PRNG seed (default 0x5eed): equal seeds, equal results, bit for bit.
- * scoring       enum po_robust_scoring (default MSAC).
+ * scoring       a value of enum po_robust_scoring, default PO_SCORE_MSAC.
  * local_optimization  nonzero (default): LO-RANSAC on each new best model.
  * mestimator    enum po_mestimator of the final refinement by IRLS over all observations
  *               (default Tukey: with the default scale it takes the tail of the inliers

@@ -202,3 +202,14 @@ def test_refine_builtin_models():
     assert T2.shape == (3, 3, 3)
     with pytest.raises(porient.InvalidArgumentError):
         porient.refine_fundamental(x1, x2, F, c=0)
+
+
+def test_workspace_size():
+    """po_robust_workspace_size: positive, growing with n (at least the per-observation
+    arrays), and with the number of models a caller's solver may return."""
+    a, b = porient.workspace_size(100), porient.workspace_size(1000)
+    assert 0 < a < b
+    assert b - a >= 900 * 8  # at least one double (or index) per observation more
+    one = porient.workspace_size(500, sample_size=2, model_dim=3, max_models=1)
+    ten = porient.workspace_size(500, sample_size=2, model_dim=3, max_models=10)
+    assert 0 < one <= ten

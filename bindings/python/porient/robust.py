@@ -16,7 +16,7 @@ from ._lib import c_double_p, c_size, check, fn, mat, points2, points3, ptr
 __all__ = [
     "SCORE_MSAC", "SCORE_RANSAC", "SCORE_LMEDS",
     "MEST_NONE", "MEST_HUBER", "MEST_CAUCHY", "MEST_TUKEY",
-    "ransac", "robust_refine", "ransac_fundamental", "ransac_essential", "ransac_dlt",
+    "ransac", "robust_refine", "workspace_size", "ransac_fundamental", "ransac_essential", "ransac_dlt",
     "ransac_trifocal", "refine_fundamental", "refine_essential", "refine_dlt",
     "refine_trifocal",
 ]
@@ -359,6 +359,20 @@ def ransac(n, sample_size, model_dim, minimal, residual, refit=None, degenerate=
 
 
 ransac.__doc__ += _DOC_KW
+
+
+_c_ws_size = fn("po_robust_workspace_size", c_size, ctypes.POINTER(_Model), c_size)
+
+
+def workspace_size(n, sample_size=None, model_dim=None, max_models=1):
+    """Bytes of workspace a robust run over n observations needs: for the built-in models
+    (no arguments) or for a caller's model of that sample size, dimension and number of
+    models per sample (po_robust_workspace_size)."""
+    if sample_size is None:
+        return int(_c_ws_size(None, int(n)))
+    pm = _PyModel(int(sample_size), int(model_dim), int(max_models), 0, lambda idx: [],
+                  lambda model, i: 0.0, None, None)  # the size depends on the shape only
+    return int(_c_ws_size(ctypes.byref(pm.model), int(n)))
 
 
 def robust_refine(n, model_dim, residual, refit, start, mestimator=MEST_TUKEY, c=1.0,
