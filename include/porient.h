@@ -14,8 +14,7 @@
 #include "porient/two_images.h"  /* spec §5.1-5.2: fundamental matrix, 7/8-point, focal lengths */
 #include "porient/relative.h"    /* spec §5.1-5.2: essential matrix, 5-point, relative orientation, triangulation */
 #include "porient/three_images.h" /* spec §6: trifocal tensor, transfer, estimation */
-
-#include "porient/exchange.h"    /* German §3.1.2: P-matrix exchange format, camera files */
 #include "porient/robust.h"      /* spec §7: robust estimation over every model */
+#include "porient/exchange.h"    /* German §3.1.2: P-matrix exchange format, camera files */
 
 #endif /* PORIENT_H */
