@@ -71,6 +71,19 @@ po_status po_vgg_read(const char *buf, size_t len, double P[12], po_parse_error 
     return PO_OK;
 }
 
+/* the n numbers of v separated by single spaces, then a newline */
+static void out_row(poi_out *o, const double *v, int n)
+{
+    char tmp[32];
+    int j;
+    for (j = 0; j < n; j++) {
+        if (j)
+            poi_out_str(o, " ");
+        poi_out_mem(o, tmp, poi_format_double(v[j], tmp));
+    }
+    poi_out_str(o, "\n");
+}
+
 po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed)
 {
     poi_out o;
@@ -80,16 +93,8 @@ po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed
     if (!poi_finite(P, 12))
         return PO_ENONFINITE;
     poi_out_init(&o, buf, cap);
-    for (i = 0; i < 3; i++) {
-        char tmp[32];
-        int j;
-        for (j = 0; j < 4; j++) {
-            if (j)
-                poi_out_str(&o, " ");
-            poi_out_mem(&o, tmp, poi_format_double(P[4 * i + j], tmp));
-        }
-        poi_out_str(&o, "\n");
-    }
+    for (i = 0; i < 3; i++)
+        out_row(&o, P + 4 * i, 4);
     return poi_out_finish(&o, needed);
 }
 
@@ -198,19 +203,12 @@ po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf, siz
 po_status po_pix4d_write_offset(const double offset[3], char *buf, size_t cap, size_t *needed)
 {
     poi_out o;
-    char tmp[32];
-    int i;
     if (!offset || !needed || (!buf && cap))
         return PO_EINVAL;
     if (!poi_finite(offset, 3))
         return PO_ENONFINITE;
     poi_out_init(&o, buf, cap);
-    for (i = 0; i < 3; i++) {
-        if (i)
-            poi_out_str(&o, " ");
-        poi_out_mem(&o, tmp, poi_format_double(offset[i], tmp));
-    }
-    poi_out_str(&o, "\n");
+    out_row(&o, offset, 3);
     return poi_out_finish(&o, needed);
 }
 

@@ -264,6 +264,31 @@ static int is_finite_point(const double *p, int dim)
     return fabs(p[dim - 1]) > 1e-12 * mx;
 }
 
+/* adds the Euclidean point of the homogeneous object point X if X is finite */
+static void cond_add_finite3(cond_acc *a3, const double X[4])
+{
+    double e[3];
+    int k;
+    if (!is_finite_point(X, 4))
+        return;
+    for (k = 0; k < 3; k++)
+        e[k] = X[k] / X[3];
+    cond_add(a3, e);
+}
+
+/* adds the pair x ↔ X (X only if finite); 0 if the image point x lies at infinity */
+static int cond_add_pair(cond_acc *a2, cond_acc *a3, const double x[3], const double X[4])
+{
+    double e[2];
+    if (!is_finite_point(x, 3))
+        return 0;
+    e[0] = x[0] / x[2];
+    e[1] = x[1] / x[2];
+    cond_add(a2, e);
+    cond_add_finite3(a3, X);
+    return 1;
+}
+
 /* conditioned object point Xc = S X (S: scale s3, centroid c3), with Xc4 = 1 for finite X and
  * ‖Xc‖ = 2 (the RMS norm of conditioned finite points) for a point at infinity */
 static void condition_point3(const double X[4], const double c3[3], double s3, double Xc[4])
@@ -949,34 +974,16 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
      * object points and the points of the object lines */
     cond_init(&a2, 2);
     cond_init(&a3, 3);
-    for (i = 0; i < np; i++) {
-        const double *xi = x + 3 * i, *Xi = X + 4 * i;
-        double e[3];
-        if (!is_finite_point(xi, 3))
+    for (i = 0; i < np; i++)
+        if (!cond_add_pair(&a2, &a3, x + 3 * i, X + 4 * i))
             return PO_EDEGENERATE;
-        e[0] = xi[0] / xi[2];
-        e[1] = xi[1] / xi[2];
-        cond_add(&a2, e);
-        if (is_finite_point(Xi, 4)) {
-            for (k = 0; k < 3; k++)
-                e[k] = Xi[k] / Xi[3];
-            cond_add(&a3, e);
-        }
-    }
     for (i = 0; i < nl; i++) {
-        double e[3];
-        int h;
+        double e[2];
         if (!line_foot2(l + 3 * i, e))
             return PO_EDEGENERATE;
         cond_add(&a2, e);
-        for (h = 0; h < 2; h++) {
-            const double *Yi = YZ + 8 * i + 4 * h;
-            if (is_finite_point(Yi, 4)) {
-                for (k = 0; k < 3; k++)
-                    e[k] = Yi[k] / Yi[3];
-                cond_add(&a3, e);
-            }
-        }
+        cond_add_finite3(&a3, YZ + 8 * i);
+        cond_add_finite3(&a3, YZ + 8 * i + 4);
     }
     if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
         return PO_EDEGENERATE;
@@ -1104,20 +1111,9 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
         cond_acc a2, a3;
         cond_init(&a2, 2);
         cond_init(&a3, 3);
-        for (i = 0; i < n; i++) {
-            const double *xi = x + 3 * i, *Xi = X + 4 * i;
-            double e[3];
-            if (!is_finite_point(xi, 3))
+        for (i = 0; i < n; i++)
+            if (!cond_add_pair(&a2, &a3, x + 3 * i, X + 4 * i))
                 return PO_EDEGENERATE;
-            e[0] = xi[0] / xi[2];
-            e[1] = xi[1] / xi[2];
-            cond_add(&a2, e);
-            if (is_finite_point(Xi, 4)) {
-                for (k = 0; k < 3; k++)
-                    e[k] = Xi[k] / Xi[3];
-                cond_add(&a3, e);
-            }
-        }
         if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
             return PO_EDEGENERATE;
     }

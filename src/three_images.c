@@ -1339,6 +1339,25 @@ static po_status epipole_residual(tri_work *w, const double e[6], const double *
     return PO_OK;
 }
 
+/* the Gauss–Newton normal equations N = JᵀJ, g = −Jᵀr of the 27 residuals r with the
+ * 27×np Jacobian J (row-major) */
+static void normal_equations(const double *J, const double r[27], int np, double *N,
+                             double *g)
+{
+    int i, j, k;
+    for (i = 0; i < np; i++) {
+        g[i] = 0.0;
+        for (k = 0; k < N27; k++)
+            g[i] -= J[k * np + i] * r[k];
+        for (j = 0; j < np; j++) {
+            double v = 0.0;
+            for (k = 0; k < N27; k++)
+                v += J[k * np + i] * J[k * np + j];
+            N[np * i + j] = v;
+        }
+    }
+}
+
 #define EPI_LM_ITERS 30
 
 /*
@@ -1353,7 +1372,7 @@ static po_status epipole_residual(tri_work *w, const double e[6], const double *
 static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double t[27])
 {
     double e[6], res[27], cost, lambda = 1e-3, tt[27], *J = w->R + NPACK; /* R packed */
-    int it, i, j, k;
+    int it, i, j;
     po_status st;
     if ((st = epipoles(Tc, e, e + 3)) != PO_OK)
         return st;
@@ -1373,17 +1392,7 @@ static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double 
             for (i = 0; i < N27; i++)
                 J[i * 6 + j] = (rj[i] - res[i]) / h;
         }
-        for (i = 0; i < 6; i++) {
-            g[i] = 0.0;
-            for (k = 0; k < N27; k++)
-                g[i] -= J[k * 6 + i] * res[k];
-            for (j = 0; j < 6; j++) {
-                double v = 0.0;
-                for (k = 0; k < N27; k++)
-                    v += J[k * 6 + i] * J[k * 6 + j];
-                N[6 * i + j] = v;
-            }
-        }
+        normal_equations(J, res, 6, N, g);
         while (lambda <= 1e8) {
             double A[36];
             memcpy(A, N, sizeof A);
@@ -1771,7 +1780,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
     euclid *e = &w.u.lm.e;
     double Tc[27], *t = w.R + NPACK + N27 * 11, Ki[9], cost; /* t: after R is packed */
     double lambda = 1e-3;
-    int it, i, j, k;
+    int it, i, j;
     po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
         return st;
@@ -1826,17 +1835,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
             for (i = 0; i < N27; i++)
                 J[i * 11 + j] = (rj[i] - r[i]) / h;
         }
-        for (i = 0; i < 11; i++) {
-            g[i] = 0.0;
-            for (k = 0; k < N27; k++)
-                g[i] -= J[k * 11 + i] * r[k];
-            for (j = 0; j < 11; j++) {
-                double v = 0.0;
-                for (k = 0; k < N27; k++)
-                    v += J[k * 11 + i] * J[k * 11 + j];
-                N[11 * i + j] = v;
-            }
-        }
+        normal_equations(J, r, 11, N, g);
         for (;;) {
             double *A = w.u.lm.A;
             memcpy(A, N, sizeof(double) * 121);

@@ -100,6 +100,70 @@ static int library_error(const char *cmd, const char *what, po_status st)
     return pt_exit_code(st);
 }
 
+/* the end of each option loop of a command with one input file: --json, an unknown option
+ * or the file */
+static int file_arg(const char *cmd, const char *arg, int *json, const char **file)
+{
+    if (strcmp(arg, "--json") == 0)
+        *json = 1;
+    else if (arg[0] == '-' && arg[1])
+        return pt_usage_error(cmd, "unknown option '%s'", arg);
+    else if (!*file)
+        *file = arg;
+    else
+        return pt_usage_error(cmd, "more than one input file ('%s')", arg);
+    return EX_OK;
+}
+
+/* the same for commands with up to MAXPOS input files */
+static int files_arg(const char *cmd, char *arg, int *json, char **files, int *nfiles)
+{
+    if (strcmp(arg, "--json") == 0)
+        *json = 1;
+    else if (arg[0] == '-' && arg[1])
+        return pt_usage_error(cmd, "unknown option '%s'", arg);
+    else if (*nfiles < MAXPOS)
+        files[(*nfiles)++] = arg;
+    else
+        return pt_usage_error(cmd, "too many files%s", "");
+    return EX_OK;
+}
+
+/* the observation rows of the given widths in file (NULL or "-": stdin); *name (may be
+ * NULL) for messages */
+static int load_rows(const char *cmd, const char *file, const size_t *widths, size_t nw,
+                     pt_rows *rows, const char **name)
+{
+    pt_input in;
+    int rc = pt_load(cmd, file, &in);
+    if (rc)
+        return rc;
+    rc = pt_read_rows(cmd, &in, widths, nw, rows);
+    if (name)
+        *name = in.name;
+    free(in.buf);
+    return rc;
+}
+
+/* a line 'label v0 v1 ...' */
+static void print_row(const char *label, const double *v, size_t n)
+{
+    printf("%s ", label);
+    pt_print_doubles(stdout, v, n, " ");
+    printf("\n");
+}
+
+/* the members K, R, X0 of a JSON object, each after ", " */
+static void json_krx(const double K[9], const double R[9], const double X0[3])
+{
+    printf(", ");
+    pt_json_array(stdout, "K", K, 9);
+    printf(", ");
+    pt_json_array(stdout, "R", R, 9);
+    printf(", ");
+    pt_json_array(stdout, "X0", X0, 3);
+}
+
 /* an exchange file into a malloc'ed text *out of *len bytes (NUL-terminated) */
 static int exchange_text(const char *cmd, const po_exchange_header *h, size_t n,
                          const po_camera *c, unsigned flags, char **out, size_t *len)
@@ -142,13 +206,12 @@ static int print_exchange(const char *cmd, const po_exchange_header *h, size_t n
 
 int pt_cmd_dlt(int argc, char **argv)
 {
-    const char *cmd = "dlt", *file = NULL, *units = "unitless";
+    const char *cmd = "dlt", *file = NULL, *units = "unitless", *src;
     char *v[2], name[PO_NAME_MAX] = "";
     int i, err = 0, json = 0, derived = 1, rc;
     size_t width = 0, height = 0, k, widths[1] = {5};
     po_exchange_header h;
     po_camera cam;
-    pt_input in;
     pt_rows rows;
     double *x, *X, sum = 0.0, emax = 0.0, rms;
     po_status st;
@@ -169,16 +232,10 @@ int pt_cmd_dlt(int argc, char **argv)
         } else if (opt(argc, argv, &i, "--units", 1, v, &err)) {
             if (!err)
                 units = v[0];
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
         } else if (strcmp(argv[i], "--no-derived") == 0) {
             derived = 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
+            return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
@@ -188,15 +245,11 @@ int pt_cmd_dlt(int argc, char **argv)
     strcpy(h.units, units);
     if (!name[0])
         basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);
-    if ((rc = pt_load(cmd, file, &in)))
-        return rc;
-    rc = pt_read_rows(cmd, &in, widths, 1, &rows);
-    free(in.buf);
-    if (rc)
+    if ((rc = load_rows(cmd, file, widths, 1, &rows, &src)))
         return rc;
     if (rows.n < 6) {
-        fprintf(stderr, "porient %s: %s: %lu points, the DLT needs at least 6\n", cmd,
-                in.name, (unsigned long)rows.n);
+        fprintf(stderr, "porient %s: %s: %lu points, the DLT needs at least 6\n", cmd, src,
+                (unsigned long)rows.n);
         pt_rows_free(&rows);
         return EX_DATAERR;
     }
@@ -232,7 +285,7 @@ int pt_cmd_dlt(int argc, char **argv)
     }
     free(x), free(X);
     if (st) {
-        fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, in.name, po_strerror(st));
+        fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, src, po_strerror(st));
         pt_rows_free(&rows);
         return pt_exit_code(st);
     }
@@ -242,21 +295,15 @@ int pt_cmd_dlt(int argc, char **argv)
         pt_json_string(stdout, cam.name);
         printf(", \"n\": %lu, \"rms\": %.17g, ", (unsigned long)rows.n, rms);
         pt_json_array(stdout, "P", cam.P, 12);
-        if (cam.has_krx) {
-            printf(", ");
-            pt_json_array(stdout, "K", cam.K, 9);
-            printf(", ");
-            pt_json_array(stdout, "R", cam.R, 9);
-            printf(", ");
-            pt_json_array(stdout, "X0", cam.X0, 3);
-        }
+        if (cam.has_krx)
+            json_krx(cam.K, cam.R, cam.X0);
         printf("}\n");
         rc = EX_OK;
     } else {
         rc = print_exchange(cmd, &h, 1, &cam, 0);
         if (rc == EX_OK)
             printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px\n",
-                   (unsigned long)rows.n, in.name, rms, sqrt(emax));
+                   (unsigned long)rows.n, src, rms, sqrt(emax));
     }
     pt_rows_free(&rows);
     return rc;
@@ -431,16 +478,10 @@ int pt_cmd_decompose(int argc, char **argv)
         if (opt(argc, argv, &i, "--from", 1, v, &err)) {
             if (!err && ((fmt = word(v[0], formats)) < 0 || fmt > F_VGG))
                 return pt_usage_error(cmd, "--from must be pcam or vgg, not '%s'", v[0]);
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
         } else if (strcmp(argv[i], "--radians") == 0) {
             radians = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        } else if (nfiles < MAXPOS) {
-            files[nfiles++] = argv[i];
-        } else {
-            return pt_usage_error(cmd, "too many files%s", "");
+        } else if ((rc = files_arg(cmd, argv[i], &json, files, &nfiles))) {
+            return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
@@ -465,29 +506,20 @@ int pt_cmd_decompose(int argc, char **argv)
         if (json) {
             printf("%s{\"name\": ", k ? ", " : "");
             pt_json_string(stdout, s.cams[k].name);
-            printf(", ");
-            pt_json_array(stdout, "K", K, 9);
-            printf(", ");
-            pt_json_array(stdout, "R", R, 9);
-            printf(", ");
-            pt_json_array(stdout, "X0", X0, 3);
+            json_krx(K, R, X0);
             printf(", ");
             pt_json_array(stdout, "omega_phi_kappa", opk, 3);
             printf(", \"angle_unit\": \"%s\", ", radians ? "rad" : "deg");
             pt_json_array(stdout, "c_s_m_xH_yH", q, 5);
             printf("}");
         } else {
-            printf("image %s\nK ", s.cams[k].name);
-            pt_print_doubles(stdout, K, 9, " ");
-            printf("\nR ");
-            pt_print_doubles(stdout, R, 9, " ");
-            printf("\nX0 ");
-            pt_print_doubles(stdout, X0, 3, " ");
-            printf("\nomega_phi_kappa_%s ", radians ? "rad" : "deg");
-            pt_print_doubles(stdout, opk, 3, " ");
-            printf("\nc_s_m_xH_yH ");
-            pt_print_doubles(stdout, q, 5, " ");
-            printf("\n\n");
+            printf("image %s\n", s.cams[k].name);
+            print_row("K", K, 9);
+            print_row("R", R, 9);
+            print_row("X0", X0, 3);
+            print_row(radians ? "omega_phi_kappa_rad" : "omega_phi_kappa_deg", opk, 3);
+            print_row("c_s_m_xH_yH", q, 5);
+            printf("\n");
         }
     }
     if (json)
@@ -671,14 +703,8 @@ int pt_cmd_convert(int argc, char **argv)
                 return rc;
         } else if (strcmp(argv[i], "--drop-skew") == 0) {
             drop_skew = 1;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        } else if (nfiles < MAXPOS) {
-            files[nfiles++] = argv[i];
-        } else {
-            return pt_usage_error(cmd, "too many files%s", "");
+        } else if ((rc = files_arg(cmd, argv[i], &json, files, &nfiles))) {
+            return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
@@ -812,28 +838,23 @@ int pt_cmd_convert(int argc, char **argv)
 
 /* ---- two and three images --------------------------------------------------------------- */
 
-/* common: options --json and one input file; rows of the given widths */
-static int simple_input(const char *cmd, const char *file, const size_t *widths, size_t nw,
-                        pt_rows *rows, const char **name)
+/* rows 'x1 y1 x2 y2' as homogeneous x1, x2 (malloc'ed); 0 if out of memory */
+static int split_pairs(const pt_rows *r, double **px1, double **px2)
 {
-    pt_input in;
-    int rc = pt_load(cmd, file, &in);
-    if (rc)
-        return rc;
-    rc = pt_read_rows(cmd, &in, widths, nw, rows);
-    *name = in.name;
-    free(in.buf);
-    return rc;
-}
-
-static void split_pairs(const pt_rows *r, double *x1, double *x2)
-{
+    double *x1 = malloc(r->n * 3 * sizeof *x1 + 1), *x2 = malloc(r->n * 3 * sizeof *x2 + 1);
     size_t k;
+    if (!x1 || !x2) {
+        free(x1), free(x2);
+        return 0;
+    }
     for (k = 0; k < r->n; k++) {
         const double *v = r->v + r->stride * k;
         x1[3 * k] = v[0], x1[3 * k + 1] = v[1], x1[3 * k + 2] = 1;
         x2[3 * k] = v[2], x2[3 * k + 1] = v[3], x2[3 * k + 2] = 1;
     }
+    *px1 = x1;
+    *px2 = x2;
+    return 1;
 }
 
 /* Progress of a robust run on stderr, only when stderr is a terminal (the caller checks):
@@ -891,28 +912,19 @@ int pt_cmd_fundamental(int argc, char **argv)
             }
         } else if (strcmp(argv[i], "--ransac") == 0) {
             ransac = 1;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
+            return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
-    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+    if ((rc = load_rows(cmd, file, widths, 1, &rows, &name)))
         return rc;
-    x1 = malloc(rows.n * 3 * sizeof *x1 + 1);
-    x2 = malloc(rows.n * 3 * sizeof *x2 + 1);
     mask = malloc(rows.n + 1);
-    if (!x1 || !x2 || !mask) {
-        free(x1), free(x2), free(mask), pt_rows_free(&rows);
+    if (!mask || !split_pairs(&rows, &x1, &x2)) {
+        free(mask), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    split_pairs(&rows, x1, x2);
     if (ransac) {
         po_robust_options o;
         po_robust_info info;
@@ -991,7 +1003,7 @@ int pt_cmd_relori(int argc, char **argv)
     char *v[1];
     int i, err = 0, json = 0, haveK = 0, haveK2 = 0, rc;
     double K1[9], K2[9], E[9], R[9], T[3], *x1, *x2;
-    size_t widths[1] = {4}, k;
+    size_t widths[1] = {4};
     pt_rows rows;
     po_status st;
     for (i = 1; i < argc; i++) {
@@ -1001,14 +1013,8 @@ int pt_cmd_relori(int argc, char **argv)
         } else if (opt(argc, argv, &i, "--K2", 1, v, &err)) {
             if (!err && !(haveK2 = parse_numbers(v[0], K2, 9)))
                 return pt_usage_error(cmd, "--K2 needs 9 numbers, not '%s'", v[0]);
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        } else if (!file) {
-            file = argv[i];
-        } else {
-            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
+            return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
@@ -1017,15 +1023,12 @@ int pt_cmd_relori(int argc, char **argv)
         return pt_usage_error(cmd, "--K is required%s", "");
     if (!haveK2)
         memcpy(K2, K1, sizeof K1);
-    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+    if ((rc = load_rows(cmd, file, widths, 1, &rows, &name)))
         return rc;
-    x1 = malloc(rows.n * 3 * sizeof *x1 + 1);
-    x2 = malloc(rows.n * 3 * sizeof *x2 + 1);
-    if (!x1 || !x2) {
-        free(x1), free(x2), pt_rows_free(&rows);
+    if (!split_pairs(&rows, &x1, &x2)) {
+        pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    split_pairs(&rows, x1, x2);
     if (!reduce(K1, x1, rows.n) || !reduce(K2, x2, rows.n)) {
         free(x1), free(x2), pt_rows_free(&rows);
         return pt_usage_error(cmd, "K must be upper triangular with K33 = 1%s", "");
@@ -1049,15 +1052,11 @@ int pt_cmd_relori(int argc, char **argv)
         pt_json_array(stdout, "T", T, 3);
         printf("}\n");
     } else {
-        printf("# relative orientation: P1 = [I | 0], P2 = R [I | -T], n1^T E n2 = 0\nE ");
-        pt_print_doubles(stdout, E, 9, " ");
-        printf("\nR ");
-        pt_print_doubles(stdout, R, 9, " ");
-        printf("\nT ");
-        pt_print_doubles(stdout, T, 3, " ");
-        printf("\n");
+        printf("# relative orientation: P1 = [I | 0], P2 = R [I | -T], n1^T E n2 = 0\n");
+        print_row("E", E, 9);
+        print_row("R", R, 9);
+        print_row("T", T, 3);
     }
-    (void)k;
     pt_rows_free(&rows);
     return EX_OK;
 }
@@ -1070,17 +1069,10 @@ int pt_cmd_trifocal(int argc, char **argv)
     size_t widths[2] = {6, 9}, k, np = 0, nl = 0;
     pt_rows rows;
     po_status st;
-    for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--json") == 0)
-            json = 1;
-        else if (argv[i][0] == '-' && argv[i][1])
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        else if (!file)
-            file = argv[i];
-        else
-            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
-    }
-    if ((rc = simple_input(cmd, file, widths, 2, &rows, &name)))
+    for (i = 1; i < argc; i++)
+        if ((rc = file_arg(cmd, argv[i], &json, &file)))
+            return rc;
+    if ((rc = load_rows(cmd, file, widths, 2, &rows, &name)))
         return rc;
     p = malloc(rows.n * 9 * sizeof *p + 1);
     l = malloc(rows.n * 9 * sizeof *l + 1);
@@ -1142,28 +1134,17 @@ int pt_cmd_transfer(int argc, char **argv)
     double T[27];
     size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0;
     pt_rows rows, trows;
-    pt_input in;
     for (i = 1; i < argc; i++) {
         if (opt(argc, argv, &i, "--tensor", 1, v, &err))
             tensor = v[0];
-        else if (strcmp(argv[i], "--json") == 0)
-            json = 1;
-        else if (argv[i][0] == '-' && argv[i][1])
-            return pt_usage_error(cmd, "unknown option '%s'", argv[i]);
-        else if (!file)
-            file = argv[i];
-        else
-            return pt_usage_error(cmd, "more than one input file ('%s')", argv[i]);
+        else if ((rc = file_arg(cmd, argv[i], &json, &file)))
+            return rc;
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
     if (!tensor)
         return pt_usage_error(cmd, "--tensor FILE is required%s", "");
-    if ((rc = pt_load(cmd, tensor, &in)))
-        return rc;
-    rc = pt_read_rows(cmd, &in, tw, 3, &trows);
-    free(in.buf);
-    if (rc)
+    if ((rc = load_rows(cmd, tensor, tw, 3, &trows, NULL)))
         return rc;
     for (k = 0; k < trows.n; k++) {
         if (nt + trows.width[k] > 27)
@@ -1178,7 +1159,7 @@ int pt_cmd_transfer(int argc, char **argv)
         return EX_DATAERR;
     }
     pt_rows_free(&trows);
-    if ((rc = simple_input(cmd, file, widths, 1, &rows, &name)))
+    if ((rc = load_rows(cmd, file, widths, 1, &rows, &name)))
         return rc;
     if (json)
         printf("[");

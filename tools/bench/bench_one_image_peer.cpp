@@ -3,10 +3,7 @@
 //  - a careful hand-written Eigen DLT: Hartley conditioning, the 12×12 normal matrix AᵀA
 //    accumulated per point, SelfAdjointEigenSolver (when eigen3 is found, PORIENT_BENCH_EIGEN).
 // Timing as bench_run: about 2 ms per sample, median of 31.
-#include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <vector>
 
 #ifdef PORIENT_BENCH_OPENCV
 #include <opencv2/calib3d.hpp>
@@ -20,37 +17,19 @@
 #include <Eigen/Dense>
 #endif
 
+#include "bench_peer.hpp"
+
 extern "C" double bench_peer_decompose(const double *P);
 extern "C" double bench_peer_dlt_eigen(size_t n, const double *x, const double *X, double *P);
 
-template <class F> static double median_ns(F once)
-{
-    size_t inner = 1;
-    for (;;) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-        if (ns > 2e6 || inner > (1u << 22))
-            break;
-        inner *= 2;
-    }
-    std::vector<double> t(31);
-    for (double &v : t) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        v = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / double(inner);
-    }
-    std::sort(t.begin(), t.end());
-    return t[15];
-}
+// batches of up to 2^22 calls here (the other peers: 2^20)
+static const size_t max_inner = size_t(1) << 22;
 
 extern "C" double bench_peer_decompose(const double *P)
 {
 #ifdef PORIENT_BENCH_OPENCV
     cv::Mat Pm(3, 4, CV_64F, const_cast<double *>(P)), K, R, C;
-    return median_ns([&]() { cv::decomposeProjectionMatrix(Pm, K, R, C); });
+    return median_ns([&]() { cv::decomposeProjectionMatrix(Pm, K, R, C); }, max_inner);
 #else
     (void)P;
     return 0.0;
@@ -119,7 +98,7 @@ extern "C" double bench_peer_dlt_eigen(size_t n, const double *x, const double *
 {
 #ifdef PORIENT_BENCH_EIGEN
     eigen_dlt(n, x, X, P);
-    return median_ns([&]() { double Q[12]; eigen_dlt(n, x, X, Q); });
+    return median_ns([&]() { double Q[12]; eigen_dlt(n, x, X, Q); }, max_inner);
 #else
     (void)n; (void)x; (void)X; (void)P;
     return 0.0;

@@ -3,46 +3,18 @@
 // cv::triangulatePoints on 1000 points. Built only when meson finds opencv4.
 // OpenCV's E is the transpose of porient's (x2^T E_cv x1 = 0): compared transposed.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
 
-static double elapsed_ns(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-        .count();
-}
+#include "bench_peer.hpp"
 
 extern "C" double bench_peer_essential_cv(int nsets, const double *n1, const double *n2,
                                           const double *E, double *acc);
 extern "C" double bench_peer_triangulate_cv(size_t n, const double P1[12],
                                             const double P2[12], const double *x1,
                                             const double *x2, double *err);
-
-template <class F> static double median_ns(F once)
-{
-    size_t inner = 1;
-    for (;;) { // about 2 ms per sample, as bench_run
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        double ns = elapsed_ns(t0);
-        if (ns > 2e6 || inner > (1u << 20))
-            break;
-        inner *= 2;
-    }
-    std::vector<double> t(31);
-    for (double &v : t) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        v = elapsed_ns(t0) / double(inner);
-    }
-    std::sort(t.begin(), t.end());
-    return t[15];
-}
 
 static double dist_t(const double *Ecv, const double *E)
 {

@@ -3,18 +3,13 @@
 // Eigen. OpenGV's E = skew(t) R with t the position of viewpoint 2 in viewpoint 1 and R
 // from viewpoint 2 to 1 — porient's E = S(T) R^T exactly (f1^T E f2 = 0).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
-static double elapsed_ns(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-        .count();
-}
+#include "bench_peer.hpp"
 
 extern "C" double bench_peer_fivept_gv(int method, int nsets, const double *n1,
                                        const double *n2, const double *E, double *acc);
@@ -66,7 +61,7 @@ extern "C" double bench_peer_fivept_gv(int method, int nsets, const double *n1,
     if (acc)
         *acc = best[nsets / 2];
     int k = 0;
-    auto once = [&]() {
+    return median_ns([&]() {
         if (method == 0) {
             volatile size_t s = opengv::relative_pose::fivept_stewenius(ad[k]).size();
             (void)s;
@@ -75,24 +70,5 @@ extern "C" double bench_peer_fivept_gv(int method, int nsets, const double *n1,
             (void)s;
         }
         k = (k + 1) % nsets;
-    };
-    size_t inner = 1;
-    for (;;) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        double ns = elapsed_ns(t0);
-        if (ns > 2e6 || inner > (1u << 20))
-            break;
-        inner *= 2;
-    }
-    std::vector<double> t(31);
-    for (double &v : t) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        v = elapsed_ns(t0) / double(inner);
-    }
-    std::sort(t.begin(), t.end());
-    return t[15];
+    });
 }

@@ -1,11 +1,11 @@
 // OpenCV peer of bench_two_images.c: the median time of cv::findFundamentalMat
 // (FM_7POINT / FM_8POINT) on the same points, for the same-run ratio. Built only when
 // meson finds opencv4.
-#include <algorithm>
-#include <chrono>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+
+#include "bench_peer.hpp"
 
 extern "C" double bench_peer_fundamental(int method, size_t n, const double *x1,
                                          const double *x2);
@@ -19,24 +19,5 @@ extern "C" double bench_peer_fundamental(int method, size_t n, const double *x1,
         b[i] = cv::Point2d(x2[3 * i] / x2[3 * i + 2], x2[3 * i + 1] / x2[3 * i + 2]);
     }
     const int m = method == 7 ? cv::FM_7POINT : cv::FM_8POINT;
-    auto once = [&]() { cv::Mat F = cv::findFundamentalMat(a, b, m); (void)F; };
-    size_t inner = 1;
-    for (;;) { // about 2 ms per sample, as bench_run
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-        if (ns > 2e6 || inner > (1u << 20))
-            break;
-        inner *= 2;
-    }
-    std::vector<double> t(31);
-    for (double &v : t) {
-        auto t0 = std::chrono::steady_clock::now();
-        for (size_t i = 0; i < inner; i++)
-            once();
-        v = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / double(inner);
-    }
-    std::sort(t.begin(), t.end());
-    return t[15];
+    return median_ns([&]() { cv::Mat F = cv::findFundamentalMat(a, b, m); (void)F; });
 }

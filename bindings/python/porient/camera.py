@@ -26,6 +26,16 @@ _aa_from = fn("po_rotation_from_axis_angle", None, c_double_p, c_double_p)
 _aa_to = fn("po_rotation_to_axis_angle", c_int, c_double_p, c_double_p)
 
 
+def _convert(f, a, n, argname, shape, name=None):
+    """out (shape) = f(a) for the C function f(const double a[n], double out[]), its status
+    checked when it has one (name given)."""
+    a, out = vec(a, n, argname), np.empty(shape)
+    status = f(ptr(a), ptr(out))
+    if name:
+        check(status, name)
+    return out
+
+
 def calibration_from_params(c, s=0.0, m=0.0, xH=0.0, yH=0.0):
     """K = [[c, c·s, xH], [0, c(1+m), yH], [0, 0, 1]] (eq. 2): principal distance c, shear s,
     scale difference m, principal point (xH, yH)."""
@@ -37,9 +47,7 @@ def calibration_from_params(c, s=0.0, m=0.0, xH=0.0, yH=0.0):
 
 def calibration_to_params(K):
     """(c, s, m, xH, yH) of an upper triangular K of any scale (divided by K33 first)."""
-    k, q = vec(K, 9, "K"), np.empty(5)
-    check(_cal_to(ptr(k), ptr(q)), "calibration_to_params")
-    return q
+    return _convert(_cal_to, K, 9, "K", 5, "calibration_to_params")
 
 
 def rotation_from_opk(omega, phi, kappa):
@@ -52,34 +60,24 @@ def rotation_from_opk(omega, phi, kappa):
 
 def rotation_to_opk(R):
     """(ω, φ, κ) of a world → camera rotation; κ = 0 at gimbal lock (φ = ±π/2)."""
-    r, a = vec(R, 9, "R"), np.empty(3)
-    check(_opk_to(ptr(r), ptr(a)), "rotation_to_opk")
-    return a
+    return _convert(_opk_to, R, 9, "R", 3, "rotation_to_opk")
 
 
 def rotation_from_quaternion(q):
     """R of the quaternion q = (w, x, y, z), scalar part first, normalised internally."""
-    a, R = vec(q, 4, "q"), np.empty((3, 3))
-    check(_q_from(ptr(a), ptr(R)), "rotation_from_quaternion")
-    return R
+    return _convert(_q_from, q, 4, "q", (3, 3), "rotation_from_quaternion")
 
 
 def rotation_to_quaternion(R):
     """Unit quaternion (w, x, y, z) with w ≥ 0 of a proper rotation R."""
-    r, q = vec(R, 9, "R"), np.empty(4)
-    check(_q_to(ptr(r), ptr(q)), "rotation_to_quaternion")
-    return q
+    return _convert(_q_to, R, 9, "R", 4, "rotation_to_quaternion")
 
 
 def rotation_from_axis_angle(r):
     """Rodrigues: R = exp(S(r)) for the axis-angle vector r (axis · angle)."""
-    a, R = vec(r, 3, "r"), np.empty((3, 3))
-    _aa_from(ptr(a), ptr(R))
-    return R
+    return _convert(_aa_from, r, 3, "r", (3, 3))
 
 
 def rotation_to_axis_angle(R):
     """Axis-angle vector r (‖r‖ ∈ [0, π]) of a proper rotation R."""
-    a, r = vec(R, 9, "R"), np.empty(3)
-    check(_aa_to(ptr(a), ptr(r)), "rotation_to_axis_angle")
-    return r
+    return _convert(_aa_to, R, 9, "R", 3, "rotation_to_axis_angle")

@@ -45,6 +45,17 @@ def _P(P):
     return mat(P, 3, 4, "P")
 
 
+def _call_P(f, P, inputs, shapes, name=None):
+    """The outputs of f(P, *inputs, *outputs) (one array, or a tuple of them), new arrays of
+    the given shapes; the status checked when f has one (name given). P and the inputs are
+    converted by the caller, in argument order."""
+    outs = [np.empty(shape) for shape in shapes]
+    status = f(ptr(P), *map(ptr, inputs), *map(ptr, outs))
+    if name:
+        check(status, name)
+    return outs[0] if len(outs) == 1 else tuple(outs)
+
+
 def compose_krx(K, R, X0):
     """P = K R [I | −X0] (eq. 7)."""
     P = np.empty((3, 4))
@@ -62,51 +73,37 @@ def project_points(P, X):
 
 def projection_centre(P):
     """Homogeneous centre X0 (unit norm, X0[3] ≥ 0) with P X0 = 0."""
-    C = np.empty(4)
-    check(_centre(ptr(_P(P)), ptr(C)), "projection_centre")
-    return C
+    return _call_P(_centre, _P(P), [], [4], "projection_centre")
 
 
 def line_projection_matrix(P):
     """P̄ (3×6), rows 2∧3, 3∧1, 1∧2: P̄ (X ∧ Y) = (P X) × (P Y)."""
-    Pb = np.empty((3, 6))
-    _pbar(ptr(_P(P)), ptr(Pb))
-    return Pb
+    return _call_P(_pbar, _P(P), [], [(3, 6)])
 
 
 def project_line(P, L):
     """Image line l = P̄ L of a Plücker line L (6,)."""
-    l = np.empty(3)
-    _pline(ptr(_P(P)), ptr(vec(L, 6, "L")), ptr(l))
-    return l
+    return _call_P(_pline, _P(P), [vec(L, 6, "L")], [3])
 
 
 def projection_ray(P, x):
     """Plücker line of the projection ray of the image point x (the dual of P̄ᵀ x)."""
-    L = np.empty(6)
-    _ray(ptr(_P(P)), ptr(points2(x)[0].copy()), ptr(L))
-    return L
+    return _call_P(_ray, _P(P), [points2(x)[0].copy()], [6])
 
 
 def projection_plane(P, l):
     """Projection plane A = Pᵀ l of the image line l."""
-    A = np.empty(4)
-    _plane(ptr(_P(P)), ptr(vec(l, 3, "l")), ptr(A))
-    return A
+    return _call_P(_plane, _P(P), [vec(l, 3, "l")], [4])
 
 
 def coordinate_planes(P, x):
     """(A, B) = (u'·3 − w'·1, v'·3 − w'·2) of the image point x, German eq. (10)."""
-    A, B = np.empty(4), np.empty(4)
-    _cplanes(ptr(_P(P)), ptr(points2(x)[0].copy()), ptr(A), ptr(B))
-    return A, B
+    return _call_P(_cplanes, _P(P), [points2(x)[0].copy()], [4, 4])
 
 
 def line_conditions(P, l):
     """(Ā, B̄) = (a'·3̄ − c'·1̄, b'·3̄ − c'·2̄) of the image line l, German eq. (12)."""
-    A, B = np.empty(6), np.empty(6)
-    _lcond(ptr(_P(P)), ptr(vec(l, 3, "l")), ptr(A), ptr(B))
-    return A, B
+    return _call_P(_lcond, _P(P), [vec(l, 3, "l")], [6, 6])
 
 
 def dlt(x, X):
@@ -163,9 +160,7 @@ def refine_projection(x, X, P):
 
 def decompose_krx(P):
     """(K, R, X0) with P = λ K R [I | −X0], K33 = 1, K11, K22 > 0, det R = +1."""
-    K, R, X0 = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
-    check(_decomp(ptr(_P(P)), ptr(K), ptr(R), ptr(X0)), "decompose_krx")
-    return K, R, X0
+    return _call_P(_decomp, _P(P), [], [(3, 3), (3, 3), 3], "decompose_krx")
 
 
 def decompose_krx_ex(P, photogrammetric=False):
