@@ -14,6 +14,7 @@
 #include "porient/two_images.h"
 #include "linalg.h"
 #include "robust_internal.h"
+#include "two_images_internal.h"
 
 #define ALIGN 16
 #define BUILTIN_DIM 27
@@ -389,211 +390,6 @@ typedef struct fdata {
     double t2;             /* inlier threshold² (for DEGENSAC's scoring) */
 } fdata;
 
-/*
- * The null space of the 7×9 system of a minimal sample (spec §5.2): Gaussian elimination
- * with row pivoting (a column swap when a whole column has no pivot left), back
- * substitution for the two free unknowns. 0 when a pivot falls below 1e-10 of the first
- * (rank < 7: repeated points, or too many on a line).
- */
-#define W7 10 /* row stride of the 7×9 system: padded so the row updates have a fixed,
-                  even length (the compiler vectorises them) */
-static int null2_7x9(double A[7 * W7], double f1[9], double f2[9])
-{
-    int col[9], i, j, k, t;
-    double amax0 = 0.0, dinv[7], *R[7]; /* R: the rows in pivot order (swapped as pointers) */
-    for (j = 0; j < 9; j++)
-        col[j] = j;
-    for (i = 0; i < 7; i++)
-        R[i] = A + W7 * i;
-    for (k = 0; k < 7; k++) {
-        int pi = k, pj = k;
-        double amax = 0.0, inv, *rk;
-        for (i = k; i < 7; i++) { /* branch-free: the winner is data-dependent */
-            double a = fabs(R[i][k]);
-            int better = a > amax;
-            pi = better ? i : pi;
-            amax = better ? a : amax;
-        }
-        if (k == 0)
-            amax0 = amax;
-        if (!(amax > 1e-10 * amax0)) { /* column k is spent: pivot in a later column */
-            for (j = k + 1; j < 9; j++)
-                for (i = k; i < 7; i++)
-                    if (fabs(R[i][j]) > amax) {
-                        amax = fabs(R[i][j]);
-                        pi = i;
-                        pj = j;
-                    }
-            if (!(amax > 1e-10 * amax0))
-                return 0;
-            t = col[k];
-            col[k] = col[pj];
-            col[pj] = t;
-            for (i = 0; i < 7; i++) {
-                double a = R[i][k];
-                R[i][k] = R[i][pj];
-                R[i][pj] = a;
-            }
-        }
-        if (!(amax0 > 0.0))
-            return 0;
-        rk = R[pi];
-        R[pi] = R[k];
-        R[k] = rk;
-        inv = 1.0 / rk[k];
-        dinv[k] = inv;
-        /* whole rows: the columns before k are zero in row k, so they stay as they are
-         * (the pivot row copied: no aliasing, the update vectorises) */
-        {
-            double prow[W7];
-            memcpy(prow, rk, sizeof prow);
-            for (i = k + 1; i < 7; i++) {
-                double m = R[i][k] * inv, *row = R[i];
-                for (j = 0; j < W7; j++)
-                    row[j] -= m * prow[j];
-            }
-        }
-    }
-    { /* both null vectors at once: y7 = 1, y8 = 0 and y7 = 0, y8 = 1 */
-        double y[9], z[9], qy = 1.0, qz = 1.0;
-        y[7] = z[8] = 1.0;
-        y[8] = z[7] = 0.0;
-        for (k = 6; k >= 0; k--) {
-            const double *a = R[k];
-            double sy = a[7], sz = a[8];
-            for (j = k + 1; j < 7; j++) {
-                sy += a[j] * y[j];
-                sz += a[j] * z[j];
-            }
-            y[k] = -sy * dinv[k];
-            z[k] = -sz * dinv[k];
-            qy += y[k] * y[k];
-            qz += z[k] * z[k];
-        }
-        qy = 1.0 / sqrt(qy);
-        qz = 1.0 / sqrt(qz);
-        for (j = 0; j < 9; j++) {
-            f1[col[j]] = y[j] * qy;
-            f2[col[j]] = z[j] * qz;
-        }
-    }
-    return 1;
-}
-
-/* one Newton step on c0 s³ + c1 s² + c2 s + c3 (kept only if it lowers the residual) */
-static double cubic_newton(const double c[4], double x)
-{
-    double p = ((c[0] * x + c[1]) * x + c[2]) * x + c[3];
-    double dp = (3.0 * c[0] * x + 2.0 * c[1]) * x + c[2], xn, pn;
-    if (!(dp != 0.0))
-        return x;
-    xn = x - p / dp;
-    pn = ((c[0] * xn + c[1]) * xn + c[2]) * xn + c[3];
-    return fabs(pn) < fabs(p) ? xn : x;
-}
-
-/*
- * Real roots of c0 s³ + c1 s² + c2 s + c3 for the sampling loop (the closed form of
- * poi_cubic_real_roots, Cardano or the trigonometric form, with one Newton step instead
- * of a polishing loop: a hypothesis needs no more). Returns 0..3 roots in no order; a
- * vanishing c0 (relative 1e-14) leaves the quadratic.
- */
-static int f_cubic_roots(const double c[4], double r[3])
-{
-    double cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
-    double B, C, D, sh, p, q, disc;
-    int k, n;
-    if (!(cmax > 0.0) || !isfinite(cmax))
-        return 0;
-    if (fabs(c[0]) < 1e-14 * cmax) { /* b s² + c s + d */
-        double a2 = c[1], b2 = c[2], c2 = c[3], dq, qq;
-        if (fabs(a2) < 1e-14 * cmax) {
-            if (b2 == 0.0)
-                return 0;
-            r[0] = -c2 / b2;
-            return 1;
-        }
-        dq = b2 * b2 - 4.0 * a2 * c2;
-        if (dq < 0.0)
-            return 0;
-        qq = -0.5 * (b2 + copysign(sqrt(dq), b2));
-        if (qq == 0.0) {
-            r[0] = 0.0;
-            return 1;
-        }
-        r[0] = qq / a2;
-        r[1] = c2 / qq;
-        return 2;
-    }
-    B = c[1] / c[0];
-    C = c[2] / c[0];
-    D = c[3] / c[0];
-    sh = B / 3.0;
-    p = C - B * sh;
-    q = 2.0 * sh * sh * sh - sh * C + D;
-    disc = 0.25 * q * q + p * p * p / 27.0;
-    if (disc >= 0.0) {
-        double sq = sqrt(disc), u = cbrt(-0.5 * q + (q <= 0.0 ? sq : -sq));
-        r[0] = (u != 0.0 ? u - p / (3.0 * u) : 0.0) - sh;
-        n = 1;
-    } else { /* three real roots: t = 2ρ cos((φ − 2πk)/3) by one cosine and a sine */
-        double rho = sqrt(-p / 3.0), phi, cs, sn;
-        phi = acos(fmax(-1.0, fmin(1.0, -q / (2.0 * rho * rho * rho))));
-        cs = cos(phi / 3.0);
-        sn = sqrt(fmax(0.0, 1.0 - cs * cs));
-        r[0] = 2.0 * rho * cs - sh;
-        r[1] = rho * (-cs + 1.7320508075688772 * sn) - sh;
-        r[2] = rho * (-cs - 1.7320508075688772 * sn) - sh;
-        n = 3;
-    }
-    for (k = 0; k < n; k++)
-        r[k] = cubic_newton(c, r[k]);
-    return n;
-}
-
-/*
- * The oriented epipolar constraint (Chum, Werner & Matas 2004) of the sample, in the
- * convention x1ᵀ F x2 = 0: with the epipole e1 of image 1 (Fᵀ e1 = 0), e1 × x1 and the
- * epipolar line F x2 of a correspondence seen in front of both cameras are equal up to a
- * scale of one sign for all of them. The seven points satisfy x1ᵀ F x2 = 0 exactly, so
- * the two lines are parallel and the sign is well defined (also in conditioned
- * coordinates). A root that violates it cannot come from an all-inlier sample: dropped
- * before it is scored.
- */
-static int f_oriented(const double F[9], const double *p[7])
-{
-    double c0[3] = {F[0], F[3], F[6]}, c1[3] = {F[1], F[4], F[7]}, c2[3] = {F[2], F[5], F[8]};
-    double e[3], a[3], q0, q1, q2;
-    int k, sgn = 0;
-    poi_cross3(c0, c1, e);
-    poi_cross3(c0, c2, a);
-    q0 = poi_dot3(e, e);
-    q1 = poi_dot3(a, a);
-    if (q1 > q0) {
-        memcpy(e, a, sizeof a);
-        q0 = q1;
-    }
-    poi_cross3(c1, c2, a);
-    q2 = poi_dot3(a, a);
-    if (q2 > q0)
-        memcpy(e, a, sizeof a);
-    for (k = 0; k < 7; k++) {
-        const double *u = p[k];
-        /* (e × x1) · (F x2) with x1 = (u0, u1, 1), x2 = (u2, u3, 1) */
-        double l0 = e[1] - e[2] * u[1], l1 = e[2] * u[0] - e[0], l2 = e[0] * u[1] - e[1] * u[0];
-        double m0 = F[0] * u[2] + F[1] * u[3] + F[2], m1 = F[3] * u[2] + F[4] * u[3] + F[5];
-        double m2 = F[6] * u[2] + F[7] * u[3] + F[8], d = l0 * m0 + l1 * m1 + l2 * m2;
-        int sd = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
-        if (sd == 0)
-            continue;
-        if (sgn == 0)
-            sgn = sd;
-        else if (sd != sgn)
-            return 0;
-    }
-    return 1;
-}
-
 /* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
 static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
 {
@@ -612,65 +408,24 @@ static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
 }
 
 /*
- * The 7-point solver of the sampling loop (spec §5.2, the algorithm of po_fundamental_7pt):
- * the points come conditioned over ALL observations once (f_setup), not per sample, the
- * null space by Gaussian elimination, det(F1 + s F2) = 0 by the closed-form cubic
- * (f_cubic_roots); roots
- * failing the oriented epipolar constraint are dropped; each F in pixels, scaled to a
- * largest entry of magnitude one (the Sampson distance does not depend on the scale).
+ * The 7-point solver of the sampling loop (spec §5.2): poi_fundamental_7pt_core, the core of
+ * po_fundamental_7pt, on points conditioned over ALL observations once (f_setup), not per
+ * sample; roots failing the oriented epipolar constraint are dropped; each F in pixels,
+ * scaled to a largest entry of magnitude one (the Sampson distance does not depend on the
+ * scale). A point at infinity (NaN coordinates) ends the sample without a model.
  */
 static int f_minimal(void *user, const size_t *idx, double *models)
 {
     const fdata *d = (const fdata *)user;
     const double *p[7];
-    double A[7 * W7], f1[9], f2[9], adj1[9], adj2[9], c[4], roots[3], t1 = 0.0, t2 = 0.0;
-    double cmax;
-    int k, i, j, nr, ns = 0;
-    for (k = 0; k < 7; k++) {
-        const double *u = d->cuv + 4 * idx[k];
-        double *r = A + W7 * k;
-        p[k] = u;
-        r[0] = u[0] * u[2];
-        r[1] = u[0] * u[3];
-        r[2] = u[0];
-        r[3] = u[1] * u[2];
-        r[4] = u[1] * u[3];
-        r[5] = u[1];
-        r[6] = u[2];
-        r[7] = u[3];
-        r[8] = 1.0;
-        r[9] = 0.0;
-    }
-    if (!null2_7x9(A, f1, f2)) /* a point at infinity (NaN) ends as a NaN F, dropped below */
-        return 0;
-    /* det(F1 + s F2) = det F1 + s tr(adj(F1) F2) + s² tr(adj(F2) F1) + s³ det F2 */
-    poi_adj3(f1, adj1);
-    poi_adj3(f2, adj2);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            t1 += adj1[3 * i + j] * f2[3 * j + i];
-            t2 += adj2[3 * i + j] * f1[3 * j + i];
-        }
-    c[0] = poi_det3(f2);
-    c[1] = t2;
-    c[2] = t1;
-    c[3] = poi_det3(f1);
-    nr = f_cubic_roots(c, roots);
-    /* the degree drops when det F2 ≈ 0: s = ∞, F = F2 is a solution */
-    cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
-    if (nr < 3 && fabs(c[0]) < 1e-14 * cmax)
-        roots[nr++] = HUGE_VAL;
+    double Fc[27];
+    int k, i, nr, ns = 0;
+    for (k = 0; k < 7; k++)
+        p[k] = d->cuv + 4 * idx[k];
+    nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED, Fc);
     for (k = 0; k < nr; k++) {
-        double Fc[9], *F = models + 9 * ns, big = 0.0, s = roots[k], a = 1.0, b = s;
-        if (fabs(s) > 1.0) { /* F1 + s F2, scaled by 1/s */
-            a = isfinite(s) ? 1.0 / s : 0.0;
-            b = 1.0;
-        }
-        for (i = 0; i < 9; i++)
-            Fc[i] = a * f1[i] + b * f2[i];
-        if (!f_oriented(Fc, p))
-            continue;
-        f_uncondition(d, Fc, F);
+        double *F = models + 9 * ns, big = 0.0;
+        f_uncondition(d, Fc + 9 * k, F);
         for (i = 0; i < 9; i++)
             if (fabs(F[i]) > big)
                 big = fabs(F[i]);
@@ -895,8 +650,8 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
 
 /*
  * The share of the inliers of F that a homography fitted to them carries; F explains nothing
- * beyond a plane (f_planar) when it is 90% or more (the rest may be outliers that fall into the epipolar bands of the arbitrary
- * F). All points on one plane leave a 3-parameter family of F undetermined (spec §5.2: the
+ * beyond a plane (f_planar) when it is 90% or more (the rest may be outliers that fall into
+ * the epipolar bands of the arbitrary F). All points on one plane leave a 3-parameter family of F undetermined (spec §5.2: the
  * critical configurations), and any F of the family has all of them as inliers. The fit is
  * trimmed: least squares on all inliers, again on the half closer to it (a few gross
  * outliers in the F bands would spoil a plain fit), then twice on its points within 2t.

@@ -9,6 +9,7 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "two_images_internal.h"
 
 /* ---- small helpers -------------------------------------------------------------- */
 
@@ -772,142 +773,360 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
 
 /* ---- the 7-point algorithm ---------------------------------------------------------- */
 
-/* The row (x1 ⊗ x2)ᵀ of the coplanarity condition for vec F (row-major F), §5.2 */
-static void kron_row(const double a[3], const double b[3], double r[9])
+/* the row (x1 ⊗ x2)ᵀ of x1ᵀ F x2 = 0 for vec F (row-major F), x1 = (u[0], u[1], 1),
+ * x2 = (u[2], u[3], 1), §5.2, without its last entry 1·1 */
+static void f7_row(const double u[4], double r[8])
 {
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            r[3 * i + j] = a[i] * b[j];
+    r[0] = u[0] * u[2];
+    r[1] = u[0] * u[3];
+    r[2] = u[0];
+    r[3] = u[1] * u[2];
+    r[4] = u[1] * u[3];
+    r[5] = u[1];
+    r[6] = u[2];
+    r[7] = u[3];
+}
+
+/* complete unrolling of the fixed-length loops of the 7-point elimination (GCC and Clang;
+ * -O2 alone keeps them as loops: measured 230 → 180 ns a null space) */
+#if defined(__GNUC__) && !defined(__INTEL_COMPILER)
+#define F7_UNROLL _Pragma("GCC unroll 8")
+#else
+#define F7_UNROLL
+#endif
+
+/* Column k of D is spent (below 1e-10 in every row from k on): the largest entry of the
+ * columns after it is swapped into column k (with r0 and the unknowns' order col). Returns
+ * its magnitude, its row in *pi. */
+static double f7_column_pivot(double D[6][8], double r0[8], int col[8], int k, int *pi)
+{
+    double amax = 0.0, a;
+    int i, j, pj = k, t;
+    for (j = k + 1; j < 8; j++)
+        for (i = k; i < 6; i++)
+            if (fabs(D[i][j]) > amax) {
+                amax = fabs(D[i][j]);
+                *pi = i;
+                pj = j;
+            }
+    t = col[k];
+    col[k] = col[pj];
+    col[pj] = t;
+    for (i = 0; i < 6; i++) {
+        a = D[i][k];
+        D[i][k] = D[i][pj];
+        D[i][pj] = a;
+    }
+    a = r0[k];
+    r0[k] = r0[pj];
+    r0[pj] = a;
+    return amax;
+}
+
+/* Step k of the elimination of f7_null2, called with constant k: inlined, its loops have
+ * fixed lengths and unroll, and the update touches only the columns after k. 0 when the
+ * pivot falls below 1e-10. */
+static inline int f7_eliminate(double D[6][8], double r0[8], int col[8], double dinv[6],
+                               int k)
+{
+    double amax = 0.0, inv;
+    int i, j, pi = k;
+    F7_UNROLL
+    for (i = k; i < 6; i++) { /* branch-free: the winner is data-dependent */
+        double a = fabs(D[i][k]);
+        int better = a > amax;
+        pi = better ? i : pi;
+        amax = better ? a : amax;
+    }
+    if (!(amax > 1e-10) && !(f7_column_pivot(D, r0, col, k, &pi) > 1e-10))
+        return 0;
+    F7_UNROLL
+    for (j = k; j < 8; j++) { /* rows k and pi swapped (a no-op when equal: no branch) */
+        double a = D[pi][j];
+        D[pi][j] = D[k][j];
+        D[k][j] = a;
+    }
+    inv = 1.0 / D[k][k];
+    dinv[k] = inv;
+    F7_UNROLL
+    for (i = k + 1; i < 6; i++) {
+        double m = D[i][k] * inv;
+        F7_UNROLL
+        for (j = k + 1; j < 8; j++)
+            D[i][j] -= m * D[k][j];
+    }
+    return 1;
 }
 
 /*
- * Orthonormal basis f1, f2 of the null space of the 7×9 matrix A (overwritten): Gaussian
- * elimination with complete pivoting to echelon form, back substitution for the two free
- * unknowns, Gram–Schmidt. PO_EDEGENERATE when a pivot falls below 1e-10 of the first (rank
- * of A < 7: repeated points, too many on a line or plane…).
+ * An orthonormal basis f1, f2 of the null space of the 7×9 system of the rows (x1 ⊗ x2)ᵀ:
+ * Gaussian elimination with partial pivoting. The last column is all ones, so any row is a
+ * pivot of it: row 0 is taken and subtracted from the others (no multiplier), leaving a 6×8
+ * system D. Its columns 0…5 are pivoted by rows, multiplied by the pivot's reciprocal (one
+ * division a step); a column swap only when a whole column is spent. The back substitution
+ * runs for both free unknowns (columns 6, 7) at once, then f8 from row 0. 0 when a pivot
+ * falls below 1e-10 of the first pivot, the 1 of the ones column (rank < 7: repeated points,
+ * a planar scene…; the points are conditioned, so the scale is one).
  */
-static po_status nullspace7x9(double A[63], double f1[9], double f2[9])
+static int f7_null2(const double *const u[7], double f1[9], double f2[9])
 {
-    int col[9], i, j, k, t;
-    double amax0 = 0, x[2][9], c;
-    for (j = 0; j < 9; j++)
+    double D[6][8], r0[8], dinv[6], y[9], z[9], qy = 1.0, qz, c;
+    int col[8], i, j, k;
+    f7_row(u[0], r0);
+    F7_UNROLL
+    for (i = 0; i < 6; i++) {
+        double r[8];
+        f7_row(u[i + 1], r);
+        F7_UNROLL
+        for (j = 0; j < 8; j++)
+            D[i][j] = r[j] - r0[j];
+    }
+    F7_UNROLL
+    for (j = 0; j < 8; j++)
         col[j] = j;
-    for (k = 0; k < 7; k++) {
-        int pi = k, pj = k;
-        double amax = 0;
-        for (i = k; i < 7; i++)
-            for (j = k; j < 9; j++)
-                if (fabs(A[9 * i + j]) > amax) {
-                    amax = fabs(A[9 * i + j]);
-                    pi = i;
-                    pj = j;
-                }
-        if (k == 0)
-            amax0 = amax;
-        if (!(amax > 1e-10 * amax0) || amax0 == 0.0)
-            return PO_EDEGENERATE;
-        if (pi != k)
-            for (j = 0; j < 9; j++) {
-                double a = A[9 * k + j];
-                A[9 * k + j] = A[9 * pi + j];
-                A[9 * pi + j] = a;
-            }
-        if (pj != k) {
-            int tc = col[k];
-            col[k] = col[pj];
-            col[pj] = tc;
-            for (i = 0; i < 7; i++) {
-                double a = A[9 * i + k];
-                A[9 * i + k] = A[9 * i + pj];
-                A[9 * i + pj] = a;
-            }
+    if (!f7_eliminate(D, r0, col, dinv, 0) || !f7_eliminate(D, r0, col, dinv, 1) ||
+        !f7_eliminate(D, r0, col, dinv, 2) || !f7_eliminate(D, r0, col, dinv, 3) ||
+        !f7_eliminate(D, r0, col, dinv, 4) || !f7_eliminate(D, r0, col, dinv, 5))
+        return 0;
+    /* both null vectors at once: y6 = 1, y7 = 0 and y6 = 0, y7 = 1 */
+    y[6] = z[7] = 1.0;
+    y[7] = z[6] = 0.0;
+    F7_UNROLL
+    for (k = 5; k >= 0; k--) {
+        const double *a = D[k];
+        double sy = a[6], sz = a[7];
+        F7_UNROLL
+        for (j = k + 1; j < 6; j++) {
+            sy += a[j] * y[j];
+            sz += a[j] * z[j];
         }
-        for (i = k + 1; i < 7; i++) {
-            double m = A[9 * i + k] / A[9 * k + k];
-            for (j = k + 1; j < 9; j++)
-                A[9 * i + j] -= m * A[9 * k + j];
-        }
+        y[k] = -sy * dinv[k];
+        z[k] = -sz * dinv[k];
+        qy += y[k] * y[k];
     }
-    for (t = 0; t < 2; t++) {
-        double y[9];
-        y[7] = t == 0 ? 1.0 : 0.0;
-        y[8] = t == 0 ? 0.0 : 1.0;
-        for (k = 6; k >= 0; k--) {
-            double s = 0;
-            for (j = k + 1; j < 9; j++)
-                s += A[9 * k + j] * y[j];
-            y[k] = -s / A[9 * k + k];
-        }
-        for (j = 0; j < 9; j++)
-            x[t][col[j]] = y[j];
+    y[8] = z[8] = 0.0; /* row 0: r0 · f[0…7] + f8 = 0 */
+    F7_UNROLL
+    for (j = 0; j < 8; j++) {
+        y[8] -= r0[j] * y[j];
+        z[8] -= r0[j] * z[j];
     }
-    unit9(x[0]);
-    c = poi_dot3(x[0], x[1]) + poi_dot3(x[0] + 3, x[1] + 3) + poi_dot3(x[0] + 6, x[1] + 6);
-    for (j = 0; j < 9; j++)
-        x[1][j] -= c * x[0][j];
-    unit9(x[1]);
-    memcpy(f1, x[0], 9 * sizeof(double));
-    memcpy(f2, x[1], 9 * sizeof(double));
-    return PO_OK;
+    /* orthonormal: Gram–Schmidt of z against y. The free unknowns' basis can be far from
+     * orthogonal, and det(F1 + s F2) of two nearly parallel F1, F2 cancels (measured: det F
+     * up to 1e-12 instead of 1e-16) */
+    qy = 1.0 / sqrt(qy + y[8] * y[8]);
+    c = 0.0;
+    F7_UNROLL
+    for (j = 0; j < 9; j++) {
+        y[j] *= qy;
+        c += y[j] * z[j];
+    }
+    qz = 0.0;
+    F7_UNROLL
+    for (j = 0; j < 9; j++) {
+        z[j] -= c * y[j];
+        qz += z[j] * z[j];
+    }
+    qz = 1.0 / sqrt(qz);
+    F7_UNROLL
+    for (j = 0; j < 8; j++) {
+        f1[col[j]] = y[j];
+        f2[col[j]] = z[j] * qz;
+    }
+    f1[8] = y[8];
+    f2[8] = z[8] * qz;
+    return 1;
 }
 
-/* the cubic det(A + s B) = det A + s tr(adj(A) B) + s² tr(adj(B) A) + s³ det B */
-static void det_pencil_cubic(const double A[9], const double B[9], double c[4])
+/* one Newton step on c0 s³ + c1 s² + c2 s + c3 (kept only if it lowers the residual) */
+static double f7_newton(const double c[4], double x)
 {
-    double adjA[9], adjB[9], t1 = 0, t2 = 0;
-    int i, j;
-    poi_adj3(A, adjA);
-    poi_adj3(B, adjB);
+    double p = ((c[0] * x + c[1]) * x + c[2]) * x + c[3];
+    double dp = (3.0 * c[0] * x + 2.0 * c[1]) * x + c[2], xn, pn;
+    if (!(dp != 0.0))
+        return x;
+    xn = x - p / dp;
+    pn = ((c[0] * xn + c[1]) * xn + c[2]) * xn + c[3];
+    return fabs(pn) < fabs(p) ? xn : x;
+}
+
+/*
+ * Real roots of c0 s³ + c1 s² + c2 s + c3 in ascending order: the closed form of
+ * poi_cubic_real_roots (Cardano or the trigonometric form) with one Newton step instead of
+ * a polishing loop (the 7-point roots need no more: measured residuals at rounding level).
+ * Returns 0…3 roots; a vanishing c0 (relative 1e-14) leaves the quadratic.
+ */
+static int f7_cubic_roots(const double c[4], double r[3])
+{
+    double cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
+    double B, C, D, sh, p, q, disc, t;
+    int i, k, n;
+    if (!(cmax > 0.0) || !isfinite(cmax))
+        return 0;
+    if (fabs(c[0]) < 1e-14 * cmax) { /* b s² + c s + d */
+        double a2 = c[1], b2 = c[2], c2 = c[3], dq, qq;
+        if (fabs(a2) < 1e-14 * cmax) {
+            if (b2 == 0.0)
+                return 0;
+            r[0] = -c2 / b2;
+            return 1;
+        }
+        dq = b2 * b2 - 4.0 * a2 * c2;
+        if (dq < 0.0)
+            return 0;
+        qq = -0.5 * (b2 + copysign(sqrt(dq), b2));
+        if (qq == 0.0) {
+            r[0] = 0.0;
+            return 1;
+        }
+        r[0] = qq / a2;
+        r[1] = c2 / qq;
+        n = 2;
+    } else {
+        B = c[1] / c[0];
+        C = c[2] / c[0];
+        D = c[3] / c[0];
+        sh = B / 3.0;
+        p = C - B * sh;
+        q = 2.0 * sh * sh * sh - sh * C + D;
+        disc = 0.25 * q * q + p * p * p / 27.0;
+        if (disc >= 0.0) {
+            double sq = sqrt(disc), w = cbrt(-0.5 * q + (q <= 0.0 ? sq : -sq));
+            r[0] = (w != 0.0 ? w - p / (3.0 * w) : 0.0) - sh;
+            n = 1;
+        } else { /* three real roots: t = 2ρ cos((φ − 2πk)/3) by one cosine and a sine */
+            double rho = sqrt(-p / 3.0), phi, cs, sn;
+            phi = acos(fmax(-1.0, fmin(1.0, -q / (2.0 * rho * rho * rho))));
+            cs = cos(phi / 3.0);
+            sn = sqrt(fmax(0.0, 1.0 - cs * cs));
+            r[0] = 2.0 * rho * cs - sh;
+            r[1] = rho * (-cs + 1.7320508075688772 * sn) - sh;
+            r[2] = rho * (-cs - 1.7320508075688772 * sn) - sh;
+            n = 3;
+        }
+        for (k = 0; k < n; k++)
+            r[k] = f7_newton(c, r[k]);
+    }
+    for (k = n - 1; k > 0; k--) /* ascending: a bubble sort of at most three */
+        for (i = 0; i < k; i++)
+            if (r[i] > r[i + 1]) {
+                t = r[i];
+                r[i] = r[i + 1];
+                r[i + 1] = t;
+            }
+    return n;
+}
+
+/*
+ * The oriented epipolar constraint (Chum, Werner & Matas 2004) of the sample, x1ᵀ F x2 = 0:
+ * with the epipole e1 of image 1 (Fᵀ e1 = 0), e1 × x1 and the epipolar line F x2 of a
+ * correspondence seen in front of both cameras are equal up to a scale of one sign for all
+ * of them. The seven points satisfy x1ᵀ F x2 = 0 exactly, so the two lines are parallel and
+ * the sign is well defined (also in conditioned coordinates).
+ */
+static int f7_oriented(const double F[9], const double *const u[7])
+{
+    double c0[3], c1[3], c2[3], e[3], a[3], q0, q1, q2;
+    int k, sgn = 0;
+    for (k = 0; k < 3; k++) {
+        c0[k] = F[3 * k];
+        c1[k] = F[3 * k + 1];
+        c2[k] = F[3 * k + 2];
+    }
+    /* e1: the largest of the three cross products of the columns of F */
+    poi_cross3(c0, c1, e);
+    poi_cross3(c0, c2, a);
+    q0 = poi_dot3(e, e);
+    q1 = poi_dot3(a, a);
+    if (q1 > q0) {
+        memcpy(e, a, sizeof a);
+        q0 = q1;
+    }
+    poi_cross3(c1, c2, a);
+    q2 = poi_dot3(a, a);
+    if (q2 > q0)
+        memcpy(e, a, sizeof a);
+    for (k = 0; k < 7; k++) {
+        const double *p = u[k];
+        /* (e × x1) · (F x2) with x1 = (p0, p1, 1), x2 = (p2, p3, 1) */
+        double l0 = e[1] - e[2] * p[1], l1 = e[2] * p[0] - e[0], l2 = e[0] * p[1] - e[1] * p[0];
+        double m0 = F[0] * p[2] + F[1] * p[3] + F[2], m1 = F[3] * p[2] + F[4] * p[3] + F[5];
+        double m2 = F[6] * p[2] + F[7] * p[3] + F[8], d = l0 * m0 + l1 * m1 + l2 * m2;
+        int sd = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+        if (sd == 0)
+            continue;
+        if (sgn == 0)
+            sgn = sd;
+        else if (sd != sgn)
+            return 0;
+    }
+    return 1;
+}
+
+int poi_fundamental_7pt_core(const double *const u[7], int flags, double Fc[27])
+{
+    double f1[9], f2[9], adj1[9], adj2[9], c[4], s[3], t1 = 0.0, t2 = 0.0, cmax;
+    int i, j, k, nr, ns = 0;
+    if (!f7_null2(u, f1, f2))
+        return 0;
+    /* det(F1 + s F2) = det F1 + s tr(adj(F1) F2) + s² tr(adj(F2) F1) + s³ det F2 */
+    poi_adj3(f1, adj1);
+    poi_adj3(f2, adj2);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
-            t1 += adjA[3 * i + j] * B[3 * j + i];
-            t2 += adjB[3 * i + j] * A[3 * j + i];
+            t1 += adj1[3 * i + j] * f2[3 * j + i];
+            t2 += adj2[3 * i + j] * f1[3 * j + i];
         }
-    c[0] = poi_det3(B);
+    c[0] = poi_det3(f2);
     c[1] = t2;
     c[2] = t1;
-    c[3] = poi_det3(A);
+    c[3] = poi_det3(f1);
+    if (!isfinite(c[0] + c[1] + c[2] + c[3])) /* NaN input passes the pivot tests */
+        return 0;
+    nr = f7_cubic_roots(c, s);
+    /* the degree drops when det F2 ≈ 0: s = ∞, F = F2 is a solution */
+    cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
+    if (nr < 3 && fabs(c[0]) < 1e-14 * cmax)
+        s[nr++] = HUGE_VAL;
+    for (k = 0; k < nr; k++) {
+        double *F = Fc + 9 * ns, a = 1.0, b = s[k];
+        if (fabs(b) > 1.0) { /* F1 + s F2, scaled by 1/s */
+            a = isfinite(b) ? 1.0 / b : 0.0;
+            b = 1.0;
+        }
+        for (i = 0; i < 9; i++)
+            F[i] = a * f1[i] + b * f2[i];
+        if ((flags & POI_F7_ORIENTED) && !f7_oriented(F, u))
+            continue;
+        ns++;
+    }
+    return ns;
 }
 
 po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[27], int *nsol)
 {
-    double A[63], f1[9], f2[9], B[9], c[4], roots[3], out[27], cmax;
+    double uc[7][4], Fc[27], out[27];
+    const double *u[7];
     cond2 c1, c2;
-    int i, k, nr, ns = 0;
+    int k, nr, ns = 0;
     po_status st;
     if (!x1 || !x2 || !F || !nsol)
         return PO_EINVAL;
     if ((st = centroids(7, x1, x2, &c1, &c2)) != PO_OK ||
         (st = spread_and_moments(7, x1, x2, &c1, &c2, NULL)) != PO_OK)
         return st;
-    for (k = 0; k < 7; k++) {
+    for (k = 0; k < 7; k++) { /* conditioned over these seven points (Hartley) */
         double a[3], b[3];
         conditioned(&c1, x1 + 3 * k, a);
         conditioned(&c2, x2 + 3 * k, b);
-        kron_row(a, b, A + 9 * k);
+        uc[k][0] = a[0];
+        uc[k][1] = a[1];
+        uc[k][2] = b[0];
+        uc[k][3] = b[1];
+        u[k] = uc[k];
     }
-    /* F1, F2 span the null space of the 7×9 system */
-    if ((st = nullspace7x9(A, f1, f2)) != PO_OK)
-        return st;
-    /* §5.2: det(s F1 + (1 − s) F2) = det(F2 + s (F1 − F2)) = 0 */
-    for (i = 0; i < 9; i++)
-        B[i] = f1[i] - f2[i];
-    det_pencil_cubic(f2, B, c);
-    nr = poi_cubic_real_roots(c[0], c[1], c[2], c[3], roots);
+    nr = poi_fundamental_7pt_core(u, 0, Fc);
     for (k = 0; k < nr; k++) {
-        double Fc[9];
-        for (i = 0; i < 9; i++)
-            Fc[i] = f2[i] + roots[k] * B[i];
-        uncondition(&c1, &c2, Fc, out + 9 * ns);
-        if (normalize_signed(out + 9 * ns, 9))
-            ns++;
-    }
-    /* the degree drops when det(F1 − F2) ≈ 0 (poi_cubic_real_roots' test): s = ∞ and
-     * F = F1 − F2 is a solution */
-    cmax = fmax(fmax(fabs(c[0]), fabs(c[1])), fmax(fabs(c[2]), fabs(c[3])));
-    if (ns < 3 && fabs(c[0]) < 1e-14 * cmax) {
-        uncondition(&c1, &c2, B, out + 9 * ns);
+        uncondition(&c1, &c2, Fc + 9 * k, out + 9 * ns);
         if (normalize_signed(out + 9 * ns, 9))
             ns++;
     }

@@ -512,6 +512,75 @@ static void seven_point_exact(void **state)
     assert_memory_equal(F, keep, sizeof F);
 }
 
+/* Chum, Werner & Matas' oriented epipolar constraint, written independently of the
+ * library's: with e1ᵀ F = 0, (e1 × x1) · (F x2) has one sign for all n correspondences
+ * (points dehomogenised to w = 1: the sign needs the cameras' positive depths) */
+static int oriented(const double F[9], size_t n, const double *x1, const double *x2)
+{
+    double e1[3], e2[3];
+    int sgn = 0;
+    size_t i;
+    assert_int_equal(po_epipoles_from_fundamental(F, e1, e2), PO_OK);
+    for (i = 0; i < n; i++) {
+        double a[3], b[3], l[3], m[3], d;
+        int k;
+        for (k = 0; k < 3; k++) {
+            a[k] = x1[3 * i + k] / x1[3 * i + 2];
+            b[k] = x2[3 * i + k] / x2[3 * i + 2];
+        }
+        l[0] = e1[1] * a[2] - e1[2] * a[1];
+        l[1] = e1[2] * a[0] - e1[0] * a[2];
+        l[2] = e1[0] * a[1] - e1[1] * a[0];
+        for (k = 0; k < 3; k++)
+            m[k] = dot3(F + 3 * k, b);
+        d = dot3(l, m);
+        if (sgn == 0)
+            sgn = d > 0 ? 1 : -1;
+        else if ((d > 0 ? 1 : -1) != sgn)
+            return 0;
+    }
+    return 1;
+}
+
+/* The one 7-point core serves po_fundamental_7pt (every root, points conditioned over the
+ * seven) and po_ransac_fundamental (conditioned over all points, roots violating the
+ * oriented epipolar constraint pruned). On seven exact correspondences every root has all
+ * seven as inliers, so the robust estimate must be one of po_fundamental_7pt's roots (both
+ * paths agree), and, pruned, one satisfying the oriented constraint: the true F. */
+static void seven_point_paths_agree(void **state)
+{
+    double F[27], Fr[9], Ft[9];
+    po_robust_options opt;
+    int m, nsol, k, pruned = 0;
+    unsigned long long s;
+    (void)state;
+    po_robust_options_init(&opt);
+    for (m = 0; m < 3; m++)
+        for (s = 1; s <= 30; s++) {
+            int match = -1, good = 0;
+            make_pair(900 * (unsigned long long)m + s, (enum motion)m, 7, 0, 0);
+            assert_int_equal(po_fundamental_7pt(S.x1, S.x2, F, &nsol), PO_OK);
+            true_F(Ft);
+            for (k = 0; k < nsol; k++) {
+                int o = oriented(F + 9 * k, 7, S.x1, S.x2);
+                if (tu_scale_free_dist(F + 9 * k, Ft, 9) < 1e-8)
+                    assert_true(o); /* the true F: the points are in front of both cameras */
+                good += o;
+            }
+            pruned += nsol - good;
+            assert_int_equal(po_ransac_fundamental(7, S.x1, S.x2, &opt, Fr, NULL, NULL), PO_OK);
+            for (k = 0; k < nsol; k++)
+                if (tu_scale_free_dist(F + 9 * k, Fr, 9) < 1e-8)
+                    match = k;
+            assert_true(match >= 0);
+            assert_true(oriented(F + 9 * match, 7, S.x1, S.x2));
+            if (good == 1) /* the only oriented root is the true one */
+                assert_true(tu_scale_free_dist(Fr, Ft, 9) < 1e-8);
+        }
+    /* the pruning was exercised: roots violating the constraint occurred */
+    assert_true(pruned > 10);
+}
+
 static void focal_lengths(void **state)
 {
     double F[9], f1, f2, pp1[2], pp2[2];
@@ -649,6 +718,7 @@ int main(void)
         cmocka_unit_test(eight_point_noisy),
         cmocka_unit_test(eight_point_degenerate),
         cmocka_unit_test(seven_point_exact),
+        cmocka_unit_test(seven_point_paths_agree),
         cmocka_unit_test(focal_lengths),
         cmocka_unit_test(real_data_vgg),
     };

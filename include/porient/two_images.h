@@ -157,15 +157,16 @@ PO_API po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2
 /**
  * Fundamental matrix from exactly 7 correspondences (spec §5.2): F1, F2 an orthonormal basis
  * of the null space of the 7×9 system of the conditioned points (Gaussian elimination with
- * complete pivoting), and the cubic det(s F1 + (1 − s) F2) = 0 (closed form, Newton-polished
- * roots) gives 1 or 3 real solutions; a root at s = ∞ (F1 − F2 singular) is included. No
- * solution is pruned: the oriented epipolar constraint is NOT applied (callers such as RANSAC
- * score every candidate anyway, and the test needs correctly signed homogeneous points,
- * which callers often do not keep). x1ᵀ F x2 = 0; OpenCV's FM_7POINT returns the transposes.
+ * partial pivoting, then orthonormalised), and the cubic det(F1 + s F2) = 0 — the spec's
+ * det(s F1 + (1 − s) F2) = 0 in another parameter — (closed form, one Newton step per root)
+ * gives 1 or 3 real solutions; a root at s = ∞ (F2 singular) is included. No solution is
+ * pruned: the oriented epipolar constraint is NOT applied here (the test needs correctly
+ * signed homogeneous points, which callers often do not keep; the robust estimator applies
+ * it to its samples). x1ᵀ F x2 = 0; OpenCV's FM_7POINT returns the transposes.
  *
  * x1, x2  7×3 homogeneous image points each, finite
  * F       out: F[9k … 9k+8] for k < *nsol, each unit Frobenius norm with its entry of largest
- *         magnitude > 0, ordered by ascending s (s = ∞ last)
+ *         magnitude > 0, ordered by ascending s of F1 + s F2 (s = ∞ last)
  * nsol    out: number of solutions, 1 … 3
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
  *         the 7×9 system has rank < 7, or no real root).

@@ -1,0 +1,28 @@
+/* Private interface of two_images.c: the 7-point core shared with the robust engine. */
+#ifndef PORIENT_TWO_IMAGES_INTERNAL_H
+#define PORIENT_TWO_IMAGES_INTERNAL_H
+
+/* poi_fundamental_7pt_core flag: drop roots violating the oriented epipolar constraint */
+#define POI_F7_ORIENTED 1
+
+/*
+ * The 7-point algorithm (spec §5.2) on already conditioned Euclidean points: u[k] =
+ * (u1, v1, u2, v2) of correspondence k, image 1 then image 2, each image conditioned so that
+ * its coordinates are of order one (Hartley; the caller's transform, undone by the caller).
+ * F1, F2, an orthonormal basis of the null space of the 7×9 system x1ᵀ F x2 = 0 (Gaussian
+ * elimination with partial pivoting), give the cubic det(F1 + s F2) = 0, solved in closed
+ * form (one Newton step per root); a vanishing s³ coefficient adds the root s = ∞ (F = F2).
+ * With POI_F7_ORIENTED a root is dropped when the seven points violate the oriented epipolar
+ * constraint (Chum, Werner & Matas 2004), which holds for every all-inlier sample of points
+ * in front of both cameras (the conditioning keeps it: it does not flip signs).
+ *
+ * Fc   out: Fc[9k … 9k+8] for k < the return value, conditioned, x1ᵀ Fc x2 = 0; the larger
+ *      of the two coefficients of F1, F2 is 1 (no norm or sign fixed); ordered by ascending
+ *      s, s = ∞ last
+ * returns the number of solutions 0 … 3: 0 when the system has rank < 7 (a pivot below
+ * 1e-10 of the first: repeated points, a planar scene…), the input is not finite, or no
+ * real root survives. Allocates nothing.
+ */
+int poi_fundamental_7pt_core(const double *const u[7], int flags, double Fc[27]);
+
+#endif /* PORIENT_TWO_IMAGES_INTERNAL_H */
