@@ -555,6 +555,15 @@ static void seven_point_paths_agree(void **state)
     unsigned long long s;
     (void)state;
     po_robust_options_init(&opt);
+#ifdef PORIENT_NO_MALLOC
+    {
+        /* without an allocator the robust run needs caller memory */
+        static unsigned char ws[1 << 16];
+        opt.workspace = ws;
+        opt.workspace_size = sizeof ws;
+        assert_true(po_robust_workspace_size(NULL, 7) <= sizeof ws);
+    }
+#endif
     for (m = 0; m < 3; m++)
         for (s = 1; s <= 30; s++) {
             int match = -1, good = 0;
