@@ -48,23 +48,6 @@ static po_status builtin_begin(const po_robust_options *opt, size_t n, po_robust
     return PO_OK;
 }
 
-/* unit Frobenius norm, the entry of largest magnitude positive (the library's F sign) */
-static int normalize_signed(double *v, size_t k)
-{
-    double s = poi_norm(v, k), big = 0.0;
-    size_t i;
-    if (!(s > 0.0) || !isfinite(s))
-        return 0;
-    for (i = 0; i < k; i++)
-        if (fabs(v[i]) > fabs(big))
-            big = v[i];
-    if (big < 0)
-        s = -s;
-    for (i = 0; i < k; i++)
-        v[i] /= s;
-    return 1;
-}
-
 /* x Euclidean from a homogeneous row; NaN for a point at infinity (an outlier then) */
 static void euclid2(const double *x, double *u)
 {
@@ -296,85 +279,6 @@ static void condition_f(const cond *c1, const cond *c2, const double F[9], doubl
     }
 }
 
-/* nearest matrix with singular values (s1, s2, 0), or (1, 1, 0) when `essential` */
-static int project_rank2(double F[9], int essential)
-{
-    double s[3], U[9], Vt[9];
-    int i, j;
-    if (poi_svd(3, 3, F, s, U, Vt) != PO_OK || !(s[1] > 1e-12 * s[0]))
-        return 0;
-    if (essential)
-        s[0] = s[1] = 1.0;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            F[3 * i + j] = U[3 * i] * s[0] * Vt[j] + U[3 * i + 1] * s[1] * Vt[3 + j];
-    return 1;
-}
-
-/*
- * The nearest rank-2 matrix F − (F v) vᵀ with v the right singular vector of the smallest
- * singular value, v from the eigenvector of FᵀF by the closed form of a symmetric 3×3
- * (Smith 1961) and a cross product of two rows of FᵀF − λ3 I. Squaring costs accuracy
- * where λ2 − λ3 is small against λ1: below 1e-4 λ1 (v then good to less than 1e-12), and
- * for the rank test, project_rank2's SVD decides. The 3×3 SVD by LAPACK cost as much as
- * the rest of a refit on 100 points.
- */
-static int project_rank2_fast(double F[9])
-{
-    double A[9], a[3], b[3], c[3], x[3], v[3], q, p1, p2, p, r, phi, l1, l3, l2, best = 0.0;
-    double Bm[9], Fv[3];
-    int i, j;
-    for (i = 0; i < 3; i++) /* A = FᵀF */
-        for (j = 0; j < 3; j++)
-            A[3 * i + j] = F[i] * F[j] + F[3 + i] * F[3 + j] + F[6 + i] * F[6 + j];
-    p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-    q = (A[0] + A[4] + A[8]) / 3.0;
-    p2 = (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
-    p = sqrt(p2 / 6.0);
-    if (!(p > 0.0) || !isfinite(p))
-        return project_rank2(F, 0);
-    for (i = 0; i < 9; i++)
-        Bm[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    r = 0.5 * poi_det3(Bm);
-    phi = acos(fmax(-1.0, fmin(1.0, r))) / 3.0;
-    l1 = q + 2.0 * p * cos(phi);
-    l3 = q + 2.0 * p * cos(phi + 2.0943951023931957);
-    l2 = 3.0 * q - l1 - l3;
-    if (!(l2 - l3 > 1e-4 * l1))
-        return project_rank2(F, 0);
-    for (j = 0; j < 3; j++) {
-        a[j] = A[j] - (j == 0 ? l3 : 0.0);
-        b[j] = A[3 + j] - (j == 1 ? l3 : 0.0);
-        c[j] = A[6 + j] - (j == 2 ? l3 : 0.0);
-    }
-    poi_cross3(a, b, x);
-    if ((q = poi_dot3(x, x)) > best) {
-        best = q;
-        memcpy(v, x, sizeof x);
-    }
-    poi_cross3(a, c, x);
-    if ((q = poi_dot3(x, x)) > best) {
-        best = q;
-        memcpy(v, x, sizeof x);
-    }
-    poi_cross3(b, c, x);
-    if ((q = poi_dot3(x, x)) > best) {
-        best = q;
-        memcpy(v, x, sizeof x);
-    }
-    if (!(best > 0.0) || !isfinite(best))
-        return project_rank2(F, 0);
-    q = 1.0 / sqrt(best);
-    for (j = 0; j < 3; j++)
-        v[j] *= q;
-    for (i = 0; i < 3; i++)
-        Fv[i] = poi_dot3(F + 3 * i, v);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            F[3 * i + j] -= Fv[i] * v[j];
-    return 1;
-}
-
 /* ---- F from 7 points (spec §5.2) with DEGENSAC ---- */
 
 typedef struct fdata {
@@ -461,7 +365,7 @@ static double f_residual(void *user, const double *F, size_t i)
  * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
  * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
  * iteration from the current F (solve_normal9_warm), rank 2 by the nearest singular matrix
- * (project_rank2_fast). (A Sampson reweighting by 1/g_i² of the current F, tried here, made
+ * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of the current F, tried here, made
  * F from exact points 2.5 times worse on the synthetic scenes of test_robust: Sampson's
  * fixed-point scheme is biased.)
  */
@@ -505,10 +409,11 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
             M[9 * i + l] = S[6 * pid[i / 3][l / 3] + pid[i % 3][l % 3]];
     /* the current F, conditioned, starts the inverse iteration */
     condition_f(&c1, &c2, F, F0);
-    if (!solve_normal9_warm(M, F0, Fc) || !project_rank2_fast(Fc))
+    if (!solve_normal9_warm(M, F0, Fc))
         return 1;
+    poi_enforce_rank2(Fc); /* spec §5.2: the rank-2 step of po_fundamental_8pt */
     uncondition(&c1, &c2, Fc, G);
-    if (!normalize_signed(G, 9) || !poi_finite(G, 9))
+    if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
         return 1;
     memcpy(F, G, sizeof G);
     return 0;
@@ -772,7 +677,7 @@ static int f_improve(void *user, const size_t *smp, double threshold, double *F)
         poi_cross3(la, lb, e);
         po_skew(e, S);
         poi_matmul(3, 3, 3, S, Hbest, G);
-        if (!normalize_signed(G, 9))
+        if (!poi_normalize_signed(G, 9))
             continue;
         cur = f_msac(d, G, best);
         if (cur < best) {
@@ -912,7 +817,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
     st = poi_ransac_run_batch(&m, &d, f_residuals, n, &o, ws, G, NULL, NULL);
     if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
         st = PO_EDEGENERATE;
-    if (st == PO_OK && !normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
+    if (st == PO_OK && !poi_normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
         st = PO_EDEGENERATE;
     if (st == PO_OK) {
         size_t k = 0;
@@ -1131,7 +1036,7 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         if (l == 6)
             break;
     }
-    if (!normalize_signed(E, 9) || !poi_finite(E, 9))
+    if (!poi_normalize_signed(E, 9) || !poi_finite(E, 9))
         return 1;
     for (i = 0; i < 9; i++)
         E[i] *= sqrt(2.0);

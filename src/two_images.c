@@ -13,13 +13,11 @@
 
 /* ---- small helpers -------------------------------------------------------------- */
 
-/* Scale a 3×3 matrix to unit Frobenius norm, sign so that the largest entry is positive.
- * Returns 0 when M = 0. */
-static int normalize_signed(double *M, int n)
+int poi_normalize_signed(double *M, size_t n)
 {
-    double nrm = poi_norm(M, (size_t)n), big = 0.0;
-    int i, ib = 0;
-    if (!(nrm > 0.0))
+    double nrm = poi_norm(M, n), big = 0.0;
+    size_t i, ib = 0;
+    if (!(nrm > 0.0) || !isfinite(nrm))
         return 0;
     for (i = 0; i < n; i++)
         if (fabs(M[i]) > big) {
@@ -527,7 +525,7 @@ static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], do
  * one-sided (Hestenes) Jacobi SVD: rotations V orthogonalise the columns of G = F̂ V, whose
  * norms are the singular values (relative accuracy, quadratic convergence).
  */
-static void enforce_rank2(double F[9])
+void poi_enforce_rank2(double F[9])
 {
     double G[9], V[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, n2[3], v[3], Fv[3];
     int sweep, p, q, k, j, jmin;
@@ -763,9 +761,9 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     /* rank of A below 8 ⇔ the second smallest eigenvalue vanishes (relative to trace AᵀA) */
     if (!(lam2 > 1e-12 * tr))
         return PO_EDEGENERATE;
-    enforce_rank2(f);
+    poi_enforce_rank2(f);
     uncondition(&c1, &c2, f, G);
-    if (!normalize_signed(G, 9))
+    if (!poi_normalize_signed(G, 9))
         return PO_EDEGENERATE;
     memcpy(F, G, sizeof G);
     return PO_OK;
@@ -1127,7 +1125,7 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
     nr = poi_fundamental_7pt_core(u, 0, Fc);
     for (k = 0; k < nr; k++) {
         uncondition(&c1, &c2, Fc + 9 * k, out + 9 * ns);
-        if (normalize_signed(out + 9 * ns, 9))
+        if (poi_normalize_signed(out + 9 * ns, 9))
             ns++;
     }
     if (ns == 0)
@@ -1202,7 +1200,7 @@ po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[
     transpose3(H1, A);
     poi_matmul(3, 3, 3, A, F, Ft);
     poi_matmul(3, 3, 3, Ft, H2, Fht); /* F̃ (our convention) */
-    if (!normalize_signed(Fht, 9))
+    if (!poi_normalize_signed(Fht, 9))
         return PO_EDEGENERATE;
     st = null_vectors3(Fht, e1, e2);
     if (st != PO_OK)

@@ -1,6 +1,17 @@
-/* Private interface of two_images.c: the 7-point core shared with the robust engine. */
+/* Private interface of two_images.c: the pieces of the F estimators that the robust
+ * engine shares (the 7-point core, the rank-2 step, the sign convention). */
 #ifndef PORIENT_TWO_IMAGES_INTERNAL_H
 #define PORIENT_TWO_IMAGES_INTERNAL_H
+
+#include <stddef.h>
+
+/* Scale n values to unit norm with the entry of largest magnitude positive (the library's
+ * sign of F and E). Returns 0, leaving M unchanged, when M = 0 or not finite. */
+int poi_normalize_signed(double *M, size_t n);
+
+/* Spec §5.2 steps 1–3: F := the nearest rank-2 matrix (Frobenius), in place; the smallest
+ * singular triple by a 3×3 one-sided Jacobi SVD. */
+void poi_enforce_rank2(double F[9]);
 
 /* poi_fundamental_7pt_core flag: drop roots violating the oriented epipolar constraint */
 #define POI_F7_ORIENTED 1
