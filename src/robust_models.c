@@ -365,8 +365,9 @@ static double f_residual(void *user, const double *F, size_t i)
  * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
  * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
  * iteration from the current F (solve_normal9_warm), rank 2 by the nearest singular matrix
- * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of the current F, tried here, made
- * F from exact points 2.5 times worse on the synthetic scenes of test_robust: Sampson's
+ * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of
+ * the current F, tried here, made F from exact points 2.5 times worse on the synthetic
+ * scenes of test_robust: Sampson's
  * fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
