@@ -367,8 +367,7 @@ static double f_residual(void *user, const double *F, size_t i)
  * iteration from the current F (solve_normal9_warm), rank 2 by the nearest singular matrix
  * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of
  * the current F, tried here, made F from exact points 2.5 times worse on the synthetic
- * scenes of test_robust: Sampson's
- * fixed-point scheme is biased.)
+ * scenes of test_robust: Sampson's fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
 {
