@@ -326,7 +326,7 @@ static int f_minimal(void *user, const size_t *idx, double *models)
     int k, i, nr, ns = 0;
     for (k = 0; k < 7; k++)
         p[k] = d->cuv + 4 * idx[k];
-    nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED, Fc);
+    nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED | POI_F7_THRESHOLD, Fc);
     for (k = 0; k < nr; k++) {
         double *F = models + 9 * ns, big = 0.0;
         f_uncondition(d, Fc + 9 * k, F);

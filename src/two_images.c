@@ -823,21 +823,43 @@ static double f7_column_pivot(double D[6][8], double r0[8], int col[8], int k, i
 
 /* Step k of the elimination of f7_null2, called with constant k: inlined, its loops have
  * fixed lengths and unroll, and the update touches only the columns after k. 0 when the
- * pivot falls below 1e-10. */
+ * pivot falls below 1e-10.
+ *
+ * With `threshold`, threshold pivoting (as sparse LU codes do): row k stays the pivot row
+ * unless its entry is below 1e-3 of the column's largest (measured on conditioned samples
+ * of bench_robust's scene: 2.6% of the samples swap at all). The multipliers stay below
+ * 10³; the null vectors' residuals were ≤ 1e-13 relative in 99.5% of 20000 samples, at
+ * most 7e-12 (partial pivoting: at most 3e-12). The swap decided by data, and the pivot
+ * row known only after the search, made partial pivoting two fifths of the solver's time:
+ * the sampling loop, whose hypotheses are judged at the pixel level, takes this. */
 static inline int f7_eliminate(double D[6][8], double r0[8], int col[8], double dinv[6],
-                               int k)
+                               int k, int threshold)
 {
     double amax = 0.0, inv;
     int i, j, pi = k;
-    F7_UNROLL
-    for (i = k; i < 6; i++) { /* branch-free: the winner is data-dependent */
-        double a = fabs(D[i][k]);
-        int better = a > amax;
-        pi = better ? i : pi;
-        amax = better ? a : amax;
+    if (threshold) {
+        F7_UNROLL
+        for (i = k + 1; i < 6; i++) {
+            double a = fabs(D[i][k]);
+            amax = a > amax ? a : amax;
+        }
+        if (fabs(D[k][k]) >= 1e-3 * amax && fabs(D[k][k]) > 1e-10)
+            amax = 0.0; /* no swap: the pivot is row k */
+        else
+            threshold = 0; /* rare: partial pivoting for this step */
     }
-    if (!(amax > 1e-10) && !(f7_column_pivot(D, r0, col, k, &pi) > 1e-10))
-        return 0;
+    if (!threshold) {
+        amax = 0.0;
+        F7_UNROLL
+        for (i = k; i < 6; i++) { /* branch-free: the winner is data-dependent */
+            double a = fabs(D[i][k]);
+            int better = a > amax;
+            pi = better ? i : pi;
+            amax = better ? a : amax;
+        }
+        if (!(amax > 1e-10) && !(f7_column_pivot(D, r0, col, k, &pi) > 1e-10))
+            return 0;
+    }
     F7_UNROLL
     for (j = k; j < 8; j++) { /* rows k and pi swapped (a no-op when equal: no branch) */
         double a = D[pi][j];
@@ -866,7 +888,7 @@ static inline int f7_eliminate(double D[6][8], double r0[8], int col[8], double 
  * falls below 1e-10 of the first pivot, the 1 of the ones column (rank < 7: repeated points,
  * a planar scene…; the points are conditioned, so the scale is one).
  */
-static int f7_null2(const double *const u[7], double f1[9], double f2[9])
+static int f7_null2(const double *const u[7], int threshold, double f1[9], double f2[9])
 {
     double D[6][8], r0[8], dinv[6], y[9], z[9], qy = 1.0, qz, c;
     int col[8], i, j, k;
@@ -882,9 +904,12 @@ static int f7_null2(const double *const u[7], double f1[9], double f2[9])
     F7_UNROLL
     for (j = 0; j < 8; j++)
         col[j] = j;
-    if (!f7_eliminate(D, r0, col, dinv, 0) || !f7_eliminate(D, r0, col, dinv, 1) ||
-        !f7_eliminate(D, r0, col, dinv, 2) || !f7_eliminate(D, r0, col, dinv, 3) ||
-        !f7_eliminate(D, r0, col, dinv, 4) || !f7_eliminate(D, r0, col, dinv, 5))
+    if (!f7_eliminate(D, r0, col, dinv, 0, threshold) ||
+        !f7_eliminate(D, r0, col, dinv, 1, threshold) ||
+        !f7_eliminate(D, r0, col, dinv, 2, threshold) ||
+        !f7_eliminate(D, r0, col, dinv, 3, threshold) ||
+        !f7_eliminate(D, r0, col, dinv, 4, threshold) ||
+        !f7_eliminate(D, r0, col, dinv, 5, threshold))
         return 0;
     /* both null vectors at once: y6 = 1, y7 = 0 and y6 = 0, y7 = 1 */
     y[6] = z[7] = 1.0;
@@ -1064,7 +1089,7 @@ int poi_fundamental_7pt_core(const double *const u[7], int flags, double Fc[27])
 {
     double f1[9], f2[9], adj1[9], adj2[9], c[4], s[3], t1 = 0.0, t2 = 0.0, cmax;
     int i, j, k, nr, ns = 0;
-    if (!f7_null2(u, f1, f2))
+    if (!f7_null2(u, (flags & POI_F7_THRESHOLD) != 0, f1, f2))
         return 0;
     /* det(F1 + s F2) = det F1 + s tr(adj(F1) F2) + s² tr(adj(F2) F1) + s³ det F2 */
     poi_adj3(f1, adj1);

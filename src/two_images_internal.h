@@ -15,6 +15,8 @@ void poi_enforce_rank2(double F[9]);
 
 /* poi_fundamental_7pt_core flag: drop roots violating the oriented epipolar constraint */
 #define POI_F7_ORIENTED 1
+/* poi_fundamental_7pt_core flag: threshold pivoting (see f7_eliminate), for the sampler */
+#define POI_F7_THRESHOLD 2
 
 /*
  * The 7-point algorithm (spec §5.2) on already conditioned Euclidean points: u[k] =
@@ -25,7 +27,10 @@ void poi_enforce_rank2(double F[9]);
  * form (one Newton step per root); a vanishing s³ coefficient adds the root s = ∞ (F = F2).
  * With POI_F7_ORIENTED a root is dropped when the seven points violate the oriented epipolar
  * constraint (Chum, Werner & Matas 2004), which holds for every all-inlier sample of points
- * in front of both cameras (the conditioning keeps it: it does not flip signs).
+ * in front of both cameras (the conditioning keeps it: it does not flip signs). With
+ * POI_F7_THRESHOLD the elimination pivots only when the natural pivot is below 1e-3 of its
+ * column's largest entry (threshold pivoting: faster, residuals ≤ 1e-11 relative instead
+ * of ≤ 3e-12): for the robust sampler, not for po_fundamental_7pt.
  *
  * Fc   out: Fc[9k … 9k+8] for k < the return value, conditioned, x1ᵀ Fc x2 = 0; the larger
  *      of the two coefficients of F1, F2 is 1 (no norm or sign fixed); ordered by ascending
