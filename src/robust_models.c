@@ -6,6 +6,9 @@
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "internal.h"
 #include "porient/relative.h"
@@ -700,12 +703,35 @@ static int f_improve(void *user, const size_t *smp, double threshold, double *F)
     return found;
 }
 
-/* f_residual over observations i0..i0+cnt−1 (the engine's scoring passes) */
+/* f_residual over observations i0..i0+cnt−1 (the engine's scoring passes, 40% of a run at
+ * 5000 matches before SSE2): two observations at a time where SSE2 is there, the same
+ * operations in the same order as f_residual, so the same values bit for bit */
 static void f_residuals(void *user, const double *F, size_t i0, size_t cnt, double *r2)
 {
     const double *p = ((const fdata *)user)->uv + 4 * i0;
-    size_t j;
-    for (j = 0; j < cnt; j++, p += 4) {
+    size_t j = 0;
+#if defined(__SSE2__)
+    const __m128d F0 = _mm_set1_pd(F[0]), F1 = _mm_set1_pd(F[1]), F2 = _mm_set1_pd(F[2]);
+    const __m128d F3 = _mm_set1_pd(F[3]), F4 = _mm_set1_pd(F[4]), F5 = _mm_set1_pd(F[5]);
+    const __m128d F6 = _mm_set1_pd(F[6]), F7 = _mm_set1_pd(F[7]), F8 = _mm_set1_pd(F[8]);
+    for (; j + 2 <= cnt; j += 2, p += 8) {
+        __m128d a = _mm_loadu_pd(p), b = _mm_loadu_pd(p + 2);
+        __m128d c = _mm_loadu_pd(p + 4), d = _mm_loadu_pd(p + 6);
+        __m128d u1 = _mm_unpacklo_pd(a, c), v1 = _mm_unpackhi_pd(a, c);
+        __m128d u2 = _mm_unpacklo_pd(b, d), v2 = _mm_unpackhi_pd(b, d);
+        __m128d l10 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(F0, u2), _mm_mul_pd(F1, v2)), F2);
+        __m128d l11 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(F3, u2), _mm_mul_pd(F4, v2)), F5);
+        __m128d l12 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(F6, u2), _mm_mul_pd(F7, v2)), F8);
+        __m128d l20 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(F0, u1), _mm_mul_pd(F3, v1)), F6);
+        __m128d l21 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(F1, u1), _mm_mul_pd(F4, v1)), F7);
+        __m128d e = _mm_add_pd(_mm_add_pd(_mm_mul_pd(u1, l10), _mm_mul_pd(v1, l11)), l12);
+        __m128d g = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(l10, l10), _mm_mul_pd(l11, l11)),
+                                          _mm_mul_pd(l20, l20)),
+                               _mm_mul_pd(l21, l21));
+        _mm_storeu_pd(r2 + j, _mm_div_pd(_mm_mul_pd(e, e), g));
+    }
+#endif
+    for (; j < cnt; j++, p += 4) {
         double u1 = p[0], v1 = p[1], u2 = p[2], v2 = p[3];
         double l10 = F[0] * u2 + F[1] * v2 + F[2];
         double l11 = F[3] * u2 + F[4] * v2 + F[5];
