@@ -387,7 +387,37 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     /* the normal matrix Σ w (a ⊗ b)(a ⊗ b)ᵀ has entries Σ w a_i a_k b_j b_l: accumulate the
      * 6 × 6 products of the monomials a_i a_k and b_j b_l, then spread them into M */
     memset(S, 0, sizeof S);
-    for (j = 0; j < k; j++) {
+    j = 0;
+#if defined(__SSE2__)
+    { /* the same sums, two entries at a time (the same values: each entry still adds its
+       * products in the order of the observations) */
+        __m128d A[18];
+        for (i = 0; i < 18; i++)
+            A[i] = _mm_setzero_pd();
+        for (; j < k; j++) {
+            const double *p = d->cuv + 4 * idx[j];
+            double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
+            __m128d q0 = _mm_set_pd(u * v, u * u), q1 = _mm_set_pd(v * v, u);
+            __m128d q2 = _mm_set_pd(1.0, v);
+            double P[6];
+            P[0] = om * x * x;
+            P[1] = om * x * y;
+            P[2] = om * x;
+            P[3] = om * y * y;
+            P[4] = om * y;
+            P[5] = om;
+            for (i = 0; i < 6; i++) {
+                __m128d pi = _mm_set1_pd(P[i]);
+                A[3 * i] = _mm_add_pd(A[3 * i], _mm_mul_pd(pi, q0));
+                A[3 * i + 1] = _mm_add_pd(A[3 * i + 1], _mm_mul_pd(pi, q1));
+                A[3 * i + 2] = _mm_add_pd(A[3 * i + 2], _mm_mul_pd(pi, q2));
+            }
+        }
+        for (i = 0; i < 18; i++)
+            _mm_storeu_pd(S + 2 * i, A[i]);
+    }
+#endif
+    for (; j < k; j++) {
         const double *p = d->cuv + 4 * idx[j];
         double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
         double P[6], uu = u * u, uv = u * v, vv = v * v;
