@@ -979,7 +979,7 @@ static po_status estimate_subset(const vgg *g, size_t step, size_t n, int lines,
 
 static void vgg_triplet(const char *set, const char *prefix, int nviews, int lines_ok)
 {
-    double Tg[27], Tl[27], Ta[27], Tm[27], eg, el, ea, em, lg, ll, lm;
+    double Tg[27], Tl[27], Ta[27], Tm[27], eg, el, ea, em, lg, ll, la, lm;
     size_t nl;
     load_vgg(set, prefix, nviews, &g_vgg);
     assert_true(g_vgg.c.np > 100 && g_vgg.c.nl >= 20);
@@ -1004,23 +1004,51 @@ static void vgg_triplet(const char *set, const char *prefix, int nviews, int lin
     em = transfer_error(Tm, &g_vgg.c);
     lg = line_transfer_error(Tg, &g_vgg);
     ll = line_transfer_error(Tl, &g_vgg);
+    la = line_transfer_error(Ta, &g_vgg);
     lm = line_transfer_error(Tm, &g_vgg);
     print_message("%s: %zu points + %zu lines: point transfer %.3f px; line transfer %.3f px "
-                  "(given), %.3f (points), %.3f (points and lines)\n", set, g_vgg.c.np,
-                  g_vgg.c.nl, em, lg, ll, lm);
+                  "(given), %.3f (points, linear), %.3f (points, algebraic), %.3f (points and "
+                  "lines, linear)\n", set, g_vgg.c.np, g_vgg.c.nl, em, lg, ll, la, lm);
     assert_true(em <= el);
-    if (lines_ok)
+    /* the issue's line bound, met on both sets by the consistent tensor of the points
+     * (Model House 0.354 against 0.381, Corridor 0.178 against 0.195) */
+    assert_true(la <= 1.1 * lg);
+    if (lines_ok) {
+        /* Corridor: the linear tensor too (0.194 against 0.195: tight), and with the lines
+         * that of the given cameras (0.173 against 0.177) */
+        assert_true(ll <= 1.1 * lg);
         assert_true(lm <= lg);
-    else /* Model House 0–2: see vgg_model_house */
+    } else {
+        /* Model House 0–2: the linear tensor misses the bound, see vgg_model_house
+         * (measured 0.423 = 1.22 lg from the points, 0.451 = 1.066 ll with the lines) */
+        assert_true(ll <= 1.25 * lg);
         assert_true(lm <= 1.07 * ll);
+    }
 }
 
-/* Model House 0–2 (sideways motion): with the lines the point transfer improves (0.487 px
- * against 0.500 from the points alone) but the median line transfer does not (0.451 px
- * against 0.423; 0.543 before the lines' weights modelled their unknown segment
- * position): it is the mean of the 15th and 16th of 30 values, which fall in the gap
- * between the well-determined lines (≤ 0.26 px with the given cameras) and the
- * near-epipolar ones (≥ 0.43 px), where a tiny change of the tensor moves a line across. */
+/*
+ * Model House 0–2 (sideways motion, 298 points, 30 lines): the issue's line bound
+ * (1.1 × 0.346 = 0.381 px, the median line transfer of the given cameras) is met by every
+ * geometrically consistent tensor of the three views' points — algebraic 0.354, Euclidean
+ * (K from the given P) 0.374, and the maximum-likelihood one (a bundle adjustment of three
+ * projective cameras over the 298 point triplets, numpy) 0.377; 0.358 with the segments
+ * in the bundle too — but by no linear one: 0.423 from the points, 0.451 with the lines.
+ * The linear tensor has 26 dof against 18: its 8 inconsistent directions, which the
+ * point constraints fix poorly, enter l2ᵀ T_i l3 (e.g. three short, well-determined
+ * segments: 0.14, 0.16, 0.17 px with the given cameras, 0.38, 0.41, 1.15 px linear). No
+ * principled variant of the linear estimate closes it (numpy, points alone): iteratively
+ * reweighted by the first-order variances of the four constraints 0.431; whitened by
+ * their 4×4 covariance not convergent (it oscillates between 0.37 and 0.72 px, and
+ * diverges with the pseudo-inverse of rank 3: one combination of the four is of second
+ * order in the noise); all nine rows of [x2]× G [x3]× 0.605; with the lines, their
+ * segments' end points known and each pair whitened 2×2, at the variance ratio of the
+ * bundle (lines ≈ 0.74 σ² of the points) 0.423 — only weights about 10× that ratio reach
+ * 0.366, by fitting the very lines the error is measured on.
+ * The median of 30 values is also fragile: it is the mean of the 15th and 16th, in the
+ * gap between the well-determined lines (≤ 0.26 px given) and the others (≥ 0.43), and
+ * on the other Model House triplets even the ML tensor's ratio to the given cameras
+ * ranges from 0.84 to 1.26 (1–3 … 4–6). Details: tests/data/vgg/README.md.
+ */
 static void vgg_model_house(void **state)
 {
     (void)state;
@@ -1056,7 +1084,11 @@ static void vgg_corridor_ten_points_and_lines(void **state)
  * the points alone, 19 of the 20 better (≤ 0.98), one 1.25 times worse (there the weighted
  * points alone give 0.49: the ten leave a weak direction of the tensor, which any weight of
  * the lines decides). Before (lines' segment position ignored, weights capped at 0.1 σ,
- * factor from variance components) 20 other random choices ranged from 0.27 to 2.2. */
+ * factor from variance components) 20 other random choices ranged from 0.27 to 2.2.
+ * The lines hold more than a linear estimate can use: a maximum-likelihood bundle (numpy,
+ * the ten points and the 69 segments) is 0.30–0.89 times the bundle of the ten alone on
+ * these 20 choices, median 0.63, and a linear estimate whitened with the segments' end
+ * points known still ranges up to 1.2–1.9 (tests/data/vgg/README.md). */
 #define NCHOICE 20
 static void vgg_corridor_random_ten_points_and_lines(void **state)
 {

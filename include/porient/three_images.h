@@ -166,9 +166,14 @@ PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const doubl
  * Measured on the VGG sets (median transfer errors, points alone → points and lines):
  * Model House 0–2 (298 points, 30 lines) point 0.500 → 0.487 px, line 0.423 → 0.451 px
  * (given cameras: 0.476, 0.346); Corridor 0–2 (409, 69) point 0.350 → 0.319 px, line
- * 0.194 → 0.173 px (given: 0.347, 0.177). Corridor 0–2 with ten points and its 69 lines:
- * ten evenly spread points 1.027 → 0.726 px; over 20 random choices of ten the ratio to the
- * points alone has median 0.89, 19 choices below 0.98 and one at 1.25.
+ * 0.194 → 0.173 px (given: 0.347, 0.177). For line transfer prefer a consistent tensor:
+ * the linear one has 26 dof, 8 of them inconsistent and poorly fixed by points, and they
+ * enter l2ᵀ T_i l3 (Model House 0–2 from the points: po_trifocal_algebraic 0.354 px, a
+ * maximum-likelihood bundle 0.377; no convergent reweighting of the linear estimate's
+ * point constraints came below 0.42; see tests/data/vgg/README.md). Corridor 0–2 with ten
+ * points and its 69 lines: ten evenly spread points 1.027 → 0.726 px; over 20 random
+ * choices of ten the ratio to the points alone has median 0.89, 19 choices below 0.98 and
+ * one at 1.25.
  * returns PO_OK, PO_EINVAL (NULL with a nonzero count), PO_ENONFINITE, PO_ETOOFEW (fewer
  * than 26 constraints), PO_EDEGENERATE (a point at infinity; conditioning impossible, e.g.
  * all points coincide; or the solution is not unique, σ26 ≤ 1e-9 σ1 of the conditioned
