@@ -410,22 +410,21 @@ static size_t walk_step(size_t n)
 static int sprt_pass(engine *e, const double *model, double *cost, size_t *count)
 {
     const po_robust_model *m = e->m;
-    double lambda = 1.0, up = e->delta / e->eps, down = (1.0 - e->delta) / (1.0 - e->eps);
-    double t2 = e->t2, s = 0.0;
+    double lambda = 1.0, lr[2], t2 = e->t2, s = 0.0;
     size_t n = e->n, step = walk_step(n), i = poi_rng_below(&e->rng, n), k, c = 0;
     int msac = e->o.scoring == PO_SCORE_MSAC;
     if (!isfinite(e->A))
         return 2;
+    lr[0] = (1.0 - e->delta) / (1.0 - e->eps); /* λ's factor for an outlier */
+    lr[1] = e->delta / e->eps;                 /* and for an inlier */
+    /* without a branch on the residual (inlier or not is a coin flip for each observation
+     * of a hypothesis: mispredicted half the time); the same sums as an if/else */
     for (k = 0; k < n; k++) {
         double r2 = m->residual(e->user, model, i);
-        if (r2 <= t2) {
-            c++;
-            s += msac ? r2 : 0.0;
-            lambda *= up;
-        } else {
-            s += msac ? t2 : 1.0;
-            lambda *= down;
-        }
+        int in = r2 <= t2;
+        c += (size_t)in;
+        s += msac ? (r2 < t2 ? r2 : t2) : (double)!in; /* min(r², t²), NaN: t² */
+        lambda *= lr[in];
         if (lambda > e->A) {
             double frac = (double)c / (double)(k + 1);
             if (!e->have_best && frac > e->rej_frac) {
