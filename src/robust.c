@@ -554,7 +554,7 @@ static void polish(engine *e, double *model)
  * 10–20% of the final inliers outside (measured on bench_robust's scenes), and the bound
  * then asks for up to twice the samples at 60% outliers.
  */
-static void lo_iterate(engine *e)
+static void lo_iterate(engine *e, int full)
 {
     size_t k = collect(e, e->best, e->t2, e->inl), it;
     for (it = 0; it < LO_ITER && k >= e->min_refit; it++) {
@@ -568,6 +568,14 @@ static void lo_iterate(engine *e)
         e->idx = t;
         if (knew <= k)
             break;
+        /* in the sampling loop, not on for a gain below 2%: a best from a partly
+         * contaminated sample grows slowly over all LO_ITER refits and is soon replaced
+         * (bench_robust n = 5000, 60%: 787 → 1076 inliers in ten refits, then the next best
+         * 1608 → 1923 in three); the adaptive bound is set by bests that grow fast */
+        if (!full && (double)knew < 1.02 * (double)k) {
+            k = knew;
+            break;
+        }
         k = knew;
     }
     memcpy(e->lo, e->best, sizeof(double) * e->dim);
@@ -596,7 +604,7 @@ static void local_optimize(engine *e, int full)
      * passes of a run at 30% outliers, with the same accuracy on test_robust's and
      * bench_robust's scenes) */
     if (!(full && e->accepts == e->lo_stamp))
-        lo_iterate(e);
+        lo_iterate(e, full);
     if (!full)
         return;
     k = collect(e, e->best, e->t2, e->inl);
@@ -618,7 +626,7 @@ static void local_optimize(engine *e, int full)
     /* the winner of the inner samples iterated as above (LO+: each inner model polished
      * cost five times as much for the same result on test_robust's scenes) */
     if (e->best_cost < before)
-        lo_iterate(e);
+        lo_iterate(e, full);
 }
 
 /* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ) */
