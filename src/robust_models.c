@@ -594,13 +594,20 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
  * trimmed: least squares on all inliers, again on the half closer to it (a few gross
  * outliers in the F bands would spoil a plain fit), then twice on its points within 2t.
  */
+static void f_residuals(void *user, const double *F, size_t i0, size_t cnt, double *r2);
+
 static double planar_share(fdata *d, const double F[9], double threshold, double H[9])
 {
     double th2 = 4.0 * threshold * threshold, med;
     size_t i, k = 0, in, on = 0, pass, *S = d->idx, *sub;
-    for (i = 0; i < d->n; i++)
-        if (sampson2(F, d->uv + 4 * i) <= d->t2)
-            S[k++] = i;
+    double r2[64];
+    for (i = 0; i < d->n; i += 64) { /* the inliers of F, by the scoring passes' kernel */
+        size_t cnt = d->n - i < 64 ? d->n - i : 64, j;
+        f_residuals(d, F, i, cnt, r2);
+        for (j = 0; j < cnt; j++)
+            if (r2[j] <= d->t2)
+                S[k++] = i + j;
+    }
     /* at most 256 of them, evenly spread: the share is a ratio, the sample estimates it */
     if (k > 256) {
         for (i = 0; i < 256; i++)
