@@ -15,6 +15,7 @@ porient_sources = files(
   'two_images.c',
   'relative.c',
   'three_images.c',
+  'three_images_optimal.c',
   'linalg_common.c',
   'robust.c',
   'robust_models.c',

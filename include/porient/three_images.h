@@ -15,8 +15,8 @@
  * x1ᵀ F13 x3 = 0, the TRANSPOSE of Hartley & Zisserman's F21 and F31 (x2ᵀ F21 x1 = 0).
  *
  * Image points and lines are homogeneous 3-vectors (n×3 rows for sets), matrices
- * row-major. Nothing here allocates; every function is reentrant and leaves its outputs
- * untouched on error.
+ * row-major. Nothing here allocates except po_trifocal_optimal (one block of O(n), freed
+ * before it returns); every function is reentrant and leaves its outputs untouched on error.
  */
 #ifndef PORIENT_THREE_IMAGES_H
 #define PORIENT_THREE_IMAGES_H
@@ -197,6 +197,47 @@ PO_API po_status po_trifocal_linear(size_t npts, const double *x1, const double 
 PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
                                        const double *x3, size_t nlines, const double *l1,
                                        const double *l2, const double *l3, double T[27]);
+
+/**
+ * Maximum-likelihood ("gold standard") trifocal tensor from npts ≥ 7 point triplets
+ * (x1, x2, x3: npts×3, homogeneous, finite), Hartley & Zisserman Algorithm 16.2: minimises
+ * the reprojection error Σ_i Σ_k ‖x_ik − π(P_k X_i)‖² in pixels over P2, P3 (P1 = [I | 0])
+ * and the npts points X_i, the optimum under i.i.d. isotropic Gaussian image noise. The
+ * start is po_trifocal_algebraic of the points, its cameras po_trifocal_projections, each
+ * X_i triangulated linearly along the ray of x1; then Levenberg–Marquardt in Hartley-
+ * conditioned coordinates (residuals rescaled to pixels), X_i = (a, b, 1, ρ) (3 parameters,
+ * camera 1 sees it at (a, b)), the 3×3 point blocks eliminated by the Schur complement
+ * (a 24×24 reduced camera system accumulated point by point, H&Z A6.3). Gauge: P1 = [I | 0]
+ * leaves H = [I 0; vᵀ λ] and the scales of P2, P3 free (6 dof); every camera step is
+ * orthogonal to these 6 directions (projected out of the reduced system) and P2, P3 are
+ * rescaled to unit norm after each step, leaving the 18 + 3·npts essential parameters.
+ * Stops when the cost decreases by less than 1e-12 relatively, or after 200 iterations
+ * (measured, 1 px noise: 4–11 for 100 points, 5–12 for 20, up to 28 for 10; with 7 or 8
+ * points and a poor algebraic start the valley can be long: 6 of 60 such scenes reached
+ * the limit before the minimum, the result then improving on the start, not optimal).
+ * About 2 ms for 300 points on one core (0.7 ms of it the algebraic start), O(npts) an
+ * iteration. On the VGG
+ * triplets 0–2 it reaches the minimum of an independent bundle adjustment (median transfer
+ * Model House 0.482 px points, 0.377 px lines; Corridor 0.334, 0.164).
+ *
+ * T    out: unit norm, its sign that of po_trifocal_algebraic's, a positive multiple of
+ *      po_trifocal_from_projections of [I | 0], P2, P3
+ * P2, P3  out (each may be NULL): the cameras in pixels (P1 = [I | 0]), unit Frobenius norm
+ * rms  out (may be NULL): √(cost / (6 npts)), the RMS of the 6 npts coordinate residuals in
+ *      pixels; for noise σ per coordinate about σ √((3 npts − 18) / (6 npts)) (6 npts
+ *      observations, 3 npts + 18 unknowns: 3 npts + 33 less the 15 of the projective gauge)
+ * Allocates 6·npts doubles once (malloc, freed before returning); in a build without
+ * malloc (-Dmalloc=disabled) it returns PO_EUNSUPPORTED after the checks of NULL, npts,
+ * NaN/Inf and points at infinity.
+ * returns PO_OK, PO_EINVAL (x1, x2, x3 or T NULL), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
+ * PO_EDEGENERATE (a point at infinity, w = 0; all points of an image coincide; the codes
+ * of po_trifocal_algebraic for degenerate data, e.g. collinear or coplanar points; a camera
+ * centre at that of camera 1), PO_ELAPACK, PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched
+ * on error.
+ */
+PO_API po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
+                                     const double *x3, double T[27], double P2[12],
+                                     double P3[12], double *rms);
 
 /* ---- spec §6.2 "Determining the orientation parameters": extraction ---- */
 

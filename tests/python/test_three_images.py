@@ -329,3 +329,64 @@ def test_algebraic_iterates_over_the_epipoles():
         I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
         P2, P3 = porient.trifocal_projections(Ta)
         assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), Ta, 1e-9)
+
+
+def _triangulated_cost(Ps, x):
+    """Σ of squared reprojection errors (pixels²) with each point triangulated optimally by
+    numpy: the linear DLT of the three views, then Gauss–Newton on the homogeneous X (unit
+    norm, steps in its orthogonal complement, analytic Jacobian)."""
+    total = 0.0
+    for n in range(len(x[0])):
+        A = np.vstack([np.outer(x[k][n, :2], Ps[k][2]) - Ps[k][:2] for k in range(3)])
+        X = np.linalg.svd(A)[2][-1]
+        obs = np.array([x[k][n, :2] for k in range(3)])
+
+        def res_jac(X):
+            y = np.array([P @ X for P in Ps])
+            pi = y[:, :2] / y[:, 2:]
+            J = np.vstack([(Ps[k][:2] - np.outer(pi[k], Ps[k][2])) / y[k, 2] for k in range(3)])
+            return (pi - obs).ravel(), J
+
+        for _ in range(10):
+            r, J = res_jac(X)
+            B = np.linalg.svd(X[None, :])[2][1:].T  # 4×3, orthogonal to X
+            X = X - B @ np.linalg.lstsq(J @ B, r, rcond=None)[0]
+            X /= np.linalg.norm(X)
+        r = res_jac(X)[0]
+        total += r @ r
+    return total
+
+
+@pytest.mark.parametrize("collinear", [False, True])
+def test_optimal(collinear):
+    P = scene(collinear)
+    X = points(30)
+    x = [project(Pk, X) for Pk in P]
+    try:
+        T, P2, P3, rms = porient.trifocal_optimal(*x)
+    except porient.UnsupportedError:
+        pytest.skip("built without malloc: trifocal_optimal is unsupported")
+    assert T.shape == (3, 3, 3) and P2.shape == (3, 4) and P3.shape == (3, 4)
+    assert same_up_to_scale(T, hz_tensor(*P), 1e-9)
+    assert rms < 1e-9
+    I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), T, 1e-12)
+    # noisy: the returned rms is that of the returned cameras with the points triangulated
+    # optimally (numpy), and below that of the algebraic tensor's cameras
+    x = [project(Pk, X) + np.hstack([rng.normal(0, 0.5, (30, 2)), np.zeros((30, 1))])
+         for Pk in P]
+    T, P2, P3, rms = porient.trifocal_optimal(*x)
+    assert np.isclose(rms, np.sqrt(_triangulated_cost([I34, P2, P3], x) / 180), rtol=1e-9)
+    Q2, Q3 = porient.trifocal_projections(porient.trifocal_algebraic(*x))
+    assert rms <= np.sqrt(_triangulated_cost([I34, Q2, Q3], x) / 180)
+    assert 0.2 < rms < 0.45  # expectation 0.5·√((90 − 18)/180) = 0.32, spread ≈ 8 %
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_optimal(x[0][:6], x[1][:6], x[2][:6])
+    with pytest.raises(porient.DegenerateError):
+        porient.trifocal_optimal(np.ones((10, 2)), x[1][:10], x[2][:10])
+    bad = x[2].copy()
+    bad[3, 0] = np.nan
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_optimal(x[0], x[1], bad)
+    with pytest.raises(ValueError):
+        porient.trifocal_optimal(x[0], x[1], x[2][:20])

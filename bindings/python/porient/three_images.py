@@ -5,6 +5,8 @@ T_i^{jk} of Hartley & Zisserman. Fundamental matrices follow porient: x1ᵀ F12 
 transpose of H&Z's F21 and OpenCV's F).
 """
 
+import ctypes
+
 import numpy as np
 
 from ._lib import c_double_p, c_int, c_size, check, fn, points2, ptr, rows, vec
@@ -14,7 +16,7 @@ __all__ = [
     "trifocal_residual_ppp", "trifocal_residual_pll", "trifocal_residual_lll",
     "trifocal_residual_det_points", "trifocal_residual_det_lines", "trifocal_linear",
     "trifocal_algebraic", "trifocal_epipoles", "trifocal_fundamental", "trifocal_projections",
-    "trifocal_orientation", "trifocal_euclidean",
+    "trifocal_orientation", "trifocal_euclidean", "trifocal_optimal",
 ]
 
 _from_p = fn("po_trifocal_from_projections", c_int, c_double_p, c_double_p, c_double_p,
@@ -38,6 +40,8 @@ _linear = fn("po_trifocal_linear", c_int, *_est_args)
 _euclidean = fn("po_trifocal_euclidean", c_int, *_est_args[:-1], c_double_p, c_double_p,
                 c_double_p, c_double_p, c_double_p, c_double_p, c_double_p, c_double_p)
 _algebraic = fn("po_trifocal_algebraic", c_int, *_est_args)
+_optimal = fn("po_trifocal_optimal", c_int, c_size, c_double_p, c_double_p, c_double_p,
+              c_double_p, c_double_p, c_double_p, c_double_p)
 _epipoles = fn("po_trifocal_epipoles", c_int, c_double_p, c_double_p, c_double_p)
 _fundamental = fn("po_trifocal_fundamental", c_int, c_double_p, c_double_p, c_double_p)
 _projections = fn("po_trifocal_projections", c_int, c_double_p, c_double_p, c_double_p)
@@ -185,6 +189,18 @@ def trifocal_algebraic(x1=None, x2=None, x3=None, lines=None):
     """Geometrically consistent tensor by Hartley's algebraic minimisation (same input),
     with the Levenberg–Marquardt iteration over the epipoles."""
     return _estimate(_algebraic, "trifocal_algebraic", x1, x2, x3, lines)
+
+
+def trifocal_optimal(x1, x2, x3):
+    """Maximum-likelihood ("gold standard") tensor from n ≥ 7 point triplets (n,2)/(n,3):
+    bundle adjustment of P2, P3 (P1 = [I|0]) and the points, minimising the reprojection
+    error in pixels. Returns (T (3,3,3) unit norm, P2, P3 (3×4, unit norm, pixels), rms),
+    rms the RMS of the 6n coordinate residuals in pixels."""
+    args, keep = _inputs(x1, x2, x3, None)
+    T, P2, P3, rms = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double()
+    check(_optimal(*args[:4], ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms)),
+          "trifocal_optimal")
+    return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value
 
 
 def trifocal_epipoles(T):

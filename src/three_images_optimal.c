@@ -1,0 +1,597 @@
+/*
+ * Spec §6.2 (German §5.2): the maximum-likelihood ("gold standard") trifocal tensor from
+ * point triplets, Hartley & Zisserman Algorithm 16.2. The reprojection error
+ * Σ_i Σ_k ‖x_ik − π(P_k X_i)‖² (pixels) is minimised over P2, P3 (P1 = [I | 0] fixed) and
+ * the points X_i by Levenberg–Marquardt, the 3×3 point blocks eliminated by the Schur
+ * complement (a 24×24 reduced camera system, streamed point by point), started from
+ * po_trifocal_algebraic, in Hartley-conditioned image coordinates.
+ * The conditioning scales each image by its own s_k; the residuals are divided by s_k
+ * again, so that the minimum is that of the pixel cost (the maximum-likelihood one) and
+ * conditioning only improves the numbers.
+ * Memory: the current and the trial points, 6n doubles in one allocation. Everything else
+ * is streamed point by point: the Schur complement needs only each point's 3×3 block and
+ * its 24×3 coupling, which the back-substitution recomputes rather than stores.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+#define NC 24         /* camera parameters: the 12 + 12 entries of P2, P3 */
+#define NG 6          /* gauge freedoms left by P1 = [I | 0] */
+#define MAX_ITER 200  /* Levenberg–Marquardt iterations (accepted steps) */
+#define MAX_LAMBDA 1e12
+
+static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
+/* conditioning of one image, x̃ = s x + t (po_conditioning2's Hartley transform) */
+typedef struct ml_cond {
+    double s, tx, ty;
+} ml_cond;
+
+typedef struct ml_problem {
+    size_t n;
+    const double *x[3]; /* measured points, n×3, pixels */
+    ml_cond c[3];
+} ml_problem;
+
+/* residuals (pixels) of one point triplet and their Jacobians */
+typedef struct ml_lin {
+    double r[3][2];      /* r_k = (π(P̃_k X) − x̃_k) / s_k, images 1, 2, 3 */
+    double Jc[2][2][12]; /* ∂r_k / ∂P̃_k (row-major entries), images 2, 3 */
+    double Jp[3][2][3];  /* ∂r_k / ∂(a, b, ρ) */
+} ml_lin;
+
+/* per point: its normal block V, gradient g_p, camera coupling W (24×3), damped */
+typedef struct ml_block {
+    double V[9], Vi[9], g[3], W[NC * 3];
+} ml_block;
+
+static double sq(double a)
+{
+    return a * a;
+}
+
+static void observed(const ml_problem *pb, int k, size_t i, double z[2])
+{
+    const double *x = pb->x[k] + 3 * i;
+    z[0] = pb->c[k].s * x[0] / x[2] + pb->c[k].tx;
+    z[1] = pb->c[k].s * x[1] / x[2] + pb->c[k].ty;
+}
+
+/* Hartley conditioning from the Euclidean points (w ≠ 0 checked before) */
+static po_status make_cond(size_t n, const double *x, ml_cond *c)
+{
+    double su = 0.0, sv = 0.0, ss = 0.0, cu, cv;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        su += x[3 * i] / x[3 * i + 2];
+        sv += x[3 * i + 1] / x[3 * i + 2];
+    }
+    cu = su / (double)n;
+    cv = sv / (double)n;
+    for (i = 0; i < n; i++)
+        ss += sq(x[3 * i] / x[3 * i + 2] - cu) + sq(x[3 * i + 1] / x[3 * i + 2] - cv);
+    if (!(ss > 0.0) || !isfinite(ss))
+        return PO_EDEGENERATE;
+    c->s = sqrt(2.0 * (double)n / ss);
+    c->tx = -c->s * cu;
+    c->ty = -c->s * cv;
+    return PO_OK;
+}
+
+/*
+ * The point X_i = (a, b, 1, ρ): camera 1 = [I | 0] sees it at (a, b), ρ is its projective
+ * inverse depth. Every point with a finite image in view 1 has this form, and the
+ * remaining gauge transformations H = [I 0; vᵀ λ] only change ρ, so 3 parameters per point
+ * describe all of them without a gauge of their own.
+ */
+static int linearise(const ml_problem *pb, const double P[NC], const double p[3], size_t i,
+                     ml_lin *L)
+{
+    const double X[4] = {p[0], p[1], 1.0, p[2]};
+    double z[2], inv = 1.0 / pb->c[0].s;
+    int k, b, q;
+    observed(pb, 0, i, z);
+    L->r[0][0] = (p[0] - z[0]) * inv;
+    L->r[0][1] = (p[1] - z[1]) * inv;
+    memset(L->Jp[0], 0, sizeof L->Jp[0]);
+    L->Jp[0][0][0] = inv;
+    L->Jp[0][1][1] = inv;
+    for (k = 1; k < 3; k++) {
+        const double *Pk = P + 12 * (k - 1);
+        double y[3], pi0, pi1, f, sk = pb->c[k].s;
+        double(*Jc)[12] = L->Jc[k - 1];
+        for (b = 0; b < 3; b++)
+            y[b] = poi_dot4(Pk + 4 * b, X);
+        if (!(fabs(y[2]) > 0.0))
+            return 0;
+        pi0 = y[0] / y[2];
+        pi1 = y[1] / y[2];
+        observed(pb, k, i, z);
+        L->r[k][0] = (pi0 - z[0]) / sk;
+        L->r[k][1] = (pi1 - z[1]) / sk;
+        /* ∂π/∂y = (1/y3) [1 0 −π0; 0 1 −π1], ∂y/∂P_ab = δ_a X_b, ∂y/∂(a, b, ρ) = p1, p2, p4 */
+        f = 1.0 / (y[2] * sk);
+        for (b = 0; b < 4; b++) {
+            Jc[0][b] = f * X[b];
+            Jc[0][4 + b] = 0.0;
+            Jc[0][8 + b] = -f * pi0 * X[b];
+            Jc[1][b] = 0.0;
+            Jc[1][4 + b] = f * X[b];
+            Jc[1][8 + b] = -f * pi1 * X[b];
+        }
+        for (q = 0; q < 3; q++) {
+            int col = q < 2 ? q : 3;
+            L->Jp[k][0][q] = f * (Pk[col] - pi0 * Pk[8 + col]);
+            L->Jp[k][1][q] = f * (Pk[4 + col] - pi1 * Pk[8 + col]);
+        }
+    }
+    return isfinite(L->r[1][0] + L->r[1][1] + L->r[2][0] + L->r[2][1]);
+}
+
+/* squared reprojection error (pixels²) of one triplet, +∞ where it is not defined */
+static double point_cost(const ml_problem *pb, const double P[NC], const double p[3], size_t i)
+{
+    ml_lin L;
+    if (!linearise(pb, P, p, i, &L))
+        return HUGE_VAL;
+    return sq(L.r[0][0]) + sq(L.r[0][1]) + sq(L.r[1][0]) + sq(L.r[1][1]) + sq(L.r[2][0]) +
+           sq(L.r[2][1]);
+}
+
+static double total_cost(const ml_problem *pb, const double P[NC], const double *X)
+{
+    double c = 0.0;
+    size_t i;
+    for (i = 0; i < pb->n; i++)
+        c += point_cost(pb, P, X + 3 * i, i);
+    return c;
+}
+
+/* inverse of a symmetric positive definite 3×3 (0 if it is not) */
+static int inv3_spd(const double M[9], double Mi[9])
+{
+    double A[9], d;
+    int j;
+    poi_adj3(M, A);
+    d = poi_det3(M);
+    if (!(M[0] > 0.0) || !(A[8] > 0.0) || !(d > 0.0))
+        return 0;
+    for (j = 0; j < 9; j++)
+        Mi[j] = A[j] / d;
+    return 1;
+}
+
+/*
+ * The point block of the normal equations: V = Σ Jpᵀ Jp, damped by Marquardt's
+ * (1 + λ) on its diagonal (floored, so that a point without depth information, e.g. on
+ * the baseline in both images, keeps a regular block), g = Σ Jpᵀ r, W = Σ Jcᵀ Jp.
+ */
+static int point_block(const ml_lin *L, double lambda, ml_block *B)
+{
+    int k, r, a, q;
+    memset(B, 0, sizeof *B);
+    for (k = 0; k < 3; k++)
+        for (r = 0; r < 2; r++)
+            for (a = 0; a < 3; a++) {
+                B->g[a] += L->Jp[k][r][a] * L->r[k][r];
+                for (q = 0; q < 3; q++)
+                    B->V[3 * a + q] += L->Jp[k][r][a] * L->Jp[k][r][q];
+            }
+    for (k = 0; k < 2; k++)
+        for (r = 0; r < 2; r++)
+            for (a = 0; a < 12; a++) {
+                double j = L->Jc[k][r][a];
+                if (j != 0.0)
+                    for (q = 0; q < 3; q++)
+                        B->W[3 * (12 * k + a) + q] += j * L->Jp[k + 1][r][q];
+            }
+    {
+        double D[9], eps = 1e-12 * (B->V[0] + B->V[4] + B->V[8]);
+        memcpy(D, B->V, sizeof D);
+        for (a = 0; a < 3; a++)
+            D[4 * a] = (D[4 * a] + eps) * (1.0 + lambda);
+        return inv3_spd(D, B->Vi);
+    }
+}
+
+/* Cholesky solution of A x = b (A n×n symmetric positive definite, destroyed); 0 if not PD */
+static int chol_solve(int n, double *A, double *b)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++) {
+        double d = A[n * j + j];
+        for (k = 0; k < j; k++)
+            d -= sq(A[n * j + k]);
+        if (!(d > 0.0))
+            return 0;
+        d = sqrt(d);
+        A[n * j + j] = d;
+        for (i = j + 1; i < n; i++) {
+            double s = A[n * i + j];
+            for (k = 0; k < j; k++)
+                s -= A[n * i + k] * A[n * j + k];
+            A[n * i + j] = s / d;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        double s = b[i];
+        for (k = 0; k < i; k++)
+            s -= A[n * i + k] * b[k];
+        b[i] = s / A[n * i + i];
+    }
+    for (i = n - 1; i >= 0; i--) {
+        double s = b[i];
+        for (k = i + 1; k < n; k++)
+            s -= A[n * k + i] * b[k];
+        b[i] = s / A[n * i + i];
+    }
+    return 1;
+}
+
+/*
+ * The gauge. P1 = [I | 0] is kept by H = [I 0; vᵀ λ] (4 dof), and the scales of P2 and P3
+ * are free (2 more). Their tangents in the 24 camera entries: P2 (scale of P2), P3 (scale
+ * of P3), and for each of the 4 entries m of (v, λ) the change p4 e_mᵀ of both cameras
+ * (p4 the fourth column); the points follow (ρ only). These 6 directions span the null
+ * space of the reduced camera system; Q is an orthonormal basis of them (modified
+ * Gram–Schmidt, twice). Returns 0 if they are dependent (a camera centre of 2 or 3 at that
+ * of camera 1, p4 = 0).
+ */
+static int gauge_basis(const double P[NC], double Q[NG][NC])
+{
+    int g, h, m, a, pass;
+    memset(Q, 0, sizeof(double) * NG * NC);
+    for (a = 0; a < 12; a++) {
+        Q[0][a] = P[a];
+        Q[1][12 + a] = P[12 + a];
+    }
+    for (m = 0; m < 4; m++)
+        for (a = 0; a < 3; a++) {
+            Q[2 + m][4 * a + m] = P[4 * a + 3];
+            Q[2 + m][12 + 4 * a + m] = P[12 + 4 * a + 3];
+        }
+    for (g = 0; g < NG; g++) {
+        double n0 = poi_norm(Q[g], NC), n;
+        for (pass = 0; pass < 2; pass++)
+            for (h = 0; h < g; h++) {
+                double d = 0.0;
+                for (a = 0; a < NC; a++)
+                    d += Q[g][a] * Q[h][a];
+                for (a = 0; a < NC; a++)
+                    Q[g][a] -= d * Q[h][a];
+            }
+        n = poi_norm(Q[g], NC);
+        if (!(n > 1e-9 * n0))
+            return 0;
+        for (a = 0; a < NC; a++)
+            Q[g][a] /= n;
+    }
+    return 1;
+}
+
+/*
+ * One damped Gauss–Newton step of the cameras: the reduced system
+ * S δc = −g_c + Σ W_i V_i⁻¹ g_i, S = U − Σ W_i V_i⁻¹ W_iᵀ (U damped like V), accumulated
+ * point by point (H&Z A6.3). The gauge directions are projected out: with Π = I − Q Qᵀ,
+ * (Π S Π + α Q Qᵀ) δc = Π rhs has the unique solution with Qᵀ δc = 0 (α = tr S / 24 only
+ * makes the matrix regular), the minimum-norm step in the camera entries.
+ */
+static int camera_step(const ml_problem *pb, const double P[NC], const double *X,
+                       double lambda, double (*Q)[NC], double dc[NC])
+{
+    /* one 24×24 matrix on the stack (with Π S Π formed in place from S Qᵀ and Q S Qᵀ: the
+     * explicit Π and products took four of them, 19 KB) */
+    double S[NC * NC], SQ[NC][NG], G[NG][NG], rhs[NC], gc[NC], du[NC], qr[NG], dmax = 0.0,
+        tr;
+    size_t i;
+    int a, b, g, h;
+    memset(S, 0, sizeof S);
+    memset(rhs, 0, sizeof rhs);
+    memset(gc, 0, sizeof gc);
+    memset(du, 0, sizeof du);
+    for (i = 0; i < pb->n; i++) {
+        ml_lin L;
+        ml_block B;
+        double Y[NC * 3];
+        int k, r;
+        if (!linearise(pb, P, X + 3 * i, i, &L) || !point_block(&L, lambda, &B))
+            return 0;
+        for (k = 0; k < 2; k++) /* U = Σ Jcᵀ Jc (two 12×12 blocks), g_c = Σ Jcᵀ r */
+            for (r = 0; r < 2; r++) {
+                const double *J = L.Jc[k][r];
+                double *Sk = S + (NC + 1) * 12 * k;
+                for (a = 0; a < 12; a++) {
+                    if (J[a] == 0.0)
+                        continue;
+                    gc[12 * k + a] += J[a] * L.r[k + 1][r];
+                    du[12 * k + a] += J[a] * J[a];
+                    for (b = a; b < 12; b++)
+                        Sk[NC * a + b] += J[a] * J[b];
+                }
+            }
+        poi_matmul(NC, 3, 3, B.W, B.Vi, Y); /* Y = W V⁻¹; S = U − Σ Y Wᵀ */
+        for (a = 0; a < NC; a++) {
+            rhs[a] += Y[3 * a] * B.g[0] + Y[3 * a + 1] * B.g[1] + Y[3 * a + 2] * B.g[2];
+            for (b = a; b < NC; b++)
+                S[NC * a + b] -= Y[3 * a] * B.W[3 * b] + Y[3 * a + 1] * B.W[3 * b + 1] +
+                                 Y[3 * a + 2] * B.W[3 * b + 2];
+        }
+    }
+    for (a = 0; a < NC; a++)
+        dmax = fmax(dmax, du[a]);
+    for (a = 0; a < NC; a++) { /* damping by U's diagonal (floored), symmetric fill */
+        S[(NC + 1) * a] += lambda * fmax(du[a], 1e-12 * dmax);
+        rhs[a] -= gc[a];
+        for (b = 0; b < a; b++)
+            S[NC * a + b] = S[NC * b + a];
+    }
+    /* Π S Π = S − Qᵀ(S Qᵀ)ᵀ − (S Qᵀ) Q + Qᵀ (Q S Qᵀ) Q, Π = I − Qᵀ Q (rows of Q orthonormal) */
+    for (a = 0; a < NC; a++)
+        for (g = 0; g < NG; g++) {
+            double t = 0.0;
+            for (b = 0; b < NC; b++)
+                t += S[NC * a + b] * Q[g][b];
+            SQ[a][g] = t;
+        }
+    for (g = 0; g < NG; g++)
+        for (h = 0; h < NG; h++) {
+            double t = 0.0;
+            for (a = 0; a < NC; a++)
+                t += Q[g][a] * SQ[a][h];
+            G[g][h] = t;
+        }
+    for (a = 0; a < NC; a++)
+        for (b = 0; b < NC; b++) {
+            double t = S[NC * a + b];
+            for (g = 0; g < NG; g++) {
+                double qg = 0.0;
+                for (h = 0; h < NG; h++)
+                    qg += G[g][h] * Q[h][b];
+                t += Q[g][a] * (qg - SQ[b][g]) - SQ[a][g] * Q[g][b];
+            }
+            S[NC * a + b] = t;
+        }
+    for (tr = 0.0, a = 0; a < NC; a++)
+        tr += S[(NC + 1) * a];
+    if (!(tr > 0.0))
+        return 0;
+    for (a = 0; a < NC; a++) /* + α Qᵀ Q, α = tr / 24: regular, Qᵀ δc = 0 */
+        for (b = 0; b < NC; b++)
+            for (g = 0; g < NG; g++)
+                S[NC * a + b] += tr / NC * Q[g][a] * Q[g][b];
+    for (g = 0; g < NG; g++) { /* Π rhs */
+        qr[g] = 0.0;
+        for (a = 0; a < NC; a++)
+            qr[g] += Q[g][a] * rhs[a];
+    }
+    for (a = 0; a < NC; a++) {
+        dc[a] = rhs[a];
+        for (g = 0; g < NG; g++)
+            dc[a] -= Q[g][a] * qr[g];
+    }
+    return chol_solve(NC, S, dc) && poi_finite(dc, NC);
+}
+
+/*
+ * Back-substitution point by point, δp_i = V_i⁻¹ (−g_i − W_iᵀ δc), at the linearisation
+ * of (P, X); writes the new points to Xn and returns the cost at (Pn, Xn).
+ */
+static double point_steps(const ml_problem *pb, const double P[NC], const double *X,
+                          double lambda, const double dc[NC], const double Pn[NC],
+                          double *Xn)
+{
+    double c = 0.0;
+    size_t i;
+    for (i = 0; i < pb->n; i++) {
+        ml_lin L;
+        ml_block B;
+        double t[3];
+        int a, q;
+        if (!linearise(pb, P, X + 3 * i, i, &L) || !point_block(&L, lambda, &B))
+            return HUGE_VAL;
+        for (q = 0; q < 3; q++) {
+            t[q] = -B.g[q];
+            for (a = 0; a < NC; a++)
+                t[q] -= B.W[3 * a + q] * dc[a];
+        }
+        for (q = 0; q < 3; q++)
+            Xn[3 * i + q] = X[3 * i + q] + poi_dot3(B.Vi + 3 * q, t);
+        c += point_cost(pb, Pn, Xn + 3 * i, i);
+    }
+    return c;
+}
+
+static void unit_cameras(double P[NC])
+{
+    int k, a;
+    for (k = 0; k < 2; k++) {
+        double n = poi_norm(P + 12 * k, 12);
+        for (a = 0; a < 12; a++)
+            P[12 * k + a] /= n;
+    }
+}
+
+/*
+ * Linear triangulation along the ray of x̃1: X = (ã1, b̃1, 1, ρ) with ρ the least-squares
+ * solution of the four equations y_1 − ũ_k y_3 = 0, y_2 − ṽ_k y_3 = 0 of images 2, 3
+ * (y = P̃_k X, linear in ρ). ρ = 0 where the ray gives no depth (the point on both
+ * baselines); the bundle then fixes it.
+ */
+static void triangulate(const ml_problem *pb, const double P[NC], size_t i, double p[3])
+{
+    double z[2], scc = 0.0, scd = 0.0;
+    int k, r;
+    observed(pb, 0, i, p);
+    for (k = 1; k < 3; k++) {
+        const double *Pk = P + 12 * (k - 1);
+        const double h[4] = {p[0], p[1], 1.0, 0.0};
+        observed(pb, k, i, z);
+        for (r = 0; r < 2; r++) {
+            double c = Pk[4 * r + 3] - z[r] * Pk[11];
+            double d = poi_dot4(Pk + 4 * r, h) - z[r] * poi_dot4(Pk + 8, h);
+            scc += c * c;
+            scd += c * d;
+        }
+    }
+    p[2] = scc > 0.0 ? -scd / scc : 0.0;
+}
+
+/* P̃ = C_k P diag(C_1⁻¹, 1) (to conditioned coordinates, keeping P̃1 = [I | 0]); inverse */
+static void condition_camera(const ml_cond *ck, const ml_cond *c1, const double P[12],
+                             int inverse, double out[12])
+{
+    /* C = [s 0 tx; 0 s ty; 0 0 1], C⁻¹ = [1/s 0 −tx/s; 0 1/s −ty/s; 0 0 1] */
+    double Ck[9] = {ck->s, 0, ck->tx, 0, ck->s, ck->ty, 0, 0, 1};
+    double C1[16] = {1 / c1->s, 0, -c1->tx / c1->s, 0, 0, 1 / c1->s, -c1->ty / c1->s, 0,
+                     0, 0, 1, 0, 0, 0, 0, 1};
+    double M[12];
+    if (inverse) {
+        Ck[0] = Ck[4] = 1 / ck->s;
+        Ck[2] = -ck->tx / ck->s;
+        Ck[5] = -ck->ty / ck->s;
+        C1[0] = C1[5] = c1->s;
+        C1[2] = c1->tx;
+        C1[6] = c1->ty;
+    }
+    poi_matmul(3, 3, 4, Ck, P, M);
+    poi_matmul(3, 4, 4, M, C1, out);
+}
+
+static po_status check_input(size_t n, const double *x1, const double *x2, const double *x3,
+                             const double *T)
+{
+    size_t i;
+    if (!x1 || !x2 || !x3 || !T)
+        return PO_EINVAL;
+    if (n < 7)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(x3, 3 * n))
+        return PO_ENONFINITE;
+    for (i = 0; i < n; i++)
+        if (x1[3 * i + 2] == 0.0 || x2[3 * i + 2] == 0.0 || x3[3 * i + 2] == 0.0)
+            return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+/*
+ * Levenberg–Marquardt over (P̃2, P̃3, X̃) from the start in P, X (conditioned); X and Xn
+ * are two n×3 arrays, the result is left in *X (the pointers may be swapped).
+ */
+static po_status bundle(const ml_problem *pb, double P[NC], double **X, double **Xn,
+                        double *cost)
+{
+    double lambda = 1e-3, c = total_cost(pb, P, *X);
+    int it;
+    if (!isfinite(c))
+        return PO_EDEGENERATE;
+    for (it = 0; it < MAX_ITER && c > 0.0; it++) {
+        double Q[NG][NC], dc[NC], Pn[NC], cn = HUGE_VAL;
+        int a;
+        if (!gauge_basis(P, Q))
+            return PO_EDEGENERATE;
+        while (lambda <= MAX_LAMBDA) {
+            if (camera_step(pb, P, *X, lambda, Q, dc)) {
+                for (a = 0; a < NC; a++)
+                    Pn[a] = P[a] + dc[a];
+                cn = point_steps(pb, P, *X, lambda, dc, Pn, *Xn);
+                if (cn < c)
+                    break;
+            }
+            lambda *= 10.0;
+        }
+        if (!(cn < c))
+            break; /* no damping reduces the cost: at the minimum */
+        {
+            double *t = *X, rel = (c - cn) / c;
+            *X = *Xn;
+            *Xn = t;
+            memcpy(P, Pn, sizeof Pn);
+            unit_cameras(P); /* a gauge change: the points stay valid */
+            c = cn;
+            lambda = fmax(lambda * 0.1, 1e-12);
+            if (rel < 1e-12)
+                break;
+        }
+    }
+    *cost = c;
+    return PO_OK;
+}
+
+po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
+                              const double *x3, double T[27], double P2[12], double P3[12],
+                              double *rms)
+{
+    ml_problem pb;
+    double T0[27], Q2[12], Q3[12], P[NC], Tn[27], cost, nt, dot;
+    double *mem, *X, *Xn;
+    size_t i;
+    int k;
+    po_status st = check_input(npts, x1, x2, x3, T);
+    if (st != PO_OK)
+        return st;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    pb.n = npts;
+    pb.x[0] = x1;
+    pb.x[1] = x2;
+    pb.x[2] = x3;
+    for (k = 0; k < 3; k++)
+        if (make_cond(npts, pb.x[k], &pb.c[k]) != PO_OK)
+            return PO_EDEGENERATE;
+    /* start: the consistent algebraic tensor and its cameras, conditioned */
+    st = po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, T0);
+    if (st == PO_OK)
+        st = po_trifocal_projections(T0, Q2, Q3);
+    if (st != PO_OK)
+        return st;
+    condition_camera(&pb.c[1], &pb.c[0], Q2, 0, P);
+    condition_camera(&pb.c[2], &pb.c[0], Q3, 0, P + 12);
+    unit_cameras(P);
+    if (!poi_finite(P, NC))
+        return PO_EDEGENERATE;
+    if (npts > ((size_t)-1) / (6 * sizeof(double)))
+        return PO_ENOMEM;
+    mem = (double *)poi_malloc(6 * npts * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    X = mem;
+    Xn = mem + 3 * npts;
+    for (i = 0; i < npts; i++)
+        triangulate(&pb, P, i, X + 3 * i);
+    st = bundle(&pb, P, &X, &Xn, &cost);
+    poi_free(mem);
+    if (st != PO_OK)
+        return st;
+    /* back to pixels: P_k = C_k⁻¹ P̃_k diag(C_1, 1), P1 = [I | 0] again */
+    condition_camera(&pb.c[1], &pb.c[0], P, 1, Q2);
+    condition_camera(&pb.c[2], &pb.c[0], P + 12, 1, Q3);
+    memcpy(P, Q2, sizeof Q2);
+    memcpy(P + 12, Q3, sizeof Q3);
+    unit_cameras(P);
+    if (po_trifocal_from_projections(I34, P, P + 12, Tn) != PO_OK)
+        return PO_EDEGENERATE;
+    nt = poi_norm(Tn, 27);
+    for (dot = 0.0, k = 0; k < 27; k++)
+        dot += Tn[k] * T0[k];
+    if (!(nt > 0.0) || !isfinite(nt))
+        return PO_EDEGENERATE;
+    /* unit norm and the sign of the algebraic start; T is linear in P3, so −P3 (the same
+     * camera) keeps T a positive multiple of the tensor of [I | 0], P2, P3 */
+    if (dot < 0.0) {
+        nt = -nt;
+        for (k = 0; k < 12; k++)
+            P[12 + k] = -P[12 + k];
+    }
+    for (k = 0; k < 27; k++)
+        Tn[k] /= nt;
+    memcpy(T, Tn, sizeof Tn);
+    if (P2)
+        memcpy(P2, P, sizeof Q2);
+    if (P3)
+        memcpy(P3, P + 12, sizeof Q3);
+    if (rms)
+        *rms = sqrt(cost / (6.0 * (double)npts));
+    return PO_OK;
+}
