@@ -80,12 +80,16 @@ static const char *const cmd_help[] = {
     "  --K2 '9 numbers'  calibration of camera 2\n"
     "  --json            a JSON object: n, E, R, T\n",
     "trifocal",
-    "usage: porient trifocal [--json] [FILE]\n"
+    "usage: porient trifocal [--method M] [--json] [FILE]\n"
     "\n"
-    "Linear trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers)\n"
-    "and line triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines), mixed in\n"
-    "one file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n"
-    "  --json   a JSON object: points, lines, T (27 numbers)\n",
+    "Trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers) and line\n"
+    "triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines), mixed in one\n"
+    "file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n"
+    "  --method M   algebraic (default: Hartley's consistent tensor, the one to transfer\n"
+    "               lines with), linear (the linear estimate, 26 dof), or optimal (the\n"
+    "               maximum-likelihood tensor of the points; no lines, >= 7 points)\n"
+    "  --json       a JSON object: method, points, lines, T (27 numbers), and for optimal\n"
+    "               rms (pixels)\n",
     "transfer",
     "usage: porient transfer --tensor FILE [--json] [FILE]\n"
     "\n"

@@ -1063,15 +1063,24 @@ int pt_cmd_relori(int argc, char **argv)
 
 int pt_cmd_trifocal(int argc, char **argv)
 {
+    static const char *const methods[] = {"algebraic", "linear", "optimal", NULL};
     const char *cmd = "trifocal", *file = NULL, *name;
-    int i, json = 0, rc;
-    double T[27], *p, *l;
+    char *val[1];
+    int i, json = 0, rc, err = 0, method = 0;
+    double T[27], *p, *l, rms = 0.0;
     size_t widths[2] = {6, 9}, k, np = 0, nl = 0;
     pt_rows rows;
     po_status st;
-    for (i = 1; i < argc; i++)
-        if ((rc = file_arg(cmd, argv[i], &json, &file)))
+    for (i = 1; i < argc; i++) {
+        if (opt(argc, argv, &i, "--method", 1, val, &err)) {
+            if (!err && (method = word(val[0], methods)) < 0)
+                return pt_usage_error(cmd, "unknown --method '%s'", val[0]);
+        } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
             return rc;
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
     if ((rc = load_rows(cmd, file, widths, 2, &rows, &name)))
         return rc;
     p = malloc(rows.n * 9 * sizeof *p + 1);
@@ -1101,22 +1110,40 @@ int pt_cmd_trifocal(int argc, char **argv)
             }
         }
     }
-    st = po_trifocal_linear(np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL,
-                            nl, nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
+    if (method == 2 && nl > 0) {
+        free(p), free(l);
+        fprintf(stderr, "porient %s: %s: --method optimal uses point triplets only (%lu lines "
+                "given)\n", cmd, name, (unsigned long)nl);
+        pt_rows_free(&rows);
+        return EX_DATAERR;
+    }
+    if (method == 2)
+        st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, &rms);
+    else
+        st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
+            np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
+            nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
     free(p), free(l);
     if (st) {
-        fprintf(stderr, "porient %s: %s: %s (%lu points, %lu lines)\n", cmd, name,
-                po_strerror(st), (unsigned long)np, (unsigned long)nl);
+        fprintf(stderr, "porient %s: %s: %s (%s, %lu points, %lu lines)\n", cmd, name,
+                po_strerror(st), methods[method], (unsigned long)np, (unsigned long)nl);
         pt_rows_free(&rows);
         return pt_exit_code(st);
     }
     if (json) {
-        printf("{\"points\": %lu, \"lines\": %lu, ", (unsigned long)np, (unsigned long)nl);
+        printf("{\"method\": \"%s\", \"points\": %lu, \"lines\": %lu, ", methods[method],
+               (unsigned long)np, (unsigned long)nl);
         pt_json_array(stdout, "T", T, 27);
+        if (method == 2) {
+            printf(", \"rms\": ");
+            pt_print_doubles(stdout, &rms, 1, "");
+        }
         printf("}\n");
     } else {
-        printf("# trifocal tensor, T(i,j,k) at 9i + 3j + k; %lu points, %lu lines\n",
-               (unsigned long)np, (unsigned long)nl);
+        printf("# trifocal tensor (%s), T(i,j,k) at 9i + 3j + k; %lu points, %lu lines\n",
+               methods[method], (unsigned long)np, (unsigned long)nl);
+        if (method == 2)
+            printf("# reprojection RMS %.4g px\n", rms);
         for (k = 0; k < 3; k++) {
             pt_print_doubles(stdout, T + 9 * k, 9, " ");
             printf("\n");

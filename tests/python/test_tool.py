@@ -184,6 +184,37 @@ def test_trifocal_and_transfer(tmp_path):
     assert run("transfer", pairs).returncode == 2  # --tensor missing
 
 
+def test_trifocal_methods(tmp_path):
+    """--method algebraic (the default), linear, optimal: the library's tensors (same up to
+    scale), the optimal one with its RMS; optimal refuses lines."""
+    X, idx, corners = house_tracks()
+    s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
+    x = [corners[v][idx[s, v]] for v in range(3)]
+    f = tmp_path / "triplets.txt"
+    np.savetxt(f, np.hstack(x))
+    lib = {"algebraic": porient.trifocal_algebraic(*x), "linear": porient.trifocal_linear(*x)}
+    To, _, _, rms = porient.trifocal_optimal(*x)
+    lib["optimal"] = To
+    for m in ("algebraic", "linear", "optimal"):
+        r = run("trifocal", "--method", m, "--json", f)
+        assert r.returncode == 0, r.stderr
+        j = json.loads(r.stdout)
+        assert j["method"] == m and j["points"] == len(x[0]) and j["lines"] == 0
+        T = np.array(j["T"])
+        Tl = np.asarray(lib[m]).ravel()
+        assert abs(T @ Tl) / (np.linalg.norm(T) * np.linalg.norm(Tl)) > 1 - 1e-12, m
+        if m == "optimal":
+            assert j["rms"] == pytest.approx(rms, rel=1e-12)
+    j = json.loads(run("trifocal", "--json", f).stdout)
+    assert j["method"] == "algebraic"
+    with open(f, "a") as fh:  # one line triplet
+        fh.write("0 1 -100 0 1 -110 0 1 -120\n")
+    r = run("trifocal", "--method", "optimal", f)
+    assert r.returncode == 65 and "point triplets only" in r.stderr
+    assert run("trifocal", "--method", "best", f).returncode == 2
+    assert run("trifocal", "--method").returncode == 2
+
+
 def test_relori_synthetic(tmp_path):
     rng = np.random.default_rng(5)
     K = np.array([[800, 0, 320], [0, 800, 240], [0, 0, 1.0]])
@@ -242,7 +273,7 @@ def test_every_command_writes_valid_json(tmp_path):
         "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
                                {"n", "F", "inliers", "mask"}),
         "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T"}),
-        "trifocal": (["trifocal", "--json", trip], {"points", "lines", "T"}),
+        "trifocal": (["trifocal", "--json", trip], {"method", "points", "lines", "T"}),
         "transfer": (["transfer", "--tensor", tensor, "--json", p01], None),
     }
     for name, (args, keys) in cases.items():
