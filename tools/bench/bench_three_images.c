@@ -97,6 +97,13 @@ static void euclidean100(void *arg)
                           X03);
 }
 
+static void optimal100(void *arg)
+{
+    double rms;
+    (void)arg;
+    po_trifocal_optimal(NPT, x[0], x[1], x[2], T, NULL, NULL, &rms);
+}
+
 static void transfer(void *arg)
 {
     size_t n;
@@ -120,4 +127,5 @@ void bench_three_images(void)
     bench_run("po_trifocal_linear (50 points + 50 lines)", mixed, NULL, 1, 0);
     bench_run("po_trifocal_algebraic (100 points)", algebraic100, NULL, 1, 0);
     bench_run("po_trifocal_euclidean (100 points, known K)", euclidean100, NULL, 1, 0);
+    bench_run("po_trifocal_optimal (100 points, ML bundle)", optimal100, NULL, 1, 0);
 }
