@@ -1070,7 +1070,8 @@ static int f7_oriented(const double F[9], const double *const u[7])
         memcpy(e, a, sizeof a);
     /* (e × x1) · (F x2) = x1ᵀ M x2 with M = −[e]× F, x1 = (p0, p1, 1), x2 = (p2, p3, 1); the
      * seven signs without a branch (an early exit on the first disagreeing sign mispredicts
-     * for nearly every root of a contaminated sample: 20 ns a sample more, measured) */
+     * for nearly every root of a contaminated sample: 50 ns a sample more, 8% of a run at
+     * 60% outliers, measured) */
     for (k = 0; k < 3; k++) {
         M[k] = e[2] * F[3 + k] - e[1] * F[6 + k];
         M[3 + k] = e[0] * F[6 + k] - e[2] * F[k];
