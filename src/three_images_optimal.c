@@ -11,6 +11,10 @@
  * Memory: the current and the trial points, 6n doubles in one allocation. Everything else
  * is streamed point by point: the Schur complement needs only each point's 3×3 block and
  * its 24×3 coupling, which the back-substitution recomputes rather than stores.
+ * po_trifocal_optimal_segments adds line-segment triplets to the same bundle: each 3D line
+ * L = span{A, B} (4 parameters, see line_complement), its residuals the distances of the
+ * measured end points from its images, its 4×4 block eliminated like the point blocks;
+ * the state is then the n points followed by the m lines (3n + 8m doubles, twice).
  */
 #include <math.h>
 #include <string.h>
@@ -30,10 +34,13 @@ typedef struct ml_cond {
 } ml_cond;
 
 typedef struct ml_problem {
-    size_t n;
+    size_t n, m;
     const double *x[3]; /* measured points, n×3, pixels */
+    const double *s[3]; /* measured segments, m×4 (xa, ya, xb, yb), pixels */
     ml_cond c[3];
 } ml_problem;
+
+#define NL 8 /* doubles per 3D line: two orthonormal 4-vectors A, B spanning it */
 
 /* residuals (pixels) of one point triplet and their Jacobians */
 typedef struct ml_lin {
@@ -47,6 +54,20 @@ typedef struct ml_block {
     double V[9], Vi[9], g[3], W[NC * 3];
 } ml_block;
 
+/* residuals (pixels) of one segment triplet, the distances of its two end points from
+ * the projected line in each image, and their Jacobians */
+typedef struct ml_llin {
+    double E[2][4];      /* the line's update directions (complement of span{A, B}) */
+    double r[3][2];      /* r_ke, images 1, 2, 3, end points a, b */
+    double Jc[2][2][12]; /* ∂r_ke / ∂P̃_k, images 2, 3 */
+    double Jl[3][2][4];  /* ∂r_ke / ∂(α1, α2, β1, β2) */
+} ml_llin;
+
+/* per line: the 4×4 block, its damped inverse, gradient, camera coupling W (24×4) */
+typedef struct ml_lblock {
+    double V[16], Vi[16], g[4], W[NC * 4];
+} ml_lblock;
+
 static double sq(double a)
 {
     return a * a;
@@ -59,22 +80,29 @@ static void observed(const ml_problem *pb, int k, size_t i, double z[2])
     z[1] = pb->c[k].s * x[1] / x[2] + pb->c[k].ty;
 }
 
-/* Hartley conditioning from the Euclidean points (w ≠ 0 checked before) */
-static po_status make_cond(size_t n, const double *x, ml_cond *c)
+/* Hartley conditioning from the Euclidean points and the segments' 2m end points (w ≠ 0
+ * checked before) */
+static po_status make_cond(size_t n, const double *x, size_t m, const double *s, ml_cond *c)
 {
-    double su = 0.0, sv = 0.0, ss = 0.0, cu, cv;
+    double su = 0.0, sv = 0.0, ss = 0.0, cu, cv, nn = (double)n + 2.0 * (double)m;
     size_t i;
     for (i = 0; i < n; i++) {
         su += x[3 * i] / x[3 * i + 2];
         sv += x[3 * i + 1] / x[3 * i + 2];
     }
-    cu = su / (double)n;
-    cv = sv / (double)n;
+    for (i = 0; i < 2 * m; i++) {
+        su += s[2 * i];
+        sv += s[2 * i + 1];
+    }
+    cu = su / nn;
+    cv = sv / nn;
     for (i = 0; i < n; i++)
         ss += sq(x[3 * i] / x[3 * i + 2] - cu) + sq(x[3 * i + 1] / x[3 * i + 2] - cv);
+    for (i = 0; i < 2 * m; i++)
+        ss += sq(s[2 * i] - cu) + sq(s[2 * i + 1] - cv);
     if (!(ss > 0.0) || !isfinite(ss))
         return PO_EDEGENERATE;
-    c->s = sqrt(2.0 * (double)n / ss);
+    c->s = sqrt(2.0 * nn / ss);
     c->tx = -c->s * cu;
     c->ty = -c->s * cv;
     return PO_OK;
@@ -140,12 +168,148 @@ static double point_cost(const ml_problem *pb, const double P[NC], const double 
            sq(L.r[2][1]);
 }
 
-static double total_cost(const ml_problem *pb, const double P[NC], const double *X)
+/* conditioned end point e (0: a, 1: b) of segment j in image k, homogeneous */
+static void seg_end(const ml_problem *pb, int k, size_t j, int e, double z[3])
+{
+    const double *sg = pb->s[k] + 4 * j + 2 * e;
+    z[0] = pb->c[k].s * sg[0] + pb->c[k].tx;
+    z[1] = pb->c[k].s * sg[1] + pb->c[k].ty;
+    z[2] = 1.0;
+}
+
+/*
+ * The 3D line is span{A, B} (A, B orthonormal 4-vectors, L = [A | B]): any basis of the
+ * span is the same line, so the update moves A and B only in the two directions E
+ * orthogonal to the span, A + α1 e1 + α2 e2, B + β1 e1 + β2 e2 — 4 parameters, the
+ * dimension of the lines of P³, a chart without singularity at the current line (the
+ * local update of Bartoli & Sturm's orthonormal representation, in homogeneous form).
+ * E: Gram–Schmidt of the standard basis vectors that keep most of their length.
+ */
+static void line_complement(const double L[NL], double E[2][4])
+{
+    const double *basis[4];
+    int q, j, b, c, nb = 2, pass;
+    basis[0] = L;
+    basis[1] = L + 4;
+    for (q = 0; q < 2; q++) {
+        double best = -1.0, n;
+        int jb = 0;
+        for (j = 0; j < 4; j++) { /* length² of e_j after projecting out the basis */
+            double t = 1.0;
+            for (b = 0; b < nb; b++)
+                t -= sq(basis[b][j]);
+            if (t > best) {
+                best = t;
+                jb = j;
+            }
+        }
+        for (c = 0; c < 4; c++)
+            E[q][c] = c == jb ? 1.0 : 0.0;
+        for (pass = 0; pass < 2; pass++)
+            for (b = 0; b < nb; b++) {
+                double d = poi_dot4(E[q], basis[b]);
+                for (c = 0; c < 4; c++)
+                    E[q][c] -= d * basis[b][c];
+            }
+        n = poi_norm(E[q], 4);
+        for (c = 0; c < 4; c++)
+            E[q][c] /= n;
+        basis[nb++] = E[q];
+    }
+}
+
+/* A, B of L made orthonormal (the same line); 0 if they are dependent */
+static int line_orthonormalise(double L[NL])
+{
+    double n = poi_norm(L, 4), d;
+    int c, pass;
+    if (!(n > 0.0))
+        return 0;
+    for (c = 0; c < 4; c++)
+        L[c] /= n;
+    n = poi_norm(L + 4, 4);
+    for (pass = 0; pass < 2; pass++) {
+        d = poi_dot4(L, L + 4);
+        for (c = 0; c < 4; c++)
+            L[4 + c] -= d * L[c];
+    }
+    d = poi_norm(L + 4, 4);
+    if (!(d > 1e-9 * n))
+        return 0;
+    for (c = 0; c < 4; c++)
+        L[4 + c] /= d;
+    return 1;
+}
+
+/*
+ * The segment's residuals: image k sees the line l_k = (P̃_k A) × (P̃_k B) (P̃_1 = [I | 0]),
+ * the residual of end point z is its distance lᵀz / ‖(l1, l2)‖ (conditioned, then / s_k:
+ * pixels), the maximum-likelihood error of a line measured by its end points (H&Z 16.4
+ * / Bartoli & Sturm 2005). With u = ∂r/∂l and dl = da × b + a × db:
+ * ∂r/∂a = b × u, ∂r/∂b = u × a (a = P̃A, b = P̃B), ∂a/∂P̃_ij = δ_i A_j, ∂a/∂α_q = P̃ e_q.
+ */
+static int line_linearise(const ml_problem *pb, const double P[NC], const double L[NL],
+                          size_t j, ml_llin *Q)
+{
+    int k, e, a, b, q;
+    line_complement(L, Q->E);
+    for (k = 0; k < 3; k++) {
+        const double *Pk = k ? P + 12 * (k - 1) : I34;
+        double pa[3], pbv[3], l[3], PE[2][3], h, f;
+        for (a = 0; a < 3; a++) {
+            pa[a] = poi_dot4(Pk + 4 * a, L);
+            pbv[a] = poi_dot4(Pk + 4 * a, L + 4);
+            PE[0][a] = poi_dot4(Pk + 4 * a, Q->E[0]);
+            PE[1][a] = poi_dot4(Pk + 4 * a, Q->E[1]);
+        }
+        poi_cross3(pa, pbv, l);
+        h = hypot(l[0], l[1]);
+        if (!(h > 0.0))
+            return 0; /* the line through the centre of camera k */
+        f = 1.0 / (h * pb->c[k].s);
+        for (e = 0; e < 2; e++) {
+            double z[3], d, u[3], ga[3], gb[3];
+            seg_end(pb, k, j, e, z);
+            d = poi_dot3(l, z);
+            Q->r[k][e] = d * f;
+            u[0] = (z[0] - d * l[0] / (h * h)) * f;
+            u[1] = (z[1] - d * l[1] / (h * h)) * f;
+            u[2] = z[2] * f;
+            poi_cross3(pbv, u, ga);
+            poi_cross3(u, pa, gb);
+            if (k)
+                for (a = 0; a < 3; a++)
+                    for (b = 0; b < 4; b++)
+                        Q->Jc[k - 1][e][4 * a + b] = ga[a] * L[b] + gb[a] * L[4 + b];
+            for (q = 0; q < 2; q++) {
+                Q->Jl[k][e][q] = poi_dot3(ga, PE[q]);
+                Q->Jl[k][e][2 + q] = poi_dot3(gb, PE[q]);
+            }
+        }
+    }
+    return isfinite(Q->r[0][0] + Q->r[0][1] + Q->r[1][0] + Q->r[1][1] + Q->r[2][0] +
+                    Q->r[2][1]);
+}
+
+/* squared end-point distances (pixels²) of one segment triplet, +∞ where not defined */
+static double line_cost(const ml_problem *pb, const double P[NC], const double L[NL], size_t j)
+{
+    ml_llin Q;
+    if (!line_linearise(pb, P, L, j, &Q))
+        return HUGE_VAL;
+    return sq(Q.r[0][0]) + sq(Q.r[0][1]) + sq(Q.r[1][0]) + sq(Q.r[1][1]) + sq(Q.r[2][0]) +
+           sq(Q.r[2][1]);
+}
+
+/* the state Z: the n points (3 each), then the m lines (NL each) */
+static double total_cost(const ml_problem *pb, const double P[NC], const double *Z)
 {
     double c = 0.0;
     size_t i;
     for (i = 0; i < pb->n; i++)
-        c += point_cost(pb, P, X + 3 * i, i);
+        c += point_cost(pb, P, Z + 3 * i, i);
+    for (i = 0; i < pb->m; i++)
+        c += line_cost(pb, P, Z + 3 * pb->n + NL * i, i);
     return c;
 }
 
@@ -196,8 +360,8 @@ static int point_block(const ml_lin *L, double lambda, ml_block *B)
     }
 }
 
-/* Cholesky solution of A x = b (A n×n symmetric positive definite, destroyed); 0 if not PD */
-static int chol_solve(int n, double *A, double *b)
+/* Cholesky factor A = G Gᵀ in place (lower triangle; A n×n symmetric); 0 if not PD */
+static int chol_factor(int n, double *A)
 {
     int i, j, k;
     for (j = 0; j < n; j++) {
@@ -215,6 +379,13 @@ static int chol_solve(int n, double *A, double *b)
             A[n * i + j] = s / d;
         }
     }
+    return 1;
+}
+
+/* b ← (G Gᵀ)⁻¹ b with the factor of chol_factor */
+static void chol_subst(int n, const double *A, double *b)
+{
+    int i, k;
     for (i = 0; i < n; i++) {
         double s = b[i];
         for (k = 0; k < i; k++)
@@ -227,7 +398,123 @@ static int chol_solve(int n, double *A, double *b)
             s -= A[n * k + i] * b[k];
         b[i] = s / A[n * i + i];
     }
+}
+
+/* Cholesky solution of A x = b (A n×n symmetric positive definite, destroyed); 0 if not PD */
+static int chol_solve(int n, double *A, double *b)
+{
+    if (!chol_factor(n, A))
+        return 0;
+    chol_subst(n, A, b);
     return 1;
+}
+
+/*
+ * The line block, as point_block: V = Σ Jlᵀ Jl (4×4) damped (floored) on its diagonal,
+ * g = Σ Jlᵀ r, W = Σ Jcᵀ Jl (24×4), V⁻¹ by Cholesky.
+ */
+static int line_block(const ml_llin *Q, double lambda, ml_lblock *B)
+{
+    double D[16], eps;
+    int k, r, a, q;
+    memset(B, 0, sizeof *B);
+    for (k = 0; k < 3; k++)
+        for (r = 0; r < 2; r++)
+            for (a = 0; a < 4; a++) {
+                B->g[a] += Q->Jl[k][r][a] * Q->r[k][r];
+                for (q = 0; q < 4; q++)
+                    B->V[4 * a + q] += Q->Jl[k][r][a] * Q->Jl[k][r][q];
+            }
+    for (k = 0; k < 2; k++)
+        for (r = 0; r < 2; r++)
+            for (a = 0; a < 12; a++)
+                for (q = 0; q < 4; q++)
+                    B->W[4 * (12 * k + a) + q] += Q->Jc[k][r][a] * Q->Jl[k + 1][r][q];
+    memcpy(D, B->V, sizeof D);
+    eps = 1e-12 * (D[0] + D[5] + D[10] + D[15]);
+    for (a = 0; a < 4; a++)
+        D[5 * a] = (D[5 * a] + eps) * (1.0 + lambda);
+    if (!chol_factor(4, D))
+        return 0;
+    for (q = 0; q < 4; q++) { /* the columns of V⁻¹ (symmetric: stored as rows) */
+        double col[4] = {0.0, 0.0, 0.0, 0.0};
+        col[q] = 1.0;
+        chol_subst(4, D, col);
+        memcpy(B->Vi + 4 * q, col, sizeof col);
+    }
+    return 1;
+}
+
+/*
+ * The lines' part of the reduced camera system (see camera_step): U += Σ Jcᵀ Jc,
+ * g_c += Σ Jcᵀ r, S −= W V⁻¹ Wᵀ, rhs += W V⁻¹ g, the upper triangle of S.
+ */
+static int line_normals(const ml_problem *pb, const double P[NC], const double *Lz,
+                        double lambda, double *S, double rhs[NC], double gc[NC],
+                        double du[NC])
+{
+    size_t j;
+    int a, b, k, r;
+    for (j = 0; j < pb->m; j++) {
+        ml_llin Q;
+        ml_lblock B;
+        double Y[NC * 4];
+        if (!line_linearise(pb, P, Lz + NL * j, j, &Q) || !line_block(&Q, lambda, &B))
+            return 0;
+        for (k = 0; k < 2; k++)
+            for (r = 0; r < 2; r++) {
+                const double *J = Q.Jc[k][r];
+                double *Sk = S + (NC + 1) * 12 * k;
+                for (a = 0; a < 12; a++) {
+                    gc[12 * k + a] += J[a] * Q.r[k + 1][r];
+                    du[12 * k + a] += J[a] * J[a];
+                    for (b = a; b < 12; b++)
+                        Sk[NC * a + b] += J[a] * J[b];
+                }
+            }
+        poi_matmul(NC, 4, 4, B.W, B.Vi, Y);
+        for (a = 0; a < NC; a++) {
+            rhs[a] += poi_dot4(Y + 4 * a, B.g);
+            for (b = a; b < NC; b++)
+                S[NC * a + b] -= poi_dot4(Y + 4 * a, B.W + 4 * b);
+        }
+    }
+    return 1;
+}
+
+/*
+ * Back-substitution of the lines, δ_j = V_j⁻¹ (−g_j − W_jᵀ δc), at the linearisation of
+ * (P, L); writes the new lines to Ln and returns their cost at Pn.
+ */
+static double line_steps(const ml_problem *pb, const double P[NC], const double *Lz,
+                         double lambda, const double dc[NC], const double Pn[NC], double *Ln)
+{
+    double c = 0.0;
+    size_t j;
+    for (j = 0; j < pb->m; j++) {
+        ml_llin Q;
+        ml_lblock B;
+        double t[4], d[4], *L = Ln + NL * j;
+        const double *L0 = Lz + NL * j;
+        int a, q;
+        if (!line_linearise(pb, P, L0, j, &Q) || !line_block(&Q, lambda, &B))
+            return HUGE_VAL;
+        for (q = 0; q < 4; q++) {
+            t[q] = -B.g[q];
+            for (a = 0; a < NC; a++)
+                t[q] -= B.W[4 * a + q] * dc[a];
+        }
+        for (q = 0; q < 4; q++)
+            d[q] = poi_dot4(B.Vi + 4 * q, t);
+        for (a = 0; a < 4; a++) {
+            L[a] = L0[a] + d[0] * Q.E[0][a] + d[1] * Q.E[1][a];
+            L[4 + a] = L0[4 + a] + d[2] * Q.E[0][a] + d[3] * Q.E[1][a];
+        }
+        if (!line_orthonormalise(L))
+            return HUGE_VAL;
+        c += line_cost(pb, Pn, L, j);
+    }
+    return c;
 }
 
 /*
@@ -319,6 +606,8 @@ static int camera_step(const ml_problem *pb, const double P[NC], const double *X
                                  Y[3 * a + 2] * B.W[3 * b + 2];
         }
     }
+    if (pb->m && !line_normals(pb, P, X + 3 * pb->n, lambda, S, rhs, gc, du))
+        return 0;
     for (a = 0; a < NC; a++)
         dmax = fmax(dmax, du[a]);
     for (a = 0; a < NC; a++) { /* damping by U's diagonal (floored), symmetric fill */
@@ -400,6 +689,8 @@ static double point_steps(const ml_problem *pb, const double P[NC], const double
             Xn[3 * i + q] = X[3 * i + q] + poi_dot3(B.Vi + 3 * q, t);
         c += point_cost(pb, Pn, Xn + 3 * i, i);
     }
+    if (pb->m)
+        c += line_steps(pb, P, X + 3 * pb->n, lambda, dc, Pn, Xn + 3 * pb->n);
     return c;
 }
 
@@ -519,54 +810,134 @@ static po_status bundle(const ml_problem *pb, double P[NC], double **X, double *
     return PO_OK;
 }
 
-po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
-                              const double *x3, double T[27], double P2[12], double P3[12],
-                              double *rms)
+/*
+ * Eigenvectors of a symmetric 4×4 M (destroyed) by cyclic Jacobi rotations: the columns of
+ * V, the eigenvalues left on M's diagonal. Small and on the stack (poi_eig_sym without
+ * LAPACK takes 6 KB of it for this).
+ */
+static void jacobi4(double M[16], double V[16])
 {
-    ml_problem pb;
-    double T0[27], Q2[12], Q3[12], P[NC], Tn[27], cost, nt, dot;
-    double *mem, *X, *Xn;
+    int sweep, p, q, j;
+    for (j = 0; j < 16; j++)
+        V[j] = j % 5 == 0 ? 1.0 : 0.0;
+    for (sweep = 0; sweep < 50; sweep++) {
+        double off = 0.0, diag = 0.0;
+        for (p = 0; p < 4; p++) {
+            diag += sq(M[5 * p]);
+            for (q = p + 1; q < 4; q++)
+                off += sq(M[4 * p + q]);
+        }
+        if (!(off > 1e-32 * diag))
+            break;
+        for (p = 0; p < 3; p++)
+            for (q = p + 1; q < 4; q++) {
+                double apq = M[4 * p + q], theta, t, c, sn;
+                if (apq == 0.0)
+                    continue;
+                /* the rotation annihilating M_pq (Golub & Van Loan 8.5.2) */
+                theta = (M[5 * q] - M[5 * p]) / (2.0 * apq);
+                t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                sn = t * c;
+                for (j = 0; j < 4; j++) { /* M ← M J (columns p, q) */
+                    double mp = M[4 * j + p], mq = M[4 * j + q];
+                    M[4 * j + p] = c * mp - sn * mq;
+                    M[4 * j + q] = sn * mp + c * mq;
+                }
+                for (j = 0; j < 4; j++) { /* M ← Jᵀ M (rows p, q) */
+                    double mp = M[4 * p + j], mq = M[4 * q + j];
+                    M[4 * p + j] = c * mp - sn * mq;
+                    M[4 * q + j] = sn * mp + c * mq;
+                }
+                for (j = 0; j < 4; j++) {
+                    double vp = V[4 * j + p], vq = V[4 * j + q];
+                    V[4 * j + p] = c * vp - sn * vq;
+                    V[4 * j + q] = sn * vp + c * vq;
+                }
+            }
+    }
+}
+
+/*
+ * The start of a 3D line: the least-squares intersection of the back-projected planes
+ * π_k = P̃_kᵀ l̃_k of the three images (l̃_k through the conditioned end points, each π_k of
+ * unit norm), span{A, B} the two eigenvectors of Σ π_k π_kᵀ of the smallest eigenvalues
+ * (exact data: its null space); rather than one pair of planes, whose intersection fails
+ * where the line lies in the epipolar plane of that pair.
+ */
+static int line_start(const ml_problem *pb, const double P[NC], size_t j, double L[NL])
+{
+    double M[16], V[16];
+    int k, a, b, lo[2] = {0, 1};
+    memset(M, 0, sizeof M);
+    for (k = 0; k < 3; k++) {
+        const double *Pk = k ? P + 12 * (k - 1) : I34;
+        double za[3], zb[3], l[3], pi[4], n;
+        seg_end(pb, k, j, 0, za);
+        seg_end(pb, k, j, 1, zb);
+        poi_cross3(za, zb, l);
+        for (b = 0; b < 4; b++)
+            pi[b] = Pk[b] * l[0] + Pk[4 + b] * l[1] + Pk[8 + b] * l[2];
+        n = poi_norm(pi, 4);
+        if (!(n > 0.0) || !isfinite(n))
+            return 0;
+        for (a = 0; a < 4; a++)
+            for (b = 0; b < 4; b++)
+                M[4 * a + b] += pi[a] * pi[b] / (n * n);
+    }
+    jacobi4(M, V);
+    if (M[5] < M[0]) { /* the two smallest eigenvalues */
+        lo[0] = 1;
+        lo[1] = 0;
+    }
+    for (a = 2; a < 4; a++)
+        if (M[5 * a] < M[5 * lo[1]]) {
+            if (M[5 * a] < M[5 * lo[0]]) {
+                lo[1] = lo[0];
+                lo[0] = a;
+            } else {
+                lo[1] = a;
+            }
+        }
+    for (a = 0; a < 4; a++) {
+        L[a] = V[4 * a + lo[0]];
+        L[4 + a] = V[4 * a + lo[1]];
+    }
+    return isfinite(poi_norm(L, NL)) && line_orthonormalise(L);
+}
+
+/*
+ * From the algebraic tensor T0 (pixels) to the result, shared by both estimates: its
+ * cameras conditioned, each point triangulated along its ray in image 1, each line from
+ * its back-projected planes, the bundle, back to pixels. mem: 2 (3n + 8m) doubles, the
+ * current and the trial state. Outputs written only on success; cost in pixels².
+ */
+static po_status optimal_from(const ml_problem *pb, const double T0[27], double *mem,
+                              double T[27], double P2[12], double P3[12], double *cost_out)
+{
+    double Q2[12], Q3[12], P[NC], Tn[27], cost, nt, dot;
+    double *X = mem, *Xn = mem + 3 * pb->n + NL * pb->m;
     size_t i;
     int k;
-    po_status st = check_input(npts, x1, x2, x3, T);
+    po_status st = po_trifocal_projections(T0, Q2, Q3);
     if (st != PO_OK)
         return st;
-    if (!POI_HAVE_MALLOC)
-        return PO_EUNSUPPORTED;
-    pb.n = npts;
-    pb.x[0] = x1;
-    pb.x[1] = x2;
-    pb.x[2] = x3;
-    for (k = 0; k < 3; k++)
-        if (make_cond(npts, pb.x[k], &pb.c[k]) != PO_OK)
-            return PO_EDEGENERATE;
-    /* start: the consistent algebraic tensor and its cameras, conditioned */
-    st = po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, T0);
-    if (st == PO_OK)
-        st = po_trifocal_projections(T0, Q2, Q3);
-    if (st != PO_OK)
-        return st;
-    condition_camera(&pb.c[1], &pb.c[0], Q2, 0, P);
-    condition_camera(&pb.c[2], &pb.c[0], Q3, 0, P + 12);
+    condition_camera(&pb->c[1], &pb->c[0], Q2, 0, P);
+    condition_camera(&pb->c[2], &pb->c[0], Q3, 0, P + 12);
     unit_cameras(P);
     if (!poi_finite(P, NC))
         return PO_EDEGENERATE;
-    if (npts > ((size_t)-1) / (6 * sizeof(double)))
-        return PO_ENOMEM;
-    mem = (double *)poi_malloc(6 * npts * sizeof(double));
-    if (!mem)
-        return PO_ENOMEM;
-    X = mem;
-    Xn = mem + 3 * npts;
-    for (i = 0; i < npts; i++)
-        triangulate(&pb, P, i, X + 3 * i);
-    st = bundle(&pb, P, &X, &Xn, &cost);
-    poi_free(mem);
+    for (i = 0; i < pb->n; i++)
+        triangulate(pb, P, i, X + 3 * i);
+    for (i = 0; i < pb->m; i++)
+        if (!line_start(pb, P, i, X + 3 * pb->n + NL * i))
+            return PO_EDEGENERATE;
+    st = bundle(pb, P, &X, &Xn, &cost);
     if (st != PO_OK)
         return st;
     /* back to pixels: P_k = C_k⁻¹ P̃_k diag(C_1, 1), P1 = [I | 0] again */
-    condition_camera(&pb.c[1], &pb.c[0], P, 1, Q2);
-    condition_camera(&pb.c[2], &pb.c[0], P + 12, 1, Q3);
+    condition_camera(&pb->c[1], &pb->c[0], P, 1, Q2);
+    condition_camera(&pb->c[2], &pb->c[0], P + 12, 1, Q3);
     memcpy(P, Q2, sizeof Q2);
     memcpy(P + 12, Q3, sizeof Q3);
     unit_cameras(P);
@@ -591,7 +962,170 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
         memcpy(P2, P, sizeof Q2);
     if (P3)
         memcpy(P3, P + 12, sizeof Q3);
-    if (rms)
-        *rms = sqrt(cost / (6.0 * (double)npts));
+    *cost_out = cost;
     return PO_OK;
+}
+
+po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
+                              const double *x3, double T[27], double P2[12], double P3[12],
+                              double *rms)
+{
+    ml_problem pb;
+    double T0[27], *mem, cost;
+    int k;
+    po_status st = check_input(npts, x1, x2, x3, T);
+    if (st != PO_OK)
+        return st;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    pb.n = npts;
+    pb.m = 0;
+    pb.x[0] = x1;
+    pb.x[1] = x2;
+    pb.x[2] = x3;
+    pb.s[0] = pb.s[1] = pb.s[2] = NULL;
+    for (k = 0; k < 3; k++)
+        if (make_cond(npts, pb.x[k], 0, NULL, &pb.c[k]) != PO_OK)
+            return PO_EDEGENERATE;
+    /* start: the consistent algebraic tensor */
+    st = po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, T0);
+    if (st != PO_OK)
+        return st;
+    if (npts > ((size_t)-1) / (6 * sizeof(double)))
+        return PO_ENOMEM;
+    mem = (double *)poi_malloc(6 * npts * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    st = optimal_from(&pb, T0, mem, T, P2, P3, &cost);
+    poi_free(mem);
+    if (st == PO_OK && rms)
+        *rms = sqrt(cost / (6.0 * (double)npts));
+    return st;
+}
+
+/* the checks of po_trifocal_optimal_segments, in the order of the documented codes */
+static po_status check_segments(size_t n, const double *const x[3], size_t m,
+                                const double *const s[3], const double *T)
+{
+    size_t i;
+    int k;
+    if (!T)
+        return PO_EINVAL;
+    for (k = 0; k < 3; k++)
+        if ((n && !x[k]) || (m && !s[k]))
+            return PO_EINVAL;
+    if (n < 7 && m < 13 && 4 * n + 2 * m < 26) /* 4 constraints a point, 2 a segment */
+        return PO_ETOOFEW;
+    for (k = 0; k < 3; k++)
+        if ((n && !poi_finite(x[k], 3 * n)) || (m && !poi_finite(s[k], 4 * m)))
+            return PO_ENONFINITE;
+    for (k = 0; k < 3; k++) {
+        for (i = 0; i < n; i++)
+            if (x[k][3 * i + 2] == 0.0)
+                return PO_EDEGENERATE; /* a point at infinity */
+        for (i = 0; i < m; i++) {
+            const double *sg = s[k] + 4 * i;
+            if (sg[0] == sg[2] && sg[1] == sg[3])
+                return PO_EDEGENERATE; /* a segment of zero length */
+        }
+    }
+    return PO_OK;
+}
+
+po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const double *x2,
+                                       const double *x3, size_t nseg, const double *s1,
+                                       const double *s2, const double *s3, double T[27],
+                                       double P2[12], double P3[12], double *rms)
+{
+    ml_problem pb, pp;
+    double *mem, *l, *T0, *Ta, *Pa, *Tb, *Pb, ca = HUGE_VAL, cb = HUGE_VAL;
+    size_t j, nz;
+    int k;
+    po_status st;
+    pb.x[0] = x1;
+    pb.x[1] = x2;
+    pb.x[2] = x3;
+    pb.s[0] = s1;
+    pb.s[1] = s2;
+    pb.s[2] = s3;
+    st = check_segments(npts, pb.x, nseg, pb.s, T);
+    if (st != PO_OK)
+        return st;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    pb.n = npts;
+    pb.m = nseg;
+    for (k = 0; k < 3; k++)
+        if (make_cond(npts, pb.x[k], nseg, pb.s[k], &pb.c[k]) != PO_OK)
+            return PO_EDEGENERATE;
+    /* the state (points, lines) twice, the homogeneous lines l_k = a_k × b_k of the start
+     * (‖(l1, l2)‖ the segment's length, as po_trifocal_linear weighs them), and the tensors
+     * and cameras of the two starts (off the stack, which po_trifocal_algebraic needs) */
+    nz = 3 * npts + NL * nseg;
+    if (npts > ((size_t)-1) / (64 * sizeof(double)) ||
+        nseg > ((size_t)-1) / (64 * sizeof(double)))
+        return PO_ENOMEM;
+    mem = (double *)poi_malloc((2 * nz + 9 * nseg + 3 * 27 + 2 * NC) * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    l = mem + 2 * nz;
+    T0 = l + 9 * nseg;
+    Ta = T0 + 27;
+    Pa = Ta + 27;
+    Tb = Pa + NC;
+    Pb = Tb + 27;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < nseg; j++) {
+            const double *sg = pb.s[k] + 4 * j;
+            const double a[3] = {sg[0], sg[1], 1.0}, b[3] = {sg[2], sg[3], 1.0};
+            poi_cross3(a, b, l + 3 * (nseg * (size_t)k + j));
+        }
+    st = po_trifocal_algebraic(npts, x1, x2, x3, nseg, nseg ? l : NULL,
+                               nseg ? l + 3 * nseg : NULL, nseg ? l + 6 * nseg : NULL, T0);
+    if (st == PO_OK)
+        st = optimal_from(&pb, T0, mem, Ta, Pa, Pa + 12, &ca);
+    /*
+     * A second start where the points allow one (npts ≥ 7): the ML tensor of the points
+     * alone (exactly po_trifocal_optimal), then the bundle with the segments from it; the
+     * lower of the two minima is kept. The cost has local minima a single start does not
+     * escape: Corridor, ten points + 69 segments, the algebraic start of one choice of ten
+     * ends at 3.42 px² (point transfer 0.92 px), the points' ML at 2.35 (0.35 px), the
+     * minimum of a bundle started from the given cameras; in other choices the algebraic
+     * start is the better one.
+     */
+    if (npts >= 7 && nseg > 0) {
+        pp = pb;
+        pp.m = 0;
+        for (k = 0; k < 3; k++)
+            if (make_cond(npts, pp.x[k], 0, NULL, &pp.c[k]) != PO_OK)
+                break;
+        if (k == 3 && po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, Tb) == PO_OK &&
+            optimal_from(&pp, Tb, mem, Tb, NULL, NULL, &cb) == PO_OK &&
+            optimal_from(&pb, Tb, mem, Tb, Pb, Pb + 12, &cb) == PO_OK && !(cb >= ca)) {
+            double dot = 0.0;
+            for (k = 0; k < 27; k++)
+                dot += Tb[k] * T0[k];
+            if (st == PO_OK && dot < 0.0) /* the sign of the algebraic tensor, as documented */
+                for (k = 0; k < 27; k++) {
+                    Tb[k] = -Tb[k];
+                    if (k < 12)
+                        Pb[12 + k] = -Pb[12 + k];
+                }
+            Ta = Tb;
+            Pa = Pb;
+            ca = cb;
+            st = PO_OK;
+        }
+    }
+    if (st == PO_OK) {
+        memcpy(T, Ta, 27 * sizeof(double));
+        if (P2)
+            memcpy(P2, Pa, 12 * sizeof(double));
+        if (P3)
+            memcpy(P3, Pa + 12, 12 * sizeof(double));
+        if (rms)
+            *rms = sqrt(ca / (6.0 * (double)(npts + nseg)));
+    }
+    poi_free(mem);
+    return st;
 }

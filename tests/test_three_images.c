@@ -1573,6 +1573,380 @@ static void vgg_corridor_random_ten_points_and_lines(void **state)
     assert_true(worst <= 1.3);
 }
 
+/* ---- §6.2 maximum likelihood with line segments ---- */
+
+/* np points and nseg segments of the scene in g (g->P the true cameras): each segment's 3D
+ * end points Y, Z, its end points in image k those of a different piece of the line
+ * Y + t (Z − Y) (t ∈ [−0.2, 0.4] and [0.6, 1.2]), pixel noise sigma on the points and
+ * the end points; returns the squared residuals (pixels²) at the TRUE cameras, points
+ * and lines (the noise) */
+static double make_segments(tu_rng *r, const scene *s, size_t np, size_t nseg, double sigma,
+                            vgg *g)
+{
+    static double X[4 * MAXC], Y[4 * MAXC], Z[4 * MAXC];
+    double cost = 0.0;
+    size_t n;
+    int k, e, q;
+    memcpy(g->P, s->P, sizeof g->P);
+    g->c.np = np;
+    g->c.nl = nseg;
+    random_points(r, np, X);
+    random_points(r, nseg, Y);
+    random_points(r, nseg, Z);
+    for (k = 0; k < 3; k++) {
+        for (n = 0; n < np; n++) {
+            double *x = g->c.x[k] + 3 * n, dx = sigma * tu_gauss(r), dy = sigma * tu_gauss(r);
+            project(s->P[k], X + 4 * n, x);
+            x[0] += dx;
+            x[1] += dy;
+            cost += dx * dx + dy * dy;
+        }
+        for (n = 0; n < nseg; n++) {
+            double ya[3], zb[3], lt[3], h, *sg = g->seg[k] + 4 * n;
+            project(s->P[k], Y + 4 * n, ya);
+            project(s->P[k], Z + 4 * n, zb);
+            cross(ya, zb, lt);
+            h = hypot(lt[0], lt[1]);
+            for (e = 0; e < 2; e++) {
+                double t = e ? tu_uniform(r, 0.6, 1.2) : tu_uniform(r, -0.2, 0.4), W[4], w[3], d;
+                for (q = 0; q < 4; q++)
+                    W[q] = Y[4 * n + q] + t * (Z[4 * n + q] - Y[4 * n + q]);
+                project(s->P[k], W, w);
+                sg[2 * e] = w[0] + sigma * tu_gauss(r);
+                sg[2 * e + 1] = w[1] + sigma * tu_gauss(r);
+                d = (lt[0] * sg[2 * e] + lt[1] * sg[2 * e + 1] + lt[2]) / h;
+                cost += d * d;
+            }
+            {
+                double a[3] = {sg[0], sg[1], 1.0}, b[3] = {sg[2], sg[3], 1.0};
+                cross(a, b, g->c.l[k] + 3 * n);
+            }
+        }
+    }
+    return cost;
+}
+
+static po_status optimal_seg(const vgg *g, double T[27], double P2[12], double P3[12],
+                             double *rms)
+{
+    const double *x[3], *sg[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = g->c.np ? g->c.x[k] : NULL;
+        sg[k] = g->c.nl ? g->seg[k] : NULL;
+    }
+    return po_trifocal_optimal_segments(g->c.np, x[0], x[1], x[2], g->c.nl, sg[0], sg[1],
+                                        sg[2], T, P2, P3, rms);
+}
+
+static vgg g_seg;
+
+/* exact points and segments (general and collinear centres; segments alone; the minimal
+ * counts 7 points, 13 segments, 4 + 5): the true tensor to 1e-9 up to scale, RMS 0, P2, P3
+ * reproduce T; without segments the result of po_trifocal_optimal */
+static void optimal_segments_exact(void **state)
+{
+    static const size_t cases[][2] = {{20, 10}, {7, 0}, {0, 13}, {4, 5}, {0, 40}, {50, 50}};
+    tu_rng r;
+    int col, c;
+    (void)state;
+    tu_seed(&r, 591);
+    for (col = 0; col < 2; col++)
+        for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
+            scene s;
+            double T[27], Te[27], Tp[27], P2[12], P3[12], rms = -1.0;
+            make_scene(&r, col, &s);
+            true_tensor(&s, T);
+            make_segments(&r, &s, cases[c][0], cases[c][1], 0.0, &g_seg);
+#ifdef PORIENT_NO_MALLOC
+            assert_int_equal(optimal_seg(&g_seg, Te, P2, P3, &rms), PO_EUNSUPPORTED);
+            (void)Tp;
+#else
+            assert_int_equal(optimal_seg(&g_seg, Te, P2, P3, &rms), PO_OK);
+            assert_up_to_scale(Te, T, 27, 1e-9);
+            assert_true(rms >= 0.0 && rms < 1e-9);
+            assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
+            assert_up_to_scale(Tp, Te, 27, 1e-12);
+            assert_true(dot_n(Tp, Te, 27) > 0.0);
+            assert_int_equal(estimate(&g_seg.c, 1, Tp), PO_OK);
+            assert_true(dot_n(Tp, Te, 27) > 0.0); /* the sign of the algebraic tensor */
+            if (cases[c][1] == 0) {
+                assert_int_equal(optimal(&g_seg.c, Tp, NULL, NULL, NULL), PO_OK);
+                assert_vec_near(Tp, Te, 27, 0.0);
+            }
+            assert_int_equal(optimal_seg(&g_seg, Tp, NULL, NULL, NULL), PO_OK);
+            assert_vec_near(Tp, Te, 27, 0.0);
+#endif
+        }
+}
+
+/*
+ * σ = 0.5 px on points and end points, 10 points + 20 segments, NTRIAL scenes per kind of
+ * centres. The cost is no higher than at the TRUE cameras, points and lines (the noise
+ * itself), the RMS near its expectation σ √((3n + 2m − 18) / (6n + 6m)) (6n + 6m
+ * observations, 3n + 4m + 18 essential unknowns), and the segments improve the point
+ * transfer (exact test triplets) of the ML tensor of the ten points alone on average.
+ * Measured: RMS / expected 1.021 (general centres), 0.964 (collinear) on average; mean
+ * transfer 0.755 px against 1.446 for the points alone, better in 10 of 10, worst ratio
+ * 0.734 (general); 1.195 against 2.655, better in 9, worst 1.034 (collinear).
+ */
+static void optimal_segments_noisy(void **state)
+{
+#ifdef PORIENT_NO_MALLOC
+    (void)state;
+#else
+    static corr test;
+    tu_rng r;
+    int col, t;
+    (void)state;
+    tu_seed(&r, 592);
+    for (col = 0; col < 2; col++) {
+        double sm = 0.0, sp = 0.0, sr = 0.0, worst = 0.0;
+        int better = 0;
+        for (t = 0; t < NTRIAL; t++) {
+            const size_t n = 10, m = 20;
+            scene s;
+            double Tm[27], Tp[27], rms, em, ep, truth, expect;
+            make_scene(&r, col, &s);
+            truth = make_segments(&r, &s, n, m, 0.5, &g_seg);
+            make_corr(&r, &s, 200, 0, 0.0, &test);
+            assert_int_equal(optimal_seg(&g_seg, Tm, NULL, NULL, &rms), PO_OK);
+            assert_int_equal(optimal(&g_seg.c, Tp, NULL, NULL, NULL), PO_OK);
+            assert_true(sq_(rms) * 6.0 * (double)(n + m) <= truth);
+            expect = 0.5 * sqrt((double)(3 * n + 2 * m - 18) / (double)(6 * (n + m)));
+            sr += rms / expect;
+            em = transfer_error(Tm, &test);
+            ep = transfer_error(Tp, &test);
+            sm += em;
+            sp += ep;
+            better += em <= ep;
+            worst = fmax(worst, em / ep);
+        }
+        print_message("ML with segments, %d scenes of 10 points + 20 segments, σ = 0.5 (%s "
+                      "centres): mean RMS / expected %.3f; mean transfer of exact triplets "
+                      "%.4f px (ML of the points alone %.4f), better in %d, worst ratio %.3f\n",
+                      NTRIAL, col ? "collinear" : "general", sr / NTRIAL, sm / NTRIAL,
+                      sp / NTRIAL, better, worst);
+        /* 52 degrees of freedom: relative spread of one RMS ≈ 10 %, of the mean ≈ 3 % */
+        assert_true(fabs(sr / NTRIAL - 1.0) < 0.12);
+        assert_true(sm <= 0.7 * sp);
+        assert_true(better >= NTRIAL - 2);
+        assert_true(worst <= 1.2);
+    }
+#endif
+}
+
+static void optimal_segments_bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double T[27], P2[12], P3[12], rms = 7.0, keep, *x[3], *sg[3];
+    size_t i;
+    int k;
+    (void)state;
+    tu_seed(&r, 593);
+    make_scene(&r, 0, &s);
+    make_segments(&r, &s, 10, 10, 0.3, &g_seg);
+    for (i = 0; i < 27; i++)
+        T[i] = 9.0;
+    P2[0] = P3[0] = 9.0;
+    for (k = 0; k < 3; k++) {
+        x[k] = g_seg.c.x[k];
+        sg[k] = g_seg.seg[k];
+    }
+    /* NULL with a nonzero count (NULL with a zero count is fine, see the exact test) */
+    for (k = 0; k < 3; k++) {
+        double *keepx = x[k], *keeps = sg[k];
+        x[k] = NULL;
+        assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], 10, sg[0], sg[1],
+                                                      sg[2], T, P2, P3, &rms), PO_EINVAL);
+        x[k] = keepx;
+        sg[k] = NULL;
+        assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], 10, sg[0], sg[1],
+                                                      sg[2], T, P2, P3, &rms), PO_EINVAL);
+        sg[k] = keeps;
+    }
+    assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], 10, sg[0], sg[1],
+                                                  sg[2], NULL, P2, P3, &rms), PO_EINVAL);
+    /* too few: 4·6 + 2·0, 4·0 + 2·12, 4·4 + 2·4 < 26 */
+    assert_int_equal(po_trifocal_optimal_segments(6, x[0], x[1], x[2], 0, NULL, NULL, NULL, T,
+                                                  P2, P3, &rms), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_optimal_segments(0, NULL, NULL, NULL, 12, sg[0], sg[1], sg[2],
+                                                  T, P2, P3, &rms), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_optimal_segments(4, x[0], x[1], x[2], 4, sg[0], sg[1], sg[2],
+                                                  T, P2, P3, &rms), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_optimal_segments(0, NULL, NULL, NULL, 0, NULL, NULL, NULL, T,
+                                                  P2, P3, &rms), PO_ETOOFEW);
+    /* NaN / Inf in a point and in an end point */
+    keep = g_seg.c.x[1][4];
+    g_seg.c.x[1][4] = NAN;
+    assert_int_equal(optimal_seg(&g_seg, T, P2, P3, &rms), PO_ENONFINITE);
+    g_seg.c.x[1][4] = keep;
+    keep = g_seg.seg[2][4 * 3 + 1];
+    g_seg.seg[2][4 * 3 + 1] = INFINITY;
+    assert_int_equal(optimal_seg(&g_seg, T, P2, P3, &rms), PO_ENONFINITE);
+    g_seg.seg[2][4 * 3 + 1] = NAN;
+    assert_int_equal(optimal_seg(&g_seg, T, P2, P3, &rms), PO_ENONFINITE);
+    g_seg.seg[2][4 * 3 + 1] = keep;
+    /* a point at infinity, a segment of zero length */
+    keep = g_seg.c.x[0][3 * 2 + 2];
+    g_seg.c.x[0][3 * 2 + 2] = 0.0;
+    assert_int_equal(optimal_seg(&g_seg, T, P2, P3, &rms), PO_EDEGENERATE);
+    g_seg.c.x[0][3 * 2 + 2] = keep;
+    {
+        double ks[2];
+        memcpy(ks, g_seg.seg[1] + 4 * 7 + 2, sizeof ks);
+        memcpy(g_seg.seg[1] + 4 * 7 + 2, g_seg.seg[1] + 4 * 7, sizeof ks);
+        assert_int_equal(optimal_seg(&g_seg, T, P2, P3, &rms), PO_EDEGENERATE);
+        memcpy(g_seg.seg[1] + 4 * 7 + 2, ks, sizeof ks);
+    }
+    /* degenerate: every segment the same (one 3D line), no points: the algebraic start or
+     * the conditioning fails */
+    for (k = 0; k < 3; k++)
+        for (i = 1; i < 13; i++)
+            memcpy(g_seg.seg[k] + 4 * i, g_seg.seg[k], 4 * sizeof(double));
+    assert_int_equal(po_trifocal_optimal_segments(0, NULL, NULL, NULL, 13, sg[0], sg[1], sg[2],
+                                                  T, P2, P3, &rms), DEGENERATE_OR_UNSUPPORTED);
+    /* all points and end points of an image identical: no conditioning */
+    make_segments(&r, &s, 10, 10, 0.3, &g_seg);
+    for (i = 0; i < 10; i++) {
+        memcpy(g_seg.c.x[2] + 3 * i, g_seg.c.x[2], 3 * sizeof(double));
+    }
+    assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], 0, NULL, NULL, NULL,
+                                                  T, P2, P3, &rms), DEGENERATE_OR_UNSUPPORTED);
+    /* outputs untouched on error */
+    for (i = 0; i < 27; i++)
+        assert_near(T[i], 9.0, 0.0);
+    assert_near(P2[0], 9.0, 0.0);
+    assert_near(P3[0], 9.0, 0.0);
+    assert_near(rms, 7.0, 0.0);
+}
+
+/*
+ * The VGG triplets (views 0–2) with all their point AND segment triplets against the
+ * independent numpy bundle of tests/data/vgg/README.md (dense LM, numerical Jacobians,
+ * each line two 3D points, started from the given cameras and 3D points and lines), its
+ * tensors (unit norm) and median transfers: Model House point 0.4795 px, line 0.3583 px
+ * (points alone 0.482, 0.377; given cameras 0.476, 0.346); Corridor 0.3319, 0.1621
+ * (points alone 0.334, 0.164; given 0.347, 0.177). The same minimum: measured distance of
+ * the tensors 1.8e-7 and 2.2e-8, the medians equal to 1e-6 relative.
+ */
+static const double T_mlseg_house[27] = {
+    -5.146797209907e-02, -4.739616435137e-03, -2.037379914274e-05, 2.359911059374e-03,
+    2.116852145929e-06,  -1.195859927994e-06, 3.008838453208e-05,  1.230154534152e-06,
+    -3.338327363217e-09, -1.217973844022e-06, 6.359965104599e-02,  2.000045518791e-06,
+    -1.124030792576e-01, -2.317247781808e-03, 1.263574225073e-05,  -1.800703725190e-06,
+    -1.341976014917e-07, 1.993727557720e-10,  9.780314587955e-01,  4.739609716397e-02,
+    7.526875595453e-02,  -3.136470251907e-02, -1.012451634838e-03, 2.692598915362e-03,
+    -1.231409861097e-01, -5.024273944105e-03, 1.369270369300e-05};
+static const double T_mlseg_corridor[27] = {
+    -6.858992704530e-02, -1.123620508348e-01, -6.138320167970e-04, 6.040422521242e-02,
+    -3.675560235400e-04, -4.011897142688e-06, 3.348995206671e-04,  1.371037039441e-06,
+    -3.551750671672e-09, 1.919612342080e-04,  8.775636768851e-02,  1.900223300996e-06,
+    -1.559114926284e-01, -5.125568812045e-02, -6.127413394104e-04, -8.587426290909e-07,
+    3.360381402880e-04,  1.019470104366e-09,  6.229978237807e-01,  -1.752968164003e-01,
+    8.680034510390e-02,  6.890198206413e-01,  5.856149352015e-02,  6.199463883720e-02,
+    -1.524975495302e-01, -1.127715149021e-01, -2.760114149938e-04};
+
+static void vgg_optimal_segments(const char *set, const char *prefix, int nviews,
+                                 const double Tref[27], double e_ref, double l_ref)
+{
+    double Tg[27], Tm[27], P2[12], P3[12], rms, eg, lg, em, lm, dist;
+    load_vgg(set, prefix, nviews, &g_vgg);
+    assert_int_equal(po_trifocal_from_projections(g_vgg.P[0], g_vgg.P[1], g_vgg.P[2], Tg),
+                     PO_OK);
+#ifdef PORIENT_NO_MALLOC
+    assert_int_equal(optimal_seg(&g_vgg, Tm, P2, P3, &rms), PO_EUNSUPPORTED);
+    (void)Tref; (void)e_ref; (void)l_ref; (void)eg; (void)lg; (void)em; (void)lm; (void)dist;
+#else
+    assert_int_equal(optimal_seg(&g_vgg, Tm, P2, P3, &rms), PO_OK);
+    eg = transfer_error(Tg, &g_vgg.c);
+    lg = line_transfer_error(Tg, &g_vgg);
+    em = transfer_error(Tm, &g_vgg.c);
+    lm = line_transfer_error(Tm, &g_vgg);
+    dist = tu_scale_free_dist(Tm, Tref, 27);
+    print_message("%s: ML tensor of %zu points + %zu segments: RMS %.4f px, median point "
+                  "transfer %.4f px (given cameras %.4f, numpy %.4f), line %.4f (given %.4f, "
+                  "numpy %.4f); distance to the numpy tensor %.1e\n", set, g_vgg.c.np,
+                  g_vgg.c.nl, rms, em, eg, e_ref, lm, lg, l_ref, dist);
+    assert_true(dist < 1e-5);
+    assert_true(fabs(em / e_ref - 1.0) < 0.01);
+    assert_true(fabs(lm / l_ref - 1.0) < 0.01);
+    assert_true(em <= 1.1 * eg);
+    assert_true(lm <= 1.1 * lg);
+#endif
+}
+
+static void vgg_model_house_optimal_segments(void **state)
+{
+    (void)state;
+    vgg_optimal_segments("model_house", "house", 10, T_mlseg_house, 0.4795, 0.3583);
+}
+
+static void vgg_corridor_optimal_segments(void **state)
+{
+    (void)state;
+    vgg_optimal_segments("corridor", "bt", 11, T_mlseg_corridor, 0.3319, 0.1621);
+}
+
+/*
+ * Corridor 0–2, the NCHOICE seeded choices of ten points of
+ * vgg_corridor_random_ten_points_and_lines and all 69 segments: the ML tensor with the
+ * segments against the ML tensor of the ten points alone (median point transfer over all
+ * 409 triplets). Measured: ratio median 0.778, better in all 20, worst 0.970. From the
+ * algebraic start alone it was median 0.785, 17 better, worst 1.216: choice 8 ended in a
+ * local minimum, cost 3.42 px² (transfer 0.919 px), where a bundle started from the ML
+ * tensor of the points (the second start) or (numpy) from the GIVEN cameras and 3D points
+ * and lines reaches 2.35 (0.347 px). The numpy bundle from the given cameras has median
+ * 0.63 on these choices, partly because its ML of ten points alone is another minimum
+ * too: choice 12 ends here at a LOWER cost than numpy's (0.110 against 0.216 px²) but
+ * transfers at 2.37 px (numpy 0.81) — ten points leave the minimum ill-defined.
+ */
+static void vgg_corridor_random_ten_points_optimal_segments(void **state)
+{
+#ifdef PORIENT_NO_MALLOC
+    (void)state;
+#else
+    static double x[3][3 * 10];
+    double ratio[NCHOICE], worst = 0.0, med;
+    tu_rng r;
+    int c, k, nbetter = 0;
+    (void)state;
+    load_vgg("corridor", "bt", 11, &g_vgg);
+    tu_seed(&r, 1705);
+    for (c = 0; c < NCHOICE; c++) {
+        size_t pick[10], i, j;
+        double Tp[27], Tm[27];
+        for (i = 0; i < 10; i++) { /* the same ten as vgg_corridor_random_ten_points_... */
+            int fresh;
+            do {
+                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g_vgg.c.np);
+                for (fresh = 1, j = 0; j < i; j++)
+                    fresh &= pick[j] != pick[i];
+            } while (!fresh || pick[i] >= g_vgg.c.np);
+            for (k = 0; k < 3; k++)
+                memcpy(x[k] + 3 * i, g_vgg.c.x[k] + 3 * pick[i], 3 * sizeof(double));
+        }
+        assert_int_equal(po_trifocal_optimal(10, x[0], x[1], x[2], Tp, NULL, NULL, NULL),
+                         PO_OK);
+        assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], g_vgg.c.nl,
+                                                      g_vgg.seg[0], g_vgg.seg[1],
+                                                      g_vgg.seg[2], Tm, NULL, NULL, NULL),
+                         PO_OK);
+        ratio[c] = transfer_error(Tm, &g_vgg.c) / transfer_error(Tp, &g_vgg.c);
+        worst = fmax(worst, ratio[c]);
+        nbetter += ratio[c] < 1.0;
+    }
+    med = median(ratio, NCHOICE);
+    print_message("corridor, 20 random choices of 10 points + 69 segments, ML: transfer ratio "
+                  "to the ML of the points alone median %.3f, better in %d, worst %.3f\n", med,
+                  nbetter, worst);
+    assert_true(med <= 0.85);
+    assert_true(nbetter >= 18);
+    assert_true(worst <= 1.1);
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1603,6 +1977,12 @@ int main(void)
         cmocka_unit_test(vgg_corridor_optimal),
         cmocka_unit_test(vgg_corridor_ten_points_and_lines),
         cmocka_unit_test(vgg_corridor_random_ten_points_and_lines),
+        cmocka_unit_test(optimal_segments_exact),
+        cmocka_unit_test(optimal_segments_noisy),
+        cmocka_unit_test(optimal_segments_bad_input),
+        cmocka_unit_test(vgg_model_house_optimal_segments),
+        cmocka_unit_test(vgg_corridor_optimal_segments),
+        cmocka_unit_test(vgg_corridor_random_ten_points_optimal_segments),
     };
     return cmocka_run_group_tests_name("three_images", tests, NULL, NULL);
 }

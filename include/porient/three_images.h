@@ -15,8 +15,9 @@
  * x1ᵀ F13 x3 = 0, the TRANSPOSE of Hartley & Zisserman's F21 and F31 (x2ᵀ F21 x1 = 0).
  *
  * Image points and lines are homogeneous 3-vectors (n×3 rows for sets), matrices
- * row-major. Nothing here allocates except po_trifocal_optimal (one block of O(n), freed
- * before it returns); every function is reentrant and leaves its outputs untouched on error.
+ * row-major. Nothing here allocates except po_trifocal_optimal and
+ * po_trifocal_optimal_segments (one block of O(n), freed before they return); every
+ * function is reentrant and leaves its outputs untouched on error.
  */
 #ifndef PORIENT_THREE_IMAGES_H
 #define PORIENT_THREE_IMAGES_H
@@ -238,6 +239,58 @@ PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const doub
 PO_API po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
                                      const double *x3, double T[27], double P2[12],
                                      double P3[12], double *rms);
+
+/**
+ * Maximum-likelihood trifocal tensor from npts point triplets and nseg line-segment
+ * triplets: po_trifocal_optimal with the segments in the bundle. s1, s2, s3: nseg×4 rows
+ * (xa, ya, xb, yb), the two end points in pixels of the segment of one 3D line measured in
+ * images 1, 2, 3 (the end points need not correspond between the images; NULL where nseg
+ * is 0). x1, x2, x3: npts×3 homogeneous, finite (NULL where npts is 0). At least 26
+ * constraints counted as po_trifocal_linear counts them, 4 a point and 2 a segment
+ * (7 points, 13 segments, or e.g. 4 points + 5 segments).
+ * Minimises, in pixels, Σ_i Σ_k ‖x_ik − π(P_k X_i)‖² + Σ_j Σ_k (d(a_jk, l_jk)² +
+ * d(b_jk, l_jk)²), l_jk the image in camera k of the 3D line L_j and d the distance of the
+ * measured end points a_jk, b_jk from it (the maximum-likelihood error of a line measured
+ * by its end points, i.i.d. isotropic noise of one σ on points and end points; Hartley &
+ * Zisserman 16.4, Bartoli & Sturm 2005), over P2, P3 (P1 = [I | 0]), the points and the
+ * lines. Each L_j is span{A, B} (two orthonormal homogeneous 4-vectors) updated in the 4
+ * directions moving A and B orthogonally to the span (a minimal local parametrisation);
+ * its 4×4 block is eliminated in the Schur complement like the 3×3 point blocks. Start:
+ * po_trifocal_algebraic of the points and the lines l_k = (xa, ya, 1) × (xb, yb, 1), its
+ * cameras, the points triangulated along their rays in image 1, each line the least-squares
+ * intersection of its three back-projected planes P_kᵀ l_k. With npts ≥ 7 a second start,
+ * the cameras of po_trifocal_optimal of the points alone, and the lower of the two minima
+ * is returned (the cost has local minima: Corridor 0–2 with ten points and its 69
+ * segments, one of 20 random choices of ten ends at 3.42 px² from the first start, 2.35
+ * from the second; others the other way round). Conditioning (over points and end points),
+ * gauge, stopping rule as po_trifocal_optimal; with nseg = 0 its result.
+ * Measured on the VGG triplets 0–2 with all points and segments: the minimum of an
+ * independent numpy bundle started from the given cameras (tensors within 2e-7); median
+ * transfer Model House (298 points, 30 segments) point 0.480 px, line 0.358 px (points
+ * alone 0.482, 0.377; given cameras 0.476, 0.346), Corridor (409, 69) 0.332, 0.162 (points
+ * alone 0.334, 0.164). Corridor with ten points: over 20 random choices of ten the
+ * segments make the point transfer 0.46–0.97 times that of po_trifocal_optimal of the ten
+ * (median 0.78). About 13 ms (Model House) and 25 ms (Corridor) on one core, of which the
+ * two algebraic starts take 5.6 and 15 ms (po_trifocal_algebraic with the 69 lines 12 ms).
+ *
+ * T, P2, P3  out as po_trifocal_optimal (P2, P3 may be NULL)
+ * rms  out (may be NULL): √(cost / (6 (npts + nseg))), the RMS in pixels of the 6 npts
+ *      point coordinate residuals and the 6 nseg end-point distances
+ * Allocates 6·npts + 25·nseg + 129 doubles once (malloc, freed before returning); in a
+ * build without malloc it returns PO_EUNSUPPORTED after the checks of the arguments.
+ * returns PO_OK, PO_EINVAL (T NULL, or x or s NULL with a nonzero count), PO_ETOOFEW
+ * (4 npts + 2 nseg < 26), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity; a segment
+ * of zero length; all points and end points of an image coincide; the codes of
+ * po_trifocal_algebraic for degenerate data; a camera centre at that of camera 1; a start
+ * line through a camera centre), PO_ELAPACK, PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched
+ * on error.
+ */
+PO_API po_status po_trifocal_optimal_segments(size_t npts, const double *x1,
+                                              const double *x2, const double *x3,
+                                              size_t nseg, const double *s1,
+                                              const double *s2, const double *s3,
+                                              double T[27], double P2[12], double P3[12],
+                                              double *rms);
 
 /* ---- spec §6.2 "Determining the orientation parameters": extraction ---- */
 

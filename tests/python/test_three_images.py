@@ -390,3 +390,103 @@ def test_optimal(collinear):
         porient.trifocal_optimal(x[0], x[1], bad)
     with pytest.raises(ValueError):
         porient.trifocal_optimal(x[0], x[1], x[2][:20])
+
+
+def _segments(P, n, sigma=0.0):
+    """n 3D segments Y–Z and, in each image, the end points of another piece of the line
+    (t ∈ [−0.2, 0.4] and [0.6, 1.2]) with pixel noise sigma: three (n, 4) arrays"""
+    Y, Z = points(n), points(n)
+    out = []
+    for Pk in P:
+        ends = []
+        for lo, hi in ((-0.2, 0.4), (0.6, 1.2)):
+            t = rng.uniform(lo, hi, (n, 1))
+            ends.append(project(Pk, Y + t * (Z - Y))[:, :2] + rng.normal(0, sigma, (n, 2))
+                        if sigma else project(Pk, Y + t * (Z - Y))[:, :2])
+        out.append(np.hstack(ends))
+    return out
+
+
+def _line_cost(Ps, s):
+    """Σ of squared end-point distances (pixels²) with each 3D line fitted optimally by
+    numpy: the two smallest singular vectors of the three back-projected planes, then
+    Gauss–Newton over two homogeneous points (steps orthogonal to their span, numerical
+    Jacobian)."""
+    total = 0.0
+    for n in range(len(s[0])):
+        a = [np.r_[s[k][n, :2], 1.0] for k in range(3)]
+        b = [np.r_[s[k][n, 2:], 1.0] for k in range(3)]
+
+        def res(L):
+            r = []
+            for k in range(3):
+                li = np.cross(Ps[k] @ L[:, 0], Ps[k] @ L[:, 1])
+                r += [li @ a[k] / np.hypot(*li[:2]), li @ b[k] / np.hypot(*li[:2])]
+            return np.array(r)
+
+        planes = np.array([Ps[k].T @ np.cross(a[k], b[k]) for k in range(3)])
+        planes /= np.linalg.norm(planes, axis=1)[:, None]
+        L = np.linalg.svd(planes)[2][2:].T  # 4×2
+        for _ in range(15):
+            E = np.linalg.svd(L.T)[2][2:].T  # 4×2, orthogonal to the span
+            r0 = res(L)
+            J = np.empty((6, 4))
+            for q in range(4):
+                d = np.zeros((4, 2))
+                d[:, q // 2] = 1e-7 * E[:, q % 2]
+                J[:, q] = (res(L + d) - res(L - d)) / 2e-7
+            step = np.linalg.lstsq(J, -r0, rcond=None)[0]
+            L = L + np.c_[E @ step[:2], E @ step[2:]]
+            L = np.linalg.qr(L)[0]
+        r = res(L)
+        total += r @ r
+    return total
+
+
+@pytest.mark.parametrize("collinear", [False, True])
+def test_optimal_segments(collinear):
+    P = scene(collinear)
+    X = points(10)
+    x = [project(Pk, X) for Pk in P]
+    s = _segments(P, 20)
+    try:
+        T, P2, P3, rms = porient.trifocal_optimal_segments(*x, segments=s)
+    except porient.UnsupportedError:
+        pytest.skip("built without malloc: trifocal_optimal_segments is unsupported")
+    assert T.shape == (3, 3, 3) and P2.shape == (3, 4) and P3.shape == (3, 4)
+    assert same_up_to_scale(T, hz_tensor(*P), 1e-9)
+    assert rms < 1e-9
+    I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), T, 1e-12)
+    # segments alone
+    T, _, _, rms = porient.trifocal_optimal_segments(segments=s)
+    assert same_up_to_scale(T, hz_tensor(*P), 1e-9) and rms < 1e-9
+    # noisy: the returned rms is that of the returned cameras with the points and lines
+    # fitted optimally by numpy (at the joint minimum the structure is optimal for them)
+    x = [project(Pk, X) + np.hstack([rng.normal(0, 0.5, (10, 2)), np.zeros((10, 1))])
+         for Pk in P]
+    s = _segments(P, 20, 0.5)
+    T, P2, P3, rms = porient.trifocal_optimal_segments(*x, segments=s)
+    Ps = [I34, P2, P3]
+    cost = _triangulated_cost(Ps, x) + _line_cost(Ps, s)
+    assert np.isclose(rms, np.sqrt(cost / 180), rtol=1e-6)
+    # below the cost at the start, the algebraic tensor of the points and lines
+    lines = [np.cross(np.c_[q[:, :2], np.ones(20)], np.c_[q[:, 2:], np.ones(20)]) for q in s]
+    Q2, Q3 = porient.trifocal_projections(porient.trifocal_algebraic(*x, lines=lines))
+    start = _triangulated_cost([I34, Q2, Q3], x) + _line_cost([I34, Q2, Q3], s)
+    assert rms <= np.sqrt(start / 180)
+    assert 0.2 < rms < 0.45  # expectation 0.5·√((30 + 40 − 18)/180) = 0.27
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_optimal_segments(x[0][:4], x[1][:4], x[2][:4],
+                                          segments=[q[:4] for q in s])
+    bad = s[1].copy()
+    bad[2, 3] = np.inf
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_optimal_segments(*x, segments=(s[0], bad, s[2]))
+    bad[2] = [5.0, 6.0, 5.0, 6.0]  # zero length
+    with pytest.raises(porient.DegenerateError):
+        porient.trifocal_optimal_segments(*x, segments=(s[0], bad, s[2]))
+    with pytest.raises(ValueError):
+        porient.trifocal_optimal_segments(*x, segments=(s[0], s[1][:5], s[2]))
+    with pytest.raises(ValueError):
+        porient.trifocal_optimal_segments(*x, segments=(s[0], s[1]))

@@ -17,6 +17,7 @@ __all__ = [
     "trifocal_residual_det_points", "trifocal_residual_det_lines", "trifocal_linear",
     "trifocal_algebraic", "trifocal_epipoles", "trifocal_fundamental", "trifocal_projections",
     "trifocal_orientation", "trifocal_euclidean", "trifocal_optimal",
+    "trifocal_optimal_segments",
 ]
 
 _from_p = fn("po_trifocal_from_projections", c_int, c_double_p, c_double_p, c_double_p,
@@ -42,6 +43,9 @@ _euclidean = fn("po_trifocal_euclidean", c_int, *_est_args[:-1], c_double_p, c_d
 _algebraic = fn("po_trifocal_algebraic", c_int, *_est_args)
 _optimal = fn("po_trifocal_optimal", c_int, c_size, c_double_p, c_double_p, c_double_p,
               c_double_p, c_double_p, c_double_p, c_double_p)
+_optimal_seg = fn("po_trifocal_optimal_segments", c_int, c_size, c_double_p, c_double_p,
+                  c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
+                  c_double_p, c_double_p, c_double_p)
 _epipoles = fn("po_trifocal_epipoles", c_int, c_double_p, c_double_p, c_double_p)
 _fundamental = fn("po_trifocal_fundamental", c_int, c_double_p, c_double_p, c_double_p)
 _projections = fn("po_trifocal_projections", c_int, c_double_p, c_double_p, c_double_p)
@@ -200,6 +204,32 @@ def trifocal_optimal(x1, x2, x3):
     T, P2, P3, rms = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double()
     check(_optimal(*args[:4], ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms)),
           "trifocal_optimal")
+    return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value
+
+
+def trifocal_optimal_segments(x1=None, x2=None, x3=None, segments=None):
+    """Maximum-likelihood tensor from point triplets (n,2)/(n,3) (or None) and line-segment
+    triplets segments=(s1, s2, s3), each (m,4) rows (xa, ya, xb, yb): the two end points in
+    pixels of the same 3D line's segment in images 1, 2, 3 (the end points need not
+    correspond). Bundle adjustment of P2, P3 (P1 = [I|0]), the points and the lines,
+    minimising the reprojection error of the points and the distances of the end points from
+    the projected lines, in pixels; at least 26 constraints (4 a point, 2 a segment).
+    Returns (T (3,3,3) unit norm, P2, P3 (3×4, unit norm, pixels), rms), rms the RMS of the
+    6n point coordinate residuals and 6m end-point distances in pixels."""
+    args, keep = _inputs(x1, x2, x3, None)
+    if segments is None:
+        ss = [None, None, None]
+        m = 0
+    else:
+        if len(segments) != 3:
+            raise ValueError("segments must be (s1, s2, s3)")
+        ss = [rows(q, 4, "segments") for q in segments]
+        m = ss[0].shape[0]
+        if any(q.shape[0] != m for q in ss):
+            raise ValueError("s1, s2, s3 must have the same number of segments")
+    T, P2, P3, rms = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double()
+    check(_optimal_seg(*args[:4], m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]), ptr(T), ptr(P2),
+                       ptr(P3), ctypes.byref(rms)), "trifocal_optimal_segments")
     return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value
 
 
