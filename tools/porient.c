@@ -82,14 +82,16 @@ static const char *const cmd_help[] = {
     "trifocal",
     "usage: porient trifocal [--method M] [--json] [FILE]\n"
     "\n"
-    "Trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers) and line\n"
-    "triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines), mixed in one\n"
-    "file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n"
+    "Trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers), line\n"
+    "triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines) and segment\n"
+    "triplets 'xa1 ya1 xb1 yb1 ... xb3 yb3' (12 numbers, two end points per image), mixed\n"
+    "in one file. Prints T as 3 lines of 9 numbers, T(i,j,k) at 9i + 3j + k.\n"
     "  --method M   algebraic (default: Hartley's consistent tensor, the one to transfer\n"
     "               lines with), linear (the linear estimate, 26 dof), or optimal (the\n"
-    "               maximum-likelihood tensor of the points; no lines, >= 7 points)\n"
-    "  --json       a JSON object: method, points, lines, T (27 numbers), and for optimal\n"
-    "               rms (pixels)\n",
+    "               maximum-likelihood tensor of the points and segments; homogeneous\n"
+    "               lines are refused: the reprojection error needs end points)\n"
+    "  --json       a JSON object: method, points, lines, segments, T (27 numbers), and\n"
+    "               for optimal rms (pixels)\n",
     "transfer",
     "usage: porient transfer --tensor FILE [--json] [FILE]\n"
     "\n"

@@ -1067,8 +1067,8 @@ int pt_cmd_trifocal(int argc, char **argv)
     const char *cmd = "trifocal", *file = NULL, *name;
     char *val[1];
     int i, json = 0, rc, err = 0, method = 0;
-    double T[27], *p, *l, rms = 0.0;
-    size_t widths[2] = {6, 9}, k, np = 0, nl = 0;
+    double T[27], *p, *l, *sg, rms = 0.0;
+    size_t widths[3] = {6, 9, 12}, k, np = 0, nl = 0, ns = 0;
     pt_rows rows;
     po_status st;
     for (i = 1; i < argc; i++) {
@@ -1081,19 +1081,24 @@ int pt_cmd_trifocal(int argc, char **argv)
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
-    if ((rc = load_rows(cmd, file, widths, 2, &rows, &name)))
+    if ((rc = load_rows(cmd, file, widths, 3, &rows, &name)))
         return rc;
     p = malloc(rows.n * 9 * sizeof *p + 1);
     l = malloc(rows.n * 9 * sizeof *l + 1);
-    if (!p || !l) {
-        free(p), free(l), pt_rows_free(&rows);
+    sg = malloc(rows.n * 12 * sizeof *sg + 1);
+    if (!p || !l || !sg) {
+        free(p), free(l), free(sg), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    /* p: x1 block, x2 block, x3 block of np rows each after counting */
-    for (k = 0; k < rows.n; k++)
-        rows.width[k] == 6 ? np++ : nl++;
+    /* p: x1, x2, x3 blocks of np rows; l: l1, l2, l3 blocks of nl rows (the homogeneous
+     * lines, then those through the segments' end points); sg: s1, s2, s3 blocks of ns */
+    for (k = 0; k < rows.n; k++) {
+        np += rows.width[k] == 6;
+        nl += rows.width[k] != 6;
+        ns += rows.width[k] == 12;
+    }
     {
-        size_t ip = 0, il = 0, j;
+        size_t ip = 0, il = 0, is = 0, j, nh = nl - ns;
         for (k = 0; k < rows.n; k++) {
             const double *v = rows.v + rows.stride * k;
             if (rows.width[k] == 6) {
@@ -1103,27 +1108,42 @@ int pt_cmd_trifocal(int argc, char **argv)
                     p[3 * (j * np + ip) + 2] = 1;
                 }
                 ip++;
-            } else {
+            } else if (rows.width[k] == 9) {
                 for (j = 0; j < 3; j++)
                     memcpy(l + 3 * (j * nl + il), v + 3 * j, 3 * sizeof *v);
                 il++;
+            } else {
+                for (j = 0; j < 3; j++) {
+                    const double *e = v + 4 * j, a[3] = {e[0], e[1], 1.0};
+                    const double b[3] = {e[2], e[3], 1.0};
+                    double *h = l + 3 * (j * nl + nh + is);
+                    memcpy(sg + 4 * (j * ns + is), e, 4 * sizeof *e);
+                    h[0] = a[1] * b[2] - a[2] * b[1];
+                    h[1] = a[2] * b[0] - a[0] * b[2];
+                    h[2] = a[0] * b[1] - a[1] * b[0];
+                }
+                is++;
             }
         }
     }
-    if (method == 2 && nl > 0) {
-        free(p), free(l);
-        fprintf(stderr, "porient %s: %s: --method optimal uses point triplets only (%lu lines "
-                "given)\n", cmd, name, (unsigned long)nl);
+    if (method == 2 && nl > ns) {
+        free(p), free(l), free(sg);
+        fprintf(stderr, "porient %s: %s: --method optimal needs segments (12 numbers), not "
+                "homogeneous lines (%lu given)\n", cmd, name, (unsigned long)(nl - ns));
         pt_rows_free(&rows);
         return EX_DATAERR;
     }
-    if (method == 2)
+    if (method == 2 && ns == 0)
         st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, &rms);
+    else if (method == 2)
+        st = po_trifocal_optimal_segments(np, np ? p : NULL, np ? p + 3 * np : NULL,
+                                          np ? p + 6 * np : NULL, ns, sg, sg + 4 * ns,
+                                          sg + 8 * ns, T, NULL, NULL, &rms);
     else
         st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
             np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
             nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
-    free(p), free(l);
+    free(p), free(l), free(sg);
     if (st) {
         fprintf(stderr, "porient %s: %s: %s (%s, %lu points, %lu lines)\n", cmd, name,
                 po_strerror(st), methods[method], (unsigned long)np, (unsigned long)nl);
@@ -1131,8 +1151,8 @@ int pt_cmd_trifocal(int argc, char **argv)
         return pt_exit_code(st);
     }
     if (json) {
-        printf("{\"method\": \"%s\", \"points\": %lu, \"lines\": %lu, ", methods[method],
-               (unsigned long)np, (unsigned long)nl);
+        printf("{\"method\": \"%s\", \"points\": %lu, \"lines\": %lu, \"segments\": %lu, ",
+               methods[method], (unsigned long)np, (unsigned long)nl, (unsigned long)ns);
         pt_json_array(stdout, "T", T, 27);
         if (method == 2) {
             printf(", \"rms\": ");
@@ -1140,8 +1160,9 @@ int pt_cmd_trifocal(int argc, char **argv)
         }
         printf("}\n");
     } else {
-        printf("# trifocal tensor (%s), T(i,j,k) at 9i + 3j + k; %lu points, %lu lines\n",
-               methods[method], (unsigned long)np, (unsigned long)nl);
+        printf("# trifocal tensor (%s), T(i,j,k) at 9i + 3j + k; %lu points, %lu lines (%lu "
+               "of them segments)\n", methods[method], (unsigned long)np, (unsigned long)nl,
+               (unsigned long)ns);
         if (method == 2)
             printf("# reprojection RMS %.4g px\n", rms);
         for (k = 0; k < 3; k++) {

@@ -186,7 +186,8 @@ def test_trifocal_and_transfer(tmp_path):
 
 def test_trifocal_methods(tmp_path):
     """--method algebraic (the default), linear, optimal: the library's tensors (same up to
-    scale), the optimal one with its RMS; optimal refuses lines."""
+    scale), the optimal one with its RMS; segment triplets; optimal refuses homogeneous
+    lines."""
     X, idx, corners = house_tracks()
     s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
     x = [corners[v][idx[s, v]] for v in range(3)]
@@ -207,10 +208,34 @@ def test_trifocal_methods(tmp_path):
             assert j["rms"] == pytest.approx(rms, rel=1e-12)
     j = json.loads(run("trifocal", "--json", f).stdout)
     assert j["method"] == "algebraic"
-    with open(f, "a") as fh:  # one line triplet
+    # segment triplets (12 numbers): the ML tensor of points and segments, and the lines
+    # through the end points for the other methods
+    seg = [np.loadtxt(HOUSE / "2D" / f"house.{v:03d}.lines")[:, :4] for v in range(3)]
+    li = np.array([[-1 if t in ("*", "-1") else int(t) for t in l.split()]
+                   for l in (HOUSE / "2D" / "house.nview-lines").read_text().splitlines()])
+    ls = (li[:, 0] >= 0) & (li[:, 1] >= 0) & (li[:, 2] >= 0)
+    sk = [seg[v][li[ls, v]] for v in range(3)]
+    fs = tmp_path / "with-segments.txt"
+    with open(fs, "w") as fh:
+        np.savetxt(fh, np.hstack(x))
+        np.savetxt(fh, np.hstack(sk))
+    r = run("trifocal", "--method", "optimal", "--json", fs)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert (j["points"], j["lines"], j["segments"]) == (len(x[0]), len(sk[0]), len(sk[0]))
+    Ts, _, _, rms_s = porient.trifocal_optimal_segments(*x, segments=sk)
+    T, Tl = np.array(j["T"]), Ts.ravel()
+    assert abs(T @ Tl) / (np.linalg.norm(T) * np.linalg.norm(Tl)) > 1 - 1e-12
+    assert j["rms"] == pytest.approx(rms_s, rel=1e-12)
+    hom = [np.cross(np.c_[s[:, :2], np.ones(len(s))], np.c_[s[:, 2:], np.ones(len(s))])
+           for s in sk]
+    j = json.loads(run("trifocal", "--json", fs).stdout)
+    T, Tl = np.array(j["T"]), porient.trifocal_algebraic(*x, lines=hom).ravel()
+    assert abs(T @ Tl) / (np.linalg.norm(T) * np.linalg.norm(Tl)) > 1 - 1e-12
+    with open(f, "a") as fh:  # one homogeneous line triplet: no end points for optimal
         fh.write("0 1 -100 0 1 -110 0 1 -120\n")
     r = run("trifocal", "--method", "optimal", f)
-    assert r.returncode == 65 and "point triplets only" in r.stderr
+    assert r.returncode == 65 and "needs segments" in r.stderr
     assert run("trifocal", "--method", "best", f).returncode == 2
     assert run("trifocal", "--method").returncode == 2
 
@@ -273,7 +298,8 @@ def test_every_command_writes_valid_json(tmp_path):
         "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
                                {"n", "F", "inliers", "mask"}),
         "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T"}),
-        "trifocal": (["trifocal", "--json", trip], {"method", "points", "lines", "T"}),
+        "trifocal": (["trifocal", "--json", trip], {"method", "points", "lines", "segments",
+                                                     "T"}),
         "transfer": (["transfer", "--tensor", tensor, "--json", p01], None),
     }
     for name, (args, keys) in cases.items():
