@@ -13,7 +13,7 @@
 #define NTR 1000
 #define NUMPY_LINEAR_NS 660e3 /* the numpy reference for 100 triplets */
 
-static double P[3][12], x[3][3 * NTR], l[3][3 * NPT], T[27], out[3 * NTR];
+static double P[3][12], x[3][3 * NTR], l[3][3 * NPT], sg[3][4 * NPT], T[27], out[3 * NTR];
 
 static void project(const double *Pk, const double X[4], double *y, double noise)
 {
@@ -66,6 +66,10 @@ static void make_scene(void)
             project(P[k], X, a, bench_uniform(&s, -0.5, 0.5));
             project(P[k], Y, b, bench_uniform(&s, -0.5, 0.5));
             po_join_points2(a, b, l[k] + 3 * n);
+            sg[k][4 * n] = a[0]; /* the same two points as a segment */
+            sg[k][4 * n + 1] = a[1];
+            sg[k][4 * n + 2] = b[0];
+            sg[k][4 * n + 3] = b[1];
         }
     }
 }
@@ -104,6 +108,14 @@ static void optimal100(void *arg)
     po_trifocal_optimal(NPT, x[0], x[1], x[2], T, NULL, NULL, &rms);
 }
 
+static void optimal_segments(void *arg)
+{
+    double rms;
+    (void)arg;
+    po_trifocal_optimal_segments(NPT / 2, x[0], x[1], x[2], NPT / 2, sg[0], sg[1], sg[2], T,
+                                 NULL, NULL, &rms);
+}
+
 static void transfer(void *arg)
 {
     size_t n;
@@ -128,4 +140,6 @@ void bench_three_images(void)
     bench_run("po_trifocal_algebraic (100 points)", algebraic100, NULL, 1, 0);
     bench_run("po_trifocal_euclidean (100 points, known K)", euclidean100, NULL, 1, 0);
     bench_run("po_trifocal_optimal (100 points, ML bundle)", optimal100, NULL, 1, 0);
+    bench_run("po_trifocal_optimal_segments (50 points + 50 segments)", optimal_segments, NULL,
+              1, 0);
 }
