@@ -1464,27 +1464,34 @@ static const double T_ml_corridor[27] = {
     8.675145990243e-02,  6.894767442223e-01,  5.872103618740e-02,  6.196706016875e-02,
     -1.522269239189e-01, -1.125596111162e-01, -2.750710045457e-04};
 
-static void vgg_optimal(const char *set, const char *prefix, int nviews, const double Tref[27],
-                        double e_ref, double l_ref)
+static po_status optimal_seg(const vgg *g, double T[27], double P2[12], double P3[12],
+                             double *rms);
+
+/* the ML tensor of a VGG triplet's points (segments = 0) or points and segments against
+ * the numpy bundle's tensor Tref and its median point / line transfer e_ref, l_ref */
+static void vgg_optimal(const char *set, const char *prefix, int nviews, int segments,
+                        const double Tref[27], double e_ref, double l_ref)
 {
     double Tg[27], Tm[27], P2[12], P3[12], rms, eg, lg, em, lm, dist;
+    po_status st;
     load_vgg(set, prefix, nviews, &g_vgg);
     assert_int_equal(po_trifocal_from_projections(g_vgg.P[0], g_vgg.P[1], g_vgg.P[2], Tg),
                      PO_OK);
+    st = segments ? optimal_seg(&g_vgg, Tm, P2, P3, &rms) : optimal(&g_vgg.c, Tm, P2, P3, &rms);
 #ifdef PORIENT_NO_MALLOC
-    assert_int_equal(optimal(&g_vgg.c, Tm, P2, P3, &rms), PO_EUNSUPPORTED);
+    assert_int_equal(st, PO_EUNSUPPORTED);
     (void)Tref; (void)e_ref; (void)l_ref; (void)eg; (void)lg; (void)em; (void)lm; (void)dist;
 #else
-    assert_int_equal(optimal(&g_vgg.c, Tm, P2, P3, &rms), PO_OK);
+    assert_int_equal(st, PO_OK);
     eg = transfer_error(Tg, &g_vgg.c);
     lg = line_transfer_error(Tg, &g_vgg);
     em = transfer_error(Tm, &g_vgg.c);
     lm = line_transfer_error(Tm, &g_vgg);
     dist = tu_scale_free_dist(Tm, Tref, 27);
-    print_message("%s: ML tensor of %zu points: RMS %.4f px, median point transfer %.4f px "
-                  "(given cameras %.4f, numpy bundle %.3f), line %.4f (given %.4f, numpy "
-                  "%.3f); distance to the numpy tensor %.1e\n", set, g_vgg.c.np, rms, em, eg,
-                  e_ref, lm, lg, l_ref, dist);
+    print_message("%s: ML tensor of %zu points + %zu segments: RMS %.4f px, median point "
+                  "transfer %.4f px (given cameras %.4f, numpy bundle %.4f), line %.4f (given "
+                  "%.4f, numpy %.4f); distance to the numpy tensor %.1e\n", set, g_vgg.c.np,
+                  segments ? g_vgg.c.nl : 0, rms, em, eg, e_ref, lm, lg, l_ref, dist);
     assert_true(dist < 1e-5);
     assert_true(fabs(em / e_ref - 1.0) < 0.01);
     assert_true(fabs(lm / l_ref - 1.0) < 0.01);
@@ -1496,13 +1503,13 @@ static void vgg_optimal(const char *set, const char *prefix, int nviews, const d
 static void vgg_model_house_optimal(void **state)
 {
     (void)state;
-    vgg_optimal("model_house", "house", 10, T_ml_house, 0.482, 0.377);
+    vgg_optimal("model_house", "house", 10, 0, T_ml_house, 0.482, 0.377);
 }
 
 static void vgg_corridor_optimal(void **state)
 {
     (void)state;
-    vgg_optimal("corridor", "bt", 11, T_ml_corridor, 0.334, 0.164);
+    vgg_optimal("corridor", "bt", 11, 0, T_ml_corridor, 0.334, 0.164);
 }
 
 /* DESIGN.md "Points and lines in one estimate": Corridor views 0–2, ten points (evenly
@@ -1848,45 +1855,16 @@ static const double T_mlseg_corridor[27] = {
     8.680034510390e-02,  6.890198206413e-01,  5.856149352015e-02,  6.199463883720e-02,
     -1.524975495302e-01, -1.127715149021e-01, -2.760114149938e-04};
 
-static void vgg_optimal_segments(const char *set, const char *prefix, int nviews,
-                                 const double Tref[27], double e_ref, double l_ref)
-{
-    double Tg[27], Tm[27], P2[12], P3[12], rms, eg, lg, em, lm, dist;
-    load_vgg(set, prefix, nviews, &g_vgg);
-    assert_int_equal(po_trifocal_from_projections(g_vgg.P[0], g_vgg.P[1], g_vgg.P[2], Tg),
-                     PO_OK);
-#ifdef PORIENT_NO_MALLOC
-    assert_int_equal(optimal_seg(&g_vgg, Tm, P2, P3, &rms), PO_EUNSUPPORTED);
-    (void)Tref; (void)e_ref; (void)l_ref; (void)eg; (void)lg; (void)em; (void)lm; (void)dist;
-#else
-    assert_int_equal(optimal_seg(&g_vgg, Tm, P2, P3, &rms), PO_OK);
-    eg = transfer_error(Tg, &g_vgg.c);
-    lg = line_transfer_error(Tg, &g_vgg);
-    em = transfer_error(Tm, &g_vgg.c);
-    lm = line_transfer_error(Tm, &g_vgg);
-    dist = tu_scale_free_dist(Tm, Tref, 27);
-    print_message("%s: ML tensor of %zu points + %zu segments: RMS %.4f px, median point "
-                  "transfer %.4f px (given cameras %.4f, numpy %.4f), line %.4f (given %.4f, "
-                  "numpy %.4f); distance to the numpy tensor %.1e\n", set, g_vgg.c.np,
-                  g_vgg.c.nl, rms, em, eg, e_ref, lm, lg, l_ref, dist);
-    assert_true(dist < 1e-5);
-    assert_true(fabs(em / e_ref - 1.0) < 0.01);
-    assert_true(fabs(lm / l_ref - 1.0) < 0.01);
-    assert_true(em <= 1.1 * eg);
-    assert_true(lm <= 1.1 * lg);
-#endif
-}
-
 static void vgg_model_house_optimal_segments(void **state)
 {
     (void)state;
-    vgg_optimal_segments("model_house", "house", 10, T_mlseg_house, 0.4795, 0.3583);
+    vgg_optimal("model_house", "house", 10, 1, T_mlseg_house, 0.4795, 0.3583);
 }
 
 static void vgg_corridor_optimal_segments(void **state)
 {
     (void)state;
-    vgg_optimal_segments("corridor", "bt", 11, T_mlseg_corridor, 0.3319, 0.1621);
+    vgg_optimal("corridor", "bt", 11, 1, T_mlseg_corridor, 0.3319, 0.1621);
 }
 
 /*
