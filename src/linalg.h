@@ -45,6 +45,12 @@ po_status poi_nullvec(int m, int n, const double *A, double *v, double *sv, doub
  */
 po_status poi_eig_sym(int n, const double *A, double *w, double *Z);
 
+/* Cholesky factor A = G Gᵀ of a symmetric n×n matrix, in place (G in the lower triangle;
+ * the upper one is left as it was); 0 if A is not positive definite. */
+int poi_cholesky(int n, double *A);
+/* b := (G Gᵀ)⁻¹ b with the factor of poi_cholesky (forward, then back substitution) */
+void poi_cholesky_solve(int n, const double *G, double *b);
+
 /* Eigenvalues wr + i·wi of a general real n×n matrix (n ≤ POI_MAXN). */
 po_status poi_eig_general(int n, const double *A, double *wr, double *wi);
 

@@ -1,6 +1,6 @@
 /*
  * Back-end independent parts of the linear algebra layer (see linalg.h): null vectors,
- * polynomial roots, 3×3 RQ, small LU solve and the streaming QR accumulator.
+ * polynomial roots, 3×3 RQ, small LU and Cholesky solves and the streaming QR accumulator.
  */
 #include <float.h>
 #include <math.h>
@@ -8,6 +8,44 @@
 
 #include "internal.h"
 #include "linalg.h"
+
+int poi_cholesky(int n, double *A)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++) {
+        double d = A[n * j + j];
+        for (k = 0; k < j; k++)
+            d -= A[n * j + k] * A[n * j + k];
+        if (!(d > 0.0))
+            return 0;
+        d = sqrt(d);
+        A[n * j + j] = d;
+        for (i = j + 1; i < n; i++) {
+            double s = A[n * i + j];
+            for (k = 0; k < j; k++)
+                s -= A[n * i + k] * A[n * j + k];
+            A[n * i + j] = s / d;
+        }
+    }
+    return 1;
+}
+
+void poi_cholesky_solve(int n, const double *G, double *b)
+{
+    int i, k;
+    for (i = 0; i < n; i++) {
+        double s = b[i];
+        for (k = 0; k < i; k++)
+            s -= G[n * i + k] * b[k];
+        b[i] = s / G[n * i + i];
+    }
+    for (i = n - 1; i >= 0; i--) {
+        double s = b[i];
+        for (k = i + 1; k < n; k++)
+            s -= G[n * k + i] * b[k];
+        b[i] = s / G[n * i + i];
+    }
+}
 
 po_status poi_nullvec(int m, int n, const double *A, double *v, double *sv, double *vt2)
 {

@@ -726,30 +726,15 @@ static void accumulate(const tri_input *in, int pts, int lines, const double *T,
  */
 static int cholesky_in_place(double *A)
 {
-    int i, j, k;
-    for (j = 0; j < N27; j++) {
-        double d = A[j * N27 + j];
-        for (k = 0; k < j; k++)
-            d -= A[j * N27 + k] * A[j * N27 + k];
-        if (!(d > 0.0))
-            return 0;
-        d = sqrt(d);
-        A[j * N27 + j] = d;
-        for (i = j + 1; i < N27; i++) {
-            double v = A[i * N27 + j];
-            for (k = 0; k < j; k++)
-                v -= A[i * N27 + k] * A[j * N27 + k];
-            A[i * N27 + j] = v / d;
-        }
-    }
+    int i, j;
+    if (!poi_cholesky(N27, A))
+        return 0;
     for (i = 0; i < N27; i++)
         for (j = i + 1; j < N27; j++)
             A[i * N27 + j] = A[j * N27 + i];
     return 1;
 }
 
-/* x := (L Lᵀ)⁻¹ x, LR holding L (lower triangle) and Lᵀ (upper): both triangular solves
- * by columns (axpy form, contiguous rows of Lᵀ and L, no serial dot products) */
 static void chol_solve(const double *LR, double *x)
 {
     const double *L = LR, *R = LR;

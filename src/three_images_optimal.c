@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "linalg.h"
 
 #define NC 24         /* camera parameters: the 12 + 12 entries of P2, P3 */
 #define NG 6          /* gauge freedoms left by P1 = [I | 0] */
@@ -360,52 +361,12 @@ static int point_block(const ml_lin *L, double lambda, ml_block *B)
     }
 }
 
-/* Cholesky factor A = G Gᵀ in place (lower triangle; A n×n symmetric); 0 if not PD */
-static int chol_factor(int n, double *A)
-{
-    int i, j, k;
-    for (j = 0; j < n; j++) {
-        double d = A[n * j + j];
-        for (k = 0; k < j; k++)
-            d -= sq(A[n * j + k]);
-        if (!(d > 0.0))
-            return 0;
-        d = sqrt(d);
-        A[n * j + j] = d;
-        for (i = j + 1; i < n; i++) {
-            double s = A[n * i + j];
-            for (k = 0; k < j; k++)
-                s -= A[n * i + k] * A[n * j + k];
-            A[n * i + j] = s / d;
-        }
-    }
-    return 1;
-}
-
-/* b ← (G Gᵀ)⁻¹ b with the factor of chol_factor */
-static void chol_subst(int n, const double *A, double *b)
-{
-    int i, k;
-    for (i = 0; i < n; i++) {
-        double s = b[i];
-        for (k = 0; k < i; k++)
-            s -= A[n * i + k] * b[k];
-        b[i] = s / A[n * i + i];
-    }
-    for (i = n - 1; i >= 0; i--) {
-        double s = b[i];
-        for (k = i + 1; k < n; k++)
-            s -= A[n * k + i] * b[k];
-        b[i] = s / A[n * i + i];
-    }
-}
-
 /* Cholesky solution of A x = b (A n×n symmetric positive definite, destroyed); 0 if not PD */
 static int chol_solve(int n, double *A, double *b)
 {
-    if (!chol_factor(n, A))
+    if (!poi_cholesky(n, A))
         return 0;
-    chol_subst(n, A, b);
+    poi_cholesky_solve(n, A, b);
     return 1;
 }
 
@@ -434,12 +395,12 @@ static int line_block(const ml_llin *Q, double lambda, ml_lblock *B)
     eps = 1e-12 * (D[0] + D[5] + D[10] + D[15]);
     for (a = 0; a < 4; a++)
         D[5 * a] = (D[5 * a] + eps) * (1.0 + lambda);
-    if (!chol_factor(4, D))
+    if (!poi_cholesky(4, D))
         return 0;
     for (q = 0; q < 4; q++) { /* the columns of V⁻¹ (symmetric: stored as rows) */
         double col[4] = {0.0, 0.0, 0.0, 0.0};
         col[q] = 1.0;
-        chol_subst(4, D, col);
+        poi_cholesky_solve(4, D, col);
         memcpy(B->Vi + 4 * q, col, sizeof col);
     }
     return 1;
@@ -812,8 +773,9 @@ static po_status bundle(const ml_problem *pb, double P[NC], double **X, double *
 
 /*
  * Eigenvectors of a symmetric 4×4 M (destroyed) by cyclic Jacobi rotations: the columns of
- * V, the eigenvalues left on M's diagonal. Small and on the stack (poi_eig_sym without
- * LAPACK takes 6 KB of it for this).
+ * V, the eigenvalues left on M's diagonal. Small and on the stack: poi_eig_sym without
+ * LAPACK takes 6 KB of it (its buffers are sized for 12×12), which on top of the bundle's
+ * frame took po_trifocal_optimal to 16.7 KB.
  */
 static void jacobi4(double M[16], double V[16])
 {

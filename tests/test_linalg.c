@@ -271,6 +271,51 @@ static void solve_small(void **state)
     assert_int_equal(poi_solve(3, S, c), PO_EDEGENERATE);
 }
 
+/* Cholesky: A = B Bᵀ + I (24×24, SPD), x = A⁻¹ b checked by the residual and against
+ * poi_solve (LU); a singular and an indefinite matrix are refused */
+static void cholesky_solves(void **state)
+{
+    enum { N = 24 };
+    static double B[N * N], A[N * N], G[N * N], LU[N * N];
+    double b[N], x[N], y[N], r = 0.0;
+    tu_rng rng;
+    int i, j, k;
+    (void)state;
+    tu_seed(&rng, 31);
+    rand_mat(&rng, B, N * N);
+    rand_mat(&rng, b, N);
+    for (i = 0; i < N; i++)
+        for (j = 0; j < N; j++) {
+            double s = i == j ? 1.0 : 0.0;
+            for (k = 0; k < N; k++)
+                s += B[N * i + k] * B[N * j + k];
+            A[N * i + j] = s;
+        }
+    memcpy(G, A, sizeof A);
+    memcpy(LU, A, sizeof A);
+    memcpy(x, b, sizeof b);
+    memcpy(y, b, sizeof b);
+    assert_int_equal(poi_cholesky(N, G), 1);
+    for (i = 0; i < N; i++) /* the upper triangle is left as it was */
+        for (j = i + 1; j < N; j++)
+            assert_true(G[N * i + j] == A[N * i + j]);
+    poi_cholesky_solve(N, G, x);
+    for (i = 0; i < N; i++) {
+        double s = -b[i];
+        for (j = 0; j < N; j++)
+            s += A[N * i + j] * x[j];
+        r = fmax(r, fabs(s));
+    }
+    assert_true(r < 1e-10);
+    assert_int_equal(poi_solve(N, LU, y), PO_OK);
+    assert_vec_near(x, y, N, 1e-10);
+    memset(G, 0, sizeof G); /* singular: zero */
+    assert_int_equal(poi_cholesky(N, G), 0);
+    memcpy(G, A, sizeof A);
+    G[N * 3 + 3] = -1.0; /* indefinite */
+    assert_int_equal(poi_cholesky(N, G), 0);
+}
+
 static void qr_accumulation_equals_svd(void **state)
 {
     tu_rng r;
@@ -326,6 +371,7 @@ int main(void)
         cmocka_unit_test(svd_inplace_matches_svd),
         cmocka_unit_test(nullvec_of_rank_deficient),
         cmocka_unit_test(eig_sym_decomposes),
+        cmocka_unit_test(cholesky_solves),
         cmocka_unit_test(cubic_roots),
         cmocka_unit_test(poly_roots_degree10),
         cmocka_unit_test(rq3_factors),
