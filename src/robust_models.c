@@ -189,19 +189,6 @@ static double chol9_solve_unit(const double L[81], const double dinv[9], double 
     return q;
 }
 
-static double rayleigh9(const double M[81], const double v[9])
-{
-    double r = 0.0;
-    int i, j;
-    for (i = 0; i < 9; i++) {
-        double s = 0.0;
-        for (j = 0; j < 9; j++)
-            s += M[9 * i + j] * v[j];
-        r += v[i] * s;
-    }
-    return r;
-}
-
 /*
  * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
  * (σ = 1e-12 trace: a Cholesky factor also for exact data) from the start f0 (the current
@@ -258,7 +245,7 @@ static int solve_normal9_warm(double M[81], const double f0[9], double f[9])
     for (i = 0; i < 9; i++)
         u[i] -= c * v[i];
     q = sqrt(poi_dot3(u, u) + poi_dot3(u + 3, u + 3) + poi_dot3(u + 6, u + 6));
-    if (!(q > 0.0) || !(rayleigh9(M, u) / (q * q) > 1e-11 * tr))
+    if (!(q > 0.0) || !(poi_quad9(M, u) / (q * q) > 1e-11 * tr))
         return solve_normal9(M, f);
     memcpy(f, v, sizeof(double) * 9);
     return 1;

@@ -658,7 +658,7 @@ static double unit9(double v[9])
     return s;
 }
 
-static double quad9(const double M[81], const double v[9])
+double poi_quad9(const double M[81], const double v[9])
 {
     double s = 0;
     int i, j;
@@ -725,7 +725,7 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
             w[i] -= c * v[i];
         unit9(w);
     }
-    *lam2 = quad9(M, w);
+    *lam2 = poi_quad9(M, w);
     return PO_OK;
 }
 
