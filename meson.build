@@ -39,10 +39,16 @@ inc = include_directories('include')
 subdir('src')
 install_headers('include/porient.h')
 install_subdir('include/porient', install_dir : get_option('includedir'))
+# Every installed target, so that the tests that install or run them declare them as
+# `depends:` and `meson setup b && meson test -C b` works without a separate `ninja` first.
+porient_installed = [porient_lib.get_shared_lib(), porient_lib.get_static_lib()]
+porient_tool_dep = []
+if get_option('tools')
+  subdir('tools')
+  porient_tool_dep = [porient_tool]
+  porient_installed += porient_tool
+endif
+subdir('bindings')
 if get_option('tests')
   subdir('tests')
 endif
-if get_option('tools')
-  subdir('tools')
-endif
-subdir('bindings')

@@ -10,7 +10,7 @@ if python.found() and get_option('tests')
   test('python', python,
     args : ['-m', 'pytest', '-q', '-p', 'no:cacheprovider', meson.project_source_root() / 'tests/python'],
     env : py_env, suite : 'python', timeout : 600,
-    depends : porient_lib.get_shared_lib(), is_parallel : false)
+    depends : [porient_lib.get_shared_lib()] + porient_tool_dep, is_parallel : false)
 endif
 
 # `python3 -c "import porient"` from the build tree: a link to the package in build/

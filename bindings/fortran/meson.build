@@ -11,6 +11,7 @@ if add_languages('fortran', required : false, native : false)
     build_always_stale : true,
     # installed as source: a .mod file is specific to one compiler and version
     install : true, install_dir : get_option('includedir') / 'porient')
+  porient_installed += porient_f90
   porient_fortran = static_library('porient_fortran', porient_f90,
     fortran_args : meson.get_compiler('fortran').get_supported_arguments('-std=f2018'))
   if get_option('tests')

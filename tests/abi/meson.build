@@ -17,7 +17,7 @@ test('abi-headers', sh,
 test('abi-install', sh,
   args : [files('check_install.sh'), meson.project_build_root(), meson.project_source_root(),
           ' '.join(cc.cmd_array())],
-  suite : 'abi', depends : shared_lib, is_parallel : false)
+  suite : 'abi', depends : porient_installed, is_parallel : false)
 if get_option('b_sanitize') == 'none' and find_program('abidiff', required : false).found()
   test('abi-baseline', sh,
     args : [files('check_abidiff.sh'), shared_lib, meson.project_source_root()],

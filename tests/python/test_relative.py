@@ -169,7 +169,7 @@ def test_triangulate_is_the_svd_null_vector():
             P = P / np.linalg.norm(P[2, :3])
             rows += [(x[1] * P[2] - x[2] * P[1]) / x[2], (x[2] * P[0] - x[0] * P[2]) / x[2]]
         _, sv, Vt = np.linalg.svd(np.array(rows))
-        v = Vt[3] * np.sign(Vt[3, 3])
+        v = Vt[3]  # either sign: d below takes the nearer of ±v (v[3] may be an exact 0)
         q = sv[3] / sv[2]
         d = min(np.linalg.norm(X[i] - v), np.linalg.norm(X[i] + v))
         # the documented accuracy: the adjugate with two steps is O((σ4/σ3)^5)
