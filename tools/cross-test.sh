@@ -6,7 +6,9 @@
 #     stdio: builds the static library, checks with nm that it references neither the
 #     allocator nor stdio, links examples/baremetal, runs it on the emulated MPS2 board
 #     (qemu-system-arm, semihosting) and reports the code sizes.
-# Installs the Debian packages it needs when they are missing (as root).
+# Installs the Debian packages it needs when they are missing (as root); libc6-dev-armhf-cross
+# is named although gcc-arm-linux-gnueabihf recommends it: --no-install-recommends drops it,
+# and without it the cross compiler cannot link a program.
 # usage: tools/cross-test.sh [BUILD-PREFIX]   (default: build-cross → build-cross-arm, …)
 # ARM_OPTIONS overrides the meson options of the ARM Linux build (default
 # "-Dlapack=disabled -Dmalloc=disabled").
@@ -18,7 +20,7 @@ jobs=${CROSS_JOBS:-2}
 
 need_pkgs=
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
-for p in gcc-arm-linux-gnueabihf qemu-user qemu-system-arm gcc-arm-none-eabi \
+for p in gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user qemu-system-arm gcc-arm-none-eabi \
          libnewlib-arm-none-eabi libcmocka-dev:armhf; do
   have "$p" || need_pkgs="$need_pkgs $p"
 done
