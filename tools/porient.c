@@ -13,20 +13,46 @@
 #include "porient.h"
 #include "porient_tool.h"
 
+/* the robust options of dlt, fundamental, relori and trifocal (porient_cmds.c: robust_arg) */
+#define RANSAC_OPTIONS                                                                     \
+    "  --ransac             robust estimate (RANSAC with local optimisation, see\n"         \
+    "                       include/porient/robust.h)\n"                                     \
+    "  --threshold T        inlier threshold in pixels (default 1); without --ransac the\n" \
+    "                       scale of the outlier hint\n"                                     \
+    "  --confidence C       requested confidence, 0 < C < 1 (default 0.999)\n"              \
+    "  --max-iterations N   cap on the samples drawn (default 10000)\n"                     \
+    "  --seed S             random seed, an unsigned integer (default 24301, the library's)\n"
+
+/* what --ransac reports, and the warnings */
+#define RANSAC_REPORT                                                                     \
+    "With --ransac the output ends in comment lines: '# ransac: I of N inliers (...), K\n" \
+    "samples (...), stop: REASON' (confidence: reached; max-iterations: at the cap) and\n"  \
+    "'# mask' lines of the inlier flags (1/0) in input order; --json has inliers, mask,\n"  \
+    "ransac (threshold, confidence, max_iterations, seed, samples, models, rms,\n"         \
+    "stop_reason, below_confidence) and warnings. A run that stops at its cap below the\n"  \
+    "requested confidence warns on standard error (and in warnings); so does a\n"           \
+    "least-squares estimate without --ransac whose residuals look like outliers. The\n"    \
+    "exit status of a successful estimate stays 0. When standard error is a terminal,\n"   \
+    "--ransac shows its progress there.\n"
+
 static const char *const cmd_help[] = {
     "dlt",
     "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
-    "                   [--json] [FILE]\n"
+    "                   [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
+    "                   [--seed S]] [--json] [FILE]\n"
     "\n"
     "Resect one camera by the DLT (spec §4.2) from lines 'x y X Y Z' (an image point in\n"
     "pixels and its object point); at least 6 points. Writes the camera in the exchange\n"
     "format (docs/exchange-format.md) with the derived K, R, X0 (unless --no-derived) and the\n"
-    "reprojection RMS as a comment after the end marker.\n"
+    "reprojection RMS (of the inliers with --ransac) as a comment after the end marker.\n"
     "  --name NAME   image name (default: the file name without directory and extension)\n"
     "  --size W H    image size in pixels (default 0 0: unknown)\n"
     "  --origin O    the points' image origin: corner, centre (default), image-centre\n"
     "  --yaxis Y     down (default) or up\n"
-    "  --json        a JSON object instead: name, n, rms, P, K, R, X0\n",
+    "  --json        a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    RANSAC_OPTIONS
+    "--ransac: 6-point DLT samples, reprojection error.\n"
+    RANSAC_REPORT,
     "decompose",
     "usage: porient decompose [--from pcam|vgg] [--radians] [--json] [FILE...]\n"
     "\n"
@@ -58,29 +84,33 @@ static const char *const cmd_help[] = {
     "                      or null)\n"
     "What each conversion loses is listed in include/porient/exchange.h.\n",
     "fundamental",
-    "usage: porient fundamental [--ransac] [--threshold T] [--seed S] [--json] [FILE]\n"
+    "usage: porient fundamental [--ransac [--threshold T] [--confidence C]\n"
+    "                           [--max-iterations N] [--seed S]] [--json] [FILE]\n"
     "\n"
     "Fundamental matrix (spec §5.2, x1^T F x2 = 0; OpenCV's F is its transpose) from lines\n"
-    "'x1 y1 x2 y2'. Prints F as three rows; with --ransac also the inlier count and one line\n"
-    "per observation with its inlier flag (1/0).\n"
-    "  --ransac        robust estimate (7-point RANSAC, Sampson distance)\n"
-    "  --threshold T   inlier threshold in pixels (default 1)\n"
-    "  --seed S        random seed (default: the library's)\n"
-    "  --json          a JSON object: F, n, and with --ransac inliers and mask\n"
-    "When standard error is a terminal, --ransac shows its progress there (samples drawn,\n"
-    "the current bound, the best inlier count) and a summary line at the end.\n",
+    "'x1 y1 x2 y2': the 8-point method, or with --ransac the robust estimate. Prints F as\n"
+    "three rows.\n"
+    "  --json               a JSON object: n, F, warnings\n"
+    RANSAC_OPTIONS
+    "--ransac: 7-point samples, Sampson distance.\n"
+    RANSAC_REPORT,
     "relori",
-    "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--json] [FILE]\n"
+    "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--ransac [--threshold T]\n"
+    "                      [--confidence C] [--max-iterations N] [--seed S]] [--json] [FILE]\n"
     "\n"
     "Relative orientation (spec §5.2) from lines 'x1 y1 x2 y2' in pixels and the calibration\n"
     "K (9 numbers, row-major; --K2 for a second camera): E by the linear 8-point method on\n"
-    "reduced coordinates, then R and the unit base T chosen by cheirality. P1 = [I | 0],\n"
-    "P2 = R [I | -T].\n"
-    "  --K '9 numbers'   calibration of camera 1 (and 2 without --K2), upper triangular\n"
-    "  --K2 '9 numbers'  calibration of camera 2\n"
-    "  --json            a JSON object: n, E, R, T\n",
+    "reduced coordinates (with --ransac: the robust E, 5-point samples, Sampson distance in\n"
+    "pixels), then R and the unit base T chosen by cheirality (over the inliers).\n"
+    "P1 = [I | 0], P2 = R [I | -T].\n"
+    "  --K '9 numbers'      calibration of camera 1 (and 2 without --K2), upper triangular\n"
+    "  --K2 '9 numbers'     calibration of camera 2\n"
+    "  --json               a JSON object: n, E, R, T, warnings\n"
+    RANSAC_OPTIONS
+    RANSAC_REPORT,
     "trifocal",
-    "usage: porient trifocal [--method M] [--json] [FILE]\n"
+    "usage: porient trifocal [--method M] [--ransac [--threshold T] [--confidence C]\n"
+    "                        [--max-iterations N] [--seed S]] [--json] [FILE]\n"
     "\n"
     "Trifocal tensor (spec §6) from point triplets 'x1 y1 x2 y2 x3 y3' (6 numbers), line\n"
     "triplets 'a1 b1 c1 a2 b2 c2 a3 b3 c3' (9 numbers, homogeneous lines) and segment\n"
@@ -90,8 +120,13 @@ static const char *const cmd_help[] = {
     "               lines with), linear (the linear estimate, 26 dof), or optimal (the\n"
     "               maximum-likelihood tensor of the points and segments; homogeneous\n"
     "               lines are refused: the reprojection error needs end points)\n"
-    "  --json       a JSON object: method, points, lines, segments, T (27 numbers), and\n"
-    "               for optimal rms (pixels)\n",
+    "  --json       a JSON object: method, points, lines, segments, T (27 numbers),\n"
+    "               warnings, and for optimal rms (pixels)\n"
+    RANSAC_OPTIONS
+    "--ransac: point triplets only (lines are refused); the inliers by 7-point linear\n"
+    "samples and the transfer error into image 3, then --method's tensor from the inliers\n"
+    "(linear: RANSAC's own, refined over all triplets).\n"
+    RANSAC_REPORT,
     "transfer",
     "usage: porient transfer --tensor FILE [--json] [FILE]\n"
     "\n"
@@ -115,7 +150,7 @@ static void usage(FILE *f)
             "  dlt          resect a camera from 'x y X Y Z' lines (exchange format out)\n"
             "  decompose    camera file -> K, R, X0, omega-phi-kappa\n"
             "  convert      between the exchange format and VGG, Pix4D, COLMAP files\n"
-            "  fundamental  fundamental matrix from 'x1 y1 x2 y2' (--ransac)\n"
+            "  fundamental  fundamental matrix from 'x1 y1 x2 y2'\n"
             "  relori       relative orientation with known K\n"
             "  trifocal     trifocal tensor from point and line triplets\n"
             "  transfer     point transfer into a third image\n"
@@ -124,8 +159,12 @@ static void usage(FILE *f)
             "  --version   print the library version and exit\n"
             "  --help      print this help and exit ('porient COMMAND --help' for a command)\n"
             "\n"
+            "dlt, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
+            "--threshold, --confidence, --max-iterations and --seed.\n"
+            "\n"
             "exit status: 0 success, 2 usage, 65 bad data, 66 missing input, 70 internal\n"
-            "error, 74 input/output error.\n");
+            "error, 74 input/output error. A warning on stderr (RANSAC stopped below its\n"
+            "confidence, residuals that look like outliers) leaves a successful estimate 0.\n");
 }
 
 int pt_help(const char *cmd, FILE *f)

@@ -3,7 +3,9 @@
  * helpers of porient.c, calls the library and prints text or JSON on stdout.
  */
 #define _POSIX_C_SOURCE 200809L /* isatty, fileno */
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -202,6 +204,293 @@ static int print_exchange(const char *cmd, const po_exchange_header *h, size_t n
     return rc;
 }
 
+/* ---- --ransac and its options, shared by dlt, fundamental, relori and trifocal ------- */
+
+/* Progress of a robust run on stderr, only when stderr is a terminal (robust_options
+ * checks): the first sample at once, then at most ten updates a second, on one line
+ * ('\r'). */
+typedef struct progress_state {
+    const char *cmd;
+    double last; /* seconds of the last update (CLOCK_MONOTONIC) */
+    int shown;
+} progress_state;
+
+static double seconds(void)
+{
+    struct timespec t;
+    if (clock_gettime(CLOCK_MONOTONIC, &t) != 0)
+        return 0.0;
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int progress(void *user, size_t iteration, size_t bound, size_t inliers)
+{
+    progress_state *p = (progress_state *)user;
+    double now = seconds();
+    if (p->shown && now - p->last < 0.1)
+        return 0;
+    p->shown = 1;
+    p->last = now;
+    fprintf(stderr, "\rporient %s: %lu samples drawn (bound %lu), best %lu inliers   ", p->cmd,
+            (unsigned long)iteration, (unsigned long)bound, (unsigned long)inliers);
+    fflush(stderr);
+    return 0;
+}
+
+/* Why the sampling stopped (po_robust_info.stop_reason): a name for text and JSON, and
+ * whether the run ended below the requested confidence. A stop code the library appends
+ * gets a row here; one this table lacks prints as "unknown (N)" and warns. */
+static const struct {
+    int code;
+    const char *name;
+    int below_confidence;
+} stop_reasons[] = {
+    {PO_STOP_CONFIDENCE, "confidence", 0},
+    {PO_STOP_MAX_ITERATIONS, "max-iterations", 1},
+    {PO_STOP_CANCELLED, "cancelled", 1},
+    {PO_STOP_NO_MODEL, "no-model", 1},
+};
+
+/* the name of stop code c in buf (at least 32 bytes); *below: 1 if the run stopped below
+ * its confidence (also for an unknown code: better a needless warning than none) */
+static const char *stop_name(int c, char *buf, size_t cap, int *below)
+{
+    size_t i;
+    for (i = 0; i < sizeof stop_reasons / sizeof stop_reasons[0]; i++)
+        if (stop_reasons[i].code == c) {
+            *below = stop_reasons[i].below_confidence;
+            return stop_reasons[i].name;
+        }
+    *below = 1;
+    snprintf(buf, cap, "unknown (%d)", c);
+    return buf;
+}
+
+#define MAX_WARNINGS 4
+
+/* The state of one estimating command: the --ransac options, the run's statistics and
+ * inlier flags, and the warnings (printed on stderr when raised, listed again in --json). */
+typedef struct estimate {
+    const char *cmd;
+    int ransac;
+    const char *needs_ransac; /* a sampling option given (an error without --ransac) */
+    po_robust_options o;
+    po_robust_info info;
+    progress_state ps;
+    size_t n;             /* observations */
+    unsigned char *mask;  /* n inlier flags (--ransac) */
+    size_t n_inliers;
+    int nwarn;
+    char warn[MAX_WARNINGS][320];
+} estimate;
+
+static void estimate_init(estimate *e, const char *cmd)
+{
+    memset(e, 0, sizeof *e);
+    e->cmd = cmd;
+    po_robust_options_init(&e->o);
+    e->info.size = sizeof e->info;
+    e->ps.cmd = cmd;
+}
+
+static void estimate_free(estimate *e)
+{
+    free(e->mask);
+    e->mask = NULL;
+}
+
+/* a warning: on stderr now, in the JSON's "warnings" later */
+static void warning(estimate *e, const char *fmt, ...)
+{
+    char *w = e->warn[e->nwarn < MAX_WARNINGS ? e->nwarn : MAX_WARNINGS - 1];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(w, sizeof e->warn[0], fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "porient %s: warning: %s\n", e->cmd, w);
+    if (e->nwarn < MAX_WARNINGS)
+        e->nwarn++;
+}
+
+/* an unsigned decimal integer, digits only, no overflow */
+static int parse_count(const char *s, unsigned long *v)
+{
+    char *end;
+    if (!(*s >= '0' && *s <= '9'))
+        return 0;
+    errno = 0;
+    *v = strtoul(s, &end, 10);
+    return !*end && errno == 0;
+}
+
+/* 1 if argv[*i] is --ransac, --threshold, --confidence, --max-iterations or --seed
+ * (taken into e); *rc is then EX_OK or the usage error */
+static int robust_arg(estimate *e, int argc, char **argv, int *i, int *rc)
+{
+    char *v[1];
+    int err = 0;
+    unsigned long u;
+    *rc = EX_OK;
+    if (strcmp(argv[*i], "--ransac") == 0) {
+        e->ransac = 1;
+        return 1;
+    }
+    if (opt(argc, argv, i, "--threshold", 1, v, &err)) {
+        if (!err && !(pt_number(v[0], strlen(v[0]), &e->o.threshold) && e->o.threshold > 0))
+            *rc = pt_usage_error(e->cmd, "bad --threshold '%s' (pixels, > 0)", v[0]);
+    } else if (opt(argc, argv, i, "--confidence", 1, v, &err)) {
+        if (!err && !(pt_number(v[0], strlen(v[0]), &e->o.confidence) &&
+                      e->o.confidence > 0 && e->o.confidence < 1))
+            *rc = pt_usage_error(e->cmd, "bad --confidence '%s' (between 0 and 1, e.g. 0.999)",
+                                 v[0]);
+        e->needs_ransac = "--confidence";
+    } else if (opt(argc, argv, i, "--max-iterations", 1, v, &err)) {
+        if (!err && !(parse_count(v[0], &u) && u >= 1))
+            *rc = pt_usage_error(e->cmd, "bad --max-iterations '%s' (an integer >= 1)", v[0]);
+        else if (!err)
+            e->o.max_iterations = (size_t)u;
+        e->needs_ransac = "--max-iterations";
+    } else if (opt(argc, argv, i, "--seed", 1, v, &err)) {
+        if (!err && !parse_count(v[0], &e->o.seed))
+            *rc = pt_usage_error(e->cmd, "bad --seed '%s' (an unsigned integer)", v[0]);
+        e->needs_ransac = "--seed";
+    } else {
+        return 0;
+    }
+    if (err)
+        *rc = pt_usage_error(e->cmd, "option '%s' needs a value", argv[*i]);
+    return 1;
+}
+
+/* after the option loop: the sampling options mean nothing without --ransac (--threshold
+ * does: the scale of the outlier hint) */
+static int robust_check(const estimate *e)
+{
+    if (e->needs_ransac && !e->ransac)
+        return pt_usage_error(e->cmd, "%s needs --ransac", e->needs_ransac);
+    return EX_OK;
+}
+
+/* the options for a po_ransac_* call over n observations (mask allocated); NULL if out of
+ * memory (message printed) */
+static const po_robust_options *robust_begin(estimate *e, size_t n)
+{
+    e->n = n;
+    e->mask = malloc(n + 1);
+    if (!e->mask) {
+        fprintf(stderr, "porient %s: out of memory\n", e->cmd);
+        return NULL;
+    }
+    e->o.info = &e->info;
+    if (isatty(fileno(stderr))) {
+        e->o.progress = progress;
+        e->o.progress_user = &e->ps;
+    }
+    return &e->o;
+}
+
+/* after the po_ransac_* call: closes the progress line; on success the warning if the run
+ * stopped below its confidence */
+static void robust_end(estimate *e, po_status st)
+{
+    char buf[32];
+    int below;
+    const char *name = stop_name(e->info.stop_reason, buf, sizeof buf, &below);
+    if (e->ps.shown)
+        fprintf(stderr, "\rporient %s: %lu samples drawn, %lu inliers%30s\n", e->cmd,
+                (unsigned long)e->info.iterations, (unsigned long)e->info.n_inliers, "");
+    if (st == PO_EDEGENERATE && e->info.stop_reason == PO_STOP_NO_MODEL)
+        fprintf(stderr,
+                "porient %s: none of the %lu samples drawn gave a model (degenerate data, or "
+                "too few samples for this outlier ratio: raise --max-iterations)\n",
+                e->cmd, (unsigned long)e->info.iterations);
+    if (st == PO_OK && below)
+        warning(e,
+                "RANSAC stopped after %lu of at most %lu samples (stop reason %s), below the "
+                "requested confidence %g (%lu of %lu inliers): the estimate may be wrong; "
+                "raise --max-iterations",
+                (unsigned long)e->info.iterations, (unsigned long)e->o.max_iterations, name,
+                e->o.confidence, (unsigned long)e->n_inliers, (unsigned long)e->n);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/*
+ * "No silent wrong answer" without --ransac: the residuals r (n of them, pixels; sorted in
+ * place) of a least-squares estimate hint at outliers when their RMS is above the inlier
+ * threshold (exact data has tiny residuals of any spread) and either their median is too
+ * (most observations do not fit: a fit pulled by many outliers) or the RMS is far above the
+ * median (a heavy tail: about 1.2 times for Gaussian image errors, 1.5 for Sampson
+ * distances). A hint on stderr, not an error.
+ */
+static void outlier_hint(estimate *e, double *r, size_t n, const char *what)
+{
+    double sum = 0.0, rms, med, t = e->o.threshold;
+    size_t i;
+    if (e->ransac || n < 8)
+        return;
+    qsort(r, n, sizeof *r, cmp_double);
+    for (i = 0; i < n; i++)
+        sum += r[i] * r[i];
+    rms = sqrt(sum / (double)n);
+    med = n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+    if (rms > t && (med > t || rms > 3.0 * med))
+        warning(e,
+                "the %s are large (RMS %.3g px, median %.3g px, max %.3g px; --threshold %g "
+                "px): outliers? a least-squares estimate may be far off; try --ransac",
+                what, rms, med, r[n - 1], t);
+}
+
+/* the text report of a robust run: comment lines (so that the output stays an exchange
+ * file, a tensor file, ...): the summary, then the inlier flags in input order */
+static void robust_text(const estimate *e)
+{
+    char buf[32];
+    int below;
+    size_t k;
+    if (!e->ransac)
+        return;
+    printf("# ransac: %lu of %lu inliers (threshold %g px, inlier RMS %.3g px), %lu samples "
+           "(max %lu, confidence %g, seed %lu), stop: %s\n",
+           (unsigned long)e->n_inliers, (unsigned long)e->n, e->o.threshold, e->info.rms,
+           (unsigned long)e->info.iterations, (unsigned long)e->o.max_iterations,
+           e->o.confidence, e->o.seed, stop_name(e->info.stop_reason, buf, sizeof buf, &below));
+    for (k = 0; k < e->n; k++)
+        printf("%s%d%s", k % 40 ? " " : "# mask ", e->mask[k] ? 1 : 0,
+               k % 40 == 39 || k + 1 == e->n ? "\n" : "");
+}
+
+/* the JSON members of a robust run and the warnings, each after ", " */
+static void robust_json(const estimate *e)
+{
+    char buf[32];
+    int below, k;
+    size_t i;
+    if (e->ransac) {
+        const char *name = stop_name(e->info.stop_reason, buf, sizeof buf, &below);
+        printf(", \"inliers\": %lu, \"mask\": [", (unsigned long)e->n_inliers);
+        for (i = 0; i < e->n; i++)
+            printf("%s%d", i ? ", " : "", e->mask[i] ? 1 : 0);
+        printf("], \"ransac\": {\"threshold\": %.17g, \"confidence\": %.17g, "
+               "\"max_iterations\": %lu, \"seed\": %lu, \"samples\": %lu, \"models\": %lu, "
+               "\"rms\": %.17g, \"stop_reason\": ",
+               e->o.threshold, e->o.confidence, (unsigned long)e->o.max_iterations, e->o.seed,
+               (unsigned long)e->info.iterations, (unsigned long)e->info.models, e->info.rms);
+        pt_json_string(stdout, name);
+        printf(", \"below_confidence\": %s}", below ? "true" : "false");
+    }
+    printf(", \"warnings\": [");
+    for (k = 0; k < e->nwarn; k++) {
+        printf("%s", k ? ", " : "");
+        pt_json_string(stdout, e->warn[k]);
+    }
+    printf("]");
+}
+
 /* ---- dlt ------------------------------------------------------------------------------ */
 
 int pt_cmd_dlt(int argc, char **argv)
@@ -209,15 +498,20 @@ int pt_cmd_dlt(int argc, char **argv)
     const char *cmd = "dlt", *file = NULL, *units = "unitless", *src;
     char *v[2], name[PO_NAME_MAX] = "";
     int i, err = 0, json = 0, derived = 1, rc;
-    size_t width = 0, height = 0, k, widths[1] = {5};
+    size_t width = 0, height = 0, k, used = 0, widths[1] = {5};
     po_exchange_header h;
     po_camera cam;
     pt_rows rows;
-    double *x, *X, sum = 0.0, emax = 0.0, rms;
+    double *x, *X, *res, sum = 0.0, emax = 0.0, rms;
     po_status st;
+    estimate est;
+    estimate_init(&est, cmd);
     po_exchange_header_init(&h);
     for (i = 1; i < argc; i++) {
-        if (opt(argc, argv, &i, "--name", 1, v, &err)) {
+        if (robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (opt(argc, argv, &i, "--name", 1, v, &err)) {
             if (!err)
                 snprintf(name, sizeof name, "%s", v[0]);
         } else if (opt(argc, argv, &i, "--size", 2, v, &err)) {
@@ -240,6 +534,8 @@ int pt_cmd_dlt(int argc, char **argv)
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
+    if ((rc = robust_check(&est)))
+        return rc;
     if (strlen(units) >= sizeof h.units)
         return pt_usage_error(cmd, "unknown --units '%s'", units);
     strcpy(h.units, units);
@@ -255,8 +551,9 @@ int pt_cmd_dlt(int argc, char **argv)
     }
     x = malloc(rows.n * 3 * sizeof *x);
     X = malloc(rows.n * 4 * sizeof *X);
-    if (!x || !X) {
-        free(x), free(X), pt_rows_free(&rows);
+    res = malloc(rows.n * sizeof *res);
+    if (!x || !X || !res) {
+        free(x), free(X), free(res), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
     for (k = 0; k < rows.n; k++) {
@@ -268,8 +565,16 @@ int pt_cmd_dlt(int argc, char **argv)
     snprintf(cam.name, sizeof cam.name, "%s", name);
     cam.width = width;
     cam.height = height;
-    st = po_dlt(rows.n, x, X, cam.P);
+    if (est.ransac) {
+        const po_robust_options *o = robust_begin(&est, rows.n);
+        st = o ? po_ransac_dlt(rows.n, x, X, o, cam.P, est.mask, &est.n_inliers) : PO_ENOMEM;
+        if (o)
+            robust_end(&est, st);
+    } else {
+        st = po_dlt(rows.n, x, X, cam.P);
+    }
     if (st == PO_OK) {
+        /* the reprojection errors of the points used: all, or the inliers */
         for (k = 0; k < rows.n; k++) {
             const double *P = cam.P, *Xk = X + 4 * k;
             double u = P[0] * Xk[0] + P[1] * Xk[1] + P[2] * Xk[2] + P[3];
@@ -277,6 +582,9 @@ int pt_cmd_dlt(int argc, char **argv)
             double vv = P[4] * Xk[0] + P[5] * Xk[1] + P[6] * Xk[2] + P[7];
             double e2 = (u / w - x[3 * k]) * (u / w - x[3 * k]) +
                         (vv / w - x[3 * k + 1]) * (vv / w - x[3 * k + 1]);
+            if (est.ransac && !est.mask[k])
+                continue;
+            res[used++] = sqrt(e2);
             sum += e2;
             if (e2 > emax)
                 emax = e2;
@@ -286,10 +594,12 @@ int pt_cmd_dlt(int argc, char **argv)
     free(x), free(X);
     if (st) {
         fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, src, po_strerror(st));
-        pt_rows_free(&rows);
+        free(res), estimate_free(&est), pt_rows_free(&rows);
         return pt_exit_code(st);
     }
-    rms = sqrt(sum / (double)rows.n);
+    rms = used ? sqrt(sum / (double)used) : 0.0;
+    outlier_hint(&est, res, used, "reprojection errors");
+    free(res);
     if (json) {
         printf("{\"name\": ");
         pt_json_string(stdout, cam.name);
@@ -297,14 +607,19 @@ int pt_cmd_dlt(int argc, char **argv)
         pt_json_array(stdout, "P", cam.P, 12);
         if (cam.has_krx)
             json_krx(cam.K, cam.R, cam.X0);
+        robust_json(&est);
         printf("}\n");
         rc = EX_OK;
     } else {
         rc = print_exchange(cmd, &h, 1, &cam, 0);
-        if (rc == EX_OK)
-            printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px\n",
-                   (unsigned long)rows.n, src, rms, sqrt(emax));
+        if (rc == EX_OK) {
+            printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px%s\n",
+                   (unsigned long)rows.n, src, rms, sqrt(emax),
+                   est.ransac ? " (of the inliers)" : "");
+            robust_text(&est);
+        }
     }
+    estimate_free(&est);
     pt_rows_free(&rows);
     return rc;
 }
@@ -857,112 +1172,67 @@ static int split_pairs(const pt_rows *r, double **px1, double **px2)
     return 1;
 }
 
-/* Progress of a robust run on stderr, only when stderr is a terminal (the caller checks):
- * the first sample at once, then at most ten updates a second, on one line ('\r'). */
-typedef struct progress_state {
-    double last; /* seconds of the last update (CLOCK_MONOTONIC) */
-    int shown;
-} progress_state;
-
-static double seconds(void)
+/* Sampson distances (pixels) of the correspondences under F (x1ᵀ F x2 = 0) into r;
+ * returns their count (a point whose distance is undefined is left out) */
+static size_t sampson_residuals(const double F[9], size_t n, const double *x1,
+                                const double *x2, double *r)
 {
-    struct timespec t;
-    if (clock_gettime(CLOCK_MONOTONIC, &t) != 0)
-        return 0.0;
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int progress(void *user, size_t iteration, size_t bound, size_t inliers)
-{
-    progress_state *p = (progress_state *)user;
-    double now = seconds();
-    if (p->shown && now - p->last < 0.1)
-        return 0;
-    p->shown = 1;
-    p->last = now;
-    fprintf(stderr, "\rporient fundamental: %lu samples drawn (bound %lu), best %lu inliers   ",
-            (unsigned long)iteration, (unsigned long)bound, (unsigned long)inliers);
-    fflush(stderr);
-    return 0;
+    size_t k, m = 0;
+    for (k = 0; k < n; k++)
+        if (po_sampson_distance(F, x1 + 3 * k, x2 + 3 * k, &r[m]) == PO_OK)
+            m++;
+    return m;
 }
 
 int pt_cmd_fundamental(int argc, char **argv)
 {
     const char *cmd = "fundamental", *file = NULL, *name;
-    char *v[1];
-    int i, err = 0, json = 0, ransac = 0, rc;
-    double threshold = 1.0, F[9], *x1, *x2;
-    unsigned long seed = 0;
-    int have_seed = 0;
-    size_t widths[1] = {4}, k, nin = 0;
-    unsigned char *mask = NULL;
+    int i, json = 0, rc;
+    double F[9], *x1, *x2, *res;
+    size_t widths[1] = {4}, k;
     pt_rows rows;
     po_status st;
+    estimate est;
+    estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
-        if (opt(argc, argv, &i, "--threshold", 1, v, &err)) {
-            if (!err && (!pt_number(v[0], strlen(v[0]), &threshold) || !(threshold > 0)))
-                return pt_usage_error(cmd, "bad --threshold '%s'", v[0]);
-        } else if (opt(argc, argv, &i, "--seed", 1, v, &err)) {
-            char *e;
-            if (!err) {
-                seed = strtoul(v[0], &e, 10);
-                if (*e || !*v[0])
-                    return pt_usage_error(cmd, "bad --seed '%s'", v[0]);
-                have_seed = 1;
-            }
-        } else if (strcmp(argv[i], "--ransac") == 0) {
-            ransac = 1;
+        if (robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
         } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
             return rc;
         }
-        if (err)
-            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
+    if ((rc = robust_check(&est)))
+        return rc;
     if ((rc = load_rows(cmd, file, widths, 1, &rows, &name)))
         return rc;
-    mask = malloc(rows.n + 1);
-    if (!mask || !split_pairs(&rows, &x1, &x2)) {
-        free(mask), pt_rows_free(&rows);
+    res = malloc(rows.n * sizeof *res + 1);
+    if (!res || !split_pairs(&rows, &x1, &x2)) {
+        free(res), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    if (ransac) {
-        po_robust_options o;
-        po_robust_info info;
-        progress_state ps = {0.0, 0};
-        po_robust_options_init(&o);
-        o.threshold = threshold;
-        if (have_seed)
-            o.seed = seed;
-        memset(&info, 0, sizeof info);
-        info.size = sizeof info;
-        o.info = &info;
-        if (isatty(fileno(stderr))) {
-            o.progress = progress;
-            o.progress_user = &ps;
-        }
-        st = po_ransac_fundamental(rows.n, x1, x2, &o, F, mask, &nin);
-        if (ps.shown)
-            fprintf(stderr, "\rporient fundamental: %lu samples drawn, %lu inliers%30s\n",
-                    (unsigned long)info.iterations, (unsigned long)info.n_inliers, "");
+    if (est.ransac) {
+        const po_robust_options *o = robust_begin(&est, rows.n);
+        st = o ? po_ransac_fundamental(rows.n, x1, x2, o, F, est.mask, &est.n_inliers) : PO_ENOMEM;
+        if (o)
+            robust_end(&est, st);
     } else {
         st = po_fundamental_8pt(rows.n, x1, x2, F);
     }
-    free(x1), free(x2);
+    if (st == PO_OK)
+        outlier_hint(&est, res, sampson_residuals(F, rows.n, x1, x2, res),
+                     "Sampson distances");
+    free(x1), free(x2), free(res);
     if (st) {
         fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
                 po_strerror(st), (unsigned long)rows.n);
-        free(mask), pt_rows_free(&rows);
+        estimate_free(&est), pt_rows_free(&rows);
         return pt_exit_code(st);
     }
     if (json) {
         printf("{\"n\": %lu, ", (unsigned long)rows.n);
         pt_json_array(stdout, "F", F, 9);
-        if (ransac) {
-            printf(", \"inliers\": %lu, \"mask\": [", (unsigned long)nin);
-            for (k = 0; k < rows.n; k++)
-                printf("%s%d", k ? ", " : "", mask[k] ? 1 : 0);
-            printf("]");
-        }
+        robust_json(&est);
         printf("}\n");
     } else {
         printf("# fundamental matrix, x1^T F x2 = 0, row-major (OpenCV's F is F^T)\n");
@@ -970,14 +1240,9 @@ int pt_cmd_fundamental(int argc, char **argv)
             pt_print_doubles(stdout, F + 3 * k, 3, " ");
             printf("\n");
         }
-        if (ransac) {
-            printf("# inliers %lu of %lu (threshold %g px); one flag per observation:\n",
-                   (unsigned long)nin, (unsigned long)rows.n, threshold);
-            for (k = 0; k < rows.n; k++)
-                printf("%d\n", mask[k] ? 1 : 0);
-        }
+        robust_text(&est);
     }
-    free(mask);
+    estimate_free(&est);
     pt_rows_free(&rows);
     return EX_OK;
 }
@@ -997,17 +1262,32 @@ static int reduce(const double K[9], double *x, size_t n)
     return 1;
 }
 
+/* rows k of x (n×3) with mask[k] set moved to the front; returns their count */
+static size_t keep_flagged(double *x, size_t n, const unsigned char *mask)
+{
+    size_t k, m = 0;
+    for (k = 0; k < n; k++)
+        if (mask[k])
+            memmove(x + 3 * m++, x + 3 * k, 3 * sizeof *x);
+    return m;
+}
+
 int pt_cmd_relori(int argc, char **argv)
 {
     const char *cmd = "relori", *file = NULL, *name;
     char *v[1];
     int i, err = 0, json = 0, haveK = 0, haveK2 = 0, rc;
-    double K1[9], K2[9], E[9], R[9], T[3], *x1, *x2;
-    size_t widths[1] = {4};
+    double K1[9], K2[9], E[9], F[9], R[9], T[3], *x1, *x2, *n1, *n2, *res;
+    size_t widths[1] = {4}, nuse;
     pt_rows rows;
     po_status st;
+    estimate est;
+    estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
-        if (opt(argc, argv, &i, "--K", 1, v, &err)) {
+        if (robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (opt(argc, argv, &i, "--K", 1, v, &err)) {
             if (!err && !(haveK = parse_numbers(v[0], K1, 9)))
                 return pt_usage_error(cmd, "--K needs 9 numbers, not '%s'", v[0]);
         } else if (opt(argc, argv, &i, "--K2", 1, v, &err)) {
@@ -1021,26 +1301,57 @@ int pt_cmd_relori(int argc, char **argv)
     }
     if (!haveK)
         return pt_usage_error(cmd, "--K is required%s", "");
+    if ((rc = robust_check(&est)))
+        return rc;
     if (!haveK2)
         memcpy(K2, K1, sizeof K1);
     if ((rc = load_rows(cmd, file, widths, 1, &rows, &name)))
         return rc;
-    if (!split_pairs(&rows, &x1, &x2)) {
-        pt_rows_free(&rows);
+    res = malloc(rows.n * sizeof *res + 1);
+    if (!res || !split_pairs(&rows, &x1, &x2)) {
+        free(res), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    if (!reduce(K1, x1, rows.n) || !reduce(K2, x2, rows.n)) {
-        free(x1), free(x2), pt_rows_free(&rows);
+    if (!split_pairs(&rows, &n1, &n2)) {
+        free(res), free(x1), free(x2), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    /* x1, x2 in pixels (the robust E and the residuals), n1, n2 reduced */
+    if (!reduce(K1, n1, rows.n) || !reduce(K2, n2, rows.n)) {
+        free(x1), free(x2), free(n1), free(n2), free(res), pt_rows_free(&rows);
         return pt_usage_error(cmd, "K must be upper triangular with K33 = 1%s", "");
     }
-    st = po_essential_8pt(rows.n, x1, x2, E);
+    nuse = rows.n;
+    if (est.ransac) {
+        /* the robust E (5-point RANSAC), then R and T by cheirality over its inliers */
+        const po_robust_options *o = robust_begin(&est, rows.n);
+        st = o ? po_ransac_essential(rows.n, x1, x2, K1, K2, o, E, est.mask, &est.n_inliers)
+               : PO_ENOMEM;
+        if (o)
+            robust_end(&est, st);
+        if (st == PO_OK) {
+            nuse = keep_flagged(n1, rows.n, est.mask);
+            keep_flagged(n2, rows.n, est.mask);
+        }
+    } else {
+        st = po_essential_8pt(rows.n, n1, n2, E);
+    }
     if (st == PO_OK)
-        st = po_relative_orientation(E, rows.n, x1, x2, R, T);
-    free(x1), free(x2);
+        st = po_relative_orientation(E, nuse, n1, n2, R, T);
+    /* the Sampson distances in pixels under F = K1⁻ᵀ E K2⁻¹ */
+    if (st == PO_OK && po_fundamental_from_essential(E, K1, K2, F) == PO_OK)
+        outlier_hint(&est, res, sampson_residuals(F, rows.n, x1, x2, res),
+                     "Sampson distances");
+    free(x1), free(x2), free(n1), free(n2), free(res);
     if (st) {
-        fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
-                po_strerror(st), (unsigned long)rows.n);
-        pt_rows_free(&rows);
+        if (est.ransac && nuse < rows.n)
+            fprintf(stderr, "porient %s: %s: %s (the orientation from the %lu RANSAC inliers "
+                    "of %lu correspondences)\n", cmd, name, po_strerror(st),
+                    (unsigned long)nuse, (unsigned long)rows.n);
+        else
+            fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
+                    po_strerror(st), (unsigned long)rows.n);
+        estimate_free(&est), pt_rows_free(&rows);
         return pt_exit_code(st);
     }
     if (json) {
@@ -1050,15 +1361,44 @@ int pt_cmd_relori(int argc, char **argv)
         pt_json_array(stdout, "R", R, 9);
         printf(", ");
         pt_json_array(stdout, "T", T, 3);
+        robust_json(&est);
         printf("}\n");
     } else {
         printf("# relative orientation: P1 = [I | 0], P2 = R [I | -T], n1^T E n2 = 0\n");
         print_row("E", E, 9);
         print_row("R", R, 9);
         print_row("T", T, 3);
+        robust_text(&est);
     }
+    estimate_free(&est);
     pt_rows_free(&rows);
     return EX_OK;
+}
+
+/* transfer errors (pixels) into image 3 of the np point triplets p (x1, x2, x3 blocks)
+ * under T into r; returns their count (a point not transferred is left out) */
+static size_t transfer_residuals(const double T[27], size_t np, const double *p, double *r)
+{
+    size_t k, m = 0;
+    for (k = 0; k < np; k++) {
+        const double *x1 = p + 3 * k, *x2 = p + 3 * (np + k), *x3 = p + 3 * (2 * np + k);
+        double t[3];
+        if (po_trifocal_transfer(T, x1, x2, t) == PO_OK && t[2] != 0.0)
+            r[m++] = hypot(t[0] / t[2] - x3[0], t[1] / t[2] - x3[1]);
+    }
+    return m;
+}
+
+/* the point triplets p (x1, x2, x3 blocks of np rows) with mask set, in place; returns
+ * their count */
+static size_t keep_flagged_triplets(double *p, size_t np, const unsigned char *mask)
+{
+    size_t j, m = 0;
+    for (j = 0; j < 3; j++)
+        m = keep_flagged(p + 3 * j * np, np, mask);
+    for (j = 1; j < 3; j++)
+        memmove(p + 3 * j * m, p + 3 * j * np, 3 * m * sizeof *p);
+    return m;
 }
 
 int pt_cmd_trifocal(int argc, char **argv)
@@ -1066,13 +1406,18 @@ int pt_cmd_trifocal(int argc, char **argv)
     static const char *const methods[] = {"algebraic", "linear", "optimal", NULL};
     const char *cmd = "trifocal", *file = NULL, *name;
     char *val[1];
-    int i, json = 0, rc, err = 0, method = 0;
-    double T[27], *p, *l, *sg, rms = 0.0;
+    int i, json = 0, rc, err = 0, method = 0, sampled = 0;
+    double T[27], *p, *l, *sg, *res, rms = 0.0;
     size_t widths[3] = {6, 9, 12}, k, np = 0, nl = 0, ns = 0;
     pt_rows rows;
-    po_status st;
+    po_status st = PO_OK;
+    estimate est;
+    estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
-        if (opt(argc, argv, &i, "--method", 1, val, &err)) {
+        if (robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (opt(argc, argv, &i, "--method", 1, val, &err)) {
             if (!err && (method = word(val[0], methods)) < 0)
                 return pt_usage_error(cmd, "unknown --method '%s'", val[0]);
         } else if ((rc = file_arg(cmd, argv[i], &json, &file))) {
@@ -1081,13 +1426,16 @@ int pt_cmd_trifocal(int argc, char **argv)
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
+    if ((rc = robust_check(&est)))
+        return rc;
     if ((rc = load_rows(cmd, file, widths, 3, &rows, &name)))
         return rc;
     p = malloc(rows.n * 9 * sizeof *p + 1);
     l = malloc(rows.n * 9 * sizeof *l + 1);
     sg = malloc(rows.n * 12 * sizeof *sg + 1);
-    if (!p || !l || !sg) {
-        free(p), free(l), free(sg), pt_rows_free(&rows);
+    res = malloc(rows.n * sizeof *res + 1);
+    if (!p || !l || !sg || !res) {
+        free(p), free(l), free(sg), free(res), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
     /* p: x1, x2, x3 blocks of np rows; l: l1, l2, l3 blocks of nl rows (the homogeneous
@@ -1126,14 +1474,36 @@ int pt_cmd_trifocal(int argc, char **argv)
             }
         }
     }
+    if (est.ransac && nl > 0) {
+        free(p), free(l), free(sg), free(res);
+        fprintf(stderr, "porient %s: %s: --ransac samples point triplets only, not lines "
+                "(%lu given)\n", cmd, name, (unsigned long)nl);
+        pt_rows_free(&rows);
+        return EX_DATAERR;
+    }
     if (method == 2 && nl > ns) {
-        free(p), free(l), free(sg);
+        free(p), free(l), free(sg), free(res);
         fprintf(stderr, "porient %s: %s: --method optimal needs segments (12 numbers), not "
                 "homogeneous lines (%lu given)\n", cmd, name, (unsigned long)(nl - ns));
         pt_rows_free(&rows);
         return EX_DATAERR;
     }
-    if (method == 2 && ns == 0)
+    if (est.ransac) {
+        /* the inliers by RANSAC (7-point linear tensor, transfer error into image 3); then
+         * the tensor of --method from them (linear: RANSAC's own, refined over all) */
+        const po_robust_options *o = robust_begin(&est, np);
+        st = o ? po_ransac_trifocal(np, p, p + 3 * np, p + 6 * np, o, T, est.mask, &est.n_inliers)
+               : PO_ENOMEM;
+        if (o)
+            robust_end(&est, st);
+        sampled = st == PO_OK;
+        if (sampled && method != 1) {
+            size_t m = keep_flagged_triplets(p, np, est.mask);
+            st = method == 2
+                     ? po_trifocal_optimal(m, p, p + 3 * m, p + 6 * m, T, NULL, NULL, &rms)
+                     : po_trifocal_algebraic(m, p, p + 3 * m, p + 6 * m, 0, NULL, NULL, NULL, T);
+        }
+    } else if (method == 2 && ns == 0)
         st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, &rms);
     else if (method == 2)
         st = po_trifocal_optimal_segments(np, np ? p : NULL, np ? p + 3 * np : NULL,
@@ -1143,11 +1513,19 @@ int pt_cmd_trifocal(int argc, char **argv)
         st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
             np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
             nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
-    free(p), free(l), free(sg);
+    if (st == PO_OK && !est.ransac)
+        outlier_hint(&est, res, transfer_residuals(T, np, p, res),
+                     "point transfer errors into image 3");
+    free(p), free(l), free(sg), free(res);
     if (st) {
-        fprintf(stderr, "porient %s: %s: %s (%s, %lu points, %lu lines)\n", cmd, name,
-                po_strerror(st), methods[method], (unsigned long)np, (unsigned long)nl);
-        pt_rows_free(&rows);
+        if (sampled)
+            fprintf(stderr, "porient %s: %s: %s (%s from the %lu RANSAC inliers of %lu point "
+                    "triplets)\n", cmd, name, po_strerror(st), methods[method],
+                    (unsigned long)est.n_inliers, (unsigned long)np);
+        else
+            fprintf(stderr, "porient %s: %s: %s (%s, %lu points, %lu lines)\n", cmd, name,
+                    po_strerror(st), methods[method], (unsigned long)np, (unsigned long)nl);
+        estimate_free(&est), pt_rows_free(&rows);
         return pt_exit_code(st);
     }
     if (json) {
@@ -1158,6 +1536,7 @@ int pt_cmd_trifocal(int argc, char **argv)
             printf(", \"rms\": ");
             pt_print_doubles(stdout, &rms, 1, "");
         }
+        robust_json(&est);
         printf("}\n");
     } else {
         printf("# trifocal tensor (%s), T(i,j,k) at 9i + 3j + k; %lu points, %lu lines (%lu "
@@ -1169,7 +1548,9 @@ int pt_cmd_trifocal(int argc, char **argv)
             pt_print_doubles(stdout, T + 9 * k, 9, " ");
             printf("\n");
         }
+        robust_text(&est);
     }
+    estimate_free(&est);
     pt_rows_free(&rows);
     return EX_OK;
 }

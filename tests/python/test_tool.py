@@ -162,6 +162,7 @@ def test_fundamental_ransac_rejects_outliers(tmp_path):
     assert np.median(dist) < 1.0
     r = run("fundamental", f)  # plain 8-point on the contaminated data still runs
     assert r.returncode == 0 and len(r.stdout.splitlines()) == 4
+    assert "try --ransac" in r.stderr  # but not silently
 
 
 def test_trifocal_and_transfer(tmp_path):
@@ -289,17 +290,17 @@ def test_every_command_writes_valid_json(tmp_path):
     K = "670 0 390 0 670 290 0 0 1"
     cases = {
         "dlt": (["dlt", "--json", DATA / "samples" / "house-000.xyz"],
-                {"name", "n", "rms", "P", "K", "R", "X0"}),
+                {"name", "n", "rms", "P", "K", "R", "X0", "warnings"}),
         "decompose": (["decompose", "--json", pcam], None),
         "convert": (["convert", "--json", "--from", "pcam", "--to", "pix4d", pcam],
                     {"from", "to", "n", "units", "origin", "yaxis", "offset", "cameras",
                      "files", "output"}),
-        "fundamental": (["fundamental", "--json", pairs], {"n", "F"}),
+        "fundamental": (["fundamental", "--json", pairs], {"n", "F", "warnings"}),
         "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
-                               {"n", "F", "inliers", "mask"}),
-        "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T"}),
+                               {"n", "F", "inliers", "mask", "ransac", "warnings"}),
+        "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T", "warnings"}),
         "trifocal": (["trifocal", "--json", trip], {"method", "points", "lines", "segments",
-                                                     "T"}),
+                                                     "T", "warnings"}),
         "transfer": (["transfer", "--tensor", tensor, "--json", p01], None),
     }
     for name, (args, keys) in cases.items():
@@ -491,3 +492,227 @@ def test_progress_on_a_terminal(tmp_path):
     last = text.strip().split("\r")[-1]
     assert "samples drawn," in last and "inliers" in last
     assert r.stdout == run_bytes("fundamental", "--ransac", "--seed", "1", f).stdout
+
+
+# ---- --ransac on every estimating command (issue 12, "no silent wrong answer") ----------
+
+KS = np.array([[800, 0, 320], [0, 800, 240], [0, 0, 1.0]])
+KS_ARG = " ".join(map(str, KS.ravel()))
+
+
+def synthetic_scene(seed, n=200, noise=0.3):
+    """Three cameras K R [I | -T] (the first [I | 0]) around points 3-6 units in front:
+    true and noisy image points per view."""
+    rng = np.random.default_rng(seed)
+    X = rng.uniform([-1.5, -1.5, 3], [1.5, 1.5, 6], size=(n, 3))
+    R = [np.eye(3), porient.rotation_from_opk(0.05, -0.1, 0.2),
+         porient.rotation_from_opk(-0.08, 0.12, -0.1)]
+    T = [np.zeros(3), np.array([1.0, 0.2, 0.1]), np.array([-0.6, 0.5, 0.3])]
+    P = [KS @ Ri @ np.hstack([np.eye(3), -Ti[:, None]]) for Ri, Ti in zip(R, T)]
+    x = [project(Pi, X) for Pi in P]
+    return dict(rng=rng, X=X, R=R, T=T, P=P, x=x,
+                xn=[xi + rng.normal(0, noise, xi.shape) for xi in x])
+
+
+def contaminate(rng, x, frac):
+    """x with a fraction frac of its rows (returned) replaced by points anywhere in the
+    640 x 480 image"""
+    bad = rng.choice(len(x), int(round(frac * len(x))), replace=False)
+    x = x.copy()
+    x[bad] = rng.uniform([0, 0], [640, 480], (len(bad), 2))
+    return x, bad
+
+
+def rotation_angle(Ra, Rb):
+    return np.degrees(np.arccos(np.clip((np.trace(Ra.T @ Rb) - 1) / 2, -1, 1)))
+
+
+def sampson(F, x1, x2):
+    h1, h2 = np.c_[x1, np.ones(len(x1))], np.c_[x2, np.ones(len(x2))]
+    l1, l2 = (F @ h2.T).T, (F.T @ h1.T).T
+    return np.abs(np.sum(h1 * l1, 1)) / np.sqrt(np.sum(l1[:, :2] ** 2 + l2[:, :2] ** 2, 1))
+
+
+def estimating_cases(tmp_path, seed=11, frac=0.5):
+    """Per estimating command: (args, file, bad rows, check(json, stdout of the text run))
+    on a synthetic scene with a fraction frac of outliers; check asserts the estimate is
+    close to the truth."""
+    s = synthetic_scene(seed)
+    rng = s["rng"]
+    cases = {}
+    # dlt: camera 2 from 'x y X Y Z' with outliers in x
+    x, bad = contaminate(rng, s["xn"][1], frac)
+    f = tmp_path / "dlt.xyz"
+    np.savetxt(f, np.hstack([x, s["X"]]))
+
+    def check_dlt(j):
+        d = project(np.array(j["P"]).reshape(3, 4), s["X"]) - s["x"][1]
+        return np.sqrt(np.mean(np.sum(d ** 2, 1))) < 0.5
+    cases["dlt"] = ([], f, bad, check_dlt)
+    # two views with outliers in image 2
+    x2, bad2 = contaminate(rng, s["xn"][1], frac)
+    f2 = tmp_path / "pairs.txt"
+    np.savetxt(f2, np.hstack([s["xn"][0], x2]))
+
+    def check_fundamental(j):
+        return np.sqrt(np.mean(sampson(np.array(j["F"]).reshape(3, 3), *s["x"][:2]) ** 2)) < 0.5
+    cases["fundamental"] = ([], f2, bad2, check_fundamental)
+
+    def check_relori(j):
+        T = s["T"][1] / np.linalg.norm(s["T"][1])
+        return (rotation_angle(np.array(j["R"]).reshape(3, 3), s["R"][1]) < 0.5 and
+                np.degrees(np.arccos(min(1.0, abs(np.dot(j["T"], T))))) < 2.0)
+    cases["relori"] = (["--K", KS_ARG], f2, bad2, check_relori)
+    # three views with outliers in image 3
+    x3, bad3 = contaminate(rng, s["xn"][2], frac)
+    f3 = tmp_path / "triplets.txt"
+    np.savetxt(f3, np.hstack([s["xn"][0], s["xn"][1], x3]))
+
+    def check_trifocal(j):
+        t = porient.trifocal_transfer(np.array(j["T"]), *s["x"][:2])
+        return np.median(np.linalg.norm(t - s["x"][2], axis=1)) < 1.0
+    cases["trifocal"] = ([], f3, bad3, check_trifocal)
+    return cases
+
+
+@pytest.mark.parametrize("cmd", ["dlt", "fundamental", "relori", "trifocal"])
+def test_ransac_on_half_outliers(tmp_path, cmd):
+    """50% outliers: --ransac is close to the truth and reports inliers, samples and the
+    stop reason (text and --json); without it the least-squares answer is far off and the
+    tool says so (a hint on stderr and in --json, or an error), never silently."""
+    extra, f, bad, check = estimating_cases(tmp_path)[cmd]
+    n = len(np.loadtxt(f))
+    r = run(cmd, *extra, "--ransac", "--seed", "3", "--json", f)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr == ""  # converged: no warning
+    j = json.loads(r.stdout)
+    assert check(j), (cmd, j)
+    mask = np.array(j["mask"], bool)
+    good = np.setdiff1d(np.arange(n), bad)
+    assert len(mask) == n and mask.sum() == j["inliers"]
+    assert mask[good].mean() > 0.8 and mask[bad].mean() < 0.1, (mask[good].mean(),
+                                                                mask[bad].mean())
+    rs = j["ransac"]
+    assert rs["stop_reason"] == "confidence" and rs["below_confidence"] is False
+    assert 1 <= rs["samples"] <= rs["max_iterations"] == 10000
+    assert (rs["threshold"], rs["confidence"], rs["seed"]) == (1, 0.999, 3)
+    assert 0 < rs["rms"] < 1 and j["warnings"] == []
+    # the same in the text output, as comments
+    t = run(cmd, *extra, "--ransac", "--seed", "3", f)
+    assert t.returncode == 0 and t.stderr == ""
+    summary = [l for l in t.stdout.splitlines() if l.startswith("# ransac: ")]
+    assert len(summary) == 1, t.stdout
+    assert f"# ransac: {j['inliers']} of {n} inliers" in summary[0]
+    assert f"{rs['samples']} samples (max 10000, confidence 0.999, seed 3)" in summary[0]
+    assert summary[0].endswith("stop: confidence")
+    flags = [int(v) for l in t.stdout.splitlines() if l.startswith("# mask ")
+             for v in l.split()[2:]]
+    assert flags == j["mask"]
+    # without --ransac: a wrong answer, but not a silent one
+    p = run(cmd, *extra, "--json", f)
+    if p.returncode == 0:
+        assert not check(json.loads(p.stdout)), cmd  # the test's premise: it is off
+        assert "warning:" in p.stderr and "try --ransac" in p.stderr, (cmd, p.stderr)
+        assert any("try --ransac" in w for w in json.loads(p.stdout)["warnings"])
+    else:
+        assert p.returncode == 65 and str(f) in p.stderr, (cmd, p.stderr)
+
+
+def test_ransac_outputs_stay_readable(tmp_path):
+    """The report is comments: dlt's output is still an exchange file, trifocal's still a
+    tensor file for transfer."""
+    cases = estimating_cases(tmp_path)
+    r = run("dlt", "--ransac", cases["dlt"][1])
+    assert r.returncode == 0, r.stderr
+    cam = porient.parse_cameras(r.stdout)[0]
+    assert cases["dlt"][3]({"P": list(np.ravel(cam["P"]))})
+    r = run("trifocal", "--ransac", cases["trifocal"][1])
+    tf = tmp_path / "T.txt"
+    tf.write_text(r.stdout)
+    s = synthetic_scene(11)
+    pairs = tmp_path / "p12.txt"
+    np.savetxt(pairs, np.hstack(s["x"][:2]))
+    t = run("transfer", "--tensor", tf, pairs)
+    assert t.returncode == 0, t.stderr
+    x3 = np.array(t.stdout.split(), float).reshape(-1, 2)
+    assert np.median(np.linalg.norm(x3 - s["x"][2], axis=1)) < 1.0
+    # --ransac samples point triplets: lines are refused, not silently dropped
+    f = tmp_path / "with-line.txt"
+    f.write_text(cases["trifocal"][1].read_text() + "0 1 -100 0 1 -110 0 1 -120\n")
+    r = run("trifocal", "--ransac", f)
+    assert r.returncode == 65 and "point triplets only" in r.stderr
+
+
+@pytest.mark.parametrize("cmd", ["dlt", "fundamental", "relori", "trifocal"])
+def test_ransac_stop_at_cap_warns(tmp_path, cmd):
+    """--max-iterations 3 at 70% outliers: the run stops at its cap below the requested
+    confidence; the tool says so on stderr and in --json, and a successful estimate still
+    exits 0. Three samples may also give no model (F's oriented constraint drops them all)
+    or too few inliers for what follows (relori's cheirality, trifocal's --method): then an
+    error, 65, never a silent answer. Over twenty seeds, some runs succeed (trifocal's
+    linear method: RANSAC's own tensor, whatever its inlier count)."""
+    extra, f, _, _ = estimating_cases(tmp_path, frac=0.7)[cmd]
+    if cmd == "trifocal":
+        extra = ["--method", "linear"]
+    ok = 0
+    for seed in range(1, 21):
+        r = run(cmd, *extra, "--ransac", "--max-iterations", "3", "--seed", seed, "--json", f)
+        if r.returncode == 65:
+            assert ("none of the 3 samples drawn gave a model" in r.stderr or
+                    "below the requested confidence" in r.stderr), (cmd, seed, r.stderr)
+            continue
+        assert r.returncode == 0, (cmd, seed, r.stderr)
+        assert "warning: RANSAC stopped after 3 of at most 3 samples" in r.stderr, r.stderr
+        assert "below the requested confidence 0.999" in r.stderr
+        j = json.loads(r.stdout)
+        assert j["ransac"]["samples"] == 3 and j["ransac"]["max_iterations"] == 3
+        assert j["ransac"]["below_confidence"] is True
+        assert j["ransac"]["stop_reason"] != "confidence"
+        assert any("below the requested confidence" in w for w in j["warnings"])
+        t = run(cmd, *extra, "--ransac", "--max-iterations", "3", "--seed", seed, f)
+        assert t.returncode == 0 and "below the requested confidence" in t.stderr
+        assert "3 samples (max 3," in t.stdout
+        ok += 1
+    assert ok >= 3, (cmd, ok)
+
+
+@pytest.mark.parametrize("cmd", ["dlt", "fundamental", "relori", "trifocal"])
+def test_ransac_bad_option_values(tmp_path, cmd):
+    """Bad values of the robust options: exit 2 with the option and value named; the
+    sampling options need --ransac."""
+    extra, f, _, _ = estimating_cases(tmp_path)[cmd]
+    for opt, val in (("--threshold", "-1"), ("--threshold", "0"), ("--threshold", "nan"),
+                     ("--confidence", "2"), ("--confidence", "1"), ("--confidence", "0"),
+                     ("--max-iterations", "0"), ("--max-iterations", "-3"),
+                     ("--max-iterations", "1.5"), ("--max-iterations", "99999999999999999999999"),
+                     ("--seed", "x"), ("--seed", "-1"), ("--seed", "")):
+        r = run(cmd, *extra, "--ransac", opt, val, f)
+        assert r.returncode == 2, (cmd, opt, val, r.returncode)
+        assert f"porient {cmd}: bad {opt} '{val}'" in r.stderr, r.stderr
+        assert r.stdout == ""
+    r = run(cmd, *extra, "--ransac", f, "--seed")
+    assert r.returncode == 2 and "needs a value" in r.stderr
+    for opt, val in (("--confidence", "0.99"), ("--max-iterations", "100"), ("--seed", "1")):
+        r = run(cmd, *extra, opt, val, f)
+        assert r.returncode == 2 and f"{opt} needs --ransac" in r.stderr, (cmd, r.stderr)
+
+
+@pytest.mark.parametrize("cmd", ["dlt", "fundamental", "relori", "trifocal"])
+def test_no_outlier_hint_on_clean_data(tmp_path, cmd):
+    """The hint must not cry wolf: clean data (0.3 px noise, exact) gives no warning."""
+    for noise in (0.3, 0.0):
+        s = synthetic_scene(4, noise=noise)
+        if cmd == "dlt":
+            f, extra = tmp_path / "c.xyz", []
+            np.savetxt(f, np.hstack([s["xn"][1], s["X"]]))
+        elif cmd == "trifocal":
+            f, extra = tmp_path / "c3.txt", []
+            np.savetxt(f, np.hstack(s["xn"]))
+        else:
+            f, extra = tmp_path / "c2.txt", (["--K", KS_ARG] if cmd == "relori" else [])
+            np.savetxt(f, np.hstack(s["xn"][:2]))
+        r = run(cmd, *extra, "--json", f)
+        assert r.returncode == 0 and r.stderr == "", (cmd, noise, r.stderr)
+        assert json.loads(r.stdout)["warnings"] == []
+    r = run("dlt", DATA / "samples" / "house-000.xyz")  # real data: Model House view 0
+    assert r.returncode == 0 and r.stderr == ""
