@@ -614,6 +614,9 @@ def test_ransac_on_half_outliers(tmp_path, cmd):
         assert not check(json.loads(p.stdout)), cmd  # the test's premise: it is off
         assert "warning:" in p.stderr and "try --ransac" in p.stderr, (cmd, p.stderr)
         assert any("try --ransac" in w for w in json.loads(p.stdout)["warnings"])
+        # --threshold is the hint's scale: residuals below it are no outliers
+        q = run(cmd, *extra, "--threshold", "1e9", f)
+        assert q.returncode == 0 and q.stderr == "", (cmd, q.stderr)
     else:
         assert p.returncode == 65 and str(f) in p.stderr, (cmd, p.stderr)
 
