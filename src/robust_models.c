@@ -4,6 +4,7 @@
  * a po_robust_model over a small struct of the caller's arrays.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 #if defined(__SSE2__)
@@ -24,11 +25,12 @@
 #define BUILTIN_MODELS 10
 
 /* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
- * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n) */
+ * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n),
+ * then the set-aside of many-to-one matches (aside_layout: n doubles, 7n indices, n bytes) */
 size_t poi_builtin_workspace(size_t n)
 {
-    return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 12 * n +
-           sizeof(size_t) * n + 2 * ALIGN;
+    return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 14 * n +
+           sizeof(size_t) * 7 * n + n + 2 * ALIGN;
 }
 
 /* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
@@ -49,6 +51,155 @@ static po_status builtin_begin(const po_robust_options *opt, size_t n, po_robust
     p = (unsigned char *)poi_ws_after_engine(*ws, BUILTIN_DIM, BUILTIN_MODELS, n);
     *scratch = (double *)(void *)p;
     return PO_OK;
+}
+
+/*
+ * Many-to-one matches set aside (issue 12): a matcher without a ratio test, or repeated
+ * texture, maps many points of one image to ONE keypoint of the other. At most one of those
+ * matches is right, yet an F (E) with its epipole on the shared point explains them all —
+ * a point there lies on every epipolar line —, a T transferring every pair onto it, a rank-1
+ * P projecting every object point onto it. Rejecting the samples that hold two of them
+ * (repeated_point) is not enough: an F from a clean sample with its epipole near the point
+ * gains part of them, and the refits pull it onto the point (measured: the F of the wrong
+ * geometry in 10 of 20 scenes of test_robust's many_to_one scenes with the sample check
+ * alone), and at 100 of 200 matches on one point 94% of the samples are rejected and burn
+ * the iteration budget. So before the sampling, the matches whose point in some image is
+ * shared by three or more matches are set aside (the same coordinates bit for bit: a
+ * keypoint's; near-coincident points are left to the sample check, and two matches of one
+ * point to it and to the scoring): the model is estimated from the rest, and its marks
+ * are given over all observations. Open addressing over the points' coordinates: O(n).
+ */
+typedef struct aside {
+    double *qual;       /* n: the kept observations' qualities (PROSAC) */
+    size_t *tab, ntab;  /* ntab ≤ 4n slots: observation + 1, 0 empty */
+    size_t *rep, *cnt;  /* n each: the first observation of each point, its count */
+    size_t *keep;       /* n: the kept observations, in order */
+    unsigned char *out; /* n: 1 set aside */
+} aside;
+
+static void aside_layout(double *scratch, size_t n, aside *a)
+{
+    double *base = scratch + 13 * n; /* after the models' 12n and the n-index slot */
+    a->qual = base;
+    a->tab = (size_t *)(void *)(base + n);
+    for (a->ntab = 1; a->ntab < 2 * n; a->ntab *= 2)
+        ;
+    a->rep = a->tab + 4 * n;
+    a->cnt = a->rep + n;
+    a->keep = a->cnt + n;
+    a->out = (unsigned char *)(void *)(a->keep + n);
+    memset(a->out, 0, n);
+}
+
+/* out[i] = 1 for the observations whose point (row i of the n × (dim + 1) homogeneous x,
+ * after division) is shared by three or more of them */
+static void mark_shared(aside *a, const double *x, size_t dim, size_t n)
+{
+    size_t i, k, mask = a->ntab - 1;
+    memset(a->tab, 0, sizeof(size_t) * a->ntab);
+    for (i = 0; i < n; i++) {
+        const double *p = x + (dim + 1) * i;
+        double e[3];
+        uint64_t h = UINT64_C(0x9e3779b97f4a7c15);
+        size_t slot;
+        a->rep[i] = i;
+        a->cnt[i] = 0;
+        if (p[dim] == 0.0) /* at infinity: no keypoint */
+            continue;
+        for (k = 0; k < dim; k++) {
+            uint64_t b;
+            e[k] = p[k] / p[dim] + 0.0; /* + 0.0: −0 and 0 alike */
+            memcpy(&b, &e[k], sizeof b);
+            h = (h ^ b) * UINT64_C(0xff51afd7ed558ccd);
+        }
+        h ^= h >> 29;
+        for (slot = (size_t)h & mask;; slot = (slot + 1) & mask) {
+            size_t j = a->tab[slot];
+            const double *q;
+            if (j == 0) {
+                a->tab[slot] = i + 1;
+                a->cnt[i] = 1;
+                break;
+            }
+            q = x + (dim + 1) * (j - 1);
+            for (k = 0; k < dim && q[k] / q[dim] + 0.0 == e[k]; k++)
+                ;
+            if (k == dim) {
+                a->rep[i] = j - 1;
+                a->cnt[j - 1]++;
+                break;
+            }
+        }
+    }
+    for (i = 0; i < n; i++)
+        if (a->cnt[a->rep[i]] >= 3)
+            a->out[i] = 1;
+}
+
+/* the kept observations into keep; their count, or n (all kept, keep the identity) if
+ * fewer than min_keep would remain */
+static size_t aside_keep(aside *a, size_t n, size_t min_keep)
+{
+    size_t i, k = 0;
+    for (i = 0; i < n; i++)
+        if (!a->out[i])
+            a->keep[k++] = i;
+    if (k == n || k < min_keep) {
+        for (i = 0; i < n; i++)
+            a->keep[i] = i;
+        return n;
+    }
+    return k;
+}
+
+/* the options of a run on the kept observations: their qualities */
+static void aside_quality(aside *a, size_t k, po_robust_options *o)
+{
+    size_t j;
+    if (!o->quality)
+        return;
+    for (j = 0; j < k; j++)
+        a->qual[j] = o->quality[a->keep[j]];
+    o->quality = a->qual;
+}
+
+/* rows keep[0..k−1] of the n × w array v moved to the front (keep is increasing) */
+static void aside_compact(const aside *a, size_t k, size_t w, double *v)
+{
+    size_t j;
+    for (j = 0; j < k; j++)
+        if (a->keep[j] != j)
+            memmove(v + w * j, v + w * a->keep[j], sizeof(double) * w);
+}
+
+/* the marks, count and statistics (n_inliers, rms, score of po_robust_info) of the final
+ * model over all n observations, after a run on the kept ones: residual ≤ t², as the
+ * engine's */
+static void marks_all(const po_robust_model *m, void *d, size_t n, double t2,
+                      const double *model, unsigned char *inliers, size_t *n_inliers,
+                      po_robust_info *info)
+{
+    size_t i, k = 0;
+    double ss = 0.0, msac = 0.0;
+    for (i = 0; i < n; i++) {
+        double r2 = m->residual(d, model, i);
+        int in = r2 <= t2;
+        if (in) {
+            k++;
+            ss += r2;
+        }
+        msac += in ? r2 : t2;
+        if (inliers)
+            inliers[i] = (unsigned char)in;
+    }
+    if (n_inliers)
+        *n_inliers = k;
+    if (info && info->size >= offsetof(po_robust_info, n_inliers) + sizeof info->n_inliers)
+        info->n_inliers = k;
+    if (info && info->size >= offsetof(po_robust_info, rms) + sizeof info->rms)
+        info->rms = k ? sqrt(ss / (double)k) : 0.0;
+    if (info && info->size >= offsetof(po_robust_info, score) + sizeof info->score)
+        info->score = msac;
 }
 
 /* x Euclidean from a homogeneous row; NaN for a point at infinity (an outlier then) */
@@ -105,6 +256,34 @@ static int subset_cond(const double *uv, size_t stride, size_t off, size_t k,
     c->my = my;
     c->s = sqrt(2.0 * (double)k / d2);
     return 1;
+}
+
+/*
+ * A repeated point in a sample (many-to-one matches: repeated texture, a matcher without a
+ * ratio test): nonzero if two of the k points idx (Euclidean u, v at uv[stride·i + off]) lie
+ * within √tol2 of each other, or one is not finite (a point at infinity: no model either).
+ * Two matches that share a point constrain the model only through their other points: the
+ * 7-point F through a shared x2 has a root with its epipole there (F x2 = 0 when x1a, x1b
+ * and the sample fix F x2 ∝ x1a × x1b), which then explains every match of that point,
+ * whatever its partner (a point within t of the epipole lies within t of every epipolar
+ * line: t, in pixels, is the tolerance); E, T and P alike. Such a sample is degenerate.
+ */
+static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
+                          const size_t *idx, double tol2)
+{
+    size_t a, b;
+    for (a = 0; a < k; a++) {
+        const double *p = uv + stride * idx[a] + off;
+        if (!isfinite(p[0]) || !isfinite(p[1]))
+            return 1;
+        for (b = 0; b < a; b++) {
+            const double *q = uv + stride * idx[b] + off;
+            double dx = p[0] - q[0], dy = p[1] - q[1];
+            if (dx * dx + dy * dy <= tol2)
+                return 1;
+        }
+    }
+    return 0;
 }
 
 /* undo the conditioning of x1ᵀ F x2 = 0: F = T1ᵀ F̃ T2 with T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
@@ -282,6 +461,7 @@ typedef struct fdata {
     size_t *idx2;          /* scratch n: the planarity test's trimmed subset */
     poi_rng rng;           /* DEGENSAC's own stream (seeded from the options) */
     double t2;             /* inlier threshold² (for DEGENSAC's scoring) */
+    double dup1, dup2;     /* t² in the conditioned coordinates of image 1, 2 (cuv) */
 } fdata;
 
 /* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
@@ -331,6 +511,15 @@ static int f_minimal(void *user, const size_t *idx, double *models)
         ns++;
     }
     return ns;
+}
+
+/* the sample check: a repeated point in either image (repeated_point), on the conditioned
+ * points of the 7-point solver */
+static int f_degenerate(void *user, const size_t *idx)
+{
+    const fdata *d = (const fdata *)user;
+    return repeated_point(d->cuv, 4, 0, 7, idx, d->dup1) ||
+           repeated_point(d->cuv, 4, 2, 7, idx, d->dup2);
 }
 
 /* sampson2 written out: the engine calls it for every observation of every scored model,
@@ -483,6 +672,12 @@ static int h_from_f(const double F[9], const double e1[3], const double *uv, con
         for (j = 0; j < 3; j++)
             H[3 * i + j] = A[3 * i + j] - e1[i] * b[j];
     return poi_finite(H, 9);
+}
+
+/* squared distance of two Euclidean points (NaN for a point at infinity: never small) */
+static double fdist2(const double *a, const double *b)
+{
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
 }
 
 static double f_msac(const fdata *d, const double F[9], double bail)
@@ -688,6 +883,11 @@ static int f_improve(void *user, const size_t *smp, double threshold, double *F)
             b++;
         pa = d->uv + 4 * d->idx[a];
         pb = d->uv + 4 * d->idx[b];
+        /* a pair that shares a point: with x2a = x2b the parallax lines meet in e1 = H x2a
+         * and F = [e1]× H has F x2a = 0, its epipole in image 2 on the shared point (with
+         * x1a = x1b, e1 = x1a): it explains every match of that point (repeated_point) */
+        if (fdist2(pa, pb) <= d->t2 || fdist2(pa + 2, pb + 2) <= d->t2)
+            continue;
         xa[0] = pa[2];
         xa[1] = pa[3];
         xb[0] = pb[2];
@@ -797,6 +997,8 @@ static void global_cond(const double *uv, size_t n, size_t off, cond *c)
         c->s = sqrt(2.0 * (double)k / d2);
 }
 
+static void f_condition(fdata *d);
+
 static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, double *scratch,
                     const po_robust_options *o)
 {
@@ -814,8 +1016,15 @@ static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, doub
         euclid2(x1 + 3 * i, d->uv + 4 * i);
         euclid2(x2 + 3 * i, d->uv + 4 * i + 2);
     }
-    /* Hartley conditioning over all finite points, once: the 7-point samples use it */
     d->cuv = scratch + 8 * n;
+    f_condition(d);
+}
+
+/* Hartley conditioning over all finite points of uv[0..d->n−1], once: the 7-point samples
+ * use it */
+static void f_condition(fdata *d)
+{
+    size_t i, n = d->n;
     global_cond(d->uv, n, 0, &d->c1);
     global_cond(d->uv, n, 2, &d->c2);
     for (i = 0; i < n; i++) {
@@ -826,6 +1035,8 @@ static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, doub
         c[2] = d->c2.s * (u[2] - d->c2.mx);
         c[3] = d->c2.s * (u[3] - d->c2.my);
     }
+    d->dup1 = d->t2 * d->c1.s * d->c1.s;
+    d->dup2 = d->t2 * d->c2.s * d->c2.s;
 }
 
 static void f_model(po_robust_model *m)
@@ -839,6 +1050,7 @@ static void f_model(po_robust_model *m)
     m->minimal = f_minimal;
     m->residual = f_residual;
     m->refit = f_refit;
+    m->degenerate = f_degenerate;
     m->improve = f_improve;
 }
 
@@ -849,9 +1061,10 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
     po_robust_options o;
     po_robust_model m;
     fdata d;
+    aside a;
     void *ws, *mem;
     double *scratch, G[9];
-    size_t i;
+    size_t i, nk = n;
     po_status st;
     if (!x1 || !x2 || !F)
         return PO_EINVAL;
@@ -864,12 +1077,28 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
         return st;
     f_setup(&d, n, x1, x2, scratch, &o);
     f_model(&m);
-    st = poi_ransac_run_batch(&m, &d, f_residuals, n, &o, ws, G, NULL, NULL);
+    if (o.degeneracy) { /* many-to-one matches set aside (aside), conditioning of the rest */
+        aside_layout(scratch, n, &a);
+        mark_shared(&a, x1, 2, n);
+        mark_shared(&a, x2, 2, n);
+        nk = aside_keep(&a, n, 8);
+        if (nk < n) {
+            aside_compact(&a, nk, 4, d.uv);
+            aside_quality(&a, nk, &o);
+            d.n = nk;
+            f_condition(&d);
+        }
+    }
+    st = poi_ransac_run_batch(&m, &d, f_residuals, nk, &o, ws, G, NULL, NULL);
     if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
         st = PO_EDEGENERATE;
     if (st == PO_OK && !poi_normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
         st = PO_EDEGENERATE;
-    if (st == PO_OK) {
+    if (st == PO_OK && nk < n) { /* the marks over all matches */
+        f_setup(&d, n, x1, x2, scratch, &o);
+        marks_all(&m, &d, n, d.t2, G, inliers, n_inliers, o.info);
+        memcpy(F, G, sizeof G);
+    } else if (st == PO_OK) {
         size_t k = 0;
         for (i = 0; i < n; i++) {
             int in = sampson2(G, d.uv + 4 * i) <= d.t2;
@@ -905,6 +1134,7 @@ typedef struct edata {
     double *uv;      /* n×4 pixels: u1 v1 u2 v2 */
     double *nn;      /* n×6 reduced: n1 = K1⁻¹ x1, n2 = K2⁻¹ x2 (homogeneous, w = 1 before) */
     double K1i[9], K2i[9];
+    double t2;       /* threshold²: the sample check's tolerance (pixels) */
 } edata;
 
 /* the model is (E, F) with F = K1⁻ᵀ E K2⁻¹, the pixel F of the Sampson residual */
@@ -935,6 +1165,15 @@ static int e_minimal(void *user, const size_t *idx, double *models)
         e_to_f(d, E + 9 * k, models + 18 * k + 9);
     }
     return nsol;
+}
+
+/* the sample check: a repeated point in either image (repeated_point), in pixels; a point
+ * at infinity (NaN) ends the sample as well */
+static int e_degenerate(void *user, const size_t *idx)
+{
+    const edata *d = (const edata *)user;
+    return repeated_point(d->uv, 4, 0, 5, idx, d->t2) ||
+           repeated_point(d->uv, 4, 2, 5, idx, d->t2);
 }
 
 static double e_residual(void *user, const double *EF, size_t i)
@@ -1104,6 +1343,7 @@ static void e_setup(edata *d, po_robust_model *m, size_t n, const double *x1, co
     d->n = n;
     d->uv = scratch;
     d->nn = scratch + 4 * n;
+    d->t2 = 1.0; /* the default threshold²; po_ransac_essential sets its own */
     for (i = 0; i < n; i++) {
         double *u = d->uv + 4 * i, *q = d->nn + 6 * i;
         double h1[3] = {0, 0, 1}, h2[3] = {0, 0, 1};
@@ -1134,6 +1374,7 @@ static void e_setup(edata *d, po_robust_model *m, size_t n, const double *x1, co
     m->minimal = e_minimal;
     m->residual = e_residual;
     m->refit = e_refit;
+    m->degenerate = e_degenerate;
 }
 
 po_status po_ransac_essential(size_t n, const double *x1, const double *x2, const double K1[9],
@@ -1143,8 +1384,10 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     po_robust_options o;
     po_robust_model m;
     edata d;
+    aside a;
     void *ws, *mem;
     double *scratch, EF[18];
+    size_t nk = n;
     po_status st;
     if (!x1 || !x2 || !K1 || !K2 || !E)
         return PO_EINVAL;
@@ -1159,7 +1402,25 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     if (st != PO_OK)
         return st;
     e_setup(&d, &m, n, x1, x2, scratch);
-    st = poi_ransac_run(&m, &d, n, &o, ws, EF, inliers, n_inliers);
+    d.t2 = o.threshold * o.threshold;
+    if (o.degeneracy) { /* many-to-one matches set aside (aside) */
+        aside_layout(scratch, n, &a);
+        mark_shared(&a, x1, 2, n);
+        mark_shared(&a, x2, 2, n);
+        nk = aside_keep(&a, n, 6);
+        if (nk < n) {
+            aside_compact(&a, nk, 4, d.uv);
+            aside_compact(&a, nk, 6, d.nn);
+            aside_quality(&a, nk, &o);
+            d.n = nk;
+        }
+    }
+    st = poi_ransac_run(&m, &d, nk, &o, ws, EF, nk < n ? NULL : inliers,
+                        nk < n ? NULL : n_inliers);
+    if (st == PO_OK && nk < n) { /* the marks over all matches */
+        e_setup(&d, &m, n, x1, x2, scratch);
+        marks_all(&m, &d, n, o.threshold * o.threshold, EF, inliers, n_inliers, o.info);
+    }
     if (st == PO_OK)
         memcpy(E, EF, sizeof(double) * 9);
     poi_free(mem);
@@ -1172,7 +1433,37 @@ typedef struct pdata {
     size_t n;
     const double *x, *X; /* n×3, n×4 */
     double *uv;          /* n×2 pixels */
+    double t2;           /* threshold²: the sample check's tolerance (pixels) */
 } pdata;
+
+/*
+ * The sample check: a repeated image point (repeated_point, pixels) or object point (the
+ * homogeneous 4-vectors parallel to 1e-10: the object frame has no pixel scale; in UTM
+ * coordinates of 5·10⁶ m that is half a millimetre). 100 object points on one image point
+ * are projected there by a rank-1 P = x aᵀ, one object point on two image points cannot
+ * be fitted: such a sample is degenerate either way.
+ */
+static int p_degenerate(void *user, const size_t *idx)
+{
+    const pdata *d = (const pdata *)user;
+    int a, b;
+    if (repeated_point(d->uv, 2, 0, 6, idx, d->t2))
+        return 1;
+    for (a = 0; a < 6; a++)
+        for (b = 0; b < a; b++) {
+            const double *X = d->X + 4 * idx[a], *Y = d->X + 4 * idx[b];
+            double xx = 0.0, yy = 0.0, xy = 0.0;
+            int k;
+            for (k = 0; k < 4; k++) {
+                xx += X[k] * X[k];
+                yy += Y[k] * Y[k];
+                xy += X[k] * Y[k];
+            }
+            if (xx * yy - xy * xy <= 1e-20 * xx * yy)
+                return 1;
+        }
+    return 0;
+}
 
 static int p_minimal(void *user, const size_t *idx, double *P)
 {
@@ -1299,6 +1590,7 @@ static void p_setup(pdata *d, po_robust_model *m, size_t n, const double *x, con
     d->x = x;
     d->X = X;
     d->uv = scratch;
+    d->t2 = 1.0; /* the default threshold²; po_ransac_dlt sets its own */
     for (i = 0; i < n; i++)
         euclid2(x + 3 * i, d->uv + 2 * i);
     memset(m, 0, sizeof *m);
@@ -1310,6 +1602,7 @@ static void p_setup(pdata *d, po_robust_model *m, size_t n, const double *x, con
     m->minimal = p_minimal;
     m->residual = p_residual;
     m->refit = p_refit;
+    m->degenerate = p_degenerate;
 }
 
 po_status po_ransac_dlt(size_t n, const double *x, const double *X,
@@ -1319,8 +1612,10 @@ po_status po_ransac_dlt(size_t n, const double *x, const double *X,
     po_robust_options o;
     po_robust_model m;
     pdata d;
+    aside a;
     void *ws, *mem;
-    double *scratch;
+    double *scratch, Q[12];
+    size_t nk = n;
     po_status st;
     if (!x || !X || !P)
         return PO_EINVAL;
@@ -1332,7 +1627,35 @@ po_status po_ransac_dlt(size_t n, const double *x, const double *X,
     if (st != PO_OK)
         return st;
     p_setup(&d, &m, n, x, X, scratch);
-    st = poi_ransac_run(&m, &d, n, &o, ws, P, inliers, n_inliers);
+    d.t2 = o.threshold * o.threshold;
+    if (o.degeneracy) { /* many-to-one correspondences set aside (aside): the kept ones
+                         * copied behind uv (2n + 3n + 4n of the 12n) */
+        aside_layout(scratch, n, &a);
+        mark_shared(&a, x, 2, n);
+        mark_shared(&a, X, 3, n);
+        nk = aside_keep(&a, n, 6);
+        if (nk < n) {
+            double *xk = scratch + 2 * n, *Xk = scratch + 5 * n;
+            size_t j;
+            for (j = 0; j < nk; j++) {
+                memcpy(xk + 3 * j, x + 3 * a.keep[j], sizeof(double) * 3);
+                memcpy(Xk + 4 * j, X + 4 * a.keep[j], sizeof(double) * 4);
+            }
+            aside_compact(&a, nk, 2, d.uv);
+            aside_quality(&a, nk, &o);
+            d.n = nk;
+            d.x = xk;
+            d.X = Xk;
+        }
+    }
+    st = poi_ransac_run(&m, &d, nk, &o, ws, Q, nk < n ? NULL : inliers,
+                        nk < n ? NULL : n_inliers);
+    if (st == PO_OK && nk < n) { /* the marks over all correspondences */
+        p_setup(&d, &m, n, x, X, scratch);
+        marks_all(&m, &d, n, o.threshold * o.threshold, Q, inliers, n_inliers, o.info);
+    }
+    if (st == PO_OK)
+        memcpy(P, Q, sizeof Q);
     poi_free(mem);
     return st;
 }
@@ -1344,7 +1667,15 @@ typedef struct tdata {
     const double *x1, *x2, *x3; /* n×3 each */
     double *uv3;                /* n×2 pixels of image 3 */
     double *g;                  /* gather buffer 9n: the refit's subset of x1, x2, x3 */
+    const size_t *map;          /* observation → triplet (the kept ones, aside); NULL: same */
+    double t2;                  /* threshold²: the sample check's tolerance (pixels) */
 } tdata;
+
+/* the triplet of observation i */
+static size_t t_obs(const tdata *d, size_t i)
+{
+    return d->map ? d->map[i] : i;
+}
 
 static int t_minimal(void *user, const size_t *idx, double *T)
 {
@@ -1352,11 +1683,32 @@ static int t_minimal(void *user, const size_t *idx, double *T)
     double a[21], b[21], c[21];
     int k;
     for (k = 0; k < 7; k++) {
-        memcpy(a + 3 * k, d->x1 + 3 * idx[k], sizeof(double) * 3);
-        memcpy(b + 3 * k, d->x2 + 3 * idx[k], sizeof(double) * 3);
-        memcpy(c + 3 * k, d->x3 + 3 * idx[k], sizeof(double) * 3);
+        size_t i = t_obs(d, idx[k]);
+        memcpy(a + 3 * k, d->x1 + 3 * i, sizeof(double) * 3);
+        memcpy(b + 3 * k, d->x2 + 3 * i, sizeof(double) * 3);
+        memcpy(c + 3 * k, d->x3 + 3 * i, sizeof(double) * 3);
     }
     return po_trifocal_linear(7, a, b, c, 0, NULL, NULL, NULL, T) == PO_OK ? 1 : 0;
+}
+
+/* the sample check: a repeated point in any of the three images (repeated_point), pixels */
+static int t_degenerate(void *user, const size_t *idx)
+{
+    static const size_t id[7] = {0, 1, 2, 3, 4, 5, 6};
+    const tdata *d = (const tdata *)user;
+    const double *x[3];
+    double u[14];
+    int v, k;
+    x[0] = d->x1;
+    x[1] = d->x2;
+    x[2] = d->x3;
+    for (v = 0; v < 3; v++) {
+        for (k = 0; k < 7; k++)
+            euclid2(x[v] + 3 * t_obs(d, idx[k]), u + 2 * k);
+        if (repeated_point(u, 2, 0, 7, id, d->t2))
+            return 1;
+    }
+    return 0;
 }
 
 /* transfer error²: x1, x2 transferred into image 3 (eq. 7, po_trifocal_transfer) vs x3 */
@@ -1364,6 +1716,7 @@ static double t_residual(void *user, const double *T, size_t i)
 {
     const tdata *d = (const tdata *)user;
     double x3[3], dx, dy, r;
+    i = t_obs(d, i);
     if (po_trifocal_transfer(T, d->x1 + 3 * i, d->x2 + 3 * i, x3) != PO_OK || x3[2] == 0.0)
         return HUGE_VAL;
     dx = x3[0] / x3[2] - d->uv3[2 * i];
@@ -1380,11 +1733,12 @@ static int t_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     double *a = d->g, *b = d->g + 3 * k, *c = d->g + 6 * k, Tn[27];
     size_t j, m = 0;
     for (j = 0; j < k; j++) {
+        size_t i = t_obs(d, idx[j]);
         if (w && w[j] < 0.5)
             continue;
-        memcpy(a + 3 * m, d->x1 + 3 * idx[j], sizeof(double) * 3);
-        memcpy(b + 3 * m, d->x2 + 3 * idx[j], sizeof(double) * 3);
-        memcpy(c + 3 * m, d->x3 + 3 * idx[j], sizeof(double) * 3);
+        memcpy(a + 3 * m, d->x1 + 3 * i, sizeof(double) * 3);
+        memcpy(b + 3 * m, d->x2 + 3 * i, sizeof(double) * 3);
+        memcpy(c + 3 * m, d->x3 + 3 * i, sizeof(double) * 3);
         m++;
     }
     if (m < 7 || po_trifocal_linear(m, a, b, c, 0, NULL, NULL, NULL, Tn) != PO_OK)
@@ -1403,6 +1757,8 @@ static void t_setup(tdata *d, po_robust_model *m, size_t n, const double *x1,
     d->x3 = x3;
     d->uv3 = scratch;
     d->g = scratch + 2 * n;
+    d->map = NULL;
+    d->t2 = 1.0; /* the default threshold²; po_ransac_trifocal sets its own */
     for (i = 0; i < n; i++)
         euclid2(x3 + 3 * i, d->uv3 + 2 * i);
     memset(m, 0, sizeof *m);
@@ -1414,6 +1770,7 @@ static void t_setup(tdata *d, po_robust_model *m, size_t n, const double *x1,
     m->minimal = t_minimal;
     m->residual = t_residual;
     m->refit = t_refit;
+    m->degenerate = t_degenerate;
 }
 
 po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
@@ -1423,8 +1780,10 @@ po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const
     po_robust_options o;
     po_robust_model m;
     tdata d;
+    aside a;
     void *ws, *mem;
-    double *scratch;
+    double *scratch, U[27];
+    size_t nk = n;
     po_status st;
     if (!x1 || !x2 || !x3 || !T)
         return PO_EINVAL;
@@ -1436,7 +1795,26 @@ po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const
     if (st != PO_OK)
         return st;
     t_setup(&d, &m, n, x1, x2, x3, scratch);
-    st = poi_ransac_run(&m, &d, n, &o, ws, T, inliers, n_inliers);
+    d.t2 = o.threshold * o.threshold;
+    if (o.degeneracy) { /* many-to-one triplets set aside (aside) */
+        aside_layout(scratch, n, &a);
+        mark_shared(&a, x1, 2, n);
+        mark_shared(&a, x2, 2, n);
+        mark_shared(&a, x3, 2, n);
+        nk = aside_keep(&a, n, 7);
+        if (nk < n) {
+            aside_quality(&a, nk, &o);
+            d.map = a.keep;
+        }
+    }
+    st = poi_ransac_run(&m, &d, nk, &o, ws, U, nk < n ? NULL : inliers,
+                        nk < n ? NULL : n_inliers);
+    if (st == PO_OK && nk < n) { /* the marks over all triplets */
+        d.map = NULL;
+        marks_all(&m, &d, n, o.threshold * o.threshold, U, inliers, n_inliers, o.info);
+    }
+    if (st == PO_OK)
+        memcpy(T, U, sizeof U);
     poi_free(mem);
     return st;
 }

@@ -1190,6 +1190,186 @@ static void fundamental_essential_gross_outliers(void **state)
     assert_int_equal(wrong_max, 0); /* measured: none at any level */
 }
 
+/*
+ * Many-to-one matches (issue 12, §3): 60 true correspondences (σ = 0.5 px), 100 points of
+ * one image all matched to ONE point of the other (the point of the true match 0, as a
+ * matcher without a ratio test does on repeated texture) and 40 uniform outliers. An F whose
+ * epipole is that point explains all 100 trivially (x1ᵀ F q = 0 for F q = 0), more than the
+ * 60 true matches; the estimators must return the geometry of the true ones: true-inlier
+ * Sampson RMS (transfer RMS for T) below twice the all-inlier estimate's, and the epipoles
+ * (for T: the transfers) away from the repeated point. `view` is the image of the repeated
+ * point (0 or 1; 2 for the third view of T).
+ */
+static void make_many_to_one(tu_rng *r, scene *s, size_t view)
+{
+    size_t i;
+    make_scene(r, s, 200, 60, 0, 0.5);
+    for (i = 60; i < 160; i++)
+        memcpy(s->x[view] + 3 * i, s->x[view], 3 * sizeof(double));
+}
+
+/* how many of the 100 repeated matches a mask marks */
+static size_t many_to_one_marked(const unsigned char *mask)
+{
+    size_t i, k = 0;
+    for (i = 60; i < 160; i++)
+        k += mask[i] != 0;
+    return k;
+}
+
+/* distance in pixels of the homogeneous point e from the Euclidean point of x (∞ for an
+ * e at infinity) */
+static double dist_h(const double e[3], const double x[3])
+{
+    double dx, dy;
+    if (e[2] == 0.0)
+        return HUGE_VAL;
+    dx = e[0] / e[2] - x[0] / x[2];
+    dy = e[1] / e[2] - x[1] / x[2];
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* kind 0: F, 1: E; returns the number of scenes (of 10) with a wrong result */
+static size_t many_to_one_two_views(int kind, size_t view)
+{
+    static scene s;
+    size_t seed, wrong = 0;
+    for (seed = 0; seed < 10; seed++) {
+        double F[9], Fall[9], E[9], Ki[9], e[2][3], rms, rms_all, de;
+        unsigned char mask[200];
+        size_t marked;
+        tu_rng r;
+        tu_seed(&r, 1700 + 10 * view + seed);
+        make_many_to_one(&r, &s, view);
+        if (kind == 0) {
+            assert_int_equal(po_ransac_fundamental(200, s.x[0], s.x[1], NULL, F, mask, NULL),
+                             PO_OK);
+            assert_int_equal(po_fundamental_8pt(60, s.x[0], s.x[1], Fall), PO_OK);
+        } else {
+            invK(s.K, Ki);
+            assert_int_equal(po_ransac_essential(200, s.x[0], s.x[1], s.K, s.K, NULL, E, mask,
+                                                 NULL), PO_OK);
+            f_of_e(Ki, E, F);
+            assert_int_equal(po_ransac_essential(60, s.x[0], s.x[1], s.K, s.K, NULL, E, NULL,
+                                                 NULL), PO_OK);
+            f_of_e(Ki, E, Fall);
+        }
+        rms = sampson_rms(F, 60, s.x[0], s.x[1]);
+        rms_all = sampson_rms(Fall, 60, s.x[0], s.x[1]);
+        assert_int_equal(po_epipoles_from_fundamental(F, e[0], e[1]), PO_OK);
+        de = dist_h(e[view], s.x[view]);
+        marked = many_to_one_marked(mask);
+        if (!(rms < 2.0 * rms_all) || !(de > 50.0) || marked >= 10) {
+            print_message("%s, repeated point in image %zu, scene %zu: true-inlier Sampson "
+                          "RMS %.3f px (all-inlier %.3f), epipole %.1f px from it, %zu of the "
+                          "repeated matches marked\n",
+                          kind ? "E" : "F", view + 1, seed, rms, rms_all, de, marked);
+            wrong++;
+        }
+    }
+    return wrong;
+}
+
+/* object point 1 moved next to object point 0, so that its image in `view` lies `dist`
+ * pixels from point 0's there; all views reprojected (exact) */
+static void place_near(scene *s, size_t view, double dist)
+{
+    double dir[3] = {0.3, -0.5, 0.8}, step = 0.01;
+    size_t v, it, i;
+    for (it = 0; it < 8; it++) { /* secant on the (nearly linear) image distance */
+        double d;
+        for (i = 0; i < 3; i++)
+            s->X[4 + i] = s->X[i] + step * dir[i];
+        s->X[7] = 1.0;
+        for (v = 0; v < 3; v++)
+            tu_project(s->P[v], 2, s->X, 0.0, NULL, s->x[v]);
+        d = dist_h(s->x[view] + 3, s->x[view]);
+        step *= dist / d;
+    }
+}
+
+/*
+ * The sample check itself: a scene of exactly one minimal sample (7 matches for F and T, 5
+ * for E, 6 for P) of exact correspondences, two of them distinct points whose images lie
+ * 0.5 t apart in one image: the robust estimators must skip that sample (PO_EDEGENERATE, no
+ * hypothesis scored); 3 t apart, it is taken. Why a repeated point is degenerate for F: one
+ * root of po_fundamental_7pt has its epipole in image 2 on the shared point (F x2 = 0).
+ */
+static void repeated_point_samples(void **state)
+{
+    static scene s;
+    double F[27], E[9], T[27], P[12], e2[3];
+    int nsol, k, best = 0;
+    size_t v, view;
+    const double dist[2] = {0.5, 3.0};
+    po_robust_options opt;
+    po_robust_info info;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 1900);
+    make_scene(&r, &s, 7, 7, 0, 0.0);
+    memcpy(s.x[1] + 3, s.x[1], 3 * sizeof(double)); /* match 1 → the point of match 0 */
+    assert_int_equal(po_fundamental_7pt(s.x[0], s.x[1], F, &nsol), PO_OK);
+    for (k = 0; k < nsol; k++) {
+        assert_int_equal(po_epipoles_from_fundamental(F + 9 * k, NULL, e2), PO_OK);
+        best += dist_h(e2, s.x[1]) < 1e-6;
+    }
+    assert_int_equal(best, 1);
+    for (v = 0; v < 2; v++) { /* 0: within t (rejected), 1: 3 t apart (taken) */
+        po_status want = v ? PO_OK : PO_EDEGENERATE;
+        for (k = 0; k < 4; k++) /* F, E, T, P */
+            for (view = 0; view < (k == 2 ? 3u : k == 3 ? 1u : 2u); view++) {
+                size_t m = k == 1 ? 5 : k == 3 ? 6 : 7;
+                tu_seed(&r, 1901 + 10 * (size_t)k + view);
+                make_scene(&r, &s, m, m, 0, 0.0);
+                place_near(&s, view, dist[v]);
+                po_robust_options_init(&opt);
+                info.size = sizeof info;
+                opt.info = &info;
+                if (k == 0)
+                    assert_int_equal(po_ransac_fundamental(m, s.x[0], s.x[1], &opt, F, NULL,
+                                                           NULL), want);
+                else if (k == 1)
+                    assert_int_equal(po_ransac_essential(m, s.x[0], s.x[1], s.K, s.K, &opt, E,
+                                                         NULL, NULL), want);
+                else if (k == 2)
+                    assert_int_equal(po_ransac_trifocal(m, s.x[0], s.x[1], s.x[2], &opt, T,
+                                                        NULL, NULL), want);
+                else
+                    assert_int_equal(po_ransac_dlt(m, s.x[0], s.X, &opt, P, NULL, NULL), want);
+                if (!v)
+                    assert_int_equal(info.models, 0);
+            }
+    }
+    /* P: a repeated object point (homogeneous scale 2; its image point another's) */
+    tu_seed(&r, 1950);
+    make_scene(&r, &s, 6, 6, 0, 0.0);
+    for (k = 0; k < 4; k++)
+        s.X[4 + k] = 2.0 * s.X[k];
+    po_robust_options_init(&opt);
+    info.size = sizeof info;
+    opt.info = &info;
+    assert_int_equal(po_ransac_dlt(6, s.x[0], s.X, &opt, P, NULL, NULL), PO_EDEGENERATE);
+    assert_int_equal(info.models, 0);
+    opt.degeneracy = 0; /* without the degeneracy tests the sample is taken */
+    assert_int_equal(po_ransac_dlt(6, s.x[0], s.X, &opt, P, NULL, NULL), PO_OK);
+    assert_int_not_equal(info.models, 0);
+}
+
+static void many_to_one_fundamental_essential(void **state)
+{
+    size_t kind, view, wrong[2][2];
+    (void)state;
+    for (kind = 0; kind < 2; kind++)
+        for (view = 0; view < 2; view++)
+            wrong[kind][view] = many_to_one_two_views((int)kind, view);
+    print_message("many-to-one, wrong of 10 scenes: F %zu, %zu; E %zu, %zu (repeated point in "
+                  "image 1, 2)\n", wrong[0][0], wrong[0][1], wrong[1][0], wrong[1][1]);
+    for (kind = 0; kind < 2; kind++)
+        for (view = 0; view < 2; view++)
+            assert_int_equal(wrong[kind][view], 0);
+}
+
 static void essential_bad_input(void **state)
 {
     static scene s;
@@ -1368,6 +1548,70 @@ static void trifocal_bad_input(void **state)
  * 400 points comes back to the accuracy of the estimate from the true inliers alone (Tukey
  * with c = 3 px does not from there: its weights vanish beyond c, a start that far off
  * needs the non-redescending Cauchy or a small c) */
+/*
+ * Many-to-one triplets and DLT correspondences (see make_many_to_one): for T the repeated
+ * point in view 1, 2 or 3 (a tensor that transfers every pair to the repeated point of view
+ * 3 explains its 100 triplets), for P 100 object points matched to one image point (a rank-1
+ * P = q aᵀ projects them all there) or one object point matched to 100 image points. The
+ * true-inlier transfer (reprojection) RMS below twice the all-inlier linear estimate's,
+ * fewer than 10 of the 100 repeated matches marked.
+ */
+static void many_to_one_trifocal_dlt(void **state)
+{
+    static scene s;
+    size_t view, seed, wrong[5] = {0, 0, 0, 0, 0};
+    (void)state;
+    for (view = 0; view < 5; view++)
+        for (seed = 0; seed < 10; seed++) {
+            double T[27], Tall[27], P[12], Pall[12], rms, rms_all, y[3];
+            unsigned char mask[200];
+            size_t i, marked;
+            po_robust_options opt;
+            tu_rng r;
+            tu_seed(&r, 1800 + 10 * view + seed);
+            po_robust_options_init(&opt);
+            if (view < 3) {
+                make_many_to_one(&r, &s, view);
+                opt.threshold = 2.0; /* as trifocal_outlier_levels */
+                assert_int_equal(po_ransac_trifocal(200, s.x[0], s.x[1], s.x[2], &opt, T, mask,
+                                                    NULL), PO_OK);
+                assert_int_equal(po_trifocal_linear(60, s.x[0], s.x[1], s.x[2], 0, NULL, NULL,
+                                                    NULL, Tall), PO_OK);
+                rms = HUGE_VAL; /* a tensor that fails to transfer a true inlier is wrong */
+                for (i = 0; i < 60; i++)
+                    if (po_trifocal_transfer(T, s.x[0] + 3 * i, s.x[1] + 3 * i, y) != PO_OK)
+                        break;
+                if (i == 60)
+                    rms = transfer_rms(T, 60, s.x[0], s.x[1], s.x[2]);
+                rms_all = transfer_rms(Tall, 60, s.x[0], s.x[1], s.x[2]);
+            } else { /* 3: many object points to one image point; 4: the mirror */
+                make_scene(&r, &s, 200, 60, 0, 0.5);
+                for (i = 60; i < 160; i++) {
+                    if (view == 3)
+                        memcpy(s.x[0] + 3 * i, s.x[0], 3 * sizeof(double));
+                    else
+                        memcpy(s.X + 4 * i, s.X, 4 * sizeof(double));
+                }
+                assert_int_equal(po_ransac_dlt(200, s.x[0], s.X, &opt, P, mask, NULL), PO_OK);
+                assert_int_equal(po_dlt(60, s.x[0], s.X, Pall), PO_OK);
+                rms = tu_reproj_rms(P, 60, s.X, s.x[0]);
+                rms_all = tu_reproj_rms(Pall, 60, s.X, s.x[0]);
+            }
+            marked = many_to_one_marked(mask);
+            if (!(rms < 2.0 * rms_all) || marked >= 10) {
+                print_message("%s, case %zu, scene %zu: true-inlier RMS %.3f px (all-inlier "
+                              "%.3f), %zu of the repeated matches marked\n",
+                              view < 3 ? "T" : "P", view, seed, rms, rms_all, marked);
+                wrong[view]++;
+            }
+        }
+    print_message("many-to-one, wrong of 10 scenes: T %zu, %zu, %zu (repeated point in view "
+                  "1, 2, 3); P %zu, %zu (one image point, one object point)\n", wrong[0],
+                  wrong[1], wrong[2], wrong[3], wrong[4]);
+    for (view = 0; view < 5; view++)
+        assert_int_equal(wrong[view], 0);
+}
+
 static void refine_builtin_models(void **state)
 {
     static scene s;
@@ -1481,10 +1725,13 @@ int main(void)
         cmocka_unit_test(essential_outlier_levels),
         cmocka_unit_test(fundamental_essential_gross_outliers),
         cmocka_unit_test(essential_bad_input),
+        cmocka_unit_test(repeated_point_samples),
+        cmocka_unit_test(many_to_one_fundamental_essential),
         cmocka_unit_test(dlt_outlier_levels),
         cmocka_unit_test(dlt_bad_input),
         cmocka_unit_test(trifocal_outlier_levels),
         cmocka_unit_test(trifocal_bad_input),
+        cmocka_unit_test(many_to_one_trifocal_dlt),
         cmocka_unit_test(refine_builtin_models),
     };
     return cmocka_run_group_tests_name("robust", tests, NULL, NULL);
