@@ -462,6 +462,7 @@ typedef struct fdata {
     poi_rng rng;           /* DEGENSAC's own stream (seeded from the options) */
     double t2;             /* inlier threshold² (for DEGENSAC's scoring) */
     double dup1, dup2;     /* t² in the conditioned coordinates of image 1, 2 (cuv) */
+    int tainted;           /* a best model came from a sample with a repeated point */
 } fdata;
 
 /* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
@@ -513,8 +514,14 @@ static int f_minimal(void *user, const size_t *idx, double *models)
     return ns;
 }
 
-/* the sample check: a repeated point in either image (repeated_point), on the conditioned
- * points of the 7-point solver */
+/*
+ * The sample check: a repeated point in either image (repeated_point), on the conditioned
+ * points of the 7-point solver. Not on every sample of the first run: the sampling loop is
+ * tuned, and the 21 pairs of a sample cost 500 instructions of its 7400 in bench_robust
+ * (280 with a branch-free filter in SSE2: still 3.3% of a run). Instead f_improve checks
+ * the samples whose model became the best (a few per run) and marks the run tainted
+ * (f_many_to_one), which is then done again with this check on every sample.
+ */
 static int f_degenerate(void *user, const size_t *idx)
 {
     const fdata *d = (const fdata *)user;
@@ -840,6 +847,8 @@ static int f_improve(void *user, const size_t *smp, double threshold, double *F)
     size_t k, i, nh, ncand, it, iters = 200, best_on = 0;
     int found = 0;
     d->t2 = threshold * threshold;
+    if (!d->tainted && f_degenerate(d, smp)) /* the sample check of a new best (f_degenerate) */
+        d->tainted = 1;
     if (po_epipoles_from_fundamental(F, e1, NULL) != PO_OK)
         return 0;
     for (k = 0; k < 5; k++) {
@@ -1037,6 +1046,35 @@ static void f_condition(fdata *d)
     }
     d->dup1 = d->t2 * d->c1.s * d->c1.s;
     d->dup2 = d->t2 * d->c2.s * d->c2.s;
+    d->tainted = 0;
+}
+
+/*
+ * Signs of a degenerate run: a best model came from a sample with a repeated point
+ * (f_degenerate), or three or more matches lie within t of an epipole of the final F (F
+ * NULL: none), where they are inliers whatever their partners (many-to-one matches).
+ */
+static int f_many_to_one(const fdata *d, const double *F)
+{
+    double e[2][3];
+    size_t i, c[2] = {0, 0};
+    int k;
+    if (d->tainted)
+        return 1;
+    if (!F || po_epipoles_from_fundamental(F, e[0], e[1]) != PO_OK)
+        return 0;
+    for (k = 0; k < 2; k++) {
+        if (!(fabs(e[k][2]) > 0.0))
+            continue;
+        e[k][0] /= e[k][2];
+        e[k][1] /= e[k][2];
+    }
+    for (i = 0; i < d->n; i++) {
+        const double *u = d->uv + 4 * i;
+        c[0] += e[0][2] != 0.0 && fdist2(u, e[0]) <= d->t2;
+        c[1] += e[1][2] != 0.0 && fdist2(u + 2, e[1]) <= d->t2;
+    }
+    return c[0] >= 3 || c[1] >= 3;
 }
 
 static void f_model(po_robust_model *m)
@@ -1050,8 +1088,7 @@ static void f_model(po_robust_model *m)
     m->minimal = f_minimal;
     m->residual = f_residual;
     m->refit = f_refit;
-    m->degenerate = f_degenerate;
-    m->improve = f_improve;
+    m->improve = f_improve; /* the sample check f_degenerate: see there */
 }
 
 po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
@@ -1077,7 +1114,12 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
         return st;
     f_setup(&d, n, x1, x2, scratch, &o);
     f_model(&m);
-    if (o.degeneracy) { /* many-to-one matches set aside (aside), conditioning of the rest */
+    st = poi_ransac_run_batch(&m, &d, f_residuals, n, &o, ws, G, NULL, NULL);
+    /* a degenerate run (f_many_to_one) is done again with many-to-one matches set aside
+     * (aside: its pass over the points cost 10% of a run at 30% outliers, so only then)
+     * and the sample check on every sample */
+    if ((st == PO_OK || st == PO_EDEGENERATE) && o.degeneracy &&
+        f_many_to_one(&d, st == PO_OK ? G : NULL)) {
         aside_layout(scratch, n, &a);
         mark_shared(&a, x1, 2, n);
         mark_shared(&a, x2, 2, n);
@@ -1088,8 +1130,9 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
             d.n = nk;
             f_condition(&d);
         }
+        m.degenerate = f_degenerate;
+        st = poi_ransac_run_batch(&m, &d, f_residuals, nk, &o, ws, G, NULL, NULL);
     }
-    st = poi_ransac_run_batch(&m, &d, f_residuals, nk, &o, ws, G, NULL, NULL);
     if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
         st = PO_EDEGENERATE;
     if (st == PO_OK && !poi_normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
