@@ -63,11 +63,12 @@ static po_status builtin_begin(const po_robust_options *opt, size_t n, po_robust
  * gains part of them, and the refits pull it onto the point (measured: the F of the wrong
  * geometry in 10 of 20 scenes of test_robust's many_to_one scenes with the sample check
  * alone), and at 100 of 200 matches on one point 94% of the samples are rejected and burn
- * the iteration budget. So before the sampling, the matches whose point in some image is
- * shared by three or more matches are set aside (the same coordinates bit for bit: a
- * keypoint's; near-coincident points are left to the sample check, and two matches of one
- * point to it and to the scoring): the model is estimated from the rest, and its marks
- * are given over all observations. Open addressing over the points' coordinates: O(n).
+ * the iteration budget. So the matches whose point in some image is shared by three or more
+ * matches are set aside (the same coordinates bit for bit: a keypoint's; near-coincident
+ * points are left to the sample check, and two matches of one point to it and to the
+ * scoring) — for E, T and P before the sampling, for F when a first run shows the signs
+ * (f_many_to_one) —: the model is estimated from the rest, and its marks are given over all
+ * observations. Open addressing over the points' coordinates: O(n).
  */
 typedef struct aside {
     double *qual;       /* n: the kept observations' qualities (PROSAC) */

@@ -140,7 +140,8 @@ typedef struct po_robust_info {
  *               threshold multiplier of LO+). At very low inlier ratios the outliers
  *               within 3t pull the estimate (E at 80% outliers: error 2.3 times that of
  *               the estimate from the true inliers); set PO_MEST_NONE there.
- * degeneracy    nonzero (default): use the model's degeneracy hooks (DEGENSAC for F).
+ * degeneracy    nonzero (default): use the model's degeneracy hooks (DEGENSAC for F; the
+ *               built-in models' checks for repeated points, see po_ransac_fundamental).
  * quality       optional n match qualities (larger is better): PROSAC (Chum & Matas 2005),
  *               NULL: uniform sampling. Sampling draws from the best matches first and
  *               grows to uniform sampling; it stops by PROSAC's own rule: for a termination
@@ -242,6 +243,17 @@ PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size
  * (rank 2 by SVD), DEGENSAC's plane-and-parallax when a sample is dominated by a plane
  * (opt->degeneracy).
  *
+ * Repeated points (opt->degeneracy; repeated texture, a matcher without a ratio test): an
+ * F whose epipole lies on a point that many matches share explains all of them, whatever
+ * their partners. A sample with two points within threshold of each other in either image
+ * is degenerate (its 7-point F can have the epipole there), so is a DEGENSAC parallax pair
+ * that shares a point. Such samples are found among those whose model became the best; if
+ * one was, or three or more matches lie within threshold of an epipole of the result, the
+ * estimate is done again (up to max_iterations samples more, the statistics are the second
+ * run's) without the many-to-one matches — those whose point in one image is shared, to
+ * the bit, by three or more — and with every such sample skipped. The marks are over all
+ * matches.
+ *
  * x1, x2     n×3 homogeneous image points (pixels), x1[i] ↔ x2[i]; points at infinity
  *            count as outliers
  * opt        options (NULL: defaults); opt->info receives the statistics
@@ -266,6 +278,10 @@ PO_API po_status po_ransac_fundamental(size_t n, const double *x1, const double 
  *
  * x1, x2  n×3 homogeneous image points (pixels); K1, K2 the calibration matrices
  * E       out: n1ᵀ E n2 = 0 for n = K⁻¹ x, ‖E‖_F = √2, entry of largest magnitude positive
+ * Repeated points (opt->degeneracy) as po_ransac_fundamental, but at once: the many-to-one
+ * matches are set aside before the sampling, samples with two points within threshold in
+ * either image are skipped.
+ *
  * returns as po_ransac_fundamental (PO_ETOOFEW for n < 5) and PO_EDEGENERATE for a
  * singular K. Allocates as po_ransac_fundamental.
  */
@@ -278,6 +294,12 @@ PO_API po_status po_ransac_essential(size_t n, const double *x1, const double *x
  * Robust projection matrix (spec §4.2, German §3.2) from n ≥ 6 correspondences x ↔ X: the
  * DLT from 6 points (po_dlt), residual the reprojection error ‖x − P X‖ in pixels, refit a
  * weighted, conditioned DLT over ≥ 6 points.
+ *
+ * Repeated points (opt->degeneracy): a rank-1 P = x aᵀ projects any object points onto the
+ * image point x. Correspondences whose image point or object point (to the bit) three or
+ * more share are set aside before the sampling (the marks are over all), samples with two
+ * image points within threshold or two equal object points (homogeneous 4-vectors parallel
+ * to 1e-10) are skipped.
  *
  * x  n×3 homogeneous image points (pixels); X n×4 homogeneous object points
  * P  out: 3×4, ‖P‖_F = 1, sign arbitrary (as po_dlt's)
@@ -292,6 +314,11 @@ PO_API po_status po_ransac_dlt(size_t n, const double *x, const double *X,
  * triplets (po_trifocal_linear), residual the point transfer error into image 3 (eq. 7,
  * po_trifocal_transfer) in pixels, refit po_trifocal_linear over the inliers. That estimate
  * takes no weights: in IRLS (LO polish, M-estimator) the triplets of weight ≥ 0.5 are used.
+ *
+ * Repeated points (opt->degeneracy): a T that transfers every pair onto one point of image 3
+ * explains all the triplets there. Triplets whose point in one image (to the bit) three or
+ * more share are set aside before the sampling (the marks are over all), samples with two
+ * points within threshold in one image are skipped.
  *
  * x1, x2, x3  n×3 homogeneous image points (pixels), x1[i] ↔ x2[i] ↔ x3[i]
  * T           out: T(i,j,k) at 9i + 3j + k, unit norm (as po_trifocal_linear)

@@ -213,3 +213,87 @@ def test_workspace_size():
     one = porient.workspace_size(500, sample_size=2, model_dim=3, max_models=1)
     ten = porient.workspace_size(500, sample_size=2, model_dim=3, max_models=10)
     assert 0 < one <= ten
+
+
+def many_to_one(rng, view, views=2):
+    """60 true correspondences (σ = 0.5 px), 100 points of the other image(s) all matched to
+    the point of true match 0 in image `view`, 40 uniform outliers (issue 12, §3)."""
+    K, X, Ps, xs = scene(rng, 200, 60, views=views)
+    xs[view][60:160] = xs[view][0]
+    return K, X, Ps, xs
+
+
+def eight_point(x1, x2):
+    """Hartley's normalised 8-point F (x1ᵀ F x2 = 0) in numpy: the all-inlier yardstick."""
+    def norm(x):
+        m = x.mean(0)
+        s = np.sqrt(2) / np.sqrt(np.mean(np.sum((x - m) ** 2, 1)))
+        return np.array([[s, 0, -s * m[0]], [0, s, -s * m[1]], [0, 0, 1]])
+    T1, T2 = norm(x1), norm(x2)
+    a = (T1 @ np.c_[x1, np.ones(len(x1))].T).T
+    b = (T2 @ np.c_[x2, np.ones(len(x2))].T).T
+    A = np.einsum("ni,nj->nij", a, b).reshape(len(a), 9)
+    F = np.linalg.svd(A)[2][-1].reshape(3, 3)
+    U, s, Vt = np.linalg.svd(F)
+    return T1.T @ (U @ np.diag([s[0], s[1], 0]) @ Vt) @ T2
+
+
+def epipole_distance(F, q, view):
+    """Distance in pixels of the epipole of F in image view + 1 (numpy SVD: F e2 = 0, Fᵀ e1 =
+    0) from the point q."""
+    U, _, Vt = np.linalg.svd(F)
+    e = U[:, 2] if view == 0 else Vt[2]
+    return np.inf if e[2] == 0 else np.linalg.norm(e[:2] / e[2] - q)
+
+
+@pytest.mark.parametrize("view", [0, 1])
+def test_many_to_one_fundamental_essential(view):
+    """The F of po_ransac_fundamental and the E of po_ransac_essential on 10 seeded
+    many-to-one scenes: true-inlier Sampson RMS below twice the all-inlier estimate's, the
+    epipole more than 50 px from the repeated point, fewer than 10 of the 100 marked. Without
+    the degeneracy tests, F takes the epipole on the repeated point in most scenes."""
+    wrong = {"F": 0, "E": 0, "F without degeneracy": 0}
+    for seed in range(10):
+        K, _, _, (x1, x2) = many_to_one(np.random.default_rng(100 + 10 * view + seed), view)
+        q = (x1, x2)[view][0]
+        rms_all = np.sqrt(np.mean(sampson(eight_point(x1[:60], x2[:60]), x1[:60], x2[:60]) ** 2))
+        Ki = np.linalg.inv(K)
+        for name in wrong:
+            if name == "E":
+                E, info = porient.ransac_essential(x1, x2, K, K)
+                F = Ki.T @ E @ Ki
+            else:
+                F, info = porient.ransac_fundamental(x1, x2, degeneracy=name == "F")
+            rms = np.sqrt(np.mean(sampson(F, x1[:60], x2[:60]) ** 2))
+            assert info["n_inliers"] == info["inliers"].sum()
+            if (rms >= 2 * rms_all or epipole_distance(F, q, view) <= 50
+                    or info["inliers"][60:160].sum() >= 10):
+                wrong[name] += 1
+    assert wrong["F"] == 0 and wrong["E"] == 0, wrong
+    assert wrong["F without degeneracy"] >= 5, wrong
+
+
+def test_many_to_one_trifocal_dlt():
+    """T with the repeated point in image 3 (a T that transfers every pair there explains
+    its 100 triplets), P with 100 object points on one image point (a rank-1 P projects them
+    all there): 10 seeded scenes each, true-inlier transfer (reprojection) RMS below twice the
+    all-inlier linear estimate's, fewer than 10 of the 100 marked."""
+    for seed in range(10):
+        _, X, _, xs = many_to_one(np.random.default_rng(200 + seed), 2, views=3)
+        T, info = porient.ransac_trifocal(xs[0], xs[1], xs[2], threshold=2.0)
+        Tall = porient.trifocal_linear(xs[0][:60], xs[1][:60], xs[2][:60])
+
+        def transfer_rms(T):
+            y = porient.trifocal_transfer(T, xs[0][:60], xs[1][:60])
+            return np.sqrt(np.mean(np.sum((y - xs[2][:60]) ** 2, 1)))
+        assert transfer_rms(T) < 2 * transfer_rms(Tall)
+        assert info["inliers"][60:160].sum() < 10
+        _, X, _, xs = many_to_one(np.random.default_rng(300 + seed), 0)
+        P, info = porient.ransac_dlt(xs[0], X)
+        Xh = np.c_[X[:60], np.ones(60)]
+
+        def reproj_rms(P):
+            y = (P @ Xh.T).T
+            return np.sqrt(np.mean(np.sum((y[:, :2] / y[:, 2:] - xs[0][:60]) ** 2, 1)))
+        assert reproj_rms(P) < 2 * reproj_rms(porient.dlt(xs[0][:60], X[:60]))
+        assert info["inliers"][60:160].sum() < 10
