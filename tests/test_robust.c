@@ -1235,25 +1235,38 @@ static size_t many_to_one_two_views(int kind, size_t view)
     static scene s;
     size_t seed, wrong = 0;
     for (seed = 0; seed < 10; seed++) {
-        double F[9], Fall[9], E[9], Ki[9], e[2][3], rms, rms_all, de;
+        double F[9], Fall[9], E[9], Ki[9], e[2][3], rms, rms_all, de, q[200];
         unsigned char mask[200];
-        size_t marked;
+        size_t marked, cnt, i, k = 0;
+        po_robust_options opt;
+        po_robust_info info;
         tu_rng r;
         tu_seed(&r, 1700 + 10 * view + seed);
         make_many_to_one(&r, &s, view);
+        po_robust_options_init(&opt);
+        if (seed % 2) { /* PROSAC on half of the scenes: the qualities of the kept matches */
+            make_quality(&r, 200, 60, q);
+            opt.quality = q;
+        }
+        info.size = sizeof info;
+        opt.info = &info;
         if (kind == 0) {
-            assert_int_equal(po_ransac_fundamental(200, s.x[0], s.x[1], NULL, F, mask, NULL),
+            assert_int_equal(po_ransac_fundamental(200, s.x[0], s.x[1], &opt, F, mask, &cnt),
                              PO_OK);
             assert_int_equal(po_fundamental_8pt(60, s.x[0], s.x[1], Fall), PO_OK);
         } else {
             invK(s.K, Ki);
-            assert_int_equal(po_ransac_essential(200, s.x[0], s.x[1], s.K, s.K, NULL, E, mask,
-                                                 NULL), PO_OK);
+            assert_int_equal(po_ransac_essential(200, s.x[0], s.x[1], s.K, s.K, &opt, E, mask,
+                                                 &cnt), PO_OK);
             f_of_e(Ki, E, F);
             assert_int_equal(po_ransac_essential(60, s.x[0], s.x[1], s.K, s.K, NULL, E, NULL,
                                                  NULL), PO_OK);
             f_of_e(Ki, E, Fall);
         }
+        for (i = 0; i < 200; i++) /* the marks over all matches, the statistics with them */
+            k += mask[i] != 0;
+        assert_int_equal(k, cnt);
+        assert_int_equal(info.n_inliers, cnt);
         rms = sampson_rms(F, 60, s.x[0], s.x[1]);
         rms_all = sampson_rms(Fall, 60, s.x[0], s.x[1]);
         assert_int_equal(po_epipoles_from_fundamental(F, e[0], e[1]), PO_OK);
