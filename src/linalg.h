@@ -12,6 +12,8 @@
 #ifndef PORIENT_LINALG_H
 #define PORIENT_LINALG_H
 
+#include <float.h>
+
 #include "porient.h"
 
 #define POI_MAXN 27
@@ -92,11 +94,62 @@ typedef struct poi_qr {
 } poi_qr;
 
 void poi_qr_init(poi_qr *q, int n);
+/* The Givens step of poi_qr_add on a caller's n×n row-major upper triangle R (n ≤ POI_MAXN):
+ * R := the triangular factor of (R; rᵀ). r (n entries) is destroyed. For a small factor on
+ * the stack instead of a poi_qr. */
+void poi_qr_update(int n, double *R, double *r);
 void poi_qr_add(poi_qr *q, const double *row);
 /* As poi_qr_add, for a row the caller no longer needs: r (n entries) is destroyed, so no
  * copy of it goes on the stack. */
 void poi_qr_add_inplace(poi_qr *q, double *r);
 /* Null vector of the accumulated rows, as poi_nullvec on R (at most n rows used). */
 po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2);
+
+/*
+ * Normal equations and when to leave them. The estimators sum the normal matrix N = AᵀA of
+ * their (conditioned, weighted) design matrix A in O(n) without storing A, and take its
+ * smallest eigenvector. N squares the condition number: its null vector is off by about
+ * ε·tr N/λ2 (λ2 the second smallest eigenvalue), that of an SVD of A by about ε·√(tr N/λ2).
+ * The two agree to rounding on ordinary data; one observation far from the others (a point
+ * near a camera's principal plane, a wide-angle image, a mismatch) drives λ2/tr N down and
+ * the error of N up by the square. So: keep N's vector while its predicted error stays below
+ * POI_NORMAL_TOL, otherwise stream the rows of A again into a QR factor R (poi_qr_update;
+ * the largest row first, which keeps a far point's rounding out of R's other rows) and take
+ * R's null vector (poi_qr_null), testing the rank on the singular values of A: σ, not
+ * σ² = λ (a rank test on λ declares rank loss where σ is merely small).
+ */
+#define POI_NORMAL_TOL (1e3 * DBL_EPSILON)
+
+/* The rank test of the SVD path: σ_k ≤ POI_RANK_TOL σ1 counts as zero. Exact degenerate data
+ * leave σ_k at rounding (~1e-15 σ1); one observation 10⁴ times farther out than the rest can
+ * push the last σ that matters to ~1e-8 σ1 (the DLT's rows u·X grow with the square of the
+ * distance) with the null vector still determined to ~1e-8. */
+#define POI_RANK_TOL 1e-11
+
+/* 1 if lam2 (an estimate of λ2 of N, from above) and tr = tr N let N's null vector be kept:
+ * its predicted error ε tr / lam2 ≤ tol; 0 otherwise, and for non-finite or non-positive
+ * values. tol = POI_NORMAL_TOL: tr/λ2 ≤ 1000 (σmax/σ2 ≤ 32), an error below 2e-13; the
+ * 8-point F of an ordinary scene has tr/λ2 ≈ 600, the same scene with one point 10 times
+ * farther out than the rest 1e3–1e4 (and there N's vector is 50 times worse than A's). */
+int poi_normal_accurate(double lam2, double tr, double tol);
+
+/*
+ * The null vector of rows accumulated into the n×n upper triangular QR factor R (row-major,
+ * n ≤ POI_MAXN, by poi_qr_update): v (unit) the right singular vector of R's smallest
+ * singular value, by inverse iteration on RᵀR with two triangular solves a step — the
+ * accuracy of an SVD of the rows (ε σ1/σ_{n−1}: R is their backward-stable factor, and each
+ * solve is backward stable in R) at n² flops a step; the rank from four steps of inverse
+ * iteration orthogonal to v: ‖R u‖ ≥ σ_{n−1}. Falls back to the SVD of R (poi_svd_inplace,
+ * Vt n×n scratch) when the iteration stalls (σ_n ≈ σ_{n−1}). R is destroyed (left as it
+ * is, or overwritten by the SVD). Returns PO_OK, PO_EDEGENERATE (σ_{n−1} ≤ POI_RANK_TOL σ1:
+ * a second null vector) or PO_ELAPACK.
+ */
+po_status poi_qr_null(int n, double *R, double *Vt, double *v);
+
+/* An estimate from above of λ2 of the symmetric positive semidefinite n×n N (n ≤ POI_MAXN)
+ * given the unit eigenvector v of its smallest eigenvalue: the Rayleigh quotient after four
+ * steps of inverse iteration orthogonal to v, on the Cholesky factor of N + 1e-13 tr N I,
+ * which it leaves in G (n×n scratch). 0 if there is no factor (N not finite, or 0). */
+double poi_normal_lam2(int n, const double *N, const double *v, double *G);
 
 #endif /* PORIENT_LINALG_H */

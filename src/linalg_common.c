@@ -333,13 +333,23 @@ void poi_qr_add(poi_qr *q, const double *row)
 
 void poi_qr_add_inplace(poi_qr *q, double *r)
 {
-    int n = q->n, k, j;
+    poi_qr_update(q->n, q->R, r);
+    q->rows++;
+}
+
+void poi_qr_update(int n, double *R, double *r)
+{
+    int k, j;
     for (k = 0; k < n; k++) {
-        double *Rk = q->R + (size_t)k * (size_t)n;
+        double *Rk = R + (size_t)k * (size_t)n;
         double a = Rk[k], b = r[k], h, c, s;
         if (b == 0.0)
             continue;
-        h = hypot(a, b);
+        /* √(a² + b²) directly where the squares can neither overflow nor underflow (hypot
+         * costs several times as much, and this runs n times a row) */
+        h = fabs(a) < 1e150 && fabs(b) < 1e150 && (fabs(a) > 1e-150 || fabs(b) > 1e-150)
+                ? sqrt(a * a + b * b)
+                : hypot(a, b);
         c = a / h;
         s = b / h;
         Rk[k] = h;
@@ -350,10 +360,170 @@ void poi_qr_add_inplace(poi_qr *q, double *r)
             r[j] = c * y - s * x;
         }
     }
-    q->rows++;
 }
 
 po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2)
 {
     return poi_nullvec(q->n, q->n, q->R, v, sv, vt2);
+}
+
+/* ---- normal equations: when to leave them (see linalg.h) --------------------------------- */
+
+int poi_normal_accurate(double lam2, double tr, double tol)
+{
+    return isfinite(tr) && tr > 0.0 && lam2 > 0.0 && DBL_EPSILON * tr <= tol * lam2;
+}
+
+/* vᵀ N v for the n×n N */
+static double quad_form(int n, const double *N, const double *v)
+{
+    double q = 0.0;
+    int i, j;
+    for (i = 0; i < n; i++) {
+        double r = 0.0;
+        for (j = 0; j < n; j++)
+            r += N[n * i + j] * v[j];
+        q += v[i] * r;
+    }
+    return q;
+}
+
+/* u := u − (vᵀu) v, then ‖u‖ = 1; returns the norm before scaling */
+static double deflate_unit(int n, const double *v, double *u)
+{
+    double c = 0.0, nu;
+    int i;
+    for (i = 0; i < n; i++)
+        c += u[i] * v[i];
+    for (i = 0; i < n; i++)
+        u[i] -= c * v[i];
+    nu = poi_norm(u, (size_t)n);
+    if (nu > 0.0)
+        for (i = 0; i < n; i++)
+            u[i] /= nu;
+    return nu;
+}
+
+double poi_normal_lam2(int n, const double *N, const double *v, double *G)
+{
+    double u[POI_MAXN], tr = 0.0;
+    int i, it;
+    for (i = 0; i < n; i++)
+        tr += N[(n + 1) * i];
+    if (!(tr > 0.0) || !isfinite(tr))
+        return 0.0;
+    memcpy(G, N, sizeof(double) * (size_t)n * (size_t)n);
+    for (i = 0; i < n; i++)
+        G[(n + 1) * i] += 1e-13 * tr;
+    if (!poi_cholesky(n, G))
+        return 0.0;
+    for (i = 0; i < n; i++)
+        u[i] = cos(0.3 + 1.3 * i); /* a fixed start in general position */
+    for (it = 0; it < 4; it++) {
+        if (!(deflate_unit(n, v, u) > 0.0))
+            return 0.0;
+        poi_cholesky_solve(n, G, u);
+    }
+    if (!(deflate_unit(n, v, u) > 0.0) || !poi_finite(u, (size_t)n))
+        return 0.0;
+    return quad_form(n, N, u);
+}
+
+/* x := (RᵀR)⁻¹ x for the n×n upper triangular R, diagonal entries below `tiny` in
+ * magnitude taken as ±tiny (a perturbation of R far below its rounding) */
+static void rtr_solve(int n, const double *R, double tiny, double *x)
+{
+    int i, k;
+    for (i = 0; i < n; i++) { /* Rᵀ y = x */
+        double s = x[i], d = R[(n + 1) * i];
+        for (k = 0; k < i; k++)
+            s -= R[n * k + i] * x[k];
+        x[i] = s / (fabs(d) > tiny ? d : copysign(tiny, d));
+    }
+    for (i = n - 1; i >= 0; i--) { /* R x = y */
+        double s = x[i], d = R[(n + 1) * i];
+        for (k = i + 1; k < n; k++)
+            s -= R[n * i + k] * x[k];
+        x[i] = s / (fabs(d) > tiny ? d : copysign(tiny, d));
+    }
+}
+
+/* ‖R u‖ for the n×n upper triangular R */
+static double r_norm_of(int n, const double *R, const double *u)
+{
+    double r[POI_MAXN];
+    int i, k;
+    for (i = 0; i < n; i++) {
+        double s = 0.0;
+        for (k = i; k < n; k++)
+            s += R[n * i + k] * u[k];
+        r[i] = s;
+    }
+    return poi_norm(r, (size_t)n);
+}
+
+po_status poi_qr_null(int n, double *R, double *Vt, double *v)
+{
+    double u[POI_MAXN], nr, tiny, dmin = HUGE_VAL;
+    int i, it, kmin = 0;
+    po_status st;
+    nr = poi_norm(R, (size_t)n * (size_t)n); /* ‖R‖_F = ‖A‖_F ≥ σ1 */
+    if (!(nr > 0.0) || !isfinite(nr))
+        return PO_EDEGENERATE;
+    tiny = 1e-2 * DBL_EPSILON * nr;
+    /* start: R⁻¹ e_k with k the smallest diagonal entry, the classical "fix the best
+     * determined coordinates" solution, exact for exact data of rank n − 1 */
+    for (i = 0; i < n; i++)
+        if (fabs(R[(n + 1) * i]) < dmin) {
+            dmin = fabs(R[(n + 1) * i]);
+            kmin = i;
+        }
+    memset(v, 0, sizeof(double) * (size_t)n);
+    v[kmin] = 1.0;
+    rtr_solve(n, R, tiny, v);
+    for (it = 0; it < 30; it++) {
+        double dv = 0.0, c = 0.0, nv;
+        memcpy(u, v, sizeof(double) * (size_t)n);
+        nv = poi_norm(u, (size_t)n);
+        if (!(nv > 0.0) || !isfinite(nv))
+            break;
+        for (i = 0; i < n; i++)
+            u[i] /= nv;
+        memcpy(v, u, sizeof(double) * (size_t)n);
+        rtr_solve(n, R, tiny, u);
+        nv = poi_norm(u, (size_t)n);
+        if (!(nv > 0.0) || !isfinite(nv))
+            break;
+        for (i = 0; i < n; i++)
+            c += u[i] * v[i];
+        for (i = 0; i < n; i++) {
+            double w = (c < 0.0 ? -u[i] : u[i]) / nv;
+            dv = fmax(dv, fabs(w - v[i]));
+            v[i] = w;
+        }
+        if (dv < 4.0 * DBL_EPSILON)
+            break;
+    }
+    if (it < 30 && poi_finite(v, (size_t)n)) {
+        /* σ_{n−1} from above: inverse iteration orthogonal to v from a fixed start */
+        for (i = 0; i < n; i++)
+            u[i] = cos(0.3 + 1.3 * i);
+        for (it = 0; it < 4; it++) {
+            if (!(deflate_unit(n, v, u) > 0.0))
+                break;
+            rtr_solve(n, R, tiny, u);
+        }
+        if (it == 4 && deflate_unit(n, v, u) > 0.0 && poi_finite(u, (size_t)n))
+            return r_norm_of(n, R, u) > POI_RANK_TOL * nr ? PO_OK : PO_EDEGENERATE;
+    }
+    /* no clear gap between σ_n and σ_{n−1} (or no finite iterate): the SVD of R */
+    {
+        double sv[POI_MAXN];
+        if ((st = poi_svd_inplace(n, n, R, sv, NULL, Vt)) != PO_OK)
+            return st;
+        if (!(sv[n - 2] > POI_RANK_TOL * sv[0]))
+            return PO_EDEGENERATE;
+        memcpy(v, Vt + (size_t)(n - 1) * (size_t)n, sizeof(double) * (size_t)n);
+    }
+    return PO_OK;
 }

@@ -364,6 +364,97 @@ static void qr_accumulation_equals_svd(void **state)
     assert_int_equal(q.rows, 400);
 }
 
+/*
+ * The normal-equations helpers (issue 12 §2): poi_qr_update as poi_qr_add; poi_qr_null on
+ * the streamed factor of exact rank n − 1 rows is the SVD's null vector and detects a rank
+ * n − 2; poi_normal_lam2 bounds λ2 from above, close; poi_normal_accurate's threshold.
+ */
+static void qr_null_and_normal_helpers(void **state)
+{
+    static const int ns[] = {4, 9, 12, 27};
+    tu_rng r;
+    size_t t;
+    (void)state;
+    tu_seed(&r, 12);
+    for (t = 0; t < sizeof ns / sizeof ns[0]; t++) {
+        int n = ns[t], m = 2 * n + 3, i, j, k, rep;
+        for (rep = 0; rep < 5; rep++) {
+            double z[27], y[27], R[27 * 27], Vt[27 * 27], v[27], N[27 * 27], G[27 * 27];
+            double w[27], Z[27 * 27], lam2, c = 0, zz = 0, yz = 0, yy = 0;
+            poi_qr q;
+            /* z: the exact null vector of rows drawn in its complement; y ⟂ z a second one */
+            rand_mat(&r, z, n);
+            rand_mat(&r, y, n);
+            for (k = 0; k < n; k++) {
+                zz += z[k] * z[k];
+                yz += y[k] * z[k];
+            }
+            for (k = 0; k < n; k++)
+                y[k] -= yz / zz * z[k];
+            for (k = 0; k < n; k++)
+                yy += y[k] * y[k];
+            memset(R, 0, sizeof R);
+            memset(N, 0, sizeof N);
+            poi_qr_init(&q, n);
+            for (i = 0; i < m; i++) {
+                double a[27], b[27], d = 0;
+                rand_mat(&r, a, n);
+                for (k = 0; k < n; k++)
+                    d += a[k] * z[k];
+                for (k = 0; k < n; k++) /* one row 1e4 times the others */
+                    a[k] = (a[k] - d / zz * z[k]) * (i == 0 ? 1e4 : 1.0);
+                for (j = 0; j < n; j++)
+                    for (k = 0; k < n; k++)
+                        N[n * j + k] += a[j] * a[k];
+                memcpy(b, a, sizeof b);
+                poi_qr_update(n, R, b);
+                poi_qr_add(&q, a);
+            }
+            assert_memory_equal(R, q.R, sizeof(double) * (size_t)(n * n));
+            assert_int_equal(poi_qr_null(n, R, Vt, v), PO_OK);
+            for (k = 0; k < n; k++)
+                c += v[k] * z[k];
+            assert_near(fabs(c) / sqrt(zz), 1.0, 1e-12);
+            /* λ2 of N from above, against the eigenvalues */
+            assert_int_equal(poi_eig_sym(n, N, w, Z), PO_OK);
+            lam2 = poi_normal_lam2(n, N, Z, G);
+            assert_true(lam2 >= w[1] * (1 - 1e-9) && lam2 <= w[n - 1] * (1 + 1e-9));
+            /* … and to 1e-4 where λ3 ≥ 10 λ2: N = Z diag(0, 1, 10, 11, …) Zᵀ */
+            for (j = 0; j < n; j++)
+                for (k = 0; k < n; k++) {
+                    double e = 0;
+                    for (i = 1; i < n; i++)
+                        e += (i == 1 ? 1.0 : 8.0 + i) * Z[n * i + j] * Z[n * i + k];
+                    N[n * j + k] = e;
+                }
+            lam2 = poi_normal_lam2(n, N, Z, G);
+            assert_near(lam2, 1.0, 1e-4);
+            /* rows orthogonal to z and y: rank n − 2 */
+            memset(R, 0, sizeof R);
+            for (i = 0; i < m; i++) {
+                double a[27], d = 0, e = 0;
+                rand_mat(&r, a, n);
+                for (k = 0; k < n; k++)
+                    d += a[k] * z[k];
+                for (k = 0; k < n; k++)
+                    a[k] -= d / zz * z[k];
+                for (k = 0; k < n; k++)
+                    e += a[k] * y[k];
+                for (k = 0; k < n; k++)
+                    a[k] -= e / yy * y[k];
+                poi_qr_update(n, R, a);
+            }
+            assert_int_equal(poi_qr_null(n, R, Vt, v), PO_EDEGENERATE);
+        }
+    }
+    /* the threshold: tr/λ2 ≤ 1000 kept, beyond not; nonsense never */
+    assert_true(poi_normal_accurate(1.0, 999.0, POI_NORMAL_TOL));
+    assert_false(poi_normal_accurate(1.0, 1001.0, POI_NORMAL_TOL));
+    assert_false(poi_normal_accurate(0.0, 1.0, POI_NORMAL_TOL));
+    assert_false(poi_normal_accurate(1.0, NAN, POI_NORMAL_TOL));
+    assert_false(poi_normal_accurate(NAN, 1.0, POI_NORMAL_TOL));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -377,6 +468,7 @@ int main(void)
         cmocka_unit_test(rq3_factors),
         cmocka_unit_test(solve_small),
         cmocka_unit_test(qr_accumulation_equals_svd),
+        cmocka_unit_test(qr_null_and_normal_helpers),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
 }

@@ -310,3 +310,170 @@ long tu_read_doubles(const char *path, double **out)
     *out = v;
     return (long)n;
 }
+
+void tu_svd(size_t m, int n, const double *A, double *s, double *Vt)
+{
+    double *G = malloc(sizeof(double) * m * (size_t)n), V[TU_SVD_MAXN * TU_SVD_MAXN];
+    int p, q, sweep, order[TU_SVD_MAXN], i, j;
+    size_t k;
+    assert_non_null(G);
+    assert_true(n >= 1 && n <= TU_SVD_MAXN);
+    memcpy(G, A, sizeof(double) * m * (size_t)n);
+    for (i = 0; i < n * n; i++)
+        V[i] = 0.0;
+    for (i = 0; i < n; i++)
+        V[i * n + i] = 1.0;
+    for (sweep = 0; sweep < 80; sweep++) {
+        int rotated = 0;
+        for (p = 0; p < n - 1; p++)
+            for (q = p + 1; q < n; q++) {
+                double a = 0, b = 0, g = 0, zeta, t, c, sn;
+                for (k = 0; k < m; k++) {
+                    a += G[k * (size_t)n + (size_t)p] * G[k * (size_t)n + (size_t)p];
+                    b += G[k * (size_t)n + (size_t)q] * G[k * (size_t)n + (size_t)q];
+                    g += G[k * (size_t)n + (size_t)p] * G[k * (size_t)n + (size_t)q];
+                }
+                if (g == 0.0 || fabs(g) <= 1e-15 * sqrt(a * b))
+                    continue;
+                rotated = 1;
+                zeta = (b - a) / (2.0 * g);
+                t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+                c = 1.0 / sqrt(1.0 + t * t);
+                sn = c * t;
+                for (k = 0; k < m; k++) {
+                    double *gp = G + k * (size_t)n + p, *gq = G + k * (size_t)n + q;
+                    double x = *gp, y = *gq;
+                    *gp = c * x - sn * y;
+                    *gq = sn * x + c * y;
+                }
+                for (i = 0; i < n; i++) {
+                    double x = V[i * n + p], y = V[i * n + q];
+                    V[i * n + p] = c * x - sn * y;
+                    V[i * n + q] = sn * x + c * y;
+                }
+            }
+        if (!rotated)
+            break;
+    }
+    assert_true(sweep < 80);
+    for (j = 0; j < n; j++) {
+        double ss = 0;
+        for (k = 0; k < m; k++)
+            ss += G[k * (size_t)n + (size_t)j] * G[k * (size_t)n + (size_t)j];
+        s[j] = sqrt(ss);
+        order[j] = j;
+    }
+    for (i = 1; i < n; i++) /* descending */
+        for (j = i; j > 0 && s[order[j - 1]] < s[order[j]]; j--) {
+            int t = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = t;
+        }
+    {
+        double sv[TU_SVD_MAXN];
+        for (i = 0; i < n; i++)
+            sv[i] = s[order[i]];
+        for (i = 0; i < n; i++) {
+            s[i] = sv[i];
+            if (Vt)
+                for (j = 0; j < n; j++)
+                    Vt[i * n + j] = V[j * n + order[i]];
+        }
+    }
+    free(G);
+}
+
+/* Hartley's conditioning of the 8-point (centroid, MEAN distance √2): T (3×3) */
+static void mean_conditioning(size_t n, const double *x, double T[9])
+{
+    double cx = 0, cy = 0, sd = 0, s;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        cx += x[3 * i] / x[3 * i + 2];
+        cy += x[3 * i + 1] / x[3 * i + 2];
+    }
+    cx /= (double)n;
+    cy /= (double)n;
+    for (i = 0; i < n; i++)
+        sd += hypot(x[3 * i] / x[3 * i + 2] - cx, x[3 * i + 1] / x[3 * i + 2] - cy);
+    s = sqrt(2.0) * (double)n / sd;
+    memset(T, 0, 9 * sizeof(double));
+    T[0] = T[4] = s;
+    T[2] = -s * cx;
+    T[5] = -s * cy;
+    T[8] = 1.0;
+}
+
+void tu_svd_8pt(size_t n, const double *x1, const double *x2, double F[9])
+{
+    double T1[9], T2[9], T1t[9], Fc[9], Vt[81], s[9], V3[9], s3[3], G[9];
+    double *A = malloc(sizeof(double) * 9 * n);
+    size_t i;
+    int a, b;
+    assert_non_null(A);
+    mean_conditioning(n, x1, T1);
+    mean_conditioning(n, x2, T2);
+    for (i = 0; i < n; i++) {
+        double p[3], q[3], u[3], v[3];
+        for (a = 0; a < 3; a++) {
+            u[a] = x1[3 * i + a] / x1[3 * i + 2];
+            v[a] = x2[3 * i + a] / x2[3 * i + 2];
+        }
+        tu_mat3_vec(T1, u, p);
+        tu_mat3_vec(T2, v, q);
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++)
+                A[9 * i + 3 * (size_t)a + (size_t)b] = p[a] * q[b];
+    }
+    tu_svd(n, 9, A, s, Vt);
+    free(A);
+    memcpy(Fc, Vt + 72, sizeof Fc);
+    tu_svd(3, 3, Fc, s3, V3); /* F̃ − σ3 u3 v3ᵀ = F̃ (I − v3 v3ᵀ) */
+    for (a = 0; a < 3; a++) {
+        double fv = (Fc[3 * a] * V3[6] + Fc[3 * a + 1] * V3[7] + Fc[3 * a + 2] * V3[8]);
+        for (b = 0; b < 3; b++)
+            Fc[3 * a + b] -= fv * V3[6 + b];
+    }
+    tu_mat3_transpose(T1, T1t);
+    tu_mat3_mul(T1t, Fc, G);
+    tu_mat3_mul(G, T2, F);
+}
+
+void tu_far_correspondence(size_t n, double *x1, double *x2, const double F[9], double far,
+                           int which, double angle)
+{
+    double c1[2] = {0, 0}, c2[2] = {0, 0}, d1 = 0, d2 = 0, l2[3], nl, t, r1;
+    size_t i, L = n - 1;
+    for (i = 0; i < n; i++) {
+        c1[0] += x1[3 * i] / (double)n; c1[1] += x1[3 * i + 1] / (double)n;
+        c2[0] += x2[3 * i] / (double)n; c2[1] += x2[3 * i + 1] / (double)n;
+    }
+    for (i = 0; i < n; i++) {
+        d1 += hypot(x1[3 * i] - c1[0], x1[3 * i + 1] - c1[1]) / (double)n;
+        d2 += hypot(x2[3 * i] - c2[0], x2[3 * i + 1] - c2[1]) / (double)n;
+    }
+    r1 = (which & 1) ? far * d1 : 0.3 * d1;
+    x1[3 * L] = c1[0] + r1 * cos(angle);
+    x1[3 * L + 1] = c1[1] + r1 * sin(angle);
+    x1[3 * L + 2] = 1.0;
+    for (i = 0; i < 3; i++)
+        l2[i] = F[i] * x1[3 * L] + F[3 + i] * x1[3 * L + 1] + F[6 + i];
+    nl = hypot(l2[0], l2[1]);
+    t = (l2[0] * c2[0] + l2[1] * c2[1] + l2[2]) / nl;
+    x2[3 * L] = c2[0] - t * l2[0] / nl;
+    x2[3 * L + 1] = c2[1] - t * l2[1] / nl;
+    if (which & 2) {
+        x2[3 * L] += far * d2 * -l2[1] / nl;
+        x2[3 * L + 1] += far * d2 * l2[0] / nl;
+    }
+    x2[3 * L + 2] = 1.0;
+}
+
+double tu_absmax(const double *v, size_t n)
+{
+    double m = 0;
+    size_t i;
+    for (i = 0; i < n; i++)
+        m = fmax(m, fabs(v[i]));
+    return m;
+}

@@ -40,6 +40,32 @@ void tu_mat3_vec(const double A[9], const double x[3], double y[3]); /* y = A x 
 double tu_det3(const double M[9]);
 void tu_inv3(const double M[9], double Mi[9]); /* by the adjugate; M must be regular */
 
+/*
+ * The test's own SVD reference (independent of the library and its LAPACK): one-sided
+ * (Hestenes) Jacobi on the columns of the row-major m×n A (n ≤ TU_SVD_MAXN, any m ≥ 1), the
+ * accuracy of a backward-stable SVD of A itself. s: n singular values, descending; Vt (n×n,
+ * may be NULL): row k the unit right singular vector of s[k]. Allocates m×n doubles.
+ */
+#define TU_SVD_MAXN 27
+void tu_svd(size_t m, int n, const double *A, double *s, double *Vt);
+
+/* The 8-point reference (issue 12 §2): Hartley's conditioning of po_fundamental_8pt (centroid,
+ * MEAN distance √2), the rows (x̃1 ⊗ x̃2)ᵀ solved by tu_svd (the SVD of A itself), rank 2
+ * by the nearest singular matrix, F = T1ᵀ F̃ T2 (x1ᵀ F x2 = 0). n ≥ 8, any n. */
+void tu_svd_8pt(size_t n, const double *x1, const double *x2, double F[9]);
+
+/*
+ * Replace the last of n correspondences (n×3, w = 1) by an exact one `far` times farther from
+ * the centroid than the mean distance, in image 1 (which & 1), image 2 (which & 2) or both:
+ * x1 on a ray at `angle` from the centroid (0.3 times the mean distance when not far), x2 on
+ * its epipolar line Fᵀ x1 at the foot from the centroid, then along the line when far.
+ */
+/* the largest |v_i|; for a rounding floor of errors measured in pixels: ε of the coordinates */
+double tu_absmax(const double *v, size_t n);
+
+void tu_far_correspondence(size_t n, double *x1, double *x2, const double F[9], double far,
+                           int which, double angle);
+
 /* ---- seeded synthetic scenes (shared by all test files) ---- */
 
 typedef struct tu_rng {
