@@ -682,11 +682,17 @@ double poi_quad9(const double M[81], const double v[9])
 static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
 {
     ldl9 f;
-    double w[9], tr = 0, dv;
+    double Ms[81], w[9], tr = 0, dv;
     int i, it;
     for (i = 0; i < 9; i++)
         tr += M[10 * i];
-    ldl9_factor(M, 1e-15 * tr, &f);
+    /* the factor of M + δI, δ = 1e-15 tr: the same eigenvectors, and positive definite for
+     * exact data (pivots raised to δ instead would perturb M by δ along the last pivot's
+     * direction, and f̂ by about δ/λ8) */
+    memcpy(Ms, M, sizeof Ms);
+    for (i = 0; i < 9; i++)
+        Ms[10 * i] += 1e-15 * tr;
+    ldl9_factor(Ms, 1e-17 * tr, &f);
     memset(v, 0, 9 * sizeof(double));
     v[f.perm[8]] = 1.0;
     ldl9_solve(&f, v, v);
@@ -731,6 +737,47 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
 
 /* ---- the 8-point algorithm ---------------------------------------------------------- */
 
+/*
+ * The conditioned f̂ from an SVD of A itself (see linalg.h: normal equations): the rows
+ * (x̃1 ⊗ x̃2)ᵀ (§5.2) streamed again into a 9×9 QR factor R, its null vector by
+ * poi_qr_null. PO_EDEGENERATE when σ8 ≤ POI_RANK_TOL σ1 (a plane, a pure
+ * rotation: rounding, ~1e-15; one correspondence 10⁴ times farther out than the rest in both
+ * images: σ8 ≈ 1e-8 σ1, and F is determined).
+ */
+static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const cond2 *c1,
+                          const cond2 *c2, double f[9])
+{
+    double R[81], Vt[81], big = -1.0;
+    size_t i, ibig = 0, k;
+    int a, b;
+    /* the largest row first: a far point then sits in R's first row and the others rotate
+     * against it with small angles (Givens QR is then accurate row by row, as Householder QR
+     * with rows sorted by norm: Powell & Reid 1969); in data order, its rotation would mix
+     * its rounding into every row of R */
+    for (i = 0; i < n; i++) {
+        double p[3], q[3], r2;
+        conditioned(c1, x1 + 3 * i, p);
+        conditioned(c2, x2 + 3 * i, q);
+        r2 = poi_dot3(p, p) * poi_dot3(q, q); /* ‖x̃1 ⊗ x̃2‖² */
+        if (r2 > big) {
+            big = r2;
+            ibig = i;
+        }
+    }
+    memset(R, 0, sizeof R);
+    for (k = 0; k < n; k++) {
+        double p[3], q[3], row[9];
+        i = k == 0 ? ibig : k <= ibig ? k - 1 : k;
+        conditioned(c1, x1 + 3 * i, p);
+        conditioned(c2, x2 + 3 * i, q);
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++)
+                row[3 * a + b] = p[a] * q[b];
+        poi_qr_update(9, R, row);
+    }
+    return poi_qr_null(9, R, Vt, f);
+}
+
 po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, double F[9])
 {
     double S[36], M[81], f[9], G[9], lam2, tr = 0;
@@ -755,12 +802,14 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
             M[9 * i + j] = S[6 * mono_of[i / 3][j / 3] + mono_of[i % 3][j % 3]];
     for (i = 0; i < 9; i++)
         tr += M[10 * i];
-    /* f̂ = vec F̂: the eigenvector of the smallest eigenvalue */
+    /* f̂ = vec F̂: the eigenvector of the smallest eigenvalue, kept when its predicted error
+     * ε tr/λ8 is below POI_NORMAL_TOL; else (far points, rank below 8) the SVD of A, which
+     * also tests the rank, on σ */
     if ((st = smallest_eigvec9(M, f, &lam2)) != PO_OK)
         return st;
-    /* rank of A below 8 ⇔ the second smallest eigenvalue vanishes (relative to trace AᵀA) */
-    if (!(lam2 > 1e-12 * tr))
-        return PO_EDEGENERATE;
+    if (!poi_normal_accurate(lam2, tr, POI_NORMAL_TOL) &&
+        (st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
+        return st;
     poi_enforce_rank2(f);
     uncondition(&c1, &c2, f, G);
     if (!poi_normalize_signed(G, 9))

@@ -467,6 +467,51 @@ static void essential_8pt_exact_and_noisy(void **state)
     }
 }
 
+/* RMS Sampson distance of the correspondences under M (normalised coordinates) */
+static double sampson_rms_n(const double M[9], size_t n, const double *a, const double *b)
+{
+    double ss = 0, d;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        assert_int_equal(po_sampson_distance(M, a + 3 * i, b + 3 * i, &d), PO_OK);
+        ss += d * d;
+    }
+    return sqrt(ss / (double)n);
+}
+
+/*
+ * Issue 12 §2: po_essential_8pt inherits the 8-point's normal equations. Exact data with one
+ * correspondence 10…10⁴ times farther out than the rest (in image 1, in image 2): the
+ * Sampson RMS at most 10 times (plus 1e-14 and 1e-15 of the largest coordinate: rounding)
+ * that of the SVD of the same conditioned system (tu_svd_8pt), both projected by
+ * po_essential_project.
+ */
+static void essential_8pt_far_point(void **state)
+{
+    int which, k;
+    unsigned long long seed;
+    (void)state;
+    for (which = 1; which <= 2; which++)
+        for (k = 1; k <= 4; k++)
+            for (seed = 1; seed <= 4; seed++) {
+                pair_scene s;
+                double E[9], F[9], Er[9], est, ref, eps_floor;
+                make_scene(&s, GENERAL, 500 + seed);
+                tu_far_correspondence(NPT, s.n1, s.n2, s.E, pow(10.0, k), which,
+                                      1.1 * (double)seed);
+                assert_int_equal(po_essential_8pt(NPT, s.n1, s.n2, E), PO_OK);
+                tu_svd_8pt(NPT, s.n1, s.n2, F);
+                assert_int_equal(po_essential_project(F, Er), PO_OK);
+                est = sampson_rms_n(E, NPT, s.n1, s.n2);
+                ref = sampson_rms_n(Er, NPT, s.n1, s.n2);
+                eps_floor = 1e-14 + 1e-15 * fmax(tu_absmax(s.n1, 3 * NPT), tu_absmax(s.n2, 3 * NPT));
+                if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                    print_message("far 1e%d in image %d, seed %llu: Sampson RMS %.3g, SVD %.3g\n",
+                                  k, which, seed, est, ref);
+                assert_true(est <= 10.0 * ref + eps_floor);
+            }
+}
+
 static void essential_8pt_bad_input(void **state)
 {
     pair_scene s;
@@ -1207,6 +1252,7 @@ int main(void)
         cmocka_unit_test(essential_5pt_scale_and_sign_invariant),
         cmocka_unit_test(essential_5pt_bad_input),
         cmocka_unit_test(essential_8pt_exact_and_noisy),
+        cmocka_unit_test(essential_8pt_far_point),
         cmocka_unit_test(essential_8pt_bad_input),
         cmocka_unit_test(relative_orientation_exact),
         cmocka_unit_test(relative_orientation_cheirality),

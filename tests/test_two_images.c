@@ -466,6 +466,52 @@ static void eight_point_degenerate(void **state)
     assert_memory_equal(F, keep, sizeof F);
 }
 
+/* ---- one correspondence far from the others (issue 12 §2: normal equations) ---- */
+
+/* RMS Sampson distance (pixels) of the correspondences under F (defined below) */
+static double sampson_rms(const double F[9], size_t n, const double *x1, const double *x2);
+
+/* the scene's last correspondence replaced by one `far` times farther out (testutil) */
+static void far_correspondence(double far, int which, double angle)
+{
+    double F[9];
+    true_F(F);
+    tu_far_correspondence(S.n, S.x1, S.x2, F, far, which, angle);
+}
+
+/*
+ * Issue 12 §2: exact data with one correspondence 10…10⁴ times farther out than the rest,
+ * in image 1 or in image 2. The normal equations square the condition number: before,
+ * po_fundamental_8pt had a Sampson RMS up to 10⁷ times that of an SVD of the same
+ * conditioned system here. Now at most 10 times (plus 1e-11 px, the rounding of F in
+ * pixels). (Far in both images, where it returned PO_EDEGENERATE, is in test_two_images.py:
+ * against this one-sided Jacobi, more accurate than a QR-based SVD on such graded rows, it
+ * reaches 30 times; against LAPACK's SVD, once.)
+ */
+static void eight_point_far_point(void **state)
+{
+    double F[9], Fr[9];
+    int which, k;
+    unsigned long long seed;
+    (void)state;
+    for (which = 1; which <= 2; which++)
+        for (k = 1; k <= 4; k++)
+            for (seed = 1; seed <= 6; seed++) {
+                double far = pow(10.0, k), est, ref, eps_floor;
+                make_pair(900 + seed, GENERIC, 20, 0, 0);
+                far_correspondence(far, which, 0.7 * (double)seed);
+                assert_int_equal(po_fundamental_8pt(S.n, S.x1, S.x2, F), PO_OK);
+                tu_svd_8pt(S.n, S.x1, S.x2, Fr);
+                est = sampson_rms(F, S.n, S.x1, S.x2);
+                ref = sampson_rms(Fr, S.n, S.x1, S.x2);
+                eps_floor = 1e-11 + 1e-15 * fmax(tu_absmax(S.x1, 3 * S.n), tu_absmax(S.x2, 3 * S.n));
+                if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                    print_message("far %g in image(s) %d, seed %llu: Sampson RMS %.3g, SVD %.3g\n",
+                                  far, which, seed, est, ref);
+                assert_true(est <= 10.0 * ref + eps_floor);
+            }
+}
+
 static void seven_point_exact(void **state)
 {
     double F[27], Ft[9], keep[27];
@@ -726,6 +772,7 @@ int main(void)
         cmocka_unit_test(eight_point_exact),
         cmocka_unit_test(eight_point_noisy),
         cmocka_unit_test(eight_point_degenerate),
+        cmocka_unit_test(eight_point_far_point),
         cmocka_unit_test(seven_point_exact),
         cmocka_unit_test(seven_point_paths_agree),
         cmocka_unit_test(focal_lengths),

@@ -138,7 +138,9 @@ PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double 
  * OpenCV), f = vec F as the eigenvector of the smallest eigenvalue of AᵀA with the rows
  * (x1 ⊗ x2)ᵀ — streamed into a 9×9 accumulator in two passes over the points, O(n) time —
  * then rank 2 enforced by the spec's three SVD steps (F̂ → U diag(λ1, λ2, 0) V) and the
- * conditioning undone. x1ᵀ F x2 = 0; OpenCV's FM_8POINT returns Fᵀ (on the same points the
+ * conditioning undone. AᵀA squares the condition number: where its eigenvector would lose
+ * accuracy (tr AᵀA/λ8 > 1000, e.g. one point far from the others), a third pass streams the
+ * rows into a QR factor of A and takes its null vector, as accurate as an SVD of A. x1ᵀ F x2 = 0; OpenCV's FM_8POINT returns Fᵀ (on the same points the
  * two agree to ~1e-12, measured).
  *
  * n       number of correspondences, ≥ 8
@@ -147,8 +149,8 @@ PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double 
  * F       out: 3×3, unit Frobenius norm, rank 2; sign: the entry of largest magnitude > 0
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 8), PO_ENONFINITE (NaN/Inf),
  *         PO_EDEGENERATE (a point at infinity, all points of an image coincide, or the
- *         system has rank < 8: repeated, collinear, or coplanar points with a camera motion
- *         that leaves F undetermined).
+ *         system has rank < 8, σ8 ≤ 1e-11 σ1 of the conditioned A: repeated, collinear, or
+ *         coplanar points with a camera motion that leaves F undetermined), PO_ELAPACK.
  * Allocates nothing.
  */
 PO_API po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2,

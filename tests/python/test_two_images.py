@@ -252,3 +252,51 @@ def numpy_8pt(x1, x2):
 def test_8pt_kernels_match_lapack(seed, n):
     K, R, C, P, x1, x2 = scene(40 + seed, n=n, sigma=0.5)
     assert same_up_to_scale(porient.fundamental_8pt(x1, x2), numpy_8pt(x1, x2), 1e-9)
+
+
+def svd_8pt(x1, x2):
+    """numpy_8pt with the SVD of A itself instead of eigh of AᵀA (issue 12 §2)."""
+    def cond(x):
+        c = x.mean(0)
+        s = np.sqrt(2) / np.mean(np.linalg.norm(x - c, axis=1))
+        return np.array([[s, 0, -s * c[0]], [0, s, -s * c[1]], [0, 0, 1]])
+    T1, T2 = cond(x1), cond(x2)
+    a = np.hstack([x1, np.ones((len(x1), 1))]) @ T1.T
+    b = np.hstack([x2, np.ones((len(x2), 1))]) @ T2.T
+    A = np.einsum("ni,nj->nij", a, b).reshape(-1, 9)
+    U, s, Vt = np.linalg.svd(np.linalg.svd(A)[2][-1].reshape(3, 3))
+    F = T1.T @ (U @ np.diag([s[0], s[1], 0]) @ Vt) @ T2
+    return F / np.linalg.norm(F)
+
+
+def far_correspondence(x1, x2, F, far, which, angle):
+    """The last correspondence replaced by an exact one `far` times the mean distance from
+    the centroid in image 1 (which & 1), image 2 (which & 2) or both; x1ᵀ F x2 = 0."""
+    x1, x2 = x1.copy(), x2.copy()
+    c1, c2 = x1.mean(0), x2.mean(0)
+    d1 = np.mean(np.linalg.norm(x1 - c1, axis=1))
+    d2 = np.mean(np.linalg.norm(x2 - c2, axis=1))
+    x1[-1] = c1 + (far if which & 1 else 0.3) * d1 * np.array([np.cos(angle), np.sin(angle)])
+    l2 = F.T @ np.r_[x1[-1], 1.0]
+    n = l2[:2] / np.hypot(l2[0], l2[1])
+    x2[-1] = c2 - (l2[:2] @ c2 + l2[2]) / np.hypot(l2[0], l2[1]) * n
+    if which & 2:
+        x2[-1] += far * d2 * np.array([-n[1], n[0]])
+    return x1, x2
+
+
+@pytest.mark.parametrize("which", [1, 2, 3])
+@pytest.mark.parametrize("far", [10.0, 1e2, 1e3, 1e4])
+def test_8pt_one_far_correspondence(which, far):
+    """Issue 12 §2: exact data, one correspondence far from the others (in image 1, 2 or
+    both). The normal equations squared the condition number: Sampson RMS up to 10⁷ times
+    the SVD's and PO_EDEGENERATE far in both images; now ≤ 10 times (+ rounding)."""
+    for seed in range(8):
+        K, R, C, P, x1, x2 = scene(70 + seed, n=20)
+        x1, x2 = far_correspondence(x1, x2, hz_F(P[0], P[1]).T, far, which, 0.7 * seed)
+        F = porient.fundamental_8pt(x1, x2)
+        # the floor: rounding, 1e-11 px, and ε of the far point's coordinates
+        floor = 1e-11 + 1e-15 * max(np.abs(x1).max(), np.abs(x2).max())
+        assert sampson_rms(F, x1, x2) <= 10 * sampson_rms(svd_8pt(x1, x2), x1, x2) + floor
+        E = porient.essential_8pt(x1, x2)  # the same 8-point (E then projected)
+        assert np.isfinite(E).all()
