@@ -620,6 +620,54 @@ static po_status dlt_full_solve(const dlt_moments *mo, double u[12], double *rat
     return PO_OK;
 }
 
+/* the conditioned point X̃ (as pass 2 of po_dlt) and image coordinates ũ, ṽ of x */
+static void dlt_conditioned(const double x[3], const double X[4], const double c2[2], double s2,
+                            const double c3[3], double s3, double *uu, double *vv,
+                            double Xc[4])
+{
+    double f = s2 / x[2];
+    *uu = x[0] * f - s2 * c2[0];
+    *vv = x[1] * f - s2 * c2[1];
+    condition_point3(X, c3, s3, Xc);
+}
+
+/*
+ * The conditioned u from an SVD of the DLT system itself (see linalg.h: normal equations):
+ * its rows (spec §4.2) streamed again into a 12×12 QR factor, its null vector by
+ * poi_qr_null. PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
+ */
+static po_status dlt_by_qr(size_t n, const double *x, const double *X, const double c2[2],
+                           double s2, const double c3[3], double s3, double u[12])
+{
+    double R[144], Vt[144], big = -1.0;
+    size_t i, ibig = 0, j;
+    int k;
+    /* the largest rows first (as in the 8-point's f8_by_qr: Givens QR is then accurate row
+     * by row, and a far point's rounding stays out of the other rows of R) */
+    for (i = 0; i < n; i++) {
+        double Xc[4], uu, vv, r2;
+        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc);
+        if (r2 > big) {
+            big = r2;
+            ibig = i;
+        }
+    }
+    memset(R, 0, sizeof R);
+    for (j = 0; j < n; j++) {
+        double Xc[4], r1[12], r2[12], uu, vv;
+        i = j == 0 ? ibig : j <= ibig ? j - 1 : j;
+        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        for (k = 0; k < 4; k++) {
+            r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
+            r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
+        }
+        poi_qr_update(12, R, r1);
+        poi_qr_update(12, R, r2);
+    }
+    return poi_qr_null(12, R, Vt, u);
+}
+
 po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
 {
     dlt_moments mo;
@@ -756,9 +804,12 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
         if (st != PO_OK)
             return st;
     }
-    /* repeated points, or points and centre on a twisted cubic: a second (near) null vector */
-    if (!(ratio2 > DEGENERATE_RATIO * DEGENERATE_RATIO))
-        return PO_EDEGENERATE;
+    /* the vector of N is kept when its predicted error ε/ratio2 is small; else (a point far
+     * from the others; repeated points, or points and centre on a twisted cubic: a second
+     * null vector) the SVD of the system, which tests the rank on σ */
+    if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
+        (st = dlt_by_qr(n, x, X, c2, s2, c3, s3, u)) != PO_OK)
+        return st;
     if (!poi_finite(u, 12))
         return PO_EDEGENERATE;
     uncondition(u, c2, s2, c3, s3, P);
@@ -937,7 +988,9 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
     st = poi_svd_inplace(18, 18, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
-    if (!(sv[16] > DEGENERATE_RATIO * sv[0]))
+    /* rank on σ of the system itself (POI_RANK_TOL: a line far from the others is no rank
+     * loss) */
+    if (!(sv[16] > POI_RANK_TOL * sv[0]))
         return PO_EDEGENERATE;
     if (!p_from_pbar(pb, Pc))
         return PO_EDEGENERATE;
@@ -1028,7 +1081,9 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
-    if (!(sv[10] > DEGENERATE_RATIO * sv[0]))
+    /* rank on σ of the system itself (POI_RANK_TOL: a point far from the others shrinks σ11
+     * with the square of its distance, and is no rank loss) */
+    if (!(sv[10] > POI_RANK_TOL * sv[0]))
         return PO_EDEGENERATE;
     uncondition(u, c2, s2, c3, s3, P);
     return PO_OK;

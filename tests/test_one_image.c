@@ -424,6 +424,54 @@ static void dlt_garbage_matches_full_svd(void **state)
     }
 }
 
+/*
+ * An object point `far` times farther from the others (a unit box) along the image plane of
+ * camera R, X0: it stays in front (its depth is that of the box's centre) and images near
+ * the border of a wide-angle view, ever farther out (a point near the principal plane).
+ */
+static void far_lateral(const double R[9], const double X0[3], double far, double angle,
+                        double X[4])
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        X[k] = X0[k] + (-X0[0] * R[6] - X0[1] * R[7] - X0[2] * R[8]) * R[6 + k] +
+               far * (cos(angle) * R[k] + sin(angle) * R[3 + k]);
+    X[3] = 1.0;
+}
+
+/*
+ * Issue 12 §2: exact data, one object point 10…10⁴ times farther out than the rest. The
+ * normal equations square the condition number: before, po_dlt returned PO_EDEGENERATE at
+ * 10⁴ and a reprojection RMS up to 3·10⁵ times that of the SVD of the same conditioned
+ * system (dlt_full_svd) at 10²–10³. Now at most 10 times (plus 1e-11 px and 1e-15 of the
+ * largest image coordinate: rounding).
+ */
+static void dlt_far_point(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], Q[12], Ref[12], c[3] = {0, 0, 0}, h[3] = {1, 1, 1};
+    int k, t;
+    (void)state;
+    tu_seed(&r, 31);
+    for (k = 1; k <= 4; k++)
+        for (t = 0; t < 10; t++) {
+            double est, ref, eps_floor;
+            random_camera(&r, K, R, X0, P);
+            tu_random_points(&r, 13, c, h, gX);
+            far_lateral(R, X0, pow(10.0, k), tu_uniform(&r, 0, 6.283), gX + 48);
+            tu_project(P, 13, gX, 0, &r, gx);
+            assert_int_equal(po_dlt(13, gx, gX, Q), PO_OK);
+            dlt_full_svd(13, gx, gX, Ref);
+            est = tu_reproj_rms(Q, 13, gX, gx);
+            ref = tu_reproj_rms(Ref, 13, gX, gx);
+            eps_floor = 1e-11 + 1e-15 * tu_absmax(gx, 3 * 13); /* rounding */
+            if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                print_message("far 1e%d in image 1, seed %d: reprojection RMS %.3g, SVD %.3g\n",
+                              k, t, est, ref);
+            assert_true(est <= 10.0 * ref + eps_floor);
+        }
+}
+
 static void dlt_bad_input(void **state)
 {
     tu_rng r;
@@ -641,6 +689,42 @@ static void dlt_points_lines(void **state)
         gX[4 * i + 2] = 0.5;
     tu_project(P, 10, gX, 0, &r, gx);
     assert_int_equal(po_dlt_points_lines(10, gx, gX, 0, gl, gYZ, NULL, Q), PO_EDEGENERATE);
+}
+
+/*
+ * The same with points and lines (po_dlt_points_lines) and lines alone (po_dlt_lines), which
+ * factor their rows by QR already: one point, or one line, far out is no rank loss (before,
+ * the rank test on σ11 < 1e-6 σ1 rejected a point 10³ or 10⁴ times farther out), and the
+ * estimate reprojects to rounding relative to the image coordinates.
+ */
+static void dlt_lines_far(void **state)
+{
+    tu_rng r;
+    double K[9], R[9], X0[3], P[12], Q[12], c[3] = {0, 0, 0}, h[3] = {1, 1, 1};
+    int k, t, i;
+    (void)state;
+    tu_seed(&r, 32);
+    for (k = 1; k <= 4; k++)
+        for (t = 0; t < 5; t++) {
+            double far = pow(10.0, k), xmax = 0, e[6];
+            random_camera(&r, K, R, X0, P);
+            /* 6 points, the last far; 4 lines; then 12 lines, the last through two far points */
+            tu_random_points(&r, 6, c, h, gX);
+            far_lateral(R, X0, far, tu_uniform(&r, 0, 6.283), gX + 20);
+            tu_project(P, 6, gX, 0, &r, gx);
+            make_lines(&r, P, 12, gL, gl, gYZ, 0);
+            for (i = 0; i < 18; i++)
+                xmax = fmax(xmax, fmax(fabs(gx[3 * (i % 6)]), fabs(gx[3 * (i % 6) + 1])));
+            assert_int_equal(po_dlt_points_lines(6, gx, gX, 4, gl, gYZ, NULL, Q), PO_OK);
+            assert_true(tu_reproj_rms(Q, 6, gX, gx) <= 1e-12 * xmax);
+            far_lateral(R, X0, far, 0.3 * t, gYZ + 8 * 11);
+            far_lateral(R, X0, far, 0.3 * t + 0.01, gYZ + 8 * 11 + 4);
+            po_join_points3(gYZ + 8 * 11, gYZ + 8 * 11 + 4, gL + 6 * 11);
+            tu_project(P, 2, gYZ + 8 * 11, 0, &r, e);
+            po_join_points2(e, e + 3, gl + 3 * 11);
+            assert_int_equal(po_dlt_lines(12, gl, gL, Q), PO_OK);
+            assert_up_to_scale(Q, P, 12, 1e-8);
+        }
 }
 
 static void refine_projection(void **state)
@@ -892,11 +976,13 @@ int main(void)
         cmocka_unit_test(dlt_exact),
         cmocka_unit_test(dlt_noisy_matches_full_svd),
         cmocka_unit_test(dlt_garbage_matches_full_svd),
+        cmocka_unit_test(dlt_far_point),
         cmocka_unit_test(dlt_bad_input),
         cmocka_unit_test(dlt_twisted_cubic),
         cmocka_unit_test(dlt_lines_exact),
         cmocka_unit_test(dlt_lines_noisy_and_bad),
         cmocka_unit_test(dlt_points_lines),
+        cmocka_unit_test(dlt_lines_far),
         cmocka_unit_test(refine_projection),
         cmocka_unit_test(vgg_model_house),
         cmocka_unit_test(vgg_corridor),

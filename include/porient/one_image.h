@@ -97,11 +97,13 @@ PO_API void po_line_conditions(const double P[12], const double l[3], double Aba
  * complement and solved with the same accuracy as the SVD of the 2n×12 matrix (checked
  * against the full SVD: reprojection RMS equal to 0.1 %, P to ~1e-8 on 0.5 px noise). Data
  * that fit no camera (the residual comparable to the spread of the points) take the full
- * 12×12 symmetric eigen solver instead, with the same result.
+ * 12×12 symmetric eigen solver instead, with the same result. Where the normal matrix would
+ * lose accuracy (tr N/λ11 > 1000, e.g. one point far from the others) a third pass streams
+ * the rows into a QR factor and takes its null vector, as accurate as an SVD of the system.
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 6), PO_ENONFINITE,
  * PO_EDEGENERATE (an image point at infinity; coplanar or collinear object points;
  * repeated points or points and centre on a twisted cubic: a second singular value of the
- * conditioned system below 1e-6 of the largest). P untouched on error.
+ * conditioned system below 1e-11 of the largest), PO_ELAPACK. P untouched on error.
  */
 PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]);
 
@@ -117,8 +119,8 @@ PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]
  * P  out: 3×4, ‖P‖ = 1.  Exact on noise-free data. Allocates nothing, O(n).
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 9), PO_ENONFINITE,
  * PO_EDEGENERATE (a zero line, lines through one point or in one plane, a second
- * singular value of the conditioned 2n×18 system below 1e-6 of the largest, or a P̄ whose
- * rays do not meet in a centre).
+ * singular value of the conditioned 2n×18 system below 1e-11 of the largest, or a P̄ whose
+ * rays do not meet in a centre), PO_ELAPACK.
  */
 PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12]);
 
@@ -138,7 +140,7 @@ PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double
  * l   nl×3 image lines, YZ nl×8 two homogeneous object points per line (Y_j, Z_j)
  * w   nl weights > 0 or NULL
  * returns PO_OK, PO_EINVAL (NULL, a weight ≤ 0), PO_ETOOFEW (fewer than 11 constraints),
- * PO_ENONFINITE, PO_EDEGENERATE (as po_dlt). Allocates nothing, O(np + nl).
+ * PO_ENONFINITE, PO_EDEGENERATE (as po_dlt), PO_ELAPACK. Allocates nothing, O(np + nl).
  */
 PO_API po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_t nl,
                                      const double *l, const double *YZ, const double *w,

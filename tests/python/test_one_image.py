@@ -256,3 +256,38 @@ def test_vgg_corridor_lines_help():
         # and with all points the lines do not hurt
         Pa = porient.dlt_points_lines(x, X, l, L3[:, :3], L3[:, 3:])
         assert rms(Pa, X, x) <= 1.02 * rms(porient.dlt(x, X), X, x)
+
+
+# ---- one observation far from the others (issue 12 §2: normal equations) ----
+
+def far_lateral(R, X0, far, angle):
+    """A point `far` units out along the image plane of the camera R, X0 at the depth of the
+    origin: in front, imaged ever farther out (a point near the principal plane)."""
+    return X0 + (R[2] @ -X0) * R[2] + far * (np.cos(angle) * R[0] + np.sin(angle) * R[1])
+
+
+@pytest.mark.parametrize("far", [10.0, 1e2, 1e3, 1e4])
+def test_dlt_one_far_point_or_line(far):
+    """Issue 12 §2: exact data, one object point (one line) far from the others. po_dlt's
+    normal equations gave up to 10⁵ times the reprojection RMS of the SVD of the same system
+    and PO_EDEGENERATE at 10⁴, po_dlt_points_lines PO_EDEGENERATE at 10³ (rank test σ11 <
+    1e-6 σ1); now ≤ 10 times the SVD's (+ rounding: 1e-11 px and 1e-15 of the largest
+    coordinate), and the lines' and the mixed estimate exact to rounding."""
+    for seed in range(6):
+        K, R, X0, P = random_camera()
+        X = rng.uniform(-1, 1, (13, 3))
+        X[-1] = far_lateral(R, X0, far, seed)
+        x = project(P, X)
+        floor = 1e-11 + 1e-15 * np.abs(x).max()
+        assert rms(porient.dlt(x, X), X, x) <= 10 * rms(numpy_dlt(x, X), X, x) + floor
+        # lines: the last through two far points
+        E = rng.uniform(-1, 1, (12, 2, 3))
+        E[-1] = [far_lateral(R, X0, far, seed), far_lateral(R, X0, far, seed + 0.01)]
+        L = np.array([porient.join_points3(np.r_[a, 1], np.r_[b, 1]) for a, b in E])
+        l = np.array([np.cross(*porient.project_points(P, e)) for e in E])
+        # (po_dlt_lines factors its rows by QR already: P̄ is the SVD's; P from P̄ adds its
+        # own rounding)
+        assert same_up_to_scale(porient.dlt_lines(l, L), P, 1e-8)
+        # points and lines, the far point among 6 points with 4 ordinary lines
+        Pm = porient.dlt_points_lines(x[-6:], X[-6:], l[:4], E[:4, 0], E[:4, 1])
+        assert rms(Pm, X[-6:], x[-6:]) <= 1e-12 * np.abs(x).max()
