@@ -2,6 +2,7 @@
  * Spec §6 (German §5): the trifocal tensor. T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ
  * for P1 = [I | 0] (eq. 5 / 22), Hartley & Zisserman's T_i^{jk}.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -893,13 +894,23 @@ static void packed_mul(const double *Rp, const double t[27], double r[27])
 }
 
 /*
+ * The normal matrix's vector is kept while ε tr N/λ2 ≤ TRI_NORMAL_TOL (λ2 > 1e-5 tr N: the
+ * eigenvector error ≈ ε λmax/λ2 stays below 1e-10). Looser than POI_NORMAL_TOL: 100 exact
+ * triplets of an ordinary scene already have tr N/λ2 of 6e3–1e5 (the linear system has
+ * directions the transfer hardly sees), and there the transfer error of N's vector is within
+ * 0.1 times that of an SVD of the rows (plus 1e-11 px); one triplet 10 times farther out
+ * than the rest takes tr N/λ2 beyond 2e5, to the QR path.
+ */
+#define TRI_NORMAL_TOL (1e5 * DBL_EPSILON)
+
+/*
  * The unit null vector t of the (weighted) constraint rows and an upper triangular 27×27
  * factor w->R with RᵀR = their normal matrix up to a multiple of I (for the algebraic
  * minimisation, where ‖t‖ = 1 makes that irrelevant). The normal matrix (in w->u.qr.R)
- * is used when it is well conditioned (λ2 > 1e-5 tr N ≥ 1e-5 λmax: the eigenvector error
- * ≈ ε λmax/λ2 stays below 1e-10); otherwise the rows are streamed again into a QR
- * factor, whose null vector is accurate to ε σmax/σ26. PO_EDEGENERATE when σ26 ≤ 1e-9
- * σmax (not unique). Without want_R, w->R is left undefined on that path.
+ * is used when it is well conditioned (TRI_NORMAL_TOL); otherwise the rows are streamed
+ * again into a QR factor, whose null vector is accurate to ε σmax/σ26. PO_EDEGENERATE when
+ * σ26 ≤ POI_RANK_TOL σmax (not unique; on σ, so that one triplet far from the others is
+ * no rank loss). Without want_R, w->R is left undefined on that path.
  */
 static po_status solve_rows(const tri_input *in, int pts, int lines, const double *T,
                             double fline, int want_R, double t[27], tri_work *w,
@@ -915,7 +926,8 @@ static po_status solve_rows(const tri_input *in, int pts, int lines, const doubl
     sk.fline = fline;
     accumulate(in, pts, lines, T, &sk);
     expand_compact(S, S3, N);
-    if (!smallest_eigvec(N, t, &lam2, &tr, w->R) || !(lam2 > 1e-5 * tr)) {
+    if (!smallest_eigvec(N, t, &lam2, &tr, w->R) ||
+        !poi_normal_accurate(lam2, tr, TRI_NORMAL_TOL)) {
         double sv[N27];
         poi_qr_init(&w->u.qr, N27);
         memset(&sk, 0, sizeof sk);
@@ -925,7 +937,7 @@ static po_status solve_rows(const tri_input *in, int pts, int lines, const doubl
         /* t: the last row of Vᵀ in the SVD of the QR factor, which it destroys (Vᵀ in R) */
         if ((st = poi_svd_inplace(N27, N27, w->u.qr.R, sv, NULL, w->R)) != PO_OK)
             return st;
-        if (!(sv[N27 - 2] > 1e-9 * sv[0]))
+        if (!(sv[N27 - 2] > POI_RANK_TOL * sv[0]))
             return PO_EDEGENERATE;
         memcpy(t, w->R + (N27 - 1) * N27, sizeof(double) * N27);
         if (want_R) {

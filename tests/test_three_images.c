@@ -535,6 +535,137 @@ static void noisy_and_consistent(void **state)
     }
 }
 
+/* ---- one triplet far from the others (issue 12 §2: normal equations) ---- */
+
+/* Hartley's conditioning as po_trifocal_linear's (centroid, RMS distance √2): C (3×3) */
+static void rms_conditioning(size_t n, const double *x, double C[9])
+{
+    double cx = 0, cy = 0, ss = 0, sc;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        cx += x[3 * i] / x[3 * i + 2] / (double)n;
+        cy += x[3 * i + 1] / x[3 * i + 2] / (double)n;
+    }
+    for (i = 0; i < n; i++) {
+        double du = x[3 * i] / x[3 * i + 2] - cx, dv = x[3 * i + 1] / x[3 * i + 2] - cy;
+        ss += du * du + dv * dv;
+    }
+    sc = sqrt(2.0 * (double)n / ss);
+    memset(C, 0, 9 * sizeof(double));
+    C[0] = C[4] = sc;
+    C[2] = -sc * cx;
+    C[5] = -sc * cy;
+    C[8] = 1.0;
+}
+
+/* The reference: the same conditioned rows x̃1 ⊗ a_s ⊗ b_t (a_s, b_t the lines through x̃2,
+ * x̃3 parallel to the axes) solved by the SVD of A itself (tu_svd), deconditioned:
+ * T_a = Σ_i C1_ia C2⁻¹ T̃_i C3⁻ᵀ. n ≤ 16. */
+static void svd_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
+                         double T[27])
+{
+    double C[3][9], A[64 * 27], sv[27], Vt[27 * 27], Ci[2][9], U[27];
+    size_t i;
+    int k, a, j, q, p, r;
+    assert_true(n <= 16);
+    rms_conditioning(n, x1, C[0]);
+    rms_conditioning(n, x2, C[1]);
+    rms_conditioning(n, x3, C[2]);
+    for (i = 0; i < n; i++) {
+        double y[3][3], l2[2][3], l3[2][3];
+        const double *x[3] = {x1 + 3 * i, x2 + 3 * i, x3 + 3 * i};
+        for (k = 0; k < 3; k++) {
+            double e[3] = {x[k][0] / x[k][2], x[k][1] / x[k][2], 1.0};
+            tu_mat3_vec(C[k], e, y[k]);
+        }
+        l2[0][0] = 0; l2[0][1] = -1; l2[0][2] = y[1][1];
+        l2[1][0] = 1; l2[1][1] = 0;  l2[1][2] = -y[1][0];
+        l3[0][0] = 0; l3[0][1] = -1; l3[0][2] = y[2][1];
+        l3[1][0] = 1; l3[1][1] = 0;  l3[1][2] = -y[2][0];
+        for (p = 0; p < 2; p++)
+            for (r = 0; r < 2; r++)
+                for (a = 0; a < 3; a++)
+                    for (j = 0; j < 3; j++)
+                        for (q = 0; q < 3; q++)
+                            A[(4 * i + 2 * (size_t)p + (size_t)r) * 27 + 9 * (size_t)a +
+                              3 * (size_t)j + (size_t)q] = y[0][a] * l2[p][j] * l3[r][q];
+    }
+    tu_svd(4 * n, 27, A, sv, Vt);
+    tu_inv3(C[1], Ci[0]);
+    tu_inv3(C[2], Ci[1]);
+    for (i = 0; i < 3; i++) /* U_i = C2⁻¹ T̃_i C3⁻ᵀ */
+        for (j = 0; j < 3; j++)
+            for (q = 0; q < 3; q++) {
+                double t = 0;
+                for (p = 0; p < 3; p++)
+                    for (r = 0; r < 3; r++)
+                        t += Ci[0][3 * j + p] * Vt[26 * 27 + 9 * i + 3 * (size_t)p + (size_t)r] *
+                             Ci[1][3 * q + r];
+                U[9 * i + 3 * (size_t)j + (size_t)q] = t;
+            }
+    for (a = 0; a < 3; a++)
+        for (k = 0; k < 9; k++)
+            T[9 * a + k] = C[0][a] * U[k] + C[0][3 + a] * U[9 + k] + C[0][6 + a] * U[18 + k];
+}
+
+/* RMS distance (pixels) of the points transferred into image 3 from their observations */
+static double transfer_rms(const double T[27], size_t n, const double *x1, const double *x2,
+                           const double *x3)
+{
+    double ss = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double y[3];
+        assert_int_equal(po_trifocal_transfer(T, x1 + 3 * i, x2 + 3 * i, y), PO_OK);
+        ss += pow(y[0] / y[2] - x3[3 * i], 2) + pow(y[1] / y[2] - x3[3 * i + 1], 2);
+    }
+    return sqrt(ss / (double)n);
+}
+
+/*
+ * Issue 12 §2: exact data, one triplet 10…10⁴ times farther out than the rest (along the
+ * image planes of cameras 1 and 2, in front of all three). po_trifocal_linear already left
+ * its normal equations for a QR factor when they were ill-conditioned, but its rank test
+ * (σ26 ≤ 1e-9 σ1) returned a false PO_EDEGENERATE at 10⁴; now POI_RANK_TOL. The transfer
+ * RMS at most 10 times (plus 1e-11 px and 1e-15 of the largest coordinate: rounding) that
+ * of the SVD of the same system.
+ */
+static void linear_far_triplet(void **state)
+{
+    tu_rng r;
+    scene s;
+    double X[4 * 12], x[3][3 * 12], T[27], Tr[27];
+    int k, t, m;
+    size_t i;
+    (void)state;
+    tu_seed(&r, 77);
+    for (k = 1; k <= 4; k++)
+        for (t = 0; t < 6; t++) {
+            double d[3], nd, est, ref, eps_floor;
+            make_scene(&r, 0, &s);
+            random_points(&r, 12, X);
+            cross(s.R[0] + 6, s.R[1] + 6, d);
+            nd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (d[0] * s.R[2][6] + d[1] * s.R[2][7] + d[2] * s.R[2][8] < 0)
+                nd = -nd;
+            for (m = 0; m < 3; m++)
+                X[44 + m] = 3.0 * pow(10.0, k) * d[m] / nd + X[44 + m];
+            for (m = 0; m < 3; m++)
+                for (i = 0; i < 12; i++)
+                    project(s.P[m], X + 4 * i, x[m] + 3 * i);
+            assert_int_equal(po_trifocal_linear(12, x[0], x[1], x[2], 0, NULL, NULL, NULL, T),
+                             PO_OK);
+            svd_trifocal(12, x[0], x[1], x[2], Tr);
+            est = transfer_rms(T, 12, x[0], x[1], x[2]);
+            ref = transfer_rms(Tr, 12, x[0], x[1], x[2]);
+            eps_floor = 1e-11 + 1e-15 * tu_absmax(x[2], 36); /* rounding */
+            if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                print_message("far 1e%d in image 1, seed %d: transfer RMS %.3g, SVD %.3g\n",
+                              k, t, est, ref);
+            assert_true(est <= 10.0 * ref + eps_floor);
+        }
+}
+
 static void linear_bad_input(void **state)
 {
     tu_rng r;
@@ -1938,6 +2069,7 @@ int main(void)
         cmocka_unit_test(residuals_bad_input),
         cmocka_unit_test(linear_exact),
         cmocka_unit_test(noisy_and_consistent),
+        cmocka_unit_test(linear_far_triplet),
         cmocka_unit_test(linear_bad_input),
         cmocka_unit_test(linear_degenerate),
         cmocka_unit_test(extraction_exact),

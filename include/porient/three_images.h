@@ -177,7 +177,7 @@ PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const doubl
  * one at 1.25.
  * returns PO_OK, PO_EINVAL (NULL with a nonzero count), PO_ENONFINITE, PO_ETOOFEW (fewer
  * than 26 constraints), PO_EDEGENERATE (a point at infinity; conditioning impossible, e.g.
- * all points coincide; or the solution is not unique, σ26 ≤ 1e-9 σ1 of the conditioned
+ * all points coincide; or the solution is not unique, σ26 ≤ 1e-11 σ1 of the conditioned
  * system, e.g. all points on one plane), PO_ELAPACK.
  */
 PO_API po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,

@@ -490,3 +490,27 @@ def test_optimal_segments(collinear):
         porient.trifocal_optimal_segments(*x, segments=(s[0], s[1][:5], s[2]))
     with pytest.raises(ValueError):
         porient.trifocal_optimal_segments(*x, segments=(s[0], s[1]))
+
+
+@pytest.mark.parametrize("far", [10.0, 1e2, 1e3, 1e4])
+def test_linear_one_far_triplet(far):
+    """Issue 12 §2: exact data, one triplet far from the others (along the image planes of
+    cameras 1 and 2, in front of all three): no false PO_EDEGENERATE (its rank test on σ26
+    gave one at 10⁴), and the transfer RMS ≤ 10 times that of numpy's SVD of the same
+    conditioned system (+ rounding: 1e-11 px and 1e-15 of the largest coordinate)."""
+    for _ in range(6):
+        P = scene()
+        X = points(12)
+        d = np.cross(np.linalg.qr(P[0][:, :3].T)[0][:, 2], np.linalg.qr(P[1][:, :3].T)[0][:, 2])
+        d = d / np.linalg.norm(d)
+        X[-1, :3] += 3.0 * far * d
+        if any((Pk @ X[-1])[2] * np.linalg.det(Pk[:, :3]) <= 0 for Pk in P):
+            X[-1, :3] -= 6.0 * far * d
+        x = [project(Pk, X) for Pk in P]
+
+        def transfer_rms(T):
+            t = porient.trifocal_transfer(T, x[0], x[1])
+            return np.sqrt(np.mean(np.sum((t - x[2][:, :2]) ** 2, 1)))
+        floor = 1e-11 + 1e-15 * np.abs(x[2]).max()
+        assert transfer_rms(porient.trifocal_linear(*x)) <= \
+            10 * transfer_rms(numpy_linear(*x)) + floor
