@@ -677,11 +677,10 @@ double poi_quad9(const double M[81], const double v[9])
  * pivot's unit vector is the classical "fix the best-determined coordinate" solution — and
  * *lam2 = a Rayleigh quotient ≥ λ8 (the second smallest eigenvalue) from a few steps of
  * inverse iteration deflated by v: tiny exactly when the rank of A is below 8. Falls back
- * to LAPACK's eigensolver if the iteration stalls (λ9 ≈ λ8).
+ * to LAPACK's eigensolver if the iteration stalls (λ9 ≈ λ8). *fac: the factor (of M + δI).
  */
-static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
+static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2, ldl9 *fac)
 {
-    ldl9 f;
     double Ms[81], w[9], tr = 0, dv;
     int i, it;
     for (i = 0; i < 9; i++)
@@ -692,13 +691,13 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
     memcpy(Ms, M, sizeof Ms);
     for (i = 0; i < 9; i++)
         Ms[10 * i] += 1e-15 * tr;
-    ldl9_factor(Ms, 1e-17 * tr, &f);
+    ldl9_factor(Ms, 1e-17 * tr, fac);
     memset(v, 0, 9 * sizeof(double));
-    v[f.perm[8]] = 1.0;
-    ldl9_solve(&f, v, v);
+    v[fac->perm[8]] = 1.0;
+    ldl9_solve(fac, v, v);
     unit9(v);
     for (it = 0; it < 60; it++) {
-        ldl9_solve(&f, v, w);
+        ldl9_solve(fac, v, w);
         unit9(w);
         dv = 0;
         if (poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6) < 0)
@@ -722,10 +721,10 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
     }
     /* λ8: inverse iteration in the orthogonal complement of v */
     memset(w, 0, sizeof w);
-    w[f.perm[7]] = 1.0;
+    w[fac->perm[7]] = 1.0;
     for (it = 0; it < 4; it++) {
         double c;
-        ldl9_solve(&f, w, w);
+        ldl9_solve(fac, w, w);
         c = poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6);
         for (i = 0; i < 9; i++)
             w[i] -= c * v[i];
@@ -736,6 +735,55 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2)
 }
 
 /* ---- the 8-point algorithm ---------------------------------------------------------- */
+
+/* up to ε tr/λ8 ≤ F8_REFINE_TOL (tr/λ8 ≤ 1e8) one step of f8_refine makes N's vector as
+ * accurate as A's (its second-order term (ε tr/λ8)² stays below 1e-15); beyond, the QR */
+#define F8_REFINE_TOL (1e8 * DBL_EPSILON)
+
+/*
+ * One step of refinement of f̂ (unit) from AᵀA by the rows of A themselves, in the middle
+ * band where AᵀA's vector is off by ε tr/λ8 ≥ POI_NORMAL_TOL but that is still small: the
+ * residuals r = A f̂ (streamed again, conditioned points, 9 products a row), g = Aᵀ r, and the
+ * Jacobi–Davidson correction δ ⟂ f̂ of (AᵀA − ρ) δ = −(g − ρ f̂), ρ = ‖r‖², solved with the
+ * factor K of AᵀA: δ = −K⁻¹(g − ρ f̂) + α K⁻¹ f̂, α such that f̂ᵀδ = 0. The rounding of g is
+ * Aᵀ times that of r, so it reaches δ through (AᵀA)⁻¹Aᵀ = A⁺, amplified by 1/σ8, not 1/σ8²
+ * (corrected semi-normal equations, Björck): one step brings the error from ε tr/λ8 to the
+ * SVD's ε √(tr/λ8) plus (ε tr/λ8)², for ~40 flops a point.
+ */
+static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 *c1,
+                      const cond2 *c2, const ldl9 *K, double f[9])
+{
+    double g[9] = {0}, z1[9], z2[9], rho = 0.0, a = 0.0, b = 0.0;
+    size_t i;
+    int j, k;
+    for (i = 0; i < n; i++) {
+        double p[3], q[3], row[9], r = 0.0;
+        conditioned(c1, x1 + 3 * i, p);
+        conditioned(c2, x2 + 3 * i, q);
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                row[3 * j + k] = p[j] * q[k];
+        for (j = 0; j < 9; j++)
+            r += row[j] * f[j];
+        for (j = 0; j < 9; j++)
+            g[j] += r * row[j];
+        rho += r * r;
+    }
+    for (j = 0; j < 9; j++)
+        g[j] -= rho * f[j];
+    ldl9_solve(K, g, z1);
+    ldl9_solve(K, f, z2);
+    for (j = 0; j < 9; j++) {
+        a += f[j] * z1[j];
+        b += f[j] * z2[j];
+    }
+    if (!(b != 0.0) || !isfinite(a / b))
+        return;
+    for (j = 0; j < 9; j++)
+        z1[j] = f[j] - z1[j] + (a / b) * z2[j];
+    if (poi_finite(z1, 9) && unit9(z1) > 0.0)
+        memcpy(f, z1, sizeof z1);
+}
 
 /*
  * The conditioned f̂ from an SVD of A itself (see linalg.h: normal equations): the rows
@@ -781,6 +829,7 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const co
 po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, double F[9])
 {
     double S[36], M[81], f[9], G[9], lam2, tr = 0;
+    ldl9 K;
     cond2 c1, c2;
     int i, j;
     po_status st;
@@ -805,10 +854,13 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     /* f̂ = vec F̂: the eigenvector of the smallest eigenvalue, kept when its predicted error
      * ε tr/λ8 is below POI_NORMAL_TOL; else (far points, rank below 8) the SVD of A, which
      * also tests the rank, on σ */
-    if ((st = smallest_eigvec9(M, f, &lam2)) != PO_OK)
+    if ((st = smallest_eigvec9(M, f, &lam2, &K)) != PO_OK)
         return st;
-    if (!poi_normal_accurate(lam2, tr, POI_NORMAL_TOL) &&
-        (st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
+    if (poi_normal_accurate(lam2, tr, POI_NORMAL_TOL))
+        ; /* ordinary data: N's vector as accurate as A's */
+    else if (poi_normal_accurate(lam2, tr, F8_REFINE_TOL))
+        f8_refine(n, x1, x2, &c1, &c2, &K, f); /* tr/λ8 ≤ 1e8: one step from the rows */
+    else if ((st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
         return st;
     poi_enforce_rank2(f);
     uncondition(&c1, &c2, f, G);
