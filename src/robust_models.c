@@ -354,7 +354,9 @@ static double f_residual(void *user, const double *F, size_t i)
  * inlier sets spread over the images, whose own conditioning differs little, and it saved
  * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
  * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
- * iteration from the current F (solve_normal9_warm), rank 2 by the nearest singular matrix
+ * iteration from the current F (solve_normal9_warm; where that vector would lose accuracy,
+ * tr/λ2 > 1000 by poi_normal_lam2, the weighted rows streamed into a QR factor instead, see
+ * linalg.h), rank 2 by the nearest singular matrix
  * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of
  * the current F, tried here, made F from exact points 2.5 times worse on the synthetic
  * scenes of test_robust: Sampson's fixed-point scheme is biased.)
@@ -427,10 +429,48 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     for (i = 0; i < 9; i++)
         for (l = 0; l < 9; l++)
             M[9 * i + l] = S[6 * pid[i / 3][l / 3] + pid[i % 3][l % 3]];
-    /* the current F, conditioned, starts the inverse iteration */
+    /* the current F, conditioned, starts the inverse iteration; N's vector is kept when its
+     * predicted error is small (linalg.h: normal equations), else (a point far from the
+     * others, or no vector) the SVD of the weighted rows themselves, rank tested on σ */
     condition_f(&c1, &c2, F, F0);
-    if (!solve_normal9_warm(M, F0, Fc))
-        return 1;
+    {
+        double G9[81], tr = 0.0;
+        for (i = 0; i < 9; i++)
+            tr += M[10 * i];
+        if (!solve_normal9_warm(M, F0, Fc) ||
+            !poi_normal_accurate(poi_normal_lam2(9, M, Fc, G9), tr, POI_NORMAL_TOL)) {
+            double R[81], Vt[81], big = -1.0;
+            size_t jbig = 0, t;
+            for (j = 0; j < k; j++) { /* the largest row first (see f8_by_qr) */
+                const double *p = d->cuv + 4 * idx[j];
+                double r2 = (w ? fmax(w[j], 0.0) : 1.0) * (1.0 + p[0] * p[0] + p[1] * p[1]) *
+                            (1.0 + p[2] * p[2] + p[3] * p[3]);
+                if (r2 > big) {
+                    big = r2;
+                    jbig = j;
+                }
+            }
+            memset(R, 0, sizeof R);
+            for (t = 0; t < k; t++) {
+                const double *p;
+                double a[3], row[9], sw;
+                j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
+                p = d->cuv + 4 * idx[j];
+                sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
+                a[0] = sw * p[0];
+                a[1] = sw * p[1];
+                a[2] = sw;
+                for (i = 0; i < 3; i++) {
+                    row[3 * i] = a[i] * p[2];
+                    row[3 * i + 1] = a[i] * p[3];
+                    row[3 * i + 2] = a[i];
+                }
+                poi_qr_update(9, R, row);
+            }
+            if (poi_qr_null(9, R, Vt, Fc) != PO_OK)
+                return 1;
+        }
+    }
     poi_enforce_rank2(Fc); /* spec §5.2: the rank-2 step of po_fundamental_8pt */
     uncondition(&c1, &c2, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
@@ -1204,12 +1244,39 @@ static double p_residual(void *user, const double *P, size_t i)
  * Weighted DLT (spec §4.2 with weights): image points conditioned over the subset (x̃ = s(x
  * − m)), object points likewise in 3D (X̃ = (s₃(X − m₃), 1), X Euclidean; points at infinity
  * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) streamed into
- * the 12×12 normal matrix, P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
+ * the 12×12 normal matrix (or, where its eigenvector would lose accuracy, into a QR factor:
+ * linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
  */
+/* the two rows of observation i in p_refit's conditioning (image c2, object m3, s3) */
+static void p_rows(const pdata *d, size_t i, const cond *c2, const double m3[3], double s3,
+                   double r1[12], double r2[12])
+{
+    const double *X = d->X + 4 * i, *u = d->uv + 2 * i;
+    double Xt[4], uu = c2->s * (u[0] - c2->mx), vv = c2->s * (u[1] - c2->my);
+    int a;
+    if (X[3] != 0.0) {
+        for (a = 0; a < 3; a++)
+            Xt[a] = s3 * (X[a] / X[3] - m3[a]);
+        Xt[3] = 1.0;
+    } else {
+        for (a = 0; a < 3; a++)
+            Xt[a] = s3 * X[a];
+        Xt[3] = 0.0;
+    }
+    for (a = 0; a < 4; a++) {
+        r1[a] = Xt[a];
+        r1[4 + a] = 0.0;
+        r1[8 + a] = -uu * Xt[a];
+        r2[a] = 0.0;
+        r2[4 + a] = Xt[a];
+        r2[8 + a] = -vv * Xt[a];
+    }
+}
+
 static int p_refit(void *user, size_t k, const size_t *idx, const double *w, double *P)
 {
     const pdata *d = (const pdata *)user;
-    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0;
+    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0, trM = 0;
     cond c2;
     size_t j, nf = 0;
     int a, b;
@@ -1238,26 +1305,8 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     s3 = sqrt(3.0 * (double)nf / s3);
     memset(M, 0, sizeof M);
     for (j = 0; j < k; j++) {
-        const double *X = d->X + 4 * idx[j], *u = d->uv + 2 * idx[j];
-        double Xt[4], r1[12], r2[12], uu = c2.s * (u[0] - c2.mx), vv = c2.s * (u[1] - c2.my);
-        double wj = w ? w[j] : 1.0;
-        if (X[3] != 0.0) {
-            for (a = 0; a < 3; a++)
-                Xt[a] = s3 * (X[a] / X[3] - m3[a]);
-            Xt[3] = 1.0;
-        } else {
-            for (a = 0; a < 3; a++)
-                Xt[a] = s3 * X[a];
-            Xt[3] = 0.0;
-        }
-        for (a = 0; a < 4; a++) {
-            r1[a] = Xt[a];
-            r1[4 + a] = 0.0;
-            r1[8 + a] = -uu * Xt[a];
-            r2[a] = 0.0;
-            r2[4 + a] = Xt[a];
-            r2[8 + a] = -vv * Xt[a];
-        }
+        double r1[12], r2[12], wj = w ? w[j] : 1.0;
+        p_rows(d, idx[j], &c2, m3, s3, r1, r2);
         for (a = 0; a < 12; a++)
             for (b = a; b < 12; b++)
                 M[12 * a + b] += wj * (r1[a] * r1[b] + r2[a] * r2[b]);
@@ -1265,8 +1314,41 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     for (a = 0; a < 12; a++)
         for (b = 0; b < a; b++)
             M[12 * a + b] = M[12 * b + a];
-    if (poi_eig_sym(12, M, ev, Z) != PO_OK || !(ev[1] > 1e-12 * ev[11]))
-        return 1;
+    /* N's vector when its predicted error is small (linalg.h: normal equations), else (a
+     * point far from the others, or a rank loss) the SVD of the weighted rows, rank on σ */
+    for (a = 0; a < 12; a++)
+        trM += M[13 * a];
+    if (poi_eig_sym(12, M, ev, Z) != PO_OK || !poi_normal_accurate(ev[1], trM, POI_NORMAL_TOL)) {
+        double R[144], big = -1.0;
+        size_t jbig = 0, t;
+        for (j = 0; j < k; j++) { /* the largest rows first (see po_dlt's dlt_by_qr) */
+            double r1[12], r2[12], rr = 0.0;
+            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
+            for (a = 0; a < 12; a++)
+                rr += r1[a] * r1[a] + r2[a] * r2[a];
+            rr *= w ? fmax(w[j], 0.0) : 1.0;
+            if (rr > big) {
+                big = rr;
+                jbig = j;
+            }
+        }
+        memset(R, 0, sizeof R);
+        for (t = 0; t < k; t++) {
+            double r1[12], r2[12], sw;
+            j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
+            sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
+            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
+            for (a = 0; a < 12; a++) {
+                r1[a] *= sw;
+                r2[a] *= sw;
+            }
+            poi_qr_update(12, R, r1);
+            poi_qr_update(12, R, r2);
+        }
+        /* the null vector into Z's first row (Z: scratch) */
+        if (poi_qr_null(12, R, M, Z) != PO_OK)
+            return 1;
+    }
     /* P = T₂⁻¹ P̃ T₃ with T₂⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1], T₃ = [s₃ I, −s₃ m₃; 0 1] */
     for (a = 0; a < 3; a++) {
         const double *row = Z + 4 * a;

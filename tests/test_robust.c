@@ -1461,6 +1461,112 @@ static void refine_builtin_models(void **state)
     assert_memory_equal(F, Fall, sizeof F);
 }
 
+/* ---- refits with one observation far from the others (issue 12 §2) ---- */
+
+/* The DLT reference: RMS conditioning (√2, √3), the rows (−X̃ᵀ, 0ᵀ, ũ X̃ᵀ), (0ᵀ, −X̃ᵀ, ṽ X̃ᵀ)
+ * solved by the SVD of A itself (tu_svd), P = T⁻¹ P̃ S. */
+static void svd_dlt(size_t n, const double *x, const double *X, double P[12])
+{
+    double c2[2] = {0, 0}, c3[3] = {0, 0, 0}, s2 = 0, s3 = 0, A[2 * 16 * 12], sv[12], Vt[144];
+    size_t i;
+    int k;
+    assert_true(n <= 16);
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 2; k++)
+            c2[k] += x[3 * i + k] / x[3 * i + 2] / (double)n;
+        for (k = 0; k < 3; k++)
+            c3[k] += X[4 * i + k] / X[4 * i + 3] / (double)n;
+    }
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 2; k++)
+            s2 += pow(x[3 * i + k] / x[3 * i + 2] - c2[k], 2);
+        for (k = 0; k < 3; k++)
+            s3 += pow(X[4 * i + k] / X[4 * i + 3] - c3[k], 2);
+    }
+    s2 = sqrt(2.0 * (double)n / s2);
+    s3 = sqrt(3.0 * (double)n / s3);
+    for (i = 0; i < n; i++) {
+        double u = s2 * (x[3 * i] / x[3 * i + 2] - c2[0]), v = s2 * (x[3 * i + 1] / x[3 * i + 2] - c2[1]);
+        double Xc[4], *r1 = A + 24 * i, *r2 = r1 + 12;
+        for (k = 0; k < 3; k++)
+            Xc[k] = s3 * (X[4 * i + k] / X[4 * i + 3] - c3[k]);
+        Xc[3] = 1.0;
+        for (k = 0; k < 4; k++) {
+            r1[k] = -Xc[k]; r1[4 + k] = 0;      r1[8 + k] = u * Xc[k];
+            r2[k] = 0;      r2[4 + k] = -Xc[k]; r2[8 + k] = v * Xc[k];
+        }
+    }
+    tu_svd(2 * n, 12, A, sv, Vt);
+    for (k = 0; k < 4; k++) { /* T⁻¹ P̃ (T⁻¹ = [1/s 0 cx; 0 1/s cy; 0 0 1]), then · S */
+        double p8 = Vt[132 + 8 + k];
+        P[k] = Vt[132 + k] / s2 + c2[0] * p8;
+        P[4 + k] = Vt[132 + 4 + k] / s2 + c2[1] * p8;
+        P[8 + k] = p8;
+    }
+    for (i = 0; i < 3; i++) {
+        double t = 0;
+        for (k = 0; k < 3; k++) {
+            t += P[4 * i + k] * c3[k];
+            P[4 * i + k] *= s3;
+        }
+        P[4 * i + 3] -= s3 * t;
+    }
+}
+
+/*
+ * Exact data with one observation 10…10⁴ times farther out than the rest, the start a little
+ * off: the refits of po_refine_fundamental (f_refit) and po_refine_dlt (p_refit) summed
+ * normal equations, whose rank tests on λ rejected the far cases (the refit failed and the
+ * start came back) and whose vectors were off by the square of the condition number. Now the
+ * Sampson RMS (reprojection RMS) at most 10 times that of an SVD of the conditioned system
+ * (plus 1e-11 px and 1e-15 of the largest coordinate: rounding).
+ */
+static void refine_far_point(void **state)
+{
+    static scene s;
+    tu_rng r;
+    int k, t, i;
+    (void)state;
+    tu_seed(&r, 620);
+    for (k = 1; k <= 4; k++)
+        for (t = 0; t < 4; t++) {
+            double Ft[9], F[9], Fr[9], P[12], Pr[12], est, ref, eps_floor, far = pow(10.0, k);
+            double a = tu_uniform(&r, 0, 6.283);
+            make_scene(&r, &s, 16, 16, 0, 0.0);
+            /* F: the last correspondence far out in image 1 */
+            assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
+            tu_far_correspondence(16, s.x[0], s.x[1], Ft, far, 1, a);
+            for (i = 0; i < 9; i++)
+                F[i] = Ft[i] * (1.0 + 1e-4 * tu_uniform(&r, -1, 1));
+            assert_int_equal(po_refine_fundamental(16, s.x[0], s.x[1], PO_MEST_CAUCHY, 1.0, 5, F),
+                             PO_OK);
+            tu_svd_8pt(16, s.x[0], s.x[1], Fr);
+            est = sampson_rms(F, 16, s.x[0], s.x[1]);
+            ref = sampson_rms(Fr, 16, s.x[0], s.x[1]);
+            eps_floor = 1e-11 + 1e-15 * fmax(tu_absmax(s.x[0], 48), tu_absmax(s.x[1], 48));
+            if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                print_message("far 1e%d in image 1, seed %d: F Sampson RMS %.3g, SVD %.3g\n",
+                              k, t, est, ref);
+            assert_true(est <= 10.0 * ref + eps_floor);
+            /* P: the last object point far out along camera 1's image plane */
+            for (i = 0; i < 3; i++)
+                s.X[60 + i] = s.X0[0][i] + 12.0 * s.R[0][6 + i] +
+                              far * (cos(a) * s.R[0][i] + sin(a) * s.R[0][3 + i]);
+            tu_project(s.P[0], 16, s.X, 0, NULL, s.x[0]);
+            for (i = 0; i < 12; i++)
+                P[i] = s.P[0][i] * (1.0 + 1e-4 * tu_uniform(&r, -1, 1));
+            assert_int_equal(po_refine_dlt(16, s.x[0], s.X, PO_MEST_CAUCHY, 1.0, 5, P), PO_OK);
+            svd_dlt(16, s.x[0], s.X, Pr);
+            est = tu_reproj_rms(P, 16, s.X, s.x[0]);
+            ref = tu_reproj_rms(Pr, 16, s.X, s.x[0]);
+            eps_floor = 1e-11 + 1e-15 * tu_absmax(s.x[0], 48);
+            if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
+                print_message("far 1e%d in image 1, seed %d: P reprojection RMS %.3g, SVD %.3g\n",
+                              k, t, est, ref);
+            assert_true(est <= 10.0 * ref + eps_floor);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1486,6 +1592,7 @@ int main(void)
         cmocka_unit_test(trifocal_outlier_levels),
         cmocka_unit_test(trifocal_bad_input),
         cmocka_unit_test(refine_builtin_models),
+        cmocka_unit_test(refine_far_point),
     };
     return cmocka_run_group_tests_name("robust", tests, NULL, NULL);
 }
