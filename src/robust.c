@@ -21,6 +21,11 @@
 #define PROSAC_BETA 0.05   /* PROSAC: chance that a random match supports a wrong model */
 #define PROSAC_PSI 0.05    /* PROSAC: admitted chance that the support is random */
 #define PROSAC_EXACT 128   /* PROSAC: exact binomial tail up to this many points */
+#define PROSAC_TN 10000    /* PROSAC: T_N under the automatic cap (the former default cap) */
+#define CAP_EPS 0.2        /* the automatic cap: the bound at this inlier ratio, */
+#define CAP_FACTOR 2.0     /* times this, */
+#define CAP_MIN 10000.0    /* at least this (the former fixed default), */
+#define CAP_MAX 1e7        /* at most this (models of large samples) */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -76,7 +81,7 @@ void po_robust_options_init(po_robust_options *opt)
     opt->size = sizeof *opt;
     opt->threshold = 1.0;
     opt->confidence = 0.999;
-    opt->max_iterations = 10000;
+    opt->max_iterations = 0; /* automatic, sized by the confidence (auto_cap) */
     opt->seed = 0x5eedUL;
     opt->scoring = PO_SCORE_MSAC;
     opt->local_optimization = 1;
@@ -98,7 +103,7 @@ po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *o)
         o->size = sizeof *o;
     }
     if (!(o->threshold > 0.0) || !isfinite(o->threshold) || !(o->confidence > 0.0) ||
-        !(o->confidence < 1.0) || o->max_iterations == 0 || o->scoring < PO_SCORE_MSAC ||
+        !(o->confidence < 1.0) || o->scoring < PO_SCORE_MSAC ||
         o->scoring > PO_SCORE_LMEDS || o->mestimator < PO_MEST_NONE ||
         o->mestimator > PO_MEST_TUKEY || !(o->mestimator_scale >= 0.0) ||
         !isfinite(o->mestimator_scale))
@@ -249,6 +254,9 @@ typedef struct engine {
     void *user;
     poi_residuals_fn batch; /* optional: the residuals of a run of observations at once */
     size_t n, dim, min_refit;
+    size_t cap;       /* the samples drawn at most: max_iterations or auto_cap */
+    size_t prosac_tn; /* PROSAC's T_N */
+    double kbound;    /* the adaptive bound of the best model, unclamped (HUGE_VAL: none) */
     po_robust_options o;
     double t, t2;
     poi_rng rng;
@@ -629,21 +637,57 @@ static void local_optimize(engine *e, int full)
         lo_iterate(e, full);
 }
 
-/* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ) */
-static size_t iteration_bound(const engine *e)
+/* the chance that one sample is all-inlier and its model survives the SPRT, for `count`
+ * inliers: εᵐ (1 − 1/A) */
+static double good_sample_chance(const engine *e, size_t count)
 {
-    double eps = (double)e->best_count / (double)e->n;
-    double pm = pow(eps, (double)e->m->sample_size), k;
-    if (pm >= 1.0)
-        return 1;
-    if (pm <= 0.0)
-        return e->o.max_iterations;
+    double pm = pow((double)count / (double)e->n, (double)e->m->sample_size);
     if (e->sprt && isfinite(e->A))
         pm *= 1.0 - 1.0 / e->A; /* a good sample's model survives the SPRT with 1 − 1/A */
-    k = log(1.0 - e->o.confidence) / log1p(-pm);
-    if (!(k < (double)e->o.max_iterations))
-        return e->o.max_iterations;
+    return pm;
+}
+
+/* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ), clamped to the cap; the
+ * unclamped value into e->kbound (for the stop reason) */
+static size_t iteration_bound(engine *e)
+{
+    double pm = good_sample_chance(e, e->best_count), k;
+    if (pm >= 1.0) {
+        e->kbound = 1.0;
+        return 1;
+    }
+    k = pm <= 0.0 ? HUGE_VAL : log(1.0 - e->o.confidence) / log1p(-pm);
+    e->kbound = k < 1.0 ? 1.0 : ceil(k);
+    if (!(k < (double)e->cap))
+        return e->cap;
     return k < 1.0 ? 1 : (size_t)ceil(k);
+}
+
+/* the confidence reached after `it` samples with `count` inliers: 1 − (1 − P)^it */
+static double reached_confidence(const engine *e, size_t it, size_t count)
+{
+    double pm = good_sample_chance(e, count);
+    if (pm >= 1.0)
+        return 1.0;
+    return -expm1((double)it * log1p(-pm));
+}
+
+/*
+ * The automatic cap (max_iterations 0): CAP_FACTOR times the adaptive bound at an inlier
+ * ratio of CAP_EPS, within [CAP_MIN, CAP_MAX]. A fixed cap is a confidence only for one
+ * sample size and inlier ratio: 10⁴ samples find an all-inlier 7-point sample at 80%
+ * outliers with 12% probability (bench_robust: a wrong F in 11 of 20 scenes, 0 of 20 with
+ * this cap). The factor covers a best model a little short of the full inlier set (190 of
+ * 200 inliers: 1.4 times the bound) and the SPRT's loss of good models.
+ */
+static size_t auto_cap(size_t m, double confidence)
+{
+    double k = CAP_FACTOR * log(1.0 - confidence) / log1p(-pow(CAP_EPS, (double)m));
+    if (!(k > CAP_MIN))
+        k = CAP_MIN;
+    if (!(k < CAP_MAX))
+        k = CAP_MAX;
+    return (size_t)ceil(k);
 }
 
 /* PROSAC order: indices by quality descending, ties by index (heap sort: deterministic) */
@@ -799,7 +843,7 @@ static size_t prosac_bound(engine *e, size_t bound)
         surv = 1.0 - 1.0 / e->A; /* as in iteration_bound */
     for (i0 = 0; i0 < n; i0 += CHUNK)
         residuals(e, e->best, i0, n - i0 < CHUNK ? n - i0 : CHUNK, e->res + i0);
-    prosac_init(&ps, m, n, e->o.max_iterations);
+    prosac_init(&ps, m, n, e->prosac_tn);
     for (k = 1; k < n; k++) {
         double pm = surv, kn;
         size_t j;
@@ -837,6 +881,8 @@ static void fill_info(const engine *e, po_robust_info *info, size_t iterations, 
     r.rms = rms;
     r.score = msac;
     r.stop_reason = stop;
+    r.cap = e->cap;
+    r.confidence = n_in ? reached_confidence(e, iterations, n_in) : 0.0;
     s = info->size < sizeof r ? info->size : sizeof r;
     memcpy(info, &r, s);
 }
@@ -868,7 +914,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                      size_t *n_inliers)
 {
     const po_robust_model *m = e->m;
-    size_t smp[MAX_SAMPLE], it, bound = e->o.max_iterations, i, n = e->n, k, n_in;
+    size_t smp[MAX_SAMPLE], it, bound = e->cap, i, n = e->n, k, n_in;
     int stop;
     double ss, msac;
     prosac ps = {0, 0.0, 0.0};
@@ -879,7 +925,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     if (e->o.quality) {
         sort_by_quality(e->o.quality, e->perm, n);
         memcpy(e->order, e->perm, sizeof(size_t) * n);
-        prosac_init(&ps, m->sample_size, n, e->o.max_iterations);
+        prosac_init(&ps, m->sample_size, n, e->prosac_tn);
         prosac_imin_table(e);
     }
     poi_rng_seed(&e->rng, e->o.seed);
@@ -940,7 +986,9 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                 bound = prosac_bound(e, bound);
         }
     }
-    stop = it >= e->o.max_iterations ? PO_STOP_MAX_ITERATIONS : PO_STOP_CONFIDENCE;
+    /* the cap, not the bound, ended the run: the requested confidence was not reached */
+    stop = it >= e->cap && !(e->kbound <= (double)e->cap) ? PO_STOP_MAX_ITERATIONS
+                                                          : PO_STOP_CONFIDENCE;
     /* every hypothesis fell to the SPRT (a short run): the one that looked best */
     if (!e->have_best && e->rej_frac >= 0.0) {
         memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
@@ -1064,6 +1112,9 @@ po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_res
     e.n = n;
     e.dim = model->model_dim;
     e.min_refit = model->min_refit ? model->min_refit : model->sample_size;
+    e.cap = o->max_iterations ? o->max_iterations : auto_cap(model->sample_size, o->confidence);
+    e.prosac_tn = o->max_iterations ? o->max_iterations : PROSAC_TN;
+    e.kbound = HUGE_VAL;
     e.o = *o;
     e.t = o->threshold;
     e.t2 = o->threshold * o->threshold;

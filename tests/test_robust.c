@@ -211,8 +211,10 @@ static void line_outlier_levels(void **state)
             r2[i] = line_residual(&d, ltrue, i);
         check_marks(mask, n, n_in, r2, 1.0, 0.93, 0.99);
         assert_int_equal(info.n_inliers, cnt);
-        assert_true(info.iterations <= opt.max_iterations);
+        assert_true(info.iterations <= info.cap);
+        assert_int_equal(info.cap, 10000); /* automatic: CAP_MIN for samples of 2 */
         assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
+        assert_true(info.confidence >= opt.confidence && info.confidence <= 1.0);
         /* as accurate as the least-squares line through the true inliers */
         for (i = 0; i < n_in; i++)
             idx[i] = i;
@@ -391,9 +393,6 @@ static void line_bad_input(void **state)
     assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
     po_robust_options_init(&opt);
     opt.confidence = 1.0;
-    assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
-    po_robust_options_init(&opt);
-    opt.max_iterations = 0;
     assert_int_equal(po_ransac(&m, &d, 20, &opt, l, NULL, NULL), PO_EINVAL);
     po_robust_options_init(&opt);
     opt.scoring = 9;
@@ -599,7 +598,7 @@ static void fundamental_outlier_levels(void **state)
         assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt), PO_OK);
         sampson_r2(Ft, n, s.x[0], s.x[1], r2);
         check_marks(mask, n, n_in, r2, 1.0, 0.93, min_prec[k]);
-        assert_true(info.iterations <= opt.max_iterations);
+        assert_true(info.iterations <= info.cap);
         assert_int_equal(info.n_inliers, cnt);
         /* as accurate as the all-inlier estimate */
         assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
@@ -854,13 +853,19 @@ static void fundamental_degenerate_input(void **state)
     }
     assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
                      PO_EDEGENERATE);
-    assert_true(info.iterations <= opt.max_iterations);
-    /* the iteration bound holds at 90% outliers */
+    assert_true(info.iterations <= info.cap);
+    /* the automatic cap of 7-point samples at the default confidence 0.999:
+     * 2 log(0.001) / log(1 − 0.2⁷) = 1079329.85 (80% outliers, doubled) */
+    assert_int_equal(info.cap, 1079330);
+    /* the iteration bound holds at 90% outliers, and the stop says the cap ended the run
+     * below the requested confidence: 1 − (1 − 0.1⁷)²⁰ at most */
     make_scene(&r, &s, n, 10, 0, 0.5);
     opt.max_iterations = 20;
     assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt), PO_OK);
     assert_int_equal(info.iterations, 20);
+    assert_int_equal(info.cap, 20);
     assert_int_equal(info.stop_reason, PO_STOP_MAX_ITERATIONS);
+    assert_true(info.confidence < 1e-3);
     /* too few, NULL, NaN, bad options */
     po_robust_options_init(&opt);
     assert_int_equal(po_ransac_fundamental(6, s.x[0], s.x[1], &opt, F, mask, &cnt),

@@ -15,7 +15,7 @@
  * as alternatives, Wald's SPRT to reject bad hypotheses after a few observations, adaptive
  * termination k = log(1 − confidence) / log(1 − εᵐ (1 − 1/A)) from the best inlier ratio ε
  * (A the SPRT threshold; with PROSAC its own rule, see quality), capped by max_iterations
- * (a hard bound on the samples drawn),
+ * (a hard bound on the samples drawn; by default sized by the confidence, see there),
  * LO-RANSAC on each new best model (least squares on the inliers iterated while the inlier
  * set grows, then an iteratively reweighted least-squares polish: the bound is taken from
  * its inlier count) and once more at the end with an inner RANSAC of non-minimal samples
@@ -97,7 +97,10 @@ enum po_mestimator {
 /** Why the sampling stopped (po_robust_info.stop_reason). */
 enum po_robust_stop {
     PO_STOP_CONFIDENCE = 0,     /* the adaptive bound for the requested confidence was met */
-    PO_STOP_MAX_ITERATIONS = 1, /* max_iterations samples were drawn */
+    PO_STOP_MAX_ITERATIONS = 1, /* the cap (max_iterations, or the automatic cap: info->cap)
+                                 * was reached before the adaptive bound: the requested
+                                 * confidence was NOT reached (info->confidence says what
+                                 * was) */
     PO_STOP_CANCELLED = 2,      /* the progress callback returned nonzero */
     PO_STOP_NO_MODEL = 3        /* no sample gave a model (degenerate data) */
 };
@@ -109,13 +112,20 @@ enum po_robust_stop {
  */
 typedef struct po_robust_info {
     size_t size;
-    size_t iterations;        /* minimal samples drawn (≤ max_iterations) */
+    size_t iterations;        /* minimal samples drawn (≤ cap) */
     size_t models;            /* hypotheses scored */
     size_t local_optimizations; /* LO runs */
     size_t n_inliers;         /* final inliers (residual ≤ threshold²) */
     double rms;               /* sqrt of the mean squared residual of the final inliers */
     double score;             /* final MSAC cost Σ min(r², t²) over all observations */
     int stop_reason;          /* enum po_robust_stop */
+    /* appended fields (ABI growth: written only when size covers them) */
+    size_t cap;               /* the cap on the samples that was in force (max_iterations,
+                               * or the automatic one) */
+    double confidence;        /* the confidence reached: 1 − (1 − P)^iterations with P the
+                               * chance of an all-inlier sample that survives the SPRT, at
+                               * the final best model's inlier ratio (≥ the requested one
+                               * after PO_STOP_CONFIDENCE, except under PROSAC's own rule) */
 } po_robust_info;
 
 /**
@@ -126,7 +136,14 @@ typedef struct po_robust_info {
  * threshold     inlier threshold t in pixels (default 1): Sampson distance for F and E,
  *               reprojection error for P, point transfer error into image 3 for T.
  * confidence    probability of having drawn one all-inlier sample (default 0.999), in (0, 1).
- * max_iterations  hard upper bound on the minimal samples drawn (default 10000, ≥ 1).
+ * max_iterations  hard upper bound on the minimal samples drawn (≥ 1), or 0 (the default):
+ *               the automatic cap, sized by the confidence: max(10⁴, 2 k(0.2)) with
+ *               k(ε) = log(1 − confidence) / log(1 − εᵐ) the adaptive bound at 80% outliers
+ *               (doubled for the inliers that the threshold and the SPRT lose): 1.08·10⁶
+ *               for F and T at the default confidence, 2.2·10⁵ for P, 4.3·10⁴ for E. Data
+ *               with fewer than about 20% inliers reach it before the requested confidence
+ *               (PO_STOP_MAX_ITERATIONS); the default used to be a fixed 10⁴, which at 80%
+ *               outliers gives about 12% confidence for F.
  * seed          PRNG seed (default 0x5eed): equal seeds, equal results, bit for bit.
  * scoring       a value of enum po_robust_scoring, default PO_SCORE_MSAC.
  * local_optimization  nonzero (default): LO-RANSAC on each new best model.

@@ -2,8 +2,11 @@
 
 Every estimator returns ``(model, info)``: info is a dict with ``inliers`` (boolean array),
 ``n_inliers``, ``iterations``, ``models`` (hypotheses scored), ``local_optimizations``,
-``rms`` (pixels, over the inliers), ``score`` (MSAC cost) and ``stop_reason`` (one of
-"confidence", "max_iterations", "cancelled", "no_model"). The same seed gives bit-identical
+``rms`` (pixels, over the inliers), ``score`` (MSAC cost), ``stop_reason`` (one of
+"confidence", "max_iterations" (the cap was reached below the requested confidence),
+"cancelled", "no_model"), ``cap`` (the cap on the samples in force) and ``confidence`` (the
+confidence reached). ``max_iterations=0`` (the default) is the library's automatic cap,
+sized by the confidence (robust.h). The same seed gives bit-identical
 results. F follows the library's convention x1ᵀ F x2 = 0 (OpenCV's F is Fᵀ).
 """
 
@@ -41,7 +44,8 @@ class _Info(ctypes.Structure):
     _fields_ = [("size", ctypes.c_size_t), ("iterations", ctypes.c_size_t),
                 ("models", ctypes.c_size_t), ("local_optimizations", ctypes.c_size_t),
                 ("n_inliers", ctypes.c_size_t), ("rms", ctypes.c_double),
-                ("score", ctypes.c_double), ("stop_reason", ctypes.c_int)]
+                ("score", ctypes.c_double), ("stop_reason", ctypes.c_int),
+                ("cap", ctypes.c_size_t), ("confidence", ctypes.c_double)]
 
 
 class _Options(ctypes.Structure):
@@ -107,7 +111,8 @@ def _info_dict(info, mask):
     return {"inliers": mask.astype(bool), "n_inliers": int(info.n_inliers),
             "iterations": int(info.iterations), "models": int(info.models),
             "local_optimizations": int(info.local_optimizations), "rms": float(info.rms),
-            "score": float(info.score), "stop_reason": _STOP.get(info.stop_reason, "unknown")}
+            "score": float(info.score), "stop_reason": _STOP.get(info.stop_reason, "unknown"),
+            "cap": int(info.cap), "confidence": float(info.confidence)}
 
 
 def _run(cfun, what, n, args, out, kw):
@@ -141,7 +146,7 @@ _c_ransac_f = fn("po_ransac_fundamental", ctypes.c_int, c_size, c_double_p, c_do
                  ctypes.POINTER(_Options), c_double_p, ctypes.c_char_p, _c_size_p)
 
 
-def ransac_fundamental(x1, x2, threshold=1.0, seed=0, confidence=0.999, max_iterations=10000,
+def ransac_fundamental(x1, x2, threshold=1.0, seed=0, confidence=0.999, max_iterations=0,
                        scoring=SCORE_MSAC, local_optimization=True, mestimator=MEST_TUKEY,
                        mestimator_scale=0.0, degeneracy=True, quality=None, progress=None):
     """Robust F (3×3, x1ᵀ F x2 = 0) from (n,2)/(n,3) correspondences: 7-point LO-MSAC with
@@ -174,7 +179,7 @@ def _same_rows(*arrays):
 
 
 def ransac_essential(x1, x2, K1, K2, threshold=1.0, seed=0, confidence=0.999,
-                     max_iterations=10000, scoring=SCORE_MSAC, local_optimization=True,
+                     max_iterations=0, scoring=SCORE_MSAC, local_optimization=True,
                      mestimator=MEST_TUKEY, mestimator_scale=0.0, quality=None, progress=None):
     """Robust E (3×3, n1ᵀ E n2 = 0 for n = K⁻¹ x, ‖E‖ = √2) from pixel correspondences and
     the calibrations K1, K2: 5-point LO-MSAC, Sampson threshold in pixels. Returns (E, info)."""
@@ -188,7 +193,7 @@ def ransac_essential(x1, x2, K1, K2, threshold=1.0, seed=0, confidence=0.999,
     return E.reshape(3, 3), info
 
 
-def ransac_dlt(x, X, threshold=1.0, seed=0, confidence=0.999, max_iterations=10000,
+def ransac_dlt(x, X, threshold=1.0, seed=0, confidence=0.999, max_iterations=0,
                scoring=SCORE_MSAC, local_optimization=True, mestimator=MEST_TUKEY,
                mestimator_scale=0.0, quality=None, progress=None):
     """Robust P (3×4, ‖P‖ = 1) from image points (n,2)/(n,3) and object points (n,3)/(n,4):
@@ -202,7 +207,7 @@ def ransac_dlt(x, X, threshold=1.0, seed=0, confidence=0.999, max_iterations=100
     return P.reshape(3, 4), info
 
 
-def ransac_trifocal(x1, x2, x3, threshold=1.0, seed=0, confidence=0.999, max_iterations=10000,
+def ransac_trifocal(x1, x2, x3, threshold=1.0, seed=0, confidence=0.999, max_iterations=0,
                     scoring=SCORE_MSAC, local_optimization=True, mestimator=MEST_TUKEY,
                     mestimator_scale=0.0, quality=None, progress=None):
     """Robust trifocal tensor (3×3×3, T[i,j,k]) from point triplets: 7-point linear LO-MSAC,
@@ -342,7 +347,7 @@ class _PyModel:
 
 def ransac(n, sample_size, model_dim, minimal, residual, refit=None, degenerate=None,
            max_models=1, min_refit=0, threshold=1.0, seed=0, confidence=0.999,
-           max_iterations=10000, scoring=SCORE_MSAC, local_optimization=True,
+           max_iterations=0, scoring=SCORE_MSAC, local_optimization=True,
            mestimator=MEST_TUKEY, mestimator_scale=0.0, quality=None, progress=None):
     """The generic engine over a model of Python callables (the plug-in point):
     minimal(idx) -> list of models (each model_dim values), residual(model, i) -> squared
