@@ -10,11 +10,15 @@
  * sampling, SPRT at 2.5 px, the oriented epipolar constraint on every root and the
  * SPRT-corrected standard bound, so about as many as porient (printed below). The speed
  * difference is the cost per sample and the fixed cost of LO and the final refinement.
+ *
+ * Then 80% and 90% outliers (issue 12 §4), 20 scenes each, with wrong-of-20 counts and the
+ * CPU-time ratio against USAC_MAGSAC with 10⁶ iterations (bench_robust_high).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bench.h"
 #include "porient.h"
@@ -22,6 +26,8 @@
 #ifdef PORIENT_BENCH_OPENCV
 double bench_peer_magsac(size_t n, const double *x1, const double *x2, double F[9],
                          unsigned char *mask);
+void bench_peer_magsac_iters(size_t n, const double *x1, const double *x2, int max_iters,
+                             double F[9], unsigned char *mask);
 #endif
 
 typedef struct rb_arg {
@@ -117,6 +123,77 @@ static void quality(const double F[9], size_t n_in, const double *x1, const doub
     *marked = (double)m / (double)n_in;
 }
 
+/*
+ * High outlier rates (issue 12 §4): n = 1000, 80% and 90% uniform outliers, 0.5 px noise,
+ * 20 seeded scenes each, po_ransac_fundamental with its default options. A result is wrong
+ * when its true-inlier Sampson RMS exceeds 1.1 times that of the fit to the true inliers
+ * alone (po_ransac_fundamental on them: no outliers to find). Against OpenCV's USAC_MAGSAC
+ * with 10⁶ iterations on the same scenes: wrong counts and the ratio of the total CPU times
+ * (clock(): one call per scene, these take up to a second each).
+ */
+static void bench_robust_high(void)
+{
+    static const double outl[2] = {0.8, 0.9};
+    const size_t n = 1000;
+    int b, sd;
+    for (b = 0; b < 2; b++) {
+        size_t n_in = (size_t)((1 - outl[b]) * (double)n + 0.5);
+        double *x1 = malloc(sizeof(double) * 3 * n), *x2 = malloc(sizeof(double) * 3 * n);
+        unsigned char *mask = malloc(n);
+        double t_po = 0, t_cv = 0, worst = 0, worst_cv = 0, conf_min = 1;
+        int wrong = 0, wrong_cv = 0, capped = 0;
+        size_t it_sum = 0;
+        if (!x1 || !x2 || !mask)
+            return;
+        for (sd = 0; sd < 20; sd++) {
+            unsigned long long seed = 9000 + 97ULL * (unsigned long long)sd + (unsigned long long)b;
+            double F[9], Fref[9], rms, rms_ref, marked;
+            po_robust_info info;
+            po_robust_options opt;
+            clock_t c0;
+            make(&seed, n, n_in, x1, x2);
+            po_ransac_fundamental(n_in, x1, x2, NULL, Fref, mask, NULL);
+            quality(Fref, n_in, x1, x2, mask, &rms_ref, &marked);
+            po_robust_options_init(&opt);
+            info.size = sizeof info;
+            opt.info = &info;
+            c0 = clock();
+            po_ransac_fundamental(n, x1, x2, &opt, F, mask, NULL);
+            t_po += (double)(clock() - c0) / CLOCKS_PER_SEC;
+            quality(F, n_in, x1, x2, mask, &rms, &marked);
+            wrong += rms > 1.1 * rms_ref;
+            worst = rms / rms_ref > worst ? rms / rms_ref : worst;
+            capped += info.stop_reason == PO_STOP_MAX_ITERATIONS;
+            conf_min = info.confidence < conf_min ? info.confidence : conf_min;
+            it_sum += info.iterations;
+#ifdef PORIENT_BENCH_OPENCV
+            c0 = clock();
+            bench_peer_magsac_iters(n, x1, x2, 1000000, F, mask);
+            t_cv += (double)(clock() - c0) / CLOCKS_PER_SEC;
+            quality(F, n_in, x1, x2, mask, &rms, &marked);
+            wrong_cv += rms > 1.1 * rms_ref;
+            worst_cv = rms / rms_ref > worst_cv ? rms / rms_ref : worst_cv;
+#endif
+        }
+        printf("  porient n=%zu %2.0f%% outliers, 20 scenes, defaults: wrong %d of 20 (worst "
+               "RMS %.2fx the all-inlier fit), %d stopped at the cap, lowest confidence %.4f, "
+               "mean %zu iterations, %.3f s per scene\n",
+               n, 100 * outl[b], wrong, worst, capped, conf_min, it_sum / 20, t_po / 20);
+#ifdef PORIENT_BENCH_OPENCV
+        printf("  OpenCV USAC_MAGSAC 10^6 iterations, same scenes: wrong %d of 20 (worst "
+               "%.2fx), %.3f s per scene; porient %.2fx faster\n",
+               wrong_cv, worst_cv, t_cv / 20, t_cv / t_po);
+#else
+        (void)t_cv;
+        (void)wrong_cv;
+        (void)worst_cv;
+#endif
+        free(x1);
+        free(x2);
+        free(mask);
+    }
+}
+
 void bench_robust(void)
 {
     static const size_t ns[2] = {1000, 5000};
@@ -168,4 +245,5 @@ void bench_robust(void)
             free(x2);
             free(mask);
         }
+    bench_robust_high();
 }

@@ -38,3 +38,26 @@ extern "C" double bench_peer_magsac(size_t n, const double *x1, const double *x2
     std::sort(t.begin(), t.end());
     return t[5];
 }
+
+// One call of findFundamentalMat(USAC_MAGSAC, 1 px, 0.999, max_iters): its F (transposed
+// as above) and inlier mask (the high-outlier scenes of bench_robust.c, where one call takes
+// up to a second: timed once by the caller, in the same run as porient's).
+extern "C" void bench_peer_magsac_iters(size_t n, const double *x1, const double *x2,
+                                        int max_iters, double F[9], unsigned char *mask);
+
+extern "C" void bench_peer_magsac_iters(size_t n, const double *x1, const double *x2,
+                                        int max_iters, double F[9], unsigned char *mask)
+{
+    std::vector<cv::Point2d> a(n), b(n);
+    for (size_t i = 0; i < n; i++) {
+        a[i] = cv::Point2d(x1[3 * i] / x1[3 * i + 2], x1[3 * i + 1] / x1[3 * i + 2]);
+        b[i] = cv::Point2d(x2[3 * i] / x2[3 * i + 2], x2[3 * i + 1] / x2[3 * i + 2]);
+    }
+    cv::Mat m;
+    cv::Mat Fcv = cv::findFundamentalMat(a, b, cv::USAC_MAGSAC, 1.0, 0.999, max_iters, m);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            F[3 * i + j] = Fcv.empty() ? 0.0 : Fcv.at<double>(j, i);
+    for (size_t i = 0; i < n; i++)
+        mask[i] = m.empty() ? 0 : m.at<unsigned char>((int)i);
+}
