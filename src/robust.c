@@ -23,9 +23,10 @@
 #define PROSAC_EXACT 128   /* PROSAC: exact binomial tail up to this many points */
 #define PROSAC_TN 10000    /* PROSAC: T_N under the automatic cap (the former default cap) */
 #define CAP_EPS 0.2        /* the automatic cap: the bound at this inlier ratio, */
-#define CAP_FACTOR 2.0     /* times this, */
+#define CAP_FACTOR 3.0     /* times this, */
 #define CAP_MIN 10000.0    /* at least this (the former fixed default), */
 #define CAP_MAX 1e7        /* at most this (models of large samples) */
+#define CONFIRM_FRAC 0.25  /* a confirming model explains this share of the best's inliers */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -125,11 +126,11 @@ static size_t round_up(size_t b)
 }
 
 /* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
- * inl, idx and PROSAC's quality order) */
+ * inl, idx and PROSAC's quality order), then the best model's inlier flags */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
 {
     return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
-           round_up(sizeof(size_t) * 4 * n) + ALIGN;
+           round_up(sizeof(size_t) * 4 * n) + round_up(n) + ALIGN;
 }
 
 size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
@@ -257,12 +258,16 @@ typedef struct engine {
     size_t cap;       /* the samples drawn at most: max_iterations or auto_cap */
     size_t prosac_tn; /* PROSAC's T_N */
     double kbound;    /* the adaptive bound of the best model, unclamped (HUGE_VAL: none) */
+    double bound_pm;  /* the chance of a good sample that kbound was computed from */
     po_robust_options o;
     double t, t2;
     poi_rng rng;
     double *w, *res, *cand, *best, *tmp, *lo;
     size_t *perm, *inl, *idx;
     size_t *order; /* PROSAC: the observations by quality, best first (never shuffled) */
+    unsigned char *isin; /* the inlier flags of the best model (for the confirmation) */
+    int confirmed;       /* a later sample confirmed the best's consensus (see run) */
+    size_t sampled_count; /* the best's inliers when the sampling ended (info->confidence) */
     unsigned short imin[PROSAC_EXACT + 1]; /* PROSAC: I_min of n ≤ PROSAC_EXACT, eq. (8) */
     double best_cost;
     size_t best_count;
@@ -472,6 +477,39 @@ static size_t collect(engine *e, const double *model, double t2, size_t *idx)
     return k;
 }
 
+/* the inlier flags of the best model into e->isin */
+static void flag_inliers(engine *e)
+{
+    double r[CHUNK];
+    size_t i0, j;
+    for (i0 = 0; i0 < e->n; i0 += CHUNK) {
+        size_t cnt = e->n - i0 < CHUNK ? e->n - i0 : CHUNK;
+        residuals(e, e->best, i0, cnt, r);
+        for (j = 0; j < cnt; j++)
+            e->isin[i0 + j] = (unsigned char)(r[j] <= e->t2);
+    }
+}
+
+/*
+ * Whether the minimal sample lies inside the best model's inliers. The adaptive bound
+ * trusts the best model's inlier ratio; a false consensus (a contaminated sample whose
+ * model, locally optimised, gathers outliers that happen to agree, or a structure of
+ * real mismatches) inflates it and stops the run early. A true consensus is found again:
+ * within its bound k = log(1 − p) / log(1 − εᵐ) it yields log(1/(1 − p)) ≈ 6.9 all-inlier
+ * samples on average (p = 0.999), so a second one, whose model explains at least
+ * CONFIRM_FRAC of its inliers beyond the sample's own, costs little; a sample from the
+ * inliers of a false consensus gives a model that explains only its own seven. The run therefore
+ * ends by the bound only once such a sample confirmed the best (else at the cap:
+ * PO_STOP_UNCONFIRMED). Returns how many of the sample's observations are inliers.
+ */
+static size_t sample_inside(const engine *e, const size_t *smp)
+{
+    size_t j, c = 0;
+    for (j = 0; j < e->m->sample_size; j++)
+        c += e->isin[smp[j]];
+    return c;
+}
+
 /* keep a scored candidate as the best if it is better (or equal, with or_equal) */
 static int accept_scored(engine *e, const double *model, double cost, size_t count,
                          int or_equal)
@@ -652,6 +690,7 @@ static double good_sample_chance(const engine *e, size_t count)
 static size_t iteration_bound(engine *e)
 {
     double pm = good_sample_chance(e, e->best_count), k;
+    e->bound_pm = pm;
     if (pm >= 1.0) {
         e->kbound = 1.0;
         return 1;
@@ -663,10 +702,10 @@ static size_t iteration_bound(engine *e)
     return k < 1.0 ? 1 : (size_t)ceil(k);
 }
 
-/* the confidence reached after `it` samples with `count` inliers: 1 − (1 − P)^it */
-static double reached_confidence(const engine *e, size_t it, size_t count)
+/* the confidence reached after `it` samples at the chance P of a good sample (that of the
+ * last bound): 1 − (1 − P)^it */
+static double reached_confidence(size_t it, double pm)
 {
-    double pm = good_sample_chance(e, count);
     if (pm >= 1.0)
         return 1.0;
     return -expm1((double)it * log1p(-pm));
@@ -882,7 +921,7 @@ static void fill_info(const engine *e, po_robust_info *info, size_t iterations, 
     r.score = msac;
     r.stop_reason = stop;
     r.cap = e->cap;
-    r.confidence = n_in ? reached_confidence(e, iterations, n_in) : 0.0;
+    r.confidence = e->sampled_count ? reached_confidence(iterations, e->bound_pm) : 0.0;
     s = info->size < sizeof r ? info->size : sizeof r;
     memcpy(info, &r, s);
 }
@@ -907,6 +946,7 @@ static void engine_layout(engine *e, void *ws)
     e->inl = e->perm + e->n;
     e->idx = e->inl + e->n;
     e->order = e->idx + e->n;
+    e->isin = (unsigned char *)(void *)(e->order + e->n);
 }
 
 /* the sampling loop, the final refit and the M-estimation; ws is big enough */
@@ -920,6 +960,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     prosac ps = {0, 0.0, 0.0};
 
     engine_layout(e, ws);
+    e->confirmed = 0;
     for (i = 0; i < n; i++)
         e->perm[i] = i;
     if (e->o.quality) {
@@ -940,8 +981,11 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     e->best_cost = HUGE_VAL;
     e->best_count = 0;
 
-    for (it = 0; it < bound; it++) {
+    /* the adaptive bound ends the run only on a confirmed consensus (see sample_inside) */
+    for (it = 0; it < bound || (!e->confirmed && it < e->cap); it++) {
         int nm, j;
+        size_t inside;
+        size_t count_before = e->best_count, accepts_before = e->accepts;
         if (e->o.progress && e->o.progress(e->o.progress_user, it, bound, e->best_count)) {
             fill_info(e, e->o.info, it, PO_STOP_CANCELLED, e->best_count, 0.0, e->best_cost);
             return PO_ECANCELLED;
@@ -952,6 +996,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             draw(e, n, m->sample_size, smp);
         if (e->o.degeneracy && m->degenerate && m->degenerate(e->user, smp))
             continue;
+        inside = e->have_best ? sample_inside(e, smp) : 0;
         nm = m->minimal(e->user, smp, e->cand);
         if (nm > (int)m->max_models)
             nm = (int)m->max_models;
@@ -967,7 +1012,13 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                 e->models++;
                 continue;
             }
-            if (!(sp == 1 ? accept_scored(e, c, cost, count, 0) : try_accept(e, c, 0)))
+            if (sp == 2) /* count is short of the truth if the score bailed: no confirmation */
+                cost = score(e, c, e->have_best ? e->best_cost : HUGE_VAL, &count);
+            if (inside == m->sample_size && !e->confirmed && count > m->sample_size &&
+                (double)(count - m->sample_size) >=
+                    CONFIRM_FRAC * (double)(count_before - m->sample_size))
+                e->confirmed = 2; /* confirms the best of this sample's draw */
+            if (!accept_scored(e, c, cost, count, 0))
                 continue;
             if (e->o.degeneracy && m->improve) {
                 memcpy(e->tmp, e->best, sizeof(double) * e->dim);
@@ -985,10 +1036,26 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             if (e->o.quality)
                 bound = prosac_bound(e, bound);
         }
+        if (e->accepts != accepts_before) {
+            /* a new best: its consensus needs a confirmation of its own, unless it refines
+             * one that was confirmed (a model from a sample of its inliers, which
+             * explains half of them or more; one observation of the sample may lie
+             * beyond the threshold, as 28% of the all-inlier 7-point samples do at
+             * σ = t/2) */
+            e->confirmed = e->confirmed && inside + 1 >= m->sample_size ? 1 : 0;
+            flag_inliers(e);
+        } else if (e->confirmed == 2) {
+            e->confirmed = 1;
+        }
     }
+    e->sampled_count = e->best_count;
     /* the cap, not the bound, ended the run: the requested confidence was not reached */
-    stop = it >= e->cap && !(e->kbound <= (double)e->cap) ? PO_STOP_MAX_ITERATIONS
-                                                          : PO_STOP_CONFIDENCE;
+    if (it >= e->cap && !(e->kbound <= (double)e->cap))
+        stop = PO_STOP_MAX_ITERATIONS;
+    else if (it >= e->cap && !e->confirmed)
+        stop = PO_STOP_UNCONFIRMED;
+    else
+        stop = PO_STOP_CONFIDENCE;
     /* every hypothesis fell to the SPRT (a short run): the one that looked best */
     if (!e->have_best && e->rej_frac >= 0.0) {
         memcpy(e->tmp, e->lo, sizeof(double) * e->dim);

@@ -361,6 +361,90 @@ static void line_bounds_cancel_workspace(void **state)
     assert_true(po_robust_workspace_size(NULL, n) > 0);
 }
 
+/*
+ * A false consensus (issue 12 §4): a 1D location model (m = 1, model {location, flag}) on
+ * 40 points near 0 (the true consensus) and 60 spread over [10, 1000]. Its improve hook
+ * replaces the first best by a planted model (flag 1) whose "inliers" are the 60 spread
+ * points: 60% support, so the adaptive bound asks for about 8 samples. A sample from them
+ * gives a location model that explains only itself: the consensus is never confirmed and
+ * the run must not stop on its bound (PO_STOP_UNCONFIRMED at the cap, the confidence it
+ * would have claimed still reported). Without the planted model the true one is found,
+ * confirmed and ends the run by the bound (PO_STOP_CONFIDENCE well below the cap).
+ */
+typedef struct loc_data {
+    double x[100];
+    int plant;
+} loc_data;
+
+static int loc_minimal(void *user, const size_t *idx, double *model)
+{
+    model[0] = ((loc_data *)user)->x[idx[0]];
+    model[1] = 0.0;
+    return 1;
+}
+
+static double loc_residual(void *user, const double *model, size_t i)
+{
+    double d = ((loc_data *)user)->x[i] - model[0];
+    if (model[1] != 0.0)
+        return i >= 40 ? 0.0 : 1e6; /* the planted false consensus */
+    return d * d;
+}
+
+static int loc_improve(void *user, const size_t *idx, double threshold, double *model)
+{
+    loc_data *d = (loc_data *)user;
+    (void)idx;
+    (void)threshold;
+    if (!d->plant)
+        return 0;
+    d->plant = 0; /* once */
+    model[1] = 1.0;
+    return 1;
+}
+
+static void false_consensus_unconfirmed(void **state)
+{
+    loc_data d;
+    po_robust_model m;
+    po_robust_options opt;
+    po_robust_info info;
+    double l[2];
+    size_t i, cnt;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 4242);
+    for (i = 0; i < 100; i++)
+        d.x[i] = i < 40 ? 0.3 * tu_gauss(&r) : tu_uniform(&r, 10.0, 1000.0);
+    memset(&m, 0, sizeof m);
+    m.size = sizeof m;
+    m.sample_size = 1;
+    m.model_dim = 2;
+    m.max_models = 1;
+    m.minimal = loc_minimal;
+    m.residual = loc_residual;
+    m.improve = loc_improve;
+    po_robust_options_init(&opt);
+    info.size = sizeof info;
+    opt.info = &info;
+    opt.mestimator = PO_MEST_NONE;
+    opt.max_iterations = 3000;
+    d.plant = 1;
+    assert_int_equal(po_ransac(&m, &d, 100, &opt, l, NULL, &cnt), PO_OK);
+    assert_true(l[1] != 0.0 && cnt == 60); /* the planted model has the lowest cost */
+    assert_int_equal(info.iterations, 3000);
+    assert_int_equal(info.stop_reason, PO_STOP_UNCONFIRMED);
+    assert_true(info.confidence > opt.confidence); /* what the bound alone would claim */
+    /* the true consensus: confirmed, ended by its bound log(0.001) / log(1 − 0.4) ≈ 14
+     * (with the SPRT's factor), far below the cap */
+    d.plant = 0;
+    assert_int_equal(po_ransac(&m, &d, 100, &opt, l, NULL, &cnt), PO_OK);
+    assert_true(l[1] == 0.0 && fabs(l[0]) < 0.5 && cnt >= 38);
+    assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
+    assert_true(info.iterations < 100);
+    assert_true(info.confidence >= opt.confidence && info.cap == 3000);
+}
+
 static void line_bad_input(void **state)
 {
     double p[40], l[3], q[20];
@@ -770,8 +854,10 @@ static void fundamental_reproducible_long(void **state)
  * percent of k = log(1 − p) / log(1 − εᵐ) of the FINAL inlier ratio ε (one refit from a
  * 7-point F's inliers left 10–20% outside: 331 samples instead of 108 on bench_robust's
  * scene at 30% outliers; at most four refits still drew 575 against a bound of 101 on this
- * test's 30% scene). Checked against 1.25 k (the SPRT's factor 1 − 1/A and a bound set
- * before the last LO gains add a little).
+ * test's 30% scene). Checked against 1.4 k (the SPRT's factor 1 − 1/A and a bound set
+ * before the last LO gains add a little; and the run waits past the bound for a sample
+ * that confirms the best consensus: 133 samples here where the bound is 101, the SPRT at
+ * the LO's ε = 0.67 rejecting the models of three of the four all-inlier samples first).
  */
 static void fundamental_bound_follows_lo(void **state)
 {
@@ -794,7 +880,7 @@ static void fundamental_bound_follows_lo(void **state)
         eps = (double)cnt / (double)n;
         kb = log(1.0 - opt.confidence) / log(1.0 - pow(eps, 7.0));
         assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
-        if (!((double)info.iterations <= 1.25 * kb + 2.0))
+        if (!((double)info.iterations <= 1.4 * kb + 2.0))
             fail_msg("outliers %.0f%%: %zu samples drawn, bound from the final %zu inliers %.1f",
                      100 * outl[k], info.iterations, cnt, kb);
     }
@@ -855,8 +941,8 @@ static void fundamental_degenerate_input(void **state)
                      PO_EDEGENERATE);
     assert_true(info.iterations <= info.cap);
     /* the automatic cap of 7-point samples at the default confidence 0.999:
-     * 2 log(0.001) / log(1 − 0.2⁷) = 1079329.85 (80% outliers, doubled) */
-    assert_int_equal(info.cap, 1079330);
+     * 3 log(0.001) / log(1 − 0.2⁷) = 1618994.8 (the bound at 80% outliers, tripled) */
+    assert_int_equal(info.cap, 1618995);
     /* the iteration bound holds at 90% outliers, and the stop says the cap ended the run
      * below the requested confidence: 1 − (1 − 0.1⁷)²⁰ at most */
     make_scene(&r, &s, n, 10, 0, 0.5);
@@ -1474,6 +1560,7 @@ int main(void)
         cmocka_unit_test(line_prosac_and_reproducible),
         cmocka_unit_test(line_bounds_cancel_workspace),
         cmocka_unit_test(line_bad_input),
+        cmocka_unit_test(false_consensus_unconfirmed),
         cmocka_unit_test(line_refine),
         cmocka_unit_test(fundamental_outlier_levels),
         cmocka_unit_test(fundamental_prosac_stops_early),

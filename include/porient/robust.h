@@ -14,7 +14,10 @@
  * state, no threads), MSAC scoring (truncated quadratic) by default, RANSAC counting or LMedS
  * as alternatives, Wald's SPRT to reject bad hypotheses after a few observations, adaptive
  * termination k = log(1 − confidence) / log(1 − εᵐ (1 − 1/A)) from the best inlier ratio ε
- * (A the SPRT threshold; with PROSAC its own rule, see quality), capped by max_iterations
+ * (A the SPRT threshold; with PROSAC its own rule, see quality), trusted only once a later
+ * sample drawn from the best model's inliers gave a model that explains a quarter of them
+ * beyond its own sample (a false consensus, whose inlier ratio would stop the run early, is
+ * not found again that way: PO_STOP_UNCONFIRMED), capped by max_iterations
  * (a hard bound on the samples drawn; by default sized by the confidence, see there),
  * LO-RANSAC on each new best model (least squares on the inliers iterated while the inlier
  * set grows, then an iteratively reweighted least-squares polish: the bound is taken from
@@ -102,7 +105,12 @@ enum po_robust_stop {
                                  * confidence was NOT reached (info->confidence says what
                                  * was) */
     PO_STOP_CANCELLED = 2,      /* the progress callback returned nonzero */
-    PO_STOP_NO_MODEL = 3        /* no sample gave a model (degenerate data) */
+    PO_STOP_NO_MODEL = 3,       /* no sample gave a model (degenerate data) */
+    PO_STOP_UNCONFIRMED = 4     /* the cap was reached after the adaptive bound of the best
+                                 * model, whose consensus no later sample confirmed (a model
+                                 * from a sample of its inliers that explains half of them):
+                                 * possibly a false consensus, whose inlier ratio the bound
+                                 * does not trust */
 };
 
 /**
@@ -124,8 +132,9 @@ typedef struct po_robust_info {
                                * or the automatic one) */
     double confidence;        /* the confidence reached: 1 − (1 − P)^iterations with P the
                                * chance of an all-inlier sample that survives the SPRT, at
-                               * the final best model's inlier ratio (≥ the requested one
-                               * after PO_STOP_CONFIDENCE, except under PROSAC's own rule) */
+                               * the inlier ratio of the best model when the sampling ended
+                               * (≥ the requested one after PO_STOP_CONFIDENCE, except by
+                               * PROSAC's own rule; 0 without a model) */
 } po_robust_info;
 
 /**

@@ -4,7 +4,8 @@ Every estimator returns ``(model, info)``: info is a dict with ``inliers`` (bool
 ``n_inliers``, ``iterations``, ``models`` (hypotheses scored), ``local_optimizations``,
 ``rms`` (pixels, over the inliers), ``score`` (MSAC cost), ``stop_reason`` (one of
 "confidence", "max_iterations" (the cap was reached below the requested confidence),
-"cancelled", "no_model"), ``cap`` (the cap on the samples in force) and ``confidence`` (the
+"cancelled", "no_model", "unconfirmed" (the cap was reached after the bound of a best
+model whose consensus no later sample confirmed)), ``cap`` (the cap on the samples in force) and ``confidence`` (the
 confidence reached). ``max_iterations=0`` (the default) is the library's automatic cap,
 sized by the confidence (robust.h). The same seed gives bit-identical
 results. F follows the library's convention x1ᵀ F x2 = 0 (OpenCV's F is Fᵀ).
@@ -26,7 +27,7 @@ __all__ = [
 
 SCORE_MSAC, SCORE_RANSAC, SCORE_LMEDS = 0, 1, 2
 MEST_NONE, MEST_HUBER, MEST_CAUCHY, MEST_TUKEY = 0, 1, 2, 3
-_STOP = {0: "confidence", 1: "max_iterations", 2: "cancelled", 3: "no_model"}
+_STOP = {0: "confidence", 1: "max_iterations", 2: "cancelled", 3: "no_model", 4: "unconfirmed"}
 
 _c_size_p = ctypes.POINTER(ctypes.c_size_t)
 _PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t,
