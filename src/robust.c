@@ -1014,9 +1014,11 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             }
             if (sp == 2) /* count is short of the truth if the score bailed: no confirmation */
                 cost = score(e, c, e->have_best ? e->best_cost : HUGE_VAL, &count);
-            if (inside == m->sample_size && !e->confirmed && count > m->sample_size &&
-                (double)(count - m->sample_size) >=
-                    CONFIRM_FRAC * (double)(count_before - m->sample_size))
+            if (inside == m->sample_size && !e->confirmed &&
+                (count_before <= m->sample_size || /* nothing beyond a sample (n = m) */
+                 (count > m->sample_size &&
+                  (double)(count - m->sample_size) >=
+                      CONFIRM_FRAC * (double)(count_before - m->sample_size))))
                 e->confirmed = 2; /* confirms the best of this sample's draw */
             if (!accept_scored(e, c, cost, count, 0))
                 continue;
