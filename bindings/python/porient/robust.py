@@ -137,7 +137,7 @@ def _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization
 
 
 _DOC_KW = """
-    threshold (pixels), seed, confidence, max_iterations, scoring (SCORE_*),
+    threshold (pixels), seed, confidence, max_iterations (0: the automatic cap), scoring (SCORE_*),
     local_optimization, mestimator (MEST_*), mestimator_scale (0: threshold), degeneracy,
     quality (n match qualities, larger is better: PROSAC), progress (callable
     (iteration, bound, inliers) -> True to cancel: raises CancelledError)."""
