@@ -75,11 +75,11 @@ def motorcycle_case(motorcycle, ratio_max, outliers, seed):
 
 
 @pytest.mark.parametrize("ratio_max,outliers,seed", [
-    (1.0, None, 0),   # raw nearest neighbours, ~63% outliers
-    (0.8, None, 0),   # Lowe's ratio test, ~18% outliers
+    (1.0, None, 0),   # raw nearest neighbours: 2000 matches, 64% outliers
+    (0.8, None, 0),   # Lowe's ratio test: 826, 20%
     (1.0, 0.7, 1),    # raw, true matches thinned to 70% outliers
     (1.0, 0.8, 2),    # and to 80%
-    (0.8, 0.8, 3),    # ratio-tested, 80%: ~240 matches
+    (0.8, 0.8, 3),    # ratio-tested, 80%: 211 matches
 ])
 def test_fundamental_real_matches_vs_magsac(motorcycle, ratio_max, outliers, seed):
     """On real SIFT matches porient's F is within 5% of USAC_MAGSAC's true-match Sampson RMS
