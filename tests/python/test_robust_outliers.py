@@ -147,11 +147,13 @@ def structured_scene(rng, n, outliers, kind, sigma=0.5):
     elif kind == "motion":  # a cluster under a second motion (a moving object)
         Xo = rng.uniform([-1.5, -1, 10], [1.5, 1, 12], size=(n_s, 3))
         s1, s2 = project(P1, Xo), project(camera([1.2, -0.8, 0.8]), Xo)
-        s1, s2 = s1 + sigma * rng.standard_normal(s1.shape), s2 + sigma * rng.standard_normal(s2.shape)
+        s1 = s1 + sigma * rng.standard_normal(s1.shape)
+        s2 = s2 + sigma * rng.standard_normal(s2.shape)
     else:  # "plane": a planar cluster under another motion (a homography's consensus)
         Xo = np.c_[rng.uniform(-3, 3, (n_s, 2)), np.full(n_s, 11.0)]
         s1, s2 = project(P1, Xo), project(camera([0.5, 1.5, -0.5]), Xo)
-        s1, s2 = s1 + sigma * rng.standard_normal(s1.shape), s2 + sigma * rng.standard_normal(s2.shape)
+        s1 = s1 + sigma * rng.standard_normal(s1.shape)
+        s2 = s2 + sigma * rng.standard_normal(s2.shape)
     u = n_out - n_s
     x1 = np.vstack([x1, s1, rng.uniform(lo1, hi1, (u, 2))])
     x2 = np.vstack([x2, s2, rng.uniform(lo2, hi2, (u, 2))])

@@ -5,8 +5,8 @@ Every estimator returns ``(model, info)``: info is a dict with ``inliers`` (bool
 ``rms`` (pixels, over the inliers), ``score`` (MSAC cost), ``stop_reason`` (one of
 "confidence", "max_iterations" (the cap was reached below the requested confidence),
 "cancelled", "no_model", "unconfirmed" (the cap was reached after the bound of a best
-model whose consensus no later sample confirmed)), ``cap`` (the cap on the samples in force) and ``confidence`` (the
-confidence reached). ``max_iterations=0`` (the default) is the library's automatic cap,
+model whose consensus no later sample confirmed)), ``cap`` (the cap on the samples in
+force) and ``confidence`` (the confidence reached). ``max_iterations=0`` (the default) is the library's automatic cap,
 sized by the confidence (robust.h). The same seed gives bit-identical
 results. F follows the library's convention x1ᵀ F x2 = 0 (OpenCV's F is Fᵀ).
 """
