@@ -21,6 +21,12 @@
 #define PROSAC_BETA 0.05   /* PROSAC: chance that a random match supports a wrong model */
 #define PROSAC_PSI 0.05    /* PROSAC: admitted chance that the support is random */
 #define PROSAC_EXACT 128   /* PROSAC: exact binomial tail up to this many points */
+#define PROSAC_TN 10000    /* PROSAC: T_N under the automatic cap (the former default cap) */
+#define CAP_EPS 0.2        /* the automatic cap: the bound at this inlier ratio, */
+#define CAP_FACTOR 3.0     /* times this, */
+#define CAP_MIN 10000.0    /* at least this (the former fixed default), */
+#define CAP_MAX 1e7        /* at most this (models of large samples) */
+#define CONFIRM_FRAC 0.25  /* a confirming model explains this share of the best's inliers */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -76,7 +82,7 @@ void po_robust_options_init(po_robust_options *opt)
     opt->size = sizeof *opt;
     opt->threshold = 1.0;
     opt->confidence = 0.999;
-    opt->max_iterations = 10000;
+    opt->max_iterations = 0; /* automatic, sized by the confidence (auto_cap) */
     opt->seed = 0x5eedUL;
     opt->scoring = PO_SCORE_MSAC;
     opt->local_optimization = 1;
@@ -98,7 +104,7 @@ po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *o)
         o->size = sizeof *o;
     }
     if (!(o->threshold > 0.0) || !isfinite(o->threshold) || !(o->confidence > 0.0) ||
-        !(o->confidence < 1.0) || o->max_iterations == 0 || o->scoring < PO_SCORE_MSAC ||
+        !(o->confidence < 1.0) || o->scoring < PO_SCORE_MSAC ||
         o->scoring > PO_SCORE_LMEDS || o->mestimator < PO_MEST_NONE ||
         o->mestimator > PO_MEST_TUKEY || !(o->mestimator_scale >= 0.0) ||
         !isfinite(o->mestimator_scale))
@@ -120,11 +126,11 @@ static size_t round_up(size_t b)
 }
 
 /* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
- * inl, idx and PROSAC's quality order) */
+ * inl, idx and PROSAC's quality order), then the best model's inlier flags */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
 {
     return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
-           round_up(sizeof(size_t) * 4 * n) + ALIGN;
+           round_up(sizeof(size_t) * 4 * n) + round_up(n) + ALIGN;
 }
 
 size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
@@ -249,12 +255,19 @@ typedef struct engine {
     void *user;
     poi_residuals_fn batch; /* optional: the residuals of a run of observations at once */
     size_t n, dim, min_refit;
+    size_t cap;       /* the samples drawn at most: max_iterations or auto_cap */
+    size_t prosac_tn; /* PROSAC's T_N */
+    double kbound;    /* the adaptive bound of the best model, unclamped (HUGE_VAL: none) */
+    double bound_pm;  /* the chance of a good sample that kbound was computed from */
     po_robust_options o;
     double t, t2;
     poi_rng rng;
     double *w, *res, *cand, *best, *tmp, *lo;
     size_t *perm, *inl, *idx;
     size_t *order; /* PROSAC: the observations by quality, best first (never shuffled) */
+    unsigned char *isin; /* the inlier flags of the best model (for the confirmation) */
+    int confirmed;       /* a later sample confirmed the best's consensus (see run) */
+    size_t sampled_count; /* the best's inliers when the sampling ended (info->confidence) */
     unsigned short imin[PROSAC_EXACT + 1]; /* PROSAC: I_min of n ≤ PROSAC_EXACT, eq. (8) */
     double best_cost;
     size_t best_count;
@@ -464,6 +477,39 @@ static size_t collect(engine *e, const double *model, double t2, size_t *idx)
     return k;
 }
 
+/* the inlier flags of the best model into e->isin */
+static void flag_inliers(engine *e)
+{
+    double r[CHUNK];
+    size_t i0, j;
+    for (i0 = 0; i0 < e->n; i0 += CHUNK) {
+        size_t cnt = e->n - i0 < CHUNK ? e->n - i0 : CHUNK;
+        residuals(e, e->best, i0, cnt, r);
+        for (j = 0; j < cnt; j++)
+            e->isin[i0 + j] = (unsigned char)(r[j] <= e->t2);
+    }
+}
+
+/*
+ * Whether the minimal sample lies inside the best model's inliers. The adaptive bound
+ * trusts the best model's inlier ratio; a false consensus (a contaminated sample whose
+ * model, locally optimised, gathers outliers that happen to agree, or a structure of
+ * real mismatches) inflates it and stops the run early. A true consensus is found again:
+ * within its bound k = log(1 − p) / log(1 − εᵐ) it yields log(1/(1 − p)) ≈ 6.9 all-inlier
+ * samples on average (p = 0.999), so a second one, whose model explains at least
+ * CONFIRM_FRAC of its inliers beyond the sample's own, costs little; a sample from the
+ * inliers of a false consensus gives a model that explains only its own seven. The run therefore
+ * ends by the bound only once such a sample confirmed the best (else at the cap:
+ * PO_STOP_UNCONFIRMED). Returns how many of the sample's observations are inliers.
+ */
+static size_t sample_inside(const engine *e, const size_t *smp)
+{
+    size_t j, c = 0;
+    for (j = 0; j < e->m->sample_size; j++)
+        c += e->isin[smp[j]];
+    return c;
+}
+
 /* keep a scored candidate as the best if it is better (or equal, with or_equal) */
 static int accept_scored(engine *e, const double *model, double cost, size_t count,
                          int or_equal)
@@ -629,21 +675,58 @@ static void local_optimize(engine *e, int full)
         lo_iterate(e, full);
 }
 
-/* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ) */
-static size_t iteration_bound(const engine *e)
+/* the chance that one sample is all-inlier and its model survives the SPRT, for `count`
+ * inliers: εᵐ (1 − 1/A) */
+static double good_sample_chance(const engine *e, size_t count)
 {
-    double eps = (double)e->best_count / (double)e->n;
-    double pm = pow(eps, (double)e->m->sample_size), k;
-    if (pm >= 1.0)
-        return 1;
-    if (pm <= 0.0)
-        return e->o.max_iterations;
+    double pm = pow((double)count / (double)e->n, (double)e->m->sample_size);
     if (e->sprt && isfinite(e->A))
         pm *= 1.0 - 1.0 / e->A; /* a good sample's model survives the SPRT with 1 − 1/A */
-    k = log(1.0 - e->o.confidence) / log1p(-pm);
-    if (!(k < (double)e->o.max_iterations))
-        return e->o.max_iterations;
+    return pm;
+}
+
+/* the adaptive bound k = log(1 − confidence) / log(1 − εᵐ), clamped to the cap; the
+ * unclamped value into e->kbound (for the stop reason) */
+static size_t iteration_bound(engine *e)
+{
+    double pm = good_sample_chance(e, e->best_count), k;
+    e->bound_pm = pm;
+    if (pm >= 1.0) {
+        e->kbound = 1.0;
+        return 1;
+    }
+    k = pm <= 0.0 ? HUGE_VAL : log(1.0 - e->o.confidence) / log1p(-pm);
+    e->kbound = k < 1.0 ? 1.0 : ceil(k);
+    if (!(k < (double)e->cap))
+        return e->cap;
     return k < 1.0 ? 1 : (size_t)ceil(k);
+}
+
+/* the confidence reached after `it` samples at the chance P of a good sample (that of the
+ * last bound): 1 − (1 − P)^it */
+static double reached_confidence(size_t it, double pm)
+{
+    if (pm >= 1.0)
+        return 1.0;
+    return -expm1((double)it * log1p(-pm));
+}
+
+/*
+ * The automatic cap (max_iterations 0): CAP_FACTOR times the adaptive bound at an inlier
+ * ratio of CAP_EPS, within [CAP_MIN, CAP_MAX]. A fixed cap is a confidence only for one
+ * sample size and inlier ratio: 10⁴ samples find an all-inlier 7-point sample at 80%
+ * outliers with 12% probability (bench_robust: a wrong F in 11 of 20 scenes, 0 of 20 with
+ * this cap). The factor covers a best model a little short of the full inlier set (190 of
+ * 200 inliers: 1.4 times the bound) and the SPRT's loss of good models.
+ */
+static size_t auto_cap(size_t m, double confidence)
+{
+    double k = CAP_FACTOR * log(1.0 - confidence) / log1p(-pow(CAP_EPS, (double)m));
+    if (!(k > CAP_MIN))
+        k = CAP_MIN;
+    if (!(k < CAP_MAX))
+        k = CAP_MAX;
+    return (size_t)ceil(k);
 }
 
 /* PROSAC order: indices by quality descending, ties by index (heap sort: deterministic) */
@@ -799,7 +882,7 @@ static size_t prosac_bound(engine *e, size_t bound)
         surv = 1.0 - 1.0 / e->A; /* as in iteration_bound */
     for (i0 = 0; i0 < n; i0 += CHUNK)
         residuals(e, e->best, i0, n - i0 < CHUNK ? n - i0 : CHUNK, e->res + i0);
-    prosac_init(&ps, m, n, e->o.max_iterations);
+    prosac_init(&ps, m, n, e->prosac_tn);
     for (k = 1; k < n; k++) {
         double pm = surv, kn;
         size_t j;
@@ -837,6 +920,8 @@ static void fill_info(const engine *e, po_robust_info *info, size_t iterations, 
     r.rms = rms;
     r.score = msac;
     r.stop_reason = stop;
+    r.cap = e->cap;
+    r.confidence = e->sampled_count ? reached_confidence(iterations, e->bound_pm) : 0.0;
     s = info->size < sizeof r ? info->size : sizeof r;
     memcpy(info, &r, s);
 }
@@ -861,6 +946,7 @@ static void engine_layout(engine *e, void *ws)
     e->inl = e->perm + e->n;
     e->idx = e->inl + e->n;
     e->order = e->idx + e->n;
+    e->isin = (unsigned char *)(void *)(e->order + e->n);
 }
 
 /* the sampling loop, the final refit and the M-estimation; ws is big enough */
@@ -868,18 +954,19 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                      size_t *n_inliers)
 {
     const po_robust_model *m = e->m;
-    size_t smp[MAX_SAMPLE], it, bound = e->o.max_iterations, i, n = e->n, k, n_in;
+    size_t smp[MAX_SAMPLE], it, bound = e->cap, i, n = e->n, k, n_in;
     int stop;
     double ss, msac;
     prosac ps = {0, 0.0, 0.0};
 
     engine_layout(e, ws);
+    e->confirmed = 0;
     for (i = 0; i < n; i++)
         e->perm[i] = i;
     if (e->o.quality) {
         sort_by_quality(e->o.quality, e->perm, n);
         memcpy(e->order, e->perm, sizeof(size_t) * n);
-        prosac_init(&ps, m->sample_size, n, e->o.max_iterations);
+        prosac_init(&ps, m->sample_size, n, e->prosac_tn);
         prosac_imin_table(e);
     }
     poi_rng_seed(&e->rng, e->o.seed);
@@ -894,8 +981,11 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     e->best_cost = HUGE_VAL;
     e->best_count = 0;
 
-    for (it = 0; it < bound; it++) {
+    /* the adaptive bound ends the run only on a confirmed consensus (see sample_inside) */
+    for (it = 0; it < bound || (!e->confirmed && it < e->cap); it++) {
         int nm, j;
+        size_t inside;
+        size_t count_before = e->best_count, accepts_before = e->accepts;
         if (e->o.progress && e->o.progress(e->o.progress_user, it, bound, e->best_count)) {
             fill_info(e, e->o.info, it, PO_STOP_CANCELLED, e->best_count, 0.0, e->best_cost);
             return PO_ECANCELLED;
@@ -906,6 +996,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             draw(e, n, m->sample_size, smp);
         if (e->o.degeneracy && m->degenerate && m->degenerate(e->user, smp))
             continue;
+        inside = e->have_best ? sample_inside(e, smp) : 0;
         nm = m->minimal(e->user, smp, e->cand);
         if (nm > (int)m->max_models)
             nm = (int)m->max_models;
@@ -921,7 +1012,15 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                 e->models++;
                 continue;
             }
-            if (!(sp == 1 ? accept_scored(e, c, cost, count, 0) : try_accept(e, c, 0)))
+            if (sp == 2) /* count is short of the truth if the score bailed: no confirmation */
+                cost = score(e, c, e->have_best ? e->best_cost : HUGE_VAL, &count);
+            if (inside == m->sample_size && !e->confirmed &&
+                (count_before <= m->sample_size || /* nothing beyond a sample (n = m) */
+                 (count > m->sample_size &&
+                  (double)(count - m->sample_size) >=
+                      CONFIRM_FRAC * (double)(count_before - m->sample_size))))
+                e->confirmed = 2; /* confirms the best of this sample's draw */
+            if (!accept_scored(e, c, cost, count, 0))
                 continue;
             if (e->o.degeneracy && m->improve) {
                 memcpy(e->tmp, e->best, sizeof(double) * e->dim);
@@ -939,8 +1038,26 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             if (e->o.quality)
                 bound = prosac_bound(e, bound);
         }
+        if (e->accepts != accepts_before) {
+            /* a new best: its consensus needs a confirmation of its own, unless it refines
+             * one that was confirmed (a model from a sample of its inliers, which
+             * explains half of them or more; one observation of the sample may lie
+             * beyond the threshold, as 28% of the all-inlier 7-point samples do at
+             * σ = t/2) */
+            e->confirmed = e->confirmed && inside + 1 >= m->sample_size ? 1 : 0;
+            flag_inliers(e);
+        } else if (e->confirmed == 2) {
+            e->confirmed = 1;
+        }
     }
-    stop = it >= e->o.max_iterations ? PO_STOP_MAX_ITERATIONS : PO_STOP_CONFIDENCE;
+    e->sampled_count = e->best_count;
+    /* the cap, not the bound, ended the run: the requested confidence was not reached */
+    if (it >= e->cap && !(e->kbound <= (double)e->cap))
+        stop = PO_STOP_MAX_ITERATIONS;
+    else if (it >= e->cap && !e->confirmed)
+        stop = PO_STOP_UNCONFIRMED;
+    else
+        stop = PO_STOP_CONFIDENCE;
     /* every hypothesis fell to the SPRT (a short run): the one that looked best */
     if (!e->have_best && e->rej_frac >= 0.0) {
         memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
@@ -1064,6 +1181,9 @@ po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_res
     e.n = n;
     e.dim = model->model_dim;
     e.min_refit = model->min_refit ? model->min_refit : model->sample_size;
+    e.cap = o->max_iterations ? o->max_iterations : auto_cap(model->sample_size, o->confidence);
+    e.prosac_tn = o->max_iterations ? o->max_iterations : PROSAC_TN;
+    e.kbound = HUGE_VAL;
     e.o = *o;
     e.t = o->threshold;
     e.t2 = o->threshold * o->threshold;
