@@ -20,17 +20,19 @@
     "  --threshold T        inlier threshold in pixels (default 1); without --ransac the\n" \
     "                       scale of the outlier hint\n"                                     \
     "  --confidence C       requested confidence, 0 < C < 1 (default 0.999)\n"              \
-    "  --max-iterations N   cap on the samples drawn (default 10000)\n"                     \
+    "  --max-iterations N   cap on the samples drawn (default: automatic, from the\n"     \
+    "                       confidence at 20% inliers, about 1.6e6 for F)\n"             \
     "  --seed S             random seed, an unsigned integer (default 24301, the library's)\n"
 
 /* what --ransac reports, and the warnings */
 #define RANSAC_REPORT                                                                     \
     "With --ransac the output ends in comment lines: '# ransac: I of N inliers (...), K\n" \
-    "samples (...), stop: REASON' (confidence: reached; max-iterations: at the cap) and\n"  \
+    "samples (...), stop: REASON' (confidence: reached; max-iterations or unconfirmed:\n"  \
+    "at the cap) and\n"                                                                   \
     "'# mask' lines of the inlier flags (1/0) in input order; --json has inliers, mask,\n"  \
-    "ransac (threshold, confidence, max_iterations, seed, samples, models, rms,\n"         \
-    "stop_reason, below_confidence) and warnings. A run that stops at its cap below the\n"  \
-    "requested confidence warns on standard error (and in warnings); so does a\n"           \
+    "ransac (threshold, confidence, max_iterations (the cap in force), seed, samples,\n"   \
+    "models, rms, confidence_reached, stop_reason, below_confidence) and warnings. A run\n" \
+    "that stops at its cap below the requested confidence warns on standard error (and in warnings); so does a\n"           \
     "least-squares estimate without --ransac whose residuals look like outliers. The\n"    \
     "exit status of a successful estimate stays 0. When standard error is a terminal,\n"   \
     "--ransac shows its progress there.\n"

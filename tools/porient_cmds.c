@@ -249,6 +249,7 @@ static const struct {
     {PO_STOP_MAX_ITERATIONS, "max-iterations", 1},
     {PO_STOP_CANCELLED, "cancelled", 1},
     {PO_STOP_NO_MODEL, "no-model", 1},
+    {PO_STOP_UNCONFIRMED, "unconfirmed", 1},
 };
 
 /* the name of stop code c in buf (at least 32 bytes); *below: 1 if the run stopped below
@@ -409,7 +410,7 @@ static void robust_end(estimate *e, po_status st)
                 "RANSAC stopped after %lu of at most %lu samples (stop reason %s), below the "
                 "requested confidence %g (%lu of %lu inliers): the estimate may be wrong; "
                 "raise --max-iterations",
-                (unsigned long)e->info.iterations, (unsigned long)e->o.max_iterations, name,
+                (unsigned long)e->info.iterations, (unsigned long)e->info.cap, name,
                 e->o.confidence, (unsigned long)e->n_inliers, (unsigned long)e->n);
 }
 
@@ -457,7 +458,7 @@ static void robust_text(const estimate *e)
     printf("# ransac: %lu of %lu inliers (threshold %g px, inlier RMS %.3g px), %lu samples "
            "(max %lu, confidence %g, seed %lu), stop: %s\n",
            (unsigned long)e->n_inliers, (unsigned long)e->n, e->o.threshold, e->info.rms,
-           (unsigned long)e->info.iterations, (unsigned long)e->o.max_iterations,
+           (unsigned long)e->info.iterations, (unsigned long)e->info.cap,
            e->o.confidence, e->o.seed, stop_name(e->info.stop_reason, buf, sizeof buf, &below));
     for (k = 0; k < e->n; k++)
         printf("%s%d%s", k % 40 ? " " : "# mask ", e->mask[k] ? 1 : 0,
@@ -477,9 +478,10 @@ static void robust_json(const estimate *e)
             printf("%s%d", i ? ", " : "", e->mask[i] ? 1 : 0);
         printf("], \"ransac\": {\"threshold\": %.17g, \"confidence\": %.17g, "
                "\"max_iterations\": %lu, \"seed\": %lu, \"samples\": %lu, \"models\": %lu, "
-               "\"rms\": %.17g, \"stop_reason\": ",
-               e->o.threshold, e->o.confidence, (unsigned long)e->o.max_iterations, e->o.seed,
-               (unsigned long)e->info.iterations, (unsigned long)e->info.models, e->info.rms);
+               "\"rms\": %.17g, \"confidence_reached\": %.17g, \"stop_reason\": ",
+               e->o.threshold, e->o.confidence, (unsigned long)e->info.cap, e->o.seed,
+               (unsigned long)e->info.iterations, (unsigned long)e->info.models, e->info.rms,
+               e->info.confidence);
         pt_json_string(stdout, name);
         printf(", \"below_confidence\": %s}", below ? "true" : "false");
     }

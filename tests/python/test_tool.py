@@ -594,7 +594,8 @@ def test_ransac_on_half_outliers(tmp_path, cmd):
                                                                 mask[bad].mean())
     rs = j["ransac"]
     assert rs["stop_reason"] == "confidence" and rs["below_confidence"] is False
-    assert 1 <= rs["samples"] <= rs["max_iterations"] == 10000
+    assert 1 <= rs["samples"] <= rs["max_iterations"] and rs["max_iterations"] >= 10000  # the automatic cap
+    assert rs["confidence_reached"] >= 0.999
     assert (rs["threshold"], rs["confidence"], rs["seed"]) == (1, 0.999, 3)
     assert 0 < rs["rms"] < 1 and j["warnings"] == []
     # the same in the text output, as comments
@@ -603,7 +604,7 @@ def test_ransac_on_half_outliers(tmp_path, cmd):
     summary = [l for l in t.stdout.splitlines() if l.startswith("# ransac: ")]
     assert len(summary) == 1, t.stdout
     assert f"# ransac: {j['inliers']} of {n} inliers" in summary[0]
-    assert f"{rs['samples']} samples (max 10000, confidence 0.999, seed 3)" in summary[0]
+    assert f"{rs['samples']} samples (max {rs['max_iterations']}, confidence 0.999, seed 3)" in summary[0]
     assert summary[0].endswith("stop: confidence")
     flags = [int(v) for l in t.stdout.splitlines() if l.startswith("# mask ")
              for v in l.split()[2:]]
