@@ -28,14 +28,14 @@
 #define RANSAC_REPORT                                                                     \
     "With --ransac the output ends in comment lines: '# ransac: I of N inliers (...), K\n" \
     "samples (...), stop: REASON' (confidence: reached; max-iterations or unconfirmed:\n"  \
-    "at the cap) and\n"                                                                   \
-    "'# mask' lines of the inlier flags (1/0) in input order; --json has inliers, mask,\n"  \
-    "ransac (threshold, confidence, max_iterations (the cap in force), seed, samples,\n"   \
-    "models, rms, confidence_reached, stop_reason, below_confidence) and warnings. A run\n" \
-    "that stops at its cap below the requested confidence warns on standard error (and in warnings); so does a\n"           \
-    "least-squares estimate without --ransac whose residuals look like outliers. The\n"    \
-    "exit status of a successful estimate stays 0. When standard error is a terminal,\n"   \
-    "--ransac shows its progress there.\n"
+    "at the cap) and '# mask' lines of the inlier flags (1/0) in input order; --json\n"    \
+    "has inliers, mask, ransac (threshold, confidence, max_iterations (the cap in force),\n" \
+    "seed, samples, models, rms, confidence_reached, stop_reason, below_confidence) and\n" \
+    "warnings. A run that stops at its cap below the requested confidence warns on\n"      \
+    "standard error (and in warnings); so does a least-squares estimate without\n"         \
+    "--ransac whose residuals look like outliers. The exit status of a successful\n"       \
+    "estimate stays 0. When standard error is a terminal, --ransac shows its progress\n"   \
+    "there.\n"
 
 static const char *const cmd_help[] = {
     "dlt",
