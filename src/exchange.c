@@ -353,6 +353,20 @@ static po_status parse_image(parser *p, int *r)
     return PO_OK;
 }
 
+/* the name of the next 'image NAME' line (poi_names_unique over a checked file) */
+static size_t image_name(poi_lines *L, poi_tok *name)
+{
+    const char *s;
+    size_t n;
+    poi_tok tok[2];
+    while (poi_lines_next(L, &s, &n, NULL) == 1)
+        if (poi_split(s, n, tok, 2) == 2 && poi_tok_is(&tok[0], "image")) {
+            *name = tok[1];
+            return L->lineno;
+        }
+    return 0;
+}
+
 static po_status parse(parser *p, po_exchange_header *h)
 {
     po_status st;
@@ -397,7 +411,9 @@ po_status po_exchange_read(const char *buf, size_t len, po_exchange_header *hdr,
     }
     if (p.ncams > cap_cams || p.ngrid > cap_grid || (p.ngrid && !grid))
         return PO_EWORKSPACE;
-    /* second pass: fill (can only fail on duplicate names) */
+    /* names unique before anything is written; then the second pass fills */
+    if ((st = poi_names_unique(buf, len, image_name, p.ncams, err)))
+        return st;
     memset(&p, 0, sizeof p);
     poi_lines_init(&p.L, buf ? buf : "", len);
     p.err = err;
@@ -510,7 +526,7 @@ static int header_ok(const po_exchange_header *h)
 
 static po_status camera_ok(const po_camera *c)
 {
-    size_t n = strlen(c->name);
+    size_t n = poi_name_len(c->name);
     if (n >= PO_NAME_MAX || !poi_name_ok(c->name, n) || (c->width == 0) != (c->height == 0) ||
         c->width > 999999999 || c->height > 999999999)
         return PO_EINVAL;

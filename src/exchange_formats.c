@@ -92,6 +92,8 @@ po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed
         return PO_EINVAL;
     if (!poi_finite(P, 12))
         return PO_ENONFINITE;
+    if (poi_check_P(P))
+        return PO_EDEGENERATE; /* po_vgg_read refuses it */
     poi_out_init(&o, buf, cap);
     for (i = 0; i < 3; i++)
         out_row(&o, P + 4 * i, 4);
@@ -161,6 +163,17 @@ static po_status pix4d_pass(const char *buf, size_t len, po_camera *cams, size_t
     return r < 0 ? PO_EPARSE : PO_OK;
 }
 
+/* the name of the next line of a checked pmatrix.txt */
+static size_t pix4d_name(poi_lines *L, poi_tok *name)
+{
+    const char *s;
+    size_t n;
+    while (poi_lines_next(L, &s, &n, NULL) == 1)
+        if (poi_split(s, n, name, 1) > 0)
+            return L->lineno;
+    return 0;
+}
+
 po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *cams, size_t cap,
                                 size_t *ncams, po_parse_error *err)
 {
@@ -175,6 +188,8 @@ po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *cams, si
         return PO_OK;
     if (n > cap)
         return PO_EWORKSPACE;
+    if ((st = poi_names_unique(buf, len, pix4d_name, n, err)))
+        return st; /* before anything is written */
     return pix4d_pass(buf, len, cams, &n, err);
 }
 
@@ -182,14 +197,19 @@ po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf, siz
                                  size_t *needed)
 {
     poi_out o;
-    size_t i;
+    size_t i, k;
     if ((!cams && n) || !needed || (!buf && cap))
         return PO_EINVAL;
     for (i = 0; i < n; i++) {
-        if (!poi_name_ok(cams[i].name, strlen(cams[i].name)))
+        if (!poi_name_ok(cams[i].name, poi_name_len(cams[i].name)))
             return PO_EINVAL;
+        for (k = 0; k < i; k++) /* po_pix4d_read_pmatrix refuses duplicate names */
+            if (strcmp(cams[k].name, cams[i].name) == 0)
+                return PO_EINVAL;
         if (!poi_finite(cams[i].P, 12))
             return PO_ENONFINITE;
+        if (poi_check_P(cams[i].P))
+            return PO_EDEGENERATE; /* the reader refuses it */
     }
     poi_out_init(&o, buf, cap);
     for (i = 0; i < n; i++) {
@@ -391,6 +411,23 @@ static po_status colmap_pass(const char *cb, size_t cl, const char *ib, size_t i
     }
 }
 
+/* the name of the next image of a checked images.txt (its 10th field; the line of 2D
+ * points after it skipped) */
+static size_t colmap_name(poi_lines *L, poi_tok *name)
+{
+    const char *s;
+    size_t n, line;
+    poi_tok tok[10];
+    while (poi_lines_next(L, &s, &n, NULL) == 1)
+        if (poi_split(s, n, tok, 10) == 10) {
+            *name = tok[9];
+            line = L->lineno;
+            poi_lines_next(L, &s, &n, NULL);
+            return line;
+        }
+    return 0;
+}
+
 po_status po_colmap_read(const char *cameras_txt, size_t cameras_len, const char *images_txt,
                          size_t images_len, int origin, int yaxis, po_camera *cams, size_t cap,
                          size_t *ncams, po_parse_error *err)
@@ -411,37 +448,32 @@ po_status po_colmap_read(const char *cameras_txt, size_t cameras_len, const char
         return PO_OK;
     if (n > cap)
         return PO_EWORKSPACE;
+    if ((st = poi_names_unique(images_txt, images_len, colmap_name, n, err)))
+        return st; /* before anything is written */
     return colmap_pass(cameras_txt, cameras_len, images_txt, images_len, H, need_size, origin,
                        yaxis, cams, &n, err);
 }
 
-po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis,
-                          unsigned flags, char *cameras_buf, size_t cameras_cap,
-                          size_t *cameras_needed, char *images_buf, size_t images_cap,
-                          size_t *images_needed)
+/* the text of both files into oc, oi (which may only count); an invalid camera stops it */
+static po_status colmap_text(size_t n, const po_camera *cams, int origin, int yaxis,
+                             unsigned flags, poi_out *oc, poi_out *oi)
 {
-    poi_out oc, oi;
-    size_t i;
-    po_status s1, s2;
-    double H[9];
-    if ((!cams && n) || !cameras_needed || !images_needed || (!cameras_buf && cameras_cap) ||
-        (!images_buf && images_cap) || (flags & ~PO_COLMAP_DROP_SKEW) ||
-        po_convention_matrix(origin, yaxis, 1, 1, H))
-        return PO_EINVAL;
-    poi_out_init(&oc, cameras_buf, cameras_cap);
-    poi_out_init(&oi, images_buf, images_cap);
-    poi_out_str(&oc, "# Camera list with one line of data per camera:\n"
-                     "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n");
-    poi_out_str(&oi, "# Image list with two lines of data per image:\n"
-                     "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
-                     "#   POINTS2D[] as (X, Y, POINT3D_ID)\n");
+    size_t i, k;
+    poi_out_str(oc, "# Camera list with one line of data per camera:\n"
+                    "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n");
+    poi_out_str(oi, "# Image list with two lines of data per image:\n"
+                    "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+                    "#   POINTS2D[] as (X, Y, POINT3D_ID)\n");
     for (i = 0; i < n; i++) {
         const po_camera *c = &cams[i];
         double Hin[9], Hi[9], Pc[12], K[9], R[9], X0[3], t[3], q[4], par[4];
         po_status st;
         int j;
-        if (!poi_name_ok(c->name, strlen(c->name)) || c->width == 0 || c->height == 0)
+        if (!poi_name_ok(c->name, poi_name_len(c->name)) || c->width == 0 || c->height == 0)
             return PO_EINVAL;
+        for (k = 0; k < i; k++) /* po_colmap_read refuses duplicate names */
+            if (strcmp(cams[k].name, c->name) == 0)
+                return PO_EINVAL;
         if (!poi_finite(c->P, 12))
             return PO_ENONFINITE;
         if (po_convention_matrix(origin, yaxis, c->width, c->height, Hin))
@@ -459,28 +491,51 @@ po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis
         for (j = 0; j < 3; j++) /* t = −R X0 */
             t[j] = -(R[3 * j] * X0[0] + R[3 * j + 1] * X0[1] + R[3 * j + 2] * X0[2]);
         R_to_quat(R, q);
-        poi_out_size(&oc, i + 1);
+        poi_out_size(oc, i + 1);
         if (K[0] == K[4]) {
             par[0] = K[0], par[1] = K[2], par[2] = K[5];
-            poi_out_str(&oc, " SIMPLE_PINHOLE ");
+            poi_out_str(oc, " SIMPLE_PINHOLE ");
         } else {
             par[0] = K[0], par[1] = K[4], par[2] = K[2], par[3] = K[5];
-            poi_out_str(&oc, " PINHOLE ");
+            poi_out_str(oc, " PINHOLE ");
         }
-        poi_out_size(&oc, c->width);
-        poi_out_str(&oc, " ");
-        poi_out_size(&oc, c->height);
-        poi_out_doubles(&oc, par, K[0] == K[4] ? 3 : 4);
-        poi_out_str(&oc, "\n");
-        poi_out_size(&oi, i + 1);
-        poi_out_doubles(&oi, q, 4);
-        poi_out_doubles(&oi, t, 3);
-        poi_out_str(&oi, " ");
-        poi_out_size(&oi, i + 1);
-        poi_out_str(&oi, " ");
-        poi_out_str(&oi, c->name);
-        poi_out_str(&oi, "\n\n");
+        poi_out_size(oc, c->width);
+        poi_out_str(oc, " ");
+        poi_out_size(oc, c->height);
+        poi_out_doubles(oc, par, K[0] == K[4] ? 3 : 4);
+        poi_out_str(oc, "\n");
+        poi_out_size(oi, i + 1);
+        poi_out_doubles(oi, q, 4);
+        poi_out_doubles(oi, t, 3);
+        poi_out_str(oi, " ");
+        poi_out_size(oi, i + 1);
+        poi_out_str(oi, " ");
+        poi_out_str(oi, c->name);
+        poi_out_str(oi, "\n\n");
     }
+    return PO_OK;
+}
+
+po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis,
+                          unsigned flags, char *cameras_buf, size_t cameras_cap,
+                          size_t *cameras_needed, char *images_buf, size_t images_cap,
+                          size_t *images_needed)
+{
+    poi_out oc, oi;
+    po_status s1, s2;
+    double H[9];
+    if ((!cams && n) || !cameras_needed || !images_needed || (!cameras_buf && cameras_cap) ||
+        (!images_buf && images_cap) || (flags & ~PO_COLMAP_DROP_SKEW) ||
+        po_convention_matrix(origin, yaxis, 1, 1, H))
+        return PO_EINVAL;
+    /* every camera checked (counting only) before a byte is written */
+    poi_out_init(&oc, NULL, 0);
+    poi_out_init(&oi, NULL, 0);
+    if ((s1 = colmap_text(n, cams, origin, yaxis, flags, &oc, &oi)))
+        return s1;
+    poi_out_init(&oc, cameras_buf, cameras_cap);
+    poi_out_init(&oi, images_buf, images_cap);
+    colmap_text(n, cams, origin, yaxis, flags, &oc, &oi);
     s1 = poi_out_finish(&oc, cameras_needed);
     s2 = poi_out_finish(&oi, images_needed);
     return s1 ? s1 : s2;

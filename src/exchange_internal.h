@@ -51,6 +51,19 @@ const char *poi_scan_double(const poi_tok *t, double *v);
 /* Unsigned decimal integer of at most 9 digits; NULL or a message. */
 const char *poi_scan_size(const poi_tok *t, size_t *v);
 
+/* The name token of the next line of a checked text that carries one: the number of that
+ * line, or 0 at the end. */
+typedef size_t (*poi_next_name_fn)(poi_lines *L, poi_tok *name);
+
+/*
+ * PO_OK if the count names of a checked text (those that next finds) are unique, else
+ * PO_EPARSE at the line of the first name that repeats an earlier one. No storage but a
+ * fixed table: the names are compared chunk by chunk, one pass over the text for each
+ * chunk of 128, so that a reader can refuse duplicates before it writes an output.
+ */
+po_status poi_names_unique(const char *buf, size_t len, poi_next_name_fn next, size_t count,
+                           po_parse_error *err);
+
 /* Sets err (if not NULL) to line and a formatted message; returns PO_EPARSE. */
 po_status poi_parse_fail(po_parse_error *err, size_t line, const char *fmt, ...);
 
@@ -78,6 +91,9 @@ size_t poi_format_size(size_t v, char out[24]);
 /* 1 if name is a valid image name: 1 … PO_NAME_MAX − 1 bytes, no byte ≤ 0x20, no '#'
  * (UTF-8 validity is the line iterator's business). */
 int poi_name_ok(const char *s, size_t n);
+
+/* Length of a po_camera's name, PO_NAME_MAX if it has no NUL (never reads past the array). */
+size_t poi_name_len(const char *name);
 
 /*
  * Checks P: 0 if the left 3×3 is regular, 1 if it is singular but P has rank 3 (a camera

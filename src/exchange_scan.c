@@ -289,15 +289,82 @@ po_status poi_out_finish(poi_out *o, size_t *needed)
 
 int poi_name_ok(const char *s, size_t n)
 {
-    size_t i;
+    /* what the readers take back: valid UTF-8 (checked here too, so that the writers
+     * refuse what poi_lines_next would), no blank, '#' or control character (C0, DEL, C1),
+     * and no leading U+FEFF, which at the start of a file reads as a byte-order mark */
+    const unsigned char *b = (const unsigned char *)s;
+    size_t i = 0;
     if (n == 0 || n >= PO_NAME_MAX)
         return 0;
-    for (i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)s[i];
-        if (c <= 0x20 || c == '#' || c == 0x7F)
+    if (n >= 3 && b[0] == 0xEF && b[1] == 0xBB && b[2] == 0xBF)
+        return 0;
+    while (i < n) {
+        size_t k = utf8_len(b + i, n - i);
+        if (k == 0 || b[i] <= 0x20 || b[i] == '#' || b[i] == 0x7F ||
+            (k == 2 && b[i] == 0xC2 && b[i + 1] < 0xA0))
             return 0;
+        i += k;
     }
     return 1;
+}
+
+size_t poi_name_len(const char *name)
+{
+    const char *z = (const char *)memchr(name, '\0', PO_NAME_MAX);
+    return z ? (size_t)(z - name) : PO_NAME_MAX;
+}
+
+/* hash of a name (FNV-1a, 64 bits) */
+static unsigned long long name_hash(const char *s, size_t n)
+{
+    unsigned long long h = 14695981039346656037ull;
+    size_t i;
+    for (i = 0; i < n; i++)
+        h = (h ^ (unsigned char)s[i]) * 1099511628211ull;
+    return h;
+}
+
+#define NAMES_CHUNK 128
+
+typedef struct name_ref {
+    unsigned long long h;
+    const char *s;
+    size_t n;
+} name_ref;
+
+po_status poi_names_unique(const char *buf, size_t len, poi_next_name_fn next, size_t count,
+                           po_parse_error *err)
+{
+    name_ref tab[NAMES_CHUNK];
+    char dup[PO_NAME_MAX];
+    size_t first, dup_line = 0;
+    for (first = 0; first < count; first += NAMES_CHUNK) {
+        poi_lines L;
+        poi_tok t;
+        size_t i = 0, m = 0, j, line;
+        poi_lines_init(&L, buf ? buf : "", len);
+        while ((line = next(&L, &t)) != 0) {
+            unsigned long long h = name_hash(t.s, t.n);
+            if (dup_line && line >= dup_line)
+                break; /* an earlier repeat is known */
+            if (i++ < first)
+                continue; /* compared with all later names in an earlier pass */
+            for (j = 0; j < m; j++)
+                if (tab[j].h == h && tab[j].n == t.n && memcmp(tab[j].s, t.s, t.n) == 0) {
+                    dup_line = line;
+                    memcpy(dup, t.s, t.n < PO_NAME_MAX ? t.n : PO_NAME_MAX - 1);
+                    dup[t.n < PO_NAME_MAX ? t.n : PO_NAME_MAX - 1] = '\0';
+                    break;
+                }
+            if (j == m && m < NAMES_CHUNK) {
+                tab[m].h = h;
+                tab[m].s = t.s;
+                tab[m].n = t.n;
+                m++;
+            }
+        }
+    }
+    return dup_line ? poi_parse_fail(err, dup_line, "duplicate image name '%s'", dup) : PO_OK;
 }
 
 /* |det| of rows a, b, c restricted to columns i, j, k, over the product of their norms */

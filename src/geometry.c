@@ -208,8 +208,8 @@ static int at_infinity(const double *p, size_t dim)
 static po_status conditioning(size_t n, size_t dim, const double *x, double *c, double *s)
 {
     size_t i, k, nf = 0, e = dim - 1;
-    double ss = 0.0;
-    if (!x)
+    double ss = 0.0, big = 0.0;
+    if (!x || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
@@ -238,9 +238,12 @@ static po_status conditioning(size_t n, size_t dim, const double *x, double *c, 
         for (k = 0; k < e; k++) {
             double d = p[k] / w - c[k];
             ss += d * d;
+            big = fmax(big, fabs(p[k] / w));
         }
     }
-    if (!(ss > 0.0))
+    /* coincident points: copies of one point deviate from their computed mean by the
+     * rounding of that mean, not by exactly 0 (copies of (0.1, 0.7) by ~1e-17) */
+    if (!(sqrt(ss / (double)nf) > 1e-12 * big) || !(ss > 0.0))
         return PO_EDEGENERATE;
     *s = sqrt((double)e * (double)nf / ss); /* RMS distance √e after scaling */
     return PO_OK;

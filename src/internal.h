@@ -34,6 +34,16 @@
 #define POI_HAVE_STDIO 1
 #endif
 
+/*
+ * 1 if n rows (of at most 8 doubles: points, lines, Plücker lines, point pairs) can be an
+ * array in memory. A caller's count beyond is a bad size, refused with PO_EINVAL before any
+ * size is computed from it, so that no 3·n or 8·n below wraps around.
+ */
+static inline int poi_count_ok(size_t n)
+{
+    return n <= (size_t)-1 / (8 * sizeof(double));
+}
+
 /* 1 if all n values are finite (no NaN, no Inf). */
 static inline int poi_finite(const double *v, size_t n)
 {

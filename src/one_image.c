@@ -627,7 +627,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
     size_t i;
     int k;
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;
@@ -900,7 +900,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
     size_t i;
     int k, j;
     po_status st;
-    if (!l || !L || !P)
+    if (!l || !L || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 9)
         return PO_ETOOFEW;
@@ -958,7 +958,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     size_t i;
     int k;
     po_status st;
-    if (!P || (np > 0 && (!x || !X)) || (nl > 0 && (!l || !YZ)))
+    if (!P || (np > 0 && (!x || !X)) || (nl > 0 && (!l || !YZ)) || !poi_count_ok(np) ||
+        !poi_count_ok(nl))
         return PO_EINVAL;
     if (2 * np + 2 * nl < 11 || np + nl < 4)
         return PO_ETOOFEW;
@@ -1101,7 +1102,7 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
     double c2[3], c3[3], s2, s3, Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
     size_t i;
     int k, j, it;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;

@@ -886,7 +886,7 @@ po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double 
      * does all the work, with its degeneracy checks. */
     double F[9];
     po_status st;
-    if (!x1 || !x2 || !E)
+    if (!x1 || !x2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     st = po_fundamental_8pt(n, x1, x2, F);
     if (st != PO_OK)
@@ -952,7 +952,7 @@ po_status po_relative_orientation(const double E[9], size_t n, const double *x1,
     size_t cnt[4], best_cnt = 0;
     int i, j, best = 0;
     po_status st;
-    if (!E || !x1 || !x2 || !R || !T)
+    if (!E || !x1 || !x2 || !R || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
@@ -1394,7 +1394,7 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     tri_cam c1, c2;
     size_t i, bad = 0;
     po_status st;
-    if (!P1 || !P2 || !x1 || !x2 || !X)
+    if (!P1 || !P2 || !x1 || !x2 || !X || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;

@@ -120,9 +120,14 @@ static size_t round_up(size_t b)
 }
 
 /* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
- * inl, idx and PROSAC's quality order) */
+ * inl, idx and PROSAC's quality order); 0 when n is so large that the byte count would
+ * not fit in size_t (dim ≤ MAX_DIM, max_models ≤ MAX_MODELS bound the fixed part) */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
 {
+    const size_t per = 2 * sizeof(double) + 4 * sizeof(size_t);
+    const size_t fixed = sizeof(double) * (max_models + 4) * dim + 3 * ALIGN;
+    if (n > (SIZE_MAX - fixed) / per)
+        return 0;
     return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
            round_up(sizeof(size_t) * 4 * n) + ALIGN;
 }
@@ -1026,6 +1031,8 @@ po_status poi_workspace_get(const po_robust_options *o, size_t need, void **ws, 
 {
     *mem = NULL;
     *ws = o->workspace;
+    if (need == 0)
+        return PO_ENOMEM; /* the size does not fit in size_t (poi_engine_workspace) */
     if (*ws)
         return o->workspace_size < need ? PO_EWORKSPACE : PO_OK;
     if (!POI_HAVE_MALLOC)
@@ -1081,6 +1088,7 @@ po_status po_ransac(const po_robust_model *model, void *user, size_t n,
 {
     po_robust_options o;
     void *ws, *mem;
+    size_t need;
     po_status st;
     if (!model_valid(model) || !model_out)
         return PO_EINVAL;
@@ -1089,10 +1097,12 @@ po_status po_ransac(const po_robust_model *model, void *user, size_t n,
         return st;
     if (n < model->sample_size)
         return PO_ETOOFEW;
+    need = poi_engine_workspace(model->model_dim, model->max_models, n);
+    if (need == 0)
+        return PO_ENOMEM; /* n observations need more bytes than size_t counts */
     if (o.quality && !poi_finite(o.quality, n))
         return PO_ENONFINITE;
-    st = poi_workspace_get(&o, poi_engine_workspace(model->model_dim, model->max_models, n),
-                           &ws, &mem);
+    st = poi_workspace_get(&o, need, &ws, &mem);
     if (st != PO_OK)
         return st;
     st = poi_ransac_run(model, user, n, &o, ws, model_out, inliers, n_inliers);
@@ -1104,7 +1114,8 @@ po_status po_robust_refine(const po_robust_model *model, void *user, size_t n, i
                            double c, int iterations, void *workspace, size_t workspace_size,
                            double *model_inout)
 {
-    size_t need = n * (sizeof(size_t) + sizeof(double)) + ALIGN;
+    const size_t per = sizeof(size_t) + sizeof(double);
+    size_t need = n <= (SIZE_MAX - ALIGN) / per ? n * per + ALIGN : 0;
     void *mem = NULL;
     unsigned char *p;
     double *w, tmp[MAX_DIM];
@@ -1114,6 +1125,8 @@ po_status po_robust_refine(const po_robust_model *model, void *user, size_t n, i
         return PO_EINVAL;
     if (n < (model->min_refit ? model->min_refit : model->sample_size))
         return PO_ETOOFEW;
+    if (need == 0)
+        return PO_ENOMEM; /* n weights and indices need more bytes than size_t counts */
     if (!poi_finite(model_inout, model->model_dim))
         return PO_ENONFINITE;
     if (workspace) {

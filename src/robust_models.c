@@ -27,8 +27,13 @@
  * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n) */
 size_t poi_builtin_workspace(size_t n)
 {
-    return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 12 * n +
-           sizeof(size_t) * n + 2 * ALIGN;
+    /* 0 (no size) when the bytes for n observations would not fit in size_t */
+    const size_t engine = poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n);
+    const size_t per = sizeof(double) * 12 + sizeof(size_t);
+    if (engine == 0 || engine > SIZE_MAX - 2 * ALIGN ||
+        n > (SIZE_MAX - engine - 2 * ALIGN) / per)
+        return 0;
+    return engine + per * n + 2 * ALIGN;
 }
 
 /* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
@@ -853,7 +858,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
     double *scratch, G[9];
     size_t i;
     po_status st;
-    if (!x1 || !x2 || !F)
+    if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 7)
         return PO_ETOOFEW;
@@ -1146,7 +1151,7 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     void *ws, *mem;
     double *scratch, EF[18];
     po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E)
+    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 5)
         return PO_ETOOFEW;
@@ -1322,7 +1327,7 @@ po_status po_ransac_dlt(size_t n, const double *x, const double *X,
     void *ws, *mem;
     double *scratch;
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;
@@ -1426,7 +1431,7 @@ po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const
     void *ws, *mem;
     double *scratch;
     po_status st;
-    if (!x1 || !x2 || !x3 || !T)
+    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 7)
         return PO_ETOOFEW;
@@ -1486,7 +1491,7 @@ po_status po_refine_fundamental(size_t n, const double *x1, const double *x2, in
     void *ws;
     double *scratch, G[9];
     po_status st;
-    if (!x1 || !x2 || !F)
+    if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -1516,7 +1521,7 @@ po_status po_refine_essential(size_t n, const double *x1, const double *x2, cons
     void *ws;
     double *scratch, EF[18];
     po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E)
+    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -1547,7 +1552,7 @@ po_status po_refine_dlt(size_t n, const double *x, const double *X, int mestimat
     void *ws;
     double *scratch, Q[12];
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -1574,7 +1579,7 @@ po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const
     void *ws;
     double *scratch, U[27];
     po_status st;
-    if (!x1 || !x2 || !x3 || !T)
+    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;

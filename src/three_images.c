@@ -1571,7 +1571,8 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     size_t best;
     int i, j, c, sign = 0, fitted = 0;
     po_status st;
-    if (!T || !K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03 || (n > 0 && (!x1 || !x2)))
+    if (!T || !K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03 || (n > 0 && (!x1 || !x2)) ||
+        !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;

@@ -715,7 +715,7 @@ static po_status check_input(size_t n, const double *x1, const double *x2, const
                              const double *T)
 {
     size_t i;
-    if (!x1 || !x2 || !x3 || !T)
+    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 7)
         return PO_ETOOFEW;
@@ -971,7 +971,7 @@ static po_status check_segments(size_t n, const double *const x[3], size_t m,
 {
     size_t i;
     int k;
-    if (!T)
+    if (!T || !poi_count_ok(n) || !poi_count_ok(m))
         return PO_EINVAL;
     for (k = 0; k < 3; k++)
         if ((n && !x[k]) || (m && !s[k]))

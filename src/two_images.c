@@ -737,7 +737,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     cond2 c1, c2;
     int i, j;
     po_status st;
-    if (!x1 || !x2 || !F)
+    if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 8)
         return PO_ETOOFEW;

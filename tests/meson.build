@@ -21,6 +21,7 @@ public_tests = {
   'relative' : 'test_relative.c',
   'robust' : 'test_robust.c',
   'exchange' : 'test_exchange.c',
+  'contracts' : 'test_contracts.c',
 }
 internal_tests = {
   'one_image' : 'test_one_image.c',

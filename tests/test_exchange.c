@@ -550,9 +550,15 @@ static void test_format_g(void **state)
             else
                 P[k] = floor(tu_uniform(&r, -1e6, 1e6)) / 8.0; /* short exact decimals */
             len += (size_t)snprintf(want + len, sizeof want - len, "%.17g%s", P[k],
-                                    k % 4 == 3 ? "\n" : " ");
+                                    k % 3 == 2 ? "\n" : " ");
         }
-        assert_int_equal(po_vgg_write(P, out, sizeof out, &need), PO_OK);
+        /* three numbers a line (po_vgg_write refuses a P that is not a camera) */
+        for (k = 0, len = 0; k < 4; k++) {
+            assert_int_equal(po_pix4d_write_offset(P + 3 * k, out + len, sizeof out - len,
+                                                   &need),
+                             PO_OK);
+            len += need;
+        }
         assert_string_equal(out, want);
     }
 }

@@ -8,6 +8,8 @@
  *  - point sets are a count n followed by n rows: image points n×3 and object
  *    points n×4 (homogeneous), image lines n×3, 3D lines n×6 (Plücker);
  *  - functions that can fail return po_status; on error the outputs are left untouched;
+ *  - a count n of rows larger than any array can hold (n > SIZE_MAX / 64) is PO_EINVAL
+ *    wherever a function takes one: no size computed from n ever wraps around;
  *  - no global state, no locale dependence, no printing, reentrant and thread-safe.
  */
 #ifndef PORIENT_COMMON_H

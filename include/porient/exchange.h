@@ -107,7 +107,8 @@ PO_API void po_camera_init(po_camera *cam);
  *            when the file has none)
  * ncams, ngrid  out: the number of cameras and of grid doubles in the file (not NULL)
  * err        out: line and message on PO_EPARSE (may be NULL)
- * returns PO_OK; PO_EINVAL (buf, ncams or ngrid NULL); PO_EPARSE (see docs/exchange-format.md
+ * returns PO_OK; PO_EINVAL (ncams or ngrid NULL, buf NULL with len > 0: NULL with len 0
+ *         is an empty text, PO_EPARSE); PO_EPARSE (see docs/exchange-format.md
  *         for every rule: bad magic, unknown major version, BOM, invalid UTF-8, control
  *         characters, lines over PO_LINE_MAX, NaN/Inf/hex/decimal commas, wrong counts,
  *         missing or duplicate keys, duplicate names, rank-deficient P or singular left 3×3,
@@ -230,7 +231,8 @@ PO_API po_status po_vgg_read(const char *buf, size_t len, double P[12], po_parse
 /**
  * Writes P as a VGG .P file (three lines of four %.17g numbers). Loses everything but P,
  * including the offset (remove it first with po_camera_remove_offset if there is one).
- * returns PO_OK; PO_EINVAL; PO_ENONFINITE; PO_EWORKSPACE (cap ≤ *needed).
+ * returns PO_OK; PO_EINVAL; PO_ENONFINITE; PO_EDEGENERATE (P rank-deficient or its left
+ * 3×3 singular, which po_vgg_read refuses); PO_EWORKSPACE (cap ≤ *needed).
  */
 PO_API po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed);
 
@@ -255,7 +257,9 @@ PO_API po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *c
 /**
  * Writes a Pix4D pmatrix.txt of the cameras (P as stored, i.e. relative to the header's
  * offset, which goes to offset.xyz with po_pix4d_write_offset). Loses: sizes, convention,
- * covariance, grids, K/R/X0. returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EWORKSPACE.
+ * covariance, grids, K/R/X0. Refuses what po_pix4d_read_pmatrix refuses.
+ * returns PO_OK, PO_EINVAL (NULL, an invalid name or a name twice), PO_ENONFINITE,
+ * PO_EDEGENERATE (a P rank-deficient or with a singular left 3×3), PO_EWORKSPACE.
  */
 PO_API po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf,
                                         size_t cap, size_t *needed);
@@ -289,9 +293,12 @@ PO_API po_status po_colmap_read(const char *cameras_txt, size_t cameras_len,
  * PO_COLMAP_DROP_SKEW is given, which sets it to zero.
  * The scale of P is lost (as in any decomposition); so are the offset (remove it first),
  * covariance and grids. Image sizes must be known (nonzero).
- * returns PO_OK; PO_EINVAL (NULL, bad convention, unknown size, names); PO_ENONFINITE;
+ * returns PO_OK; PO_EINVAL (NULL, bad convention, unknown size, an invalid name or a name
+ *         twice); PO_ENONFINITE;
  *         PO_EDEGENERATE (singular left 3×3); PO_EUNSUPPORTED (skew ≠ 0, not dropped);
- *         PO_EWORKSPACE (either buffer too small; both needs are set).
+ *         PO_EWORKSPACE (either buffer too small; both needs are set). Every camera is
+ *         checked before anything is written: on any other error both buffers are
+ *         untouched.
  */
 #define PO_COLMAP_DROP_SKEW 1u
 PO_API po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis,

@@ -93,8 +93,9 @@ PO_API int po_lines_intersect(const double L[6], const double M[6], double tol);
  * that moves the centroid of the finite points to the origin and scales their RMS distance
  * from it to √2. Points at infinity (|w| tiny) are ignored; the conditioned points are T x,
  * conditioned lines T⁻ᵀ l. Allocates nothing, O(n).
- * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0 or no finite point),
- * PO_ENONFINITE, PO_EDEGENERATE (all finite points coincide).
+ * returns PO_OK, PO_EINVAL (NULL, n too large for an array), PO_ETOOFEW (n = 0 or no finite
+ * point), PO_ENONFINITE, PO_EDEGENERATE (all finite points coincide: their RMS distance from
+ * the centroid ≤ 1e-12 of their largest coordinate).
  */
 PO_API po_status po_conditioning2(size_t n, const double *x, double T[9]);
 

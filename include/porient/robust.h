@@ -192,7 +192,8 @@ PO_API void po_robust_options_init(po_robust_options *opt);
 /**
  * Bytes of workspace a robust run over n observations needs: for the caller's model, or,
  * with model NULL, enough for every built-in model (po_ransac_fundamental, _essential,
- * _dlt, _trifocal and po_robust_refine over them). Returns 0 for an invalid model.
+ * _dlt, _trifocal and po_robust_refine over them). Returns 0 for an invalid model, and for
+ * an n whose workspace would not fit in size_t (the entry points then return PO_ENOMEM).
  */
 PO_API size_t po_robust_workspace_size(const po_robust_model *model, size_t n);
 
@@ -208,7 +209,8 @@ PO_API size_t po_robust_workspace_size(const po_robust_model *model, size_t n);
  * options: threshold ≤ 0 or not finite, confidence outside (0, 1), max_iterations 0,
  * unknown scoring or M-estimator), PO_ENONFINITE (a quality is NaN/Inf), PO_ETOOFEW
  * (n < sample_size), PO_EDEGENERATE (no sample gave a model), PO_ECANCELLED, PO_EWORKSPACE
- * (workspace_size too small), PO_ENOMEM, PO_EUNSUPPORTED (no workspace, no-malloc build).
+ * (workspace_size too small), PO_ENOMEM (also when the workspace of n observations would
+ * not fit in size_t), PO_EUNSUPPORTED (no workspace, no-malloc build).
  * Outputs are untouched on error.
  */
 PO_API po_status po_ransac(const po_robust_model *model, void *user, size_t n,
@@ -223,9 +225,10 @@ PO_API po_status po_ransac(const po_robust_model *model, void *user, size_t n,
  * increases it is undone). model holds the start on entry and the refinement on return.
  * workspace: NULL (allocates n·(sizeof(size_t) + sizeof(double)) once) or ≥ that many bytes.
  * returns PO_OK, PO_EINVAL (NULL, no refit callback, c ≤ 0, unknown estimator,
- * iterations < 1), PO_ETOOFEW (fewer than min_refit observations of nonzero weight),
- * PO_EDEGENERATE (the refit failed at the first step), PO_EWORKSPACE, PO_ENOMEM,
- * PO_EUNSUPPORTED. model is untouched on error.
+ * iterations < 1), PO_ETOOFEW (n < min_refit, or fewer than min_refit observations of
+ * nonzero weight), PO_ENONFINITE (NaN/Inf in the start model), PO_EDEGENERATE (the refit
+ * failed at the first step), PO_EWORKSPACE, PO_ENOMEM (also when n·(sizeof(size_t) +
+ * sizeof(double)) does not fit in size_t), PO_EUNSUPPORTED. model is untouched on error.
  */
 PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size_t n,
                                   int mestimator, double c, int iterations, void *workspace,

@@ -1,0 +1,390 @@
+/*
+ * Contracts of the public functions under bad input (issue 12, section 6): every status a
+ * header lists is reachable and each one is tested here or in the part's own test file;
+ * outputs are untouched on error; no NaN with PO_OK; sizes from a caller's n that do not
+ * fit in size_t are refused instead of wrapping around. Each case is a minimal call.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "porient.h"
+#include "testutil.h"
+
+#define NAN_ NAN
+
+/* ---- workspace sizes from a huge n ------------------------------------------------- */
+
+static int dummy_minimal(void *user, const size_t *idx, double *models)
+{
+    (void)user, (void)idx;
+    models[0] = models[1] = 0.0;
+    return 1;
+}
+
+static double dummy_residual(void *user, const double *model, size_t i)
+{
+    (void)user, (void)model, (void)i;
+    return 0.0;
+}
+
+static int dummy_refit(void *user, size_t k, const size_t *idx, const double *w,
+                       double *model)
+{
+    (void)user, (void)k, (void)idx, (void)w, (void)model;
+    return 0;
+}
+
+static void two_dof_model(po_robust_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->size = sizeof *m;
+    m->sample_size = 2;
+    m->model_dim = 2;
+    m->max_models = 1;
+    m->minimal = dummy_minimal;
+    m->residual = dummy_residual;
+    m->refit = dummy_refit;
+}
+
+static void workspace_size_never_wraps(void **state)
+{
+    po_robust_model m;
+    size_t n;
+    (void)state;
+    two_dof_model(&m);
+    /* the issue's values: 48 and 2920 bytes before */
+    assert_int_equal(po_robust_workspace_size(&m, SIZE_MAX / 16), 0);
+    assert_int_equal(po_robust_workspace_size(NULL, SIZE_MAX / 2), 0);
+    assert_int_equal(po_robust_workspace_size(NULL, SIZE_MAX), 0);
+    /* wherever a size is given, it is at least linear in n (no wrap-around below 0) */
+    for (n = 1; n != 0 && n < SIZE_MAX / 2; n = 2 * n + 1) {
+        size_t a = po_robust_workspace_size(&m, n), b = po_robust_workspace_size(NULL, n);
+        if (a)
+            assert_true(a / 48 >= n);
+        if (b)
+            assert_true(b / 150 >= n);
+    }
+    assert_true(po_robust_workspace_size(&m, 1000) > 0);
+    assert_true(po_robust_workspace_size(NULL, 1000) > 0);
+}
+
+static void ransac_huge_n_is_refused(void **state)
+{
+    po_robust_model m;
+    po_robust_options o;
+    double model[2] = {7.0, 7.0}, ws[64];
+    (void)state;
+    two_dof_model(&m);
+    assert_int_equal(po_ransac(&m, NULL, SIZE_MAX / 16, NULL, model, NULL, NULL), PO_ENOMEM);
+    assert_int_equal(po_ransac(&m, NULL, SIZE_MAX, NULL, model, NULL, NULL), PO_ENOMEM);
+    po_robust_options_init(&o);
+    o.workspace = ws;
+    o.workspace_size = sizeof ws;
+    assert_int_equal(po_ransac(&m, NULL, SIZE_MAX / 16, &o, model, NULL, NULL), PO_ENOMEM);
+    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 16, PO_MEST_TUKEY, 1.0, 3, NULL, 0,
+                                      model),
+                     PO_ENOMEM);
+    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 16, PO_MEST_TUKEY, 1.0, 3, ws,
+                                      sizeof ws, model),
+                     PO_ENOMEM);
+    assert_true(model[0] == 7.0 && model[1] == 7.0);
+}
+
+static void builtin_huge_n_is_refused(void **state)
+{
+    double x[24] = {0}, X[32] = {0}, F[9] = {0}, K[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T[27];
+    size_t huge[] = {SIZE_MAX, SIZE_MAX / 2, SIZE_MAX / 16};
+    size_t i;
+    (void)state;
+    for (i = 0; i < 3; i++) {
+        size_t n = huge[i];
+        assert_int_equal(po_ransac_fundamental(n, x, x, NULL, F, NULL, NULL), PO_EINVAL);
+        assert_int_equal(po_ransac_essential(n, x, x, K, K, NULL, F, NULL, NULL), PO_EINVAL);
+        assert_int_equal(po_ransac_dlt(n, x, X, NULL, T, NULL, NULL), PO_EINVAL);
+        assert_int_equal(po_ransac_trifocal(n, x, x, x, NULL, T, NULL, NULL), PO_EINVAL);
+        assert_int_equal(po_refine_fundamental(n, x, x, PO_MEST_TUKEY, 1, 1, F), PO_EINVAL);
+        assert_int_equal(po_refine_essential(n, x, x, K, K, PO_MEST_TUKEY, 1, 1, F), PO_EINVAL);
+        assert_int_equal(po_refine_dlt(n, x, X, PO_MEST_TUKEY, 1, 1, T), PO_EINVAL);
+        assert_int_equal(po_refine_trifocal(n, x, x, x, PO_MEST_TUKEY, 1, 1, T), PO_EINVAL);
+        assert_int_equal(po_fundamental_8pt(n, x, x, F), PO_EINVAL);
+        assert_int_equal(po_essential_8pt(n, x, x, F), PO_EINVAL);
+        assert_int_equal(po_dlt(n, x, X, T), PO_EINVAL);
+        assert_int_equal(po_dlt_lines(n, x, X, T), PO_EINVAL);
+        assert_int_equal(po_dlt_points_lines(n, x, X, 0, NULL, NULL, NULL, T), PO_EINVAL);
+        assert_int_equal(po_dlt_points_lines(0, NULL, NULL, n, x, X, NULL, T), PO_EINVAL);
+        assert_int_equal(po_refine_projection(n, x, X, T), PO_EINVAL);
+        assert_int_equal(po_conditioning2(n, x, F), PO_EINVAL);
+        assert_int_equal(po_conditioning3(n, X, T), PO_EINVAL);
+        assert_int_equal(po_relative_orientation(K, n, x, x, F, T), PO_EINVAL);
+        assert_int_equal(po_triangulate_points(T, T, n, x, x, 0, X, NULL), PO_EINVAL);
+        assert_int_equal(po_trifocal_linear(n, x, x, x, 0, NULL, NULL, NULL, T), PO_EINVAL);
+        assert_int_equal(po_trifocal_linear(0, NULL, NULL, NULL, n, x, x, x, T), PO_EINVAL);
+        assert_int_equal(po_trifocal_algebraic(n, x, x, x, 0, NULL, NULL, NULL, T), PO_EINVAL);
+        assert_int_equal(po_trifocal_optimal(n, x, x, x, T, NULL, NULL, NULL), PO_EINVAL);
+        assert_int_equal(po_trifocal_optimal_segments(n, x, x, x, 0, NULL, NULL, NULL, T, NULL,
+                                                      NULL, NULL),
+                         PO_EINVAL);
+        assert_int_equal(po_trifocal_optimal_segments(0, NULL, NULL, NULL, n, x, x, x, T, NULL,
+                                                      NULL, NULL),
+                         PO_EINVAL);
+        assert_int_equal(po_trifocal_orientation(T, K, K, K, n, x, x, F, X, F, X), PO_EINVAL);
+        assert_int_equal(po_trifocal_euclidean(n, x, x, x, 0, NULL, NULL, NULL, K, K, K, T, F,
+                                               X, F, X),
+                         PO_EINVAL);
+    }
+}
+
+/* ---- outputs untouched on error ------------------------------------------------------ */
+
+static const char exchange_dup[] =
+    "porient-cameras 1.0\nunits m\norigin centre\nyaxis down\n"
+    "image a\nsize 0 0\nP 1 0 0 0 0 1 0 0 0 0 1 0\n"
+    "image b\nsize 0 0\nP 1 0 0 1 0 1 0 0 0 0 1 0\n"
+    "image a\nsize 0 0\nP 1 0 0 2 0 1 0 0 0 0 1 0\n"
+    "end\n";
+
+static void fill_cams(po_camera *c, size_t n)
+{
+    memset(c, 0x5a, n * sizeof *c);
+}
+
+static int cams_untouched(const po_camera *c, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)c;
+    size_t i;
+    for (i = 0; i < n * sizeof *c; i++)
+        if (b[i] != 0x5a)
+            return 0;
+    return 1;
+}
+
+static void exchange_read_duplicate_writes_nothing(void **state)
+{
+    po_camera cams[3];
+    po_exchange_header h;
+    po_parse_error err;
+    size_t n = 99, ng = 99;
+    (void)state;
+    /* the query does not compare names */
+    assert_int_equal(po_exchange_read(exchange_dup, sizeof exchange_dup - 1, NULL, NULL, 0,
+                                      NULL, 0, &n, &ng, NULL),
+                     PO_OK);
+    assert_int_equal(n, 3);
+    fill_cams(cams, 3);
+    memset(&h, 0x5a, sizeof h);
+    assert_int_equal(po_exchange_read(exchange_dup, sizeof exchange_dup - 1, &h, cams, 3, NULL,
+                                      0, &n, &ng, &err),
+                     PO_EPARSE);
+    assert_int_equal(err.line, 11);
+    assert_non_null(strstr(err.message, "duplicate image name 'a'"));
+    assert_true(cams_untouched(cams, 3));
+    assert_true(((unsigned char *)&h)[0] == 0x5a);
+}
+
+static void exchange_read_many_names(void **state)
+{
+    /* more names than one chunk of the uniqueness check: a repeat across chunks is found,
+     * at the line of the later one, and distinct names pass */
+    const size_t N = 300;
+    size_t cap = 64 * N + 64, len = 0, i, n, ng;
+    char *buf = malloc(cap);
+    po_camera *cams = malloc(N * sizeof *cams);
+    po_parse_error err;
+    (void)state;
+    assert_non_null(buf);
+    assert_non_null(cams);
+    len += (size_t)sprintf(buf + len, "porient-cameras 1.0\nunits m\norigin centre\nyaxis down\n");
+    for (i = 0; i < N; i++)
+        len += (size_t)sprintf(buf + len, "image img%zu\nsize 0 0\nP 1 0 0 %zu 0 1 0 0 0 0 1 0\n",
+                               i, i);
+    len += (size_t)sprintf(buf + len, "end\n");
+    assert_int_equal(po_exchange_read(buf, len, NULL, cams, N, NULL, 0, &n, &ng, &err), PO_OK);
+    assert_int_equal(n, N);
+    assert_string_equal(cams[N - 1].name, "img299");
+    /* image 290 renamed to img200 (both beyond the first chunk of 128 names): the repeat
+     * is at its line, 4 + 3·290 + 1 */
+    {
+        char *p = strstr(buf, "image img290\n");
+        assert_non_null(p);
+        memcpy(p, "image img200\n", 13);
+    }
+    fill_cams(cams, N);
+    assert_int_equal(po_exchange_read(buf, len, NULL, cams, N, NULL, 0, &n, &ng, &err),
+                     PO_EPARSE);
+    assert_int_equal(err.line, 5 + 3 * 290);
+    assert_true(cams_untouched(cams, N));
+    free(buf);
+    free(cams);
+}
+
+static void pix4d_read_duplicate_writes_nothing(void **state)
+{
+    static const char pm[] = "a 1 0 0 0 0 1 0 0 0 0 1 0\n"
+                             "b 1 0 0 1 0 1 0 0 0 0 1 0\n"
+                             "a 1 0 0 2 0 1 0 0 0 0 1 0\n";
+    po_camera cams[3];
+    po_parse_error err;
+    size_t n;
+    (void)state;
+    fill_cams(cams, 3);
+    assert_int_equal(po_pix4d_read_pmatrix(pm, sizeof pm - 1, cams, 3, &n, &err), PO_EPARSE);
+    assert_int_equal(err.line, 3);
+    assert_true(cams_untouched(cams, 3));
+}
+
+static void colmap_read_duplicate_writes_nothing(void **state)
+{
+    static const char ct[] = "1 PINHOLE 100 80 50 50 50 40\n";
+    static const char it[] = "1 1 0 0 0 0 0 0 1 a\n\n"
+                             "2 1 0 0 0 1 0 0 1 b\n\n"
+                             "3 1 0 0 0 2 0 0 1 a\n\n";
+    po_camera cams[3];
+    po_parse_error err;
+    size_t n;
+    (void)state;
+    fill_cams(cams, 3);
+    assert_int_equal(po_colmap_read(ct, sizeof ct - 1, it, sizeof it - 1, PO_ORIGIN_CORNER,
+                                    PO_YAXIS_DOWN, cams, 3, &n, &err),
+                     PO_EPARSE);
+    assert_int_equal(err.line, 5);
+    assert_true(cams_untouched(cams, 3));
+}
+
+static void camera_at(po_camera *c, const char *name, double tx)
+{
+    static const double P[12] = {100, 0, 50, 0, 0, 100, 40, 0, 0, 0, 1, 0};
+    po_camera_init(c);
+    strcpy(c->name, name);
+    memcpy(c->P, P, sizeof P);
+    c->P[3] = 100 * tx;
+    c->width = 100;
+    c->height = 80;
+}
+
+static void colmap_write_error_writes_nothing(void **state)
+{
+    po_camera cams[2];
+    char cb[4096], ib[4096];
+    size_t cn = 0, in = 0;
+    (void)state;
+    camera_at(&cams[0], "a", 0);
+    camera_at(&cams[1], "b", 1);
+    cams[1].width = cams[1].height = 0; /* the issue's camera of size 0 × 0 */
+    memset(cb, 'x', sizeof cb);
+    memset(ib, 'x', sizeof ib);
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb, sizeof cb,
+                                     &cn, ib, sizeof ib, &in),
+                     PO_EINVAL);
+    assert_true(cb[0] == 'x' && ib[0] == 'x');
+    /* a name twice, which po_colmap_read refuses */
+    cams[1].width = 100;
+    cams[1].height = 80;
+    strcpy(cams[1].name, "a");
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb, sizeof cb,
+                                     &cn, ib, sizeof ib, &in),
+                     PO_EINVAL);
+    assert_true(cb[0] == 'x' && ib[0] == 'x');
+    strcpy(cams[1].name, "b");
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb, sizeof cb,
+                                     &cn, ib, sizeof ib, &in),
+                     PO_OK);
+    assert_int_equal(strlen(cb), cn);
+    assert_int_equal(strlen(ib), in);
+}
+
+/* ---- writers refuse what their readers refuse ---------------------------------------- */
+
+static void writers_refuse_unreadable_names(void **state)
+{
+    static const char *const bad[] = {"a\xff", "\xc3", "a\xc2\x85", "\xef\xbb\xbf" "a",
+                                      "\xed\xa0\x80", "a b", "a#", NULL};
+    po_exchange_header h;
+    po_camera cams[2];
+    char buf[8192], cb[4096];
+    size_t need, cn, k;
+    po_parse_error err;
+    (void)state;
+    po_exchange_header_init(&h);
+    camera_at(&cams[0], "ok", 0);
+    camera_at(&cams[1], "b", 1);
+    for (k = 0; bad[k]; k++) {
+        strcpy(cams[1].name, bad[k]);
+        assert_int_equal(po_exchange_write(&h, 2, cams, 0, buf, sizeof buf, &need), PO_EINVAL);
+        assert_int_equal(po_pix4d_write_pmatrix(2, cams, buf, sizeof buf, &need), PO_EINVAL);
+        assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb,
+                                         sizeof cb, &cn, buf, sizeof buf, &need),
+                         PO_EINVAL);
+    }
+    /* a name without its NUL is not read past the array */
+    memset(cams[1].name, 'z', sizeof cams[1].name);
+    assert_int_equal(po_exchange_write(&h, 2, cams, 0, buf, sizeof buf, &need), PO_EINVAL);
+    assert_int_equal(po_pix4d_write_pmatrix(2, cams, buf, sizeof buf, &need), PO_EINVAL);
+    /* two cameras of one name: pix4d's reader refuses them, so does its writer */
+    strcpy(cams[1].name, "ok");
+    assert_int_equal(po_pix4d_write_pmatrix(2, cams, buf, sizeof buf, &need), PO_EINVAL);
+    assert_int_equal(po_exchange_write(&h, 2, cams, 0, buf, sizeof buf, &need), PO_EINVAL);
+    /* and a non-ASCII UTF-8 name goes through both ways */
+    strcpy(cams[1].name, "caf\xc3\xa9");
+    assert_int_equal(po_pix4d_write_pmatrix(2, cams, buf, sizeof buf, &need), PO_OK);
+    {
+        po_camera back[2];
+        size_t n;
+        assert_int_equal(po_pix4d_read_pmatrix(buf, need, back, 2, &n, &err), PO_OK);
+        assert_string_equal(back[1].name, cams[1].name);
+    }
+    assert_int_equal(po_exchange_write(&h, 2, cams, 0, buf, sizeof buf, &need), PO_OK);
+    {
+        po_camera back[2];
+        size_t n, ng;
+        assert_int_equal(po_exchange_read(buf, need, NULL, back, 2, NULL, 0, &n, &ng, &err),
+                         PO_OK);
+        assert_string_equal(back[1].name, cams[1].name);
+    }
+}
+
+static void writers_refuse_unreadable_P(void **state)
+{
+    po_camera cams[1];
+    char buf[4096];
+    size_t need;
+    (void)state;
+    camera_at(&cams[0], "a", 0);
+    cams[0].P[8] = cams[0].P[9] = cams[0].P[10] = 0.0; /* left 3×3 singular */
+    assert_int_equal(po_pix4d_write_pmatrix(1, cams, buf, sizeof buf, &need), PO_EDEGENERATE);
+    assert_int_equal(po_vgg_write(cams[0].P, buf, sizeof buf, &need), PO_EDEGENERATE);
+}
+
+static void exchange_read_null_buffer(void **state)
+{
+    size_t n, ng;
+    (void)state;
+    assert_int_equal(po_exchange_read(NULL, 0, NULL, NULL, 0, NULL, 0, &n, &ng, NULL),
+                     PO_EPARSE); /* an empty text, as documented */
+    assert_int_equal(po_exchange_read(NULL, 1, NULL, NULL, 0, NULL, 0, &n, &ng, NULL),
+                     PO_EINVAL);
+    assert_int_equal(po_exchange_read("", 0, NULL, NULL, 0, NULL, 0, NULL, &ng, NULL),
+                     PO_EINVAL);
+}
+
+/* CONTRACT_TESTS_MORE */
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(workspace_size_never_wraps),
+        cmocka_unit_test(ransac_huge_n_is_refused),
+        cmocka_unit_test(builtin_huge_n_is_refused),
+        cmocka_unit_test(exchange_read_duplicate_writes_nothing),
+        cmocka_unit_test(exchange_read_many_names),
+        cmocka_unit_test(pix4d_read_duplicate_writes_nothing),
+        cmocka_unit_test(colmap_read_duplicate_writes_nothing),
+        cmocka_unit_test(colmap_write_error_writes_nothing),
+        cmocka_unit_test(writers_refuse_unreadable_names),
+        cmocka_unit_test(writers_refuse_unreadable_P),
+        cmocka_unit_test(exchange_read_null_buffer),
+        /* CONTRACT_TESTS_LIST */
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
