@@ -59,11 +59,16 @@ static void eval(const po_grid *g, double x, double y, double d[2], double J[4])
 
 po_status po_grid_eval(const po_grid *grid, double x, double y, double d[2])
 {
+    double v[2];
     if (!grid_ok(grid) || !d)
         return PO_EINVAL;
     if (!isfinite(x) || !isfinite(y))
         return PO_ENONFINITE;
-    eval(grid, x, y, d, NULL);
+    eval(grid, x, y, v, NULL);
+    if (!poi_finite(v, 2))
+        return PO_ENONFINITE; /* NaN or Inf among the nodes used */
+    d[0] = v[0];
+    d[1] = v[1];
     return PO_OK;
 }
 
@@ -75,8 +80,12 @@ po_status po_correct_point(const po_grid *grid, const double xa[2], double x[2])
     if (!poi_finite(xa, 2))
         return PO_ENONFINITE;
     eval(grid, xa[0], xa[1], d, NULL);
-    x[0] = xa[0] - d[0]; /* x = x_a − Δ(x_a) */
-    x[1] = xa[1] - d[1];
+    d[0] = xa[0] - d[0]; /* x = x_a − Δ(x_a) */
+    d[1] = xa[1] - d[1];
+    if (!poi_finite(d, 2))
+        return PO_ENONFINITE; /* NaN or Inf among the nodes used */
+    x[0] = d[0];
+    x[1] = d[1];
     return PO_OK;
 }
 
@@ -252,7 +261,7 @@ po_status po_uncorrect_point(const po_grid *grid, const double x[2], double xa[2
     size_t k;
     if (!grid_ok(grid) || !x || !xa)
         return PO_EINVAL;
-    if (!poi_finite(x, 2))
+    if (!poi_finite(x, 2) || !poi_finite(grid->d, 2 * grid->nx * grid->ny))
         return PO_ENONFINITE;
     tol = 1e-12 * (grid->dx > grid->dy ? grid->dx : grid->dy);
     if (newton(grid, x, x, 50, tol, xa))

@@ -88,6 +88,8 @@ static inline double poi_norm(const double *v, size_t n)
             } else {
                 ssq += (a / scale) * (a / scale);
             }
+        } else if (a != 0.0) {
+            return a; /* NaN: so is the norm (a > 0 is false for NaN, which was dropped) */
         }
     }
     return scale * sqrt(ssq);

@@ -1339,25 +1339,44 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     y2[0] = u2[0] - lam * n2[0]; y2[1] = u2[1] - lam * n2[1]; y2[2] = 1.0;
 }
 
-/* The image points corrected by niter2 (points at infinity in an image: as given). */
-static void correct_points(const double F[9], const double x1[3], const double x2[3],
-                           double y1[3], double y2[3])
+/* 1 if (l_1, l_2) of l = F u (Fᵀ u when transposed) is 0 to rounding: u on its epipole */
+static int gradient_vanishes(const double F[9], const double u[3], int transposed)
+{
+    double l[2] = {0.0, 0.0}, s = 0.0;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double f = transposed ? F[3 * j + i] : F[3 * i + j], t = f * u[j] / u[2];
+            if (i < 2)
+                l[i] += t;
+            s += fabs(t);
+        }
+    return !(sqrt(l[0] * l[0] + l[1] * l[1]) > 1e-12 * s);
+}
+
+/* The image points corrected by niter2 (points at infinity in an image: as given); 0 when
+ * both are on their epipoles: the two rays are the base line, niter2 would move the points
+ * along rounding noise and the linear method then meet the rays anywhere on it. */
+static int correct_points(const double F[9], const double x1[3], const double x2[3],
+                          double y1[3], double y2[3])
 {
     if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
+        if (gradient_vanishes(F, x2, 0) && gradient_vanishes(F, x1, 1))
+            return 0;
         niter2(F, x1, x2, y1, y2);
     } else {
         /* a point at infinity in an image: no distance to minimise, take it as given */
         memcpy(y1, x1, 3 * sizeof(double));
         memcpy(y2, x2, 3 * sizeof(double));
     }
+    return 1;
 }
 
 static int triangulate_optimal(const tri_cam *c1, const tri_cam *c2, const double F[9],
                                const double x1[3], const double x2[3], double X[4],
                                double y1[3], double y2[3])
 {
-    correct_points(F, x1, x2, y1, y2);
-    return triangulate_linear(c1, c2, y1, y2, X);
+    return correct_points(F, x1, x2, y1, y2) && triangulate_linear(c1, c2, y1, y2, X);
 }
 
 po_status po_triangulate_optimal(const double P1[12], const double P2[12], const double x1[3],
@@ -1415,21 +1434,24 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     for (i = 0; i < n; i += TRI_LANES) {
         const double *a[TRI_LANES], *b[TRI_LANES];
         double *Xp[TRI_LANES], Xd[TRI_LANES][4];
-        int p, bad_p[TRI_LANES], m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
+        int p, bad_p[TRI_LANES], epi[TRI_LANES], m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
         for (p = 0; p < TRI_LANES; p++) {
             size_t j = i + (size_t)(p < m ? p : 0); /* a short last group repeats a point */
             a[p] = x1 + 3 * j;
             b[p] = x2 + 3 * j;
             Xp[p] = p < m ? X + 4 * j : Xd[p];
+            epi[p] = 0;
             if (optimal) {
-                correct_points(F, a[p], b[p], y1[p], y2[p]);
-                a[p] = y1[p];
-                b[p] = y2[p];
+                epi[p] = !correct_points(F, a[p], b[p], y1[p], y2[p]);
+                if (!epi[p]) {
+                    a[p] = y1[p];
+                    b[p] = y2[p];
+                }
             }
         }
         triangulate_raw_lanes(&c1, &c2, a, b, Xp, bad_p);
         for (p = 0; p < m; p++)
-            if (bad_p[p])
+            if (bad_p[p] || epi[p])
                 Xp[p][0] = Xp[p][1] = Xp[p][2] = Xp[p][3] = (double)NAN;
     }
     for (i = 0; i < n; i++)

@@ -173,7 +173,7 @@ po_status po_trifocal_transfer_line(const double T[27], const double l2[3], cons
 po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const double x2[3],
                                    const double x3[3], double r[4])
 {
-    double G[9], a[2][3], b[2][3];
+    double G[9], a[2][3], b[2][3], v[4];
     int s, t;
     if (!T || !x1 || !x2 || !x3 || !r)
         return PO_EINVAL;
@@ -184,33 +184,42 @@ po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const
     axis_lines(x3, b);
     for (s = 0; s < 2; s++)
         for (t = 0; t < 2; t++)
-            r[2 * s + t] = bilinear(a[s], G, b[t]);
+            v[2 * s + t] = bilinear(a[s], G, b[t]);
+    if (!poi_finite(v, 4))
+        return PO_ENONFINITE; /* the residual overflows (inputs near DBL_MAX) */
+    memcpy(r, v, sizeof v);
     return PO_OK;
 }
 
 po_status po_trifocal_residual_pll(const double T[27], const double x1[3], const double l2[3],
                                    const double l3[3], double *r)
 {
-    double G[9];
+    double G[9], v;
     if (!T || !x1 || !l2 || !l3 || !r)
         return PO_EINVAL;
     if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     contract1(T, x1, G);
-    *r = bilinear(l2, G, l3);
+    v = bilinear(l2, G, l3);
+    if (!isfinite(v))
+        return PO_ENONFINITE; /* the residual overflows */
+    *r = v;
     return PO_OK;
 }
 
 po_status po_trifocal_residual_lll(const double T[27], const double l1[3], const double l2[3],
                                    const double l3[3], double r[3])
 {
-    double l[3];
+    double l[3], v[3];
     if (!T || !l1 || !l2 || !l3 || !r)
         return PO_EINVAL;
     if (!poi_finite(T, 27) || !poi_finite(l1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     transfer_line(T, l2, l3, l);
-    poi_cross3(l1, l, r); /* eq. (4) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
+    poi_cross3(l1, l, v); /* eq. (4) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
+    if (!poi_finite(v, 3))
+        return PO_ENONFINITE; /* the residual overflows (a tensor scaled by 1e300) */
+    memcpy(r, v, sizeof v);
     return PO_OK;
 }
 
@@ -239,7 +248,7 @@ po_status po_trifocal_residual_det_points(const double P1[12], const double P2[1
                                           const double P3[12], const double x1[3],
                                           const double x2[3], const double x3[3], double r[3])
 {
-    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4];
+    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4], v[3];
     if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3 || !r)
         return PO_EINVAL;
     if (!finite_cams(P1, P2, P3) || !poi_finite(x1, 3) || !poi_finite(x2, 3) ||
@@ -251,9 +260,12 @@ po_status po_trifocal_residual_det_points(const double P1[12], const double P2[1
     /* eq. (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
     po_meet_planes(A1, B1, L);
     po_meet_line_plane(L, A2, X);
-    r[0] = poi_dot4(B2, X);
-    r[1] = poi_dot4(A3, X);
-    r[2] = poi_dot4(B3, X);
+    v[0] = poi_dot4(B2, X);
+    v[1] = poi_dot4(A3, X);
+    v[2] = poi_dot4(B3, X);
+    if (!poi_finite(v, 3))
+        return PO_ENONFINITE; /* the determinants overflow */
+    memcpy(r, v, sizeof v);
     return PO_OK;
 }
 
@@ -261,7 +273,7 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
                                          const double P3[12], const double l1[3],
                                          const double l2[3], const double l3[3], double r[3])
 {
-    double E1[4], E2[4], E3[4], L[6], X[4];
+    double E1[4], E2[4], E3[4], L[6], X[4], v[3];
     int i;
     if (!P1 || !P2 || !P3 || !l1 || !l2 || !l3 || !r)
         return PO_EINVAL;
@@ -275,7 +287,10 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
     po_meet_planes(E2, E3, L);
     po_meet_line_plane(L, E1, X);
     for (i = 0; i < 3; i++)
-        r[i] = poi_dot4(P1 + 4 * i, X);
+        v[i] = poi_dot4(P1 + 4 * i, X);
+    if (!poi_finite(v, 3))
+        return PO_ENONFINITE; /* the determinants overflow */
+    memcpy(r, v, sizeof v);
     return PO_OK;
 }
 

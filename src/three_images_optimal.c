@@ -928,12 +928,77 @@ static po_status optimal_from(const ml_problem *pb, const double T0[27], double 
     return PO_OK;
 }
 
+/* mean and the scale to RMS distance √2 of n finite image points (as po_conditioning2) */
+static void point_cond(size_t n, const double *x, double m[2], double *s)
+{
+    double ss = 0.0;
+    size_t i;
+    m[0] = m[1] = 0.0;
+    for (i = 0; i < n; i++) {
+        m[0] += x[3 * i] / x[3 * i + 2] / (double)n;
+        m[1] += x[3 * i + 1] / x[3 * i + 2] / (double)n;
+    }
+    for (i = 0; i < n; i++) {
+        double du = x[3 * i] / x[3 * i + 2] - m[0], dv = x[3 * i + 1] / x[3 * i + 2] - m[1];
+        ss += du * du + dv * dv;
+    }
+    *s = ss > 0.0 ? sqrt(2.0 * (double)n / ss) : 0.0;
+}
+
+/*
+ * RMS transfer error (pixels, in image b) of the least-squares homography xb ≅ H x1 of
+ * the n points (conditioned DLT, the 9×9 normal matrix): the parallax between the images.
+ * When the centre of camera b is that of camera 1 a homography explains them to the noise,
+ * whatever the depths (HUGE_VAL if no homography could be fitted).
+ */
+static double homography_rms(size_t n, const double *x1, const double *xb)
+{
+    double m1[2], mb[2], s1, sb, M[81], w[9], Z[81], err = 0.0;
+    size_t i;
+    int r, c;
+    point_cond(n, x1, m1, &s1);
+    point_cond(n, xb, mb, &sb);
+    if (!(s1 > 0.0) || !(sb > 0.0))
+        return HUGE_VAL;
+    memset(M, 0, sizeof M);
+    for (i = 0; i < n; i++) {
+        double X[3], u, v, rows[2][9];
+        X[0] = s1 * (x1[3 * i] / x1[3 * i + 2] - m1[0]);
+        X[1] = s1 * (x1[3 * i + 1] / x1[3 * i + 2] - m1[1]);
+        X[2] = 1.0;
+        u = sb * (xb[3 * i] / xb[3 * i + 2] - mb[0]);
+        v = sb * (xb[3 * i + 1] / xb[3 * i + 2] - mb[1]);
+        for (c = 0; c < 3; c++) { /* (0ᵀ, −Xᵀ, v Xᵀ) and (Xᵀ, 0ᵀ, −u Xᵀ) */
+            rows[0][c] = 0.0, rows[0][3 + c] = -X[c], rows[0][6 + c] = v * X[c];
+            rows[1][c] = X[c], rows[1][3 + c] = 0.0, rows[1][6 + c] = -u * X[c];
+        }
+        for (r = 0; r < 81; r++)
+            M[r] += rows[0][r / 9] * rows[0][r % 9] + rows[1][r / 9] * rows[1][r % 9];
+    }
+    if (poi_eig_sym(9, M, w, Z) != PO_OK)
+        return HUGE_VAL;
+    for (i = 0; i < n; i++) { /* Z row 0: H̃ of the smallest eigenvalue */
+        double X[3], y[3];
+        X[0] = s1 * (x1[3 * i] / x1[3 * i + 2] - m1[0]);
+        X[1] = s1 * (x1[3 * i + 1] / x1[3 * i + 2] - m1[1]);
+        X[2] = 1.0;
+        for (r = 0; r < 3; r++)
+            y[r] = Z[3 * r] * X[0] + Z[3 * r + 1] * X[1] + Z[3 * r + 2] * X[2];
+        if (!(fabs(y[2]) > 0.0))
+            return HUGE_VAL;
+        y[0] = y[0] / y[2] / sb + mb[0] - xb[3 * i] / xb[3 * i + 2];
+        y[1] = y[1] / y[2] / sb + mb[1] - xb[3 * i + 1] / xb[3 * i + 2];
+        err += y[0] * y[0] + y[1] * y[1];
+    }
+    return sqrt(err / (2.0 * (double)n));
+}
+
 po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
                               const double *x3, double T[27], double P2[12], double P3[12],
                               double *rms)
 {
     ml_problem pb;
-    double T0[27], *mem, cost;
+    double T0[27], *mem, cost, Tr[27], Q[24], sigma;
     int k;
     po_status st = check_input(npts, x1, x2, x3, T);
     if (st != PO_OK)
@@ -958,11 +1023,28 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
     mem = (double *)poi_malloc(6 * npts * sizeof(double));
     if (!mem)
         return PO_ENOMEM;
-    st = optimal_from(&pb, T0, mem, T, P2, P3, &cost);
+    st = optimal_from(&pb, T0, mem, Tr, Q, Q + 12, &cost);
     poi_free(mem);
-    if (st == PO_OK && rms)
+    if (st != PO_OK)
+        return st;
+    /* a camera centred at camera 1's (camera 2 or 3 only rotated about it): the points then
+     * have no parallax in that image, its epipole is undefined and the algebraic start
+     * arbitrary (12 triplets, 0.3 px: the bundle ends at 3.6 px RMS). Caught as a
+     * homography from image 1 that carries the points better than 1.5 times the noise
+     * the bundle leaves (σ̂² = cost / (3n − 18)); 2 px of parallax over the points
+     * (0.3 px noise) passes. */
+    sigma = sqrt(cost / (3.0 * (double)npts - 18.0));
+    if (homography_rms(npts, x1, x2) <= 1.5 * sigma ||
+        homography_rms(npts, x1, x3) <= 1.5 * sigma)
+        return PO_EDEGENERATE;
+    memcpy(T, Tr, sizeof Tr);
+    if (P2)
+        memcpy(P2, Q, 12 * sizeof(double));
+    if (P3)
+        memcpy(P3, Q + 12, 12 * sizeof(double));
+    if (rms)
         *rms = sqrt(cost / (6.0 * (double)npts));
-    return st;
+    return PO_OK;
 }
 
 /* the checks of po_trifocal_optimal_segments, in the order of the documented codes */

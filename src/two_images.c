@@ -90,31 +90,48 @@ po_status po_fundamental_from_projections(const double P1[12], const double P2[1
     return PO_OK;
 }
 
+/* v / ‖v‖ into u; 0 if v = 0 (or its norm is not finite) */
+static int unit_copy(const double *v, size_t n, double *u)
+{
+    double s = poi_norm(v, n);
+    size_t i;
+    if (!(s > 0.0) || !isfinite(s))
+        return 0;
+    for (i = 0; i < n; i++)
+        u[i] = v[i] / s;
+    return 1;
+}
+
 po_status po_fundamental_from_orientation(const double K1[9], const double R1[9],
                                           const double K2[9], const double R2[9],
                                           const double T[3], double F[9])
 {
-    double K1i[9], K2i[9], S[9], A[9], B[9], C[9], G[9], d1, d2, nrm;
+    double K1i[9], K2i[9], S[9], A[9], B[9], C[9], G[9], k1[9], k2[9], r1[9], r2[9], t[3];
+    double d1, d2, nrm;
     int i;
     if (!K1 || !R1 || !K2 || !R2 || !T || !F)
         return PO_EINVAL;
     if (!poi_finite(K1, 9) || !poi_finite(R1, 9) || !poi_finite(K2, 9) || !poi_finite(R2, 9) ||
         !poi_finite(T, 3))
         return PO_ENONFINITE;
-    d1 = poi_det3(K1);
-    d2 = poi_det3(K2);
-    if (!(fabs(d1) > 1e-14 * pow(poi_norm(K1, 9), 3)) ||
-        !(fabs(d2) > 1e-14 * pow(poi_norm(K2, 9), 3)) || !(poi_norm(T, 3) > 0.0))
+    /* F is wanted up to a positive scale: each factor scaled to unit norm first, so that no
+     * product below overflows (an entry 1e300 in R gave Inf − Inf = NaN in F) */
+    if (!unit_copy(K1, 9, k1) || !unit_copy(K2, 9, k2) || !unit_copy(R1, 9, r1) ||
+        !unit_copy(R2, 9, r2) || !unit_copy(T, 3, t))
+        return PO_EDEGENERATE;
+    d1 = poi_det3(k1);
+    d2 = poi_det3(k2);
+    if (!(fabs(d1) > 1e-14) || !(fabs(d2) > 1e-14))
         return PO_EDEGENERATE;
     /* K⁻¹ ∝ adj(K): the scale is irrelevant for F */
-    poi_adj3(K1, K1i);
-    poi_adj3(K2, K2i);
-    skew3(T, S);
+    poi_adj3(k1, K1i);
+    poi_adj3(k2, K2i);
+    skew3(t, S);
     /* eq. (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
     transpose3(K1i, A);
-    poi_matmul(3, 3, 3, A, R1, B);   /* K1⁻ᵀ R1 */
+    poi_matmul(3, 3, 3, A, r1, B);   /* K1⁻ᵀ R1 */
     poi_matmul(3, 3, 3, B, S, C);    /* · S_T */
-    transpose3(R2, A);
+    transpose3(r2, A);
     poi_matmul(3, 3, 3, C, A, B);    /* · R2ᵀ */
     poi_matmul(3, 3, 3, B, K2i, G);  /* · K2⁻¹ */
     if (d1 * d2 < 0.0) /* keep the sign of the formula with the true inverses */
@@ -279,6 +296,20 @@ static int euclidean(const double x[3], double u[3])
     return 1;
 }
 
+/* 1 if the epipolar line l = F u (Fᵀ u when transposed) has (l_1, l_2) = 0 to rounding,
+ * compared with the size of the products F_ij u_j: u on the epipole (l undefined) or l at
+ * infinity. An exact-zero test misses the epipole, where l is rounding noise. */
+static int line_vanishes(const double F[9], const double u[3], int transposed,
+                         const double l[3])
+{
+    double s = 0.0;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            s += fabs(transposed ? F[3 * j + i] : F[3 * i + j]) * fabs(u[j]);
+    return !(sqrt(l[0] * l[0] + l[1] * l[1]) > 1e-12 * s);
+}
+
 po_status po_sampson_distance(const double F[9], const double x1[3], const double x2[3],
                               double *d)
 {
@@ -293,7 +324,7 @@ po_status po_sampson_distance(const double F[9], const double x1[3], const doubl
     matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
     g = l1[0] * l1[0] + l1[1] * l1[1] + l2[0] * l2[0] + l2[1] * l2[1];
-    if (!(g > 0.0))
+    if (!(g > 0.0) || (line_vanishes(F, u2, 0, l1) && line_vanishes(F, u1, 1, l2)))
         return PO_EDEGENERATE;
     *d = fabs(r) / sqrt(g);
     return PO_OK;
@@ -314,7 +345,8 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
     r = poi_dot3(u1, l1);
     g1 = l1[0] * l1[0] + l1[1] * l1[1];
     g2 = l2[0] * l2[0] + l2[1] * l2[1];
-    if (!(g1 > 0.0) || !(g2 > 0.0))
+    if (!(g1 > 0.0) || !(g2 > 0.0) || line_vanishes(F, u2, 0, l1) ||
+        line_vanishes(F, u1, 1, l2))
         return PO_EDEGENERATE;
     *d = fabs(r) * sqrt(1.0 / g1 + 1.0 / g2);
     return PO_OK;

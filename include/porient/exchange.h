@@ -174,7 +174,8 @@ PO_API po_status po_exchange_write_path(const char *path, const po_exchange_head
 /**
  * The correction (Δx', Δy') of a grid at the image position (x, y): bilinear between the
  * four surrounding nodes, the position clamped to the grid's extent.
- * returns PO_OK; PO_EINVAL (NULL, bad grid); PO_ENONFINITE (x or y). No allocation.
+ * returns PO_OK; PO_EINVAL (NULL, bad grid); PO_ENONFINITE (x or y, or a NaN/Inf node
+ * among the four used, or a correction that overflows). No allocation.
  */
 PO_API po_status po_grid_eval(const po_grid *grid, double x, double y, double d[2]);
 
@@ -192,7 +193,8 @@ PO_API po_status po_correct_point(const po_grid *grid, const double xa[2], doubl
  * Newton from x does not converge, every grid cell within max|Δ| of x is solved in closed
  * form (a quadratic); of several solutions (a fold) the first found is returned. xa is
  * untouched on error. No allocation.
- * returns as po_grid_eval, or PO_ENOCONVERGE for corrections of some 10⁷ grid spacings
+ * returns as po_grid_eval (PO_ENONFINITE for a NaN/Inf anywhere in the grid), or
+ *         PO_ENOCONVERGE for corrections of some 10⁷ grid spacings
  *         and more (tested without a failure up to 10⁶), so steep that double precision
  *         cannot place the solution inside a cell; no lens or sensor does this.
  */

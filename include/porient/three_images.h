@@ -79,7 +79,8 @@ PO_API po_status po_trifocal_transfer_line(const double T[27], const double l2[3
  * and a_1 = (w2, 0, −u2) the lines through x2 = (u2, v2, w2) parallel to the x and y axes
  * (Förstner's y- and x-coordinate planes, German eq. 10), b_t likewise through x3.
  * Points should be finite (w ≠ 0), else the four are not independent.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
+ * overflows: they are not normalised).
  */
 PO_API po_status po_trifocal_residual_ppp(const double T[27], const double x1[3],
                                           const double x2[3], const double x3[3],
@@ -88,7 +89,8 @@ PO_API po_status po_trifocal_residual_ppp(const double T[27], const double x1[3]
 /**
  * Point–line–line: r = l2ᵀ (Σ_i x1_i T_i) l3 = x1ᵀ l1(l2, l3), zero when x1 lies on the
  * line transferred from l2, l3 (one constraint).
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
+ * overflows: they are not normalised).
  */
 PO_API po_status po_trifocal_residual_pll(const double T[27], const double x1[3],
                                           const double l2[3], const double l3[3], double *r);
@@ -97,7 +99,8 @@ PO_API po_status po_trifocal_residual_pll(const double T[27], const double x1[3]
  * Line–line–line (eq. 4 / 21 expanded with the tensor): r = l1 × (l2ᵀ T_i l3)_i; the three
  * entries are the three determinants |e_i, P1ᵀl1, P2ᵀl2, P3ᵀl3| for P1 = [I | 0], two of
  * them independent.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
+ * overflows: they are not normalised).
  */
 PO_API po_status po_trifocal_residual_lll(const double T[27], const double l1[3],
                                           const double l2[3], const double l3[3],
@@ -110,7 +113,8 @@ PO_API po_status po_trifocal_residual_lll(const double T[27], const double l1[3]
  * Evaluated with the §2 primitives: the ray L = A1 ∩ B1, its point X = L ∩ A2, then
  * r = (B2ᵀX, A3ᵀX, B3ᵀX) — the same 4×4 determinants up to one common sign. The first is
  * the epipolar constraint of images 1, 2. Points should be finite.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
+ * overflows: they are not normalised).
  */
 PO_API po_status po_trifocal_residual_det_points(const double P1[12], const double P2[12],
                                                  const double P3[12], const double x1[3],
@@ -121,7 +125,8 @@ PO_API po_status po_trifocal_residual_det_points(const double P1[12], const doub
  * The line constraints of eq. (4) / (21) from the cameras: r_i = |i, P1ᵀl1, P2ᵀl2, P3ᵀl3|
  * with i the rows of P1, evaluated as X = (P1ᵀl1) ∩ ((P2ᵀl2) ∩ (P3ᵀl3)) and r_i = (P1 X)_i,
  * equal to the determinants up to one common sign (two of the three independent).
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
+ * overflows: they are not normalised).
  */
 PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12],
                                                 const double P3[12], const double l1[3],
@@ -233,8 +238,9 @@ PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const doub
  * returns PO_OK, PO_EINVAL (x1, x2, x3 or T NULL), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
  * PO_EDEGENERATE (a point at infinity, w = 0; all points of an image coincide; the codes
  * of po_trifocal_algebraic for degenerate data, e.g. collinear or coplanar points; a camera
- * centre at that of camera 1), PO_ELAPACK, PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched
- * on error.
+ * centre at that of camera 1: camera 2 or 3 only rotated about it, its image then a
+ * homography of image 1 to within 1.5 times the noise the bundle leaves), PO_ELAPACK,
+ * PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched on error.
  */
 PO_API po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
                                      const double *x3, double T[27], double P2[12],
