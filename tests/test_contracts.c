@@ -368,6 +368,230 @@ static void exchange_read_null_buffer(void **state)
                      PO_EINVAL);
 }
 
+
+/* ---- no NaN with PO_OK ---------------------------------------------------------------- */
+
+static int all_finite(const double *v, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+static void fundamental_from_orientation_huge_entry(void **state)
+{
+    double K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T[3] = {1, 0.2, 0.1}, F[9], G[9];
+    (void)state;
+    R[4] = 1e300; /* the issue's input: not a rotation, but finite */
+    assert_int_equal(po_fundamental_from_orientation(K, I, K, R, T, F), PO_OK);
+    assert_true(all_finite(F, 9));
+    /* the same F as from R scaled down (F is defined up to a positive scale) */
+    R[4] = 1e300 / 1e290, T[0] *= 1e10, T[1] *= 1e10, T[2] *= 1e10;
+    {
+        int i;
+        for (i = 0; i < 9; i++)
+            if (i != 4)
+                R[i] /= 1e290;
+    }
+    assert_int_equal(po_fundamental_from_orientation(K, I, K, R, T, G), PO_OK);
+    assert_vec_near(F, G, 9, 1e-12);
+}
+
+static void grid_with_nan_node(void **state)
+{
+    double d[8] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5}, out[2] = {7, 7}, xa[2] = {1, 1};
+    po_grid g;
+    (void)state;
+    g.nx = g.ny = 2;
+    g.x0 = g.y0 = 0.0;
+    g.dx = g.dy = 10.0;
+    g.d = d;
+    assert_int_equal(po_grid_eval(&g, 1, 1, out), PO_OK);
+    assert_near(out[0], 0.5, 1e-15);
+    out[0] = out[1] = 7;
+    d[6] = NAN; /* the node (1, 1) */
+    assert_int_equal(po_grid_eval(&g, 1, 1, out), PO_ENONFINITE);
+    assert_int_equal(po_correct_point(&g, xa, out), PO_ENONFINITE);
+    assert_int_equal(po_uncorrect_point(&g, xa, out), PO_ENONFINITE);
+    assert_true(out[0] == 7 && out[1] == 7);
+    d[6] = HUGE_VAL;
+    assert_int_equal(po_grid_eval(&g, 1, 1, out), PO_ENONFINITE);
+}
+
+static void camera_triplet(double P1[12], double P2[12], double P3[12])
+{
+    static const double A[12] = {800, 0, 320, 0, 0, 800, 240, 0, 0, 0, 1, 0};
+    static const double B[12] = {780, 30, 330, -800, -20, 810, 250, 40, 0.02, 0.01, 1, 0.1};
+    static const double C[12] = {820, -20, 300, 300, 10, 790, 230, -900, -0.01, 0.03, 1, 0.2};
+    memcpy(P1, A, sizeof A);
+    memcpy(P2, B, sizeof B);
+    memcpy(P3, C, sizeof C);
+}
+
+static void trilinear_residuals_overflow(void **state)
+{
+    double P1[12], P2[12], P3[12], T[27], x1[3] = {300, 200, 1}, x2[3] = {310, 190, 1};
+    double x3[3] = {290, 210, 1}, l[3] = {1, 2, -700}, r[4] = {7, 7, 7, 7}, r1 = 7;
+    int i;
+    (void)state;
+    camera_triplet(P1, P2, P3);
+    assert_int_equal(po_trifocal_from_projections(P1, P2, P3, T), PO_OK);
+    assert_int_equal(po_trifocal_residual_lll(T, l, l, l, r), PO_OK);
+    assert_true(all_finite(r, 3));
+    for (i = 0; i < 27; i++)
+        T[i] *= 1e303; /* as the issue's tensor scaled by 1e300: T finite, the residual not */
+    for (i = 0; i < 4; i++)
+        r[i] = 7;
+    assert_true(all_finite(T, 27));
+    assert_int_equal(po_trifocal_residual_lll(T, l, l, l, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_ppp(T, x1, x2, x3, r), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_residual_pll(T, x1, l, l, &r1), PO_ENONFINITE);
+    assert_true(r[0] == 7 && r[3] == 7 && r1 == 7);
+    for (i = 0; i < 12; i++)
+        P2[i] *= 1e300, P3[i] *= 1e300;
+    /* with cameras scaled by 1e300: PO_OK only with finite values, else r untouched */
+    {
+        po_status st = po_trifocal_residual_det_points(P1, P2, P3, x1, x2, x3, r);
+        assert_true(st == PO_OK ? all_finite(r, 3) : st == PO_ENONFINITE && r[0] == 7);
+        st = po_trifocal_residual_det_lines(P1, P2, P3, l, l, l, r);
+        assert_true(st == PO_OK ? all_finite(r, 3) : st == PO_ENONFINITE);
+    }
+}
+
+/* ---- a NaN is never incident ---------------------------------------------------------- */
+
+static void nan_is_not_incident(void **state)
+{
+    double X[4] = {0.3, -0.2, 0.5, 1}, Y[4] = {1, 0.4, -0.3, 1}, L[6], A[4], x[3] = {1, 2, 1};
+    double l[3] = {1, 1, -3}, Z[4] = {0, 0, 0, 1};
+    (void)state;
+    po_join_points3(X, Y, L);
+    po_join_point_line(Z, L, A); /* the plane through L and Z: X and Y lie on it */
+    assert_int_equal(po_incident_point_line3(X, L, 1e-12), 1);
+    X[0] = NAN; /* the issue's X = (NaN, −0.2, 0.5, 1) */
+    assert_int_equal(po_incident_point_line3(X, L, 1e-12), 0);
+    assert_int_equal(po_incident_point_plane(X, A, 1e-12), 0);
+    assert_int_equal(po_incident_point_plane(Y, A, 1e-12), 1);
+    assert_int_equal(po_incident_point_line2(x, l, 1e-12), 1);
+    x[1] = NAN;
+    assert_int_equal(po_incident_point_line2(x, l, 1e-12), 0);
+    assert_int_equal(po_lines_intersect(L, L, 1e-12), 1);
+    L[5] = NAN;
+    assert_int_equal(po_lines_intersect(L, L, 1e-12), 0);
+    assert_true(isnan(po_line_plucker(L)));
+    {
+        double v[3] = {NAN, 1, 1};
+        assert_int_equal(po_normalize(3, v), PO_ENONFINITE);
+    }
+}
+
+/* ---- degeneracies by tolerance ------------------------------------------------------- */
+
+static void conditioning_of_copies(void **state)
+{
+    double x[60], X[80], T[16];
+    int i;
+    (void)state;
+    for (i = 0; i < 20; i++) {
+        x[3 * i] = 0.1, x[3 * i + 1] = 0.7, x[3 * i + 2] = 1.0; /* 20 · 0.1 / 20 ≠ 0.1 */
+        X[4 * i] = 0.1, X[4 * i + 1] = 0.7, X[4 * i + 2] = 1.3, X[4 * i + 3] = 1.0;
+    }
+    assert_int_equal(po_conditioning2(20, x, T), PO_EDEGENERATE);
+    assert_int_equal(po_conditioning3(20, X, T), PO_EDEGENERATE);
+    for (i = 0; i < 20; i++)
+        x[3 * i] = 3, x[3 * i + 1] = 4; /* an exact mean (the issue: already degenerate) */
+    assert_int_equal(po_conditioning2(20, x, T), PO_EDEGENERATE);
+    x[0] = 3 + 1e-9; /* a genuine, if small, spread */
+    assert_int_equal(po_conditioning2(20, x, T), PO_OK);
+}
+
+/* the epipoles as Euclidean points */
+static void epipole_points(const double P1[12], const double P2[12], double x1[3],
+                           double x2[3])
+{
+    int i;
+    assert_int_equal(po_epipoles_from_projections(P1, P2, x1, x2), PO_OK);
+    for (i = 0; i < 2; i++) {
+        x1[i] /= x1[2];
+        x2[i] /= x2[2];
+    }
+    x1[2] = x2[2] = 1.0;
+}
+
+static void distances_at_the_epipoles(void **state)
+{
+    double P1[12], P2[12], P3[12], F[9], e1[3], e2[3], d = 7;
+    (void)state;
+    camera_triplet(P1, P2, P3);
+    assert_int_equal(po_fundamental_from_projections(P1, P2, F), PO_OK);
+    epipole_points(P1, P2, e1, e2);
+    assert_int_equal(po_sampson_distance(F, e1, e2, &d), PO_EDEGENERATE);
+    assert_int_equal(po_symmetric_epipolar_distance(F, e1, e2, &d), PO_EDEGENERATE);
+    assert_true(d == 7);
+    /* one pixel off the epipoles: defined */
+    e1[0] += 1, e2[1] += 1;
+    assert_int_equal(po_sampson_distance(F, e1, e2, &d), PO_OK);
+    assert_true(isfinite(d));
+    assert_int_equal(po_symmetric_epipolar_distance(F, e1, e2, &d), PO_OK);
+}
+
+static void triangulate_optimal_at_the_epipoles(void **state)
+{
+    double P1[12], P2[12], P3[12], e1[3], e2[3], X[8] = {7, 7, 7, 7}, c1[3] = {7}, c2[3];
+    double x1[6], x2[6];
+    size_t nd = 0;
+    (void)state;
+    camera_triplet(P1, P2, P3);
+    epipole_points(P1, P2, e1, e2);
+    assert_int_equal(po_triangulate(P1, P2, e1, e2, X), PO_EDEGENERATE);
+    assert_int_equal(po_triangulate_optimal(P1, P2, e1, e2, X, c1, c2), PO_EDEGENERATE);
+    assert_true(X[0] == 7 && c1[0] == 7);
+    memcpy(x1, e1, sizeof e1);
+    memcpy(x2, e2, sizeof e2);
+    x1[3] = 300, x1[4] = 200, x1[5] = 1, x2[3] = 310, x2[4] = 190, x2[5] = 1;
+    assert_int_equal(po_triangulate_points(P1, P2, 2, x1, x2, 1, X, &nd), PO_OK);
+    assert_int_equal(nd, 1);
+    assert_true(X[0] == 0 && X[1] == 0 && X[2] == 0 && X[3] == 0);
+    assert_true(X[7] != 0);
+}
+
+static void trifocal_optimal_rotation_about_centre1(void **state)
+{
+    double bases[2] = {0.0, 1.0};
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        tu_rng r;
+        double K[9], R1[9], R2[9], R3[9], P1[12], P2[12], P3[12], X[48], x1[36], x2[36], x3[36];
+        double c[3] = {0, 0, 10}, h[3] = {3, 3, 3}, C1[3] = {0, 0, 0}, C3[3] = {2, 0.3, 0};
+        double C2[3] = {0, 0, 0}, t2[3] = {1, 0.5, 10}, T[27] = {7}, Q2[12] = {7}, rms = 7;
+        C2[0] = bases[k];
+        tu_seed(&r, 5);
+        tu_random_K(&r, K);
+        tu_look_at(C1, c, 0, R1);
+        tu_look_at(C2, t2, 0.2, R2); /* k = 0: camera 2 rotated about camera 1's centre */
+        tu_look_at(C3, c, -0.1, R3);
+        tu_compose(K, R1, C1, P1);
+        tu_compose(K, R2, C2, P2);
+        tu_compose(K, R3, C3, P3);
+        tu_random_points(&r, 12, c, h, X);
+        tu_project(P1, 12, X, 0.3, &r, x1);
+        tu_project(P2, 12, X, 0.3, &r, x2);
+        tu_project(P3, 12, X, 0.3, &r, x3);
+        if (k == 0) {
+            assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms),
+                             PO_EDEGENERATE);
+            assert_true(T[0] == 7 && Q2[0] == 7 && rms == 7);
+        } else {
+            assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms), PO_OK);
+            assert_true(rms < 0.3);
+        }
+    }
+}
+
 /* CONTRACT_TESTS_MORE */
 
 int main(void)
@@ -384,6 +608,14 @@ int main(void)
         cmocka_unit_test(writers_refuse_unreadable_names),
         cmocka_unit_test(writers_refuse_unreadable_P),
         cmocka_unit_test(exchange_read_null_buffer),
+        cmocka_unit_test(fundamental_from_orientation_huge_entry),
+        cmocka_unit_test(grid_with_nan_node),
+        cmocka_unit_test(trilinear_residuals_overflow),
+        cmocka_unit_test(nan_is_not_incident),
+        cmocka_unit_test(conditioning_of_copies),
+        cmocka_unit_test(distances_at_the_epipoles),
+        cmocka_unit_test(triangulate_optimal_at_the_epipoles),
+        cmocka_unit_test(trifocal_optimal_rotation_about_centre1),
         /* CONTRACT_TESTS_LIST */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
