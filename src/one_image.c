@@ -971,6 +971,9 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
         for (i = 0; i < nl; i++)
             if (!(w[i] > 0.0))
                 return PO_EINVAL;
+    for (i = 0; i < np + 2 * nl; i++) /* a zero object point is no point (NaN below) */
+        if (!(poi_norm(i < np ? X + 4 * i : YZ + 4 * (i - np), 4) > 0.0))
+            return PO_EDEGENERATE;
     /* conditioning from the image points and the foot points of the image lines, the
      * object points and the points of the object lines */
     cond_init(&a2, 2);
@@ -1025,6 +1028,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
             poi_qr_add(&q, r);
         }
     }
+    if (!poi_finite(q.R, 144))
+        return PO_EDEGENERATE; /* subnormal or huge coordinates: the conditioning overflowed */
     /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (issue 8) */
     st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)

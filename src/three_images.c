@@ -104,6 +104,8 @@ po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
                 out[9 * i + 3 * j + k] = R[4 * j + i] * S[4 * k + 3] - R[4 * j + 3] * S[4 * k + i];
+    if (!poi_finite(out, 27))
+        return PO_ENONFINITE; /* the products overflow (T is not scaled) */
     memcpy(T, out, sizeof out);
     return PO_OK;
 }

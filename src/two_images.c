@@ -239,6 +239,8 @@ po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
     if (!poi_finite(F, 9) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
     matvec3(F, x2, l); /* l1 = F x2 */
+    if (!poi_finite(l, 3))
+        return PO_ENONFINITE; /* the product overflows */
     memcpy(l1, l, sizeof l);
     return PO_OK;
 }
@@ -251,6 +253,8 @@ po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
     if (!poi_finite(F, 9) || !poi_finite(x1, 3))
         return PO_ENONFINITE;
     matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
+    if (!poi_finite(l, 3))
+        return PO_ENONFINITE; /* the product overflows */
     memcpy(l2, l, sizeof l);
     return PO_OK;
 }
@@ -313,33 +317,38 @@ static int line_vanishes(const double F[9], const double u[3], int transposed,
 po_status po_sampson_distance(const double F[9], const double x1[3], const double x2[3],
                               double *d)
 {
-    double u1[3], u2[3], l1[3], l2[3], r, g;
+    double u1[3], u2[3], l1[3], l2[3], r, g, Fn[9], v;
     if (!F || !x1 || !x2 || !d)
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    if (!euclidean(x1, u1) || !euclidean(x2, u2))
+    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !unit_copy(F, 9, Fn))
         return PO_EDEGENERATE;
+    F = Fn; /* d does not depend on the scale of F: unit norm, no under- or overflow */
     matvec3(F, u2, l1);
     matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
     g = l1[0] * l1[0] + l1[1] * l1[1] + l2[0] * l2[0] + l2[1] * l2[1];
     if (!(g > 0.0) || (line_vanishes(F, u2, 0, l1) && line_vanishes(F, u1, 1, l2)))
         return PO_EDEGENERATE;
-    *d = fabs(r) / sqrt(g);
+    v = fabs(r) / sqrt(g);
+    if (!isfinite(v))
+        return PO_ENONFINITE; /* coordinates so large that the products overflow */
+    *d = v;
     return PO_OK;
 }
 
 po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
                                          const double x2[3], double *d)
 {
-    double u1[3], u2[3], l1[3], l2[3], r, g1, g2;
+    double u1[3], u2[3], l1[3], l2[3], r, g1, g2, Fn[9], v;
     if (!F || !x1 || !x2 || !d)
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    if (!euclidean(x1, u1) || !euclidean(x2, u2))
+    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !unit_copy(F, 9, Fn))
         return PO_EDEGENERATE;
+    F = Fn; /* d does not depend on the scale of F: unit norm, no under- or overflow */
     matvec3(F, u2, l1);
     matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1);
@@ -348,7 +357,10 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
     if (!(g1 > 0.0) || !(g2 > 0.0) || line_vanishes(F, u2, 0, l1) ||
         line_vanishes(F, u1, 1, l2))
         return PO_EDEGENERATE;
-    *d = fabs(r) * sqrt(1.0 / g1 + 1.0 / g2);
+    v = fabs(r) * sqrt(1.0 / g1 + 1.0 / g2);
+    if (!isfinite(v))
+        return PO_ENONFINITE; /* coordinates so large that the products overflow */
+    *d = v;
     return PO_OK;
 }
 

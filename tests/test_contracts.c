@@ -592,6 +592,105 @@ static void trifocal_optimal_rotation_about_centre1(void **state)
     }
 }
 
+
+/* ---- PO_OK only with finite outputs, over huge, tiny and subnormal inputs ------------- */
+
+/* each call: PO_OK implies finite outputs, and no kernel failure on finite input */
+#define SWEEP(call, out, n)                                                                   \
+    do {                                                                                      \
+        po_status st_;                                                                        \
+        memset(o, 0, sizeof o);                                                               \
+        st_ = call;                                                                           \
+        if ((st_ == PO_OK && !all_finite(out, n)) || st_ == PO_ELAPACK)                       \
+            fail_msg("%s with inputs of scale %g: status %d", #call, v, (int)st_);            \
+    } while (0)
+
+static void extreme_scales_give_finite_or_error(void **state)
+{
+    int i, k;
+    (void)state;
+    static const double vals[] = {1e300, 1.7e308, 1e-300, 4.9e-324, 1e154, 1e-160};
+    for (k = 0; k < 6; k++) {
+        double v = vals[k], A[64], B[64], C[64], D[64], o[256];
+        int ns;
+        for (i = 0; i < 64; i++) { /* arbitrary patterns of one scale; D of scale 1 */
+            A[i] = v * ((i * 7 % 13) - 6.0 + 0.5);
+            B[i] = v * ((i * 5 % 11) - 5.0 + 0.25);
+            C[i] = v * ((i * 3 % 7) - 3.0 + 0.125);
+            D[i] = (i * 11 % 17) - 8.0 + 0.3;
+        }
+        A[8] = v;
+        SWEEP(po_fundamental_from_projections(A, B, o), o, 9);
+        SWEEP(po_fundamental_from_orientation(A, B, C, D, A, o), o, 9);
+        SWEEP(po_fundamental_from_orientation(D, A, D, B, C, o), o, 9);
+        SWEEP(po_epipoles_from_fundamental(A, o, o + 3), o, 6);
+        SWEEP(po_epipoles_from_projections(A, B, o, o + 3), o, 6);
+        SWEEP(po_epipolar_line1(A, B, o), o, 3);
+        SWEEP(po_epipolar_line1(D, A, o), o, 3);
+        SWEEP(po_cameras_from_fundamental(A, o, o + 12), o, 24);
+        SWEEP(po_sampson_distance(A, B, C, o), o, 1);
+        SWEEP(po_sampson_distance(D, B, C, o), o, 1);
+        SWEEP(po_symmetric_epipolar_distance(A, B, C, o), o, 1);
+        SWEEP(po_symmetric_epipolar_distance(D, B, C, o), o, 1);
+        SWEEP(po_fundamental_7pt(A, B, o, &ns), o, 9);
+        SWEEP(po_focal_lengths_from_fundamental(A, B, C, o, o + 1), o, 2);
+        SWEEP(po_focal_lengths_from_fundamental(D, B, C, o, o + 1), o, 2);
+        SWEEP(po_essential_from_orientation(A, B, o), o, 9);
+        SWEEP(po_essential_from_orientation(D, B, o), o, 9);
+        SWEEP(po_essential_from_fundamental(A, B, C, o), o, 9);
+        SWEEP(po_essential_from_fundamental(D, B, D, o), o, 9);
+        SWEEP(po_fundamental_from_essential(A, B, C, o), o, 9);
+        SWEEP(po_fundamental_from_essential(D, A, D, o), o, 9);
+        SWEEP(po_essential_project(A, o), o, 9);
+        SWEEP(po_essential_5pt(A, B, o, &ns), o, 9);
+        SWEEP(po_relative_orientation(A, 8, B, C, o, o + 9), o, 12);
+        SWEEP(po_relative_orientation(D, 8, B, C, o, o + 9), o, 12);
+        SWEEP(po_triangulate(A, B, C, D, o), o, 4);
+        SWEEP(po_triangulate(D, D+12, A, B, o), o, 4);
+        SWEEP(po_triangulate_optimal(A, B, C, D, o, o + 4, o + 7), o, 10);
+        SWEEP(po_triangulate_optimal(D, D+12, A, B, o, o + 4, o + 7), o, 10);
+        SWEEP(po_projection_centre(A, o), o, 4);
+        SWEEP(po_decompose_krx(A, o, o + 9, o + 18), o, 21);
+        SWEEP(po_decompose_krx_ex(A, 0, o, o + 9, o + 18, o + 21), o, 22);
+        SWEEP(po_dlt(8, B, A, o), o, 12);
+        SWEEP(po_dlt(8, A, B, o), o, 12);
+        SWEEP(po_dlt_lines(10, A, B, o), o, 12);
+        SWEEP(po_dlt_lines(10, D, A, o), o, 12);
+        SWEEP(po_dlt_points_lines(4, A, B, 4, C, D, NULL, o), o, 12);
+        SWEEP(po_dlt_points_lines(4, D, A, 4, D, A, NULL, o), o, 12);
+        memcpy(o + 100, A, 96);
+        {
+            po_status st = po_refine_projection(8, B, C, o + 100);
+            assert_true(st != PO_OK || all_finite(o + 100, 12));
+        }
+        SWEEP(po_fundamental_8pt(8, A, B, o), o, 9);
+        SWEEP(po_fundamental_8pt(8, D, A, o), o, 9);
+        SWEEP(po_essential_8pt(8, A, B, o), o, 9);
+        SWEEP(po_trifocal_from_projections(A, B, C, o), o, 27);
+        SWEEP(po_trifocal_from_projections(D, A, B, o), o, 27);
+        SWEEP(po_trifocal_transfer(A, B, C, o), o, 3);
+        SWEEP(po_trifocal_transfer(D, B, C, o), o, 3);
+        SWEEP(po_trifocal_transfer_line(A, B, C, o), o, 3);
+        SWEEP(po_trifocal_transfer_line(D, B, C, o), o, 3);
+        SWEEP(po_trifocal_residual_det_points(A, B, C, D, A, B, o), o, 3);
+        SWEEP(po_trifocal_residual_det_lines(A, B, C, D, A, B, o), o, 3);
+        SWEEP(po_trifocal_linear(7, A, B, C, 0, NULL, NULL, NULL, o), o, 27);
+        SWEEP(po_trifocal_algebraic(7, A, B, C, 0, NULL, NULL, NULL, o), o, 27);
+        SWEEP(po_trifocal_epipoles(A, o, o + 3), o, 6);
+        SWEEP(po_trifocal_fundamental(A, o, o + 9), o, 18);
+        SWEEP(po_trifocal_projections(A, o, o + 12), o, 24);
+        SWEEP(po_trifocal_orientation(A, D, D + 9, D + 18, 3, B, C, o, o + 9, o + 12, o + 21), o, 24);
+        SWEEP(po_calibration_to_params(A, o), o, 5);
+        SWEEP(po_calibration_from_params(v, v, 0.1, v, v, o), o, 9);
+        SWEEP(po_rotation_from_quaternion(A, o), o, 9);
+        SWEEP(po_normalize(4, A), A, 4);
+        SWEEP(po_normalize_euclidean(4, B), B, 4);
+        SWEEP(po_conditioning2(8, A, o), o, 9);
+        SWEEP(po_conditioning3(8, A, o), o, 16);
+        SWEEP(po_camera_remove_offset(A, B, o), o, 12);
+    }
+}
+
 /* CONTRACT_TESTS_MORE */
 
 int main(void)
@@ -616,6 +715,7 @@ int main(void)
         cmocka_unit_test(distances_at_the_epipoles),
         cmocka_unit_test(triangulate_optimal_at_the_epipoles),
         cmocka_unit_test(trifocal_optimal_rotation_about_centre1),
+        cmocka_unit_test(extreme_scales_give_finite_or_error),
         /* CONTRACT_TESTS_LIST */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

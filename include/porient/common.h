@@ -41,7 +41,7 @@ extern "C" {
 typedef enum po_status {
     PO_OK = 0,              /* success */
     PO_EINVAL = 1,          /* invalid argument: NULL pointer, bad size or option */
-    PO_ENONFINITE = 2,      /* NaN or Inf in the input */
+    PO_ENONFINITE = 2,      /* NaN or Inf in the input, or a result that would overflow */
     PO_ETOOFEW = 3,         /* fewer observations than the method needs */
     PO_EDEGENERATE = 4,     /* degenerate or critical configuration */
     PO_ENOCONVERGE = 5,     /* an iteration did not converge */

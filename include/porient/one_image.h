@@ -137,8 +137,10 @@ PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double
  * x   np×3 image points, X np×4 object points (np may be 0, then x, X may be NULL)
  * l   nl×3 image lines, YZ nl×8 two homogeneous object points per line (Y_j, Z_j)
  * w   nl weights > 0 or NULL
- * returns PO_OK, PO_EINVAL (NULL, a weight ≤ 0), PO_ETOOFEW (fewer than 11 constraints),
- * PO_ENONFINITE, PO_EDEGENERATE (as po_dlt). Allocates nothing, O(np + nl).
+ * returns PO_OK, PO_EINVAL (NULL, a weight ≤ 0), PO_ETOOFEW (fewer than 11 constraints
+ * or np + nl < 4), PO_ENONFINITE, PO_EDEGENERATE (as po_dlt; a zero object point X, Y or
+ * Z; an image line with l_1 = l_2 = 0), PO_ELAPACK (the 12×12 SVD failed).
+ * Allocates nothing, O(np + nl).
  */
 PO_API po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_t nl,
                                      const double *l, const double *YZ, const double *w,

@@ -36,7 +36,8 @@ extern "C" {
  * R   3×3 rotation (camera 1 frame to camera 2 frame); used as given (not re-orthogonalised)
  * T   base, the centre of camera 2 in camera 1's frame (any nonzero length; E scales with it)
  * E   out: 3×3
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (T = 0).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or E overflows),
+ * PO_EDEGENERATE (T = 0).
  */
 PO_API po_status po_essential_from_orientation(const double R[9], const double T[3],
                                                double E[9]);
@@ -46,7 +47,7 @@ PO_API po_status po_essential_from_orientation(const double R[9], const double T
  * E = K1^T F K2 (from x1^T F x2 = 0 and n = K^-1 x). No projection onto the essential
  * manifold is done (use po_essential_project for that).
  *
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or E overflows).
  */
 PO_API po_status po_essential_from_fundamental(const double F[9], const double K1[9],
                                                const double K2[9], double E[9]);
@@ -182,7 +183,8 @@ PO_API po_status po_triangulate(const double P1[12], const double P2[12], const 
  * are passed to the linear method uncorrected.
  *
  * x1c, x2c  out (each may be NULL): the corrected image points, scaled to third coordinate 1
- * returns as po_triangulate, plus PO_EDEGENERATE when F = 0 (equal centres).
+ * returns as po_triangulate, plus PO_EDEGENERATE when F = 0 (equal centres) or when both
+ * points lie on their epipoles to rounding (the rays are then the base line).
  */
 PO_API po_status po_triangulate_optimal(const double P1[12], const double P2[12],
                                         const double x1[3], const double x2[3], double X[4],
@@ -195,7 +197,8 @@ PO_API po_status po_triangulate_optimal(const double P1[12], const double P2[12]
  *
  * x1, x2       n×3 homogeneous image points each
  * X            out: n×4, each row as po_triangulate; a row whose point is degenerate (see
- *              po_triangulate) is set to 0 and counted, the others are still computed
+ *              po_triangulate, or with optimal both on their epipoles) is set to 0 and
+ *              counted, the others are still computed
  * ndegenerate  out (may be NULL): number of such rows
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE (checked before
  *         anything is written), PO_EDEGENERATE (optimal only: F = 0, equal centres).

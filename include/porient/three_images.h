@@ -35,8 +35,8 @@ extern "C" {
  * by H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] (P1 = [M | p4]) so that P1 H = [I | 0], and T follows from
  * P2 H, P3 H by eq. (5). For P1 = [I | 0] exactly, T_i = r_i s4ᵀ − r4 s_iᵀ unscaled;
  * otherwise T equals Hartley & Zisserman's determinant form up to scale.
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (P1 not a finite camera:
- * its left 3×3 M is singular).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or T overflows),
+ * PO_EDEGENERATE (P1 not a finite camera: its left 3×3 M is singular).
  */
 PO_API po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
                                               const double P3[12], double T[27]);

@@ -85,14 +85,14 @@ PO_API po_status po_epipoles_from_projections(const double P1[12], const double 
 
 /**
  * Epipolar line in image 1 of the point x2 of image 2: l1 = F x2 (spec §5.1).
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or F x2 overflows).
  */
 PO_API po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3]);
 
 /**
  * Epipolar line in image 2 of the point x1 of image 1: l2 = Fᵀ x1 (spec §5.1; with OpenCV's
  * F_cv this is F_cv x1).
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or Fᵀ x1 overflows).
  */
 PO_API po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3]);
 
@@ -113,8 +113,10 @@ PO_API po_status po_cameras_from_fundamental(const double F[9], double P1[12], d
  * last coordinate 1. d² is Hartley & Zisserman's "Sampson error" and OpenCV's
  * cv::sampsonDistance (with its F transposed).
  *
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
- *         both epipolar lines at infinity / undefined: the gradient vanishes).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or coordinates so
+ *         large that d overflows), PO_EDEGENERATE (a point at infinity, F = 0, or both
+ *         epipolar lines at infinity or undefined to rounding, (F x2)_1,2 and (Fᵀ x1)_1,2
+ *         ≤ 1e-12 of the products they sum: both points on their epipoles).
  */
 PO_API po_status po_sampson_distance(const double F[9], const double x1[3],
                                      const double x2[3], double *d);
@@ -124,8 +126,9 @@ PO_API po_status po_sampson_distance(const double F[9], const double x1[3],
  * distance of x1 from its epipolar line l1 = F x2 and d2 that of x2 from l2 = Fᵀ x1
  * (x1, x2 scaled to last coordinate 1). d² is Hartley & Zisserman's symmetric epipolar error.
  *
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, or
- *         an epipolar line undefined / at infinity).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or coordinates so
+ *         large that d overflows), PO_EDEGENERATE (a point at infinity, F = 0, or an epipolar
+ *         line undefined or at infinity to rounding, as for po_sampson_distance).
  */
 PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
                                                 const double x2[3], double *d);
