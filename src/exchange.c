@@ -4,6 +4,7 @@
  * text: once to check everything but name uniqueness and to count, once to fill the
  * caller's arrays, so nothing is written unless the file is good and fits.
  */
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -437,7 +438,10 @@ po_status po_exchange_read_alloc(const char *buf, size_t len, po_exchange_header
         return PO_EINVAL;
     if ((st = po_exchange_read(buf, len, NULL, NULL, 0, NULL, 0, &n, &ng, err)))
         return st;
-    /* po_camera holds doubles, so the grid values after the cameras are aligned */
+    /* po_camera holds doubles, so the grid values after the cameras are aligned; n and ng
+     * are bounded by len, but their bytes need not fit in size_t on a 32-bit system */
+    if (n > (SIZE_MAX - 1) / 2 / sizeof(po_camera) || ng > (SIZE_MAX - 1) / 2 / sizeof(double))
+        return PO_ENOMEM;
     block = (po_camera *)poi_malloc(n * sizeof(po_camera) + ng * sizeof(double) + 1);
     if (!block)
         return PO_ENOMEM;

@@ -691,6 +691,221 @@ static void extreme_scales_give_finite_or_error(void **state)
     }
 }
 
+
+/* ---- every listed code reached: the ones no part's own test file calls -------------- */
+
+static int cancel_now(void *user, size_t it, size_t bound, size_t inliers)
+{
+    (void)user, (void)it, (void)bound, (void)inliers;
+    return 1;
+}
+
+/* n points of a box seen by the triplet (pixels, w = 1) */
+static void triplet_scene(size_t n, double *x1, double *x2, double *x3, double *X)
+{
+    double P1[12], P2[12], P3[12], c[3] = {0, 0, 10}, h[3] = {3, 3, 3};
+    tu_rng r;
+    tu_seed(&r, 99);
+    camera_triplet(P1, P2, P3);
+    P2[3] = 300, P3[7] = -200; /* distinct centres, as in camera_triplet */
+    tu_random_points(&r, n, c, h, X);
+    tu_project(P1, n, X, 0.0, &r, x1);
+    tu_project(P2, n, X, 0.0, &r, x2);
+    tu_project(P3, n, X, 0.0, &r, x3);
+}
+
+static void robust_cancel_and_workspace(void **state)
+{
+    double x1[60], x2[60], x3[60], X[80], K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1};
+    double out[27] = {7}, ws[8];
+    po_robust_options o;
+    (void)state;
+    triplet_scene(20, x1, x2, x3, X);
+    po_robust_options_init(&o);
+    o.progress = cancel_now;
+    assert_int_equal(po_ransac_fundamental(20, x1, x2, &o, out, NULL, NULL), PO_ECANCELLED);
+    assert_int_equal(po_ransac_essential(20, x1, x2, K, K, &o, out, NULL, NULL), PO_ECANCELLED);
+    assert_int_equal(po_ransac_dlt(20, x1, X, &o, out, NULL, NULL), PO_ECANCELLED);
+    assert_int_equal(po_ransac_trifocal(20, x1, x2, x3, &o, out, NULL, NULL), PO_ECANCELLED);
+    assert_true(out[0] == 7);
+    po_robust_options_init(&o);
+    o.workspace = ws;
+    o.workspace_size = sizeof ws;
+    assert_int_equal(po_ransac_fundamental(20, x1, x2, &o, out, NULL, NULL), PO_EWORKSPACE);
+    assert_int_equal(po_ransac_essential(20, x1, x2, K, K, &o, out, NULL, NULL), PO_EWORKSPACE);
+    assert_int_equal(po_ransac_dlt(20, x1, X, &o, out, NULL, NULL), PO_EWORKSPACE);
+    assert_int_equal(po_ransac_trifocal(20, x1, x2, x3, &o, out, NULL, NULL), PO_EWORKSPACE);
+    assert_true(out[0] == 7);
+}
+
+static int failing_refit(void *user, size_t k, const size_t *idx, const double *w,
+                         double *model)
+{
+    (void)user, (void)k, (void)idx, (void)w, (void)model;
+    return 1;
+}
+
+static void refine_codes(void **state)
+{
+    double x1[60], x2[60], x3[60], X[80], K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1};
+    double Ks[9] = {0}, F[9] = {0, 0, 0, 0, 0, -1, 0, 1, 0}, m2[2] = {1, 2};
+    double same[60];
+    po_robust_model m;
+    int i;
+    (void)state;
+    triplet_scene(20, x1, x2, x3, X);
+    assert_int_equal(po_refine_essential(20, x1, x2, Ks, K, PO_MEST_TUKEY, 1, 3, F),
+                     PO_EDEGENERATE); /* a singular K */
+    assert_int_equal(po_refine_essential(5, x1, x2, K, K, PO_MEST_TUKEY, 1, 3, F), PO_ETOOFEW);
+    F[0] = NAN;
+    assert_int_equal(po_refine_essential(20, x1, x2, K, K, PO_MEST_TUKEY, 1, 3, F),
+                     PO_ENONFINITE);
+    F[0] = 0;
+    for (i = 0; i < 60; i++) /* one point twenty times: no 8-point refit */
+        same[i] = x1[i % 3];
+    assert_int_equal(po_refine_fundamental(20, same, same, PO_MEST_TUKEY, 1, 3, F),
+                     PO_EDEGENERATE);
+    two_dof_model(&m);
+    m.refit = failing_refit;
+    assert_int_equal(po_robust_refine(&m, NULL, 10, PO_MEST_HUBER, 1, 2, NULL, 0, m2),
+                     PO_EDEGENERATE);
+    assert_true(m2[0] == 1 && m2[1] == 2);
+}
+
+static void three_image_codes(void **state)
+{
+    double x1[60], x2[60], x3[60], X[80], T[27] = {7}, seg[40], K[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double R2[9], X02[3], R3[9], X03[3];
+    int i;
+    (void)state;
+    triplet_scene(20, x1, x2, x3, X);
+    assert_int_equal(po_trifocal_linear(6, x1, x2, x3, 0, NULL, NULL, NULL, T), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_algebraic(6, x1, x2, x3, 0, NULL, NULL, NULL, T), PO_ETOOFEW);
+    x2[4] = NAN;
+    assert_int_equal(po_trifocal_algebraic(20, x1, x2, x3, 0, NULL, NULL, NULL, T),
+                     PO_ENONFINITE);
+    assert_int_equal(po_trifocal_optimal(20, x1, x2, x3, T, NULL, NULL, NULL), PO_ENONFINITE);
+    assert_int_equal(po_trifocal_optimal_segments(20, x1, x2, x3, 0, NULL, NULL, NULL, T, NULL,
+                                                  NULL, NULL),
+                     PO_ENONFINITE);
+    x2[4] = 1;
+    for (i = 0; i < 40; i++)
+        seg[i] = 100 + i;
+    seg[2] = seg[0], seg[3] = seg[1]; /* a segment of zero length */
+    assert_int_equal(po_trifocal_optimal_segments(7, x1, x2, x3, 10, seg, seg, seg, T, NULL,
+                                                  NULL, NULL),
+                     PO_EDEGENERATE);
+    for (i = 0; i < 20; i++) /* all points on one image ray: coplanar with the centre */
+        x1[3 * i] = x1[0], x1[3 * i + 1] = x1[1];
+    assert_int_equal(po_trifocal_euclidean(20, x1, x2, x3, 0, NULL, NULL, NULL, K, K, K, T, R2,
+                                           X02, R3, X03),
+                     PO_EDEGENERATE);
+    assert_true(T[0] == 7);
+}
+
+static void two_image_codes(void **state)
+{
+    double P1[12], P2[12], P3[12], x[6] = {300, 200, 1, 310, 190, 1}, X[8] = {7};
+    double E[9] = {0, 0, 0, 0, 0, -1, 0, 1, 0}, K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1};
+    double F[9];
+    size_t nd;
+    (void)state;
+    camera_triplet(P1, P2, P3);
+    /* equal centres: F = 0 for the optimal method */
+    assert_int_equal(po_triangulate_points(P1, P1, 2, x, x, 1, X, &nd), PO_EDEGENERATE);
+    assert_true(X[0] == 7);
+    assert_int_equal(po_fundamental_from_essential(NULL, K, K, F), PO_EINVAL);
+    assert_int_equal(po_fundamental_from_essential(E, K, NULL, F), PO_EINVAL);
+    {
+        double Pd[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1}, Kd[9], Rd[9], Xd[3], lam;
+        assert_int_equal(po_decompose_krx_ex(Pd, 0, Kd, Rd, Xd, &lam), PO_EDEGENERATE);
+        assert_int_equal(po_decompose_krx_ex(P1, 2u, Kd, Rd, Xd, &lam), PO_EINVAL);
+    }
+}
+
+static void geometry_codes(void **state)
+{
+    double X[8] = {1, 2, 3, 1, 2, 3, 4, 1}, T[16], Xi[8] = {1, 2, 3, 0, 2, 1, 0, 0};
+    (void)state;
+    assert_int_equal(po_conditioning3(0, X, T), PO_ETOOFEW);
+    assert_int_equal(po_conditioning3(2, Xi, T), PO_ETOOFEW); /* no finite point */
+    X[5] = NAN;
+    assert_int_equal(po_conditioning3(2, X, T), PO_ENONFINITE);
+    assert_int_equal(po_conditioning3(2, NULL, T), PO_EINVAL);
+}
+
+static void exchange_codes(void **state)
+{
+    static const char ct[] = "1 PINHOLE 100 80 50 50 50 40\n";
+    static const char it[] = "1 1 0 0 0 0 0 0 1 a\n\n2 1 0 0 0 1 0 0 1 b\n\n";
+    double P[12] = {100, 0, 50, 0, 0, 100, 40, 0, 0, 0, 1, 0}, off[3] = {1, 2, 3}, v[12];
+    po_camera cams[2], one[1];
+    po_grid g;
+    char buf[4096], small[4], cb[4096];
+    size_t n, need, cn;
+    po_parse_error err;
+    (void)state;
+    /* po_camera_remove_offset */
+    off[1] = NAN;
+    assert_int_equal(po_camera_remove_offset(P, off, v), PO_ENONFINITE);
+    off[1] = 2;
+    /* COLMAP */
+    assert_int_equal(po_colmap_read(ct, sizeof ct - 1, it, sizeof it - 1, 7, PO_YAXIS_DOWN,
+                                    cams, 2, &n, &err),
+                     PO_EINVAL);
+    assert_int_equal(po_colmap_read(ct, sizeof ct - 1, it, sizeof it - 1, PO_ORIGIN_CORNER,
+                                    PO_YAXIS_DOWN, one, 1, &n, &err),
+                     PO_EWORKSPACE);
+    assert_int_equal(n, 2);
+    assert_int_equal(po_colmap_read(ct, sizeof ct - 1, it, sizeof it - 1, PO_ORIGIN_CORNER,
+                                    PO_YAXIS_DOWN, cams, 2, &n, &err),
+                     PO_OK);
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, small,
+                                     sizeof small, &cn, buf, sizeof buf, &need),
+                     PO_EWORKSPACE);
+    cams[1].P[0] = NAN;
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb,
+                                     sizeof cb, &cn, buf, sizeof buf, &need),
+                     PO_ENONFINITE);
+    memset(cams[1].P + 8, 0, 3 * sizeof(double));
+    cams[1].P[0] = 100;
+    assert_int_equal(po_colmap_write(2, cams, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, cb,
+                                     sizeof cb, &cn, buf, sizeof buf, &need),
+                     PO_EDEGENERATE);
+    /* Pix4D */
+    assert_int_equal(po_pix4d_read_offset(NULL, 3, off, &err), PO_EINVAL);
+    assert_int_equal(po_pix4d_read_offset("1 2 3\n", 6, NULL, &err), PO_EINVAL);
+    assert_int_equal(po_pix4d_read_pmatrix(NULL, 3, cams, 2, &n, &err), PO_EINVAL);
+    assert_int_equal(po_pix4d_read_pmatrix("", 0, cams, 2, NULL, &err), PO_EINVAL);
+    assert_int_equal(po_pix4d_write_offset(NULL, buf, sizeof buf, &need), PO_EINVAL);
+    assert_int_equal(po_pix4d_write_offset(off, small, sizeof small, &need), PO_EWORKSPACE);
+    off[0] = HUGE_VAL;
+    assert_int_equal(po_pix4d_write_offset(off, buf, sizeof buf, &need), PO_ENONFINITE);
+    camera_at(&cams[0], "a", 0);
+    assert_int_equal(po_pix4d_write_pmatrix(1, cams, small, sizeof small, &need),
+                     PO_EWORKSPACE);
+    cams[0].P[5] = NAN;
+    assert_int_equal(po_pix4d_write_pmatrix(1, cams, buf, sizeof buf, &need), PO_ENONFINITE);
+    /* VGG */
+    assert_int_equal(po_vgg_write(NULL, buf, sizeof buf, &need), PO_EINVAL);
+    assert_int_equal(po_vgg_write(P, NULL, 5, &need), PO_EINVAL);
+    P[2] = NAN;
+    assert_int_equal(po_vgg_write(P, buf, sizeof buf, &need), PO_ENONFINITE);
+    /* grids */
+    g.nx = g.ny = 2, g.x0 = g.y0 = 0, g.dx = g.dy = 1, g.d = v;
+    assert_int_equal(po_uncorrect_point(&g, NULL, v), PO_EINVAL);
+    g.dx = 0;
+    assert_int_equal(po_uncorrect_point(&g, off, v + 8), PO_EINVAL);
+    /* the reader that allocates never runs out of room */
+    {
+        po_camera *c = NULL;
+        assert_int_equal(po_exchange_read_alloc(exchange_dup, sizeof exchange_dup - 1, NULL, &c,
+                                                &n, &err),
+                         PO_EPARSE);
+        assert_null(c);
+    }
+}
+
 /* CONTRACT_TESTS_MORE */
 
 int main(void)
@@ -716,6 +931,12 @@ int main(void)
         cmocka_unit_test(triangulate_optimal_at_the_epipoles),
         cmocka_unit_test(trifocal_optimal_rotation_about_centre1),
         cmocka_unit_test(extreme_scales_give_finite_or_error),
+        cmocka_unit_test(robust_cancel_and_workspace),
+        cmocka_unit_test(refine_codes),
+        cmocka_unit_test(three_image_codes),
+        cmocka_unit_test(two_image_codes),
+        cmocka_unit_test(geometry_codes),
+        cmocka_unit_test(exchange_codes),
         /* CONTRACT_TESTS_LIST */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

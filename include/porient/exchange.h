@@ -124,7 +124,8 @@ PO_API po_status po_exchange_read(const char *buf, size_t len, po_exchange_heade
 /**
  * As po_exchange_read, allocating one block for the cameras and their grids.
  * *cams receives the block (free it with po_exchange_free), *ncams the count.
- * returns as po_exchange_read, PO_ENOMEM, or PO_EUNSUPPORTED in builds without malloc.
+ * returns as po_exchange_read (except PO_EWORKSPACE: the block always fits), PO_ENOMEM, or
+ * PO_EUNSUPPORTED in builds without malloc.
  * Allocates.
  */
 PO_API po_status po_exchange_read_alloc(const char *buf, size_t len, po_exchange_header *hdr,
