@@ -238,11 +238,12 @@ static po_status conditioning(size_t n, size_t dim, const double *x, double *c, 
         for (k = 0; k < e; k++) {
             double d = p[k] / w - c[k];
             ss += d * d;
-            big = fmax(big, fabs(p[k] / w));
         }
     }
     /* coincident points: copies of one point deviate from their computed mean by the
      * rounding of that mean, not by exactly 0 (copies of (0.1, 0.7) by ~1e-17) */
+    for (k = 0; k < e; k++)
+        big = fmax(big, fabs(c[k]));
     if (!(sqrt(ss / (double)nf) > 1e-12 * big) || !(ss > 0.0))
         return PO_EDEGENERATE;
     *s = sqrt((double)e * (double)nf / ss); /* RMS distance √e after scaling */

@@ -1314,8 +1314,21 @@ po_status po_triangulate(const double P1[12], const double P2[12], const double 
  * constraint. With n1 = S F x2, n2 = S F^T x1 (S = the first two rows of I) and
  * F̃ = S F S^T, the constraint along Δ = λ n is c - 2 b λ + a λ² = 0.
  */
-static void niter2(const double F[9], const double x1[3], const double x2[3], double y1[3],
-                   double y2[3])
+/* 1 if n = S F u2 (|| S Fᵀ u1 when transposed) is 0 to rounding: |n| ≤ 1e-12 of the sum of
+ * the magnitudes of its products, u on its epipole */
+static int gradient_vanishes(const double F[9], const double u[3], const double n[2],
+                             int transposed)
+{
+    double s = 0.0;
+    int i, j;
+    for (i = 0; i < 2; i++)
+        for (j = 0; j < 3; j++)
+            s += fabs(transposed ? F[3 * j + i] : F[3 * i + j]) * fabs(u[j]);
+    return !(sqrt(n[0] * n[0] + n[1] * n[1]) > 1e-12 * s);
+}
+
+static int niter2(const double F[9], const double x1[3], const double x2[3], double y1[3],
+                  double y2[3])
 {
     double u1[3] = {x1[0] / x1[2], x1[1] / x1[2], 1.0}, u2[3] = {x2[0] / x2[2], x2[1] / x2[2], 1.0};
     double n1[2], n2[2], Ft[4] = {F[0], F[1], F[3], F[4]}, a, b, c, d, lam, d1[2], d2[2];
@@ -1326,6 +1339,13 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     c = u1[0] * n1[0] + u1[1] * n1[1] + (F[6] * u2[0] + F[7] * u2[1] + F[8]);
     a = n1[0] * (Ft[0] * n2[0] + Ft[1] * n2[1]) + n1[1] * (Ft[2] * n2[0] + Ft[3] * n2[1]);
     b = 0.5 * (n1[0] * n1[0] + n1[1] * n1[1] + n2[0] * n2[0] + n2[1] * n2[1]);
+    /* both points on their epipoles: the rays are the base line, and the correction would
+     * move the points along rounding noise (the linear method then meets the rays anywhere
+     * on it). For |F_ij| ≤ 1 (F of unit norm) the test of both gradients can only pass
+     * when b ≤ 6e-24 (‖u1‖² + ‖u2‖²), which keeps it off the common path. */
+    if (b <= 6e-24 * (poi_dot3(u1, u1) + poi_dot3(u2, u2)) &&
+        gradient_vanishes(F, u2, n1, 0) && gradient_vanishes(F, u1, n2, 1))
+        return 0;
     d = sqrt(fmax(b * b - a * c, 0.0));
     lam = (b + d) != 0.0 ? c / (b + d) : 0.0;
     d1[0] = lam * n1[0]; d1[1] = lam * n1[1];
@@ -1341,33 +1361,17 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     }
     y1[0] = u1[0] - lam * n1[0]; y1[1] = u1[1] - lam * n1[1]; y1[2] = 1.0;
     y2[0] = u2[0] - lam * n2[0]; y2[1] = u2[1] - lam * n2[1]; y2[2] = 1.0;
-}
-
-/* 1 if (l_1, l_2) of l = F u (Fᵀ u when transposed) is 0 to rounding: u on its epipole */
-static int gradient_vanishes(const double F[9], const double u[3], int transposed)
-{
-    double l[2] = {0.0, 0.0}, s = 0.0;
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double f = transposed ? F[3 * j + i] : F[3 * i + j], t = f * u[j] / u[2];
-            if (i < 2)
-                l[i] += t;
-            s += fabs(t);
-        }
-    return !(sqrt(l[0] * l[0] + l[1] * l[1]) > 1e-12 * s);
+    return 1;
 }
 
 /* The image points corrected by niter2 (points at infinity in an image: as given); 0 when
- * both are on their epipoles: the two rays are the base line, niter2 would move the points
- * along rounding noise and the linear method then meet the rays anywhere on it. */
+ * both are on their epipoles. */
 static int correct_points(const double F[9], const double x1[3], const double x2[3],
                           double y1[3], double y2[3])
 {
     if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
-        if (gradient_vanishes(F, x2, 0) && gradient_vanishes(F, x1, 1))
+        if (!niter2(F, x1, x2, y1, y2))
             return 0;
-        niter2(F, x1, x2, y1, y2);
     } else {
         /* a point at infinity in an image: no distance to minimise, take it as given */
         memcpy(y1, x1, 3 * sizeof(double));
@@ -1438,7 +1442,8 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     for (i = 0; i < n; i += TRI_LANES) {
         const double *a[TRI_LANES], *b[TRI_LANES];
         double *Xp[TRI_LANES], Xd[TRI_LANES][4];
-        int p, bad_p[TRI_LANES], epi[TRI_LANES], m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
+        int p, bad_p[TRI_LANES], epi[TRI_LANES];
+        int m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
         for (p = 0; p < TRI_LANES; p++) {
             size_t j = i + (size_t)(p < m ? p : 0); /* a short last group repeats a point */
             a[p] = x1 + 3 * j;

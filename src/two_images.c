@@ -300,6 +300,24 @@ static int euclidean(const double x[3], double u[3])
     return 1;
 }
 
+/* F itself, or F / max |F_ij| in Fn when its entries are so small or large that squared
+ * line coefficients would under- or overflow (the distances do not depend on the scale of
+ * F); NULL for F = 0 */
+static const double *moderate(const double F[9], double Fn[9])
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < 9; i++)
+        s = fmax(s, fabs(F[i]));
+    if (s >= 1e-100 && s <= 1e100)
+        return F;
+    if (!(s > 0.0))
+        return NULL;
+    for (i = 0; i < 9; i++)
+        Fn[i] = F[i] / s;
+    return Fn;
+}
+
 /* 1 if the epipolar line l = F u (Fᵀ u when transposed) has (l_1, l_2) = 0 to rounding,
  * compared with the size of the products F_ij u_j: u on the epipole (l undefined) or l at
  * infinity. An exact-zero test misses the epipole, where l is rounding noise. */
@@ -322,9 +340,8 @@ po_status po_sampson_distance(const double F[9], const double x1[3], const doubl
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !unit_copy(F, 9, Fn))
+    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    F = Fn; /* d does not depend on the scale of F: unit norm, no under- or overflow */
     matvec3(F, u2, l1);
     matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
@@ -346,9 +363,8 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !unit_copy(F, 9, Fn))
+    if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    F = Fn; /* d does not depend on the scale of F: unit norm, no under- or overflow */
     matvec3(F, u2, l1);
     matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1);
