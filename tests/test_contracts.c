@@ -12,7 +12,14 @@
 #include "porient.h"
 #include "testutil.h"
 
-#define NAN_ NAN
+#ifdef PORIENT_NO_MALLOC
+#define HAVE_MALLOC 0 /* the build without an allocator: runs take caller memory */
+#else
+#define HAVE_MALLOC 1
+#endif
+
+/* a workspace for the robust runs below (the no-malloc build needs one) */
+static double run_ws[1 << 13];
 
 /* ---- workspace sizes from a huge n ------------------------------------------------- */
 
@@ -581,7 +588,10 @@ static void trifocal_optimal_rotation_about_centre1(void **state)
         tu_project(P1, 12, X, 0.3, &r, x1);
         tu_project(P2, 12, X, 0.3, &r, x2);
         tu_project(P3, 12, X, 0.3, &r, x3);
-        if (k == 0) {
+        if (!HAVE_MALLOC) {
+            assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms),
+                             PO_EUNSUPPORTED);
+        } else if (k == 0) {
             assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms),
                              PO_EDEGENERATE);
             assert_true(T[0] == 7 && Q2[0] == 7 && rms == 7);
@@ -722,6 +732,9 @@ static void robust_cancel_and_workspace(void **state)
     (void)state;
     triplet_scene(20, x1, x2, x3, X);
     po_robust_options_init(&o);
+    o.workspace = run_ws;
+    o.workspace_size = sizeof run_ws;
+    assert_true(po_robust_workspace_size(NULL, 20) <= sizeof run_ws);
     o.progress = cancel_now;
     assert_int_equal(po_ransac_fundamental(20, x1, x2, &o, out, NULL, NULL), PO_ECANCELLED);
     assert_int_equal(po_ransac_essential(20, x1, x2, K, K, &o, out, NULL, NULL), PO_ECANCELLED);
@@ -764,10 +777,11 @@ static void refine_codes(void **state)
     for (i = 0; i < 60; i++) /* one point twenty times: no 8-point refit */
         same[i] = x1[i % 3];
     assert_int_equal(po_refine_fundamental(20, same, same, PO_MEST_TUKEY, 1, 3, F),
-                     PO_EDEGENERATE);
+                     HAVE_MALLOC ? PO_EDEGENERATE : PO_EUNSUPPORTED);
     two_dof_model(&m);
     m.refit = failing_refit;
-    assert_int_equal(po_robust_refine(&m, NULL, 10, PO_MEST_HUBER, 1, 2, NULL, 0, m2),
+    assert_int_equal(po_robust_refine(&m, NULL, 10, PO_MEST_HUBER, 1, 2, run_ws, sizeof run_ws,
+                                      m2),
                      PO_EDEGENERATE);
     assert_true(m2[0] == 1 && m2[1] == 2);
 }
@@ -901,7 +915,7 @@ static void exchange_codes(void **state)
         po_camera *c = NULL;
         assert_int_equal(po_exchange_read_alloc(exchange_dup, sizeof exchange_dup - 1, NULL, &c,
                                                 &n, &err),
-                         PO_EPARSE);
+                         HAVE_MALLOC ? PO_EPARSE : PO_EUNSUPPORTED);
         assert_null(c);
     }
 }

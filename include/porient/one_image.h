@@ -101,7 +101,8 @@ PO_API void po_line_conditions(const double P[12], const double l[3], double Aba
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 6), PO_ENONFINITE,
  * PO_EDEGENERATE (an image point at infinity; coplanar or collinear object points;
  * repeated points or points and centre on a twisted cubic: a second singular value of the
- * conditioned system below 1e-6 of the largest). P untouched on error.
+ * conditioned system below 1e-6 of the largest), PO_ELAPACK (the 12×12 eigen solver of
+ * the fallback failed). P untouched on error.
  */
 PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]);
 
@@ -118,7 +119,7 @@ PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 9), PO_ENONFINITE,
  * PO_EDEGENERATE (a zero line, lines through one point or in one plane, a second
  * singular value of the conditioned 2n×18 system below 1e-6 of the largest, or a P̄ whose
- * rays do not meet in a centre).
+ * rays do not meet in a centre), PO_ELAPACK (the 18×18 SVD failed).
  */
 PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12]);
 

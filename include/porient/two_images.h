@@ -151,7 +151,7 @@ PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double 
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 8), PO_ENONFINITE (NaN/Inf),
  *         PO_EDEGENERATE (a point at infinity, all points of an image coincide, or the
  *         system has rank < 8: repeated, collinear, or coplanar points with a camera motion
- *         that leaves F undetermined).
+ *         that leaves F undetermined), PO_ELAPACK (an eigen or SVD kernel failed).
  * Allocates nothing.
  */
 PO_API po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2,
