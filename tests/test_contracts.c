@@ -65,13 +65,14 @@ static void workspace_size_never_wraps(void **state)
     assert_int_equal(po_robust_workspace_size(&m, SIZE_MAX / 16), 0);
     assert_int_equal(po_robust_workspace_size(NULL, SIZE_MAX / 2), 0);
     assert_int_equal(po_robust_workspace_size(NULL, SIZE_MAX), 0);
-    /* wherever a size is given, it is at least linear in n (no wrap-around below 0) */
+    /* wherever a size is given, it holds at least 2 doubles an observation for the engine,
+     * 12 for the built-ins (no wrap-around below them) */
     for (n = 1; n != 0 && n < SIZE_MAX / 2; n = 2 * n + 1) {
         size_t a = po_robust_workspace_size(&m, n), b = po_robust_workspace_size(NULL, n);
         if (a)
-            assert_true(a / 48 >= n);
+            assert_true(a / 16 >= n);
         if (b)
-            assert_true(b / 150 >= n);
+            assert_true(b / 96 >= n);
     }
     assert_true(po_robust_workspace_size(&m, 1000) > 0);
     assert_true(po_robust_workspace_size(NULL, 1000) > 0);
@@ -90,12 +91,18 @@ static void ransac_huge_n_is_refused(void **state)
     o.workspace = ws;
     o.workspace_size = sizeof ws;
     assert_int_equal(po_ransac(&m, NULL, SIZE_MAX / 16, &o, model, NULL, NULL), PO_ENOMEM);
-    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 16, PO_MEST_TUKEY, 1.0, 3, NULL, 0,
+    /* n (sizeof(size_t) + sizeof(double)) bytes: beyond size_t for SIZE_MAX / 8 anywhere, for
+     * the issue's SIZE_MAX / 16 where size_t has 64 bits */
+    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 8, PO_MEST_TUKEY, 1.0, 3, NULL, 0,
                                       model),
                      PO_ENOMEM);
-    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 16, PO_MEST_TUKEY, 1.0, 3, ws,
+    assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 8, PO_MEST_TUKEY, 1.0, 3, ws,
                                       sizeof ws, model),
                      PO_ENOMEM);
+    if (sizeof(size_t) == 8)
+        assert_int_equal(po_robust_refine(&m, NULL, SIZE_MAX / 16, PO_MEST_TUKEY, 1.0, 3, ws,
+                                          sizeof ws, model),
+                         PO_ENOMEM);
     assert_true(model[0] == 7.0 && model[1] == 7.0);
 }
 
