@@ -998,7 +998,7 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
                               double *rms)
 {
     ml_problem pb;
-    double T0[27], *mem, cost, Tr[27], Q[24], sigma;
+    double T0[27], *mem, *Tr, *Q, cost, sigma;
     int k;
     po_status st = check_input(npts, x1, x2, x3, T);
     if (st != PO_OK)
@@ -1018,15 +1018,19 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
     st = po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, T0);
     if (st != PO_OK)
         return st;
-    if (npts > ((size_t)-1) / (6 * sizeof(double)))
+    if (npts > ((size_t)-1) / (6 * sizeof(double)) - 51)
         return PO_ENOMEM;
-    mem = (double *)poi_malloc(6 * npts * sizeof(double));
+    /* the state, then the result until it is accepted (off the stack: 16 KiB in all) */
+    mem = (double *)poi_malloc((6 * npts + 51) * sizeof(double));
     if (!mem)
         return PO_ENOMEM;
+    Tr = mem + 6 * npts;
+    Q = Tr + 27;
     st = optimal_from(&pb, T0, mem, Tr, Q, Q + 12, &cost);
-    poi_free(mem);
-    if (st != PO_OK)
+    if (st != PO_OK) {
+        poi_free(mem);
         return st;
+    }
     /* a camera centred at camera 1's (camera 2 or 3 only rotated about it): the points then
      * have no parallax in that image, its epipole is undefined and the algebraic start
      * arbitrary (12 triplets, 0.3 px: the bundle ends at 3.6 px RMS). Caught as a
@@ -1035,13 +1039,16 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
      * (0.3 px noise) passes. */
     sigma = sqrt(cost / (3.0 * (double)npts - 18.0));
     if (homography_rms(npts, x1, x2) <= 1.5 * sigma ||
-        homography_rms(npts, x1, x3) <= 1.5 * sigma)
+        homography_rms(npts, x1, x3) <= 1.5 * sigma) {
+        poi_free(mem);
         return PO_EDEGENERATE;
-    memcpy(T, Tr, sizeof Tr);
+    }
+    memcpy(T, Tr, 27 * sizeof(double));
     if (P2)
         memcpy(P2, Q, 12 * sizeof(double));
     if (P3)
         memcpy(P3, Q + 12, 12 * sizeof(double));
+    poi_free(mem);
     if (rms)
         *rms = sqrt(cost / (6.0 * (double)npts));
     return PO_OK;

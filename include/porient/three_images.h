@@ -232,7 +232,7 @@ PO_API po_status po_trifocal_algebraic(size_t npts, const double *x1, const doub
  * rms  out (may be NULL): √(cost / (6 npts)), the RMS of the 6 npts coordinate residuals in
  *      pixels; for noise σ per coordinate about σ √((3 npts − 18) / (6 npts)) (6 npts
  *      observations, 3 npts + 18 unknowns: 3 npts + 33 less the 15 of the projective gauge)
- * Allocates 6·npts doubles once (malloc, freed before returning); in a build without
+ * Allocates 6·npts + 51 doubles once (malloc, freed before returning); in a build without
  * malloc (-Dmalloc=disabled) it returns PO_EUNSUPPORTED after the checks of NULL, npts,
  * NaN/Inf and points at infinity.
  * returns PO_OK, PO_EINVAL (x1, x2, x3 or T NULL), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
