@@ -380,6 +380,26 @@ static void exchange_read_null_buffer(void **state)
                      PO_EINVAL);
     assert_int_equal(po_exchange_read("", 0, NULL, NULL, 0, NULL, 0, NULL, &ng, NULL),
                      PO_EINVAL);
+    /* the importers likewise: an empty text is text, NULL with a length is not */
+    {
+        double P[12], o[3];
+        po_camera c[1];
+        assert_int_equal(po_vgg_read(NULL, 0, P, NULL), PO_EPARSE);
+        assert_int_equal(po_vgg_read(NULL, 4, P, NULL), PO_EINVAL);
+        assert_int_equal(po_pix4d_read_offset(NULL, 0, o, NULL), PO_EPARSE);
+        n = 9;
+        assert_int_equal(po_pix4d_read_pmatrix(NULL, 0, c, 1, &n, NULL), PO_OK);
+        assert_int_equal(n, 0);
+        assert_int_equal(po_pix4d_read_pmatrix(NULL, 2, c, 1, &n, NULL), PO_EINVAL);
+        n = 9;
+        assert_int_equal(po_colmap_read(NULL, 0, NULL, 0, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, c, 1,
+                                        &n, NULL),
+                         PO_OK);
+        assert_int_equal(n, 0);
+        assert_int_equal(po_colmap_read(NULL, 0, NULL, 3, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, c, 1,
+                                        &n, NULL),
+                         PO_EINVAL);
+    }
 }
 
 

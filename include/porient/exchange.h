@@ -227,7 +227,8 @@ PO_API po_status po_camera_remove_offset(const double P[12], const double offset
  * VGG .P: three lines of four numbers (P, arbitrary scale and sign). Blank and '#' lines
  * are skipped. The file carries no name, size, convention, covariance or grid: the caller
  * supplies those (the Oxford data use PO_ORIGIN_CENTRE, y down).
- * returns PO_OK; PO_EINVAL (NULL); PO_EPARSE (with err).
+ * returns PO_OK; PO_EINVAL (P NULL, or buf NULL with len > 0); PO_EPARSE (with err; also for
+ * an empty text, buf NULL with len 0).
  */
 PO_API po_status po_vgg_read(const char *buf, size_t len, double P[12], po_parse_error *err);
 
@@ -240,8 +241,8 @@ PO_API po_status po_vgg_read(const char *buf, size_t len, double P[12], po_parse
 PO_API po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed);
 
 /**
- * Pix4D offset.xyz: one line "X Y Z" (the project offset). returns PO_OK, PO_EINVAL,
- * PO_EPARSE.
+ * Pix4D offset.xyz: one line "X Y Z" (the project offset). returns PO_OK, PO_EINVAL
+ * (offset NULL, or buf NULL with len > 0), PO_EPARSE (also for an empty text).
  */
 PO_API po_status po_pix4d_read_offset(const char *buf, size_t len, double offset[3],
                                       po_parse_error *err);
@@ -252,7 +253,8 @@ PO_API po_status po_pix4d_read_offset(const char *buf, size_t len, double offset
  * Lost on import: nothing of the file, but the file has no image size (0 0) and no
  * convention; Pix4D's pixels are taken as PO_ORIGIN_CORNER, y down (set the header so).
  * Query with cams = NULL as po_exchange_read; duplicate names are refused.
- * returns PO_OK; PO_EINVAL; PO_EPARSE; PO_EWORKSPACE (*ncams tells the size).
+ * returns PO_OK; PO_EINVAL (ncams NULL, or buf NULL with len > 0); PO_EPARSE; PO_EWORKSPACE
+ * (*ncams tells the size). An empty text has no cameras (PO_OK, *ncams = 0).
  */
 PO_API po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *cams,
                                        size_t cap, size_t *ncams, po_parse_error *err);
@@ -280,7 +282,8 @@ PO_API po_status po_pix4d_write_offset(const double offset[3], char *buf, size_t
  * maps them into (origin, yaxis): for PO_ORIGIN_CENTRE the half-pixel shift
  * P_centre = [[1,0,−½],[0,1,−½],[0,0,1]] · P_corner. Lossless for these models; other
  * models (with distortion) are refused with PO_EPARSE, as are names with white space.
- * Query with cams = NULL; returns PO_OK, PO_EINVAL, PO_EPARSE (err->line is in images.txt
+ * Query with cams = NULL; returns PO_OK, PO_EINVAL (ncams NULL, a text NULL with a length
+ * > 0, a bad convention), PO_EPARSE (err->line is in images.txt
  * unless the message starts with "cameras.txt"), PO_EWORKSPACE.
  */
 PO_API po_status po_colmap_read(const char *cameras_txt, size_t cameras_len,
