@@ -1168,6 +1168,15 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
             st = PO_OK;
         }
     }
+    /* camera 2 or 3 rotated about camera 1's centre, as po_trifocal_optimal tells it from
+     * the points (σ̂² = cost / (3 npts + 2 nseg − 18): 6 (npts + nseg) observations,
+     * 3 npts + 4 nseg + 18 unknowns); without 8 points the segments alone do not show it */
+    if (st == PO_OK && npts >= 8 && 3 * npts + 2 * nseg > 18) {
+        double sigma = sqrt(ca / (3.0 * (double)npts + 2.0 * (double)nseg - 18.0));
+        if (homography_rms(npts, x1, x2) <= 1.5 * sigma ||
+            homography_rms(npts, x1, x3) <= 1.5 * sigma)
+            st = PO_EDEGENERATE;
+    }
     if (st == PO_OK) {
         memcpy(T, Ta, 27 * sizeof(double));
         if (P2)

@@ -621,10 +621,16 @@ static void trifocal_optimal_rotation_about_centre1(void **state)
         } else if (k == 0) {
             assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms),
                              PO_EDEGENERATE);
+            assert_int_equal(po_trifocal_optimal_segments(12, x1, x2, x3, 0, NULL, NULL, NULL, T,
+                                                          Q2, NULL, &rms),
+                             PO_EDEGENERATE);
             assert_true(T[0] == 7 && Q2[0] == 7 && rms == 7);
         } else {
             assert_int_equal(po_trifocal_optimal(12, x1, x2, x3, T, Q2, NULL, &rms), PO_OK);
             assert_true(rms < 0.3);
+            assert_int_equal(po_trifocal_optimal_segments(12, x1, x2, x3, 0, NULL, NULL, NULL, T,
+                                                          Q2, NULL, &rms),
+                             PO_OK);
         }
     }
 }

@@ -287,8 +287,9 @@ PO_API po_status po_trifocal_optimal(size_t npts, const double *x1, const double
  * returns PO_OK, PO_EINVAL (T NULL, or x or s NULL with a nonzero count), PO_ETOOFEW
  * (4 npts + 2 nseg < 26), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity; a segment
  * of zero length; all points and end points of an image coincide; the codes of
- * po_trifocal_algebraic for degenerate data; a camera centre at that of camera 1; a start
- * line through a camera centre), PO_ELAPACK, PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched
+ * po_trifocal_algebraic for degenerate data; a camera centre at that of camera 1, told
+ * from the points as po_trifocal_optimal does when npts ≥ 8; a start line through a camera
+ * centre), PO_ELAPACK, PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched
  * on error.
  */
 PO_API po_status po_trifocal_optimal_segments(size_t npts, const double *x1,
