@@ -90,12 +90,14 @@ po_status po_fundamental_from_projections(const double P1[12], const double P2[1
     return PO_OK;
 }
 
-/* v / ‖v‖ into u; 0 if v = 0 (or its norm is not finite) */
+/* v / max |v_i| into u (no overflow, unlike a norm of entries near DBL_MAX); 0 if v = 0 */
 static int unit_copy(const double *v, size_t n, double *u)
 {
-    double s = poi_norm(v, n);
+    double s = 0.0;
     size_t i;
-    if (!(s > 0.0) || !isfinite(s))
+    for (i = 0; i < n; i++)
+        s = fmax(s, fabs(v[i]));
+    if (!(s > 0.0))
         return 0;
     for (i = 0; i < n; i++)
         u[i] = v[i] / s;
@@ -114,14 +116,15 @@ po_status po_fundamental_from_orientation(const double K1[9], const double R1[9]
     if (!poi_finite(K1, 9) || !poi_finite(R1, 9) || !poi_finite(K2, 9) || !poi_finite(R2, 9) ||
         !poi_finite(T, 3))
         return PO_ENONFINITE;
-    /* F is wanted up to a positive scale: each factor scaled to unit norm first, so that no
-     * product below overflows (an entry 1e300 in R gave Inf − Inf = NaN in F) */
+    /* F is wanted up to a positive scale: each factor scaled to a largest entry of 1 first,
+     * so that no product below overflows (an entry 1e300 in R gave Inf − Inf = NaN in F) */
     if (!unit_copy(K1, 9, k1) || !unit_copy(K2, 9, k2) || !unit_copy(R1, 9, r1) ||
         !unit_copy(R2, 9, r2) || !unit_copy(T, 3, t))
         return PO_EDEGENERATE;
     d1 = poi_det3(k1);
     d2 = poi_det3(k2);
-    if (!(fabs(d1) > 1e-14) || !(fabs(d2) > 1e-14))
+    if (!(fabs(d1) > 1e-14 * pow(poi_norm(k1, 9), 3)) ||
+        !(fabs(d2) > 1e-14 * pow(poi_norm(k2, 9), 3)))
         return PO_EDEGENERATE;
     /* K⁻¹ ∝ adj(K): the scale is irrelevant for F */
     poi_adj3(k1, K1i);
