@@ -81,15 +81,14 @@ static inline double poi_norm(const double *v, size_t n)
     size_t i;
     for (i = 0; i < n; i++) {
         double a = fabs(v[i]);
-        if (a > 0.0) {
+        if (!(a <= 0.0)) { /* not a > 0, which is false for NaN and dropped it: a NaN goes
+                            * into ssq (scale < NaN is false), and so the norm is NaN */
             if (scale < a) {
                 ssq = 1.0 + ssq * (scale / a) * (scale / a);
                 scale = a;
             } else {
                 ssq += (a / scale) * (a / scale);
             }
-        } else if (a != 0.0) {
-            return a; /* NaN: so is the norm (a > 0 is false for NaN, which was dropped) */
         }
     }
     return scale * sqrt(ssq);

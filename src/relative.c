@@ -1314,21 +1314,32 @@ po_status po_triangulate(const double P1[12], const double P2[12], const double 
  * constraint. With n1 = S F x2, n2 = S F^T x1 (S = the first two rows of I) and
  * F̃ = S F S^T, the constraint along Δ = λ n is c - 2 b λ + a λ² = 0.
  */
-/* 1 if n = S F u2 (|| S Fᵀ u1 when transposed) is 0 to rounding: |n| ≤ 1e-12 of the sum of
- * the magnitudes of its products, u on its epipole */
-static int gradient_vanishes(const double F[9], const double u[3], const double n[2],
-                             int transposed)
+/* 1 if n = S F u (S Fᵀ u when transposed, S the first two rows of I) is 0 to rounding,
+ * |n| ≤ 1e-12 of the sum of the magnitudes of its products: u on its epipole */
+static int gradient_vanishes(const double F[9], const double u[3], int transposed)
 {
-    double s = 0.0;
+    double n[2] = {0.0, 0.0}, s = 0.0;
     int i, j;
     for (i = 0; i < 2; i++)
-        for (j = 0; j < 3; j++)
-            s += fabs(transposed ? F[3 * j + i] : F[3 * i + j]) * fabs(u[j]);
+        for (j = 0; j < 3; j++) {
+            double t = (transposed ? F[3 * j + i] : F[3 * i + j]) * u[j];
+            n[i] += t;
+            s += fabs(t);
+        }
     return !(sqrt(n[0] * n[0] + n[1] * n[1]) > 1e-12 * s);
 }
 
-static int niter2(const double F[9], const double x1[3], const double x2[3], double y1[3],
-                  double y2[3])
+/* both image points (finite) on their epipoles, the rare case niter2 flags as tiny */
+static int on_epipoles(const double F[9], const double x1[3], const double x2[3])
+{
+    double u1[3], u2[3];
+    u1[0] = x1[0] / x1[2], u1[1] = x1[1] / x1[2], u1[2] = 1.0;
+    u2[0] = x2[0] / x2[2], u2[1] = x2[1] / x2[2], u2[2] = 1.0;
+    return gradient_vanishes(F, u2, 0) && gradient_vanishes(F, u1, 1);
+}
+
+static void niter2(const double F[9], const double x1[3], const double x2[3], double y1[3],
+                   double y2[3], int *tiny)
 {
     double u1[3] = {x1[0] / x1[2], x1[1] / x1[2], 1.0}, u2[3] = {x2[0] / x2[2], x2[1] / x2[2], 1.0};
     double n1[2], n2[2], Ft[4] = {F[0], F[1], F[3], F[4]}, a, b, c, d, lam, d1[2], d2[2];
@@ -1339,13 +1350,11 @@ static int niter2(const double F[9], const double x1[3], const double x2[3], dou
     c = u1[0] * n1[0] + u1[1] * n1[1] + (F[6] * u2[0] + F[7] * u2[1] + F[8]);
     a = n1[0] * (Ft[0] * n2[0] + Ft[1] * n2[1]) + n1[1] * (Ft[2] * n2[0] + Ft[3] * n2[1]);
     b = 0.5 * (n1[0] * n1[0] + n1[1] * n1[1] + n2[0] * n2[0] + n2[1] * n2[1]);
-    /* both points on their epipoles: the rays are the base line, and the correction would
-     * move the points along rounding noise (the linear method then meets the rays anywhere
-     * on it). For |F_ij| ≤ 1 (F of unit norm) the test of both gradients can only pass
-     * when b ≤ 6e-24 (‖u1‖² + ‖u2‖²), which keeps it off the common path. */
-    if (b <= 6e-24 * (poi_dot3(u1, u1) + poi_dot3(u2, u2)) &&
-        gradient_vanishes(F, u2, n1, 0) && gradient_vanishes(F, u1, n2, 1))
-        return 0;
+    /* both points on their epipoles: the rays are the base line, and the correction moves
+     * the points along rounding noise (the linear method then meets the rays anywhere on
+     * it). For |F_ij| ≤ 1 (F of unit norm) the test of both gradients can only pass when
+     * b ≤ 6e-24 (‖u1‖² + ‖u2‖²): flagged here without a branch, tested by the caller. */
+    *tiny = b <= 6e-24 * (poi_dot3(u1, u1) + poi_dot3(u2, u2));
     d = sqrt(fmax(b * b - a * c, 0.0));
     lam = (b + d) != 0.0 ? c / (b + d) : 0.0;
     d1[0] = lam * n1[0]; d1[1] = lam * n1[1];
@@ -1361,17 +1370,20 @@ static int niter2(const double F[9], const double x1[3], const double x2[3], dou
     }
     y1[0] = u1[0] - lam * n1[0]; y1[1] = u1[1] - lam * n1[1]; y1[2] = 1.0;
     y2[0] = u2[0] - lam * n2[0]; y2[1] = u2[1] - lam * n2[1]; y2[2] = 1.0;
-    return 1;
 }
 
 /* The image points corrected by niter2 (points at infinity in an image: as given); 0 when
- * both are on their epipoles. */
+ * both are on their epipoles, and y1 = y2 = 0 then (no point: the linear method refuses). */
 static int correct_points(const double F[9], const double x1[3], const double x2[3],
                           double y1[3], double y2[3])
 {
     if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
-        if (!niter2(F, x1, x2, y1, y2))
+        int tiny;
+        niter2(F, x1, x2, y1, y2, &tiny);
+        if (tiny && on_epipoles(F, x1, x2)) {
+            y1[0] = y1[1] = y1[2] = y2[0] = y2[1] = y2[2] = 0.0;
             return 0;
+        }
     } else {
         /* a point at infinity in an image: no distance to minimise, take it as given */
         memcpy(y1, x1, 3 * sizeof(double));
@@ -1442,25 +1454,21 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     for (i = 0; i < n; i += TRI_LANES) {
         const double *a[TRI_LANES], *b[TRI_LANES];
         double *Xp[TRI_LANES], Xd[TRI_LANES][4];
-        int p, bad_p[TRI_LANES], epi[TRI_LANES];
-        int m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
+        int p, bad_p[TRI_LANES], m = n - i < TRI_LANES ? (int)(n - i) : TRI_LANES;
         for (p = 0; p < TRI_LANES; p++) {
             size_t j = i + (size_t)(p < m ? p : 0); /* a short last group repeats a point */
             a[p] = x1 + 3 * j;
             b[p] = x2 + 3 * j;
             Xp[p] = p < m ? X + 4 * j : Xd[p];
-            epi[p] = 0;
             if (optimal) {
-                epi[p] = !correct_points(F, a[p], b[p], y1[p], y2[p]);
-                if (!epi[p]) {
-                    a[p] = y1[p];
-                    b[p] = y2[p];
-                }
+                correct_points(F, a[p], b[p], y1[p], y2[p]); /* 0 at the epipoles: bad */
+                a[p] = y1[p];
+                b[p] = y2[p];
             }
         }
         triangulate_raw_lanes(&c1, &c2, a, b, Xp, bad_p);
         for (p = 0; p < m; p++)
-            if (bad_p[p] || epi[p])
+            if (bad_p[p])
                 Xp[p][0] = Xp[p][1] = Xp[p][2] = Xp[p][3] = (double)NAN;
     }
     for (i = 0; i < n; i++)
