@@ -34,6 +34,16 @@
 #define POI_HAVE_STDIO 1
 #endif
 
+/*
+ * 1 if n rows (of at most 8 doubles: points, lines, Plücker lines, point pairs) can be an
+ * array in memory. A caller's count beyond is a bad size, refused with PO_EINVAL before any
+ * size is computed from it, so that no 3·n or 8·n below wraps around.
+ */
+static inline int poi_count_ok(size_t n)
+{
+    return n <= (size_t)-1 / (8 * sizeof(double));
+}
+
 /* 1 if all n values are finite (no NaN, no Inf). */
 static inline int poi_finite(const double *v, size_t n)
 {
@@ -71,7 +81,8 @@ static inline double poi_norm(const double *v, size_t n)
     size_t i;
     for (i = 0; i < n; i++) {
         double a = fabs(v[i]);
-        if (a > 0.0) {
+        if (!(a <= 0.0)) { /* not a > 0, which is false for NaN and dropped it: a NaN goes
+                            * into ssq (scale < NaN is false), and so the norm is NaN */
             if (scale < a) {
                 ssq = 1.0 + ssq * (scale / a) * (scale / a);
                 scale = a;

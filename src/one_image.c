@@ -675,7 +675,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
     size_t i;
     int k;
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;
@@ -951,7 +951,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
     size_t i;
     int k, j;
     po_status st;
-    if (!l || !L || !P)
+    if (!l || !L || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 9)
         return PO_ETOOFEW;
@@ -1011,7 +1011,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     size_t i;
     int k;
     po_status st;
-    if (!P || (np > 0 && (!x || !X)) || (nl > 0 && (!l || !YZ)))
+    if (!P || (np > 0 && (!x || !X)) || (nl > 0 && (!l || !YZ)) || !poi_count_ok(np) ||
+        !poi_count_ok(nl))
         return PO_EINVAL;
     if (2 * np + 2 * nl < 11 || np + nl < 4)
         return PO_ETOOFEW;
@@ -1023,6 +1024,9 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
         for (i = 0; i < nl; i++)
             if (!(w[i] > 0.0))
                 return PO_EINVAL;
+    for (i = 0; i < np + 2 * nl; i++) /* a zero object point is no point (NaN below) */
+        if (!(poi_norm(i < np ? X + 4 * i : YZ + 4 * (i - np), 4) > 0.0))
+            return PO_EDEGENERATE;
     /* conditioning from the image points and the foot points of the image lines, the
      * object points and the points of the object lines */
     cond_init(&a2, 2);
@@ -1077,6 +1081,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
             poi_qr_add(&q, r);
         }
     }
+    if (!poi_finite(q.R, 144))
+        return PO_EDEGENERATE; /* subnormal or huge coordinates: the conditioning overflowed */
     /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (issue 8) */
     st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)
@@ -1156,7 +1162,7 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
     double c2[3], c3[3], s2, s3, Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
     size_t i;
     int k, j, it;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;

@@ -67,6 +67,8 @@ po_status po_essential_from_orientation(const double R[9], const double T[3], do
     po_skew(T, S);
     transpose3(R, Rt);
     poi_matmul(3, 3, 3, S, Rt, G);
+    if (!poi_finite(G, 9))
+        return PO_ENONFINITE; /* the product overflows */
     memcpy(E, G, sizeof G);
     return PO_OK;
 }
@@ -83,6 +85,8 @@ po_status po_essential_from_fundamental(const double F[9], const double K1[9],
     transpose3(K1, K1t);
     poi_matmul(3, 3, 3, K1t, F, A);
     poi_matmul(3, 3, 3, A, K2, G);
+    if (!poi_finite(G, 9))
+        return PO_ENONFINITE; /* the product overflows */
     memcpy(E, G, sizeof G);
     return PO_OK;
 }
@@ -886,7 +890,7 @@ po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double 
      * does all the work, with its degeneracy checks. */
     double F[9];
     po_status st;
-    if (!x1 || !x2 || !E)
+    if (!x1 || !x2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     st = po_fundamental_8pt(n, x1, x2, F);
     if (st != PO_OK)
@@ -952,7 +956,7 @@ po_status po_relative_orientation(const double E[9], size_t n, const double *x1,
     size_t cnt[4], best_cnt = 0;
     int i, j, best = 0;
     po_status st;
-    if (!E || !x1 || !x2 || !R || !T)
+    if (!E || !x1 || !x2 || !R || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
@@ -1310,8 +1314,32 @@ po_status po_triangulate(const double P1[12], const double P2[12], const double 
  * constraint. With n1 = S F x2, n2 = S F^T x1 (S = the first two rows of I) and
  * F̃ = S F S^T, the constraint along Δ = λ n is c - 2 b λ + a λ² = 0.
  */
+/* 1 if n = S F u (S Fᵀ u when transposed, S the first two rows of I) is 0 to rounding,
+ * |n| ≤ 1e-12 of the sum of the magnitudes of its products: u on its epipole */
+static int gradient_vanishes(const double F[9], const double u[3], int transposed)
+{
+    double n[2] = {0.0, 0.0}, s = 0.0;
+    int i, j;
+    for (i = 0; i < 2; i++)
+        for (j = 0; j < 3; j++) {
+            double t = (transposed ? F[3 * j + i] : F[3 * i + j]) * u[j];
+            n[i] += t;
+            s += fabs(t);
+        }
+    return !(sqrt(n[0] * n[0] + n[1] * n[1]) > 1e-12 * s);
+}
+
+/* both image points (finite) on their epipoles, the rare case niter2 flags as tiny */
+static int on_epipoles(const double F[9], const double x1[3], const double x2[3])
+{
+    double u1[3], u2[3];
+    u1[0] = x1[0] / x1[2], u1[1] = x1[1] / x1[2], u1[2] = 1.0;
+    u2[0] = x2[0] / x2[2], u2[1] = x2[1] / x2[2], u2[2] = 1.0;
+    return gradient_vanishes(F, u2, 0) && gradient_vanishes(F, u1, 1);
+}
+
 static void niter2(const double F[9], const double x1[3], const double x2[3], double y1[3],
-                   double y2[3])
+                   double y2[3], int *tiny)
 {
     double u1[3] = {x1[0] / x1[2], x1[1] / x1[2], 1.0}, u2[3] = {x2[0] / x2[2], x2[1] / x2[2], 1.0};
     double n1[2], n2[2], Ft[4] = {F[0], F[1], F[3], F[4]}, a, b, c, d, lam, d1[2], d2[2];
@@ -1322,6 +1350,11 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     c = u1[0] * n1[0] + u1[1] * n1[1] + (F[6] * u2[0] + F[7] * u2[1] + F[8]);
     a = n1[0] * (Ft[0] * n2[0] + Ft[1] * n2[1]) + n1[1] * (Ft[2] * n2[0] + Ft[3] * n2[1]);
     b = 0.5 * (n1[0] * n1[0] + n1[1] * n1[1] + n2[0] * n2[0] + n2[1] * n2[1]);
+    /* both points on their epipoles: the rays are the base line, and the correction moves
+     * the points along rounding noise (the linear method then meets the rays anywhere on
+     * it). For |F_ij| ≤ 1 (F of unit norm) the test of both gradients can only pass when
+     * b ≤ 6e-24 (‖u1‖² + ‖u2‖²): flagged here without a branch, tested by the caller. */
+    *tiny = b <= 6e-24 * (poi_dot3(u1, u1) + poi_dot3(u2, u2));
     d = sqrt(fmax(b * b - a * c, 0.0));
     lam = (b + d) != 0.0 ? c / (b + d) : 0.0;
     d1[0] = lam * n1[0]; d1[1] = lam * n1[1];
@@ -1339,25 +1372,31 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
     y2[0] = u2[0] - lam * n2[0]; y2[1] = u2[1] - lam * n2[1]; y2[2] = 1.0;
 }
 
-/* The image points corrected by niter2 (points at infinity in an image: as given). */
-static void correct_points(const double F[9], const double x1[3], const double x2[3],
-                           double y1[3], double y2[3])
+/* The image points corrected by niter2 (points at infinity in an image: as given); 0 when
+ * both are on their epipoles, and y1 = y2 = 0 then (no point: the linear method refuses). */
+static int correct_points(const double F[9], const double x1[3], const double x2[3],
+                          double y1[3], double y2[3])
 {
     if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
-        niter2(F, x1, x2, y1, y2);
+        int tiny;
+        niter2(F, x1, x2, y1, y2, &tiny);
+        if (tiny && on_epipoles(F, x1, x2)) {
+            y1[0] = y1[1] = y1[2] = y2[0] = y2[1] = y2[2] = 0.0;
+            return 0;
+        }
     } else {
         /* a point at infinity in an image: no distance to minimise, take it as given */
         memcpy(y1, x1, 3 * sizeof(double));
         memcpy(y2, x2, 3 * sizeof(double));
     }
+    return 1;
 }
 
 static int triangulate_optimal(const tri_cam *c1, const tri_cam *c2, const double F[9],
                                const double x1[3], const double x2[3], double X[4],
                                double y1[3], double y2[3])
 {
-    correct_points(F, x1, x2, y1, y2);
-    return triangulate_linear(c1, c2, y1, y2, X);
+    return correct_points(F, x1, x2, y1, y2) && triangulate_linear(c1, c2, y1, y2, X);
 }
 
 po_status po_triangulate_optimal(const double P1[12], const double P2[12], const double x1[3],
@@ -1394,7 +1433,7 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
     tri_cam c1, c2;
     size_t i, bad = 0;
     po_status st;
-    if (!P1 || !P2 || !x1 || !x2 || !X)
+    if (!P1 || !P2 || !x1 || !x2 || !X || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
@@ -1422,7 +1461,7 @@ po_status po_triangulate_points(const double P1[12], const double P2[12], size_t
             b[p] = x2 + 3 * j;
             Xp[p] = p < m ? X + 4 * j : Xd[p];
             if (optimal) {
-                correct_points(F, a[p], b[p], y1[p], y2[p]);
+                correct_points(F, a[p], b[p], y1[p], y2[p]); /* 0 at the epipoles: bad */
                 a[p] = y1[p];
                 b[p] = y2[p];
             }

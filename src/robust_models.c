@@ -29,8 +29,13 @@
  * then the set-aside of many-to-one matches (aside_layout: n doubles, 7n indices, n bytes) */
 size_t poi_builtin_workspace(size_t n)
 {
-    return poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n) + sizeof(double) * 14 * n +
-           sizeof(size_t) * 7 * n + n + 2 * ALIGN;
+    /* 0 (no size) when the bytes for n observations would not fit in size_t */
+    const size_t engine = poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n);
+    const size_t per = sizeof(double) * 14 + sizeof(size_t) * 7 + 1;
+    if (engine == 0 || engine > SIZE_MAX - 2 * ALIGN ||
+        n > (SIZE_MAX - engine - 2 * ALIGN) / per)
+        return 0;
+    return engine + per * n + 2 * ALIGN;
 }
 
 /* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
@@ -1144,7 +1149,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
     double *scratch, G[9];
     size_t i, nk = n;
     po_status st;
-    if (!x1 || !x2 || !F)
+    if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 7)
         return PO_ETOOFEW;
@@ -1473,7 +1478,7 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     double *scratch, EF[18];
     size_t nk = n;
     po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E)
+    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 5)
         return PO_ETOOFEW;
@@ -1743,7 +1748,7 @@ po_status po_ransac_dlt(size_t n, const double *x, const double *X,
     double *scratch, Q[12];
     size_t nk = n;
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
         return PO_ETOOFEW;
@@ -1911,7 +1916,7 @@ po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const
     double *scratch, U[27];
     size_t nk = n;
     po_status st;
-    if (!x1 || !x2 || !x3 || !T)
+    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 7)
         return PO_ETOOFEW;
@@ -1990,7 +1995,7 @@ po_status po_refine_fundamental(size_t n, const double *x1, const double *x2, in
     void *ws;
     double *scratch, G[9];
     po_status st;
-    if (!x1 || !x2 || !F)
+    if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -2020,7 +2025,7 @@ po_status po_refine_essential(size_t n, const double *x1, const double *x2, cons
     void *ws;
     double *scratch, EF[18];
     po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E)
+    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -2051,7 +2056,7 @@ po_status po_refine_dlt(size_t n, const double *x, const double *X, int mestimat
     void *ws;
     double *scratch, Q[12];
     po_status st;
-    if (!x || !X || !P)
+    if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;
@@ -2078,7 +2083,7 @@ po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const
     void *ws;
     double *scratch, U[27];
     po_status st;
-    if (!x1 || !x2 || !x3 || !T)
+    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
         return PO_EINVAL;
     if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
         return st;

@@ -8,6 +8,8 @@
  *  - point sets are a count n followed by n rows: image points n×3 and object
  *    points n×4 (homogeneous), image lines n×3, 3D lines n×6 (Plücker);
  *  - functions that can fail return po_status; on error the outputs are left untouched;
+ *  - a count n of rows larger than any array can hold (n > SIZE_MAX / 64) is PO_EINVAL
+ *    wherever a function takes one: no size computed from n ever wraps around;
  *  - no global state, no locale dependence, no printing, reentrant and thread-safe.
  */
 #ifndef PORIENT_COMMON_H
@@ -39,7 +41,7 @@ extern "C" {
 typedef enum po_status {
     PO_OK = 0,              /* success */
     PO_EINVAL = 1,          /* invalid argument: NULL pointer, bad size or option */
-    PO_ENONFINITE = 2,      /* NaN or Inf in the input */
+    PO_ENONFINITE = 2,      /* NaN or Inf in the input, or a result that would overflow */
     PO_ETOOFEW = 3,         /* fewer observations than the method needs */
     PO_EDEGENERATE = 4,     /* degenerate or critical configuration */
     PO_ENOCONVERGE = 5,     /* an iteration did not converge */

@@ -107,7 +107,8 @@ PO_API void po_camera_init(po_camera *cam);
  *            when the file has none)
  * ncams, ngrid  out: the number of cameras and of grid doubles in the file (not NULL)
  * err        out: line and message on PO_EPARSE (may be NULL)
- * returns PO_OK; PO_EINVAL (buf, ncams or ngrid NULL); PO_EPARSE (see docs/exchange-format.md
+ * returns PO_OK; PO_EINVAL (ncams or ngrid NULL, buf NULL with len > 0: NULL with len 0
+ *         is an empty text, PO_EPARSE); PO_EPARSE (see docs/exchange-format.md
  *         for every rule: bad magic, unknown major version, BOM, invalid UTF-8, control
  *         characters, lines over PO_LINE_MAX, NaN/Inf/hex/decimal commas, wrong counts,
  *         missing or duplicate keys, duplicate names, rank-deficient P or singular left 3×3,
@@ -123,7 +124,8 @@ PO_API po_status po_exchange_read(const char *buf, size_t len, po_exchange_heade
 /**
  * As po_exchange_read, allocating one block for the cameras and their grids.
  * *cams receives the block (free it with po_exchange_free), *ncams the count.
- * returns as po_exchange_read, PO_ENOMEM, or PO_EUNSUPPORTED in builds without malloc.
+ * returns as po_exchange_read (except PO_EWORKSPACE: the block always fits), PO_ENOMEM, or
+ * PO_EUNSUPPORTED in builds without malloc.
  * Allocates.
  */
 PO_API po_status po_exchange_read_alloc(const char *buf, size_t len, po_exchange_header *hdr,
@@ -173,7 +175,8 @@ PO_API po_status po_exchange_write_path(const char *path, const po_exchange_head
 /**
  * The correction (Δx', Δy') of a grid at the image position (x, y): bilinear between the
  * four surrounding nodes, the position clamped to the grid's extent.
- * returns PO_OK; PO_EINVAL (NULL, bad grid); PO_ENONFINITE (x or y). No allocation.
+ * returns PO_OK; PO_EINVAL (NULL, bad grid); PO_ENONFINITE (x or y, or a NaN/Inf node
+ * among the four used, or a correction that overflows). No allocation.
  */
 PO_API po_status po_grid_eval(const po_grid *grid, double x, double y, double d[2]);
 
@@ -191,7 +194,8 @@ PO_API po_status po_correct_point(const po_grid *grid, const double xa[2], doubl
  * Newton from x does not converge, every grid cell within max|Δ| of x is solved in closed
  * form (a quadratic); of several solutions (a fold) the first found is returned. xa is
  * untouched on error. No allocation.
- * returns as po_grid_eval, or PO_ENOCONVERGE for corrections of some 10⁷ grid spacings
+ * returns as po_grid_eval (PO_ENONFINITE for a NaN/Inf anywhere in the grid), or
+ *         PO_ENOCONVERGE for corrections of some 10⁷ grid spacings
  *         and more (tested without a failure up to 10⁶), so steep that double precision
  *         cannot place the solution inside a cell; no lens or sensor does this.
  */
@@ -223,20 +227,22 @@ PO_API po_status po_camera_remove_offset(const double P[12], const double offset
  * VGG .P: three lines of four numbers (P, arbitrary scale and sign). Blank and '#' lines
  * are skipped. The file carries no name, size, convention, covariance or grid: the caller
  * supplies those (the Oxford data use PO_ORIGIN_CENTRE, y down).
- * returns PO_OK; PO_EINVAL (NULL); PO_EPARSE (with err).
+ * returns PO_OK; PO_EINVAL (P NULL, or buf NULL with len > 0); PO_EPARSE (with err; also for
+ * an empty text, buf NULL with len 0).
  */
 PO_API po_status po_vgg_read(const char *buf, size_t len, double P[12], po_parse_error *err);
 
 /**
  * Writes P as a VGG .P file (three lines of four %.17g numbers). Loses everything but P,
  * including the offset (remove it first with po_camera_remove_offset if there is one).
- * returns PO_OK; PO_EINVAL; PO_ENONFINITE; PO_EWORKSPACE (cap ≤ *needed).
+ * returns PO_OK; PO_EINVAL; PO_ENONFINITE; PO_EDEGENERATE (P rank-deficient or its left
+ * 3×3 singular, which po_vgg_read refuses); PO_EWORKSPACE (cap ≤ *needed).
  */
 PO_API po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed);
 
 /**
- * Pix4D offset.xyz: one line "X Y Z" (the project offset). returns PO_OK, PO_EINVAL,
- * PO_EPARSE.
+ * Pix4D offset.xyz: one line "X Y Z" (the project offset). returns PO_OK, PO_EINVAL
+ * (offset NULL, or buf NULL with len > 0), PO_EPARSE (also for an empty text).
  */
 PO_API po_status po_pix4d_read_offset(const char *buf, size_t len, double offset[3],
                                       po_parse_error *err);
@@ -247,7 +253,8 @@ PO_API po_status po_pix4d_read_offset(const char *buf, size_t len, double offset
  * Lost on import: nothing of the file, but the file has no image size (0 0) and no
  * convention; Pix4D's pixels are taken as PO_ORIGIN_CORNER, y down (set the header so).
  * Query with cams = NULL as po_exchange_read; duplicate names are refused.
- * returns PO_OK; PO_EINVAL; PO_EPARSE; PO_EWORKSPACE (*ncams tells the size).
+ * returns PO_OK; PO_EINVAL (ncams NULL, or buf NULL with len > 0); PO_EPARSE; PO_EWORKSPACE
+ * (*ncams tells the size). An empty text has no cameras (PO_OK, *ncams = 0).
  */
 PO_API po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *cams,
                                        size_t cap, size_t *ncams, po_parse_error *err);
@@ -255,7 +262,9 @@ PO_API po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *c
 /**
  * Writes a Pix4D pmatrix.txt of the cameras (P as stored, i.e. relative to the header's
  * offset, which goes to offset.xyz with po_pix4d_write_offset). Loses: sizes, convention,
- * covariance, grids, K/R/X0. returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EWORKSPACE.
+ * covariance, grids, K/R/X0. Refuses what po_pix4d_read_pmatrix refuses.
+ * returns PO_OK, PO_EINVAL (NULL, an invalid name or a name twice), PO_ENONFINITE,
+ * PO_EDEGENERATE (a P rank-deficient or with a singular left 3×3), PO_EWORKSPACE.
  */
 PO_API po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf,
                                         size_t cap, size_t *needed);
@@ -273,7 +282,8 @@ PO_API po_status po_pix4d_write_offset(const double offset[3], char *buf, size_t
  * maps them into (origin, yaxis): for PO_ORIGIN_CENTRE the half-pixel shift
  * P_centre = [[1,0,−½],[0,1,−½],[0,0,1]] · P_corner. Lossless for these models; other
  * models (with distortion) are refused with PO_EPARSE, as are names with white space.
- * Query with cams = NULL; returns PO_OK, PO_EINVAL, PO_EPARSE (err->line is in images.txt
+ * Query with cams = NULL; returns PO_OK, PO_EINVAL (ncams NULL, a text NULL with a length
+ * > 0, a bad convention), PO_EPARSE (err->line is in images.txt
  * unless the message starts with "cameras.txt"), PO_EWORKSPACE.
  */
 PO_API po_status po_colmap_read(const char *cameras_txt, size_t cameras_len,
@@ -289,9 +299,12 @@ PO_API po_status po_colmap_read(const char *cameras_txt, size_t cameras_len,
  * PO_COLMAP_DROP_SKEW is given, which sets it to zero.
  * The scale of P is lost (as in any decomposition); so are the offset (remove it first),
  * covariance and grids. Image sizes must be known (nonzero).
- * returns PO_OK; PO_EINVAL (NULL, bad convention, unknown size, names); PO_ENONFINITE;
+ * returns PO_OK; PO_EINVAL (NULL, bad convention, unknown size, an invalid name or a name
+ *         twice); PO_ENONFINITE;
  *         PO_EDEGENERATE (singular left 3×3); PO_EUNSUPPORTED (skew ≠ 0, not dropped);
- *         PO_EWORKSPACE (either buffer too small; both needs are set).
+ *         PO_EWORKSPACE (either buffer too small; both needs are set). Every camera is
+ *         checked before anything is written: on any other error both buffers are
+ *         untouched.
  */
 #define PO_COLMAP_DROP_SKEW 1u
 PO_API po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis,

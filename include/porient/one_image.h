@@ -103,7 +103,8 @@ PO_API void po_line_conditions(const double P[12], const double l[3], double Aba
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 6), PO_ENONFINITE,
  * PO_EDEGENERATE (an image point at infinity; coplanar or collinear object points;
  * repeated points or points and centre on a twisted cubic: a second singular value of the
- * conditioned system below 1e-11 of the largest), PO_ELAPACK. P untouched on error.
+ * conditioned system below 1e-11 of the largest), PO_ELAPACK (an SVD kernel of the
+ * fallback failed). P untouched on error.
  */
 PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]);
 
@@ -120,7 +121,7 @@ PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 9), PO_ENONFINITE,
  * PO_EDEGENERATE (a zero line, lines through one point or in one plane, a second
  * singular value of the conditioned 2n×18 system below 1e-11 of the largest, or a P̄ whose
- * rays do not meet in a centre), PO_ELAPACK.
+ * rays do not meet in a centre), PO_ELAPACK (the 18×18 SVD failed).
  */
 PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12]);
 
@@ -139,8 +140,10 @@ PO_API po_status po_dlt_lines(size_t n, const double *l, const double *L, double
  * x   np×3 image points, X np×4 object points (np may be 0, then x, X may be NULL)
  * l   nl×3 image lines, YZ nl×8 two homogeneous object points per line (Y_j, Z_j)
  * w   nl weights > 0 or NULL
- * returns PO_OK, PO_EINVAL (NULL, a weight ≤ 0), PO_ETOOFEW (fewer than 11 constraints),
- * PO_ENONFINITE, PO_EDEGENERATE (as po_dlt), PO_ELAPACK. Allocates nothing, O(np + nl).
+ * returns PO_OK, PO_EINVAL (NULL, a weight ≤ 0), PO_ETOOFEW (fewer than 11 constraints
+ * or np + nl < 4), PO_ENONFINITE, PO_EDEGENERATE (as po_dlt; a zero object point X, Y or
+ * Z; an image line with l_1 = l_2 = 0), PO_ELAPACK (an SVD kernel failed).
+ * Allocates nothing, O(np + nl).
  */
 PO_API po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_t nl,
                                      const double *l, const double *YZ, const double *w,
