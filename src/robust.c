@@ -27,6 +27,7 @@
 #define CAP_MIN 10000.0    /* at least this (the former fixed default), */
 #define CAP_MAX 1e7        /* at most this (models of large samples) */
 #define CONFIRM_FRAC 0.25  /* a confirming model explains this share of the best's inliers */
+#define NO_MODEL_SAMPLES 10000 /* samples without any model before a run gives up (PO_STOP_NO_MODEL) */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
 
@@ -960,7 +961,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                      size_t *n_inliers)
 {
     const po_robust_model *m = e->m;
-    size_t smp[MAX_SAMPLE], it, bound = e->cap, i, n = e->n, k, n_in;
+    size_t smp[MAX_SAMPLE], it, bound = e->cap, i, n = e->n, k, n_in, produced = 0;
     int stop;
     double ss, msac;
     prosac ps = {0, 0.0, 0.0};
@@ -992,6 +993,11 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         int nm, j;
         size_t inside;
         size_t count_before = e->best_count, accepts_before = e->accepts;
+        /* degenerate data (every sample rejected, or no solution from any): give up after
+         * NO_MODEL_SAMPLES rather than draw to the automatic cap (10⁶ samples, seconds);
+         * a random sample of data in general position gives a model, inliers or not */
+        if (!produced && it >= NO_MODEL_SAMPLES)
+            break;
         if (e->o.progress && e->o.progress(e->o.progress_user, it, bound, e->best_count)) {
             fill_info(e, e->o.info, it, PO_STOP_CANCELLED, e->best_count, 0.0, e->best_cost);
             return PO_ECANCELLED;
@@ -1013,6 +1019,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             int sp;
             if (!poi_finite(c, e->dim))
                 continue;
+            produced++;
             sp = e->sprt ? sprt_pass(e, c, &cost, &count) : 2;
             if (sp == 0) {
                 e->models++;

@@ -1456,6 +1456,7 @@ static void repeated_point_samples(void **state)
     assert_int_equal(po_ransac_dlt(6, s.x[0], s.X, &opt, P, NULL, NULL), PO_EDEGENERATE);
     assert_int_equal(info.models, 0);
     opt.degeneracy = 0; /* without the degeneracy tests the sample is taken */
+    opt.max_iterations = 1000; /* its model is never confirmed: a run to the cap, kept short */
     assert_int_equal(po_ransac_dlt(6, s.x[0], s.X, &opt, P, NULL, NULL), PO_OK);
     assert_int_not_equal(info.models, 0);
 }

@@ -105,7 +105,8 @@ enum po_robust_stop {
                                  * confidence was NOT reached (info->confidence says what
                                  * was) */
     PO_STOP_CANCELLED = 2,      /* the progress callback returned nonzero */
-    PO_STOP_NO_MODEL = 3,       /* no sample gave a model (degenerate data) */
+    PO_STOP_NO_MODEL = 3,       /* no sample gave a model (degenerate data); a run in
+                                 * which the first 10⁴ samples gave none stops there */
     PO_STOP_UNCONFIRMED = 4     /* the cap was reached after the adaptive bound of the best
                                  * model, whose consensus no later sample confirmed (a model
                                  * from a sample of its inliers that explains half of them):
