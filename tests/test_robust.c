@@ -940,6 +940,9 @@ static void fundamental_degenerate_input(void **state)
     assert_int_equal(po_ransac_fundamental(n, s.x[0], s.x[1], &opt, F, mask, &cnt),
                      PO_EDEGENERATE);
     assert_true(info.iterations <= info.cap);
+    /* no sample gave a model: the run gave up after 10⁴ samples, not at the cap */
+    assert_int_equal(info.stop_reason, PO_STOP_NO_MODEL);
+    assert_true(info.iterations <= 10000);
     /* the automatic cap of 7-point samples at the default confidence 0.999:
      * 3 log(0.001) / log(1 − 0.2⁷) = 1618994.8 (the bound at 80% outliers, tripled) */
     assert_int_equal(info.cap, 1618995);
