@@ -18,6 +18,8 @@ po_status po_calibration_from_params(double c, double s, double m, double xH, do
         return PO_ENONFINITE;
     if (c == 0.0 || 1.0 + m == 0.0)
         return PO_EDEGENERATE;
+    if (!isfinite(c * s) || !isfinite(c * (1.0 + m))) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     /* eq. (2): K = (1 s xH; 0 1+m yH; 0 0 1) · Diag(c, c, 1) */
     K[0] = c;   K[1] = c * s;         K[2] = xH;
     K[3] = 0.0; K[4] = c * (1.0 + m); K[5] = yH;

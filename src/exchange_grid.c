@@ -75,8 +75,12 @@ po_status po_correct_point(const po_grid *grid, const double xa[2], double x[2])
     if (!poi_finite(xa, 2))
         return PO_ENONFINITE;
     eval(grid, xa[0], xa[1], d, NULL);
-    x[0] = xa[0] - d[0]; /* x = x_a − Δ(x_a) */
-    x[1] = xa[1] - d[1];
+    d[0] = xa[0] - d[0]; /* x = x_a − Δ(x_a) */
+    d[1] = xa[1] - d[1];
+    if (!poi_finite(d, 2)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    x[0] = d[0];
+    x[1] = d[1];
     return PO_OK;
 }
 
@@ -332,6 +336,8 @@ po_status po_camera_remove_offset(const double P[12], const double offset[3], do
         out[4 * i + 2] = r[2];
         out[4 * i + 3] = r[3] - (r[0] * offset[0] + r[1] * offset[1] + r[2] * offset[2]);
     }
+    if (!poi_finite(out, 12)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(Pw, out, sizeof out);
     return PO_OK;
 }

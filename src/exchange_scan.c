@@ -294,8 +294,15 @@ int poi_name_ok(const char *s, size_t n)
         return 0;
     for (i = 0; i < n; i++) {
         unsigned char c = (unsigned char)s[i];
+        size_t k;
         if (c <= 0x20 || c == '#' || c == 0x7F)
             return 0;
+        /* UTF-8 as the readers require it, so that a writer refuses what they would */
+        if (c >= 0x80) {
+            if ((k = utf8_len((const unsigned char *)s + i, n - i)) == 0)
+                return 0;
+            i += k - 1;
+        }
     }
     return 1;
 }

@@ -186,6 +186,8 @@ po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], d
     }
     Ko[3] = Ko[6] = Ko[7] = 0.0;
     Ko[8] = 1.0;
+    if (!poi_finite(X, 3) || !poi_finite(Ko, 9) || !poi_finite(Ro, 9))
+        return PO_ENONFINITE; /* finite input whose products overflow (det, adj(M) p4) */
     if (K)
         memcpy(K, Ko, sizeof Ko);
     if (R)

@@ -67,6 +67,8 @@ po_status po_essential_from_orientation(const double R[9], const double T[3], do
     po_skew(T, S);
     transpose3(R, Rt);
     poi_matmul(3, 3, 3, S, Rt, G);
+    if (!poi_finite(G, 9)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(E, G, sizeof G);
     return PO_OK;
 }
@@ -83,6 +85,8 @@ po_status po_essential_from_fundamental(const double F[9], const double K1[9],
     transpose3(K1, K1t);
     poi_matmul(3, 3, 3, K1t, F, A);
     poi_matmul(3, 3, 3, A, K2, G);
+    if (!poi_finite(G, 9)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(E, G, sizeof G);
     return PO_OK;
 }

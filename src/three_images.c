@@ -104,6 +104,8 @@ po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
                 out[9 * i + 3 * j + k] = R[4 * j + i] * S[4 * k + 3] - R[4 * j + 3] * S[4 * k + i];
+    if (!poi_finite(out, 27)) /* finite cameras whose tensor overflows */
+        return PO_ENONFINITE;
     memcpy(T, out, sizeof out);
     return PO_OK;
 }
@@ -111,7 +113,7 @@ po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
 po_status po_trifocal_transfer(const double T[27], const double x1[3], const double x2[3],
                                double x3[3])
 {
-    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny;
+    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny, out[3];
     int a, k;
     if (!T || !x1 || !x2 || !x3)
         return PO_EINVAL;
@@ -147,10 +149,13 @@ po_status po_trifocal_transfer(const double T[27], const double x1[3], const dou
     if (!(ny > 1e-14 * poi_norm(l2, 3) * sqrt(cmax)))
         return PO_EDEGENERATE;
     if (fabs(y[2]) > 1e-15 * ny) {
-        x3[0] = y[0] / y[2]; x3[1] = y[1] / y[2]; x3[2] = 1.0;
+        out[0] = y[0] / y[2]; out[1] = y[1] / y[2]; out[2] = 1.0;
     } else {
-        x3[0] = y[0] / ny; x3[1] = y[1] / ny; x3[2] = y[2] / ny;
+        out[0] = y[0] / ny; out[1] = y[1] / ny; out[2] = y[2] / ny;
     }
+    if (!poi_finite(out, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    memcpy(x3, out, sizeof out);
     return PO_OK;
 }
 
@@ -163,6 +168,8 @@ po_status po_trifocal_transfer_line(const double T[27], const double l2[3], cons
     if (!poi_finite(T, 27) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     transfer_line(T, l2, l3, l); /* eq. (6) */
+    if (!poi_finite(l, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     n = poi_norm(l, 3);
     if (!(n > 1e-11 * poi_norm(T, 27) * poi_norm(l2, 3) * poi_norm(l3, 3)))
         return PO_EDEGENERATE;
@@ -173,7 +180,7 @@ po_status po_trifocal_transfer_line(const double T[27], const double l2[3], cons
 po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const double x2[3],
                                    const double x3[3], double r[4])
 {
-    double G[9], a[2][3], b[2][3];
+    double G[9], a[2][3], b[2][3], out[4];
     int s, t;
     if (!T || !x1 || !x2 || !x3 || !r)
         return PO_EINVAL;
@@ -184,20 +191,26 @@ po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const
     axis_lines(x3, b);
     for (s = 0; s < 2; s++)
         for (t = 0; t < 2; t++)
-            r[2 * s + t] = bilinear(a[s], G, b[t]);
+            out[2 * s + t] = bilinear(a[s], G, b[t]);
+    if (!poi_finite(out, 4)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    memcpy(r, out, sizeof out);
     return PO_OK;
 }
 
 po_status po_trifocal_residual_pll(const double T[27], const double x1[3], const double l2[3],
                                    const double l3[3], double *r)
 {
-    double G[9];
+    double G[9], out;
     if (!T || !x1 || !l2 || !l3 || !r)
         return PO_EINVAL;
     if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     contract1(T, x1, G);
-    *r = bilinear(l2, G, l3);
+    out = bilinear(l2, G, l3);
+    if (!isfinite(out)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    *r = out;
     return PO_OK;
 }
 
@@ -239,7 +252,7 @@ po_status po_trifocal_residual_det_points(const double P1[12], const double P2[1
                                           const double P3[12], const double x1[3],
                                           const double x2[3], const double x3[3], double r[3])
 {
-    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4];
+    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4], out[3];
     if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3 || !r)
         return PO_EINVAL;
     if (!finite_cams(P1, P2, P3) || !poi_finite(x1, 3) || !poi_finite(x2, 3) ||
@@ -251,9 +264,12 @@ po_status po_trifocal_residual_det_points(const double P1[12], const double P2[1
     /* eq. (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
     po_meet_planes(A1, B1, L);
     po_meet_line_plane(L, A2, X);
-    r[0] = poi_dot4(B2, X);
-    r[1] = poi_dot4(A3, X);
-    r[2] = poi_dot4(B3, X);
+    out[0] = poi_dot4(B2, X);
+    out[1] = poi_dot4(A3, X);
+    out[2] = poi_dot4(B3, X);
+    if (!poi_finite(out, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    memcpy(r, out, sizeof out);
     return PO_OK;
 }
 
@@ -261,7 +277,7 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
                                          const double P3[12], const double l1[3],
                                          const double l2[3], const double l3[3], double r[3])
 {
-    double E1[4], E2[4], E3[4], L[6], X[4];
+    double E1[4], E2[4], E3[4], L[6], X[4], out[3];
     int i;
     if (!P1 || !P2 || !P3 || !l1 || !l2 || !l3 || !r)
         return PO_EINVAL;
@@ -275,7 +291,10 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
     po_meet_planes(E2, E3, L);
     po_meet_line_plane(L, E1, X);
     for (i = 0; i < 3; i++)
-        r[i] = poi_dot4(P1 + 4 * i, X);
+        out[i] = poi_dot4(P1 + 4 * i, X);
+    if (!poi_finite(out, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    memcpy(r, out, sizeof out);
     return PO_OK;
 }
 
@@ -1586,6 +1605,8 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
             return PO_EDEGENERATE;
         tensor_transform(T, K1, K2i, K3i, Tn);
     }
+    if (!poi_finite(Tn, 27)) /* overflow: NaN would reach the SVD (LAPACK loops on it) */
+        return PO_ENONFINITE;
     if (!(poi_norm(Tn, 27) > 0.0))
         return PO_EDEGENERATE;
     scale_to_unit(Tn, 27);

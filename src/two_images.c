@@ -222,6 +222,8 @@ po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
     if (!poi_finite(F, 9) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
     matvec3(F, x2, l); /* l1 = F x2 */
+    if (!poi_finite(l, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(l1, l, sizeof l);
     return PO_OK;
 }
@@ -234,6 +236,8 @@ po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
     if (!poi_finite(F, 9) || !poi_finite(x1, 3))
         return PO_ENONFINITE;
     matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
+    if (!poi_finite(l, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(l2, l, sizeof l);
     return PO_OK;
 }

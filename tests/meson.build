@@ -21,6 +21,7 @@ public_tests = {
   'relative' : 'test_relative.c',
   'robust' : 'test_robust.c',
   'exchange' : 'test_exchange.c',
+  'fuzz_findings' : 'test_fuzz_findings.c',
 }
 internal_tests = {
   'one_image' : 'test_one_image.c',

@@ -29,7 +29,8 @@ extern "C" {
 /**
  * Calibration matrix K (3×3 row-major) of eq. (2) from the principal distance c, the shear
  * s, the scale difference m and the principal point (xH, yH); see the table above.
- * returns PO_OK, PO_EINVAL (K NULL), PO_ENONFINITE (a parameter NaN/Inf),
+ * returns PO_OK, PO_EINVAL (K NULL), PO_ENONFINITE (a parameter NaN/Inf, or c·s or
+ * c·(1 + m) overflows),
  * PO_EDEGENERATE (c = 0 or 1 + m = 0: K singular). K untouched on error.
  */
 PO_API po_status po_calibration_from_params(double c, double s, double m, double xH, double yH,

@@ -180,7 +180,8 @@ PO_API po_status po_grid_eval(const po_grid *grid, double x, double y, double d[
 /**
  * Observed → projective: x = x_a − Δ(x_a) (spec §3.1.2, P_a = dK · P), so that x = P X
  * holds for the corrected point. xa, x are Euclidean (x', y') in the file's convention;
- * they may alias. returns as po_grid_eval. No allocation.
+ * they may alias. returns as po_grid_eval, and PO_ENONFINITE when x overflows. No
+ * allocation.
  */
 PO_API po_status po_correct_point(const po_grid *grid, const double xa[2], double x[2]);
 
@@ -209,7 +210,8 @@ PO_API po_status po_convention_matrix(int origin, int yaxis, size_t width, size_
 /**
  * P with the offset removed: P_world = P · [[I, −offset], [0, 1]], valid for coordinates
  * that are not offset. Loses digits when the offset is large (why Pix4D keeps it).
- * returns PO_OK; PO_EINVAL (NULL); PO_ENONFINITE. P and Pw may alias.
+ * returns PO_OK; PO_EINVAL (NULL); PO_ENONFINITE (NaN/Inf, or a result that overflows).
+ * P and Pw may alias.
  */
 PO_API po_status po_camera_remove_offset(const double P[12], const double offset[3],
                                          double Pw[12]);

@@ -165,7 +165,7 @@ PO_API po_status po_refine_projection(size_t n, const double *x, const double *X
  * (upper triangular, K33 = 1, K11 > 0, K22 > 0), R (det R = +1, world → camera) and the
  * Euclidean centre X0 (eq. 13). RQ decomposition of the left 3×3 by Givens rotations in
  * place of the Cholesky route of eqs. (14)–(15) (same K and R, without squaring M Mᵀ).
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE,
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or K, R or X0 overflows),
  * PO_EDEGENERATE (left 3×3 singular, |det M| ≤ 1e-12·‖M‖³: a camera at infinity or a
  * rank-deficient P). Outputs untouched on error. Allocates nothing.
  */

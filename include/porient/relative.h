@@ -36,7 +36,8 @@ extern "C" {
  * R   3×3 rotation (camera 1 frame to camera 2 frame); used as given (not re-orthogonalised)
  * T   base, the centre of camera 2 in camera 1's frame (any nonzero length; E scales with it)
  * E   out: 3×3
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (T = 0).
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (T = 0).
  */
 PO_API po_status po_essential_from_orientation(const double R[9], const double T[3],
                                                double E[9]);
@@ -46,7 +47,7 @@ PO_API po_status po_essential_from_orientation(const double R[9], const double T
  * E = K1^T F K2 (from x1^T F x2 = 0 and n = K^-1 x). No projection onto the essential
  * manifold is done (use po_essential_project for that).
  *
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_essential_from_fundamental(const double F[9], const double K1[9],
                                                const double K2[9], double E[9]);

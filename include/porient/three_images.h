@@ -35,7 +35,8 @@ extern "C" {
  * by H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] (P1 = [M | p4]) so that P1 H = [I | 0], and T follows from
  * P2 H, P3 H by eq. (5). For P1 = [I | 0] exactly, T_i = r_i s4ᵀ − r4 s_iᵀ unscaled;
  * otherwise T equals Hartley & Zisserman's determinant form up to scale.
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (P1 not a finite camera:
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (P1 not a finite camera:
  * its left 3×3 M is singular).
  */
 PO_API po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
@@ -52,7 +53,8 @@ PO_API po_status po_trifocal_from_projections(const double P1[12], const double 
  * collinear projection centres (a strip, a video sequence), where intersecting epipolar
  * lines fails, and for points in the trifocal plane. x2 must be finite (x2[2] ≠ 0). x3 is
  * scaled to x3[2] = 1, or to unit norm if it is at infinity. About 55 ns a point.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (x1 at the epipole of image 1 or
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (x1 at the epipole of image 1 or
  * T zero: no epipolar line; or the transferred point vanishes).
  */
 PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
@@ -60,7 +62,8 @@ PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
 
 /**
  * Line transfer into image 1, eq. (6): l1_i = l2ᵀ T_i l3, unit-normalised.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (the spec's exceptions, when
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (the spec's exceptions, when
  * ‖l1‖ ≤ 1e-11·‖T‖‖l2‖‖l3‖: the 3D line lies in an epipolar plane of cameras 2 and 3, so
  * that the planes P2ᵀl2 and P3ᵀl3 coincide; or it passes through O', the centre of camera
  * 1, so that l2 and l3 pass through the epipoles e2 and e3).
@@ -79,7 +82,7 @@ PO_API po_status po_trifocal_transfer_line(const double T[27], const double l2[3
  * and a_1 = (w2, 0, −u2) the lines through x2 = (u2, v2, w2) parallel to the x and y axes
  * (Förstner's y- and x-coordinate planes, German eq. 10), b_t likewise through x3.
  * Points should be finite (w ≠ 0), else the four are not independent.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_trifocal_residual_ppp(const double T[27], const double x1[3],
                                           const double x2[3], const double x3[3],
@@ -88,7 +91,7 @@ PO_API po_status po_trifocal_residual_ppp(const double T[27], const double x1[3]
 /**
  * Point–line–line: r = l2ᵀ (Σ_i x1_i T_i) l3 = x1ᵀ l1(l2, l3), zero when x1 lies on the
  * line transferred from l2, l3 (one constraint).
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_trifocal_residual_pll(const double T[27], const double x1[3],
                                           const double l2[3], const double l3[3], double *r);
@@ -110,7 +113,7 @@ PO_API po_status po_trifocal_residual_lll(const double T[27], const double l1[3]
  * Evaluated with the §2 primitives: the ray L = A1 ∩ B1, its point X = L ∩ A2, then
  * r = (B2ᵀX, A3ᵀX, B3ᵀX) — the same 4×4 determinants up to one common sign. The first is
  * the epipolar constraint of images 1, 2. Points should be finite.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_trifocal_residual_det_points(const double P1[12], const double P2[12],
                                                  const double P3[12], const double x1[3],
@@ -121,7 +124,7 @@ PO_API po_status po_trifocal_residual_det_points(const double P1[12], const doub
  * The line constraints of eq. (4) / (21) from the cameras: r_i = |i, P1ᵀl1, P2ᵀl2, P3ᵀl3|
  * with i the rows of P1, evaluated as X = (P1ᵀl1) ∩ ((P2ᵀl2) ∩ (P3ᵀl3)) and r_i = (P1 X)_i,
  * equal to the determinants up to one common sign (two of the three independent).
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12],
                                                 const double P3[12], const double l1[3],
@@ -332,10 +335,11 @@ PO_API po_status po_trifocal_projections(const double T[27], double P2[12], doub
  * the twisted pair apart); the same v upgrades camera 3, whose base then has the scale of
  * camera 2's. The sign of the bases follows from n ≥ 1 point pairs x1, x2 (n×3, pixels):
  * most must triangulate in front of cameras 1 and 2.
- * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE, PO_EDEGENERATE (a K
- * singular, T zero, E not of rank 2, or no rotation fits), PO_ECHEIRALITY (neither sign
- * puts a majority of the points in front: e.g. a mirrored reconstruction, as the VGG sets),
- * PO_ELAPACK. Allocates nothing.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE (NaN/Inf, or the
+ * tensor of the normalised coordinates overflows), PO_EDEGENERATE (a K singular, T zero,
+ * E not of rank 2, or no rotation fits), PO_ECHEIRALITY (neither sign puts a majority of
+ * the points in front: e.g. a mirrored reconstruction, as the VGG sets), PO_ELAPACK.
+ * Allocates nothing.
  */
 PO_API po_status po_trifocal_orientation(const double T[27], const double K1[9],
                                          const double K2[9], const double K3[9], size_t n,

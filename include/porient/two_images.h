@@ -85,14 +85,14 @@ PO_API po_status po_epipoles_from_projections(const double P1[12], const double 
 
 /**
  * Epipolar line in image 1 of the point x2 of image 2: l1 = F x2 (spec §5.1).
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3]);
 
 /**
  * Epipolar line in image 2 of the point x1 of image 1: l2 = Fᵀ x1 (spec §5.1; with OpenCV's
  * F_cv this is F_cv x1).
- * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or a result that overflows).
  */
 PO_API po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3]);
 
