@@ -47,6 +47,13 @@ endforeach
 test('example-first', executable('example_first', '../examples/first.c',
   dependencies : [porient_dep]), suite : 'c')
 
+# The contract fuzzer of the public API without libFuzzer (any compiler): its seed corpus,
+# then 500 inputs of a fixed PRNG (tests/fuzz/fuzz_api.c); the ASan + UBSan build of CI
+# runs it sanitised.
+test('fuzz-api-replay', executable('fuzz_api_replay', 'fuzz/fuzz_api.c',
+    c_args : test_c_args + ['-DPO_FUZZ_DRIVER'], dependencies : [porient_dep, m_dep]),
+  args : [meson.current_source_dir() / 'fuzz' / 'corpus_api'], suite : 'c', timeout : 120)
+
 subdir('abi')
 if get_option('fuzz') and cc.get_id() == 'clang'
   subdir('fuzz')
