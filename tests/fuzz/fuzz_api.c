@@ -1475,8 +1475,8 @@ static po_robust_options *options(size_t n, size_t ws_need)
     }
     if (b & 16) { /* an older caller's struct: the size ends at a field (or is too small) */
         static const size_t ends[] = {
-            0, 4, offsetof(po_robust_options, threshold), offsetof(po_robust_options, confidence),
-            offsetof(po_robust_options, max_iterations), offsetof(po_robust_options, seed),
+            /* (not before seed: the default max_iterations, 10000, is too slow for fuzzing) */
+            0, 4, offsetof(po_robust_options, seed),
             offsetof(po_robust_options, scoring), offsetof(po_robust_options, quality),
             offsetof(po_robust_options, progress), offsetof(po_robust_options, workspace),
             offsetof(po_robust_options, info), offsetof(po_robust_options, sprt)};
@@ -1576,7 +1576,9 @@ static void call_robust(unsigned which)
         if (k < 4) {
             static const char *const fn[4] = {"po_ransac_fundamental", "po_ransac_essential",
                                               "po_ransac_dlt", "po_ransac_trifocal"};
-            opt = OPT(options(n, po_robust_workspace_size(NULL, n)));
+            opt = options(n, po_robust_workspace_size(NULL, n));
+            if (k != 3 && chance(4))
+                opt = NULL; /* the defaults: 10000 samples, too slow for the tensor's */
             pin = OPT(block(n + 1));
             pn = OPT(&nin);
             BEGIN(fn[k]);
