@@ -1734,7 +1734,7 @@ static void call_exchange(unsigned which)
         st = po_exchange_read(buf, need, &h2, NULL, 0, NULL, 0, &nc, &ng, &err);
         END_NOFINITE(st);
         if (st != PO_OK || nc != ncam) {
-            snprintf(cur_desc, sizeof cur_desc, "line %zu: %s\n%.*s", err.line, err.message,
+            snprintf(cur_desc, sizeof cur_desc, "line %zu: %.100s\n%.*s", err.line, err.message,
                      (int)(need < 300 ? need : 300), buf);
             violation("a written file does not read back", st);
         }
@@ -1746,7 +1746,7 @@ static void call_exchange(unsigned which)
         st = po_exchange_read(buf, need, &h2, back, chance(4) ? nc / 2 : nc, gback,
                               chance(4) ? ng / 2 : ng, &nc, &ng, &err);
         if (st != PO_OK && st != PO_EWORKSPACE) {
-            snprintf(cur_desc, sizeof cur_desc, "line %zu: %s\n%.*s", err.line, err.message,
+            snprintf(cur_desc, sizeof cur_desc, "line %zu: %.100s\n%.*s", err.line, err.message,
                      (int)(need < 300 ? need : 300), buf);
             violation("a written file does not read back", st);
         }
@@ -1809,10 +1809,11 @@ static void call_exchange(unsigned which)
         END_NOFINITE(st);
         if (st == PO_OK) {
             BEGIN("po_vgg_read");
-        known_exchange_writes = 1;
+            known_exchange_writes = 1;
             OUTD(o, 12);
+            err.message[0] = '\0';
             st = po_vgg_read(b, need, o, &err);
-            snprintf(cur_desc, sizeof cur_desc, "%s\n%s", err.message, b);
+            snprintf(cur_desc, sizeof cur_desc, "%.100s\n%.300s", err.message, b);
             END(st); /* PO_EPARSE for a singular left 3×3, which the writer accepts */
         }
         break;
@@ -1832,7 +1833,7 @@ static void call_exchange(unsigned which)
         END_NOFINITE(st);
         if (st == PO_OK) {
             BEGIN("po_pix4d_read_offset");
-        known_exchange_writes = 1;
+            known_exchange_writes = 1;
             OUTD(o, 3);
             st = po_pix4d_read_offset(b, need, o, NULL);
             END(st);
@@ -1951,7 +1952,7 @@ static void call_exchange(unsigned which)
         if (chance(8)) {
             po_camera *pc = NULL;
             BEGIN("po_exchange_read_path");
-        known_exchange_writes = 1;
+            known_exchange_writes = 1;
             OUTB(&nc, sizeof nc);
             allow_last();
             st = po_exchange_read_path(chance(2) ? "/nonexistent/porient-fuzz" : "/dev/null",
@@ -1962,7 +1963,7 @@ static void call_exchange(unsigned which)
             END_NOFINITE(po_exchange_write_path(chance(2) ? "/nonexistent/x" : "/dev/null", &h,
                                                 ncam, cams, 0));
             BEGIN("po_exchange_read_alloc");
-        known_exchange_writes = 1;
+            known_exchange_writes = 1;
             OUTB(&nc, sizeof nc);
             allow_last();
             st = po_exchange_read_alloc("porient-cameras 1.0\n", 20, &h2, &pc, &nc, &err);
