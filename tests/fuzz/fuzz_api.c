@@ -35,7 +35,8 @@
  * libFuzzer (clang, -Dfuzz=true):
  *   CC=clang meson setup build-fuzz -Dfuzz=true -Db_sanitize=address,undefined -Db_lundef=false
  *   ninja -C build-fuzz tests/fuzz/fuzz_api
- *   build-fuzz/tests/fuzz/fuzz_api -max_total_time=60 tests/fuzz/corpus_api
+ *   build-fuzz/tests/fuzz/fuzz_api -max_total_time=60 -max_len=1024 -len_control=0 \
+ *       scratch-dir tests/fuzz/corpus_api   (new inputs go to the first directory)
  * Without libFuzzer (-DPO_FUZZ_DRIVER, the meson test fuzz-api-replay): the files named on
  * the command line (directories: every file in them), then N inputs from a fixed PRNG
  * (PO_FUZZ_RUNS, default 500).
