@@ -341,6 +341,8 @@ po_status po_camera_remove_offset(const double P[12], const double offset[3], do
         out[4 * i + 2] = r[2];
         out[4 * i + 3] = r[3] - (r[0] * offset[0] + r[1] * offset[1] + r[2] * offset[2]);
     }
+    if (!poi_finite(out, 12)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     memcpy(Pw, out, sizeof out);
     return PO_OK;
 }

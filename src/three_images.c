@@ -114,7 +114,7 @@ po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
 po_status po_trifocal_transfer(const double T[27], const double x1[3], const double x2[3],
                                double x3[3])
 {
-    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny;
+    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny, out[3];
     int a, k;
     if (!T || !x1 || !x2 || !x3)
         return PO_EINVAL;
@@ -150,10 +150,13 @@ po_status po_trifocal_transfer(const double T[27], const double x1[3], const dou
     if (!(ny > 1e-14 * poi_norm(l2, 3) * sqrt(cmax)))
         return PO_EDEGENERATE;
     if (fabs(y[2]) > 1e-15 * ny) {
-        x3[0] = y[0] / y[2]; x3[1] = y[1] / y[2]; x3[2] = 1.0;
+        out[0] = y[0] / y[2]; out[1] = y[1] / y[2]; out[2] = 1.0;
     } else {
-        x3[0] = y[0] / ny; x3[1] = y[1] / ny; x3[2] = y[2] / ny;
+        out[0] = y[0] / ny; out[1] = y[1] / ny; out[2] = y[2] / ny;
     }
+    if (!poi_finite(out, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
+    memcpy(x3, out, sizeof out);
     return PO_OK;
 }
 
@@ -166,6 +169,8 @@ po_status po_trifocal_transfer_line(const double T[27], const double l2[3], cons
     if (!poi_finite(T, 27) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     transfer_line(T, l2, l3, l); /* eq. (6) */
+    if (!poi_finite(l, 3)) /* finite input whose products overflow */
+        return PO_ENONFINITE;
     n = poi_norm(l, 3);
     if (!(n > 1e-11 * poi_norm(T, 27) * poi_norm(l2, 3) * poi_norm(l3, 3)))
         return PO_EDEGENERATE;
@@ -1616,6 +1621,8 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
             return PO_EDEGENERATE;
         tensor_transform(T, K1, K2i, K3i, Tn);
     }
+    if (!poi_finite(Tn, 27)) /* overflow: NaN would reach the SVD (LAPACK loops on it) */
+        return PO_ENONFINITE;
     if (!(poi_norm(Tn, 27) > 0.0))
         return PO_EDEGENERATE;
     scale_to_unit(Tn, 27);

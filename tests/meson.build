@@ -22,6 +22,7 @@ public_tests = {
   'robust' : 'test_robust.c',
   'exchange' : 'test_exchange.c',
   'contracts' : 'test_contracts.c',
+  'fuzz_findings' : 'test_fuzz_findings.c',
 }
 internal_tests = {
   'one_image' : 'test_one_image.c',
@@ -46,6 +47,13 @@ endforeach
 # runs the Python one)
 test('example-first', executable('example_first', '../examples/first.c',
   dependencies : [porient_dep]), suite : 'c')
+
+# The contract fuzzer of the public API without libFuzzer (any compiler): its seed corpus,
+# then 500 inputs of a fixed PRNG (tests/fuzz/fuzz_api.c); the ASan + UBSan build of CI
+# runs it sanitised.
+test('fuzz-api-replay', executable('fuzz_api_replay', 'fuzz/fuzz_api.c',
+    c_args : test_c_args + ['-DPO_FUZZ_DRIVER'], dependencies : [porient_dep, m_dep]),
+  args : [meson.current_source_dir() / 'fuzz' / 'corpus_api'], suite : 'c', timeout : 120)
 
 subdir('abi')
 if get_option('fuzz') and cc.get_id() == 'clang'

@@ -52,7 +52,8 @@ PO_API po_status po_trifocal_from_projections(const double P1[12], const double 
  * collinear projection centres (a strip, a video sequence), where intersecting epipolar
  * lines fails, and for points in the trifocal plane. x2 must be finite (x2[2] ≠ 0). x3 is
  * scaled to x3[2] = 1, or to unit norm if it is at infinity. About 55 ns a point.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (x1 at the epipole of image 1 or
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (x1 at the epipole of image 1 or
  * T zero: no epipolar line; or the transferred point vanishes).
  */
 PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
@@ -60,7 +61,8 @@ PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
 
 /**
  * Line transfer into image 1, eq. (6): l1_i = l2ᵀ T_i l3, unit-normalised.
- * returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_EDEGENERATE (the spec's exceptions, when
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows),
+ * PO_EDEGENERATE (the spec's exceptions, when
  * ‖l1‖ ≤ 1e-11·‖T‖‖l2‖‖l3‖: the 3D line lies in an epipolar plane of cameras 2 and 3, so
  * that the planes P2ᵀl2 and P3ᵀl3 coincide; or it passes through O', the centre of camera
  * 1, so that l2 and l3 pass through the epipoles e2 and e3).
@@ -339,10 +341,11 @@ PO_API po_status po_trifocal_projections(const double T[27], double P2[12], doub
  * the twisted pair apart); the same v upgrades camera 3, whose base then has the scale of
  * camera 2's. The sign of the bases follows from n ≥ 1 point pairs x1, x2 (n×3, pixels):
  * most must triangulate in front of cameras 1 and 2.
- * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE, PO_EDEGENERATE (a K
- * singular, T zero, E not of rank 2, or no rotation fits), PO_ECHEIRALITY (neither sign
- * puts a majority of the points in front: e.g. a mirrored reconstruction, as the VGG sets),
- * PO_ELAPACK. Allocates nothing.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n = 0), PO_ENONFINITE (NaN/Inf, or the
+ * tensor of the normalised coordinates overflows), PO_EDEGENERATE (a K singular, T zero,
+ * E not of rank 2, or no rotation fits), PO_ECHEIRALITY (neither sign puts a majority of
+ * the points in front: e.g. a mirrored reconstruction, as the VGG sets), PO_ELAPACK.
+ * Allocates nothing.
  */
 PO_API po_status po_trifocal_orientation(const double T[27], const double K1[9],
                                          const double K2[9], const double K3[9], size_t n,
