@@ -1879,6 +1879,9 @@ static void refine_far_point(void **state)
     tu_rng r;
     int k, t, i;
     (void)state;
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* po_refine_* need an allocator (PO_EUNSUPPORTED: refine_builtin_models) */
+#endif
     tu_seed(&r, 620);
     for (k = 1; k <= 4; k++)
         for (t = 0; t < 4; t++) {
