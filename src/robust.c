@@ -13,7 +13,10 @@
 #define MAX_SAMPLE 64
 #define MAX_DIM 256
 #define MAX_MODELS 64
-#define LO_REPS 8          /* inner RANSAC samples per local optimisation */
+#define LO_REPS 8          /* least inner RANSAC samples of the final local optimisation */
+#define LO_FINAL_REPS 32   /* most inner samples per round of the final local optimisation */
+#define LO_FINAL_ROUNDS 10 /* most rounds of the final local optimisation */
+#define LO_FINAL_SHARE 16  /* its inner samples: at most one per this many samples drawn */
 #define LO_POLISH 2        /* IRLS steps after each inner refit */
 #define LO_ITER 10         /* most least-squares refits of the inliers per lo_iterate */
 #define ALIGN 16
@@ -637,17 +640,54 @@ static void lo_iterate(engine *e, int full)
 }
 
 /*
- * LO-RANSAC (Chum, Matas & Kittler 2003; Lebeda et al. 2012): the iterated least squares
- * of lo_iterate; with `full`, then an inner RANSAC drawing non-minimal samples from the
- * inliers, each refitted, and if one of them wins, lo_iterate once more on it. Every
- * result is scored; the best is kept. The sampling loop runs the short form on each new
- * best (it sets the adaptive bound; the inner samples, scored over all observations, were
- * half the cost of a run at 30% outliers), the full one runs once on the final best.
+ * One round of the inner RANSAC of local_optimize: `reps` non-minimal samples from the
+ * inliers of the best, each refitted and scored; the winner, if any, iterated by
+ * lo_iterate (LO+: each inner model polished cost five times as much for the same result
+ * on test_robust's scenes). Returns nonzero if the best improved.
  */
-static void local_optimize(engine *e, int full)
+static int lo_inner(engine *e, size_t reps)
 {
-    size_t k, s, rep, j;
-    double before;
+    size_t k = collect(e, e->best, e->t2, e->inl), s, rep, j;
+    double before = e->best_cost;
+    /* inner samples of size min(k/2, 12m), at least min_refit */
+    s = k / 2 < 12 * e->m->sample_size ? k / 2 : 12 * e->m->sample_size;
+    if (s < e->min_refit || s >= k)
+        return 0;
+    for (rep = 0; rep < reps; rep++) {
+        for (j = 0; j < s; j++) { /* partial Fisher-Yates inside the inlier set */
+            size_t r = j + poi_rng_below(&e->rng, k - j), t = e->inl[j];
+            e->inl[j] = e->inl[r];
+            e->inl[r] = t;
+        }
+        memcpy(e->lo, e->best, sizeof(double) * e->dim);
+        if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == 0)
+            try_accept(e, e->lo, 0);
+    }
+    if (!(e->best_cost < before))
+        return 0;
+    lo_iterate(e, 1);
+    return 1;
+}
+
+/*
+ * LO-RANSAC (Chum, Matas & Kittler 2003; Lebeda et al. 2012): the iterated least squares
+ * of lo_iterate; with `full`, then rounds of an inner RANSAC (lo_inner) while they improve
+ * the best. Every result is scored; the best is kept. The sampling loop runs the short
+ * form on each new best (it sets the adaptive bound; the inner samples, scored over all
+ * observations, were half the cost of a run at 30% outliers), the full one runs once on
+ * the final best, in rounds of up to LO_FINAL_REPS samples, at most LO_FINAL_ROUNDS of
+ * them and one sample per LO_FINAL_SHARE drawn (at least LO_REPS: a run at 30% outliers,
+ * about a hundred samples, costs what it did with one round of LO_REPS), because
+ * at 90% outliers the best of the sampling loop often lies in a neighbouring basin of
+ * the MSAC cost (the motorcycle pair of test_robust_outliers, 1419 raw matches, 142 true:
+ * a cost of 1188 against USAC_MAGSAC's 1182, and every M-estimator refinement from either
+ * stays in its own basin); one round of eight samples rarely leaves it, the repeated
+ * rounds reach the lower one in most cases (18 of 20 within 5% of USAC_MAGSAC's
+ * true-match error, 15 before) for a few hundred scoring passes, once per run.
+ */
+static void local_optimize(engine *e, int full, size_t drawn)
+{
+    size_t round, budget = drawn / LO_FINAL_SHARE;
     if (!e->m->refit)
         return;
     e->los++;
@@ -659,26 +699,14 @@ static void local_optimize(engine *e, int full)
         lo_iterate(e, full);
     if (!full)
         return;
-    k = collect(e, e->best, e->t2, e->inl);
-    /* inner samples of size min(k/2, 12m), at least min_refit */
-    s = k / 2 < 12 * e->m->sample_size ? k / 2 : 12 * e->m->sample_size;
-    if (s < e->min_refit || s >= k)
-        return;
-    before = e->best_cost;
-    for (rep = 0; rep < LO_REPS; rep++) {
-        for (j = 0; j < s; j++) { /* partial Fisher-Yates inside the inlier set */
-            size_t r = j + poi_rng_below(&e->rng, k - j), t = e->inl[j];
-            e->inl[j] = e->inl[r];
-            e->inl[r] = t;
-        }
-        memcpy(e->lo, e->best, sizeof(double) * e->dim);
-        if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == 0)
-            try_accept(e, e->lo, 0);
+    if (budget < LO_REPS)
+        budget = LO_REPS;
+    for (round = 0; round < LO_FINAL_ROUNDS && budget > 0; round++) {
+        size_t reps = budget < LO_FINAL_REPS ? budget : LO_FINAL_REPS;
+        budget -= reps;
+        if (!lo_inner(e, reps))
+            break;
     }
-    /* the winner of the inner samples iterated as above (LO+: each inner model polished
-     * cost five times as much for the same result on test_robust's scenes) */
-    if (e->best_cost < before)
-        lo_iterate(e, full);
 }
 
 /* the chance that one sample is all-inlier and its model survives the SPRT, for `count`
@@ -1034,7 +1062,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                     try_accept(e, e->tmp, 0);
             }
             if (e->o.local_optimization)
-                local_optimize(e, 0);
+                local_optimize(e, 0, 0);
             if (e->sprt) { /* ε of the test: the inlier ratio of the best model (after LO) */
                 double eps = (double)e->best_count / (double)n;
                 e->eps = eps > 0.01 ? (eps < 0.99 ? eps : 0.99) : 0.01;
@@ -1073,7 +1101,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
      * runs, rarer; the best may have come straight from a minimal sample; and on weakly
      * determined pairs the inner samples still gain: VGG 0-3 of test_robust) */
     if (e->have_best && e->o.local_optimization)
-        local_optimize(e, 1);
+        local_optimize(e, 1, it);
     if (!e->have_best) {
         fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
         return PO_EDEGENERATE;

@@ -100,6 +100,30 @@ def test_fundamental_real_matches_vs_magsac(motorcycle, ratio_max, outliers, see
     assert info["inliers"][true].mean() >= 0.95
 
 
+@pytest.mark.parametrize("ratio_max,seed", [
+    (1.0, 0),   # raw, thinned to 90% outliers: 1419 matches, 142 true
+    (1.0, 9),   # a thinning whose sampling-loop best lies in a basin of higher MSAC cost
+    (0.8, 0),   # ratio-tested, 90%: 188 matches, 19 true
+    (0.8, 4),   # a false consensus (101 inliers against 111) ends the sampling loop
+])
+def test_fundamental_real_matches_90_percent(motorcycle, ratio_max, seed):
+    """At 90% real outliers porient's F is within 5% of USAC_MAGSAC's true-match Sampson
+    RMS. The best of the sampling loop often lies in a neighbouring basin of the MSAC cost,
+    which a polish of it does not leave; the repeated rounds of the final local optimisation
+    reach the lower one (these two thinnings: 1.06 and 3.4 times USAC_MAGSAC's error with a
+    single round of eight inner samples). Over ten thinnings each, 18 of 20 cases are within
+    5% (15 before); raw seed 5 (1.19) and ratio-tested seed 6 (1.16) are not. No bound
+    against the exact F here: with 19 true matches both estimators are up to 1.3 times its
+    error, and USAC_MAGSAC 3.5 times on some thinnings."""
+    x1, x2, true = motorcycle_case(motorcycle, ratio_max, 0.9, seed)
+    assert abs((~true).mean() - 0.9) < 0.01
+    F, info = porient.ransac_fundamental(x1, x2, threshold=1.0)
+    assert info["stop_reason"] == "confidence" and info["confidence"] >= 0.999
+    err = rms(F, x1[true], x2[true])
+    assert err <= 1.05 * rms(magsac(x1, x2), x1[true], x2[true])
+    assert info["inliers"][true].mean() >= 0.9  # one of 19 beyond the threshold at most
+
+
 # ---- synthetic scenes with uniform and structured outliers ----
 
 K = np.array([[800.0, 0, 320], [0, 800, 240], [0, 0, 1]])
