@@ -21,10 +21,12 @@
  * (a hard bound on the samples drawn; by default sized by the confidence, see there),
  * LO-RANSAC on each new best model (least squares on the inliers iterated while the inlier
  * set grows, then an iteratively reweighted least-squares polish: the bound is taken from
- * its inlier count) and once more at the end with an inner RANSAC of non-minimal samples
- * from the inliers, then a final M-estimator refinement (Tukey by default; Huber, Cauchy)
- * over all observations (without an M-estimator or LO: least squares on the inliers
- * iterated to a stable inlier set).
+ * its inlier count) and once more at the end with rounds of an inner RANSAC of non-minimal
+ * samples from the inliers, repeated while they lower the cost (up to ten rounds, one inner
+ * sample per 16 drawn: at high outlier rates the best may lie in a neighbouring basin of
+ * the cost, which no polish leaves), then a final M-estimator refinement (Tukey by default;
+ * Huber, Cauchy) over all observations (without an M-estimator or LO: least squares on the
+ * inliers iterated to a stable inlier set).
  *
  * Memory: every entry point needs a workspace of po_robust_workspace_size(model, n) bytes.
  * The caller may pass one in the options; without, the function allocates it once and frees
