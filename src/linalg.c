@@ -6,6 +6,7 @@
 
 #include <lapacke.h>
 
+#include "internal.h"
 #include "linalg.h"
 
 /* enough for the unblocked paths of dgesvd, dsyev and dgeev at n ≤ POI_MAXN (3.4 KiB) */
@@ -21,6 +22,10 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
     lapack_int info;
     if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
         return PO_EINVAL;
+    /* dgesvd can iterate forever on NaN (found by the fuzz helper); the built-in kernel
+     * returns PO_ENONFINITE for the same input, which every caller passes on */
+    if (!poi_finite(A, (size_t)m * (size_t)n))
+        return PO_ENONFINITE;
     memcpy(a, A, sizeof(double) * (size_t)m * (size_t)n);
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, Vt ? 'A' : 'N', U ? 'A' : 'N', n, m, a, n, s,
                                Vt, n, U, m, work, LWORK_SVD);
@@ -34,6 +39,8 @@ po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double 
     lapack_int info;
     if (m < 1 || n < 1 || m > POI_MAXN || n > POI_MAXN || !A || !s)
         return PO_EINVAL;
+    if (!poi_finite(A, (size_t)m * (size_t)n)) /* as poi_svd: dgesvd can loop on NaN */
+        return PO_ENONFINITE;
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, Vt ? 'A' : 'N', U ? 'A' : 'N', n, m, A, n, s,
                                Vt, n, U, m, work, LWORK_SVD);
     return info == 0 ? PO_OK : PO_ELAPACK;

@@ -22,7 +22,8 @@
  * SVD A = U diag(s) Vt of a row-major m×n matrix, 1 ≤ m, n ≤ POI_MAXN.
  * s: min(m, n) singular values, descending. U: m×m (row-major, may be NULL),
  * Vt: n×n (row-major, rows are the right singular vectors, may be NULL).
- * Returns PO_OK, PO_EINVAL (size), PO_ELAPACK.
+ * Returns PO_OK, PO_EINVAL (size), PO_ENONFINITE (NaN/Inf in A, before any kernel runs),
+ * PO_ELAPACK.
  */
 po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *Vt);
 

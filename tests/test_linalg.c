@@ -108,6 +108,40 @@ static void svd_inplace_matches_svd(void **state)
     }
 }
 
+/* NaN or Inf anywhere in A: PO_ENONFINITE before the kernel runs, from both back ends
+ * (LAPACK's dgesvd can iterate forever on NaN), outputs untouched */
+static void svd_refuses_nonfinite(void **state)
+{
+    static const int shape[][2] = {{3, 3}, {8, 4}, {4, 9}, {27, 27}};
+    const double bad[3] = {NAN, INFINITY, -INFINITY};
+    double A[27 * 27], W[27 * 27], s[27], v[27];
+    tu_rng r;
+    size_t k, b, i;
+    (void)state;
+    tu_seed(&r, 23);
+    for (k = 0; k < sizeof shape / sizeof shape[0]; k++) {
+        const int m = shape[k][0], n = shape[k][1];
+        for (b = 0; b < 3; b++) {
+            size_t at = (b * 7 + k) % (size_t)(m * n);
+            rand_mat(&r, A, m * n);
+            A[at] = bad[b];
+            for (i = 0; i < 27; i++)
+                s[i] = v[i] = 42.0;
+            assert_int_equal(poi_svd(m, n, A, s, NULL, NULL), PO_ENONFINITE);
+            memcpy(W, A, sizeof(double) * (size_t)(m * n));
+            assert_int_equal(poi_svd_inplace(m, n, W, s, NULL, NULL), PO_ENONFINITE);
+            assert_int_equal(poi_nullvec(m, n, A, v, NULL, NULL), PO_ENONFINITE);
+            for (i = 0; i < 27; i++) {
+                assert_true(s[i] == 42.0);
+                assert_true(v[i] == 42.0);
+            }
+            /* the finite matrix decomposes, so the refusal is the non-finite entry's */
+            A[at] = 0.5;
+            assert_int_equal(poi_svd(m, n, A, s, NULL, NULL), PO_OK);
+        }
+    }
+}
+
 static void nullvec_of_rank_deficient(void **state)
 {
     tu_rng r;
@@ -460,6 +494,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(svd_reconstructs),
         cmocka_unit_test(svd_inplace_matches_svd),
+        cmocka_unit_test(svd_refuses_nonfinite),
         cmocka_unit_test(nullvec_of_rank_deficient),
         cmocka_unit_test(eig_sym_decomposes),
         cmocka_unit_test(cholesky_solves),
