@@ -599,12 +599,45 @@ static void write_camera(poi_out *o, const po_camera *c, unsigned flags)
     poi_out_str(o, "\n");
 }
 
+struct text_arg {
+    const po_exchange_header *hdr;
+    size_t n;
+    const po_camera *cams;
+    unsigned flags;
+};
+
+static void exchange_text(poi_out *o, const void *arg)
+{
+    const struct text_arg *a = arg;
+    size_t i;
+    char ver[32];
+    poi_out_str(o, magic);
+    poi_out_str(o, " ");
+    poi_out_mem(o, ver, poi_format_size(PO_EXCHANGE_MAJOR, ver));
+    poi_out_str(o, ".");
+    poi_out_mem(o, ver, poi_format_size(PO_EXCHANGE_MINOR, ver));
+    poi_out_str(o, "\n");
+    poi_out_str(o, "units ");
+    poi_out_str(o, a->hdr->units);
+    if (a->hdr->has_offset) {
+        poi_out_str(o, "\noffset");
+        poi_out_doubles(o, a->hdr->offset, 3);
+    }
+    poi_out_str(o, "\norigin ");
+    poi_out_str(o, origin_names[a->hdr->origin]);
+    poi_out_str(o, "\nyaxis ");
+    poi_out_str(o, yaxis_names[a->hdr->yaxis]);
+    poi_out_str(o, "\n");
+    for (i = 0; i < a->n; i++)
+        write_camera(o, &a->cams[i], a->flags);
+    poi_out_str(o, "\nend\n");
+}
+
 po_status po_exchange_write(const po_exchange_header *hdr, size_t n, const po_camera *cams,
                             unsigned flags, char *buf, size_t cap, size_t *needed)
 {
-    poi_out o;
+    struct text_arg a;
     size_t i, k;
-    char ver[32];
     if (!hdr || (!cams && n) || !needed || (!buf && cap) || (flags & ~PO_WRITE_DERIVED))
         return PO_EINVAL;
     if (!header_ok(hdr))
@@ -619,28 +652,11 @@ po_status po_exchange_write(const po_exchange_header *hdr, size_t n, const po_ca
             if (strcmp(cams[k].name, cams[i].name) == 0)
                 return PO_EINVAL;
     }
-    poi_out_init(&o, buf, cap);
-    poi_out_str(&o, magic);
-    poi_out_str(&o, " ");
-    poi_out_mem(&o, ver, poi_format_size(PO_EXCHANGE_MAJOR, ver));
-    poi_out_str(&o, ".");
-    poi_out_mem(&o, ver, poi_format_size(PO_EXCHANGE_MINOR, ver));
-    poi_out_str(&o, "\n");
-    poi_out_str(&o, "units ");
-    poi_out_str(&o, hdr->units);
-    if (hdr->has_offset) {
-        poi_out_str(&o, "\noffset");
-        poi_out_doubles(&o, hdr->offset, 3);
-    }
-    poi_out_str(&o, "\norigin ");
-    poi_out_str(&o, origin_names[hdr->origin]);
-    poi_out_str(&o, "\nyaxis ");
-    poi_out_str(&o, yaxis_names[hdr->yaxis]);
-    poi_out_str(&o, "\n");
-    for (i = 0; i < n; i++)
-        write_camera(&o, &cams[i], flags);
-    poi_out_str(&o, "\nend\n");
-    return poi_out_finish(&o, needed);
+    a.hdr = hdr;
+    a.n = n;
+    a.cams = cams;
+    a.flags = flags;
+    return poi_out_text(buf, cap, needed, exchange_text, &a);
 }
 
 po_status po_exchange_write_path(const char *path, const po_exchange_header *hdr, size_t n,

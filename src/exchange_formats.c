@@ -84,20 +84,22 @@ static void out_row(poi_out *o, const double *v, int n)
     poi_out_str(o, "\n");
 }
 
+static void vgg_text(poi_out *o, const void *P)
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        out_row(o, (const double *)P + 4 * i, 4);
+}
+
 po_status po_vgg_write(const double P[12], char *buf, size_t cap, size_t *needed)
 {
-    poi_out o;
-    int i;
     if (!P || !needed || (!buf && cap))
         return PO_EINVAL;
     if (!poi_finite(P, 12))
         return PO_ENONFINITE;
     if (poi_check_P(P))
         return PO_EDEGENERATE; /* po_vgg_read refuses it */
-    poi_out_init(&o, buf, cap);
-    for (i = 0; i < 3; i++)
-        out_row(&o, P + 4 * i, 4);
-    return poi_out_finish(&o, needed);
+    return poi_out_text(buf, cap, needed, vgg_text, P);
 }
 
 /* ---- Pix4D ---------------------------------------------------------------------------- */
@@ -193,10 +195,26 @@ po_status po_pix4d_read_pmatrix(const char *buf, size_t len, po_camera *cams, si
     return pix4d_pass(buf, len, cams, &n, err);
 }
 
+struct cams_arg {
+    size_t n;
+    const po_camera *cams;
+};
+
+static void pmatrix_text(poi_out *o, const void *arg)
+{
+    const struct cams_arg *a = arg;
+    size_t i;
+    for (i = 0; i < a->n; i++) {
+        poi_out_str(o, a->cams[i].name);
+        poi_out_doubles(o, a->cams[i].P, 12);
+        poi_out_str(o, "\n");
+    }
+}
+
 po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf, size_t cap,
                                  size_t *needed)
 {
-    poi_out o;
+    struct cams_arg a;
     size_t i, k;
     if ((!cams && n) || !needed || (!buf && cap))
         return PO_EINVAL;
@@ -211,25 +229,23 @@ po_status po_pix4d_write_pmatrix(size_t n, const po_camera *cams, char *buf, siz
         if (poi_check_P(cams[i].P))
             return PO_EDEGENERATE; /* the reader refuses it */
     }
-    poi_out_init(&o, buf, cap);
-    for (i = 0; i < n; i++) {
-        poi_out_str(&o, cams[i].name);
-        poi_out_doubles(&o, cams[i].P, 12);
-        poi_out_str(&o, "\n");
-    }
-    return poi_out_finish(&o, needed);
+    a.n = n;
+    a.cams = cams;
+    return poi_out_text(buf, cap, needed, pmatrix_text, &a);
+}
+
+static void offset_text(poi_out *o, const void *offset)
+{
+    out_row(o, offset, 3);
 }
 
 po_status po_pix4d_write_offset(const double offset[3], char *buf, size_t cap, size_t *needed)
 {
-    poi_out o;
     if (!offset || !needed || (!buf && cap))
         return PO_EINVAL;
     if (!poi_finite(offset, 3))
         return PO_ENONFINITE;
-    poi_out_init(&o, buf, cap);
-    out_row(&o, offset, 3);
-    return poi_out_finish(&o, needed);
+    return poi_out_text(buf, cap, needed, offset_text, offset);
 }
 
 /* ---- COLMAP --------------------------------------------------------------------------- */
@@ -533,6 +549,11 @@ po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis
     poi_out_init(&oi, NULL, 0);
     if ((s1 = colmap_text(n, cams, origin, yaxis, flags, &oc, &oi)))
         return s1;
+    if (oc.len >= cameras_cap || oi.len >= images_cap) { /* neither buffer is written */
+        poi_out_finish(&oc, cameras_needed);
+        poi_out_finish(&oi, images_needed);
+        return PO_EWORKSPACE;
+    }
     poi_out_init(&oc, cameras_buf, cameras_cap);
     poi_out_init(&oi, images_buf, images_cap);
     colmap_text(n, cams, origin, yaxis, flags, &oc, &oi);

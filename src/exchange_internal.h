@@ -81,6 +81,11 @@ void poi_out_doubles(poi_out *o, const double *v, size_t n);
 void poi_out_size(poi_out *o, size_t v);
 /* Terminates the text: PO_OK with *needed = length if it fit with a NUL, else PO_EWORKSPACE. */
 po_status poi_out_finish(poi_out *o, size_t *needed);
+/* A writer's text: text(o, arg) counted first and written into buf only if it fits with
+ * its NUL, so that on PO_EWORKSPACE buf is untouched (outputs never half-written);
+ * returns as poi_out_finish. */
+po_status poi_out_text(char *buf, size_t cap, size_t *needed,
+                       void (*text)(poi_out *o, const void *arg), const void *arg);
 
 /* %.17g of v (finite) into out, exactly as C's printf in the "C" locale, without stdio
  * (exchange_print.c); returns the length. */

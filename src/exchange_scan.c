@@ -287,6 +287,19 @@ po_status poi_out_finish(poi_out *o, size_t *needed)
     return PO_EWORKSPACE;
 }
 
+po_status poi_out_text(char *buf, size_t cap, size_t *needed,
+                       void (*text)(poi_out *o, const void *arg), const void *arg)
+{
+    poi_out o;
+    poi_out_init(&o, NULL, 0);
+    text(&o, arg);
+    if (o.len < cap) {
+        poi_out_init(&o, buf, cap);
+        text(&o, arg);
+    }
+    return poi_out_finish(&o, needed);
+}
+
 int poi_name_ok(const char *s, size_t n)
 {
     /* what the readers take back: valid UTF-8 (checked here too, so that the writers

@@ -2,8 +2,10 @@
  * Regressions of the contract violations found by tests/fuzz/fuzz_api.c (issue 12 §6):
  * finite inputs whose products overflow gave Inf with PO_OK (now PO_ENONFINITE, outputs
  * untouched); po_trifocal_orientation looped in the SVD on the NaN of such an overflow;
- * the exchange writers wrote names that are not UTF-8, which the readers refuse. Each
- * case also checks an ordinary input of the same function, which must still give PO_OK.
+ * the exchange writers wrote names that are not UTF-8, which the readers refuse, and wrote
+ * the part of their text that fitted into a buffer too small (PO_EWORKSPACE: now
+ * untouched). Each case also checks an ordinary input of the same function, which must
+ * still give PO_OK.
  */
 #include <float.h>
 #include <string.h>
@@ -244,6 +246,86 @@ static void exchange_names_utf8(void **state)
     assert_int_equal(nc, 1);
 }
 
+/* every writer: a buffer one byte short (the text fits, its NUL does not) is untouched with
+ * PO_EWORKSPACE and the right *needed; with that many bytes plus one the text is written */
+static void assert_bytes(const char *b, size_t n, char c)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        assert_true(b[i] == c);
+}
+
+static void writers_short_buffer(void **state)
+{
+    po_exchange_header h;
+    po_camera c[2];
+    const double off[3] = {1.5, -2.25, 1e6};
+    char b1[4096], b2[4096];
+    size_t need = 0, n1 = 0, n2 = 0, full;
+    (void)state;
+    po_exchange_header_init(&h);
+    po_camera_init(&c[0]);
+    po_camera_init(&c[1]);
+    c[0].P[0] = c[0].P[5] = c[0].P[10] = 1.0;
+    c[1] = c[0];
+    c[1].P[3] = 2.0;
+    strcpy(c[0].name, "a");
+    strcpy(c[1].name, "b");
+    c[0].width = c[1].width = 640;
+    c[0].height = c[1].height = 480;
+
+    assert_int_equal(po_exchange_write(&h, 2, c, 0, NULL, 0, &full), PO_EWORKSPACE);
+    memset(b1, '#', sizeof b1);
+    assert_int_equal(po_exchange_write(&h, 2, c, 0, b1, full, &need), PO_EWORKSPACE);
+    assert_int_equal(need, full);
+    assert_bytes(b1, sizeof b1, '#');
+    assert_int_equal(po_exchange_write(&h, 2, c, 0, b1, full + 1, &need), PO_OK);
+    assert_int_equal(strlen(b1), full);
+
+    memset(b1, '#', sizeof b1);
+    assert_int_equal(po_vgg_write(c[0].P, NULL, 0, &full), PO_EWORKSPACE);
+    assert_int_equal(po_vgg_write(c[0].P, b1, full, &need), PO_EWORKSPACE);
+    assert_int_equal(need, full);
+    assert_bytes(b1, sizeof b1, '#');
+    assert_int_equal(po_vgg_write(c[0].P, b1, full + 1, &need), PO_OK);
+    assert_int_equal(strlen(b1), full);
+
+    memset(b1, '#', sizeof b1);
+    assert_int_equal(po_pix4d_write_pmatrix(2, c, NULL, 0, &full), PO_EWORKSPACE);
+    assert_int_equal(po_pix4d_write_pmatrix(2, c, b1, full, &need), PO_EWORKSPACE);
+    assert_int_equal(need, full);
+    assert_bytes(b1, sizeof b1, '#');
+    assert_int_equal(po_pix4d_write_pmatrix(2, c, b1, full + 1, &need), PO_OK);
+    assert_int_equal(strlen(b1), full);
+
+    memset(b1, '#', sizeof b1);
+    assert_int_equal(po_pix4d_write_offset(off, NULL, 0, &full), PO_EWORKSPACE);
+    assert_int_equal(po_pix4d_write_offset(off, b1, full, &need), PO_EWORKSPACE);
+    assert_int_equal(need, full);
+    assert_bytes(b1, sizeof b1, '#');
+    assert_int_equal(po_pix4d_write_offset(off, b1, full + 1, &need), PO_OK);
+    assert_int_equal(strlen(b1), full);
+
+    /* COLMAP: one buffer large enough, the other one byte short: neither is written */
+    memset(b1, '#', sizeof b1);
+    memset(b2, '#', sizeof b2);
+    assert_int_equal(po_colmap_write(2, c, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, NULL, 0, &n1,
+                                     NULL, 0, &n2),
+                     PO_EWORKSPACE);
+    assert_int_equal(po_colmap_write(2, c, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, b1, sizeof b1,
+                                     &need, b2, n2, &full),
+                     PO_EWORKSPACE);
+    assert_int_equal(need, n1);
+    assert_int_equal(full, n2);
+    assert_bytes(b1, sizeof b1, '#');
+    assert_bytes(b2, sizeof b2, '#');
+    assert_int_equal(po_colmap_write(2, c, PO_ORIGIN_CORNER, PO_YAXIS_DOWN, 0, b1, n1 + 1,
+                                     &need, b2, n2 + 1, &full),
+                     PO_OK);
+    assert_int_equal(strlen(b1), n1);
+    assert_int_equal(strlen(b2), n2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +339,7 @@ int main(void)
         cmocka_unit_test(trifocal_residuals_overflow),
         cmocka_unit_test(trifocal_orientation_overflow),
         cmocka_unit_test(exchange_names_utf8),
+        cmocka_unit_test(writers_short_buffer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

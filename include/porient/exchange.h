@@ -157,7 +157,7 @@ PO_API po_status po_exchange_read_path(const char *path, po_exchange_header *hdr
  * needed     out: bytes of the text without the NUL (not NULL)
  * returns PO_OK; PO_EINVAL (NULL, invalid or duplicate name, bad header value or grid);
  *         PO_ENONFINITE (NaN/Inf in any number); PO_EDEGENERATE (singular left 3×3 of P);
- *         PO_EWORKSPACE (cap ≤ *needed: nothing useful in buf). Reentrant; no allocation.
+ *         PO_EWORKSPACE (cap ≤ *needed; buf untouched). Reentrant; no allocation.
  */
 PO_API po_status po_exchange_write(const po_exchange_header *hdr, size_t n,
                                    const po_camera *cams, unsigned flags, char *buf,
@@ -305,8 +305,8 @@ PO_API po_status po_colmap_read(const char *cameras_txt, size_t cameras_len,
  *         twice); PO_ENONFINITE;
  *         PO_EDEGENERATE (singular left 3×3); PO_EUNSUPPORTED (skew ≠ 0, not dropped);
  *         PO_EWORKSPACE (either buffer too small; both needs are set). Every camera is
- *         checked before anything is written: on any other error both buffers are
- *         untouched.
+ *         checked and both texts are counted before anything is written: on any error
+ *         both buffers are untouched.
  */
 #define PO_COLMAP_DROP_SKEW 1u
 PO_API po_status po_colmap_write(size_t n, const po_camera *cams, int origin, int yaxis,
