@@ -16,17 +16,6 @@
  * Robust estimators run with small n and max_iterations ≤ 40 so that an input takes
  * milliseconds.
  *
- * Violations that the "badinput" branch fixes in src/ are skipped by guards marked
- * KNOWN(badinput); remove them once that branch is merged: the exchange readers and
- * writers writing outputs on error (known_exchange_writes), po_exchange_read(NULL, 0),
- * NaN outputs of po_fundamental_from_orientation, po_grid_eval and
- * po_trifocal_residual_lll, po_incident_point_line3 on NaN, po_conditioning2 of identical
- * points, po_sampson_distance / po_symmetric_epipolar_distance / po_triangulate_optimal
- * at the epipoles, po_trifocal_optimal(_segments) with a pure rotation,
- * po_dlt_points_lines (PO_ELAPACK; overflowing input is not passed to it at all, its NaN
- * makes LAPACK's SVD loop), po_robust_refine (PO_ENONFINITE), po_robust_workspace_size
- * (overflow: only called, not checked).
- *
  * Not checked beyond ASan/UBSan: the void functions (geometry.h joins and meets, the
  * projections of one_image.h, po_rotation_from_opk/_axis_angle: "NaN in, NaN out", no
  * status), the model values of po_ransac/po_robust_refine (the caller's callbacks make
@@ -93,7 +82,7 @@ static const struct contract {
     {"po_projection_centre", OK | INV | NONF | DEG},
     {"po_dlt", OK | INV | FEW | NONF | DEG},
     {"po_dlt_lines", OK | INV | FEW | NONF | DEG},
-    {"po_dlt_points_lines", OK | INV | FEW | NONF | DEG},
+    {"po_dlt_points_lines", OK | INV | FEW | NONF | DEG | LAPK},
     {"po_refine_projection", OK | INV | FEW | NONF | DEG},
     {"po_decompose_krx", OK | INV | NONF | DEG},
     {"po_decompose_krx_ex", OK | INV | NONF | DEG},
@@ -142,7 +131,7 @@ static const struct contract {
     {"po_trifocal_euclidean", OK | INV | FEW | NONF | DEG | CHEIR | LAPK},
     /* robust.h */
     {"po_ransac", OK | INV | NONF | FEW | DEG | CANC | WS | NOMEM | UNSUP},
-    {"po_robust_refine", OK | INV | FEW | DEG | WS | NOMEM | UNSUP},
+    {"po_robust_refine", OK | INV | FEW | NONF | DEG | WS | NOMEM | UNSUP},
     {"po_ransac_fundamental", OK | INV | FEW | NONF | DEG | CANC | WS | NOMEM | UNSUP},
     /* "as po_ransac_fundamental" */
     {"po_ransac_essential", OK | INV | FEW | NONF | DEG | CANC | WS | NOMEM | UNSUP},
@@ -317,15 +306,12 @@ static struct out {
 } outs[MAXOUT];
 static size_t nouts;
 static int null_required; /* a required pointer was passed as NULL */
-/* KNOWN(badinput): the exchange readers and writers write outputs on error; set per call */
-static int known_exchange_writes;
 
 static void begin(const char *fn)
 {
     cur_fn = fn;
     nouts = 0;
     null_required = 0;
-    known_exchange_writes = 0;
     cur_desc[0] = '\0';
 }
 
@@ -394,16 +380,6 @@ static int all_finite(const double *v, size_t n)
     return 1;
 }
 
-/* no overflow in products: |v| in [1e-100, 1e100] or 0, or not finite */
-static int moderate(const double *v, size_t n)
-{
-    size_t i;
-    for (i = 0; i < n; i++)
-        if (isfinite(v[i]) && v[i] != 0.0 && !(fabs(v[i]) <= 1e100 && fabs(v[i]) >= 1e-100))
-            return 0;
-    return 1;
-}
-
 /* Checks the contract after a call; returns st. finite: check the doubles on PO_OK. */
 static po_status end_(po_status st, int finite)
 {
@@ -416,8 +392,6 @@ static po_status end_(po_status st, int finite)
     for (i = 0; i < nouts; i++) {
         struct out *o = &outs[i];
         if (st != PO_OK && !o->allow_on_error && memcmp(o->p, o->snap, o->bytes) != 0) {
-            if (known_exchange_writes)
-                continue; /* KNOWN(badinput) */
             char m[64];
             snprintf(m, sizeof m, "output %zu written on error", i);
             violation(m, st);
@@ -690,8 +664,6 @@ static void call_geometry(unsigned which)
         if (r != 0 && r != 1)
             violation("result not 0 or 1", PO_OK);
         if (r == 1 && !(all_finite(a, which % 23 == 13 ? 4 : 6) && all_finite(b, 6))) {
-            if (which % 23 == 13)
-                break; /* KNOWN(badinput): poi_norm drops NaN in po_incident_point_line3 */
             violation("1 for a non-finite vector", PO_OK);
         }
         break;
@@ -735,8 +707,6 @@ static void call_geometry(unsigned which)
         describe("n %zu", n, 0);
         OUTD(o, d * d);
         st = three ? po_conditioning3(n, REQ(x), REQ(o)) : po_conditioning2(n, REQ(x), REQ(o));
-        if (!three && st == PO_OK && !all_finite(o, 9))
-            break; /* KNOWN(badinput): po_conditioning2 of identical points */
         END(st);
         break;
     }
@@ -864,17 +834,12 @@ static void call_one_image(unsigned which)
         BEGIN("po_dlt_points_lines");
         describe("np %zu nl %zu", n, nl);
         OUTD(o, 12);
-        if (!moderate(x, 3 * n) || !moderate(X, 4 * n) || !moderate(l, 3 * nl) ||
-            !moderate(YZ, 8 * nl) || !moderate(w, nl))
-            break; /* KNOWN(badinput): overflow gives NaN to the SVD (PO_ELAPACK, or a hang) */
         if (n == 0 && chance(2))
             x = X = NULL; /* allowed with np = 0 */
         if (nl == 0 && chance(2))
             l = YZ = NULL;
         st = po_dlt_points_lines(n, n ? REQ(x) : x, n ? REQ(X) : X, nl, nl ? REQ(l) : l,
                                  nl ? REQ(YZ) : YZ, OPT(w), REQ(o));
-        if (st == PO_ELAPACK)
-            break; /* KNOWN(badinput): undocumented PO_ELAPACK of po_dlt_points_lines */
         END(st);
         break;
     }
@@ -930,8 +895,6 @@ static void call_two_images(unsigned which)
         BEGIN("po_fundamental_from_orientation");
         OUTD(o, 9);
         st = po_fundamental_from_orientation(REQ(K1), REQ(R1), REQ(K2), REQ(R2), REQ(T), REQ(o));
-        if (st == PO_OK && !all_finite(o, 9))
-            break; /* KNOWN(badinput): NaN output of po_fundamental_from_orientation */
         END(st);
         break;
     }
@@ -976,8 +939,6 @@ static void call_two_images(unsigned which)
         OUTD(&d, 1);
         st = which % 12 == 7 ? po_sampson_distance(REQ(F), REQ(x1), REQ(x2), REQ(&d))
                              : po_symmetric_epipolar_distance(REQ(F), REQ(x1), REQ(x2), REQ(&d));
-        if (st == PO_OK && !isfinite(d))
-            break; /* KNOWN(badinput): Sampson / symmetric distance at the epipoles */
         END(st);
         break;
     }
@@ -1132,9 +1093,6 @@ static void call_relative(unsigned which)
             OUTD(p1, 3);
             OUTD(p2, 3);
             st = po_triangulate_optimal(REQ(P1), REQ(P2), REQ(x1), REQ(x2), REQ(X), p1, p2);
-            if (st == PO_OK && !(all_finite(X, 4) && (!p1 || all_finite(p1, 3)) &&
-                                 (!p2 || all_finite(p2, 3))))
-                break; /* KNOWN(badinput): po_triangulate_optimal at the epipoles */
             END(st);
         }
         break;
@@ -1160,8 +1118,6 @@ static void call_relative(unsigned which)
         OUTD(X4, 4 * n);
         OUTB(pnd, sizeof *pnd);
         st = po_triangulate_points(REQ(P1), REQ(P2), n, REQ(x1), REQ(x2), optimal, REQ(X4), pnd);
-        if (st == PO_OK && optimal && !all_finite(X4, 4 * n))
-            break; /* KNOWN(badinput): po_triangulate_optimal at the epipoles */
         END(st);
         if (st == PO_OK && pnd && ndeg > n)
             violation("ndegenerate > n", st);
@@ -1219,8 +1175,6 @@ static void call_three_images(unsigned which)
         BEGIN("po_trifocal_residual_lll");
         OUTD(r, 3);
         st = po_trifocal_residual_lll(REQ(T), REQ(l1), REQ(l2), REQ(l3), REQ(r));
-        if (st == PO_OK && !all_finite(r, 3))
-            break; /* KNOWN(badinput): NaN output of po_trifocal_residual_lll */
         END(st);
         break;
     }
@@ -1299,8 +1253,6 @@ static void call_three_images(unsigned which)
         OUTD(p3, 12);
         OUTD(prms, 1);
         st = po_trifocal_optimal(np, REQ(x1), REQ(x2), REQ(x3), REQ(o), p2, p3, prms);
-        if (st == PO_OK && !all_finite(o, 27))
-            break; /* KNOWN(badinput): po_trifocal_optimal with a pure rotation */
         END(st);
         break;
     }
@@ -1323,8 +1275,6 @@ static void call_three_images(unsigned which)
         st = po_trifocal_optimal_segments(np, np ? REQ(x1) : NULL, np ? x2 : NULL,
                                           np ? x3 : NULL, nl, nl ? REQ(s1) : NULL,
                                           nl ? s2 : NULL, nl ? s3 : NULL, REQ(o), p2, p3, prms);
-        if (st == PO_OK && !all_finite(o, 27))
-            break; /* KNOWN(badinput): po_trifocal_optimal with a pure rotation */
         END(st);
         break;
     }
@@ -1545,16 +1495,21 @@ static void call_robust(unsigned which)
             describe("n %zu dim %zu", n, m.model_dim);
             INOUTD(model, u.dim);
             st = po_robust_refine(REQ(&m), &u, n, est, c, it, ws, ws ? wsz : 0, REQ(model));
-            if (st == PO_ENONFINITE)
-                break; /* KNOWN(badinput): po_robust_refine with a NaN start */
             END_NOFINITE(st);
         }
         break;
     }
     case 2: {
+        const size_t per = sizeof(size_t) + sizeof(double);
+        size_t wsz;
         n = chance(16) ? huge() : count(1);
         BEGIN("po_robust_workspace_size");
-        (void)po_robust_workspace_size(NULL, n); /* KNOWN(badinput): overflow for huge n */
+        describe("n %zu", n, 0);
+        wsz = po_robust_workspace_size(NULL, n);
+        /* 0 when the workspace would not fit in size_t; else at least po_robust_refine's
+         * n·(sizeof(size_t) + sizeof(double)) */
+        if (n > SIZE_MAX / per ? wsz != 0 : wsz != 0 && wsz < n * per)
+            violation("workspace size overflows", PO_OK);
         po_robust_options_init(chance(2) ? NULL : block(sizeof(po_robust_options)));
         break;
     }
@@ -1706,7 +1661,6 @@ static void call_exchange(unsigned which)
     case 0: case 1: { /* write, then read back from memory */
         unsigned flags = u8() % 3;
         BEGIN("po_exchange_write");
-        known_exchange_writes = 1;
         describe("ncams %zu", ncam, 0);
         OUTB(&need, sizeof need);
         allow_last();
@@ -1717,18 +1671,14 @@ static void call_exchange(unsigned which)
         need2 = chance(4) ? need : need + 1;
         buf = block(need2);
         BEGIN("po_exchange_write");
-        known_exchange_writes = 1;
         OUTB(buf, need2);
         OUTB(&need, sizeof need);
         allow_last();
         st = po_exchange_write(&h, ncam, cams, flags, buf, need2, &need);
-        if (st == PO_EWORKSPACE && need2 == need)
-            break; /* KNOWN(badinput): exchange writers write their buffer on error */
         END_NOFINITE(st);
         if (st != PO_OK)
             break;
         BEGIN("po_exchange_read");
-        known_exchange_writes = 1;
         OUTB(&h2, sizeof h2);
         OUTB(&err, sizeof err);
         allow_last();
@@ -1740,7 +1690,6 @@ static void call_exchange(unsigned which)
             violation("a written file does not read back", st);
         }
         BEGIN("po_exchange_read");
-        known_exchange_writes = 1;
         OUTB(&h2, sizeof h2);
         OUTB(back, sizeof back);
         OUTB(gback, sizeof gback);
@@ -1751,10 +1700,6 @@ static void call_exchange(unsigned which)
                      (int)(need < 300 ? need : 300), buf);
             violation("a written file does not read back", st);
         }
-        if (st == PO_EWORKSPACE && (memcmp(outs[0].p, outs[0].snap, outs[0].bytes) ||
-                                    memcmp(outs[1].p, outs[1].snap, outs[1].bytes) ||
-                                    memcmp(outs[2].p, outs[2].snap, outs[2].bytes)))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END_NOFINITE(st);
         break;
     }
@@ -1764,34 +1709,23 @@ static void call_exchange(unsigned which)
         for (j = 0; j < len; j++)
             t[j] = (char)u8();
         BEGIN("po_exchange_read");
-        known_exchange_writes = 1;
         describe("len %zu", len, 0);
         OUTB(&h2, sizeof h2);
         OUTB(&err, sizeof err);
         allow_last();
         st = po_exchange_read(chance(8) ? NULL : t, len, &h2, NULL, 0, NULL, 0, &nc, &ng, &err);
-        if (st == PO_EPARSE && len == 0)
-            break; /* KNOWN(badinput): po_exchange_read(NULL, 0) gives PO_EPARSE */
-        if (st != PO_OK && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END_NOFINITE(st);
         BEGIN("po_vgg_read");
-        known_exchange_writes = 1;
         OUTD(o, 12);
         OUTB(&err, sizeof err);
         allow_last();
         st = po_vgg_read(t, len, REQ(o), &err);
-        if (st != PO_OK && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END(st);
         BEGIN("po_pix4d_read_offset");
-        known_exchange_writes = 1;
         OUTD(o, 3);
         OUTB(&err, sizeof err);
         allow_last();
         st = po_pix4d_read_offset(t, len, REQ(o), &err);
-        if (st != PO_OK && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END(st);
         break;
     }
@@ -1800,22 +1734,20 @@ static void call_exchange(unsigned which)
         size_t cap = chance(2) ? 0 : u16() % 400;
         char *b = block(cap + 1);
         BEGIN("po_vgg_write");
-        known_exchange_writes = 1;
         OUTB(cap ? b : NULL, cap);
         OUTB(&need, sizeof need);
         allow_last();
         st = po_vgg_write(REQ(P), cap ? b : NULL, cap, REQ(&need));
-        if (st == PO_EWORKSPACE && cap && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange writers write their buffer on error */
         END_NOFINITE(st);
         if (st == PO_OK) {
             BEGIN("po_vgg_read");
-            known_exchange_writes = 1;
-            OUTD(o, 12);
+                OUTD(o, 12);
             err.message[0] = '\0';
             st = po_vgg_read(b, need, o, &err);
             snprintf(cur_desc, sizeof cur_desc, "%.100s\n%.300s", err.message, b);
-            END(st); /* PO_EPARSE for a singular left 3×3, which the writer accepts */
+            END(st);
+            if (st != PO_OK) /* the writer refuses what the reader refuses */
+                violation("a written P does not read back", st);
         }
         break;
     }
@@ -1824,20 +1756,18 @@ static void call_exchange(unsigned which)
         size_t cap = u16() % 120;
         char *b = block(cap + 1);
         BEGIN("po_pix4d_write_offset");
-        known_exchange_writes = 1;
         OUTB(cap ? b : NULL, cap);
         OUTB(&need, sizeof need);
         allow_last();
         st = po_pix4d_write_offset(REQ(off), cap ? b : NULL, cap, REQ(&need));
-        if (st == PO_EWORKSPACE && cap && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange writers write their buffer on error */
         END_NOFINITE(st);
         if (st == PO_OK) {
             BEGIN("po_pix4d_read_offset");
-            known_exchange_writes = 1;
-            OUTD(o, 3);
+                OUTD(o, 3);
             st = po_pix4d_read_offset(b, need, o, NULL);
             END(st);
+            if (st != PO_OK)
+                violation("a written offset does not read back", st);
         }
         break;
     }
@@ -1845,25 +1775,19 @@ static void call_exchange(unsigned which)
         size_t cap = u16() % 1200, cap2;
         char *b = block(cap + 1);
         BEGIN("po_pix4d_write_pmatrix");
-        known_exchange_writes = 1;
         OUTB(cap ? b : NULL, cap);
         OUTB(&need, sizeof need);
         allow_last();
         st = po_pix4d_write_pmatrix(ncam, ncam ? REQ(cams) : NULL, cap ? b : NULL, cap, REQ(&need));
-        if (st == PO_EWORKSPACE && cap && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange writers write their buffer on error */
         END_NOFINITE(st);
         if (st != PO_OK)
             break;
         cap2 = u8() % 5;
         BEGIN("po_pix4d_read_pmatrix");
-        known_exchange_writes = 1;
         OUTB(back, sizeof back);
         OUTB(&nc, sizeof nc);
         allow_last();
         st = po_pix4d_read_pmatrix(b, need, chance(3) ? NULL : back, cap2, &nc, NULL);
-        if (st == PO_EWORKSPACE && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END_NOFINITE(st);
         break;
     }
@@ -1873,7 +1797,6 @@ static void call_exchange(unsigned which)
         size_t c1 = u16() % 600, c2 = u16() % 900, n1, n2, cap2;
         char *b1 = block(c1 + 1), *b2 = block(c2 + 1);
         BEGIN("po_colmap_write");
-        known_exchange_writes = 1;
         OUTB(c1 ? b1 : NULL, c1);
         OUTB(c2 ? b2 : NULL, c2);
         OUTB(&n1, sizeof n1);
@@ -1882,15 +1805,11 @@ static void call_exchange(unsigned which)
         allow_last();
         st = po_colmap_write(ncam, ncam ? REQ(cams) : NULL, origin, yaxis, flags, c1 ? b1 : NULL,
                              c1, REQ(&n1), c2 ? b2 : NULL, c2, REQ(&n2));
-        if (st == PO_EWORKSPACE && (memcmp(outs[0].p, outs[0].snap, outs[0].bytes) ||
-                                    memcmp(outs[1].p, outs[1].snap, outs[1].bytes)))
-            break; /* KNOWN(badinput): exchange writers write their buffer on error */
         END_NOFINITE(st);
         if (st != PO_OK)
             break;
         cap2 = u8() % 5;
         BEGIN("po_colmap_read");
-        known_exchange_writes = 1;
         OUTB(back, sizeof back);
         OUTB(&nc, sizeof nc);
         allow_last();
@@ -1898,8 +1817,6 @@ static void call_exchange(unsigned which)
         allow_last();
         st = po_colmap_read(b1, n1, b2, n2, origin, yaxis, chance(3) ? NULL : back, cap2, &nc,
                             &err);
-        if (st == PO_EWORKSPACE && memcmp(outs[0].p, outs[0].snap, outs[0].bytes))
-            break; /* KNOWN(badinput): exchange readers write outputs on error */
         END_NOFINITE(st);
         break;
     }
@@ -1922,8 +1839,7 @@ static void call_exchange(unsigned which)
         BEGIN("po_grid_eval");
         OUTD(d, 2);
         st = po_grid_eval(REQ(&g), pt[0], pt[1], REQ(d));
-        if (!(st == PO_OK && !all_finite(d, 2))) /* KNOWN(badinput): NaN of po_grid_eval */
-            END(st);
+        END(st);
         BEGIN("po_correct_point");
         OUTD(xa, 2);
         END(po_correct_point(REQ(&g), REQ(pt), REQ(xa)));
@@ -1953,8 +1869,7 @@ static void call_exchange(unsigned which)
         if (chance(8)) {
             po_camera *pc = NULL;
             BEGIN("po_exchange_read_path");
-            known_exchange_writes = 1;
-            OUTB(&nc, sizeof nc);
+                OUTB(&nc, sizeof nc);
             allow_last();
             st = po_exchange_read_path(chance(2) ? "/nonexistent/porient-fuzz" : "/dev/null",
                                        &h2, &pc, &nc, &err);
@@ -1964,8 +1879,7 @@ static void call_exchange(unsigned which)
             END_NOFINITE(po_exchange_write_path(chance(2) ? "/nonexistent/x" : "/dev/null", &h,
                                                 ncam, cams, 0));
             BEGIN("po_exchange_read_alloc");
-            known_exchange_writes = 1;
-            OUTB(&nc, sizeof nc);
+                OUTB(&nc, sizeof nc);
             allow_last();
             st = po_exchange_read_alloc("porient-cameras 1.0\n", 20, &h2, &pc, &nc, &err);
             END_NOFINITE(st);
