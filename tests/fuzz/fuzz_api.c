@@ -80,8 +80,8 @@ static const struct contract {
     {"po_rotation_to_axis_angle", OK | INV | NONF},
     /* one_image.h */
     {"po_projection_centre", OK | INV | NONF | DEG},
-    {"po_dlt", OK | INV | FEW | NONF | DEG},
-    {"po_dlt_lines", OK | INV | FEW | NONF | DEG},
+    {"po_dlt", OK | INV | FEW | NONF | DEG | LAPK},
+    {"po_dlt_lines", OK | INV | FEW | NONF | DEG | LAPK},
     {"po_dlt_points_lines", OK | INV | FEW | NONF | DEG | LAPK},
     {"po_refine_projection", OK | INV | FEW | NONF | DEG},
     {"po_decompose_krx", OK | INV | NONF | DEG},
@@ -96,7 +96,7 @@ static const struct contract {
     {"po_cameras_from_fundamental", OK | INV | NONF | DEG | LAPK},
     {"po_sampson_distance", OK | INV | NONF | DEG},
     {"po_symmetric_epipolar_distance", OK | INV | NONF | DEG},
-    {"po_fundamental_8pt", OK | INV | FEW | NONF | DEG},
+    {"po_fundamental_8pt", OK | INV | FEW | NONF | DEG | LAPK},
     {"po_fundamental_7pt", OK | INV | NONF | DEG},
     {"po_focal_lengths_from_fundamental", OK | INV | NONF | DEG | LAPK},
     /* relative.h */
@@ -143,8 +143,8 @@ static const struct contract {
     {"po_refine_trifocal", OK | INV | FEW | NONF | DEG | NOMEM | UNSUP},
     /* exchange.h */
     {"po_exchange_read", OK | INV | PARSE | WS},
-    {"po_exchange_read_alloc", OK | INV | PARSE | WS | NOMEM | UNSUP},
-    {"po_exchange_read_path", OK | INV | PARSE | WS | NOMEM | UNSUP | EIO_},
+    {"po_exchange_read_alloc", OK | INV | PARSE | NOMEM | UNSUP},
+    {"po_exchange_read_path", OK | INV | PARSE | NOMEM | UNSUP | EIO_},
     {"po_exchange_write", OK | INV | NONF | DEG | WS},
     /* not listed in its comment beyond "PO_EIO on failure": the codes of
      * po_exchange_write, and (file comment) PO_EUNSUPPORTED without stdio; it allocates,
