@@ -76,3 +76,26 @@ def test_writers_refuse_what_their_readers_refuse(tmp_path):
     porient.write_pix4d(tmp_path / "p.txt", [cam, dict(cam, name="caf\u00e9")])
     back, _ = porient.read_pix4d(tmp_path / "p.txt")
     assert [c["name"] for c in back] == ["a", "caf\u00e9"]
+
+
+def test_writers_leave_a_short_buffer_untouched():
+    # cap = needed (no room for the NUL): PO_EWORKSPACE, needed set, not a byte written
+    import ctypes
+
+    from porient import exchange as ex
+
+    P = np.ascontiguousarray(np.hstack([np.diag([1000.0, 1000.0, 1.0]), [[1.0], [2.0], [3.0]]]))
+    off = np.array([1.5, -2.25, 1e6])
+    calls = [lambda b, c, n: ex._vgg_write(ex.ptr(P), b, c, n),
+             lambda b, c, n: ex._pix_write_offset(ex.ptr(off), b, c, n)]
+    for call in calls:
+        need = ex.c_size(0)
+        assert call(None, 0, ctypes.byref(need)) == ex.PO_EWORKSPACE
+        full = need.value
+        assert full > 0
+        buf = ctypes.create_string_buffer(b"#" * (full + 8), full + 8)
+        assert call(buf, full, ctypes.byref(need)) == ex.PO_EWORKSPACE
+        assert need.value == full
+        assert buf.raw == b"#" * (full + 8)
+        assert call(buf, full + 1, ctypes.byref(need)) == 0
+        assert len(buf.value) == full
