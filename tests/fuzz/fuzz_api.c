@@ -1533,8 +1533,10 @@ static void call_robust(unsigned which)
             static const char *const fn[4] = {"po_ransac_fundamental", "po_ransac_essential",
                                               "po_ransac_dlt", "po_ransac_trifocal"};
             opt = options(n, po_robust_workspace_size(NULL, n));
-            if (k != 3 && chance(4))
-                opt = NULL; /* the defaults: 10000 samples, too slow for the tensor's */
+            if (n < m && chance(4))
+                opt = NULL; /* the defaults, only where they stop at once (PO_ETOOFEW): their
+                             * automatic cap draws 10⁴ to 10⁶ samples, one po_ransac_dlt of
+                             * 16 points took 3 s uninstrumented, over 60 s with ASan */
             pin = OPT(block(n + 1));
             pn = OPT(&nin);
             BEGIN(fn[k]);
