@@ -11,17 +11,9 @@ import numpy as np
 import pytest
 
 import porient
+from test_robust import sampson  # Sampson distances in the library's convention
 
 cv2 = pytest.importorskip("cv2")
-
-
-def sampson(F, x1, x2):
-    """Sampson distances for x1ᵀ F x2 = 0 (the library's convention)."""
-    a = np.hstack([x1, np.ones((len(x1), 1))])
-    b = np.hstack([x2, np.ones((len(x2), 1))])
-    Fb, Fta = b @ F.T, a @ F
-    e = np.sum(a * Fb, axis=1)
-    return np.abs(e) / np.sqrt(Fb[:, 0] ** 2 + Fb[:, 1] ** 2 + Fta[:, 0] ** 2 + Fta[:, 1] ** 2)
 
 
 def rms(F, x1, x2):

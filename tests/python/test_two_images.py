@@ -230,9 +230,8 @@ def test_real_data_pairs(name, prefix):
     assert np.mean(ratios) < 1.04
 
 
-def numpy_8pt(x1, x2):
-    """The same algorithm with LAPACK (numpy): mean-distance conditioning, eigh of AᵀA,
-    rank 2 by SVD — the reference for the library's own 9×9 and 3×3 kernels."""
+def conditioned_8pt_rows(x1, x2):
+    """Mean-distance conditioning T1, T2 and the conditioned 8-point design A (n×9)."""
     def cond(x):
         c = x.mean(0)
         s = np.sqrt(2) / np.mean(np.linalg.norm(x - c, axis=1))
@@ -240,11 +239,21 @@ def numpy_8pt(x1, x2):
     T1, T2 = cond(x1), cond(x2)
     a = np.hstack([x1, np.ones((len(x1), 1))]) @ T1.T
     b = np.hstack([x2, np.ones((len(x2), 1))]) @ T2.T
-    A = np.einsum("ni,nj->nij", a, b).reshape(-1, 9)
-    w, V = np.linalg.eigh(A.T @ A)
-    U, s, Vt = np.linalg.svd(V[:, 0].reshape(3, 3))
+    return T1, T2, np.einsum("ni,nj->nij", a, b).reshape(-1, 9)
+
+
+def rank2_unconditioned(f, T1, T2):
+    """The nearest rank-2 matrix of the conditioned vector f, unconditioned, unit norm."""
+    U, s, Vt = np.linalg.svd(f.reshape(3, 3))
     F = T1.T @ (U @ np.diag([s[0], s[1], 0]) @ Vt) @ T2
     return F / np.linalg.norm(F)
+
+
+def numpy_8pt(x1, x2):
+    """The same algorithm with LAPACK (numpy): mean-distance conditioning, eigh of AᵀA,
+    rank 2 by SVD — the reference for the library's own 9×9 and 3×3 kernels."""
+    T1, T2, A = conditioned_8pt_rows(x1, x2)
+    return rank2_unconditioned(np.linalg.eigh(A.T @ A)[1][:, 0], T1, T2)
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -256,17 +265,8 @@ def test_8pt_kernels_match_lapack(seed, n):
 
 def svd_8pt(x1, x2):
     """numpy_8pt with the SVD of A itself instead of eigh of AᵀA (issue 12 §2)."""
-    def cond(x):
-        c = x.mean(0)
-        s = np.sqrt(2) / np.mean(np.linalg.norm(x - c, axis=1))
-        return np.array([[s, 0, -s * c[0]], [0, s, -s * c[1]], [0, 0, 1]])
-    T1, T2 = cond(x1), cond(x2)
-    a = np.hstack([x1, np.ones((len(x1), 1))]) @ T1.T
-    b = np.hstack([x2, np.ones((len(x2), 1))]) @ T2.T
-    A = np.einsum("ni,nj->nij", a, b).reshape(-1, 9)
-    U, s, Vt = np.linalg.svd(np.linalg.svd(A)[2][-1].reshape(3, 3))
-    F = T1.T @ (U @ np.diag([s[0], s[1], 0]) @ Vt) @ T2
-    return F / np.linalg.norm(F)
+    T1, T2, A = conditioned_8pt_rows(x1, x2)
+    return rank2_unconditioned(np.linalg.svd(A)[2][-1], T1, T2)
 
 
 def far_correspondence(x1, x2, F, far, which, angle):
