@@ -46,7 +46,7 @@ set -- ${ARM_OPTIONS:--Dlapack=disabled -Dmalloc=disabled}
 echo "== ARM Linux (armhf), $*, tests under qemu-arm"
 setup "$arm" --cross-file "$src/cross/arm-linux-gnueabihf.txt" --werror \
   "$@" -Dtools=false
-ninja -C "$arm" -j "$jobs" >/dev/null
+ninja -C "$arm" -j "$jobs" >"$arm.ninja.log" 2>&1 || { tail -n 30 "$arm.ninja.log"; exit 1; }
 failed=
 meson test -C "$arm" --suite c --suite embedded --print-errorlogs --num-processes "$jobs" \
   --timeout-multiplier 4 ||
@@ -59,7 +59,7 @@ for cpu in m7 m4; do
   setup "$d" --cross-file "$src/cross/cortex-$cpu.txt" --werror \
     -Dlapack=disabled -Dmalloc=disabled -Dstdio=disabled -Dtests=false -Dtools=false
   # the static library only: a shared library means nothing without an OS
-  ninja -C "$d" -j "$jobs" src/libporient.a >/dev/null
+  ninja -C "$d" -j "$jobs" src/libporient.a >"$d.ninja.log" 2>&1 || { tail -n 30 "$d.ninja.log"; exit 1; }
   for kind in malloc stdio; do
     sh "$src/tests/embedded/check_symbols.sh" arm-none-eabi-nm "$d/src/libporient.a" "$kind" ||
       failed="$failed cortex-$cpu-no-$kind"

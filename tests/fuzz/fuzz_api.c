@@ -552,7 +552,7 @@ static size_t huge(void)
     switch (u8() % 4) {
     case 0: return SIZE_MAX;
     case 1: return SIZE_MAX / 8 + 1;
-    case 2: return (size_t)1 << 40;
+    case 2: return SIZE_MAX / 64 + 1; /* just past the documented PO_EINVAL bound */
     default: return SIZE_MAX / 2;
     }
 }
