@@ -467,17 +467,6 @@ static void essential_8pt_exact_and_noisy(void **state)
     }
 }
 
-/* RMS Sampson distance of the correspondences under M (normalised coordinates) */
-static double sampson_rms_n(const double M[9], size_t n, const double *a, const double *b)
-{
-    double ss = 0, d;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        assert_int_equal(po_sampson_distance(M, a + 3 * i, b + 3 * i, &d), PO_OK);
-        ss += d * d;
-    }
-    return sqrt(ss / (double)n);
-}
 
 /*
  * Issue 12 §2: po_essential_8pt inherits the 8-point's normal equations. Exact data with one
@@ -502,8 +491,8 @@ static void essential_8pt_far_point(void **state)
                 assert_int_equal(po_essential_8pt(NPT, s.n1, s.n2, E), PO_OK);
                 tu_svd_8pt(NPT, s.n1, s.n2, F);
                 assert_int_equal(po_essential_project(F, Er), PO_OK);
-                est = sampson_rms_n(E, NPT, s.n1, s.n2);
-                ref = sampson_rms_n(Er, NPT, s.n1, s.n2);
+                est = tu_sampson_rms(E, NPT, s.n1, s.n2);
+                ref = tu_sampson_rms(Er, NPT, s.n1, s.n2);
                 eps_floor = 1e-14 + 1e-15 * fmax(tu_absmax(s.n1, 3 * NPT), tu_absmax(s.n2, 3 * NPT));
                 if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
                     print_message("far 1e%d in image %d, seed %llu: Sampson RMS %.3g, SVD %.3g\n",

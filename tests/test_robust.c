@@ -620,17 +620,6 @@ static double norm9(const double *v)
                 v[5] * v[5] + v[6] * v[6] + v[7] * v[7] + v[8] * v[8]);
 }
 
-static double sampson_rms(const double F[9], size_t n, const double *x1, const double *x2)
-{
-    double s = 0;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        double d;
-        assert_int_equal(po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d), PO_OK);
-        s += d * d;
-    }
-    return sqrt(s / (double)n);
-}
 
 static void sampson_r2(const double F[9], size_t n, const double *x1, const double *x2,
                        double *r2)
@@ -686,8 +675,8 @@ static void fundamental_outlier_levels(void **state)
         assert_int_equal(info.n_inliers, cnt);
         /* as accurate as the all-inlier estimate */
         assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
-        rms_all = sampson_rms(Fall, n_in, s.x[0], s.x[1]);
-        rms = sampson_rms(F, n_in, s.x[0], s.x[1]);
+        rms_all = tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]);
+        rms = tu_sampson_rms(F, n_in, s.x[0], s.x[1]);
         if (rms > 1.02 * rms_all)
             fail_msg("outliers %.0f%%: true-inlier Sampson RMS %.4f vs all-inlier 8-point %.4f",
                      100 * outl[k], rms, rms_all);
@@ -700,8 +689,8 @@ static void fundamental_outlier_levels(void **state)
             double e, e_all;
             tu_project(s.P[0], n_in, s.X, 0, NULL, y1);
             tu_project(s.P[1], n_in, s.X, 0, NULL, y2);
-            e = sampson_rms(F, n_in, y1, y2);
-            e_all = sampson_rms(Fall, n_in, y1, y2);
+            e = tu_sampson_rms(F, n_in, y1, y2);
+            e_all = tu_sampson_rms(Fall, n_in, y1, y2);
             if (e > (outl[k] > 0.75 ? 1.5 : 1.25) * e_all)
                 fail_msg("outliers %.0f%%: F error %.4f px vs all-inlier 8-point %.4f px",
                          100 * outl[k], e, e_all);
@@ -739,7 +728,7 @@ static void fundamental_prosac_stops_early(void **state)
         assert_int_equal(po_fundamental_from_projections(s.P[0], s.P[1], Ft), PO_OK);
         sampson_r2(Ft, n, s.x[0], s.x[1], r2);
         assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
-        rms_all = sampson_rms(Fall, n_in, s.x[0], s.x[1]);
+        rms_all = tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]);
         for (v = 0; v < 2; v++) { /* 0: uniform, 1: PROSAC */
             po_robust_options_init(&opt);
             info.size = sizeof info;
@@ -750,7 +739,7 @@ static void fundamental_prosac_stops_early(void **state)
                              PO_OK);
             it[v] = info.iterations;
             assert_int_equal(info.stop_reason, PO_STOP_CONFIDENCE);
-            rms[v] = sampson_rms(F[v], n_in, s.x[0], s.x[1]);
+            rms[v] = tu_sampson_rms(F[v], n_in, s.x[0], s.x[1]);
             if (v == 0)
                 check_marks(mask[v], n, n_in, r2, 1.0, 0.93, outl[k] > 0.65 ? 0.97 : 0.99);
             if (rms[v] > 1.02 * rms_all)
@@ -908,7 +897,7 @@ static void fundamental_dominant_plane(void **state)
         off += mask[i] != 0;
     assert_true(off >= 27);
     /* the epipolar geometry, not just the plane: the true F explains the estimate's inliers */
-    assert_true(sampson_rms(F, 30, s.x[0] + 450, s.x[1] + 450) < 0.8);
+    assert_true(tu_sampson_rms(F, 30, s.x[0] + 450, s.x[1] + 450) < 0.8);
 }
 
 static void fundamental_degenerate_input(void **state)
@@ -1108,8 +1097,8 @@ static void fundamental_vgg(void **state)
         inject_outliers(&r, n_in, n, x2);
         assert_int_equal(po_ransac_fundamental(n, x1, x2, NULL, F, mask, &cnt), PO_OK);
         assert_int_equal(po_fundamental_8pt(n_in, x1, x2, Fall), PO_OK);
-        rms_all = sampson_rms(Fall, n_in, x1, x2);
-        rms = sampson_rms(F, n_in, x1, x2);
+        rms_all = tu_sampson_rms(Fall, n_in, x1, x2);
+        rms = tu_sampson_rms(F, n_in, x1, x2);
         tp = count_true(mask, n_in);
         if (!((double)tp >= 0.95 * (double)n_in) || rms > 1.10 * rms_all || cnt - tp > n_in / 50)
             fail_msg("VGG %d-%d: %zu of %zu true marked (%zu in all), Sampson RMS %.3f vs %.3f",
@@ -1187,15 +1176,15 @@ static void essential_outlier_levels(void **state)
         f_of_e(Ki, Eall, Fall);
         /* at 80% (80 inliers, 320 outliers) four outliers lie within the bands of the true
          * geometry and pull E: measured 1.03 there */
-        if (sampson_rms(F, n_in, s.x[0], s.x[1]) >
-            (levels[k] > 0.65 ? 1.04 : 1.02) * sampson_rms(Fall, n_in, s.x[0], s.x[1]))
+        if (tu_sampson_rms(F, n_in, s.x[0], s.x[1]) >
+            (levels[k] > 0.65 ? 1.04 : 1.02) * tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]))
             fail_msg("E at %.0f%%: true-inlier Sampson RMS %.4f vs %.4f", 100 * levels[k],
-                     sampson_rms(F, n_in, s.x[0], s.x[1]),
-                     sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+                     tu_sampson_rms(F, n_in, s.x[0], s.x[1]),
+                     tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]));
         tu_project(s.P[0], n_in, s.X, 0, NULL, y1);
         tu_project(s.P[1], n_in, s.X, 0, NULL, y2);
-        e = sampson_rms(F, n_in, y1, y2);
-        e_all = sampson_rms(Fall, n_in, y1, y2);
+        e = tu_sampson_rms(F, n_in, y1, y2);
+        e_all = tu_sampson_rms(Fall, n_in, y1, y2);
         /* at 80% outliers the final Tukey step (c = 3t) takes in the outliers within 3 px:
          * measured 2.3 (0.15 px; 1.45 without the M-estimator) */
         if (e > (levels[k] > 0.65 ? 2.5 : 1.25) * e_all || e > 0.2)
@@ -1361,8 +1350,8 @@ static size_t many_to_one_two_views(int kind, size_t view)
             k += mask[i] != 0;
         assert_int_equal(k, cnt);
         assert_int_equal(info.n_inliers, cnt);
-        rms = sampson_rms(F, 60, s.x[0], s.x[1]);
-        rms_all = sampson_rms(Fall, 60, s.x[0], s.x[1]);
+        rms = tu_sampson_rms(F, 60, s.x[0], s.x[1]);
+        rms_all = tu_sampson_rms(Fall, 60, s.x[0], s.x[1]);
         assert_int_equal(po_epipoles_from_fundamental(F, e[0], e[1]), PO_OK);
         de = dist_h(e[view], s.x[view]);
         marked = many_to_one_marked(mask);
@@ -1748,9 +1737,9 @@ static void refine_builtin_models(void **state)
     /* F */
     assert_int_equal(po_fundamental_8pt(m, s.x[0], s.x[1], F), PO_OK);
     assert_int_equal(po_fundamental_8pt(n_in, s.x[0], s.x[1], Fall), PO_OK);
-    assert_true(sampson_rms(F, n_in, s.x[0], s.x[1]) > 1.5 * sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+    assert_true(tu_sampson_rms(F, n_in, s.x[0], s.x[1]) > 1.5 * tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]));
     assert_int_equal(po_refine_fundamental(n, s.x[0], s.x[1], PO_MEST_CAUCHY, 1.0, 30, F), PO_OK);
-    assert_true(sampson_rms(F, n_in, s.x[0], s.x[1]) <= 1.02 * sampson_rms(Fall, n_in, s.x[0], s.x[1]));
+    assert_true(tu_sampson_rms(F, n_in, s.x[0], s.x[1]) <= 1.02 * tu_sampson_rms(Fall, n_in, s.x[0], s.x[1]));
     /* P */
     assert_int_equal(po_dlt(m, s.x[0], s.X, P), PO_OK);
     assert_int_equal(po_dlt(n_in, s.x[0], s.X, Pall), PO_OK);
@@ -1788,8 +1777,8 @@ static void refine_builtin_models(void **state)
                                              10, E), PO_OK);
         f_of_e(Ki, E, FE);
         f_of_e(Ki, Eall, FEall);
-        assert_true(sampson_rms(FE, n_in, s.x[0], s.x[1]) <=
-                    1.02 * sampson_rms(FEall, n_in, s.x[0], s.x[1]));
+        assert_true(tu_sampson_rms(FE, n_in, s.x[0], s.x[1]) <=
+                    1.02 * tu_sampson_rms(FEall, n_in, s.x[0], s.x[1]));
     }
     /* bad input: outputs untouched */
     memcpy(Fall, F, sizeof F);
@@ -1896,8 +1885,8 @@ static void refine_far_point(void **state)
             assert_int_equal(po_refine_fundamental(16, s.x[0], s.x[1], PO_MEST_CAUCHY, 1.0, 5, F),
                              PO_OK);
             tu_svd_8pt(16, s.x[0], s.x[1], Fr);
-            est = sampson_rms(F, 16, s.x[0], s.x[1]);
-            ref = sampson_rms(Fr, 16, s.x[0], s.x[1]);
+            est = tu_sampson_rms(F, 16, s.x[0], s.x[1]);
+            ref = tu_sampson_rms(Fr, 16, s.x[0], s.x[1]);
             eps_floor = 1e-11 + 1e-15 * fmax(tu_absmax(s.x[0], 48), tu_absmax(s.x[1], 48));
             if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
                 print_message("far 1e%d in image 1, seed %d: F Sampson RMS %.3g, SVD %.3g\n",

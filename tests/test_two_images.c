@@ -469,7 +469,6 @@ static void eight_point_degenerate(void **state)
 /* ---- one correspondence far from the others (issue 12 §2: normal equations) ---- */
 
 /* RMS Sampson distance (pixels) of the correspondences under F (defined below) */
-static double sampson_rms(const double F[9], size_t n, const double *x1, const double *x2);
 
 /* the scene's last correspondence replaced by one `far` times farther out (testutil) */
 static void far_correspondence(double far, int which, double angle)
@@ -502,8 +501,8 @@ static void eight_point_far_point(void **state)
                 far_correspondence(far, which, 0.7 * (double)seed);
                 assert_int_equal(po_fundamental_8pt(S.n, S.x1, S.x2, F), PO_OK);
                 tu_svd_8pt(S.n, S.x1, S.x2, Fr);
-                est = sampson_rms(F, S.n, S.x1, S.x2);
-                ref = sampson_rms(Fr, S.n, S.x1, S.x2);
+                est = tu_sampson_rms(F, S.n, S.x1, S.x2);
+                ref = tu_sampson_rms(Fr, S.n, S.x1, S.x2);
                 eps_floor = 1e-11 + 1e-15 * fmax(tu_absmax(S.x1, 3 * S.n), tu_absmax(S.x2, 3 * S.n));
                 if (getenv("PORIENT_TEST_VERBOSE") || !(est <= 10.0 * ref + eps_floor))
                     print_message("far %g in image(s) %d, seed %llu: Sampson RMS %.3g, SVD %.3g\n",
@@ -683,16 +682,6 @@ static void focal_lengths(void **state)
 
 /* ---- real data: VGG Model House and Corridor ---- */
 
-static double sampson_rms(const double F[9], size_t n, const double *x1, const double *x2)
-{
-    double s = 0, d;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        assert_int_equal(po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d), PO_OK);
-        s += d * d;
-    }
-    return sqrt(s / (double)n);
-}
 
 /* every pair of views i, i+1 and i, i+2: the 8-point F fits the measured corners about as
  * well as the F of the given (bundle-adjusted) cameras, measured by the Sampson RMS */
@@ -738,8 +727,8 @@ static void vgg_set(const char *dir, const char *prefix, int nviews, double *wor
                 continue;
             assert_int_equal(po_fundamental_8pt(n, S.x1, S.x2, F), PO_OK);
             assert_int_equal(po_fundamental_from_projections(P[i], P[j], Fp), PO_OK);
-            ours = sampson_rms(F, n, S.x1, S.x2);
-            given = sampson_rms(Fp, n, S.x1, S.x2);
+            ours = tu_sampson_rms(F, n, S.x1, S.x2);
+            given = tu_sampson_rms(Fp, n, S.x1, S.x2);
             assert_true(given < 0.7);
             assert_true(ours < 1.15 * given && ours > 0.85 * given);
             if (ours / given > *worst_ratio)

@@ -1,4 +1,5 @@
 #include "testutil.h"
+#include "porient.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -476,4 +477,15 @@ double tu_absmax(const double *v, size_t n)
     for (i = 0; i < n; i++)
         m = fmax(m, fabs(v[i]));
     return m;
+}
+
+double tu_sampson_rms(const double F[9], size_t n, const double *x1, const double *x2)
+{
+    double ss = 0.0, d;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        assert_int_equal(po_sampson_distance(F, x1 + 3 * i, x2 + 3 * i, &d), PO_OK);
+        ss += d * d;
+    }
+    return sqrt(ss / (double)n);
 }

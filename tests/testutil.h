@@ -66,6 +66,10 @@ double tu_absmax(const double *v, size_t n);
 void tu_far_correspondence(size_t n, double *x1, double *x2, const double F[9], double far,
                            int which, double angle);
 
+/* RMS of po_sampson_distance over n correspondences (n×3 each), x1ᵀ F x2 = 0; fails the test
+ * when a distance is refused */
+double tu_sampson_rms(const double F[9], size_t n, const double *x1, const double *x2);
+
 /* ---- seeded synthetic scenes (shared by all test files) ---- */
 
 typedef struct tu_rng {
