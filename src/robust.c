@@ -30,6 +30,7 @@
 #define CAP_MIN 10000.0    /* at least this (the former fixed default), */
 #define CAP_MAX 1e7        /* at most this (models of large samples) */
 #define CONFIRM_FRAC 0.25  /* a confirming model explains this share of the best's inliers */
+#define RESCUE_SHARE 0.7   /* a runner-up with this share of the best's inliers is refitted */
 #define NO_MODEL_SAMPLES 10000 /* samples without any model before a run gives up (PO_STOP_NO_MODEL) */
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
@@ -710,6 +711,34 @@ static void local_optimize(engine *e, int full, size_t drawn)
     }
 }
 
+/*
+ * A runner-up of the sampling loop refitted: a candidate that lost to the best but explains
+ * at least RESCUE_SHARE of its inliers gets the least squares of its own inliers once, as a
+ * new best gets lo_iterate. A minimal model from an all-inlier sample at σ = t/2 explains
+ * only 40–80% of the inliers (a 7-point F: 34 to 66 of 80), and its MSAC cost can lie
+ * above that of a false consensus locally optimised before it (80% outliers, a planar
+ * cluster under a second motion: 65 inliers, 45 of them on the plane); local optimisation
+ * of new bests alone then never reaches the true consensus: the run ended at the cap with
+ * 25 times the error of the true-inlier fit (test_robust_outliers). Measured: 80%
+ * structured outliers, 30 scenes of that file's kinds, all within 11% of the true-inlier
+ * fit (one wrong before); at 90% real outliers 3 of 60 thinnings beyond 5% of USAC_MAGSAC's
+ * true-match error (6 before); bench_robust's times unchanged (the 80% scenes 20% faster:
+ * the true consensus is found sooner). Three refits, or a share of 0.5, cost 10% more
+ * time at 60% outliers for no gain. Returns nonzero if the refit became the best.
+ */
+static int rescue(engine *e, const double *model, size_t count)
+{
+    size_t k;
+    if (!e->o.local_optimization || !e->m->refit || !e->have_best ||
+        (double)count < RESCUE_SHARE * (double)e->best_count)
+        return 0;
+    memcpy(e->tmp, model, sizeof(double) * e->dim);
+    k = collect(e, e->tmp, e->t2, e->inl);
+    if (k < e->min_refit || e->m->refit(e->user, k, e->inl, NULL, e->tmp) != 0)
+        return 0;
+    return try_accept(e, e->tmp, 0);
+}
+
 /* the chance that one sample is all-inlier and its model survives the SPRT, for `count`
  * inliers: εᵐ (1 − 1/A) */
 static double good_sample_chance(const engine *e, size_t count)
@@ -1061,7 +1090,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
                   (double)(count - m->sample_size) >=
                       CONFIRM_FRAC * (double)(count_before - m->sample_size))))
                 e->confirmed = 2; /* confirms the best of this sample's draw */
-            if (!accept_scored(e, c, cost, count, 0))
+            if (!accept_scored(e, c, cost, count, 0) && !rescue(e, c, count))
                 continue;
             if (e->o.degeneracy && m->improve) {
                 memcpy(e->tmp, e->best, sizeof(double) * e->dim);

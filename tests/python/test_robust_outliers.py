@@ -103,10 +103,12 @@ def test_fundamental_real_matches_90_percent(motorcycle, ratio_max, seed):
     RMS. The best of the sampling loop often lies in a neighbouring basin of the MSAC cost,
     which a polish of it does not leave; the repeated rounds of the final local optimisation
     reach the lower one (these two thinnings: 1.06 and 3.4 times USAC_MAGSAC's error with a
-    single round of eight inner samples). Over ten thinnings each, 18 of 20 cases are within
-    5% (15 before); raw seed 5 (1.19) and ratio-tested seed 6 (1.16) are not. No bound
-    against the exact F here: with 19 true matches both estimators are up to 1.3 times its
-    error, and USAC_MAGSAC 3.5 times on some thinnings."""
+    single round of eight inner samples). Over thirty thinnings each, 57 of 60 cases are
+    within 5% (54 before the refit of runners-up in robust.c, rescue); raw seeds 2 (1.28)
+    and 5 (1.17) and ratio-tested seed 6 (1.14) are not, and USAC_MAGSAC is more than 5%
+    worse than porient on 29 of the 60. No bound against the exact F here: with 19 true
+    matches both estimators are up to 1.3 times its error, and USAC_MAGSAC 3.5 times on
+    some thinnings."""
     x1, x2, true = motorcycle_case(motorcycle, ratio_max, 0.9, seed)
     assert abs((~true).mean() - 0.9) < 0.01
     F, info = porient.ransac_fundamental(x1, x2, threshold=1.0)
@@ -178,9 +180,9 @@ def structured_scene(rng, n, outliers, kind, sigma=0.5):
 
 
 @pytest.mark.parametrize("kind", ["uniform", "repeated", "nearline", "motion", "plane"])
-@pytest.mark.parametrize("outliers", [0.5, 0.7])
+@pytest.mark.parametrize("outliers", [0.5, 0.7, 0.8])
 def test_fundamental_structured_outliers_vs_magsac(kind, outliers):
-    """Structured outliers at 50% and 70%: porient's true-inlier Sampson RMS is within 5% of
+    """Structured outliers at 50%, 70% and 80%: porient's true-inlier Sampson RMS is within 5% of
     USAC_MAGSAC's and within 10% of that of the fit to the true matches alone."""
     seeds = {"uniform": 1, "repeated": 2, "nearline": 3, "motion": 4, "plane": 5}
     rng = np.random.default_rng(100 * seeds[kind] + int(100 * outliers))
@@ -203,6 +205,24 @@ def test_fundamental_many_to_one_half():
     err = rms(F, x1[:n_in], x2[:n_in])
     assert err <= 1.05 * rms(magsac(x1, x2), x1[:n_in], x2[:n_in])
     assert err <= 1.1 * rms(Fall, x1[:n_in], x2[:n_in])
+
+
+def test_fundamental_plane_runner_up_80_percent():
+    """80% outliers with a planar cluster under a second motion (48 points, 80 true): the
+    false consensus of the plane (65 inliers, 45 on the plane) is found first and, locally
+    optimised, has a lower MSAC cost than any minimal model from the true matches (34 to 66
+    of the 80 inliers at σ = t/2). Without the refit of such runners-up the run ended at
+    the cap with 25 times the true-inlier fit's error; now the true F, on a confirmed
+    bound, as USAC_MAGSAC finds it."""
+    rng = np.random.default_rng(1003)
+    x1, x2, n_in, _ = structured_scene(rng, 400, 0.8, "plane")
+    F, info = porient.ransac_fundamental(x1, x2, threshold=1.0)
+    assert info["stop_reason"] == "confidence" and info["confidence"] >= 0.999
+    Fall, _ = porient.ransac_fundamental(x1[:n_in], x2[:n_in], threshold=1.0)
+    err = rms(F, x1[:n_in], x2[:n_in])
+    assert err <= 1.1 * rms(Fall, x1[:n_in], x2[:n_in])
+    assert err <= 1.05 * rms(magsac(x1, x2), x1[:n_in], x2[:n_in])
+    assert info["inliers"][:n_in].mean() >= 0.9 and info["inliers"][n_in:].sum() <= 10
 
 
 def test_fundamental_80_percent_default_cap():
