@@ -1,5 +1,5 @@
 /*
- * Spec §3, German §3.1.1: the calibration matrix K of eq. (2)/(6) and the rotation R of the
+ * EN §3.1, DE §3.1.1: the calibration matrix K of EN (2) / DE (6) and the rotation R of the
  * exterior orientation (ω-φ-κ, unit quaternion, axis-angle). Conventions in camera.h.
  */
 #include <math.h>
@@ -20,7 +20,7 @@ po_status po_calibration_from_params(double c, double s, double m, double xH, do
         return PO_EDEGENERATE;
     if (!isfinite(c * s) || !isfinite(c * (1.0 + m)))
         return PO_ENONFINITE; /* K12 or K22 overflows */
-    /* eq. (2): K = (1 s xH; 0 1+m yH; 0 0 1) · Diag(c, c, 1) */
+    /* EN (2): K = (1 s xH; 0 1+m yH; 0 0 1) · Diag(c, c, 1) */
     K[0] = c;   K[1] = c * s;         K[2] = xH;
     K[3] = 0.0; K[4] = c * (1.0 + m); K[5] = yH;
     K[6] = 0.0; K[7] = 0.0;           K[8] = 1.0;

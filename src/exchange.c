@@ -1,5 +1,5 @@
 /*
- * The P-matrix exchange format of German spec §3.1.2 (docs/exchange-format.md): a strict
+ * The P-matrix exchange format of DE §3.1.2 (docs/exchange-format.md): a strict
  * reader from memory and a writer into a caller's buffer. The reader runs twice over the
  * text: once to check everything but name uniqueness and to count, once to fill the
  * caller's arrays, so nothing is written unless the file is good and fits.

@@ -1,5 +1,5 @@
 /*
- * Correction grids (German spec §3.1.2, P_a = dK · P with dK = [[1,0,Δx'],[0,1,Δy'],[0,0,1]]):
+ * Correction grids (DE §3.1.2, P_a = dK · P with dK = [[1,0,Δx'],[0,1,Δy'],[0,0,1]]):
  * an observed point x_a and the projective point x = P X satisfy x_a = x + Δ(x_a), the
  * corrections being a function of the observed position, given at grid nodes and
  * interpolated bilinearly. Also the image-convention matrices and the object offset.

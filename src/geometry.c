@@ -1,5 +1,5 @@
 /*
- * Spec §2: homogeneous points, lines and planes; join ∧ and meet ∩; Plücker lines;
+ * EN §2 / DE §2: homogeneous points, lines and planes; join ∧ and meet ∩; Plücker lines;
  * the Jacobians A(X) (6×4) and B(L) (4×4); incidence tests; Hartley conditioning.
  */
 #include <math.h>
@@ -18,7 +18,7 @@ void po_meet_lines2(const double l[3], const double m[3], double x[3])
 
 void po_join_points3(const double X[4], const double Y[4], double L[6])
 {
-    /* eq. (1): L = (X4·Y − Y4·X ; X × Y); computed into locals so L may alias nothing */
+    /* DE (1): L = (X4·Y − Y4·X ; X × Y); computed into locals so L may alias nothing */
     double L0 = X[3] * Y[0] - Y[3] * X[0];
     double L1 = X[3] * Y[1] - Y[3] * X[1];
     double L2 = X[3] * Y[2] - Y[3] * X[2];
@@ -36,7 +36,7 @@ void po_line_dual(const double L[6], double Lbar[6])
 
 void po_meet_planes(const double A[4], const double B[4], double L[6])
 {
-    /* §2: the dual of A ∩ B is A ∧ B, the join formula applied to the plane vectors */
+    /* EN §2: the dual of A ∩ B is A ∧ B, the join formula applied to the plane vectors */
     double Lbar[6];
     po_join_points3(A, B, Lbar);
     po_line_dual(Lbar, L);
@@ -71,7 +71,7 @@ double po_line_plucker(const double L[6])
 
 void po_join_matrix_point(const double X[4], double A[24])
 {
-    /* A(X) of §2, rows as printed, X = (U, V, W, T) */
+    /* A(X) of EN §2, rows as printed, X = (U, V, W, T) */
     const double U = X[0], V = X[1], W = X[2], T = X[3];
     const double M[24] = {
         T, 0, 0, -U,
@@ -88,7 +88,7 @@ void po_join_matrix_point(const double X[4], double A[24])
 
 void po_join_matrix_line(const double L[6], double B[16])
 {
-    /* B(L) of §2 as printed */
+    /* B(L) of EN §2 as printed */
     const double M[16] = {
         0, L[2], -L[1], -L[3],
         -L[2], 0, L[0], -L[4],
@@ -102,7 +102,7 @@ void po_join_matrix_line(const double L[6], double B[16])
 
 void po_skew(const double x[3], double S[9])
 {
-    /* S(x) y = x × y (spec §5.1, S_T) */
+    /* S(x) y = x × y (EN §5.1 S_T, DE §4.1 S_X) */
     double x0 = x[0], x1 = x[1], x2 = x[2];
     S[0] = 0;   S[1] = -x2; S[2] = x1;
     S[3] = x2;  S[4] = 0;   S[5] = -x0;
@@ -174,7 +174,7 @@ int po_lines_intersect(const double L[6], const double M[6], double tol)
     int i;
     po_line_dual(M, Mbar);
     for (i = 0; i < 6; i++)
-        r += L[i] * Mbar[i]; /* ⟨L, M⟩ = Lᵀ M̄ (§2) */
+        r += L[i] * Mbar[i]; /* ⟨L, M⟩ = Lᵀ M̄ (EN §2) */
     return small_residual(r, poi_norm(L, 6), poi_norm(M, 6), tol);
 }
 

@@ -1,5 +1,5 @@
 /*
- * One image (English §3–4, German §3): projection of points and lines, rays and planes,
+ * One image (EN §3–4, DE §3): projection of points and lines, rays and planes,
  * the DLT from points, from lines and from both, and the decomposition P → K, R, X0.
  * Conventions in include/porient/one_image.h.
  */
@@ -13,7 +13,7 @@
 /* singular-value ratio σ_min'/σ_max below which a system counts as degenerate */
 #define DEGENERATE_RATIO 1e-6
 
-/* ---- §3.1: points ---------------------------------------------------------------------- */
+/* ---- EN §3.1: points ---------------------------------------------------------------------- */
 
 void po_compose_krx(const double K[9], const double R[9], const double X0[3], double P[12])
 {
@@ -21,7 +21,7 @@ void po_compose_krx(const double K[9], const double R[9], const double X0[3], do
     int i;
     poi_matmul(3, 3, 3, K, R, KR);
     for (i = 0; i < 3; i++) {
-        /* eq. (7): P = K R (I | −X0) */
+        /* DE (7): P = K R (I | −X0) */
         P[4 * i + 0] = KR[3 * i + 0];
         P[4 * i + 1] = KR[3 * i + 1];
         P[4 * i + 2] = KR[3 * i + 2];
@@ -75,11 +75,11 @@ po_status po_projection_centre(const double P[12], double X0[4])
     return PO_OK;
 }
 
-/* ---- §3.2–3.3: lines ------------------------------------------------------------------- */
+/* ---- EN §3.2–3.3: lines ------------------------------------------------------------------- */
 
 void po_line_projection_matrix(const double P[12], double Pbar[18])
 {
-    /* German eq. (11): rows 2∧3, 3∧1, 1∧2 with the point-join formula of eq. (1) */
+    /* DE (11): rows 2∧3, 3∧1, 1∧2 with the point-join formula of DE (1) */
     po_join_points3(P + 4, P + 8, Pbar);
     po_join_points3(P + 8, P, Pbar + 6);
     po_join_points3(P, P + 4, Pbar + 12);
@@ -103,7 +103,7 @@ void po_projection_ray(const double P[12], const double x[3], double L[6])
     double Pb[18], Lbar[6];
     int k;
     po_line_projection_matrix(P, Pb);
-    /* §3.3: L̄' = P̄ᵀ x' = u'·(2∧3) + v'·(3∧1) + w'·(1∧2), the ray in dual coordinates */
+    /* EN §3.3: L̄' = P̄ᵀ x' = u'·(2∧3) + v'·(3∧1) + w'·(1∧2), the ray in dual coordinates */
     for (k = 0; k < 6; k++)
         Lbar[k] = Pb[k] * x[0] + Pb[6 + k] * x[1] + Pb[12 + k] * x[2];
     po_line_dual(Lbar, L);
@@ -112,7 +112,7 @@ void po_projection_ray(const double P[12], const double x[3], double L[6])
 void po_projection_plane(const double P[12], const double l[3], double A[4])
 {
     int k;
-    /* §3.3: A' = Pᵀ l' = a'·1 + b'·2 + c'·3 */
+    /* EN §3.3: A' = Pᵀ l' = a'·1 + b'·2 + c'·3 */
     for (k = 0; k < 4; k++)
         A[k] = P[k] * l[0] + P[4 + k] * l[1] + P[8 + k] * l[2];
 }
@@ -121,7 +121,7 @@ void po_coordinate_planes(const double P[12], const double x[3], double A[4], do
 {
     int k;
     for (k = 0; k < 4; k++) {
-        /* German eq. (10): A = u'·3 − w'·1, B = v'·3 − w'·2 */
+        /* DE (10): A = u'·3 − w'·1, B = v'·3 − w'·2 */
         A[k] = x[0] * P[8 + k] - x[2] * P[k];
         B[k] = x[1] * P[8 + k] - x[2] * P[4 + k];
     }
@@ -133,13 +133,13 @@ void po_line_conditions(const double P[12], const double l[3], double Abar[6], d
     int k;
     po_line_projection_matrix(P, Pb);
     for (k = 0; k < 6; k++) {
-        /* German eq. (12): Ā = a'·3̄ − c'·1̄, B̄ = b'·3̄ − c'·2̄ */
+        /* DE (12): Ā = a'·3̄ − c'·1̄, B̄ = b'·3̄ − c'·2̄ */
         Abar[k] = l[0] * Pb[12 + k] - l[2] * Pb[k];
         Bbar[k] = l[1] * Pb[12 + k] - l[2] * Pb[6 + k];
     }
 }
 
-/* ---- decomposition, German eqs. (13)–(16) ----------------------------------------------- */
+/* ---- decomposition, DE (13)–(16) ----------------------------------------------- */
 
 po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], double R[9],
                               double X0[3], double *lambda)
@@ -159,7 +159,7 @@ po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], d
     nm = poi_norm(M, 9);
     if (!(fabs(det) > 1e-12 * nm * nm * nm))
         return PO_EDEGENERATE; /* camera at infinity, or rank P < 3 */
-    /* eq. (13): X0 = −M⁻¹ p4 = −adj(M) p4 / det M */
+    /* DE (13): X0 = −M⁻¹ p4 = −adj(M) p4 / det M */
     poi_adj3(M, A);
     for (i = 0; i < 3; i++)
         X[i] = -poi_dot3(A + 3 * i, p4) / det;
@@ -168,7 +168,7 @@ po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], d
      * Kq D, D Q with D = diag(±1, ±1, ±1), det D = +1. K33 = 1 and K11, K22 > 0 leave one
      * choice: λ = Kq33, which has the sign of det M (det K > 0, det R = 1), and
      * D = diag(sign λ, sign λ, 1), so K = Kq D / λ has a positive diagonal and R = D Q stays
-     * proper. (The Cholesky route of eqs. 14–15, K Kᵀ = M Mᵀ, gives the same K, R but
+     * proper. (The Cholesky route of DE (14)–(15), K Kᵀ = M Mᵀ, gives the same K, R but
      * squares the condition number of M.)
      */
     poi_rq3(M, Kq, Q);
@@ -494,7 +494,7 @@ static double lambda_min_spd4(const double M[16])
 
 /*
  * The normal matrix N = Cᵀ C of the conditioned DLT system (rows (−Xᵀ, 0ᵀ, u Xᵀ) and
- * (0ᵀ, −Xᵀ, v Xᵀ) per point, spec §4.2) has the block structure
+ * (0ᵀ, −Xᵀ, v Xᵀ) per point, EN §4.2) has the block structure
  *     N = ( M  0  −Cu ;  0  M  −Cv ;  −Cu  −Cv  D )
  * with the 4×4 moments M = Σ X Xᵀ, Cu = Σ u X Xᵀ, Cv = Σ v X Xᵀ, D = Σ (u² + v²) X Xᵀ.
  * Packed upper triangles, 10 entries each.
@@ -635,7 +635,7 @@ static void dlt_conditioned(const double x[3], const double X[4], const double c
 
 /*
  * The conditioned u from an SVD of the DLT system itself (see linalg.h: normal equations):
- * its rows (spec §4.2) streamed again into a 12×12 QR factor, its null vector by
+ * its rows (EN §4.2) streamed again into a 12×12 QR factor, its null vector by
  * poi_qr_null. PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
  */
 static po_status dlt_by_qr(size_t n, const double *x, const double *X, const double c2[2],
@@ -890,7 +890,7 @@ static void orth_complement(const double l[3], double e1[3], double e2[3])
 
 /*
  * Plane through two rays given in dual coordinates (rows of P̄): the null vector of
- * (B(D1); B(D2)) (8×4), as B(L̄) A = 0 iff the plane A contains L (A ∩ L = −B(L̄) A, §2).
+ * (B(D1); B(D2)) (8×4), as B(L̄) A = 0 iff the plane A contains L (A ∩ L = −B(L̄) A, EN §2).
  * Returns 0 when the two rays do not span one plane (second singular value ≈ 0).
  */
 static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
@@ -906,7 +906,7 @@ static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
 }
 
 /*
- * P from an estimated P̄ (English end of §4.2): each row of P is the plane of two principal
+ * P from an estimated P̄ (end of EN §4.2): each row of P is the plane of two principal
  * rays, 1 = (3∩1) ∧ (1∩2), 2 = (1∩2) ∧ (2∩3), 3 = (2∩3) ∧ (3∩1); the planes come with
  * unknown scales α_k, fixed by P̄ = (2∧3, 3∧1, 1∧2): α2 α3 = μ σ1, α3 α1 = μ σ2,
  * α1 α2 = μ σ3 with σ_k the least-squares ratio of row k of P̄ to the join of the unit
@@ -1054,7 +1054,7 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
         vv = s2 * (xi[1] / xi[2] - c2[1]);
         condition_point3(X + 4 * i, c3, s3, Xc);
         for (k = 0; k < 4; k++) {
-            /* spec §4.2: (−Xᵀ, 0ᵀ, x' Xᵀ) and (0ᵀ, −Xᵀ, y' Xᵀ) */
+            /* EN §4.2: (−Xᵀ, 0ᵀ, x' Xᵀ) and (0ᵀ, −Xᵀ, y' Xᵀ) */
             r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
             r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
         }

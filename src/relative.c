@@ -1,6 +1,6 @@
 /*
- * Spec §5.1-5.2, calibrated half: essential matrix, five-point and linear estimation,
- * relative orientation by the spec's three steps plus cheirality, triangulation.
+ * EN §5.1–5.2 (DE §4), calibrated half: essential matrix, five-point and linear estimation,
+ * relative orientation by the three steps of EN §5.2 plus cheirality, triangulation.
  * Conventions: include/porient/relative.h (E = S(T) R^T, n1^T E n2 = 0).
  */
 #include <float.h>
@@ -52,7 +52,7 @@ static int inv3(const double M[9], double Mi[9])
     return poi_finite(Mi, 9);
 }
 
-/* ---- spec §5.1: the essential matrix ------------------------------------------------ */
+/* ---- EN §5.1: the essential matrix ------------------------------------------------ */
 
 po_status po_essential_from_orientation(const double R[9], const double T[3], double E[9])
 {
@@ -63,7 +63,7 @@ po_status po_essential_from_orientation(const double R[9], const double T[3], do
         return PO_ENONFINITE;
     if (!(poi_norm(T, 3) > 0.0))
         return PO_EDEGENERATE;
-    /* eq. (3): E = S_T R^-1 = S(T) R^T */
+    /* EN (3): E = S_T R^-1 = S(T) R^T */
     po_skew(T, S);
     transpose3(R, Rt);
     poi_matmul(3, 3, 3, S, Rt, G);
@@ -150,7 +150,7 @@ static double max_abs(const double *c, int n)
     return m;
 }
 
-/* ---- spec §5.2: five-point solver (Nistér 2004) --------------------------------------- */
+/* ---- EN §5.2: five-point solver (Nistér 2004) --------------------------------------- */
 
 /*
  * Null space of the five constraints (n1 (x) n2)^T e = 0 (e = vec E, row-major): Householder
@@ -880,7 +880,7 @@ po_status po_essential_5pt(const double x1[15], const double x2[15], double E[90
     return PO_OK;
 }
 
-/* ---- spec §5.2: linear estimate from n >= 8 points ----------------------------------- */
+/* ---- EN §5.2: linear estimate from n >= 8 points ----------------------------------- */
 
 po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double E[9])
 {
@@ -898,7 +898,7 @@ po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double 
     return po_essential_project(F, E);
 }
 
-/* ---- spec §5.2: relative orientation ------------------------------------------------- */
+/* ---- EN §5.2: relative orientation ------------------------------------------------- */
 
 /* Ray direction of an unoriented image point: the sign with third coordinate >= 0. */
 static void ray(const double *x, double d[3])

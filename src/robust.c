@@ -1,5 +1,5 @@
 /*
- * The robust engine (spec English §7, German §1, §3.2): RANSAC / MSAC / LMedS over the
+ * The robust engine (EN §7, DE §1, DE §3.2): RANSAC / MSAC / LMedS over the
  * plug-in model interface of robust.h, with PROSAC sampling, LO-RANSAC and M-estimator IRLS.
  * The built-in models (F, E, P, T) live in robust_models.c.
  */
@@ -279,7 +279,7 @@ typedef struct engine {
     unsigned char *isin; /* the inlier flags of the best model (for the confirmation) */
     int confirmed;       /* a later sample confirmed the best's consensus (see run) */
     size_t sampled_count; /* the best's inliers when the sampling ended (info->confidence) */
-    unsigned short imin[PROSAC_EXACT + 1]; /* PROSAC: I_min of n ≤ PROSAC_EXACT, eq. (8) */
+    unsigned short imin[PROSAC_EXACT + 1]; /* I_min of n ≤ PROSAC_EXACT: Chum & Matas 2005, (8) */
     double best_cost;
     size_t best_count;
     int have_best;
@@ -391,7 +391,7 @@ static double score(engine *e, const double *model, double bail, size_t *count)
  * The SPRT decision threshold: A = K + 1 + log A (fixed point) with K = t_M C / m_S, C the
  * Kullback–Leibler divergence of the two Bernoulli laws, t_M = 500 residuals per minimal
  * solve (the 7-point solver costs about that many Sampson distances), m_S = 2 models per
- * sample (Chum & Matas 2008, eq. 9–11).
+ * sample (Chum & Matas 2008, (9)–(11)).
  */
 static void sprt_threshold(engine *e)
 {
@@ -883,7 +883,7 @@ static void prosac_draw(engine *e, prosac *p, size_t t, size_t *smp)
 }
 
 /*
- * PROSAC's non-randomness bound (Chum & Matas 2005, eq. 7–8): the support of a wrong model
+ * PROSAC's non-randomness bound (Chum & Matas 2005, (7)–(8)): the support of a wrong model
  * among the n best matches is m (its sample) plus Binomial(n − m, β) random matches;
  * I_min(n) is the smallest j with P(support ≥ j) < ψ. Exact for n ≤ PROSAC_EXACT (into
  * e->imin once per run), beyond by the normal approximation with continuity correction

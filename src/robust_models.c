@@ -220,7 +220,7 @@ static void euclid2(const double *x, double *u)
 }
 
 /*
- * Sampson distance², spec §5.1 / Hartley & Zisserman (11.9) in the convention x1ᵀ F x2 = 0:
+ * Sampson distance², EN §5.1 / Hartley & Zisserman 2004, (11.9) in the convention x1ᵀ F x2 = 0:
  * e = x1ᵀ F x2, l1 = F x2, l2 = Fᵀ x1, d² = e² / (l1₁² + l1₂² + l2₁² + l2₂²), x Euclidean.
  */
 static double sampson2(const double F[9], const double *p)
@@ -454,7 +454,7 @@ static void condition_f(const cond *c1, const cond *c2, const double F[9], doubl
     }
 }
 
-/* ---- F from 7 points (spec §5.2) with DEGENSAC ---- */
+/* ---- F from 7 points (EN §5.2) with DEGENSAC ---- */
 
 typedef struct fdata {
     size_t n;
@@ -489,7 +489,7 @@ static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
 }
 
 /*
- * The 7-point solver of the sampling loop (spec §5.2): poi_fundamental_7pt_core, the core of
+ * The 7-point solver of the sampling loop (EN §5.2): poi_fundamental_7pt_core, the core of
  * po_fundamental_7pt, on points conditioned over ALL observations once (f_setup), not per
  * sample; roots failing the oriented epipolar constraint are dropped; each F in pixels,
  * scaled to a largest entry of magnitude one (the Sampson distance does not depend on the
@@ -551,7 +551,7 @@ static double f_residual(void *user, const double *F, size_t i)
 }
 
 /*
- * Weighted 8-point refit (spec §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
+ * Weighted 8-point refit (EN §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
  * conditioned once over all observations (f_setup, as the 7-point samples: the refits see
  * inlier sets spread over the images, whose own conditioning differs little, and it saved
  * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
@@ -673,7 +673,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
                 return 1;
         }
     }
-    poi_enforce_rank2(Fc); /* spec §5.2: the rank-2 step of po_fundamental_8pt */
+    poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
     uncondition(&c1, &c2, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
         return 1;
@@ -696,7 +696,7 @@ static double h_err2(const double H[9], const double *p)
 
 /*
  * The homography x1 ≅ H x2 of the plane through three correspondences compatible with F
- * (Hartley & Zisserman result 13.6 written for x1ᵀ F x2 = 0): A = [e1]× F with the epipole
+ * (Hartley & Zisserman 2004, result 13.6 written for x1ᵀ F x2 = 0): A = [e1]× F with the epipole
  * e1 of image 1 (Fᵀ e1 = 0), b_i = (x1 × A x2)·(x1 × e1) / ‖x1 × e1‖², H = A − e1 (M⁻¹ b)ᵀ
  * with M the rows x2_iᵀ.
  */
@@ -824,7 +824,7 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
 /*
  * The share of the inliers of F that a homography fitted to them carries; F explains nothing
  * beyond a plane (f_planar) when it is 90% or more (the rest may be outliers that fall into
- * the epipolar bands of the arbitrary F). All points on one plane leave a 3-parameter family of F undetermined (spec §5.2: the
+ * the epipolar bands of the arbitrary F). All points on one plane leave a 3-parameter family of F undetermined (EN §5.2: the
  * critical configurations), and any F of the family has all of them as inliers. The fit is
  * trimmed: least squares on all inliers, again on the half closer to it (a few gross
  * outliers in the F bands would spoil a plain fit), then twice on its points within 2t.
@@ -1203,7 +1203,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
     return st;
 }
 
-/* ---- E from 5 points (spec §5.2, German §4.2) ---- */
+/* ---- E from 5 points (EN §5.2, DE §4) ---- */
 
 /* K⁻¹ of a calibration matrix; 0 if singular */
 static int invert3(const double K[9], double Ki[9])
@@ -1516,7 +1516,7 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     return st;
 }
 
-/* ---- P by the DLT from 6 points (spec §4.2, German §3.2) ---- */
+/* ---- P by the DLT from 6 points (EN §4.2, DE §3.2) ---- */
 
 typedef struct pdata {
     size_t n;
@@ -1566,7 +1566,7 @@ static int p_minimal(void *user, const size_t *idx, double *P)
     return po_dlt(6, a, b, P) == PO_OK ? 1 : 0;
 }
 
-/* reprojection error²: ‖(P X)₁₂ / (P X)₃ − x‖² (spec eq. 2) */
+/* reprojection error²: ‖(P X)₁₂ / (P X)₃ − x‖² (collinearity, EN §4.1) */
 static double p_residual(void *user, const double *P, size_t i)
 {
     const pdata *d = (const pdata *)user;
@@ -1581,7 +1581,7 @@ static double p_residual(void *user, const double *P, size_t i)
 }
 
 /*
- * Weighted DLT (spec §4.2 with weights): image points conditioned over the subset (x̃ = s(x
+ * Weighted DLT (EN §4.2 with weights): image points conditioned over the subset (x̃ = s(x
  * − m)), object points likewise in 3D (X̃ = (s₃(X − m₃), 1), X Euclidean; points at infinity
  * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) streamed into
  * the 12×12 normal matrix (or, where its eigenvector would lose accuracy, into a QR factor:
@@ -1791,7 +1791,7 @@ po_status po_ransac_dlt(size_t n, const double *x, const double *X,
     return st;
 }
 
-/* ---- the trifocal tensor from 7 point triplets (spec §6.2) ---- */
+/* ---- the trifocal tensor from 7 point triplets (EN §6.2) ---- */
 
 typedef struct tdata {
     size_t n;
@@ -1842,7 +1842,7 @@ static int t_degenerate(void *user, const size_t *idx)
     return 0;
 }
 
-/* transfer error²: x1, x2 transferred into image 3 (eq. 7, po_trifocal_transfer) vs x3 */
+/* transfer error²: x1, x2 transferred into image 3 (EN (7), po_trifocal_transfer) vs x3 */
 static double t_residual(void *user, const double *T, size_t i)
 {
     const tdata *d = (const tdata *)user;

@@ -1,6 +1,6 @@
 /*
- * Spec §6 (German §5): the trifocal tensor. T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ
- * for P1 = [I | 0] (eq. 5 / 22), Hartley & Zisserman's T_i^{jk}.
+ * EN §6 (DE §5): the trifocal tensor. T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ
+ * for P1 = [I | 0] (EN (5) / DE (22)), Hartley & Zisserman's T_i^{jk}.
  */
 #include <float.h>
 #include <math.h>
@@ -35,7 +35,7 @@ static void contract1(const double T[27], const double x[3], double G[9])
         G[m] = x[0] * T[m] + x[1] * T[9 + m] + x[2] * T[18 + m];
 }
 
-/* l1_i = aᵀ T_i b: line transfer, eq. (6) */
+/* l1_i = aᵀ T_i b: line transfer, EN (6) / DE (23) */
 static void transfer_line(const double T[27], const double a[3], const double b[3], double l[3])
 {
     int i;
@@ -67,7 +67,7 @@ static void scale_to_unit(double *v, int n)
             v[i] /= s;
 }
 
-/* ---- spec §6.1 ---- */
+/* ---- EN §6.1 / DE §5.1 ---- */
 
 po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
                                        const double P3[12], double T[27])
@@ -100,7 +100,7 @@ po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
                 Qk[n][4 * i + j] = p[0] * Minv[j] + p[1] * Minv[3 + j] + p[2] * Minv[6 + j];
             Qk[n][4 * i + 3] = p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3];
         }
-    /* eq. (5): T_ijk = r_ji s_k4 − r_j4 s_ki (r_i the i-th column of R) */
+    /* EN (5) / DE (22): T_ijk = r_ji s_k4 − r_j4 s_ki (r_i the i-th column of R) */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
@@ -143,7 +143,7 @@ po_status po_trifocal_transfer(const double T[27], const double x1[3], const dou
     l2[0] = le[1] * x2[2];
     l2[1] = -le[0] * x2[2];
     l2[2] = le[0] * x2[1] - le[1] * x2[0];
-    /* eq. (7): x3_k = Σ_ij x1_i l2_j T_ijk = (Gᵀ l2)_k */
+    /* EN (7) / DE (25), l2 a line through x2: x3_k = Σ_ij x1_i l2_j T_ijk = (Gᵀ l2)_k */
     for (k = 0; k < 3; k++)
         y[k] = l2[0] * G[k] + l2[1] * G[3 + k] + l2[2] * G[6 + k];
     ny = poi_norm(y, 3);
@@ -168,7 +168,7 @@ po_status po_trifocal_transfer_line(const double T[27], const double l2[3], cons
         return PO_EINVAL;
     if (!poi_finite(T, 27) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
-    transfer_line(T, l2, l3, l); /* eq. (6) */
+    transfer_line(T, l2, l3, l); /* EN (6) */
     if (!poi_finite(l, 3)) /* finite input whose products overflow */
         return PO_ENONFINITE;
     n = poi_norm(l, 3);
@@ -224,7 +224,7 @@ po_status po_trifocal_residual_lll(const double T[27], const double l1[3], const
     if (!poi_finite(T, 27) || !poi_finite(l1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     transfer_line(T, l2, l3, l);
-    poi_cross3(l1, l, v); /* eq. (4) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
+    poi_cross3(l1, l, v); /* EN (4) / DE (21) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
     if (!poi_finite(v, 3))
         return PO_ENONFINITE; /* the residual overflows (a tensor scaled by 1e300) */
     memcpy(r, v, sizeof v);
@@ -239,7 +239,7 @@ static void back_project_line(const double P[12], const double l[3], double A[4]
         A[j] = P[j] * l[0] + P[4 + j] * l[1] + P[8 + j] * l[2];
 }
 
-/* German eq. (10): x-coordinate plane A = u·3 − w·1, y-coordinate plane B = v·3 − w·2 */
+/* DE (10): x-coordinate plane A = u·3 − w·1, y-coordinate plane B = v·3 − w·2 */
 static void coordinate_planes(const double P[12], const double x[3], double A[4], double B[4])
 {
     const double la[3] = {-x[2], 0.0, x[0]}, lb[3] = {0.0, -x[2], x[1]};
@@ -265,7 +265,7 @@ po_status po_trifocal_residual_det_points(const double P1[12], const double P2[1
     coordinate_planes(P1, x1, A1, B1);
     coordinate_planes(P2, x2, A2, B2);
     coordinate_planes(P3, x3, A3, B3);
-    /* eq. (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
+    /* DE (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
     po_meet_planes(A1, B1, L);
     po_meet_line_plane(L, A2, X);
     v[0] = poi_dot4(B2, X);
@@ -291,7 +291,7 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
     back_project_line(P1, l1, E1);
     back_project_line(P2, l2, E2);
     back_project_line(P3, l3, E3);
-    /* eq. (21): the planes i (rows of P1), E1, E2, E3 meet in a point: X = E1 ∩ (E2 ∩ E3) */
+    /* DE (21), EN (4): the planes i (rows of P1), E1, E2, E3 meet in a point: X = E1 ∩ (E2 ∩ E3) */
     po_meet_planes(E2, E3, L);
     po_meet_line_plane(L, E1, X);
     for (i = 0; i < 3; i++)
@@ -302,7 +302,7 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
     return PO_OK;
 }
 
-/* ---- spec §6.2: linear estimation ---- */
+/* ---- EN §6.2 / DE §5.2.1: linear estimation ---- */
 
 /* conditioning of one image: x̃ = C x with C = [s 0 tx; 0 s ty; 0 0 1] */
 typedef struct cond2 {
@@ -1707,7 +1707,7 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     return PO_OK;
 }
 
-/* ---- Euclidean parametrisation: 11 orientation parameters (spec §6.2) ---- */
+/* ---- Euclidean parametrisation: 11 orientation parameters (EN §6.2, DE §5.2.3) ---- */
 
 /* R(ω) = exp([ω]×) (Rodrigues) */
 static void rotation_vector(const double w[3], double R[9])

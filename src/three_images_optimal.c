@@ -1,5 +1,5 @@
 /*
- * Spec §6.2 (German §5.2): the maximum-likelihood ("gold standard") trifocal tensor from
+ * EN §6.2 (DE §5.2): the maximum-likelihood ("gold standard") trifocal tensor from
  * point triplets, Hartley & Zisserman Algorithm 16.2. The reprojection error
  * Σ_i Σ_k ‖x_ik − π(P_k X_i)‖² (pixels) is minimised over P2, P3 (P1 = [I | 0] fixed) and
  * the points X_i by Levenberg–Marquardt, the 3×3 point blocks eliminated by the Schur

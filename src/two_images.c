@@ -1,6 +1,6 @@
 /*
- * Spec §5.1–5.2 (German §4): the fundamental matrix of an image pair, x1ᵀ F x2 = 0
- * (eq. 17) — the transpose of Hartley & Zisserman's and OpenCV's F.
+ * EN §5.1–5.2 (DE §4): the fundamental matrix of an image pair, x1ᵀ F x2 = 0
+ * (DE (17), EN (3)) — the transpose of Hartley & Zisserman's and OpenCV's F.
  */
 #include <string.h>
 #if defined(__SSE2__)
@@ -60,7 +60,7 @@ static void skew3(const double x[3], double S[9])
     S[6] = -x[1]; S[7] = x[0];  S[8] = 0.0;
 }
 
-/* ---- spec §5.1: F from P ------------------------------------------------------------ */
+/* ---- EN §5.1: F from P ------------------------------------------------------------ */
 
 /* row pairs (2,3), (3,1), (1,2) of a camera, 0-based: the line of image coordinate i */
 static const int pair_a[3] = {1, 2, 0}, pair_b[3] = {2, 0, 1};
@@ -73,7 +73,7 @@ po_status po_fundamental_from_projections(const double P1[12], const double P2[1
         return PO_EINVAL;
     if (!poi_finite(P1, 12) || !poi_finite(P2, 12))
         return PO_ENONFINITE;
-    /* §5.1: F_ij = |rows a_i, b_i of P1; rows a_j, b_j of P2| */
+    /* EN §5.1, DE (19) expanded: F_ij = |rows a_i, b_i of P1; rows a_j, b_j of P2| */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             G[3 * i + j] = poi_det4(P1 + 4 * pair_a[i], P1 + 4 * pair_b[i], P2 + 4 * pair_a[j],
@@ -130,7 +130,7 @@ po_status po_fundamental_from_orientation(const double K1[9], const double R1[9]
     poi_adj3(k1, K1i);
     poi_adj3(k2, K2i);
     skew3(t, S);
-    /* eq. (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
+    /* EN (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
     transpose3(K1i, A);
     poi_matmul(3, 3, 3, A, r1, B);   /* K1⁻ᵀ R1 */
     poi_matmul(3, 3, 3, B, S, C);    /* · S_T */
@@ -274,7 +274,7 @@ po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P
     st = null_vectors3(F, e1, e2);
     if (st != PO_OK)
         return st;
-    /* H&Z (9.14) P' = [[e']× F_hz | e'] with F_hz = Fᵀ and e' = e2 (F e2 = 0) */
+    /* H&Z 2004, (9.14): P' = [[e']× F_hz | e'] with F_hz = Fᵀ and e' = e2 (F e2 = 0) */
     skew3(e2, S);
     transpose3(F, Ft);
     poi_matmul(3, 3, 3, S, Ft, M);
@@ -383,7 +383,7 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
     return PO_OK;
 }
 
-/* ---- spec §5.2: estimation -------------------------------------------------------- */
+/* ---- EN §5.2: estimation -------------------------------------------------------- */
 
 /* Hartley conditioning of one image, as Hartley (1997) and OpenCV: centroid to the origin,
  * MEAN distance √2. (The RMS scaling of po_conditioning2 saves the square roots; measured on
@@ -583,7 +583,7 @@ static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], do
  * microseconds; measured against LAPACK's dsyev/dgesvd, these agree to rounding) ---- */
 
 /*
- * Spec §5.2 steps 1–3 on a 3×3 F̂: F̂ = U diag(λ1, λ2, λmin) V → U diag(λ1, λ2, 0) V. Only
+ * EN §5.2 steps 1–3 on a 3×3 F̂: F̂ = U diag(λ1, λ2, λmin) V → U diag(λ1, λ2, 0) V. Only
  * the smallest singular triple is needed: F̂ − λmin u3 v3ᵀ = F̂ (I − v3 v3ᵀ), with v3 from a
  * one-sided (Hestenes) Jacobi SVD: rotations V orthogonalise the columns of G = F̂ V, whose
  * norms are the singular values (relative accuracy, quadratic convergence).
@@ -850,7 +850,7 @@ static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 
 
 /*
  * The conditioned f̂ from an SVD of A itself (see linalg.h: normal equations): the rows
- * (x̃1 ⊗ x̃2)ᵀ (§5.2) streamed again into a 9×9 QR factor R, its null vector by
+ * (x̃1 ⊗ x̃2)ᵀ (EN §5.2) streamed again into a 9×9 QR factor R, its null vector by
  * poi_qr_null. PO_EDEGENERATE when σ8 ≤ POI_RANK_TOL σ1 (a plane, a pure
  * rotation: rounding, ~1e-15; one correspondence 10⁴ times farther out than the rest in both
  * images: σ8 ≈ 1e-8 σ1, and F is determined).
@@ -903,7 +903,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     if ((st = centroids(n, x1, x2, &c1, &c2)) != PO_OK)
         return st;
     /*
-     * The normal matrix AᵀA of the rows (x1 ⊗ x2)ᵀ (§5.2) streamed in O(n) without memory:
+     * The normal matrix AᵀA of the rows (x1 ⊗ x2)ᵀ (EN §5.2) streamed in O(n) without memory:
      * its entry ((i,j),(k,l)) is Σ x1_i x1_k · x2_j x2_l, a sum of products of a degree-2
      * monomial of x1 and one of x2, so 36 sums S = Σ m1 m2ᵀ hold all 45 distinct entries.
      */
@@ -936,7 +936,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
 /* ---- the 7-point algorithm ---------------------------------------------------------- */
 
 /* the row (x1 ⊗ x2)ᵀ of x1ᵀ F x2 = 0 for vec F (row-major F), x1 = (u[0], u[1], 1),
- * x2 = (u[2], u[3], 1), §5.2, without its last entry 1·1 */
+ * x2 = (u[2], u[3], 1), EN §5.2, without its last entry 1·1 */
 static void f7_row(const double u[4], double r[8])
 {
     r[0] = u[0] * u[2];

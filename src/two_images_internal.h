@@ -9,7 +9,7 @@
  * sign of F and E). Returns 0, leaving M unchanged, when M = 0 or not finite. */
 int poi_normalize_signed(double *M, size_t n);
 
-/* Spec §5.2 steps 1–3: F := the nearest rank-2 matrix (Frobenius), in place; the smallest
+/* EN §5.2 steps 1–3: F := the nearest rank-2 matrix (Frobenius), in place; the smallest
  * singular triple by a 3×3 one-sided Jacobi SVD. */
 void poi_enforce_rank2(double F[9]);
 
@@ -22,7 +22,7 @@ double poi_quad9(const double M[81], const double v[9]);
 #define POI_F7_THRESHOLD 2
 
 /*
- * The 7-point algorithm (spec §5.2) on already conditioned Euclidean points: u[k] =
+ * The 7-point algorithm (EN §5.2) on already conditioned Euclidean points: u[k] =
  * (u1, v1, u2, v2) of correspondence k, image 1 then image 2, each image conditioned so that
  * its coordinates are of order one (Hartley; the caller's transform, undone by the caller).
  * F1, F2, an orthonormal basis of the null space of the 7×9 system x1ᵀ F x2 = 0 (Gaussian

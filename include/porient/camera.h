@@ -1,11 +1,11 @@
 /*
- * Spec §3 (English "Projection", German §3.1.1, eqs. 2/6): the calibration matrix K from
+ * EN §3 ("Projection"), DE §3.1.1, EN (2) / DE (6): the calibration matrix K from
  * and to the five parameters of the interior orientation, and the rotation R of the
  * exterior orientation from and to angles, quaternions and axis-angle vectors.
  *
  * Conventions (DESIGN.md): P = λ K R [I | −X0]. R is a proper rotation that maps world
  * (object) coordinates into the camera frame, Xc = R (X − X0); the camera looks along +z of
- * its frame. K is upper triangular, eq. (2):
+ * its frame. K is upper triangular, EN (2):
  *
  *         ( c   c·s       xH )      c   principal distance (Kamerakonstante), K11 = c
  *     K = ( 0   c·(1+m)   yH )      s   shear of the axes (Scherung), K12 = c·s
@@ -24,10 +24,10 @@
 extern "C" {
 #endif
 
-/* ---- interior orientation: K of eq. (2) ------------------------------------------ */
+/* ---- interior orientation: K of EN (2) ------------------------------------------ */
 
 /**
- * Calibration matrix K (3×3 row-major) of eq. (2) from the principal distance c, the shear
+ * Calibration matrix K (3×3 row-major) of EN (2) from the principal distance c, the shear
  * s, the scale difference m and the principal point (xH, yH); see the table above.
  * returns PO_OK, PO_EINVAL (K NULL), PO_ENONFINITE (a parameter NaN/Inf, or c·s or
  * c·(1 + m) overflows),

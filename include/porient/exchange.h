@@ -1,9 +1,9 @@
 /*
- * porient — the P-matrix exchange format (German spec §3.1.2) and importers/exporters of
+ * porient — the P-matrix exchange format (DE §3.1.2) and importers/exporters of
  * camera files in use (VGG .P, Pix4D pmatrix.txt + offset.xyz, COLMAP cameras.txt and
  * images.txt for pinhole cameras). The format is specified in docs/exchange-format.md.
  *
- * The spec's proposal: where imaging is projective to sufficient accuracy, exchange the
+ * The proposal of DE §3.1.2: where imaging is projective to sufficient accuracy, exchange the
  * 3×4 matrix P of each image, nothing else; otherwise add the position-dependent
  * corrections (Δx', Δy') of P_a = dK · P, dK = [[1, 0, Δx'], [0, 1, Δy'], [0, 0, 1]].
  *
@@ -181,7 +181,7 @@ PO_API po_status po_exchange_write_path(const char *path, const po_exchange_head
 PO_API po_status po_grid_eval(const po_grid *grid, double x, double y, double d[2]);
 
 /**
- * Observed → projective: x = x_a − Δ(x_a) (spec §3.1.2, P_a = dK · P), so that x = P X
+ * Observed → projective: x = x_a − Δ(x_a) (DE §3.1.2, P_a = dK · P), so that x = P X
  * holds for the corrected point. xa, x are Euclidean (x', y') in the file's convention;
  * they may alias. returns as po_grid_eval, and PO_ENONFINITE when x overflows. No
  * allocation.

@@ -1,8 +1,8 @@
 /*
- * Spec §2 (English "Basics", German §2): homogeneous points, lines and planes,
+ * EN §2 ("Basics"), DE §2: homogeneous points, lines and planes,
  * Plücker lines, join and meet, the matrices A(X) and B(L), conditioning.
  *
- * Plücker line of two points, spec eq. (1): L = X ∧ Y = (X4·Y − Y4·X ; X × Y), the first
+ * Plücker line of two points, DE (1): L = X ∧ Y = (X4·Y − Y4·X ; X × Y), the first
  * half (L1, L2, L3) the direction, the second (L4, L5, L6) the moment (normal of the plane
  * through the line and the origin). Dual line L̄ = (L4, L5, L6, L1, L2, L3). Two lines L, M
  * intersect iff Lᵀ M̄ = 0. None of these functions allocates or fails; they accept any
@@ -23,19 +23,19 @@ PO_API void po_join_points2(const double x[3], const double y[3], double l[3]);
 /** 2D meet: point x = l ∩ m = l × m of the lines l and m. */
 PO_API void po_meet_lines2(const double l[3], const double m[3], double x[3]);
 
-/** 3D join, spec eq. (1): Plücker line L = X ∧ Y = (X4·Y − Y4·X ; X × Y) = A(X) Y. */
+/** 3D join, DE (1): Plücker line L = X ∧ Y = (X4·Y − Y4·X ; X × Y) = A(X) Y. */
 PO_API void po_join_points3(const double X[4], const double Y[4], double L[6]);
 
 /**
  * 3D meet of two planes: L = A ∩ B, defined by its dual L̄ = A ∧ B (the point join
- * formula applied to the plane vectors), spec §2.
+ * formula applied to the plane vectors), EN §2.
  */
 PO_API void po_meet_planes(const double A[4], const double B[4], double L[6]);
 
-/** Plane through the point X and the line L: A = X ∧ L = Aᵀ(X) L̄ = −B(L) X (spec §2). */
+/** Plane through the point X and the line L: A = X ∧ L = Aᵀ(X) L̄ = −B(L) X (EN §2). */
 PO_API void po_join_point_line(const double X[4], const double L[6], double A[4]);
 
-/** Point where the line L meets the plane A: X = A ∩ L = Aᵀ(A) L = −B(L̄) A (spec §2). */
+/** Point where the line L meets the plane A: X = A ∩ L = Aᵀ(A) L = −B(L̄) A (EN §2). */
 PO_API void po_meet_line_plane(const double L[6], const double A[4], double X[4]);
 
 /** Dual line L̄ = (L4, L5, L6, L1, L2, L3). Lbar may not alias L. */
@@ -48,7 +48,7 @@ PO_API double po_line_plucker(const double L[6]);
 PO_API void po_join_matrix_point(const double X[4], double A[24]);
 
 /**
- * B(L), 4×4 row-major as printed in §2: X ∧ L = −B(L) X and A ∩ L = −B(L̄) A;
+ * B(L), 4×4 row-major as printed in EN §2: X ∧ L = −B(L) X and A ∩ L = −B(L̄) A;
  * B(L̄) B(L) = 0, rank 2 for a valid line.
  */
 PO_API void po_join_matrix_line(const double L[6], double B[16]);

@@ -1,5 +1,5 @@
 /*
- * One image (English §3–4, German §3): projection of points and lines, projection rays
+ * One image (EN §3–4, DE §3): projection of points and lines, projection rays
  * and planes, the coordinate planes of an image point, the DLT from points, from lines and
  * from both, and the decomposition of P into K, R and X0.
  *
@@ -21,49 +21,49 @@
 extern "C" {
 #endif
 
-/* ---- §3.1: projection of points ---------------------------------------------------- */
+/* ---- EN §3.1: projection of points ---------------------------------------------------- */
 
-/** P = K R [I | −X0] (eq. 7); K, R 3×3, X0 the Euclidean projection centre. No checks. */
+/** P = K R [I | −X0] (DE (7)); K, R 3×3, X0 the Euclidean projection centre. No checks. */
 PO_API void po_compose_krx(const double K[9], const double R[9], const double X0[3],
                            double P[12]);
 
-/** x_i = P X_i (eq. 8) for n homogeneous object points X (n×4) into x (n×3), unnormalised. */
+/** x_i = P X_i (DE (8)) for n homogeneous object points X (n×4) into x (n×3), unnormalised. */
 PO_API void po_project_points(const double P[12], size_t n, const double *X, double *x);
 
 /**
- * Projection centre: the homogeneous null vector X0 of P (P X0 = 0, spec §3.1), from the
+ * Projection centre: the homogeneous null vector X0 of P (P X0 = 0, EN §3.1), from the
  * 3×3 minors of P (exact for exact P), scaled to unit norm with X0[3] ≥ 0. X0[3] = 0 for a
  * camera at infinity.
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (rank P < 3).
  */
 PO_API po_status po_projection_centre(const double P[12], double X0[4]);
 
-/* ---- §3.2–3.3: lines, rays and planes ------------------------------------------------ */
+/* ---- EN §3.2–3.3: lines, rays and planes ------------------------------------------------ */
 
 /**
  * The 3×6 line projection matrix P̄ (row-major) with the rows 2 ∧ 3, 3 ∧ 1, 1 ∧ 2 (the rows
- * of P joined pairwise with the point-join formula of eq. 1), German eq. (11), so that
+ * of P joined pairwise with the point-join formula of DE (1)), DE (11), so that
  * P̄ (X ∧ Y) = (P X) × (P Y). Each row is the dual L̄ of a principal ray of the camera.
  */
 PO_API void po_line_projection_matrix(const double P[12], double Pbar[18]);
 
-/** Image l = P̄ L (eq. 11) of the 3D Plücker line L; l = (PX) × (PY) for L = X ∧ Y. */
+/** Image l = P̄ L (DE (11)) of the 3D Plücker line L; l = (PX) × (PY) for L = X ∧ Y. */
 PO_API void po_project_line(const double P[12], const double L[6], double l[3]);
 
 /**
- * Projection ray of the image point x (spec §3.3): the spec's L' = P̄ᵀ x is the ray in dual
+ * Projection ray of the image point x (EN §3.3): EN's L' = P̄ᵀ x is the ray in dual
  * coordinates; this returns the ray L itself (L = dual of P̄ᵀ x), which equals X0 ∧ X up
  * to scale for any X on the ray, so that po_incident_point_line3 and po_join_points3 apply.
  */
 PO_API void po_projection_ray(const double P[12], const double x[3], double L[6]);
 
-/** Projection plane A = Pᵀ l (spec §3.3) through the image line l and the centre. */
+/** Projection plane A = Pᵀ l (EN §3.3) through the image line l and the centre. */
 PO_API void po_projection_plane(const double P[12], const double l[3], double A[4]);
 
-/* ---- §4.1 / German eqs. (10), (12): coordinate planes and line conditions ----------- */
+/* ---- EN §4.1 / DE (10), DE (12): coordinate planes and line conditions ----------- */
 
 /**
- * The x- and y-coordinate planes of the image point x = (u', v', w'), German eq. (10):
+ * The x- and y-coordinate planes of the image point x = (u', v', w'), DE (10):
  * A = u'·3 − w'·1 and B = v'·3 − w'·2. Both pass through the projection centre and the
  * image point; the object point X of x satisfies Aᵀ X = 0 and Bᵀ X = 0, and A ∩ B is the
  * projection ray.
@@ -72,17 +72,17 @@ PO_API void po_coordinate_planes(const double P[12], const double x[3], double A
                                  double B[4]);
 
 /**
- * The two condition vectors of the image line l = (a', b', c'), German eq. (12), with the
+ * The two condition vectors of the image line l = (a', b', c'), DE (12), with the
  * rows 1̄, 2̄, 3̄ of P̄: Ā = a'·3̄ − c'·1̄ and B̄ = b'·3̄ − c'·2̄ (6-vectors). The 3D line L
  * of l satisfies Āᵀ L = 0 and B̄ᵀ L = 0.
  */
 PO_API void po_line_conditions(const double P[12], const double l[3], double Abar[6],
                                double Bbar[6]);
 
-/* ---- §4.2 / German §3.2: the DLT ----------------------------------------------------- */
+/* ---- EN §4.2 / DE §3.2: the DLT ----------------------------------------------------- */
 
 /**
- * DLT (spec §4.2, German §3.2) from n ≥ 6 correspondences x_i ↔ X_i: Hartley conditioning
+ * DLT (EN §4.2, DE §3.2) from n ≥ 6 correspondences x_i ↔ X_i: Hartley conditioning
  * of both point sets, the two constraints x'(3·X) − (1·X), y'(3·X) − (2·X) per point, P the
  * null vector of the conditioned 2n×12 system (its right singular vector of the smallest
  * singular value), transformed back, scaled to ‖P‖ = 1 (Frobenius).
@@ -109,7 +109,7 @@ PO_API void po_line_conditions(const double P[12], const double l[3], double Aba
 PO_API po_status po_dlt(size_t n, const double *x, const double *X, double P[12]);
 
 /**
- * DLT from n ≥ 9 line correspondences l_i ↔ L_i (German §3.1.4, English end of §4.2):
+ * DLT from n ≥ 9 line correspondences l_i ↔ L_i (DE §3.1.4, end of EN §4.2):
  * conditioning of image and object lines, P̄ (3×6) estimated linearly from the two
  * constraints e_kᵀ P̄ L = 0 per line (e_1, e_2 an orthonormal basis of the directions
  * orthogonal to l, i.e. l × P̄ L = 0 with equal weights), then the rows of P recovered by
@@ -163,13 +163,13 @@ PO_API po_status po_dlt_points_lines(size_t np, const double *x, const double *X
  */
 PO_API po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12]);
 
-/* ---- §4.2 / German eqs. (13)–(16): decomposition ------------------------------------ */
+/* ---- EN §4.2 / DE (13)–(16): decomposition ------------------------------------ */
 
 /**
  * Decomposition of P = λ K R [I | −X0] (any λ ≠ 0 of either sign) into the unique K
  * (upper triangular, K33 = 1, K11 > 0, K22 > 0), R (det R = +1, world → camera) and the
- * Euclidean centre X0 (eq. 13). RQ decomposition of the left 3×3 by Givens rotations in
- * place of the Cholesky route of eqs. (14)–(15) (same K and R, without squaring M Mᵀ).
+ * Euclidean centre X0 (DE (13)). RQ decomposition of the left 3×3 by Givens rotations in
+ * place of the Cholesky route of DE (14)–(15) (same K and R, without squaring M Mᵀ).
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf, or K, R or X0 overflows),
  * PO_EDEGENERATE (left 3×3 singular, |det M| ≤ 1e-12·‖M‖³: a camera at infinity or a
  * rank-deficient P). Outputs untouched on error. Allocates nothing.

@@ -1,12 +1,12 @@
 /*
- * Spec §5.1-5.2 (English "Two images", German §4), the calibrated half: the essential
+ * EN §5.1–5.2 ("Two images"), DE §4, the calibrated half: the essential
  * matrix, its estimation from 5 and from >= 8 correspondences, the relative orientation
  * (R and the base T), and the triangulation of points from two cameras.
  *
- * Convention (spec eq. 3, DESIGN.md): the cameras are P1 = [I | 0] and P2 = R [I | -T] in
+ * Convention (EN (3), DESIGN.md): the cameras are P1 = [I | 0] and P2 = R [I | -T] in
  * reduced (normalised) image coordinates n = K^-1 x, R rotates camera 1's frame into
  * camera 2's, T is the centre of camera 2 in camera 1's frame, and
- *     E = S(T) R^T,   n1^T E n2 = 0,   E = K1^T F K2   (F as in spec eq. 17, x1^T F x2 = 0).
+ *     E = S(T) R^T,   n1^T E n2 = 0,   E = K1^T F K2   (F as in DE (17), x1^T F x2 = 0).
  * This E is the TRANSPOSE of OpenCV's and Hartley & Zisserman's essential matrix, which
  * satisfies n2^T E_cv n1 = 0 with E_cv = [t]x R and x2 = R x1 + t: with t = -R T,
  * E_cv = E^T exactly (same sign), and OpenCV's recoverPose returns the same R and
@@ -27,10 +27,10 @@
 extern "C" {
 #endif
 
-/* ---- spec §5.1: the essential matrix ---- */
+/* ---- EN §5.1: the essential matrix ---- */
 
 /**
- * Essential matrix of the relative orientation (R, T), spec eq. (3): E = S(T) R^T, so that
+ * Essential matrix of the relative orientation (R, T), EN (3): E = S(T) R^T, so that
  * n1^T E n2 = 0 for P1 = [I | 0], P2 = R [I | -T]. OpenCV's E is the transpose.
  *
  * R   3×3 rotation (camera 1 frame to camera 2 frame); used as given (not re-orthogonalised)
@@ -73,7 +73,7 @@ PO_API po_status po_fundamental_from_essential(const double E[9], const double K
  */
 PO_API po_status po_essential_project(const double M[9], double E[9]);
 
-/* ---- spec §5.2: estimation ---- */
+/* ---- EN §5.2: estimation ---- */
 
 /**
  * Essential matrices from exactly five calibrated correspondences (Nistér's five-point
@@ -100,7 +100,7 @@ PO_API po_status po_essential_5pt(const double x1[15], const double x2[15], doub
 
 /**
  * Essential matrix from n >= 8 calibrated correspondences: the linear estimate of
- * spec §5.2 (po_fundamental_8pt on the reduced points: Hartley-conditioned, O(n), no
+ * EN §5.2 (po_fundamental_8pt on the reduced points: Hartley-conditioned, O(n), no
  * allocation), projected onto the essential manifold as po_essential_project does
  * (singular values 1, 1, 0; the same E as projecting the estimate before its rank-2 step).
  *
@@ -114,7 +114,7 @@ PO_API po_status po_essential_5pt(const double x1[15], const double x2[15], doub
 PO_API po_status po_essential_8pt(size_t n, const double *x1, const double *x2, double E[9]);
 
 /**
- * Relative orientation from an essential matrix, spec §5.2, three steps:
+ * Relative orientation from an essential matrix, EN §5.2 (DE (20) solved for R), three steps:
  *   1. T^T E = 0: T the unit left null vector of E (smallest left singular vector);
  *   2. E^T S(T) = U L V^T (SVD);  3. R = U V^T (Arun et al. 1987), with the singular vector
  *      of the zero singular value flipped if needed so that det R = +1;
@@ -175,7 +175,7 @@ PO_API po_status po_triangulate(const double P1[12], const double P2[12], const 
 /**
  * Optimal triangulation (minimal sum of squared image distances, Gaussian noise in pixels):
  * the image points are corrected onto the epipolar geometry by Lindstrom's niter2 (2010),
- * using F = the fundamental matrix of P1, P2 (spec §5.1, x1^T F x2 = 0), then triangulated
+ * using F = the fundamental matrix of P1, P2 (EN §5.1, x1^T F x2 = 0), then triangulated
  * linearly as po_triangulate. niter2 is two steps of an iteration that converges to the
  * Hartley-Sturm optimum: the corrected points satisfy x1c^T F x2c = 0 to rounding, and on
  * the tests' data (synthetic, 1 px noise, and VGG) the cost is never above that of the

@@ -1,5 +1,5 @@
 /*
- * Robust estimation (spec English §7, German §1 and §3.2: the direct solutions exist
+ * Robust estimation (EN §7, DE §1 and DE §3.2: the direct solutions exist
  * "because robust estimators need them"; RANSAC after Fischler & Bolles 1981, M-estimators
  * and LMedS after Rousseeuw & Leroy 1987).
  *
@@ -176,7 +176,8 @@ typedef struct po_robust_info {
  *               grows to uniform sampling; it stops by PROSAC's own rule: for a termination
  *               length n* (≥ 2m) of the best matches on which the best model's support
  *               I_n* is non-random (I_n* ≥ I_min(n*): fewer than 5% of wrong models reach
- *               it, with a 5% chance that a match supports a wrong model; eq. 7–8) the bound
+ *               it, with a 5% chance that a match supports a wrong model; Chum & Matas
+ *               2005, (7)–(8)) the bound
  *               k = log(1 − confidence) / log(1 − Π_{j<m} (I_n* − j)/(n* − j)) (maximality;
  *               the SPRT correction as above), met once k of the samples lie among the n*
  *               best (those drawn while the sampler's subset is at most n*); the smallest
@@ -267,7 +268,7 @@ PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size
 /* ---- the built-in models ---- */
 
 /**
- * Robust fundamental matrix (spec §5.2) from n ≥ 7 correspondences: the 7-point algorithm
+ * Robust fundamental matrix (EN §5.2) from n ≥ 7 correspondences: the 7-point algorithm
  * of po_fundamental_7pt in the engine (on points conditioned once over all n, the roots
  * that violate the oriented epipolar constraint of Chum, Werner & Matas 2004 on their
  * sample dropped before scoring: they cannot come from seven inliers in front of both
@@ -289,7 +290,7 @@ PO_API po_status po_robust_refine(const po_robust_model *model, void *user, size
  * x1, x2     n×3 homogeneous image points (pixels), x1[i] ↔ x2[i]; points at infinity
  *            count as outliers
  * opt        options (NULL: defaults); opt->info receives the statistics
- * F          out: 3×3, x1ᵀ F x2 = 0 (spec eq. 17; OpenCV's F is Fᵀ), unit Frobenius norm,
+ * F          out: 3×3, x1ᵀ F x2 = 0 (DE (17); OpenCV's F is Fᵀ), unit Frobenius norm,
  *            entry of largest magnitude positive
  * inliers    optional out: n flags (Sampson distance ≤ threshold); n_inliers optional count
  * returns PO_OK, PO_EINVAL (NULL, bad options), PO_ETOOFEW (n < 7), PO_ENONFINITE (NaN/Inf
@@ -302,7 +303,7 @@ PO_API po_status po_ransac_fundamental(size_t n, const double *x1, const double 
                                        unsigned char *inliers, size_t *n_inliers);
 
 /**
- * Robust essential matrix (spec §5.2, German §4.2) from n ≥ 5 correspondences in pixels with
+ * Robust essential matrix (EN §5.2, DE §4) from n ≥ 5 correspondences in pixels with
  * known calibrations: Nistér's 5-point solver (po_essential_5pt) on the reduced points
  * K⁻¹ x, residual the Sampson distance in PIXELS under F = K1⁻ᵀ E K2⁻¹ (so the threshold
  * keeps its meaning), refit a weighted linear estimate from ≥ 8 reduced points projected
@@ -323,7 +324,7 @@ PO_API po_status po_ransac_essential(size_t n, const double *x1, const double *x
                                      unsigned char *inliers, size_t *n_inliers);
 
 /**
- * Robust projection matrix (spec §4.2, German §3.2) from n ≥ 6 correspondences x ↔ X: the
+ * Robust projection matrix (EN §4.2, DE §3.2) from n ≥ 6 correspondences x ↔ X: the
  * DLT from 6 points (po_dlt), residual the reprojection error ‖x − P X‖ in pixels, refit a
  * weighted, conditioned DLT over ≥ 6 points.
  *
@@ -342,8 +343,8 @@ PO_API po_status po_ransac_dlt(size_t n, const double *x, const double *X,
                                unsigned char *inliers, size_t *n_inliers);
 
 /**
- * Robust trifocal tensor (spec §6.2) from n ≥ 7 point triplets: the linear estimate from 7
- * triplets (po_trifocal_linear), residual the point transfer error into image 3 (eq. 7,
+ * Robust trifocal tensor (EN §6.2) from n ≥ 7 point triplets: the linear estimate from 7
+ * triplets (po_trifocal_linear), residual the point transfer error into image 3 (EN (7),
  * po_trifocal_transfer) in pixels, refit po_trifocal_linear over the inliers. That estimate
  * takes no weights: in IRLS (LO polish, M-estimator) the triplets of weight ≥ 0.5 are used.
  *

@@ -1,17 +1,17 @@
 /*
- * Spec §6 (English "Three images", German §5): the trifocal tensor of an image triplet —
+ * EN §6 ("Three images"), DE §5: the trifocal tensor of an image triplet —
  * from the projection matrices, point and line transfer, the trilinear constraints as
  * residuals, linear estimation from points and lines, a geometrically consistent tensor
  * (Hartley's algebraic minimisation), the extraction of epipoles, fundamental matrices and
  * projection matrices, and the relative orientation of the triplet when K is known.
  *
- * Convention (spec eq. 5 / German 22): with P1 = [I | 0], P2 = (r1 r2 r3 r4) and
+ * Convention (EN (5) / DE (22)): with P1 = [I | 0], P2 = (r1 r2 r3 r4) and
  * P3 = (s1 s2 s3 s4) (columns), T_i = r_i s4ᵀ − r4 s_iᵀ, stored as T(i,j,k) = (T_i)_jk at
  * index 9i + 3j + k. This is the tensor T_i^{jk} of Hartley & Zisserman (2nd ed., ch. 15).
- * Line transfer (eq. 6 / 23): l1_i = Σ_jk l2_j l3_k T_ijk = l2ᵀ T_i l3. Point transfer
- * (eq. 7 / 25): x3_k = Σ_ij x1_i l2_j T_ijk for any line l2 through x2.
+ * Line transfer (EN (6) / DE (23)): l1_i = Σ_jk l2_j l3_k T_ijk = l2ᵀ T_i l3. Point transfer
+ * (EN (7) / DE (25)): x3_k = Σ_ij x1_i l2_j T_ijk for any line l2 through x2.
  *
- * Fundamental matrices follow porient's convention (spec eq. 17): x1ᵀ F12 x2 = 0 and
+ * Fundamental matrices follow porient's convention (DE (17)): x1ᵀ F12 x2 = 0 and
  * x1ᵀ F13 x3 = 0, the TRANSPOSE of Hartley & Zisserman's F21 and F31 (x2ᵀ F21 x1 = 0).
  *
  * Image points and lines are homogeneous 3-vectors (n×3 rows for sets), matrices
@@ -28,12 +28,12 @@
 extern "C" {
 #endif
 
-/* ---- spec §6.1: the tensor, prediction (transfer) and constraints ---- */
+/* ---- EN §6.1 / DE §5.1: the tensor, prediction (transfer) and constraints ---- */
 
 /**
  * Trifocal tensor of three cameras. P1 need not be [I | 0]: the space is first transformed
  * by H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] (P1 = [M | p4]) so that P1 H = [I | 0], and T follows from
- * P2 H, P3 H by eq. (5). For P1 = [I | 0] exactly, T_i = r_i s4ᵀ − r4 s_iᵀ unscaled;
+ * P2 H, P3 H by EN (5). For P1 = [I | 0] exactly, T_i = r_i s4ᵀ − r4 s_iᵀ unscaled;
  * otherwise T equals Hartley & Zisserman's determinant form up to scale.
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or T overflows),
  * PO_EDEGENERATE (P1 not a finite camera: its left 3×3 M is singular).
@@ -42,11 +42,11 @@ PO_API po_status po_trifocal_from_projections(const double P1[12], const double 
                                               const double P3[12], double T[27]);
 
 /**
- * Point transfer into image 3, eq. (7): x3 = (Σ_i x1_i T_i)ᵀ l2 for the line l2 through x2
+ * Point transfer into image 3, EN (7) / DE (25): x3 = (Σ_i x1_i T_i)ᵀ l2 for the line l2 through x2
  * PERPENDICULAR to the epipolar line of x1 in image 2 (Hartley & Zisserman 15.2.1). The
  * epipolar line is the left null vector of G = Σ_i x1_i T_i, taken directly from the
  * tensor (the best conditioned cross product of two columns of G), so no fundamental
- * matrix is needed. This choice replaces the free indices i, j of eq. (7) robustly: l2
+ * matrix is needed. This choice replaces the free indices i, j of EN (7) robustly: l2
  * crosses the epipolar line at a right angle, so the plane back-projected from l2 cuts the
  * ray of x1 transversally (the epipolar line itself would contain it). It works for
  * collinear projection centres (a strip, a video sequence), where intersecting epipolar
@@ -60,9 +60,9 @@ PO_API po_status po_trifocal_transfer(const double T[27], const double x1[3],
                                       const double x2[3], double x3[3]);
 
 /**
- * Line transfer into image 1, eq. (6): l1_i = l2ᵀ T_i l3, unit-normalised.
+ * Line transfer into image 1, EN (6) / DE (23): l1_i = l2ᵀ T_i l3, unit-normalised.
  * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf, or a result that overflows),
- * PO_EDEGENERATE (the spec's exceptions, when
+ * PO_EDEGENERATE (the exceptions of EN §6, when
  * ‖l1‖ ≤ 1e-11·‖T‖‖l2‖‖l3‖: the 3D line lies in an epipolar plane of cameras 2 and 3, so
  * that the planes P2ᵀl2 and P3ᵀl3 coincide; or it passes through O', the centre of camera
  * 1, so that l2 and l3 pass through the epipoles e2 and e3).
@@ -79,7 +79,7 @@ PO_API po_status po_trifocal_transfer_line(const double T[27], const double l2[3
  * Point–point–point: the four independent of the nine entries of
  * [x2]× (Σ_i x1_i T_i) [x3]× = 0, r[2s + t] = a_sᵀ (Σ_i x1_i T_i) b_t with a_0 = (0, −w2, v2)
  * and a_1 = (w2, 0, −u2) the lines through x2 = (u2, v2, w2) parallel to the x and y axes
- * (Förstner's y- and x-coordinate planes, German eq. 10), b_t likewise through x3.
+ * (Förstner's y- and x-coordinate planes, DE (10)), b_t likewise through x3.
  * Points should be finite (w ≠ 0), else the four are not independent.
  * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
  * overflows: they are not normalised).
@@ -98,7 +98,7 @@ PO_API po_status po_trifocal_residual_pll(const double T[27], const double x1[3]
                                           const double l2[3], const double l3[3], double *r);
 
 /**
- * Line–line–line (eq. 4 / 21 expanded with the tensor): r = l1 × (l2ᵀ T_i l3)_i; the three
+ * Line–line–line (EN (4) / DE (21) expanded with the tensor): r = l1 × (l2ᵀ T_i l3)_i; the three
  * entries are the three determinants |e_i, P1ᵀl1, P2ᵀl2, P3ᵀl3| for P1 = [I | 0], two of
  * them independent.
  * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
@@ -109,10 +109,10 @@ PO_API po_status po_trifocal_residual_lll(const double T[27], const double l1[3]
                                           double r[3]);
 
 /**
- * Förstner's determinant form for points (German eq. 24, English §6.1) from the cameras:
+ * Förstner's determinant form for points (DE (24), EN §6.1) from the cameras:
  * r = (|A1,B1,A2,B2|, |A1,B1,A2,A3|, |A1,B1,A2,B3|) with the x- and y-coordinate planes
- * A = u·3 − w·1, B = v·3 − w·2 of each image point (German eq. 10; 1, 2, 3 the rows of P).
- * Evaluated with the §2 primitives: the ray L = A1 ∩ B1, its point X = L ∩ A2, then
+ * A = u·3 − w·1, B = v·3 − w·2 of each image point (DE (10); 1, 2, 3 the rows of P).
+ * Evaluated with the EN §2 primitives: the ray L = A1 ∩ B1, its point X = L ∩ A2, then
  * r = (B2ᵀX, A3ᵀX, B3ᵀX) — the same 4×4 determinants up to one common sign. The first is
  * the epipolar constraint of images 1, 2. Points should be finite.
  * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
@@ -124,7 +124,7 @@ PO_API po_status po_trifocal_residual_det_points(const double P1[12], const doub
                                                  double r[3]);
 
 /**
- * The line constraints of eq. (4) / (21) from the cameras: r_i = |i, P1ᵀl1, P2ᵀl2, P3ᵀl3|
+ * The line constraints of EN (4) / DE (21) from the cameras: r_i = |i, P1ᵀl1, P2ᵀl2, P3ᵀl3|
  * with i the rows of P1, evaluated as X = (P1ᵀl1) ∩ ((P2ᵀl2) ∩ (P3ᵀl3)) and r_i = (P1 X)_i,
  * equal to the determinants up to one common sign (two of the three independent).
  * returns PO_OK, PO_EINVAL, PO_ENONFINITE (NaN/Inf in the input, or a residual that
@@ -135,7 +135,7 @@ PO_API po_status po_trifocal_residual_det_lines(const double P1[12], const doubl
                                                 const double l2[3], const double l3[3],
                                                 double r[3]);
 
-/* ---- spec §6.2: estimation ---- */
+/* ---- EN §6.2 / DE §5.2: estimation ---- */
 
 /**
  * Linear estimate of the trifocal tensor from npts point triplets (x1, x2, x3: npts×3) and
@@ -301,7 +301,7 @@ PO_API po_status po_trifocal_optimal_segments(size_t npts, const double *x1,
                                               double T[27], double P2[12], double P3[12],
                                               double *rms);
 
-/* ---- spec §6.2 "Determining the orientation parameters": extraction ---- */
+/* ---- EN §6.2 "Determining the orientation parameters", DE §5.3: extraction ---- */
 
 /**
  * Epipoles e2 (image of the centre O' of camera 1 in image 2) and e3 (in image 3), unit
@@ -331,8 +331,8 @@ PO_API po_status po_trifocal_fundamental(const double T[27], double F12[9], doub
 PO_API po_status po_trifocal_projections(const double T[27], double P2[12], double P3[12]);
 
 /**
- * Relative orientation of the triplet when the calibrations K1, K2, K3 are known (spec
- * §6.2, Euclidean case): camera 1 is K1 [I | 0]; R2, R3 are the rotations of cameras 2, 3
+ * Relative orientation of the triplet when the calibrations K1, K2, K3 are known
+ * (EN §6.2, Euclidean case): camera 1 is K1 [I | 0]; R2, R3 are the rotations of cameras 2, 3
  * (camera 1's frame to theirs, proper) and X02, X03 their centres in camera 1's frame,
  * scaled so that ‖X02‖ = 1 (the triplet's 5 + 6 = 11 parameters). From a consistent T
  * (exact, or po_trifocal_algebraic): the tensor of the normalised coordinates K⁻¹x gives
@@ -354,7 +354,7 @@ PO_API po_status po_trifocal_orientation(const double T[27], const double K1[9],
 
 /**
  * Euclidean (metric) trifocal tensor with the 11 orientation parameters when K1, K2, K3 are
- * known (spec §6.2, German 5.2.3): 5 for the relative orientation of images 1, 2 (R2 and
+ * known (EN §6.2, DE §5.2.3): 5 for the relative orientation of images 1, 2 (R2 and
  * the unit base X02) and 6 for image 3 (R3, X03), as in po_trifocal_orientation. Input as
  * po_trifocal_linear (with npts ≥ 1: the points fix the sign of the base). The approximate
  * values come from po_trifocal_algebraic and po_trifocal_orientation; then Levenberg–

@@ -1,10 +1,10 @@
 /*
- * Spec §5 (English "Two images", German §4): the fundamental matrix of an image pair —
+ * EN §5 ("Two images"), DE §4: the fundamental matrix of an image pair —
  * from the projection matrices, from the orientation parameters, from 7 or ≥ 8 point
  * correspondences — its epipoles and epipolar lines, canonical cameras, residuals of a
  * correspondence, and the two principal distances from F (Bougnoux).
  *
- * Convention (spec eq. 17, English eq. 3): x1ᵀ F x2 = 0 for corresponding points x1 in
+ * Convention (DE (17), EN (3)): x1ᵀ F x2 = 0 for corresponding points x1 in
  * image 1 and x2 in image 2; the epipolar line of x2 in image 1 is l1 = F x2, that of x1 in
  * image 2 is l2 = Fᵀ x1. This F is the TRANSPOSE of the one of Hartley & Zisserman and of
  * OpenCV (x2ᵀ F_cv x1 = 0): F_cv = Fᵀ.
@@ -22,10 +22,10 @@
 extern "C" {
 #endif
 
-/* ---- spec §5.1: geometry of the image pair ---- */
+/* ---- EN §5.1: geometry of the image pair ---- */
 
 /**
- * Fundamental matrix of two cameras by the determinant form of spec §5.1: with the rows
+ * Fundamental matrix of two cameras by the determinant form of EN §5.1 (DE (19)): with the rows
  * 1, 2, 3 of P1 and 4, 5, 6 of P2, F_ij = |two rows of P1 ; two rows of P2| (4×4
  * determinants), the rows of P1 being (2,3), (3,1), (1,2) for i = 1, 2, 3 and those of P2
  * (5,6), (6,4), (4,5) for j = 1, 2, 3. Valid for any two cameras with distinct centres
@@ -40,7 +40,7 @@ PO_API po_status po_fundamental_from_projections(const double P1[12], const doub
                                                  double F[9]);
 
 /**
- * Fundamental matrix from the orientation parameters, spec eq. (3) / German §4.1:
+ * Fundamental matrix from the orientation parameters, EN (3) / DE §4.1:
  * F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ for the cameras P1 = K1 R1 [I | 0] and P2 = K2 R2 [I | −T]
  * (R world→camera, T the base: the centre of camera 2 minus that of camera 1, in object
  * coordinates). x1ᵀ F x2 = 0; OpenCV's F is the transpose.
@@ -57,9 +57,9 @@ PO_API po_status po_fundamental_from_orientation(const double K1[9], const doubl
 
 /**
  * Epipoles of F as its null vectors: e1 in image 1 with e1ᵀ F = 0 (all epipolar lines
- * l1 = F x2 pass through it; the image of the second centre, spec's e'_2) and e2 in image 2
- * with F e2 = 0 (spec's e''_1). (Spec §5.1 prints "F e'_2 = 0, Fᵀ e''_1 = 0", which
- * contradicts l1 = F x2; we follow eq. 17.) In OpenCV's transposed convention e1 is the
+ * l1 = F x2 pass through it; the image of the second centre, EN §5.1's e'_2) and e2 in image 2
+ * with F e2 = 0 (EN §5.1's e''_1). (EN §5.1 prints "F e'_2 = 0, Fᵀ e''_1 = 0", which
+ * contradicts l1 = F x2; we follow DE (17).) In OpenCV's transposed convention e1 is the
  * right and e2 the left null vector.
  *
  * F       3×3 of rank 2 (a full-rank F is treated as its nearest rank-2 matrix)
@@ -69,10 +69,10 @@ PO_API po_status po_fundamental_from_orientation(const double K1[9], const doubl
 PO_API po_status po_epipoles_from_fundamental(const double F[9], double e1[3], double e2[3]);
 
 /**
- * Epipoles as the images of the projection centres, spec §5.1: with X01 = 1∩2∩3 and
+ * Epipoles as the images of the projection centres, EN §5.1: with X01 = 1∩2∩3 and
  * X02 = 4∩5∩6 (the centres as 4×4 cofactors of the rows), e1 = P1 X02 =
  * (|1,4,5,6|, |2,4,5,6|, |3,4,5,6|)ᵀ in image 1 and e2 = P2 X01 = (|4,1,2,3|, |5,1,2,3|,
- * |6,1,2,3|)ᵀ in image 2. (The spec prints these two determinant lists under each other's
+ * |6,1,2,3|)ᵀ in image 2. (EN §5.1 prints these two determinant lists under each other's
  * names; the definitions e'_2 = P1 X02, e''_1 = P2 X01 decide.) e1ᵀ F = 0 and F e2 = 0
  * for F of po_fundamental_from_projections.
  *
@@ -84,13 +84,13 @@ PO_API po_status po_epipoles_from_projections(const double P1[12], const double 
                                               double e1[3], double e2[3]);
 
 /**
- * Epipolar line in image 1 of the point x2 of image 2: l1 = F x2 (spec §5.1).
+ * Epipolar line in image 1 of the point x2 of image 2: l1 = F x2 (EN §5.1).
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or F x2 overflows).
  */
 PO_API po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3]);
 
 /**
- * Epipolar line in image 2 of the point x1 of image 1: l2 = Fᵀ x1 (spec §5.1; with OpenCV's
+ * Epipolar line in image 2 of the point x1 of image 1: l2 = Fᵀ x1 (EN §5.1, DE (18); with OpenCV's
  * F_cv this is F_cv x1).
  * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE (NaN/Inf in the input, or Fᵀ x1 overflows).
  */
@@ -133,14 +133,14 @@ PO_API po_status po_sampson_distance(const double F[9], const double x1[3],
 PO_API po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
                                                 const double x2[3], double *d);
 
-/* ---- spec §5.2: estimation from correspondences ---- */
+/* ---- EN §5.2: estimation from correspondences ---- */
 
 /**
- * Fundamental matrix from n ≥ 8 correspondences (the "8-point algorithm", spec §5.2): both
+ * Fundamental matrix from n ≥ 8 correspondences (the "8-point algorithm", EN §5.2): both
  * point sets Hartley-conditioned (centroid 0, mean distance √2, as Hartley 1997 and
  * OpenCV), f = vec F as the eigenvector of the smallest eigenvalue of AᵀA with the rows
  * (x1 ⊗ x2)ᵀ — streamed into a 9×9 accumulator in two passes over the points, O(n) time —
- * then rank 2 enforced by the spec's three SVD steps (F̂ → U diag(λ1, λ2, 0) V) and the
+ * then rank 2 enforced by the three SVD steps of EN §5.2 (F̂ → U diag(λ1, λ2, 0) V) and the
  * conditioning undone. AᵀA squares the condition number: where its eigenvector would lose
  * accuracy (tr AᵀA/λ8 > 1000, e.g. one point far from the others), a third pass streams the
  * rows into a QR factor of A and takes its null vector, as accurate as an SVD of A. x1ᵀ F x2 = 0; OpenCV's FM_8POINT returns Fᵀ (on the same points the
@@ -161,9 +161,9 @@ PO_API po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2
                                     double F[9]);
 
 /**
- * Fundamental matrix from exactly 7 correspondences (spec §5.2): F1, F2 an orthonormal basis
+ * Fundamental matrix from exactly 7 correspondences (EN §5.2): F1, F2 an orthonormal basis
  * of the null space of the 7×9 system of the conditioned points (Gaussian elimination with
- * partial pivoting, then orthonormalised), and the cubic det(F1 + s F2) = 0 — the spec's
+ * partial pivoting, then orthonormalised), and the cubic det(F1 + s F2) = 0 — EN §5.2's
  * det(s F1 + (1 − s) F2) = 0 in another parameter — (closed form, one Newton step per root)
  * gives 1 or 3 real solutions; a root at s = ∞ (F2 singular) is included. No solution is
  * pruned: the oriented epipolar constraint is NOT applied here (the test needs correctly
