@@ -23,3 +23,10 @@ if get_option('b_sanitize') == 'none' and find_program('abidiff', required : fal
     args : [files('check_abidiff.sh'), shared_lib, meson.project_source_root()],
     suite : 'abi', depends : shared_lib)
 endif
+# docs/spec-map.md against the papers' numbering and the citations in src/ and include/
+spec_py = find_program(meson.project_source_root() / '.venv/bin/python3', 'python3',
+  required : false)
+if spec_py.found()
+  test('spec-map', spec_py,
+    args : [files('check_spec_map.py'), meson.project_source_root()], suite : 'docs')
+endif
