@@ -3,8 +3,10 @@
  * files or stdin, writes stdout, '#' comments, one observation per line, errors on stderr
  * naming file and line; sysexits-style exit codes.
  *
- * The commands are in porient_cmds.c; this file has main, the help texts and the shared
- * input/output helpers (porient_tool.h).
+ * The commands are in cmd_one.c (dlt, decompose), cmd_convert.c, cmd_two.c (fundamental,
+ * relori) and cmd_three.c (trifocal, transfer), with the helpers they share in
+ * cmd_common.c, cameras.c and cmd_robust.c (cmd.h); this file has main, the help texts and
+ * the shared input/output helpers (porient_tool.h).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +15,7 @@
 #include "porient.h"
 #include "porient_tool.h"
 
-/* the robust options of dlt, fundamental, relori and trifocal (porient_cmds.c: robust_arg) */
+/* the robust options of dlt, fundamental, relori and trifocal (cmd_robust.c: pt_robust_arg) */
 #define RANSAC_OPTIONS                                                                     \
     "  --ransac             robust estimate (RANSAC with local optimisation, see\n"         \
     "                       include/porient/robust.h)\n"                                     \

@@ -1,4 +1,4 @@
-/* Shared helpers of the porient tool (porient.c) and its commands (porient_cmds.c). */
+/* Shared helpers of the porient tool (porient.c) and its commands (cmd_*.c, cmd.h). */
 #ifndef PORIENT_TOOL_H
 #define PORIENT_TOOL_H
 

@@ -1,0 +1,95 @@
+/*
+ * What the command files of the porient tool share (cmd_*.c, cameras.c); porient_tool.h
+ * has what porient.c gives them. The comments on each function are at its definition.
+ */
+#ifndef PORIENT_CMD_H
+#define PORIENT_CMD_H
+
+#include <stddef.h>
+
+#include "porient.h"
+#include "porient_tool.h"
+
+#define PT_MAXPOS 64 /* positional arguments */
+
+/* ---- cmd_common.c: options, input, printing ------------------------------------------- */
+
+extern const char *const pt_origins[]; /* --origin words, indexed by PO_ORIGIN_* */
+extern const char *const pt_yaxes[];   /* --yaxis words, indexed by PO_YAXIS_* */
+
+int pt_opt(int argc, char **argv, int *i, const char *name, int nval, char **val, int *err);
+int pt_word(const char *s, const char *const *words);
+int pt_parse_size(const char *cmd, char **v, size_t *w, size_t *h);
+int pt_parse_numbers(const char *s, double *v, size_t n);
+void pt_basename_noext(const char *path, char *out, size_t cap);
+int pt_library_error(const char *cmd, const char *what, po_status st);
+int pt_file_arg(const char *cmd, const char *arg, int *json, const char **file);
+int pt_files_arg(const char *cmd, char *arg, int *json, char **files, int *nfiles);
+int pt_load_rows(const char *cmd, const char *file, const size_t *widths, size_t nw,
+                 pt_rows *rows, const char **name);
+void pt_print_row(const char *label, const double *v, size_t n);
+void pt_json_krx(const double K[9], const double R[9], const double X0[3]);
+
+/* ---- cameras.c: cameras in and out of the supported formats ---------------------------- */
+
+enum { PT_FMT_PCAM, PT_FMT_VGG, PT_FMT_PIX4D, PT_FMT_COLMAP };
+extern const char *const pt_formats[]; /* --from/--to words, indexed by PT_FMT_* */
+
+typedef struct pt_camset {
+    po_exchange_header h;
+    po_camera *cams; /* one block: the cameras, then their grids */
+    size_t n;
+} pt_camset;
+
+void pt_camset_free(pt_camset *s);
+int pt_read_cameras(const char *cmd, int fmt, char **files, int nfiles,
+                    const char *offset_file, int origin, int yaxis, size_t width,
+                    size_t height, pt_camset *s);
+int pt_exchange_text(const char *cmd, const po_exchange_header *h, size_t n,
+                     const po_camera *c, unsigned flags, char **out, size_t *len);
+int pt_print_exchange(const char *cmd, const po_exchange_header *h, size_t n,
+                      const po_camera *c, unsigned flags);
+po_status pt_reconvention(po_camera *c, int o1, int y1, int o2, int y2);
+int pt_drop_offset(const char *cmd, pt_camset *s, const char *to);
+void pt_json_cameras(const pt_camset *s, int origin, int yaxis);
+
+/* ---- cmd_robust.c: --ransac and its options, shared by dlt, fundamental, relori and
+ * trifocal ------------------------------------------------------------------------------ */
+
+/* the progress line of a robust run (cmd_robust.c: progress) */
+typedef struct pt_progress_state {
+    const char *cmd;
+    double last; /* seconds of the last update (CLOCK_MONOTONIC) */
+    int shown;
+} pt_progress_state;
+
+#define PT_MAX_WARNINGS 4
+
+/* The state of one estimating command: the --ransac options, the run's statistics and
+ * inlier flags, and the warnings (printed on stderr when raised, listed again in --json). */
+typedef struct pt_estimate {
+    const char *cmd;
+    int ransac;
+    const char *needs_ransac; /* a sampling option given (an error without --ransac) */
+    po_robust_options o;
+    po_robust_info info;
+    pt_progress_state ps;
+    size_t n;             /* observations */
+    unsigned char *mask;  /* n inlier flags (--ransac) */
+    size_t n_inliers;
+    int nwarn;
+    char warn[PT_MAX_WARNINGS][320];
+} pt_estimate;
+
+void pt_estimate_init(pt_estimate *e, const char *cmd);
+void pt_estimate_free(pt_estimate *e);
+int pt_robust_arg(pt_estimate *e, int argc, char **argv, int *i, int *rc);
+int pt_robust_check(const pt_estimate *e);
+const po_robust_options *pt_robust_begin(pt_estimate *e, size_t n);
+void pt_robust_end(pt_estimate *e, po_status st);
+void pt_outlier_hint(pt_estimate *e, double *r, size_t n, const char *what);
+void pt_robust_text(const pt_estimate *e);
+void pt_robust_json(const pt_estimate *e);
+size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);
+
+#endif

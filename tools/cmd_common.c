@@ -1,0 +1,161 @@
+/*
+ * The helpers every command of the porient tool uses: the option loop, words and numbers
+ * of option values, the input file arguments, the observation rows and the printing of
+ * rows and K, R, X0.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "porient.h"
+#include "porient_tool.h"
+
+/* the common option loop: returns 1 if argv[*i] is opt and takes nval values into val */
+int pt_opt(int argc, char **argv, int *i, const char *name, int nval, char **val,
+           int *err)
+{
+    int k;
+    if (strcmp(argv[*i], name) != 0)
+        return 0;
+    if (*i + nval >= argc) {
+        *err = 1;
+        return 1;
+    }
+    for (k = 0; k < nval; k++)
+        val[k] = argv[*i + 1 + k];
+    *i += nval;
+    return 1;
+}
+
+int pt_word(const char *s, const char *const *words)
+{
+    int i;
+    for (i = 0; words[i]; i++)
+        if (strcmp(s, words[i]) == 0)
+            return i;
+    return -1;
+}
+
+const char *const pt_origins[] = {"corner", "centre", "image-centre", NULL};
+const char *const pt_yaxes[] = {"down", "up", NULL};
+
+int pt_parse_size(const char *cmd, char **v, size_t *w, size_t *h)
+{
+    char *e1, *e2;
+    unsigned long a = strtoul(v[0], &e1, 10), b = strtoul(v[1], &e2, 10);
+    if (*e1 || *e2 || !*v[0] || !*v[1] || (a == 0) != (b == 0) || a > 999999999 ||
+        b > 999999999)
+        return pt_usage_error(cmd, "bad --size '%s' (two integers W H)", v[0]);
+    *w = a;
+    *h = b;
+    return EX_OK;
+}
+
+/* n numbers from one argument string ("k11 k12 ... k33") */
+int pt_parse_numbers(const char *s, double *v, size_t n)
+{
+    size_t k = 0;
+    while (*s && k <= n) {
+        size_t len;
+        while (*s == ' ' || *s == '\t' || *s == ',')
+            s++;
+        if (!*s)
+            break;
+        len = strcspn(s, " \t,");
+        if (k == n || !pt_number(s, len, &v[k]))
+            return 0;
+        k++;
+        s += len;
+    }
+    return k == n;
+}
+
+void pt_basename_noext(const char *path, char *out, size_t cap)
+{
+    const char *b = strrchr(path, '/');
+    size_t n;
+    const char *dot;
+    b = b ? b + 1 : path;
+    dot = strrchr(b, '.');
+    n = dot && dot != b ? (size_t)(dot - b) : strlen(b);
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(out, b, n);
+    out[n] = '\0';
+    for (dot = out; *dot; dot++)
+        if ((unsigned char)*dot <= 0x20 || *dot == '#')
+            out[dot - out] = '_';
+    if (!out[0])
+        snprintf(out, cap, "camera");
+}
+
+int pt_library_error(const char *cmd, const char *what, po_status st)
+{
+    fprintf(stderr, "porient %s: %s: %s\n", cmd, what, po_strerror(st));
+    return pt_exit_code(st);
+}
+
+/* the end of each option loop of a command with one input file: --json, an unknown option
+ * or the file */
+int pt_file_arg(const char *cmd, const char *arg, int *json, const char **file)
+{
+    if (strcmp(arg, "--json") == 0)
+        *json = 1;
+    else if (arg[0] == '-' && arg[1])
+        return pt_usage_error(cmd, "unknown option '%s'", arg);
+    else if (!*file)
+        *file = arg;
+    else
+        return pt_usage_error(cmd, "more than one input file ('%s')", arg);
+    return EX_OK;
+}
+
+/* the same for commands with up to PT_MAXPOS input files */
+int pt_files_arg(const char *cmd, char *arg, int *json, char **files, int *nfiles)
+{
+    if (strcmp(arg, "--json") == 0)
+        *json = 1;
+    else if (arg[0] == '-' && arg[1])
+        return pt_usage_error(cmd, "unknown option '%s'", arg);
+    else if (*nfiles < PT_MAXPOS)
+        files[(*nfiles)++] = arg;
+    else
+        return pt_usage_error(cmd, "too many files%s", "");
+    return EX_OK;
+}
+
+/* the observation rows of the given widths in file (NULL or "-": stdin); *name (may be
+ * NULL) for messages */
+int pt_load_rows(const char *cmd, const char *file, const size_t *widths, size_t nw,
+                 pt_rows *rows, const char **name)
+{
+    pt_input in;
+    int rc = pt_load(cmd, file, &in);
+    if (rc)
+        return rc;
+    rc = pt_read_rows(cmd, &in, widths, nw, rows);
+    if (name)
+        *name = in.name;
+    free(in.buf);
+    return rc;
+}
+
+/* a line 'label v0 v1 ...' */
+void pt_print_row(const char *label, const double *v, size_t n)
+{
+    printf("%s ", label);
+    pt_print_doubles(stdout, v, n, " ");
+    printf("\n");
+}
+
+/* the members K, R, X0 of a JSON object, each after ", " */
+void pt_json_krx(const double K[9], const double R[9], const double X0[3])
+{
+    printf(", ");
+    pt_json_array(stdout, "K", K, 9);
+    printf(", ");
+    pt_json_array(stdout, "R", R, 9);
+    printf(", ");
+    pt_json_array(stdout, "X0", X0, 3);
+}

@@ -1,0 +1,257 @@
+/*
+ * The three-image commands of the porient tool: trifocal (T from point triplets, lines and
+ * segments) and transfer (points into image 3 under T).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "porient.h"
+#include "porient_tool.h"
+
+/* transfer errors (pixels) into image 3 of the np point triplets p (x1, x2, x3 blocks)
+ * under T into r; returns their count (a point not transferred is left out) */
+static size_t transfer_residuals(const double T[27], size_t np, const double *p, double *r)
+{
+    size_t k, m = 0;
+    for (k = 0; k < np; k++) {
+        const double *x1 = p + 3 * k, *x2 = p + 3 * (np + k), *x3 = p + 3 * (2 * np + k);
+        double t[3];
+        if (po_trifocal_transfer(T, x1, x2, t) == PO_OK && t[2] != 0.0)
+            r[m++] = hypot(t[0] / t[2] - x3[0], t[1] / t[2] - x3[1]);
+    }
+    return m;
+}
+
+/* the point triplets p (x1, x2, x3 blocks of np rows) with mask set, in place; returns
+ * their count */
+static size_t keep_flagged_triplets(double *p, size_t np, const unsigned char *mask)
+{
+    size_t j, m = 0;
+    for (j = 0; j < 3; j++)
+        m = pt_keep_flagged(p + 3 * j * np, np, mask);
+    for (j = 1; j < 3; j++)
+        memmove(p + 3 * j * m, p + 3 * j * np, 3 * m * sizeof *p);
+    return m;
+}
+
+int pt_cmd_trifocal(int argc, char **argv)
+{
+    static const char *const methods[] = {"algebraic", "linear", "optimal", NULL};
+    const char *cmd = "trifocal", *file = NULL, *name;
+    char *val[1];
+    int i, json = 0, rc, err = 0, method = 0, sampled = 0;
+    double T[27], *p, *l, *sg, *res, rms = 0.0;
+    size_t widths[3] = {6, 9, 12}, k, np = 0, nl = 0, ns = 0;
+    pt_rows rows;
+    po_status st = PO_OK;
+    pt_estimate est;
+    pt_estimate_init(&est, cmd);
+    for (i = 1; i < argc; i++) {
+        if (pt_robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (pt_opt(argc, argv, &i, "--method", 1, val, &err)) {
+            if (!err && (method = pt_word(val[0], methods)) < 0)
+                return pt_usage_error(cmd, "unknown --method '%s'", val[0]);
+        } else if ((rc = pt_file_arg(cmd, argv[i], &json, &file))) {
+            return rc;
+        }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if ((rc = pt_robust_check(&est)))
+        return rc;
+    if ((rc = pt_load_rows(cmd, file, widths, 3, &rows, &name)))
+        return rc;
+    p = malloc(rows.n * 9 * sizeof *p + 1);
+    l = malloc(rows.n * 9 * sizeof *l + 1);
+    sg = malloc(rows.n * 12 * sizeof *sg + 1);
+    res = malloc(rows.n * sizeof *res + 1);
+    if (!p || !l || !sg || !res) {
+        free(p), free(l), free(sg), free(res), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    /* p: x1, x2, x3 blocks of np rows; l: l1, l2, l3 blocks of nl rows (the homogeneous
+     * lines, then those through the segments' end points); sg: s1, s2, s3 blocks of ns */
+    for (k = 0; k < rows.n; k++) {
+        np += rows.width[k] == 6;
+        nl += rows.width[k] != 6;
+        ns += rows.width[k] == 12;
+    }
+    {
+        size_t ip = 0, il = 0, is = 0, j, nh = nl - ns;
+        for (k = 0; k < rows.n; k++) {
+            const double *v = rows.v + rows.stride * k;
+            if (rows.width[k] == 6) {
+                for (j = 0; j < 3; j++) {
+                    p[3 * (j * np + ip)] = v[2 * j];
+                    p[3 * (j * np + ip) + 1] = v[2 * j + 1];
+                    p[3 * (j * np + ip) + 2] = 1;
+                }
+                ip++;
+            } else if (rows.width[k] == 9) {
+                for (j = 0; j < 3; j++)
+                    memcpy(l + 3 * (j * nl + il), v + 3 * j, 3 * sizeof *v);
+                il++;
+            } else {
+                for (j = 0; j < 3; j++) {
+                    const double *e = v + 4 * j, a[3] = {e[0], e[1], 1.0};
+                    const double b[3] = {e[2], e[3], 1.0};
+                    double *h = l + 3 * (j * nl + nh + is);
+                    memcpy(sg + 4 * (j * ns + is), e, 4 * sizeof *e);
+                    h[0] = a[1] * b[2] - a[2] * b[1];
+                    h[1] = a[2] * b[0] - a[0] * b[2];
+                    h[2] = a[0] * b[1] - a[1] * b[0];
+                }
+                is++;
+            }
+        }
+    }
+    if (est.ransac && nl > 0) {
+        free(p), free(l), free(sg), free(res);
+        fprintf(stderr, "porient %s: %s: --ransac samples point triplets only, not lines "
+                "(%lu given)\n", cmd, name, (unsigned long)nl);
+        pt_rows_free(&rows);
+        return EX_DATAERR;
+    }
+    if (method == 2 && nl > ns) {
+        free(p), free(l), free(sg), free(res);
+        fprintf(stderr, "porient %s: %s: --method optimal needs segments (12 numbers), not "
+                "homogeneous lines (%lu given)\n", cmd, name, (unsigned long)(nl - ns));
+        pt_rows_free(&rows);
+        return EX_DATAERR;
+    }
+    if (est.ransac) {
+        /* the inliers by RANSAC (7-point linear tensor, transfer error into image 3); then
+         * the tensor of --method from them (linear: RANSAC's own, refined over all) */
+        const po_robust_options *o = pt_robust_begin(&est, np);
+        st = o ? po_ransac_trifocal(np, p, p + 3 * np, p + 6 * np, o, T, est.mask, &est.n_inliers)
+               : PO_ENOMEM;
+        if (o)
+            pt_robust_end(&est, st);
+        sampled = st == PO_OK;
+        if (sampled && method != 1) {
+            size_t m = keep_flagged_triplets(p, np, est.mask);
+            st = method == 2
+                     ? po_trifocal_optimal(m, p, p + 3 * m, p + 6 * m, T, NULL, NULL, &rms)
+                     : po_trifocal_algebraic(m, p, p + 3 * m, p + 6 * m, 0, NULL, NULL, NULL, T);
+        }
+    } else if (method == 2 && ns == 0)
+        st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, &rms);
+    else if (method == 2)
+        st = po_trifocal_optimal_segments(np, np ? p : NULL, np ? p + 3 * np : NULL,
+                                          np ? p + 6 * np : NULL, ns, sg, sg + 4 * ns,
+                                          sg + 8 * ns, T, NULL, NULL, &rms);
+    else
+        st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
+            np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
+            nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
+    if (st == PO_OK && !est.ransac)
+        pt_outlier_hint(&est, res, transfer_residuals(T, np, p, res),
+                        "point transfer errors into image 3");
+    free(p), free(l), free(sg), free(res);
+    if (st) {
+        if (sampled)
+            fprintf(stderr, "porient %s: %s: %s (%s from the %lu RANSAC inliers of %lu point "
+                    "triplets)\n", cmd, name, po_strerror(st), methods[method],
+                    (unsigned long)est.n_inliers, (unsigned long)np);
+        else
+            fprintf(stderr, "porient %s: %s: %s (%s, %lu points, %lu lines)\n", cmd, name,
+                    po_strerror(st), methods[method], (unsigned long)np, (unsigned long)nl);
+        pt_estimate_free(&est), pt_rows_free(&rows);
+        return pt_exit_code(st);
+    }
+    if (json) {
+        printf("{\"method\": \"%s\", \"points\": %lu, \"lines\": %lu, \"segments\": %lu, ",
+               methods[method], (unsigned long)np, (unsigned long)nl, (unsigned long)ns);
+        pt_json_array(stdout, "T", T, 27);
+        if (method == 2) {
+            printf(", \"rms\": ");
+            pt_print_doubles(stdout, &rms, 1, "");
+        }
+        pt_robust_json(&est);
+        printf("}\n");
+    } else {
+        printf("# trifocal tensor (%s), T(i,j,k) at 9i + 3j + k; %lu points, %lu lines (%lu "
+               "of them segments)\n", methods[method], (unsigned long)np, (unsigned long)nl,
+               (unsigned long)ns);
+        if (method == 2)
+            printf("# reprojection RMS %.4g px\n", rms);
+        for (k = 0; k < 3; k++) {
+            pt_print_doubles(stdout, T + 9 * k, 9, " ");
+            printf("\n");
+        }
+        pt_robust_text(&est);
+    }
+    pt_estimate_free(&est);
+    pt_rows_free(&rows);
+    return EX_OK;
+}
+
+int pt_cmd_transfer(int argc, char **argv)
+{
+    const char *cmd = "transfer", *file = NULL, *tensor = NULL, *name;
+    char *v[1];
+    int i, err = 0, json = 0, rc;
+    double T[27];
+    size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0;
+    pt_rows rows, trows;
+    for (i = 1; i < argc; i++) {
+        if (pt_opt(argc, argv, &i, "--tensor", 1, v, &err))
+            tensor = v[0];
+        else if ((rc = pt_file_arg(cmd, argv[i], &json, &file)))
+            return rc;
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+    }
+    if (!tensor)
+        return pt_usage_error(cmd, "--tensor FILE is required%s", "");
+    if ((rc = pt_load_rows(cmd, tensor, tw, 3, &trows, NULL)))
+        return rc;
+    for (k = 0; k < trows.n; k++) {
+        if (nt + trows.width[k] > 27)
+            break;
+        memcpy(T + nt, trows.v + trows.stride * k, trows.width[k] * sizeof(double));
+        nt += trows.width[k];
+    }
+    if (k != trows.n || nt != 27) {
+        fprintf(stderr, "porient %s: %s: expected 27 numbers of a trifocal tensor\n", cmd,
+                tensor);
+        pt_rows_free(&trows);
+        return EX_DATAERR;
+    }
+    pt_rows_free(&trows);
+    if ((rc = pt_load_rows(cmd, file, widths, 1, &rows, &name)))
+        return rc;
+    if (json)
+        printf("[");
+    for (k = 0; k < rows.n; k++) {
+        const double *r = rows.v + rows.stride * k;
+        double x1[3] = {r[0], r[1], 1}, x2[3] = {r[2], r[3], 1}, x3[3];
+        po_status st = po_trifocal_transfer(T, x1, x2, x3);
+        if (st == PO_OK && !(isfinite(x3[0] / x3[2]) && isfinite(x3[1] / x3[2]))) {
+            /* no pixel to print */
+            fprintf(stderr, "porient %s: %s:%lu: the transferred point lies at infinity in "
+                            "image 3\n", cmd, name, (unsigned long)rows.line[k]);
+            pt_rows_free(&rows);
+            return EX_DATAERR;
+        }
+        if (st) {
+            fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, name, (unsigned long)rows.line[k],
+                    po_strerror(st));
+            pt_rows_free(&rows);
+            return pt_exit_code(st);
+        }
+        if (json)
+            printf("%s[%.17g, %.17g]", k ? ", " : "", x3[0] / x3[2], x3[1] / x3[2]);
+        else
+            printf("%.17g %.17g\n", x3[0] / x3[2], x3[1] / x3[2]);
+    }
+    if (json)
+        printf("]\n");
+    pt_rows_free(&rows);
+    return EX_OK;
+}
