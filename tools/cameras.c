@@ -69,131 +69,162 @@ static int parse_failed(const char *cmd, const char *file, const po_parse_error 
     return pt_exit_code(st);
 }
 
-/* files[0 … nfiles) in format fmt into s; origin/yaxis < 0: the format's default */
-int pt_read_cameras(const char *cmd, int fmt, char **files, int nfiles,
-                    const char *offset_file, int origin, int yaxis, size_t width,
+/* an exchange file (stdin without a file) */
+static int read_pcam(const char *cmd, char **files, int nfiles, pt_camset *s)
+{
+    po_parse_error e;
+    pt_input in;
+    po_status st;
+    int rc;
+    /* caller buffers (not po_exchange_read_alloc: the tool works in no-malloc builds of
+     * the library too) */
+    size_t ng, n2, ng2;
+    memset(&e, 0, sizeof e);
+    if (nfiles > 1)
+        return pt_usage_error(cmd, "one exchange file at a time ('%s')", files[1]);
+    if ((rc = pt_load(cmd, nfiles ? files[0] : NULL, &in)))
+        return rc;
+    st = po_exchange_read(in.buf, in.len, NULL, NULL, 0, NULL, 0, &s->n, &ng, &e);
+    if (st == PO_OK) {
+        s->cams = malloc(s->n * sizeof *s->cams + ng * sizeof(double) + 1);
+        st = !s->cams ? PO_ENOMEM
+                      : po_exchange_read(in.buf, in.len, &s->h, s->cams, s->n,
+                                         (double *)(void *)(s->cams + s->n), ng, &n2, &ng2,
+                                         &e);
+    }
+    free(in.buf);
+    if (st) {
+        pt_camset_free(s);
+        return parse_failed(cmd, in.name, &e, st);
+    }
+    return EX_OK;
+}
+
+/* one VGG .P file per image, named after the file */
+static int read_vgg(const char *cmd, char **files, int nfiles, int origin, size_t width,
                     size_t height, pt_camset *s)
 {
     po_parse_error e;
     pt_input in;
     po_status st;
     int rc, k;
-    memset(s, 0, sizeof *s);
     memset(&e, 0, sizeof e);
-    po_exchange_header_init(&s->h);
-    strcpy(s->h.units, "unitless");
-    s->h.yaxis = yaxis < 0 ? PO_YAXIS_DOWN : yaxis;
-    if (fmt == PT_FMT_PCAM) {
-        if (nfiles > 1)
-            return pt_usage_error(cmd, "one exchange file at a time ('%s')", files[1]);
-        if ((rc = pt_load(cmd, nfiles ? files[0] : NULL, &in)))
-            return rc;
-        {
-            /* caller buffers (not po_exchange_read_alloc: the tool works in no-malloc
-             * builds of the library too) */
-            size_t ng, n2, ng2;
-            st = po_exchange_read(in.buf, in.len, NULL, NULL, 0, NULL, 0, &s->n, &ng, &e);
-            if (st == PO_OK) {
-                s->cams = malloc(s->n * sizeof *s->cams + ng * sizeof(double) + 1);
-                st = !s->cams ? PO_ENOMEM
-                              : po_exchange_read(in.buf, in.len, &s->h, s->cams, s->n,
-                                                 (double *)(void *)(s->cams + s->n), ng, &n2,
-                                                 &ng2, &e);
-            }
-        }
-        free(in.buf);
-        if (st) {
-            pt_camset_free(s);
-            return parse_failed(cmd, in.name, &e, st);
-        }
-        return EX_OK;
-    }
-    if (fmt == PT_FMT_VGG) {
-        s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
-        if (nfiles == 0)
-            return pt_usage_error(cmd, "vgg input needs .P files%s", "");
-        s->cams = calloc((size_t)nfiles, sizeof *s->cams);
-        if (!s->cams)
-            return EX_SOFTWARE;
-        for (k = 0; k < nfiles; k++) {
-            po_camera *c = &s->cams[k];
-            size_t j;
-            if ((rc = pt_load(cmd, files[k], &in)))
-                return pt_camset_free(s), rc;
-            st = po_vgg_read(in.buf, in.len, c->P, &e);
-            free(in.buf);
-            if (st)
-                return pt_camset_free(s), parse_failed(cmd, in.name, &e, st);
-            pt_basename_noext(files[k], c->name, sizeof c->name);
-            c->width = width;
-            c->height = height;
-            for (j = 0; j < (size_t)k; j++)
-                if (strcmp(s->cams[j].name, c->name) == 0) {
-                    fprintf(stderr, "porient %s: %s: duplicate image name '%s'\n", cmd,
-                            files[k], c->name);
-                    return pt_camset_free(s), EX_DATAERR;
-                }
-            s->n++;
-        }
-        return EX_OK;
-    }
-    if (fmt == PT_FMT_PIX4D) {
-        size_t n, j;
-        s->h.origin = origin < 0 ? PO_ORIGIN_CORNER : origin;
-        if (nfiles != 1)
-            return pt_usage_error(cmd, "pix4d input: one pmatrix.txt (and --offset FILE)%s",
-                                  "");
-        if (offset_file) {
-            if ((rc = pt_load(cmd, offset_file, &in)))
-                return rc;
-            st = po_pix4d_read_offset(in.buf, in.len, s->h.offset, &e);
-            free(in.buf);
-            if (st)
-                return parse_failed(cmd, in.name, &e, st);
-            s->h.has_offset = 1;
-        }
-        if ((rc = pt_load(cmd, files[0], &in)))
-            return rc;
-        st = po_pix4d_read_pmatrix(in.buf, in.len, NULL, 0, &n, &e);
-        if (st == PO_OK) {
-            s->cams = calloc(n ? n : 1, sizeof *s->cams);
-            st = s->cams ? po_pix4d_read_pmatrix(in.buf, in.len, s->cams, n, &s->n, &e)
-                         : PO_ENOMEM;
-        }
+    s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
+    if (nfiles == 0)
+        return pt_usage_error(cmd, "vgg input needs .P files%s", "");
+    s->cams = calloc((size_t)nfiles, sizeof *s->cams);
+    if (!s->cams)
+        return EX_SOFTWARE;
+    for (k = 0; k < nfiles; k++) {
+        po_camera *c = &s->cams[k];
+        size_t j;
+        if ((rc = pt_load(cmd, files[k], &in)))
+            return pt_camset_free(s), rc;
+        st = po_vgg_read(in.buf, in.len, c->P, &e);
         free(in.buf);
         if (st)
             return pt_camset_free(s), parse_failed(cmd, in.name, &e, st);
-        for (j = 0; j < s->n; j++)
-            s->cams[j].width = width, s->cams[j].height = height;
-        return EX_OK;
+        pt_basename_noext(files[k], c->name, sizeof c->name);
+        c->width = width;
+        c->height = height;
+        for (j = 0; j < (size_t)k; j++)
+            if (strcmp(s->cams[j].name, c->name) == 0) {
+                fprintf(stderr, "porient %s: %s: duplicate image name '%s'\n", cmd, files[k],
+                        c->name);
+                return pt_camset_free(s), EX_DATAERR;
+            }
+        s->n++;
     }
-    /* COLMAP: cameras.txt images.txt */
-    {
-        pt_input ci;
-        size_t n;
-        s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
-        if (nfiles != 2)
-            return pt_usage_error(cmd, "colmap input: cameras.txt images.txt%s", "");
-        if ((rc = pt_load(cmd, files[0], &ci)))
+    return EX_OK;
+}
+
+/* Pix4D's pmatrix.txt, and its offset file if given */
+static int read_pix4d(const char *cmd, char **files, int nfiles, const char *offset_file,
+                      int origin, size_t width, size_t height, pt_camset *s)
+{
+    po_parse_error e;
+    pt_input in;
+    po_status st;
+    size_t n, j;
+    int rc;
+    memset(&e, 0, sizeof e);
+    s->h.origin = origin < 0 ? PO_ORIGIN_CORNER : origin;
+    if (nfiles != 1)
+        return pt_usage_error(cmd, "pix4d input: one pmatrix.txt (and --offset FILE)%s", "");
+    if (offset_file) {
+        if ((rc = pt_load(cmd, offset_file, &in)))
             return rc;
-        if ((rc = pt_load(cmd, files[1], &in)))
-            return free(ci.buf), rc;
-        st = po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin, s->h.yaxis, NULL, 0,
-                            &n, &e);
-        if (st == PO_OK) {
-            s->cams = calloc(n ? n : 1, sizeof *s->cams);
-            st = s->cams ? po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin,
-                                          s->h.yaxis, s->cams, n, &s->n, &e)
-                         : PO_ENOMEM;
-        }
-        free(ci.buf);
+        st = po_pix4d_read_offset(in.buf, in.len, s->h.offset, &e);
         free(in.buf);
-        if (st) {
-            const char *where = strncmp(e.message, "cameras.txt", 11) == 0 ? ci.name : in.name;
-            return pt_camset_free(s), parse_failed(cmd, where, &e, st);
-        }
-        return EX_OK;
+        if (st)
+            return parse_failed(cmd, in.name, &e, st);
+        s->h.has_offset = 1;
     }
+    if ((rc = pt_load(cmd, files[0], &in)))
+        return rc;
+    st = po_pix4d_read_pmatrix(in.buf, in.len, NULL, 0, &n, &e);
+    if (st == PO_OK) {
+        s->cams = calloc(n ? n : 1, sizeof *s->cams);
+        st = s->cams ? po_pix4d_read_pmatrix(in.buf, in.len, s->cams, n, &s->n, &e)
+                     : PO_ENOMEM;
+    }
+    free(in.buf);
+    if (st)
+        return pt_camset_free(s), parse_failed(cmd, in.name, &e, st);
+    for (j = 0; j < s->n; j++)
+        s->cams[j].width = width, s->cams[j].height = height;
+    return EX_OK;
+}
+
+/* COLMAP: cameras.txt images.txt */
+static int read_colmap(const char *cmd, char **files, int nfiles, int origin, pt_camset *s)
+{
+    po_parse_error e;
+    pt_input ci, in;
+    po_status st;
+    size_t n;
+    int rc;
+    memset(&e, 0, sizeof e);
+    s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
+    if (nfiles != 2)
+        return pt_usage_error(cmd, "colmap input: cameras.txt images.txt%s", "");
+    if ((rc = pt_load(cmd, files[0], &ci)))
+        return rc;
+    if ((rc = pt_load(cmd, files[1], &in)))
+        return free(ci.buf), rc;
+    st = po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin, s->h.yaxis, NULL, 0, &n,
+                        &e);
+    if (st == PO_OK) {
+        s->cams = calloc(n ? n : 1, sizeof *s->cams);
+        st = s->cams ? po_colmap_read(ci.buf, ci.len, in.buf, in.len, s->h.origin, s->h.yaxis,
+                                      s->cams, n, &s->n, &e)
+                     : PO_ENOMEM;
+    }
+    free(ci.buf);
+    free(in.buf);
+    if (st) {
+        const char *where = strncmp(e.message, "cameras.txt", 11) == 0 ? ci.name : in.name;
+        return pt_camset_free(s), parse_failed(cmd, where, &e, st);
+    }
+    return EX_OK;
+}
+
+/* files[0 … nfiles) in format fmt into s; origin/yaxis < 0: the format's default */
+int pt_read_cameras(const char *cmd, int fmt, char **files, int nfiles,
+                    const char *offset_file, int origin, int yaxis, size_t width,
+                    size_t height, pt_camset *s)
+{
+    memset(s, 0, sizeof *s);
+    po_exchange_header_init(&s->h);
+    strcpy(s->h.units, "unitless");
+    s->h.yaxis = yaxis < 0 ? PO_YAXIS_DOWN : yaxis;
+    if (fmt == PT_FMT_PCAM)
+        return read_pcam(cmd, files, nfiles, s);
+    if (fmt == PT_FMT_VGG)
+        return read_vgg(cmd, files, nfiles, origin, width, height, s);
+    if (fmt == PT_FMT_PIX4D)
+        return read_pix4d(cmd, files, nfiles, offset_file, origin, width, height, s);
+    return read_colmap(cmd, files, nfiles, origin, s);
 }
 
 /* P from convention (o1, y1) into (o2, y2): H2 · H1⁻¹ · P */

@@ -72,171 +72,237 @@ static int write_listed(const char *cmd, file_list *fl, const char *path, const 
     return rc;
 }
 
-int pt_cmd_convert(int argc, char **argv)
-{
-    const char *cmd = "convert", *offset_in = NULL, *offset_out = NULL, *outdir = NULL;
-    char *v[2], *files[PT_MAXPOS], path[4096];
-    int i, err = 0, from = -1, to = -1, nfiles = 0, origin = -1, yaxis = -1, drop_skew = 0;
-    int json = 0, out_origin, out_yaxis, rc;
-    size_t width = 0, height = 0, k, need, need2;
-    pt_camset s;
-    char *buf = NULL, *buf2 = NULL;
-    text_buf out;
+/* the command line of convert */
+typedef struct convert_args {
+    const char *offset_in, *offset_out, *outdir;
+    char *files[PT_MAXPOS];
+    int from, to, nfiles, origin, yaxis, drop_skew, json;
+    size_t width, height;
+} convert_args;
+
+/* what convert produced: the text for stdout, the files written, and the image convention
+ * of the cameras as handed to the target format */
+typedef struct convert_out {
+    text_buf text;
     file_list written;
-    po_status st;
+    int origin, yaxis;
+} convert_out;
+
+/* the options and files of convert into a (EX_OK or the usage error) */
+static int convert_parse(const char *cmd, int argc, char **argv, convert_args *a)
+{
+    char *v[2];
+    int i, err = 0, rc;
+    memset(a, 0, sizeof *a);
+    a->from = a->to = a->origin = a->yaxis = -1;
     for (i = 1; i < argc; i++) {
         if (pt_opt(argc, argv, &i, "--from", 1, v, &err)) {
-            if (!err && (from = pt_word(v[0], pt_formats)) < 0)
+            if (!err && (a->from = pt_word(v[0], pt_formats)) < 0)
                 return pt_usage_error(cmd, "unknown format '%s'", v[0]);
         } else if (pt_opt(argc, argv, &i, "--to", 1, v, &err)) {
-            if (!err && (to = pt_word(v[0], pt_formats)) < 0)
+            if (!err && (a->to = pt_word(v[0], pt_formats)) < 0)
                 return pt_usage_error(cmd, "unknown format '%s'", v[0]);
         } else if (pt_opt(argc, argv, &i, "--offset", 1, v, &err)) {
-            offset_in = v[0];
+            a->offset_in = v[0];
         } else if (pt_opt(argc, argv, &i, "--offset-out", 1, v, &err)) {
-            offset_out = v[0];
+            a->offset_out = v[0];
         } else if (pt_opt(argc, argv, &i, "--output-dir", 1, v, &err)) {
-            outdir = v[0];
+            a->outdir = v[0];
         } else if (pt_opt(argc, argv, &i, "--origin", 1, v, &err)) {
-            if (!err && (origin = pt_word(v[0], pt_origins)) < 0)
+            if (!err && (a->origin = pt_word(v[0], pt_origins)) < 0)
                 return pt_usage_error(cmd, "unknown --origin '%s'", v[0]);
         } else if (pt_opt(argc, argv, &i, "--yaxis", 1, v, &err)) {
-            if (!err && (yaxis = pt_word(v[0], pt_yaxes)) < 0)
+            if (!err && (a->yaxis = pt_word(v[0], pt_yaxes)) < 0)
                 return pt_usage_error(cmd, "unknown --yaxis '%s'", v[0]);
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
-            if (!err && (rc = pt_parse_size(cmd, v, &width, &height)))
+            if (!err && (rc = pt_parse_size(cmd, v, &a->width, &a->height)))
                 return rc;
         } else if (strcmp(argv[i], "--drop-skew") == 0) {
-            drop_skew = 1;
-        } else if ((rc = pt_files_arg(cmd, argv[i], &json, files, &nfiles))) {
+            a->drop_skew = 1;
+        } else if ((rc = pt_files_arg(cmd, argv[i], &a->json, a->files, &a->nfiles))) {
             return rc;
         }
         if (err)
             return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
-    if (from < 0 || to < 0)
+    if (a->from < 0 || a->to < 0)
         return pt_usage_error(cmd, "--from and --to are required%s", "");
-    if ((rc = pt_read_cameras(cmd, from, files, nfiles, offset_in, origin, yaxis, width, height,
-                              &s)))
+    return EX_OK;
+}
+
+static int to_pcam(const char *cmd, const pt_camset *s, convert_out *out)
+{
+    char *buf = NULL;
+    size_t need;
+    int rc = pt_exchange_text(cmd, &s->h, s->n, s->cams, 0, &buf, &need);
+    if (rc == EX_OK)
+        text_add(&out->text, buf, need);
+    free(buf);
+    return rc;
+}
+
+static int to_vgg(const char *cmd, const convert_args *a, pt_camset *s, convert_out *out)
+{
+    char path[4096];
+    size_t k, need;
+    po_status st;
+    int rc = EX_OK;
+    pt_drop_offset(cmd, s, "vgg");
+    if (s->n != 1 && !a->outdir)
+        return pt_usage_error(cmd, "vgg output of several images needs --output-dir%s", "");
+    for (k = 0; k < s->n && rc == EX_OK; k++) {
+        char one[512];
+        if ((st = po_vgg_write(s->cams[k].P, one, sizeof one, &need))) {
+            rc = pt_library_error(cmd, s->cams[k].name, st);
+        } else if (a->outdir) {
+            snprintf(path, sizeof path, "%s/%s.P", a->outdir, s->cams[k].name);
+            rc = write_listed(cmd, &out->written, path, one, need);
+        } else {
+            text_add(&out->text, one, need);
+        }
+    }
+    return rc;
+}
+
+/* pmatrix.txt is in Pix4D's convention (corner, y down); the offset into its own file
+ * (--offset-out) or folded into P */
+static int to_pix4d(const char *cmd, const convert_args *a, pt_camset *s, convert_out *out)
+{
+    char *buf = NULL;
+    size_t k, need;
+    po_status st;
+    int rc = EX_OK;
+    for (k = 0; k < s->n && rc == EX_OK; k++)
+        if ((st = pt_reconvention(&s->cams[k], s->h.origin, s->h.yaxis, PO_ORIGIN_CORNER,
+                                  PO_YAXIS_DOWN)))
+            rc = pt_library_error(cmd, s->cams[k].name, st);
+    if (rc)
         return rc;
-    rc = EX_OK;
-    memset(&out, 0, sizeof out);
-    memset(&written, 0, sizeof written);
-    out_origin = s.h.origin;
-    out_yaxis = s.h.yaxis;
-    switch (to) {
-    case PT_FMT_PCAM:
-        rc = pt_exchange_text(cmd, &s.h, s.n, s.cams, 0, &buf, &need);
+    out->origin = PO_ORIGIN_CORNER;
+    out->yaxis = PO_YAXIS_DOWN;
+    if (s->h.has_offset && !a->offset_out) {
+        pt_drop_offset(cmd, s, "pmatrix.txt without --offset-out");
+    } else if (s->h.has_offset) {
+        char ob[128];
+        if ((st = po_pix4d_write_offset(s->h.offset, ob, sizeof ob, &need)) ||
+            (rc = write_listed(cmd, &out->written, a->offset_out, ob, need)))
+            rc = rc ? rc : pt_library_error(cmd, "offset", st);
+        if (rc)
+            return rc;
+    }
+    st = po_pix4d_write_pmatrix(s->n, s->cams, NULL, 0, &need);
+    if (st == PO_EWORKSPACE && (buf = malloc(need + 1)) != NULL)
+        st = po_pix4d_write_pmatrix(s->n, s->cams, buf, need + 1, &need);
+    if (st)
+        rc = pt_library_error(cmd, "pmatrix", st);
+    else
+        text_add(&out->text, buf, need);
+    free(buf);
+    return rc;
+}
+
+static int to_colmap(const char *cmd, const convert_args *a, pt_camset *s, convert_out *out)
+{
+    char path[4096], *buf = NULL, *buf2 = NULL;
+    unsigned fl = a->drop_skew ? PO_COLMAP_DROP_SKEW : 0u;
+    size_t need, need2;
+    po_status st;
+    int rc;
+    if (!a->outdir)
+        return pt_usage_error(cmd, "colmap output needs --output-dir%s", "");
+    pt_drop_offset(cmd, s, "colmap");
+    st = po_colmap_write(s->n, s->cams, s->h.origin, s->h.yaxis, fl, NULL, 0, &need, NULL, 0,
+                         &need2);
+    if (st == PO_EWORKSPACE) {
+        buf = malloc(need + 1);
+        buf2 = malloc(need2 + 1);
+        st = buf && buf2 ? po_colmap_write(s->n, s->cams, s->h.origin, s->h.yaxis, fl, buf,
+                                           need + 1, &need, buf2, need2 + 1, &need2)
+                         : PO_ENOMEM;
+    }
+    if (st == PO_EUNSUPPORTED) {
+        fprintf(stderr, "porient %s: a camera has skew, which COLMAP's PINHOLE cannot hold "
+                        "(--drop-skew sets it to zero)\n", cmd);
+        rc = EX_DATAERR;
+    } else if (st == PO_EINVAL) {
+        fprintf(stderr, "porient %s: COLMAP needs the image sizes (--size W H)\n", cmd);
+        rc = EX_DATAERR;
+    } else if (st) {
+        rc = pt_library_error(cmd, "colmap", st);
+    } else {
+        snprintf(path, sizeof path, "%s/cameras.txt", a->outdir);
+        rc = write_listed(cmd, &out->written, path, buf, need);
+        snprintf(path, sizeof path, "%s/images.txt", a->outdir);
         if (rc == EX_OK)
-            text_add(&out, buf, need);
+            rc = write_listed(cmd, &out->written, path, buf2, need2);
+    }
+    free(buf);
+    free(buf2);
+    return rc;
+}
+
+/* everything --json reports: the cameras, the files written and the text otherwise printed */
+static void convert_json(const convert_args *a, const pt_camset *s, const convert_out *out)
+{
+    size_t k;
+    printf("{\"from\": \"%s\", \"to\": \"%s\", \"n\": %lu, ", pt_formats[a->from],
+           pt_formats[a->to], (unsigned long)s->n);
+    pt_json_cameras(s, out->origin, out->yaxis);
+    printf(", \"files\": [");
+    for (k = 0; k < out->written.n; k++) {
+        printf("%s", k ? ", " : "");
+        pt_json_string(stdout, out->written.path[k] ? out->written.path[k] : "");
+    }
+    printf("], \"output\": ");
+    if (out->text.n)
+        pt_json_string(stdout, out->text.s);
+    else
+        printf("null");
+    printf("}\n");
+}
+
+/* parse, read, convert and write, then report */
+int pt_cmd_convert(int argc, char **argv)
+{
+    const char *cmd = "convert";
+    convert_args a;
+    convert_out out;
+    pt_camset s;
+    size_t k;
+    int rc;
+    if ((rc = convert_parse(cmd, argc, argv, &a)))
+        return rc;
+    if ((rc = pt_read_cameras(cmd, a.from, a.files, a.nfiles, a.offset_in, a.origin, a.yaxis,
+                              a.width, a.height, &s)))
+        return rc;
+    memset(&out, 0, sizeof out);
+    out.origin = s.h.origin;
+    out.yaxis = s.h.yaxis;
+    switch (a.to) {
+    case PT_FMT_PCAM:
+        rc = to_pcam(cmd, &s, &out);
         break;
     case PT_FMT_VGG:
-        pt_drop_offset(cmd, &s, "vgg");
-        if (s.n != 1 && !outdir) {
-            rc = pt_usage_error(cmd, "vgg output of several images needs --output-dir%s", "");
-            break;
-        }
-        for (k = 0; k < s.n && rc == EX_OK; k++) {
-            char one[512];
-            if ((st = po_vgg_write(s.cams[k].P, one, sizeof one, &need))) {
-                rc = pt_library_error(cmd, s.cams[k].name, st);
-            } else if (outdir) {
-                snprintf(path, sizeof path, "%s/%s.P", outdir, s.cams[k].name);
-                rc = write_listed(cmd, &written, path, one, need);
-            } else {
-                text_add(&out, one, need);
-            }
-        }
+        rc = to_vgg(cmd, &a, &s, &out);
         break;
     case PT_FMT_PIX4D:
-        for (k = 0; k < s.n && rc == EX_OK; k++)
-            if ((st = pt_reconvention(&s.cams[k], s.h.origin, s.h.yaxis, PO_ORIGIN_CORNER,
-                                      PO_YAXIS_DOWN)))
-                rc = pt_library_error(cmd, s.cams[k].name, st);
-        if (rc)
-            break;
-        out_origin = PO_ORIGIN_CORNER;
-        out_yaxis = PO_YAXIS_DOWN;
-        if (s.h.has_offset && !offset_out) {
-            pt_drop_offset(cmd, &s, "pmatrix.txt without --offset-out");
-        } else if (s.h.has_offset) {
-            char ob[128];
-            if ((st = po_pix4d_write_offset(s.h.offset, ob, sizeof ob, &need)) ||
-                (rc = write_listed(cmd, &written, offset_out, ob, need)))
-                rc = rc ? rc : pt_library_error(cmd, "offset", st);
-            if (rc)
-                break;
-        }
-        st = po_pix4d_write_pmatrix(s.n, s.cams, NULL, 0, &need);
-        if (st == PO_EWORKSPACE && (buf = malloc(need + 1)) != NULL)
-            st = po_pix4d_write_pmatrix(s.n, s.cams, buf, need + 1, &need);
-        if (st)
-            rc = pt_library_error(cmd, "pmatrix", st);
-        else
-            text_add(&out, buf, need);
+        rc = to_pix4d(cmd, &a, &s, &out);
         break;
-    case PT_FMT_COLMAP: {
-        unsigned fl = drop_skew ? PO_COLMAP_DROP_SKEW : 0u;
-        if (!outdir) {
-            rc = pt_usage_error(cmd, "colmap output needs --output-dir%s", "");
-            break;
-        }
-        pt_drop_offset(cmd, &s, "colmap");
-        st = po_colmap_write(s.n, s.cams, s.h.origin, s.h.yaxis, fl, NULL, 0, &need, NULL, 0,
-                             &need2);
-        if (st == PO_EWORKSPACE) {
-            buf = malloc(need + 1);
-            buf2 = malloc(need2 + 1);
-            st = buf && buf2 ? po_colmap_write(s.n, s.cams, s.h.origin, s.h.yaxis, fl, buf,
-                                               need + 1, &need, buf2, need2 + 1, &need2)
-                             : PO_ENOMEM;
-        }
-        if (st == PO_EUNSUPPORTED) {
-            fprintf(stderr, "porient %s: a camera has skew, which COLMAP's PINHOLE cannot hold "
-                            "(--drop-skew sets it to zero)\n", cmd);
-            rc = EX_DATAERR;
-        } else if (st == PO_EINVAL) {
-            fprintf(stderr, "porient %s: COLMAP needs the image sizes (--size W H)\n", cmd);
-            rc = EX_DATAERR;
-        } else if (st) {
-            rc = pt_library_error(cmd, "colmap", st);
-        } else {
-            snprintf(path, sizeof path, "%s/cameras.txt", outdir);
-            rc = write_listed(cmd, &written, path, buf, need);
-            snprintf(path, sizeof path, "%s/images.txt", outdir);
-            if (rc == EX_OK)
-                rc = write_listed(cmd, &written, path, buf2, need2);
-        }
+    case PT_FMT_COLMAP:
+        rc = to_colmap(cmd, &a, &s, &out);
         break;
     }
-    }
-    if (rc == EX_OK && out.failed) {
+    if (rc == EX_OK && out.text.failed) {
         fprintf(stderr, "porient %s: out of memory\n", cmd);
         rc = EX_SOFTWARE;
     }
-    if (rc == EX_OK && json) {
-        printf("{\"from\": \"%s\", \"to\": \"%s\", \"n\": %lu, ", pt_formats[from], pt_formats[to],
-               (unsigned long)s.n);
-        pt_json_cameras(&s, out_origin, out_yaxis);
-        printf(", \"files\": [");
-        for (k = 0; k < written.n; k++) {
-            printf("%s", k ? ", " : "");
-            pt_json_string(stdout, written.path[k] ? written.path[k] : "");
-        }
-        printf("], \"output\": ");
-        if (out.n)
-            pt_json_string(stdout, out.s);
-        else
-            printf("null");
-        printf("}\n");
-    } else if (rc == EX_OK && out.n) {
-        fwrite(out.s, 1, out.n, stdout);
-    }
-    for (k = 0; k < written.n; k++)
-        free(written.path[k]);
-    free(out.s);
-    free(buf);
-    free(buf2);
+    if (rc == EX_OK && a.json)
+        convert_json(&a, &s, &out);
+    else if (rc == EX_OK && out.text.n)
+        fwrite(out.text.s, 1, out.text.n, stdout);
+    for (k = 0; k < out.written.n; k++)
+        free(out.written.path[k]);
+    free(out.text.s);
     pt_camset_free(&s);
     return rc;
 }

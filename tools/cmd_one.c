@@ -13,6 +13,30 @@
 
 /* ---- dlt ------------------------------------------------------------------------------ */
 
+/* the reprojection errors of the points used (all, or those mask flags) into res; returns
+ * their count, with the sum and the largest of their squares */
+static size_t reprojection_errors(const double P[12], size_t n, const double *x,
+                                  const double *X, const unsigned char *mask, double *res,
+                                  double *sum, double *emax)
+{
+    size_t k, used = 0;
+    for (k = 0; k < n; k++) {
+        const double *Xk = X + 4 * k;
+        double u = P[0] * Xk[0] + P[1] * Xk[1] + P[2] * Xk[2] + P[3];
+        double w = P[8] * Xk[0] + P[9] * Xk[1] + P[10] * Xk[2] + P[11];
+        double vv = P[4] * Xk[0] + P[5] * Xk[1] + P[6] * Xk[2] + P[7];
+        double e2 = (u / w - x[3 * k]) * (u / w - x[3 * k]) +
+                    (vv / w - x[3 * k + 1]) * (vv / w - x[3 * k + 1]);
+        if (mask && !mask[k])
+            continue;
+        res[used++] = sqrt(e2);
+        *sum += e2;
+        if (e2 > *emax)
+            *emax = e2;
+    }
+    return used;
+}
+
 int pt_cmd_dlt(int argc, char **argv)
 {
     const char *cmd = "dlt", *file = NULL, *units = "unitless", *src;
@@ -94,21 +118,8 @@ int pt_cmd_dlt(int argc, char **argv)
         st = po_dlt(rows.n, x, X, cam.P);
     }
     if (st == PO_OK) {
-        /* the reprojection errors of the points used: all, or the inliers */
-        for (k = 0; k < rows.n; k++) {
-            const double *P = cam.P, *Xk = X + 4 * k;
-            double u = P[0] * Xk[0] + P[1] * Xk[1] + P[2] * Xk[2] + P[3];
-            double w = P[8] * Xk[0] + P[9] * Xk[1] + P[10] * Xk[2] + P[11];
-            double vv = P[4] * Xk[0] + P[5] * Xk[1] + P[6] * Xk[2] + P[7];
-            double e2 = (u / w - x[3 * k]) * (u / w - x[3 * k]) +
-                        (vv / w - x[3 * k + 1]) * (vv / w - x[3 * k + 1]);
-            if (est.ransac && !est.mask[k])
-                continue;
-            res[used++] = sqrt(e2);
-            sum += e2;
-            if (e2 > emax)
-                emax = e2;
-        }
+        used = reprojection_errors(cam.P, rows.n, x, X, est.ransac ? est.mask : NULL, res,
+                                   &sum, &emax);
         cam.has_krx = derived && po_decompose_krx(cam.P, cam.K, cam.R, cam.X0) == PO_OK;
     }
     free(x), free(X);

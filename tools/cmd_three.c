@@ -37,6 +37,87 @@ static size_t keep_flagged_triplets(double *p, size_t np, const unsigned char *m
     return m;
 }
 
+/* the rows of trifocal: p, x1, x2, x3 blocks of np rows; l, l1, l2, l3 blocks of nl rows
+ * (the homogeneous lines, then those through the segments' end points); sg, s1, s2, s3
+ * blocks of ns */
+static void split_rows(const pt_rows *rows, double *p, double *l, double *sg, size_t *pnp,
+                       size_t *pnl, size_t *pns)
+{
+    size_t k, np = 0, nl = 0, ns = 0, ip = 0, il = 0, is = 0, j, nh;
+    for (k = 0; k < rows->n; k++) {
+        np += rows->width[k] == 6;
+        nl += rows->width[k] != 6;
+        ns += rows->width[k] == 12;
+    }
+    nh = nl - ns;
+    for (k = 0; k < rows->n; k++) {
+        const double *v = rows->v + rows->stride * k;
+        if (rows->width[k] == 6) {
+            for (j = 0; j < 3; j++) {
+                p[3 * (j * np + ip)] = v[2 * j];
+                p[3 * (j * np + ip) + 1] = v[2 * j + 1];
+                p[3 * (j * np + ip) + 2] = 1;
+            }
+            ip++;
+        } else if (rows->width[k] == 9) {
+            for (j = 0; j < 3; j++)
+                memcpy(l + 3 * (j * nl + il), v + 3 * j, 3 * sizeof *v);
+            il++;
+        } else {
+            for (j = 0; j < 3; j++) {
+                const double *e = v + 4 * j, a[3] = {e[0], e[1], 1.0};
+                const double b[3] = {e[2], e[3], 1.0};
+                double *h = l + 3 * (j * nl + nh + is);
+                memcpy(sg + 4 * (j * ns + is), e, 4 * sizeof *e);
+                h[0] = a[1] * b[2] - a[2] * b[1];
+                h[1] = a[2] * b[0] - a[0] * b[2];
+                h[2] = a[0] * b[1] - a[1] * b[0];
+            }
+            is++;
+        }
+    }
+    *pnp = np;
+    *pnl = nl;
+    *pns = ns;
+}
+
+/* the tensor of --method (0 algebraic, 1 linear, 2 optimal) from the rows split_rows gave;
+ * with --ransac from RANSAC's inliers (*sampled: RANSAC succeeded; p is then compacted to
+ * them); *rms for optimal */
+static po_status estimate_tensor(pt_estimate *est, int method, double *p, size_t np,
+                                 const double *l, size_t nl, const double *sg, size_t ns,
+                                 double T[27], double *rms, int *sampled)
+{
+    po_status st;
+    if (est->ransac) {
+        /* the inliers by RANSAC (7-point linear tensor, transfer error into image 3); then
+         * the tensor of --method from them (linear: RANSAC's own, refined over all) */
+        const po_robust_options *o = pt_robust_begin(est, np);
+        st = o ? po_ransac_trifocal(np, p, p + 3 * np, p + 6 * np, o, T, est->mask,
+                                    &est->n_inliers)
+               : PO_ENOMEM;
+        if (o)
+            pt_robust_end(est, st);
+        *sampled = st == PO_OK;
+        if (*sampled && method != 1) {
+            size_t m = keep_flagged_triplets(p, np, est->mask);
+            st = method == 2
+                     ? po_trifocal_optimal(m, p, p + 3 * m, p + 6 * m, T, NULL, NULL, rms)
+                     : po_trifocal_algebraic(m, p, p + 3 * m, p + 6 * m, 0, NULL, NULL, NULL, T);
+        }
+    } else if (method == 2 && ns == 0)
+        st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, rms);
+    else if (method == 2)
+        st = po_trifocal_optimal_segments(np, np ? p : NULL, np ? p + 3 * np : NULL,
+                                          np ? p + 6 * np : NULL, ns, sg, sg + 4 * ns,
+                                          sg + 8 * ns, T, NULL, NULL, rms);
+    else
+        st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
+            np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
+            nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
+    return st;
+}
+
 int pt_cmd_trifocal(int argc, char **argv)
 {
     static const char *const methods[] = {"algebraic", "linear", "optimal", NULL};
@@ -44,9 +125,9 @@ int pt_cmd_trifocal(int argc, char **argv)
     char *val[1];
     int i, json = 0, rc, err = 0, method = 0, sampled = 0;
     double T[27], *p, *l, *sg, *res, rms = 0.0;
-    size_t widths[3] = {6, 9, 12}, k, np = 0, nl = 0, ns = 0;
+    size_t widths[3] = {6, 9, 12}, k, np, nl, ns;
     pt_rows rows;
-    po_status st = PO_OK;
+    po_status st;
     pt_estimate est;
     pt_estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
@@ -74,42 +155,7 @@ int pt_cmd_trifocal(int argc, char **argv)
         free(p), free(l), free(sg), free(res), pt_rows_free(&rows);
         return EX_SOFTWARE;
     }
-    /* p: x1, x2, x3 blocks of np rows; l: l1, l2, l3 blocks of nl rows (the homogeneous
-     * lines, then those through the segments' end points); sg: s1, s2, s3 blocks of ns */
-    for (k = 0; k < rows.n; k++) {
-        np += rows.width[k] == 6;
-        nl += rows.width[k] != 6;
-        ns += rows.width[k] == 12;
-    }
-    {
-        size_t ip = 0, il = 0, is = 0, j, nh = nl - ns;
-        for (k = 0; k < rows.n; k++) {
-            const double *v = rows.v + rows.stride * k;
-            if (rows.width[k] == 6) {
-                for (j = 0; j < 3; j++) {
-                    p[3 * (j * np + ip)] = v[2 * j];
-                    p[3 * (j * np + ip) + 1] = v[2 * j + 1];
-                    p[3 * (j * np + ip) + 2] = 1;
-                }
-                ip++;
-            } else if (rows.width[k] == 9) {
-                for (j = 0; j < 3; j++)
-                    memcpy(l + 3 * (j * nl + il), v + 3 * j, 3 * sizeof *v);
-                il++;
-            } else {
-                for (j = 0; j < 3; j++) {
-                    const double *e = v + 4 * j, a[3] = {e[0], e[1], 1.0};
-                    const double b[3] = {e[2], e[3], 1.0};
-                    double *h = l + 3 * (j * nl + nh + is);
-                    memcpy(sg + 4 * (j * ns + is), e, 4 * sizeof *e);
-                    h[0] = a[1] * b[2] - a[2] * b[1];
-                    h[1] = a[2] * b[0] - a[0] * b[2];
-                    h[2] = a[0] * b[1] - a[1] * b[0];
-                }
-                is++;
-            }
-        }
-    }
+    split_rows(&rows, p, l, sg, &np, &nl, &ns);
     if (est.ransac && nl > 0) {
         free(p), free(l), free(sg), free(res);
         fprintf(stderr, "porient %s: %s: --ransac samples point triplets only, not lines "
@@ -124,31 +170,7 @@ int pt_cmd_trifocal(int argc, char **argv)
         pt_rows_free(&rows);
         return EX_DATAERR;
     }
-    if (est.ransac) {
-        /* the inliers by RANSAC (7-point linear tensor, transfer error into image 3); then
-         * the tensor of --method from them (linear: RANSAC's own, refined over all) */
-        const po_robust_options *o = pt_robust_begin(&est, np);
-        st = o ? po_ransac_trifocal(np, p, p + 3 * np, p + 6 * np, o, T, est.mask, &est.n_inliers)
-               : PO_ENOMEM;
-        if (o)
-            pt_robust_end(&est, st);
-        sampled = st == PO_OK;
-        if (sampled && method != 1) {
-            size_t m = keep_flagged_triplets(p, np, est.mask);
-            st = method == 2
-                     ? po_trifocal_optimal(m, p, p + 3 * m, p + 6 * m, T, NULL, NULL, &rms)
-                     : po_trifocal_algebraic(m, p, p + 3 * m, p + 6 * m, 0, NULL, NULL, NULL, T);
-        }
-    } else if (method == 2 && ns == 0)
-        st = po_trifocal_optimal(np, p, p + 3 * np, p + 6 * np, T, NULL, NULL, &rms);
-    else if (method == 2)
-        st = po_trifocal_optimal_segments(np, np ? p : NULL, np ? p + 3 * np : NULL,
-                                          np ? p + 6 * np : NULL, ns, sg, sg + 4 * ns,
-                                          sg + 8 * ns, T, NULL, NULL, &rms);
-    else
-        st = (method == 0 ? po_trifocal_algebraic : po_trifocal_linear)(
-            np, np ? p : NULL, np ? p + 3 * np : NULL, np ? p + 6 * np : NULL, nl,
-            nl ? l : NULL, nl ? l + 3 * nl : NULL, nl ? l + 6 * nl : NULL, T);
+    st = estimate_tensor(&est, method, p, np, l, nl, sg, ns, T, &rms, &sampled);
     if (st == PO_OK && !est.ransac)
         pt_outlier_hint(&est, res, transfer_residuals(T, np, p, res),
                         "point transfer errors into image 3");
