@@ -9,7 +9,7 @@
 #include "internal.h"
 #include "linalg.h"
 
-/* enough for the unblocked paths of dgesvd, dsyev and dgeev at n ≤ POI_MAXN (3.4 KiB) */
+/* enough for the unblocked paths of dgesvd and dsyev at n ≤ POI_MAXN (3.4 KiB) */
 #define LWORK_SVD (16 * POI_MAXN)
 
 po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *Vt)
@@ -60,22 +60,5 @@ po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
         return PO_ELAPACK;
     if (Z)
         memcpy(Z, a, sizeof(double) * (size_t)n * (size_t)n);
-    return PO_OK;
-}
-
-po_status poi_eig_general(int n, const double *A, double *wr, double *wi)
-{
-    double a[POI_MAXN * POI_MAXN], work[LWORK_SVD];
-    lapack_int info;
-    int i, j;
-    if (n < 1 || n > POI_MAXN || !A || !wr || !wi)
-        return PO_EINVAL;
-    for (i = 0; i < n; i++) /* transpose to column-major: eigenvalues need the true A */
-        for (j = 0; j < n; j++)
-            a[j * n + i] = A[i * n + j];
-    info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, 1, NULL, 1,
-                              work, LWORK_SVD);
-    if (info != 0)
-        return PO_ELAPACK;
     return PO_OK;
 }

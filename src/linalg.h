@@ -35,14 +35,6 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
 po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt);
 
 /*
- * Null vector of a row-major m×n matrix (1 ≤ m, n ≤ POI_MAXN, m < n allowed): the
- * unit right singular vector v of the smallest singular value. sv (may be NULL) gets n
- * singular values, descending, padded with zeros when m < n, for rank and condition
- * checks. vt2 (may be NULL) gets the right singular vector of the second smallest.
- */
-po_status poi_nullvec(int m, int n, const double *A, double *v, double *sv, double *vt2);
-
-/*
  * Eigen decomposition of a symmetric n×n matrix (upper and lower triangle both read as
  * given; n ≤ POI_MAXN): w ascending, Z (may be NULL) row i = unit eigenvector of w[i].
  */
@@ -53,23 +45,6 @@ po_status poi_eig_sym(int n, const double *A, double *w, double *Z);
 int poi_cholesky(int n, double *A);
 /* b := (G Gᵀ)⁻¹ b with the factor of poi_cholesky (forward, then back substitution) */
 void poi_cholesky_solve(int n, const double *G, double *b);
-
-/* Eigenvalues wr + i·wi of a general real n×n matrix (n ≤ POI_MAXN). */
-po_status poi_eig_general(int n, const double *A, double *wr, double *wi);
-
-/*
- * Real roots of the polynomial c[0] xᵈ + … + c[d] (1 ≤ d ≤ 20, c[0] ≠ 0 after trimming
- * leading zeros) by the eigenvalues of the companion matrix, each polished by Newton
- * steps; roots ascending, *nroots their count. A root is taken as real when its
- * imaginary part is tiny relative to its modulus (≤ 1e-8·(1 + |z|)).
- */
-po_status poi_poly_real_roots(int d, const double *c, double *roots, int *nroots);
-
-/*
- * Real roots of a x³ + b x² + c x + d (closed form, then Newton polishing; also handles
- * the degree dropping when a is tiny). Roots ascending; returns their count (0..3).
- */
-int poi_cubic_real_roots(double a, double b, double c, double d, double roots[3]);
 
 /*
  * RQ decomposition of a 3×3 matrix: M = K Q with K upper triangular, K[0] ≥ 0, K[4] ≥ 0,
@@ -103,8 +78,6 @@ void poi_qr_add(poi_qr *q, const double *row);
 /* As poi_qr_add, for a row the caller no longer needs: r (n entries) is destroyed, so no
  * copy of it goes on the stack. */
 void poi_qr_add_inplace(poi_qr *q, double *r);
-/* Null vector of the accumulated rows, as poi_nullvec on R (at most n rows used). */
-po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2);
 
 /*
  * Normal equations and when to leave them. The estimators sum the normal matrix N = AᵀA of

@@ -1,9 +1,8 @@
 /*
- * Built-in dense kernels (linalg_builtin.c), compiled in every configuration. With
- * -Dlapack=disabled they are the back end of linalg.h (linalg_nolapack.c forwards
- * poi_svd, poi_eig_sym, poi_eig_general to them); with LAPACK they are still there for
- * callers that want the small sizes fast (a 9×9 Jacobi SVD costs microseconds, without
- * LAPACK's call overhead). Same conventions as linalg.h: row-major, sizes ≤ POI_MAXN,
+ * Built-in dense kernels (linalg_builtin.c): the back end of linalg.h with -Dlapack=disabled
+ * (linalg_nolapack.c forwards poi_svd, poi_svd_inplace and poi_eig_sym to them). With LAPACK
+ * nothing calls them, and the library leaves them out; tests/embedded/test_kernels.c compiles
+ * them to compare them with LAPACK. Same conventions as linalg.h: row-major, sizes ≤ POI_MAXN,
  * no allocation, stack use a few KiB (one POI_MAXN² scratch matrix).
  */
 #ifndef PORIENT_LINALG_BUILTIN_H
@@ -33,13 +32,5 @@ po_status poi_jacobi_svd_inplace(int m, int n, double *A, double *s, double *U, 
  * Returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_ELAPACK (no convergence).
  */
 po_status poi_jacobi_eig_sym(int n, const double *A, double *w, double *Z);
-
-/*
- * Eigenvalues wr + i·wi of a general real n×n matrix (n ≤ POI_MAXN): balancing,
- * Householder reduction to Hessenberg form and Francis double-shift QR. Complex pairs
- * are adjacent, positive imaginary part first; otherwise no particular order.
- * Returns PO_OK, PO_EINVAL, PO_ENONFINITE, PO_ELAPACK (no convergence).
- */
-po_status poi_hqr_eig_general(int n, const double *A, double *wr, double *wi);
 
 #endif /* PORIENT_LINALG_BUILTIN_H */

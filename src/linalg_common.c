@@ -1,6 +1,6 @@
 /*
- * Back-end independent parts of the linear algebra layer (see linalg.h): null vectors,
- * polynomial roots, 3×3 RQ, small LU and Cholesky solves and the streaming QR accumulator.
+ * Back-end independent parts of the linear algebra layer (see linalg.h): 3×3 RQ, small LU
+ * and Cholesky solves, the streaming QR accumulator and its null vector.
  */
 #include <float.h>
 #include <math.h>
@@ -45,176 +45,6 @@ void poi_cholesky_solve(int n, const double *G, double *b)
             s -= G[n * k + i] * b[k];
         b[i] = s / G[n * i + i];
     }
-}
-
-po_status poi_nullvec(int m, int n, const double *A, double *v, double *sv, double *vt2)
-{
-    double s[POI_MAXN], Vt[POI_MAXN * POI_MAXN];
-    int k, mn = m < n ? m : n;
-    po_status st;
-    if (!v)
-        return PO_EINVAL;
-    st = poi_svd(m, n, A, s, NULL, Vt);
-    if (st != PO_OK)
-        return st;
-    memcpy(v, Vt + (size_t)(n - 1) * (size_t)n, sizeof(double) * (size_t)n);
-    if (vt2 && n >= 2)
-        memcpy(vt2, Vt + (size_t)(n - 2) * (size_t)n, sizeof(double) * (size_t)n);
-    if (sv)
-        for (k = 0; k < n; k++)
-            sv[k] = k < mn ? s[k] : 0.0;
-    return PO_OK;
-}
-
-/* ---- polynomials ------------------------------------------------------------------ */
-
-static double horner(int d, const double *c, double x, double *dp)
-{
-    double p = c[0], q = 0.0;
-    int i;
-    for (i = 1; i <= d; i++) {
-        q = q * x + p;
-        p = p * x + c[i];
-    }
-    *dp = q;
-    return p;
-}
-
-/* A few Newton steps; keeps the start if a step makes the residual worse. */
-static double polish(int d, const double *c, double x)
-{
-    int it;
-    for (it = 0; it < 6; it++) {
-        double dp, p = horner(d, c, x, &dp), xn, pn, dpn;
-        if (p == 0.0 || dp == 0.0)
-            break;
-        xn = x - p / dp;
-        pn = horner(d, c, xn, &dpn);
-        if (!(fabs(pn) < fabs(p)))
-            break;
-        x = xn;
-    }
-    return x;
-}
-
-static void sort_asc(double *r, int n)
-{
-    int i, j;
-    for (i = 1; i < n; i++) {
-        double t = r[i];
-        for (j = i; j > 0 && r[j - 1] > t; j--)
-            r[j] = r[j - 1];
-        r[j] = t;
-    }
-}
-
-static int quadratic_roots(double a, double b, double c, double r[2])
-{
-    double disc, q;
-    if (a == 0.0) {
-        if (b == 0.0)
-            return 0;
-        r[0] = -c / b;
-        return 1;
-    }
-    disc = b * b - 4.0 * a * c;
-    if (disc < 0.0) {
-        /* a double root pushed to a tiny negative discriminant by rounding */
-        if (-disc > 1e-12 * b * b)
-            return 0;
-        disc = 0.0;
-    }
-    /* the stable form: no cancellation between −b and √disc */
-    q = -0.5 * (b + copysign(sqrt(disc), b));
-    if (q == 0.0) {
-        r[0] = r[1] = 0.0;
-        return 2;
-    }
-    r[0] = q / a;
-    r[1] = c / q;
-    return 2;
-}
-
-int poi_cubic_real_roots(double a, double b, double c, double d, double roots[3])
-{
-    double cf[4], scale = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
-    double p, q, x0, disc, bq, cq;
-    int i, n;
-    if (!isfinite(a) || !isfinite(b) || !isfinite(c) || !isfinite(d) || !(scale > 0.0))
-        return 0;
-    a /= scale; b /= scale; c /= scale; d /= scale;
-    cf[0] = a; cf[1] = b; cf[2] = c; cf[3] = d;
-    if (fabs(a) < 1e-14) {
-        /* the degree drops: the cubic's third root has gone to infinity */
-        n = quadratic_roots(b, c, d, roots);
-        for (i = 0; i < n; i++)
-            roots[i] = polish(3, cf, roots[i]);
-        sort_asc(roots, n);
-        return n;
-    }
-    /* one real root of x³ + B x² + C x + D through the depressed cubic t³ + p t + q */
-    {
-        double B = b / a, C = c / a, D = d / a;
-        double sh = B / 3.0;
-        p = C - B * sh;
-        q = 2.0 * sh * sh * sh - sh * C + D;
-        disc = (q / 2.0) * (q / 2.0) + (p / 3.0) * (p / 3.0) * (p / 3.0);
-        if (disc >= 0.0) {
-            double sq = sqrt(disc);
-            double u = cbrt(-q / 2.0 + (q <= 0 ? sq : -sq));
-            double t = u != 0.0 ? u - p / (3.0 * u) : 0.0;
-            x0 = t - sh;
-        } else {
-            /* three real roots: trigonometric form, take the largest in magnitude */
-            double r = sqrt(-p / 3.0);
-            double phi = acos(fmax(-1.0, fmin(1.0, -q / (2.0 * r * r * r))));
-            x0 = 2.0 * r * cos(phi / 3.0) - sh;
-        }
-    }
-    x0 = polish(3, cf, x0);
-    /* deflate: a x³ + b x² + c x + d = (x − x0)(a x² + bq x + cq) */
-    bq = b + a * x0;
-    cq = c + bq * x0;
-    roots[0] = x0;
-    n = 1 + quadratic_roots(a, bq, cq, roots + 1);
-    for (i = 1; i < n; i++)
-        roots[i] = polish(3, cf, roots[i]);
-    sort_asc(roots, n);
-    return n;
-}
-
-po_status poi_poly_real_roots(int d, const double *c, double *roots, int *nroots)
-{
-    double C[POI_MAXN * POI_MAXN], wr[POI_MAXN], wi[POI_MAXN], cn[21];
-    int i, k = 0;
-    po_status st;
-    if (!c || !roots || !nroots || d < 1 || d > 20)
-        return PO_EINVAL;
-    while (d > 0 && c[0] == 0.0) {
-        c++;
-        d--;
-    }
-    if (d == 0) {
-        *nroots = 0;
-        return PO_OK;
-    }
-    for (i = 0; i <= d; i++)
-        cn[i] = c[i] / c[0];
-    /* companion matrix: first row −c[1..d]/c[0], ones on the subdiagonal */
-    memset(C, 0, sizeof(double) * (size_t)d * (size_t)d);
-    for (i = 0; i < d; i++)
-        C[i] = -cn[i + 1];
-    for (i = 1; i < d; i++)
-        C[i * d + i - 1] = 1.0;
-    st = poi_eig_general(d, C, wr, wi);
-    if (st != PO_OK)
-        return st;
-    for (i = 0; i < d; i++)
-        if (fabs(wi[i]) <= 1e-8 * (1.0 + hypot(wr[i], wi[i])))
-            roots[k++] = polish(d, cn, wr[i]);
-    sort_asc(roots, k);
-    *nroots = k;
-    return PO_OK;
 }
 
 /* ---- 3×3 RQ by Givens rotations ------------------------------------------------------ */
@@ -360,11 +190,6 @@ void poi_qr_update(int n, double *R, double *r)
             r[j] = c * y - s * x;
         }
     }
-}
-
-po_status poi_qr_nullvec(const poi_qr *q, double *v, double *sv, double *vt2)
-{
-    return poi_nullvec(q->n, q->n, q->R, v, sv, vt2);
 }
 
 /* ---- normal equations: when to leave them (see linalg.h) --------------------------------- */

@@ -18,8 +18,3 @@ po_status poi_eig_sym(int n, const double *A, double *w, double *Z)
 {
     return poi_jacobi_eig_sym(n, A, w, Z);
 }
-
-po_status poi_eig_general(int n, const double *A, double *wr, double *wi)
-{
-    return poi_hqr_eig_general(n, A, wr, wi);
-}

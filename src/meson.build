@@ -24,14 +24,16 @@ porient_sources = files(
   'exchange_grid.c',
   'exchange_formats.c',
   'exchange_print.c',
-  'linalg_builtin.c',
 )
-# linalg_builtin.c (poi_jacobi_svd, poi_jacobi_eig_sym, poi_hqr_eig_general) is always
-# built; poi_svd/poi_eig_* come from LAPACKE (linalg.c) or from those kernels.
+# poi_svd/poi_eig_sym come from LAPACKE (linalg.c) or from the built-in Jacobi kernels
+# (linalg_builtin.c). With LAPACK nothing calls the kernels, so they are left out of the
+# library (tools/check-reachable.sh fails on unreachable code); tests/embedded/test_kernels.c
+# compiles them itself to compare them with LAPACK.
+linalg_builtin_src = files('linalg_builtin.c')
 if use_lapack
   porient_sources += files('linalg.c')
 else
-  porient_sources += files('linalg_nolapack.c')
+  porient_sources += files('linalg_nolapack.c') + linalg_builtin_src
 endif
 
 map_file = files('porient.map')[0]

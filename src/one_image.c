@@ -898,7 +898,7 @@ static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
     double B[32], sv[4], Vt[16];
     po_join_matrix_line(D1, B);
     po_join_matrix_line(D2, B + 16);
-    /* the null vector as poi_nullvec, without its 27×27 scratch on the stack (issue 8) */
+    /* the null vector: the last right singular vector, in place (no 27×27 copy, issue 8) */
     if (poi_svd_inplace(8, 4, B, sv, NULL, Vt) != PO_OK)
         return 0;
     memcpy(A, Vt + 12, sizeof(double) * 4);

@@ -1262,11 +1262,6 @@ po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_res
     return run(&e, ws, model_out, inliers, n_inliers);
 }
 
-int poi_model_valid(const po_robust_model *m)
-{
-    return model_valid(m);
-}
-
 po_status po_ransac(const po_robust_model *model, void *user, size_t n,
                     const po_robust_options *opt, double *model_out, unsigned char *inliers,
                     size_t *n_inliers)

@@ -28,8 +28,6 @@ size_t poi_builtin_workspace(size_t n);
 po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,
                    int iterations, size_t *idx, double *w, double *model);
 
-int poi_model_valid(const po_robust_model *m);
-
 /* the k-th smallest of a[0..n−1], k < n (a is reordered; no NaN) */
 double poi_kth_smallest(double *a, size_t n, size_t k);
 

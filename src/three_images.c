@@ -1122,8 +1122,8 @@ static void sign_fix(double *v, int n)
             v[i] = -v[i];
 }
 
-/* the null vector v of a 3×3 matrix A, which is destroyed (as poi_nullvec, without its
- * 27×27 scratch matrices on the stack) */
+/* the null vector v of a 3×3 matrix A, which is destroyed (its last right singular
+ * vector, without 27×27 scratch matrices on the stack) */
 static po_status nullvec3(double A[9], double v[3])
 {
     double s[3], Vt[9];

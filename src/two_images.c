@@ -1137,9 +1137,9 @@ static double f7_newton(const double c[4], double x)
 }
 
 /*
- * Real roots of c0 s³ + c1 s² + c2 s + c3 in ascending order: the closed form of
- * poi_cubic_real_roots (Cardano or the trigonometric form) with one Newton step instead of
- * a polishing loop (the 7-point roots need no more: measured residuals at rounding level).
+ * Real roots of c0 s³ + c1 s² + c2 s + c3 in ascending order: the closed form (Cardano or
+ * the trigonometric form) with one Newton step instead of a polishing loop (the 7-point
+ * roots need no more: measured residuals at rounding level).
  * Returns 0…3 roots; a vanishing c0 (relative 1e-14) leaves the quadratic.
  */
 static int f7_cubic_roots(const double c[4], double r[3])

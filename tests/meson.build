@@ -36,8 +36,11 @@ foreach name, src : public_tests
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
+# With LAPACK the library has no built-in kernels (src/meson.build): the test that compares
+# them with LAPACK compiles them itself.
+internal_extra = {'kernels' : use_lapack ? linalg_builtin_src : []}
 foreach name, src : internal_tests
-  exe = executable('test_' + name, src,
+  exe = executable('test_' + name, [src, internal_extra.get(name, [])],
     include_directories : porient_internal_inc, c_args : test_c_args,
     link_with : testutil, dependencies : [porient_static_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)

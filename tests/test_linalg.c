@@ -114,7 +114,7 @@ static void svd_refuses_nonfinite(void **state)
 {
     static const int shape[][2] = {{3, 3}, {8, 4}, {4, 9}, {27, 27}};
     const double bad[3] = {NAN, INFINITY, -INFINITY};
-    double A[27 * 27], W[27 * 27], s[27], v[27];
+    double A[27 * 27], W[27 * 27], s[27];
     tu_rng r;
     size_t k, b, i;
     (void)state;
@@ -126,70 +126,16 @@ static void svd_refuses_nonfinite(void **state)
             rand_mat(&r, A, m * n);
             A[at] = bad[b];
             for (i = 0; i < 27; i++)
-                s[i] = v[i] = 42.0;
+                s[i] = 42.0;
             assert_int_equal(poi_svd(m, n, A, s, NULL, NULL), PO_ENONFINITE);
             memcpy(W, A, sizeof(double) * (size_t)(m * n));
             assert_int_equal(poi_svd_inplace(m, n, W, s, NULL, NULL), PO_ENONFINITE);
-            assert_int_equal(poi_nullvec(m, n, A, v, NULL, NULL), PO_ENONFINITE);
-            for (i = 0; i < 27; i++) {
+            for (i = 0; i < 27; i++)
                 assert_true(s[i] == 42.0);
-                assert_true(v[i] == 42.0);
-            }
             /* the finite matrix decomposes, so the refusal is the non-finite entry's */
             A[at] = 0.5;
             assert_int_equal(poi_svd(m, n, A, s, NULL, NULL), PO_OK);
         }
-    }
-}
-
-static void nullvec_of_rank_deficient(void **state)
-{
-    tu_rng r;
-    double A[8 * 9], v[9], sv[9], v2[9], x[9];
-    int i, k;
-    (void)state;
-    tu_seed(&r, 12);
-    /* 8×9 random: the null vector is exact */
-    rand_mat(&r, A, 72);
-    assert_int_equal(poi_nullvec(8, 9, A, v, sv, v2), PO_OK);
-    for (i = 0; i < 8; i++) {
-        double d = 0;
-        for (k = 0; k < 9; k++)
-            d += A[i * 9 + k] * v[k];
-        assert_near(d, 0, 1e-14);
-    }
-    assert_near(sv[8], 0, 0);
-    assert_true(sv[7] > 1e-3);
-    /* 7×9: padded singular values, two null vectors */
-    assert_int_equal(poi_nullvec(7, 9, A, v, sv, v2), PO_OK);
-    assert_near(sv[7], 0, 0);
-    assert_near(sv[8], 0, 0);
-    for (i = 0; i < 7; i++) {
-        double d = 0, d2 = 0;
-        for (k = 0; k < 9; k++) {
-            d += A[i * 9 + k] * v[k];
-            d2 += A[i * 9 + k] * v2[k];
-        }
-        assert_near(d, 0, 1e-14);
-        assert_near(d2, 0, 1e-14);
-    }
-    /* a 12×9 matrix built with a known null vector */
-    for (k = 0; k < 9; k++)
-        x[k] = tu_uniform(&r, -1, 1);
-    {
-        double B[12 * 9], nx = 0, w[9];
-        rand_mat(&r, B, 108);
-        for (k = 0; k < 9; k++)
-            nx += x[k] * x[k];
-        for (i = 0; i < 12; i++) {
-            double d = 0;
-            for (k = 0; k < 9; k++)
-                d += B[i * 9 + k] * x[k];
-            for (k = 0; k < 9; k++)
-                B[i * 9 + k] -= d * x[k] / nx;
-        }
-        assert_int_equal(poi_nullvec(12, 9, B, w, sv, NULL), PO_OK);
-        assert_up_to_scale(w, x, 9, 1e-13);
     }
 }
 
@@ -213,59 +159,6 @@ static void eig_sym_decomposes(void **state)
                 a += A[i * n + j] * Z[k * n + j];
             assert_near(a, w[k] * Z[k * n + i], 1e-13);
         }
-}
-
-static void cubic_roots(void **state)
-{
-    double r[3];
-    int n;
-    (void)state;
-    /* (x − 1)(x − 2)(x − 3) */
-    n = poi_cubic_real_roots(1, -6, 11, -6, r);
-    assert_int_equal(n, 3);
-    assert_near(r[0], 1, 1e-14); assert_near(r[1], 2, 1e-14); assert_near(r[2], 3, 1e-14);
-    /* one real root: (x − 2)(x² + 1) */
-    n = poi_cubic_real_roots(2, -4, 2, -4, r);
-    assert_int_equal(n, 1);
-    assert_near(r[0], 2, 1e-14);
-    /* widely spread roots 1e-4, 1, 1e4 */
-    n = poi_cubic_real_roots(1, -(1e-4 + 1 + 1e4), 1e-4 + 1e4 * 1e-4 + 1e4, -1, r);
-    assert_int_equal(n, 3);
-    assert_rel(r[0], 1e-4, 1e-12); assert_rel(r[1], 1, 1e-12); assert_rel(r[2], 1e4, 1e-12);
-    /* degree drop: 1e-20 x³ + x² − 3x + 2 has the finite roots 1, 2 */
-    n = poi_cubic_real_roots(1e-20, 1, -3, 2, r);
-    assert_int_equal(n, 2);
-    assert_near(r[0], 1, 1e-12); assert_near(r[1], 2, 1e-12);
-    /* triple root */
-    n = poi_cubic_real_roots(1, -3, 3, -1, r);
-    assert_true(n >= 1);
-    assert_near(r[0], 1, 1e-5);
-    /* all zero / non-finite */
-    assert_int_equal(poi_cubic_real_roots(0, 0, 0, 0, r), 0);
-    assert_int_equal(poi_cubic_real_roots(NAN, 1, 1, 1, r), 0);
-}
-
-static void poly_roots_degree10(void **state)
-{
-    /* ∏ (x − k), k = 1..10, as a coefficient vector */
-    double c[11] = {1}, roots[10];
-    int d, k, nr;
-    (void)state;
-    for (d = 1; d <= 10; d++) {
-        for (k = d; k >= 1; k--)
-            c[k] -= d * c[k - 1];
-    }
-    assert_int_equal(poi_poly_real_roots(10, c, roots, &nr), PO_OK);
-    assert_int_equal(nr, 10);
-    for (k = 0; k < 10; k++)
-        assert_rel(roots[k], k + 1, 1e-9);
-    /* x⁴ + 1 has no real root */
-    {
-        double q[5] = {1, 0, 0, 0, 1};
-        assert_int_equal(poi_poly_real_roots(4, q, roots, &nr), PO_OK);
-        assert_int_equal(nr, 0);
-    }
-    assert_int_equal(poi_poly_real_roots(0, c, roots, &nr), PO_EINVAL);
 }
 
 static void rq3_factors(void **state)
@@ -355,7 +248,7 @@ static void qr_accumulation_equals_svd(void **state)
     tu_rng r;
     poi_qr q;
     static double A[400 * 12];
-    double v[12], w[12], sv[12], sw[12];
+    double v[12], w[12], sv[12], sw[12], Vt[144];
     int i;
     (void)state;
     tu_seed(&r, 15);
@@ -366,7 +259,8 @@ static void qr_accumulation_equals_svd(void **state)
     poi_qr_init(&q, 12);
     for (i = 0; i < 400; i++)
         poi_qr_add(&q, A + 12 * i);
-    assert_int_equal(poi_qr_nullvec(&q, v, sv, NULL), PO_OK);
+    assert_int_equal(poi_svd(12, 12, q.R, sv, NULL, Vt), PO_OK);
+    memcpy(v, Vt + 11 * 12, sizeof v); /* the null vector of R, that of the rows */
     { /* poi_qr_add_inplace: the same factor, bit for bit, the row consumed */
         static poi_qr q2;
         double row[12];
@@ -495,11 +389,8 @@ int main(void)
         cmocka_unit_test(svd_reconstructs),
         cmocka_unit_test(svd_inplace_matches_svd),
         cmocka_unit_test(svd_refuses_nonfinite),
-        cmocka_unit_test(nullvec_of_rank_deficient),
         cmocka_unit_test(eig_sym_decomposes),
         cmocka_unit_test(cholesky_solves),
-        cmocka_unit_test(cubic_roots),
-        cmocka_unit_test(poly_roots_degree10),
         cmocka_unit_test(rq3_factors),
         cmocka_unit_test(solve_small),
         cmocka_unit_test(qr_accumulation_equals_svd),

@@ -2,7 +2,9 @@
  * The built-in kernels of linalg_builtin.c (the no-LAPACK back end), checked against
  * their defining identities and against the configured back end of linalg.h: LAPACK in
  * the default build, so the two back ends are compared directly there; in the no-LAPACK
- * build the identity checks still hold the kernels to LAPACK's accuracy.
+ * build the identity checks still hold the kernels to LAPACK's accuracy. With LAPACK the
+ * library leaves the kernels out (nothing in it calls them): tests/meson.build compiles
+ * linalg_builtin.c into this program.
  */
 #include <float.h>
 #include <string.h>
@@ -401,139 +403,6 @@ static void eig_sym_cases(void **state)
     assert_int_equal(poi_jacobi_eig_sym(3, A, B, NULL), PO_ENONFINITE);
 }
 
-/* sort eigenvalues by (real, imaginary) for comparing sets */
-static void sort_complex(int n, double *wr, double *wi)
-{
-    int i, j;
-    for (i = 1; i < n; i++) {
-        double a = wr[i], b = wi[i];
-        for (j = i; j > 0 && (wr[j - 1] > a || (wr[j - 1] == a && wi[j - 1] > b)); j--) {
-            wr[j] = wr[j - 1];
-            wi[j] = wi[j - 1];
-        }
-        wr[j] = a;
-        wi[j] = b;
-    }
-}
-
-static void eig_general_cases(void **state)
-{
-    tu_rng r;
-    double A[NMAX * NMAX], wr[NMAX], wi[NMAX], vr[NMAX], vi[NMAX];
-    int n, k;
-    (void)state;
-    tu_seed(&r, 805);
-    /* random matrices: the same spectrum as the configured back end (well conditioned
-     * in the mean; 1e-10 leaves room for an unlucky near-defective pair) */
-    for (n = 1; n <= NMAX; n += 2) {
-        rand_mat(&r, A, n * n);
-        assert_int_equal(poi_hqr_eig_general(n, A, wr, wi), PO_OK);
-        assert_int_equal(poi_eig_general(n, A, vr, vi), PO_OK);
-        for (k = 0; k + 1 < n; k++)
-            if (wi[k] != 0) { /* conjugate pairs adjacent, positive first */
-                assert_true(wi[k] > 0);
-                assert_near(wi[k + 1], -wi[k], 0);
-                assert_near(wr[k + 1], wr[k], 0);
-                k++;
-            }
-        sort_complex(n, wr, wi);
-        sort_complex(n, vr, vi);
-        for (k = 0; k < n; k++) {
-            assert_near(wr[k], vr[k], 1e-10);
-            assert_near(wi[k], vi[k], 1e-10);
-        }
-    }
-    /* companion matrices of random polynomials (as the 5-point solver's degree 10):
-     * the same roots as the configured back end */
-    for (n = 3; n <= 20; n++) {
-        double C[400];
-        int i;
-        memset(C, 0, sizeof C);
-        for (i = 0; i < n; i++)
-            C[i] = tu_uniform(&r, -1, 1) * pow(10.0, tu_uniform(&r, -2, 2));
-        for (i = 1; i < n; i++)
-            C[i * n + i - 1] = 1;
-        assert_int_equal(poi_hqr_eig_general(n, C, wr, wi), PO_OK);
-        assert_int_equal(poi_eig_general(n, C, vr, vi), PO_OK);
-        sort_complex(n, wr, wi);
-        sort_complex(n, vr, vi);
-        for (k = 0; k < n; k++) {
-            double tol = 1e-9 * (1 + hypot(vr[k], vi[k]));
-            assert_near(wr[k], vr[k], tol);
-            assert_near(wi[k], vi[k], tol);
-        }
-    }
-    /* a rotation about an axis: eigenvalues 1, e^{±iθ} */
-    {
-        double R[9];
-        double c, s;
-        tu_random_rotation(&r, R);
-        c = 0.5 * (R[0] + R[4] + R[8] - 1);
-        s = sqrt(1 - c * c);
-        assert_int_equal(poi_hqr_eig_general(3, R, wr, wi), PO_OK);
-        sort_complex(3, wr, wi);
-        /* c < 1: the real 1 sorts last */
-        assert_near(wr[0], c, 1e-14); assert_near(wi[0], -s, 1e-14);
-        assert_near(wr[1], c, 1e-14); assert_near(wi[1], s, 1e-14);
-        assert_near(wr[2], 1, 1e-14); assert_near(wi[2], 0, 0);
-    }
-    /* a companion matrix of degree 20 with roots −10..−1, 1..10 scaled by 0.1: Wilkinson
-     * style (ill-conditioned), so 1e-6; balancing is what makes it that good */
-    {
-        double c[21] = {1}, C[400];
-        int d, i;
-        for (d = 1; d <= 20; d++) {
-            double root = 0.1 * (d <= 10 ? -d : d - 10);
-            for (k = d; k >= 1; k--)
-                c[k] -= root * c[k - 1];
-        }
-        memset(C, 0, sizeof C);
-        for (i = 0; i < 20; i++)
-            C[i] = -c[i + 1];
-        for (i = 1; i < 20; i++)
-            C[i * 20 + i - 1] = 1;
-        assert_int_equal(poi_hqr_eig_general(20, C, wr, wi), PO_OK);
-        sort_complex(20, wr, wi);
-        for (k = 0; k < 20; k++) {
-            double root = 0.1 * (k < 10 ? k - 10 : k - 9);
-            assert_near(wr[k], root, 1e-6);
-            assert_near(wi[k], 0, 1e-6);
-        }
-    }
-    /* huge and tiny scales: the spectrum scales along */
-    {
-        double B[16], w1r[4], w1i[4];
-        rand_mat(&r, A, 16);
-        assert_int_equal(poi_hqr_eig_general(4, A, w1r, w1i), PO_OK);
-        sort_complex(4, w1r, w1i);
-        for (k = 0; k < 16; k++)
-            B[k] = A[k] * 1e-280;
-        assert_int_equal(poi_hqr_eig_general(4, B, wr, wi), PO_OK);
-        sort_complex(4, wr, wi);
-        for (k = 0; k < 4; k++) {
-            assert_near(wr[k] * 1e280, w1r[k], 1e-13);
-            assert_near(wi[k] * 1e280, w1i[k], 1e-13);
-        }
-    }
-    /* a zero matrix and a triangular one (eigenvalues on the diagonal) */
-    memset(A, 0, sizeof A);
-    assert_int_equal(poi_hqr_eig_general(4, A, wr, wi), PO_OK);
-    for (k = 0; k < 4; k++) {
-        assert_near(wr[k], 0, 0);
-        assert_near(wi[k], 0, 0);
-    }
-    for (k = 0; k < 16; k++)
-        A[k] = (k % 4 >= k / 4) ? (double)(k + 1) : 0.0;
-    assert_int_equal(poi_hqr_eig_general(4, A, wr, wi), PO_OK);
-    sort_complex(4, wr, wi);
-    assert_near(wr[0], 1, 1e-13); assert_near(wr[1], 6, 1e-13);
-    assert_near(wr[2], 11, 1e-13); assert_near(wr[3], 16, 1e-13);
-    assert_int_equal(poi_hqr_eig_general(0, A, wr, wi), PO_EINVAL);
-    assert_int_equal(poi_hqr_eig_general(3, A, NULL, wi), PO_EINVAL);
-    A[0] = NAN;
-    assert_int_equal(poi_hqr_eig_general(3, A, wr, wi), PO_ENONFINITE);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -543,7 +412,6 @@ int main(void)
         cmocka_unit_test(svd_extreme_scaling),
         cmocka_unit_test(svd_bad_input),
         cmocka_unit_test(eig_sym_cases),
-        cmocka_unit_test(eig_general_cases),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }
