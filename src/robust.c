@@ -144,10 +144,10 @@ size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
            round_up(sizeof(size_t) * 4 * n) + round_up(n) + ALIGN;
 }
 
-size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
+/* po_robust_workspace_size for a caller's model (0 if invalid); its NULL case, the
+ * built-in models, is answered in robust_models.c: the engine does not know its models */
+size_t poi_model_workspace(const po_robust_model *model, size_t n)
 {
-    if (!model)
-        return poi_builtin_workspace(n);
     if (!model_valid(model))
         return 0;
     return poi_engine_workspace(model->model_dim, model->max_models, n);

@@ -21,7 +21,11 @@ po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *out
 
 /* bytes the engine needs for a model of dim doubles, max_models solutions, n observations */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n);
-/* bytes for every built-in model (engine + model scratch), robust_models.c */
+/* bytes the engine needs for a caller's model over n observations, 0 for an invalid model
+ * (po_robust_workspace_size with model ≠ NULL) */
+size_t poi_model_workspace(const po_robust_model *model, size_t n);
+/* bytes for every built-in model (engine + model scratch), robust_models.c: the models' own
+ * function, which the engine must not call */
 size_t poi_builtin_workspace(size_t n);
 
 /* IRLS over all n observations with the scratch idx (n) and w (n); model in/out */

@@ -38,6 +38,12 @@ size_t poi_builtin_workspace(size_t n)
     return engine + per * n + 2 * ALIGN;
 }
 
+/* here, not in robust.c, because NULL means the built-in models (the engine calls none) */
+size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
+{
+    return model ? poi_model_workspace(model, n) : poi_builtin_workspace(n);
+}
+
 /* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
 
 /* resolve options, take the workspace and hand its tail to the model as scratch */
