@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "porient/camera.h"
 
 po_status po_calibration_from_params(double c, double s, double m, double xH, double yH,
                                      double K[9])

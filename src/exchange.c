@@ -10,6 +10,8 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "porient/exchange.h"
+#include "porient/one_image.h"
 
 static const char magic[] = "porient-cameras";
 

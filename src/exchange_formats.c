@@ -8,6 +8,8 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "porient/exchange.h"
+#include "porient/one_image.h"
 
 /* n numbers from tokens t[0 … n) */
 static po_status scan_numbers(const poi_tok *t, size_t n, double *v, size_t line,

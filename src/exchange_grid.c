@@ -9,6 +9,7 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "porient/exchange.h"
 
 static int grid_ok(const po_grid *g)
 {

@@ -10,6 +10,7 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "porient/exchange.h"
 
 /* ---- big unsigned integers in base 10⁹, least significant limb first ------------------ */
 

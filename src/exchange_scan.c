@@ -9,6 +9,7 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "porient/exchange.h"
 
 void poi_lines_init(poi_lines *L, const char *buf, size_t len)
 {

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "internal.h"
+#include "porient/geometry.h"
 
 void po_join_points2(const double x[3], const double y[3], double l[3])
 {

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "porient.h"
+#include "porient/common.h"
 
 /*
  * Build configuration for embedded users (meson options set these macros):

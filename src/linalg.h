@@ -14,7 +14,7 @@
 
 #include <float.h>
 
-#include "porient.h"
+#include "porient/common.h"
 
 #define POI_MAXN 27
 

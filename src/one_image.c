@@ -9,6 +9,8 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "porient/one_image.h"
+#include "porient/geometry.h"
 
 /* singular-value ratio σ_min'/σ_max below which a system counts as degenerate */
 #define DEGENERATE_RATIO 1e-6

@@ -11,6 +11,7 @@
 #include "linalg.h"
 #include "porient/relative.h"
 #include "porient/two_images.h"
+#include "porient/geometry.h"
 
 /* ---- small helpers ------------------------------------------------------------------ */
 

@@ -9,6 +9,7 @@
 
 #include "internal.h"
 #include "robust_internal.h"
+#include "porient/robust.h"
 
 #define MAX_SAMPLE 64
 #define MAX_DIM 256

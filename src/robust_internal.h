@@ -4,7 +4,7 @@
 
 #include <stdint.h>
 
-#include "porient.h"
+#include "porient/robust.h"
 
 /* xoshiro256** state, seeded by splitmix64 */
 typedef struct poi_rng {

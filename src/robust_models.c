@@ -12,13 +12,15 @@
 #endif
 
 #include "internal.h"
-#include "porient/relative.h"
-#include "porient/one_image.h"
-#include "porient/three_images.h"
-#include "porient/two_images.h"
 #include "linalg.h"
 #include "robust_internal.h"
 #include "two_images_internal.h"
+#include "porient/robust.h"
+#include "porient/geometry.h"
+#include "porient/one_image.h"
+#include "porient/relative.h"
+#include "porient/three_images.h"
+#include "porient/two_images.h"
 
 #define ALIGN 16
 #define BUILTIN_DIM 27

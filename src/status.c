@@ -1,5 +1,5 @@
 /* Status strings and the version (no locale, no global state). */
-#include "porient.h"
+#include "porient/common.h"
 
 #define PO_STR2(x) #x
 #define PO_STR(x) PO_STR2(x)

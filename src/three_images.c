@@ -8,6 +8,8 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "porient/three_images.h"
+#include "porient/geometry.h"
 
 #define N27 27 /* entries of the tensor */
 

@@ -21,6 +21,7 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "porient/three_images.h"
 
 #define NC 24         /* camera parameters: the 12 + 12 entries of P2, P3 */
 #define NG 6          /* gauge freedoms left by P1 = [I | 0] */

@@ -10,6 +10,7 @@
 #include "internal.h"
 #include "linalg.h"
 #include "two_images_internal.h"
+#include "porient/two_images.h"
 
 /* ---- small helpers -------------------------------------------------------------- */
 
