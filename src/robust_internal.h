@@ -24,9 +24,6 @@ size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n);
 /* bytes the engine needs for a caller's model over n observations, 0 for an invalid model
  * (po_robust_workspace_size with model ≠ NULL) */
 size_t poi_model_workspace(const po_robust_model *model, size_t n);
-/* bytes for every built-in model (engine + model scratch), robust_models.c: the models' own
- * function, which the engine must not call */
-size_t poi_builtin_workspace(size_t n);
 
 /* IRLS over all n observations with the scratch idx (n) and w (n); model in/out */
 po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,

@@ -29,7 +29,7 @@
 /* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
  * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n),
  * then the set-aside of many-to-one matches (aside_layout: n doubles, 7n indices, n bytes) */
-size_t poi_builtin_workspace(size_t n)
+static size_t builtin_workspace(size_t n)
 {
     /* 0 (no size) when the bytes for n observations would not fit in size_t */
     const size_t engine = poi_engine_workspace(BUILTIN_DIM, BUILTIN_MODELS, n);
@@ -43,7 +43,7 @@ size_t poi_builtin_workspace(size_t n)
 /* here, not in robust.c, because NULL means the built-in models (the engine calls none) */
 size_t po_robust_workspace_size(const po_robust_model *model, size_t n)
 {
-    return model ? poi_model_workspace(model, n) : poi_builtin_workspace(n);
+    return model ? poi_model_workspace(model, n) : builtin_workspace(n);
 }
 
 /* ---- shared pieces: the run of a built-in model, 8-point normal equations ---- */
@@ -58,7 +58,7 @@ static po_status builtin_begin(const po_robust_options *opt, size_t n, po_robust
         return st;
     if (o->quality && !poi_finite(o->quality, n))
         return PO_ENONFINITE;
-    st = poi_workspace_get(o, poi_builtin_workspace(n), ws, mem);
+    st = poi_workspace_get(o, builtin_workspace(n), ws, mem);
     if (st != PO_OK)
         return st;
     p = (unsigned char *)poi_ws_after_engine(*ws, BUILTIN_DIM, BUILTIN_MODELS, n);
@@ -1987,7 +1987,7 @@ static po_status refine_begin(size_t n, void **ws, double **scratch)
     void *mem;
     po_status st;
     po_robust_options_init(&o);
-    st = poi_workspace_get(&o, poi_builtin_workspace(n), ws, &mem);
+    st = poi_workspace_get(&o, builtin_workspace(n), ws, &mem);
     if (st != PO_OK)
         return st;
     *scratch = (double *)poi_ws_after_engine(*ws, BUILTIN_DIM, BUILTIN_MODELS, n);
