@@ -23,3 +23,14 @@ if get_option('b_sanitize') == 'none' and find_program('abidiff', required : fal
     args : [files('check_abidiff.sh'), shared_lib, meson.project_source_root()],
     suite : 'abi', depends : shared_lib)
 endif
+# the layering of src/LAYERS: nm over the objects of the static library (the same objects as
+# the shared one) and the #include lines of src/
+layers_py = find_program(meson.project_source_root() / '.venv/bin/python3', 'python3',
+  required : false)
+layers_nm = find_program('nm', required : false)
+if layers_py.found() and layers_nm.found()
+  test('abi-layers', layers_py,
+    args : [files('check_layers.py'), layers_nm.full_path(), porient_lib.get_static_lib(),
+            meson.project_source_root()],
+    suite : 'abi', depends : porient_lib.get_static_lib())
+endif
