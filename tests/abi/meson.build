@@ -23,10 +23,20 @@ if get_option('b_sanitize') == 'none' and find_program('abidiff', required : fal
     args : [files('check_abidiff.sh'), shared_lib, meson.project_source_root()],
     suite : 'abi', depends : shared_lib)
 endif
-# docs/spec-map.md against the papers' numbering and the citations in src/ and include/
-spec_py = find_program(meson.project_source_root() / '.venv/bin/python3', 'python3',
+# the Python of the venv for the two checks below
+venv_py = find_program(meson.project_source_root() / '.venv/bin/python3', 'python3',
   required : false)
-if spec_py.found()
-  test('spec-map', spec_py,
+# docs/spec-map.md against the papers' numbering and the citations in src/ and include/
+if venv_py.found()
+  test('spec-map', venv_py,
     args : [files('check_spec_map.py'), meson.project_source_root()], suite : 'docs')
+endif
+# the layering of src/LAYERS: nm over the objects of the static library (the same objects as
+# the shared one) and the #include lines of src/
+layers_nm = find_program('nm', required : false)
+if venv_py.found() and layers_nm.found()
+  test('abi-layers', venv_py,
+    args : [files('check_layers.py'), layers_nm.full_path(), porient_lib.get_static_lib(),
+            meson.project_source_root()],
+    suite : 'abi', depends : porient_lib.get_static_lib())
 endif
