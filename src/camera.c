@@ -182,23 +182,7 @@ po_status po_rotation_to_quaternion(const double R[9], double q[4])
 
 void po_rotation_from_axis_angle(const double r[3], double R[9])
 {
-    double t2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], a, b, S[9], S2[9];
-    int i;
-    if (t2 < 1e-8) {
-        /* series: sin θ/θ = 1 − θ²/6 + θ⁴/120, (1 − cos θ)/θ² = 1/2 − θ²/24 + θ⁴/720 */
-        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0;
-        b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
-    } else {
-        double t = sqrt(t2);
-        a = sin(t) / t;
-        b = (1.0 - cos(t)) / t2;
-    }
-    S[0] = 0;     S[1] = -r[2]; S[2] = r[1];
-    S[3] = r[2];  S[4] = 0;     S[5] = -r[0];
-    S[6] = -r[1]; S[7] = r[0];  S[8] = 0;
-    poi_matmul(3, 3, 3, S, S, S2);
-    for (i = 0; i < 9; i++)
-        R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
+    poi_rotation_exp(r, R);
 }
 
 po_status po_rotation_to_axis_angle(const double R[9], double r[3])

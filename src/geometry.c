@@ -102,26 +102,17 @@ void po_join_matrix_line(const double L[6], double B[16])
 
 void po_skew(const double x[3], double S[9])
 {
-    /* S(x) y = x × y (spec §5.1, S_T) */
-    double x0 = x[0], x1 = x[1], x2 = x[2];
-    S[0] = 0;   S[1] = -x2; S[2] = x1;
-    S[3] = x2;  S[4] = 0;   S[5] = -x0;
-    S[6] = -x1; S[7] = x0;  S[8] = 0;
+    poi_skew3(x, S);
 }
 
 po_status po_normalize(size_t dim, double *v)
 {
-    double n;
-    size_t i;
     if (!v || dim == 0 || dim > 64)
         return PO_EINVAL;
     if (!poi_finite(v, dim))
         return PO_ENONFINITE;
-    n = poi_norm(v, dim);
-    if (n == 0.0)
+    if (poi_scale_unit(v, dim) == 0.0)
         return PO_EDEGENERATE;
-    for (i = 0; i < dim; i++)
-        v[i] /= n;
     return PO_OK;
 }
 

@@ -128,6 +128,118 @@ static inline void poi_adj3(const double M[9], double A[9])
     A[8] = M[0] * M[4] - M[1] * M[3];
 }
 
+/* ---- small fixed-size kernels: one copy each, shared by the estimators ---- */
+
+static inline double poi_sq(double a)
+{
+    return a * a;
+}
+
+static inline void poi_transpose3(const double A[9], double At[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            At[3 * j + i] = A[3 * i + j];
+}
+
+/* y = M x and y = Mᵀ x for a row-major 3×3 M; y may not alias x */
+static inline void poi_matvec3(const double M[9], const double x[3], double y[3])
+{
+    y[0] = M[0] * x[0] + M[1] * x[1] + M[2] * x[2];
+    y[1] = M[3] * x[0] + M[4] * x[1] + M[5] * x[2];
+    y[2] = M[6] * x[0] + M[7] * x[1] + M[8] * x[2];
+}
+
+static inline void poi_matTvec3(const double M[9], const double x[3], double y[3])
+{
+    y[0] = M[0] * x[0] + M[3] * x[1] + M[6] * x[2];
+    y[1] = M[1] * x[0] + M[4] * x[1] + M[7] * x[2];
+    y[2] = M[2] * x[0] + M[5] * x[1] + M[8] * x[2];
+}
+
+/* aᵀ M b for a 3×3 M, summed as aᵀ (M b) */
+static inline double poi_bilinear3(const double a[3], const double M[9], const double b[3])
+{
+    return a[0] * poi_dot3(M, b) + a[1] * poi_dot3(M + 3, b) + a[2] * poi_dot3(M + 6, b);
+}
+
+/* S(x) y = x × y (spec §5.1, S_T); S may alias x */
+static inline void poi_skew3(const double x[3], double S[9])
+{
+    double x0 = x[0], x1 = x[1], x2 = x[2];
+    S[0] = 0;   S[1] = -x2; S[2] = x1;
+    S[3] = x2;  S[4] = 0;   S[5] = -x0;
+    S[6] = -x1; S[7] = x0;  S[8] = 0;
+}
+
+/*
+ * Mi = M⁻¹ by the adjugate. Returns 0 (Mi undefined) when M is singular relative to its
+ * size, |det M| ≤ rtol ‖M‖_F³ (Hadamard: |det M| ≤ ‖M‖_F³; rtol = 0 refuses only det = 0),
+ * or when det M or an entry of Mi is not finite (NaN input, overflow).
+ */
+static inline int poi_inv3(const double M[9], double Mi[9], double rtol)
+{
+    double A[9], d = poi_det3(M), tol = 0.0;
+    int i;
+    if (rtol > 0.0)
+        tol = rtol * pow(poi_norm(M, 9), 3.0);
+    if (!(fabs(d) > tol) || !isfinite(d))
+        return 0;
+    poi_adj3(M, A);
+    for (i = 0; i < 9; i++)
+        Mi[i] = A[i] / d;
+    return poi_finite(Mi, 9);
+}
+
+/*
+ * The library's sign rule for a vector or matrix defined up to sign (F, E, epipoles):
+ * −1.0 if the first entry of largest magnitude is negative, else 1.0 (also for v = 0).
+ */
+static inline double poi_sign_of_largest(const double *v, size_t n)
+{
+    size_t i, m = 0;
+    for (i = 1; i < n; i++)
+        if (fabs(v[i]) > fabs(v[m]))
+            m = i;
+    return v[m] < 0.0 ? -1.0 : 1.0;
+}
+
+/* v := v / ‖v‖ (the overflow-safe poi_norm); returns ‖v‖ and leaves v = 0 unchanged */
+static inline double poi_scale_unit(double *v, size_t n)
+{
+    double s = poi_norm(v, n);
+    size_t i;
+    if (s > 0.0)
+        for (i = 0; i < n; i++)
+            v[i] /= s;
+    return s;
+}
+
+/*
+ * R = exp(S(r)) = I + a S + b S², a = sin θ / θ, b = (1 − cos θ) / θ², θ = ‖r‖ (Rodrigues).
+ * Below θ = 1e-4 both by their series to θ⁴ (truncation < 1e-28): (1 − cos θ) / θ² would
+ * lose half its digits there. Behind po_rotation_from_axis_angle.
+ */
+static inline void poi_rotation_exp(const double r[3], double R[9])
+{
+    double t2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], a, b, S[9], S2[9];
+    int i;
+    if (t2 < 1e-8) {
+        /* series: sin θ/θ = 1 − θ²/6 + θ⁴/120, (1 − cos θ)/θ² = 1/2 − θ²/24 + θ⁴/720 */
+        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0;
+        b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
+    } else {
+        double t = sqrt(t2);
+        a = sin(t) / t;
+        b = (1.0 - cos(t)) / t2;
+    }
+    poi_skew3(r, S);
+    poi_matmul(3, 3, 3, S, S, S2);
+    for (i = 0; i < 9; i++)
+        R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
+}
+
 /* Determinant of the 4×4 matrix whose rows (or columns) are a, b, c, d. */
 double poi_det4(const double a[4], const double b[4], const double c[4], const double d[4]);
 

@@ -14,42 +14,17 @@
 
 /* ---- small helpers ------------------------------------------------------------------ */
 
-static void transpose3(const double A[9], double At[9])
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            At[3 * j + i] = A[3 * i + j];
-}
-
 /* Scale M to Frobenius norm `norm`, sign such that the entry of largest magnitude is > 0. */
 static void scale_sign(double *M, int len, double norm)
 {
-    double nrm = 0.0, big = 0.0;
+    double nrm = 0.0;
     int i;
     for (i = 0; i < len; i++)
         nrm += M[i] * M[i];
     nrm = nrm > 0.0 && nrm < HUGE_VAL ? sqrt(nrm) : poi_norm(M, (size_t)len);
-    for (i = 0; i < len; i++)
-        if (fabs(M[i]) > fabs(big))
-            big = M[i];
-    if (big < 0.0)
-        norm = -norm;
+    norm *= poi_sign_of_largest(M, (size_t)len);
     for (i = 0; i < len; i++)
         M[i] *= norm / nrm;
-}
-
-/* Inverse of a 3×3 matrix; 0 if singular or the result is not finite. */
-static int inv3(const double M[9], double Mi[9])
-{
-    double A[9], d = poi_det3(M);
-    int i;
-    if (!(fabs(d) > 0.0))
-        return 0;
-    poi_adj3(M, A);
-    for (i = 0; i < 9; i++)
-        Mi[i] = A[i] / d;
-    return poi_finite(Mi, 9);
 }
 
 /* ---- spec §5.1: the essential matrix ------------------------------------------------ */
@@ -65,7 +40,7 @@ po_status po_essential_from_orientation(const double R[9], const double T[3], do
         return PO_EDEGENERATE;
     /* eq. (3): E = S_T R^-1 = S(T) R^T */
     po_skew(T, S);
-    transpose3(R, Rt);
+    poi_transpose3(R, Rt);
     poi_matmul(3, 3, 3, S, Rt, G);
     if (!poi_finite(G, 9))
         return PO_ENONFINITE; /* the product overflows */
@@ -82,7 +57,7 @@ po_status po_essential_from_fundamental(const double F[9], const double K1[9],
     if (!poi_finite(F, 9) || !poi_finite(K1, 9) || !poi_finite(K2, 9))
         return PO_ENONFINITE;
     /* x1^T F x2 = n1^T (K1^T F K2) n2 with x = K n */
-    transpose3(K1, K1t);
+    poi_transpose3(K1, K1t);
     poi_matmul(3, 3, 3, K1t, F, A);
     poi_matmul(3, 3, 3, A, K2, G);
     if (!poi_finite(G, 9))
@@ -99,9 +74,9 @@ po_status po_fundamental_from_essential(const double E[9], const double K1[9],
         return PO_EINVAL;
     if (!poi_finite(E, 9) || !poi_finite(K1, 9) || !poi_finite(K2, 9))
         return PO_ENONFINITE;
-    if (!inv3(K1, K1i) || !inv3(K2, K2i))
+    if (!poi_inv3(K1, K1i, 0.0) || !poi_inv3(K2, K2i, 0.0))
         return PO_EDEGENERATE;
-    transpose3(K1i, K1it);
+    poi_transpose3(K1i, K1it);
     poi_matmul(3, 3, 3, K1it, E, A);
     poi_matmul(3, 3, 3, A, K2i, G);
     if (!(poi_norm(G, 9) > 0.0) || !poi_finite(G, 9))
@@ -972,7 +947,7 @@ po_status po_relative_orientation(const double E[9], size_t n, const double *x1,
         t[i] = U[3 * i + 2];
     /* step 2: E^T S_T = U Λ V^T */
     po_skew(t, S);
-    transpose3(E, Et);
+    poi_transpose3(E, Et);
     poi_matmul(3, 3, 3, Et, S, M);
     st = poi_svd(3, 3, M, s, U, Vt);
     if (st != PO_OK)

@@ -1205,19 +1205,6 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
 
 /* ---- E from 5 points (spec §5.2, German §4.2) ---- */
 
-/* K⁻¹ of a calibration matrix; 0 if singular */
-static int invert3(const double K[9], double Ki[9])
-{
-    double A[9], d = poi_det3(K);
-    int i;
-    if (!(fabs(d) > 0.0) || !isfinite(d))
-        return 0;
-    poi_adj3(K, A);
-    for (i = 0; i < 9; i++)
-        Ki[i] = A[i] / d;
-    return poi_finite(Ki, 9);
-}
-
 typedef struct edata {
     size_t n;
     double *uv;      /* n×4 pixels: u1 v1 u2 v2 */
@@ -1282,26 +1269,13 @@ static double e_cost(const edata *d, size_t k, const size_t *idx, const double *
     return c;
 }
 
-/* R = exp(S(ω)) (Rodrigues) */
-static void rot_exp(const double om[3], double R[9])
-{
-    double th = sqrt(poi_dot3(om, om)), S[9], S2[9], a, b;
-    int i;
-    po_skew(om, S);
-    poi_matmul(3, 3, 3, S, S, S2);
-    a = th > 1e-12 ? sin(th) / th : 1.0;
-    b = th > 1e-6 ? (1.0 - cos(th)) / (th * th) : 0.5;
-    for (i = 0; i < 9; i++)
-        R[i] = a * S[i] + b * S2[i] + (i % 4 == 0 ? 1.0 : 0.0);
-}
-
 /* E(p) = S(t(p)) R(p): R = exp(S(ω)) R0, t = normalised t0 + a b1 + b b2 (5 parameters) */
 static void e_param(const double R0[9], const double t0[3], const double b1[3],
                     const double b2[3], const double p[5], double E[9])
 {
     double dR[9], R[9], t[3], S[9], q;
     int i;
-    rot_exp(p, dR);
+    poi_rotation_exp(p, dR);
     poi_matmul(3, 3, 3, dR, R0, R);
     for (i = 0; i < 3; i++)
         t[i] = t0[i] + p[3] * b1[i] + p[4] * b2[i];
@@ -1485,7 +1459,7 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
         !poi_finite(K2, 9))
         return PO_ENONFINITE;
-    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
         return PO_EDEGENERATE;
     st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
     if (st != PO_OK)
@@ -2034,7 +2008,7 @@ po_status po_refine_essential(size_t n, const double *x1, const double *x2, cons
     if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
         !poi_finite(K2, 9) || !poi_finite(E, 9))
         return PO_ENONFINITE;
-    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
         return PO_EDEGENERATE;
     if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
         return st;

@@ -22,11 +22,6 @@ static double dot27(const double *a, const double *b)
     return s;
 }
 
-static double sq(double a)
-{
-    return a * a;
-}
-
 /* G = Σ_i x_i T_i (3×3 row-major): the contraction of T with a point of image 1 */
 static void contract1(const double T[27], const double x[3], double G[9])
 {
@@ -45,26 +40,11 @@ static void transfer_line(const double T[27], const double a[3], const double b[
     }
 }
 
-/* aᵀ G b for a 3×3 G */
-static double bilinear(const double a[3], const double G[9], const double b[3])
-{
-    return a[0] * poi_dot3(G, b) + a[1] * poi_dot3(G + 3, b) + a[2] * poi_dot3(G + 6, b);
-}
-
 /* the two lines through x parallel to the image axes: rows 0 and 1 of [x]× */
 static void axis_lines(const double x[3], double a[2][3])
 {
     a[0][0] = 0.0;   a[0][1] = -x[2]; a[0][2] = x[1];
     a[1][0] = x[2];  a[1][1] = 0.0;   a[1][2] = -x[0];
-}
-
-static void scale_to_unit(double *v, int n)
-{
-    double s = poi_norm(v, (size_t)n);
-    int i;
-    if (s > 0.0)
-        for (i = 0; i < n; i++)
-            v[i] /= s;
 }
 
 /* ---- spec §6.1 ---- */
@@ -192,7 +172,7 @@ po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const
     axis_lines(x3, b);
     for (s = 0; s < 2; s++)
         for (t = 0; t < 2; t++)
-            v[2 * s + t] = bilinear(a[s], G, b[t]);
+            v[2 * s + t] = poi_bilinear3(a[s], G, b[t]);
     if (!poi_finite(v, 4))
         return PO_ENONFINITE; /* the residual overflows (inputs near DBL_MAX) */
     memcpy(r, v, sizeof v);
@@ -208,7 +188,7 @@ po_status po_trifocal_residual_pll(const double T[27], const double x1[3], const
     if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
         return PO_ENONFINITE;
     contract1(T, x1, G);
-    v = bilinear(l2, G, l3);
+    v = poi_bilinear3(l2, G, l3);
     if (!isfinite(v))
         return PO_ENONFINITE; /* the residual overflows */
     *r = v;
@@ -382,7 +362,7 @@ static po_status make_cond(size_t np, const double *x, size_t nl, const double *
             double n2 = li[0] * li[0] + li[1] * li[1];
             if (!(n2 > 0.0))
                 continue;
-            sr += sq(-li[0] * li[2] / n2 - fx) + sq(-li[1] * li[2] / n2 - fy);
+            sr += poi_sq(-li[0] * li[2] / n2 - fx) + poi_sq(-li[1] * li[2] / n2 - fy);
         }
         sr = sqrt(sr / (double)m);
         if (!(sr > 0.0))
@@ -570,11 +550,11 @@ static void acc_point(sink *sk, const double y1[3], const double y2[3], const do
             kron33(a[s], b[t], q[e]);
             w[e] = 1.0;
             if (T) {
-                double g0 = bilinear(a[s], T, b[t]);       /* ∂r/∂u1 */
-                double g1 = bilinear(a[s], T + 9, b[t]);   /* ∂r/∂v1 */
+                double g0 = poi_bilinear3(a[s], T, b[t]);       /* ∂r/∂u1 */
+                double g1 = poi_bilinear3(a[s], T + 9, b[t]);   /* ∂r/∂v1 */
                 double h = poi_dot3(G + 6, b[t]);          /* ∂r/∂(coordinate of x2) */
                 double m = a[s][0] * G[2] + a[s][1] * G[5] + a[s][2] * G[8]; /* of x3 */
-                double r = bilinear(a[s], G, b[t]);
+                double r = poi_bilinear3(a[s], G, b[t]);
                 double v = sig[0] * sig[0] * (g0 * g0 + g1 * g1) + sig[1] * sig[1] * h * h +
                            sig[2] * sig[2] * m * m;
                 w[e] = weight(v, sig[0], sqrt(poi_dot3(y1, y1) * (poi_dot3(a[s], a[s]) *
@@ -819,14 +799,14 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
         return 0;
     for (i = 0; i < N27; i++)
         v[i] = sin(1.0 + 0.7 * i); /* a fixed start, in general position */
-    scale_to_unit(v, N27);
+    poi_scale_unit(v, N27);
     for (it = 0; it < 100; it++) {
         memcpy(u, v, sizeof v);
         chol_solve(R, u);
-        scale_to_unit(u, N27);
+        poi_scale_unit(u, N27);
         c = dot27(u, v) < 0.0 ? -1.0 : 1.0;
         for (i = 0, d = 0.0; i < N27; i++)
-            d += sq(u[i] - c * v[i]);
+            d += poi_sq(u[i] - c * v[i]);
         memcpy(v, u, sizeof v);
         if (d < 1e-26) /* converged: the step is below 1e-13 */
             break;
@@ -839,7 +819,7 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
         double ut = dot27(u, t);
         for (i = 0; i < N27; i++)
             u[i] -= ut * t[i];
-        scale_to_unit(u, N27);
+        poi_scale_unit(u, N27);
         if (it < 4)
             chol_solve(R, u);
     }
@@ -1007,7 +987,7 @@ static void decondition(const double Tc[27], const cond2 c[3], double T[27])
         T[9 + a] = c[0].s * u1;
         T[18 + a] = c[0].tx * u0 + c[0].ty * u1 + u2;
     }
-    scale_to_unit(T, 27);
+    poi_scale_unit(T, 27);
 }
 
 static po_status check_input(size_t npts, const double *x1, const double *x2, const double *x3,
@@ -1110,18 +1090,6 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
 
 /* ---- extraction ---- */
 
-/* fix the sign of a vector so that its largest entry is positive */
-static void sign_fix(double *v, int n)
-{
-    int i, m = 0;
-    for (i = 1; i < n; i++)
-        if (fabs(v[i]) > fabs(v[m]))
-            m = i;
-    if (v[m] < 0)
-        for (i = 0; i < n; i++)
-            v[i] = -v[i];
-}
-
 /* the null vector v of a 3×3 matrix A, which is destroyed (as poi_nullvec, without its
  * 27×27 scratch matrices on the stack) */
 static po_status nullvec3(double A[9], double v[3])
@@ -1135,7 +1103,7 @@ static po_status nullvec3(double A[9], double v[3])
 
 static po_status epipoles(const double T[27], double e2[3], double e3[3])
 {
-    double U[9], V[9], Ti[9], TiT[9];
+    double U[9], V[9], Ti[9], TiT[9], s2, s3;
     po_status st;
     int i, j, k;
     for (i = 0; i < 3; i++) {
@@ -1153,8 +1121,12 @@ static po_status epipoles(const double T[27], double e2[3], double e3[3])
         return st;
     if ((st = nullvec3(V, e3)) != PO_OK)
         return st;
-    sign_fix(e2, 3);
-    sign_fix(e3, 3);
+    s2 = poi_sign_of_largest(e2, 3);
+    s3 = poi_sign_of_largest(e3, 3);
+    for (i = 0; i < 3; i++) {
+        e2[i] *= s2;
+        e3[i] *= s3;
+    }
     return PO_OK;
 }
 
@@ -1176,7 +1148,7 @@ po_status po_trifocal_epipoles(const double T[27], double e2[3], double e3[3])
     if (st != PO_OK)
         return st;
     memcpy(Tn, T, sizeof Tn);
-    scale_to_unit(Tn, 27);
+    poi_scale_unit(Tn, 27);
     if ((st = epipoles(Tn, a, b)) != PO_OK)
         return st;
     if (e2)
@@ -1205,7 +1177,7 @@ po_status po_trifocal_fundamental(const double T[27], double F12[9], double F13[
     if (st != PO_OK)
         return st;
     memcpy(Tn, T, sizeof Tn);
-    scale_to_unit(Tn, 27);
+    poi_scale_unit(Tn, 27);
     if ((st = epipoles(Tn, e2, e3)) != PO_OK)
         return st;
     /* H&Z: F21 = [e2]× [T_1 e3, T_2 e3, T_3 e3]; porient's F12 = F21ᵀ */
@@ -1223,8 +1195,8 @@ po_status po_trifocal_fundamental(const double T[27], double F12[9], double F13[
             B[3 * i + j] = F[3 * j + i];
     if (!(poi_norm(A, 9) > 0.0) || !(poi_norm(B, 9) > 0.0))
         return PO_EDEGENERATE;
-    scale_to_unit(A, 9);
-    scale_to_unit(B, 9);
+    poi_scale_unit(A, 9);
+    poi_scale_unit(B, 9);
     if (F12)
         memcpy(F12, A, sizeof A);
     if (F13)
@@ -1242,7 +1214,7 @@ po_status po_trifocal_projections(const double T[27], double P2[12], double P3[1
     if ((st = check_tensor(T)) != PO_OK)
         return st;
     memcpy(Tn, T, sizeof Tn);
-    scale_to_unit(Tn, 27);
+    poi_scale_unit(Tn, 27);
     if ((st = epipoles(Tn, e2, e3)) != PO_OK)
         return st;
     /* H&Z 15.1.4: P2 = [[T_i e3] | e2], P3 = [(e3 e3ᵀ − I)[T_iᵀ e2] | e3] */
@@ -1275,7 +1247,7 @@ static void complement(const double e[3], double f[3], double g[3])
             m = i;
     a[m] = 1.0;
     poi_cross3(e, a, f);
-    scale_to_unit(f, 3);
+    poi_scale_unit(f, 3);
     poi_cross3(e, f, g);
 }
 
@@ -1350,8 +1322,8 @@ static po_status epipole_residual(tri_work *w, const double e[6], const double *
     }
     if (!(poi_norm(a, 3) > 0.0) || !(poi_norm(b, 3) > 0.0))
         return PO_EDEGENERATE;
-    scale_to_unit(a, 3);
-    scale_to_unit(b, 3);
+    poi_scale_unit(a, 3);
+    poi_scale_unit(b, 3);
     if ((st = algebraic_fixed_epipoles(w, a, b, ref, t)) != PO_OK)
         return st;
     packed_mul(w->R, t, res);
@@ -1434,8 +1406,8 @@ static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double 
         {
             double dec = cost - cn;
             memcpy(e, en, sizeof e);
-            scale_to_unit(e, 3);
-            scale_to_unit(e + 3, 3);
+            poi_scale_unit(e, 3);
+            poi_scale_unit(e + 3, 3);
             memcpy(t, tt, sizeof tt);
             memcpy(res, rn, sizeof res);
             cost = cn;
@@ -1487,18 +1459,6 @@ static void tensor_transform(const double T[27], const double A[9], const double
     for (a = 0; a < 3; a++)
         for (b = 0; b < 9; b++)
             out[9 * a + b] = A[a] * U[b] + A[3 + a] * U[9 + b] + A[6 + a] * U[18 + b];
-}
-
-static int invert3(const double M[9], double Mi[9])
-{
-    double d = poi_det3(M), A[9];
-    int i;
-    if (!(fabs(d) > 1e-14 * pow(poi_norm(M, 9), 3.0)))
-        return 0;
-    poi_adj3(M, A);
-    for (i = 0; i < 9; i++)
-        Mi[i] = A[i] / d;
-    return 1;
 }
 
 /* the proper rotation nearest to ±M and the signed scale: M ≈ mu R */
@@ -1613,11 +1573,11 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
     if (!poi_finite(T, 27) || !poi_finite(K1, 9) || !poi_finite(K2, 9) ||
         !poi_finite(K3, 9) || !poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
         return PO_ENONFINITE;
-    if (!invert3(K1, K1i) || !invert3(K2, K2i))
+    if (!poi_inv3(K1, K1i, 1e-14) || !poi_inv3(K2, K2i, 1e-14))
         return PO_EDEGENERATE;
     { /* the tensor of the normalised coordinates n_k = K_k⁻¹ x_k */
         double K3i[9];
-        if (!invert3(K3, K3i))
+        if (!poi_inv3(K3, K3i, 1e-14))
             return PO_EDEGENERATE;
         tensor_transform(T, K1, K2i, K3i, Tn);
     }
@@ -1625,7 +1585,7 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
         return PO_ENONFINITE;
     if (!(poi_norm(Tn, 27) > 0.0))
         return PO_EDEGENERATE;
-    scale_to_unit(Tn, 27);
+    poi_scale_unit(Tn, 27);
     if ((st = epipoles(Tn, e2, e3)) != PO_OK)
         return st;
     /* projective cameras [I|0], [Q2 | e2], [Q3 | e3] (H&Z 15.1.4); the metric ones are
@@ -1709,34 +1669,21 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
 
 /* ---- Euclidean parametrisation: 11 orientation parameters (spec §6.2) ---- */
 
-/* R(ω) = exp([ω]×) (Rodrigues) */
-static void rotation_vector(const double w[3], double R[9])
-{
-    double th = sqrt(poi_dot3(w, w)), S[9], S2[9], a, b;
-    int i;
-    po_skew(w, S);
-    poi_matmul(3, 3, 3, S, S, S2);
-    a = th > 1e-8 ? sin(th) / th : 1.0 - th * th / 6.0;
-    b = th > 1e-8 ? (1.0 - cos(th)) / (th * th) : 0.5 - th * th / 24.0;
-    for (i = 0; i < 9; i++)
-        R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
-}
-
 /* the state moved by the 11 parameters p: rotation vectors of cameras 2, 3 (applied on the
  * left), a step of X02 in its tangent plane (basis B), a step of X03 */
 static void euclid_step(const euclid *e, const double B[6], const double p[11], euclid *out)
 {
     double dR[9];
     int i;
-    rotation_vector(p, dR);
+    poi_rotation_exp(p, dR);
     poi_matmul(3, 3, 3, dR, e->R2, out->R2);
-    rotation_vector(p + 3, dR);
+    poi_rotation_exp(p + 3, dR);
     poi_matmul(3, 3, 3, dR, e->R3, out->R3);
     for (i = 0; i < 3; i++) {
         out->X02[i] = e->X02[i] + p[6] * B[i] + p[7] * B[3 + i];
         out->X03[i] = e->X03[i] + p[8 + i];
     }
-    scale_to_unit(out->X02, 3);
+    poi_scale_unit(out->X02, 3);
 }
 
 static void euclid_projection(const double K[9], const double R[9], const double X0[3],
@@ -1764,7 +1711,7 @@ static po_status euclid_tensor(const euclid *e, const double K[27], double T[27]
     euclid_projection(K + 18, e->R3, e->X03, P3);
     if ((st = po_trifocal_from_projections(P1, P2, P3, T)) != PO_OK)
         return st;
-    scale_to_unit(T, 27);
+    poi_scale_unit(T, 27);
     return PO_OK;
 }
 
@@ -1783,7 +1730,7 @@ static po_status euclid_residual(const euclid *e, const double K[27], const cond
     C2[0] = C2[4] = c[1].s; C2[2] = c[1].tx; C2[5] = c[1].ty; C2[8] = 1.0;
     C3[0] = C3[4] = c[2].s; C3[2] = c[2].tx; C3[5] = c[2].ty; C3[8] = 1.0;
     tensor_transform(T, C1i, C2, C3, Tc);
-    scale_to_unit(Tc, 27);
+    poi_scale_unit(Tc, 27);
     packed_mul(R, Tc, r);
     return PO_OK;
 }
@@ -1812,7 +1759,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
         return PO_ETOOFEW; /* the sign of the base needs points */
     if (!poi_finite(K1, 9) || !poi_finite(K2, 9) || !poi_finite(K3, 9))
         return PO_ENONFINITE;
-    if (!invert3(K1, Ki) || !invert3(K2, Ki) || !invert3(K3, Ki))
+    if (!poi_inv3(K1, Ki, 1e-14) || !poi_inv3(K2, Ki, 1e-14) || !poi_inv3(K3, Ki, 1e-14))
         return PO_EDEGENERATE;
     /* approximate values: the algebraic tensor and its orientation */
     set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
@@ -1844,7 +1791,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
                 a[0] = 0; a[1] = 1;
             }
             poi_cross3(e->X02, a, B);
-            scale_to_unit(B, 3);
+            poi_scale_unit(B, 3);
             poi_cross3(e->X02, B, B + 3);
         }
         for (j = 0; j < 11; j++) {

@@ -69,11 +69,6 @@ typedef struct ml_lblock {
     double V[16], Vi[16], g[4], W[NC * 4];
 } ml_lblock;
 
-static double sq(double a)
-{
-    return a * a;
-}
-
 static void observed(const ml_problem *pb, int k, size_t i, double z[2])
 {
     const double *x = pb->x[k] + 3 * i;
@@ -98,9 +93,9 @@ static po_status make_cond(size_t n, const double *x, size_t m, const double *s,
     cu = su / nn;
     cv = sv / nn;
     for (i = 0; i < n; i++)
-        ss += sq(x[3 * i] / x[3 * i + 2] - cu) + sq(x[3 * i + 1] / x[3 * i + 2] - cv);
+        ss += poi_sq(x[3 * i] / x[3 * i + 2] - cu) + poi_sq(x[3 * i + 1] / x[3 * i + 2] - cv);
     for (i = 0; i < 2 * m; i++)
-        ss += sq(s[2 * i] - cu) + sq(s[2 * i + 1] - cv);
+        ss += poi_sq(s[2 * i] - cu) + poi_sq(s[2 * i + 1] - cv);
     if (!(ss > 0.0) || !isfinite(ss))
         return PO_EDEGENERATE;
     c->s = sqrt(2.0 * nn / ss);
@@ -165,8 +160,8 @@ static double point_cost(const ml_problem *pb, const double P[NC], const double 
     ml_lin L;
     if (!linearise(pb, P, p, i, &L))
         return HUGE_VAL;
-    return sq(L.r[0][0]) + sq(L.r[0][1]) + sq(L.r[1][0]) + sq(L.r[1][1]) + sq(L.r[2][0]) +
-           sq(L.r[2][1]);
+    return poi_sq(L.r[0][0]) + poi_sq(L.r[0][1]) + poi_sq(L.r[1][0]) + poi_sq(L.r[1][1]) +
+           poi_sq(L.r[2][0]) + poi_sq(L.r[2][1]);
 }
 
 /* conditioned end point e (0: a, 1: b) of segment j in image k, homogeneous */
@@ -198,7 +193,7 @@ static void line_complement(const double L[NL], double E[2][4])
         for (j = 0; j < 4; j++) { /* length² of e_j after projecting out the basis */
             double t = 1.0;
             for (b = 0; b < nb; b++)
-                t -= sq(basis[b][j]);
+                t -= poi_sq(basis[b][j]);
             if (t > best) {
                 best = t;
                 jb = j;
@@ -298,8 +293,8 @@ static double line_cost(const ml_problem *pb, const double P[NC], const double L
     ml_llin Q;
     if (!line_linearise(pb, P, L, j, &Q))
         return HUGE_VAL;
-    return sq(Q.r[0][0]) + sq(Q.r[0][1]) + sq(Q.r[1][0]) + sq(Q.r[1][1]) + sq(Q.r[2][0]) +
-           sq(Q.r[2][1]);
+    return poi_sq(Q.r[0][0]) + poi_sq(Q.r[0][1]) + poi_sq(Q.r[1][0]) + poi_sq(Q.r[1][1]) +
+           poi_sq(Q.r[2][0]) + poi_sq(Q.r[2][1]);
 }
 
 /* the state Z: the n points (3 each), then the m lines (NL each) */
@@ -314,18 +309,13 @@ static double total_cost(const ml_problem *pb, const double P[NC], const double 
     return c;
 }
 
-/* inverse of a symmetric positive definite 3×3 (0 if it is not) */
+/* inverse of a symmetric positive definite 3×3 (0 if it is not: Sylvester's criterion,
+ * the leading minors M[0], adj(M)[8] and det M are positive) */
 static int inv3_spd(const double M[9], double Mi[9])
 {
-    double A[9], d;
-    int j;
-    poi_adj3(M, A);
-    d = poi_det3(M);
-    if (!(M[0] > 0.0) || !(A[8] > 0.0) || !(d > 0.0))
+    if (!(M[0] > 0.0) || !(M[0] * M[4] - M[1] * M[3] > 0.0) || !(poi_det3(M) > 0.0))
         return 0;
-    for (j = 0; j < 9; j++)
-        Mi[j] = A[j] / d;
-    return 1;
+    return poi_inv3(M, Mi, 0.0);
 }
 
 /*
@@ -785,9 +775,9 @@ static void jacobi4(double M[16], double V[16])
     for (sweep = 0; sweep < 50; sweep++) {
         double off = 0.0, diag = 0.0;
         for (p = 0; p < 4; p++) {
-            diag += sq(M[5 * p]);
+            diag += poi_sq(M[5 * p]);
             for (q = p + 1; q < 4; q++)
-                off += sq(M[4 * p + q]);
+                off += poi_sq(M[4 * p + q]);
         }
         if (!(off > 1e-32 * diag))
             break;

@@ -15,49 +15,14 @@
 
 int poi_normalize_signed(double *M, size_t n)
 {
-    double nrm = poi_norm(M, n), big = 0.0;
-    size_t i, ib = 0;
+    double nrm = poi_norm(M, n);
+    size_t i;
     if (!(nrm > 0.0) || !isfinite(nrm))
         return 0;
-    for (i = 0; i < n; i++)
-        if (fabs(M[i]) > big) {
-            big = fabs(M[i]);
-            ib = i;
-        }
-    if (M[ib] < 0.0)
-        nrm = -nrm;
+    nrm *= poi_sign_of_largest(M, n);
     for (i = 0; i < n; i++)
         M[i] /= nrm;
     return 1;
-}
-
-static void transpose3(const double A[9], double At[9])
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            At[3 * j + i] = A[3 * i + j];
-}
-
-static void matvec3(const double M[9], const double x[3], double y[3])
-{
-    y[0] = M[0] * x[0] + M[1] * x[1] + M[2] * x[2];
-    y[1] = M[3] * x[0] + M[4] * x[1] + M[5] * x[2];
-    y[2] = M[6] * x[0] + M[7] * x[1] + M[8] * x[2];
-}
-
-static void matTvec3(const double M[9], const double x[3], double y[3])
-{
-    y[0] = M[0] * x[0] + M[3] * x[1] + M[6] * x[2];
-    y[1] = M[1] * x[0] + M[4] * x[1] + M[7] * x[2];
-    y[2] = M[2] * x[0] + M[5] * x[1] + M[8] * x[2];
-}
-
-static void skew3(const double x[3], double S[9])
-{
-    S[0] = 0.0;   S[1] = -x[2]; S[2] = x[1];
-    S[3] = x[2];  S[4] = 0.0;   S[5] = -x[0];
-    S[6] = -x[1]; S[7] = x[0];  S[8] = 0.0;
 }
 
 /* ---- spec §5.1: F from P ------------------------------------------------------------ */
@@ -129,12 +94,12 @@ po_status po_fundamental_from_orientation(const double K1[9], const double R1[9]
     /* K⁻¹ ∝ adj(K): the scale is irrelevant for F */
     poi_adj3(k1, K1i);
     poi_adj3(k2, K2i);
-    skew3(t, S);
+    poi_skew3(t, S);
     /* eq. (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
-    transpose3(K1i, A);
+    poi_transpose3(K1i, A);
     poi_matmul(3, 3, 3, A, r1, B);   /* K1⁻ᵀ R1 */
     poi_matmul(3, 3, 3, B, S, C);    /* · S_T */
-    transpose3(r2, A);
+    poi_transpose3(r2, A);
     poi_matmul(3, 3, 3, C, A, B);    /* · R2ᵀ */
     poi_matmul(3, 3, 3, B, K2i, G);  /* · K2⁻¹ */
     if (d1 * d2 < 0.0) /* keep the sign of the formula with the true inverses */
@@ -241,7 +206,7 @@ po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    matvec3(F, x2, l); /* l1 = F x2 */
+    poi_matvec3(F, x2, l); /* l1 = F x2 */
     if (!poi_finite(l, 3))
         return PO_ENONFINITE; /* the product overflows */
     memcpy(l1, l, sizeof l);
@@ -255,7 +220,7 @@ po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3))
         return PO_ENONFINITE;
-    matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
+    poi_matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
     if (!poi_finite(l, 3))
         return PO_ENONFINITE; /* the product overflows */
     memcpy(l2, l, sizeof l);
@@ -275,8 +240,8 @@ po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P
     if (st != PO_OK)
         return st;
     /* H&Z (9.14) P' = [[e']× F_hz | e'] with F_hz = Fᵀ and e' = e2 (F e2 = 0) */
-    skew3(e2, S);
-    transpose3(F, Ft);
+    poi_skew3(e2, S);
+    poi_transpose3(F, Ft);
     poi_matmul(3, 3, 3, S, Ft, M);
     memset(Q1, 0, sizeof Q1);
     for (i = 0; i < 3; i++) {
@@ -345,8 +310,8 @@ po_status po_sampson_distance(const double F[9], const double x1[3], const doubl
         return PO_ENONFINITE;
     if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    matvec3(F, u2, l1);
-    matTvec3(F, u1, l2);
+    poi_matvec3(F, u2, l1);
+    poi_matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
     g = l1[0] * l1[0] + l1[1] * l1[1] + l2[0] * l2[0] + l2[1] * l2[1];
     if (!(g > 0.0) || (line_vanishes(F, u2, 0, l1) && line_vanishes(F, u1, 1, l2)))
@@ -368,8 +333,8 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
         return PO_ENONFINITE;
     if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    matvec3(F, u2, l1);
-    matTvec3(F, u1, l2);
+    poi_matvec3(F, u2, l1);
+    poi_matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1);
     g1 = l1[0] * l1[0] + l1[1] * l1[1];
     g2 = l2[0] * l2[0] + l2[1] * l2[1];
@@ -574,7 +539,7 @@ static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], do
     T2[2] = -c2->s * c2->cx;
     T2[5] = -c2->s * c2->cy;
     T2[8] = 1.0;
-    transpose3(T1, T1t);
+    poi_transpose3(T1, T1t);
     poi_matmul(3, 3, 3, T1t, Fc, A);
     poi_matmul(3, 3, 3, A, T2, F);
 }
@@ -627,7 +592,7 @@ void poi_enforce_rank2(double F[9])
     jmin = n2[0] <= n2[1] ? (n2[0] <= n2[2] ? 0 : 2) : (n2[1] <= n2[2] ? 1 : 2);
     for (k = 0; k < 3; k++)
         v[k] = V[3 * k + jmin];
-    matvec3(F, v, Fv);
+    poi_matvec3(F, v, Fv);
     for (k = 0; k < 3; k++)
         for (j = 0; j < 3; j++)
             F[3 * k + j] -= Fv[k] * v[j];
@@ -1329,14 +1294,6 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
 
 /* ---- focal lengths (Bougnoux) -------------------------------------------------------- */
 
-/* aᵀ M b */
-static double bilinear(const double a[3], const double M[9], const double b[3])
-{
-    double Mb[3];
-    matvec3(M, b, Mb);
-    return poi_dot3(a, Mb);
-}
-
 /*
  * Bougnoux's f² of the camera whose principal point is p (here e3) in the Hartley–Zisserman
  * form x'ᵀ Fh x = 0 with e' the epipole of the other image (Fhᵀ e' = 0), Ĩ = diag(1, 1, 0):
@@ -1349,18 +1306,18 @@ static int bougnoux_f2(const double Fh[9], const double ep[3], double *f2)
     static const double p[3] = {0.0, 0.0, 1.0};
     double S[9], SI[9], SIF[9], IFt[9], A[9], Fht[9], num1, num2, den, fn = poi_norm(Fh, 9);
     int i;
-    skew3(ep, S);
+    poi_skew3(ep, S);
     memcpy(SI, S, sizeof S);
     for (i = 0; i < 3; i++)
         SI[3 * i + 2] = 0.0; /* [e']× Ĩ */
     poi_matmul(3, 3, 3, SI, Fh, SIF);
-    transpose3(Fh, Fht);
+    poi_transpose3(Fh, Fht);
     memcpy(IFt, Fht, sizeof Fht);
     IFt[6] = IFt[7] = IFt[8] = 0.0; /* Ĩ Fhᵀ */
     poi_matmul(3, 3, 3, SIF, IFt, A);
-    num1 = bilinear(p, SIF, p);
-    num2 = bilinear(p, Fht, p);
-    den = bilinear(p, A, p);
+    num1 = poi_bilinear3(p, SIF, p);
+    num2 = poi_bilinear3(p, Fht, p);
+    den = poi_bilinear3(p, A, p);
     /* critical: the axes' coplanarity with the base makes both vanish (0/0) */
     if (!(fabs(num2) > 1e-10 * fn) || !(fabs(den) > 1e-10 * fn * fn * fn))
         return 0;
@@ -1389,7 +1346,7 @@ po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[
     H2[2] = pp2[0];
     H2[5] = pp2[1];
     H2[8] = 1.0;
-    transpose3(H1, A);
+    poi_transpose3(H1, A);
     poi_matmul(3, 3, 3, A, F, Ft);
     poi_matmul(3, 3, 3, Ft, H2, Fht); /* F̃ (our convention) */
     if (!poi_normalize_signed(Fht, 9))
@@ -1398,7 +1355,7 @@ po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[
     if (st != PO_OK)
         return st;
     /* camera 1: Fh = F̃ᵀ (x2ᵀ Fh x1 = 0), e' = e2; camera 2: the roles swap, Fh = F̃, e' = e1 */
-    transpose3(Fht, Fh);
+    poi_transpose3(Fht, Fh);
     if (!bougnoux_f2(Fh, e2, &g1) || !bougnoux_f2(Fht, e1, &g2))
         return PO_EDEGENERATE;
     *f1 = L * sqrt(g1);
