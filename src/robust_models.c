@@ -292,27 +292,6 @@ static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
     return 0;
 }
 
-/* undo the conditioning of x1ᵀ F x2 = 0: F = T1ᵀ F̃ T2 with T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
-static void uncondition(const cond *c1, const cond *c2, const double Fc[9], double F[9])
-{
-    double T1[9], T2[9], tmp[9];
-    int i;
-    memset(T1, 0, sizeof T1);
-    memset(T2, 0, sizeof T2);
-    T1[0] = T1[4] = c1->s;
-    T1[2] = -c1->s * c1->mx;
-    T1[5] = -c1->s * c1->my;
-    T2[0] = T2[4] = c2->s;
-    T2[2] = -c2->s * c2->mx;
-    T2[5] = -c2->s * c2->my;
-    T1[8] = T2[8] = 1.0;
-    poi_matmul(3, 3, 3, Fc, T2, tmp);
-    for (i = 0; i < 9; i++) {
-        int r = i / 3, c = i % 3;
-        F[i] = T1[r] * tmp[c] + T1[3 + r] * tmp[3 + c] + T1[6 + r] * tmp[6 + c];
-    }
-}
-
 /* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
 static int solve_normal9(double M[81], double f[9])
 {
@@ -471,23 +450,6 @@ typedef struct fdata {
     int tainted;           /* a best model came from a sample with a repeated point */
 } fdata;
 
-/* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
-static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
-{
-    double G[9], s1 = d->c1.s, s2 = d->c2.s;
-    int i;
-    for (i = 0; i < 3; i++) { /* G = F̃ T2 */
-        G[3 * i] = s2 * Fc[3 * i];
-        G[3 * i + 1] = s2 * Fc[3 * i + 1];
-        G[3 * i + 2] = Fc[3 * i + 2] - d->c2.mx * G[3 * i] - d->c2.my * G[3 * i + 1];
-    }
-    for (i = 0; i < 3; i++) { /* F = T1ᵀ G */
-        F[i] = s1 * G[i];
-        F[3 + i] = s1 * G[3 + i];
-        F[6 + i] = G[6 + i] - d->c1.mx * F[i] - d->c1.my * F[3 + i];
-    }
-}
-
 /*
  * The 7-point solver of the sampling loop (spec §5.2): poi_fundamental_7pt_core, the core of
  * po_fundamental_7pt, on points conditioned over ALL observations once (f_setup), not per
@@ -506,7 +468,8 @@ static int f_minimal(void *user, const size_t *idx, double *models)
     nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED | POI_F7_THRESHOLD, Fc);
     for (k = 0; k < nr; k++) {
         double *F = models + 9 * ns, big = 0.0;
-        f_uncondition(d, Fc + 9 * k, F);
+        poi_uncondition_F(d->c1.s, d->c1.mx, d->c1.my, d->c2.s, d->c2.mx, d->c2.my, Fc + 9 * k,
+                          F);
         for (i = 0; i < 9; i++)
             if (fabs(F[i]) > big)
                 big = fabs(F[i]);
@@ -674,7 +637,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         }
     }
     poi_enforce_rank2(Fc); /* spec §5.2: the rank-2 step of po_fundamental_8pt */
-    uncondition(&c1, &c2, Fc, G);
+    poi_uncondition_F(c1.s, c1.mx, c1.my, c2.s, c2.mx, c2.my, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
         return 1;
     memcpy(F, G, sizeof G);

@@ -526,24 +526,6 @@ static void conditioned(const cond2 *c, const double *p, double q[3])
     q[2] = 1.0;
 }
 
-/* F = T1ᵀ Fc T2 for the conditioning transforms T = [[s,0,−s cx],[0,s,−s cy],[0,0,1]]:
- * x1ᵀ F x2 = (T1 x1)ᵀ Fc (T2 x2). */
-static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], double F[9])
-{
-    double T1[9] = {0}, T2[9] = {0}, A[9], T1t[9];
-    T1[0] = T1[4] = c1->s;
-    T1[2] = -c1->s * c1->cx;
-    T1[5] = -c1->s * c1->cy;
-    T1[8] = 1.0;
-    T2[0] = T2[4] = c2->s;
-    T2[2] = -c2->s * c2->cx;
-    T2[5] = -c2->s * c2->cy;
-    T2[8] = 1.0;
-    poi_transpose3(T1, T1t);
-    poi_matmul(3, 3, 3, T1t, Fc, A);
-    poi_matmul(3, 3, 3, A, T2, F);
-}
-
 /* ---- small dense kernels (no LAPACK: a LAPACK call on a 9×9 or 3×3 problem costs
  * microseconds; measured against LAPACK's dsyev/dgesvd, these agree to rounding) ---- */
 
@@ -891,7 +873,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     else if ((st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
         return st;
     poi_enforce_rank2(f);
-    uncondition(&c1, &c2, f, G);
+    poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, f, G);
     if (!poi_normalize_signed(G, 9))
         return PO_EDEGENERATE;
     memcpy(F, G, sizeof G);
@@ -1281,7 +1263,7 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
     }
     nr = poi_fundamental_7pt_core(u, 0, Fc);
     for (k = 0; k < nr; k++) {
-        uncondition(&c1, &c2, Fc + 9 * k, out + 9 * ns);
+        poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, Fc + 9 * k, out + 9 * ns);
         if (poi_normalize_signed(out + 9 * ns, 9))
             ns++;
     }
