@@ -300,27 +300,6 @@ static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
     return 0;
 }
 
-/* undo the conditioning of x1ᵀ F x2 = 0: F = T1ᵀ F̃ T2 with T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
-static void uncondition(const cond *c1, const cond *c2, const double Fc[9], double F[9])
-{
-    double T1[9], T2[9], tmp[9];
-    int i;
-    memset(T1, 0, sizeof T1);
-    memset(T2, 0, sizeof T2);
-    T1[0] = T1[4] = c1->s;
-    T1[2] = -c1->s * c1->mx;
-    T1[5] = -c1->s * c1->my;
-    T2[0] = T2[4] = c2->s;
-    T2[2] = -c2->s * c2->mx;
-    T2[5] = -c2->s * c2->my;
-    T1[8] = T2[8] = 1.0;
-    poi_matmul(3, 3, 3, Fc, T2, tmp);
-    for (i = 0; i < 9; i++) {
-        int r = i / 3, c = i % 3;
-        F[i] = T1[r] * tmp[c] + T1[3 + r] * tmp[3 + c] + T1[6 + r] * tmp[6 + c];
-    }
-}
-
 /* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
 static int solve_normal9(double M[81], double f[9])
 {
@@ -479,23 +458,6 @@ typedef struct fdata {
     int tainted;           /* a best model came from a sample with a repeated point */
 } fdata;
 
-/* F = T1ᵀ F̃ T2 of the global conditioning x̃ = T x, T = [s 0 −s·mx; 0 s −s·my; 0 0 1] */
-static void f_uncondition(const fdata *d, const double Fc[9], double F[9])
-{
-    double G[9], s1 = d->c1.s, s2 = d->c2.s;
-    int i;
-    for (i = 0; i < 3; i++) { /* G = F̃ T2 */
-        G[3 * i] = s2 * Fc[3 * i];
-        G[3 * i + 1] = s2 * Fc[3 * i + 1];
-        G[3 * i + 2] = Fc[3 * i + 2] - d->c2.mx * G[3 * i] - d->c2.my * G[3 * i + 1];
-    }
-    for (i = 0; i < 3; i++) { /* F = T1ᵀ G */
-        F[i] = s1 * G[i];
-        F[3 + i] = s1 * G[3 + i];
-        F[6 + i] = G[6 + i] - d->c1.mx * F[i] - d->c1.my * F[3 + i];
-    }
-}
-
 /*
  * The 7-point solver of the sampling loop (EN §5.2): poi_fundamental_7pt_core, the core of
  * po_fundamental_7pt, on points conditioned over ALL observations once (f_setup), not per
@@ -514,7 +476,8 @@ static int f_minimal(void *user, const size_t *idx, double *models)
     nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED | POI_F7_THRESHOLD, Fc);
     for (k = 0; k < nr; k++) {
         double *F = models + 9 * ns, big = 0.0;
-        f_uncondition(d, Fc + 9 * k, F);
+        poi_uncondition_F(d->c1.s, d->c1.mx, d->c1.my, d->c2.s, d->c2.mx, d->c2.my, Fc + 9 * k,
+                          F);
         for (i = 0; i < 9; i++)
             if (fabs(F[i]) > big)
                 big = fabs(F[i]);
@@ -682,7 +645,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         }
     }
     poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
-    uncondition(&c1, &c2, Fc, G);
+    poi_uncondition_F(c1.s, c1.mx, c1.my, c2.s, c2.mx, c2.my, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
         return 1;
     memcpy(F, G, sizeof G);
@@ -1213,19 +1176,6 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
 
 /* ---- E from 5 points (EN §5.2, DE §4) ---- */
 
-/* K⁻¹ of a calibration matrix; 0 if singular */
-static int invert3(const double K[9], double Ki[9])
-{
-    double A[9], d = poi_det3(K);
-    int i;
-    if (!(fabs(d) > 0.0) || !isfinite(d))
-        return 0;
-    poi_adj3(K, A);
-    for (i = 0; i < 9; i++)
-        Ki[i] = A[i] / d;
-    return poi_finite(Ki, 9);
-}
-
 typedef struct edata {
     size_t n;
     double *uv;      /* n×4 pixels: u1 v1 u2 v2 */
@@ -1290,26 +1240,13 @@ static double e_cost(const edata *d, size_t k, const size_t *idx, const double *
     return c;
 }
 
-/* R = exp(S(ω)) (Rodrigues) */
-static void rot_exp(const double om[3], double R[9])
-{
-    double th = sqrt(poi_dot3(om, om)), S[9], S2[9], a, b;
-    int i;
-    po_skew(om, S);
-    poi_matmul(3, 3, 3, S, S, S2);
-    a = th > 1e-12 ? sin(th) / th : 1.0;
-    b = th > 1e-6 ? (1.0 - cos(th)) / (th * th) : 0.5;
-    for (i = 0; i < 9; i++)
-        R[i] = a * S[i] + b * S2[i] + (i % 4 == 0 ? 1.0 : 0.0);
-}
-
 /* E(p) = S(t(p)) R(p): R = exp(S(ω)) R0, t = normalised t0 + a b1 + b b2 (5 parameters) */
 static void e_param(const double R0[9], const double t0[3], const double b1[3],
                     const double b2[3], const double p[5], double E[9])
 {
     double dR[9], R[9], t[3], S[9], q;
     int i;
-    rot_exp(p, dR);
+    poi_rotation_exp(p, dR);
     poi_matmul(3, 3, 3, dR, R0, R);
     for (i = 0; i < 3; i++)
         t[i] = t0[i] + p[3] * b1[i] + p[4] * b2[i];
@@ -1493,7 +1430,7 @@ po_status po_ransac_essential(size_t n, const double *x1, const double *x2, cons
     if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
         !poi_finite(K2, 9))
         return PO_ENONFINITE;
-    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
         return PO_EDEGENERATE;
     st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
     if (st != PO_OK)
@@ -2042,7 +1979,7 @@ po_status po_refine_essential(size_t n, const double *x1, const double *x2, cons
     if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
         !poi_finite(K2, 9) || !poi_finite(E, 9))
         return PO_ENONFINITE;
-    if (!invert3(K1, d.K1i) || !invert3(K2, d.K2i))
+    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
         return PO_EDEGENERATE;
     if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
         return st;

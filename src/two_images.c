@@ -16,49 +16,14 @@
 
 int poi_normalize_signed(double *M, size_t n)
 {
-    double nrm = poi_norm(M, n), big = 0.0;
-    size_t i, ib = 0;
+    double nrm = poi_norm(M, n);
+    size_t i;
     if (!(nrm > 0.0) || !isfinite(nrm))
         return 0;
-    for (i = 0; i < n; i++)
-        if (fabs(M[i]) > big) {
-            big = fabs(M[i]);
-            ib = i;
-        }
-    if (M[ib] < 0.0)
-        nrm = -nrm;
+    nrm *= poi_sign_of_largest(M, n);
     for (i = 0; i < n; i++)
         M[i] /= nrm;
     return 1;
-}
-
-static void transpose3(const double A[9], double At[9])
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            At[3 * j + i] = A[3 * i + j];
-}
-
-static void matvec3(const double M[9], const double x[3], double y[3])
-{
-    y[0] = M[0] * x[0] + M[1] * x[1] + M[2] * x[2];
-    y[1] = M[3] * x[0] + M[4] * x[1] + M[5] * x[2];
-    y[2] = M[6] * x[0] + M[7] * x[1] + M[8] * x[2];
-}
-
-static void matTvec3(const double M[9], const double x[3], double y[3])
-{
-    y[0] = M[0] * x[0] + M[3] * x[1] + M[6] * x[2];
-    y[1] = M[1] * x[0] + M[4] * x[1] + M[7] * x[2];
-    y[2] = M[2] * x[0] + M[5] * x[1] + M[8] * x[2];
-}
-
-static void skew3(const double x[3], double S[9])
-{
-    S[0] = 0.0;   S[1] = -x[2]; S[2] = x[1];
-    S[3] = x[2];  S[4] = 0.0;   S[5] = -x[0];
-    S[6] = -x[1]; S[7] = x[0];  S[8] = 0.0;
 }
 
 /* ---- EN §5.1: F from P ------------------------------------------------------------ */
@@ -130,12 +95,12 @@ po_status po_fundamental_from_orientation(const double K1[9], const double R1[9]
     /* K⁻¹ ∝ adj(K): the scale is irrelevant for F */
     poi_adj3(k1, K1i);
     poi_adj3(k2, K2i);
-    skew3(t, S);
+    poi_skew3(t, S);
     /* EN (3): F = K1⁻ᵀ R1 S_T R2ᵀ K2⁻¹ */
-    transpose3(K1i, A);
+    poi_transpose3(K1i, A);
     poi_matmul(3, 3, 3, A, r1, B);   /* K1⁻ᵀ R1 */
     poi_matmul(3, 3, 3, B, S, C);    /* · S_T */
-    transpose3(r2, A);
+    poi_transpose3(r2, A);
     poi_matmul(3, 3, 3, C, A, B);    /* · R2ᵀ */
     poi_matmul(3, 3, 3, B, K2i, G);  /* · K2⁻¹ */
     if (d1 * d2 < 0.0) /* keep the sign of the formula with the true inverses */
@@ -242,7 +207,7 @@ po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x2, 3))
         return PO_ENONFINITE;
-    matvec3(F, x2, l); /* l1 = F x2 */
+    poi_matvec3(F, x2, l); /* l1 = F x2 */
     if (!poi_finite(l, 3))
         return PO_ENONFINITE; /* the product overflows */
     memcpy(l1, l, sizeof l);
@@ -256,7 +221,7 @@ po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
         return PO_EINVAL;
     if (!poi_finite(F, 9) || !poi_finite(x1, 3))
         return PO_ENONFINITE;
-    matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
+    poi_matTvec3(F, x1, l); /* l2 = Fᵀ x1 */
     if (!poi_finite(l, 3))
         return PO_ENONFINITE; /* the product overflows */
     memcpy(l2, l, sizeof l);
@@ -276,8 +241,8 @@ po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P
     if (st != PO_OK)
         return st;
     /* H&Z 2004, (9.14): P' = [[e']× F_hz | e'] with F_hz = Fᵀ and e' = e2 (F e2 = 0) */
-    skew3(e2, S);
-    transpose3(F, Ft);
+    poi_skew3(e2, S);
+    poi_transpose3(F, Ft);
     poi_matmul(3, 3, 3, S, Ft, M);
     memset(Q1, 0, sizeof Q1);
     for (i = 0; i < 3; i++) {
@@ -346,8 +311,8 @@ po_status po_sampson_distance(const double F[9], const double x1[3], const doubl
         return PO_ENONFINITE;
     if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    matvec3(F, u2, l1);
-    matTvec3(F, u1, l2);
+    poi_matvec3(F, u2, l1);
+    poi_matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1); /* x1ᵀ F x2 */
     g = l1[0] * l1[0] + l1[1] * l1[1] + l2[0] * l2[0] + l2[1] * l2[1];
     if (!(g > 0.0) || (line_vanishes(F, u2, 0, l1) && line_vanishes(F, u1, 1, l2)))
@@ -369,8 +334,8 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
         return PO_ENONFINITE;
     if (!euclidean(x1, u1) || !euclidean(x2, u2) || !(F = moderate(F, Fn)))
         return PO_EDEGENERATE;
-    matvec3(F, u2, l1);
-    matTvec3(F, u1, l2);
+    poi_matvec3(F, u2, l1);
+    poi_matTvec3(F, u1, l2);
     r = poi_dot3(u1, l1);
     g1 = l1[0] * l1[0] + l1[1] * l1[1];
     g2 = l2[0] * l2[0] + l2[1] * l2[1];
@@ -562,24 +527,6 @@ static void conditioned(const cond2 *c, const double *p, double q[3])
     q[2] = 1.0;
 }
 
-/* F = T1ᵀ Fc T2 for the conditioning transforms T = [[s,0,−s cx],[0,s,−s cy],[0,0,1]]:
- * x1ᵀ F x2 = (T1 x1)ᵀ Fc (T2 x2). */
-static void uncondition(const cond2 *c1, const cond2 *c2, const double Fc[9], double F[9])
-{
-    double T1[9] = {0}, T2[9] = {0}, A[9], T1t[9];
-    T1[0] = T1[4] = c1->s;
-    T1[2] = -c1->s * c1->cx;
-    T1[5] = -c1->s * c1->cy;
-    T1[8] = 1.0;
-    T2[0] = T2[4] = c2->s;
-    T2[2] = -c2->s * c2->cx;
-    T2[5] = -c2->s * c2->cy;
-    T2[8] = 1.0;
-    transpose3(T1, T1t);
-    poi_matmul(3, 3, 3, T1t, Fc, A);
-    poi_matmul(3, 3, 3, A, T2, F);
-}
-
 /* ---- small dense kernels (no LAPACK: a LAPACK call on a 9×9 or 3×3 problem costs
  * microseconds; measured against LAPACK's dsyev/dgesvd, these agree to rounding) ---- */
 
@@ -628,7 +575,7 @@ void poi_enforce_rank2(double F[9])
     jmin = n2[0] <= n2[1] ? (n2[0] <= n2[2] ? 0 : 2) : (n2[1] <= n2[2] ? 1 : 2);
     for (k = 0; k < 3; k++)
         v[k] = V[3 * k + jmin];
-    matvec3(F, v, Fv);
+    poi_matvec3(F, v, Fv);
     for (k = 0; k < 3; k++)
         for (j = 0; j < 3; j++)
             F[3 * k + j] -= Fv[k] * v[j];
@@ -927,7 +874,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     else if ((st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
         return st;
     poi_enforce_rank2(f);
-    uncondition(&c1, &c2, f, G);
+    poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, f, G);
     if (!poi_normalize_signed(G, 9))
         return PO_EDEGENERATE;
     memcpy(F, G, sizeof G);
@@ -1317,7 +1264,7 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
     }
     nr = poi_fundamental_7pt_core(u, 0, Fc);
     for (k = 0; k < nr; k++) {
-        uncondition(&c1, &c2, Fc + 9 * k, out + 9 * ns);
+        poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, Fc + 9 * k, out + 9 * ns);
         if (poi_normalize_signed(out + 9 * ns, 9))
             ns++;
     }
@@ -1329,14 +1276,6 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
 }
 
 /* ---- focal lengths (Bougnoux) -------------------------------------------------------- */
-
-/* aᵀ M b */
-static double bilinear(const double a[3], const double M[9], const double b[3])
-{
-    double Mb[3];
-    matvec3(M, b, Mb);
-    return poi_dot3(a, Mb);
-}
 
 /*
  * Bougnoux's f² of the camera whose principal point is p (here e3) in the Hartley–Zisserman
@@ -1350,18 +1289,18 @@ static int bougnoux_f2(const double Fh[9], const double ep[3], double *f2)
     static const double p[3] = {0.0, 0.0, 1.0};
     double S[9], SI[9], SIF[9], IFt[9], A[9], Fht[9], num1, num2, den, fn = poi_norm(Fh, 9);
     int i;
-    skew3(ep, S);
+    poi_skew3(ep, S);
     memcpy(SI, S, sizeof S);
     for (i = 0; i < 3; i++)
         SI[3 * i + 2] = 0.0; /* [e']× Ĩ */
     poi_matmul(3, 3, 3, SI, Fh, SIF);
-    transpose3(Fh, Fht);
+    poi_transpose3(Fh, Fht);
     memcpy(IFt, Fht, sizeof Fht);
     IFt[6] = IFt[7] = IFt[8] = 0.0; /* Ĩ Fhᵀ */
     poi_matmul(3, 3, 3, SIF, IFt, A);
-    num1 = bilinear(p, SIF, p);
-    num2 = bilinear(p, Fht, p);
-    den = bilinear(p, A, p);
+    num1 = poi_bilinear3(p, SIF, p);
+    num2 = poi_bilinear3(p, Fht, p);
+    den = poi_bilinear3(p, A, p);
     /* critical: the axes' coplanarity with the base makes both vanish (0/0) */
     if (!(fabs(num2) > 1e-10 * fn) || !(fabs(den) > 1e-10 * fn * fn * fn))
         return 0;
@@ -1390,7 +1329,7 @@ po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[
     H2[2] = pp2[0];
     H2[5] = pp2[1];
     H2[8] = 1.0;
-    transpose3(H1, A);
+    poi_transpose3(H1, A);
     poi_matmul(3, 3, 3, A, F, Ft);
     poi_matmul(3, 3, 3, Ft, H2, Fht); /* F̃ (our convention) */
     if (!poi_normalize_signed(Fht, 9))
@@ -1399,7 +1338,7 @@ po_status po_focal_lengths_from_fundamental(const double F[9], const double pp1[
     if (st != PO_OK)
         return st;
     /* camera 1: Fh = F̃ᵀ (x2ᵀ Fh x1 = 0), e' = e2; camera 2: the roles swap, Fh = F̃, e' = e1 */
-    transpose3(Fht, Fh);
+    poi_transpose3(Fht, Fh);
     if (!bougnoux_f2(Fh, e2, &g1) || !bougnoux_f2(Fht, e1, &g2))
         return PO_EDEGENERATE;
     *f1 = L * sqrt(g1);
