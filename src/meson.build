@@ -19,12 +19,10 @@ porient_sources = files(
   'linalg_common.c',
   'robust.c',
   'robust_models.c',
-  'exchange.c',
-  'exchange_scan.c',
-  'exchange_grid.c',
-  'exchange_formats.c',
-  'exchange_print.c',
 )
+# the part folders (src/LAYERS): each lists its sources in its own meson.build
+subdir('io')
+porient_sources += io_sources
 # poi_svd/poi_eig_sym come from LAPACKE (linalg.c) or from the built-in Jacobi kernels
 # (linalg_builtin.c). With LAPACK nothing calls the kernels, so they are left out of the
 # library (tools/check-reachable.sh fails on unreachable code); tests/embedded/test_kernels.c
@@ -47,8 +45,11 @@ if get_option('b_sanitize') == 'none'
   porient_link_args += cc.get_supported_link_arguments(['-Wl,--no-undefined'])
 endif
 
+# src/ itself is on the include path, so that a file of a part folder includes
+# "internal.h" and the other parts' headers by name
+porient_src_inc = include_directories('.')
 porient_lib = both_libraries('porient', porient_sources,
-  include_directories : inc,
+  include_directories : [inc, porient_src_inc],
   c_args : porient_c_args,
   gnu_symbol_visibility : 'hidden',
   link_args : porient_link_args,
@@ -63,7 +64,7 @@ porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
 porient_static_dep = declare_dependency(link_with : porient_lib.get_static_lib(),
   include_directories : inc, dependencies : [lapack_deps, m_dep])
 # tests of internals (linalg) link the static library and include src/
-porient_internal_inc = include_directories('.')
+porient_internal_inc = [porient_src_inc, include_directories('io')]
 
 
 pkg = import('pkgconfig')

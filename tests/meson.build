@@ -20,7 +20,11 @@ public_tests = {
   'two_images' : 'test_two_images.c',
   'relative' : 'test_relative.c',
   'robust' : 'test_robust.c',
-  'exchange' : 'test_exchange.c',
+  'exchange' : 'io/test_exchange.c',
+  'scan' : 'io/test_scan.c',
+  'print' : 'io/test_print.c',
+  'grid' : 'io/test_grid.c',
+  'formats' : 'io/test_formats.c',
   'contracts' : 'test_contracts.c',
   'fuzz_findings' : 'test_fuzz_findings.c',
 }

@@ -1,6 +1,7 @@
 #include "testutil.h"
 #include "porient.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -488,4 +489,34 @@ double tu_sampson_rms(const double F[9], size_t n, const double *x1, const doubl
         ss += d * d;
     }
     return sqrt(ss / (double)n);
+}
+
+char *tu_slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *b;
+    long n;
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    b = malloc((size_t)n + 1);
+    assert_non_null(b);
+    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    b[n] = '\0';
+    *len = (size_t)n;
+    return b;
+}
+
+double tu_random_double(tu_rng *r)
+{
+    uint64_t u;
+    double d;
+    do {
+        u = ((uint64_t)(tu_uniform(r, 0, 4294967296.0)) << 32) |
+            (uint64_t)tu_uniform(r, 0, 4294967296.0);
+        memcpy(&d, &u, sizeof d);
+    } while (!isfinite(d));
+    return d;
 }

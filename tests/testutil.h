@@ -101,5 +101,10 @@ const char *tu_data_path(const char *rel);
 /* read whitespace-separated doubles of a text file; returns count, −1 on error; *out
  * malloc'ed (free it) */
 long tu_read_doubles(const char *path, double **out);
+/* the whole file into a malloc'ed, NUL-terminated buffer (free it); *len its length
+ * without the NUL; fails the test if the file cannot be read */
+char *tu_slurp(const char *path, size_t *len);
+/* a double from random bits, finite (any exponent, subnormals, ±0 included) */
+double tu_random_double(tu_rng *r);
 
 #endif

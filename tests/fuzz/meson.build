@@ -4,8 +4,7 @@
 # into it (coverage everywhere), always with ASan + UBSan.
 fuzz_flags = ['-fsanitize=fuzzer']
 executable('fuzz_exchange', 'fuzz_exchange.c',
-  files('../../src/exchange.c', '../../src/exchange_scan.c', '../../src/exchange_grid.c',
-        '../../src/exchange_formats.c', '../../src/exchange_print.c'),
+  io_sources,
   include_directories : [inc, porient_internal_inc],
   c_args : fuzz_flags,
   link_args : fuzz_flags,

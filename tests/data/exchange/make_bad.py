@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regenerates bad/*.pcam from good.pcam: one file per rejection rule of the reader, and
 bad/index.txt with "file expected_line message_substring" per line (read by
-tests/test_exchange.c and tests/python/test_exchange.py)."""
+tests/io/test_exchange.c and tests/python/test_exchange.py)."""
 import pathlib
 
 here = pathlib.Path(__file__).resolve().parent

@@ -88,7 +88,7 @@ po_status poi_out_text(char *buf, size_t cap, size_t *needed,
                        void (*text)(poi_out *o, const void *arg), const void *arg);
 
 /* %.17g of v (finite) into out, exactly as C's printf in the "C" locale, without stdio
- * (exchange_print.c); returns the length. */
+ * (print.c); returns the length. */
 size_t poi_format_double(double v, char out[32]);
 /* decimal digits of v into out; returns the length */
 size_t poi_format_size(size_t v, char out[24]);

@@ -2,7 +2,7 @@
  * The strict text layer under every reader and writer of exchange.h: lines, tokens,
  * numbers. Nothing here depends on the locale: numbers are scanned by hand and handed to
  * strtod only as "digits e exponent", which has no decimal point to be localised. No stdio
- * (exchange_print.c formats numbers and messages).
+ * (print.c formats numbers and messages).
  */
 #include <stdlib.h>
 #include <string.h>
