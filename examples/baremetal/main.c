@@ -1,6 +1,6 @@
 /*
  * Bare-metal example (issue 8): the fundamental matrix of two known cameras, once from
- * the cameras (spec eq. (2)) and once from eight projected points (8-point algorithm),
+ * the cameras (EN §5.1) and once from eight projected points (8-point algorithm),
  * on the library built with -Dlapack=disabled -Dmalloc=disabled -Dstdio=disabled.
  *
  * Freestanding-friendly: no stdio, no heap, no libm in this file; the result is left in

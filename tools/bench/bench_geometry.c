@@ -1,4 +1,4 @@
-/* Benchmarks of spec §2 primitives. */
+/* Benchmarks of EN §2 primitives. */
 #include "bench.h"
 #include "porient.h"
 

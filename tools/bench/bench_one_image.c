@@ -1,4 +1,4 @@
-/* Benchmarks of spec §3–4 (one image): po_decompose_krx against OpenCV 4's
+/* Benchmarks of EN §3–4 (one image): po_decompose_krx against OpenCV 4's
  * cv::decomposeProjectionMatrix, po_dlt at n = 6/100/1000 against a hand-written Eigen
  * DLT (AᵀA + 12×12 SelfAdjointEigenSolver), both from bench_one_image_peer.cpp when the
  * peers are built. The reprojection RMS of both DLTs is printed too (same accuracy). */

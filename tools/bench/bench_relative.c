@@ -1,5 +1,5 @@
 /*
- * Benchmarks of the calibrated pair (spec §5.1-5.2): the five-point solver, the linear
+ * Benchmarks of the calibrated pair (EN §5.1–5.2): the five-point solver, the linear
  * essential matrix, relative orientation, and triangulation of 1000 points, against OpenCV 4
  * (cv::findEssentialMat on five points, cv::triangulatePoints) and OpenGV
  * (fivept_stewenius, fivept_nister) when those peers are built. Accuracy is printed beside

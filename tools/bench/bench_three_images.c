@@ -1,5 +1,5 @@
 /*
- * Benchmarks of spec §6: the trifocal tensor. Targets (issue 5): po_trifocal_linear with 100
+ * Benchmarks of EN §6: the trifocal tensor. Targets (issue 5): po_trifocal_linear with 100
  * point triplets at least 20× faster than a careful numpy linear estimate (≈ 660 µs on this
  * machine, the ratio is printed against that figure), point transfer ≤ 100 ns a point.
  */

@@ -1,4 +1,4 @@
-/* Benchmarks of spec §5.1–5.2: the 7- and 8-point fundamental matrix, against OpenCV 4's
+/* Benchmarks of EN §5.1–5.2: the 7- and 8-point fundamental matrix, against OpenCV 4's
  * cv::findFundamentalMat (FM_7POINT / FM_8POINT) when the OpenCV peer is built. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-"""Spec §3: calibration matrix K (eq. 2) and rotations (ω-φ-κ, quaternion, axis-angle).
+"""EN §3: calibration matrix K (EN (2)) and rotations (ω-φ-κ, quaternion, axis-angle).
 
 R is world → camera as used in P = λ K R [I | −X0]; see include/porient/camera.h.
 """
@@ -37,7 +37,7 @@ def _convert(f, a, n, argname, shape, name=None):
 
 
 def calibration_from_params(c, s=0.0, m=0.0, xH=0.0, yH=0.0):
-    """K = [[c, c·s, xH], [0, c(1+m), yH], [0, 0, 1]] (eq. 2): principal distance c, shear s,
+    """K = [[c, c·s, xH], [0, c(1+m), yH], [0, 0, 1]] (EN (2)): principal distance c, shear s,
     scale difference m, principal point (xH, yH)."""
     K = np.empty((3, 3))
     check(_cal_from(float(c), float(s), float(m), float(xH), float(yH), ptr(K)),

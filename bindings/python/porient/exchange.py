@@ -1,4 +1,4 @@
-"""German spec §3.1.2: the P-matrix exchange format (docs/exchange-format.md), correction
+"""DE §3.1.2: the P-matrix exchange format (docs/exchange-format.md), correction
 grids, and the VGG / Pix4D / COLMAP converters.
 
 A camera is a dict: ``name`` (str), ``size`` ((width, height), (0, 0) = unknown), ``P``

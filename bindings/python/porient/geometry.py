@@ -1,4 +1,4 @@
-"""Spec §2: homogeneous points, lines, planes; Plücker lines; join and meet."""
+"""EN §2: homogeneous points, lines, planes; Plücker lines; join and meet."""
 
 import ctypes
 
@@ -30,7 +30,7 @@ join_points2.__doc__ = "Line l = x ∧ y = x × y through two 2D points (3-vecto
 meet_lines2 = _binary("po_meet_lines2", 3, 3, 3)
 meet_lines2.__doc__ = "Point x = l ∩ m = l × m of two 2D lines."
 join_points3 = _binary("po_join_points3", 4, 4, 6)
-join_points3.__doc__ = "Plücker line L = X ∧ Y = (X4·Y − Y4·X ; X × Y), spec eq. (1)."
+join_points3.__doc__ = "Plücker line L = X ∧ Y = (X4·Y − Y4·X ; X × Y), DE (1)."
 meet_planes = _binary("po_meet_planes", 4, 4, 6)
 meet_planes.__doc__ = "Line L = A ∩ B of two planes (L̄ = A ∧ B)."
 join_point_line = _binary("po_join_point_line", 4, 6, 4)
@@ -55,7 +55,7 @@ line_dual.__doc__ = "Dual line L̄ = (L4, L5, L6, L1, L2, L3)."
 join_matrix_point = _unary("po_join_matrix_point", 4, 24, (6, 4))
 join_matrix_point.__doc__ = "A(X), 6×4: X ∧ Y = A(X) Y."
 join_matrix_line = _unary("po_join_matrix_line", 6, 16, (4, 4))
-join_matrix_line.__doc__ = "B(L), 4×4 as printed in spec §2."
+join_matrix_line.__doc__ = "B(L), 4×4 as printed in EN §2."
 skew = _unary("po_skew", 3, 9, (3, 3))
 skew.__doc__ = "Skew-symmetric S(x) with S(x) y = x × y."
 

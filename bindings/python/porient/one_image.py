@@ -1,4 +1,4 @@
-"""One image (spec §3–4, German §3): projection of points and lines, rays and planes,
+"""One image (EN §3–4, DE §3): projection of points and lines, rays and planes,
 coordinate planes, the DLT from points, lines and both, and P → K, R, X0.
 
 Conventions: P = λ K R [I | −X0] (3×4), Plücker lines L = X ∧ Y = (X4·Y − Y4·X ; X × Y);
@@ -57,7 +57,7 @@ def _call_P(f, P, inputs, shapes, name=None):
 
 
 def compose_krx(K, R, X0):
-    """P = K R [I | −X0] (eq. 7)."""
+    """P = K R [I | −X0] (DE (7))."""
     P = np.empty((3, 4))
     _compose(ptr(vec(K, 9, "K")), ptr(vec(R, 9, "R")), ptr(vec(X0, 3, "X0")), ptr(P))
     return P
@@ -97,12 +97,12 @@ def projection_plane(P, l):
 
 
 def coordinate_planes(P, x):
-    """(A, B) = (u'·3 − w'·1, v'·3 − w'·2) of the image point x, German eq. (10)."""
+    """(A, B) = (u'·3 − w'·1, v'·3 − w'·2) of the image point x, DE (10)."""
     return _call_P(_cplanes, _P(P), [points2(x)[0].copy()], [4, 4])
 
 
 def line_conditions(P, l):
-    """(Ā, B̄) = (a'·3̄ − c'·1̄, b'·3̄ − c'·2̄) of the image line l, German eq. (12)."""
+    """(Ā, B̄) = (a'·3̄ − c'·1̄, b'·3̄ − c'·2̄) of the image line l, DE (12)."""
     return _call_P(_lcond, _P(P), [vec(l, 3, "l")], [6, 6])
 
 

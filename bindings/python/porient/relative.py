@@ -1,4 +1,4 @@
-"""Spec §5.1–5.2, the calibrated pair: essential matrix, 5-point and linear estimation,
+"""EN §5.1–5.2, the calibrated pair: essential matrix, 5-point and linear estimation,
 relative orientation, triangulation.
 
 Convention: P1 = [I|0], P2 = R [I|−T] in reduced coordinates n = K⁻¹ x, E = S(T) Rᵀ and
@@ -38,7 +38,7 @@ _tri_n = fn("po_triangulate_points", c_int, c_double_p, c_double_p, c_size, c_do
 
 
 def essential_from_orientation(R, T):
-    """E = S(T) Rᵀ (spec eq. 3) for P1 = [I|0], P2 = R [I|−T]; n1ᵀ E n2 = 0.
+    """E = S(T) Rᵀ (EN (3)) for P1 = [I|0], P2 = R [I|−T]; n1ᵀ E n2 = 0.
     OpenCV's E for the same pair (t = −R T) is E.T."""
     R, T, E = vec(R, 9, "R"), vec(T, 3, "T"), np.empty(9)
     check(_e_from_o(ptr(R), ptr(T), ptr(E)), "essential_from_orientation")
@@ -95,7 +95,7 @@ def essential_8pt(x1, x2):
 
 
 def relative_orientation(E, x1, x2):
-    """(R, T) from E and n reduced correspondences: spec §5.2's three steps and cheirality.
+    """(R, T) from E and n reduced correspondences: EN §5.2's three steps and cheirality.
     P2 = R [I|−T], T unit (camera 2's centre in camera 1's frame; OpenCV's t = −R T).
     Raises CheiralityError when no candidate puts more than two thirds of the points in
     front of both cameras."""

@@ -1,4 +1,4 @@
-"""Spec §7: robust estimation — RANSAC/MSAC/LMedS with LO, PROSAC, DEGENSAC, M-estimators.
+"""EN §7: robust estimation — RANSAC/MSAC/LMedS with LO, PROSAC, DEGENSAC, M-estimators.
 
 Every estimator returns ``(model, info)``: info is a dict with ``inliers`` (boolean array),
 ``n_inliers``, ``iterations``, ``models`` (hypotheses scored), ``local_optimizations``,

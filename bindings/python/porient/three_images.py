@@ -1,4 +1,4 @@
-"""Spec §6: the trifocal tensor — from cameras, transfer, trilinear constraints, estimation.
+"""EN §6: the trifocal tensor — from cameras, transfer, trilinear constraints, estimation.
 
 T is returned as a (3, 3, 3) array with T[i, j, k] = T(i,j,k) (C index 9i + 3j + k), the tensor
 T_i^{jk} of Hartley & Zisserman. Fundamental matrices follow porient: x1ᵀ F12 x2 = 0 (the
@@ -63,7 +63,7 @@ def _cam(P, name):
 
 
 def trifocal_from_projections(P1, P2, P3):
-    """Trifocal tensor (3,3,3) of three 3×4 cameras (P1 need not be [I|0]), eq. (5)."""
+    """Trifocal tensor (3,3,3) of three 3×4 cameras (P1 need not be [I|0]), EN (5)."""
     T = np.empty(27)
     check(_from_p(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")), ptr(T)),
           "trifocal_from_projections")
@@ -76,7 +76,7 @@ def _points_each(x, name):
 
 
 def trifocal_transfer(T, x1, x2):
-    """Transfer points into image 3, eq. (7): x1, x2 (n,2)/(n,3) or one point -> (n,2) or (2,).
+    """Transfer points into image 3, EN (7): x1, x2 (n,2)/(n,3) or one point -> (n,2) or (2,).
 
     The line through x2 perpendicular to the epipolar line of x1 is used (works for
     collinear projection centres)."""
@@ -94,7 +94,7 @@ def trifocal_transfer(T, x1, x2):
 
 
 def trifocal_transfer_line(T, l2, l3):
-    """Line transfer into image 1, eq. (6): l1 = (l2ᵀ T_i l3)_i, unit 3-vector."""
+    """Line transfer into image 1, EN (6): l1 = (l2ᵀ T_i l3)_i, unit 3-vector."""
     l1 = np.empty(3)
     check(_transfer_line(ptr(_tensor(T)), ptr(vec(l2, 3, "l2")), ptr(vec(l3, 3, "l3")),
                          ptr(l1)), "trifocal_transfer_line")
@@ -133,7 +133,7 @@ def trifocal_residual_lll(T, l1, l2, l3):
 
 
 def trifocal_residual_det_points(P1, P2, P3, x1, x2, x3):
-    """Förstner's determinants |A1,B1,A2,B2|, |A1,B1,A2,A3|, |A1,B1,A2,B3| (German eq. 24)."""
+    """Förstner's determinants |A1,B1,A2,B2|, |A1,B1,A2,A3|, |A1,B1,A2,B3| (DE (24))."""
     r = np.empty(3)
     check(_det_p(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")),
                  ptr(_hom(x1, "x1")), ptr(_hom(x2, "x2")), ptr(_hom(x3, "x3")), ptr(r)),
@@ -142,7 +142,7 @@ def trifocal_residual_det_points(P1, P2, P3, x1, x2, x3):
 
 
 def trifocal_residual_det_lines(P1, P2, P3, l1, l2, l3):
-    """The determinants |i, P1ᵀl1, P2ᵀl2, P3ᵀl3| of eq. (4)/(21), i the rows of P1 (3,)."""
+    """The determinants |i, P1ᵀl1, P2ᵀl2, P3ᵀl3| of EN (4) / DE (21), i the rows of P1 (3,)."""
     r = np.empty(3)
     check(_det_l(ptr(_cam(P1, "P1")), ptr(_cam(P2, "P2")), ptr(_cam(P3, "P3")),
                  ptr(vec(l1, 3, "l1")), ptr(vec(l2, 3, "l2")), ptr(vec(l3, 3, "l3")), ptr(r)),

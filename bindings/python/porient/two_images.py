@@ -1,4 +1,4 @@
-"""Spec §5.1–5.2: the fundamental matrix of an image pair, x1ᵀ F x2 = 0 (eq. 17).
+"""EN §5.1–5.2: the fundamental matrix of an image pair, x1ᵀ F x2 = 0 (DE (17)).
 
 This F is the TRANSPOSE of Hartley & Zisserman's and OpenCV's (x2ᵀ F_cv x1 = 0): compare
 with ``cv2.findFundamentalMat(x1, x2)[0].T``. Image points are (n,2) Euclidean or (n,3)
@@ -39,7 +39,7 @@ _focal = fn("po_focal_lengths_from_fundamental", c_int, c_double_p, c_double_p, 
 
 
 def fundamental_from_projections(P1, P2):
-    """F (3,3, unit norm) of two cameras by the determinant form of spec §5.1; x1ᵀ F x2 = 0
+    """F (3,3, unit norm) of two cameras by the determinant form of EN §5.1; x1ᵀ F x2 = 0
     (OpenCV's / Hartley–Zisserman's F is F.T)."""
     P1, P2, F = vec(P1, 12, "P1"), vec(P2, 12, "P2"), np.empty(9)
     check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections")
@@ -47,7 +47,7 @@ def fundamental_from_projections(P1, P2):
 
 
 def fundamental_from_orientation(K1, R1, K2, R2, T):
-    """F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ (spec eq. 3) for P1 = K1 R1 [I|0], P2 = K2 R2 [I|−T];
+    """F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ (EN (3)) for P1 = K1 R1 [I|0], P2 = K2 R2 [I|−T];
     unit norm, x1ᵀ F x2 = 0 (OpenCV's F is F.T)."""
     args = [vec(K1, 9, "K1"), vec(R1, 9, "R1"), vec(K2, 9, "K2"), vec(R2, 9, "R2"),
             vec(T, 3, "T")]
