@@ -1,5 +1,5 @@
 /*
- * Spec §3 / German §3.1.1: K from and to (c, s, m, xH, yH), and rotations (ω-φ-κ,
+ * EN §3 / DE §3.1.1: K from and to (c, s, m, xH, yH), and rotations (ω-φ-κ,
  * quaternion, axis-angle): round trips, the documented sequence and direction checked
  * against elementary rotations multiplied here, gimbal lock, bad input.
  */
@@ -35,7 +35,7 @@ static void calibration_round_trip(void **state)
         double m = tu_uniform(&r, -0.2, 0.2), xH = tu_uniform(&r, -500, 500);
         double yH = tu_uniform(&r, -500, 500);
         assert_int_equal(po_calibration_from_params(c, s, m, xH, yH, K), PO_OK);
-        /* eq. (2): K = (1 s xH; 0 1+m yH; 0 0 1) Diag(c, c, 1) */
+        /* EN (2): K = (1 s xH; 0 1+m yH; 0 0 1) Diag(c, c, 1) */
         assert_near(K[0], c, 0);
         assert_near(K[1], s * c, 1e-12 * c);
         assert_near(K[4], c * (1 + m), 1e-12 * c);

@@ -1,4 +1,4 @@
-/* Spec §2: the identities of join, meet, A(X), B(L), incidence and conditioning. */
+/* EN §2: the identities of join, meet, A(X), B(L), incidence and conditioning. */
 #include <string.h>
 
 #include "porient.h"

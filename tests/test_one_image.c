@@ -1,5 +1,5 @@
 /*
- * One image (spec §3–4, German §3): projection identities, DLT from points, lines and both,
+ * One image (EN §3–4, DE §3): projection identities, DLT from points, lines and both,
  * decomposition into K, R, X0; real data from tests/data/vgg. The full-SVD reference DLT is
  * computed here with poi_svd (this test links the static library and sees src/).
  */
@@ -258,7 +258,7 @@ static void coordinate_planes_and_line_conditions(void **state)
         po_project_points(P, 1, gX, x);
         x[0] *= 3.0; x[1] *= 3.0; x[2] *= 3.0; /* homogeneous scale is irrelevant */
         po_coordinate_planes(P, x, A, B);
-        /* German eq. (10): Aᵀ X = 0 and Bᵀ X = 0; both planes hold the centre */
+        /* DE (10): Aᵀ X = 0 and Bᵀ X = 0; both planes hold the centre */
         assert_true(po_incident_point_plane(gX, A, 1e-12));
         assert_true(po_incident_point_plane(gX, B, 1e-12));
         assert_true(po_incident_point_plane(C, A, 1e-12));
@@ -268,7 +268,7 @@ static void coordinate_planes_and_line_conditions(void **state)
         po_meet_planes(A, B, AB);
         po_projection_ray(P, x, Lr);
         assert_up_to_scale(AB, Lr, 6, 1e-10);
-        /* German eq. (12): Āᵀ L = 0, B̄ᵀ L = 0 for the image line of L */
+        /* DE (12): Āᵀ L = 0, B̄ᵀ L = 0 for the image line of L */
         po_join_points3(gX, gX + 4, L);
         po_project_points(P, 1, gX + 4, y);
         po_join_points2(x, y, l);
@@ -522,7 +522,7 @@ static void dlt_bad_input(void **state)
 static void dlt_twisted_cubic(void **state)
 {
     /* points and the projection centre on one twisted cubic X(t) = H (1, t, t², t³):
-     * the DLT system has a second null vector (Faugeras 1993, German §3.2) */
+     * the DLT system has a second null vector (Faugeras 1993, DE §3.2) */
     tu_rng r;
     double K[9], R[9], X0[3], P[12], Q[12], H[16];
     size_t i;

@@ -1,5 +1,5 @@
 /*
- * Spec §5.1-5.2, calibrated pair: essential matrix (eq. 3), five-point and linear
+ * EN §5.1–5.2, calibrated pair: essential matrix (EN (3)), five-point and linear
  * estimation, relative orientation with cheirality, triangulation. Values are checked
  * against the scene they were generated from, against F computed independently from the
  * projection matrices, and on the VGG data (cameras decomposed here by a QR of M^-1).
@@ -184,7 +184,7 @@ static void essential_from_orientation_values(void **state)
         /* coplanarity n1^T E n2 = 0 for every point */
         for (i = 0; i < NPT; i++)
             assert_near(epi_residual(E, s.n1 + 3 * i, s.n2 + 3 * i), 0, 1e-13);
-        /* E = K1^T F K2 with F from the pixel cameras by the determinant form (spec §5.1) */
+        /* E = K1^T F K2 with F from the pixel cameras by the determinant form (EN §5.1) */
         assert_int_equal(po_fundamental_from_projections(s.P1, s.P2, F), PO_OK);
         assert_int_equal(po_essential_from_fundamental(F, s.K1, s.K2, Ef), PO_OK);
         assert_up_to_scale(Ef, s.E, 9, 1e-10);

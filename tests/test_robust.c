@@ -1,5 +1,5 @@
 /*
- * Robust estimation (spec English §7): the engine through the public plug-in interface with
+ * Robust estimation (EN §7): the engine through the public plug-in interface with
  * a toy model (a 2D line), and the built-in models on seeded synthetic scenes with 0–80%
  * outliers, real VGG data with injected outliers, reproducibility and bad input.
  */

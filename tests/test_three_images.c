@@ -1,5 +1,5 @@
 /*
- * Spec §6 (German §5): the trifocal tensor. Values are checked another way: Hartley &
+ * EN §6 (DE §5): the trifocal tensor. Values are checked another way: Hartley &
  * Zisserman's determinant form of T, projection of 3D points and lines through the
  * cameras, Förstner's determinant constraints against the tensor forms, and the measured
  * VGG triplets in tests/data/vgg (Model House, and Corridor with nearly collinear centres).
@@ -158,7 +158,7 @@ static void canonical_is_eq5_with_sign(void **state)
     make_scene(&r, 0, &s);
     assert_int_equal(po_trifocal_from_projections(I34, s.P[1], s.P[2], T), PO_OK);
     hz_tensor(I34, s.P[1], s.P[2], H);
-    /* eq. (5) literally: T_ijk = r_ji s_k4 − r_j4 s_ki, unscaled, and H&Z's form equal to it
+    /* EN (5) literally: T_ijk = r_ji s_k4 − r_j4 s_ki, unscaled, and H&Z's form equal to it
      * with sign (same tensor, not just up to scale) */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)

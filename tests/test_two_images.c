@@ -1,5 +1,5 @@
 /*
- * Spec §5.1–5.2: the fundamental matrix (x1ᵀ F x2 = 0, eq. 17). Values are checked another
+ * EN §5.1–5.2: the fundamental matrix (x1ᵀ F x2 = 0, DE (17)). Values are checked another
  * way: F from P against Hartley & Zisserman's F = [e2]× P2 P1⁺ (transposed) computed here
  * independently, epipoles against the camera centres, estimates against the true F of exact
  * synthetic pairs, focal lengths against the K that made the scene.
@@ -176,7 +176,7 @@ static void f_from_projections_is_hz_transposed(void **state)
             true_F(Ft);
             assert_up_to_scale(F, Ft, 9, 1e-12);
             assert_near(nrm(F, 9), 1.0, 1e-14);
-            /* eq. 17 on the projected points */
+            /* DE (17) on the projected points */
             assert_true(max_epi_dist(F, S.n, S.x1, S.x2) < 1e-9);
         }
 }
@@ -190,7 +190,7 @@ static void f_from_orientation_matches_projections(void **state)
     for (m = 0; m < 3; m++)
         for (s = 1; s <= 10; s++) {
             make_pair(200 * (unsigned long long)m + s, (enum motion)m, 8, 0, 0);
-            /* eq. 3 with P1 = K1 R1 [I | −X01]: only the base T = X02 − X01 matters */
+            /* EN (3) with P1 = K1 R1 [I | −X01]: only the base T = X02 − X01 matters */
             for (i = 0; i < 3; i++)
                 T[i] = S.X02[i] - S.X01[i];
             assert_int_equal(po_fundamental_from_orientation(S.K1, S.R1, S.K2, S.R2, T, F),

@@ -3,7 +3,9 @@
 
 Fails when
  (a) a function named in the map is not defined in the file named with it,
- (b) a citation EN (n), DE (n), EN §x or DE §x in src/ or include/ is not a row of the map,
+ (b) a citation EN (n), DE (n), EN §x or DE §x in src/, include/, tools/, bindings/,
+     tests/ or examples/ is not a row of the map, or a citation there is in an old form
+     that names no paper ("spec §5", "eq. (3)", "German §3"),
  (c) an equation or section of the papers (the lists in the map's head) has no row, or a
      row says neither where it is implemented nor why not.
 
@@ -17,6 +19,10 @@ CITE_EQ = re.compile(r"\b(EN|DE) \((\d+)\)(?:[–-]\((\d+)\))?")
 CITE_SEC = re.compile(r"\b(EN|DE) §(\d+(?:\.\d+)*)(?:[–-](\d+(?:\.\d+)*))?")
 ROW = re.compile(r"^\|\s*(EN|DE) (\(\d+\)|§\d+(?:\.\d+)*)\s*\|(.*)\|\s*$")
 HEAD = re.compile(r"^(Equations|Sections) (EN|DE): (.+)$")
+# a reference that says neither which paper nor, for another paper, whose: "spec §5.2",
+# "Spec eq. 3", "eq. (7)", "German §3.1", "English eq. (2)"
+OLD_CITE = re.compile(r"\b(?:[Ss]pec(?: English| German)?|German|English)(?: text)? "
+                      r"(?:eq\.? ?\(?\d|§\d)|(?<![\w&] )\b[Ee]q\. ?\(?\d")
 NO_CODE = ("not implemented, because", "background, no code")
 
 
@@ -109,10 +115,16 @@ def check_lists(rows, lists):
 
 def check_citations(root, rows):
     errors = []
-    files = sorted(p for d in ("src", "include") for p in (root / d).rglob("*")
-                   if p.suffix in (".c", ".h", ".map") and p.is_file())
+    files = sorted(p for d in ("src", "include", "tools", "bindings", "tests", "examples")
+                   for p in (root / d).rglob("*")
+                   if p.suffix in (".c", ".h", ".map", ".py", ".cpp", ".hpp") and p.is_file()
+                   and "data" not in p.relative_to(root).parts
+                   and p.name != Path(__file__).name)  # its own examples of old forms
     for path in files:
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if OLD_CITE.search(line):
+                errors.append(f"{path.relative_to(root)}:{n}: a citation that names no paper "
+                              f"({OLD_CITE.search(line).group(0)!r}): write EN (n), DE §x, ...")
             for rx, kind in ((CITE_EQ, "("), (CITE_SEC, "§")):
                 for m in rx.finditer(line):
                     for num in filter(None, (m.group(2), m.group(3))):

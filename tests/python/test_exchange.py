@@ -1,4 +1,4 @@
-"""Binding tests for the exchange format, grids and converters (German spec §3.1.2)."""
+"""Binding tests for the exchange format, grids and converters (DE §3.1.2)."""
 
 import os
 import pathlib

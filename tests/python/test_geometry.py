@@ -1,4 +1,4 @@
-"""Binding tests for spec §2 (values checked by identities, as in the C tests)."""
+"""Binding tests for EN §2 (values checked by identities, as in the C tests)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Binding tests for spec §3–4 (camera and one image): identities, a numpy full-SVD DLT,
+"""Binding tests for EN §3–4 (camera and one image): identities, a numpy full-SVD DLT,
 OpenCV's decomposeProjectionMatrix, real VGG data."""
 
 import os

@@ -1,4 +1,4 @@
-"""Binding tests for the calibrated pair (spec §5.1–5.2): E = S(T) Rᵀ with n1ᵀ E n2 = 0.
+"""Binding tests for the calibrated pair (EN §5.1–5.2): E = S(T) Rᵀ with n1ᵀ E n2 = 0.
 
 OpenCV's essential matrix is the transpose (x2ᵀ E_cv x1 = 0) and its recoverPose returns
 the same R with t = −R T: every comparison below goes through that conversion.
@@ -62,7 +62,7 @@ def test_essential_from_orientation_is_opencv_transposed():
     np.testing.assert_allclose(tx @ s["R"], E.T, atol=1e-14)
     Ecv, _ = cv2.findEssentialMat(s["x1"][:, :2], s["x2"][:, :2], s["K"], method=cv2.LMEDS)
     assert up_to_scale(Ecv[:3].T, E) < 1e-6
-    # F <-> E with K1, K2: E = K1ᵀ F K2 and F from the projections (spec §5.1)
+    # F <-> E with K1, K2: E = K1ᵀ F K2 and F from the projections (EN §5.1)
     F = porient.fundamental_from_projections(s["P1"], s["P2"])
     assert up_to_scale(porient.essential_from_fundamental(F, s["K"], s["K"]), E) < 1e-10
     assert up_to_scale(porient.fundamental_from_essential(E, s["K"], s["K"]), F) < 1e-10

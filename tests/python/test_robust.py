@@ -1,4 +1,4 @@
-"""Binding tests for spec §7 (robust estimation): the built-in models on seeded synthetic
+"""Binding tests for EN §7 (robust estimation): the built-in models on seeded synthetic
 scenes with outliers, cross-checked against OpenCV where it has the same estimator, the
 plug-in interface with a Python model, reproducibility and errors."""
 

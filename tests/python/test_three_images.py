@@ -1,4 +1,4 @@
-"""Binding tests for spec §6, the trifocal tensor: values checked against independent numpy
+"""Binding tests for EN §6, the trifocal tensor: values checked against independent numpy
 code (Hartley & Zisserman's determinant form, a numpy linear estimate) and OpenCV's F."""
 
 import numpy as np
@@ -81,7 +81,7 @@ def test_from_projections_is_hz(collinear):
     T = porient.trifocal_from_projections(*P)
     assert T.shape == (3, 3, 3)
     assert same_up_to_scale(T, hz_tensor(*P), 1e-12)
-    # P1 = [I|0]: eq. (5) with sign, T_i = r_i s4ᵀ − r4 s_iᵀ
+    # P1 = [I|0]: EN (5) with sign, T_i = r_i s4ᵀ − r4 s_iᵀ
     I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
     T0 = porient.trifocal_from_projections(I34, P[1], P[2])
     E = np.stack([np.outer(P[1][:, i], P[2][:, 3]) - np.outer(P[1][:, 3], P[2][:, i])

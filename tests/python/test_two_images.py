@@ -1,4 +1,4 @@
-"""Binding tests for spec §5.1–5.2 (x1ᵀ F x2 = 0; OpenCV's F is the transpose)."""
+"""Binding tests for EN §5.1–5.2 (x1ᵀ F x2 = 0; OpenCV's F is the transpose)."""
 
 import os
 
