@@ -16,4 +16,16 @@ endif
 # `python3 -c "import porient"` from the build tree: a link to the package in build/
 run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
   meson.project_build_root() / 'porient', check : false)
-subdir('fortran')
+# -Dpython_package=true (the wheel of pyproject.toml): the package's modules, beside the
+# library that src/meson.build installs into the same directory
+if get_option('python_package')
+  import('python').find_installation().install_sources(
+    files('python/porient/__init__.py', 'python/porient/_lib.py',
+          'python/porient/camera.py', 'python/porient/exchange.py',
+          'python/porient/geometry.py', 'python/porient/one_image.py',
+          'python/porient/relative.py', 'python/porient/robust.py',
+          'python/porient/three_images.py', 'python/porient/two_images.py'),
+    subdir : 'porient', pure : false)
+else
+  subdir('fortran')
+endif

@@ -48,6 +48,13 @@ endif
 # src/ itself is on the include path, so that a file of a part folder includes
 # "internal.h" and the other parts' headers by name
 porient_src_inc = include_directories('.')
+# -Dpython_package=true (pyproject.toml's wheel build): the shared library goes into the
+# Python package itself, beside the module that loads it (a ctypes binding has no extension
+# module whose RPATH meson-python could point at a relocated libdir)
+porient_lib_dir = get_option('libdir')
+if get_option('python_package')
+  porient_lib_dir = import('python').find_installation().get_install_dir(pure : false) / 'porient'
+endif
 porient_lib = both_libraries('porient', porient_sources,
   include_directories : [inc, porient_src_inc],
   c_args : porient_c_args,
@@ -57,7 +64,8 @@ porient_lib = both_libraries('porient', porient_sources,
   dependencies : [lapack_deps, m_dep],
   version : meson.project_version(),
   soversion : abi_major,
-  install : true)
+  install : true,
+  install_dir : porient_lib_dir)
 
 porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
   include_directories : inc)

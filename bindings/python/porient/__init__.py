@@ -1,8 +1,9 @@
 """porient: photogrammetric orientation (Förstner's procedures) — Python binding.
 
 A thin ctypes layer over libporient: numpy arrays in and out, exceptions from the status
-codes. The library is found through $PORIENT_LIBRARY, then a build*/ tree beside the
-sources, then the system SONAME. Conventions (row-major matrices, x1ᵀ F x2 = 0, Plücker
+codes. The library is found through $PORIENT_LIBRARY, then beside the package (the wheel of
+`pip install .`), then a build*/ tree of the source checkout, then the system SONAME; it
+must have the package's own version. Conventions (row-major matrices, x1ᵀ F x2 = 0, Plücker
 order, T(i,j,k)) are those of the C library: see README.md.
 """
 

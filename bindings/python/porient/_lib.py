@@ -13,30 +13,56 @@ __all__ = [
 ]
 
 SONAME = "libporient.so.0"
+# the version of this package; the library it loads must be the same (checked below), and
+# meson.build's project() has the same (tests/python/test_package.py)
+PACKAGE_VERSION = "0.1.0"
 
 
 def _candidates():
+    """Where the library is looked for, in this order: $PORIENT_LIBRARY (a system or other
+    library, by path), the package's own directory (the wheel of `pip install .`), a build*/
+    tree of the source checkout this file is in, the system's SONAME (ldconfig's paths)."""
     env = os.environ.get("PORIENT_LIBRARY")
     if env:
         yield env
         return
-    here = pathlib.Path(__file__).resolve()
-    root = here.parents[3]  # bindings/python/porient/_lib.py -> source tree
-    for build in sorted(root.glob("build*")):
-        lib = build / "src" / SONAME
-        if lib.exists():
-            yield str(lib)
+    here = pathlib.Path(__file__).resolve().parent
+    # a wheel holds the library under its full name (libporient.so.0.1.0): no symlinks
+    bundled = sorted(here.glob(SONAME + "*"))
+    if bundled:
+        yield str(bundled[0])
+        return
+    root = here.parents[2] if len(here.parents) > 2 else here  # bindings/python/porient
+    if (root / "meson.build").exists() and (root / "src" / "porient.map").exists():
+        for build in sorted(root.glob("build*")):
+            lib = build / "src" / SONAME
+            if lib.exists():
+                yield str(lib)
     yield SONAME
+
+
+def _open(path):
+    """The library at path, if its po_version() is this package's version."""
+    handle = ctypes.CDLL(path)
+    version = handle.po_version
+    version.restype = ctypes.c_char_p
+    version.argtypes = []
+    found = version().decode("ascii", "replace")
+    if found != PACKAGE_VERSION:
+        raise OSError(f"libporient {found}, but this package is {PACKAGE_VERSION}")
+    return handle
 
 
 def _load():
     errors = []
     for path in _candidates():
         try:
-            return ctypes.CDLL(path)
-        except OSError as e:  # try the next place
+            return _open(path)
+        except (OSError, AttributeError) as e:  # try the next place
             errors.append(f"{path}: {e}")
-    raise ImportError("cannot load libporient (set PORIENT_LIBRARY): " + "; ".join(errors))
+    raise ImportError("cannot load libporient " + PACKAGE_VERSION + " (install the package "
+                      "with `pip install .`, or set PORIENT_LIBRARY to the library's path): " +
+                      "; ".join(errors))
 
 
 lib = _load()
