@@ -16,16 +16,18 @@ endif
 # `python3 -c "import porient"` from the build tree: a link to the package in build/
 run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
   meson.project_build_root() / 'porient', check : false)
-# -Dpython_package=true (the wheel of pyproject.toml): the package's modules, beside the
-# library that src/meson.build installs into the same directory
-if get_option('python_package')
-  import('python').find_installation().install_sources(
-    files('python/porient/__init__.py', 'python/porient/_lib.py',
-          'python/porient/camera.py', 'python/porient/exchange.py',
-          'python/porient/geometry.py', 'python/porient/one_image.py',
-          'python/porient/relative.py', 'python/porient/robust.py',
-          'python/porient/three_images.py', 'python/porient/two_images.py'),
-    subdir : 'porient', pure : false)
-else
+# The package's modules, installed by `meson install` as well: beside the library in the
+# wheel (-Dpython_package=true, pyproject.toml: platform-specific), or into the Python's
+# site-packages, where the package loads the library of libdir by its SONAME
+porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py',
+  'python/porient/camera.py', 'python/porient/exchange.py', 'python/porient/geometry.py',
+  'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
+  'python/porient/three_images.py', 'python/porient/two_images.py')
+porient_py = import('python').find_installation(required : get_option('python_package'))
+if porient_py.found()
+  porient_py.install_sources(porient_py_sources, subdir : 'porient',
+    pure : not get_option('python_package'))
+endif
+if not get_option('python_package')
   subdir('fortran')
 endif

@@ -1,6 +1,7 @@
 #!/bin/sh
 # ABI gate: install into a scratch DESTDIR, build a program with
-# `pkg-config --cflags --libs porient` against that install, and run it.
+# `pkg-config --cflags --libs porient` against that install, and run it; then import the
+# installed Python package, which must load the installed library by its SONAME.
 # usage: check_install.sh BUILDDIR SRCDIR CC
 set -eu
 build=$1 src=$2 cc=$3
@@ -20,4 +21,18 @@ case "$soname" in
 esac
 test -f "$(pkg-config --variable=includedir porient)/porient.h"
 LD_LIBRARY_PATH="$libdir" "$dest/consumer"
+# the Python package of the install (meson install puts it into site-packages), with the
+# venv's numpy when there is one; it must find the installed library, not the build's
+py=python3
+[ -x "$src/.venv/bin/python3" ] && py=$src/.venv/bin/python3
+pkg=$(find "$dest" -path '*/porient/__init__.py' | head -n 1)
+if [ -n "$pkg" ] && "$py" -c 'import numpy' 2>/dev/null; then
+  got=$(cd "$dest" && env -u PORIENT_LIBRARY PYTHONPATH="$(dirname "$(dirname "$pkg")")" \
+    LD_LIBRARY_PATH="$libdir" "$py" -c 'import porient; print(porient._lib.lib._name, porient.__file__)')
+  case "$got" in
+    "$soname $dest"/*) ;;
+    *) echo "FAIL: the installed Python package loaded: $got" >&2; exit 1 ;;
+  esac
+  echo "installed Python package OK: $got"
+fi
 echo "install OK: SONAME $soname, pkg-config: $flags"
