@@ -211,7 +211,7 @@ def test_epipoles_and_fundamental_against_opencv():
     I34 = np.hstack([np.eye(3), np.zeros((3, 1))])
     assert same_up_to_scale(porient.trifocal_from_projections(I34, P2, P3), T, 1e-10)
     with pytest.raises(porient.DegenerateError):
-        porient.trifocal_epipoles(np.zeros(27))
+        porient.trifocal_epipoles(np.zeros((3, 3, 3)))
     with pytest.raises(porient.InvalidArgumentError):
         porient.trifocal_projections(np.zeros(26))
 

@@ -569,7 +569,7 @@ def estimating_cases(tmp_path, seed=11, frac=0.5):
     np.savetxt(f3, np.hstack([s["xn"][0], s["xn"][1], x3]))
 
     def check_trifocal(j):
-        t = porient.trifocal_transfer(np.array(j["T"]), *s["x"][:2])
+        t = porient.trifocal_transfer(np.reshape(j["T"], (3, 3, 3)), *s["x"][:2])
         return np.median(np.linalg.norm(t - s["x"][2], axis=1)) < 1.0
     cases["trifocal"] = ([], f3, bad3, check_trifocal)
     return cases

@@ -182,29 +182,55 @@ def vec(x, n, name="argument"):
 
 
 def mat(x, rows, cols, name="argument"):
-    """A contiguous float64 (rows, cols) copy of x (flat input of rows·cols is accepted)."""
-    return vec(x, rows * cols, name).reshape(rows, cols)
+    """A contiguous float64 (rows, cols) copy of x, which must have that shape: a matrix of
+    another shape with the same number of entries (a (4,3) array for a 3×4 P, a flat 9-vector
+    for F) is an error, not silently reshaped."""
+    a = np.asarray(x, dtype=np.float64)
+    if a.shape != (rows, cols):
+        raise InvalidArgumentError(f"{name} must be a ({rows},{cols}) matrix, got shape "
+                                   f"{a.shape}", 1)
+    return np.array(a, dtype=np.float64, order="C")
 
 
-def points2(x, name="points"):
-    """Image points (n,2) Euclidean or (n,3) homogeneous -> contiguous (n,3) float64."""
+def matrix(x, shape, name="argument"):
+    """A contiguous flat float64 copy of the row-major matrix or tensor x, which must have
+    the given shape ((3,3) for K, R, F, E; (3,4) for P; (3,3,3) for T): as mat, no reshaping
+    of an array of another shape."""
+    a = np.asarray(x, dtype=np.float64)
+    if a.shape != tuple(shape):
+        dims = ",".join(str(k) for k in shape)
+        raise InvalidArgumentError(f"{name} must have shape ({dims}), got shape {a.shape}", 1)
+    return np.array(a, dtype=np.float64, order="C").reshape(-1)
+
+
+def _point_rows(x, dims, name, what):
+    """x as a 2-D float64 array of rows of one of the widths dims: (n,k), a single point
+    (k,), or OpenCV's (n,1,k); lists and float32 are converted."""
     a = np.asarray(x, dtype=np.float64)
     if a.ndim == 1:
         a = a.reshape(1, -1)
-    if a.ndim != 2 or a.shape[1] not in (2, 3):
-        raise InvalidArgumentError(f"{name} must be (n,2) or (n,3), got {a.shape}", 1)
+    elif a.ndim == 3 and a.shape[1] == 1:  # cv2's (n,1,2) point arrays
+        a = a.reshape(a.shape[0], a.shape[2])
+    if a.ndim != 2 or a.shape[1] not in dims:
+        shapes = " or ".join(f"(n,{k})" for k in dims)
+        raise InvalidArgumentError(f"{name}: {what} must be {shapes} (or (n,1,{dims[0]})), "
+                                   f"got shape {np.shape(x)}", 1)
+    return a
+
+
+def points2(x, name="points"):
+    """Image points (n,2) Euclidean or (n,3) homogeneous (also (n,1,2), cv2's shape) ->
+    contiguous (n,3) float64."""
+    a = _point_rows(x, (2, 3), name, "image points")
     if a.shape[1] == 2:
         a = np.hstack([a, np.ones((a.shape[0], 1))])
     return np.ascontiguousarray(a)
 
 
 def points3(X, name="object points"):
-    """Object points (n,3) Euclidean or (n,4) homogeneous -> contiguous (n,4) float64."""
-    a = np.asarray(X, dtype=np.float64)
-    if a.ndim == 1:
-        a = a.reshape(1, -1)
-    if a.ndim != 2 or a.shape[1] not in (3, 4):
-        raise InvalidArgumentError(f"{name} must be (n,3) or (n,4), got {a.shape}", 1)
+    """Object points (n,3) Euclidean or (n,4) homogeneous (also (n,1,3)) -> contiguous (n,4)
+    float64."""
+    a = _point_rows(X, (3, 4), name, "object points")
     if a.shape[1] == 3:
         a = np.hstack([a, np.ones((a.shape[0], 1))])
     return np.ascontiguousarray(a)

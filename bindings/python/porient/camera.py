@@ -7,7 +7,7 @@ import ctypes
 
 import numpy as np
 
-from ._lib import c_double_p, c_int, check, fn, ptr, vec
+from ._lib import c_double_p, c_int, check, fn, matrix, ptr, vec
 
 __all__ = [
     "calibration_from_params", "calibration_to_params", "rotation_from_opk",
@@ -29,7 +29,8 @@ _aa_to = fn("po_rotation_to_axis_angle", c_int, c_double_p, c_double_p)
 def _convert(f, a, n, argname, shape, name=None):
     """out (shape) = f(a) for the C function f(const double a[n], double out[]), its status
     checked when it has one (name given)."""
-    a, out = vec(a, n, argname), np.empty(shape)
+    a = matrix(a, (3, 3), argname) if n == 9 else vec(a, n, argname)  # K, R: shape checked
+    out = np.empty(shape)
     status = f(ptr(a), ptr(out))
     if name:
         check(status, name)

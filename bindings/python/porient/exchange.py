@@ -13,7 +13,7 @@ import ctypes
 import numpy as np
 
 from ._lib import (InvalidArgumentError, ParseError, UnsupportedError, c_double_p, c_int,
-                   c_size, check, fn, ptr, vec)
+                   c_size, check, fn, matrix, ptr, vec)
 
 __all__ = [
     "read_cameras", "write_cameras", "parse_cameras", "parse_cameras_alloc", "format_cameras",
@@ -143,17 +143,17 @@ def _to_struct(cam, keep):
     c.name = name
     w, h = cam.get("size", (0, 0))
     c.width, c.height = int(w), int(h)
-    c.P[:] = list(vec(cam["P"], 12, "P"))
+    c.P[:] = list(matrix(cam["P"], (3, 4), "P"))
     if cam.get("cov") is not None:
         c.has_cov = 1
-        c.cov[:] = list(vec(cam["cov"], 144, "cov"))
+        c.cov[:] = list(matrix(cam["cov"], (12, 12), "cov"))
     if cam.get("grid") is not None:
         c.has_grid = 1
         c.grid = _grid_struct(cam["grid"], keep)
     if cam.get("K") is not None and cam.get("R") is not None and cam.get("X0") is not None:
         c.has_krx = 1
-        c.K[:] = list(vec(cam["K"], 9, "K"))
-        c.R[:] = list(vec(cam["R"], 9, "R"))
+        c.K[:] = list(matrix(cam["K"], (3, 3), "K"))
+        c.R[:] = list(matrix(cam["R"], (3, 3), "R"))
         c.X0[:] = list(vec(cam["X0"], 3, "X0"))
     return c
 
@@ -311,7 +311,7 @@ def convention_matrix(origin, yaxis, width=0, height=0):
 
 def camera_remove_offset(P, offset):
     """P_world = P · [[I, −offset], [0, 1]]."""
-    P, o, out = vec(P, 12, "P"), vec(offset, 3, "offset"), np.empty(12)
+    P, o, out = matrix(P, (3, 4), "P"), vec(offset, 3, "offset"), np.empty(12)
     check(_remove_offset(ptr(P), ptr(o), ptr(out)), "camera_remove_offset")
     return out.reshape(3, 4)
 
@@ -327,7 +327,7 @@ def read_vgg(path):
 
 def write_vgg(path, P):
     """Writes P as a VGG .P file (loses everything but P)."""
-    P = vec(P, 12, "P")
+    P = matrix(P, (3, 4), "P")
     text = _call_text(lambda b, c, n: _vgg_write(ptr(P), b, c, n), "write_vgg")
     with open(path, "w", encoding="ascii", newline="\n") as f:
         f.write(text)

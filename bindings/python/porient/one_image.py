@@ -9,7 +9,7 @@ import ctypes
 
 import numpy as np
 
-from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, mat, points2,
+from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, matrix, mat, points2,
                    points3, ptr, rows, vec)
 
 __all__ = [
@@ -59,7 +59,8 @@ def _call_P(f, P, inputs, shapes, name=None):
 def compose_krx(K, R, X0):
     """P = K R [I | −X0] (DE (7))."""
     P = np.empty((3, 4))
-    _compose(ptr(vec(K, 9, "K")), ptr(vec(R, 9, "R")), ptr(vec(X0, 3, "X0")), ptr(P))
+    K, R = matrix(K, (3, 3), "K"), matrix(R, (3, 3), "R")
+    _compose(ptr(K), ptr(R), ptr(vec(X0, 3, "X0")), ptr(P))
     return P
 
 

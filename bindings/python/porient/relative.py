@@ -11,7 +11,7 @@ import ctypes
 
 import numpy as np
 
-from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, \
+from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
     points2, ptr, vec
 
 __all__ = [
@@ -40,21 +40,23 @@ _tri_n = fn("po_triangulate_points", c_int, c_double_p, c_double_p, c_size, c_do
 def essential_from_orientation(R, T):
     """E = S(T) Rᵀ (EN (3)) for P1 = [I|0], P2 = R [I|−T]; n1ᵀ E n2 = 0.
     OpenCV's E for the same pair (t = −R T) is E.T."""
-    R, T, E = vec(R, 9, "R"), vec(T, 3, "T"), np.empty(9)
+    R, T, E = matrix(R, (3, 3), "R"), vec(T, 3, "T"), np.empty(9)
     check(_e_from_o(ptr(R), ptr(T), ptr(E)), "essential_from_orientation")
     return E.reshape(3, 3)
 
 
 def essential_from_fundamental(F, K1, K2):
     """E = K1ᵀ F K2 (F with x1ᵀ F x2 = 0)."""
-    F, K1, K2, E = vec(F, 9, "F"), vec(K1, 9, "K1"), vec(K2, 9, "K2"), np.empty(9)
+    F, K1, K2 = (matrix(a, (3, 3), s) for a, s in ((F, "F"), (K1, "K1"), (K2, "K2")))
+    E = np.empty(9)
     check(_e_from_f(ptr(F), ptr(K1), ptr(K2), ptr(E)), "essential_from_fundamental")
     return E.reshape(3, 3)
 
 
 def fundamental_from_essential(E, K1, K2):
     """F = K1⁻ᵀ E K2⁻¹, unit Frobenius norm (x1ᵀ F x2 = 0)."""
-    E, K1, K2, F = vec(E, 9, "E"), vec(K1, 9, "K1"), vec(K2, 9, "K2"), np.empty(9)
+    E, K1, K2 = (matrix(a, (3, 3), s) for a, s in ((E, "E"), (K1, "K1"), (K2, "K2")))
+    F = np.empty(9)
     check(_f_from_e(ptr(E), ptr(K1), ptr(K2), ptr(F)), "fundamental_from_essential")
     return F.reshape(3, 3)
 
@@ -62,7 +64,7 @@ def fundamental_from_essential(E, K1, K2):
 def essential_project(M):
     """Nearest essential matrix U diag(1,1,0) Vᵀ of a 3×3 matrix (norm √2, largest entry
     positive)."""
-    M, E = vec(M, 9, "M"), np.empty(9)
+    M, E = matrix(M, (3, 3), "M"), np.empty(9)
     check(_project(ptr(M), ptr(E)), "essential_project")
     return E.reshape(3, 3)
 
@@ -99,7 +101,7 @@ def relative_orientation(E, x1, x2):
     P2 = R [I|−T], T unit (camera 2's centre in camera 1's frame; OpenCV's t = −R T).
     Raises CheiralityError when no candidate puts more than two thirds of the points in
     front of both cameras."""
-    E = vec(E, 9, "E")
+    E = matrix(E, (3, 3), "E")
     a, b = _pair(x1, x2)
     R, T = np.empty(9), np.empty(3)
     check(_ro(ptr(E), a.shape[0], ptr(a), ptr(b), ptr(R), ptr(T)), "relative_orientation")
@@ -109,7 +111,7 @@ def relative_orientation(E, x1, x2):
 def triangulate_points(P1, P2, x1, x2, optimal=False):
     """(X, ndegenerate): (n,4) homogeneous points (unit norm, X4 ≥ 0) of n correspondences,
     linear or optimal (Lindstrom); degenerate rows are zero and counted."""
-    P1, P2 = vec(P1, 12, "P1"), vec(P2, 12, "P2")
+    P1, P2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2")
     a, b = _pair(x1, x2)
     X, nd = np.empty((a.shape[0], 4)), c_size(0)
     check(_tri_n(ptr(P1), ptr(P2), a.shape[0], ptr(a), ptr(b), int(bool(optimal)), ptr(X),
@@ -121,7 +123,7 @@ def triangulate(P1, P2, x1, x2):
     """Linear homogeneous triangulation: a (4,) point for one pair of image points, or (n,4)
     for (n,2)/(n,3) arrays (rows of degenerate points are zero)."""
     if np.ndim(x1) == 1 and np.ndim(x2) == 1:
-        P1, P2 = vec(P1, 12, "P1"), vec(P2, 12, "P2")
+        P1, P2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2")
         a, b = points2(x1, "x1")[0], points2(x2, "x2")[0]
         X = np.empty(4)
         check(_tri(ptr(P1), ptr(P2), ptr(a), ptr(b), ptr(X)), "triangulate")
@@ -133,7 +135,7 @@ def triangulate_optimal(P1, P2, x1, x2):
     """Optimal triangulation (Lindstrom's niter2 correction, then linear). For one pair of
     points: (X, x1c, x2c) with the corrected image points; for arrays: the (n,4) points."""
     if np.ndim(x1) == 1 and np.ndim(x2) == 1:
-        P1, P2 = vec(P1, 12, "P1"), vec(P2, 12, "P2")
+        P1, P2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2")
         a, b = points2(x1, "x1")[0].copy(), points2(x2, "x2")[0].copy()
         X, c1, c2 = np.empty(4), np.empty(3), np.empty(3)
         check(_tri_opt(ptr(P1), ptr(P2), ptr(a), ptr(b), ptr(X), ptr(c1), ptr(c2)),

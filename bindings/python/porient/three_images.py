@@ -9,7 +9,7 @@ import ctypes
 
 import numpy as np
 
-from ._lib import c_double_p, c_int, c_size, check, fn, points2, ptr, rows, vec
+from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
 
 __all__ = [
     "trifocal_from_projections", "trifocal_transfer", "trifocal_transfer_line",
@@ -55,11 +55,11 @@ _orientation = fn("po_trifocal_orientation", c_int, c_double_p, c_double_p, c_do
 
 
 def _tensor(T):
-    return vec(T, 27, "T")
+    return matrix(T, (3, 3, 3), "T")
 
 
 def _cam(P, name):
-    return vec(P, 12, name)
+    return matrix(P, (3, 4), name)
 
 
 def trifocal_from_projections(P1, P2, P3):
@@ -262,9 +262,9 @@ def trifocal_orientation(T, K1, K2, K3, x1, x2):
     if a.shape[0] != b.shape[0]:
         raise ValueError("x1 and x2 must have the same number of points")
     R2, X02, R3, X03 = np.empty(9), np.empty(3), np.empty(9), np.empty(3)
-    check(_orientation(ptr(_tensor(T)), ptr(vec(K1, 9, "K1")), ptr(vec(K2, 9, "K2")),
-                       ptr(vec(K3, 9, "K3")), a.shape[0], ptr(a), ptr(b), ptr(R2), ptr(X02),
-                       ptr(R3), ptr(X03)), "trifocal_orientation")
+    K1, K2, K3 = (matrix(k, (3, 3), s) for k, s in ((K1, "K1"), (K2, "K2"), (K3, "K3")))
+    check(_orientation(ptr(_tensor(T)), ptr(K1), ptr(K2), ptr(K3), a.shape[0], ptr(a), ptr(b),
+                       ptr(R2), ptr(X02), ptr(R3), ptr(X03)), "trifocal_orientation")
     return R2.reshape(3, 3), X02, R3.reshape(3, 3), X03
 
 
@@ -273,6 +273,7 @@ def trifocal_euclidean(x1, x2, x3, K1, K2, K3, lines=None):
     T (3,3,3) of K1[I|0], K2 R2[I|−X02], K3 R3[I|−X03], ‖X02‖ = 1."""
     args, keep = _inputs(x1, x2, x3, lines)
     T, R2, X02, R3, X03 = np.empty(27), np.empty(9), np.empty(3), np.empty(9), np.empty(3)
-    check(_euclidean(*args, ptr(vec(K1, 9, "K1")), ptr(vec(K2, 9, "K2")), ptr(vec(K3, 9, "K3")),
-                     ptr(T), ptr(R2), ptr(X02), ptr(R3), ptr(X03)), "trifocal_euclidean")
+    K1, K2, K3 = (matrix(k, (3, 3), s) for k, s in ((K1, "K1"), (K2, "K2"), (K3, "K3")))
+    check(_euclidean(*args, ptr(K1), ptr(K2), ptr(K3), ptr(T), ptr(R2), ptr(X02), ptr(R3),
+                     ptr(X03)), "trifocal_euclidean")
     return T.reshape(3, 3, 3), R2.reshape(3, 3), X02, R3.reshape(3, 3), X03

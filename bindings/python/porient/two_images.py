@@ -9,7 +9,7 @@ import ctypes
 
 import numpy as np
 
-from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, \
+from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
     points2, ptr, vec
 
 __all__ = [
@@ -41,7 +41,7 @@ _focal = fn("po_focal_lengths_from_fundamental", c_int, c_double_p, c_double_p, 
 def fundamental_from_projections(P1, P2):
     """F (3,3, unit norm) of two cameras by the determinant form of EN §5.1; x1ᵀ F x2 = 0
     (OpenCV's / Hartley–Zisserman's F is F.T)."""
-    P1, P2, F = vec(P1, 12, "P1"), vec(P2, 12, "P2"), np.empty(9)
+    P1, P2, F = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(9)
     check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections")
     return F.reshape(3, 3)
 
@@ -49,8 +49,8 @@ def fundamental_from_projections(P1, P2):
 def fundamental_from_orientation(K1, R1, K2, R2, T):
     """F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ (EN (3)) for P1 = K1 R1 [I|0], P2 = K2 R2 [I|−T];
     unit norm, x1ᵀ F x2 = 0 (OpenCV's F is F.T)."""
-    args = [vec(K1, 9, "K1"), vec(R1, 9, "R1"), vec(K2, 9, "K2"), vec(R2, 9, "R2"),
-            vec(T, 3, "T")]
+    args = [matrix(a, (3, 3), s) for a, s in ((K1, "K1"), (R1, "R1"), (K2, "K2"), (R2, "R2"))]
+    args.append(vec(T, 3, "T"))
     F = np.empty(9)
     check(_f_from_o(*(ptr(a) for a in args), ptr(F)), "fundamental_from_orientation")
     return F.reshape(3, 3)
@@ -58,20 +58,20 @@ def fundamental_from_orientation(K1, R1, K2, R2, T):
 
 def epipoles_from_fundamental(F):
     """(e1, e2): unit null vectors with e1ᵀ F = 0 (image 1) and F e2 = 0 (image 2)."""
-    F, e1, e2 = vec(F, 9, "F"), np.empty(3), np.empty(3)
+    F, e1, e2 = matrix(F, (3, 3), "F"), np.empty(3), np.empty(3)
     check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental")
     return e1, e2
 
 
 def epipoles_from_projections(P1, P2):
     """(e1, e2) = (P1 X02, P2 X01): the images of the other camera's centre, unit norm."""
-    P1, P2, e1, e2 = vec(P1, 12, "P1"), vec(P2, 12, "P2"), np.empty(3), np.empty(3)
+    P1, P2, e1, e2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(3), np.empty(3)
     check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections")
     return e1, e2
 
 
 def _lines(f, F, x, what):
-    F, x = vec(F, 9, "F"), points2(x)
+    F, x = matrix(F, (3, 3), "F"), points2(x)
     out = np.empty_like(x)
     for i in range(x.shape[0]):
         check(f(ptr(F), ptr(x[i]), ptr(out[i])), what)
@@ -90,13 +90,13 @@ def epipolar_line2(F, x1):
 
 def cameras_from_fundamental(F):
     """Canonical cameras (P1, P2) = ([I|0], [S(e2) Fᵀ | e2]), each (3,4)."""
-    F, P1, P2 = vec(F, 9, "F"), np.empty(12), np.empty(12)
+    F, P1, P2 = matrix(F, (3, 3), "F"), np.empty(12), np.empty(12)
     check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental")
     return P1.reshape(3, 4), P2.reshape(3, 4)
 
 
 def _dist(f, F, x1, x2, what):
-    F, x1, x2 = vec(F, 9, "F"), points2(x1, "x1"), points2(x2, "x2")
+    F, x1, x2 = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
     if x1.shape != x2.shape:
         raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
     d = np.empty(x1.shape[0])
@@ -147,7 +147,7 @@ def fundamental_7pt(x1, x2):
 def focal_lengths_from_fundamental(F, pp1, pp2):
     """(f1, f2), the principal distances (pixels) by Bougnoux's formula, for zero skew and
     unit aspect, principal points pp1, pp2 (x, y) in pixels."""
-    F, pp1, pp2 = vec(F, 9, "F"), vec(pp1, 2, "pp1"), vec(pp2, 2, "pp2")
+    F, pp1, pp2 = matrix(F, (3, 3), "F"), vec(pp1, 2, "pp1"), vec(pp2, 2, "pp2")
     f1, f2 = ctypes.c_double(), ctypes.c_double()
     check(_focal(ptr(F), ptr(pp1), ptr(pp2), ctypes.byref(f1), ctypes.byref(f2)),
           "focal_lengths_from_fundamental")
