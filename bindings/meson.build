@@ -22,7 +22,8 @@ run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
 porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py',
   'python/porient/camera.py', 'python/porient/exchange.py', 'python/porient/geometry.py',
   'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
-  'python/porient/three_images.py', 'python/porient/two_images.py')
+  'python/porient/three_images.py', 'python/porient/two_images.py',
+  'python/porient/opencv.py')
 porient_py = import('python').find_installation(required : get_option('python_package'))
 if porient_py.found()
   porient_py.install_sources(porient_py_sources, subdir : 'porient',

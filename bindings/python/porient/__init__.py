@@ -19,6 +19,7 @@ from .robust import *  # noqa: F401,F403
 from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
 from .three_images import *  # noqa: F401,F403
+from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
 
 _version = _fn("po_version", _ctypes.c_char_p)
 
