@@ -3,7 +3,7 @@
  * and to the five parameters of the interior orientation, and the rotation R of the
  * exterior orientation from and to angles, quaternions and axis-angle vectors.
  *
- * Conventions (DESIGN.md): P = λ K R [I | −X0]. R is a proper rotation that maps world
+ * Conventions (README.md, "Conventions"): P = λ K R [I | −X0]. R is a proper rotation that maps world
  * (object) coordinates into the camera frame, Xc = R (X − X0); the camera looks along +z of
  * its frame. K is upper triangular, EN (2):
  *

@@ -3,7 +3,7 @@
  * and planes, the coordinate planes of an image point, the DLT from points, from lines and
  * from both, and the decomposition of P into K, R and X0.
  *
- * Conventions (DESIGN.md): P (3×4 row-major) has the rows 1ᵀ, 2ᵀ, 3ᵀ (planes),
+ * Conventions (README.md, "Conventions"): P (3×4 row-major) has the rows 1ᵀ, 2ᵀ, 3ᵀ (planes),
  * P = λ K R [I | −X0], K upper triangular with K33 = 1, K11 > 0, K22 > 0, R world → camera
  * with det R = +1, the camera looking along +z. A point X is in front of the camera iff
  * sign(det M)·(P X)3·X4 > 0, M the left 3×3 of P. Plücker lines L = X ∧ Y =
@@ -185,8 +185,8 @@ PO_API po_status po_decompose_krx(const double P[12], double K[9], double R[9], 
  * of photogrammetry, K11 = c < 0 and K22 = c(1+m) < 0 (same s, m, xH, yH, K33 = 1),
  * R' = diag(−1, −1, 1) R (still proper), same λ and X0: the camera then looks along −z of
  * its frame, a point being in front iff its camera z = (R'(X − X0))3 < 0 — which under
- * this reading holds for the other half-space than the default rule of DESIGN.md (so
- * mirrored reconstructions like the VGG sets, all points "behind" by the default rule,
+ * this reading holds for the other half-space than the default rule (README.md,
+ * "Conventions") (so mirrored reconstructions like the VGG sets, all points "behind" by the default rule,
  * have them in front here). K, R, X0, lambda may each be NULL.
  * returns as po_decompose_krx, and PO_EINVAL for an unknown flag.
  */

@@ -3,7 +3,7 @@
  * matrix, its estimation from 5 and from >= 8 correspondences, the relative orientation
  * (R and the base T), and the triangulation of points from two cameras.
  *
- * Convention (EN (3), DESIGN.md): the cameras are P1 = [I | 0] and P2 = R [I | -T] in
+ * Convention (EN (3), README.md "Conventions"): the cameras are P1 = [I | 0] and P2 = R [I | -T] in
  * reduced (normalised) image coordinates n = K^-1 x, R rotates camera 1's frame into
  * camera 2's, T is the centre of camera 2 in camera 1's frame, and
  *     E = S(T) R^T,   n1^T E n2 = 0,   E = K1^T F K2   (F as in DE (17), x1^T F x2 = 0).
