@@ -186,8 +186,8 @@ PO_API po_status po_decompose_krx(const double P[12], double K[9], double R[9], 
  * R' = diag(−1, −1, 1) R (still proper), same λ and X0: the camera then looks along −z of
  * its frame, a point being in front iff its camera z = (R'(X − X0))3 < 0 — which under
  * this reading holds for the other half-space than the default rule (README.md,
- * "Conventions") (so mirrored reconstructions like the VGG sets, all points "behind" by the default rule,
- * have them in front here). K, R, X0, lambda may each be NULL.
+ * "Conventions"), so mirrored reconstructions like the VGG sets, all points "behind" by
+ * the default rule, have them in front here. K, R, X0, lambda may each be NULL.
  * returns as po_decompose_krx, and PO_EINVAL for an unknown flag.
  */
 PO_API po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9],
