@@ -76,8 +76,24 @@ porient_internal_inc = [porient_src_inc, include_directories('io')]
 
 
 pkg = import('pkgconfig')
+# Libs.private in link order, so that `pkg-config --static --libs porient` alone links a
+# fully static program: LAPACKE, LAPACK, BLAS (Debian's generic names, as linked above),
+# the Fortran runtime that the static reference LAPACK and BLAS need (libgfortran with its
+# libquadmath), and libm last, which all of them use. Requires.private lapacke listed -lm
+# before LAPACK and no Fortran runtime (the static link failed on _gfortran_stop_string and
+# logf).
+porient_libs_private = []
+if use_lapack
+  porient_libs_private += ['-llapacke', '-llapack', '-lblas']
+  foreach l : ['gfortran', 'quadmath']
+    if cc.find_library(l, required : false).found()
+      porient_libs_private += '-l' + l
+    endif
+  endforeach
+endif
+porient_libs_private += '-lm'
 pkg.generate(porient_lib.get_shared_lib(),
   name : 'porient',
   description : 'Photogrammetric orientation: DLT, fundamental/essential matrix, trifocal tensor',
-  libraries_private : lapack_deps,
+  libraries_private : porient_libs_private,
   filebase : 'porient')

@@ -1,7 +1,8 @@
 #!/bin/sh
 # ABI gate: install into a scratch DESTDIR, build a program with
 # `pkg-config --cflags --libs porient` against that install, and run it; then import the
-# installed Python package, which must load the installed library by its SONAME.
+# installed Python package, which must load the installed library by its SONAME; and link
+# the README's first example fully static with `pkg-config --static`.
 # usage: check_install.sh BUILDDIR SRCDIR CC
 set -eu
 build=$1 src=$2 cc=$3
@@ -21,6 +22,20 @@ case "$soname" in
 esac
 test -f "$(pkg-config --variable=includedir porient)/porient.h"
 LD_LIBRARY_PATH="$libdir" "$dest/consumer"
+# the README's first example linked fully static with `pkg-config --static` alone (its
+# Libs.private must list LAPACK, BLAS, the Fortran runtime and libm in link order); skipped
+# where the toolchain has no static C library
+if printf 'int main(void){return 0;}\n' | $cc -static -x c - -o "$dest/probe" 2>/dev/null; then
+  sflags=$(pkg-config --static --cflags --libs porient)
+  # shellcheck disable=SC2086
+  $cc -std=c99 -static "$src/examples/first.c" -o "$dest/first-static" $sflags
+  if objdump -p "$dest/first-static" | grep -q NEEDED; then
+    echo "FAIL: first-static needs shared libraries" >&2; exit 1
+  fi
+  "$dest/first-static" | grep -q '^c = 800.000000' ||
+    { echo "FAIL: the static first example printed something else" >&2; exit 1; }
+  echo "static link OK: examples/first.c with pkg-config --static: $sflags"
+fi
 # the Python package of the install (meson install puts it into site-packages), with the
 # venv's numpy when there is one; it must find the installed library, not the build's
 py=python3
