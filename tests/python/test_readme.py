@@ -1,8 +1,13 @@
-"""README's first Python example runs as written, and the C one is in examples/first.c."""
+"""README's first Python example runs as written, the C one is examples/first.c, and its
+build-tree command compiles and runs it as written (the installed variants are checked by
+the abi-install test in a scratch DESTDIR)."""
 
 import os
 import pathlib
 import re
+import subprocess
+
+import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -29,3 +34,21 @@ def test_readme_commands():
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     assert "tools/bootstrap && meson test -C build --print-errorlogs" in ci
     assert os.access(ROOT / "tools" / "bootstrap", os.X_OK)
+
+
+def test_readme_c_build_tree_command(tmp_path):
+    """The two lines after "From the build tree" in README, run with the build directory of
+    this test run in place of build/ and the program written to a scratch directory."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    part = text[text.index("From the build tree"):]
+    lines = re.search(r"```sh\n(.*?)```", part, re.S).group(1).strip().splitlines()
+    assert lines[0].startswith("export PKG_CONFIG_PATH=$PWD/build/meson-uninstalled")
+    tool = os.environ.get("PORIENT_TOOL")  # BUILD/tools/porient, set by meson and check-wheel
+    if not tool:
+        pytest.skip("PORIENT_TOOL not set: no build tree known")
+    build = pathlib.Path(tool).resolve().parents[1]
+    script = "\n".join(lines).replace("$PWD/build/", f"{build}/").replace(
+        "-o first && ./first", f"-o {tmp_path}/first && {tmp_path}/first")
+    r = subprocess.run(["sh", "-ec", script], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("c = 800.000000"), r.stdout
