@@ -18,6 +18,7 @@ extern const char *const pt_origins[]; /* --origin words, indexed by PO_ORIGIN_*
 extern const char *const pt_yaxes[];   /* --yaxis words, indexed by PO_YAXIS_* */
 
 int pt_opt(int argc, char **argv, int *i, const char *name, int nval, char **val, int *err);
+int pt_flag(const char *arg, const char *name);
 int pt_word(const char *s, const char *const *words);
 int pt_parse_size(const char *cmd, char **v, size_t *w, size_t *h);
 int pt_parse_numbers(const char *s, double *v, size_t n);

@@ -11,21 +11,42 @@
 #include "porient.h"
 #include "porient_tool.h"
 
-/* the common option loop: returns 1 if argv[*i] is opt and takes nval values into val */
+/* "--": every argument after it is an input file, even one that starts with '-' (set by
+ * pt_file_arg / pt_files_arg, read by pt_opt and pt_flag; the tool runs one command) */
+static int end_of_options;
+
+/*
+ * The common option loop: returns 1 if argv[*i] is the option name and takes its nval
+ * values into val, from the following arguments or, GNU style, the first one from
+ * "--name=value" (getopt_long's two spellings); *err = 1 when values are missing.
+ */
 int pt_opt(int argc, char **argv, int *i, const char *name, int nval, char **val,
            int *err)
 {
-    int k;
-    if (strcmp(argv[*i], name) != 0)
+    size_t n = strlen(name);
+    int k, first = 0;
+    if (end_of_options || strncmp(argv[*i], name, n) != 0)
         return 0;
-    if (*i + nval >= argc) {
+    if (argv[*i][n] == '=' && nval > 0) {
+        val[0] = argv[*i] + n + 1;
+        first = 1;
+    } else if (argv[*i][n] != '\0') {
+        return 0; /* another option that starts with the same letters */
+    }
+    if (*i + nval - first >= argc) {
         *err = 1;
         return 1;
     }
-    for (k = 0; k < nval; k++)
-        val[k] = argv[*i + 1 + k];
-    *i += nval;
+    for (k = first; k < nval; k++)
+        val[k] = argv[*i + 1 + k - first];
+    *i += nval - first;
     return 1;
+}
+
+/* 1 if arg is the flag (an option without a value) name, before a "--" */
+int pt_flag(const char *arg, const char *name)
+{
+    return !end_of_options && strcmp(arg, name) == 0;
 }
 
 int pt_word(const char *s, const char *const *words)
@@ -96,32 +117,44 @@ int pt_library_error(const char *cmd, const char *what, po_status st)
     return pt_exit_code(st);
 }
 
-/* the end of each option loop of a command with one input file: --json, an unknown option
- * or the file */
+/* "--json", "--" or an option the command does not know (a usage error: "--json=1" too),
+ * before a "--"; 1 if arg was taken as such, with *rc its result */
+static int option_word(const char *cmd, const char *arg, int *json, int *rc)
+{
+    *rc = EX_OK;
+    if (end_of_options || arg[0] != '-' || !arg[1])
+        return 0; /* a file, or "-" for standard input */
+    if (strcmp(arg, "--") == 0)
+        end_of_options = 1;
+    else if (strcmp(arg, "--json") == 0)
+        *json = 1;
+    else
+        *rc = pt_usage_error(cmd, "unknown option '%s'", arg);
+    return 1;
+}
+
+/* the end of each option loop of a command with one input file: --json, "--", an unknown
+ * option or the file */
 int pt_file_arg(const char *cmd, const char *arg, int *json, const char **file)
 {
-    if (strcmp(arg, "--json") == 0)
-        *json = 1;
-    else if (arg[0] == '-' && arg[1])
-        return pt_usage_error(cmd, "unknown option '%s'", arg);
-    else if (!*file)
-        *file = arg;
-    else
+    int rc;
+    if (option_word(cmd, arg, json, &rc))
+        return rc;
+    if (*file)
         return pt_usage_error(cmd, "more than one input file ('%s')", arg);
+    *file = arg;
     return EX_OK;
 }
 
 /* the same for commands with up to PT_MAXPOS input files */
 int pt_files_arg(const char *cmd, char *arg, int *json, char **files, int *nfiles)
 {
-    if (strcmp(arg, "--json") == 0)
-        *json = 1;
-    else if (arg[0] == '-' && arg[1])
-        return pt_usage_error(cmd, "unknown option '%s'", arg);
-    else if (*nfiles < PT_MAXPOS)
-        files[(*nfiles)++] = arg;
-    else
+    int rc;
+    if (option_word(cmd, arg, json, &rc))
+        return rc;
+    if (*nfiles >= PT_MAXPOS)
         return pt_usage_error(cmd, "too many files%s", "");
+    files[(*nfiles)++] = arg;
     return EX_OK;
 }
 

@@ -117,7 +117,7 @@ static int convert_parse(const char *cmd, int argc, char **argv, convert_args *a
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
             if (!err && (rc = pt_parse_size(cmd, v, &a->width, &a->height)))
                 return rc;
-        } else if (strcmp(argv[i], "--drop-skew") == 0) {
+        } else if (pt_flag(argv[i], "--drop-skew")) {
             a->drop_skew = 1;
         } else if ((rc = pt_files_arg(cmd, argv[i], &a->json, a->files, &a->nfiles))) {
             return rc;

@@ -37,6 +37,23 @@ static size_t reprojection_errors(const double P[12], size_t n, const double *x,
     return used;
 }
 
+/* an image name as the exchange format takes it (DE §3.1.2 files, docs/exchange-format.md):
+ * 1 to PO_NAME_MAX − 1 bytes, no white space, control character or '#'; a usage error
+ * (exit 2) that says which rule it breaks, never cut or changed silently */
+static int check_name(const char *cmd, const char *s)
+{
+    size_t n = strlen(s), k;
+    if (n == 0)
+        return pt_usage_error(cmd, "--name must not be empty%s", "");
+    if (n >= PO_NAME_MAX)
+        return pt_usage_error(cmd, "--name is longer than 255 bytes ('%.40s...')", s);
+    for (k = 0; k < n; k++)
+        if ((unsigned char)s[k] <= 0x20 || s[k] == 0x7f || s[k] == '#')
+            return pt_usage_error(cmd, "--name '%s' has white space, a control character or "
+                                  "'#'", s);
+    return EX_OK;
+}
+
 int pt_cmd_dlt(int argc, char **argv)
 {
     const char *cmd = "dlt", *file = NULL, *units = "unitless", *src;
@@ -56,6 +73,8 @@ int pt_cmd_dlt(int argc, char **argv)
             if (rc)
                 return rc;
         } else if (pt_opt(argc, argv, &i, "--name", 1, v, &err)) {
+            if (!err && (rc = check_name(cmd, v[0])))
+                return rc;
             if (!err)
                 snprintf(name, sizeof name, "%s", v[0]);
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
@@ -70,7 +89,7 @@ int pt_cmd_dlt(int argc, char **argv)
         } else if (pt_opt(argc, argv, &i, "--units", 1, v, &err)) {
             if (!err)
                 units = v[0];
-        } else if (strcmp(argv[i], "--no-derived") == 0) {
+        } else if (pt_flag(argv[i], "--no-derived")) {
             derived = 0;
         } else if ((rc = pt_file_arg(cmd, argv[i], &json, &file))) {
             return rc;
@@ -168,7 +187,7 @@ int pt_cmd_decompose(int argc, char **argv)
         if (pt_opt(argc, argv, &i, "--from", 1, v, &err)) {
             if (!err && ((fmt = pt_word(v[0], pt_formats)) < 0 || fmt > PT_FMT_VGG))
                 return pt_usage_error(cmd, "--from must be pcam or vgg, not '%s'", v[0]);
-        } else if (strcmp(argv[i], "--radians") == 0) {
+        } else if (pt_flag(argv[i], "--radians")) {
             radians = 1;
         } else if ((rc = pt_files_arg(cmd, argv[i], &json, files, &nfiles))) {
             return rc;

@@ -119,7 +119,7 @@ int pt_robust_arg(pt_estimate *e, int argc, char **argv, int *i, int *rc)
     int err = 0;
     unsigned long u;
     *rc = EX_OK;
-    if (strcmp(argv[*i], "--ransac") == 0) {
+    if (pt_flag(argv[*i], "--ransac")) {
         e->ransac = 1;
         return 1;
     }

@@ -8,6 +8,7 @@
  * cmd_common.c, cameras.c and cmd_robust.c (cmd.h); this file has main, the help texts and
  * the shared input/output helpers (porient_tool.h).
  */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -165,6 +166,9 @@ static void usage(FILE *f)
             "\n"
             "dlt, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
             "--threshold, --confidence, --max-iterations and --seed.\n"
+            "Options as GNU's: '--threshold 2' or '--threshold=2'; '--' ends the options.\n"
+            "An input is read whole, up to PORIENT_MAX_INPUT bytes (environment; k, M, G\n"
+            "suffixes; default 1G).\n"
             "\n"
             "exit status: 0 success, 2 usage, 65 bad data, 66 missing input, 70 internal\n"
             "error, 74 input/output error. A warning on stderr (RANSAC stopped below its\n"
@@ -210,7 +214,7 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (strcmp(argv[1], cmds[i].name) == 0) {
-            for (k = 2; k < argc; k++)
+            for (k = 2; k < argc && strcmp(argv[k], "--") != 0; k++)
                 if (strcmp(argv[k], "--help") == 0 || strcmp(argv[k], "-h") == 0) {
                     pt_help(argv[1], stdout);
                     return EX_OK;
@@ -260,10 +264,35 @@ int pt_exit_code(po_status st)
     }
 }
 
+/*
+ * The most bytes one input may have: PORIENT_MAX_INPUT (bytes, with an optional k, M or G
+ * suffix) or 1 GiB. An input is read whole (the parsers are strict, from memory), so
+ * without a bound /dev/zero or a runaway pipe would exhaust the memory.
+ */
+static size_t max_input(void)
+{
+    const char *s = getenv("PORIENT_MAX_INPUT");
+    char *end;
+    unsigned long long v;
+    if (!s || !*s || !(*s >= '0' && *s <= '9'))
+        return (size_t)1 << 30;
+    errno = 0;
+    v = strtoull(s, &end, 10);
+    if (*end == 'k' || *end == 'K')
+        v <<= 10, end++;
+    else if (*end == 'M')
+        v <<= 20, end++;
+    else if (*end == 'G')
+        v <<= 30, end++;
+    if (*end || errno || v == 0 || v > (unsigned long long)((size_t)-1 / 4))
+        return (size_t)1 << 30;
+    return (size_t)v;
+}
+
 int pt_load(const char *cmd, const char *path, pt_input *in)
 {
     FILE *f;
-    size_t cap = 65536;
+    size_t cap = 65536, limit = max_input();
     int is_stdin = !path || strcmp(path, "-") == 0;
     in->name = is_stdin ? "<stdin>" : path;
     in->len = 0;
@@ -272,9 +301,11 @@ int pt_load(const char *cmd, const char *path, pt_input *in)
         fprintf(stderr, "porient %s: out of memory\n", cmd);
         return EX_SOFTWARE;
     }
+    errno = 0;
     f = is_stdin ? stdin : fopen(path, "rb");
     if (!f) {
-        fprintf(stderr, "porient %s: %s: cannot open\n", cmd, path);
+        fprintf(stderr, "porient %s: %s: cannot open: %s\n", cmd, path,
+                errno ? strerror(errno) : "unknown reason");
         free(in->buf);
         in->buf = NULL;
         return EX_NOINPUT;
@@ -282,8 +313,19 @@ int pt_load(const char *cmd, const char *path, pt_input *in)
     for (;;) {
         size_t got = fread(in->buf + in->len, 1, cap - in->len, f);
         in->len += got;
+        if (in->len > limit) {
+            fprintf(stderr, "porient %s: %s: more than %lu bytes (PORIENT_MAX_INPUT sets the "
+                    "limit)\n", cmd, in->name, (unsigned long)limit);
+            free(in->buf);
+            in->buf = NULL;
+            if (!is_stdin)
+                fclose(f);
+            return EX_DATAERR;
+        }
         if (in->len == cap) {
-            char *nb = realloc(in->buf, 2 * cap);
+            /* grow by doubling, but not beyond one byte over the limit */
+            size_t ncap = cap > limit / 2 ? limit + 1 : 2 * cap;
+            char *nb = realloc(in->buf, ncap);
             if (!nb) {
                 fprintf(stderr, "porient %s: out of memory\n", cmd);
                 free(in->buf);
@@ -293,13 +335,14 @@ int pt_load(const char *cmd, const char *path, pt_input *in)
                 return EX_SOFTWARE;
             }
             in->buf = nb;
-            cap *= 2;
+            cap = ncap;
         } else if (got == 0 || feof(f) || ferror(f)) {
             break;
         }
     }
     if (ferror(f)) {
-        fprintf(stderr, "porient %s: %s: read error\n", cmd, in->name);
+        fprintf(stderr, "porient %s: %s: read error: %s\n", cmd, in->name,
+                errno ? strerror(errno) : "unknown reason");
         if (!is_stdin)
             fclose(f);
         free(in->buf);

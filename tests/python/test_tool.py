@@ -720,3 +720,54 @@ def test_no_outlier_hint_on_clean_data(tmp_path, cmd):
         assert json.loads(r.stdout)["warnings"] == []
     r = run("dlt", DATA / "samples" / "house-000.xyz")  # real data: Model House view 0
     assert r.returncode == 0 and r.stderr == ""
+
+
+def test_gnu_option_conventions(tmp_path):
+    """--opt=value equals --opt value; "--" ends the options (a file named like an option);
+    a flag given a value, or an option after "--", is not taken as an option (issue 17)."""
+    house = DATA / "samples" / "house-000.xyz"
+    a = run("dlt", "--name", "v0", "--size", "768", "576", house)
+    b = run("dlt", "--name=v0", "--size=768", "576", house)
+    assert a.returncode == b.returncode == 0 and a.stdout == b.stdout
+    odd = tmp_path / "--odd.xyz"
+    odd.write_bytes(house.read_bytes())
+    c = subprocess.run([tool_path(), "dlt", "--name=v0", "--size", "768", "576", "--",
+                        "--odd.xyz"], cwd=tmp_path, capture_output=True, text=True)
+    assert c.returncode == 0, c.stderr
+    assert c.stdout.replace("--odd.xyz", str(house)) == a.stdout  # the source line names it
+    r = run("dlt", "--json=1", house)
+    assert r.returncode == 2 and "unknown option '--json=1'" in r.stderr
+    r = run("dlt", "--", "--json")  # a file named --json, which does not exist
+    assert r.returncode == 66 and "--json: cannot open" in r.stderr
+    r = run("fundamental", "--ransac", "--threshold=abc", house)
+    assert r.returncode == 2 and "bad --threshold 'abc'" in r.stderr
+
+
+def test_option_values_checked_never_changed(tmp_path):
+    house = DATA / "samples" / "house-000.xyz"
+    for name, why in (("x" * 256, "longer than 255 bytes"), ("a b", "white space"),
+                      ("a#b", "white space"), ("", "must not be empty")):
+        r = run("dlt", "--name", name, house)
+        assert r.returncode == 2 and why in r.stderr, (name, r.stderr)
+    assert run("dlt", "--name", "x" * 255, house).returncode == 0
+    for seed in ("-1", "18446744073709551616", "1e3"):
+        r = run("fundamental", "--ransac", "--seed", seed, house)
+        assert r.returncode == 2 and "bad --seed" in r.stderr, (seed, r.stderr)
+
+
+def test_errors_say_why_and_input_is_bounded(tmp_path):
+    r = run("dlt", tmp_path / "missing.xyz")
+    assert r.returncode == 66 and "cannot open: No such file or directory" in r.stderr
+    house = DATA / "samples" / "house-000.xyz"
+    env = dict(os.environ, PORIENT_MAX_INPUT="1k")
+    r = subprocess.run([tool_path(), "dlt", str(house)], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 65 and "more than 1024 bytes" in r.stderr
+    env["PORIENT_MAX_INPUT"] = "1M"  # /dev/zero: refused at the limit, not read forever
+    with open("/dev/zero", "rb") as zero:
+        r = subprocess.run([tool_path(), "dlt"], stdin=zero, capture_output=True, env=env,
+                           timeout=60)
+    assert r.returncode == 65 and b"more than 1048576 bytes" in r.stderr
+    env["PORIENT_MAX_INPUT"] = str(house.stat().st_size)  # exactly the size: accepted
+    r = subprocess.run([tool_path(), "dlt", str(house)], capture_output=True, env=env)
+    assert r.returncode == 0
