@@ -100,18 +100,23 @@ static int read_pcam(const char *cmd, char **files, int nfiles, pt_camset *s)
     return EX_OK;
 }
 
-/* one VGG .P file per image, named after the file */
+/* one VGG .P file per image, named after the file ("stdin" for standard input: no file,
+ * or "-", as every other input of the tool) */
 static int read_vgg(const char *cmd, char **files, int nfiles, int origin, size_t width,
                     size_t height, pt_camset *s)
 {
+    static char dash[] = "-";
+    static char *standard_input[] = {dash};
     po_parse_error e;
     pt_input in;
     po_status st;
     int rc, k;
     memset(&e, 0, sizeof e);
     s->h.origin = origin < 0 ? PO_ORIGIN_CENTRE : origin;
-    if (nfiles == 0)
-        return pt_usage_error(cmd, "vgg input needs .P files%s", "");
+    if (nfiles == 0) {
+        files = standard_input;
+        nfiles = 1;
+    }
     s->cams = calloc((size_t)nfiles, sizeof *s->cams);
     if (!s->cams)
         return EX_SOFTWARE;
@@ -124,7 +129,10 @@ static int read_vgg(const char *cmd, char **files, int nfiles, int origin, size_
         free(in.buf);
         if (st)
             return pt_camset_free(s), parse_failed(cmd, in.name, &e, st);
-        pt_basename_noext(files[k], c->name, sizeof c->name);
+        if (strcmp(files[k], "-") == 0)
+            snprintf(c->name, sizeof c->name, "stdin");
+        else
+            pt_basename_noext(files[k], c->name, sizeof c->name);
         c->width = width;
         c->height = height;
         for (j = 0; j < (size_t)k; j++)

@@ -27,7 +27,7 @@ int pt_library_error(const char *cmd, const char *what, po_status st);
 int pt_file_arg(const char *cmd, const char *arg, int *json, const char **file);
 int pt_files_arg(const char *cmd, char *arg, int *json, char **files, int *nfiles);
 int pt_load_rows(const char *cmd, const char *file, const size_t *widths, size_t nw,
-                 pt_rows *rows, const char **name);
+                 int keep_going, pt_rows *rows, const char **name);
 void pt_print_row(const char *label, const double *v, size_t n);
 void pt_json_krx(const double K[9], const double R[9], const double X0[3]);
 

@@ -161,13 +161,13 @@ int pt_files_arg(const char *cmd, char *arg, int *json, char **files, int *nfile
 /* the observation rows of the given widths in file (NULL or "-": stdin); *name (may be
  * NULL) for messages */
 int pt_load_rows(const char *cmd, const char *file, const size_t *widths, size_t nw,
-                 pt_rows *rows, const char **name)
+                 int keep_going, pt_rows *rows, const char **name)
 {
     pt_input in;
     int rc = pt_load(cmd, file, &in);
     if (rc)
         return rc;
-    rc = pt_read_rows(cmd, &in, widths, nw, rows);
+    rc = pt_read_rows(cmd, &in, widths, nw, keep_going, rows);
     if (name)
         *name = in.name;
     free(in.buf);

@@ -104,7 +104,7 @@ int pt_cmd_dlt(int argc, char **argv)
     strcpy(h.units, units);
     if (!name[0])
         pt_basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);
-    if ((rc = pt_load_rows(cmd, file, widths, 1, &rows, &src)))
+    if ((rc = pt_load_rows(cmd, file, widths, 1, 0, &rows, &src)))
         return rc;
     if (rows.n < 6) {
         fprintf(stderr, "porient %s: %s: %lu points, the DLT needs at least 6\n", cmd, src,

@@ -145,7 +145,7 @@ int pt_cmd_trifocal(int argc, char **argv)
     }
     if ((rc = pt_robust_check(&est)))
         return rc;
-    if ((rc = pt_load_rows(cmd, file, widths, 3, &rows, &name)))
+    if ((rc = pt_load_rows(cmd, file, widths, 3, 0, &rows, &name)))
         return rc;
     p = malloc(rows.n * 9 * sizeof *p + 1);
     l = malloc(rows.n * 9 * sizeof *l + 1);
@@ -219,7 +219,7 @@ int pt_cmd_transfer(int argc, char **argv)
     char *v[1];
     int i, err = 0, json = 0, rc;
     double T[27];
-    size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0;
+    size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0, nbad, ngood = 0;
     pt_rows rows, trows;
     for (i = 1; i < argc; i++) {
         if (pt_opt(argc, argv, &i, "--tensor", 1, v, &err))
@@ -231,7 +231,7 @@ int pt_cmd_transfer(int argc, char **argv)
     }
     if (!tensor)
         return pt_usage_error(cmd, "--tensor FILE is required%s", "");
-    if ((rc = pt_load_rows(cmd, tensor, tw, 3, &trows, NULL)))
+    if ((rc = pt_load_rows(cmd, tensor, tw, 3, 0, &trows, NULL)))
         return rc;
     for (k = 0; k < trows.n; k++) {
         if (nt + trows.width[k] > 27)
@@ -246,8 +246,11 @@ int pt_cmd_transfer(int argc, char **argv)
         return EX_DATAERR;
     }
     pt_rows_free(&trows);
-    if ((rc = pt_load_rows(cmd, file, widths, 1, &rows, &name)))
+    /* each line is transferred on its own: a malformed line or a point that cannot be
+     * transferred is reported (FILE:LINE) and the others go on; 65 at the end */
+    if ((rc = pt_load_rows(cmd, file, widths, 1, 1, &rows, &name)))
         return rc;
+    nbad = rows.nbad;
     if (json)
         printf("[");
     for (k = 0; k < rows.n; k++) {
@@ -258,22 +261,30 @@ int pt_cmd_transfer(int argc, char **argv)
             /* no pixel to print */
             fprintf(stderr, "porient %s: %s:%lu: the transferred point lies at infinity in "
                             "image 3\n", cmd, name, (unsigned long)rows.line[k]);
-            pt_rows_free(&rows);
-            return EX_DATAERR;
+            nbad++;
+            continue;
         }
         if (st) {
             fprintf(stderr, "porient %s: %s:%lu: %s\n", cmd, name, (unsigned long)rows.line[k],
                     po_strerror(st));
-            pt_rows_free(&rows);
-            return pt_exit_code(st);
+            if (pt_exit_code(st) != EX_DATAERR) { /* not the line's fault: stop */
+                pt_rows_free(&rows);
+                return pt_exit_code(st);
+            }
+            nbad++;
+            continue;
         }
         if (json)
-            printf("%s[%.17g, %.17g]", k ? ", " : "", x3[0] / x3[2], x3[1] / x3[2]);
+            printf("%s[%.17g, %.17g]", ngood ? ", " : "", x3[0] / x3[2], x3[1] / x3[2]);
         else
             printf("%.17g %.17g\n", x3[0] / x3[2], x3[1] / x3[2]);
+        ngood++;
     }
     if (json)
         printf("]\n");
     pt_rows_free(&rows);
-    return EX_OK;
+    if (nbad)
+        fprintf(stderr, "porient %s: %s: %lu of %lu lines not transferred\n", cmd, name,
+                (unsigned long)nbad, (unsigned long)(nbad + ngood));
+    return nbad ? EX_DATAERR : EX_OK;
 }

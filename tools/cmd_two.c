@@ -61,7 +61,7 @@ int pt_cmd_fundamental(int argc, char **argv)
     }
     if ((rc = pt_robust_check(&est)))
         return rc;
-    if ((rc = pt_load_rows(cmd, file, widths, 1, &rows, &name)))
+    if ((rc = pt_load_rows(cmd, file, widths, 1, 0, &rows, &name)))
         return rc;
     res = malloc(rows.n * sizeof *res + 1);
     if (!res || !split_pairs(&rows, &x1, &x2)) {
@@ -153,7 +153,7 @@ int pt_cmd_relori(int argc, char **argv)
         return rc;
     if (!haveK2)
         memcpy(K2, K1, sizeof K1);
-    if ((rc = pt_load_rows(cmd, file, widths, 1, &rows, &name)))
+    if ((rc = pt_load_rows(cmd, file, widths, 1, 0, &rows, &name)))
         return rc;
     res = malloc(rows.n * sizeof *res + 1);
     if (!res || !split_pairs(&rows, &x1, &x2)) {

@@ -374,8 +374,21 @@ int pt_number(const char *s, size_t n, double *v)
     return end == tmp + n && *v == *v && *v - *v == 0.0;
 }
 
+#define PT_REPORT_MAX 20
+
+/* reports one malformed line (the first PT_REPORT_MAX of an input) */
+static void bad_line(const char *cmd, const pt_input *in, size_t line, pt_rows *out,
+                     const char *fmt, const char *a, int alen)
+{
+    if (++out->nbad > PT_REPORT_MAX)
+        return;
+    fprintf(stderr, "porient %s: %s:%lu: ", cmd, in->name, (unsigned long)line);
+    fprintf(stderr, fmt, alen, a);
+    fputc('\n', stderr);
+}
+
 int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size_t nwidths,
-                 pt_rows *out)
+                 int keep_going, pt_rows *out)
 {
     size_t pos = 0, line = 0, cap = 0, stride = 0, i;
     memset(out, 0, sizeof *out);
@@ -406,10 +419,11 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
                 e++;
             if (!pt_number(s + w, e - w, &vals[k < stride ? k : stride])) {
                 /* pt_number takes decimal numbers only: no NaN, Inf, hex or commas */
-                fprintf(stderr, "porient %s: %s:%lu: not a decimal number: '%.*s'\n", cmd,
-                        in->name, (unsigned long)line, (int)(e - w < 40 ? e - w : 40), s + w);
-                pt_rows_free(out);
-                return EX_DATAERR;
+                bad_line(cmd, in, line, out, "not a decimal number: '%.*s'", s + w,
+                         (int)(e - w < 40 ? e - w : 40));
+                k = 0;
+                w = n + 1; /* the line is left out */
+                break;
             }
             k++;
             w = e;
@@ -425,10 +439,11 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
                 used += (size_t)snprintf(list + used, sizeof list - used, "%s%lu",
                                          w == 0 ? "" : w + 1 == nwidths ? " or " : ", ",
                                          (unsigned long)widths[w]);
-            fprintf(stderr, "porient %s: %s:%lu: expected %s numbers, found %lu\n", cmd,
-                    in->name, (unsigned long)line, list, (unsigned long)k);
-            pt_rows_free(out);
-            return EX_DATAERR;
+            snprintf(list + (used < sizeof list ? used : sizeof list - 1),
+                     sizeof list - (used < sizeof list ? used : sizeof list - 1),
+                     " numbers, found %lu", (unsigned long)k);
+            bad_line(cmd, in, line, out, "expected %.*s", list, (int)sizeof list);
+            continue;
         }
         if (out->n == cap) {
             size_t nc = cap ? 2 * cap : 256;
@@ -452,6 +467,13 @@ int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size
         out->width[out->n] = k;
         out->line[out->n] = line;
         out->n++;
+    }
+    if (out->nbad > PT_REPORT_MAX)
+        fprintf(stderr, "porient %s: %s: %lu malformed lines in all\n", cmd, in->name,
+                (unsigned long)out->nbad);
+    if (out->nbad && !keep_going) {
+        pt_rows_free(out);
+        return EX_DATAERR;
     }
     return EX_OK;
 }

@@ -27,6 +27,7 @@ typedef struct pt_input {
  * stride is the largest width allowed */
 typedef struct pt_rows {
     size_t n, stride;
+    size_t nbad; /* malformed lines, each reported on stderr and left out */
     double *v;
     size_t *width;
     size_t *line;
@@ -39,9 +40,12 @@ int pt_exit_code(po_status st);
  * printed) */
 int pt_load(const char *cmd, const char *path, pt_input *in);
 int pt_number(const char *s, size_t n, double *v);
-/* observation lines with one of the allowed widths; EX_OK or EX_DATAERR (message printed) */
+/* observation lines with one of the allowed widths. Every malformed line is reported
+ * (FILE:LINE: why; the first PT_REPORT_MAX, then their count) and left out; then EX_DATAERR
+ * unless keep_going, where out keeps the good rows and out->nbad counts the bad ones (for
+ * the commands whose lines are independent: transfer). EX_OK, EX_DATAERR, EX_SOFTWARE. */
 int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size_t nwidths,
-                 pt_rows *out);
+                 int keep_going, pt_rows *out);
 void pt_rows_free(pt_rows *r);
 void pt_print_doubles(FILE *f, const double *v, size_t n, const char *sep);
 void pt_json_array(FILE *f, const char *key, const double *v, size_t n);

@@ -388,7 +388,9 @@ def test_bad_data_names_file_and_line(tmp_path):
         r = run(*[str(a).replace("{f}", str(f)) for a in args])
         assert r.returncode == 65, (args, r.returncode, r.stderr)
         assert f"porient {args[0]}: {f}:{line}: " in r.stderr, (args, r.stderr)
-        assert r.stdout == "", (args, r.stdout)
+        per_line = args[0] == "transfer" and args[-1] == "{f}"  # the good lines go on
+        assert (len(r.stdout.splitlines()) == 1) if per_line else r.stdout == "", \
+            (args, r.stdout)
         if "{f}" == args[-1]:
             r = run(*[a for a in args[:-1]], "-", stdin=text)
             assert r.returncode == 65 and f"<stdin>:{line}: " in r.stderr, (args, r.stderr)
@@ -771,3 +773,56 @@ def test_errors_say_why_and_input_is_bounded(tmp_path):
     env["PORIENT_MAX_INPUT"] = str(house.stat().st_size)  # exactly the size: accepted
     r = subprocess.run([tool_path(), "dlt", str(house)], capture_output=True, env=env)
     assert r.returncode == 0
+
+
+def test_every_bad_line_is_reported(tmp_path):
+    """An estimating command reports each malformed line (FILE:LINE) before it gives up
+    with 65, the first 20 and then their count; transfer, whose lines are independent,
+    transfers the good ones and exits 65 at the end (issue 17)."""
+    house = (DATA / "samples" / "house-000.xyz").read_text().splitlines()
+    lines = list(house)
+    for k in (3, 7, 11):
+        lines[k] = "1 2 x 4 5"
+    f = tmp_path / "three-bad.xyz"
+    f.write_text("\n".join(lines) + "\n")
+    r = run("dlt", f)
+    assert r.returncode == 65 and r.stdout == ""
+    for k in (4, 8, 12):
+        assert f"{f}:{k}: not a decimal number: 'x'" in r.stderr, r.stderr
+    many = tmp_path / "many-bad.xyz"
+    many.write_text("1 2 3\n" * 25)
+    r = run("dlt", many)
+    assert r.returncode == 65 and r.stderr.count(": expected 5 numbers, found 3") == 20
+    assert "25 malformed lines in all" in r.stderr
+    X, idx, corners = house_tracks()
+    s = (idx[:, 0] >= 0) & (idx[:, 1] >= 0) & (idx[:, 2] >= 0)
+    x = [corners[v][idx[s, v]] for v in range(3)]
+    trip = tmp_path / "trip.txt"
+    np.savetxt(trip, np.hstack(x))
+    tensor = tmp_path / "T.txt"
+    tensor.write_text(run("trifocal", trip).stdout)
+    rows = [" ".join(f"{v:.6f}" for v in r) for r in np.hstack(x[:2])[:6]]
+    rows[1] = "1 2 3"
+    rows[4] = "nan 1 2 3"
+    pairs = tmp_path / "pairs.txt"
+    pairs.write_text("\n".join(rows) + "\n")
+    r = run("transfer", "--tensor", tensor, pairs)
+    assert r.returncode == 65
+    assert f"{pairs}:2: expected 4 numbers, found 3" in r.stderr
+    assert f"{pairs}:5: not a decimal number: 'nan'" in r.stderr
+    assert "2 of 6 lines not transferred" in r.stderr
+    x3 = np.array(r.stdout.split(), float).reshape(-1, 2)
+    good = [0, 2, 3, 5]
+    assert len(x3) == 4 and np.median(np.linalg.norm(x3 - x[2][good], axis=1)) < 1.0
+
+
+def test_decompose_vgg_from_standard_input():
+    """decompose --from vgg reads standard input without a file or with '-', as every
+    other input (issue 17): the same K, R, X0 as from the file, the image named stdin."""
+    P = HOUSE / "3D" / "house.000.P"
+    ref = run("decompose", "--from", "vgg", P)
+    assert ref.returncode == 0, ref.stderr
+    for args in (["decompose", "--from", "vgg"], ["decompose", "--from", "vgg", "-"]):
+        r = run(*args, stdin=P.read_text())
+        assert r.returncode == 0, r.stderr
+        assert r.stdout.replace("image stdin", "image house.000") == ref.stdout
