@@ -4,6 +4,7 @@
  * The built-in models (F, E, P, T) live in robust_models.c.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -118,9 +119,12 @@ po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *o)
     return PO_OK;
 }
 
+/* the size of a po_robust_model compiled against the header before the residuals hook */
+#define MODEL_SIZE_0 offsetof(po_robust_model, residuals)
+
 static int model_valid(const po_robust_model *m)
 {
-    return m && m->size >= sizeof(po_robust_model) && m->sample_size >= 1 &&
+    return m && m->size >= MODEL_SIZE_0 && m->sample_size >= 1 &&
            m->sample_size <= MAX_SAMPLE && m->model_dim >= 1 && m->model_dim <= MAX_DIM &&
            m->max_models >= 1 && m->max_models <= MAX_MODELS && m->minimal && m->residual &&
            (m->min_refit == 0 || m->min_refit >= m->sample_size);
@@ -143,6 +147,14 @@ size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
         return 0;
     return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
            round_up(sizeof(size_t) * 4 * n) + round_up(n) + ALIGN;
+}
+
+/* the caller's model with the fields beyond its size NULL (ABI growth, robust.h): the
+ * engine reads the copy only */
+static void model_read(const po_robust_model *in, po_robust_model *out)
+{
+    memset(out, 0, sizeof *out);
+    memcpy(out, in, in->size >= sizeof *out ? sizeof *out : MODEL_SIZE_0);
 }
 
 /* po_robust_workspace_size for a caller's model (0 if invalid); its NULL case, the
@@ -188,22 +200,30 @@ static double m_weight(int est, double r2, double c)
     }
 }
 
+/* the residuals of observations i0..i0+cnt−1 (cnt ≤ CHUNK) under the model into r2: by
+ * the model's residuals hook if it has one (one call, not one per observation) */
+static void model_residuals(const po_robust_model *m, void *user, const double *model,
+                            size_t i0, size_t cnt, double *r2)
+{
+    size_t j;
+    if (m->residuals) {
+        m->residuals(user, model, i0, cnt, r2);
+        return;
+    }
+    for (j = 0; j < cnt; j++)
+        r2[j] = m->residual(user, model, i0 + j);
+}
+
 /* Σ ρ(r_i) of the model and, in the same pass, its IRLS weights of nonzero value into
- * idx/w (*k of them); the residuals from batch if given (the same values), else the
- * model's callback */
-static double m_cost_weights(const po_robust_model *m, void *user, poi_residuals_fn batch,
-                             size_t n, int est, double c, const double *model, size_t *idx,
-                             double *w, size_t *k)
+ * idx/w (*k of them) */
+static double m_cost_weights(const po_robust_model *m, void *user, size_t n, int est,
+                             double c, const double *model, size_t *idx, double *w, size_t *k)
 {
     double s = 0.0, r[CHUNK];
     size_t i0, i, j = 0;
     for (i0 = 0; i0 < n; i0 += CHUNK) {
         size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
-        if (batch)
-            batch(user, model, i0, cnt, r);
-        else
-            for (i = 0; i < cnt; i++)
-                r[i] = m->residual(user, model, i0 + i);
+        model_residuals(m, user, model, i0, cnt, r);
         for (i = 0; i < cnt; i++) {
             double r2 = r[i], wi;
             if (!isfinite(r2)) {
@@ -222,26 +242,27 @@ static double m_cost_weights(const po_robust_model *m, void *user, poi_residuals
     return s;
 }
 
-static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn batch, size_t n,
-                      int est, double c, int iterations, size_t *idx, double *w,
-                      double *model);
+static po_status irls(const po_robust_model *m, void *user, size_t n, int est, double c,
+                      int iterations, size_t *idx, double *w, double *model);
 
-po_status poi_irls(const po_robust_model *m, void *user, size_t n, int est, double c,
-                   int iterations, size_t *idx, double *w, double *model)
+po_status poi_irls(const po_robust_model *model, void *user, size_t n, int est, double c,
+                   int iterations, size_t *idx, double *w, double *model_inout)
 {
-    return irls(m, user, NULL, n, est, c, iterations, idx, w, model);
+    po_robust_model m;
+    model_read(model, &m);
+    return irls(&m, user, n, est, c, iterations, idx, w, model_inout);
 }
 
 /* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. The
- * residuals of each model give both its cost and the weights of the next step. */
-static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn batch, size_t n,
-                      int est, double c, int iterations, size_t *idx, double *w,
-                      double *model)
+ * residuals of each model give both its cost and the weights of the next step. m is
+ * read (model_read). */
+static po_status irls(const po_robust_model *m, void *user, size_t n, int est, double c,
+                      int iterations, size_t *idx, double *w, double *model)
 {
     double tmp[MAX_DIM], cost;
     size_t min_refit = m->min_refit ? m->min_refit : m->sample_size, k;
     int it;
-    cost = m_cost_weights(m, user, batch, n, est, c, model, idx, w, &k);
+    cost = m_cost_weights(m, user, n, est, c, model, idx, w, &k);
     for (it = 0; it < iterations; it++) {
         double cnew;
         if (k < min_refit)
@@ -249,7 +270,7 @@ static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn bat
         memcpy(tmp, model, sizeof(double) * m->model_dim);
         if (m->refit(user, k, idx, w, tmp) != 0)
             return it == 0 ? PO_EDEGENERATE : PO_OK;
-        cnew = m_cost_weights(m, user, batch, n, est, c, tmp, idx, w, &k);
+        cnew = m_cost_weights(m, user, n, est, c, tmp, idx, w, &k);
         if (!(cnew < cost))
             break; /* the weighted algebraic refit did not lower ρ: keep the better model */
         memcpy(model, tmp, sizeof(double) * m->model_dim);
@@ -263,9 +284,9 @@ static po_status irls(const po_robust_model *m, void *user, poi_residuals_fn bat
 /* ---- the engine ---- */
 
 typedef struct engine {
-    const po_robust_model *m;
+    const po_robust_model *m; /* &model */
+    po_robust_model model;    /* the caller's, read by model_read */
     void *user;
-    poi_residuals_fn batch; /* optional: the residuals of a run of observations at once */
     size_t n, dim, min_refit;
     size_t cap;       /* the samples drawn at most: max_iterations or auto_cap */
     size_t prosac_tn; /* PROSAC's T_N */
@@ -294,17 +315,10 @@ typedef struct engine {
     size_t delta_n;
 } engine;
 
-/* the residuals of observations i0..i0+cnt−1 under the model into r2 (the model's batch
- * function if it has one: no call per observation) */
+/* the residuals of observations i0..i0+cnt−1 under the model into r2 (model_residuals) */
 static void residuals(const engine *e, const double *model, size_t i0, size_t cnt, double *r2)
 {
-    size_t j;
-    if (e->batch) {
-        e->batch(e->user, model, i0, cnt, r2);
-        return;
-    }
-    for (j = 0; j < cnt; j++)
-        r2[j] = e->m->residual(e->user, model, i0 + j);
+    model_residuals(e->m, e->user, model, i0, cnt, r2);
 }
 
 /* the k-th smallest of a[0..n−1] (k < n; a is reordered): Hoare's FIND, in Wirth's form */
@@ -1177,7 +1191,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
         if (e->o.mestimator != PO_MEST_NONE) {
             double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
             memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-            if (irls(m, e->user, e->batch, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
+            if (irls(m, e->user, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
                     PO_OK &&
                 poi_finite(e->tmp, e->dim))
                 memcpy(e->best, e->tmp, sizeof(double) * e->dim);
@@ -1239,18 +1253,11 @@ po_status poi_ransac_run(const po_robust_model *model, void *user, size_t n,
                          const po_robust_options *o, void *ws, double *model_out,
                          unsigned char *inliers, size_t *n_inliers)
 {
-    return poi_ransac_run_batch(model, user, NULL, n, o, ws, model_out, inliers, n_inliers);
-}
-
-po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_residuals_fn batch,
-                               size_t n, const po_robust_options *o, void *ws,
-                               double *model_out, unsigned char *inliers, size_t *n_inliers)
-{
     engine e;
     memset(&e, 0, sizeof e);
-    e.m = model;
+    model_read(model, &e.model);
+    e.m = &e.model;
     e.user = user;
-    e.batch = batch;
     e.n = n;
     e.dim = model->model_dim;
     e.min_refit = model->min_refit ? model->min_refit : model->sample_size;

@@ -44,14 +44,4 @@ po_status poi_ransac_run(const po_robust_model *model, void *user, size_t n,
                          const po_robust_options *o, void *ws, double *model_out,
                          unsigned char *inliers, size_t *n_inliers);
 
-/* residuals r2[j] of observations i0 + j, j < cnt, under the model: the same values as the
- * model's residual callback, computed in one call (a built-in model's scoring passes) */
-typedef void (*poi_residuals_fn)(void *user, const double *model, size_t i0, size_t cnt,
-                                 double *r2);
-
-/* poi_ransac_run with the model's batch residual function (NULL: the residual callback) */
-po_status poi_ransac_run_batch(const po_robust_model *model, void *user, poi_residuals_fn batch,
-                               size_t n, const po_robust_options *o, void *ws,
-                               double *model_out, unsigned char *inliers, size_t *n_inliers);
-
 #endif

@@ -1106,6 +1106,7 @@ static void f_model(po_robust_model *m)
     m->residual = f_residual;
     m->refit = f_refit;
     m->improve = f_improve; /* the sample check f_degenerate: see there */
+    m->residuals = f_residuals;
 }
 
 po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
@@ -1131,7 +1132,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
         return st;
     f_setup(&d, n, x1, x2, scratch, &o);
     f_model(&m);
-    st = poi_ransac_run_batch(&m, &d, f_residuals, n, &o, ws, G, NULL, NULL);
+    st = poi_ransac_run(&m, &d, n, &o, ws, G, NULL, NULL);
     /* a degenerate run (f_many_to_one) is done again with many-to-one matches set aside
      * (aside: its pass over the points cost 10% of a run at 30% outliers, so only then)
      * and the sample check on every sample */
@@ -1148,7 +1149,7 @@ po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
             f_condition(&d);
         }
         m.degenerate = f_degenerate;
-        st = poi_ransac_run_batch(&m, &d, f_residuals, nk, &o, ws, G, NULL, NULL);
+        st = poi_ransac_run(&m, &d, nk, &o, ws, G, NULL, NULL);
     }
     if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
         st = PO_EDEGENERATE;

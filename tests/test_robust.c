@@ -563,6 +563,164 @@ static void line_refine(void **state)
         assert_true(isfinite(l[i]));
 }
 
+/* ---- the batch-residual hook (po_robust_model.residuals) and the old struct size ---- */
+
+/* the line model's data with a count of the batch hook's calls (line_data first: the line
+ * callbacks take the same user pointer) */
+typedef struct batch_data {
+    line_data line;
+    size_t batch_calls, batch_obs;
+} batch_data;
+
+/* line_residual over observations i0..i0+count−1: the same values, one call */
+static void line_residuals(void *user, const double *l, size_t i0, size_t count, double *r2)
+{
+    batch_data *b = (batch_data *)user;
+    size_t j;
+    assert_true(count >= 1 && count <= 64);
+    b->batch_calls++;
+    b->batch_obs += count;
+    for (j = 0; j < count; j++)
+        r2[j] = line_residual(user, l, i0 + j);
+}
+
+/* po_robust_model as the header declared it before the residuals hook: what a caller
+ * compiled against that header passes */
+typedef struct old_model {
+    size_t size, sample_size, model_dim, max_models, min_refit;
+    int (*minimal)(void *user, const size_t *idx, double *models);
+    double (*residual)(void *user, const double *model, size_t i);
+    int (*refit)(void *user, size_t k, const size_t *idx, const double *w, double *model);
+    int (*degenerate)(void *user, const size_t *idx);
+    int (*improve)(void *user, const size_t *idx, double threshold, double *model);
+} old_model;
+
+/* one run and one refinement of the line model: model, marks, statistics */
+typedef struct line_result {
+    po_status st, st_refine;
+    double l[3], lr[3];
+    unsigned char mask[300];
+    size_t cnt;
+    po_robust_info info;
+} line_result;
+
+static void line_run(const po_robust_model *m, batch_data *b, size_t n, line_result *res)
+{
+    po_robust_options opt;
+    const double start[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 5 / sqrt(1.25)};
+    memset(res, 0, sizeof *res);
+    po_robust_options_init(&opt);
+    opt.seed = 17;
+    res->info.size = sizeof res->info;
+    opt.info = &res->info;
+    res->st = po_ransac(m, b, n, &opt, res->l, res->mask, &res->cnt);
+    memcpy(res->lr, start, sizeof start);
+    res->st_refine = po_robust_refine(m, b, n, PO_MEST_TUKEY, 2.0, 10, NULL, 0, res->lr);
+}
+
+static void assert_same_run(const line_result *a, const line_result *b, size_t n)
+{
+    assert_int_equal(a->st, PO_OK);
+    assert_int_equal(b->st, PO_OK);
+    assert_int_equal(a->st_refine, PO_OK);
+    assert_int_equal(b->st_refine, PO_OK);
+    assert_memory_equal(a->l, b->l, sizeof a->l);
+    assert_memory_equal(a->lr, b->lr, sizeof a->lr);
+    assert_memory_equal(a->mask, b->mask, n);
+    assert_int_equal(a->cnt, b->cnt);
+    assert_int_equal(a->info.iterations, b->info.iterations);
+    assert_int_equal(a->info.models, b->info.models);
+    assert_int_equal(a->info.local_optimizations, b->info.local_optimizations);
+    assert_int_equal(a->info.stop_reason, b->info.stop_reason);
+    assert_memory_equal(&a->info.rms, &b->info.rms, sizeof a->info.rms);
+    assert_memory_equal(&a->info.score, &b->info.score, sizeof a->info.score);
+}
+
+/* the same seed gives the same run with the hook as without it (the hook gives the same
+ * values), and the engine calls it: for the scoring passes, the refits and IRLS */
+static void line_batch_hook(void **state)
+{
+    double p[600];
+    size_t n = 300, calls;
+    batch_data b;
+    po_robust_model m;
+    line_result plain, hooked;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 23);
+    line_scene(&r, n, 150, 0.5, p);
+    memset(&b, 0, sizeof b);
+    b.line.p = p;
+    line_model(&m);
+    line_run(&m, &b, n, &plain);
+    assert_int_equal(b.batch_calls, 0);
+    m.residuals = line_residuals;
+    line_run(&m, &b, n, &hooked);
+    assert_same_run(&plain, &hooked, n);
+    /* every call but the last of a pass covers 64 observations: the passes over all 300
+     * give 4 of 64 and one of 44 */
+    assert_true(b.batch_calls >= 5 && b.batch_obs >= n);
+    /* po_robust_refine alone uses it too */
+    calls = b.batch_calls;
+    hooked.lr[2] += 1.0;
+    assert_int_equal(po_robust_refine(&m, &b, n, PO_MEST_HUBER, 2.0, 3, NULL, 0, hooked.lr),
+                     PO_OK);
+    assert_true(b.batch_calls > calls);
+    assert_true(po_robust_workspace_size(&m, n) > 0);
+}
+
+/* a struct of the old size, which ends at improve: accepted, and nothing beyond it is
+ * read (a residuals pointer behind it, as garbage in an old caller's memory, is not
+ * called); a size between the two is an old one; a size shorter than the old struct is
+ * refused */
+static void line_old_model_size(void **state)
+{
+    double p[600];
+    size_t n = 300;
+    batch_data b;
+    po_robust_model m, cur;
+    struct {
+        old_model old;
+        void (*beyond)(void *user, const double *model, size_t i0, size_t count, double *r2);
+    } mem;
+    line_result plain, old;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 23);
+    line_scene(&r, n, 150, 0.5, p);
+    memset(&b, 0, sizeof b);
+    b.line.p = p;
+    line_model(&m);
+    line_run(&m, &b, n, &plain);
+    memset(&mem, 0, sizeof mem);
+    mem.old.size = sizeof mem.old;
+    mem.old.sample_size = m.sample_size;
+    mem.old.model_dim = m.model_dim;
+    mem.old.max_models = m.max_models;
+    mem.old.min_refit = m.min_refit;
+    mem.old.minimal = m.minimal;
+    mem.old.residual = m.residual;
+    mem.old.refit = m.refit;
+    mem.old.degenerate = m.degenerate;
+    mem.beyond = line_residuals;
+    assert_int_equal(sizeof mem.old, offsetof(po_robust_model, residuals));
+    line_run((const po_robust_model *)(const void *)&mem.old, &b, n, &old);
+    assert_same_run(&plain, &old, n);
+    assert_int_equal(b.batch_calls, 0);
+    assert_int_equal(po_robust_workspace_size((const po_robust_model *)(const void *)&mem.old, n),
+                     po_robust_workspace_size(&m, n));
+    /* the new struct with an old size: residuals not read */
+    cur = m;
+    cur.residuals = line_residuals;
+    cur.size = offsetof(po_robust_model, residuals) + 1;
+    line_run(&cur, &b, n, &old);
+    assert_same_run(&plain, &old, n);
+    assert_int_equal(b.batch_calls, 0);
+    cur.size = offsetof(po_robust_model, residuals) - 1;
+    assert_int_equal(po_ransac(&cur, &b, n, NULL, old.l, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_robust_workspace_size(&cur, n), 0);
+}
+
 /* ---- scenes of two and three views ---- */
 
 typedef struct scene {
@@ -1921,6 +2079,8 @@ int main(void)
         cmocka_unit_test(line_bad_input),
         cmocka_unit_test(false_consensus_unconfirmed),
         cmocka_unit_test(line_refine),
+        cmocka_unit_test(line_batch_hook),
+        cmocka_unit_test(line_old_model_size),
         cmocka_unit_test(fundamental_outlier_levels),
         cmocka_unit_test(fundamental_prosac_stops_early),
         cmocka_unit_test(fundamental_reproducible),

@@ -48,7 +48,10 @@ extern "C" {
  * observations are indices 0..n−1 into the caller's data. Fill all fields (zero the struct
  * first: a NULL optional callback is simply not used).
  *
- * size         sizeof(po_robust_model): later versions may append fields.
+ * size         sizeof(po_robust_model). The engine reads only the fields that size covers and
+ *              takes the rest as NULL: a model compiled against an older header, which ends
+ *              at improve, keeps working (without the residuals hook). Later versions may
+ *              append more optional fields.
  * sample_size  m, the number of observations of a minimal sample (1 ≤ m ≤ 64).
  * model_dim    doubles per model (1..256).
  * max_models   the most models the minimal solver can return (1..64).
@@ -61,13 +64,34 @@ extern "C" {
  * refit        optional: the (weighted) non-minimal estimate from the k ≥ min_refit
  *              observations idx[0..k−1] with weights w (w NULL: all 1); on entry model holds
  *              the current estimate (a start for iterative refits), on success it is
- *              overwritten. Returns 0 on success, nonzero if no estimate (model untouched).
+ *              overwritten. Returns PO_OK (0) on success; any other value (a po_status saying
+ *              why, PO_EDEGENERATE for instance) means no estimate, model untouched.
  *              Without refit, local optimisation and the M-estimator are skipped.
  * degenerate   optional: nonzero if the minimal sample idx[0..m−1] is degenerate (skipped).
  * improve      optional: called when the model from sample idx became the best so far; may
  *              replace it by a better one (DEGENSAC's plane-and-parallax for F) and returns
  *              nonzero if it did; the engine scores the replacement and keeps the better.
  *              threshold is the inlier threshold (residual ≤ threshold² is an inlier).
+ * residuals    optional (appended; covered by size ≥ sizeof(po_robust_model)): the squared
+ *              residuals of the `count` consecutive observations i0..i0+count−1 under the
+ *              model into r2[0..count−1] (count ≤ 64), in one call — for a model whose
+ *              residual is cheap against a call per observation, or that can compute several
+ *              at once (the built-in F: its SSE2 Sampson pass). When set, the engine uses it
+ *              for every pass over consecutive observations: the scoring of hypotheses, the
+ *              inlier sets of local optimisation and refits, the IRLS weights
+ *              (po_robust_refine too) and the final marks; residual stays required and is
+ *              used where single observations are visited (Wald's SPRT walks them in a
+ *              pseudo-random order). It must fill all count values with what residual
+ *              gives, r2[j] = residual(user, model, i0 + j) (NaN alike): the engine mixes
+ *              the two, so values that differ make the result depend on which it called.
+ *
+ * Return values, one rule for every hook: a hook returns what it computes — residual the
+ * value, minimal how many models it wrote —; a hook that answers a question (degenerate: is
+ * the sample degenerate; improve: was the model replaced) returns nonzero for yes and 0 for
+ * no, as C's conditions do; a hook that performs a step which can fail (refit) returns a
+ * po_status as every function of the library does, PO_OK = 0 for success (the engine treats
+ * every other value alike: no estimate; po_robust_refine reports a failed first step as
+ * PO_EDEGENERATE); a hook that cannot fail (residuals) returns nothing.
  */
 typedef struct po_robust_model {
     size_t size;
@@ -80,6 +104,8 @@ typedef struct po_robust_model {
     int (*refit)(void *user, size_t k, const size_t *idx, const double *w, double *model);
     int (*degenerate)(void *user, const size_t *idx);
     int (*improve)(void *user, const size_t *idx, double threshold, double *model);
+    /* appended fields (ABI growth: read only when size covers them) */
+    void (*residuals)(void *user, const double *model, size_t i0, size_t count, double *r2);
 } po_robust_model;
 
 /* ---- options and statistics ---- */

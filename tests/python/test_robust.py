@@ -178,6 +178,25 @@ def test_python_plugin_model_line():
     l2 = porient.robust_refine(n, 3, residual, refit, l + [0, 0, 1.5], c=2.0, sample_size=2)
     assert abs(abs(l2[2]) - abs(l[2])) < 0.2
 
+    # the batch hook: the same values in one call per run of observations, so the same run
+    calls = []
+
+    def residuals(l, i0, count):
+        calls.append(count)
+        p = pts[i0:i0 + count]
+        return (l[0] * p[:, 0] + l[1] * p[:, 1] + l[2]) ** 2
+
+    lb, binfo = porient.ransac(n, 2, 3, minimal, residual, refit=refit, threshold=1.0,
+                               max_iterations=200, residuals=residuals)
+    assert calls and max(calls) <= 64
+    assert np.array_equal(lb, l) and np.array_equal(binfo["inliers"], info["inliers"])
+    assert {k: v for k, v in binfo.items() if k != "inliers"} == \
+        {k: v for k, v in info.items() if k != "inliers"}
+    calls.clear()
+    lb2 = porient.robust_refine(n, 3, residual, refit, l + [0, 0, 1.5], c=2.0, sample_size=2,
+                                residuals=residuals)
+    assert calls and np.array_equal(lb2, l2)
+
 
 def test_refine_builtin_models():
     rng = np.random.default_rng(51)

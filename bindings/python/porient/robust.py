@@ -39,6 +39,8 @@ _REFIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_size_t, _c_siz
 _DEGENERATE = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, _c_size_p)
 _IMPROVE = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, _c_size_p, ctypes.c_double,
                             c_double_p)
+_RESIDUALS = ctypes.CFUNCTYPE(None, ctypes.c_void_p, c_double_p, ctypes.c_size_t,
+                              ctypes.c_size_t, c_double_p)
 
 
 class _Info(ctypes.Structure):
@@ -66,7 +68,7 @@ class _Model(ctypes.Structure):
                 ("model_dim", ctypes.c_size_t), ("max_models", ctypes.c_size_t),
                 ("min_refit", ctypes.c_size_t), ("minimal", _MINIMAL),
                 ("residual", _RESIDUAL), ("refit", _REFIT), ("degenerate", _DEGENERATE),
-                ("improve", _IMPROVE)]
+                ("improve", _IMPROVE), ("residuals", _RESIDUALS)]
 
 
 _options_init = fn("po_robust_options_init", None, ctypes.POINTER(_Options))
@@ -283,7 +285,7 @@ class _PyModel:
     """Adapts Python callables to the C model interface (exceptions count as failures)."""
 
     def __init__(self, sample_size, model_dim, max_models, min_refit, minimal, residual, refit,
-                 degenerate):
+                 degenerate, residuals=None):
         self.dim = model_dim
         m = _Model()
         m.size = ctypes.sizeof(_Model)
@@ -335,6 +337,16 @@ class _PyModel:
             except Exception:  # noqa: BLE001
                 return 1
 
+        def c_residuals(_u, model, i0, count, r2):
+            try:
+                r = np.asarray(residuals(np.ctypeslib.as_array(model, (model_dim,)).copy(),
+                                         int(i0), int(count)), dtype=np.float64).reshape(-1)
+                if r.size != count:
+                    raise ValueError("residuals must return count values")
+            except Exception:  # noqa: BLE001 — outliers, as c_residual's failures
+                r = np.full(count, np.inf)
+            np.ctypeslib.as_array(r2, (count,))[:] = r
+
         self._cbs = [_MINIMAL(c_minimal), _RESIDUAL(c_residual)]
         m.minimal, m.residual = self._cbs
         if refit is not None:
@@ -343,19 +355,26 @@ class _PyModel:
         if degenerate is not None:
             self._cbs.append(_DEGENERATE(c_degenerate))
             m.degenerate = self._cbs[-1]
+        if residuals is not None:
+            self._cbs.append(_RESIDUALS(c_residuals))
+            m.residuals = self._cbs[-1]
         self.model = m
 
 
 def ransac(n, sample_size, model_dim, minimal, residual, refit=None, degenerate=None,
            max_models=1, min_refit=0, threshold=1.0, seed=0, confidence=0.999,
            max_iterations=0, scoring=SCORE_MSAC, local_optimization=True,
-           mestimator=MEST_TUKEY, mestimator_scale=0.0, quality=None, progress=None):
+           mestimator=MEST_TUKEY, mestimator_scale=0.0, quality=None, progress=None,
+           residuals=None):
     """The generic engine over a model of Python callables (the plug-in point):
     minimal(idx) -> list of models (each model_dim values), residual(model, i) -> squared
     residual (threshold² units), optional refit(idx, w, current) -> model or None, optional
-    degenerate(idx) -> bool. Returns (model, info)."""
+    degenerate(idx) -> bool, optional residuals(model, i0, count) -> the count squared
+    residuals of observations i0..i0+count−1 at once (the batch hook: the same values as
+    residual, one call per up to 64 observations in the scoring passes). Returns
+    (model, info)."""
     pm = _PyModel(sample_size, model_dim, max_models, min_refit, minimal, residual, refit,
-                  degenerate)
+                  degenerate, residuals)
     out = np.empty(model_dim)
     info = _run(lambda *a: _c_ransac(ctypes.byref(pm.model), None, *a), "ransac", int(n),
                 (int(n),), out,
@@ -382,9 +401,10 @@ def workspace_size(n, sample_size=None, model_dim=None, max_models=1):
 
 
 def robust_refine(n, model_dim, residual, refit, start, mestimator=MEST_TUKEY, c=1.0,
-                  iterations=10, sample_size=1, min_refit=0):
+                  iterations=10, sample_size=1, min_refit=0, residuals=None):
     """M-estimator IRLS over all n observations of a Python model (see ransac), from start."""
-    pm = _PyModel(sample_size, model_dim, 1, min_refit, lambda idx: [], residual, refit, None)
+    pm = _PyModel(sample_size, model_dim, 1, min_refit, lambda idx: [], residual, refit, None,
+                  residuals)
     m = np.ascontiguousarray(start, dtype=np.float64).reshape(-1).copy()
     if m.size != model_dim:
         raise ValueError(f"start must have {model_dim} values")
