@@ -268,7 +268,7 @@ static po_status irls(const po_robust_model *m, void *user, size_t n, int est, d
         if (k < min_refit)
             return it == 0 ? PO_ETOOFEW : PO_OK;
         memcpy(tmp, model, sizeof(double) * m->model_dim);
-        if (m->refit(user, k, idx, w, tmp) != 0)
+        if (m->refit(user, k, idx, w, tmp) != PO_OK)
             return it == 0 ? PO_EDEGENERATE : PO_OK;
         cnew = m_cost_weights(m, user, n, est, c, tmp, idx, w, &k);
         if (!(cnew < cost))
@@ -614,7 +614,7 @@ static void polish(engine *e, double *model)
                     e->w[k++] = m_weight(PO_MEST_TUKEY, r[j], 3.0 * e->t);
                 }
         }
-        if (k < e->min_refit || e->m->refit(e->user, k, e->idx, e->w, model) != 0)
+        if (k < e->min_refit || e->m->refit(e->user, k, e->idx, e->w, model) != PO_OK)
             return;
     }
 }
@@ -632,7 +632,7 @@ static void lo_iterate(engine *e, int full)
     for (it = 0; it < LO_ITER && k >= e->min_refit; it++) {
         size_t knew, *t;
         memcpy(e->lo, e->best, sizeof(double) * e->dim);
-        if (e->m->refit(e->user, k, e->inl, NULL, e->lo) != 0 ||
+        if (e->m->refit(e->user, k, e->inl, NULL, e->lo) != PO_OK ||
             !try_accept_collect(e, e->lo, e->idx, &knew))
             break;
         t = e->inl; /* the new best's inliers are in idx: swap the two scratch arrays */
@@ -677,7 +677,7 @@ static int lo_inner(engine *e, size_t reps)
             e->inl[r] = t;
         }
         memcpy(e->lo, e->best, sizeof(double) * e->dim);
-        if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == 0)
+        if (e->m->refit(e->user, s, e->inl, NULL, e->lo) == PO_OK)
             try_accept(e, e->lo, 0);
     }
     if (!(e->best_cost < before))
@@ -749,7 +749,7 @@ static int rescue(engine *e, const double *model, size_t count)
         return 0;
     memcpy(e->tmp, model, sizeof(double) * e->dim);
     k = collect(e, e->tmp, e->t2, e->inl);
-    if (k < e->min_refit || e->m->refit(e->user, k, e->inl, NULL, e->tmp) != 0)
+    if (k < e->min_refit || e->m->refit(e->user, k, e->inl, NULL, e->tmp) != PO_OK)
         return 0;
     return try_accept(e, e->tmp, 0);
 }
@@ -1028,16 +1028,11 @@ static void engine_layout(engine *e, void *ws)
     e->isin = (unsigned char *)(void *)(e->order + e->n);
 }
 
-/* the sampling loop, the final refit and the M-estimation; ws is big enough */
-static po_status run(engine *e, void *ws, double *model_out, unsigned char *inliers,
-                     size_t *n_inliers)
+/* the state of a run before its first sample: the identity order (PROSAC: by quality), the
+ * seeded PRNG, the SPRT's starting ε and δ, no best model */
+static void run_init(engine *e, void *ws, prosac *ps)
 {
-    const po_robust_model *m = e->m;
-    size_t smp[MAX_SAMPLE], it, bound = e->cap, i, n = e->n, k, n_in, produced = 0;
-    int stop;
-    double ss, msac;
-    prosac ps = {0, 0.0, 0.0};
-
+    size_t i, n = e->n;
     engine_layout(e, ws);
     e->confirmed = 0;
     for (i = 0; i < n; i++)
@@ -1045,7 +1040,7 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     if (e->o.quality) {
         sort_by_quality(e->o.quality, e->perm, n);
         memcpy(e->order, e->perm, sizeof(size_t) * n);
-        prosac_init(&ps, m->sample_size, n, e->prosac_tn);
+        prosac_init(ps, e->m->sample_size, n, e->prosac_tn);
         prosac_imin_table(e);
     }
     poi_rng_seed(&e->rng, e->o.seed);
@@ -1059,12 +1054,100 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     e->have_best = 0;
     e->best_cost = HUGE_VAL;
     e->best_count = 0;
+}
 
-    /* the adaptive bound ends the run only on a confirmed consensus (see sample_inside) */
+/*
+ * One hypothesis c from the sample smp (inside of whose observations are inliers of the
+ * best, which had count_before inliers): the SPRT or a full score, the confirmation of the
+ * best's consensus, and if it becomes the best (or a runner-up is rescued) DEGENSAC's
+ * improve, LO and the SPRT's new ε. Returns 1 if the best changed hands (the bound is then
+ * recomputed), else 0.
+ */
+static int hypothesis(engine *e, const double *c, const size_t *smp, size_t inside,
+                      size_t count_before)
+{
+    const po_robust_model *m = e->m;
+    double cost;
+    size_t count;
+    int sp = e->sprt ? sprt_pass(e, c, &cost, &count) : 2;
+    if (sp == 0) {
+        e->models++;
+        return 0;
+    }
+    if (sp == 2) /* count is short of the truth if the score bailed: no confirmation */
+        cost = score(e, c, e->have_best ? e->best_cost : HUGE_VAL, &count);
+    if (inside == m->sample_size && !e->confirmed &&
+        (count_before <= m->sample_size || /* nothing beyond a sample (n = m) */
+         (count > m->sample_size &&
+          (double)(count - m->sample_size) >=
+              CONFIRM_FRAC * (double)(count_before - m->sample_size))))
+        e->confirmed = 2; /* confirms the best of this sample's draw */
+    if (!accept_scored(e, c, cost, count, 0) && !rescue(e, c, count))
+        return 0;
+    if (e->o.degeneracy && m->improve) {
+        memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+        if (m->improve(e->user, smp, e->t, e->tmp))
+            try_accept(e, e->tmp, 0);
+    }
+    if (e->o.local_optimization)
+        local_optimize(e, 0, 0);
+    if (e->sprt) { /* ε of the test: the inlier ratio of the best model (after LO) */
+        double eps = (double)e->best_count / (double)e->n;
+        e->eps = eps > 0.01 ? (eps < 0.99 ? eps : 0.99) : 0.01;
+        sprt_threshold(e);
+    }
+    return 1;
+}
+
+/* sample it + 1 (0-based it): drawn, checked, solved, each of its models a hypothesis;
+ * *bound follows a new best, *produced counts the finite models so far */
+static void sample(engine *e, prosac *ps, size_t it, size_t *bound, size_t *produced)
+{
+    const po_robust_model *m = e->m;
+    size_t smp[MAX_SAMPLE], inside;
+    size_t count_before = e->best_count, accepts_before = e->accepts;
+    int nm, j;
+    if (e->o.quality)
+        prosac_draw(e, ps, it + 1, smp);
+    else
+        draw(e, e->n, m->sample_size, smp);
+    if (e->o.degeneracy && m->degenerate && m->degenerate(e->user, smp))
+        return;
+    inside = e->have_best ? sample_inside(e, smp) : 0;
+    nm = m->minimal(e->user, smp, e->cand);
+    if (nm > (int)m->max_models)
+        nm = (int)m->max_models;
+    for (j = 0; j < nm; j++) {
+        const double *c = e->cand + (size_t)j * e->dim;
+        if (!poi_finite(c, e->dim))
+            continue;
+        (*produced)++;
+        if (hypothesis(e, c, smp, inside, count_before)) {
+            *bound = iteration_bound(e);
+            if (e->o.quality)
+                *bound = prosac_bound(e, *bound);
+        }
+    }
+    if (e->accepts != accepts_before) {
+        /* a new best: its consensus needs a confirmation of its own, unless it refines
+         * one that was confirmed (a model from a sample of its inliers, which
+         * explains half of them or more; one observation of the sample may lie
+         * beyond the threshold, as 28% of the all-inlier 7-point samples do at
+         * σ = t/2) */
+        e->confirmed = e->confirmed && inside + 1 >= m->sample_size ? 1 : 0;
+        flag_inliers(e);
+    } else if (e->confirmed == 2) {
+        e->confirmed = 1;
+    }
+}
+
+/* the sampling loop: samples until the adaptive bound (on a confirmed consensus, see
+ * sample_inside) or the cap; *iterations the samples drawn. PO_ECANCELLED (info filled)
+ * if the progress callback asked for it */
+static po_status sample_loop(engine *e, prosac *ps, size_t *iterations)
+{
+    size_t it, bound = e->cap, produced = 0;
     for (it = 0; it < bound || (!e->confirmed && it < e->cap); it++) {
-        int nm, j;
-        size_t inside;
-        size_t count_before = e->best_count, accepts_before = e->accepts;
         /* degenerate data (every sample rejected, or no solution from any): give up after
          * NO_MODEL_SAMPLES rather than draw to the automatic cap (10⁶ samples, seconds);
          * a random sample of data in general position gives a model, inliers or not */
@@ -1074,134 +1157,71 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
             fill_info(e, e->o.info, it, PO_STOP_CANCELLED, e->best_count, 0.0, e->best_cost);
             return PO_ECANCELLED;
         }
-        if (e->o.quality)
-            prosac_draw(e, &ps, it + 1, smp);
-        else
-            draw(e, n, m->sample_size, smp);
-        if (e->o.degeneracy && m->degenerate && m->degenerate(e->user, smp))
-            continue;
-        inside = e->have_best ? sample_inside(e, smp) : 0;
-        nm = m->minimal(e->user, smp, e->cand);
-        if (nm > (int)m->max_models)
-            nm = (int)m->max_models;
-        for (j = 0; j < nm; j++) {
-            const double *c = e->cand + (size_t)j * e->dim;
-            double cost;
-            size_t count;
-            int sp;
-            if (!poi_finite(c, e->dim))
-                continue;
-            produced++;
-            sp = e->sprt ? sprt_pass(e, c, &cost, &count) : 2;
-            if (sp == 0) {
-                e->models++;
-                continue;
-            }
-            if (sp == 2) /* count is short of the truth if the score bailed: no confirmation */
-                cost = score(e, c, e->have_best ? e->best_cost : HUGE_VAL, &count);
-            if (inside == m->sample_size && !e->confirmed &&
-                (count_before <= m->sample_size || /* nothing beyond a sample (n = m) */
-                 (count > m->sample_size &&
-                  (double)(count - m->sample_size) >=
-                      CONFIRM_FRAC * (double)(count_before - m->sample_size))))
-                e->confirmed = 2; /* confirms the best of this sample's draw */
-            if (!accept_scored(e, c, cost, count, 0) && !rescue(e, c, count))
-                continue;
-            if (e->o.degeneracy && m->improve) {
-                memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-                if (m->improve(e->user, smp, e->t, e->tmp))
-                    try_accept(e, e->tmp, 0);
-            }
-            if (e->o.local_optimization)
-                local_optimize(e, 0, 0);
-            if (e->sprt) { /* ε of the test: the inlier ratio of the best model (after LO) */
-                double eps = (double)e->best_count / (double)n;
-                e->eps = eps > 0.01 ? (eps < 0.99 ? eps : 0.99) : 0.01;
-                sprt_threshold(e);
-            }
-            bound = iteration_bound(e);
-            if (e->o.quality)
-                bound = prosac_bound(e, bound);
-        }
-        if (e->accepts != accepts_before) {
-            /* a new best: its consensus needs a confirmation of its own, unless it refines
-             * one that was confirmed (a model from a sample of its inliers, which
-             * explains half of them or more; one observation of the sample may lie
-             * beyond the threshold, as 28% of the all-inlier 7-point samples do at
-             * σ = t/2) */
-            e->confirmed = e->confirmed && inside + 1 >= m->sample_size ? 1 : 0;
-            flag_inliers(e);
-        } else if (e->confirmed == 2) {
-            e->confirmed = 1;
-        }
+        sample(e, ps, it, &bound, &produced);
     }
-    e->sampled_count = e->best_count;
+    *iterations = it;
+    return PO_OK;
+}
+
+/* why the sampling stopped after it samples */
+static int stop_reason(const engine *e, size_t it)
+{
     /* the cap, not the bound, ended the run: the requested confidence was not reached */
     if (it >= e->cap && !(e->kbound <= (double)e->cap))
-        stop = PO_STOP_MAX_ITERATIONS;
-    else if (it >= e->cap && !e->confirmed)
-        stop = PO_STOP_UNCONFIRMED;
-    else
-        stop = PO_STOP_CONFIDENCE;
-    /* every hypothesis fell to the SPRT (a short run): the one that looked best */
-    if (!e->have_best && e->rej_frac >= 0.0) {
-        memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
-        try_accept(e, e->tmp, 0);
-    }
-    /* the full local optimisation of the final best (the SPRT makes new bests, and so LO
-     * runs, rarer; the best may have come straight from a minimal sample; and on weakly
-     * determined pairs the inner samples still gain: VGG 0-3 of test_robust) */
-    if (e->have_best && e->o.local_optimization)
-        local_optimize(e, 1, it);
-    if (!e->have_best) {
-        fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
-        return PO_EDEGENERATE;
-    }
+        return PO_STOP_MAX_ITERATIONS;
+    if (it >= e->cap && !e->confirmed)
+        return PO_STOP_UNCONFIRMED;
+    return PO_STOP_CONFIDENCE;
+}
 
-    /*
-     * Final least squares on the inliers, iterated while the inlier set changes (up to four
-     * refits, each from the previous model: the Sampson reweighting of the built-in refits
-     * converges this way). Accepted like every RANSAC's final fit, without a score test: the
-     * truncated MSAC cost is a poor judge between nearly equal models; reverted only if it
-     * loses more than 10% of the inliers (a refit that broke down). Skipped after a local
-     * optimisation when an M-estimator follows: lo_iterate has just done the same, and the
-     * M-estimator starts from its result (the same accuracy on test_robust's and
-     * bench_robust's scenes, four refits fewer).
-     */
-    if (m->refit && !(e->o.local_optimization && e->o.mestimator != PO_MEST_NONE)) {
-        size_t k0 = collect(e, e->best, e->t2, e->inl), pass;
-        int ok = 0;
-        k = k0;
-        memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-        for (pass = 0; pass < 4 && k >= e->min_refit; pass++) {
-            size_t knew;
-            if (m->refit(e->user, k, e->inl, NULL, e->tmp) != 0 || !poi_finite(e->tmp, e->dim))
-                break;
-            memcpy(e->lo, e->tmp, sizeof(double) * e->dim);
-            ok = 1;
-            knew = collect(e, e->tmp, e->t2, e->inl);
-            if (knew == k)
-                break;
-            k = knew;
-        }
-        if (ok && (double)collect(e, e->lo, e->t2, e->idx) >= 0.9 * (double)k0)
-            memcpy(e->best, e->lo, sizeof(double) * e->dim);
+/*
+ * Final least squares on the inliers, iterated while the inlier set changes (up to four
+ * refits, each from the previous model: the Sampson reweighting of the built-in refits
+ * converges this way). Accepted like every RANSAC's final fit, without a score test: the
+ * truncated MSAC cost is a poor judge between nearly equal models; reverted only if it
+ * loses more than 10% of the inliers (a refit that broke down). Skipped after a local
+ * optimisation when an M-estimator follows: lo_iterate has just done the same, and the
+ * M-estimator starts from its result (the same accuracy on test_robust's and
+ * bench_robust's scenes, four refits fewer).
+ */
+static void final_refit(engine *e)
+{
+    const po_robust_model *m = e->m;
+    size_t k0 = collect(e, e->best, e->t2, e->inl), pass, k = k0;
+    int ok = 0;
+    memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+    for (pass = 0; pass < 4 && k >= e->min_refit; pass++) {
+        size_t knew;
+        if (m->refit(e->user, k, e->inl, NULL, e->tmp) != PO_OK ||
+            !poi_finite(e->tmp, e->dim))
+            break;
+        memcpy(e->lo, e->tmp, sizeof(double) * e->dim);
+        ok = 1;
+        knew = collect(e, e->tmp, e->t2, e->inl);
+        if (knew == k)
+            break;
+        k = knew;
     }
-    if (m->refit) {
-        if (e->o.mestimator != PO_MEST_NONE) {
-            double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
-            memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-            if (irls(m, e->user, n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) ==
-                    PO_OK &&
-                poi_finite(e->tmp, e->dim))
-                memcpy(e->best, e->tmp, sizeof(double) * e->dim);
-        }
-    }
+    if (ok && (double)collect(e, e->lo, e->t2, e->idx) >= 0.9 * (double)k0)
+        memcpy(e->best, e->lo, sizeof(double) * e->dim);
+}
 
-    /* inliers, RMS and MSAC cost of the final model */
-    n_in = 0;
-    ss = 0.0;
-    msac = 0.0;
+/* the final M-estimator refinement over all observations (kept if it stays finite) */
+static void final_mestimate(engine *e)
+{
+    double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
+    memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+    if (irls(e->m, e->user, e->n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) == PO_OK &&
+        poi_finite(e->tmp, e->dim))
+        memcpy(e->best, e->tmp, sizeof(double) * e->dim);
+}
+
+/* the outputs of the final model: its inliers, RMS and MSAC cost (and the statistics) */
+static void final_marks(engine *e, size_t it, int stop, double *model_out,
+                        unsigned char *inliers, size_t *n_inliers)
+{
+    size_t i, n = e->n, n_in = 0;
+    double ss = 0.0, msac = 0.0;
     for (i = 0; i < n; i++) {
         double r2;
         int in;
@@ -1221,7 +1241,49 @@ static po_status run(engine *e, void *ws, double *model_out, unsigned char *inli
     if (n_inliers)
         *n_inliers = n_in;
     fill_info(e, e->o.info, it, stop, n_in, n_in ? sqrt(ss / (double)n_in) : 0.0, msac);
+}
+
+/* after it samples: the final local optimisation, refit and M-estimation, the outputs */
+static po_status finish(engine *e, size_t it, double *model_out, unsigned char *inliers,
+                        size_t *n_inliers)
+{
+    int stop;
+    e->sampled_count = e->best_count;
+    stop = stop_reason(e, it);
+    /* every hypothesis fell to the SPRT (a short run): the one that looked best */
+    if (!e->have_best && e->rej_frac >= 0.0) {
+        memcpy(e->tmp, e->lo, sizeof(double) * e->dim);
+        try_accept(e, e->tmp, 0);
+    }
+    /* the full local optimisation of the final best (the SPRT makes new bests, and so LO
+     * runs, rarer; the best may have come straight from a minimal sample; and on weakly
+     * determined pairs the inner samples still gain: VGG 0-3 of test_robust) */
+    if (e->have_best && e->o.local_optimization)
+        local_optimize(e, 1, it);
+    if (!e->have_best) {
+        fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
+        return PO_EDEGENERATE;
+    }
+    if (e->m->refit && !(e->o.local_optimization && e->o.mestimator != PO_MEST_NONE))
+        final_refit(e);
+    if (e->m->refit && e->o.mestimator != PO_MEST_NONE)
+        final_mestimate(e);
+    final_marks(e, it, stop, model_out, inliers, n_inliers);
     return PO_OK;
+}
+
+/* a run: init, the sampling loop, finish; ws is big enough */
+static po_status run(engine *e, void *ws, double *model_out, unsigned char *inliers,
+                     size_t *n_inliers)
+{
+    prosac ps = {0, 0.0, 0.0};
+    size_t it;
+    po_status st;
+    run_init(e, ws, &ps);
+    st = sample_loop(e, &ps, &it);
+    if (st != PO_OK)
+        return st;
+    return finish(e, it, model_out, inliers, n_inliers);
 }
 
 po_status poi_workspace_get(const po_robust_options *o, size_t need, void **ws, void **mem)
