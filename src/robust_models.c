@@ -216,6 +216,89 @@ static void marks_all(const po_robust_model *m, void *d, size_t n, double t2,
         info->score = msac;
 }
 
+/* ---- the built-in models as table entries (builtin_ransac, builtin_refine) ---- */
+
+/* the caller's arrays of a built-in model: the observations (F, E: x1, x2; P: x, X; T: x1,
+ * x2, x3; rows of homogeneous coordinates) and E's calibrations K1, K2 */
+typedef struct builtin_in {
+    const double *a[3];
+    const double *K[2];
+} builtin_in;
+
+struct builtin;
+
+/* a robust run of a built-in model: the model's data d over the n observations in, with the
+ * resolved options o, the workspace ws and its scratch tail (builtin_begin) */
+typedef struct builtin_run {
+    const struct builtin *b;
+    void *d;
+    const builtin_in *in;
+    size_t n;
+    po_robust_options o;
+    void *ws;
+    double *scratch;
+} builtin_run;
+
+/*
+ * A built-in model, described once for its po_ransac_* and po_refine_* entry points (one
+ * skeleton for the eight: builtin_ransac, builtin_refine). The fewest observations come
+ * from the model: its sample_size for a robust run, its min_refit for a refinement (and for
+ * the observations kept after a set-aside).
+ */
+typedef struct builtin {
+    const po_robust_model *model;
+    size_t arrays;  /* observation arrays in builtin_in.a */
+    size_t cols[3]; /* doubles per observation of each (homogeneous: a point of cols − 1) */
+    size_t calib;   /* 3×3 calibrations in builtin_in.K */
+    size_t out;     /* doubles of the public model: the first out of the model's */
+    /* optional: what the arrays must also satisfy (E: invertible K, into d), checked before
+     * any memory is taken; its status ends the call */
+    po_status (*prepare)(void *d, const builtin_in *in);
+    /* the model's data d over the n observations; scratch the 12n doubles of the model */
+    void (*setup)(void *d, const builtin_in *in, size_t n, double *scratch,
+                  const po_robust_options *o);
+    /* the k kept observations of a set-aside (aside) in front of the data */
+    void (*keep)(void *d, const aside *a, size_t k, double *scratch);
+    /* the robust estimate on the set-up data into model (aside_run, or F's f_run) */
+    po_status (*run)(builtin_run *r, double *model, unsigned char *inliers, size_t *n_inliers);
+    /* optional: a refinement's start model from the caller's (E: its F); NULL: the copy */
+    void (*start)(const void *d, const double *out, double *model);
+} builtin;
+
+/* the many-to-one observations of the run set aside (aside): the kept ones moved to the
+ * front of the model's data and qualities; their count (r->n: none set aside) */
+static size_t set_aside(builtin_run *r, aside *a)
+{
+    const builtin *b = r->b;
+    size_t j, k;
+    aside_layout(r->scratch, r->n, a);
+    for (j = 0; j < b->arrays; j++)
+        mark_shared(a, r->in->a[j], b->cols[j] - 1, r->n);
+    k = aside_keep(a, r->n, b->model->min_refit);
+    if (k < r->n) {
+        b->keep(r->d, a, k, r->scratch);
+        aside_quality(a, k, &r->o);
+    }
+    return k;
+}
+
+/* the run of E, P and T: the many-to-one observations set aside before the sampling
+ * (opt->degeneracy), the engine on the rest, then the marks over all */
+static po_status aside_run(builtin_run *r, double *model, unsigned char *inliers,
+                           size_t *n_inliers)
+{
+    aside a;
+    size_t n = r->n, nk = r->o.degeneracy ? set_aside(r, &a) : n;
+    po_status st = poi_ransac_run(r->b->model, r->d, nk, &r->o, r->ws, model,
+                                  nk < n ? NULL : inliers, nk < n ? NULL : n_inliers);
+    if (st == PO_OK && nk < n) { /* the marks over all observations */
+        r->b->setup(r->d, r->in, n, r->scratch, &r->o);
+        marks_all(r->b->model, r->d, n, r->o.threshold * r->o.threshold, model, inliers,
+                  n_inliers, r->o.info);
+    }
+    return st;
+}
+
 /* x Euclidean from a homogeneous row; NaN for a point at infinity (an outlier then) */
 static void euclid2(const double *x, double *u)
 {
@@ -1025,9 +1108,11 @@ static void global_cond(const double *uv, size_t n, size_t off, cond *c)
 
 static void f_condition(fdata *d);
 
-static void f_setup(fdata *d, size_t n, const double *x1, const double *x2, double *scratch,
+static void f_setup(void *user, const builtin_in *in, size_t n, double *scratch,
                     const po_robust_options *o)
 {
+    fdata *d = (fdata *)user;
+    const double *x1 = in->a[0], *x2 = in->a[1];
     size_t i;
     d->n = n;
     d->x1 = x1;
@@ -1094,85 +1179,65 @@ static int f_many_to_one(const fdata *d, const double *F)
     return c[0] >= 3 || c[1] >= 3;
 }
 
-static void f_model(po_robust_model *m)
+static const po_robust_model f_model = {
+    .size = sizeof(po_robust_model),
+    .sample_size = 7,
+    .model_dim = 9,
+    .max_models = 3,
+    .min_refit = 8,
+    .minimal = f_minimal,
+    .residual = f_residual,
+    .refit = f_refit,
+    .improve = f_improve, /* the sample check f_degenerate: see there */
+    .residuals = f_residuals,
+};
+
+/* the kept matches of a set-aside in front, conditioned anew */
+static void f_keep(void *user, const aside *a, size_t k, double *scratch)
 {
-    memset(m, 0, sizeof *m);
-    m->size = sizeof *m;
-    m->sample_size = 7;
-    m->model_dim = 9;
-    m->max_models = 3;
-    m->min_refit = 8;
-    m->minimal = f_minimal;
-    m->residual = f_residual;
-    m->refit = f_refit;
-    m->improve = f_improve; /* the sample check f_degenerate: see there */
-    m->residuals = f_residuals;
+    fdata *d = (fdata *)user;
+    (void)scratch;
+    aside_compact(a, k, 4, d->uv);
+    d->n = k;
+    f_condition(d);
 }
 
-po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
-                                const po_robust_options *opt, double F[9],
-                                unsigned char *inliers, size_t *n_inliers)
+/* the run of F: a degenerate run (f_many_to_one) is done again with many-to-one matches set
+ * aside (aside: its pass over the points cost 10% of a run at 30% outliers, so only then)
+ * and the sample check on every sample; a planar result is refused (DEGENSAC) */
+static po_status f_run(builtin_run *r, double *G, unsigned char *inliers, size_t *n_inliers)
 {
-    po_robust_options o;
-    po_robust_model m;
-    fdata d;
+    fdata *d = (fdata *)r->d;
+    po_robust_model m = f_model;
     aside a;
-    void *ws, *mem;
-    double *scratch, G[9];
-    size_t i, nk = n;
-    po_status st;
-    if (!x1 || !x2 || !F || !poi_count_ok(n))
-        return PO_EINVAL;
-    if (n < 7)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
-        return PO_ENONFINITE;
-    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
-    if (st != PO_OK)
-        return st;
-    f_setup(&d, n, x1, x2, scratch, &o);
-    f_model(&m);
-    st = poi_ransac_run(&m, &d, n, &o, ws, G, NULL, NULL);
-    /* a degenerate run (f_many_to_one) is done again with many-to-one matches set aside
-     * (aside: its pass over the points cost 10% of a run at 30% outliers, so only then)
-     * and the sample check on every sample */
-    if ((st == PO_OK || st == PO_EDEGENERATE) && o.degeneracy &&
-        f_many_to_one(&d, st == PO_OK ? G : NULL)) {
-        aside_layout(scratch, n, &a);
-        mark_shared(&a, x1, 2, n);
-        mark_shared(&a, x2, 2, n);
-        nk = aside_keep(&a, n, 8);
-        if (nk < n) {
-            aside_compact(&a, nk, 4, d.uv);
-            aside_quality(&a, nk, &o);
-            d.n = nk;
-            f_condition(&d);
-        }
+    size_t i, n = r->n, nk = n, k = 0;
+    po_status st = poi_ransac_run(&m, d, n, &r->o, r->ws, G, NULL, NULL);
+    if ((st == PO_OK || st == PO_EDEGENERATE) && r->o.degeneracy &&
+        f_many_to_one(d, st == PO_OK ? G : NULL)) {
+        nk = set_aside(r, &a);
         m.degenerate = f_degenerate;
-        st = poi_ransac_run(&m, &d, nk, &o, ws, G, NULL, NULL);
+        st = poi_ransac_run(&m, d, nk, &r->o, r->ws, G, NULL, NULL);
     }
-    if (st == PO_OK && o.degeneracy && f_planar(&d, G, o.threshold))
+    if (st == PO_OK && r->o.degeneracy && f_planar(d, G, r->o.threshold))
         st = PO_EDEGENERATE;
     if (st == PO_OK && !poi_normalize_signed(G, 9)) /* a minimal-sample F is scaled otherwise */
         st = PO_EDEGENERATE;
-    if (st == PO_OK && nk < n) { /* the marks over all matches */
-        f_setup(&d, n, x1, x2, scratch, &o);
-        marks_all(&m, &d, n, d.t2, G, inliers, n_inliers, o.info);
-        memcpy(F, G, sizeof G);
-    } else if (st == PO_OK) {
-        size_t k = 0;
-        for (i = 0; i < n; i++) {
-            int in = sampson2(G, d.uv + 4 * i) <= d.t2;
-            k += (size_t)in;
-            if (inliers)
-                inliers[i] = (unsigned char)in;
-        }
-        memcpy(F, G, sizeof G);
-        if (n_inliers)
-            *n_inliers = k;
+    if (st != PO_OK)
+        return st;
+    if (nk < n) { /* the marks over all matches */
+        f_setup(d, r->in, n, r->scratch, &r->o);
+        marks_all(&m, d, n, d->t2, G, inliers, n_inliers, r->o.info);
+        return PO_OK;
     }
-    poi_free(mem);
-    return st;
+    for (i = 0; i < n; i++) {
+        int in = sampson2(G, d->uv + 4 * i) <= d->t2;
+        k += (size_t)in;
+        if (inliers)
+            inliers[i] = (unsigned char)in;
+    }
+    if (n_inliers)
+        *n_inliers = k;
+    return PO_OK;
 }
 
 /* ---- E from 5 points (EN §5.2, DE §4) ---- */
@@ -1369,16 +1434,27 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     return 0;
 }
 
-/* the reduced points and the model; K1i, K2i already set */
-static void e_setup(edata *d, po_robust_model *m, size_t n, const double *x1, const double *x2,
-                    double *scratch)
+/* K1⁻¹, K2⁻¹ (PO_EDEGENERATE for a singular K) */
+static po_status e_prepare(void *user, const builtin_in *in)
 {
+    edata *d = (edata *)user;
+    if (!poi_inv3(in->K[0], d->K1i, 0.0) || !poi_inv3(in->K[1], d->K2i, 0.0))
+        return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+/* the reduced points; K1i, K2i already set (e_prepare) */
+static void e_setup(void *user, const builtin_in *in, size_t n, double *scratch,
+                    const po_robust_options *o)
+{
+    edata *d = (edata *)user;
+    const double *x1 = in->a[0], *x2 = in->a[1];
     size_t i;
     int v;
     d->n = n;
     d->uv = scratch;
     d->nn = scratch + 4 * n;
-    d->t2 = 1.0; /* the default threshold²; po_ransac_essential sets its own */
+    d->t2 = o->threshold * o->threshold;
     for (i = 0; i < n; i++) {
         double *u = d->uv + 4 * i, *q = d->nn + 6 * i;
         double h1[3] = {0, 0, 1}, h2[3] = {0, 0, 1};
@@ -1400,66 +1476,33 @@ static void e_setup(edata *d, po_robust_model *m, size_t n, const double *x1, co
             if (!isfinite(q[v]))
                 q[v] = 0.0;
     }
-    memset(m, 0, sizeof *m);
-    m->size = sizeof *m;
-    m->sample_size = 5;
-    m->model_dim = 18;
-    m->max_models = 10;
-    m->min_refit = 6;
-    m->minimal = e_minimal;
-    m->residual = e_residual;
-    m->refit = e_refit;
-    m->degenerate = e_degenerate;
 }
 
-po_status po_ransac_essential(size_t n, const double *x1, const double *x2, const double K1[9],
-                              const double K2[9], const po_robust_options *opt, double E[9],
-                              unsigned char *inliers, size_t *n_inliers)
+static const po_robust_model e_model = {
+    .size = sizeof(po_robust_model),
+    .sample_size = 5,
+    .model_dim = 18,
+    .max_models = 10,
+    .min_refit = 6,
+    .minimal = e_minimal,
+    .residual = e_residual,
+    .refit = e_refit,
+    .degenerate = e_degenerate,
+};
+
+static void e_keep(void *user, const aside *a, size_t k, double *scratch)
 {
-    po_robust_options o;
-    po_robust_model m;
-    edata d;
-    aside a;
-    void *ws, *mem;
-    double *scratch, EF[18];
-    size_t nk = n;
-    po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
-        return PO_EINVAL;
-    if (n < 5)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
-        !poi_finite(K2, 9))
-        return PO_ENONFINITE;
-    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
-        return PO_EDEGENERATE;
-    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
-    if (st != PO_OK)
-        return st;
-    e_setup(&d, &m, n, x1, x2, scratch);
-    d.t2 = o.threshold * o.threshold;
-    if (o.degeneracy) { /* many-to-one matches set aside (aside) */
-        aside_layout(scratch, n, &a);
-        mark_shared(&a, x1, 2, n);
-        mark_shared(&a, x2, 2, n);
-        nk = aside_keep(&a, n, 6);
-        if (nk < n) {
-            aside_compact(&a, nk, 4, d.uv);
-            aside_compact(&a, nk, 6, d.nn);
-            aside_quality(&a, nk, &o);
-            d.n = nk;
-        }
-    }
-    st = poi_ransac_run(&m, &d, nk, &o, ws, EF, nk < n ? NULL : inliers,
-                        nk < n ? NULL : n_inliers);
-    if (st == PO_OK && nk < n) { /* the marks over all matches */
-        e_setup(&d, &m, n, x1, x2, scratch);
-        marks_all(&m, &d, n, o.threshold * o.threshold, EF, inliers, n_inliers, o.info);
-    }
-    if (st == PO_OK)
-        memcpy(E, EF, sizeof(double) * 9);
-    poi_free(mem);
-    return st;
+    edata *d = (edata *)user;
+    (void)scratch;
+    aside_compact(a, k, 4, d->uv);
+    aside_compact(a, k, 6, d->nn);
+    d->n = k;
+}
+
+/* the model (E, F) of a refinement's start E */
+static void e_start(const void *user, const double *E, double *EF)
+{
+    e_to_f((const edata *)user, E, EF + 9);
 }
 
 /* ---- P by the DLT from 6 points (EN §4.2, DE §3.2) ---- */
@@ -1659,82 +1702,46 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     return 0;
 }
 
-static void p_setup(pdata *d, po_robust_model *m, size_t n, const double *x, const double *X,
-                    double *scratch)
+static void p_setup(void *user, const builtin_in *in, size_t n, double *scratch,
+                    const po_robust_options *o)
 {
+    pdata *d = (pdata *)user;
     size_t i;
     d->n = n;
-    d->x = x;
-    d->X = X;
+    d->x = in->a[0];
+    d->X = in->a[1];
     d->uv = scratch;
-    d->t2 = 1.0; /* the default threshold²; po_ransac_dlt sets its own */
+    d->t2 = o->threshold * o->threshold;
     for (i = 0; i < n; i++)
-        euclid2(x + 3 * i, d->uv + 2 * i);
-    memset(m, 0, sizeof *m);
-    m->size = sizeof *m;
-    m->sample_size = 6;
-    m->model_dim = 12;
-    m->max_models = 1;
-    m->min_refit = 6;
-    m->minimal = p_minimal;
-    m->residual = p_residual;
-    m->refit = p_refit;
-    m->degenerate = p_degenerate;
+        euclid2(d->x + 3 * i, d->uv + 2 * i);
 }
 
-po_status po_ransac_dlt(size_t n, const double *x, const double *X,
-                        const po_robust_options *opt, double P[12], unsigned char *inliers,
-                        size_t *n_inliers)
+static const po_robust_model p_model = {
+    .size = sizeof(po_robust_model),
+    .sample_size = 6,
+    .model_dim = 12,
+    .max_models = 1,
+    .min_refit = 6,
+    .minimal = p_minimal,
+    .residual = p_residual,
+    .refit = p_refit,
+    .degenerate = p_degenerate,
+};
+
+/* the kept correspondences copied behind uv (2n + 3n + 4n of the 12n) */
+static void p_keep(void *user, const aside *a, size_t k, double *scratch)
 {
-    po_robust_options o;
-    po_robust_model m;
-    pdata d;
-    aside a;
-    void *ws, *mem;
-    double *scratch, Q[12];
-    size_t nk = n;
-    po_status st;
-    if (!x || !X || !P || !poi_count_ok(n))
-        return PO_EINVAL;
-    if (n < 6)
-        return PO_ETOOFEW;
-    if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n))
-        return PO_ENONFINITE;
-    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
-    if (st != PO_OK)
-        return st;
-    p_setup(&d, &m, n, x, X, scratch);
-    d.t2 = o.threshold * o.threshold;
-    if (o.degeneracy) { /* many-to-one correspondences set aside (aside): the kept ones
-                         * copied behind uv (2n + 3n + 4n of the 12n) */
-        aside_layout(scratch, n, &a);
-        mark_shared(&a, x, 2, n);
-        mark_shared(&a, X, 3, n);
-        nk = aside_keep(&a, n, 6);
-        if (nk < n) {
-            double *xk = scratch + 2 * n, *Xk = scratch + 5 * n;
-            size_t j;
-            for (j = 0; j < nk; j++) {
-                memcpy(xk + 3 * j, x + 3 * a.keep[j], sizeof(double) * 3);
-                memcpy(Xk + 4 * j, X + 4 * a.keep[j], sizeof(double) * 4);
-            }
-            aside_compact(&a, nk, 2, d.uv);
-            aside_quality(&a, nk, &o);
-            d.n = nk;
-            d.x = xk;
-            d.X = Xk;
-        }
+    pdata *d = (pdata *)user;
+    double *xk = scratch + 2 * d->n, *Xk = scratch + 5 * d->n;
+    size_t j;
+    for (j = 0; j < k; j++) {
+        memcpy(xk + 3 * j, d->x + 3 * a->keep[j], sizeof(double) * 3);
+        memcpy(Xk + 4 * j, d->X + 4 * a->keep[j], sizeof(double) * 4);
     }
-    st = poi_ransac_run(&m, &d, nk, &o, ws, Q, nk < n ? NULL : inliers,
-                        nk < n ? NULL : n_inliers);
-    if (st == PO_OK && nk < n) { /* the marks over all correspondences */
-        p_setup(&d, &m, n, x, X, scratch);
-        marks_all(&m, &d, n, o.threshold * o.threshold, Q, inliers, n_inliers, o.info);
-    }
-    if (st == PO_OK)
-        memcpy(P, Q, sizeof Q);
-    poi_free(mem);
-    return st;
+    aside_compact(a, k, 2, d->uv);
+    d->n = k;
+    d->x = xk;
+    d->X = Xk;
 }
 
 /* ---- the trifocal tensor from 7 point triplets (EN §6.2) ---- */
@@ -1824,76 +1831,41 @@ static int t_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     return 0;
 }
 
-static void t_setup(tdata *d, po_robust_model *m, size_t n, const double *x1,
-                    const double *x2, const double *x3, double *scratch)
+static void t_setup(void *user, const builtin_in *in, size_t n, double *scratch,
+                    const po_robust_options *o)
 {
+    tdata *d = (tdata *)user;
     size_t i;
     d->n = n;
-    d->x1 = x1;
-    d->x2 = x2;
-    d->x3 = x3;
+    d->x1 = in->a[0];
+    d->x2 = in->a[1];
+    d->x3 = in->a[2];
     d->uv3 = scratch;
     d->g = scratch + 2 * n;
     d->map = NULL;
-    d->t2 = 1.0; /* the default threshold²; po_ransac_trifocal sets its own */
+    d->t2 = o->threshold * o->threshold;
     for (i = 0; i < n; i++)
-        euclid2(x3 + 3 * i, d->uv3 + 2 * i);
-    memset(m, 0, sizeof *m);
-    m->size = sizeof *m;
-    m->sample_size = 7;
-    m->model_dim = 27;
-    m->max_models = 1;
-    m->min_refit = 7;
-    m->minimal = t_minimal;
-    m->residual = t_residual;
-    m->refit = t_refit;
-    m->degenerate = t_degenerate;
+        euclid2(d->x3 + 3 * i, d->uv3 + 2 * i);
 }
 
-po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
-                             const po_robust_options *opt, double T[27],
-                             unsigned char *inliers, size_t *n_inliers)
+static const po_robust_model t_model = {
+    .size = sizeof(po_robust_model),
+    .sample_size = 7,
+    .model_dim = 27,
+    .max_models = 1,
+    .min_refit = 7,
+    .minimal = t_minimal,
+    .residual = t_residual,
+    .refit = t_refit,
+    .degenerate = t_degenerate,
+};
+
+/* the kept triplets by the map (the caller's arrays stay) */
+static void t_keep(void *user, const aside *a, size_t k, double *scratch)
 {
-    po_robust_options o;
-    po_robust_model m;
-    tdata d;
-    aside a;
-    void *ws, *mem;
-    double *scratch, U[27];
-    size_t nk = n;
-    po_status st;
-    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
-        return PO_EINVAL;
-    if (n < 7)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(x3, 3 * n))
-        return PO_ENONFINITE;
-    st = builtin_begin(opt, n, &o, &ws, &mem, &scratch);
-    if (st != PO_OK)
-        return st;
-    t_setup(&d, &m, n, x1, x2, x3, scratch);
-    d.t2 = o.threshold * o.threshold;
-    if (o.degeneracy) { /* many-to-one triplets set aside (aside) */
-        aside_layout(scratch, n, &a);
-        mark_shared(&a, x1, 2, n);
-        mark_shared(&a, x2, 2, n);
-        mark_shared(&a, x3, 2, n);
-        nk = aside_keep(&a, n, 7);
-        if (nk < n) {
-            aside_quality(&a, nk, &o);
-            d.map = a.keep;
-        }
-    }
-    st = poi_ransac_run(&m, &d, nk, &o, ws, U, nk < n ? NULL : inliers,
-                        nk < n ? NULL : n_inliers);
-    if (st == PO_OK && nk < n) { /* the marks over all triplets */
-        d.map = NULL;
-        marks_all(&m, &d, n, o.threshold * o.threshold, U, inliers, n_inliers, o.info);
-    }
-    if (st == PO_OK)
-        memcpy(T, U, sizeof U);
-    poi_free(mem);
-    return st;
+    (void)k;
+    (void)scratch;
+    ((tdata *)user)->map = a->keep;
 }
 
 /* ---- M-estimation of the built-in models over all observations ---- */
@@ -1932,119 +1904,182 @@ static po_status refine_begin(size_t n, void **ws, double **scratch)
     return PO_OK;
 }
 
-po_status po_refine_fundamental(size_t n, const double *x1, const double *x2, int mestimator,
-                                double c, int iterations, double F[9])
+/* ---- the eight entry points: one table entry per model, one skeleton for all ---- */
+
+static const builtin builtin_f = {
+    .model = &f_model, .arrays = 2, .cols = {3, 3, 0}, .calib = 0, .out = 9,
+    .prepare = NULL, .setup = f_setup, .keep = f_keep, .run = f_run, .start = NULL,
+};
+static const builtin builtin_e = {
+    .model = &e_model, .arrays = 2, .cols = {3, 3, 0}, .calib = 2, .out = 9,
+    .prepare = e_prepare, .setup = e_setup, .keep = e_keep, .run = aside_run, .start = e_start,
+};
+static const builtin builtin_p = {
+    .model = &p_model, .arrays = 2, .cols = {3, 4, 0}, .calib = 0, .out = 12,
+    .prepare = NULL, .setup = p_setup, .keep = p_keep, .run = aside_run, .start = NULL,
+};
+static const builtin builtin_t = {
+    .model = &t_model, .arrays = 3, .cols = {3, 3, 3}, .calib = 0, .out = 27,
+    .prepare = NULL, .setup = t_setup, .keep = t_keep, .run = aside_run, .start = NULL,
+};
+
+/* the data of any built-in model */
+typedef union builtin_data {
+    fdata f;
+    edata e;
+    pdata p;
+    tdata t;
+} builtin_data;
+
+/* the arguments every entry point checks first: no NULL array or output, a valid count */
+static int builtin_args(const builtin *b, size_t n, const builtin_in *in, const double *out)
 {
-    po_robust_options o;
-    po_robust_model m;
-    fdata d;
-    void *ws;
-    double *scratch, G[9];
+    size_t j;
+    for (j = 0; j < b->arrays; j++)
+        if (!in->a[j])
+            return 0;
+    for (j = 0; j < b->calib; j++)
+        if (!in->K[j])
+            return 0;
+    return out && poi_count_ok(n);
+}
+
+/* no NaN or Inf in the arrays and calibrations */
+static int builtin_finite(const builtin *b, size_t n, const builtin_in *in)
+{
+    size_t j;
+    for (j = 0; j < b->arrays; j++)
+        if (!poi_finite(in->a[j], b->cols[j] * n))
+            return 0;
+    for (j = 0; j < b->calib; j++)
+        if (!poi_finite(in->K[j], 9))
+            return 0;
+    return 1;
+}
+
+/* po_ransac_*: check, set up, run the model's robust estimate, copy out (robust.h) */
+static po_status builtin_ransac(const builtin *b, size_t n, const builtin_in *in,
+                                const po_robust_options *opt, double *out,
+                                unsigned char *inliers, size_t *n_inliers)
+{
+    builtin_data d;
+    builtin_run r;
+    void *mem;
+    double model[BUILTIN_DIM];
     po_status st;
-    if (!x1 || !x2 || !F || !poi_count_ok(n))
+    if (!builtin_args(b, n, in, out))
         return PO_EINVAL;
-    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
-        return st;
-    if (n < 8)
+    if (n < b->model->sample_size)
         return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(F, 9))
+    if (!builtin_finite(b, n, in))
         return PO_ENONFINITE;
+    if (b->prepare && (st = b->prepare(&d, in)) != PO_OK)
+        return st;
+    st = builtin_begin(opt, n, &r.o, &r.ws, &mem, &r.scratch);
+    if (st != PO_OK)
+        return st;
+    r.b = b;
+    r.d = &d;
+    r.in = in;
+    r.n = n;
+    b->setup(&d, in, n, r.scratch, &r.o);
+    st = b->run(&r, model, inliers, n_inliers);
+    if (st == PO_OK)
+        memcpy(out, model, sizeof(double) * b->out);
+    poi_free(mem);
+    return st;
+}
+
+/* po_refine_*: check, set up with the default options, IRLS from the caller's model */
+static po_status builtin_refine(const builtin *b, size_t n, const builtin_in *in, int est,
+                                double c, int iterations, double *inout)
+{
+    builtin_data d;
+    po_robust_options o;
+    void *ws;
+    double *scratch, model[BUILTIN_DIM];
+    po_status st;
+    if (!builtin_args(b, n, in, inout))
+        return PO_EINVAL;
+    if ((st = refine_args(est, c, iterations)) != PO_OK)
+        return st;
+    if (n < b->model->min_refit)
+        return PO_ETOOFEW;
+    if (!builtin_finite(b, n, in) || !poi_finite(inout, b->out))
+        return PO_ENONFINITE;
+    if (b->prepare && (st = b->prepare(&d, in)) != PO_OK)
+        return st;
     if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
         return st;
     po_robust_options_init(&o);
-    f_setup(&d, n, x1, x2, scratch, &o);
-    f_model(&m);
-    memcpy(G, F, sizeof G);
-    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, G);
+    b->setup(&d, in, n, scratch, &o);
+    memcpy(model, inout, sizeof(double) * b->out);
+    if (b->start)
+        b->start(&d, inout, model);
+    st = builtin_irls(b->model, &d, n, est, c, iterations, ws, model);
     if (st == PO_OK)
-        memcpy(F, G, sizeof G);
+        memcpy(inout, model, sizeof(double) * b->out);
     poi_free(ws);
     return st;
+}
+
+po_status po_ransac_fundamental(size_t n, const double *x1, const double *x2,
+                                const po_robust_options *opt, double F[9],
+                                unsigned char *inliers, size_t *n_inliers)
+{
+    const builtin_in in = {{x1, x2, NULL}, {NULL, NULL}};
+    return builtin_ransac(&builtin_f, n, &in, opt, F, inliers, n_inliers);
+}
+
+po_status po_ransac_essential(size_t n, const double *x1, const double *x2, const double K1[9],
+                              const double K2[9], const po_robust_options *opt, double E[9],
+                              unsigned char *inliers, size_t *n_inliers)
+{
+    const builtin_in in = {{x1, x2, NULL}, {K1, K2}};
+    return builtin_ransac(&builtin_e, n, &in, opt, E, inliers, n_inliers);
+}
+
+po_status po_ransac_dlt(size_t n, const double *x, const double *X,
+                        const po_robust_options *opt, double P[12], unsigned char *inliers,
+                        size_t *n_inliers)
+{
+    const builtin_in in = {{x, X, NULL}, {NULL, NULL}};
+    return builtin_ransac(&builtin_p, n, &in, opt, P, inliers, n_inliers);
+}
+
+po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
+                             const po_robust_options *opt, double T[27],
+                             unsigned char *inliers, size_t *n_inliers)
+{
+    const builtin_in in = {{x1, x2, x3}, {NULL, NULL}};
+    return builtin_ransac(&builtin_t, n, &in, opt, T, inliers, n_inliers);
+}
+
+po_status po_refine_fundamental(size_t n, const double *x1, const double *x2, int mestimator,
+                                double c, int iterations, double F[9])
+{
+    const builtin_in in = {{x1, x2, NULL}, {NULL, NULL}};
+    return builtin_refine(&builtin_f, n, &in, mestimator, c, iterations, F);
 }
 
 po_status po_refine_essential(size_t n, const double *x1, const double *x2, const double K1[9],
                               const double K2[9], int mestimator, double c, int iterations,
                               double E[9])
 {
-    po_robust_model m;
-    edata d;
-    void *ws;
-    double *scratch, EF[18];
-    po_status st;
-    if (!x1 || !x2 || !K1 || !K2 || !E || !poi_count_ok(n))
-        return PO_EINVAL;
-    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
-        return st;
-    if (n < 6)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(K1, 9) ||
-        !poi_finite(K2, 9) || !poi_finite(E, 9))
-        return PO_ENONFINITE;
-    if (!poi_inv3(K1, d.K1i, 0.0) || !poi_inv3(K2, d.K2i, 0.0))
-        return PO_EDEGENERATE;
-    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
-        return st;
-    e_setup(&d, &m, n, x1, x2, scratch);
-    memcpy(EF, E, sizeof(double) * 9);
-    e_to_f(&d, E, EF + 9);
-    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, EF);
-    if (st == PO_OK)
-        memcpy(E, EF, sizeof(double) * 9);
-    poi_free(ws);
-    return st;
+    const builtin_in in = {{x1, x2, NULL}, {K1, K2}};
+    return builtin_refine(&builtin_e, n, &in, mestimator, c, iterations, E);
 }
 
 po_status po_refine_dlt(size_t n, const double *x, const double *X, int mestimator, double c,
                         int iterations, double P[12])
 {
-    po_robust_model m;
-    pdata d;
-    void *ws;
-    double *scratch, Q[12];
-    po_status st;
-    if (!x || !X || !P || !poi_count_ok(n))
-        return PO_EINVAL;
-    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
-        return st;
-    if (n < 6)
-        return PO_ETOOFEW;
-    if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n) || !poi_finite(P, 12))
-        return PO_ENONFINITE;
-    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
-        return st;
-    p_setup(&d, &m, n, x, X, scratch);
-    memcpy(Q, P, sizeof Q);
-    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, Q);
-    if (st == PO_OK)
-        memcpy(P, Q, sizeof Q);
-    poi_free(ws);
-    return st;
+    const builtin_in in = {{x, X, NULL}, {NULL, NULL}};
+    return builtin_refine(&builtin_p, n, &in, mestimator, c, iterations, P);
 }
 
 po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const double *x3,
                              int mestimator, double c, int iterations, double T[27])
 {
-    po_robust_model m;
-    tdata d;
-    void *ws;
-    double *scratch, U[27];
-    po_status st;
-    if (!x1 || !x2 || !x3 || !T || !poi_count_ok(n))
-        return PO_EINVAL;
-    if ((st = refine_args(mestimator, c, iterations)) != PO_OK)
-        return st;
-    if (n < 7)
-        return PO_ETOOFEW;
-    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(x3, 3 * n) ||
-        !poi_finite(T, 27))
-        return PO_ENONFINITE;
-    if ((st = refine_begin(n, &ws, &scratch)) != PO_OK)
-        return st;
-    t_setup(&d, &m, n, x1, x2, x3, scratch);
-    memcpy(U, T, sizeof U);
-    st = builtin_irls(&m, &d, n, mestimator, c, iterations, ws, U);
-    if (st == PO_OK)
-        memcpy(T, U, sizeof U);
-    poi_free(ws);
-    return st;
+    const builtin_in in = {{x1, x2, x3}, {NULL, NULL}};
+    return builtin_refine(&builtin_t, n, &in, mestimator, c, iterations, T);
 }
