@@ -259,8 +259,11 @@ typedef struct builtin {
                   const po_robust_options *o);
     /* the k kept observations of a set-aside (aside) in front of the data */
     void (*keep)(void *d, const aside *a, size_t k, double *scratch);
-    /* the robust estimate on the set-up data into model (aside_run, or F's f_run) */
-    po_status (*run)(builtin_run *r, double *model, unsigned char *inliers, size_t *n_inliers);
+    /* the robust estimate: nonzero for F's own run (f_run: the set-aside only after a
+     * degenerate run, DEGENSAC's planar check), 0 for aside_run. A flag, not a function
+     * pointer: builtin_ransac calls either directly, so that tools/stack-usage.sh sees
+     * their depth (it does not follow indirect calls) */
+    int degensac;
     /* optional: a refinement's start model from the caller's (E: its F); NULL: the copy */
     void (*start)(const void *d, const double *out, double *model);
 } builtin;
@@ -1908,19 +1911,19 @@ static po_status refine_begin(size_t n, void **ws, double **scratch)
 
 static const builtin builtin_f = {
     .model = &f_model, .arrays = 2, .cols = {3, 3, 0}, .calib = 0, .out = 9,
-    .prepare = NULL, .setup = f_setup, .keep = f_keep, .run = f_run, .start = NULL,
+    .prepare = NULL, .setup = f_setup, .keep = f_keep, .degensac = 1, .start = NULL,
 };
 static const builtin builtin_e = {
     .model = &e_model, .arrays = 2, .cols = {3, 3, 0}, .calib = 2, .out = 9,
-    .prepare = e_prepare, .setup = e_setup, .keep = e_keep, .run = aside_run, .start = e_start,
+    .prepare = e_prepare, .setup = e_setup, .keep = e_keep, .degensac = 0, .start = e_start,
 };
 static const builtin builtin_p = {
     .model = &p_model, .arrays = 2, .cols = {3, 4, 0}, .calib = 0, .out = 12,
-    .prepare = NULL, .setup = p_setup, .keep = p_keep, .run = aside_run, .start = NULL,
+    .prepare = NULL, .setup = p_setup, .keep = p_keep, .degensac = 0, .start = NULL,
 };
 static const builtin builtin_t = {
     .model = &t_model, .arrays = 3, .cols = {3, 3, 3}, .calib = 0, .out = 27,
-    .prepare = NULL, .setup = t_setup, .keep = t_keep, .run = aside_run, .start = NULL,
+    .prepare = NULL, .setup = t_setup, .keep = t_keep, .degensac = 0, .start = NULL,
 };
 
 /* the data of any built-in model */
@@ -1983,7 +1986,8 @@ static po_status builtin_ransac(const builtin *b, size_t n, const builtin_in *in
     r.in = in;
     r.n = n;
     b->setup(&d, in, n, r.scratch, &r.o);
-    st = b->run(&r, model, inliers, n_inliers);
+    st = b->degensac ? f_run(&r, model, inliers, n_inliers)
+                  : aside_run(&r, model, inliers, n_inliers);
     if (st == PO_OK)
         memcpy(out, model, sizeof(double) * b->out);
     poi_free(mem);
