@@ -1264,6 +1264,72 @@ static void fundamental_vgg(void **state)
     }
 }
 
+/*
+ * The built-in F gives the models it gave before its SSE2 Sampson pass went through the
+ * public residuals hook (po_robust_model.residuals; the engine used a private batch entry
+ * before): on two VGG pairs with 50% injected outliers, the F, the inlier count and the
+ * statistics of po_ransac_fundamental, and the F of po_refine_fundamental from it (IRLS,
+ * which now takes the hook too), as the library of the previous interface gave them.
+ * Pinned to 1e-9 relative (the LAPACK and the built-in kernels' builds agree to that).
+ */
+static void fundamental_batch_hook_same_models(void **state)
+{
+    static const int pairs[2][2] = {{0, 1}, {2, 5}};
+    static const double pinned[2][2][9] = {
+        {{2.0104237559209185e-08, 7.3379961482723018e-05, -0.00094529509831296451,
+          3.2153242010125456e-05, -1.8225288947211655e-06, 0.38304717184569709,
+          -0.00050493779690050588, -0.42338649151622254, 0.82098574163978222},
+         {-3.5516354997896354e-07, 7.6396562610948665e-05, -0.0023421644648598879,
+          2.9453301447175714e-05, -1.9223954721382431e-06, 0.38425993606038478,
+          0.001039270409899082, -0.4246555866897963, 0.81975933157658865}},
+        {{5.9772546723115144e-06, -0.00015094457437428159, 0.0065674150193572867,
+          -9.1010975607473156e-05, 6.640575900570075e-06, -0.32151210250376339,
+          -0.010958831004701778, 0.41014161065969446, 0.85337598342405219},
+         {5.9772546723115144e-06, -0.00015094457437428159, 0.0065674150193572867,
+          -9.1010975607473156e-05, 6.640575900570075e-06, -0.32151210250376339,
+          -0.010958831004701778, 0.41014161065969446, 0.85337598342405219}}};
+    static const size_t pinned_in[2] = {299, 173};
+    static double x1[3 * 1200], x2[3 * 1200], x3[3 * 1200];
+    int p;
+    (void)state;
+    for (p = 0; p < 2; p++) {
+        double F[9], Fr[9], Fgt[9], P1[12], P2[12], big = 0.0;
+        char ra[64], rb[64];
+        size_t n_in, n, cnt, i;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        n_in = vgg_pairs(pairs[p][0], pairs[p][1], pairs[p][1], x1, x2, x3, 600);
+        snprintf(ra, sizeof ra, "vgg/model_house/3D/house.%03d.P", pairs[p][0]);
+        snprintf(rb, sizeof rb, "vgg/model_house/3D/house.%03d.P", pairs[p][1]);
+        read_P(ra, P1);
+        read_P(rb, P2);
+        assert_int_equal(po_fundamental_from_projections(P1, P2, Fgt), PO_OK);
+        n_in = keep_consistent(Fgt, n_in, x1, x2, x3);
+        n = 2 * n_in;
+        tu_seed(&r, 61);
+        inject_outliers(&r, n_in, n, x1);
+        inject_outliers(&r, n_in, n, x2);
+        po_robust_options_init(&opt);
+        info.size = sizeof info;
+        opt.info = &info;
+        assert_int_equal(po_ransac_fundamental(n, x1, x2, &opt, F, NULL, &cnt), PO_OK);
+        memcpy(Fr, pinned[p][1], sizeof Fr);
+#ifndef PORIENT_NO_MALLOC /* po_refine_* allocate (they say PO_EUNSUPPORTED without) */
+        memcpy(Fr, F, sizeof F);
+        assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, 2.0, 5, Fr), PO_OK);
+#endif
+        for (i = 0; i < 9; i++)
+            big = fmax(big, fabs(pinned[p][0][i]));
+        for (i = 0; i < 9; i++) {
+            assert_near(F[i], pinned[p][0][i], 1e-9 * big);
+            assert_near(Fr[i], pinned[p][1][i], 1e-9 * big);
+        }
+        assert_int_equal(cnt, pinned_in[p]);
+        assert_int_equal(info.n_inliers, cnt);
+    }
+}
+
 /* ---- E, P, T on the same scenes ---- */
 
 static void invK(const double K[9], double Ki[9])
@@ -2089,6 +2155,7 @@ int main(void)
         cmocka_unit_test(fundamental_dominant_plane),
         cmocka_unit_test(fundamental_degenerate_input),
         cmocka_unit_test(fundamental_vgg),
+        cmocka_unit_test(fundamental_batch_hook_same_models),
         cmocka_unit_test(essential_outlier_levels),
         cmocka_unit_test(fundamental_essential_gross_outliers),
         cmocka_unit_test(essential_bad_input),
