@@ -563,6 +563,164 @@ static void line_refine(void **state)
         assert_true(isfinite(l[i]));
 }
 
+/* ---- the batch-residual hook (po_robust_model.residuals) and the old struct size ---- */
+
+/* the line model's data with a count of the batch hook's calls (line_data first: the line
+ * callbacks take the same user pointer) */
+typedef struct batch_data {
+    line_data line;
+    size_t batch_calls, batch_obs;
+} batch_data;
+
+/* line_residual over observations i0..i0+count−1: the same values, one call */
+static void line_residuals(void *user, const double *l, size_t i0, size_t count, double *r2)
+{
+    batch_data *b = (batch_data *)user;
+    size_t j;
+    assert_true(count >= 1 && count <= 64);
+    b->batch_calls++;
+    b->batch_obs += count;
+    for (j = 0; j < count; j++)
+        r2[j] = line_residual(user, l, i0 + j);
+}
+
+/* po_robust_model as the header declared it before the residuals hook: what a caller
+ * compiled against that header passes */
+typedef struct old_model {
+    size_t size, sample_size, model_dim, max_models, min_refit;
+    int (*minimal)(void *user, const size_t *idx, double *models);
+    double (*residual)(void *user, const double *model, size_t i);
+    int (*refit)(void *user, size_t k, const size_t *idx, const double *w, double *model);
+    int (*degenerate)(void *user, const size_t *idx);
+    int (*improve)(void *user, const size_t *idx, double threshold, double *model);
+} old_model;
+
+/* one run and one refinement of the line model: model, marks, statistics */
+typedef struct line_result {
+    po_status st, st_refine;
+    double l[3], lr[3];
+    unsigned char mask[300];
+    size_t cnt;
+    po_robust_info info;
+} line_result;
+
+static void line_run(const po_robust_model *m, batch_data *b, size_t n, line_result *res)
+{
+    po_robust_options opt;
+    const double start[3] = {0.5 / sqrt(1.25), -1 / sqrt(1.25), 5 / sqrt(1.25)};
+    memset(res, 0, sizeof *res);
+    po_robust_options_init(&opt);
+    opt.seed = 17;
+    res->info.size = sizeof res->info;
+    opt.info = &res->info;
+    res->st = po_ransac(m, b, n, &opt, res->l, res->mask, &res->cnt);
+    memcpy(res->lr, start, sizeof start);
+    res->st_refine = po_robust_refine(m, b, n, PO_MEST_TUKEY, 2.0, 10, NULL, 0, res->lr);
+}
+
+static void assert_same_run(const line_result *a, const line_result *b, size_t n)
+{
+    assert_int_equal(a->st, PO_OK);
+    assert_int_equal(b->st, PO_OK);
+    assert_int_equal(a->st_refine, PO_OK);
+    assert_int_equal(b->st_refine, PO_OK);
+    assert_memory_equal(a->l, b->l, sizeof a->l);
+    assert_memory_equal(a->lr, b->lr, sizeof a->lr);
+    assert_memory_equal(a->mask, b->mask, n);
+    assert_int_equal(a->cnt, b->cnt);
+    assert_int_equal(a->info.iterations, b->info.iterations);
+    assert_int_equal(a->info.models, b->info.models);
+    assert_int_equal(a->info.local_optimizations, b->info.local_optimizations);
+    assert_int_equal(a->info.stop_reason, b->info.stop_reason);
+    assert_memory_equal(&a->info.rms, &b->info.rms, sizeof a->info.rms);
+    assert_memory_equal(&a->info.score, &b->info.score, sizeof a->info.score);
+}
+
+/* the same seed gives the same run with the hook as without it (the hook gives the same
+ * values), and the engine calls it: for the scoring passes, the refits and IRLS */
+static void line_batch_hook(void **state)
+{
+    double p[600];
+    size_t n = 300, calls;
+    batch_data b;
+    po_robust_model m;
+    line_result plain, hooked;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 23);
+    line_scene(&r, n, 150, 0.5, p);
+    memset(&b, 0, sizeof b);
+    b.line.p = p;
+    line_model(&m);
+    line_run(&m, &b, n, &plain);
+    assert_int_equal(b.batch_calls, 0);
+    m.residuals = line_residuals;
+    line_run(&m, &b, n, &hooked);
+    assert_same_run(&plain, &hooked, n);
+    /* every call but the last of a pass covers 64 observations: the passes over all 300
+     * give 4 of 64 and one of 44 */
+    assert_true(b.batch_calls >= 5 && b.batch_obs >= n);
+    /* po_robust_refine alone uses it too */
+    calls = b.batch_calls;
+    hooked.lr[2] += 1.0;
+    assert_int_equal(po_robust_refine(&m, &b, n, PO_MEST_HUBER, 2.0, 3, NULL, 0, hooked.lr),
+                     PO_OK);
+    assert_true(b.batch_calls > calls);
+    assert_true(po_robust_workspace_size(&m, n) > 0);
+}
+
+/* a struct of the old size, which ends at improve: accepted, and nothing beyond it is
+ * read (a residuals pointer behind it, as garbage in an old caller's memory, is not
+ * called); a size between the two is an old one; a size shorter than the old struct is
+ * refused */
+static void line_old_model_size(void **state)
+{
+    double p[600];
+    size_t n = 300;
+    batch_data b;
+    po_robust_model m, cur;
+    struct {
+        old_model old;
+        void (*beyond)(void *user, const double *model, size_t i0, size_t count, double *r2);
+    } mem;
+    line_result plain, old;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 23);
+    line_scene(&r, n, 150, 0.5, p);
+    memset(&b, 0, sizeof b);
+    b.line.p = p;
+    line_model(&m);
+    line_run(&m, &b, n, &plain);
+    memset(&mem, 0, sizeof mem);
+    mem.old.size = sizeof mem.old;
+    mem.old.sample_size = m.sample_size;
+    mem.old.model_dim = m.model_dim;
+    mem.old.max_models = m.max_models;
+    mem.old.min_refit = m.min_refit;
+    mem.old.minimal = m.minimal;
+    mem.old.residual = m.residual;
+    mem.old.refit = m.refit;
+    mem.old.degenerate = m.degenerate;
+    mem.beyond = line_residuals;
+    assert_int_equal(sizeof mem.old, offsetof(po_robust_model, residuals));
+    line_run((const po_robust_model *)(const void *)&mem.old, &b, n, &old);
+    assert_same_run(&plain, &old, n);
+    assert_int_equal(b.batch_calls, 0);
+    assert_int_equal(po_robust_workspace_size((const po_robust_model *)(const void *)&mem.old, n),
+                     po_robust_workspace_size(&m, n));
+    /* the new struct with an old size: residuals not read */
+    cur = m;
+    cur.residuals = line_residuals;
+    cur.size = offsetof(po_robust_model, residuals) + 1;
+    line_run(&cur, &b, n, &old);
+    assert_same_run(&plain, &old, n);
+    assert_int_equal(b.batch_calls, 0);
+    cur.size = offsetof(po_robust_model, residuals) - 1;
+    assert_int_equal(po_ransac(&cur, &b, n, NULL, old.l, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_robust_workspace_size(&cur, n), 0);
+}
+
 /* ---- scenes of two and three views ---- */
 
 typedef struct scene {
@@ -1103,6 +1261,72 @@ static void fundamental_vgg(void **state)
         if (!((double)tp >= 0.95 * (double)n_in) || rms > 1.10 * rms_all || cnt - tp > n_in / 50)
             fail_msg("VGG %d-%d: %zu of %zu true marked (%zu in all), Sampson RMS %.3f vs %.3f",
                      pairs[p][0], pairs[p][1], tp, n_in, cnt, rms, rms_all);
+    }
+}
+
+/*
+ * The built-in F gives the models it gave before its SSE2 Sampson pass went through the
+ * public residuals hook (po_robust_model.residuals; the engine used a private batch entry
+ * before): on two VGG pairs with 50% injected outliers, the F, the inlier count and the
+ * statistics of po_ransac_fundamental, and the F of po_refine_fundamental from it (IRLS,
+ * which now takes the hook too), as the library of the previous interface gave them.
+ * Pinned to 1e-9 relative (the LAPACK and the built-in kernels' builds agree to that).
+ */
+static void fundamental_batch_hook_same_models(void **state)
+{
+    static const int pairs[2][2] = {{0, 1}, {2, 5}};
+    static const double pinned[2][2][9] = {
+        {{2.0104237559209185e-08, 7.3379961482723018e-05, -0.00094529509831296451,
+          3.2153242010125456e-05, -1.8225288947211655e-06, 0.38304717184569709,
+          -0.00050493779690050588, -0.42338649151622254, 0.82098574163978222},
+         {-3.5516354997896354e-07, 7.6396562610948665e-05, -0.0023421644648598879,
+          2.9453301447175714e-05, -1.9223954721382431e-06, 0.38425993606038478,
+          0.001039270409899082, -0.4246555866897963, 0.81975933157658865}},
+        {{5.9772546723115144e-06, -0.00015094457437428159, 0.0065674150193572867,
+          -9.1010975607473156e-05, 6.640575900570075e-06, -0.32151210250376339,
+          -0.010958831004701778, 0.41014161065969446, 0.85337598342405219},
+         {5.9772546723115144e-06, -0.00015094457437428159, 0.0065674150193572867,
+          -9.1010975607473156e-05, 6.640575900570075e-06, -0.32151210250376339,
+          -0.010958831004701778, 0.41014161065969446, 0.85337598342405219}}};
+    static const size_t pinned_in[2] = {299, 173};
+    static double x1[3 * 1200], x2[3 * 1200], x3[3 * 1200];
+    int p;
+    (void)state;
+    for (p = 0; p < 2; p++) {
+        double F[9], Fr[9], Fgt[9], P1[12], P2[12], big = 0.0;
+        char ra[64], rb[64];
+        size_t n_in, n, cnt, i;
+        po_robust_options opt;
+        po_robust_info info;
+        tu_rng r;
+        n_in = vgg_pairs(pairs[p][0], pairs[p][1], pairs[p][1], x1, x2, x3, 600);
+        snprintf(ra, sizeof ra, "vgg/model_house/3D/house.%03d.P", pairs[p][0]);
+        snprintf(rb, sizeof rb, "vgg/model_house/3D/house.%03d.P", pairs[p][1]);
+        read_P(ra, P1);
+        read_P(rb, P2);
+        assert_int_equal(po_fundamental_from_projections(P1, P2, Fgt), PO_OK);
+        n_in = keep_consistent(Fgt, n_in, x1, x2, x3);
+        n = 2 * n_in;
+        tu_seed(&r, 61);
+        inject_outliers(&r, n_in, n, x1);
+        inject_outliers(&r, n_in, n, x2);
+        po_robust_options_init(&opt);
+        info.size = sizeof info;
+        opt.info = &info;
+        assert_int_equal(po_ransac_fundamental(n, x1, x2, &opt, F, NULL, &cnt), PO_OK);
+        memcpy(Fr, pinned[p][1], sizeof Fr);
+#ifndef PORIENT_NO_MALLOC /* po_refine_* allocate (they say PO_EUNSUPPORTED without) */
+        memcpy(Fr, F, sizeof F);
+        assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, 2.0, 5, Fr), PO_OK);
+#endif
+        for (i = 0; i < 9; i++)
+            big = fmax(big, fabs(pinned[p][0][i]));
+        for (i = 0; i < 9; i++) {
+            assert_near(F[i], pinned[p][0][i], 1e-9 * big);
+            assert_near(Fr[i], pinned[p][1][i], 1e-9 * big);
+        }
+        assert_int_equal(cnt, pinned_in[p]);
+        assert_int_equal(info.n_inliers, cnt);
     }
 }
 
@@ -1921,6 +2145,8 @@ int main(void)
         cmocka_unit_test(line_bad_input),
         cmocka_unit_test(false_consensus_unconfirmed),
         cmocka_unit_test(line_refine),
+        cmocka_unit_test(line_batch_hook),
+        cmocka_unit_test(line_old_model_size),
         cmocka_unit_test(fundamental_outlier_levels),
         cmocka_unit_test(fundamental_prosac_stops_early),
         cmocka_unit_test(fundamental_reproducible),
@@ -1929,6 +2155,7 @@ int main(void)
         cmocka_unit_test(fundamental_dominant_plane),
         cmocka_unit_test(fundamental_degenerate_input),
         cmocka_unit_test(fundamental_vgg),
+        cmocka_unit_test(fundamental_batch_hook_same_models),
         cmocka_unit_test(essential_outlier_levels),
         cmocka_unit_test(fundamental_essential_gross_outliers),
         cmocka_unit_test(essential_bad_input),
