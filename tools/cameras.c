@@ -278,7 +278,7 @@ int pt_drop_offset(const char *cmd, pt_camset *s, const char *to)
 /* the cameras as handed to the target format, for --json */
 void pt_json_cameras(const pt_camset *s, int origin, int yaxis)
 {
-    size_t k, j;
+    size_t k;
     printf("\"units\": ");
     pt_json_string(stdout, s->h.units);
     printf(", \"origin\": \"%s\", \"yaxis\": \"%s\", ", pt_origins[origin], pt_yaxes[yaxis]);
@@ -299,11 +299,12 @@ void pt_json_cameras(const pt_camset *s, int origin, int yaxis)
         }
         if (c->has_grid) {
             const po_grid *g = &c->grid;
-            printf(", \"grid\": {\"nx\": %lu, \"ny\": %lu, \"x0\": %.17g, \"y0\": %.17g, "
-                   "\"dx\": %.17g, \"dy\": %.17g, \"d\": [",
-                   (unsigned long)g->nx, (unsigned long)g->ny, g->x0, g->y0, g->dx, g->dy);
-            for (j = 0; j < 2 * g->nx * g->ny; j++)
-                printf("%s%.17g", j ? ", " : "", g->d[j]);
+            char b0[PT_NUM_MAX], b1[PT_NUM_MAX], b2[PT_NUM_MAX], b3[PT_NUM_MAX];
+            printf(", \"grid\": {\"nx\": %lu, \"ny\": %lu, \"x0\": %s, \"y0\": %s, "
+                   "\"dx\": %s, \"dy\": %s, \"d\": [",
+                   (unsigned long)g->nx, (unsigned long)g->ny, pt_num(g->x0, b0),
+                   pt_num(g->y0, b1), pt_num(g->dx, b2), pt_num(g->dy, b3));
+            pt_print_doubles(stdout, g->d, 2 * g->nx * g->ny, ", ");
             printf("]}");
         }
         printf("}");

@@ -151,9 +151,10 @@ int pt_cmd_dlt(int argc, char **argv)
     pt_outlier_hint(&est, res, used, "reprojection errors");
     free(res);
     if (json) {
+        char b0[PT_NUM_MAX];
         printf("{\"name\": ");
         pt_json_string(stdout, cam.name);
-        printf(", \"n\": %lu, \"rms\": %.17g, ", (unsigned long)rows.n, rms);
+        printf(", \"n\": %lu, \"rms\": %s, ", (unsigned long)rows.n, pt_num(rms, b0));
         pt_json_array(stdout, "P", cam.P, 12);
         if (cam.has_krx)
             pt_json_krx(cam.K, cam.R, cam.X0);

@@ -255,7 +255,7 @@ void pt_robust_text(const pt_estimate *e)
 /* the JSON members of a robust run and the warnings, each after ", " */
 void pt_robust_json(const pt_estimate *e)
 {
-    char buf[32];
+    char buf[32], b0[PT_NUM_MAX], b1[PT_NUM_MAX], b2[PT_NUM_MAX], b3[PT_NUM_MAX];
     int below, k;
     size_t i;
     if (e->ransac) {
@@ -263,12 +263,13 @@ void pt_robust_json(const pt_estimate *e)
         printf(", \"inliers\": %lu, \"mask\": [", (unsigned long)e->n_inliers);
         for (i = 0; i < e->n; i++)
             printf("%s%d", i ? ", " : "", e->mask[i] ? 1 : 0);
-        printf("], \"ransac\": {\"threshold\": %.17g, \"confidence\": %.17g, "
+        printf("], \"ransac\": {\"threshold\": %s, \"confidence\": %s, "
                "\"max_iterations\": %lu, \"seed\": %lu, \"samples\": %lu, \"models\": %lu, "
-               "\"rms\": %.17g, \"confidence_reached\": %.17g, \"stop_reason\": ",
-               e->o.threshold, e->o.confidence, (unsigned long)e->info.cap, e->o.seed,
-               (unsigned long)e->info.iterations, (unsigned long)e->info.models, e->info.rms,
-               e->info.confidence);
+               "\"rms\": %s, \"confidence_reached\": %s, \"stop_reason\": ",
+               pt_num(e->o.threshold, b0), pt_num(e->o.confidence, b1),
+               (unsigned long)e->info.cap, e->o.seed, (unsigned long)e->info.iterations,
+               (unsigned long)e->info.models, pt_num(e->info.rms, b2),
+               pt_num(e->info.confidence, b3));
         pt_json_string(stdout, name);
         printf(", \"below_confidence\": %s}", below ? "true" : "false");
     }

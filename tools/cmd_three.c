@@ -220,6 +220,7 @@ int pt_cmd_transfer(int argc, char **argv)
     int i, err = 0, json = 0, rc;
     double T[27];
     size_t widths[1] = {4}, tw[3] = {9, 27, 3}, k, nt = 0, nbad, ngood = 0;
+    char b0[PT_NUM_MAX], b1[PT_NUM_MAX];
     pt_rows rows, trows;
     for (i = 1; i < argc; i++) {
         if (pt_opt(argc, argv, &i, "--tensor", 1, v, &err))
@@ -274,10 +275,12 @@ int pt_cmd_transfer(int argc, char **argv)
             nbad++;
             continue;
         }
+        x3[0] /= x3[2];
+        x3[1] /= x3[2];
         if (json)
-            printf("%s[%.17g, %.17g]", ngood ? ", " : "", x3[0] / x3[2], x3[1] / x3[2]);
+            printf("%s[%s, %s]", ngood ? ", " : "", pt_num(x3[0], b0), pt_num(x3[1], b1));
         else
-            printf("%.17g %.17g\n", x3[0] / x3[2], x3[1] / x3[2]);
+            printf("%s %s\n", pt_num(x3[0], b0), pt_num(x3[1], b1));
         ngood++;
     }
     if (json)

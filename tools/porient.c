@@ -9,6 +9,7 @@
  * the shared input/output helpers (porient_tool.h).
  */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,6 +168,8 @@ static void usage(FILE *f)
             "dlt, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
             "--threshold, --confidence, --max-iterations and --seed.\n"
             "Options as GNU's: '--threshold 2' or '--threshold=2'; '--' ends the options.\n"
+            "--format F (every command): numbers as the shortest text that reads back\n"
+            "exactly (the default, 'shortest') or in the printf conversion F, e.g. %%.6f.\n"
             "An input is read whole, up to PORIENT_MAX_INPUT bytes (environment; k, M, G\n"
             "suffixes; default 1G).\n"
             "\n"
@@ -184,6 +187,42 @@ int pt_help(const char *cmd, FILE *f)
             return 1;
         }
     return 0;
+}
+
+/*
+ * --format F / --format=F of any command (before a "--"): set the number format and take
+ * the option out of argv, so that the commands' own option loops never see it. Returns
+ * the new argc, or −1 after a usage error.
+ */
+static int take_format(int argc, char **argv, const char *cmd)
+{
+    int i, j, n = argc;
+    for (i = 2; i < n && strcmp(argv[i], "--") != 0;) {
+        const char *v = NULL;
+        int take = 0;
+        if (strcmp(argv[i], "--format") == 0) {
+            if (i + 1 >= n) {
+                pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
+                return -1;
+            }
+            v = argv[i + 1], take = 2;
+        } else if (strncmp(argv[i], "--format=", 9) == 0) {
+            v = argv[i] + 9, take = 1;
+        }
+        if (!take) {
+            i++;
+            continue;
+        }
+        if (pt_set_number_format(v) != 0) {
+            pt_usage_error(cmd, "bad --format '%s' (shortest, or %%[.P]C with C one of e E f "
+                           "g G, P <= 40)", v);
+            return -1;
+        }
+        for (j = i; j + take <= n; j++) /* argv[n] is the NULL */
+            argv[j] = argv[j + take];
+        n -= take;
+    }
+    return n;
 }
 
 int main(int argc, char **argv)
@@ -219,6 +258,9 @@ int main(int argc, char **argv)
                     pt_help(argv[1], stdout);
                     return EX_OK;
                 }
+            if ((k = take_format(argc, argv, argv[1])) < 0)
+                return EX_USAGE;
+            argc = k;
             {
                 int rc = cmds[i].run(argc - 1, argv + 1);
                 /* output is buffered: a full disk or closed pipe shows only here */
@@ -486,11 +528,65 @@ void pt_rows_free(pt_rows *r)
     memset(r, 0, sizeof *r);
 }
 
+/* --format: "" for the shortest text that reads back as the same double, else a checked
+ * printf conversion "%[.P]C" with C one of e E f g G */
+static char number_format[16] = "";
+
+int pt_set_number_format(const char *s)
+{
+    size_t k = 1;
+    unsigned long p = 0;
+    if (strcmp(s, "shortest") == 0) {
+        number_format[0] = '\0';
+        return 0;
+    }
+    if (s[0] != '%')
+        return -1;
+    if (s[k] == '.') {
+        if (!(s[++k] >= '0' && s[k] <= '9'))
+            return -1;
+        while (s[k] >= '0' && s[k] <= '9' && p <= 40)
+            p = 10 * p + (unsigned long)(s[k++] - '0');
+        if (p > 40)
+            return -1;
+    }
+    if (!s[k] || !strchr("eEfgG", s[k]) || s[k + 1] || strlen(s) >= sizeof number_format)
+        return -1;
+    strcpy(number_format, s);
+    return 0;
+}
+
+/*
+ * v as the tool prints numbers: by default the shortest of %.1g … %.17g that strtod reads
+ * back as v exactly (0.003835059289802767, not %.17g's 0.0038350592898027669: the same
+ * double, the digits a reader expects), or in the --format conversion. buf: PT_NUM_MAX.
+ */
+const char *pt_num(double v, char *buf)
+{
+    int p;
+    if (number_format[0]) {
+        snprintf(buf, PT_NUM_MAX, number_format, v);
+        return buf;
+    }
+    if (!isfinite(v)) {
+        snprintf(buf, PT_NUM_MAX, "%.17g", v);
+        return buf;
+    }
+    for (p = 1; p < 17; p++) {
+        snprintf(buf, PT_NUM_MAX, "%.*g", p, v);
+        if (strtod(buf, NULL) == v)
+            return buf;
+    }
+    snprintf(buf, PT_NUM_MAX, "%.17g", v);
+    return buf;
+}
+
 void pt_print_doubles(FILE *f, const double *v, size_t n, const char *sep)
 {
+    char buf[PT_NUM_MAX];
     size_t i;
     for (i = 0; i < n; i++)
-        fprintf(f, "%s%.17g", i ? sep : "", v[i]);
+        fprintf(f, "%s%s", i ? sep : "", pt_num(v[i], buf));
 }
 
 void pt_json_array(FILE *f, const char *key, const double *v, size_t n)

@@ -47,6 +47,11 @@ int pt_number(const char *s, size_t n, double *v);
 int pt_read_rows(const char *cmd, const pt_input *in, const size_t *widths, size_t nwidths,
                  int keep_going, pt_rows *out);
 void pt_rows_free(pt_rows *r);
+/* numbers as printed (pt_num; --format sets the conversion, pt_set_number_format: 0 or −1
+ * for a value that is not "shortest" or "%[.P]C", C one of e E f g G) */
+#define PT_NUM_MAX 96
+int pt_set_number_format(const char *s);
+const char *pt_num(double v, char *buf);
 void pt_print_doubles(FILE *f, const double *v, size_t n, const char *sep);
 void pt_json_array(FILE *f, const char *key, const double *v, size_t n);
 void pt_json_string(FILE *f, const char *s);

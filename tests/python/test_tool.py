@@ -2,6 +2,7 @@
 (resect a Model House view), conversions, the two- and three-image commands."""
 
 import json
+import re
 import os
 import pathlib
 import subprocess
@@ -826,3 +827,27 @@ def test_decompose_vgg_from_standard_input():
         r = run(*args, stdin=P.read_text())
         assert r.returncode == 0, r.stderr
         assert r.stdout.replace("image stdin", "image house.000") == ref.stdout
+
+
+def test_number_format():
+    """Numbers print as the shortest text that reads back as the same double (default), or
+    in a checked printf conversion (--format, any command, either spelling; issue 17)."""
+    P = HOUSE / "3D" / "house.000.P"
+    ref = run("decompose", "--from", "vgg", "--json", P)
+    exact = run("decompose", "--from", "vgg", "--json", "--format", "%.17g", P)
+    short, long_ = json.loads(ref.stdout), json.loads(exact.stdout)
+    for key in ("K", "R", "X0"):
+        assert short[0][key] == long_[0][key]  # the same doubles, bit for bit
+    texts = [t for t in ref.stdout.replace("[", " ").replace("]", " ").replace(",", " ").split()
+             if t[:1].isdigit() or t[:1] == "-"]
+    assert texts and all(float(t) == float(repr(float(t))) and len(t) <= len(repr(float(t)))
+                         for t in texts)  # shortest: as Python's repr, which is shortest
+    six = run("decompose", "--from", "vgg", "--format=%.6f", P)
+    assert six.returncode == 0
+    k = [l for l in six.stdout.splitlines() if l.startswith("K ")][0].split()[1:]
+    assert all(re.fullmatch(r"-?\d+\.\d{6}", t) for t in k), k
+    for bad in ("%d", "%s", "%.6f%n", "6f", "%.99g", "%"):
+        r = run("decompose", "--from", "vgg", "--format", bad, P)
+        assert r.returncode == 2 and "bad --format" in r.stderr, (bad, r.stderr)
+    r = run("decompose", "--from", "vgg", "--format")
+    assert r.returncode == 2 and "needs a value" in r.stderr
