@@ -80,6 +80,7 @@ typedef struct pt_estimate {
     size_t n_inliers;
     int nwarn;
     char warn[PT_MAX_WARNINGS][320];
+    const char *residuals; /* --residuals FILE: one line per observation, or NULL */
 } pt_estimate;
 
 void pt_estimate_init(pt_estimate *e, const char *cmd);
@@ -89,6 +90,9 @@ int pt_robust_check(const pt_estimate *e);
 const po_robust_options *pt_robust_begin(pt_estimate *e, size_t n);
 void pt_robust_end(pt_estimate *e, po_status st);
 void pt_outlier_hint(pt_estimate *e, double *r, size_t n, const char *what);
+int pt_write_residuals(const pt_estimate *e, const pt_rows *rows, const size_t *row_of,
+                       const double *r, size_t n, const char *what);
+size_t pt_finite_only(double *r, size_t n);
 void pt_robust_text(const pt_estimate *e);
 void pt_robust_json(const pt_estimate *e);
 size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);

@@ -136,6 +136,15 @@ int pt_cmd_dlt(int argc, char **argv)
     } else {
         st = po_dlt(rows.n, x, X, cam.P);
     }
+    if (st == PO_OK && est.residuals) { /* every point's error, inlier or not */
+        double s2 = 0.0, m2 = 0.0;
+        reprojection_errors(cam.P, rows.n, x, X, NULL, res, &s2, &m2);
+        rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "reprojection errors");
+        if (rc) {
+            free(x), free(X), free(res), pt_estimate_free(&est), pt_rows_free(&rows);
+            return rc;
+        }
+    }
     if (st == PO_OK) {
         used = reprojection_errors(cam.P, rows.n, x, X, est.ransac ? est.mask : NULL, res,
                                    &sum, &emax);

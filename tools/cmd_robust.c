@@ -138,6 +138,12 @@ int pt_robust_arg(pt_estimate *e, int argc, char **argv, int *i, int *rc)
         else if (!err)
             e->o.max_iterations = (size_t)u;
         e->needs_ransac = "--max-iterations";
+    } else if (pt_opt(argc, argv, i, "--residuals", 1, v, &err)) {
+        if (!err && (!*v[0] || strcmp(v[0], "-") == 0))
+            *rc = pt_usage_error(e->cmd, "--residuals needs a file name ('%s': the estimate "
+                                 "goes to standard output)", v[0]);
+        else if (!err)
+            e->residuals = v[0];
     } else if (pt_opt(argc, argv, i, "--seed", 1, v, &err)) {
         if (!err && !parse_count(v[0], &e->o.seed))
             *rc = pt_usage_error(e->cmd, "bad --seed '%s' (an unsigned integer)", v[0]);
@@ -148,6 +154,52 @@ int pt_robust_arg(pt_estimate *e, int argc, char **argv, int *i, int *rc)
     if (err)
         *rc = pt_usage_error(e->cmd, "option '%s' needs a value", argv[*i]);
     return 1;
+}
+
+/*
+ * --residuals FILE: one line per observation, "LINE RESIDUAL INLIER": the input line it came
+ * from (rows->line, through row_of when the residuals cover only some rows, NULL for all of
+ * them in order), its residual in pixels ("-" where it has none: a point at infinity), and
+ * 1 or 0 for an inlier of --ransac (1 for every observation of a plain estimate). A comment
+ * line first says what the residuals are. EX_OK, or EX_IOERR with a message.
+ */
+int pt_write_residuals(const pt_estimate *e, const pt_rows *rows, const size_t *row_of,
+                       const double *r, size_t n, const char *what)
+{
+    char buf[PT_NUM_MAX];
+    FILE *f;
+    size_t k;
+    if (!e->residuals)
+        return EX_OK;
+    errno = 0;
+    f = fopen(e->residuals, "w");
+    if (!f) {
+        fprintf(stderr, "porient %s: %s: cannot write: %s\n", e->cmd, e->residuals,
+                errno ? strerror(errno) : "unknown reason");
+        return EX_IOERR;
+    }
+    fprintf(f, "# porient %s: %s per observation: input line, residual (pixels), inlier\n",
+            e->cmd, what);
+    for (k = 0; k < n; k++)
+        fprintf(f, "%lu %s %d\n", (unsigned long)rows->line[row_of ? row_of[k] : k],
+                isfinite(r[k]) ? pt_num(r[k], buf) : "-",
+                e->ransac ? (e->mask[k] ? 1 : 0) : 1);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "porient %s: %s: write error\n", e->cmd, e->residuals);
+        return EX_IOERR;
+    }
+    return EX_OK;
+}
+
+/* r without its non-finite entries (residuals an observation does not have), in place;
+ * returns their count */
+size_t pt_finite_only(double *r, size_t n)
+{
+    size_t k, m = 0;
+    for (k = 0; k < n; k++)
+        if (isfinite(r[k]))
+            r[m++] = r[k];
+    return m;
 }
 
 /* after the option loop: the sampling options mean nothing without --ransac (--threshold

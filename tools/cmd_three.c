@@ -13,16 +13,36 @@
 
 /* transfer errors (pixels) into image 3 of the np point triplets p (x1, x2, x3 blocks)
  * under T into r; returns their count (a point not transferred is left out) */
-static size_t transfer_residuals(const double T[27], size_t np, const double *p, double *r)
+/* the transfer error into image 3 of each point triplet into r, NaN where it has none (a
+ * transfer to infinity) */
+static void transfer_residuals(const double T[27], size_t np, const double *p, double *r)
 {
-    size_t k, m = 0;
+    size_t k;
     for (k = 0; k < np; k++) {
         const double *x1 = p + 3 * k, *x2 = p + 3 * (np + k), *x3 = p + 3 * (2 * np + k);
         double t[3];
+        r[k] = NAN;
         if (po_trifocal_transfer(T, x1, x2, t) == PO_OK && t[2] != 0.0)
-            r[m++] = hypot(t[0] / t[2] - x3[0], t[1] / t[2] - x3[1]);
+            r[k] = hypot(t[0] / t[2] - x3[0], t[1] / t[2] - x3[1]);
     }
-    return m;
+}
+
+/* --residuals of trifocal: the point triplets' transfer errors (lines have none), each at
+ * its input line; p0 the triplets as read (the estimate may have compacted p) */
+static int write_point_residuals(const pt_estimate *e, const pt_rows *rows, const double T[27],
+                                 size_t np, const double *p0, double *res)
+{
+    size_t *row_of = malloc(np * sizeof *row_of + 1), k, j = 0;
+    int rc;
+    if (!row_of)
+        return EX_SOFTWARE;
+    for (k = 0; k < rows->n; k++)
+        if (rows->width[k] == 6)
+            row_of[j++] = k;
+    transfer_residuals(T, np, p0, res);
+    rc = pt_write_residuals(e, rows, row_of, res, np, "point transfer errors into image 3");
+    free(row_of);
+    return rc;
 }
 
 /* the point triplets p (x1, x2, x3 blocks of np rows) with mask set, in place; returns
@@ -124,7 +144,7 @@ int pt_cmd_trifocal(int argc, char **argv)
     const char *cmd = "trifocal", *file = NULL, *name;
     char *val[1];
     int i, json = 0, rc, err = 0, method = 0, sampled = 0;
-    double T[27], *p, *l, *sg, *res, rms = 0.0;
+    double T[27], *p, *l, *sg, *res, *p0 = NULL, rms = 0.0;
     size_t widths[3] = {6, 9, 12}, k, np, nl, ns;
     pt_rows rows;
     po_status st;
@@ -170,11 +190,23 @@ int pt_cmd_trifocal(int argc, char **argv)
         pt_rows_free(&rows);
         return EX_DATAERR;
     }
+    if (est.residuals && !(p0 = malloc(9 * np * sizeof *p0 + 1))) {
+        free(p), free(l), free(sg), free(res), pt_rows_free(&rows);
+        return EX_SOFTWARE;
+    }
+    if (p0)
+        memcpy(p0, p, 9 * np * sizeof *p0);
     st = estimate_tensor(&est, method, p, np, l, nl, sg, ns, T, &rms, &sampled);
-    if (st == PO_OK && !est.ransac)
-        pt_outlier_hint(&est, res, transfer_residuals(T, np, p, res),
-                        "point transfer errors into image 3");
-    free(p), free(l), free(sg), free(res);
+    rc = st == PO_OK && p0 ? write_point_residuals(&est, &rows, T, np, p0, res) : EX_OK;
+    if (st == PO_OK && !est.ransac) {
+        transfer_residuals(T, np, p, res);
+        pt_outlier_hint(&est, res, pt_finite_only(res, np), "point transfer errors into image 3");
+    }
+    free(p), free(l), free(sg), free(res), free(p0);
+    if (st == PO_OK && rc) {
+        pt_estimate_free(&est), pt_rows_free(&rows);
+        return rc;
+    }
     if (st) {
         if (sampled)
             fprintf(stderr, "porient %s: %s: %s (%s from the %lu RANSAC inliers of %lu point "

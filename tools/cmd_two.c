@@ -2,6 +2,7 @@
  * The two-image commands of the porient tool: fundamental (F from x1 y1 x2 y2 rows) and
  * relori (E, R and T with known K).
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,14 +32,15 @@ static int split_pairs(const pt_rows *r, double **px1, double **px2)
 
 /* Sampson distances (pixels) of the correspondences under F (x1ᵀ F x2 = 0) into r;
  * returns their count (a point whose distance is undefined is left out) */
-static size_t sampson_residuals(const double F[9], size_t n, const double *x1,
-                                const double *x2, double *r)
+/* the Sampson distance of each correspondence into r, NaN where it has none (at an
+ * epipole) */
+static void sampson_residuals(const double F[9], size_t n, const double *x1,
+                              const double *x2, double *r)
 {
-    size_t k, m = 0;
+    size_t k;
     for (k = 0; k < n; k++)
-        if (po_sampson_distance(F, x1 + 3 * k, x2 + 3 * k, &r[m]) == PO_OK)
-            m++;
-    return m;
+        if (po_sampson_distance(F, x1 + 3 * k, x2 + 3 * k, &r[k]) != PO_OK)
+            r[k] = NAN;
 }
 
 int pt_cmd_fundamental(int argc, char **argv)
@@ -76,10 +78,16 @@ int pt_cmd_fundamental(int argc, char **argv)
     } else {
         st = po_fundamental_8pt(rows.n, x1, x2, F);
     }
-    if (st == PO_OK)
-        pt_outlier_hint(&est, res, sampson_residuals(F, rows.n, x1, x2, res),
-                        "Sampson distances");
+    if (st == PO_OK) {
+        sampson_residuals(F, rows.n, x1, x2, res);
+        rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "Sampson distances");
+        pt_outlier_hint(&est, res, pt_finite_only(res, rows.n), "Sampson distances");
+    }
     free(x1), free(x2), free(res);
+    if (st == PO_OK && rc) {
+        pt_estimate_free(&est), pt_rows_free(&rows);
+        return rc;
+    }
     if (st) {
         fprintf(stderr, "porient %s: %s: %s (%lu correspondences)\n", cmd, name,
                 po_strerror(st), (unsigned long)rows.n);
@@ -187,10 +195,17 @@ int pt_cmd_relori(int argc, char **argv)
     if (st == PO_OK)
         st = po_relative_orientation(E, nuse, n1, n2, R, T);
     /* the Sampson distances in pixels under F = K1⁻ᵀ E K2⁻¹ */
-    if (st == PO_OK && po_fundamental_from_essential(E, K1, K2, F) == PO_OK)
-        pt_outlier_hint(&est, res, sampson_residuals(F, rows.n, x1, x2, res),
-                        "Sampson distances");
+    rc = EX_OK;
+    if (st == PO_OK && po_fundamental_from_essential(E, K1, K2, F) == PO_OK) {
+        sampson_residuals(F, rows.n, x1, x2, res);
+        rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "Sampson distances");
+        pt_outlier_hint(&est, res, pt_finite_only(res, rows.n), "Sampson distances");
+    }
     free(x1), free(x2), free(n1), free(n2), free(res);
+    if (st == PO_OK && rc) {
+        pt_estimate_free(&est), pt_rows_free(&rows);
+        return rc;
+    }
     if (st) {
         if (est.ransac && nuse < rows.n)
             fprintf(stderr, "porient %s: %s: %s (the orientation from the %lu RANSAC inliers "

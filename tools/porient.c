@@ -26,7 +26,9 @@
     "  --confidence C       requested confidence, 0 < C < 1 (default 0.999)\n"              \
     "  --max-iterations N   cap on the samples drawn (default: automatic, from the\n"     \
     "                       confidence at 20% inliers, about 1.6e6 for F)\n"             \
-    "  --seed S             random seed, an unsigned integer (default 24301, the library's)\n"
+    "  --seed S             random seed, an unsigned integer (default 24301, the library's)\n" \
+    "  --residuals FILE     one line per observation into FILE: input line, residual in\n" \
+    "                       pixels ('-' if none), inlier 1/0 (trifocal: the point triplets)\n"
 
 /* what --ransac reports, and the warnings */
 #define RANSAC_REPORT                                                                     \

@@ -851,3 +851,44 @@ def test_number_format():
         assert r.returncode == 2 and "bad --format" in r.stderr, (bad, r.stderr)
     r = run("decompose", "--from", "vgg", "--format")
     assert r.returncode == 2 and "needs a value" in r.stderr
+
+
+@pytest.mark.parametrize("cmd", ["dlt", "fundamental", "relori", "trifocal"])
+@pytest.mark.parametrize("ransac", [False, True])
+def test_residuals_file(tmp_path, cmd, ransac):
+    """--residuals FILE on every estimating command: one line per observation (input line,
+    residual in pixels, inlier flag), the residuals of the printed model computed another
+    way (the binding's Sampson distance, reprojection, transfer), the flags --json's mask."""
+    extra, f, bad, check = estimating_cases(tmp_path)[cmd]
+    obs = np.loadtxt(f)
+    out = tmp_path / "res.txt"
+    args = [*extra, "--json", "--residuals", out, f]
+    r = run(cmd, *(["--ransac", "--seed", "3"] + args if ransac else args))
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    text = out.read_text().splitlines()
+    assert text[0].startswith(f"# porient {cmd}: ")
+    rows = np.array([l.split() for l in text[1:]])
+    assert len(rows) == len(obs)
+    assert np.array_equal(rows[:, 0].astype(int), np.arange(1, len(obs) + 1))  # no comments
+    res = rows[:, 1].astype(float)
+    flags = rows[:, 2].astype(int)
+    assert np.array_equal(flags, j["mask"] if ransac else np.ones(len(obs), int))
+    if cmd == "dlt":
+        P = np.reshape(j["P"], (3, 4))
+        want = np.linalg.norm(project(P, obs[:, 2:]) - obs[:, :2], axis=1)
+    elif cmd in ("fundamental", "relori"):
+        if cmd == "fundamental":
+            F = np.reshape(j["F"], (3, 3))
+        else:
+            E = np.reshape(j["E"], (3, 3))
+            F = porient.fundamental_from_essential(E, KS, KS)
+        want = porient.sampson_distance(F, obs[:, :2], obs[:, 2:])
+    else:
+        T = np.reshape(j["T"], (3, 3, 3))
+        want = np.linalg.norm(porient.trifocal_transfer(T, obs[:, :2], obs[:, 2:4]) -
+                              obs[:, 4:], axis=1)
+    np.testing.assert_allclose(res, want, rtol=1e-6, atol=1e-9)
+    r = run(cmd, *extra, "--residuals", tmp_path / "no" / "such" / "dir.txt", f)
+    assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
+    assert run(cmd, *extra, "--residuals", "-", f).returncode == 2
