@@ -17,6 +17,7 @@ porient_sources = files(
   'three_images.c',
   'three_images_optimal.c',
   'linalg_common.c',
+  'la/lm.c',
   'robust.c',
   'robust_models.c',
   'exchange.c',

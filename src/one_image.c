@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "la/lm.h"
 #include "linalg.h"
 #include "porient/one_image.h"
 #include "porient/geometry.h"
@@ -1107,7 +1108,7 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
  * of (a/c, b/c), a, b, c = 1·X, 2·X, 3·X, has the same block structure as the DLT:
  * JᵀJ = (M/c², 0, −a M/c³; 0, M/c², −b M/c³; …, (a² + b²) M/c⁴) with M = X Xᵀ per point,
  * so it is streamed in O(n) without allocation. The gauge ‖P‖ = 1 is fixed by a penalty on
- * the step along P, and P is renormalised after each step.
+ * the step along P (poi_lm's gauge), and P is renormalised after each step.
  */
 static double refine_cost(size_t n, const double *x, const double *X, const double c2[2],
                           double s2, const double c3[3], double s3, const double Pc[12],
@@ -1161,11 +1162,21 @@ static double refine_cost(size_t n, const double *x, const double *X, const doub
     return cost;
 }
 
+/* EN §4.2's refinement: μ = 1e-4 × diag(JᵀJ) (near Gauss–Newton from the DLT's start), ×10
+ * per rejected step up to 1e8 (beyond, no step lowers the cost), ÷10 per accepted one down
+ * to 1e-8; a step that keeps the cost is taken (it can only help the gauge); 50
+ * linearisations, a relative decrease ≤ 1e-12 is the minimum to double precision. A
+ * singular damped system is degenerate input (the gauge term makes it regular otherwise). */
+static const poi_lm_policy REFINE_LM = {
+    .lambda0 = 1e-4, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-8, .floor_clamps = 1,
+    .max_iter = 50, .accept_equal = 1, .rel_tol = 1e-12, .singular = PO_EDEGENERATE};
+
 po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12])
 {
-    double c2[3], c3[3], s2, s3, Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
+    double c2[3], c3[3], s2, s3, Pc[12], Q[12], Pn[12], work[POI_LM_WORK(12)], cost;
+    poi_lm lm;
     size_t i;
-    int k, j, it;
+    int k, j, rq;
     if (!x || !X || !P || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 6)
@@ -1204,41 +1215,27 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
     cost = refine_cost(n, x, X, c2, s2, c3, s3, Pc, NULL, NULL);
     if (!isfinite(cost))
         return PO_EDEGENERATE; /* a point on the principal plane 3 of P */
-    for (it = 0; it < 50; it++) {
-        double A[144], d[12], Pn[12], cn, tr = 0.0, nn;
-        refine_cost(n, x, X, c2, s2, c3, s3, Pc, JtJ, Jtr);
-        for (k = 0; k < 12; k++)
-            tr += JtJ[13 * k];
-        for (;;) {
-            memcpy(A, JtJ, sizeof A);
-            for (k = 0; k < 12; k++) {
-                A[13 * k] += mu * JtJ[13 * k];
-                for (j = 0; j < 12; j++) /* gauge: no step along P itself */
-                    A[12 * k + j] += tr * Pc[k] * Pc[j];
-                d[k] = -Jtr[k];
-            }
-            if (poi_solve(12, A, d) != PO_OK)
-                return PO_EDEGENERATE;
+    poi_lm_start(&lm, &REFINE_LM, 12, work, cost);
+    lm.gauge = Pc; /* ‖P‖ = 1: no step along P itself */
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        if (rq == POI_LM_LINEARIZE) {
+            refine_cost(n, x, X, c2, s2, c3, s3, Pc, lm.N, lm.g);
             for (k = 0; k < 12; k++)
-                Pn[k] = Pc[k] + d[k];
+                lm.g[k] = -lm.g[k];
+        } else if (rq == POI_LM_TRIAL) {
+            double nn;
+            for (k = 0; k < 12; k++)
+                Pn[k] = Pc[k] + lm.delta[k];
             nn = poi_norm(Pn, 12);
             for (k = 0; k < 12; k++)
                 Pn[k] /= nn;
-            cn = refine_cost(n, x, X, c2, s2, c3, s3, Pn, NULL, NULL);
-            if (cn <= cost)
-                break;
-            mu *= 10.0;
-            if (mu > 1e8)
-                break;
+            lm.trial = refine_cost(n, x, X, c2, s2, c3, s3, Pn, NULL, NULL);
+        } else {
+            memcpy(Pc, Pn, sizeof Pc);
         }
-        if (!(cn <= cost))
-            break; /* no descent any more: at the minimum */
-        memcpy(Pc, Pn, sizeof Pc);
-        mu = fmax(mu / 10.0, 1e-8);
-        if (cost - cn <= 1e-12 * cost)
-            break;
-        cost = cn;
     }
+    if (lm.status != PO_OK)
+        return lm.status;
     uncondition(Pc, c2, s2, c3, s3, P);
     return PO_OK;
 }

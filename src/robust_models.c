@@ -12,6 +12,7 @@
 #endif
 
 #include "internal.h"
+#include "la/lm.h"
 #include "linalg.h"
 #include "robust_internal.h"
 #include "two_images_internal.h"
@@ -1263,13 +1264,24 @@ static void e_param(const double R0[9], const double t0[3], const double b1[3],
  * estimate projected to singular values (1, 1, 0) distorts the epipolar geometry in pixels;
  * measured on test_robust's scenes 2–5 times the error of this refit). Jacobian by forward
  * differences of the k signed residuals.
+ * The damping: λ from 1e-3, ×10 per rejected step, at most 6 of them per iteration (no
+ * cap on λ: the count bounds the work of a refit run inside the sampler), ÷10 while above
+ * 1e-9; 8 linearisations and a relative decrease ≤ 1e-10 end this polish (a subset's
+ * Sampson cost; LO-RANSAC calls it again); 1e-12 on the diagonal damps a flat direction
+ * too. A singular damped system ends it with E as it is.
  */
+static const poi_lm_policy E_REFIT_LM = {
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = HUGE_VAL, .floor = 1e-9,
+    .max_tries = 6, .max_iter = 8, .rel_tol = 1e-10, .damp_add = 1e-12, .damp_zero = 1e-12,
+    .singular = PO_EDEGENERATE};
+
 static int e_refit(void *user, size_t k, const size_t *idx, const double *w, double *EF)
 {
     const edata *d = (const edata *)user;
     double U[9], Vt[9], sv[3], W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, R0[9], t0[3], b1[3],
-           b2[3], A[9], E[9], cost, lambda = 1e-3, p0[5] = {0, 0, 0, 0, 0};
-    int it, i, j, l;
+           b2[3], A[9], E[9], En[9], p[5], p0[5] = {0, 0, 0, 0, 0}, work[POI_LM_WORK(5)];
+    poi_lm lm;
+    int i, j, l, rq;
     if (k < 6 || po_essential_project(EF, E) != PO_OK ||
         poi_svd(3, 3, E, sv, U, Vt) != PO_OK)
         return 1;
@@ -1295,69 +1307,55 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         }
     }
     e_param(R0, t0, b1, b2, p0, E);
-    cost = e_cost(d, k, idx, w, E);
-    for (it = 0; it < 8 && isfinite(cost); it++) {
-        double JtJ[25] = {0}, Jtr[25] = {0}, F[9], Fp[5][9], p[5], h = 1e-7;
-        size_t jj;
-        e_to_f(d, E, F);
-        for (l = 0; l < 5; l++) {
-            double Ep[9];
-            memcpy(p, p0, sizeof p);
-            p[l] += h;
-            e_param(R0, t0, b1, b2, p, Ep);
-            e_to_f(d, Ep, Fp[l]);
-        }
-        for (jj = 0; jj < k; jj++) {
-            const double *q = d->uv + 4 * idx[jj];
-            double sw = sqrt(w ? w[jj] : 1.0), r, J[5];
-            /* signed Sampson residual e / √g */
-            double g, e2 = sampson2(F, q);
-            double x1[3] = {q[0], q[1], 1}, x2[3] = {q[2], q[3], 1}, Fx[3];
-            poi_matmul(3, 3, 1, F, x2, Fx);
-            g = poi_dot3(x1, Fx);
-            r = (g >= 0 ? 1.0 : -1.0) * sqrt(e2);
+    /* a non-finite start, or a singular damped system: E as it is (the driver's status) */
+    poi_lm_start(&lm, &E_REFIT_LM, 5, work, e_cost(d, k, idx, w, E));
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        if (rq == POI_LM_LINEARIZE) {
+            double F[9], Fp[5][9], *JtJ = lm.N, *Jtr = lm.g, h = 1e-7;
+            size_t jj;
+            memset(JtJ, 0, sizeof(double) * 25);
+            memset(Jtr, 0, sizeof(double) * 5);
+            e_to_f(d, E, F);
             for (l = 0; l < 5; l++) {
-                double e2p = sampson2(Fp[l], q), gp;
-                poi_matmul(3, 3, 1, Fp[l], x2, Fx);
-                gp = poi_dot3(x1, Fx);
-                J[l] = sw * (((gp >= 0 ? 1.0 : -1.0) * sqrt(e2p)) - r) / h;
+                double Ep[9];
+                memcpy(p, p0, sizeof p);
+                p[l] += h;
+                e_param(R0, t0, b1, b2, p, Ep);
+                e_to_f(d, Ep, Fp[l]);
             }
-            r *= sw;
-            for (i = 0; i < 5; i++) {
-                Jtr[i] += J[i] * r;
-                for (j = 0; j < 5; j++)
-                    JtJ[5 * i + j] += J[i] * J[j];
-            }
-        }
-        for (l = 0; l < 6; l++) { /* LM: raise λ until a step lowers the cost */
-            double Md[25], dlt[5], En[9], cn;
-            memcpy(Md, JtJ, sizeof Md);
-            for (i = 0; i < 5; i++) {
-                Md[6 * i] += lambda * (JtJ[6 * i] + 1e-12);
-                dlt[i] = -Jtr[i];
-            }
-            if (poi_solve(5, Md, dlt) != PO_OK)
-                break;
-            for (i = 0; i < 5; i++)
-                p[i] = p0[i] + dlt[i];
-            e_param(R0, t0, b1, b2, p, En);
-            cn = e_cost(d, k, idx, w, En);
-            if (cn < cost) {
-                memcpy(p0, p, sizeof p0);
-                memcpy(E, En, sizeof E);
-                lambda = lambda > 1e-9 ? lambda * 0.1 : lambda;
-                if (cn > cost * (1.0 - 1e-10)) {
-                    cost = cn;
-                    it = 100; /* converged */
-                    break;
+            for (jj = 0; jj < k; jj++) {
+                const double *q = d->uv + 4 * idx[jj];
+                double sw = sqrt(w ? w[jj] : 1.0), r, J[5];
+                /* signed Sampson residual e / √g */
+                double g, e2 = sampson2(F, q);
+                double x1[3] = {q[0], q[1], 1}, x2[3] = {q[2], q[3], 1}, Fx[3];
+                poi_matmul(3, 3, 1, F, x2, Fx);
+                g = poi_dot3(x1, Fx);
+                r = (g >= 0 ? 1.0 : -1.0) * sqrt(e2);
+                for (l = 0; l < 5; l++) {
+                    double e2p = sampson2(Fp[l], q), gp;
+                    poi_matmul(3, 3, 1, Fp[l], x2, Fx);
+                    gp = poi_dot3(x1, Fx);
+                    J[l] = sw * (((gp >= 0 ? 1.0 : -1.0) * sqrt(e2p)) - r) / h;
                 }
-                cost = cn;
-                break;
+                r *= sw;
+                for (i = 0; i < 5; i++) {
+                    Jtr[i] += J[i] * r;
+                    for (j = 0; j < 5; j++)
+                        JtJ[5 * i + j] += J[i] * J[j];
+                }
             }
-            lambda *= 10.0;
+            for (i = 0; i < 5; i++)
+                Jtr[i] = -Jtr[i];
+        } else if (rq == POI_LM_TRIAL) {
+            for (i = 0; i < 5; i++)
+                p[i] = p0[i] + lm.delta[i];
+            e_param(R0, t0, b1, b2, p, En);
+            lm.trial = e_cost(d, k, idx, w, En);
+        } else {
+            memcpy(p0, p, sizeof p0);
+            memcpy(E, En, sizeof E);
         }
-        if (l == 6)
-            break;
     }
     if (!poi_normalize_signed(E, 9) || !poi_finite(E, 9))
         return 1;

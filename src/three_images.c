@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "la/lm.h"
 #include "linalg.h"
 #include "porient/three_images.h"
 #include "porient/geometry.h"
@@ -856,8 +857,8 @@ typedef struct tri_work {
             double RU[N27 * 15], Vt[15 * 15];
         } alg;
         struct {
-            double N[121], A[121], r[27], rn[27], rj[27], Ta[27], K[27];
-            double g[11], p[11], pj[11], B[6];
+            double work[POI_LM_WORK(11)], r[27], rn[27], rj[27], Ta[27], K[27];
+            double pj[11], B[6];
             euclid e, en;
         } lm;
     } u;
@@ -1351,7 +1352,14 @@ static void normal_equations(const double *J, const double r[27], int np, double
     }
 }
 
-#define EPI_LM_ITERS 30
+/* the damping of the algebraic minimisation: λ from 1e-3 (the start is the linear
+ * tensor's epipoles, close), ×10 per rejected step up to 1e8, ÷10 while above 1e-6; a step
+ * must lower the error; 30 linearisations (each costs 7 SVDs of 27×15), a relative
+ * decrease ≤ 1e-12 is the minimum. D = diag(N), 1 where a column of J is 0. A singular
+ * damped system: more damping. */
+static const poi_lm_policy EPI_LM = {
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 30,
+    .rel_tol = 1e-12, .damp_zero = 1.0, .singular = PO_OK};
 
 /*
  * The algebraic minimisation on the conditioned problem (H&Z Alg. 16.2 with its final
@@ -1364,58 +1372,40 @@ static void normal_equations(const double *J, const double r[27], int np, double
  */
 static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double t[27])
 {
-    double e[6], res[27], cost, lambda = 1e-3, tt[27], *J = w->R + NPACK; /* R packed */
-    int it, i, j;
+    double e[6], res[27], tt[27], en[6], rn[27], work[POI_LM_WORK(6)];
+    double *J = w->R + NPACK; /* R packed */
+    poi_lm lm;
+    int i, j, rq;
     po_status st;
     if ((st = epipoles(Tc, e, e + 3)) != PO_OK)
         return st;
     if ((st = epipole_residual(w, e, Tc, t, res)) != PO_OK)
         return st;
-    cost = dot27(res, res);
-    for (it = 0; it < EPI_LM_ITERS && cost > 0.0; it++) {
-        double N[36], g[6], p[6], en[6], rn[27], cn = HUGE_VAL;
-        const double h = 1e-7;
-        int stepped = 0;
-        for (j = 0; j < 6; j++) {
-            double ej[6], rj[27];
-            memcpy(ej, e, sizeof ej);
-            ej[j] += h;
-            if ((st = epipole_residual(w, ej, t, tt, rj)) != PO_OK)
-                return st;
-            for (i = 0; i < N27; i++)
-                J[i * 6 + j] = (rj[i] - res[i]) / h;
-        }
-        normal_equations(J, res, 6, N, g);
-        while (lambda <= 1e8) {
-            double A[36];
-            memcpy(A, N, sizeof A);
-            memcpy(p, g, sizeof p);
-            for (i = 0; i < 6; i++)
-                A[7 * i] += lambda * (N[7 * i] > 0.0 ? N[7 * i] : 1.0);
-            if (poi_solve(6, A, p) == PO_OK) {
-                for (i = 0; i < 6; i++)
-                    en[i] = e[i] + p[i];
-                if (epipole_residual(w, en, t, tt, rn) == PO_OK &&
-                    (cn = dot27(rn, rn)) < cost) {
-                    stepped = 1;
-                    break;
-                }
+    poi_lm_start(&lm, &EPI_LM, 6, work, dot27(res, res));
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        if (rq == POI_LM_LINEARIZE) {
+            const double h = 1e-7;
+            for (j = 0; j < 6; j++) {
+                double ej[6], rj[27];
+                memcpy(ej, e, sizeof ej);
+                ej[j] += h;
+                if ((st = epipole_residual(w, ej, t, tt, rj)) != PO_OK)
+                    return st;
+                for (i = 0; i < N27; i++)
+                    J[i * 6 + j] = (rj[i] - res[i]) / h;
             }
-            lambda *= 10.0;
-        }
-        if (!stepped)
-            break; /* no descent any more: converged */
-        {
-            double dec = cost - cn;
+            normal_equations(J, res, 6, lm.N, lm.g);
+        } else if (rq == POI_LM_TRIAL) {
+            for (i = 0; i < 6; i++)
+                en[i] = e[i] + lm.delta[i];
+            if (epipole_residual(w, en, t, tt, rn) == PO_OK)
+                lm.trial = dot27(rn, rn);
+        } else {
             memcpy(e, en, sizeof e);
             poi_scale_unit(e, 3);
             poi_scale_unit(e + 3, 3);
             memcpy(t, tt, sizeof tt);
             memcpy(res, rn, sizeof res);
-            cost = cn;
-            lambda = lambda > 1e-6 ? lambda / 10.0 : lambda;
-            if (dec <= 1e-12 * cost)
-                break;
         }
     }
     return PO_OK;
@@ -1737,6 +1727,14 @@ static po_status euclid_residual(const euclid *e, const double K[27], const cond
     return PO_OK;
 }
 
+/* the damping of the Euclidean refinement: λ from 1e-3 (the start is the algebraic
+ * tensor's orientation), ×10 per rejected step up to 1e8, ÷10 while above 1e-6; a step
+ * keeping the error is taken; 50 linearisations, a relative decrease ≤ 1e-12 is the
+ * minimum. D = diag(N), applied as N_kk (1 + λ). A singular damped system: more damping. */
+static const poi_lm_policy EUCLID_LM = {
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 50,
+    .accept_equal = 1, .rel_tol = 1e-12, .damp_mul = 1, .singular = PO_OK};
+
 po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
                                 const double *x3, size_t nlines, const double *l1,
                                 const double *l2, const double *l3, const double K1[9],
@@ -1749,9 +1747,9 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
     /* after the algebraic estimate: in the scratch of the earlier stages */
     double *Ta = w.u.lm.Ta, *r = w.u.lm.r, *K = w.u.lm.K, *B = w.u.lm.B, *J = w.R + NPACK;
     euclid *e = &w.u.lm.e;
-    double Tc[27], *t = w.R + NPACK + N27 * 11, Ki[9], cost; /* t: after R is packed */
-    double lambda = 1e-3;
-    int it, i, j;
+    double Tc[27], *t = w.R + NPACK + N27 * 11, Ki[9]; /* t: after R is packed */
+    poi_lm lm;
+    int i, j, rq;
     po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
         return st;
@@ -1780,14 +1778,13 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
     /* Levenberg–Marquardt over the 11 parameters on the same algebraic error */
     if ((st = euclid_residual(e, K, in.c, R, r)) != PO_OK)
         return st;
-    cost = dot27(r, r);
-    for (it = 0; it < 50; it++) {
-        double *N = w.u.lm.N, *g = w.u.lm.g, *p = w.u.lm.p;
-        double *rn = w.u.lm.rn, cn;
+    poi_lm_start(&lm, &EUCLID_LM, 11, w.u.lm.work, dot27(r, r));
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        double *rn = w.u.lm.rn;
         euclid *en = &w.u.lm.en;
-        const double h = 1e-7;
-        /* the tangent basis of X02 */
-        {
+        if (rq == POI_LM_LINEARIZE) {
+            const double h = 1e-7;
+            /* the tangent basis of X02 */
             double a[3] = {1, 0, 0};
             if (fabs(e->X02[0]) > 0.6) {
                 a[0] = 0; a[1] = 1;
@@ -1795,48 +1792,25 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
             poi_cross3(e->X02, a, B);
             poi_scale_unit(B, 3);
             poi_cross3(e->X02, B, B + 3);
-        }
-        for (j = 0; j < 11; j++) {
-            double *pj = w.u.lm.pj, *rj = w.u.lm.rj;
-            memset(pj, 0, sizeof(double) * 11);
-            pj[j] = h;
-            euclid_step(e, B, pj, en);
-            if ((st = euclid_residual(en, K, in.c, R, rj)) != PO_OK)
-                return st;
-            for (i = 0; i < N27; i++)
-                J[i * 11 + j] = (rj[i] - r[i]) / h;
-        }
-        normal_equations(J, r, 11, N, g);
-        for (;;) {
-            double *A = w.u.lm.A;
-            memcpy(A, N, sizeof(double) * 121);
-            memcpy(p, g, sizeof(double) * 11);
-            for (i = 0; i < 11; i++)
-                A[12 * i] *= 1.0 + lambda;
-            if (poi_solve(11, A, p) != PO_OK) {
-                lambda *= 10.0;
-            } else {
-                euclid_step(e, B, p, en);
-                if ((st = euclid_residual(en, K, in.c, R, rn)) != PO_OK)
+            for (j = 0; j < 11; j++) {
+                double *pj = w.u.lm.pj, *rj = w.u.lm.rj;
+                memset(pj, 0, sizeof(double) * 11);
+                pj[j] = h;
+                euclid_step(e, B, pj, en);
+                if ((st = euclid_residual(en, K, in.c, R, rj)) != PO_OK)
                     return st;
-                cn = dot27(rn, rn);
-                if (cn <= cost)
-                    break;
-                lambda *= 10.0;
+                for (i = 0; i < N27; i++)
+                    J[i * 11 + j] = (rj[i] - r[i]) / h;
             }
-            if (lambda > 1e8)
-                break;
-        }
-        if (lambda > 1e8)
-            break; /* no descent any more: converged */
-        {
-            double dec = cost - cn;
+            normal_equations(J, r, 11, lm.N, lm.g);
+        } else if (rq == POI_LM_TRIAL) {
+            euclid_step(e, B, lm.delta, en);
+            if ((st = euclid_residual(en, K, in.c, R, rn)) != PO_OK)
+                return st;
+            lm.trial = dot27(rn, rn);
+        } else {
             *e = *en;
             memcpy(r, rn, sizeof(double) * N27);
-            cost = cn;
-            lambda = lambda > 1e-6 ? lambda / 10.0 : lambda;
-            if (dec <= 1e-12 * cost || cost == 0.0)
-                break;
         }
     }
     if ((st = euclid_tensor(e, K, t)) != PO_OK)

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "la/lm.h"
 #include "linalg.h"
 #include "porient/three_images.h"
 
@@ -720,45 +721,43 @@ static po_status check_input(size_t n, const double *x1, const double *x2, const
 
 /*
  * Levenberg–Marquardt over (P̃2, P̃3, X̃) from the start in P, X (conditioned); X and Xn
- * are two n×3 arrays, the result is left in *X (the pointers may be swapped).
+ * are two n×3 arrays, the result is left in *X (the pointers may be swapped). The damped
+ * system is the bundle's own (camera_step, point_steps: the Schur complement streamed per
+ * λ). The damping: λ from 1e-3, ×10 per rejected step up to 1e12, ÷10 per accepted one
+ * down to 1e-12; a step must lower the cost; a relative decrease < 1e-12 is the minimum.
  */
+static const poi_lm_policy BUNDLE_LM = {
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = MAX_LAMBDA, .floor = 1e-12,
+    .floor_clamps = 1, .max_iter = MAX_ITER, .rel_tol = 1e-12, .singular = PO_OK};
+
 static po_status bundle(const ml_problem *pb, double P[NC], double **X, double **Xn,
                         double *cost)
 {
-    double lambda = 1e-3, c = total_cost(pb, P, *X);
-    int it;
+    double Q[NG][NC], dc[NC], Pn[NC], c = total_cost(pb, P, *X);
+    poi_lm lm;
+    int a, rq;
     if (!isfinite(c))
         return PO_EDEGENERATE;
-    for (it = 0; it < MAX_ITER && c > 0.0; it++) {
-        double Q[NG][NC], dc[NC], Pn[NC], cn = HUGE_VAL;
-        int a;
-        if (!gauge_basis(P, Q))
-            return PO_EDEGENERATE;
-        while (lambda <= MAX_LAMBDA) {
-            if (camera_step(pb, P, *X, lambda, Q, dc)) {
+    poi_lm_start(&lm, &BUNDLE_LM, NC, NULL, c);
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        if (rq == POI_LM_LINEARIZE) {
+            if (!gauge_basis(P, Q))
+                return PO_EDEGENERATE;
+        } else if (rq == POI_LM_TRIAL) {
+            if (camera_step(pb, P, *X, lm.lambda, Q, dc)) {
                 for (a = 0; a < NC; a++)
                     Pn[a] = P[a] + dc[a];
-                cn = point_steps(pb, P, *X, lambda, dc, Pn, *Xn);
-                if (cn < c)
-                    break;
+                lm.trial = point_steps(pb, P, *X, lm.lambda, dc, Pn, *Xn);
             }
-            lambda *= 10.0;
-        }
-        if (!(cn < c))
-            break; /* no damping reduces the cost: at the minimum */
-        {
-            double *t = *X, rel = (c - cn) / c;
+        } else {
+            double *t = *X;
             *X = *Xn;
             *Xn = t;
             memcpy(P, Pn, sizeof Pn);
             unit_cameras(P); /* a gauge change: the points stay valid */
-            c = cn;
-            lambda = fmax(lambda * 0.1, 1e-12);
-            if (rel < 1e-12)
-                break;
         }
     }
-    *cost = c;
+    *cost = lm.cost;
     return PO_OK;
 }
 
