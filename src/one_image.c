@@ -1162,10 +1162,10 @@ static double refine_cost(size_t n, const double *x, const double *X, const doub
     return cost;
 }
 
-/* EN §4.2's refinement: μ = 1e-4 × diag(JᵀJ) (near Gauss–Newton from the DLT's start), ×10
- * per rejected step up to 1e8 (beyond, no step lowers the cost), ÷10 per accepted one down
- * to 1e-8; a step that keeps the cost is taken (it can only help the gauge); 50
- * linearisations, a relative decrease ≤ 1e-12 is the minimum to double precision. A
+/* The refinement's damping: μ = 1e-4 × diag(JᵀJ) (near Gauss–Newton: the DLT's start is
+ * close), ×10 per rejected step up to 1e8 (beyond, no step lowers the cost), ÷10 per
+ * accepted one down to 1e-8; a step that keeps the cost is taken (and then ends the loop);
+ * 50 linearisations, a relative decrease ≤ 1e-12 is the minimum to double precision. A
  * singular damped system is degenerate input (the gauge term makes it regular otherwise). */
 static const poi_lm_policy REFINE_LM = {
     .lambda0 = 1e-4, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-8, .floor_clamps = 1,

@@ -1311,10 +1311,9 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     poi_lm_start(&lm, &E_REFIT_LM, 5, work, e_cost(d, k, idx, w, E));
     while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
         if (rq == POI_LM_LINEARIZE) {
-            double F[9], Fp[5][9], *JtJ = lm.N, *Jtr = lm.g, h = 1e-7;
+            /* summed in locals, not through lm's pointers (they may alias: 5 % slower) */
+            double JtJ[25] = {0}, Jtr[5] = {0}, F[9], Fp[5][9], h = 1e-7;
             size_t jj;
-            memset(JtJ, 0, sizeof(double) * 25);
-            memset(Jtr, 0, sizeof(double) * 5);
             e_to_f(d, E, F);
             for (l = 0; l < 5; l++) {
                 double Ep[9];
@@ -1345,8 +1344,9 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
                         JtJ[5 * i + j] += J[i] * J[j];
                 }
             }
+            memcpy(lm.N, JtJ, sizeof JtJ);
             for (i = 0; i < 5; i++)
-                Jtr[i] = -Jtr[i];
+                lm.g[i] = -Jtr[i];
         } else if (rq == POI_LM_TRIAL) {
             for (i = 0; i < 5; i++)
                 p[i] = p0[i] + lm.delta[i];

@@ -51,24 +51,37 @@ static int dense_step(poi_lm *lm)
 {
     const poi_lm_policy *p = lm->pol;
     const int n = lm->n;
+    /* restrict: the four arrays are disjoint parts of work (and the caller's gauge), which
+     * lets the compiler keep the row loops in registers */
+    double *restrict A = lm->A, *restrict d = lm->delta;
+    const double *restrict N = lm->N, *restrict x = lm->gauge;
     double w = 0.0;
     int k, j;
-    if (lm->gauge)
+    if (x)
         for (k = 0; k < n; k++)
-            w += lm->N[(n + 1) * k];
-    memcpy(lm->A, lm->N, sizeof(double) * (size_t)(n * n));
-    memcpy(lm->delta, lm->g, sizeof(double) * (size_t)n);
+            w += N[(n + 1) * k];
+    memcpy(A, N, sizeof(double) * (size_t)(n * n));
+    memcpy(d, lm->g, sizeof(double) * (size_t)n);
     for (k = 0; k < n; k++) {
-        double nkk = lm->N[(n + 1) * k];
+        double nkk = N[(n + 1) * k];
         if (p->damp_mul)
-            lm->A[(n + 1) * k] *= 1.0 + lm->lambda;
+            A[(n + 1) * k] *= 1.0 + lm->lambda;
         else
-            lm->A[(n + 1) * k] += lm->lambda * (nkk > 0.0 ? nkk + p->damp_add : p->damp_zero);
-        if (lm->gauge)
-            for (j = 0; j < n; j++)
-                lm->A[n * k + j] += w * lm->gauge[k] * lm->gauge[j];
+            A[(n + 1) * k] += lm->lambda * (nkk > 0.0 ? nkk + p->damp_add : p->damp_zero);
+        if (x) { /* by four: half the instructions of the plain loop of unknown length */
+            const double wx = w * x[k];
+            double *a = A + n * k;
+            for (j = 0; j + 3 < n; j += 4) {
+                a[j] += wx * x[j];
+                a[j + 1] += wx * x[j + 1];
+                a[j + 2] += wx * x[j + 2];
+                a[j + 3] += wx * x[j + 3];
+            }
+            for (; j < n; j++)
+                a[j] += wx * x[j];
+        }
     }
-    return poi_solve(n, lm->A, lm->delta) == PO_OK;
+    return poi_solve(n, A, d) == PO_OK;
 }
 
 /* a rejected step: more damping, or the end */
