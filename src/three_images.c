@@ -844,7 +844,8 @@ typedef struct euclid {
  * linear estimate's result, kept for the algebraic and Euclidean ones; before that it
  * holds the compact sums S, S3). It is upper triangular, and packed (pack_upper) for
  * those two: the rest of R (R + NPACK) is then free for the algebraic minimisation's
- * Jacobian and its poi_lm work, and then for the Euclidean one's and the algebraic tensor. The union is used by one stage at a time:
+ * Jacobian and its poi_lm work, and then for the Euclidean one's and the algebraic tensor.
+ * The union is used by one stage at a time:
  * the linear estimate's normal matrix N (in qr.R) or, for an ill-conditioned system, its
  * streaming QR factor; then the algebraic minimisation's R U' and its SVD; then the
  * Euclidean one's normal equations.
@@ -1373,7 +1374,8 @@ static const poi_lm_policy EPI_LM = {
 static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double t[27])
 {
     double e[6], res[27], tt[27], en[6], rn[27];
-    /* R packed: below it the Jacobian and the driver's work (stack: issue 8's bound) */
+    /* R packed: after it the Jacobian and the driver's work, off the stack (the chain of
+     * po_trifocal_euclidean is within 1 KiB of tools/stack-usage.sh's 16 KiB) */
     double *J = w->R + NPACK, *work = J + N27 * 6;
     poi_lm lm;
     int i, j, rq;

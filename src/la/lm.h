@@ -22,9 +22,9 @@
  *
  * Dense mode (work ≠ NULL): at LINEARIZE the caller writes the normal equations
  * N = JᵀJ (n×n, row-major) and g = −Jᵀr; the driver solves (N + λ D + w x xᵀ) δ = g by
- * poi_solve, D = diag(N) (policy damp_add, damp_zero, damp_mul), the last term only with a gauge
- * (lm.gauge = x, a unit parameter vector of fixed norm along which the cost does not
- * change: w = tr N keeps the system regular and the step orthogonal to x; the caller
+ * poi_solve, D = diag(N) (policy damp_add, damp_zero, damp_mul), the last term only with
+ * a gauge (lm.gauge = x, a unit parameter vector of fixed norm along which the cost does
+ * not change: w = tr N keeps the system regular and penalises a step along x; the caller
  * renormalises the trial state). Own mode (work = NULL): the caller solves the damped
  * system itself at TRIAL with lm.lambda (the bundle's Schur complement) and reports a
  * failed solve as lm.trial = HUGE_VAL.
