@@ -1,10 +1,14 @@
 """Loading of libporient and the shared helpers of the binding (ctypes, numpy)."""
 
+from __future__ import annotations
+
 import ctypes
 import os
 import pathlib
+from typing import Any, Iterator, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "Error", "InvalidArgumentError", "NonFiniteError", "TooFewError", "DegenerateError",
@@ -18,7 +22,7 @@ SONAME = "libporient.so.0"
 PACKAGE_VERSION = "0.1.0"
 
 
-def _candidates():
+def _candidates() -> Iterator[str]:
     """Where the library is looked for, in this order: $PORIENT_LIBRARY (a system or other
     library, by path), the package's own directory (the wheel of `pip install .`), a build*/
     tree of the source checkout this file is in, the system's SONAME (ldconfig's paths)."""
@@ -41,7 +45,7 @@ def _candidates():
     yield SONAME
 
 
-def _open(path):
+def _open(path: str) -> ctypes.CDLL:
     """The library at path, if its po_version() is this package's version."""
     handle = ctypes.CDLL(path)
     version = handle.po_version
@@ -53,8 +57,8 @@ def _open(path):
     return handle
 
 
-def _load():
-    errors = []
+def _load() -> ctypes.CDLL:
+    errors: list[str] = []
     for path in _candidates():
         try:
             return _open(path)
@@ -76,9 +80,9 @@ c_int_p = ctypes.POINTER(ctypes.c_int)
 class Error(Exception):
     """A porient status code other than PO_OK. `status` holds the code."""
 
-    status = None
+    status: int | None = None
 
-    def __init__(self, message, status=None):
+    def __init__(self, message: str, status: int | None = None) -> None:
         super().__init__(message)
         if status is not None:
             self.status = status
@@ -142,7 +146,7 @@ _BY_STATUS = {cls.status: cls for cls in (
     CancelledError, WorkspaceError, UnsupportedError)}
 
 
-def fn(name, restype, *argtypes):
+def fn(name: str, restype: Any, *argtypes: Any) -> Any:
     """Declare the C function `name` and return it."""
     f = getattr(lib, name)
     f.restype = restype
@@ -153,12 +157,25 @@ def fn(name, restype, *argtypes):
 _strerror = fn("po_strerror", ctypes.c_char_p, c_int)
 
 
-def strerror(status):
-    """The library's description of a status code."""
+def strerror(status: int) -> str:
+    """The library's description of a status code.
+
+    Parameters
+    ----------
+    status : int
+        A porient status code: 0 (PO_OK) or the ``status`` of a `porient.Error` subclass
+        (1 InvalidArgumentError … 13 UnsupportedError).
+
+    Returns
+    -------
+    str
+        The library's one-line description (po_strerror); an unknown code has a description
+        too ("unknown status code"), never an exception.
+    """
     return _strerror(int(status)).decode("utf-8")
 
 
-def check(status, what=""):
+def check(status: int, what: str = "") -> None:
     """Raise the exception of a status code (no-op for PO_OK)."""
     if status != 0:
         cls = _BY_STATUS.get(status, Error)
@@ -166,14 +183,14 @@ def check(status, what=""):
         raise cls(f"{what}: {msg}" if what else msg, status)
 
 
-def ptr(a):
+def ptr(a: NDArray[Any] | None) -> Any:
     """Pointer to the data of a C-contiguous float64 array (None for None)."""
     if a is None:
         return None
     return a.ctypes.data_as(c_double_p)
 
 
-def vec(x, n, name="argument"):
+def vec(x: ArrayLike, n: int, name: str = "argument") -> NDArray[np.float64]:
     """A contiguous float64 copy of x with exactly n elements (any shape of that size)."""
     a = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
     if a.size != n:
@@ -181,7 +198,7 @@ def vec(x, n, name="argument"):
     return a.copy()
 
 
-def mat(x, rows, cols, name="argument"):
+def mat(x: ArrayLike, rows: int, cols: int, name: str = "argument") -> NDArray[np.float64]:
     """A contiguous float64 (rows, cols) copy of x, which must have that shape: a matrix of
     another shape with the same number of entries (a (4,3) array for a 3×4 P, a flat 9-vector
     for F) is an error, not silently reshaped."""
@@ -192,7 +209,7 @@ def mat(x, rows, cols, name="argument"):
     return np.array(a, dtype=np.float64, order="C")
 
 
-def matrix(x, shape, name="argument"):
+def matrix(x: ArrayLike, shape: Sequence[int], name: str = "argument") -> NDArray[np.float64]:
     """A contiguous flat float64 copy of the row-major matrix or tensor x, which must have
     the given shape ((3,3) for K, R, F, E; (3,4) for P; (3,3,3) for T): as mat, no reshaping
     of an array of another shape."""
@@ -203,7 +220,7 @@ def matrix(x, shape, name="argument"):
     return np.array(a, dtype=np.float64, order="C").reshape(-1)
 
 
-def _point_rows(x, dims, name, what):
+def _point_rows(x: ArrayLike, dims: tuple[int, ...], name: str, what: str) -> NDArray[np.float64]:
     """x as a 2-D float64 array of rows of one of the widths dims: (n,k), a single point
     (k,), or OpenCV's (n,1,k); lists and float32 are converted."""
     a = np.asarray(x, dtype=np.float64)
@@ -218,7 +235,7 @@ def _point_rows(x, dims, name, what):
     return a
 
 
-def points2(x, name="points"):
+def points2(x: ArrayLike, name: str = "points") -> NDArray[np.float64]:
     """Image points (n,2) Euclidean or (n,3) homogeneous (also (n,1,2), cv2's shape) ->
     contiguous (n,3) float64."""
     a = _point_rows(x, (2, 3), name, "image points")
@@ -227,7 +244,7 @@ def points2(x, name="points"):
     return np.ascontiguousarray(a)
 
 
-def points3(X, name="object points"):
+def points3(X: ArrayLike, name: str = "object points") -> NDArray[np.float64]:
     """Object points (n,3) Euclidean or (n,4) homogeneous (also (n,1,3)) -> contiguous (n,4)
     float64."""
     a = _point_rows(X, (3, 4), name, "object points")
@@ -236,7 +253,7 @@ def points3(X, name="object points"):
     return np.ascontiguousarray(a)
 
 
-def rows(x, width, name="argument"):
+def rows(x: ArrayLike, width: int, name: str = "argument") -> NDArray[np.float64]:
     """An (n, width) contiguous float64 array (a single row is accepted as (width,))."""
     a = np.asarray(x, dtype=np.float64)
     if a.ndim == 1:
