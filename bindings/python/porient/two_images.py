@@ -5,9 +5,13 @@ with ``cv2.findFundamentalMat(x1, x2)[0].T``. Image points are (n,2) Euclidean o
 homogeneous arrays; matrices come back as (3,3) / (3,4) numpy arrays.
 """
 
+from __future__ import annotations
+
 import ctypes
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
     points2, ptr, vec
@@ -38,17 +42,62 @@ _focal = fn("po_focal_lengths_from_fundamental", c_int, c_double_p, c_double_p, 
             c_double_p, c_double_p)
 
 
-def fundamental_from_projections(P1, P2):
+def fundamental_from_projections(P1: ArrayLike, P2: ArrayLike) -> NDArray[np.float64]:
     """F (3,3, unit norm) of two cameras by the determinant form of EN §5.1; x1ᵀ F x2 = 0
-    (OpenCV's / Hartley–Zisserman's F is F.T)."""
+    (OpenCV's / Hartley–Zisserman's F is F.T).
+
+    Parameters
+    ----------
+    P1, P2 : array_like, shape (3, 4)
+        The projection matrices of images 1 and 2.
+
+    Returns
+    -------
+    F : ndarray, shape (3, 3)
+        Fundamental matrix, x1ᵀ F x2 = 0, unit Frobenius norm, row-major.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        P1 or P2 is not (3, 4).
+    porient.DegenerateError
+        F = 0: the cameras share their centre, or one has rank < 3.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     P1, P2, F = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(9)
     check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections")
     return F.reshape(3, 3)
 
 
-def fundamental_from_orientation(K1, R1, K2, R2, T):
+def fundamental_from_orientation(K1: ArrayLike, R1: ArrayLike, K2: ArrayLike, R2: ArrayLike,
+                                 T: ArrayLike) -> NDArray[np.float64]:
     """F = K1⁻ᵀ R1 S(T) R2ᵀ K2⁻¹ (EN (3)) for P1 = K1 R1 [I|0], P2 = K2 R2 [I|−T];
-    unit norm, x1ᵀ F x2 = 0 (OpenCV's F is F.T)."""
+    unit norm, x1ᵀ F x2 = 0 (OpenCV's F is F.T).
+
+    Parameters
+    ----------
+    K1, K2 : array_like, shape (3, 3)
+        Calibration matrices of images 1 and 2.
+    R1, R2 : array_like, shape (3, 3)
+        Rotations world → camera.
+    T : array_like, shape (3,)
+        Base, camera 2's centre (camera 1 at the origin).
+
+    Returns
+    -------
+    F : ndarray, shape (3, 3)
+        Fundamental matrix, x1ᵀ F x2 = 0, unit Frobenius norm, row-major.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        An argument has another shape.
+    porient.DegenerateError
+        K1 or K2 is singular, or T = 0.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     args = [matrix(a, (3, 3), s) for a, s in ((K1, "K1"), (R1, "R1"), (K2, "K2"), (R2, "R2"))]
     args.append(vec(T, 3, "T"))
     F = np.empty(9)
@@ -56,21 +105,61 @@ def fundamental_from_orientation(K1, R1, K2, R2, T):
     return F.reshape(3, 3)
 
 
-def epipoles_from_fundamental(F):
-    """(e1, e2): unit null vectors with e1ᵀ F = 0 (image 1) and F e2 = 0 (image 2)."""
+def epipoles_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(e1, e2): unit null vectors with e1ᵀ F = 0 (image 1) and F e2 = 0 (image 2).
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+
+    Returns
+    -------
+    e1, e2 : ndarray, shape (3,)
+        Unit homogeneous epipoles in images 1 and 2: e1ᵀ F = 0, F e2 = 0.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3).
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     F, e1, e2 = matrix(F, (3, 3), "F"), np.empty(3), np.empty(3)
     check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental")
     return e1, e2
 
 
-def epipoles_from_projections(P1, P2):
-    """(e1, e2) = (P1 X02, P2 X01): the images of the other camera's centre, unit norm."""
+def epipoles_from_projections(P1: ArrayLike,
+                              P2: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(e1, e2) = (P1 X02, P2 X01): the images of the other camera's centre, unit norm.
+
+    Parameters
+    ----------
+    P1, P2 : array_like, shape (3, 4)
+        The projection matrices of images 1 and 2.
+
+    Returns
+    -------
+    e1, e2 : ndarray, shape (3,)
+        Unit homogeneous epipoles: e1 the image of camera 2's centre in image 1, e2 of camera 1's
+        in image 2.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        P1 or P2 is not (3, 4).
+    porient.DegenerateError
+        A camera has no unique centre, or the centres coincide.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     P1, P2, e1, e2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(3), np.empty(3)
     check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections")
     return e1, e2
 
 
-def _lines(f, F, x, what):
+def _lines(f: Any, F: ArrayLike, x: ArrayLike, what: str) -> NDArray[np.float64]:
     F, x = matrix(F, (3, 3), "F"), points2(x)
     out = np.empty_like(x)
     for i in range(x.shape[0]):
@@ -78,24 +167,82 @@ def _lines(f, F, x, what):
     return out
 
 
-def epipolar_line1(F, x2):
-    """Epipolar lines l1 = F x2 in image 1 of the points x2 ((n,2)/(n,3) -> (n,3))."""
+def epipolar_line1(F: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
+    """Epipolar lines l1 = F x2 in image 1 of the points x2 ((n,2)/(n,3) -> (n,3)).
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+    x2 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Image points of image 2, Euclidean or homogeneous.
+
+    Returns
+    -------
+    l1 : ndarray, shape (n, 3)
+        Homogeneous epipolar lines in image 1, unnormalised.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3), or x2 has another shape.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     return _lines(_line1, F, x2, "epipolar_line1")
 
 
-def epipolar_line2(F, x1):
-    """Epipolar lines l2 = Fᵀ x1 in image 2 of the points x1 ((n,2)/(n,3) -> (n,3))."""
+def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
+    """Epipolar lines l2 = Fᵀ x1 in image 2 of the points x1 ((n,2)/(n,3) -> (n,3)).
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+    x1 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Image points of image 1, Euclidean or homogeneous.
+
+    Returns
+    -------
+    l2 : ndarray, shape (n, 3)
+        Homogeneous epipolar lines in image 2, unnormalised.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3), or x1 has another shape.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     return _lines(_line2, F, x1, "epipolar_line2")
 
 
-def cameras_from_fundamental(F):
-    """Canonical cameras (P1, P2) = ([I|0], [S(e2) Fᵀ | e2]), each (3,4)."""
+def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Canonical cameras (P1, P2) = ([I|0], [S(e2) Fᵀ | e2]), each (3,4).
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+
+    Returns
+    -------
+    P1, P2 : ndarray, shape (3, 4)
+        A projective pair of cameras with the fundamental matrix F.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3).
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     F, P1, P2 = matrix(F, (3, 3), "F"), np.empty(12), np.empty(12)
     check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental")
     return P1.reshape(3, 4), P2.reshape(3, 4)
 
 
-def _dist(f, F, x1, x2, what):
+def _dist(f: Any, F: ArrayLike, x1: ArrayLike, x2: ArrayLike, what: str) -> NDArray[np.float64]:
     F, x1, x2 = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
     if x1.shape != x2.shape:
         raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
@@ -107,35 +254,122 @@ def _dist(f, F, x1, x2, what):
     return d
 
 
-def sampson_distance(F, x1, x2):
+def sampson_distance(F: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     """Sampson distances (pixels, (n,)) of correspondences; squared they equal
-    cv2.sampsonDistance with OpenCV's F = F.T."""
+    cv2.sampsonDistance with OpenCV's F = F.T.
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+    x1, x2 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Corresponding image points in images 1 and 2, Euclidean or homogeneous; row i of x1
+        corresponds to row i of x2.
+
+    Returns
+    -------
+    d : ndarray, shape (n,)
+        Sampson distances, in the units of the points (pixels).
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3), or x1, x2 have other shapes or different row counts.
+    porient.DegenerateError
+        A point is at infinity, F = 0, or a point lies on an epipole (the gradient vanishes).
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     return _dist(_sampson, F, x1, x2, "sampson_distance")
 
 
-def symmetric_epipolar_distance(F, x1, x2):
-    """√(d(x1, F x2)² + d(x2, Fᵀ x1)²) per correspondence (pixels, (n,))."""
+def symmetric_epipolar_distance(F: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
+    """√(d(x1, F x2)² + d(x2, Fᵀ x1)²) per correspondence (pixels, (n,)).
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+    x1, x2 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Corresponding image points in images 1 and 2, Euclidean or homogeneous; row i of x1
+        corresponds to row i of x2.
+
+    Returns
+    -------
+    d : ndarray, shape (n,)
+        Symmetric epipolar distances, in the units of the points (pixels).
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3), or x1, x2 have other shapes or different row counts.
+    porient.DegenerateError
+        A point is at infinity, F = 0, or an epipolar line vanishes.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     return _dist(_symm, F, x1, x2, "symmetric_epipolar_distance")
 
 
-def _pair(x1, x2):
+def _pair(x1: ArrayLike, x2: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x1, x2 = points2(x1, "x1"), points2(x2, "x2")
     if x1.shape != x2.shape:
         raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
     return x1, x2
 
 
-def fundamental_8pt(x1, x2):
+def fundamental_8pt(x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     """F (3,3) from n ≥ 8 correspondences (conditioned 8-point, rank 2); x1ᵀ F x2 = 0.
-    OpenCV's cv2.findFundamentalMat(x1, x2, cv2.FM_8POINT) returns F.T (up to scale)."""
+    OpenCV's cv2.findFundamentalMat(x1, x2, cv2.FM_8POINT) returns F.T (up to scale).
+
+    Parameters
+    ----------
+    x1, x2 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Corresponding image points in images 1 and 2, Euclidean or homogeneous; row i of x1
+        corresponds to row i of x2.
+
+    Returns
+    -------
+    F : ndarray, shape (3, 3)
+        Fundamental matrix, x1ᵀ F x2 = 0, rank 2, unit Frobenius norm, row-major.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        x1 or x2 has another shape, or their row counts differ.
+    porient.TooFewError
+        n < 8.
+    porient.DegenerateError
+        The correspondences do not determine F (fewer than 8 distinct points, a critical
+        configuration).
+    """
     x1, x2 = _pair(x1, x2)
     F = np.empty(9)
     check(_f8(x1.shape[0], ptr(x1), ptr(x2), ptr(F)), "fundamental_8pt")
     return F.reshape(3, 3)
 
 
-def fundamental_7pt(x1, x2):
-    """List of 1 or 3 solutions F (3,3) from exactly 7 correspondences; x1ᵀ F x2 = 0."""
+def fundamental_7pt(x1: ArrayLike, x2: ArrayLike) -> list[NDArray[np.float64]]:
+    """List of 1 or 3 solutions F (3,3) from exactly 7 correspondences; x1ᵀ F x2 = 0.
+
+    Parameters
+    ----------
+    x1, x2 : array_like, shape (7, 2), (7, 3) or (7, 1, 2)
+        Corresponding image points in images 1 and 2, Euclidean or homogeneous; row i of x1
+        corresponds to row i of x2.
+
+    Returns
+    -------
+    list of ndarray, shape (3, 3)
+        1 or 3 solutions, each of rank 2 with x1ᵀ F x2 = 0, unit Frobenius norm.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        x1 or x2 has another shape, or not exactly 7 correspondences.
+    porient.DegenerateError
+        The 7 correspondences do not determine a pencil of solutions.
+    """
     x1, x2 = _pair(x1, x2)
     if x1.shape[0] != 7:
         raise InvalidArgumentError("fundamental_7pt needs exactly 7 correspondences", 1)
@@ -144,9 +378,32 @@ def fundamental_7pt(x1, x2):
     return [F[9 * k:9 * k + 9].reshape(3, 3).copy() for k in range(n.value)]
 
 
-def focal_lengths_from_fundamental(F, pp1, pp2):
+def focal_lengths_from_fundamental(F: ArrayLike, pp1: ArrayLike,
+                                   pp2: ArrayLike) -> tuple[float, float]:
     """(f1, f2), the principal distances (pixels) by Bougnoux's formula, for zero skew and
-    unit aspect, principal points pp1, pp2 (x, y) in pixels."""
+    unit aspect, principal points pp1, pp2 (x, y) in pixels.
+
+    Parameters
+    ----------
+    F : array_like, shape (3, 3)
+        Fundamental matrix with x1ᵀ F x2 = 0 (the transpose of OpenCV's), any scale.
+    pp1, pp2 : array_like, shape (2,)
+        Principal points (x, y) of images 1 and 2, pixels.
+
+    Returns
+    -------
+    f1, f2 : float
+        Principal distances of cameras 1 and 2, pixels.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        F is not (3, 3), or pp1 or pp2 does not have 2 elements.
+    porient.DegenerateError
+        Bougnoux's formula is undefined or gives f² ≤ 0 (e.g. optical axes that meet, noise).
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     F, pp1, pp2 = matrix(F, (3, 3), "F"), vec(pp1, 2, "pp1"), vec(pp2, 2, "pp2")
     f1, f2 = ctypes.c_double(), ctypes.c_double()
     check(_focal(ptr(F), ptr(pp1), ptr(pp2), ctypes.byref(f1), ctypes.byref(f2)),
