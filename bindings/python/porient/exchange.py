@@ -8,9 +8,14 @@ authoritative. Parse errors raise ``porient.ParseError`` whose message starts wi
 ``line N:``.
 """
 
+from __future__ import annotations
+
 import ctypes
+import os
+from typing import Any, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, ParseError, UnsupportedError, c_double_p, c_int,
                    c_size, check, fn, matrix, ptr, vec)
@@ -199,11 +204,32 @@ def _read_allocated(call, what, with_header):
     return (_header_dict(hdr), out) if with_header else out
 
 
-def parse_cameras(text, with_header=False):
+def parse_cameras(text: str | bytes, with_header: bool = False
+                  ) -> list[dict[str, Any]] | tuple[dict[str, Any], list[dict[str, Any]]]:
     """Cameras of an exchange file's text (str or bytes); with_header: (header, cameras),
     the header a dict (units, offset or None, origin, yaxis, version).
     Uses the allocation-free two-call reader (po_exchange_read), so it also works with a
-    library built with -Dmalloc=disabled."""
+    library built with -Dmalloc=disabled.
+
+    Parameters
+    ----------
+    text : str or bytes
+        The text of an exchange file (docs/exchange-format.md), UTF-8.
+    with_header : bool, optional
+        Also return the file's header.
+
+    Returns
+    -------
+    cameras : list of dict
+        One dict per camera, in file order (keys as in the module doc); with with_header a
+        tuple (header, cameras), header a dict with ``version``, ``units``, ``offset`` ((3,)
+        array or None), ``origin`` and ``yaxis``.
+
+    Raises
+    ------
+    porient.ParseError
+        The text is not a valid exchange file; the message starts with ``line N:``.
+    """
     data = _bytes(text)
     err, hdr = _ParseError(), _Header()
     n, ng = c_size(0), c_size(0)
@@ -219,16 +245,66 @@ def parse_cameras(text, with_header=False):
     return (_header_dict(hdr), out) if with_header else out
 
 
-def parse_cameras_alloc(text, with_header=False):
-    """As parse_cameras, through the library's allocating reader po_exchange_read_alloc."""
+def parse_cameras_alloc(text: str | bytes, with_header: bool = False
+                        ) -> list[dict[str, Any]] | tuple[dict[str, Any], list[dict[str, Any]]]:
+    """As parse_cameras, through the library's allocating reader po_exchange_read_alloc.
+
+    Parameters
+    ----------
+    text : str or bytes
+        The text of an exchange file (docs/exchange-format.md), UTF-8.
+    with_header : bool, optional
+        Also return the file's header.
+
+    Returns
+    -------
+    cameras : list of dict
+        One dict per camera, in file order (keys as in the module doc); with with_header a
+        tuple (header, cameras), header a dict with ``version``, ``units``, ``offset`` ((3,)
+        array or None), ``origin`` and ``yaxis``.
+
+    Raises
+    ------
+    porient.ParseError
+        The text is not a valid exchange file; the message starts with ``line N:``.
+    porient.OutOfMemoryError
+        The library could not allocate the cameras.
+    porient.UnsupportedError
+        The library was built without malloc (use parse_cameras).
+    """
     data = _bytes(text)
     return _read_allocated(lambda h, c, n, e: _read_alloc(data, len(data), h, c, n, e),
                            "exchange file", with_header)
 
 
-def read_cameras(path, with_header=False):
+def read_cameras(path: str | os.PathLike[str], with_header: bool = False
+                 ) -> list[dict[str, Any]] | tuple[dict[str, Any], list[dict[str, Any]]]:
     """porient.read_cameras(path) -> list of camera dicts (see the module doc), read by the
-    library (po_exchange_read_path); errors: ParseError (with the line), PorientIOError."""
+    library (po_exchange_read_path); errors: ParseError (with the line), PorientIOError.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The exchange file.
+    with_header : bool, optional
+        Also return the file's header.
+
+    Returns
+    -------
+    cameras : list of dict
+        One dict per camera, in file order (keys as in the module doc); with with_header a
+        tuple (header, cameras), header a dict with ``version``, ``units``, ``offset`` ((3,)
+        array or None), ``origin`` and ``yaxis``.
+
+    Raises
+    ------
+    porient.ParseError
+        The file is not a valid exchange file; the message starts with the path and
+        ``line N:``.
+    porient.PorientIOError
+        The file cannot be opened or read (an OSError; OSError itself from the fallback of a
+        library built without stdio).
+    """
     p = str(path).encode()
     try:
         return _read_allocated(lambda h, c, n, e: _read_path(p, h, c, n, e), str(path),
@@ -238,11 +314,43 @@ def read_cameras(path, with_header=False):
             return parse_cameras(f.read(), with_header)
 
 
-def format_cameras(cameras, units="m", offset=None, origin="centre", yaxis="down",
-                   derived=False):
-    """The exchange-format text of the cameras (derived: add K, R, X0 lines)."""
+def format_cameras(cameras: Sequence[dict[str, Any]], units: str = "m",
+                   offset: ArrayLike | None = None,
+                   origin: str = "centre", yaxis: str = "down", derived: bool = False) -> str:
+    """The exchange-format text of the cameras (derived: add K, R, X0 lines).
+
+    Parameters
+    ----------
+    cameras : sequence of dict
+        Camera dicts as the readers return them (``name`` and ``P`` at least).
+    units : str, optional
+        Units of the object coordinates (at most 15 ASCII characters).
+    offset : array_like, shape (3,), optional
+        Offset of the object coordinates (P holds for X − offset).
+    origin : {"corner", "centre", "image-centre"}, optional
+        Pixel coordinate origin of P.
+    yaxis : {"down", "up"}, optional
+        Direction of the image y axis.
+    derived : bool, optional
+        Also write the derived K, R, X0 lines.
+
+    Returns
+    -------
+    str
+        The exchange-format text.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A camera's P is not (3, 4) (cov (12, 12), K, R (3, 3), X0 (3,)), a name is too long or
+        a grid's d has the wrong size.
+    KeyError
+        An unknown origin or yaxis, or a camera without ``name`` or ``P``.
+    porient.NonFiniteError
+        A matrix has a NaN or infinite entry.
+    """
     hdr = _header_struct(units, offset, origin, yaxis)
-    keep = []
+    keep: list[Any] = []  # the arrays the C structs point into, alive for the call
     arr = _cam_array(cameras, keep)
     return _call_text(lambda b, c, n: _write(ctypes.byref(hdr), len(cameras), arr,
                                              1 if derived else 0, b, c, n), "write_cameras")
@@ -259,12 +367,47 @@ def _header_struct(units="m", offset=None, origin="centre", yaxis="down"):
     return hdr
 
 
-def write_cameras(path, cameras, units="m", offset=None, origin="centre", yaxis="down",
-                  derived=False):
+def write_cameras(path: str | os.PathLike[str], cameras: Sequence[dict[str, Any]],
+                  units: str = "m", offset: ArrayLike | None = None,
+                  origin: str = "centre", yaxis: str = "down", derived: bool = False) -> None:
     """porient.write_cameras(path, cameras, units=, offset=, origin=, yaxis=, derived=),
-    written by the library (po_exchange_write_path)."""
+    written by the library (po_exchange_write_path).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced).
+    cameras : sequence of dict
+        Camera dicts as the readers return them (``name`` and ``P`` at least).
+    units : str, optional
+        Units of the object coordinates (at most 15 ASCII characters).
+    offset : array_like, shape (3,), optional
+        Offset of the object coordinates (P holds for X − offset).
+    origin : {"corner", "centre", "image-centre"}, optional
+        Pixel coordinate origin of P.
+    yaxis : {"down", "up"}, optional
+        Direction of the image y axis.
+    derived : bool, optional
+        Also write the derived K, R, X0 lines.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A camera's P is not (3, 4) (cov (12, 12), K, R (3, 3), X0 (3,)), a name is too long or
+        a grid's d has the wrong size.
+    KeyError
+        An unknown origin or yaxis, or a camera without ``name`` or ``P``.
+    porient.NonFiniteError
+        A matrix has a NaN or infinite entry.
+    porient.PorientIOError
+        The file cannot be written (an OSError).
+    """
     hdr = _header_struct(units, offset, origin, yaxis)
-    keep = []
+    keep: list[Any] = []  # the arrays the C structs point into, alive for the call
     arr = _cam_array(cameras, keep)
     st = _write_path(str(path).encode(), ctypes.byref(hdr), len(cameras), arr,
                      1 if derived else 0)
@@ -276,18 +419,39 @@ def write_cameras(path, cameras, units="m", offset=None, origin="centre", yaxis=
     check(st, f"write_cameras {path}")
 
 
-def grid_eval(grid, x, y):
-    """(Δx', Δy') of a correction grid dict at (x, y), bilinear, clamped."""
-    keep = []
+def grid_eval(grid: dict[str, Any], x: float, y: float) -> NDArray[np.float64]:
+    """(Δx', Δy') of a correction grid dict at (x, y), bilinear, clamped.
+
+    Parameters
+    ----------
+    grid : dict
+        Correction grid: ``nx``, ``ny``, ``x0``, ``y0``, ``dx``, ``dy`` and ``d``, shape
+        (ny, nx, 2), the corrections (Δx', Δy') at the nodes, pixels.
+    x, y : float
+        The image point, pixels.
+
+    Returns
+    -------
+    delta : ndarray, shape (2,)
+        (Δx', Δy') bilinearly interpolated, clamped to the grid's border.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        The grid's d does not have ny·nx·2 values, or nx, ny < 1 or dx, dy ≤ 0.
+    porient.NonFiniteError
+        x, y or the grid have a NaN or infinite value.
+    """
+    keep: list[Any] = []  # the arrays the C structs point into, alive for the call
     g = _grid_struct(grid, keep)
     out = np.empty(2)
     check(_grid_eval(ctypes.byref(g), float(x), float(y), ptr(out)), "grid_eval")
     return out
 
 
-def _grid_map(f, name):
-    def call(grid, xy):
-        keep = []
+def _grid_map(f: Any, name: str) -> Any:
+    def call(grid: dict[str, Any], xy: ArrayLike) -> NDArray[np.float64]:
+        keep: list[Any] = []
         g = _grid_struct(grid, keep)
         a, out = vec(xy, 2, "point"), np.empty(2)
         check(f(ctypes.byref(g), ptr(a), ptr(out)), name)
@@ -295,29 +459,144 @@ def _grid_map(f, name):
     return call
 
 
-correct_point = _grid_map(_correct, "correct_point")
-correct_point.__doc__ = "Observed → projective: x = x_a − Δ(x_a) (P_a = dK · P)."
-uncorrect_point = _grid_map(_uncorrect, "uncorrect_point")
-uncorrect_point.__doc__ = "Projective → observed: solves x_a = x + Δ(x_a) (Newton)."
+_correct_point = _grid_map(_correct, "correct_point")
+_uncorrect_point = _grid_map(_uncorrect, "uncorrect_point")
 
 
-def convention_matrix(origin, yaxis, width=0, height=0):
-    """H (3, 3): x_conv = H x_corner_down (origin 'corner'/'centre'/'image-centre')."""
+def correct_point(grid: dict[str, Any], xy: ArrayLike) -> NDArray[np.float64]:
+    """Observed → projective: x = x_a − Δ(x_a) (P_a = dK · P).
+
+    Parameters
+    ----------
+    grid : dict
+        Correction grid: ``nx``, ``ny``, ``x0``, ``y0``, ``dx``, ``dy`` and ``d``, shape
+        (ny, nx, 2), the corrections (Δx', Δy') at the nodes, pixels.
+    xy : array_like, shape (2,)
+        The image point, pixels.
+
+    Returns
+    -------
+    ndarray, shape (2,)
+        The projective point x (for P).
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        The grid is invalid (d not of ny·nx·2 values, nx, ny < 1, dx, dy ≤ 0), or xy does not
+        have 2 elements.
+    porient.NonFiniteError
+        xy or a grid node used has a NaN or infinite value.
+    """
+    return _correct_point(grid, xy)
+
+
+def uncorrect_point(grid: dict[str, Any], xy: ArrayLike) -> NDArray[np.float64]:
+    """Projective → observed: solves x_a = x + Δ(x_a) (Newton).
+
+    Parameters
+    ----------
+    grid : dict
+        Correction grid: ``nx``, ``ny``, ``x0``, ``y0``, ``dx``, ``dy`` and ``d``, shape
+        (ny, nx, 2), the corrections (Δx', Δy') at the nodes, pixels.
+    xy : array_like, shape (2,)
+        The image point, pixels.
+
+    Returns
+    -------
+    ndarray, shape (2,)
+        The observed point x_a.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        The grid is invalid (d not of ny·nx·2 values, nx, ny < 1, dx, dy ≤ 0), or xy does not
+        have 2 elements.
+    porient.NonFiniteError
+        xy or a grid node used has a NaN or infinite value.
+    porient.NoConvergenceError
+        The Newton iteration did not converge (a grid that folds).
+    """
+    return _uncorrect_point(grid, xy)
+
+
+def convention_matrix(origin: str, yaxis: str, width: int = 0,
+                      height: int = 0) -> NDArray[np.float64]:
+    """H (3, 3): x_conv = H x_corner_down (origin 'corner'/'centre'/'image-centre').
+
+    Parameters
+    ----------
+    origin : {"corner", "centre", "image-centre"}
+        The pixel coordinate origin of the target convention.
+    yaxis : {"down", "up"}
+        The direction of its y axis.
+    width, height : int, optional
+        Image size in pixels (needed for "image-centre" and "up").
+
+    Returns
+    -------
+    H : ndarray, shape (3, 3)
+        x_conv = H x_corner_down, row-major.
+
+    Raises
+    ------
+    KeyError
+        An unknown origin or yaxis.
+    porient.InvalidArgumentError
+        The image size is needed but unknown (0).
+    """
     H = np.empty(9)
     check(_convention(ORIGINS[origin], YAXES[yaxis], int(width), int(height), ptr(H)),
           "convention_matrix")
     return H.reshape(3, 3)
 
 
-def camera_remove_offset(P, offset):
-    """P_world = P · [[I, −offset], [0, 1]]."""
+def camera_remove_offset(P: ArrayLike, offset: ArrayLike) -> NDArray[np.float64]:
+    """P_world = P · [[I, −offset], [0, 1]].
+
+    Parameters
+    ----------
+    P : array_like, shape (3, 4)
+        Projection matrix for object coordinates minus offset.
+    offset : array_like, shape (3,)
+        The offset of the object coordinates.
+
+    Returns
+    -------
+    P_world : ndarray, shape (3, 4)
+        Projection matrix for the object coordinates themselves.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        P is not (3, 4) or offset does not have 3 elements.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    """
     P, o, out = matrix(P, (3, 4), "P"), vec(offset, 3, "offset"), np.empty(12)
     check(_remove_offset(ptr(P), ptr(o), ptr(out)), "camera_remove_offset")
     return out.reshape(3, 4)
 
 
-def read_vgg(path):
-    """P (3, 4) of a VGG .P file (no name, size or convention in the file)."""
+def read_vgg(path: str | os.PathLike[str]) -> NDArray[np.float64]:
+    """P (3, 4) of a VGG .P file (no name, size or convention in the file).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The .P file.
+
+    Returns
+    -------
+    P : ndarray, shape (3, 4)
+        The projection matrix (pixels, the file's convention).
+
+    Raises
+    ------
+    OSError
+        The file cannot be read (FileNotFoundError, PermissionError, …).
+    porient.ParseError
+        The file holds no valid 3×4 matrix; the message starts with the path and ``line N:``.
+    """
     with open(path, "rb") as f:
         data = f.read()
     P, err = np.empty(12), _ParseError()
@@ -325,17 +604,64 @@ def read_vgg(path):
     return P.reshape(3, 4)
 
 
-def write_vgg(path, P):
-    """Writes P as a VGG .P file (loses everything but P)."""
+def write_vgg(path: str | os.PathLike[str], P: ArrayLike) -> None:
+    """Writes P as a VGG .P file (loses everything but P).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The .P file to write (replaced).
+    P : array_like, shape (3, 4)
+        The projection matrix.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        P is not (3, 4).
+    porient.DegenerateError
+        P = 0 or of rank < 3.
+    porient.NonFiniteError
+        P has a NaN or infinite entry.
+    OSError
+        The file cannot be written.
+    """
     P = matrix(P, (3, 4), "P")
     text = _call_text(lambda b, c, n: _vgg_write(ptr(P), b, c, n), "write_vgg")
     with open(path, "w", encoding="ascii", newline="\n") as f:
         f.write(text)
 
 
-def read_pix4d(pmatrix_path, offset_path=None):
+def read_pix4d(pmatrix_path: str | os.PathLike[str],
+               offset_path: str | os.PathLike[str] | None = None
+               ) -> tuple[list[dict[str, Any]], NDArray[np.float64] | None]:
     """(cameras, offset or None) of a Pix4D pmatrix.txt (+ offset.xyz). P holds for object
-    coordinates minus the offset; pixels: corner origin, y down; sizes unknown (0, 0)."""
+    coordinates minus the offset; pixels: corner origin, y down; sizes unknown (0, 0).
+
+    Parameters
+    ----------
+    pmatrix_path : str or os.PathLike
+        Pix4D's pmatrix.txt (one ``name P11 … P34`` line per image).
+    offset_path : str or os.PathLike, optional
+        Pix4D's offset.xyz.
+
+    Returns
+    -------
+    cameras : list of dict
+        One camera dict per line, size (0, 0).
+    offset : ndarray, shape (3,), or None
+        The offset (None without offset_path).
+
+    Raises
+    ------
+    OSError
+        A file cannot be read.
+    porient.ParseError
+        A file is not valid; the message starts with the path and ``line N:``.
+    """
     with open(pmatrix_path, "rb") as f:
         data = f.read()
     err, n = _ParseError(), c_size(0)
@@ -354,10 +680,42 @@ def read_pix4d(pmatrix_path, offset_path=None):
     return [_to_dict(cams[i]) for i in range(n.value)], offset
 
 
-def write_pix4d(pmatrix_path, cameras, offset=None, offset_path=None):
+def write_pix4d(pmatrix_path: str | os.PathLike[str], cameras: Sequence[dict[str, Any]],
+                offset: ArrayLike | None = None,
+                offset_path: str | os.PathLike[str] | None = None) -> None:
     """Writes pmatrix.txt (and offset.xyz if both offset and offset_path are given).
-    Loses sizes, convention, covariance, grids, K/R/X0."""
-    keep = []
+    Loses sizes, convention, covariance, grids, K/R/X0.
+
+    Parameters
+    ----------
+    pmatrix_path : str or os.PathLike
+        The pmatrix.txt to write (replaced).
+    cameras : sequence of dict
+        Camera dicts as the readers return them (``name`` and ``P`` at least).
+    offset : array_like, shape (3,), optional
+        The offset of the object coordinates.
+    offset_path : str or os.PathLike, optional
+        The offset.xyz to write (only with offset).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A camera's P is not (3, 4) (cov (12, 12), K, R (3, 3), X0 (3,)), a name is too long or
+        a grid's d has the wrong size.
+    KeyError
+        An unknown origin or yaxis, or a camera without ``name`` or ``P``.
+    porient.NonFiniteError
+        A matrix has a NaN or infinite entry.
+    porient.DegenerateError
+        A P of rank < 3.
+    OSError
+        A file cannot be written.
+    """
+    keep: list[Any] = []  # the arrays the C structs point into, alive for the call
     arr = _cam_array(cameras, keep)
     text = _call_text(lambda b, c, n: _pix_write(len(cameras), arr, b, c, n), "write_pix4d")
     with open(pmatrix_path, "w", encoding="utf-8", newline="\n") as f:
@@ -369,9 +727,35 @@ def write_pix4d(pmatrix_path, cameras, offset=None, offset_path=None):
             f.write(t)
 
 
-def read_colmap(cameras_path, images_path, origin="centre", yaxis="down"):
+def read_colmap(cameras_path: str | os.PathLike[str], images_path: str | os.PathLike[str],
+                origin: str = "centre",
+                yaxis: str = "down") -> list[dict[str, Any]]:
     """Cameras of a COLMAP text model (PINHOLE / SIMPLE_PINHOLE), P in the convention asked
-    for (COLMAP's own is corner, down: 'centre' applies the half-pixel shift)."""
+    for (COLMAP's own is corner, down: 'centre' applies the half-pixel shift).
+
+    Parameters
+    ----------
+    cameras_path, images_path : str or os.PathLike
+        COLMAP's cameras.txt and images.txt.
+    origin : {"corner", "centre", "image-centre"}, optional
+        The pixel convention of the returned P.
+    yaxis : {"down", "up"}, optional
+        The direction of the y axis of the returned P.
+
+    Returns
+    -------
+    cameras : list of dict
+        One dict per camera, in file order (keys as in the module doc).
+
+    Raises
+    ------
+    OSError
+        A file cannot be read.
+    KeyError
+        An unknown origin or yaxis.
+    porient.ParseError
+        A file is not valid, or a camera model other than PINHOLE / SIMPLE_PINHOLE.
+    """
     with open(cameras_path, "rb") as f:
         cd = f.read()
     with open(images_path, "rb") as f:
@@ -388,11 +772,44 @@ def read_colmap(cameras_path, images_path, origin="centre", yaxis="down"):
     return [_to_dict(cams[i]) for i in range(n.value)]
 
 
-def write_colmap(cameras_path, images_path, cameras, origin="centre", yaxis="down",
-                 drop_skew=False):
+def write_colmap(cameras_path: str | os.PathLike[str], images_path: str | os.PathLike[str],
+                 cameras: Sequence[dict[str, Any]], origin: str = "centre",
+                 yaxis: str = "down", drop_skew: bool = False) -> None:
     """Writes COLMAP cameras.txt and images.txt (sizes must be known; skew refused unless
-    drop_skew). Loses the scale of P, covariance and grids."""
-    keep = []
+    drop_skew). Loses the scale of P, covariance and grids.
+
+    Parameters
+    ----------
+    cameras_path, images_path : str or os.PathLike
+        COLMAP's cameras.txt and images.txt to write (replaced).
+    cameras : sequence of dict
+        Camera dicts as the readers return them (``name`` and ``P`` at least).
+    origin : {"corner", "centre", "image-centre"}, optional
+        The pixel convention of the cameras' P.
+    yaxis : {"down", "up"}, optional
+        The direction of the y axis of the cameras' P.
+    drop_skew : bool, optional
+        Write cameras with skew, dropping it (COLMAP has none), instead of refusing them.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A camera's P is not (3, 4) (cov (12, 12), K, R (3, 3), X0 (3,)), a name is too long or
+        a grid's d has the wrong size.
+    KeyError
+        An unknown origin or yaxis, or a camera without ``name`` or ``P``.
+    porient.NonFiniteError
+        A matrix has a NaN or infinite entry.
+    porient.InvalidArgumentError
+        A camera's size is unknown, or it has skew and not drop_skew.
+    OSError
+        A file cannot be written.
+    """
+    keep: list[Any] = []  # the arrays the C structs point into, alive for the call
     arr = _cam_array(cameras, keep)
     o, y, fl = ORIGINS[origin], YAXES[yaxis], 1 if drop_skew else 0
     n1, n2 = c_size(0), c_size(0)
