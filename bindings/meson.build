@@ -11,6 +11,11 @@ if python.found() and get_option('tests')
     args : ['-m', 'pytest', '-q', '-p', 'no:cacheprovider', meson.project_source_root() / 'tests/python'],
     env : py_env, suite : 'python', timeout : 600,
     depends : [porient_lib.get_shared_lib()] + porient_tool_dep, is_parallel : false)
+  # mypy over the package with pyproject.toml's [tool.mypy] (skipped, 77, without mypy)
+  test('python-types', python,
+    args : [meson.project_source_root() / 'tools/check-types.py',
+      meson.project_build_root() / 'mypy-cache'],
+    suite : 'python', timeout : 300)
 endif
 
 # `python3 -c "import porient"` from the build tree: a link to the package in build/
@@ -23,7 +28,9 @@ porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py
   'python/porient/camera.py', 'python/porient/exchange.py', 'python/porient/geometry.py',
   'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
   'python/porient/three_images.py', 'python/porient/two_images.py',
-  'python/porient/opencv.py')
+  'python/porient/opencv.py',
+  # PEP 561: the package ships its type hints (a wheel and `meson install` alike)
+  'python/porient/py.typed')
 porient_py = import('python').find_installation(required : get_option('python_package'))
 if porient_py.found()
   porient_py.install_sources(porient_py_sources, subdir : 'porient',

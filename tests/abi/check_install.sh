@@ -26,6 +26,10 @@ LD_LIBRARY_PATH="$libdir" "$dest/consumer"
 py=python3
 [ -x "$src/.venv/bin/python3" ] && py=$src/.venv/bin/python3
 pkg=$(find "$dest" -path '*/porient/__init__.py' | head -n 1)
+# PEP 561: the package's type hints are installed with it
+if [ -n "$pkg" ] && ! [ -f "$(dirname "$pkg")/py.typed" ]; then
+  echo "FAIL: no py.typed beside $pkg" >&2; exit 1
+fi
 if [ -n "$pkg" ] && "$py" -c 'import numpy' 2>/dev/null; then
   got=$(cd "$dest" && env -u PORIENT_LIBRARY PYTHONPATH="$(dirname "$(dirname "$pkg")")" \
     LD_LIBRARY_PATH="$libdir" "$py" -c 'import porient; print(porient._lib.lib._name, porient.__file__)')

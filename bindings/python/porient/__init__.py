@@ -7,6 +7,8 @@ must have the package's own version. Conventions (row-major matrices, x1ᵀ F x2
 order, T(i,j,k)) are those of the C library: see README.md.
 """
 
+from __future__ import annotations
+
 import ctypes as _ctypes
 
 from ._lib import *  # noqa: F401,F403  (the exception hierarchy)
@@ -20,12 +22,34 @@ from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
 from .three_images import *  # noqa: F401,F403
 from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
+from . import (_lib, camera, exchange, geometry, one_image, relative, robust, three_images,
+               two_images)
+
+# the package's names: every module's own, and these (the form `__all__ += m.__all__` is the
+# one type checkers follow)
+__all__ = ["version", "strerror", "opencv"]
+__all__ += _lib.__all__
+__all__ += geometry.__all__
+__all__ += exchange.__all__
+__all__ += camera.__all__
+__all__ += one_image.__all__
+__all__ += robust.__all__
+__all__ += two_images.__all__
+__all__ += relative.__all__
+__all__ += three_images.__all__
 
 _version = _fn("po_version", _ctypes.c_char_p)
 
 
-def version():
-    """The library's version string "MAJOR.MINOR.PATCH"."""
+def version() -> str:
+    """The library's version string "MAJOR.MINOR.PATCH".
+
+    Returns
+    -------
+    str
+        po_version() of the loaded library; the package only loads a library of its own
+        version, so this is also the package's (``porient.__version__``).
+    """
     return _version().decode("ascii")
 
 
