@@ -17,6 +17,11 @@ if python.found() and get_option('tests')
       meson.project_build_root() / 'mypy-cache'],
     suite : 'python', timeout : 300)
 endif
+# `ninja -C build api-docs`: the Python API reference (pdoc) as HTML in build/api
+# (documenting the library of this build)
+run_target('api-docs', command : [files('../tools/api-docs.sh'),
+  meson.project_build_root() / 'api'], depends : porient_lib.get_shared_lib(),
+  env : {'PORIENT_LIBRARY' : porient_lib.get_shared_lib().full_path()})
 
 # `python3 -c "import porient"` from the build tree: a link to the package in build/
 run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
