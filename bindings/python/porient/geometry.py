@@ -116,7 +116,7 @@ def meet_planes(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
     Parameters
     ----------
     a : array_like, shape (4,)
-        Plane A = (A_h ; A_0) (normal, then distance term).
+        Homogeneous plane A.
     b : array_like, shape (4,)
         Plane B.
 
@@ -253,7 +253,7 @@ def join_matrix_line(a: ArrayLike) -> NDArray[np.float64]:
     Returns
     -------
     B : ndarray, shape (4, 4)
-        The matrix B(L), row-major: X ∧ L = B(L) X.
+        The matrix B(L), row-major: X ∧ L = −B(L) X, A ∩ L = −B(L̄) A.
 
     Raises
     ------
