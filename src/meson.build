@@ -47,8 +47,11 @@ if get_option('b_sanitize') == 'none'
   porient_link_args += cc.get_supported_link_arguments(['-Wl,--no-undefined'])
 endif
 
+# src/la holds the small-kernel layer; on the include path so that its headers are found
+# by name from every folder of src/ (the files move into part folders later)
+la_inc = include_directories('la')
 porient_lib = both_libraries('porient', porient_sources,
-  include_directories : inc,
+  include_directories : [inc, la_inc],
   c_args : porient_c_args,
   gnu_symbol_visibility : 'hidden',
   link_args : porient_link_args,
@@ -63,7 +66,7 @@ porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
 porient_static_dep = declare_dependency(link_with : porient_lib.get_static_lib(),
   include_directories : inc, dependencies : [lapack_deps, m_dep])
 # tests of internals (linalg) link the static library and include src/
-porient_internal_inc = include_directories('.')
+porient_internal_inc = include_directories('.', 'la')
 
 
 pkg = import('pkgconfig')

@@ -341,117 +341,25 @@ static void uncondition(const double Pc[12], const double c2[2], double s2, cons
 
 /* ---- small symmetric eigenproblems ------------------------------------------------------- */
 
-/*
- * Cyclic Jacobi for a symmetric 4×4 A: w ascending, row i of V the unit eigenvector of w[i].
- * W (may be NULL) is a warm start, an orthonormal basis (rows) close to the eigenvectors:
- * the sweeps then run on W A Wᵀ, nearly diagonal, and take one or two rounds.
- */
-static void eig4_sym(const double Ain[16], const double *W, double w[4], double V[16])
-{
-    double A[16], Z[16];
-    int sweep, p, q, i, j, order[4] = {0, 1, 2, 3};
-    if (W) {
-        double T[16];
-        poi_matmul(4, 4, 4, W, Ain, T);
-        for (i = 0; i < 4; i++) /* A = T Wᵀ */
-            for (j = 0; j < 4; j++)
-                A[4 * i + j] = poi_dot4(T + 4 * i, W + 4 * j);
-        memcpy(Z, W, sizeof Z);
-    } else {
-        memcpy(A, Ain, sizeof A);
-        memset(Z, 0, sizeof Z);
-        for (i = 0; i < 4; i++)
-            Z[5 * i] = 1.0;
-    }
-    for (sweep = 0; sweep < 30; sweep++) {
-        double off = 0.0, dg = 0.0;
-        for (p = 0; p < 4; p++) {
-            dg += A[5 * p] * A[5 * p];
-            for (q = p + 1; q < 4; q++)
-                off += A[4 * p + q] * A[4 * p + q];
-        }
-        if (!(off > 1e-33 * dg)) /* off-diagonal below rounding of the diagonal */
-            break;
-        for (p = 0; p < 3; p++)
-            for (q = p + 1; q < 4; q++) {
-                double apq = A[4 * p + q], th, t, c, s;
-                if (apq == 0.0)
-                    continue;
-                th = (A[5 * q] - A[5 * p]) / (2.0 * apq);
-                t = (th >= 0.0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                s = t * c;
-                for (i = 0; i < 4; i++) { /* A := A G (columns p, q) */
-                    double aip = A[4 * i + p], aiq = A[4 * i + q];
-                    A[4 * i + p] = c * aip - s * aiq;
-                    A[4 * i + q] = s * aip + c * aiq;
-                }
-                for (i = 0; i < 4; i++) { /* A := Gᵀ A (rows p, q) */
-                    double api = A[4 * p + i], aqi = A[4 * q + i];
-                    A[4 * p + i] = c * api - s * aqi;
-                    A[4 * q + i] = s * api + c * aqi;
-                }
-                A[4 * p + q] = A[4 * q + p] = 0.0;
-                for (i = 0; i < 4; i++) { /* rows of Z are the eigenvectors */
-                    double zp = Z[4 * p + i], zq = Z[4 * q + i];
-                    Z[4 * p + i] = c * zp - s * zq;
-                    Z[4 * q + i] = s * zp + c * zq;
-                }
-            }
-    }
-    for (i = 1; i < 4; i++) /* sort ascending */
-        for (j = i; j > 0 && A[5 * order[j - 1]] > A[5 * order[j]]; j--) {
-            int t = order[j];
-            order[j] = order[j - 1];
-            order[j - 1] = t;
-        }
-    for (i = 0; i < 4; i++) {
-        w[i] = A[5 * order[i]];
-        for (j = 0; j < 4; j++)
-            V[4 * i + j] = Z[4 * order[i] + j];
-    }
-}
+#define LA_N 4
+#include "small_tmpl.h"
 
-/* Cholesky of a symmetric positive definite 4×4 (lower L, row-major); 0 if not SPD. */
-static int chol4(const double A[16], double L[16])
-{
-    int i, j, k;
-    memset(L, 0, sizeof(double) * 16);
-    for (j = 0; j < 4; j++) {
-        double d = A[5 * j];
-        for (k = 0; k < j; k++)
-            d -= L[4 * j + k] * L[4 * j + k];
-        if (!(d > 0.0))
-            return 0;
-        L[5 * j] = sqrt(d);
-        for (i = j + 1; i < 4; i++) {
-            double s = A[4 * i + j];
-            for (k = 0; k < j; k++)
-                s -= L[4 * i + k] * L[4 * j + k];
-            L[4 * i + j] = s / L[5 * j];
-        }
-    }
-    return 1;
-}
+/* Jacobi on the 4×4 Schur complement S(λ) of dlt_schur_solve: stop when the squared
+ * off-diagonal is below 1e-33 of the squared diagonal, under the rounding of the diagonal
+ * (S's entries carry ~1e-16 of it), so λ's Newton steps see S's exact smallest eigenvalue;
+ * 30 sweeps (warm-started sweeps take one or two) */
+#define JACOBI4_TOL 1e-33
+#define JACOBI4_SWEEPS 30
 
-/* Y = (L Lᵀ)⁻¹ C for 4×4 C (column by column). */
-static void chol4_solve(const double L[16], const double C[16], double Y[16])
+/* Y = (L Lᵀ)⁻¹ C for 4×4 C, column by column, with the factor of poi_chol_4 */
+static void chol4_solve_columns(const double LR[16], const double C[16], double Y[16])
 {
-    int col, i, k;
+    int col, i;
     for (col = 0; col < 4; col++) {
         double z[4];
-        for (i = 0; i < 4; i++) {
-            double s = C[4 * i + col];
-            for (k = 0; k < i; k++)
-                s -= L[4 * i + k] * z[k];
-            z[i] = s / L[5 * i];
-        }
-        for (i = 3; i >= 0; i--) {
-            double s = z[i];
-            for (k = i + 1; k < 4; k++)
-                s -= L[4 * k + i] * z[k];
-            z[i] = s / L[5 * i];
-        }
+        for (i = 0; i < 4; i++)
+            z[i] = C[4 * i + col];
+        poi_chol_solve_4(LR, z);
         for (i = 0; i < 4; i++)
             Y[4 * i + col] = z[i];
     }
@@ -465,31 +373,11 @@ static void chol4_solve(const double L[16], const double C[16], double Y[16])
  */
 static double lambda_min_spd4(const double M[16])
 {
-    double L[16], z[4] = {0.5, 0.5, 0.5, 0.5}, rq = 0.0;
-    int it, i, k;
-    if (!chol4(M, L))
+    double L[16], z[4] = {0.5, 0.5, 0.5, 0.5};
+    memcpy(L, M, sizeof L);
+    if (!poi_chol_4(L) || poi_inverse_iter_4(poi_chol_step_4, L, z, 4, 0.0) < 0)
         return 0.0;
-    for (it = 0; it < 4; it++) {
-        double nz;
-        for (i = 0; i < 4; i++) { /* z := (L Lᵀ)⁻¹ z */
-            for (k = 0; k < i; k++)
-                z[i] -= L[4 * i + k] * z[k];
-            z[i] /= L[5 * i];
-        }
-        for (i = 3; i >= 0; i--) {
-            for (k = i + 1; k < 4; k++)
-                z[i] -= L[4 * k + i] * z[k];
-            z[i] /= L[5 * i];
-        }
-        nz = poi_norm(z, 4);
-        if (!(nz > 0.0) || !isfinite(nz))
-            return 0.0;
-        for (i = 0; i < 4; i++)
-            z[i] /= nz;
-    }
-    for (i = 0; i < 4; i++)
-        rq += z[i] * poi_dot4(M + 4 * i, z);
-    return rq;
+    return poi_quad_4(M, z);
 }
 
 /* ---- DLT from points ---------------------------------------------------------------------- */
@@ -546,7 +434,7 @@ static void dlt_normal_matrix(const dlt_moments *mo, double N[144])
 static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double u[12],
                            double *ratio2)
 {
-    double M[16], Cu[16], Cv[16], D[16], L[16], Yu[16], Yv[16], S[16], w[4], V[16];
+    double M[16], Cu[16], Cv[16], D[16], Yu[16], Yv[16], S[16], w[4], V[16];
     double lam = 0.0, p1[4], p2[4], p3[4];
     int it, i, j, k;
     unpack4(mo->M, M);
@@ -558,10 +446,10 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
         memcpy(Ml, M, sizeof M);
         for (i = 0; i < 4; i++)
             Ml[5 * i] -= lam;
-        if (!chol4(Ml, L))
+        if (!poi_chol_4(Ml))
             return 0;
-        chol4_solve(L, Cu, Yu);
-        chol4_solve(L, Cv, Yv);
+        chol4_solve_columns(Ml, Cu, Yu);
+        chol4_solve_columns(Ml, Cv, Yv);
         for (i = 0; i < 4; i++)
             for (j = i; j < 4; j++) {
                 double s = D[4 * i + j] - (i == j ? lam : 0.0);
@@ -569,7 +457,7 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
                     s -= Cu[4 * i + k] * Yu[4 * k + j] + Cv[4 * i + k] * Yv[4 * k + j];
                 S[4 * i + j] = S[4 * j + i] = s;
             }
-        eig4_sym(S, it > 0 ? V : NULL, w, V);
+        poi_jacobi_4(S, it > 0 ? V : NULL, JACOBI4_TOL, JACOBI4_SWEEPS, w, V);
         memcpy(p3, V, sizeof p3);
         g = 1.0;
         for (i = 0; i < 4; i++) {
@@ -897,13 +785,11 @@ static void orth_complement(const double l[3], double e1[3], double e2[3])
  */
 static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
 {
-    double B[32], sv[4], Vt[16];
+    double B[32], sv[4];
     po_join_matrix_line(D1, B);
     po_join_matrix_line(D2, B + 16);
-    /* the null vector: the last right singular vector, in place (no 27×27 copy, issue 8) */
-    if (poi_svd_inplace(8, 4, B, sv, NULL, Vt) != PO_OK)
+    if (poi_nullvec_4(8, B, sv, A, NULL) != PO_OK)
         return 0;
-    memcpy(A, Vt + 12, sizeof(double) * 4);
     return sv[2] > DEGENERATE_RATIO * sv[0];
 }
 

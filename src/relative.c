@@ -13,6 +13,9 @@
 #include "porient/two_images.h"
 #include "porient/geometry.h"
 
+#define LA_N 4
+#include "small_tmpl.h"
+
 /* ---- small helpers ------------------------------------------------------------------ */
 
 /* Scale M to Frobenius norm `norm`, sign such that the entry of largest magnitude is > 0. */
@@ -1070,80 +1073,6 @@ static inline int ray_rows(const tri_cam *c, const double x[3], double *A, int s
     return 1;
 }
 
-/* Adjugate of a 4×4 matrix (row-major): adj(A) A = det(A) I. */
-static inline void adj4(const double *m, double *a)
-{
-    /* 2×2 minors of rows 0,1 (s) and rows 2,3 (c) */
-    double s0 = m[0] * m[5] - m[4] * m[1], s1 = m[0] * m[6] - m[4] * m[2];
-    double s2 = m[0] * m[7] - m[4] * m[3], s3 = m[1] * m[6] - m[5] * m[2];
-    double s4 = m[1] * m[7] - m[5] * m[3], s5 = m[2] * m[7] - m[6] * m[3];
-    double c5 = m[10] * m[15] - m[14] * m[11], c4 = m[9] * m[15] - m[13] * m[11];
-    double c3 = m[9] * m[14] - m[13] * m[10], c2 = m[8] * m[15] - m[12] * m[11];
-    double c1 = m[8] * m[14] - m[12] * m[10], c0 = m[8] * m[13] - m[12] * m[9];
-    a[0] = m[5] * c5 - m[6] * c4 + m[7] * c3;
-    a[1] = -m[1] * c5 + m[2] * c4 - m[3] * c3;
-    a[2] = m[13] * s5 - m[14] * s4 + m[15] * s3;
-    a[3] = -m[9] * s5 + m[10] * s4 - m[11] * s3;
-    a[4] = -m[4] * c5 + m[6] * c2 - m[7] * c1;
-    a[5] = m[0] * c5 - m[2] * c2 + m[3] * c1;
-    a[6] = -m[12] * s5 + m[14] * s2 - m[15] * s1;
-    a[7] = m[8] * s5 - m[10] * s2 + m[11] * s1;
-    a[8] = m[4] * c4 - m[5] * c2 + m[7] * c0;
-    a[9] = -m[0] * c4 + m[1] * c2 - m[3] * c0;
-    a[10] = m[12] * s4 - m[13] * s2 + m[15] * s0;
-    a[11] = -m[8] * s4 + m[9] * s2 - m[11] * s0;
-    a[12] = -m[4] * c3 + m[5] * c1 - m[6] * c0;
-    a[13] = m[0] * c3 - m[1] * c1 + m[2] * c0;
-    a[14] = -m[12] * s3 + m[13] * s1 - m[14] * s0;
-    a[15] = m[8] * s3 - m[9] * s1 + m[10] * s0;
-}
-
-/*
- * Least-squares null vector of the 4×4 system A X = 0. adj(A) = Σ_j (Π_k σ_k / σ_j) v_j u_j^T
- * is dominated by the smallest right singular vector v_4: its largest column has an error
- * O(σ4/σ3); two steps of inverse iteration X := A^-1 A^-T X = adj(A) adj(A)^T X (up to
- * scale) reduce it to O((σ4/σ3)^5): the least-squares vector for any realistic noise.
- * With H = adj(A)^T adj(A) and column b the start, the two steps are
- *     adj adj^T adj adj^T adj e_b = adj H H e_b = adj (H h_b),   h_b = column b of H,
- * and the squared column norms of adj(A) are the diagonal of H: three short products in a
- * row instead of five (the latency of this chain is the cost of a point). Scaled by
- * 1/‖column b‖² = 1/H_bb twice so that X stays O(‖adj‖). X is left unnormalised.
- * Returns 0 if rank A < 3 (adj(A) vanishes: the rays do not fix a point).
- */
-static inline int nullvec4(const double A[16], double X[4])
-{
-    double J[16], H[16], u[4], best, amax, inv;
-    double r0 = poi_dot4(A, A), r1 = poi_dot4(A + 4, A + 4), r2 = poi_dot4(A + 8, A + 8);
-    double r3 = poi_dot4(A + 12, A + 12);
-    const double *h;
-    int b = 0, i, j;
-    r0 = r0 > r1 ? r0 : r1; /* not fmax: a library call at -O2 */
-    r2 = r2 > r3 ? r2 : r3;
-    amax = r0 > r2 ? r0 : r2;
-    adj4(A, J);
-    /* row i of H = sum_k J_ki (row k of J): a form the compiler vectorises */
-    for (i = 0; i < 4; i++)
-        for (j = 0; j < 4; j++)
-            H[4 * i + j] = J[i] * J[j] + J[4 + i] * J[4 + j] + J[8 + i] * J[8 + j] +
-                           J[12 + i] * J[12 + j];
-    best = H[0];
-    for (i = 1; i < 4; i++)
-        if (H[5 * i] > best) {
-            best = H[5 * i];
-            b = i;
-        }
-    /* |cofactor| ≤ product of three row norms ≤ amax^(3/2): rank < 3 below rounding */
-    if (!(best > 1e-26 * amax * amax * amax))
-        return 0;
-    inv = 1.0 / best;
-    h = H + 4 * b; /* H is symmetric: row b = column b */
-    for (j = 0; j < 4; j++)
-        u[j] = (h[0] * H[j] + h[1] * H[4 + j] + h[2] * H[8 + j] + h[3] * H[12 + j]) * inv;
-    for (i = 0; i < 4; i++)
-        X[i] = poi_dot4(J + 4 * i, u) * inv;
-    return 1;
-}
-
 /*
  * Normalise X to unit length with the sign X4 > 0, or for a point at infinity (X4 = 0 to
  * rounding) the direction in front of camera 1. Returns 0 if X is zero or not finite.
@@ -1167,7 +1096,7 @@ static inline int normalise_sign(const tri_cam *c1, double X[4])
     return 1;
 }
 
-/* The linear solution, unnormalised (see nullvec4); 0 if degenerate. */
+/* The linear solution, unnormalised (see poi_nullvec_adj_4); 0 if degenerate. */
 /*
  * The same least-squares null vector for points that are clearly finite, by the Schur
  * complement of N = A^T A = [N11 n; n^T n44] (N11 3×3): fewer operations than the
@@ -1208,7 +1137,7 @@ static inline int normalise_sign(const tri_cam *c1, double X[4])
  * The linear solution, unnormalised (normalise_sign scales and signs it); 0 if degenerate.
  * Both image points finite: the Schur complement (schur_one: the same arithmetic as
  * schur_lanes in po_triangulate_points), else — or when that does not
- * apply — the adjugate (nullvec4), which also decides degeneracy.
+ * apply — the adjugate (poi_nullvec_adj_4, src/la/small_tmpl.h), which also decides degeneracy.
  */
 static int triangulate_raw(const tri_cam *c1, const tri_cam *c2, const double x1[3],
                            const double x2[3], double X[4])
@@ -1225,7 +1154,7 @@ static int triangulate_raw(const tri_cam *c1, const tri_cam *c2, const double x1
             return 1;
         }
     }
-    return nullvec4(A, X);
+    return poi_nullvec_adj_4(A, X);
 }
 
 static int triangulate_linear(const tri_cam *c1, const tri_cam *c2, const double x1[3],
@@ -1260,7 +1189,7 @@ static void triangulate_raw_lanes(const tri_cam *c1, const tri_cam *c2, const do
         } else {
             for (k = 0; k < 16; k++)
                 A[k] = AL[k][p];
-            bad[p] = !nullvec4(A, X[p]);
+            bad[p] = !poi_nullvec_adj_4(A, X[p]);
         }
     }
 }

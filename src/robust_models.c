@@ -22,6 +22,9 @@
 #include "porient/three_images.h"
 #include "porient/two_images.h"
 
+#define LA_N 9
+#include "small_tmpl.h"
+
 #define ALIGN 16
 #define BUILTIN_DIM 27
 #define BUILTIN_MODELS 10
@@ -300,126 +303,53 @@ static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
     return 0;
 }
 
-/* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
-static int solve_normal9(double M[81], double f[9])
-{
-    double w[9], Z[81];
-    int i, j;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < i; j++)
-            M[9 * i + j] = M[9 * j + i];
-    if (poi_eig_sym(9, M, w, Z) != PO_OK || !(w[1] > 1e-12 * w[8]))
-        return 0;
-    memcpy(f, Z, sizeof(double) * 9);
-    return 1;
-}
+/* The refits' inverse iteration (solve_normal9_warm) on M + σI, σ = 1e-12 tr: a shift large
+ * enough for a plain Cholesky factor also on exact data (its rounding is ~9 ε tr), small
+ * enough for a fast iteration; converged when a step moves the unit vector by less than
+ * 1e-13 (‖Δf‖² < 1e-26), at most 16 steps (from a warm start it takes 2 to 4); 3 steps for
+ * the rank test's λ2. */
+#define REFIT_SHIFT 1e-12
+#define REFIT_ITER_MAX 16
+#define REFIT_ITER_TOL2 1e-26
+#define REFIT_LAM2_STEPS 3
 
-/* Cholesky factor of the symmetric positive definite 9×9 S (lower triangle of L, the
- * reciprocals of its diagonal in dinv); 0 if a pivot is not positive */
-static int chol9(const double S[81], double L[81], double dinv[9])
+/* the null vector of the accumulated normal matrix (symmetric) by the full eigensolver,
+ * rank ≥ 8 required (λ2 > 1e-12 λmax) */
+static int solve_normal9(const double M[81], double f[9])
 {
-    int i, j, k;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j <= i; j++) {
-            double s = S[9 * i + j];
-            for (k = 0; k < j; k++)
-                s -= L[9 * i + k] * L[9 * j + k];
-            if (i == j) {
-                if (!(s > 0.0))
-                    return 0;
-                L[9 * i + i] = sqrt(s);
-                dinv[i] = 1.0 / L[9 * i + i];
-            } else {
-                L[9 * i + j] = s * dinv[j];
-            }
-        }
-    return 1;
-}
-
-/* x := (L Lᵀ)⁻¹ x, then normalised; returns the norm before normalising */
-static double chol9_solve_unit(const double L[81], const double dinv[9], double x[9])
-{
-    double q = 0.0;
-    int i, k;
-    for (i = 0; i < 9; i++) {
-        double s = x[i];
-        for (k = 0; k < i; k++)
-            s -= L[9 * i + k] * x[k];
-        x[i] = s * dinv[i];
-    }
-    for (i = 8; i >= 0; i--) {
-        double s = x[i];
-        for (k = i + 1; k < 9; k++)
-            s -= L[9 * k + i] * x[k];
-        x[i] = s * dinv[i];
-        q += x[i] * x[i];
-    }
-    q = sqrt(q);
-    if (q > 0.0 && isfinite(q))
-        for (i = 0; i < 9; i++)
-            x[i] /= q;
-    return q;
+    double lam2, lmax;
+    return poi_smallest_eig_9(M, f, &lam2, &lmax) == PO_OK && lam2 > 1e-12 * lmax;
 }
 
 /*
  * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
- * (σ = 1e-12 trace: a Cholesky factor also for exact data) from the start f0 (the current
- * model: a refit moves it little), converged when a step changes the unit vector by less
- * than 1e-13. The rank test of solve_normal9 (λ2 > 1e-12 λmax) on a second vector iterated
- * in the complement; anything doubtful (no factor, no convergence in 16 steps, a small λ2)
- * goes to solve_normal9's full eigendecomposition. The 9×9 eigensolver cost ten times as
- * much and was the largest single cost of LO-RANSAC on 30% outliers.
+ * (REFIT_SHIFT) from the start f0 (the current model: a refit moves it little). The rank
+ * test of solve_normal9 (here λ2 > 1e-11 tr) on a second vector iterated in the complement;
+ * anything doubtful (no factor, no convergence, a small λ2) goes to solve_normal9's full
+ * eigendecomposition. The 9×9 eigensolver cost ten times as much and was the largest
+ * single cost of LO-RANSAC on 30% outliers.
  */
-static int solve_normal9_warm(double M[81], const double f0[9], double f[9])
+static int solve_normal9_warm(const double M[81], const double f0[9], double f[9])
 {
-    double S[81], L[81], dinv[9], v[9], u[9], tr = 0.0, q = 0.0, c;
-    int i, it, conv = 0;
-    for (i = 0; i < 9; i++) {
+    double S[81], v[9], u[9], tr = 0.0, q;
+    int i;
+    for (i = 0; i < 9; i++)
         tr += M[10 * i];
-        q += f0[i] * f0[i];
-    }
+    memcpy(v, f0, sizeof v);
+    q = poi_scale_unit(v, 9);
     if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
         return solve_normal9(M, f);
     memcpy(S, M, sizeof S);
     for (i = 0; i < 9; i++)
-        S[10 * i] += 1e-12 * tr;
-    if (!chol9(S, L, dinv))
+        S[10 * i] += REFIT_SHIFT * tr;
+    if (!poi_chol_9(S) ||
+        poi_inverse_iter_9(poi_chol_step_9, S, v, REFIT_ITER_MAX, REFIT_ITER_TOL2) != 1)
         return solve_normal9(M, f);
-    q = 1.0 / sqrt(q);
-    for (i = 0; i < 9; i++)
-        v[i] = f0[i] * q;
-    for (it = 0; it < 16 && !conv; it++) {
-        double x[9], dd = 0.0, sg;
-        memcpy(x, v, sizeof x);
-        if (!(chol9_solve_unit(L, dinv, x) > 0.0))
-            return solve_normal9(M, f);
-        sg = poi_dot3(x, v) + poi_dot3(x + 3, v + 3) + poi_dot3(x + 6, v + 6) < 0.0 ? -1.0 : 1.0;
-        for (i = 0; i < 9; i++) {
-            double t = sg * x[i] - v[i];
-            dd += t * t;
-            v[i] = sg * x[i];
-        }
-        conv = dd < 1e-26;
-    }
-    if (!conv)
-        return solve_normal9(M, f);
-    /* λ2: three steps in the complement of v from a fixed start */
-    for (i = 0; i < 9; i++)
+    for (i = 0; i < 9; i++) /* λ2: from a fixed start */
         u[i] = (i % 2 ? -1.0 : 1.0) + 0.1 * (double)i;
-    for (it = 0; it < 3; it++) {
-        c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
-        for (i = 0; i < 9; i++)
-            u[i] -= c * v[i];
-        if (!(chol9_solve_unit(L, dinv, u) > 0.0))
-            return solve_normal9(M, f);
-    }
-    c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
-    for (i = 0; i < 9; i++)
-        u[i] -= c * v[i];
-    q = sqrt(poi_dot3(u, u) + poi_dot3(u + 3, u + 3) + poi_dot3(u + 6, u + 6));
-    if (!(q > 0.0) || !(poi_quad9(M, u) / (q * q) > 1e-11 * tr))
+    if (!(poi_lam2_9(M, poi_chol_step_9, S, v, u, REFIT_LAM2_STEPS) > 1e-11 * tr))
         return solve_normal9(M, f);
-    memcpy(f, v, sizeof(double) * 9);
+    memcpy(f, v, sizeof v);
     return 1;
 }
 

@@ -11,6 +11,11 @@
 #include "porient/three_images.h"
 #include "porient/geometry.h"
 
+#define LA_N 27
+#include "small_tmpl.h"
+#define LA_N 3
+#include "small_tmpl.h"
+
 #define N27 27 /* entries of the tensor */
 
 /* ---- small helpers ---- */
@@ -723,57 +728,12 @@ static void accumulate(const tri_input *in, int pts, int lines, const double *T,
         }
 }
 
-/*
- * Cholesky factor N = L Lᵀ in place (row-major): the lower triangle of N is overwritten by
- * L, column by column, and then mirrored into the upper one, so that A holds L in its
- * lower and Lᵀ in its upper triangle (both, with contiguous rows, for chol_solve; no
- * second 27×27 matrix on the stack). 0 if N is not positive definite.
- */
-static int cholesky_in_place(double *A)
-{
-    int i, j;
-    if (!poi_cholesky(N27, A))
-        return 0;
-    for (i = 0; i < N27; i++)
-        for (j = i + 1; j < N27; j++)
-            A[i * N27 + j] = A[j * N27 + i];
-    return 1;
-}
-
-static void chol_solve(const double *LR, double *x)
-{
-    const double *L = LR, *R = LR;
-    int i, k;
-    for (k = 0; k < N27; k++) {
-        const double *r = R + k * N27; /* column k of L */
-        double xk = x[k] / r[k];
-        x[k] = xk;
-        for (i = k + 1; i < N27; i++)
-            x[i] -= r[i] * xk;
-    }
-    for (i = N27 - 1; i >= 0; i--) {
-        const double *row = L + i * N27; /* column i of R = Lᵀ */
-        double xi = x[i] / row[i];
-        x[i] = xi;
-        for (k = 0; k < i; k++)
-            x[k] -= row[k] * xi;
-    }
-}
-
-/* vᵀ N v */
-static double rayleigh(const double *N, const double *v)
-{
-    double q = 0.0;
-    int i;
-    for (i = 0; i < N27; i++) {
-        double r = 0.0;
-        int j;
-        for (j = 0; j < N27; j++)
-            r += N[i * N27 + j] * v[j];
-        q += v[i] * r;
-    }
-    return q;
-}
+/* the inverse iteration of smallest_eigvec: at most 100 steps, converged when a step
+ * moves the unit vector by less than 1e-13 (‖Δt‖² < 1e-26), far below the TRI_NORMAL_TOL
+ * error the vector is kept with; 4 steps for the λ2 estimate (a rank test, not a value) */
+#define TRI_ITER_MAX 100
+#define TRI_ITER_TOL2 1e-26
+#define TRI_LAM2_STEPS 4
 
 /*
  * The smallest eigenvector t of the normal matrix N by inverse iteration with the Cholesky
@@ -786,8 +746,8 @@ static double rayleigh(const double *N, const double *v)
 static int smallest_eigvec(const double *N, double t[27], double *lam2, double *tr,
                            double *R)
 {
-    double v[N27], u[N27], delta = 0.0, c, d;
-    int i, j, it;
+    double u[N27], delta = 0.0;
+    int i, j;
     for (i = 0; i < N27; i++)
         delta += N[i * N27 + i];
     *tr = delta;
@@ -797,35 +757,16 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
     memcpy(R, N, sizeof(double) * N27 * N27);
     for (i = 0; i < N27; i++)
         R[i * N27 + i] += delta;
-    if (!cholesky_in_place(R))
+    if (!poi_chol_27(R))
         return 0;
     for (i = 0; i < N27; i++)
-        v[i] = sin(1.0 + 0.7 * i); /* a fixed start, in general position */
-    poi_scale_unit(v, N27);
-    for (it = 0; it < 100; it++) {
-        memcpy(u, v, sizeof v);
-        chol_solve(R, u);
-        poi_scale_unit(u, N27);
-        c = dot27(u, v) < 0.0 ? -1.0 : 1.0;
-        for (i = 0, d = 0.0; i < N27; i++)
-            d += poi_sq(u[i] - c * v[i]);
-        memcpy(v, u, sizeof v);
-        if (d < 1e-26) /* converged: the step is below 1e-13 */
-            break;
-    }
-    memcpy(t, v, sizeof v);
-    /* λ2: a few steps of inverse iteration orthogonal to t */
+        t[i] = sin(1.0 + 0.7 * i); /* a fixed start, in general position */
+    poi_scale_unit(t, N27);
+    /* not converged (λ1 ≈ λ2): the last vector, which the λ2 test then rejects */
+    (void)poi_inverse_iter_27(poi_chol_step_27, R, t, TRI_ITER_MAX, TRI_ITER_TOL2);
     for (i = 0; i < N27; i++)
         u[i] = cos(0.3 + 1.3 * i);
-    for (it = 0; it < 5; it++) {
-        double ut = dot27(u, t);
-        for (i = 0; i < N27; i++)
-            u[i] -= ut * t[i];
-        poi_scale_unit(u, N27);
-        if (it < 4)
-            chol_solve(R, u);
-    }
-    *lam2 = rayleigh(N, u);
+    *lam2 = poi_lam2_27(N, poi_chol_step_27, R, t, u, TRI_LAM2_STEPS);
     for (i = 1; i < N27; i++) /* R = Lᵀ: clear L */
         for (j = 0; j < i; j++)
             R[i * N27 + j] = 0.0;
@@ -1092,20 +1033,9 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
 
 /* ---- extraction ---- */
 
-/* the null vector v of a 3×3 matrix A, which is destroyed (its last right singular
- * vector, without 27×27 scratch matrices on the stack) */
-static po_status nullvec3(double A[9], double v[3])
-{
-    double s[3], Vt[9];
-    po_status st = poi_svd_inplace(3, 3, A, s, NULL, Vt);
-    if (st == PO_OK)
-        memcpy(v, Vt + 6, sizeof(double) * 3);
-    return st;
-}
-
 static po_status epipoles(const double T[27], double e2[3], double e3[3])
 {
-    double U[9], V[9], Ti[9], TiT[9], s2, s3;
+    double U[9], V[9], Ti[9], TiT[9], sv[3], s2, s3;
     po_status st;
     int i, j, k;
     for (i = 0; i < 3; i++) {
@@ -1114,14 +1044,14 @@ static po_status epipoles(const double T[27], double e2[3], double e3[3])
                 Ti[3 * j + k] = T[9 * i + 3 * j + k];
                 TiT[3 * k + j] = T[9 * i + 3 * j + k];
             }
-        if ((st = nullvec3(TiT, U + 3 * i)) != PO_OK) /* uᵀ T_i = 0 */
+        if ((st = poi_nullvec_3(3, TiT, sv, U + 3 * i, NULL)) != PO_OK) /* uᵀ T_i = 0 */
             return st;
-        if ((st = nullvec3(Ti, V + 3 * i)) != PO_OK) /* T_i v = 0 */
+        if ((st = poi_nullvec_3(3, Ti, sv, V + 3 * i, NULL)) != PO_OK) /* T_i v = 0 */
             return st;
     }
-    if ((st = nullvec3(U, e2)) != PO_OK)
+    if ((st = poi_nullvec_3(3, U, sv, e2, NULL)) != PO_OK)
         return st;
-    if ((st = nullvec3(V, e3)) != PO_OK)
+    if ((st = poi_nullvec_3(3, V, sv, e3, NULL)) != PO_OK)
         return st;
     s2 = poi_sign_of_largest(e2, 3);
     s3 = poi_sign_of_largest(e3, 3);

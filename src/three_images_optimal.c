@@ -23,6 +23,9 @@
 #include "linalg.h"
 #include "porient/three_images.h"
 
+#define LA_N 4
+#include "small_tmpl.h"
+
 #define NC 24         /* camera parameters: the 12 + 12 entries of P2, P3 */
 #define NG 6          /* gauge freedoms left by P1 = [I | 0] */
 #define MAX_ITER 200  /* Levenberg–Marquardt iterations (accepted steps) */
@@ -762,54 +765,10 @@ static po_status bundle(const ml_problem *pb, double P[NC], double **X, double *
     return PO_OK;
 }
 
-/*
- * Eigenvectors of a symmetric 4×4 M (destroyed) by cyclic Jacobi rotations: the columns of
- * V, the eigenvalues left on M's diagonal. Small and on the stack: poi_eig_sym without
- * LAPACK takes 6 KB of it (its buffers are sized for 12×12), which on top of the bundle's
- * frame took po_trifocal_optimal to 16.7 KB.
- */
-static void jacobi4(double M[16], double V[16])
-{
-    int sweep, p, q, j;
-    for (j = 0; j < 16; j++)
-        V[j] = j % 5 == 0 ? 1.0 : 0.0;
-    for (sweep = 0; sweep < 50; sweep++) {
-        double off = 0.0, diag = 0.0;
-        for (p = 0; p < 4; p++) {
-            diag += poi_sq(M[5 * p]);
-            for (q = p + 1; q < 4; q++)
-                off += poi_sq(M[4 * p + q]);
-        }
-        if (!(off > 1e-32 * diag))
-            break;
-        for (p = 0; p < 3; p++)
-            for (q = p + 1; q < 4; q++) {
-                double apq = M[4 * p + q], theta, t, c, sn;
-                if (apq == 0.0)
-                    continue;
-                /* the rotation annihilating M_pq (Golub & Van Loan 8.5.2) */
-                theta = (M[5 * q] - M[5 * p]) / (2.0 * apq);
-                t = (theta >= 0.0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                sn = t * c;
-                for (j = 0; j < 4; j++) { /* M ← M J (columns p, q) */
-                    double mp = M[4 * j + p], mq = M[4 * j + q];
-                    M[4 * j + p] = c * mp - sn * mq;
-                    M[4 * j + q] = sn * mp + c * mq;
-                }
-                for (j = 0; j < 4; j++) { /* M ← Jᵀ M (rows p, q) */
-                    double mp = M[4 * p + j], mq = M[4 * q + j];
-                    M[4 * p + j] = c * mp - sn * mq;
-                    M[4 * q + j] = sn * mp + c * mq;
-                }
-                for (j = 0; j < 4; j++) {
-                    double vp = V[4 * j + p], vq = V[4 * j + q];
-                    V[4 * j + p] = c * vp - sn * vq;
-                    V[4 * j + q] = sn * vp + c * vq;
-                }
-            }
-    }
-}
+/* Jacobi on the 4×4 Σ π πᵀ of line_start: the squared off-diagonal down to 1e-32 of the
+ * squared diagonal (its rounding), at most 50 sweeps; the line's start needs no more */
+#define JACOBI4_TOL 1e-32
+#define JACOBI4_SWEEPS 50
 
 /*
  * The start of a 3D line: the least-squares intersection of the back-projected planes
@@ -820,8 +779,8 @@ static void jacobi4(double M[16], double V[16])
  */
 static int line_start(const ml_problem *pb, const double P[NC], size_t j, double L[NL])
 {
-    double M[16], V[16];
-    int k, a, b, lo[2] = {0, 1};
+    double M[16], V[16], w[4];
+    int k, a, b;
     memset(M, 0, sizeof M);
     for (k = 0; k < 3; k++) {
         const double *Pk = k ? P + 12 * (k - 1) : I34;
@@ -838,24 +797,9 @@ static int line_start(const ml_problem *pb, const double P[NC], size_t j, double
             for (b = 0; b < 4; b++)
                 M[4 * a + b] += pi[a] * pi[b] / (n * n);
     }
-    jacobi4(M, V);
-    if (M[5] < M[0]) { /* the two smallest eigenvalues */
-        lo[0] = 1;
-        lo[1] = 0;
-    }
-    for (a = 2; a < 4; a++)
-        if (M[5 * a] < M[5 * lo[1]]) {
-            if (M[5 * a] < M[5 * lo[0]]) {
-                lo[1] = lo[0];
-                lo[0] = a;
-            } else {
-                lo[1] = a;
-            }
-        }
-    for (a = 0; a < 4; a++) {
-        L[a] = V[4 * a + lo[0]];
-        L[4 + a] = V[4 * a + lo[1]];
-    }
+    /* span{A, B}: the eigenvectors of the two smallest eigenvalues, rows 0 and 1 of V */
+    poi_jacobi_4(M, NULL, JACOBI4_TOL, JACOBI4_SWEEPS, w, V);
+    memcpy(L, V, sizeof(double) * 8);
     return isfinite(poi_norm(L, NL)) && line_orthonormalise(L);
 }
 

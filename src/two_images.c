@@ -12,6 +12,11 @@
 #include "two_images_internal.h"
 #include "porient/two_images.h"
 
+#define LA_N 3
+#include "small_tmpl.h"
+#define LA_N 9
+#include "small_tmpl.h"
+
 /* ---- small helpers -------------------------------------------------------------- */
 
 int poi_normalize_signed(double *M, size_t n)
@@ -119,18 +124,12 @@ po_status po_fundamental_from_orientation(const double K1[9], const double R1[9]
 /* Unit null vectors of a 3×3 F: e1ᵀ F = 0, F e2 = 0; PO_EDEGENERATE if rank F < 2. */
 static po_status null_vectors3(const double F[9], double e1[3], double e2[3])
 {
-    double s[3], U[9], Vt[9];
-    po_status st = poi_svd(3, 3, F, s, U, Vt);
-    int i;
-    if (st != PO_OK)
+    double A[9], s[3];
+    po_status st;
+    memcpy(A, F, sizeof A);
+    if ((st = poi_nullvec_3(3, A, s, e2, e1)) != PO_OK)
         return st;
-    if (!(s[1] > 1e-12 * s[0]))
-        return PO_EDEGENERATE;
-    for (i = 0; i < 3; i++) {
-        e1[i] = U[3 * i + 2];
-        e2[i] = Vt[6 + i];
-    }
-    return PO_OK;
+    return s[1] > 1e-12 * s[0] ? PO_OK : PO_EDEGENERATE;
 }
 
 static void sign_last_nonneg(double e[3])
@@ -581,106 +580,11 @@ void poi_enforce_rank2(double F[9])
             F[3 * k + j] -= Fv[k] * v[j];
 }
 
-/* Cholesky factorisation P M Pᵀ = L D Lᵀ of a symmetric positive semidefinite 9×9 matrix
- * with diagonal pivoting (|L_ij| ≤ 1); pivots below `floor` are raised to it, which
- * perturbs M by at most `floor` and keeps the solves finite on exactly singular M. */
-typedef struct ldl9 {
-    double L[81], d[9];
-    int perm[9];
-} ldl9;
-
-static void ldl9_factor(const double M[81], double floor, ldl9 *f)
-{
-    double A[81];
-    int i, j, k;
-    memcpy(A, M, sizeof A);
-    for (i = 0; i < 9; i++)
-        f->perm[i] = i;
-    memset(f->L, 0, sizeof f->L);
-    for (k = 0; k < 9; k++) {
-        int p = k;
-        double dk;
-        for (i = k + 1; i < 9; i++)
-            if (A[9 * i + i] > A[9 * p + p])
-                p = i;
-        if (p != k) { /* symmetric swap of rows and columns k, p (and of L's rows < k) */
-            int t = f->perm[k];
-            f->perm[k] = f->perm[p];
-            f->perm[p] = t;
-            for (j = 0; j < 9; j++) {
-                double a = A[9 * k + j];
-                A[9 * k + j] = A[9 * p + j];
-                A[9 * p + j] = a;
-            }
-            for (j = 0; j < 9; j++) {
-                double a = A[9 * j + k];
-                A[9 * j + k] = A[9 * j + p];
-                A[9 * j + p] = a;
-            }
-            for (j = 0; j < k; j++) {
-                double a = f->L[9 * k + j];
-                f->L[9 * k + j] = f->L[9 * p + j];
-                f->L[9 * p + j] = a;
-            }
-        }
-        dk = A[9 * k + k] > floor ? A[9 * k + k] : floor;
-        f->d[k] = dk;
-        f->L[9 * k + k] = 1.0;
-        for (i = k + 1; i < 9; i++)
-            f->L[9 * i + k] = A[9 * i + k] / dk;
-        for (i = k + 1; i < 9; i++)
-            for (j = k + 1; j < 9; j++)
-                A[9 * i + j] -= f->L[9 * i + k] * A[9 * k + j];
-    }
-}
-
-/* x = M⁻¹ b with the factorisation (b and x may alias) */
-static void ldl9_solve(const ldl9 *f, const double b[9], double x[9])
-{
-    double y[9];
-    int i, j;
-    for (i = 0; i < 9; i++) {
-        double s = b[f->perm[i]];
-        for (j = 0; j < i; j++)
-            s -= f->L[9 * i + j] * y[j];
-        y[i] = s;
-    }
-    for (i = 0; i < 9; i++)
-        y[i] /= f->d[i];
-    for (i = 8; i >= 0; i--) {
-        double s = y[i];
-        for (j = i + 1; j < 9; j++)
-            s -= f->L[9 * j + i] * y[j];
-        y[i] = s;
-    }
-    for (i = 0; i < 9; i++)
-        x[f->perm[i]] = y[i];
-}
-
-static double unit9(double v[9])
-{
-    double s = 0;
-    int i;
-    for (i = 0; i < 9; i++)
-        s += v[i] * v[i];
-    s = sqrt(s);
-    for (i = 0; i < 9; i++)
-        v[i] /= s;
-    return s;
-}
-
-double poi_quad9(const double M[81], const double v[9])
-{
-    double s = 0;
-    int i, j;
-    for (i = 0; i < 9; i++) {
-        double r = 0;
-        for (j = 0; j < 9; j++)
-            r += M[9 * i + j] * v[j];
-        s += v[i] * r;
-    }
-    return s;
-}
+/* the inverse iteration of smallest_eigvec9: converged when a step moves the unit vector by
+ * less than 1e-15 (‖Δf‖² < 1e-30; f̂ goes into F unrefined, so to rounding), at most 60
+ * steps (λ9/λ8 ≤ 0.55), beyond which the full eigensolver decides */
+#define F8_ITER_MAX 60
+#define F8_ITER_TOL2 1e-30
 
 /*
  * The unit eigenvector v of the smallest eigenvalue of the normal matrix M = AᵀA (9×9),
@@ -690,58 +594,34 @@ double poi_quad9(const double M[81], const double v[9])
  * inverse iteration deflated by v: tiny exactly when the rank of A is below 8. Falls back
  * to LAPACK's eigensolver if the iteration stalls (λ9 ≈ λ8). *fac: the factor (of M + δI).
  */
-static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2, ldl9 *fac)
+static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2,
+                                  poi_ldl_9 *fac)
 {
-    double Ms[81], w[9], tr = 0, dv;
-    int i, it;
+    double Ms[81], w[9], tr = 0;
+    int i;
     for (i = 0; i < 9; i++)
         tr += M[10 * i];
     /* the factor of M + δI, δ = 1e-15 tr: the same eigenvectors, and positive definite for
      * exact data (pivots raised to δ instead would perturb M by δ along the last pivot's
-     * direction, and f̂ by about δ/λ8) */
+     * direction, and f̂ by about δ/λ8). δ this small keeps K⁻¹ within δ/λ8 ≤ 1e-7 of
+     * (AᵀA)⁻¹ up to tr/λ8 = 1e8, which f8_refine's correction step needs; but it is below
+     * the rounding of an unpivoted Cholesky factor (~9 ε tr), which may then break down on
+     * exact data: hence the pivoted LDLᵀ with its floor. */
     memcpy(Ms, M, sizeof Ms);
     for (i = 0; i < 9; i++)
         Ms[10 * i] += 1e-15 * tr;
-    ldl9_factor(Ms, 1e-17 * tr, fac);
+    poi_ldl_factor_9(Ms, 1e-17 * tr, fac);
     memset(v, 0, 9 * sizeof(double));
     v[fac->perm[8]] = 1.0;
-    ldl9_solve(fac, v, v);
-    unit9(v);
-    for (it = 0; it < 60; it++) {
-        ldl9_solve(fac, v, w);
-        unit9(w);
-        dv = 0;
-        if (poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6) < 0)
-            for (i = 0; i < 9; i++)
-                w[i] = -w[i];
-        for (i = 0; i < 9; i++) {
-            dv = fmax(dv, fabs(w[i] - v[i]));
-            v[i] = w[i];
-        }
-        if (dv < 1e-15)
-            break;
-    }
-    if (it == 60) { /* no clear gap between λ9 and λ8: leave it to LAPACK */
-        double ev[9], Z[81];
-        po_status st = poi_eig_sym(9, M, ev, Z);
-        if (st != PO_OK)
-            return st;
-        memcpy(v, Z, 9 * sizeof(double));
-        *lam2 = ev[1];
-        return PO_OK;
-    }
+    poi_ldl_solve_9(fac, v, v);
+    poi_scale_unit(v, 9);
+    if (poi_inverse_iter_9(poi_ldl_step_9, fac, v, F8_ITER_MAX, F8_ITER_TOL2) != 1)
+        /* no clear gap between λ9 and λ8: the full eigensolver */
+        return poi_smallest_eig_9(M, v, lam2, NULL);
     /* λ8: inverse iteration in the orthogonal complement of v */
     memset(w, 0, sizeof w);
     w[fac->perm[7]] = 1.0;
-    for (it = 0; it < 4; it++) {
-        double c;
-        ldl9_solve(fac, w, w);
-        c = poi_dot3(w, v) + poi_dot3(w + 3, v + 3) + poi_dot3(w + 6, v + 6);
-        for (i = 0; i < 9; i++)
-            w[i] -= c * v[i];
-        unit9(w);
-    }
-    *lam2 = poi_quad9(M, w);
+    *lam2 = poi_lam2_9(M, poi_ldl_step_9, fac, v, w, 4);
     return PO_OK;
 }
 
@@ -762,7 +642,7 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2,
  * SVD's ε √(tr/λ8) plus (ε tr/λ8)², for ~40 flops a point.
  */
 static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 *c1,
-                      const cond2 *c2, const ldl9 *K, double f[9])
+                      const cond2 *c2, const poi_ldl_9 *K, double f[9])
 {
     double g[9] = {0}, z1[9], z2[9], rho = 0.0, a = 0.0, b = 0.0;
     size_t i;
@@ -782,8 +662,8 @@ static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 
     }
     for (j = 0; j < 9; j++)
         g[j] -= rho * f[j];
-    ldl9_solve(K, g, z1);
-    ldl9_solve(K, f, z2);
+    poi_ldl_solve_9(K, g, z1);
+    poi_ldl_solve_9(K, f, z2);
     for (j = 0; j < 9; j++) {
         a += f[j] * z1[j];
         b += f[j] * z2[j];
@@ -792,7 +672,7 @@ static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 
         return;
     for (j = 0; j < 9; j++)
         z1[j] = f[j] - z1[j] + (a / b) * z2[j];
-    if (poi_finite(z1, 9) && unit9(z1) > 0.0)
+    if (poi_finite(z1, 9) && poi_scale_unit(z1, 9) > 0.0)
         memcpy(f, z1, sizeof z1);
 }
 
@@ -840,7 +720,7 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const co
 po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, double F[9])
 {
     double S[36], M[81], f[9], G[9], lam2, tr = 0;
-    ldl9 K;
+    poi_ldl_9 K;
     cond2 c1, c2;
     int i, j;
     po_status st;

@@ -35,9 +35,6 @@ static inline void poi_uncondition_F(double s1, double cx1, double cy1, double s
  * singular triple by a 3×3 one-sided Jacobi SVD. */
 void poi_enforce_rank2(double F[9]);
 
-/* the quadratic form vᵀ M v of a 9×9 matrix (a Rayleigh quotient for unit v) */
-double poi_quad9(const double M[81], const double v[9]);
-
 /* poi_fundamental_7pt_core flag: drop roots violating the oriented epipolar constraint */
 #define POI_F7_ORIENTED 1
 /* poi_fundamental_7pt_core flag: threshold pivoting (see f7_eliminate), for the sampler */

@@ -27,6 +27,7 @@ public_tests = {
 internal_tests = {
   'one_image' : 'test_one_image.c',
   'linalg' : 'test_linalg.c',
+  'la_small' : 'test_la_small.c',
   'kernels' : 'embedded/test_kernels.c',
 }
 
