@@ -22,8 +22,6 @@
 #include "porient/three_images.h"
 #include "porient/two_images.h"
 
-#define LA_N 9
-#include "small_tmpl.h"
 
 #define ALIGN 16
 #define BUILTIN_DIM 27
@@ -303,56 +301,6 @@ static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
     return 0;
 }
 
-/* The refits' inverse iteration (solve_normal9_warm) on M + σI, σ = 1e-12 tr: a shift large
- * enough for a plain Cholesky factor also on exact data (its rounding is ~9 ε tr), small
- * enough for a fast iteration; converged when a step moves the unit vector by less than
- * 1e-13 (‖Δf‖² < 1e-26), at most 16 steps (from a warm start it takes 2 to 4); 3 steps for
- * the rank test's λ2. */
-#define REFIT_SHIFT 1e-12
-#define REFIT_ITER_MAX 16
-#define REFIT_ITER_TOL2 1e-26
-#define REFIT_LAM2_STEPS 3
-
-/* the null vector of the accumulated normal matrix (symmetric) by the full eigensolver,
- * rank ≥ 8 required (λ2 > 1e-12 λmax) */
-static int solve_normal9(const double M[81], double f[9])
-{
-    double lam2, lmax;
-    return poi_smallest_eig_9(M, f, &lam2, &lmax) == PO_OK && lam2 > 1e-12 * lmax;
-}
-
-/*
- * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
- * (REFIT_SHIFT) from the start f0 (the current model: a refit moves it little). The rank
- * test of solve_normal9 (here λ2 > 1e-11 tr) on a second vector iterated in the complement;
- * anything doubtful (no factor, no convergence, a small λ2) goes to solve_normal9's full
- * eigendecomposition. The 9×9 eigensolver cost ten times as much and was the largest
- * single cost of LO-RANSAC on 30% outliers.
- */
-static int solve_normal9_warm(const double M[81], const double f0[9], double f[9])
-{
-    double S[81], v[9], u[9], tr = 0.0, q;
-    int i;
-    for (i = 0; i < 9; i++)
-        tr += M[10 * i];
-    memcpy(v, f0, sizeof v);
-    q = poi_scale_unit(v, 9);
-    if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
-        return solve_normal9(M, f);
-    memcpy(S, M, sizeof S);
-    for (i = 0; i < 9; i++)
-        S[10 * i] += REFIT_SHIFT * tr;
-    if (!poi_chol_9(S) ||
-        poi_inverse_iter_9(poi_chol_step_9, S, v, REFIT_ITER_MAX, REFIT_ITER_TOL2) != 1)
-        return solve_normal9(M, f);
-    for (i = 0; i < 9; i++) /* λ2: from a fixed start */
-        u[i] = (i % 2 ? -1.0 : 1.0) + 0.1 * (double)i;
-    if (!(poi_lam2_9(M, poi_chol_step_9, S, v, u, REFIT_LAM2_STEPS) > 1e-11 * tr))
-        return solve_normal9(M, f);
-    memcpy(f, v, sizeof v);
-    return 1;
-}
-
 /* F̃ = T1⁻ᵀ F T2⁻¹: F in the coordinates x̃ = T x of the conditioning (the inverse of
  * uncondition) */
 static void condition_f(const cond *c1, const cond *c2, const double F[9], double Fc[9])
@@ -452,128 +400,28 @@ static double f_residual(void *user, const double *F, size_t i)
 }
 
 /*
- * Weighted 8-point refit (EN §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
- * conditioned once over all observations (f_setup, as the 7-point samples: the refits see
- * inlier sets spread over the images, whose own conditioning differs little, and it saved
- * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
- * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
- * iteration from the current F (solve_normal9_warm; where that vector would lose accuracy,
- * tr/λ2 > 1000 by poi_normal_lam2, the weighted rows streamed into a QR factor instead, see
- * linalg.h), rank 2 by the nearest singular matrix
- * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of
- * the current F, tried here, made F from exact points 2.5 times worse on the synthetic
- * scenes of test_robust: Sampson's fixed-point scheme is biased.)
+ * Weighted 8-point refit (EN §5.2 with weights): poi_fundamental_8pt_w (two_images.c) on the
+ * points conditioned once over all observations (f_setup, as the 7-point samples: the
+ * refits see inlier sets spread over the images, whose own conditioning differs little, and
+ * it saved two passes over the subset per refit, a tenth of a run at 5000 matches), from the
+ * current F (its inverse iteration then takes two to four steps), rank 2 by the nearest
+ * singular matrix (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson
+ * reweighting by 1/g_i² of the current F, tried here, made F from exact points 2.5 times
+ * worse on the synthetic scenes of test_robust: Sampson's fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
 {
-    static const int pid[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     const fdata *d = (const fdata *)user;
-    double M[81], S[36], Fc[9], G[9], F0[9];
+    double Fc[9], G[9], F0[9];
     cond c1, c2;
-    size_t j;
-    int i, l;
     if (k < 8)
         return 1;
     c1 = d->c1;
     c2 = d->c2;
-    /* the normal matrix Σ w (a ⊗ b)(a ⊗ b)ᵀ has entries Σ w a_i a_k b_j b_l: accumulate the
-     * 6 × 6 products of the monomials a_i a_k and b_j b_l, then spread them into M */
-    memset(S, 0, sizeof S);
-    j = 0;
-#if defined(__SSE2__)
-    { /* the same sums, two entries at a time (the same values: each entry still adds its
-       * products in the order of the observations) */
-        __m128d A[18];
-        for (i = 0; i < 18; i++)
-            A[i] = _mm_setzero_pd();
-        for (; j < k; j++) {
-            const double *p = d->cuv + 4 * idx[j];
-            double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
-            __m128d q0 = _mm_set_pd(u * v, u * u), q1 = _mm_set_pd(v * v, u);
-            __m128d q2 = _mm_set_pd(1.0, v);
-            double P[6];
-            P[0] = om * x * x;
-            P[1] = om * x * y;
-            P[2] = om * x;
-            P[3] = om * y * y;
-            P[4] = om * y;
-            P[5] = om;
-            for (i = 0; i < 6; i++) {
-                __m128d pi = _mm_set1_pd(P[i]);
-                A[3 * i] = _mm_add_pd(A[3 * i], _mm_mul_pd(pi, q0));
-                A[3 * i + 1] = _mm_add_pd(A[3 * i + 1], _mm_mul_pd(pi, q1));
-                A[3 * i + 2] = _mm_add_pd(A[3 * i + 2], _mm_mul_pd(pi, q2));
-            }
-        }
-        for (i = 0; i < 18; i++)
-            _mm_storeu_pd(S + 2 * i, A[i]);
-    }
-#endif
-    for (; j < k; j++) {
-        const double *p = d->cuv + 4 * idx[j];
-        double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
-        double P[6], uu = u * u, uv = u * v, vv = v * v;
-        P[0] = om * x * x;
-        P[1] = om * x * y;
-        P[2] = om * x;
-        P[3] = om * y * y;
-        P[4] = om * y;
-        P[5] = om;
-        for (i = 0; i < 6; i++) { /* times (u², uv, u, v², v, 1), written out */
-            double *Si = S + 6 * i, pi = P[i];
-            Si[0] += pi * uu;
-            Si[1] += pi * uv;
-            Si[2] += pi * u;
-            Si[3] += pi * vv;
-            Si[4] += pi * v;
-            Si[5] += pi;
-        }
-    }
-    for (i = 0; i < 9; i++)
-        for (l = 0; l < 9; l++)
-            M[9 * i + l] = S[6 * pid[i / 3][l / 3] + pid[i % 3][l % 3]];
-    /* the current F, conditioned, starts the inverse iteration; N's vector is kept when its
-     * predicted error is small (linalg.h: normal equations), else (a point far from the
-     * others, or no vector) the SVD of the weighted rows themselves, rank tested on σ */
+    /* the current F, conditioned, starts the inverse iteration of the weighted 8-point */
     condition_f(&c1, &c2, F, F0);
-    {
-        double G9[81], tr = 0.0;
-        for (i = 0; i < 9; i++)
-            tr += M[10 * i];
-        if (!solve_normal9_warm(M, F0, Fc) ||
-            !poi_normal_accurate(poi_normal_lam2(9, M, Fc, G9), tr, POI_NORMAL_TOL)) {
-            double R[81], Vt[81], big = -1.0;
-            size_t jbig = 0, t;
-            for (j = 0; j < k; j++) { /* the largest row first (see f8_by_qr) */
-                const double *p = d->cuv + 4 * idx[j];
-                double r2 = (w ? fmax(w[j], 0.0) : 1.0) * (1.0 + p[0] * p[0] + p[1] * p[1]) *
-                            (1.0 + p[2] * p[2] + p[3] * p[3]);
-                if (r2 > big) {
-                    big = r2;
-                    jbig = j;
-                }
-            }
-            memset(R, 0, sizeof R);
-            for (t = 0; t < k; t++) {
-                const double *p;
-                double a[3], row[9], sw;
-                j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
-                p = d->cuv + 4 * idx[j];
-                sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
-                a[0] = sw * p[0];
-                a[1] = sw * p[1];
-                a[2] = sw;
-                for (i = 0; i < 3; i++) {
-                    row[3 * i] = a[i] * p[2];
-                    row[3 * i + 1] = a[i] * p[3];
-                    row[3 * i + 2] = a[i];
-                }
-                poi_qr_update(9, R, row);
-            }
-            if (poi_qr_null(9, R, Vt, Fc) != PO_OK)
-                return 1;
-        }
-    }
+    if (poi_fundamental_8pt_w(k, d->cuv, idx, w, F0, Fc) != PO_OK)
+        return 1;
     poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
     poi_uncondition_F(c1.s, c1.mx, c1.my, c2.s, c2.mx, c2.my, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
@@ -714,7 +562,7 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
         poi_matmul(3, 3, 3, H, T2i, B);
         poi_matmul(3, 3, 3, T1, B, h0);
     }
-    if (!(warm ? solve_normal9_warm(M, h0, h) : solve_normal9(M, h)))
+    if (!(warm ? poi_normal9_null_warm(M, h0, h) : poi_normal9_null(M, h)))
         return 0;
     /* H = T1⁻¹ H̃ T2 */
     poi_matmul(3, 3, 3, h, T2, A);

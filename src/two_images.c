@@ -717,12 +717,138 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const co
     return poi_qr_null(9, R, Vt, f);
 }
 
+/* The refits' inverse iteration (poi_normal9_null_warm) on M + σI, σ = 1e-12 tr: a shift large
+ * enough for a plain Cholesky factor also on exact data (its rounding is ~9 ε tr), small
+ * enough for a fast iteration; converged when a step moves the unit vector by less than
+ * 1e-13 (‖Δf‖² < 1e-26), at most 16 steps (from a warm start it takes 2 to 4); 3 steps for
+ * the rank test's λ2. */
+#define REFIT_SHIFT 1e-12
+#define REFIT_ITER_MAX 16
+#define REFIT_ITER_TOL2 1e-26
+#define REFIT_LAM2_STEPS 3
+
+/* the null vector of the accumulated normal matrix (symmetric) by the full eigensolver,
+ * rank ≥ 8 required (λ2 > 1e-12 λmax) */
+int poi_normal9_null(const double M[81], double f[9])
+{
+    double lam2, lmax;
+    return poi_smallest_eig_9(M, f, &lam2, &lmax) == PO_OK && lam2 > 1e-12 * lmax;
+}
+
+/*
+ * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
+ * (REFIT_SHIFT) from the start f0 (the current model: a refit moves it little). The rank
+ * test of poi_normal9_null (here λ2 > 1e-11 tr) on a second vector iterated in the complement;
+ * anything doubtful (no factor, no convergence, a small λ2) goes to poi_normal9_null's full
+ * eigendecomposition. The 9×9 eigensolver cost ten times as much and was the largest
+ * single cost of LO-RANSAC on 30% outliers.
+ */
+int poi_normal9_null_warm(const double M[81], const double f0[9], double f[9])
+{
+    double S[81], v[9], u[9], tr = 0.0, q;
+    int i;
+    for (i = 0; i < 9; i++)
+        tr += M[10 * i];
+    memcpy(v, f0, sizeof v);
+    q = poi_scale_unit(v, 9);
+    if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
+        return poi_normal9_null(M, f);
+    memcpy(S, M, sizeof S);
+    for (i = 0; i < 9; i++)
+        S[10 * i] += REFIT_SHIFT * tr;
+    if (!poi_chol_9(S) ||
+        poi_inverse_iter_9(poi_chol_step_9, S, v, REFIT_ITER_MAX, REFIT_ITER_TOL2) != 1)
+        return poi_normal9_null(M, f);
+    for (i = 0; i < 9; i++) /* λ2: from a fixed start */
+        u[i] = (i % 2 ? -1.0 : 1.0) + 0.1 * (double)i;
+    if (!(poi_lam2_9(M, poi_chol_step_9, S, v, u, REFIT_LAM2_STEPS) > 1e-11 * tr))
+        return poi_normal9_null(M, f);
+    memcpy(f, v, sizeof v);
+    return 1;
+}
+
+/* the 9×9 normal matrix from the 36 moment sums S = Σ m1 m2ᵀ: its entry ((i,j),(k,l)) is
+ * Σ x1_i x1_k · x2_j x2_l = S[mono_of[i][k]][mono_of[j][l]] */
+static void normal_from_moments(const double S[36], double M[81])
+{
+    int i, j;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            M[9 * i + j] = S[6 * mono_of[i / 3][j / 3] + mono_of[i % 3][j % 3]];
+}
+
+/*
+ * The weighted 8-point of the robust refit (EN §5.2 with weights): the rows √w_i (x̃1 ⊗ x̃2)ᵀ
+ * of conditioned points, their normal matrix as the 36 moment sums of po_fundamental_8pt
+ * (outer_sum6, blocks of NBLOCK points), its null vector by inverse iteration from f0
+ * (poi_normal9_null_warm); where that vector would lose accuracy (tr/λ2 > 1000 by
+ * poi_normal_lam2, see linalg.h: normal equations) the weighted rows streamed into a QR
+ * factor instead, the largest first (see f8_by_qr).
+ */
+po_status poi_fundamental_8pt_w(size_t k, const double *cuv, const size_t *idx,
+                                const double *w, const double f0[9], double f[9])
+{
+    double m1[NBLOCK][6], m2[NBLOCK][6], S[36], M[81], G9[81], tr = 0.0;
+    size_t j0, i;
+    int a;
+    memset(S, 0, sizeof S);
+    for (j0 = 0; j0 < k; j0 += NBLOCK) {
+        size_t nb = k - j0 < NBLOCK ? k - j0 : NBLOCK;
+        for (i = 0; i < nb; i++) {
+            size_t j = j0 + i;
+            const double *p = cuv + 4 * (idx ? idx[j] : j);
+            double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
+            m1[i][0] = om * x * x; m1[i][1] = om * x * y; m1[i][2] = om * x;
+            m1[i][3] = om * y * y; m1[i][4] = om * y;     m1[i][5] = om;
+            m2[i][0] = u * u;      m2[i][1] = u * v;      m2[i][2] = u;
+            m2[i][3] = v * v;      m2[i][4] = v;          m2[i][5] = 1.0;
+        }
+        outer_sum6(nb, (const double(*)[6])m1, (const double(*)[6])m2, S);
+    }
+    normal_from_moments(S, M);
+    for (a = 0; a < 9; a++)
+        tr += M[10 * a];
+    if (!poi_normal9_null_warm(M, f0, f) ||
+        !poi_normal_accurate(poi_normal_lam2(9, M, f, G9), tr, POI_NORMAL_TOL)) {
+        double R[81], Vt[81], big = -1.0;
+        size_t jbig = 0, t, j;
+        for (j = 0; j < k; j++) { /* the largest row first (see f8_by_qr) */
+            const double *p = cuv + 4 * (idx ? idx[j] : j);
+            double r2 = (w ? fmax(w[j], 0.0) : 1.0) * (1.0 + p[0] * p[0] + p[1] * p[1]) *
+                        (1.0 + p[2] * p[2] + p[3] * p[3]);
+            if (r2 > big) {
+                big = r2;
+                jbig = j;
+            }
+        }
+        memset(R, 0, sizeof R);
+        for (t = 0; t < k; t++) {
+            const double *p;
+            double q[3], row[9], sw;
+            j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
+            p = cuv + 4 * (idx ? idx[j] : j);
+            sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
+            q[0] = sw * p[0];
+            q[1] = sw * p[1];
+            q[2] = sw;
+            for (a = 0; a < 3; a++) {
+                row[3 * a] = q[a] * p[2];
+                row[3 * a + 1] = q[a] * p[3];
+                row[3 * a + 2] = q[a];
+            }
+            poi_qr_update(9, R, row);
+        }
+        return poi_qr_null(9, R, Vt, f);
+    }
+    return PO_OK;
+}
+
 po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, double F[9])
 {
     double S[36], M[81], f[9], G[9], lam2, tr = 0;
     poi_ldl_9 K;
     cond2 c1, c2;
-    int i, j;
+    int i;
     po_status st;
     if (!x1 || !x2 || !F || !poi_count_ok(n))
         return PO_EINVAL;
@@ -737,9 +863,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
      */
     if ((st = spread_and_moments(n, x1, x2, &c1, &c2, S)) != PO_OK)
         return st;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < 9; j++)
-            M[9 * i + j] = S[6 * mono_of[i / 3][j / 3] + mono_of[i % 3][j % 3]];
+    normal_from_moments(S, M);
     for (i = 0; i < 9; i++)
         tr += M[10 * i];
     /* f̂ = vec F̂: the eigenvector of the smallest eigenvalue, kept when its predicted error

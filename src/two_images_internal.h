@@ -35,6 +35,29 @@ static inline void poi_uncondition_F(double s1, double cx1, double cy1, double s
  * singular triple by a 3×3 one-sided Jacobi SVD. */
 void poi_enforce_rank2(double F[9]);
 
+/*
+ * The null vector f (unit) of a symmetric 9×9 normal matrix M (rank ≥ 8 required: λ2 >
+ * 1e-12 λmax) by the full eigensolver; 1 on success, 0 otherwise.
+ */
+int poi_normal9_null(const double M[81], double f[9]);
+
+/*
+ * poi_normal9_null by inverse iteration from the warm start f0 (a model close to the
+ * answer, as in a refit; any scale), several times faster; anything doubtful (no Cholesky
+ * factor, no convergence, a small λ2) goes to poi_normal9_null. 1 on success.
+ */
+int poi_normal9_null_warm(const double M[81], const double f0[9], double f[9]);
+
+/*
+ * The weighted 8-point of the robust F refit: f (unit, conditioned, rank not enforced) the
+ * null vector of the rows √w_i (x̃1 ⊗ x̃2)ᵀ of k correspondences, row idx[i] (idx NULL: i) of
+ * cuv (x̃1, ỹ1, x̃2, ỹ2: conditioned Euclidean coordinates, 4 a row), weights w (NULL: 1;
+ * negative ones count as 0 on the QR path), from the warm start f0 (the current F,
+ * conditioned; required). PO_OK, or the PO_EDEGENERATE of poi_qr_null (rank below 8).
+ */
+po_status poi_fundamental_8pt_w(size_t k, const double *cuv, const size_t *idx,
+                                const double *w, const double f0[9], double f[9]);
+
 /* poi_fundamental_7pt_core flag: drop roots violating the oriented epipolar constraint */
 #define POI_F7_ORIENTED 1
 /* poi_fundamental_7pt_core flag: threshold pivoting (see f7_eliminate), for the sampler */
