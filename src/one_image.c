@@ -9,6 +9,7 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "one_image_internal.h"
 #include "porient/one_image.h"
 #include "porient/geometry.h"
 
@@ -428,11 +429,11 @@ static void dlt_normal_matrix(const dlt_moments *mo, double N[144])
  * below λmin(M) (interlacing), where S(λ) is well defined; the update
  * λ ← λ + μmin(S(λ)) / (1 + ‖p1‖² + ‖p2‖²) is the Rayleigh quotient of N at u (so it never
  * undershoots) and Newton's step on μmin(S(λ)) = 0: two or three steps suffice.
- * Returns 1 on success with u (unit) and ratio2 = (second eigenvalue of S)/tr N, an estimate
+ * tol: the stop rule, |δλ|/gap ≤ tol. Returns 1 on success with u (unit) and ratio2 = (second eigenvalue of S)/tr N, an estimate
  * of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
  */
-static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double u[12],
-                           double *ratio2)
+static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double tol,
+                           double u[12], double *ratio2)
 {
     double M[16], Cu[16], Cv[16], D[16], Yu[16], Yv[16], S[16], w[4], V[16];
     double lam = 0.0, p1[4], p2[4], p3[4];
@@ -470,9 +471,9 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
         }
         step = w[0] / g;
         *ratio2 = w[1] / trN;
-        /* the vector moves by about |δλ| / gap with gap ≈ w[1]: stop when that is 1e-10,
-         * far below any statistical significance (exact data stop at the first step) */
-        if (fabs(step) <= 1e-10 * fabs(w[1]) + 4.0 * DBL_EPSILON * trN)
+        /* the vector moves by about |δλ| / gap with gap ≈ w[1]: stop when that is tol
+         * (exact data stop at the first step) */
+        if (fabs(step) <= tol * fabs(w[1]) + 4.0 * DBL_EPSILON * trN)
             break;
         if (lam + step < 0.0)
             break; /* μmin(S(0)) < 0 by rounding only: exact data, λ = 0 */
@@ -523,13 +524,34 @@ static void dlt_conditioned(const double x[3], const double X[4], const double c
     condition_point3(X, c3, s3, Xc);
 }
 
+/* The stop rule of the Schur iteration (dlt_schur_solve), |δλ|/gap ≤ tol, by caller. po_dlt:
+ * 1e-10, far below any statistical significance. The robust refit (poi_dlt_w): 1e-14, the
+ * accuracy of the full eigendecomposition it used before (its vector is the final P of
+ * po_ransac_dlt; at 1e-10 that P moved by up to 1.4e-9 on the VGG data); Newton converges
+ * quadratically, so that is about one step more. */
+#define DLT_SCHUR_TOL 1e-10
+#define DLT_W_SCHUR_TOL 1e-14
+
+/* the rows of po_dlt for dlt_by_qr */
+typedef struct dlt_points {
+    const double *x, *X, *c2, *c3;
+    double s2, s3;
+} dlt_points;
+
+static void dlt_point_row(const void *ctx, size_t i, double *uu, double *vv, double Xc[4])
+{
+    const dlt_points *d = (const dlt_points *)ctx;
+    dlt_conditioned(d->x + 3 * i, d->X + 4 * i, d->c2, d->s2, d->c3, d->s3, uu, vv, Xc);
+}
+
 /*
  * The conditioned u from an SVD of the DLT system itself (see linalg.h: normal equations):
- * its rows (EN §4.2) streamed again into a 12×12 QR factor, its null vector by
- * poi_qr_null. PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
+ * its rows (EN §4.2, conditioned by `row`, times √w_i; w NULL: 1, negative weights 0)
+ * streamed again into a 12×12 QR factor, its null vector by poi_qr_null.
+ * PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
  */
-static po_status dlt_by_qr(size_t n, const double *x, const double *X, const double c2[2],
-                           double s2, const double c3[3], double s3, double u[12])
+static po_status dlt_by_qr(size_t n, poi_dlt_row_fn row, const void *ctx, const double *w,
+                           double u[12])
 {
     double R[144], Vt[144], big = -1.0;
     size_t i, ibig = 0, j;
@@ -538,8 +560,8 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
      * by row, and a far point's rounding stays out of the other rows of R) */
     for (i = 0; i < n; i++) {
         double Xc[4], uu, vv, r2;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
-        r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc);
+        row(ctx, i, &uu, &vv, Xc);
+        r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc) * (w ? fmax(w[i], 0.0) : 1.0);
         if (r2 > big) {
             big = r2;
             ibig = i;
@@ -549,7 +571,12 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
     for (j = 0; j < n; j++) {
         double Xc[4], r1[12], r2[12], uu, vv;
         i = j == 0 ? ibig : j <= ibig ? j - 1 : j;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        row(ctx, i, &uu, &vv, Xc);
+        if (w) { /* √w on X̃: the rows are linear in it */
+            double sw = sqrt(fmax(w[i], 0.0));
+            for (k = 0; k < 4; k++)
+                Xc[k] *= sw;
+        }
         for (k = 0; k < 4; k++) {
             r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
             r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
@@ -560,10 +587,68 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
     return poi_qr_null(12, R, Vt, u);
 }
 
+/* The solve of po_dlt on the moments mo: the rank test on Σ X̃ X̃ᵀ (coplanar or collinear
+ * object points), N's vector by the Schur iteration (or the full N), kept when its
+ * predicted error is small; else the rows again, by QR */
+static po_status dlt_solve(const dlt_moments *mo, size_t n, poi_dlt_row_fn row,
+                           const void *ctx, const double *w, double tol, double u[12])
+{
+    double Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    po_status st;
+    /* object points coplanar or collinear: Σ X Xᵀ rank-deficient (σ ratio of the n×4
+     * matrix of conditioned points below DEGENERATE_RATIO) */
+    unpack4(mo->M, Mf);
+    trM = mo->M[0] + mo->M[4] + mo->M[7] + mo->M[9];
+    lminM = lambda_min_spd4(Mf);
+    if (!(lminM > DEGENERATE_RATIO * DEGENERATE_RATIO * trM))
+        return PO_EDEGENERATE;
+    trN = 2.0 * trM + mo->D[0] + mo->D[4] + mo->D[7] + mo->D[9];
+    if (!dlt_schur_solve(mo, lminM, trN, tol, u, &ratio2)) {
+        st = dlt_full_solve(mo, u, &ratio2);
+        if (st != PO_OK)
+            return st;
+    }
+    /* the vector of N is kept when its predicted error ε/ratio2 is small; else (a point far
+     * from the others; repeated points, or points and centre on a twisted cubic: a second
+     * null vector) the SVD of the system, which tests the rank on σ */
+    if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
+        (st = dlt_by_qr(n, row, ctx, w, u)) != PO_OK)
+        return st;
+    if (!poi_finite(u, 12))
+        return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+po_status poi_dlt_w(size_t n, poi_dlt_row_fn row, const void *ctx, const double *w,
+                    double u[12])
+{
+    dlt_moments mo;
+    size_t i;
+    int k;
+    memset(&mo, 0, sizeof mo);
+    for (i = 0; i < n; i++) {
+        double Xc[4], q[10], uu, vv, om = w ? w[i] : 1.0, r;
+        row(ctx, i, &uu, &vv, Xc);
+        q[0] = Xc[0] * Xc[0]; q[1] = Xc[0] * Xc[1]; q[2] = Xc[0] * Xc[2];
+        q[3] = Xc[0] * Xc[3]; q[4] = Xc[1] * Xc[1]; q[5] = Xc[1] * Xc[2];
+        q[6] = Xc[1] * Xc[3]; q[7] = Xc[2] * Xc[2]; q[8] = Xc[2] * Xc[3];
+        q[9] = Xc[3] * Xc[3];
+        r = uu * uu + vv * vv;
+        for (k = 0; k < 10; k++) {
+            double qw = om * q[k];
+            mo.M[k] += qw;
+            mo.Cu[k] += uu * qw;
+            mo.Cv[k] += vv * qw;
+            mo.D[k] += r * qw;
+        }
+    }
+    return dlt_solve(&mo, n, row, ctx, w, DLT_W_SCHUR_TOL, u);
+}
+
 po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
 {
     dlt_moments mo;
-    double c2[3], c3[3], s2, s3, u[12], Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    double c2[3], c3[3], s2, s3, u[12];
     size_t i;
     int k;
     po_status st;
@@ -683,27 +768,17 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             }
         }
     }
-    /* object points coplanar or collinear: Σ X Xᵀ rank-deficient (σ ratio of the n×4
-     * matrix of conditioned points below DEGENERATE_RATIO) */
-    unpack4(mo.M, Mf);
-    trM = mo.M[0] + mo.M[4] + mo.M[7] + mo.M[9];
-    lminM = lambda_min_spd4(Mf);
-    if (!(lminM > DEGENERATE_RATIO * DEGENERATE_RATIO * trM))
-        return PO_EDEGENERATE;
-    trN = 2.0 * trM + mo.D[0] + mo.D[4] + mo.D[7] + mo.D[9];
-    if (!dlt_schur_solve(&mo, lminM, trN, u, &ratio2)) {
-        st = dlt_full_solve(&mo, u, &ratio2);
-        if (st != PO_OK)
+    {
+        dlt_points dp;
+        dp.x = x;
+        dp.X = X;
+        dp.c2 = c2;
+        dp.c3 = c3;
+        dp.s2 = s2;
+        dp.s3 = s3;
+        if ((st = dlt_solve(&mo, n, dlt_point_row, &dp, NULL, DLT_SCHUR_TOL, u)) != PO_OK)
             return st;
     }
-    /* the vector of N is kept when its predicted error ε/ratio2 is small; else (a point far
-     * from the others; repeated points, or points and centre on a twisted cubic: a second
-     * null vector) the SVD of the system, which tests the rank on σ */
-    if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
-        (st = dlt_by_qr(n, x, X, c2, s2, c3, s3, u)) != PO_OK)
-        return st;
-    if (!poi_finite(u, 12))
-        return PO_EDEGENERATE;
     uncondition(u, c2, s2, c3, s3, P);
     return PO_OK;
 }

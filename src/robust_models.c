@@ -13,6 +13,7 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "one_image_internal.h"
 #include "robust_internal.h"
 #include "two_images_internal.h"
 #include "porient/robust.h"
@@ -1306,41 +1307,44 @@ static double p_residual(void *user, const double *P, size_t i)
 /*
  * Weighted DLT (EN §4.2 with weights): image points conditioned over the subset (x̃ = s(x
  * − m)), object points likewise in 3D (X̃ = (s₃(X − m₃), 1), X Euclidean; points at infinity
- * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) streamed into
- * the 12×12 normal matrix (or, where its eigenvector would lose accuracy, into a QR factor:
- * linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
+ * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) solved by
+ * poi_dlt_w (one_image.c: po_dlt's normal equations and Schur solver, or, where their vector
+ * would lose accuracy, a QR factor of the rows: linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the
+ * sign of the start.
  */
-/* the two rows of observation i in p_refit's conditioning (image c2, object m3, s3) */
-static void p_rows(const pdata *d, size_t i, const cond *c2, const double m3[3], double s3,
-                   double r1[12], double r2[12])
+/* the conditioned observation idx[i] of a refit, for poi_dlt_w: x̃ by the subset's c2, X̃ by
+ * its centroid m3 and scale s3 (points at infinity: X̃ = (s3 X, 0)) */
+typedef struct p_subset {
+    const pdata *d;
+    const size_t *idx;
+    cond c2;
+    double m3[3], s3;
+} p_subset;
+
+static void p_row(const void *ctx, size_t i, double *uu, double *vv, double Xt[4])
 {
-    const double *X = d->X + 4 * i, *u = d->uv + 2 * i;
-    double Xt[4], uu = c2->s * (u[0] - c2->mx), vv = c2->s * (u[1] - c2->my);
+    const p_subset *ps = (const p_subset *)ctx;
+    const double *X = ps->d->X + 4 * ps->idx[i], *u = ps->d->uv + 2 * ps->idx[i];
     int a;
+    *uu = ps->c2.s * (u[0] - ps->c2.mx);
+    *vv = ps->c2.s * (u[1] - ps->c2.my);
     if (X[3] != 0.0) {
         for (a = 0; a < 3; a++)
-            Xt[a] = s3 * (X[a] / X[3] - m3[a]);
+            Xt[a] = ps->s3 * (X[a] / X[3] - ps->m3[a]);
         Xt[3] = 1.0;
     } else {
         for (a = 0; a < 3; a++)
-            Xt[a] = s3 * X[a];
+            Xt[a] = ps->s3 * X[a];
         Xt[3] = 0.0;
-    }
-    for (a = 0; a < 4; a++) {
-        r1[a] = Xt[a];
-        r1[4 + a] = 0.0;
-        r1[8 + a] = -uu * Xt[a];
-        r2[a] = 0.0;
-        r2[4 + a] = Xt[a];
-        r2[8 + a] = -vv * Xt[a];
     }
 }
 
 static int p_refit(void *user, size_t k, const size_t *idx, const double *w, double *P)
 {
     const pdata *d = (const pdata *)user;
-    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0, trM = 0;
+    double Z[12], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0;
     cond c2;
+    p_subset ps;
     size_t j, nf = 0;
     int a, b;
     if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &c2))
@@ -1366,52 +1370,14 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     if (!(s3 > 0.0))
         return 1;
     s3 = sqrt(3.0 * (double)nf / s3);
-    memset(M, 0, sizeof M);
-    for (j = 0; j < k; j++) {
-        double r1[12], r2[12], wj = w ? w[j] : 1.0;
-        p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-        for (a = 0; a < 12; a++)
-            for (b = a; b < 12; b++)
-                M[12 * a + b] += wj * (r1[a] * r1[b] + r2[a] * r2[b]);
-    }
-    for (a = 0; a < 12; a++)
-        for (b = 0; b < a; b++)
-            M[12 * a + b] = M[12 * b + a];
-    /* N's vector when its predicted error is small (linalg.h: normal equations), else (a
-     * point far from the others, or a rank loss) the SVD of the weighted rows, rank on σ */
-    for (a = 0; a < 12; a++)
-        trM += M[13 * a];
-    if (poi_eig_sym(12, M, ev, Z) != PO_OK || !poi_normal_accurate(ev[1], trM, POI_NORMAL_TOL)) {
-        double R[144], big = -1.0;
-        size_t jbig = 0, t;
-        for (j = 0; j < k; j++) { /* the largest rows first (see po_dlt's dlt_by_qr) */
-            double r1[12], r2[12], rr = 0.0;
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-            for (a = 0; a < 12; a++)
-                rr += r1[a] * r1[a] + r2[a] * r2[a];
-            rr *= w ? fmax(w[j], 0.0) : 1.0;
-            if (rr > big) {
-                big = rr;
-                jbig = j;
-            }
-        }
-        memset(R, 0, sizeof R);
-        for (t = 0; t < k; t++) {
-            double r1[12], r2[12], sw;
-            j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
-            sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-            for (a = 0; a < 12; a++) {
-                r1[a] *= sw;
-                r2[a] *= sw;
-            }
-            poi_qr_update(12, R, r1);
-            poi_qr_update(12, R, r2);
-        }
-        /* the null vector into Z's first row (Z: scratch) */
-        if (poi_qr_null(12, R, M, Z) != PO_OK)
-            return 1;
-    }
+    /* the weighted DLT of po_dlt on the subset so conditioned */
+    ps.d = d;
+    ps.idx = idx;
+    ps.c2 = c2;
+    memcpy(ps.m3, m3, sizeof m3);
+    ps.s3 = s3;
+    if (poi_dlt_w(k, p_row, &ps, w, Z) != PO_OK)
+        return 1;
     /* P = T₂⁻¹ P̃ T₃ with T₂⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1], T₃ = [s₃ I, −s₃ m₃; 0 1] */
     for (a = 0; a < 3; a++) {
         const double *row = Z + 4 * a;
