@@ -12,6 +12,7 @@
 #include "porient/geometry.h"
 
 #define LA_N 27
+#define LA_SCALED_UNIT /* as smallest_eigvec normalised before (see small_tmpl.h) */
 #include "small_tmpl.h"
 #define LA_N 3
 #include "small_tmpl.h"

@@ -614,7 +614,7 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2,
     memset(v, 0, 9 * sizeof(double));
     v[fac->perm[8]] = 1.0;
     poi_ldl_solve_9(fac, v, v);
-    poi_scale_unit(v, 9);
+    poi_unit_9(v);
     if (poi_inverse_iter_9(poi_ldl_step_9, fac, v, F8_ITER_MAX, F8_ITER_TOL2) != 1)
         /* no clear gap between λ9 and λ8: the full eigensolver */
         return poi_smallest_eig_9(M, v, lam2, NULL);
@@ -672,7 +672,7 @@ static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 
         return;
     for (j = 0; j < 9; j++)
         z1[j] = f[j] - z1[j] + (a / b) * z2[j];
-    if (poi_finite(z1, 9) && poi_scale_unit(z1, 9) > 0.0)
+    if (poi_finite(z1, 9) && poi_unit_9(z1) > 0.0)
         memcpy(f, z1, sizeof z1);
 }
 
@@ -750,7 +750,7 @@ int poi_normal9_null_warm(const double M[81], const double f0[9], double f[9])
     for (i = 0; i < 9; i++)
         tr += M[10 * i];
     memcpy(v, f0, sizeof v);
-    q = poi_scale_unit(v, 9);
+    q = poi_unit_9(v);
     if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
         return poi_normal9_null(M, f);
     memcpy(S, M, sizeof S);

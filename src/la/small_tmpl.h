@@ -20,7 +20,7 @@
  *   poi_smallest_eig_N               the full eigensolver, the fallback of the iteration
  *   poi_nullvec_N                    the null vector of a small m×N matrix (SVD in place)
  *   poi_nullvec_adj_4, poi_adj_4     4×4 only: the least-squares null vector by the adjugate
- *   poi_quad_N, poi_dot_N            vᵀMv, aᵀb (unit scaling: poi_scale_unit, internal.h)
+ *   poi_quad_N, poi_dot_N, poi_unit_N  vᵀMv, aᵀb, v/‖v‖
  */
 #ifndef PORIENT_LA_SMALL_TMPL_H
 #define PORIENT_LA_SMALL_TMPL_H
@@ -52,6 +52,28 @@ static inline double POI_LA(poi_dot)(const double *a, const double *b)
     for (i = 0; i < LA_N; i++)
         s += a[i] * b[i];
     return s;
+}
+
+/*
+ * v := v / ‖v‖ for the iterations below; returns ‖v‖, v left as it is when ‖v‖ is 0 or not
+ * finite. The plain 2-norm: the iterates stay far from overflow (a solve scales them by at
+ * most 1/shift), and poi_scale_unit's division per entry cost the 8-point 3% of its
+ * instructions. Define LA_SCALED_UNIT before the inclusion for poi_scale_unit instead (the
+ * 27×27 trifocal iteration: it had it, and the algebraic minimisation started from its
+ * vector moves by 6e-9 on a change of rounding).
+ */
+static inline double POI_LA(poi_unit)(double *v)
+{
+#ifdef LA_SCALED_UNIT
+    return poi_scale_unit(v, LA_N);
+#else
+    double s = sqrt(POI_LA(poi_dot)(v, v));
+    int i;
+    if (s > 0.0 && isfinite(s))
+        for (i = 0; i < LA_N; i++)
+            v[i] /= s;
+    return s;
+#endif
 }
 
 /* vᵀ M v (the Rayleigh quotient of a unit v) */
@@ -309,7 +331,7 @@ static inline int POI_LA(poi_inverse_iter)(poi_la_solve_fn solve, const void *fa
         double x[LA_N], d = 0.0, sg, s;
         memcpy(x, v, sizeof x);
         solve(factor, x);
-        s = poi_scale_unit(x, LA_N);
+        s = POI_LA(poi_unit)(x);
         if (!(s > 0.0) || !isfinite(s))
             return -1;
         sg = POI_LA(poi_dot)(x, v) < 0.0 ? -1.0 : 1.0;
@@ -340,7 +362,7 @@ static inline double POI_LA(poi_lam2)(const double *M, poi_la_solve_fn solve,
         double c = POI_LA(poi_dot)(u, t), s;
         for (i = 0; i < LA_N; i++)
             u[i] -= c * t[i];
-        s = poi_scale_unit(u, LA_N);
+        s = POI_LA(poi_unit)(u);
         if (!(s > 0.0) || !isfinite(s))
             return (double)NAN;
         if (it == steps)
@@ -473,3 +495,4 @@ static inline int poi_nullvec_adj_4(const double A[16], double X[4])
 #endif
 
 #undef LA_N
+#undef LA_SCALED_UNIT
