@@ -426,7 +426,7 @@ static const int mono_deg[6] = {2, 2, 1, 2, 1, 0};
  */
 #define NBLOCK 64
 
-static void outer_sum6(size_t nb, const double (*m1)[6], const double (*m2)[6], double S[36])
+static inline void outer_sum6(size_t nb, const double (*m1)[6], const double (*m2)[6], double S[36])
 {
     size_t i;
     int a;
