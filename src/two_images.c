@@ -592,7 +592,8 @@ void poi_enforce_rank2(double F[9])
  * pivot's unit vector is the classical "fix the best-determined coordinate" solution — and
  * *lam2 = a Rayleigh quotient ≥ λ8 (the second smallest eigenvalue) from a few steps of
  * inverse iteration deflated by v: tiny exactly when the rank of A is below 8. Falls back
- * to the full eigensolver (poi_smallest_eig_9) if the iteration stalls (λ9 ≈ λ8). *fac: the factor (of M + δI).
+ * to the full eigensolver (poi_smallest_eig_9) if the iteration stalls (λ9 ≈ λ8). *fac:
+ * the factor (of M + δI).
  */
 static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2,
                                   poi_ldl_9 *fac)
