@@ -429,8 +429,8 @@ static void dlt_normal_matrix(const dlt_moments *mo, double N[144])
  * below λmin(M) (interlacing), where S(λ) is well defined; the update
  * λ ← λ + μmin(S(λ)) / (1 + ‖p1‖² + ‖p2‖²) is the Rayleigh quotient of N at u (so it never
  * undershoots) and Newton's step on μmin(S(λ)) = 0: two or three steps suffice.
- * tol: the stop rule, |δλ|/gap ≤ tol. Returns 1 on success with u (unit) and ratio2 = (second eigenvalue of S)/tr N, an estimate
- * of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
+ * tol: the stop rule, |δλ|/gap ≤ tol. Returns 1 on success with u (unit) and
+ * ratio2 = (second eigenvalue of S)/tr N, an estimate of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
  */
 static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double tol,
                            double u[12], double *ratio2)
