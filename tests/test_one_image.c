@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "linalg.h"
+#include "one_image_internal.h"
 #include "porient.h"
 #include "testutil.h"
 
@@ -300,6 +301,48 @@ static void coordinate_planes_and_line_conditions(void **state)
 }
 
 /* ---- DLT from points ---- */
+
+/* poi_dlt_w's rows: image coordinates scaled by 1/1000 (so P̃ = diag(1e-3, 1e-3, 1) P), object
+ * points as they are */
+static void scaled_row(const void *ctx, size_t i, double *uu, double *vv, double Xc[4])
+{
+    const double *x = (const double *)ctx + 3 * i;
+    *uu = 1e-3 * x[0] / x[2];
+    *vv = 1e-3 * x[1] / x[2];
+    memcpy(Xc, gX + 4 * i, sizeof(double) * 4);
+}
+
+/* the weighted DLT of the robust refit: exact data give P̃; zero weights drop observations
+ * (five gross outliers then change nothing, weights 1 do); coplanar object points are
+ * degenerate */
+static void dlt_weighted(void **state)
+{
+    tu_rng r;
+    double P[12], Pt[12], u[12], w[50], xs[3 * 50];
+    size_t j;
+    int k;
+    (void)state;
+    tu_seed(&r, 21);
+    scene(&r, 50, P, 0);
+    for (k = 0; k < 12; k++)
+        Pt[k] = k < 8 ? 1e-3 * P[k] : P[k];
+    assert_int_equal(poi_dlt_w(50, scaled_row, gx, NULL, u), PO_OK);
+    assert_up_to_scale(u, Pt, 12, 1e-10);
+    memcpy(xs, gx, sizeof xs);
+    for (j = 0; j < 50; j++)
+        w[j] = j < 5 ? 0.0 : tu_uniform(&r, 0.5, 2.0);
+    for (j = 0; j < 5; j++) { /* gross outliers */
+        xs[3 * j] += 300.0;
+        xs[3 * j + 1] -= 200.0;
+    }
+    assert_int_equal(poi_dlt_w(50, scaled_row, xs, w, u), PO_OK);
+    assert_up_to_scale(u, Pt, 12, 1e-10);
+    assert_int_equal(poi_dlt_w(50, scaled_row, xs, NULL, u), PO_OK);
+    assert_true(tu_scale_free_dist(u, Pt, 12) > 1e-3);
+    for (j = 0; j < 50; j++)
+        gX[4 * j + 2] = 0.0; /* all on the plane Z = 0 */
+    assert_int_equal(poi_dlt_w(50, scaled_row, gx, NULL, u), PO_EDEGENERATE);
+}
 
 static void dlt_exact(void **state)
 {
@@ -984,6 +1027,7 @@ int main(void)
         cmocka_unit_test(dlt_points_lines),
         cmocka_unit_test(dlt_lines_far),
         cmocka_unit_test(refine_projection),
+        cmocka_unit_test(dlt_weighted),
         cmocka_unit_test(vgg_model_house),
         cmocka_unit_test(vgg_corridor),
         cmocka_unit_test(vgg_corridor_lines_help),
