@@ -8,26 +8,11 @@
 
 #include "internal.h"
 #include "linalg.h"
+#include "small_tmpl.h"
 
 int poi_cholesky(int n, double *A)
 {
-    int i, j, k;
-    for (j = 0; j < n; j++) {
-        double d = A[n * j + j];
-        for (k = 0; k < j; k++)
-            d -= A[n * j + k] * A[n * j + k];
-        if (!(d > 0.0))
-            return 0;
-        d = sqrt(d);
-        A[n * j + j] = d;
-        for (i = j + 1; i < n; i++) {
-            double s = A[n * i + j];
-            for (k = 0; k < j; k++)
-                s -= A[n * i + k] * A[n * j + k];
-            A[n * i + j] = s / d;
-        }
-    }
-    return 1;
+    return poi_chol_lower(n, A);
 }
 
 void poi_cholesky_solve(int n, const double *G, double *b)

@@ -38,11 +38,38 @@
 /* x := M⁻¹ x with a factor of M (poi_chol_step_N or poi_ldl_step_N), for the iterations */
 typedef void (*poi_la_solve_fn)(const void *factor, double *x);
 
+/*
+ * The Cholesky factor A = L Lᵀ of a symmetric positive definite n×n A in place, L in the
+ * lower triangle (the upper one left as it was), reading A's lower triangle; 0 if A is not
+ * positive definite (a pivot ≤ 0 or NaN). The one factor of the library: poi_cholesky
+ * (linalg_common.c) for any n, poi_chol_N below with n fixed (inlined, so its loops have
+ * constant bounds).
+ */
+static inline int poi_chol_lower(int n, double *A)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++) {
+        double d = A[n * j + j];
+        for (k = 0; k < j; k++)
+            d -= A[n * j + k] * A[n * j + k];
+        if (!(d > 0.0))
+            return 0;
+        d = sqrt(d);
+        A[n * j + j] = d;
+        for (i = j + 1; i < n; i++) {
+            double s = A[n * i + j];
+            for (k = 0; k < j; k++)
+                s -= A[n * i + k] * A[n * j + k];
+            A[n * i + j] = s / d;
+        }
+    }
+    return 1;
+}
+
 #endif /* PORIENT_LA_SMALL_TMPL_H */
 
-#ifndef LA_N
-#error "define LA_N before including small_tmpl.h"
-#endif
+/* without LA_N only the part above (poi_chol_lower, for poi_cholesky) */
+#ifdef LA_N
 
 /* aᵀb, summed in index order */
 static inline double POI_LA(poi_dot)(const double *a, const double *b)
@@ -94,27 +121,14 @@ static inline double POI_LA(poi_quad)(const double *M, const double *v)
  * Cholesky factor A = L Lᵀ of a symmetric positive definite A, in place: L in the lower
  * triangle, then mirrored into the upper one, so that A holds L below and Lᵀ above, both
  * with contiguous rows for poi_chol_solve_N (no second matrix on the stack: a 27×27 one is
- * 5.8 KiB). Reads A's lower triangle. The arithmetic of poi_cholesky. 0 if A is not
- * positive definite (a pivot ≤ 0 or NaN), A then partly overwritten.
+ * 5.8 KiB). Reads A's lower triangle; poi_chol_lower's factor. 0 if A is not positive
+ * definite (a pivot ≤ 0 or NaN), A then partly overwritten.
  */
 static inline int POI_LA(poi_chol)(double *A)
 {
-    int i, j, k;
-    for (j = 0; j < LA_N; j++) {
-        double d = A[LA_N * j + j];
-        for (k = 0; k < j; k++)
-            d -= A[LA_N * j + k] * A[LA_N * j + k];
-        if (!(d > 0.0))
-            return 0;
-        d = sqrt(d);
-        A[LA_N * j + j] = d;
-        for (i = j + 1; i < LA_N; i++) {
-            double s = A[LA_N * i + j];
-            for (k = 0; k < j; k++)
-                s -= A[LA_N * i + k] * A[LA_N * j + k];
-            A[LA_N * i + j] = s / d;
-        }
-    }
+    int i, j;
+    if (!poi_chol_lower(LA_N, A))
+        return 0;
     for (i = 0; i < LA_N; i++)
         for (j = i + 1; j < LA_N; j++)
             A[LA_N * i + j] = A[LA_N * j + i];
@@ -496,3 +510,4 @@ static inline int poi_nullvec_adj_4(const double A[16], double X[4])
 
 #undef LA_N
 #undef LA_SCALED_UNIT
+#endif /* LA_N */
