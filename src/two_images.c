@@ -581,10 +581,11 @@ void poi_enforce_rank2(double F[9])
 }
 
 /* the inverse iteration of smallest_eigvec9: converged when a step moves the unit vector by
- * less than 1e-15 (‖Δf‖² < 1e-30; f̂ goes into F unrefined, so to rounding), at most 60
- * steps (λ9/λ8 ≤ 0.55), beyond which the full eigensolver decides */
+ * less than 3e-15 (‖Δf‖² < 1e-29, the 2-norm bound of the max-norm step 1e-15 it had: f̂
+ * goes into F unrefined, so to rounding), at most 60 steps (λ9/λ8 ≤ 0.55), beyond which
+ * the full eigensolver decides */
 #define F8_ITER_MAX 60
-#define F8_ITER_TOL2 1e-30
+#define F8_ITER_TOL2 1e-29
 
 /*
  * The unit eigenvector v of the smallest eigenvalue of the normal matrix M = AᵀA (9×9),
