@@ -47,8 +47,9 @@ if get_option('b_sanitize') == 'none'
 endif
 
 # src/ itself is on the include path, so that a file of a part folder includes
-# "internal.h" and the other parts' headers by name
-porient_src_inc = include_directories('.')
+# "internal.h" and the other parts' headers by name; src/la too, whose small-kernel
+# headers are included by name from every folder
+porient_src_inc = include_directories('.', 'la')
 # -Dpython_package=true (pyproject.toml's wheel build): the shared library goes into the
 # Python package itself, beside the module that loads it (a ctypes binding has no extension
 # module whose RPATH meson-python could point at a relocated libdir)

@@ -10,6 +10,7 @@
 #include "internal.h"
 #include "la/lm.h"
 #include "linalg.h"
+#include "one_image_internal.h"
 #include "porient/one_image.h"
 #include "porient/geometry.h"
 
@@ -342,117 +343,25 @@ static void uncondition(const double Pc[12], const double c2[2], double s2, cons
 
 /* ---- small symmetric eigenproblems ------------------------------------------------------- */
 
-/*
- * Cyclic Jacobi for a symmetric 4×4 A: w ascending, row i of V the unit eigenvector of w[i].
- * W (may be NULL) is a warm start, an orthonormal basis (rows) close to the eigenvectors:
- * the sweeps then run on W A Wᵀ, nearly diagonal, and take one or two rounds.
- */
-static void eig4_sym(const double Ain[16], const double *W, double w[4], double V[16])
-{
-    double A[16], Z[16];
-    int sweep, p, q, i, j, order[4] = {0, 1, 2, 3};
-    if (W) {
-        double T[16];
-        poi_matmul(4, 4, 4, W, Ain, T);
-        for (i = 0; i < 4; i++) /* A = T Wᵀ */
-            for (j = 0; j < 4; j++)
-                A[4 * i + j] = poi_dot4(T + 4 * i, W + 4 * j);
-        memcpy(Z, W, sizeof Z);
-    } else {
-        memcpy(A, Ain, sizeof A);
-        memset(Z, 0, sizeof Z);
-        for (i = 0; i < 4; i++)
-            Z[5 * i] = 1.0;
-    }
-    for (sweep = 0; sweep < 30; sweep++) {
-        double off = 0.0, dg = 0.0;
-        for (p = 0; p < 4; p++) {
-            dg += A[5 * p] * A[5 * p];
-            for (q = p + 1; q < 4; q++)
-                off += A[4 * p + q] * A[4 * p + q];
-        }
-        if (!(off > 1e-33 * dg)) /* off-diagonal below rounding of the diagonal */
-            break;
-        for (p = 0; p < 3; p++)
-            for (q = p + 1; q < 4; q++) {
-                double apq = A[4 * p + q], th, t, c, s;
-                if (apq == 0.0)
-                    continue;
-                th = (A[5 * q] - A[5 * p]) / (2.0 * apq);
-                t = (th >= 0.0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                s = t * c;
-                for (i = 0; i < 4; i++) { /* A := A G (columns p, q) */
-                    double aip = A[4 * i + p], aiq = A[4 * i + q];
-                    A[4 * i + p] = c * aip - s * aiq;
-                    A[4 * i + q] = s * aip + c * aiq;
-                }
-                for (i = 0; i < 4; i++) { /* A := Gᵀ A (rows p, q) */
-                    double api = A[4 * p + i], aqi = A[4 * q + i];
-                    A[4 * p + i] = c * api - s * aqi;
-                    A[4 * q + i] = s * api + c * aqi;
-                }
-                A[4 * p + q] = A[4 * q + p] = 0.0;
-                for (i = 0; i < 4; i++) { /* rows of Z are the eigenvectors */
-                    double zp = Z[4 * p + i], zq = Z[4 * q + i];
-                    Z[4 * p + i] = c * zp - s * zq;
-                    Z[4 * q + i] = s * zp + c * zq;
-                }
-            }
-    }
-    for (i = 1; i < 4; i++) /* sort ascending */
-        for (j = i; j > 0 && A[5 * order[j - 1]] > A[5 * order[j]]; j--) {
-            int t = order[j];
-            order[j] = order[j - 1];
-            order[j - 1] = t;
-        }
-    for (i = 0; i < 4; i++) {
-        w[i] = A[5 * order[i]];
-        for (j = 0; j < 4; j++)
-            V[4 * i + j] = Z[4 * order[i] + j];
-    }
-}
+#define LA_N 4
+#include "small_tmpl.h"
 
-/* Cholesky of a symmetric positive definite 4×4 (lower L, row-major); 0 if not SPD. */
-static int chol4(const double A[16], double L[16])
-{
-    int i, j, k;
-    memset(L, 0, sizeof(double) * 16);
-    for (j = 0; j < 4; j++) {
-        double d = A[5 * j];
-        for (k = 0; k < j; k++)
-            d -= L[4 * j + k] * L[4 * j + k];
-        if (!(d > 0.0))
-            return 0;
-        L[5 * j] = sqrt(d);
-        for (i = j + 1; i < 4; i++) {
-            double s = A[4 * i + j];
-            for (k = 0; k < j; k++)
-                s -= L[4 * i + k] * L[4 * j + k];
-            L[4 * i + j] = s / L[5 * j];
-        }
-    }
-    return 1;
-}
+/* Jacobi on the 4×4 Schur complement S(λ) of dlt_schur_solve: stop when the squared
+ * off-diagonal is below 1e-33 of the squared diagonal, under the rounding of the diagonal
+ * (S's entries carry ~1e-16 of it), so λ's Newton steps see S's exact smallest eigenvalue;
+ * 30 sweeps (warm-started sweeps take one or two) */
+#define JACOBI4_TOL 1e-33
+#define JACOBI4_SWEEPS 30
 
-/* Y = (L Lᵀ)⁻¹ C for 4×4 C (column by column). */
-static void chol4_solve(const double L[16], const double C[16], double Y[16])
+/* Y = (L Lᵀ)⁻¹ C for 4×4 C, column by column, with the factor of poi_chol_4 */
+static void chol4_solve_columns(const double LR[16], const double C[16], double Y[16])
 {
-    int col, i, k;
+    int col, i;
     for (col = 0; col < 4; col++) {
         double z[4];
-        for (i = 0; i < 4; i++) {
-            double s = C[4 * i + col];
-            for (k = 0; k < i; k++)
-                s -= L[4 * i + k] * z[k];
-            z[i] = s / L[5 * i];
-        }
-        for (i = 3; i >= 0; i--) {
-            double s = z[i];
-            for (k = i + 1; k < 4; k++)
-                s -= L[4 * k + i] * z[k];
-            z[i] = s / L[5 * i];
-        }
+        for (i = 0; i < 4; i++)
+            z[i] = C[4 * i + col];
+        poi_chol_solve_4(LR, z);
         for (i = 0; i < 4; i++)
             Y[4 * i + col] = z[i];
     }
@@ -466,31 +375,11 @@ static void chol4_solve(const double L[16], const double C[16], double Y[16])
  */
 static double lambda_min_spd4(const double M[16])
 {
-    double L[16], z[4] = {0.5, 0.5, 0.5, 0.5}, rq = 0.0;
-    int it, i, k;
-    if (!chol4(M, L))
+    double L[16], z[4] = {0.5, 0.5, 0.5, 0.5};
+    memcpy(L, M, sizeof L);
+    if (!poi_chol_4(L) || poi_inverse_iter_4(poi_chol_step_4, L, z, 4, 0.0) < 0)
         return 0.0;
-    for (it = 0; it < 4; it++) {
-        double nz;
-        for (i = 0; i < 4; i++) { /* z := (L Lᵀ)⁻¹ z */
-            for (k = 0; k < i; k++)
-                z[i] -= L[4 * i + k] * z[k];
-            z[i] /= L[5 * i];
-        }
-        for (i = 3; i >= 0; i--) {
-            for (k = i + 1; k < 4; k++)
-                z[i] -= L[4 * k + i] * z[k];
-            z[i] /= L[5 * i];
-        }
-        nz = poi_norm(z, 4);
-        if (!(nz > 0.0) || !isfinite(nz))
-            return 0.0;
-        for (i = 0; i < 4; i++)
-            z[i] /= nz;
-    }
-    for (i = 0; i < 4; i++)
-        rq += z[i] * poi_dot4(M + 4 * i, z);
-    return rq;
+    return poi_quad_4(M, z);
 }
 
 /* ---- DLT from points ---------------------------------------------------------------------- */
@@ -541,13 +430,13 @@ static void dlt_normal_matrix(const dlt_moments *mo, double N[144])
  * below λmin(M) (interlacing), where S(λ) is well defined; the update
  * λ ← λ + μmin(S(λ)) / (1 + ‖p1‖² + ‖p2‖²) is the Rayleigh quotient of N at u (so it never
  * undershoots) and Newton's step on μmin(S(λ)) = 0: two or three steps suffice.
- * Returns 1 on success with u (unit) and ratio2 = (second eigenvalue of S)/tr N, an estimate
- * of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
+ * tol: the stop rule, |δλ|/gap ≤ tol. Returns 1 on success with u (unit) and
+ * ratio2 = (second eigenvalue of S)/tr N, an estimate of (σ11/σ1)² of the system; 0 if the iteration does not apply (then use the full N).
  */
-static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double u[12],
-                           double *ratio2)
+static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, double tol,
+                           double u[12], double *ratio2)
 {
-    double M[16], Cu[16], Cv[16], D[16], L[16], Yu[16], Yv[16], S[16], w[4], V[16];
+    double M[16], Cu[16], Cv[16], D[16], Yu[16], Yv[16], S[16], w[4], V[16];
     double lam = 0.0, p1[4], p2[4], p3[4];
     int it, i, j, k;
     unpack4(mo->M, M);
@@ -559,10 +448,10 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
         memcpy(Ml, M, sizeof M);
         for (i = 0; i < 4; i++)
             Ml[5 * i] -= lam;
-        if (!chol4(Ml, L))
+        if (!poi_chol_4(Ml))
             return 0;
-        chol4_solve(L, Cu, Yu);
-        chol4_solve(L, Cv, Yv);
+        chol4_solve_columns(Ml, Cu, Yu);
+        chol4_solve_columns(Ml, Cv, Yv);
         for (i = 0; i < 4; i++)
             for (j = i; j < 4; j++) {
                 double s = D[4 * i + j] - (i == j ? lam : 0.0);
@@ -570,7 +459,7 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
                     s -= Cu[4 * i + k] * Yu[4 * k + j] + Cv[4 * i + k] * Yv[4 * k + j];
                 S[4 * i + j] = S[4 * j + i] = s;
             }
-        eig4_sym(S, it > 0 ? V : NULL, w, V);
+        poi_jacobi_4(S, it > 0 ? V : NULL, JACOBI4_TOL, JACOBI4_SWEEPS, w, V);
         memcpy(p3, V, sizeof p3);
         g = 1.0;
         for (i = 0; i < 4; i++) {
@@ -583,9 +472,9 @@ static int dlt_schur_solve(const dlt_moments *mo, double lmin_M, double trN, dou
         }
         step = w[0] / g;
         *ratio2 = w[1] / trN;
-        /* the vector moves by about |δλ| / gap with gap ≈ w[1]: stop when that is 1e-10,
-         * far below any statistical significance (exact data stop at the first step) */
-        if (fabs(step) <= 1e-10 * fabs(w[1]) + 4.0 * DBL_EPSILON * trN)
+        /* the vector moves by about |δλ| / gap with gap ≈ w[1]: stop when that is tol
+         * (exact data stop at the first step) */
+        if (fabs(step) <= tol * fabs(w[1]) + 4.0 * DBL_EPSILON * trN)
             break;
         if (lam + step < 0.0)
             break; /* μmin(S(0)) < 0 by rounding only: exact data, λ = 0 */
@@ -636,13 +525,34 @@ static void dlt_conditioned(const double x[3], const double X[4], const double c
     condition_point3(X, c3, s3, Xc);
 }
 
+/* The stop rule of the Schur iteration (dlt_schur_solve), |δλ|/gap ≤ tol, by caller. po_dlt:
+ * 1e-10, far below any statistical significance. The robust refit (poi_dlt_w): 1e-14, the
+ * accuracy of the full eigendecomposition it used before (its vector is the final P of
+ * po_ransac_dlt; at 1e-10 that P moved by up to 1.4e-9 on the VGG data); Newton converges
+ * quadratically, so that is about one step more. */
+#define DLT_SCHUR_TOL 1e-10
+#define DLT_W_SCHUR_TOL 1e-14
+
+/* the rows of po_dlt for dlt_by_qr */
+typedef struct dlt_points {
+    const double *x, *X, *c2, *c3;
+    double s2, s3;
+} dlt_points;
+
+static void dlt_point_row(const void *ctx, size_t i, double *uu, double *vv, double Xc[4])
+{
+    const dlt_points *d = (const dlt_points *)ctx;
+    dlt_conditioned(d->x + 3 * i, d->X + 4 * i, d->c2, d->s2, d->c3, d->s3, uu, vv, Xc);
+}
+
 /*
  * The conditioned u from an SVD of the DLT system itself (see linalg.h: normal equations):
- * its rows (EN §4.2) streamed again into a 12×12 QR factor, its null vector by
- * poi_qr_null. PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
+ * its rows (EN §4.2, conditioned by `row`, times √w_i; w NULL: 1, negative weights 0)
+ * streamed again into a 12×12 QR factor, its null vector by poi_qr_null.
+ * PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
  */
-static po_status dlt_by_qr(size_t n, const double *x, const double *X, const double c2[2],
-                           double s2, const double c3[3], double s3, double u[12])
+static po_status dlt_by_qr(size_t n, poi_dlt_row_fn row, const void *ctx, const double *w,
+                           double u[12])
 {
     double R[144], Vt[144], big = -1.0;
     size_t i, ibig = 0, j;
@@ -651,8 +561,8 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
      * by row, and a far point's rounding stays out of the other rows of R) */
     for (i = 0; i < n; i++) {
         double Xc[4], uu, vv, r2;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
-        r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc);
+        row(ctx, i, &uu, &vv, Xc);
+        r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc) * (w ? fmax(w[i], 0.0) : 1.0);
         if (r2 > big) {
             big = r2;
             ibig = i;
@@ -662,7 +572,12 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
     for (j = 0; j < n; j++) {
         double Xc[4], r1[12], r2[12], uu, vv;
         i = j == 0 ? ibig : j <= ibig ? j - 1 : j;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        row(ctx, i, &uu, &vv, Xc);
+        if (w) { /* √w on X̃: the rows are linear in it */
+            double sw = sqrt(fmax(w[i], 0.0));
+            for (k = 0; k < 4; k++)
+                Xc[k] *= sw;
+        }
         for (k = 0; k < 4; k++) {
             r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
             r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
@@ -673,10 +588,68 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
     return poi_qr_null(12, R, Vt, u);
 }
 
+/* The solve of po_dlt on the moments mo: the rank test on Σ X̃ X̃ᵀ (coplanar or collinear
+ * object points), N's vector by the Schur iteration (or the full N), kept when its
+ * predicted error is small; else the rows again, by QR */
+static po_status dlt_solve(const dlt_moments *mo, size_t n, poi_dlt_row_fn row,
+                           const void *ctx, const double *w, double tol, double u[12])
+{
+    double Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    po_status st;
+    /* object points coplanar or collinear: Σ X Xᵀ rank-deficient (σ ratio of the n×4
+     * matrix of conditioned points below DEGENERATE_RATIO) */
+    unpack4(mo->M, Mf);
+    trM = mo->M[0] + mo->M[4] + mo->M[7] + mo->M[9];
+    lminM = lambda_min_spd4(Mf);
+    if (!(lminM > DEGENERATE_RATIO * DEGENERATE_RATIO * trM))
+        return PO_EDEGENERATE;
+    trN = 2.0 * trM + mo->D[0] + mo->D[4] + mo->D[7] + mo->D[9];
+    if (!dlt_schur_solve(mo, lminM, trN, tol, u, &ratio2)) {
+        st = dlt_full_solve(mo, u, &ratio2);
+        if (st != PO_OK)
+            return st;
+    }
+    /* the vector of N is kept when its predicted error ε/ratio2 is small; else (a point far
+     * from the others; repeated points, or points and centre on a twisted cubic: a second
+     * null vector) the SVD of the system, which tests the rank on σ */
+    if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
+        (st = dlt_by_qr(n, row, ctx, w, u)) != PO_OK)
+        return st;
+    if (!poi_finite(u, 12))
+        return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+po_status poi_dlt_w(size_t n, poi_dlt_row_fn row, const void *ctx, const double *w,
+                    double u[12])
+{
+    dlt_moments mo;
+    size_t i;
+    int k;
+    memset(&mo, 0, sizeof mo);
+    for (i = 0; i < n; i++) {
+        double Xc[4], q[10], uu, vv, om = w ? w[i] : 1.0, r;
+        row(ctx, i, &uu, &vv, Xc);
+        q[0] = Xc[0] * Xc[0]; q[1] = Xc[0] * Xc[1]; q[2] = Xc[0] * Xc[2];
+        q[3] = Xc[0] * Xc[3]; q[4] = Xc[1] * Xc[1]; q[5] = Xc[1] * Xc[2];
+        q[6] = Xc[1] * Xc[3]; q[7] = Xc[2] * Xc[2]; q[8] = Xc[2] * Xc[3];
+        q[9] = Xc[3] * Xc[3];
+        r = uu * uu + vv * vv;
+        for (k = 0; k < 10; k++) {
+            double qw = om * q[k];
+            mo.M[k] += qw;
+            mo.Cu[k] += uu * qw;
+            mo.Cv[k] += vv * qw;
+            mo.D[k] += r * qw;
+        }
+    }
+    return dlt_solve(&mo, n, row, ctx, w, DLT_W_SCHUR_TOL, u);
+}
+
 po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
 {
     dlt_moments mo;
-    double c2[3], c3[3], s2, s3, u[12], Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    double c2[3], c3[3], s2, s3, u[12];
     size_t i;
     int k;
     po_status st;
@@ -796,27 +769,17 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             }
         }
     }
-    /* object points coplanar or collinear: Σ X Xᵀ rank-deficient (σ ratio of the n×4
-     * matrix of conditioned points below DEGENERATE_RATIO) */
-    unpack4(mo.M, Mf);
-    trM = mo.M[0] + mo.M[4] + mo.M[7] + mo.M[9];
-    lminM = lambda_min_spd4(Mf);
-    if (!(lminM > DEGENERATE_RATIO * DEGENERATE_RATIO * trM))
-        return PO_EDEGENERATE;
-    trN = 2.0 * trM + mo.D[0] + mo.D[4] + mo.D[7] + mo.D[9];
-    if (!dlt_schur_solve(&mo, lminM, trN, u, &ratio2)) {
-        st = dlt_full_solve(&mo, u, &ratio2);
-        if (st != PO_OK)
+    {
+        dlt_points dp;
+        dp.x = x;
+        dp.X = X;
+        dp.c2 = c2;
+        dp.c3 = c3;
+        dp.s2 = s2;
+        dp.s3 = s3;
+        if ((st = dlt_solve(&mo, n, dlt_point_row, &dp, NULL, DLT_SCHUR_TOL, u)) != PO_OK)
             return st;
     }
-    /* the vector of N is kept when its predicted error ε/ratio2 is small; else (a point far
-     * from the others; repeated points, or points and centre on a twisted cubic: a second
-     * null vector) the SVD of the system, which tests the rank on σ */
-    if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
-        (st = dlt_by_qr(n, x, X, c2, s2, c3, s3, u)) != PO_OK)
-        return st;
-    if (!poi_finite(u, 12))
-        return PO_EDEGENERATE;
     uncondition(u, c2, s2, c3, s3, P);
     return PO_OK;
 }
@@ -898,13 +861,11 @@ static void orth_complement(const double l[3], double e1[3], double e2[3])
  */
 static int plane_of_rays(const double D1[6], const double D2[6], double A[4])
 {
-    double B[32], sv[4], Vt[16];
+    double B[32], sv[4];
     po_join_matrix_line(D1, B);
     po_join_matrix_line(D2, B + 16);
-    /* the null vector: the last right singular vector, in place (no 27×27 copy, issue 8) */
-    if (poi_svd_inplace(8, 4, B, sv, NULL, Vt) != PO_OK)
+    if (poi_nullvec_4(8, B, sv, A, NULL) != PO_OK)
         return 0;
-    memcpy(A, Vt + 12, sizeof(double) * 4);
     return sv[2] > DEGENERATE_RATIO * sv[0];
 }
 

@@ -14,6 +14,7 @@
 #include "internal.h"
 #include "la/lm.h"
 #include "linalg.h"
+#include "one_image_internal.h"
 #include "robust_internal.h"
 #include "two_images_internal.h"
 #include "porient/robust.h"
@@ -22,6 +23,7 @@
 #include "porient/relative.h"
 #include "porient/three_images.h"
 #include "porient/two_images.h"
+
 
 #define ALIGN 16
 #define BUILTIN_DIM 27
@@ -387,129 +389,6 @@ static int repeated_point(const double *uv, size_t stride, size_t off, size_t k,
     return 0;
 }
 
-/* the null vector of the accumulated normal matrix (rank ≥ 8 required) */
-static int solve_normal9(double M[81], double f[9])
-{
-    double w[9], Z[81];
-    int i, j;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < i; j++)
-            M[9 * i + j] = M[9 * j + i];
-    if (poi_eig_sym(9, M, w, Z) != PO_OK || !(w[1] > 1e-12 * w[8]))
-        return 0;
-    memcpy(f, Z, sizeof(double) * 9);
-    return 1;
-}
-
-/* Cholesky factor of the symmetric positive definite 9×9 S (lower triangle of L, the
- * reciprocals of its diagonal in dinv); 0 if a pivot is not positive */
-static int chol9(const double S[81], double L[81], double dinv[9])
-{
-    int i, j, k;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j <= i; j++) {
-            double s = S[9 * i + j];
-            for (k = 0; k < j; k++)
-                s -= L[9 * i + k] * L[9 * j + k];
-            if (i == j) {
-                if (!(s > 0.0))
-                    return 0;
-                L[9 * i + i] = sqrt(s);
-                dinv[i] = 1.0 / L[9 * i + i];
-            } else {
-                L[9 * i + j] = s * dinv[j];
-            }
-        }
-    return 1;
-}
-
-/* x := (L Lᵀ)⁻¹ x, then normalised; returns the norm before normalising */
-static double chol9_solve_unit(const double L[81], const double dinv[9], double x[9])
-{
-    double q = 0.0;
-    int i, k;
-    for (i = 0; i < 9; i++) {
-        double s = x[i];
-        for (k = 0; k < i; k++)
-            s -= L[9 * i + k] * x[k];
-        x[i] = s * dinv[i];
-    }
-    for (i = 8; i >= 0; i--) {
-        double s = x[i];
-        for (k = i + 1; k < 9; k++)
-            s -= L[9 * k + i] * x[k];
-        x[i] = s * dinv[i];
-        q += x[i] * x[i];
-    }
-    q = sqrt(q);
-    if (q > 0.0 && isfinite(q))
-        for (i = 0; i < 9; i++)
-            x[i] /= q;
-    return q;
-}
-
-/*
- * The null vector of the full symmetric normal matrix M by inverse iteration on M + σI
- * (σ = 1e-12 trace: a Cholesky factor also for exact data) from the start f0 (the current
- * model: a refit moves it little), converged when a step changes the unit vector by less
- * than 1e-13. The rank test of solve_normal9 (λ2 > 1e-12 λmax) on a second vector iterated
- * in the complement; anything doubtful (no factor, no convergence in 16 steps, a small λ2)
- * goes to solve_normal9's full eigendecomposition. The 9×9 eigensolver cost ten times as
- * much and was the largest single cost of LO-RANSAC on 30% outliers.
- */
-static int solve_normal9_warm(double M[81], const double f0[9], double f[9])
-{
-    double S[81], L[81], dinv[9], v[9], u[9], tr = 0.0, q = 0.0, c;
-    int i, it, conv = 0;
-    for (i = 0; i < 9; i++) {
-        tr += M[10 * i];
-        q += f0[i] * f0[i];
-    }
-    if (!(tr > 0.0) || !isfinite(tr) || !(q > 0.0) || !isfinite(q))
-        return solve_normal9(M, f);
-    memcpy(S, M, sizeof S);
-    for (i = 0; i < 9; i++)
-        S[10 * i] += 1e-12 * tr;
-    if (!chol9(S, L, dinv))
-        return solve_normal9(M, f);
-    q = 1.0 / sqrt(q);
-    for (i = 0; i < 9; i++)
-        v[i] = f0[i] * q;
-    for (it = 0; it < 16 && !conv; it++) {
-        double x[9], dd = 0.0, sg;
-        memcpy(x, v, sizeof x);
-        if (!(chol9_solve_unit(L, dinv, x) > 0.0))
-            return solve_normal9(M, f);
-        sg = poi_dot3(x, v) + poi_dot3(x + 3, v + 3) + poi_dot3(x + 6, v + 6) < 0.0 ? -1.0 : 1.0;
-        for (i = 0; i < 9; i++) {
-            double t = sg * x[i] - v[i];
-            dd += t * t;
-            v[i] = sg * x[i];
-        }
-        conv = dd < 1e-26;
-    }
-    if (!conv)
-        return solve_normal9(M, f);
-    /* λ2: three steps in the complement of v from a fixed start */
-    for (i = 0; i < 9; i++)
-        u[i] = (i % 2 ? -1.0 : 1.0) + 0.1 * (double)i;
-    for (it = 0; it < 3; it++) {
-        c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
-        for (i = 0; i < 9; i++)
-            u[i] -= c * v[i];
-        if (!(chol9_solve_unit(L, dinv, u) > 0.0))
-            return solve_normal9(M, f);
-    }
-    c = poi_dot3(u, v) + poi_dot3(u + 3, v + 3) + poi_dot3(u + 6, v + 6);
-    for (i = 0; i < 9; i++)
-        u[i] -= c * v[i];
-    q = sqrt(poi_dot3(u, u) + poi_dot3(u + 3, u + 3) + poi_dot3(u + 6, u + 6));
-    if (!(q > 0.0) || !(poi_quad9(M, u) / (q * q) > 1e-11 * tr))
-        return solve_normal9(M, f);
-    memcpy(f, v, sizeof(double) * 9);
-    return 1;
-}
-
 /* F̃ = T1⁻ᵀ F T2⁻¹: F in the coordinates x̃ = T x of the conditioning (the inverse of
  * uncondition) */
 static void condition_f(const cond *c1, const cond *c2, const double F[9], double Fc[9])
@@ -609,128 +488,28 @@ static double f_residual(void *user, const double *F, size_t i)
 }
 
 /*
- * Weighted 8-point refit (EN §5.2 with weights): rows √w_i (x̃1 ⊗ x̃2)ᵀ of the points
- * conditioned once over all observations (f_setup, as the 7-point samples: the refits see
- * inlier sets spread over the images, whose own conditioning differs little, and it saved
- * two passes over the subset per refit, a tenth of a run at 5000 matches), streamed into
- * the 9×9 normal matrix as its 36 distinct monomial sums, its null vector by inverse
- * iteration from the current F (solve_normal9_warm; where that vector would lose accuracy,
- * tr/λ2 > 1000 by poi_normal_lam2, the weighted rows streamed into a QR factor instead, see
- * linalg.h), rank 2 by the nearest singular matrix
- * (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson reweighting by 1/g_i² of
- * the current F, tried here, made F from exact points 2.5 times worse on the synthetic
- * scenes of test_robust: Sampson's fixed-point scheme is biased.)
+ * Weighted 8-point refit (EN §5.2 with weights): poi_fundamental_8pt_w (two_images.c) on the
+ * points conditioned once over all observations (f_setup, as the 7-point samples: the
+ * refits see inlier sets spread over the images, whose own conditioning differs little, and
+ * it saved two passes over the subset per refit, a tenth of a run at 5000 matches), from the
+ * current F (its inverse iteration then takes two to four steps), rank 2 by the nearest
+ * singular matrix (poi_enforce_rank2, the step of po_fundamental_8pt). (A Sampson
+ * reweighting by 1/g_i² of the current F, tried here, made F from exact points 2.5 times
+ * worse on the synthetic scenes of test_robust: Sampson's fixed-point scheme is biased.)
  */
 static int f_refit(void *user, size_t k, const size_t *idx, const double *w, double *F)
 {
-    static const int pid[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     const fdata *d = (const fdata *)user;
-    double M[81], S[36], Fc[9], G[9], F0[9];
+    double Fc[9], G[9], F0[9];
     cond c1, c2;
-    size_t j;
-    int i, l;
     if (k < 8)
         return 1;
     c1 = d->c1;
     c2 = d->c2;
-    /* the normal matrix Σ w (a ⊗ b)(a ⊗ b)ᵀ has entries Σ w a_i a_k b_j b_l: accumulate the
-     * 6 × 6 products of the monomials a_i a_k and b_j b_l, then spread them into M */
-    memset(S, 0, sizeof S);
-    j = 0;
-#if defined(__SSE2__)
-    { /* the same sums, two entries at a time (the same values: each entry still adds its
-       * products in the order of the observations) */
-        __m128d A[18];
-        for (i = 0; i < 18; i++)
-            A[i] = _mm_setzero_pd();
-        for (; j < k; j++) {
-            const double *p = d->cuv + 4 * idx[j];
-            double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
-            __m128d q0 = _mm_set_pd(u * v, u * u), q1 = _mm_set_pd(v * v, u);
-            __m128d q2 = _mm_set_pd(1.0, v);
-            double P[6];
-            P[0] = om * x * x;
-            P[1] = om * x * y;
-            P[2] = om * x;
-            P[3] = om * y * y;
-            P[4] = om * y;
-            P[5] = om;
-            for (i = 0; i < 6; i++) {
-                __m128d pi = _mm_set1_pd(P[i]);
-                A[3 * i] = _mm_add_pd(A[3 * i], _mm_mul_pd(pi, q0));
-                A[3 * i + 1] = _mm_add_pd(A[3 * i + 1], _mm_mul_pd(pi, q1));
-                A[3 * i + 2] = _mm_add_pd(A[3 * i + 2], _mm_mul_pd(pi, q2));
-            }
-        }
-        for (i = 0; i < 18; i++)
-            _mm_storeu_pd(S + 2 * i, A[i]);
-    }
-#endif
-    for (; j < k; j++) {
-        const double *p = d->cuv + 4 * idx[j];
-        double x = p[0], y = p[1], u = p[2], v = p[3], om = w ? w[j] : 1.0;
-        double P[6], uu = u * u, uv = u * v, vv = v * v;
-        P[0] = om * x * x;
-        P[1] = om * x * y;
-        P[2] = om * x;
-        P[3] = om * y * y;
-        P[4] = om * y;
-        P[5] = om;
-        for (i = 0; i < 6; i++) { /* times (u², uv, u, v², v, 1), written out */
-            double *Si = S + 6 * i, pi = P[i];
-            Si[0] += pi * uu;
-            Si[1] += pi * uv;
-            Si[2] += pi * u;
-            Si[3] += pi * vv;
-            Si[4] += pi * v;
-            Si[5] += pi;
-        }
-    }
-    for (i = 0; i < 9; i++)
-        for (l = 0; l < 9; l++)
-            M[9 * i + l] = S[6 * pid[i / 3][l / 3] + pid[i % 3][l % 3]];
-    /* the current F, conditioned, starts the inverse iteration; N's vector is kept when its
-     * predicted error is small (linalg.h: normal equations), else (a point far from the
-     * others, or no vector) the SVD of the weighted rows themselves, rank tested on σ */
+    /* the current F, conditioned, starts the inverse iteration of the weighted 8-point */
     condition_f(&c1, &c2, F, F0);
-    {
-        double G9[81], tr = 0.0;
-        for (i = 0; i < 9; i++)
-            tr += M[10 * i];
-        if (!solve_normal9_warm(M, F0, Fc) ||
-            !poi_normal_accurate(poi_normal_lam2(9, M, Fc, G9), tr, POI_NORMAL_TOL)) {
-            double R[81], Vt[81], big = -1.0;
-            size_t jbig = 0, t;
-            for (j = 0; j < k; j++) { /* the largest row first (see f8_by_qr) */
-                const double *p = d->cuv + 4 * idx[j];
-                double r2 = (w ? fmax(w[j], 0.0) : 1.0) * (1.0 + p[0] * p[0] + p[1] * p[1]) *
-                            (1.0 + p[2] * p[2] + p[3] * p[3]);
-                if (r2 > big) {
-                    big = r2;
-                    jbig = j;
-                }
-            }
-            memset(R, 0, sizeof R);
-            for (t = 0; t < k; t++) {
-                const double *p;
-                double a[3], row[9], sw;
-                j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
-                p = d->cuv + 4 * idx[j];
-                sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
-                a[0] = sw * p[0];
-                a[1] = sw * p[1];
-                a[2] = sw;
-                for (i = 0; i < 3; i++) {
-                    row[3 * i] = a[i] * p[2];
-                    row[3 * i + 1] = a[i] * p[3];
-                    row[3 * i + 2] = a[i];
-                }
-                poi_qr_update(9, R, row);
-            }
-            if (poi_qr_null(9, R, Vt, Fc) != PO_OK)
-                return 1;
-        }
-    }
+    if (poi_fundamental_8pt_w(k, d->cuv, idx, w, F0, Fc) != PO_OK)
+        return 1;
     poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
     poi_uncondition_F(c1.s, c1.mx, c1.my, c2.s, c2.mx, c2.my, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
@@ -871,7 +650,7 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
         poi_matmul(3, 3, 3, H, T2i, B);
         poi_matmul(3, 3, 3, T1, B, h0);
     }
-    if (!(warm ? solve_normal9_warm(M, h0, h) : solve_normal9(M, h)))
+    if (!(warm ? poi_normal9_null_warm(M, h0, h) : poi_normal9_null(M, h)))
         return 0;
     /* H = T1⁻¹ H̃ T2 */
     poi_matmul(3, 3, 3, h, T2, A);
@@ -1573,41 +1352,44 @@ static double p_residual(void *user, const double *P, size_t i)
 /*
  * Weighted DLT (EN §4.2 with weights): image points conditioned over the subset (x̃ = s(x
  * − m)), object points likewise in 3D (X̃ = (s₃(X − m₃), 1), X Euclidean; points at infinity
- * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) streamed into
- * the 12×12 normal matrix (or, where its eigenvector would lose accuracy, into a QR factor:
- * linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
+ * keep their direction, scaled), the rows √w (X̃ᵀ, 0, −ũ X̃ᵀ), √w (0, X̃ᵀ, −ṽ X̃ᵀ) solved by
+ * poi_dlt_w (one_image.c: po_dlt's normal equations and Schur solver, or, where their vector
+ * would lose accuracy, a QR factor of the rows: linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the
+ * sign of the start.
  */
-/* the two rows of observation i in p_refit's conditioning (image c2, object m3, s3) */
-static void p_rows(const pdata *d, size_t i, const cond *c2, const double m3[3], double s3,
-                   double r1[12], double r2[12])
+/* the conditioned observation idx[i] of a refit, for poi_dlt_w: x̃ by the subset's c2, X̃ by
+ * its centroid m3 and scale s3 (points at infinity: X̃ = (s3 X, 0)) */
+typedef struct p_subset {
+    const pdata *d;
+    const size_t *idx;
+    cond c2;
+    double m3[3], s3;
+} p_subset;
+
+static void p_row(const void *ctx, size_t i, double *uu, double *vv, double Xt[4])
 {
-    const double *X = d->X + 4 * i, *u = d->uv + 2 * i;
-    double Xt[4], uu = c2->s * (u[0] - c2->mx), vv = c2->s * (u[1] - c2->my);
+    const p_subset *ps = (const p_subset *)ctx;
+    const double *X = ps->d->X + 4 * ps->idx[i], *u = ps->d->uv + 2 * ps->idx[i];
     int a;
+    *uu = ps->c2.s * (u[0] - ps->c2.mx);
+    *vv = ps->c2.s * (u[1] - ps->c2.my);
     if (X[3] != 0.0) {
         for (a = 0; a < 3; a++)
-            Xt[a] = s3 * (X[a] / X[3] - m3[a]);
+            Xt[a] = ps->s3 * (X[a] / X[3] - ps->m3[a]);
         Xt[3] = 1.0;
     } else {
         for (a = 0; a < 3; a++)
-            Xt[a] = s3 * X[a];
+            Xt[a] = ps->s3 * X[a];
         Xt[3] = 0.0;
-    }
-    for (a = 0; a < 4; a++) {
-        r1[a] = Xt[a];
-        r1[4 + a] = 0.0;
-        r1[8 + a] = -uu * Xt[a];
-        r2[a] = 0.0;
-        r2[4 + a] = Xt[a];
-        r2[8 + a] = -vv * Xt[a];
     }
 }
 
 static int p_refit(void *user, size_t k, const size_t *idx, const double *w, double *P)
 {
     const pdata *d = (const pdata *)user;
-    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0, trM = 0;
+    double Z[12], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0;
     cond c2;
+    p_subset ps;
     size_t j, nf = 0;
     int a, b;
     if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &c2))
@@ -1633,52 +1415,14 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     if (!(s3 > 0.0))
         return 1;
     s3 = sqrt(3.0 * (double)nf / s3);
-    memset(M, 0, sizeof M);
-    for (j = 0; j < k; j++) {
-        double r1[12], r2[12], wj = w ? w[j] : 1.0;
-        p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-        for (a = 0; a < 12; a++)
-            for (b = a; b < 12; b++)
-                M[12 * a + b] += wj * (r1[a] * r1[b] + r2[a] * r2[b]);
-    }
-    for (a = 0; a < 12; a++)
-        for (b = 0; b < a; b++)
-            M[12 * a + b] = M[12 * b + a];
-    /* N's vector when its predicted error is small (linalg.h: normal equations), else (a
-     * point far from the others, or a rank loss) the SVD of the weighted rows, rank on σ */
-    for (a = 0; a < 12; a++)
-        trM += M[13 * a];
-    if (poi_eig_sym(12, M, ev, Z) != PO_OK || !poi_normal_accurate(ev[1], trM, POI_NORMAL_TOL)) {
-        double R[144], big = -1.0;
-        size_t jbig = 0, t;
-        for (j = 0; j < k; j++) { /* the largest rows first (see po_dlt's dlt_by_qr) */
-            double r1[12], r2[12], rr = 0.0;
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-            for (a = 0; a < 12; a++)
-                rr += r1[a] * r1[a] + r2[a] * r2[a];
-            rr *= w ? fmax(w[j], 0.0) : 1.0;
-            if (rr > big) {
-                big = rr;
-                jbig = j;
-            }
-        }
-        memset(R, 0, sizeof R);
-        for (t = 0; t < k; t++) {
-            double r1[12], r2[12], sw;
-            j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
-            sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
-            for (a = 0; a < 12; a++) {
-                r1[a] *= sw;
-                r2[a] *= sw;
-            }
-            poi_qr_update(12, R, r1);
-            poi_qr_update(12, R, r2);
-        }
-        /* the null vector into Z's first row (Z: scratch) */
-        if (poi_qr_null(12, R, M, Z) != PO_OK)
-            return 1;
-    }
+    /* the weighted DLT of po_dlt on the subset so conditioned */
+    ps.d = d;
+    ps.idx = idx;
+    ps.c2 = c2;
+    memcpy(ps.m3, m3, sizeof m3);
+    ps.s3 = s3;
+    if (poi_dlt_w(k, p_row, &ps, w, Z) != PO_OK)
+        return 1;
     /* P = T₂⁻¹ P̃ T₃ with T₂⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1], T₃ = [s₃ I, −s₃ m₃; 0 1] */
     for (a = 0; a < 3; a++) {
         const double *row = Z + 4 * a;

@@ -32,6 +32,7 @@ internal_tests = {
   'one_image' : 'test_one_image.c',
   'linalg' : 'test_linalg.c',
   'lm' : 'test_lm.c',
+  'la_small' : 'test_la_small.c',
   'kernels' : 'embedded/test_kernels.c',
 }
 
