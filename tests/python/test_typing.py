@@ -11,11 +11,6 @@ import pytest
 import porient
 import porient.opencv
 
-# Modules whose functions are not annotated and documented yet: robust.py is being reworked
-# in another branch. PENDING: remove the entry once robust.py is done (and pyproject.toml's
-# [[tool.mypy.overrides]] for porient.robust with it).
-PENDING_MODULES = ["porient.robust"]
-
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
            "relative", "three_images"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
@@ -34,7 +29,6 @@ def _public_functions():
 
 
 FUNCTIONS = _public_functions()
-CHECKED = [(n, f) for n, f in FUNCTIONS if f.__module__ not in PENDING_MODULES]
 
 
 def test_all_names_exist_once():
@@ -51,11 +45,11 @@ def test_all_names_exist_once():
 
 
 def test_enough_functions_checked():
-    """The lists are not empty by accident (109 functions outside robust.py today)."""
-    assert len(CHECKED) >= 100
+    """The list is not empty by accident (120 functions today)."""
+    assert len(FUNCTIONS) >= 120
 
 
-@pytest.mark.parametrize("name,f", CHECKED, ids=[n for n, _ in CHECKED])
+@pytest.mark.parametrize("name,f", FUNCTIONS, ids=[n for n, _ in FUNCTIONS])
 def test_annotated(name, f):
     """Every parameter and the return value have a type hint."""
     sig = inspect.signature(f)
@@ -70,7 +64,7 @@ def _section(doc, title):
     return None if m is None else m.group(1)
 
 
-@pytest.mark.parametrize("name,f", CHECKED, ids=[n for n, _ in CHECKED])
+@pytest.mark.parametrize("name,f", FUNCTIONS, ids=[n for n, _ in FUNCTIONS])
 def test_numpydoc(name, f):
     """A summary, then Parameters naming every parameter (if any) and Returns."""
     doc = inspect.getdoc(f)
@@ -92,6 +86,4 @@ def test_py_typed_and_future_annotations():
     (`X | None`, `tuple[...]` on Python 3.9)."""
     assert (PACKAGE / "py.typed").is_file()
     for path in sorted(PACKAGE.glob("*.py")):
-        if f"porient.{path.stem}" in PENDING_MODULES:
-            continue
         assert "from __future__ import annotations" in path.read_text(), path.name
