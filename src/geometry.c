@@ -4,6 +4,7 @@
  */
 #include <math.h>
 
+#include "conditioning.h"
 #include "internal.h"
 #include "porient/geometry.h"
 
@@ -183,96 +184,37 @@ double poi_det4(const double a[4], const double b[4], const double c[4], const d
     return s01 * c23 - s02 * c13 + s03 * c12 + s12 * c03 - s13 * c02 + s23 * c01;
 }
 
-/* |w| tiny against the largest coordinate (a max, not a norm: no sqrt per point) */
-static int at_infinity(const double *p, size_t dim)
+/* Hartley conditioning of the finite points (conditioning.h: two passes, RMS distance √e) */
+po_status po_conditioning2(size_t n, const double *x, double T[9])
 {
-    double m = 0.0;
-    size_t k;
-    for (k = 0; k + 1 < dim; k++)
-        m = fmax(m, fabs(p[k]));
-    return !(fabs(p[dim - 1]) > 1e-12 * m);
-}
-
-/*
- * Hartley conditioning of the finite points among n homogeneous points of dimension
- * dim = 3 (2D) or 4 (3D): centroid c and scale s such that the RMS distance becomes
- * √(dim − 1). Two passes (centroid, then squared deviations) to avoid cancellation.
- */
-static po_status conditioning(size_t n, size_t dim, const double *x, double *c, double *s)
-{
-    size_t i, k, nf = 0, e = dim - 1;
-    double ss = 0.0, big = 0.0;
-    if (!x || !poi_count_ok(n))
+    poi_cond2 c;
+    po_status st;
+    if (!T || !x || !poi_count_ok(n))
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
-    if (!poi_finite(x, n * dim))
-        return PO_ENONFINITE;
-    for (k = 0; k < e; k++)
-        c[k] = 0.0;
-    for (i = 0; i < n; i++) {
-        const double *p = x + i * dim;
-        double w = p[e];
-        if (at_infinity(p, dim))
-            continue; /* at infinity: no place in a centroid */
-        for (k = 0; k < e; k++)
-            c[k] += p[k] / w;
-        nf++;
-    }
-    if (nf == 0)
-        return PO_ETOOFEW;
-    for (k = 0; k < e; k++)
-        c[k] /= (double)nf;
-    for (i = 0; i < n; i++) {
-        const double *p = x + i * dim;
-        double w = p[e];
-        if (at_infinity(p, dim))
-            continue;
-        for (k = 0; k < e; k++) {
-            double d = p[k] / w - c[k];
-            ss += d * d;
-        }
-    }
-    /* coincident points: copies of one point deviate from their computed mean by the
-     * rounding of that mean, not by exactly 0 (copies of (0.1, 0.7) by ~1e-17) */
-    for (k = 0; k < e; k++)
-        big = fmax(big, fabs(c[k]));
-    if (!(sqrt(ss / (double)nf) > 1e-12 * big) || !(ss > 0.0))
-        return PO_EDEGENERATE;
-    *s = sqrt((double)e * (double)nf / ss); /* RMS distance √e after scaling */
-    return PO_OK;
-}
-
-po_status po_conditioning2(size_t n, const double *x, double T[9])
-{
-    double c[2], s;
-    po_status st;
-    if (!T)
-        return PO_EINVAL;
-    st = conditioning(n, 3, x, c, &s);
-    if (st != PO_OK)
+    if ((st = poi_cond2_points(n, x, POI_COND_SKIP_INF, &c)) != PO_OK)
         return st;
-    T[0] = s; T[1] = 0; T[2] = -s * c[0];
-    T[3] = 0; T[4] = s; T[5] = -s * c[1];
-    T[6] = 0; T[7] = 0; T[8] = 1;
+    poi_cond2_matrix(&c, T);
     return PO_OK;
 }
 
 po_status po_conditioning3(size_t n, const double *X, double T[16])
 {
-    double c[3], s;
+    poi_cond3 c;
     po_status st;
     int i;
-    if (!T)
+    if (!T || !X || !poi_count_ok(n))
         return PO_EINVAL;
-    st = conditioning(n, 4, X, c, &s);
-    if (st != PO_OK)
+    if (n == 0)
+        return PO_ETOOFEW;
+    if ((st = poi_cond3_points(n, X, POI_COND_SKIP_INF, &c)) != PO_OK)
         return st;
     for (i = 0; i < 16; i++)
         T[i] = 0.0;
     for (i = 0; i < 3; i++) {
-        T[5 * i] = s;
-        T[4 * i + 3] = -s * c[i];
+        T[5 * i] = c.s;
+        T[4 * i + 3] = -c.s * c.c[i];
     }
     T[15] = 1.0;
     return PO_OK;

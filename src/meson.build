@@ -11,6 +11,7 @@ porient_sources = files(
   'status.c',
   'geometry.c',
   'camera.c',
+  'geom/conditioning.c',
   'one_image.c',
   'two_images.c',
   'relative.c',
@@ -47,8 +48,10 @@ if get_option('b_sanitize') == 'none'
   porient_link_args += cc.get_supported_link_arguments(['-Wl,--no-undefined'])
 endif
 
+# src/geom holds the geometry part's headers: included by name, without a path
+porient_src_inc = include_directories('geom')
 porient_lib = both_libraries('porient', porient_sources,
-  include_directories : inc,
+  include_directories : [inc, porient_src_inc],
   c_args : porient_c_args,
   gnu_symbol_visibility : 'hidden',
   link_args : porient_link_args,
@@ -63,7 +66,7 @@ porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
 porient_static_dep = declare_dependency(link_with : porient_lib.get_static_lib(),
   include_directories : inc, dependencies : [lapack_deps, m_dep])
 # tests of internals (linalg) link the static library and include src/
-porient_internal_inc = include_directories('.')
+porient_internal_inc = include_directories('.', 'geom')
 
 
 pkg = import('pkgconfig')

@@ -145,7 +145,7 @@ def check_includes(root, owner, reach, errors):
                     continue
                 name = words[2].strip('"')
                 cands = [os.path.normpath(os.path.join(os.path.dirname(f), name)),
-                         'src/' + name, 'include/' + name]
+                         'src/' + name, 'src/geom/' + name, 'include/' + name]
                 hit = next((c for c in cands if os.path.exists(os.path.join(root, c))), None)
                 if hit is None:
                     errors.append(f"{f}:{no}: includes {name}, not found in src/ or include/")
