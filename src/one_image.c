@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "porient/one_image.h"
@@ -208,101 +209,41 @@ po_status po_decompose_krx(const double P[12], double K[9], double R[9], double 
     return po_decompose_krx_ex(P, 0u, K, R, X0, NULL);
 }
 
-/* ---- conditioning helpers ------------------------------------------------------------------ */
-
-/*
- * Streaming centroid and RMS distance of Euclidean points of dimension e (2 or 3), shifted
- * by the first point so that the variance formula Σ|d|²/n − |Σd/n|² does not cancel.
- */
-typedef struct cond_acc {
-    int e;
-    long n;
-    double o[3], s[3], ss;
-} cond_acc;
-
-static void cond_init(cond_acc *a, int e)
-{
-    memset(a, 0, sizeof *a);
-    a->e = e;
-}
-
-static void cond_add(cond_acc *a, const double *p)
-{
-    int k;
-    if (a->n == 0)
-        for (k = 0; k < a->e; k++)
-            a->o[k] = p[k];
-    for (k = 0; k < a->e; k++) {
-        double d = p[k] - a->o[k];
-        a->s[k] += d;
-        a->ss += d * d;
-    }
-    a->n++;
-}
-
-/* centroid c and scale s (RMS distance √e after scaling); PO_EDEGENERATE if no spread */
-static po_status cond_finish(const cond_acc *a, double c[3], double *s)
-{
-    double var = a->ss, nn = (double)a->n;
-    int k;
-    if (a->n == 0)
-        return PO_EDEGENERATE;
-    for (k = 0; k < a->e; k++) {
-        double m = a->s[k] / nn;
-        c[k] = a->o[k] + m;
-        var -= nn * m * m;
-    }
-    if (!(var > 1e-24 * (a->ss + 1e-300)) || !(var > 0.0))
-        return PO_EDEGENERATE;
-    *s = sqrt((double)a->e * nn / var);
-    return PO_OK;
-}
-
-/* 1 if the last coordinate of the homogeneous p (dimension dim) is not (nearly) zero */
-static int is_finite_point(const double *p, int dim)
-{
-    double mx = 0.0;
-    int k;
-    for (k = 0; k < dim - 1; k++)
-        mx = fmax(mx, fabs(p[k]));
-    return fabs(p[dim - 1]) > 1e-12 * mx;
-}
+/* ---- conditioning (conditioning.h: x̃ = s (x − c), RMS distance √2 and √3, streamed) ---- */
 
 /* adds the Euclidean point of the homogeneous object point X if X is finite */
-static void cond_add_finite3(cond_acc *a3, const double X[4])
+static void cond_add_finite3(poi_cond_acc *a3, const double X[4])
 {
     double e[3];
     int k;
-    if (!is_finite_point(X, 4))
+    if (poi_cond_at_infinity(X, 4))
         return;
     for (k = 0; k < 3; k++)
         e[k] = X[k] / X[3];
-    cond_add(a3, e);
+    poi_cond_acc_add(a3, 3, e);
 }
 
 /* adds the pair x ↔ X (X only if finite); 0 if the image point x lies at infinity */
-static int cond_add_pair(cond_acc *a2, cond_acc *a3, const double x[3], const double X[4])
+static int cond_add_pair(poi_cond_acc *a2, poi_cond_acc *a3, const double x[3],
+                         const double X[4])
 {
     double e[2];
-    if (!is_finite_point(x, 3))
+    if (poi_cond_at_infinity(x, 3))
         return 0;
     e[0] = x[0] / x[2];
     e[1] = x[1] / x[2];
-    cond_add(a2, e);
+    poi_cond_acc_add(a2, 2, e);
     cond_add_finite3(a3, X);
     return 1;
 }
 
-/* conditioned object point Xc = S X (S: scale s3, centroid c3), with Xc4 = 1 for finite X and
- * ‖Xc‖ = 2 (the RMS norm of conditioned finite points) for a point at infinity */
-static void condition_point3(const double X[4], const double c3[3], double s3, double Xc[4])
+/* conditioned object point Xc = S X, with Xc4 = 1 for finite X and ‖Xc‖ = 2 (the RMS norm
+ * of conditioned finite points) for a point at infinity */
+static void condition_point3(const double X[4], const poi_cond3 *t3, double Xc[4])
 {
     int k;
-    if (is_finite_point(X, 4)) {
-        double iw = 1.0 / X[3];
-        for (k = 0; k < 3; k++)
-            Xc[k] = s3 * (X[k] * iw - c3[k]);
-        Xc[3] = 1.0;
+    if (!poi_cond_at_infinity(X, 4)) {
+        poi_cond3_apply(t3, X, Xc);
     } else {
         double nr = poi_norm(X, 3);
         for (k = 0; k < 3; k++)
@@ -311,32 +252,12 @@ static void condition_point3(const double X[4], const double c3[3], double s3, d
     }
 }
 
-/* P = T⁻¹ Pc S for the similarity conditionings T (s2, c2) of the image and S (s3, c3) */
-static void uncondition(const double Pc[12], const double c2[2], double s2, const double c3[3],
-                        double s3, double P[12])
+/* P = T⁻¹ Pc S (the image conditioning t2, the object conditioning t3), ‖P‖ = 1 */
+static void uncondition_unit(const double Pc[12], const poi_cond2 *t2, const poi_cond3 *t3,
+                             double P[12])
 {
-    double Q[12];
-    int i, k;
-    /* T⁻¹ = (1/s2 0 c2x; 0 1/s2 c2y; 0 0 1) */
-    for (k = 0; k < 4; k++) {
-        Q[k] = Pc[k] / s2 + c2[0] * Pc[8 + k];
-        Q[4 + k] = Pc[4 + k] / s2 + c2[1] * Pc[8 + k];
-        Q[8 + k] = Pc[8 + k];
-    }
-    /* S = (s3 I  −s3 c3; 0ᵀ 1) */
-    for (i = 0; i < 3; i++) {
-        double *q = Q + 4 * i, t = 0.0;
-        for (k = 0; k < 3; k++) {
-            t += q[k] * c3[k];
-            q[k] *= s3;
-        }
-        q[3] -= s3 * t;
-    }
-    {
-        double nq = poi_norm(Q, 12);
-        for (k = 0; k < 12; k++)
-            P[k] = Q[k] / nq;
-    }
+    poi_uncondition_P(t2, t3, Pc, P);
+    poi_scale_unit(P, 12);
 }
 
 /* ---- small symmetric eigenproblems ------------------------------------------------------- */
@@ -625,14 +546,14 @@ static po_status dlt_full_solve(const dlt_moments *mo, double u[12], double *rat
 }
 
 /* the conditioned point X̃ (as pass 2 of po_dlt) and image coordinates ũ, ṽ of x */
-static void dlt_conditioned(const double x[3], const double X[4], const double c2[2], double s2,
-                            const double c3[3], double s3, double *uu, double *vv,
+static void dlt_conditioned(const double x[3], const double X[4], const poi_cond2 *t2,
+                            const poi_cond3 *t3, double *uu, double *vv,
                             double Xc[4])
 {
-    double f = s2 / x[2];
-    *uu = x[0] * f - s2 * c2[0];
-    *vv = x[1] * f - s2 * c2[1];
-    condition_point3(X, c3, s3, Xc);
+    double f = t2->s / x[2];
+    *uu = x[0] * f - t2->s * t2->c[0];
+    *vv = x[1] * f - t2->s * t2->c[1];
+    condition_point3(X, t3, Xc);
 }
 
 /*
@@ -640,8 +561,8 @@ static void dlt_conditioned(const double x[3], const double X[4], const double c
  * its rows (EN §4.2) streamed again into a 12×12 QR factor, its null vector by
  * poi_qr_null. PO_EDEGENERATE when σ11 ≤ POI_RANK_TOL σ1.
  */
-static po_status dlt_by_qr(size_t n, const double *x, const double *X, const double c2[2],
-                           double s2, const double c3[3], double s3, double u[12])
+static po_status dlt_by_qr(size_t n, const double *x, const double *X, const poi_cond2 *t2,
+                           const poi_cond3 *t3, double u[12])
 {
     double R[144], Vt[144], big = -1.0;
     size_t i, ibig = 0, j;
@@ -650,7 +571,7 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
      * by row, and a far point's rounding stays out of the other rows of R) */
     for (i = 0; i < n; i++) {
         double Xc[4], uu, vv, r2;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        dlt_conditioned(x + 3 * i, X + 4 * i, t2, t3, &uu, &vv, Xc);
         r2 = (1.0 + uu * uu + vv * vv) * poi_dot4(Xc, Xc);
         if (r2 > big) {
             big = r2;
@@ -661,7 +582,7 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
     for (j = 0; j < n; j++) {
         double Xc[4], r1[12], r2[12], uu, vv;
         i = j == 0 ? ibig : j <= ibig ? j - 1 : j;
-        dlt_conditioned(x + 3 * i, X + 4 * i, c2, s2, c3, s3, &uu, &vv, Xc);
+        dlt_conditioned(x + 3 * i, X + 4 * i, t2, t3, &uu, &vv, Xc);
         for (k = 0; k < 4; k++) {
             r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
             r2[k] = 0.0;    r2[4 + k] = -Xc[k]; r2[8 + k] = vv * Xc[k];
@@ -675,7 +596,9 @@ static po_status dlt_by_qr(size_t n, const double *x, const double *X, const dou
 po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
 {
     dlt_moments mo;
-    double c2[3], c3[3], s2, s3, u[12], Mf[16], trM, lminM, trN, ratio2 = 0.0;
+    poi_cond2 t2;
+    poi_cond3 t3;
+    double u[12], Mf[16], trM, lminM, trN, ratio2 = 0.0;
     size_t i;
     int k;
     po_status st;
@@ -687,11 +610,13 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
      * in one fused pass: sums shifted by the first point (no cancellation in the variance),
      * and the finiteness check folded in (v·0 is 0 for finite v, NaN otherwise) */
     {
-        double o2[2] = {0, 0}, o3[3] = {0, 0, 0}, m2[2] = {0, 0}, m3[3] = {0, 0, 0};
-        double ss2 = 0.0, ss3 = 0.0, chk = 0.0, var, nn = (double)n, n3 = 0.0;
+        poi_cond_acc a2, a3;
+        double chk = 0.0;
+        poi_cond_acc_init(&a2);
+        poi_cond_acc_init(&a3);
         for (i = 0; i < n; i++) {
             const double *xi = x + 3 * i, *Xi = X + 4 * i;
-            double iw, ex, ey, dx, dy;
+            double iw, e[2];
             chk += xi[0] * 0.0 + xi[1] * 0.0 + xi[2] * 0.0 + Xi[0] * 0.0 + Xi[1] * 0.0 +
                    Xi[2] * 0.0 + Xi[3] * 0.0;
             if (!(fabs(xi[2]) > 1e-12 * (fabs(xi[0]) + fabs(xi[1]))))
@@ -699,61 +624,29 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
                 return poi_finite(x, 3 * n) && poi_finite(X, 4 * n) ? PO_EDEGENERATE
                                                                     : PO_ENONFINITE;
             iw = 1.0 / xi[2];
-            ex = xi[0] * iw;
-            ey = xi[1] * iw;
-            if (i == 0) {
-                o2[0] = ex;
-                o2[1] = ey;
-            }
-            dx = ex - o2[0];
-            dy = ey - o2[1];
-            m2[0] += dx;
-            m2[1] += dy;
-            ss2 += dx * dx + dy * dy;
+            e[0] = xi[0] * iw;
+            e[1] = xi[1] * iw;
+            poi_cond_acc_add(&a2, 2, e);
             if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
-                double iW = 1.0 / Xi[3], d[3];
-                if (n3 == 0.0)
-                    for (k = 0; k < 3; k++)
-                        o3[k] = Xi[k] * iW;
-                for (k = 0; k < 3; k++) {
-                    d[k] = Xi[k] * iW - o3[k];
-                    m3[k] += d[k];
-                }
-                ss3 += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                n3 += 1.0;
+                double iW = 1.0 / Xi[3], E[3];
+                for (k = 0; k < 3; k++)
+                    E[k] = Xi[k] * iW;
+                poi_cond_acc_add(&a3, 3, E);
             }
         }
         if (chk != 0.0)
             return PO_ENONFINITE;
-        if (n3 == 0.0)
+        if (poi_cond_acc_finish2(&a2, &t2) != PO_OK || poi_cond_acc_finish3(&a3, &t3) != PO_OK)
             return PO_EDEGENERATE;
-        var = ss2;
-        for (k = 0; k < 2; k++) {
-            double mk = m2[k] / nn;
-            c2[k] = o2[k] + mk;
-            var -= nn * mk * mk;
-        }
-        if (!(var > 1e-24 * ss2))
-            return PO_EDEGENERATE;
-        s2 = sqrt(2.0 * nn / var);
-        var = ss3;
-        for (k = 0; k < 3; k++) {
-            double mk = m3[k] / n3;
-            c3[k] = o3[k] + mk;
-            var -= n3 * mk * mk;
-        }
-        if (!(var > 1e-24 * ss3))
-            return PO_EDEGENERATE;
-        s3 = sqrt(3.0 * n3 / var);
     }
     /* pass 2: the four moment matrices of the conditioned points (~50 flops a point) */
     memset(&mo, 0, sizeof mo);
     {
         double sc2[2], sc3[3];
-        sc2[0] = s2 * c2[0];
-        sc2[1] = s2 * c2[1];
+        sc2[0] = t2.s * t2.c[0];
+        sc2[1] = t2.s * t2.c[1];
         for (k = 0; k < 3; k++)
-            sc3[k] = s3 * c3[k];
+            sc3[k] = t3.s * t3.c[k];
         /* four points per round: the 40 sums are loaded and stored a quarter as often */
         for (i = 0; i < n; i += 4) {
             double pr[4][10], wu[4], wv[4], wr[4];
@@ -761,17 +654,17 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             for (h = 0; h < 4; h++) {
                 size_t ih = i + (size_t)h < n ? i + (size_t)h : i;
                 const double *xi = x + 3 * ih, *Xi = X + 4 * ih;
-                double Xc[4], f = s2 / xi[2], uu, vv, *q = pr[h];
+                double Xc[4], f = t2.s / xi[2], uu, vv, *q = pr[h];
                 uu = xi[0] * f - sc2[0];
                 vv = xi[1] * f - sc2[1];
                 if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
-                    double g = s3 / Xi[3];
+                    double g = t3.s / Xi[3];
                     Xc[0] = Xi[0] * g - sc3[0];
                     Xc[1] = Xi[1] * g - sc3[1];
                     Xc[2] = Xi[2] * g - sc3[2];
                     Xc[3] = 1.0;
                 } else {
-                    condition_point3(Xi, c3, s3, Xc);
+                    condition_point3(Xi, &t3, Xc);
                 }
                 q[0] = Xc[0] * Xc[0]; q[1] = Xc[0] * Xc[1]; q[2] = Xc[0] * Xc[2];
                 q[3] = Xc[0] * Xc[3]; q[4] = Xc[1] * Xc[1]; q[5] = Xc[1] * Xc[2];
@@ -812,66 +705,23 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
      * from the others; repeated points, or points and centre on a twisted cubic: a second
      * null vector) the SVD of the system, which tests the rank on σ */
     if (!poi_normal_accurate(ratio2 * trN, trN, POI_NORMAL_TOL) &&
-        (st = dlt_by_qr(n, x, X, c2, s2, c3, s3, u)) != PO_OK)
+        (st = dlt_by_qr(n, x, X, &t2, &t3, u)) != PO_OK)
         return st;
     if (!poi_finite(u, 12))
         return PO_EDEGENERATE;
-    uncondition(u, c2, s2, c3, s3, P);
+    uncondition_unit(u, &t2, &t3, P);
     return PO_OK;
 }
 
 /* ---- DLT from lines ------------------------------------------------------------------------ */
 
-/* Image line conditioning: foot point of l on the normal through the origin, Euclidean */
-static int line_foot2(const double l[3], double e[2])
+/* the conditioned line, unit norm (the foot points condition the lines: conditioning.h) */
+static void unit_line(double *v, size_t n)
 {
-    double n2 = l[0] * l[0] + l[1] * l[1];
-    if (!(n2 > 1e-24 * l[2] * l[2]) || !(n2 > 0.0))
-        return 0; /* the line at infinity */
-    e[0] = -l[0] * l[2] / n2;
-    e[1] = -l[1] * l[2] / n2;
-    return 1;
-}
-
-/* Object line L = (d; m): the point of L closest to the origin, d × m / ‖d‖² */
-static int line_foot3(const double L[6], double e[3])
-{
-    double d2 = poi_dot3(L, L), t[3];
-    int k;
-    if (!(d2 > 1e-24 * poi_dot3(L + 3, L + 3)) || !(d2 > 0.0))
-        return 0; /* a line at infinity */
-    poi_cross3(L, L + 3, t);
-    for (k = 0; k < 3; k++)
-        e[k] = t[k] / d2;
-    return 1;
-}
-
-/* conditioned image line T⁻ᵀ l = (a/s, b/s, cx·a + cy·b + c), unit norm */
-static void condition_line2(const double l[3], const double c2[2], double s2, double lc[3])
-{
-    double n;
-    int k;
-    lc[0] = l[0] / s2;
-    lc[1] = l[1] / s2;
-    lc[2] = c2[0] * l[0] + c2[1] * l[1] + l[2];
-    n = poi_norm(lc, 3);
-    for (k = 0; k < 3; k++)
-        lc[k] /= n;
-}
-
-/* conditioned object line: under X ↦ (s(X − c), 1), (d; m) ↦ (d; s(m − c × d)), unit norm */
-static void condition_line3(const double L[6], const double c3[3], double s3, double Lc[6])
-{
-    double t[3], n;
-    int k;
-    poi_cross3(c3, L, t);
-    for (k = 0; k < 3; k++) {
-        Lc[k] = L[k];
-        Lc[3 + k] = s3 * (L[3 + k] - t[k]);
-    }
-    n = poi_norm(Lc, 6);
-    for (k = 0; k < 6; k++)
-        Lc[k] /= n;
+    double nr = poi_norm(v, n);
+    size_t k;
+    for (k = 0; k < n; k++)
+        v[k] /= nr;
 }
 
 /* two orthonormal vectors e1, e2 orthogonal to the unit vector l */
@@ -948,9 +798,11 @@ static int p_from_pbar(const double Pb[18], double P[12])
 
 po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
 {
-    cond_acc a2, a3;
+    poi_cond_acc a2, a3;
+    poi_cond2 t2;
+    poi_cond3 t3;
     poi_qr q;
-    double c2[3], c3[3], s2, s3, Vt[18 * 18], sv[18], Pc[12];
+    double Vt[18 * 18], sv[18], Pc[12];
     const double *pb = Vt + 17 * 18;
     size_t i;
     int k, j;
@@ -961,23 +813,25 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         return PO_ETOOFEW;
     if (!poi_finite(l, 3 * n) || !poi_finite(L, 6 * n))
         return PO_ENONFINITE;
-    cond_init(&a2, 2);
-    cond_init(&a3, 3);
+    poi_cond_acc_init(&a2);
+    poi_cond_acc_init(&a3);
     for (i = 0; i < n; i++) {
         double e2[2], e3[3];
-        if (!line_foot2(l + 3 * i, e2) || !line_foot3(L + 6 * i, e3))
+        if (!poi_line_foot2(l + 3 * i, e2) || !poi_line_foot3(L + 6 * i, e3))
             return PO_EDEGENERATE; /* a line at infinity, or a zero vector */
-        cond_add(&a2, e2);
-        cond_add(&a3, e3);
+        poi_cond_acc_add(&a2, 2, e2);
+        poi_cond_acc_add(&a3, 3, e3);
     }
-    if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+    if (poi_cond_acc_finish2(&a2, &t2) != PO_OK || poi_cond_acc_finish3(&a3, &t3) != PO_OK)
         return PO_EDEGENERATE;
     /* the constraints e_kᵀ P̄ L = 0, k = 1, 2, of the conditioned line pair */
     poi_qr_init(&q, 18);
     for (i = 0; i < n; i++) {
         double lc[3], Lc[6], e1[3], e2[3], r1[18], r2[18];
-        condition_line2(l + 3 * i, c2, s2, lc);
-        condition_line3(L + 6 * i, c3, s3, Lc);
+        poi_cond2_apply_line(&t2, l + 3 * i, lc);
+        unit_line(lc, 3);
+        poi_cond3_apply_line(&t3, L + 6 * i, Lc);
+        unit_line(Lc, 6);
         orth_complement(lc, e1, e2);
         for (k = 0; k < 3; k++)
             for (j = 0; j < 6; j++) {
@@ -998,7 +852,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         return PO_EDEGENERATE;
     if (!p_from_pbar(pb, Pc))
         return PO_EDEGENERATE;
-    uncondition(Pc, c2, s2, c3, s3, P);
+    uncondition_unit(Pc, &t2, &t3, P);
     return PO_OK;
 }
 
@@ -1008,9 +862,11 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
                               const double *l, const double *YZ, const double *w,
                               double P[12])
 {
-    cond_acc a2, a3;
+    poi_cond_acc a2, a3;
+    poi_cond2 t2;
+    poi_cond3 t3;
     poi_qr q;
-    double c2[3], c3[3], s2, s3, Vt[12 * 12], sv[12];
+    double Vt[12 * 12], sv[12];
     const double *u = Vt + 11 * 12;
     size_t i;
     int k;
@@ -1033,28 +889,28 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
             return PO_EDEGENERATE;
     /* conditioning from the image points and the foot points of the image lines, the
      * object points and the points of the object lines */
-    cond_init(&a2, 2);
-    cond_init(&a3, 3);
+    poi_cond_acc_init(&a2);
+    poi_cond_acc_init(&a3);
     for (i = 0; i < np; i++)
         if (!cond_add_pair(&a2, &a3, x + 3 * i, X + 4 * i))
             return PO_EDEGENERATE;
     for (i = 0; i < nl; i++) {
         double e[2];
-        if (!line_foot2(l + 3 * i, e))
+        if (!poi_line_foot2(l + 3 * i, e))
             return PO_EDEGENERATE;
-        cond_add(&a2, e);
+        poi_cond_acc_add(&a2, 2, e);
         cond_add_finite3(&a3, YZ + 8 * i);
         cond_add_finite3(&a3, YZ + 8 * i + 4);
     }
-    if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+    if (poi_cond_acc_finish2(&a2, &t2) != PO_OK || poi_cond_acc_finish3(&a3, &t3) != PO_OK)
         return PO_EDEGENERATE;
     poi_qr_init(&q, 12);
     for (i = 0; i < np; i++) {
         const double *xi = x + 3 * i;
         double Xc[4], r1[12], r2[12], uu, vv;
-        uu = s2 * (xi[0] / xi[2] - c2[0]);
-        vv = s2 * (xi[1] / xi[2] - c2[1]);
-        condition_point3(X + 4 * i, c3, s3, Xc);
+        uu = t2.s * (xi[0] / xi[2] - t2.c[0]);
+        vv = t2.s * (xi[1] / xi[2] - t2.c[1]);
+        condition_point3(X + 4 * i, &t3, Xc);
         for (k = 0; k < 4; k++) {
             /* EN §4.2: (−Xᵀ, 0ᵀ, x' Xᵀ) and (0ᵀ, −Xᵀ, y' Xᵀ) */
             r1[k] = -Xc[k]; r1[4 + k] = 0.0;    r1[8 + k] = uu * Xc[k];
@@ -1066,16 +922,14 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     for (i = 0; i < nl; i++) {
         double lc[3], nab, wi = w ? w[i] : 1.0;
         int h;
-        lc[0] = l[3 * i] / s2;
-        lc[1] = l[3 * i + 1] / s2;
-        lc[2] = c2[0] * l[3 * i] + c2[1] * l[3 * i + 1] + l[3 * i + 2];
+        poi_cond2_apply_line(&t2, l + 3 * i, lc);
         /* scale: lᵀ x = signed distance for x = (x, y, 1), like one point coordinate */
         nab = hypot(lc[0], lc[1]);
         for (k = 0; k < 3; k++)
             lc[k] *= wi / nab;
         for (h = 0; h < 2; h++) {
             double Yc[4], r[12];
-            condition_point3(YZ + 8 * i + 4 * h, c3, s3, Yc);
+            condition_point3(YZ + 8 * i + 4 * h, &t3, Yc);
             for (k = 0; k < 4; k++) {
                 /* lᵀ P Y = l1 (1·Y) + l2 (2·Y) + l3 (3·Y) */
                 r[k] = lc[0] * Yc[k];
@@ -1095,7 +949,7 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
      * with the square of its distance, and is no rank loss) */
     if (!(sv[10] > POI_RANK_TOL * sv[0]))
         return PO_EDEGENERATE;
-    uncondition(u, c2, s2, c3, s3, P);
+    uncondition_unit(u, &t2, &t3, P);
     return PO_OK;
 }
 
@@ -1109,8 +963,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
  * so it is streamed in O(n) without allocation. The gauge ‖P‖ = 1 is fixed by a penalty on
  * the step along P, and P is renormalised after each step.
  */
-static double refine_cost(size_t n, const double *x, const double *X, const double c2[2],
-                          double s2, const double c3[3], double s3, const double Pc[12],
+static double refine_cost(size_t n, const double *x, const double *X, const poi_cond2 *t2,
+                          const poi_cond3 *t3, const double Pc[12],
                           double JtJ[144], double Jtr[12])
 {
     double cost = 0.0;
@@ -1123,9 +977,9 @@ static double refine_cost(size_t n, const double *x, const double *X, const doub
     for (i = 0; i < n; i++) {
         const double *xi = x + 3 * i;
         double Xc[4], a, b, c, u, v, rx, ry, ic;
-        condition_point3(X + 4 * i, c3, s3, Xc);
-        u = s2 * (xi[0] / xi[2] - c2[0]);
-        v = s2 * (xi[1] / xi[2] - c2[1]);
+        condition_point3(X + 4 * i, t3, Xc);
+        u = t2->s * (xi[0] / xi[2] - t2->c[0]);
+        v = t2->s * (xi[1] / xi[2] - t2->c[1]);
         a = poi_dot4(Pc, Xc);
         b = poi_dot4(Pc + 4, Xc);
         c = poi_dot4(Pc + 8, Xc);
@@ -1163,7 +1017,9 @@ static double refine_cost(size_t n, const double *x, const double *X, const doub
 
 po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12])
 {
-    double c2[3], c3[3], s2, s3, Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
+    poi_cond2 t2;
+    poi_cond3 t3;
+    double Pc[12], Q[12], JtJ[144], Jtr[12], cost, mu = 1e-4;
     size_t i;
     int k, j, it;
     if (!x || !X || !P || !poi_count_ok(n))
@@ -1173,26 +1029,26 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
     if (!poi_finite(x, 3 * n) || !poi_finite(X, 4 * n) || !poi_finite(P, 12))
         return PO_ENONFINITE;
     {
-        cond_acc a2, a3;
-        cond_init(&a2, 2);
-        cond_init(&a3, 3);
+        poi_cond_acc a2, a3;
+        poi_cond_acc_init(&a2);
+        poi_cond_acc_init(&a3);
         for (i = 0; i < n; i++)
             if (!cond_add_pair(&a2, &a3, x + 3 * i, X + 4 * i))
                 return PO_EDEGENERATE;
-        if (cond_finish(&a2, c2, &s2) != PO_OK || cond_finish(&a3, c3, &s3) != PO_OK)
+        if (poi_cond_acc_finish2(&a2, &t2) != PO_OK || poi_cond_acc_finish3(&a3, &t3) != PO_OK)
             return PO_EDEGENERATE;
     }
     /* Pc = T P S⁻¹, T = (s2 I, −s2 c2; 0 1), S⁻¹ = (I/s3, c3; 0 1) */
     for (k = 0; k < 4; k++) {
-        Q[k] = s2 * (P[k] - c2[0] * P[8 + k]);
-        Q[4 + k] = s2 * (P[4 + k] - c2[1] * P[8 + k]);
+        Q[k] = t2.s * (P[k] - t2.c[0] * P[8 + k]);
+        Q[4 + k] = t2.s * (P[4 + k] - t2.c[1] * P[8 + k]);
         Q[8 + k] = P[8 + k];
     }
     for (k = 0; k < 3; k++) {
         double *q = Q + 4 * k, t = 0.0;
         for (j = 0; j < 3; j++) {
-            t += q[j] * c3[j];
-            q[j] /= s3;
+            t += q[j] * t3.c[j];
+            q[j] /= t3.s;
         }
         q[3] += t;
     }
@@ -1201,12 +1057,12 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
         for (k = 0; k < 12; k++)
             Pc[k] = Q[k] / nq;
     }
-    cost = refine_cost(n, x, X, c2, s2, c3, s3, Pc, NULL, NULL);
+    cost = refine_cost(n, x, X, &t2, &t3, Pc, NULL, NULL);
     if (!isfinite(cost))
         return PO_EDEGENERATE; /* a point on the principal plane 3 of P */
     for (it = 0; it < 50; it++) {
         double A[144], d[12], Pn[12], cn, tr = 0.0, nn;
-        refine_cost(n, x, X, c2, s2, c3, s3, Pc, JtJ, Jtr);
+        refine_cost(n, x, X, &t2, &t3, Pc, JtJ, Jtr);
         for (k = 0; k < 12; k++)
             tr += JtJ[13 * k];
         for (;;) {
@@ -1224,7 +1080,7 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
             nn = poi_norm(Pn, 12);
             for (k = 0; k < 12; k++)
                 Pn[k] /= nn;
-            cn = refine_cost(n, x, X, c2, s2, c3, s3, Pn, NULL, NULL);
+            cn = refine_cost(n, x, X, &t2, &t3, Pn, NULL, NULL);
             if (cn <= cost)
                 break;
             mu *= 10.0;
@@ -1239,6 +1095,6 @@ po_status po_refine_projection(size_t n, const double *x, const double *X, doubl
             break;
         cost = cn;
     }
-    uncondition(Pc, c2, s2, c3, s3, P);
+    uncondition_unit(Pc, &t2, &t3, P);
     return PO_OK;
 }

@@ -131,6 +131,23 @@ static inline int poi_line_foot2(const double l[3], double e[2])
     return 1;
 }
 
+/* the point of the object line L = (d; m) nearest the origin, d × m / ‖d‖²; 0 for a line at
+ * infinity (‖d‖ below 1e-12 of ‖m‖) */
+static inline int poi_line_foot3(const double L[6], double e[3])
+{
+    double d2 = L[0] * L[0] + L[1] * L[1] + L[2] * L[2], t[3];
+    double m2 = L[3] * L[3] + L[4] * L[4] + L[5] * L[5];
+    int k;
+    if (!(d2 > 1e-24 * m2) || !(d2 > 0.0))
+        return 0;
+    t[0] = L[1] * L[5] - L[2] * L[4];
+    t[1] = L[2] * L[3] - L[0] * L[5];
+    t[2] = L[0] * L[4] - L[1] * L[3];
+    for (k = 0; k < 3; k++)
+        e[k] = t[k] / d2;
+    return 1;
+}
+
 /* x̃ = T x of a finite homogeneous image point, Euclidean (w̃ = 1); w = 1 needs no division */
 static inline void poi_cond2_apply(const poi_cond2 *c, const double x[3], double y[3])
 {
@@ -169,6 +186,21 @@ static inline void poi_cond3_apply(const poi_cond3 *c, const double X[4], double
     for (k = 0; k < 3; k++)
         Y[k] = c->s * (X[k] * iw - c->c[k]);
     Y[3] = 1.0;
+}
+
+/* the object line L = (d; m) (Plücker) under X ↦ s (X − c): (d; s (m − c × d)), not
+ * normalised */
+static inline void poi_cond3_apply_line(const poi_cond3 *c, const double L[6], double Y[6])
+{
+    double t[3];
+    int k;
+    t[0] = c->c[1] * L[2] - c->c[2] * L[1];
+    t[1] = c->c[2] * L[0] - c->c[0] * L[2];
+    t[2] = c->c[0] * L[1] - c->c[1] * L[0];
+    for (k = 0; k < 3; k++) {
+        Y[k] = L[k];
+        Y[3 + k] = c->s * (L[3 + k] - t[k]);
+    }
 }
 
 /* the matrix T = [s 0 −s c1; 0 s −s c2; 0 0 1] and its inverse [1/s 0 c1; 0 1/s c2; 0 0 1],
