@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "porient/three_images.h"
@@ -286,94 +287,36 @@ po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12
 
 /* ---- EN §6.2 / DE §5.2.1: linear estimation ---- */
 
-/* conditioning of one image: x̃ = C x with C = [s 0 tx; 0 s ty; 0 0 1] */
-typedef struct cond2 {
-    double s, tx, ty;
-} cond2;
-
-static void cond_point(const cond2 *c, const double x[3], double y[3])
+/* l̃ = C⁻ᵀ l (conditioning.h), scaled so that its normal (l̃0, l̃1) is a unit vector */
+static int cond_line(const poi_cond2 *c, const double l[3], double y[3])
 {
-    /* conditioned and Euclidean-normalised (w = 1): the constraint rows then measure
-     * coordinates, all points on one scale */
-    double w = x[2];
-    y[0] = c->s * x[0] / w + c->tx;
-    y[1] = c->s * x[1] / w + c->ty;
-    y[2] = 1.0;
-}
-
-/* l̃ = C⁻ᵀ l, scaled so that its normal (l̃0, l̃1) is a unit vector */
-static int cond_line(const cond2 *c, const double l[3], double y[3])
-{
-    double a = l[0] / c->s, b = l[1] / c->s, d = l[2] - a * c->tx - b * c->ty;
-    double n = sqrt(a * a + b * b);
+    double n;
+    poi_cond2_apply_line(c, l, y);
+    n = sqrt(y[0] * y[0] + y[1] * y[1]);
     if (!(n > 0.0))
         return 0;
-    y[0] = a / n; y[1] = b / n; y[2] = d / n;
+    y[0] /= n; y[1] /= n; y[2] /= n;
     return 1;
 }
 
 /*
- * Hartley conditioning of one image (as po_conditioning2: centroid to the origin, RMS
- * distance √2), from its points (all finite with w ≠ 0, checked before; two passes, no
- * per-point norm), or, with fewer than two points, from the foot points of its lines.
+ * Hartley conditioning of one image (RMS distance √2, conditioning.h) from its points (all
+ * finite with w ≠ 0, checked before), or, with fewer than two points or no spread among
+ * them, from the foot points of its lines.
  */
-static po_status make_cond(size_t np, const double *x, size_t nl, const double *l, cond2 *c)
+static po_status make_cond(size_t np, const double *x, size_t nl, const double *l,
+                           poi_cond2 *c)
 {
-    po_status st = PO_ETOOFEW;
+    po_status st = PO_ETOOFEW, sl;
     if (np >= 2) {
-        double su = 0.0, sv = 0.0, ss = 0.0, cu, cv;
-        size_t i;
-        for (i = 0; i < np; i++) {
-            const double *p = x + 3 * i;
-            su += p[0] / p[2];
-            sv += p[1] / p[2];
-        }
-        cu = su / (double)np;
-        cv = sv / (double)np;
-        for (i = 0; i < np; i++) {
-            const double *p = x + 3 * i;
-            double du = p[0] / p[2] - cu, dv = p[1] / p[2] - cv;
-            ss += du * du + dv * dv;
-        }
-        if (ss > 0.0 && isfinite(ss)) {
-            c->s = sqrt(2.0 * (double)np / ss);
-            c->tx = -c->s * cu;
-            c->ty = -c->s * cv;
+        if (poi_cond2_points(np, x, 0, c) == PO_OK)
             return PO_OK;
-        }
         st = PO_EDEGENERATE;
     }
-    {
-        double sx = 0, sy = 0, sr = 0, fx, fy;
-        size_t i, m = 0;
-        for (i = 0; i < nl; i++) {
-            const double *li = l + 3 * i;
-            double n2 = li[0] * li[0] + li[1] * li[1];
-            if (!(n2 > 0.0))
-                continue;
-            sx += -li[0] * li[2] / n2;
-            sy += -li[1] * li[2] / n2;
-            m++;
-        }
-        if (m < 2)
-            return np > 0 ? st : PO_EDEGENERATE;
-        fx = sx / (double)m;
-        fy = sy / (double)m;
-        for (i = 0; i < nl; i++) {
-            const double *li = l + 3 * i;
-            double n2 = li[0] * li[0] + li[1] * li[1];
-            if (!(n2 > 0.0))
-                continue;
-            sr += poi_sq(-li[0] * li[2] / n2 - fx) + poi_sq(-li[1] * li[2] / n2 - fy);
-        }
-        sr = sqrt(sr / (double)m);
-        if (!(sr > 0.0))
-            return PO_EDEGENERATE;
-        c->s = sqrt(2.0) / sr;
-        c->tx = -c->s * fx;
-        c->ty = -c->s * fy;
-    }
-    return PO_OK;
+    sl = poi_cond2_lines(nl, l, c);
+    if (sl == PO_ETOOFEW)
+        return np > 0 ? st : PO_EDEGENERATE;
+    return sl;
 }
 
 /*
@@ -690,7 +633,7 @@ static void acc_line(sink *sk, const double m1[3], const double m2[3], const dou
 typedef struct tri_input {
     size_t np, nl;
     const double *x[3], *l[3];
-    cond2 c[3];
+    poi_cond2 c[3];
 } tri_input;
 
 /* the points (pts) and/or lines into the sink, weighted with T (NULL: unweighted) */
@@ -705,7 +648,9 @@ static void accumulate(const tri_input *in, int pts, int lines, const double *T,
         for (n = 0; n < in->np; n++) {
             double y[3][3];
             for (k = 0; k < 3; k++)
-                cond_point(&in->c[k], in->x[k] + 3 * n, y[k]);
+                /* conditioned and Euclidean-normalised (w = 1): the constraint rows then
+                 * measure coordinates, all points on one scale */
+                poi_cond2_apply(&in->c[k], in->x[k] + 3 * n, y[k]);
             acc_point(sk, y[0], y[1], y[2], T, sig);
         }
     if (lines)
@@ -961,37 +906,6 @@ static po_status solve_rows(const tri_input *in, int pts, int lines, const doubl
     return PO_OK;
 }
 
-/* T = T̃ ×1 C1ᵀ ×2 C2⁻¹ ×3 C3⁻¹: T_a = Σ_i C1_ia C2⁻¹ T̃_i C3⁻ᵀ (undo the conditioning) */
-static void decondition(const double Tc[27], const cond2 c[3], double T[27])
-{
-    double U[27];
-    double C2i[9] = {0}, C3i[9] = {0};
-    int i, j, k, a;
-    C2i[0] = C2i[4] = 1.0 / c[1].s; C2i[2] = -c[1].tx / c[1].s; C2i[5] = -c[1].ty / c[1].s;
-    C2i[8] = 1.0;
-    C3i[0] = C3i[4] = 1.0 / c[2].s; C3i[2] = -c[2].tx / c[2].s; C3i[5] = -c[2].ty / c[2].s;
-    C3i[8] = 1.0;
-    /* U_i = C2⁻¹ T̃_i C3⁻ᵀ */
-    for (i = 0; i < 3; i++) {
-        double X[9];
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
-                X[3 * j + k] = C2i[3 * j] * Tc[9 * i + k] + C2i[3 * j + 1] * Tc[9 * i + 3 + k] +
-                               C2i[3 * j + 2] * Tc[9 * i + 6 + k];
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
-                U[9 * i + 3 * j + k] = poi_dot3(X + 3 * j, C3i + 3 * k);
-    }
-    /* C1 = [s 0 tx; 0 s ty; 0 0 1]: T_0 = s U_0, T_1 = s U_1, T_2 = tx U_0 + ty U_1 + U_2 */
-    for (a = 0; a < 9; a++) {
-        double u0 = U[a], u1 = U[9 + a], u2 = U[18 + a];
-        T[a] = c[0].s * u0;
-        T[9 + a] = c[0].s * u1;
-        T[18 + a] = c[0].tx * u0 + c[0].ty * u1 + u2;
-    }
-    poi_scale_unit(T, 27);
-}
-
 static po_status check_input(size_t npts, const double *x1, const double *x2, const double *x3,
                              size_t nlines, const double *l1, const double *l2,
                              const double *l3, const double *T)
@@ -1086,7 +1000,8 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
     st = linear_conditioned(&in, 0, &w, Tc);
     if (st != PO_OK)
         return st;
-    decondition(Tc, in.c, T);
+    poi_uncondition_T(in.c, Tc, T);
+    poi_scale_unit(T, 27);
     return PO_OK;
 }
 
@@ -1437,7 +1352,8 @@ po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
     pack_upper(w.R);
     if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
         return st;
-    decondition(t, in.c, T);
+    poi_uncondition_T(in.c, t, T);
+    poi_scale_unit(T, 27);
     return PO_OK;
 }
 
@@ -1719,18 +1635,17 @@ static po_status euclid_tensor(const euclid *e, const double K[27], double T[27]
 
 /* the algebraic residual R t̃ / ‖t̃‖ of the state, t̃ its tensor in conditioned coordinates
  * (R packed upper triangular) */
-static po_status euclid_residual(const euclid *e, const double K[27], const cond2 c[3],
+static po_status euclid_residual(const euclid *e, const double K[27], const poi_cond2 c[3],
                                  const double *R, double r[27])
 {
-    double T[27], Tc[27], C1i[9] = {0}, C2[9] = {0}, C3[9] = {0};
+    double T[27], Tc[27], C1i[9], C2[9], C3[9];
     po_status st = euclid_tensor(e, K, T);
     if (st != PO_OK)
         return st;
-    /* t̃ = T ×1 C1⁻ᵀ ×2 C2 ×3 C3, the inverse of decondition */
-    C1i[0] = C1i[4] = 1.0 / c[0].s; C1i[2] = -c[0].tx / c[0].s; C1i[5] = -c[0].ty / c[0].s;
-    C1i[8] = 1.0;
-    C2[0] = C2[4] = c[1].s; C2[2] = c[1].tx; C2[5] = c[1].ty; C2[8] = 1.0;
-    C3[0] = C3[4] = c[2].s; C3[2] = c[2].tx; C3[5] = c[2].ty; C3[8] = 1.0;
+    /* t̃ = T ×1 C1⁻ᵀ ×2 C2 ×3 C3, the inverse of poi_uncondition_T */
+    poi_cond2_inverse(c, C1i);
+    poi_cond2_matrix(c + 1, C2);
+    poi_cond2_matrix(c + 2, C3);
     tensor_transform(T, C1i, C2, C3, Tc);
     poi_scale_unit(Tc, 27);
     packed_mul(R, Tc, r);
@@ -1770,7 +1685,8 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
     pack_upper(w.R);
     if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
         return st;
-    decondition(t, in.c, Ta);
+    poi_uncondition_T(in.c, t, Ta);
+    poi_scale_unit(Ta, 27);
     memcpy(K, K1, 9 * sizeof(double));
     memcpy(K + 9, K2, 9 * sizeof(double));
     memcpy(K + 18, K3, 9 * sizeof(double));
