@@ -19,6 +19,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "porient/three_images.h"
@@ -30,16 +31,11 @@
 
 static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
-/* conditioning of one image, x̃ = s x + t (po_conditioning2's Hartley transform) */
-typedef struct ml_cond {
-    double s, tx, ty;
-} ml_cond;
-
 typedef struct ml_problem {
     size_t n, m;
     const double *x[3]; /* measured points, n×3, pixels */
     const double *s[3]; /* measured segments, m×4 (xa, ya, xb, yb), pixels */
-    ml_cond c[3];
+    poi_cond2 c[3];      /* the conditioning of each image (conditioning.h) */
 } ml_problem;
 
 #define NL 8 /* doubles per 3D line: two orthonormal 4-vectors A, B spanning it */
@@ -72,37 +68,10 @@ typedef struct ml_lblock {
 
 static void observed(const ml_problem *pb, int k, size_t i, double z[2])
 {
-    const double *x = pb->x[k] + 3 * i;
-    z[0] = pb->c[k].s * x[0] / x[2] + pb->c[k].tx;
-    z[1] = pb->c[k].s * x[1] / x[2] + pb->c[k].ty;
-}
-
-/* Hartley conditioning from the Euclidean points and the segments' 2m end points (w ≠ 0
- * checked before) */
-static po_status make_cond(size_t n, const double *x, size_t m, const double *s, ml_cond *c)
-{
-    double su = 0.0, sv = 0.0, ss = 0.0, cu, cv, nn = (double)n + 2.0 * (double)m;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        su += x[3 * i] / x[3 * i + 2];
-        sv += x[3 * i + 1] / x[3 * i + 2];
-    }
-    for (i = 0; i < 2 * m; i++) {
-        su += s[2 * i];
-        sv += s[2 * i + 1];
-    }
-    cu = su / nn;
-    cv = sv / nn;
-    for (i = 0; i < n; i++)
-        ss += poi_sq(x[3 * i] / x[3 * i + 2] - cu) + poi_sq(x[3 * i + 1] / x[3 * i + 2] - cv);
-    for (i = 0; i < 2 * m; i++)
-        ss += poi_sq(s[2 * i] - cu) + poi_sq(s[2 * i + 1] - cv);
-    if (!(ss > 0.0) || !isfinite(ss))
-        return PO_EDEGENERATE;
-    c->s = sqrt(2.0 * nn / ss);
-    c->tx = -c->s * cu;
-    c->ty = -c->s * cv;
-    return PO_OK;
+    double y[3];
+    poi_cond2_apply(&pb->c[k], pb->x[k] + 3 * i, y);
+    z[0] = y[0];
+    z[1] = y[1];
 }
 
 /*
@@ -168,9 +137,7 @@ static double point_cost(const ml_problem *pb, const double P[NC], const double 
 /* conditioned end point e (0: a, 1: b) of segment j in image k, homogeneous */
 static void seg_end(const ml_problem *pb, int k, size_t j, int e, double z[3])
 {
-    const double *sg = pb->s[k] + 4 * j + 2 * e;
-    z[0] = pb->c[k].s * sg[0] + pb->c[k].tx;
-    z[1] = pb->c[k].s * sg[1] + pb->c[k].ty;
+    poi_cond2_apply_euclid(&pb->c[k], pb->s[k] + 4 * j + 2 * e, z);
     z[2] = 1.0;
 }
 
@@ -682,22 +649,22 @@ static void triangulate(const ml_problem *pb, const double P[NC], size_t i, doub
 }
 
 /* P̃ = C_k P diag(C_1⁻¹, 1) (to conditioned coordinates, keeping P̃1 = [I | 0]); inverse */
-static void condition_camera(const ml_cond *ck, const ml_cond *c1, const double P[12],
+static void condition_camera(const poi_cond2 *ck, const poi_cond2 *c1, const double P[12],
                              int inverse, double out[12])
 {
-    /* C = [s 0 tx; 0 s ty; 0 0 1], C⁻¹ = [1/s 0 −tx/s; 0 1/s −ty/s; 0 0 1] */
-    double Ck[9] = {ck->s, 0, ck->tx, 0, ck->s, ck->ty, 0, 0, 1};
-    double C1[16] = {1 / c1->s, 0, -c1->tx / c1->s, 0, 0, 1 / c1->s, -c1->ty / c1->s, 0,
-                     0, 0, 1, 0, 0, 0, 0, 1};
-    double M[12];
+    double Ck[9], C[9], C1[16] = {0}, M[12];
+    int i, j;
     if (inverse) {
-        Ck[0] = Ck[4] = 1 / ck->s;
-        Ck[2] = -ck->tx / ck->s;
-        Ck[5] = -ck->ty / ck->s;
-        C1[0] = C1[5] = c1->s;
-        C1[2] = c1->tx;
-        C1[6] = c1->ty;
+        poi_cond2_inverse(ck, Ck);
+        poi_cond2_matrix(c1, C);
+    } else {
+        poi_cond2_matrix(ck, Ck);
+        poi_cond2_inverse(c1, C);
     }
+    for (i = 0; i < 3; i++) /* diag(C, 1) */
+        for (j = 0; j < 3; j++)
+            C1[4 * i + j] = C[3 * i + j];
+    C1[15] = 1.0;
     poi_matmul(3, 3, 4, Ck, P, M);
     poi_matmul(3, 4, 4, M, C1, out);
 }
@@ -919,23 +886,6 @@ static po_status optimal_from(const ml_problem *pb, const double T0[27], double 
     return PO_OK;
 }
 
-/* mean and the scale to RMS distance √2 of n finite image points (as po_conditioning2) */
-static void point_cond(size_t n, const double *x, double m[2], double *s)
-{
-    double ss = 0.0;
-    size_t i;
-    m[0] = m[1] = 0.0;
-    for (i = 0; i < n; i++) {
-        m[0] += x[3 * i] / x[3 * i + 2] / (double)n;
-        m[1] += x[3 * i + 1] / x[3 * i + 2] / (double)n;
-    }
-    for (i = 0; i < n; i++) {
-        double du = x[3 * i] / x[3 * i + 2] - m[0], dv = x[3 * i + 1] / x[3 * i + 2] - m[1];
-        ss += du * du + dv * dv;
-    }
-    *s = ss > 0.0 ? sqrt(2.0 * (double)n / ss) : 0.0;
-}
-
 /*
  * RMS transfer error (pixels, in image b) of the least-squares homography xb ≅ H x1 of
  * the n points (conditioned DLT, the 9×9 normal matrix): the parallax between the images.
@@ -944,21 +894,19 @@ static void point_cond(size_t n, const double *x, double m[2], double *s)
  */
 static double homography_rms(size_t n, const double *x1, const double *xb)
 {
-    double m1[2], mb[2], s1, sb, M[81], w[9], Z[81], err = 0.0;
+    poi_cond2 c1, cb;
+    double M[81], w[9], Z[81], err = 0.0;
     size_t i;
     int r, c;
-    point_cond(n, x1, m1, &s1);
-    point_cond(n, xb, mb, &sb);
-    if (!(s1 > 0.0) || !(sb > 0.0))
+    if (poi_cond2_points(n, x1, 0, &c1) != PO_OK || poi_cond2_points(n, xb, 0, &cb) != PO_OK)
         return HUGE_VAL;
     memset(M, 0, sizeof M);
     for (i = 0; i < n; i++) {
-        double X[3], u, v, rows[2][9];
-        X[0] = s1 * (x1[3 * i] / x1[3 * i + 2] - m1[0]);
-        X[1] = s1 * (x1[3 * i + 1] / x1[3 * i + 2] - m1[1]);
-        X[2] = 1.0;
-        u = sb * (xb[3 * i] / xb[3 * i + 2] - mb[0]);
-        v = sb * (xb[3 * i + 1] / xb[3 * i + 2] - mb[1]);
+        double X[3], y[3], u, v, rows[2][9];
+        poi_cond2_apply(&c1, x1 + 3 * i, X);
+        poi_cond2_apply(&cb, xb + 3 * i, y);
+        u = y[0];
+        v = y[1];
         for (c = 0; c < 3; c++) { /* (0ᵀ, −Xᵀ, v Xᵀ) and (Xᵀ, 0ᵀ, −u Xᵀ) */
             rows[0][c] = 0.0, rows[0][3 + c] = -X[c], rows[0][6 + c] = v * X[c];
             rows[1][c] = X[c], rows[1][3 + c] = 0.0, rows[1][6 + c] = -u * X[c];
@@ -970,15 +918,13 @@ static double homography_rms(size_t n, const double *x1, const double *xb)
         return HUGE_VAL;
     for (i = 0; i < n; i++) { /* Z row 0: H̃ of the smallest eigenvalue */
         double X[3], y[3];
-        X[0] = s1 * (x1[3 * i] / x1[3 * i + 2] - m1[0]);
-        X[1] = s1 * (x1[3 * i + 1] / x1[3 * i + 2] - m1[1]);
-        X[2] = 1.0;
+        poi_cond2_apply(&c1, x1 + 3 * i, X);
         for (r = 0; r < 3; r++)
             y[r] = Z[3 * r] * X[0] + Z[3 * r + 1] * X[1] + Z[3 * r + 2] * X[2];
         if (!(fabs(y[2]) > 0.0))
             return HUGE_VAL;
-        y[0] = y[0] / y[2] / sb + mb[0] - xb[3 * i] / xb[3 * i + 2];
-        y[1] = y[1] / y[2] / sb + mb[1] - xb[3 * i + 1] / xb[3 * i + 2];
+        y[0] = y[0] / y[2] / cb.s + cb.c[0] - xb[3 * i] / xb[3 * i + 2];
+        y[1] = y[1] / y[2] / cb.s + cb.c[1] - xb[3 * i + 1] / xb[3 * i + 2];
         err += y[0] * y[0] + y[1] * y[1];
     }
     return sqrt(err / (2.0 * (double)n));
@@ -1003,7 +949,7 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
     pb.x[2] = x3;
     pb.s[0] = pb.s[1] = pb.s[2] = NULL;
     for (k = 0; k < 3; k++)
-        if (make_cond(npts, pb.x[k], 0, NULL, &pb.c[k]) != PO_OK)
+        if (poi_cond2_points(npts, pb.x[k], 0, &pb.c[k]) != PO_OK)
             return PO_EDEGENERATE;
     /* start: the consistent algebraic tensor */
     st = po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, T0);
@@ -1098,7 +1044,7 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
     pb.n = npts;
     pb.m = nseg;
     for (k = 0; k < 3; k++)
-        if (make_cond(npts, pb.x[k], nseg, pb.s[k], &pb.c[k]) != PO_OK)
+        if (poi_cond2_segments(npts, pb.x[k], nseg, pb.s[k], &pb.c[k]) != PO_OK)
             return PO_EDEGENERATE;
     /* the state (points, lines) twice, the homogeneous lines l_k = a_k × b_k of the start
      * (‖(l1, l2)‖ the segment's length, as po_trifocal_linear weighs them), and the tensors
@@ -1139,7 +1085,7 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
         pp = pb;
         pp.m = 0;
         for (k = 0; k < 3; k++)
-            if (make_cond(npts, pp.x[k], 0, NULL, &pp.c[k]) != PO_OK)
+            if (poi_cond2_points(npts, pp.x[k], 0, &pp.c[k]) != PO_OK)
                 break;
         if (k == 3 && po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, Tb) == PO_OK &&
             optimal_from(&pp, Tb, mem, Tb, NULL, NULL, &cb) == PO_OK &&
