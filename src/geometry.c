@@ -208,7 +208,7 @@ po_status po_conditioning3(size_t n, const double *X, double T[16])
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
-    if ((st = poi_cond3_points(n, X, POI_COND_SKIP_INF, &c)) != PO_OK)
+    if ((st = poi_cond3_points(n, X, NULL, POI_COND_SKIP_INF, &c)) != PO_OK)
         return st;
     for (i = 0; i < 16; i++)
         T[i] = 0.0;

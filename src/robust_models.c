@@ -11,6 +11,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "robust_internal.h"
@@ -244,32 +245,12 @@ static double sampson2(const double F[9], const double *p)
     return e * e / g;
 }
 
-/* Hartley conditioning of the subset: x̃ = s (x − m) with RMS distance √2 */
-typedef struct cond {
-    double mx, my, s;
-} cond;
-
+/* Hartley conditioning of the k points idx of the subset (Euclidean u, v at
+ * uv[stride·i + off]): conditioning.h, RMS distance √2; 0 if it has none */
 static int subset_cond(const double *uv, size_t stride, size_t off, size_t k,
-                       const size_t *idx, cond *c)
+                       const size_t *idx, poi_cond2 *c)
 {
-    double mx = 0, my = 0, d2 = 0;
-    size_t j;
-    for (j = 0; j < k; j++) {
-        mx += uv[stride * idx[j] + off];
-        my += uv[stride * idx[j] + off + 1];
-    }
-    mx /= (double)k;
-    my /= (double)k;
-    for (j = 0; j < k; j++) {
-        double dx = uv[stride * idx[j] + off] - mx, dy = uv[stride * idx[j] + off + 1] - my;
-        d2 += dx * dx + dy * dy;
-    }
-    if (!(d2 > 0.0) || !isfinite(d2))
-        return 0;
-    c->mx = mx;
-    c->my = my;
-    c->s = sqrt(2.0 * (double)k / d2);
-    return 1;
+    return poi_cond2_euclid(k, uv + off, stride, idx, 0, c) == PO_OK;
 }
 
 /*
@@ -423,24 +404,6 @@ static int solve_normal9_warm(double M[81], const double f0[9], double f[9])
     return 1;
 }
 
-/* F̃ = T1⁻ᵀ F T2⁻¹: F in the coordinates x̃ = T x of the conditioning (the inverse of
- * uncondition) */
-static void condition_f(const cond *c1, const cond *c2, const double F[9], double Fc[9])
-{
-    double G[9];
-    int i;
-    for (i = 0; i < 3; i++) { /* G = F T2⁻¹, T⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1] */
-        G[3 * i] = F[3 * i] / c2->s;
-        G[3 * i + 1] = F[3 * i + 1] / c2->s;
-        G[3 * i + 2] = F[3 * i] * c2->mx + F[3 * i + 1] * c2->my + F[3 * i + 2];
-    }
-    for (i = 0; i < 3; i++) { /* F̃ = T1⁻ᵀ G */
-        Fc[i] = G[i] / c1->s;
-        Fc[3 + i] = G[3 + i] / c1->s;
-        Fc[6 + i] = c1->mx * G[i] + c1->my * G[3 + i] + G[6 + i];
-    }
-}
-
 /* ---- F from 7 points (EN §5.2) with DEGENSAC ---- */
 
 typedef struct fdata {
@@ -448,7 +411,7 @@ typedef struct fdata {
     const double *x1, *x2; /* n×3 homogeneous */
     double *uv;            /* scratch n×4: u1 v1 u2 v2 (Euclidean) */
     double *cuv;           /* scratch n×4: the same conditioned over all points (7-point) */
-    cond c1, c2;           /* that conditioning of image 1 and image 2 */
+    poi_cond2 c1, c2;      /* that conditioning of image 1 and image 2 */
     size_t *idx;           /* scratch n: off-plane candidates of DEGENSAC */
     double *err;           /* scratch n: homography errors of the planarity test */
     size_t *idx2;          /* scratch n: the planarity test's trimmed subset */
@@ -476,8 +439,7 @@ static int f_minimal(void *user, const size_t *idx, double *models)
     nr = poi_fundamental_7pt_core(p, POI_F7_ORIENTED | POI_F7_THRESHOLD, Fc);
     for (k = 0; k < nr; k++) {
         double *F = models + 9 * ns, big = 0.0;
-        poi_uncondition_F(d->c1.s, d->c1.mx, d->c1.my, d->c2.s, d->c2.mx, d->c2.my, Fc + 9 * k,
-                          F);
+        poi_uncondition_F(&d->c1, &d->c2, Fc + 9 * k, F);
         for (i = 0; i < 9; i++)
             if (fabs(F[i]) > big)
                 big = fabs(F[i]);
@@ -539,7 +501,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     static const int pid[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     const fdata *d = (const fdata *)user;
     double M[81], S[36], Fc[9], G[9], F0[9];
-    cond c1, c2;
+    poi_cond2 c1, c2;
     size_t j;
     int i, l;
     if (k < 8)
@@ -605,7 +567,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     /* the current F, conditioned, starts the inverse iteration; N's vector is kept when its
      * predicted error is small (linalg.h: normal equations), else (a point far from the
      * others, or no vector) the SVD of the weighted rows themselves, rank tested on σ */
-    condition_f(&c1, &c2, F, F0);
+    poi_condition_F(&c1, &c2, F, F0);
     {
         double G9[81], tr = 0.0;
         for (i = 0; i < 9; i++)
@@ -645,7 +607,7 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         }
     }
     poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
-    poi_uncondition_F(c1.s, c1.mx, c1.my, c2.s, c2.mx, c2.my, Fc, G);
+    poi_uncondition_F(&c1, &c2, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
         return 1;
     memcpy(F, G, sizeof G);
@@ -719,8 +681,8 @@ static double f_msac(const fdata *d, const double F[9], double bail)
  * per point into a 9×9 normal matrix) */
 static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H[9])
 {
-    double M[81], Sw[24], h[9], A[9], Ti[9], T2[9], h0[9];
-    cond c1, c2;
+    double M[81], Sw[24], h[9], h0[9];
+    poi_cond2 c1, c2;
     size_t j;
     int i, l;
     if (k < 4 || !subset_cond(d->uv, 4, 0, k, idx, &c1) || !subset_cond(d->uv, 4, 2, k, idx, &c2))
@@ -732,8 +694,8 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
     memset(Sw, 0, sizeof Sw);
     for (j = 0; j < k; j++) {
         const double *p = d->uv + 4 * idx[j];
-        double u = c1.s * (p[0] - c1.mx), v = c1.s * (p[1] - c1.my);
-        double x = c2.s * (p[2] - c2.mx), y = c2.s * (p[3] - c2.my);
+        double u = c1.s * (p[0] - c1.c[0]), v = c1.s * (p[1] - c1.c[1]);
+        double x = c2.s * (p[2] - c2.c[0]), y = c2.s * (p[3] - c2.c[1]);
         double e[6], om[4];
         e[0] = x * x;
         e[1] = x * y;
@@ -763,32 +725,11 @@ static int h_fit(const fdata *d, size_t k, const size_t *idx, int warm, double H
                             w < 0 ? 0.0 : sb[3 * bi + bj] * Sw[6 * w + sym[3 * r + c]];
             }
     }
-    memset(Ti, 0, sizeof Ti);
-    memset(T2, 0, sizeof T2);
-    Ti[0] = Ti[4] = 1.0 / c1.s;
-    Ti[2] = c1.mx;
-    Ti[5] = c1.my;
-    T2[0] = T2[4] = c2.s;
-    T2[2] = -c2.s * c2.mx;
-    T2[5] = -c2.s * c2.my;
-    Ti[8] = T2[8] = 1.0;
-    if (warm) { /* the previous H (in H) starts the inverse iteration: H̃0 = T1 H T2⁻¹ */
-        double T1[9] = {0}, T2i[9] = {0}, B[9];
-        T1[0] = T1[4] = c1.s;
-        T1[2] = -c1.s * c1.mx;
-        T1[5] = -c1.s * c1.my;
-        T2i[0] = T2i[4] = 1.0 / c2.s;
-        T2i[2] = c2.mx;
-        T2i[5] = c2.my;
-        T1[8] = T2i[8] = 1.0;
-        poi_matmul(3, 3, 3, H, T2i, B);
-        poi_matmul(3, 3, 3, T1, B, h0);
-    }
+    if (warm) /* the previous H (in H) starts the inverse iteration: H̃0 = T1 H T2⁻¹ */
+        poi_condition_H(&c1, &c2, H, h0);
     if (!(warm ? solve_normal9_warm(M, h0, h) : solve_normal9(M, h)))
         return 0;
-    /* H = T1⁻¹ H̃ T2 */
-    poi_matmul(3, 3, 3, h, T2, A);
-    poi_matmul(3, 3, 3, Ti, A, H);
+    poi_uncondition_H(&c1, &c2, h, H);
     return poi_finite(H, 9);
 }
 
@@ -993,34 +934,14 @@ static void f_residuals(void *user, const double *F, size_t i0, size_t cnt, doub
     }
 }
 
-/* Hartley conditioning of image off/2 over its finite points (identity if there are none) */
-static void global_cond(const double *uv, size_t n, size_t off, cond *c)
+/* Hartley conditioning of image off/2 over its finite points (conditioning.h; the identity
+ * if there are none, or no spread) */
+static void global_cond(const double *uv, size_t n, size_t off, poi_cond2 *c)
 {
-    double mx = 0.0, my = 0.0, d2 = 0.0;
-    size_t i, k = 0;
-    for (i = 0; i < n; i++) {
-        const double *u = uv + 4 * i + off;
-        if (isfinite(u[0]) && isfinite(u[1])) {
-            mx += u[0];
-            my += u[1];
-            k++;
-        }
+    if (poi_cond2_euclid(n, uv + off, 4, NULL, POI_COND_SKIP_INF, c) != PO_OK) {
+        c->c[0] = c->c[1] = 0.0;
+        c->s = 1.0;
     }
-    c->mx = c->my = 0.0;
-    c->s = 1.0;
-    if (k == 0)
-        return;
-    mx /= (double)k;
-    my /= (double)k;
-    for (i = 0; i < n; i++) {
-        const double *u = uv + 4 * i + off;
-        if (isfinite(u[0]) && isfinite(u[1]))
-            d2 += (u[0] - mx) * (u[0] - mx) + (u[1] - my) * (u[1] - my);
-    }
-    c->mx = mx;
-    c->my = my;
-    if (d2 > 0.0 && isfinite(d2))
-        c->s = sqrt(2.0 * (double)k / d2);
 }
 
 static void f_condition(fdata *d);
@@ -1056,10 +977,8 @@ static void f_condition(fdata *d)
     for (i = 0; i < n; i++) {
         const double *u = d->uv + 4 * i;
         double *c = d->cuv + 4 * i;
-        c[0] = d->c1.s * (u[0] - d->c1.mx);
-        c[1] = d->c1.s * (u[1] - d->c1.my);
-        c[2] = d->c2.s * (u[2] - d->c2.mx);
-        c[3] = d->c2.s * (u[3] - d->c2.my);
+        poi_cond2_apply_euclid(&d->c1, u, c);
+        poi_cond2_apply_euclid(&d->c2, u + 2, c + 2);
     }
     d->dup1 = d->t2 * d->c1.s * d->c1.s;
     d->dup2 = d->t2 * d->c2.s * d->c2.s;
@@ -1533,19 +1452,17 @@ static double p_residual(void *user, const double *P, size_t i)
  * linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
  */
 /* the two rows of observation i in p_refit's conditioning (image c2, object m3, s3) */
-static void p_rows(const pdata *d, size_t i, const cond *c2, const double m3[3], double s3,
+static void p_rows(const pdata *d, size_t i, const poi_cond2 *c2, const poi_cond3 *c3,
                    double r1[12], double r2[12])
 {
     const double *X = d->X + 4 * i, *u = d->uv + 2 * i;
-    double Xt[4], uu = c2->s * (u[0] - c2->mx), vv = c2->s * (u[1] - c2->my);
+    double Xt[4], uu = c2->s * (u[0] - c2->c[0]), vv = c2->s * (u[1] - c2->c[1]);
     int a;
-    if (X[3] != 0.0) {
-        for (a = 0; a < 3; a++)
-            Xt[a] = s3 * (X[a] / X[3] - m3[a]);
-        Xt[3] = 1.0;
+    if (!poi_cond_at_infinity(X, 4)) {
+        poi_cond3_apply(c3, X, Xt);
     } else {
         for (a = 0; a < 3; a++)
-            Xt[a] = s3 * X[a];
+            Xt[a] = c3->s * X[a];
         Xt[3] = 0.0;
     }
     for (a = 0; a < 4; a++) {
@@ -1561,37 +1478,18 @@ static void p_rows(const pdata *d, size_t i, const cond *c2, const double m3[3],
 static int p_refit(void *user, size_t k, const size_t *idx, const double *w, double *P)
 {
     const pdata *d = (const pdata *)user;
-    double M[144], ev[12], Z[144], m3[3] = {0, 0, 0}, s3 = 0, Pt[12], A[12], q, dot = 0, trM = 0;
-    cond c2;
-    size_t j, nf = 0;
+    double M[144], ev[12], Z[144], Pt[12], q, dot = 0, trM = 0;
+    poi_cond2 c2;
+    poi_cond3 c3;
+    size_t j;
     int a, b;
-    if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &c2))
+    if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &c2) ||
+        poi_cond3_points(k, d->X, idx, POI_COND_SKIP_INF, &c3) != PO_OK)
         return 1;
-    for (j = 0; j < k; j++) {
-        const double *X = d->X + 4 * idx[j];
-        if (X[3] != 0.0) {
-            for (a = 0; a < 3; a++)
-                m3[a] += X[a] / X[3];
-            nf++;
-        }
-    }
-    if (nf == 0)
-        return 1;
-    for (a = 0; a < 3; a++)
-        m3[a] /= (double)nf;
-    for (j = 0; j < k; j++) {
-        const double *X = d->X + 4 * idx[j];
-        if (X[3] != 0.0)
-            for (a = 0; a < 3; a++)
-                s3 += (X[a] / X[3] - m3[a]) * (X[a] / X[3] - m3[a]);
-    }
-    if (!(s3 > 0.0))
-        return 1;
-    s3 = sqrt(3.0 * (double)nf / s3);
     memset(M, 0, sizeof M);
     for (j = 0; j < k; j++) {
         double r1[12], r2[12], wj = w ? w[j] : 1.0;
-        p_rows(d, idx[j], &c2, m3, s3, r1, r2);
+        p_rows(d, idx[j], &c2, &c3, r1, r2);
         for (a = 0; a < 12; a++)
             for (b = a; b < 12; b++)
                 M[12 * a + b] += wj * (r1[a] * r1[b] + r2[a] * r2[b]);
@@ -1608,7 +1506,7 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         size_t jbig = 0, t;
         for (j = 0; j < k; j++) { /* the largest rows first (see po_dlt's dlt_by_qr) */
             double r1[12], r2[12], rr = 0.0;
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
+            p_rows(d, idx[j], &c2, &c3, r1, r2);
             for (a = 0; a < 12; a++)
                 rr += r1[a] * r1[a] + r2[a] * r2[a];
             rr *= w ? fmax(w[j], 0.0) : 1.0;
@@ -1622,7 +1520,7 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
             double r1[12], r2[12], sw;
             j = t == 0 ? jbig : t <= jbig ? t - 1 : t;
             sw = sqrt(w ? fmax(w[j], 0.0) : 1.0);
-            p_rows(d, idx[j], &c2, m3, s3, r1, r2);
+            p_rows(d, idx[j], &c2, &c3, r1, r2);
             for (a = 0; a < 12; a++) {
                 r1[a] *= sw;
                 r2[a] *= sw;
@@ -1634,18 +1532,7 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         if (poi_qr_null(12, R, M, Z) != PO_OK)
             return 1;
     }
-    /* P = T₂⁻¹ P̃ T₃ with T₂⁻¹ = [1/s 0 mx; 0 1/s my; 0 0 1], T₃ = [s₃ I, −s₃ m₃; 0 1] */
-    for (a = 0; a < 3; a++) {
-        const double *row = Z + 4 * a;
-        for (b = 0; b < 3; b++)
-            A[4 * a + b] = s3 * row[b];
-        A[4 * a + 3] = row[3] - s3 * (row[0] * m3[0] + row[1] * m3[1] + row[2] * m3[2]);
-    }
-    for (b = 0; b < 4; b++) {
-        Pt[b] = A[b] / c2.s + c2.mx * A[8 + b];
-        Pt[4 + b] = A[4 + b] / c2.s + c2.my * A[8 + b];
-        Pt[8 + b] = A[8 + b];
-    }
+    poi_uncondition_P(&c2, &c3, Z, Pt); /* P = T₂⁻¹ P̃ T₃ */
     q = poi_norm(Pt, 12);
     if (!(q > 0.0) || !poi_finite(Pt, 12))
         return 1;

@@ -7,6 +7,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "two_images_internal.h"
@@ -356,10 +357,8 @@ po_status po_symmetric_epipolar_distance(const double F[9], const double x1[3],
  * the VGG pairs it gave a Sampson RMS lower than OpenCV's on 9 corridor pairs but 0.2 %
  * higher on one, so we keep the classical scaling, which ties with OpenCV everywhere.)
  * Centroid with sums shifted by the first point: no cancellation for pixel coordinates far
- * from the origin. Points must be finite (last coordinate not ≈ 0). */
-typedef struct cond2 {
-    double cx, cy, s; /* x_c = s (u − cx), y_c = s (v − cy) */
-} cond2;
+ * from the origin. Points must be finite (last coordinate not ≈ 0). The conditioning is
+ * conditioning.h's poi_cond2, x̃ = s (x − c), computed here in the passes of the moments. */
 
 /* u = x / w (a branch instead of a division for the usual w = 1) */
 static void dehomogenize(const double *p, double *u, double *v)
@@ -376,7 +375,8 @@ static void dehomogenize(const double *p, double *u, double *v)
 
 /* Pass 1 over both images: finiteness (x·0 is 0 for finite x, NaN for ±Inf and NaN: no
  * branch per value), points at infinity, centroids (sums shifted by the first point). */
-static po_status centroids(size_t n, const double *x1, const double *x2, cond2 *c1, cond2 *c2)
+static po_status centroids(size_t n, const double *x1, const double *x2, poi_cond2 *c1,
+                           poi_cond2 *c2)
 {
     double z = 0, u1, v1, u2, v2, su1 = 0, sv1 = 0, su2 = 0, sv2 = 0;
     double u10 = x1[0] / x1[2], v10 = x1[1] / x1[2], u20 = x2[0] / x2[2], v20 = x2[1] / x2[2];
@@ -398,20 +398,10 @@ static po_status centroids(size_t n, const double *x1, const double *x2, cond2 *
         return PO_ENONFINITE;
     if (atinf)
         return PO_EDEGENERATE; /* a point at infinity */
-    c1->cx = u10 + su1 / (double)n;
-    c1->cy = v10 + sv1 / (double)n;
-    c2->cx = u20 + su2 / (double)n;
-    c2->cy = v20 + sv2 / (double)n;
-    return PO_OK;
-}
-
-/* the scale s = √2 n / Σ d from the summed distances; PO_EDEGENERATE if all points coincide */
-static po_status set_scale(size_t n, double sd, cond2 *c)
-{
-    double span = fabs(c->cx) + fabs(c->cy);
-    if (!(sd > 1e-13 * (double)n * span) || !(sd > 0.0))
-        return PO_EDEGENERATE;
-    c->s = sqrt(2.0) * (double)n / sd;
+    c1->c[0] = u10 + su1 / (double)n;
+    c1->c[1] = v10 + sv1 / (double)n;
+    c2->c[0] = u20 + su2 / (double)n;
+    c2->c[1] = v20 + sv2 / (double)n;
     return PO_OK;
 }
 
@@ -473,8 +463,8 @@ static void outer_sum6(size_t nb, const double (*m1)[6], const double (*m2)[6], 
  * each monomial is homogeneous in the scale, so S is scaled afterwards, exactly, by
  * s1^deg · s2^deg — one pass over the points instead of two.
  */
-static po_status spread_and_moments(size_t n, const double *x1, const double *x2, cond2 *c1,
-                                    cond2 *c2, double S[36])
+static po_status spread_and_moments(size_t n, const double *x1, const double *x2,
+                                    poi_cond2 *c1, poi_cond2 *c2, double S[36])
 {
     double m1[NBLOCK][6], m2[NBLOCK][6], sd1 = 0, sd2 = 0, pw1[3], pw2[3];
     size_t k, i;
@@ -488,10 +478,10 @@ static po_status spread_and_moments(size_t n, const double *x1, const double *x2
             double p0, p1, q0, q1;
             dehomogenize(x1 + 3 * (k + i), &p0, &p1);
             dehomogenize(x2 + 3 * (k + i), &q0, &q1);
-            p0 -= c1->cx;
-            p1 -= c1->cy;
-            q0 -= c2->cx;
-            q1 -= c2->cy;
+            p0 -= c1->c[0];
+            p1 -= c1->c[1];
+            q0 -= c2->c[0];
+            q1 -= c2->c[1];
             sd1 += sqrt(p0 * p0 + p1 * p1);
             sd2 += sqrt(q0 * q0 + q1 * q1);
             m1[i][0] = p0 * p0; m1[i][1] = p0 * p1; m1[i][2] = p0;
@@ -502,7 +492,9 @@ static po_status spread_and_moments(size_t n, const double *x1, const double *x2
         if (S)
             outer_sum6(nb, (const double(*)[6])m1, (const double(*)[6])m2, S);
     }
-    if ((st = set_scale(n, sd1, c1)) != PO_OK || (st = set_scale(n, sd2, c2)) != PO_OK)
+    /* the scales s = √2 n / Σ d from the summed distances (conditioning.h's rule) */
+    if ((st = poi_cond_scale(2, POI_COND_MEAN, n, sd1, c1->c, &c1->s)) != PO_OK ||
+        (st = poi_cond_scale(2, POI_COND_MEAN, n, sd2, c2->c, &c2->s)) != PO_OK)
         return st;
     if (S) {
         pw1[0] = 1.0;
@@ -516,15 +508,6 @@ static po_status spread_and_moments(size_t n, const double *x1, const double *x2
                 S[6 * a + b] *= pw1[mono_deg[a]] * pw2[mono_deg[b]];
     }
     return PO_OK;
-}
-
-static void conditioned(const cond2 *c, const double *p, double q[3])
-{
-    double u, v;
-    dehomogenize(p, &u, &v);
-    q[0] = c->s * (u - c->cx);
-    q[1] = c->s * (v - c->cy);
-    q[2] = 1.0;
 }
 
 /* ---- small dense kernels (no LAPACK: a LAPACK call on a 9×9 or 3×3 problem costs
@@ -761,16 +744,16 @@ static po_status smallest_eigvec9(const double M[81], double v[9], double *lam2,
  * (corrected semi-normal equations, Björck): one step brings the error from ε tr/λ8 to the
  * SVD's ε √(tr/λ8) plus (ε tr/λ8)², for ~40 flops a point.
  */
-static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 *c1,
-                      const cond2 *c2, const ldl9 *K, double f[9])
+static void f8_refine(size_t n, const double *x1, const double *x2, const poi_cond2 *c1,
+                      const poi_cond2 *c2, const ldl9 *K, double f[9])
 {
     double g[9] = {0}, z1[9], z2[9], rho = 0.0, a = 0.0, b = 0.0;
     size_t i;
     int j, k;
     for (i = 0; i < n; i++) {
         double p[3], q[3], row[9], r = 0.0;
-        conditioned(c1, x1 + 3 * i, p);
-        conditioned(c2, x2 + 3 * i, q);
+        poi_cond2_apply(c1, x1 + 3 * i, p);
+        poi_cond2_apply(c2, x2 + 3 * i, q);
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
                 row[3 * j + k] = p[j] * q[k];
@@ -803,8 +786,8 @@ static void f8_refine(size_t n, const double *x1, const double *x2, const cond2 
  * rotation: rounding, ~1e-15; one correspondence 10⁴ times farther out than the rest in both
  * images: σ8 ≈ 1e-8 σ1, and F is determined).
  */
-static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const cond2 *c1,
-                          const cond2 *c2, double f[9])
+static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const poi_cond2 *c1,
+                          const poi_cond2 *c2, double f[9])
 {
     double R[81], Vt[81], big = -1.0;
     size_t i, ibig = 0, k;
@@ -815,8 +798,8 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const co
      * its rounding into every row of R */
     for (i = 0; i < n; i++) {
         double p[3], q[3], r2;
-        conditioned(c1, x1 + 3 * i, p);
-        conditioned(c2, x2 + 3 * i, q);
+        poi_cond2_apply(c1, x1 + 3 * i, p);
+        poi_cond2_apply(c2, x2 + 3 * i, q);
         r2 = poi_dot3(p, p) * poi_dot3(q, q); /* ‖x̃1 ⊗ x̃2‖² */
         if (r2 > big) {
             big = r2;
@@ -827,8 +810,8 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const co
     for (k = 0; k < n; k++) {
         double p[3], q[3], row[9];
         i = k == 0 ? ibig : k <= ibig ? k - 1 : k;
-        conditioned(c1, x1 + 3 * i, p);
-        conditioned(c2, x2 + 3 * i, q);
+        poi_cond2_apply(c1, x1 + 3 * i, p);
+        poi_cond2_apply(c2, x2 + 3 * i, q);
         for (a = 0; a < 3; a++)
             for (b = 0; b < 3; b++)
                 row[3 * a + b] = p[a] * q[b];
@@ -841,7 +824,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
 {
     double S[36], M[81], f[9], G[9], lam2, tr = 0;
     ldl9 K;
-    cond2 c1, c2;
+    poi_cond2 c1, c2;
     int i, j;
     po_status st;
     if (!x1 || !x2 || !F || !poi_count_ok(n))
@@ -874,7 +857,7 @@ po_status po_fundamental_8pt(size_t n, const double *x1, const double *x2, doubl
     else if ((st = f8_by_qr(n, x1, x2, &c1, &c2, f)) != PO_OK)
         return st;
     poi_enforce_rank2(f);
-    poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, f, G);
+    poi_uncondition_F(&c1, &c2, f, G);
     if (!poi_normalize_signed(G, 9))
         return PO_EDEGENERATE;
     memcpy(F, G, sizeof G);
@@ -1244,7 +1227,7 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
 {
     double uc[7][4], Fc[27], out[27];
     const double *u[7];
-    cond2 c1, c2;
+    poi_cond2 c1, c2;
     int k, nr, ns = 0;
     po_status st;
     if (!x1 || !x2 || !F || !nsol)
@@ -1254,8 +1237,8 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
         return st;
     for (k = 0; k < 7; k++) { /* conditioned over these seven points (Hartley) */
         double a[3], b[3];
-        conditioned(&c1, x1 + 3 * k, a);
-        conditioned(&c2, x2 + 3 * k, b);
+        poi_cond2_apply(&c1, x1 + 3 * k, a);
+        poi_cond2_apply(&c2, x2 + 3 * k, b);
         uc[k][0] = a[0];
         uc[k][1] = a[1];
         uc[k][2] = b[0];
@@ -1264,7 +1247,7 @@ po_status po_fundamental_7pt(const double x1[21], const double x2[21], double F[
     }
     nr = poi_fundamental_7pt_core(u, 0, Fc);
     for (k = 0; k < nr; k++) {
-        poi_uncondition_F(c1.s, c1.cx, c1.cy, c2.s, c2.cx, c2.cy, Fc + 9 * k, out + 9 * ns);
+        poi_uncondition_F(&c1, &c2, Fc + 9 * k, out + 9 * ns);
         if (poi_normalize_signed(out + 9 * ns, 9))
             ns++;
     }

@@ -9,28 +9,6 @@
  * sign of F and E). Returns 0, leaving M unchanged, when M = 0 or not finite. */
 int poi_normalize_signed(double *M, size_t n);
 
-/*
- * F = T1ᵀ F̃ T2: undoes the conditioning x̃ = T x, T = [s 0 −s·cx; 0 s −s·cy; 0 0 1], of
- * image 1 (s1, cx1, cy1) and image 2 (s2, cx2, cy2), so that x1ᵀ F x2 = x̃1ᵀ F̃ x̃2. The
- * sparse product (T has five nonzero entries), not two 3×3 matmuls; F may alias Fc.
- */
-static inline void poi_uncondition_F(double s1, double cx1, double cy1, double s2, double cx2,
-                                     double cy2, const double Fc[9], double F[9])
-{
-    double G[9];
-    int i;
-    for (i = 0; i < 3; i++) { /* G = F̃ T2 */
-        G[3 * i] = s2 * Fc[3 * i];
-        G[3 * i + 1] = s2 * Fc[3 * i + 1];
-        G[3 * i + 2] = Fc[3 * i + 2] - cx2 * G[3 * i] - cy2 * G[3 * i + 1];
-    }
-    for (i = 0; i < 3; i++) { /* F = T1ᵀ G */
-        F[i] = s1 * G[i];
-        F[3 + i] = s1 * G[3 + i];
-        F[6 + i] = G[6 + i] - cx1 * F[i] - cy1 * F[3 + i];
-    }
-}
-
 /* EN §5.2 steps 1–3: F := the nearest rank-2 matrix (Frobenius), in place; the smallest
  * singular triple by a 3×3 one-sided Jacobi SVD. */
 void poi_enforce_rank2(double F[9]);

@@ -23,7 +23,7 @@ static int source_point(const source *s, int e, size_t i, double u[3])
 {
     int k;
     if (s->kind == SRC_HOMOG) {
-        const double *p = s->p + (size_t)(e + 1) * i;
+        const double *p = s->p + (size_t)(e + 1) * (s->idx ? s->idx[i] : i);
         if (poi_cond_at_infinity(p, e + 1))
             return 0;
         for (k = 0; k < e; k++)
@@ -113,16 +113,20 @@ po_status poi_cond2_points(size_t n, const double *x, int flags, poi_cond2 *c)
     return cond2_from(&src, 1, flags, c);
 }
 
-po_status poi_cond3_points(size_t n, const double *X, int flags, poi_cond3 *c)
+po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int flags,
+                           poi_cond3 *c)
 {
     source src = {SRC_HOMOG, 0, 0, NULL, NULL};
     double m[3], s;
     po_status st;
+    size_t i;
     int k;
-    if (!poi_finite(X, 4 * n))
-        return PO_ENONFINITE;
+    for (i = 0; i < n; i++)
+        if (!poi_finite(X + 4 * (idx ? idx[i] : i), 4))
+            return PO_ENONFINITE;
     src.n = n;
     src.p = X;
+    src.idx = idx;
     if ((st = two_pass(&src, 1, 3, flags, m, &s)) != PO_OK)
         return st;
     c->s = s;
@@ -263,6 +267,26 @@ void poi_condition_F(const poi_cond2 *c1, const poi_cond2 *c2, const double F[9]
         Fc[3 + i] = G[3 + i] / c1->s;
         Fc[6 + i] = c1->c[0] * G[i] + c1->c[1] * G[3 + i] + G[6 + i];
     }
+}
+
+void poi_uncondition_H(const poi_cond2 *c1, const poi_cond2 *c2, const double Hc[9],
+                       double H[9])
+{
+    double T1i[9], T2[9], A[9];
+    poi_cond2_inverse(c1, T1i);
+    poi_cond2_matrix(c2, T2);
+    poi_matmul(3, 3, 3, Hc, T2, A);
+    poi_matmul(3, 3, 3, T1i, A, H);
+}
+
+void poi_condition_H(const poi_cond2 *c1, const poi_cond2 *c2, const double H[9],
+                     double Hc[9])
+{
+    double T1[9], T2i[9], A[9];
+    poi_cond2_matrix(c1, T1);
+    poi_cond2_inverse(c2, T2i);
+    poi_matmul(3, 3, 3, H, T2i, A);
+    poi_matmul(3, 3, 3, T1, A, Hc);
 }
 
 void poi_uncondition_T(const poi_cond2 c[3], const double Tc[27], double T[27])

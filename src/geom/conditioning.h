@@ -40,10 +40,12 @@ typedef struct poi_cond3 {
  * homogeneous points, n×3 (2D) or n×4 (3D). A point is at infinity when its last
  * coordinate is at most 1e-12 of its largest other one. Returns PO_ENONFINITE (a value not
  * finite), PO_EDEGENERATE (a point at infinity without POI_COND_SKIP_INF; no spread),
- * PO_ETOOFEW (no finite point); c untouched on error. Allocates nothing.
+ * PO_ETOOFEW (no finite point); c untouched on error. Allocates nothing. With idx (not
+ * NULL) the 3D points are X + 4·idx[i], i < n: a subset.
  */
 po_status poi_cond2_points(size_t n, const double *x, int flags, poi_cond2 *c);
-po_status poi_cond3_points(size_t n, const double *X, int flags, poi_cond3 *c);
+po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int flags,
+                           poi_cond3 *c);
 
 /*
  * The same for Euclidean image points (u, v) at u + stride·j, j = idx[i] (or i when idx is
@@ -238,6 +240,13 @@ static inline void poi_uncondition_F(const poi_cond2 *c1, const poi_cond2 *c2,
 /* F̃ = T1⁻ᵀ F T2⁻¹, the inverse of poi_uncondition_F (F in conditioned coordinates) */
 void poi_condition_F(const poi_cond2 *c1, const poi_cond2 *c2, const double F[9],
                      double Fc[9]);
+
+/* H = T1⁻¹ H̃ T2 for x1 ≅ H x2 (image 1 conditioned by c1, image 2 by c2), so that
+ * x̃1 ≅ H̃ x̃2; and its inverse H̃ = T1 H T2⁻¹ */
+void poi_uncondition_H(const poi_cond2 *c1, const poi_cond2 *c2, const double Hc[9],
+                       double H[9]);
+void poi_condition_H(const poi_cond2 *c1, const poi_cond2 *c2, const double H[9],
+                     double Hc[9]);
 
 /* T = T̃ ×1 C1ᵀ ×2 C2⁻¹ ×3 C3⁻¹ (EN §6.2: the conditioning of the three images undone),
  * not normalised; T must not alias Tc */
