@@ -26,6 +26,7 @@ public_tests = {
 }
 internal_tests = {
   'one_image' : 'test_one_image.c',
+  'conditioning' : 'test_conditioning.c',
   'linalg' : 'test_linalg.c',
   'kernels' : 'embedded/test_kernels.c',
 }
