@@ -1451,7 +1451,7 @@ static double p_residual(void *user, const double *P, size_t i)
  * the 12×12 normal matrix (or, where its eigenvector would lose accuracy, into a QR factor:
  * linalg.h), P = T₂⁻¹ P̃ T₃, ‖P‖ = 1 with the sign of the start.
  */
-/* the two rows of observation i in p_refit's conditioning (image c2, object m3, s3) */
+/* the two rows of observation i in p_refit's conditioning (image c2, object c3) */
 static void p_rows(const pdata *d, size_t i, const poi_cond2 *c2, const poi_cond3 *c3,
                    double r1[12], double r2[12])
 {
