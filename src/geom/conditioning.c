@@ -23,7 +23,7 @@ static int source_point(const source *s, int e, size_t i, double u[3])
 {
     int k;
     if (s->kind == SRC_HOMOG) {
-        const double *p = s->p + (size_t)(e + 1) * (s->idx ? s->idx[i] : i);
+        const double *p = s->p + (size_t)(e + 1) * i;
         if (poi_cond_at_infinity(p, e + 1))
             return 0;
         for (k = 0; k < e; k++)
@@ -91,6 +91,45 @@ static po_status two_pass(const source *src, int ns, int e, int flags, double c[
     return poi_cond_scale(e, flags, nf, sum, c, s);
 }
 
+/*
+ * two_pass for one source of homogeneous points (dimension e + 1), the common case, without
+ * the per-point dispatch: po_conditioning2/3 and the estimators' image points.
+ */
+static po_status homog_two_pass(size_t n, const double *x, const size_t *idx, int e, int flags,
+                                double c[3], double *s)
+{
+    double sum = 0.0;
+    size_t i, nf = 0, d = (size_t)e + 1;
+    int k;
+    for (k = 0; k < e; k++)
+        c[k] = 0.0;
+    for (i = 0; i < n; i++) {
+        const double *p = x + d * (idx ? idx[i] : i);
+        if (poi_cond_at_infinity(p, e + 1)) {
+            if (flags & POI_COND_SKIP_INF)
+                continue; /* at infinity: no place in a centroid */
+            return PO_EDEGENERATE;
+        }
+        for (k = 0; k < e; k++)
+            c[k] += p[k] / p[e];
+        nf++;
+    }
+    if (nf == 0)
+        return PO_ETOOFEW;
+    for (k = 0; k < e; k++)
+        c[k] /= (double)nf;
+    for (i = 0; i < n; i++) {
+        const double *p = x + d * (idx ? idx[i] : i);
+        double d2 = 0.0;
+        if (poi_cond_at_infinity(p, e + 1))
+            continue;
+        for (k = 0; k < e; k++)
+            d2 += (p[k] / p[e] - c[k]) * (p[k] / p[e] - c[k]);
+        sum += flags & POI_COND_MEAN ? sqrt(d2) : d2;
+    }
+    return poi_cond_scale(e, flags, nf, sum, c, s);
+}
+
 static po_status cond2_from(const source *src, int ns, int flags, poi_cond2 *c)
 {
     double m[3], s;
@@ -105,18 +144,21 @@ static po_status cond2_from(const source *src, int ns, int flags, poi_cond2 *c)
 
 po_status poi_cond2_points(size_t n, const double *x, int flags, poi_cond2 *c)
 {
-    source src = {SRC_HOMOG, 0, 0, NULL, NULL};
+    double m[3], s;
+    po_status st;
     if (!poi_finite(x, 3 * n))
         return PO_ENONFINITE;
-    src.n = n;
-    src.p = x;
-    return cond2_from(&src, 1, flags, c);
+    if ((st = homog_two_pass(n, x, NULL, 2, flags, m, &s)) != PO_OK)
+        return st;
+    c->s = s;
+    c->c[0] = m[0];
+    c->c[1] = m[1];
+    return PO_OK;
 }
 
 po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int flags,
                            poi_cond3 *c)
 {
-    source src = {SRC_HOMOG, 0, 0, NULL, NULL};
     double m[3], s;
     po_status st;
     size_t i;
@@ -124,10 +166,7 @@ po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int fla
     for (i = 0; i < n; i++)
         if (!poi_finite(X + 4 * (idx ? idx[i] : i), 4))
             return PO_ENONFINITE;
-    src.n = n;
-    src.p = X;
-    src.idx = idx;
-    if ((st = two_pass(&src, 1, 3, flags, m, &s)) != PO_OK)
+    if ((st = homog_two_pass(n, X, idx, 3, flags, m, &s)) != PO_OK)
         return st;
     c->s = s;
     for (k = 0; k < 3; k++)
