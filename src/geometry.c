@@ -193,6 +193,8 @@ po_status po_conditioning2(size_t n, const double *x, double T[9])
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
+    if (!poi_finite(x, 3 * n))
+        return PO_ENONFINITE;
     if ((st = poi_cond2_points(n, x, POI_COND_SKIP_INF, &c)) != PO_OK)
         return st;
     poi_cond2_matrix(&c, T);
@@ -208,6 +210,8 @@ po_status po_conditioning3(size_t n, const double *X, double T[16])
         return PO_EINVAL;
     if (n == 0)
         return PO_ETOOFEW;
+    if (!poi_finite(X, 4 * n))
+        return PO_ENONFINITE;
     if ((st = poi_cond3_points(n, X, NULL, POI_COND_SKIP_INF, &c)) != PO_OK)
         return st;
     for (i = 0; i < 16; i++)

@@ -392,7 +392,8 @@ static void degenerate_input(void **state)
 {
     double x[3 * 5], e[2], nanx[6] = {1, 2, 1, NAN, 2, 1};
     double inf[6] = {1, 2, 0, 3, 4, 0}, l[6] = {0, 0, 1, 0, 0, 1}, uv[4] = {1, NAN, 3, 4};
-    poi_cond2 c = {7, {8, 9}}, u;
+    poi_cond2 c = {7, {8, 9}};
+    struct { double s, c[9]; } u;
     poi_cond_acc acc;
     int i;
     (void)state;
@@ -406,7 +407,10 @@ static void degenerate_input(void **state)
     assert_true(c.s == 7 && c.c[0] == 8 && c.c[1] == 9); /* untouched on error */
     assert_int_equal(poi_cond2_points(2, inf, 0, &c), PO_EDEGENERATE);
     assert_int_equal(poi_cond2_points(2, inf, POI_COND_SKIP_INF, &c), PO_ETOOFEW);
-    assert_int_equal(poi_cond2_points(2, nanx, 0, &c), PO_ENONFINITE);
+    /* NaN: a point without Euclidean coordinates (the callers refuse it before, with
+     * PO_ENONFINITE: po_conditioning2 here) */
+    assert_int_equal(poi_cond2_points(2, nanx, 0, &c), PO_EDEGENERATE);
+    assert_int_equal(po_conditioning2(2, nanx, u.c), PO_ENONFINITE);
     assert_int_equal(poi_cond2_points(0, x, 0, &c), PO_ETOOFEW);
     assert_int_equal(poi_cond2_lines(2, l, &c), PO_ETOOFEW); /* lines at infinity */
     assert_false(poi_line_foot2(l, e));

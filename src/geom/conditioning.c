@@ -45,7 +45,8 @@ po_status poi_cond_scale(int e, int flags, size_t n, double sum, const double *c
     double big = 0.0, nn = (double)n, spread;
     int k;
     for (k = 0; k < e; k++)
-        big = fmax(big, fabs(c[k]));
+        if (fabs(c[k]) > big)
+            big = fabs(c[k]);
     spread = flags & POI_COND_MEAN ? sum / nn : sqrt(sum / nn);
     if (!(spread > POI_COND_TOL * big) || !(sum > 0.0) || !isfinite(sum))
         return PO_EDEGENERATE;
@@ -91,27 +92,48 @@ static po_status two_pass(const source *src, int ns, int e, int flags, double c[
     return poi_cond_scale(e, flags, nf, sum, c, s);
 }
 
-/*
- * two_pass for one source of homogeneous points (dimension e + 1), the common case, without
- * the per-point dispatch: po_conditioning2/3 and the estimators' image points.
- */
-static po_status homog_two_pass(size_t n, const double *x, const size_t *idx, int e, int flags,
-                                double c[3], double *s)
+/* the Euclidean point u of point j (homogeneous: dimension e + 1, else e); with check, 0
+ * when it has none (at infinity; Euclidean: not finite) */
+static inline int point_at(const double *x, size_t stride, size_t j, int e, int homog,
+                           int check, double u[3])
 {
-    double sum = 0.0;
-    size_t i, nf = 0, d = (size_t)e + 1;
+    const double *p = x + stride * j;
+    int k;
+    if (homog) {
+        if (check && poi_cond_at_infinity(p, e + 1))
+            return 0;
+        for (k = 0; k < e; k++)
+            u[k] = p[k] / p[e];
+        return 1;
+    }
+    for (k = 0; k < e; k++)
+        u[k] = p[k];
+    return !check || (e == 2 ? isfinite(u[0]) && isfinite(u[1]) : poi_finite(u, (size_t)e));
+}
+
+/*
+ * two_pass for one array of points (point j at x + stride·j, j = idx[i] or i), the common
+ * case, without the per-point dispatch over sources; inline, so that each caller gets its
+ * own copy for its constant e and kind, the loops over k unrolled (po_conditioning2/3, the
+ * estimators' image points, the robust models' subsets).
+ */
+static inline po_status points_two_pass(size_t n, const double *x, size_t stride,
+                                        const size_t *idx, int e, int homog, int flags,
+                                        double c[3], double *s)
+{
+    double u[3], sum = 0.0;
+    size_t i, nf = 0;
     int k;
     for (k = 0; k < e; k++)
         c[k] = 0.0;
     for (i = 0; i < n; i++) {
-        const double *p = x + d * (idx ? idx[i] : i);
-        if (poi_cond_at_infinity(p, e + 1)) {
+        if (!point_at(x, stride, idx ? idx[i] : i, e, homog, 1, u)) {
             if (flags & POI_COND_SKIP_INF)
                 continue; /* at infinity: no place in a centroid */
             return PO_EDEGENERATE;
         }
         for (k = 0; k < e; k++)
-            c[k] += p[k] / p[e];
+            c[k] += u[k];
         nf++;
     }
     if (nf == 0)
@@ -119,12 +141,12 @@ static po_status homog_two_pass(size_t n, const double *x, const size_t *idx, in
     for (k = 0; k < e; k++)
         c[k] /= (double)nf;
     for (i = 0; i < n; i++) {
-        const double *p = x + d * (idx ? idx[i] : i);
         double d2 = 0.0;
-        if (poi_cond_at_infinity(p, e + 1))
+        /* (without POI_COND_SKIP_INF pass 1 has seen every point finite) */
+        if (!point_at(x, stride, idx ? idx[i] : i, e, homog, flags & POI_COND_SKIP_INF, u))
             continue;
         for (k = 0; k < e; k++)
-            d2 += (p[k] / p[e] - c[k]) * (p[k] / p[e] - c[k]);
+            d2 += (u[k] - c[k]) * (u[k] - c[k]);
         sum += flags & POI_COND_MEAN ? sqrt(d2) : d2;
     }
     return poi_cond_scale(e, flags, nf, sum, c, s);
@@ -146,9 +168,7 @@ po_status poi_cond2_points(size_t n, const double *x, int flags, poi_cond2 *c)
 {
     double m[3], s;
     po_status st;
-    if (!poi_finite(x, 3 * n))
-        return PO_ENONFINITE;
-    if ((st = homog_two_pass(n, x, NULL, 2, flags, m, &s)) != PO_OK)
+    if ((st = points_two_pass(n, x, 3, NULL, 2, 1, flags, m, &s)) != PO_OK)
         return st;
     c->s = s;
     c->c[0] = m[0];
@@ -161,12 +181,8 @@ po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int fla
 {
     double m[3], s;
     po_status st;
-    size_t i;
     int k;
-    for (i = 0; i < n; i++)
-        if (!poi_finite(X + 4 * (idx ? idx[i] : i), 4))
-            return PO_ENONFINITE;
-    if ((st = homog_two_pass(n, X, idx, 3, flags, m, &s)) != PO_OK)
+    if ((st = points_two_pass(n, X, 4, idx, 3, 1, flags, m, &s)) != PO_OK)
         return st;
     c->s = s;
     for (k = 0; k < 3; k++)
@@ -177,12 +193,14 @@ po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int fla
 po_status poi_cond2_euclid(size_t n, const double *u, size_t stride, const size_t *idx,
                            int flags, poi_cond2 *c)
 {
-    source src = {SRC_EUCLID, 0, 0, NULL, NULL};
-    src.n = n;
-    src.stride = stride;
-    src.p = u;
-    src.idx = idx;
-    return cond2_from(&src, 1, flags, c);
+    double m[3], s;
+    po_status st;
+    if ((st = points_two_pass(n, u, stride, idx, 2, 0, flags, m, &s)) != PO_OK)
+        return st;
+    c->s = s;
+    c->c[0] = m[0];
+    c->c[1] = m[1];
+    return PO_OK;
 }
 
 po_status poi_cond2_lines(size_t n, const double *l, poi_cond2 *c)

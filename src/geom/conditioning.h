@@ -38,10 +38,11 @@ typedef struct poi_cond3 {
 /*
  * Two-pass conditioning (centroid, then the spread about it: no cancellation) of
  * homogeneous points, n×3 (2D) or n×4 (3D). A point is at infinity when its last
- * coordinate is at most 1e-12 of its largest other one. Returns PO_ENONFINITE (a value not
- * finite), PO_EDEGENERATE (a point at infinity without POI_COND_SKIP_INF; no spread),
- * PO_ETOOFEW (no finite point); c untouched on error. Allocates nothing. With idx (not
- * NULL) the 3D points are X + 4·idx[i], i < n: a subset.
+ * coordinate is at most 1e-12 of its largest other one. The values must be finite (the
+ * callers check them once, before: a NaN makes its point one at infinity, an infinity
+ * leaves no spread). Returns PO_EDEGENERATE (a point at infinity without
+ * POI_COND_SKIP_INF; no spread), PO_ETOOFEW (no finite point); c untouched on error.
+ * Allocates nothing. With idx (not NULL) the 3D points are X + 4·idx[i], i < n: a subset.
  */
 po_status poi_cond2_points(size_t n, const double *x, int flags, poi_cond2 *c);
 po_status poi_cond3_points(size_t n, const double *X, const size_t *idx, int flags,
@@ -114,11 +115,14 @@ po_status poi_cond_acc_finish3(const poi_cond_acc *a, poi_cond3 *c);
  * at most 1e-12 of its largest other one (or not a number) */
 static inline int poi_cond_at_infinity(const double *p, int dim)
 {
-    double m = 0.0;
+    double w = fabs(p[dim - 1]);
     int k;
-    for (k = 0; k + 1 < dim; k++)
-        m = fmax(m, fabs(p[k]));
-    return !(fabs(p[dim - 1]) > 1e-12 * m);
+    if (!(w > 0.0))
+        return 1;
+    for (k = 0; k + 1 < dim; k++) /* |w| > 1e-12 max|p_k|, without a call to fmax */
+        if (!(w > 1e-12 * fabs(p[k])))
+            return 1;
+    return 0;
 }
 
 /* foot point of the image line l on the normal through the origin; 0 for the line at
