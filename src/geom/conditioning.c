@@ -40,6 +40,20 @@ static int source_point(const source *s, int e, size_t i, double u[3])
     }
 }
 
+po_status poi_cond_scale(int e, int flags, size_t n, double sum, const double *c, double *s)
+{
+    double big = 0.0, nn = (double)n, spread;
+    int k;
+    for (k = 0; k < e; k++)
+        if (fabs(c[k]) > big)
+            big = fabs(c[k]);
+    spread = flags & POI_COND_MEAN ? sum / nn : sqrt(sum / nn);
+    if (!(spread > POI_COND_TOL * big) || !(sum > 0.0) || !isfinite(sum))
+        return PO_EDEGENERATE;
+    *s = flags & POI_COND_MEAN ? sqrt((double)e) * nn / sum : sqrt((double)e * nn / sum);
+    return PO_OK;
+}
+
 /*
  * The two passes over the sources: the centroid c of their points, then the spread about
  * it. PO_EDEGENERATE for a point left out without POI_COND_SKIP_INF, PO_ETOOFEW for none.

@@ -60,23 +60,9 @@ po_status poi_cond2_euclid(size_t n, const double *u, size_t stride, const size_
  * The scale of n points (dimension e) about their centroid c from their summed spread,
  * Σ|x − c|² (RMS) or, with POI_COND_MEAN, Σ|x − c|: s = √(e n / Σ|x − c|²) or √e n / Σ|x − c|,
  * for a caller that sums the spread in a pass of its own (the 8-point F); PO_EDEGENERATE
- * when the spread is at most POI_COND_TOL of c's largest coordinate. Inline: the 7- and
- * 8-point F call it per estimate.
+ * when the spread is at most POI_COND_TOL of c's largest coordinate.
  */
-static inline po_status poi_cond_scale(int e, int flags, size_t n, double sum, const double *c,
-                                       double *s)
-{
-    double big = 0.0, nn = (double)n, spread;
-    int k;
-    for (k = 0; k < e; k++)
-        if (fabs(c[k]) > big)
-            big = fabs(c[k]);
-    spread = flags & POI_COND_MEAN ? sum / nn : sqrt(sum / nn);
-    if (!(spread > POI_COND_TOL * big) || !(sum > 0.0) || !isfinite(sum))
-        return PO_EDEGENERATE;
-    *s = flags & POI_COND_MEAN ? sqrt((double)e) * nn / sum : sqrt((double)e * nn / sum);
-    return PO_OK;
-}
+po_status poi_cond_scale(int e, int flags, size_t n, double sum, const double *c, double *s);
 
 /* RMS conditioning of the foot points of n image lines (the point of l nearest the origin);
  * lines at infinity are left out; PO_ETOOFEW with fewer than two feet */
