@@ -154,13 +154,18 @@ static inline int poi_line_foot3(const double L[6], double e[3])
     return 1;
 }
 
-/* x̃ = T x of a finite homogeneous image point, Euclidean (w̃ = 1); w = 1 needs no division */
+/* x̃ = T x of a finite homogeneous image point, Euclidean (w̃ = 1); w = 1 needs no division,
+ * and any other w one (the hot loops of the 8-point F and the trifocal rows) */
 static inline void poi_cond2_apply(const poi_cond2 *c, const double x[3], double y[3])
 {
-    double u = x[0], v = x[1];
-    if (x[2] != 1.0) {
-        u /= x[2];
-        v /= x[2];
+    double u, v;
+    if (x[2] == 1.0) {
+        u = x[0];
+        v = x[1];
+    } else {
+        double iw = 1.0 / x[2];
+        u = x[0] * iw;
+        v = x[1] * iw;
     }
     y[0] = c->s * (u - c->c[0]);
     y[1] = c->s * (v - c->c[1]);
