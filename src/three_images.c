@@ -650,7 +650,7 @@ static void accumulate(const tri_input *in, int pts, int lines, const double *T,
             for (k = 0; k < 3; k++)
                 /* conditioned and Euclidean-normalised (w = 1): the constraint rows then
                  * measure coordinates, all points on one scale */
-                poi_cond2_apply(&in->c[k], in->x[k] + 3 * n, y[k]);
+                poi_cond2_apply_affine(&in->c[k], in->x[k] + 3 * n, y[k]);
             acc_point(sk, y[0], y[1], y[2], T, sig);
         }
     if (lines)

@@ -69,7 +69,7 @@ typedef struct ml_lblock {
 static void observed(const ml_problem *pb, int k, size_t i, double z[2])
 {
     double y[3];
-    poi_cond2_apply(&pb->c[k], pb->x[k] + 3 * i, y);
+    poi_cond2_apply_affine(&pb->c[k], pb->x[k] + 3 * i, y);
     z[0] = y[0];
     z[1] = y[1];
 }

@@ -172,6 +172,20 @@ static inline void poi_cond2_apply(const poi_cond2 *c, const double x[3], double
     y[2] = 1.0;
 }
 
+/*
+ * The same as s x/w − s c (the matrix T applied as it stands), for the trifocal estimates:
+ * their Levenberg–Marquardt iterations stop after a number of steps that depends on the last
+ * bit of the conditioned points (measured on the bench scene: 42 instead of 29 steps, 1.4×
+ * the time, with s (x/w − c)), so they keep the rounding they were tuned with.
+ */
+static inline void poi_cond2_apply_affine(const poi_cond2 *c, const double x[3], double y[3])
+{
+    double t0 = -c->s * c->c[0], t1 = -c->s * c->c[1];
+    y[0] = c->s * x[0] / x[2] + t0;
+    y[1] = c->s * x[1] / x[2] + t1;
+    y[2] = 1.0;
+}
+
 /* ũ = s (u − c) of a Euclidean image point */
 static inline void poi_cond2_apply_euclid(const poi_cond2 *c, const double u[2], double y[2])
 {
