@@ -11,6 +11,7 @@ porient_sources = files(
   'status.c',
   'geometry.c',
   'camera.c',
+  'geom/conditioning.c',
   'one_image.c',
   'two_images.c',
   'relative.c',
@@ -48,8 +49,8 @@ endif
 
 # src/ itself is on the include path, so that a file of a part folder includes
 # "internal.h" and the other parts' headers by name; src/la too, whose small-kernel
-# headers are included by name from every folder
-porient_src_inc = include_directories('.', 'la')
+# headers are included by name from every folder, and src/geom (the conditioning module)
+porient_src_inc = include_directories('.', 'la', 'geom')
 # -Dpython_package=true (pyproject.toml's wheel build): the shared library goes into the
 # Python package itself, beside the module that loads it (a ctypes binding has no extension
 # module whose RPATH meson-python could point at a relocated libdir)

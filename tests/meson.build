@@ -30,6 +30,7 @@ public_tests = {
 }
 internal_tests = {
   'one_image' : 'test_one_image.c',
+  'conditioning' : 'test_conditioning.c',
   'linalg' : 'test_linalg.c',
   'lm' : 'test_lm.c',
   'la_small' : 'test_la_small.c',
