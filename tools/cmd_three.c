@@ -21,7 +21,7 @@ static void transfer_residuals(const double T[27], size_t np, const double *p, d
     for (k = 0; k < np; k++) {
         const double *x1 = p + 3 * k, *x2 = p + 3 * (np + k), *x3 = p + 3 * (2 * np + k);
         double t[3];
-        r[k] = NAN;
+        r[k] = (double)NAN;
         if (po_trifocal_transfer(T, x1, x2, t) == PO_OK && t[2] != 0.0)
             r[k] = hypot(t[0] / t[2] - x3[0], t[1] / t[2] - x3[1]);
     }

@@ -40,7 +40,7 @@ static void sampson_residuals(const double F[9], size_t n, const double *x1,
     size_t k;
     for (k = 0; k < n; k++)
         if (po_sampson_distance(F, x1 + 3 * k, x2 + 3 * k, &r[k]) != PO_OK)
-            r[k] = NAN;
+            r[k] = (double)NAN;
 }
 
 int pt_cmd_fundamental(int argc, char **argv)
