@@ -465,19 +465,19 @@ static int f_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     double Fc[9], G[9], F0[9];
     poi_cond2 c1, c2;
     if (k < 8)
-        return 1;
+        return PO_EDEGENERATE;
     c1 = d->c1;
     c2 = d->c2;
     /* the current F, conditioned, starts the inverse iteration of the weighted 8-point */
     poi_condition_F(&c1, &c2, F, F0);
     if (poi_fundamental_8pt_w(k, d->cuv, idx, w, F0, Fc) != PO_OK)
-        return 1;
+        return PO_EDEGENERATE;
     poi_enforce_rank2(Fc); /* EN §5.2: the rank-2 step of po_fundamental_8pt */
     poi_uncondition_F(&c1, &c2, Fc, G);
     if (!poi_normalize_signed(G, 9) || !poi_finite(G, 9))
-        return 1;
+        return PO_EDEGENERATE;
     memcpy(F, G, sizeof G);
-    return 0;
+    return PO_OK;
 }
 
 /* H x2 → Euclidean point of image 1, squared distance to x1 (NaN-safe: +∞) */
@@ -1051,7 +1051,7 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     int i, j, l, rq;
     if (k < 6 || po_essential_project(EF, E) != PO_OK ||
         poi_svd(3, 3, E, sv, U, Vt) != PO_OK)
-        return 1;
+        return PO_EDEGENERATE;
     /* E = U diag(1,1,0) Vᵀ = S(t) R with t = u3, R = U W Vᵀ (det +1), up to sign */
     for (i = 0; i < 3; i++)
         t0[i] = U[3 * i + 2];
@@ -1125,12 +1125,12 @@ static int e_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         }
     }
     if (!poi_normalize_signed(E, 9) || !poi_finite(E, 9))
-        return 1;
+        return PO_EDEGENERATE;
     for (i = 0; i < 9; i++)
         E[i] *= sqrt(2.0);
     memcpy(EF, E, sizeof E);
     e_to_f(d, E, EF + 9);
-    return 0;
+    return PO_OK;
 }
 
 /* K1⁻¹, K2⁻¹ (PO_EDEGENERATE for a singular K) */
@@ -1309,23 +1309,23 @@ static int p_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     int a;
     if (k < 6 || !subset_cond(d->uv, 2, 0, k, idx, &ps.c2) ||
         poi_cond3_points(k, d->X, idx, POI_COND_SKIP_INF, &ps.c3) != PO_OK)
-        return 1;
+        return PO_EDEGENERATE;
     /* the weighted DLT of po_dlt on the subset so conditioned */
     ps.d = d;
     ps.idx = idx;
     if (poi_dlt_w(k, p_row, &ps, w, Z) != PO_OK)
-        return 1;
+        return PO_EDEGENERATE;
     poi_uncondition_P(&ps.c2, &ps.c3, Z, Pt); /* P = T₂⁻¹ P̃ T₃ */
     q = poi_norm(Pt, 12);
     if (!(q > 0.0) || !poi_finite(Pt, 12))
-        return 1;
+        return PO_EDEGENERATE;
     for (a = 0; a < 12; a++)
         dot += Pt[a] * P[a];
     if (dot < 0.0)
         q = -q;
     for (a = 0; a < 12; a++)
         P[a] = Pt[a] / q;
-    return 0;
+    return PO_OK;
 }
 
 static void p_setup(void *user, const builtin_in *in, size_t n, double *scratch,
@@ -1452,9 +1452,9 @@ static int t_refit(void *user, size_t k, const size_t *idx, const double *w, dou
         m++;
     }
     if (m < 7 || po_trifocal_linear(m, a, b, c, 0, NULL, NULL, NULL, Tn) != PO_OK)
-        return 1;
+        return PO_EDEGENERATE;
     memcpy(T, Tn, sizeof Tn);
-    return 0;
+    return PO_OK;
 }
 
 static void t_setup(void *user, const builtin_in *in, size_t n, double *scratch,

@@ -29,7 +29,8 @@ def test_library_of_another_version_is_refused(monkeypatch):
     both versions (here: the package pretends to be 9.9.9)."""
     path = _lib.lib._name
     monkeypatch.setattr(_lib, "PACKAGE_VERSION", "9.9.9")
-    with pytest.raises(OSError, match=r"libporient 0\.1\.0, but this package is 9\.9\.9"):
+    real = re.escape(porient.version())
+    with pytest.raises(OSError, match=rf"libporient {real}, but this package is 9\.9\.9"):
         _lib._open(path)
 
 

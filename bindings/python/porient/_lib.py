@@ -202,11 +202,7 @@ def mat(x: ArrayLike, rows: int, cols: int, name: str = "argument") -> NDArray[n
     """A contiguous float64 (rows, cols) copy of x, which must have that shape: a matrix of
     another shape with the same number of entries (a (4,3) array for a 3×4 P, a flat 9-vector
     for F) is an error, not silently reshaped."""
-    a = np.asarray(x, dtype=np.float64)
-    if a.shape != (rows, cols):
-        raise InvalidArgumentError(f"{name} must be a ({rows},{cols}) matrix, got shape "
-                                   f"{a.shape}", 1)
-    return np.array(a, dtype=np.float64, order="C")
+    return matrix(x, (rows, cols), name).reshape(rows, cols)  # one shape check: matrix
 
 
 def matrix(x: ArrayLike, shape: Sequence[int], name: str = "argument") -> NDArray[np.float64]:
