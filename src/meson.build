@@ -7,34 +7,13 @@ if get_option('stdio').disabled()
   add_project_arguments('-DPORIENT_NO_STDIO', language : 'c')
 endif
 
-porient_sources = files(
-  'status.c',
-  'geometry.c',
-  'camera.c',
-  'geom/conditioning.c',
-  'one_image.c',
-  'two_images.c',
-  'relative.c',
-  'three_images.c',
-  'three_images_optimal.c',
-  'linalg_common.c',
-  'la/lm.c',
-  'robust.c',
-  'robust_models.c',
-)
+porient_sources = files('status.c')
 # the part folders (src/LAYERS): each lists its sources in its own meson.build
-subdir('io')
-porient_sources += io_sources
-# poi_svd/poi_eig_sym come from LAPACKE (linalg.c) or from the built-in Jacobi kernels
-# (linalg_builtin.c). With LAPACK nothing calls the kernels, so they are left out of the
-# library (tools/check-reachable.sh fails on unreachable code); tests/embedded/test_kernels.c
-# compiles them itself to compare them with LAPACK.
-linalg_builtin_src = files('linalg_builtin.c')
-if use_lapack
-  porient_sources += files('linalg.c')
-else
-  porient_sources += files('linalg_nolapack.c') + linalg_builtin_src
-endif
+foreach part : ['la', 'geom', 'one', 'two', 'three', 'robust', 'models', 'io']
+  subdir(part)
+endforeach
+porient_sources += (la_sources + geom_sources + one_sources + two_sources + three_sources
+  + robust_sources + models_sources + io_sources)
 
 map_file = files('porient.map')[0]
 map_path = meson.current_source_dir() / 'porient.map'
@@ -47,10 +26,10 @@ if get_option('b_sanitize') == 'none'
   porient_link_args += cc.get_supported_link_arguments(['-Wl,--no-undefined'])
 endif
 
-# src/ itself is on the include path, so that a file of a part folder includes
-# "internal.h" and the other parts' headers by name; src/la too, whose small-kernel
-# headers are included by name from every folder, and src/geom (the conditioning module)
-porient_src_inc = include_directories('.', 'la', 'geom')
+# src/ and every part folder are on the include path, so that a file includes "internal.h"
+# and the headers of the parts it may use (src/LAYERS) by name
+porient_src_inc = include_directories('.', 'la', 'geom', 'one', 'two', 'three', 'robust',
+  'models', 'io')
 # -Dpython_package=true (pyproject.toml's wheel build): the shared library goes into the
 # Python package itself, beside the module that loads it (a ctypes binding has no extension
 # module whose RPATH meson-python could point at a relocated libdir)
@@ -75,7 +54,7 @@ porient_dep = declare_dependency(link_with : porient_lib.get_shared_lib(),
 porient_static_dep = declare_dependency(link_with : porient_lib.get_static_lib(),
   include_directories : inc, dependencies : [lapack_deps, m_dep])
 # tests of internals (linalg) link the static library and include src/
-porient_internal_inc = [porient_src_inc, include_directories('io')]
+porient_internal_inc = porient_src_inc
 
 
 pkg = import('pkgconfig')

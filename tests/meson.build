@@ -10,16 +10,16 @@ test_c_args = cc.get_supported_arguments(['-Wno-double-promotion'])
 testutil = static_library('testutil', 'testutil.c',
   include_directories : inc, dependencies : [cmocka_dep, m_dep])
 
-# One CMocka program per source file. Public-API tests link the shared library (what
+# One CMocka program per source file, in the folder of its part (src/LAYERS). Public-API tests link the shared library (what
 # users get); tests of internals link the static one.
 public_tests = {
-  'three_images' : 'test_three_images.c',
+  'three_images' : 'three/test_three_images.c',
   'status' : 'test_status.c',
-  'geometry' : 'test_geometry.c',
-  'camera' : 'test_camera.c',
-  'two_images' : 'test_two_images.c',
-  'relative' : 'test_relative.c',
-  'robust' : 'test_robust.c',
+  'geometry' : 'geom/test_geometry.c',
+  'camera' : 'geom/test_camera.c',
+  'two_images' : 'two/test_two_images.c',
+  'relative' : 'two/test_relative.c',
+  'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',
   'print' : 'io/test_print.c',
@@ -29,11 +29,11 @@ public_tests = {
   'fuzz_findings' : 'test_fuzz_findings.c',
 }
 internal_tests = {
-  'one_image' : 'test_one_image.c',
-  'conditioning' : 'test_conditioning.c',
-  'linalg' : 'test_linalg.c',
-  'lm' : 'test_lm.c',
-  'la_small' : 'test_la_small.c',
+  'one_image' : 'one/test_one_image.c',
+  'conditioning' : 'geom/test_conditioning.c',
+  'linalg' : 'la/test_linalg.c',
+  'lm' : 'la/test_lm.c',
+  'la_small' : 'la/test_la_small.c',
   'kernels' : 'embedded/test_kernels.c',
 }
 

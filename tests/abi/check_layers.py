@@ -137,6 +137,8 @@ def check_calls(objs, owner, reach, errors):
 
 def check_includes(root, owner, reach, errors):
     n = 0
+    folders = sorted(os.path.relpath(d, root) + '/'
+                     for d in glob.glob(os.path.join(root, 'src', '*', '')))
     for f in sorted(x for x in owner if x.startswith('src/')):
         with open(os.path.join(root, f)) as src:
             for no, line in enumerate(src, 1):
@@ -144,8 +146,9 @@ def check_includes(root, owner, reach, errors):
                 if words[:2] != ['#', 'include'] or len(words) < 3 or words[2][0] != '"':
                     continue
                 name = words[2].strip('"')
-                cands = [os.path.normpath(os.path.join(os.path.dirname(f), name)),
-                         'src/' + name, 'src/la/' + name, 'src/geom/' + name, 'include/' + name]
+                # the include path of src/meson.build: src/ and every part folder
+                cands = ([os.path.normpath(os.path.join(os.path.dirname(f), name)), 'src/' + name]
+                         + [d + name for d in folders] + ['include/' + name])
                 hit = next((c for c in cands if os.path.exists(os.path.join(root, c))), None)
                 if hit is None:
                     errors.append(f"{f}:{no}: includes {name}, not found in src/ or include/")
