@@ -1,13 +1,24 @@
-/* Private interface of two_images.c: the pieces of the F estimators that the robust
- * engine shares (the 7-point core, the rank-2 step, the sign convention). */
+/* Private interface of part two: the pieces of the F estimators that the files of the part
+ * and the robust engine share (the 7-point core, the rank-2 step, the sign convention, the
+ * conditioning). */
 #ifndef PORIENT_TWO_IMAGES_INTERNAL_H
 #define PORIENT_TWO_IMAGES_INTERNAL_H
 
 #include <stddef.h>
 
+#include "conditioning.h"
+
 /* Scale n values to unit norm with the entry of largest magnitude positive (the library's
  * sign of F and E). Returns 0, leaving M unchanged, when M = 0 or not finite. */
 int poi_normalize_signed(double *M, size_t n);
+
+/* Unit null vectors of a 3×3 F: e1ᵀ F = 0, F e2 = 0 (epipolar.c, signs not fixed);
+ * PO_EDEGENERATE if rank F < 2. */
+po_status poi_null_vectors_F(const double F[9], double e1[3], double e2[3]);
+
+/* E scaled to ‖E‖ = √2 with the entry of largest magnitude positive (essential.c): the
+ * library's normalisation of E (include/porient/relative.h). */
+void poi_essential_scale(double E[9]);
 
 /* EN §5.2 steps 1–3: F := the nearest rank-2 matrix (Frobenius), in place; the smallest
  * singular triple by a 3×3 one-sided Jacobi SVD. */
@@ -25,6 +36,14 @@ int poi_normal9_null(const double M[81], double f[9]);
  * factor, no convergence, a small λ2) goes to poi_normal9_null. 1 on success.
  */
 int poi_normal9_null_warm(const double M[81], const double f0[9], double f[9]);
+
+/*
+ * The Hartley conditioning of the 8-point algorithm for both images of n correspondences
+ * (centroid to the origin, mean distance √2, two_images.c), as conditioning.h's poi_cond2.
+ * PO_EDEGENERATE (points at infinity, all points coincident), PO_ENONFINITE.
+ */
+po_status poi_fundamental_condition(size_t n, const double *x1, const double *x2, poi_cond2 *c1,
+                                    poi_cond2 *c2);
 
 /*
  * The weighted 8-point of the robust F refit: f (unit, conditioned, rank not enforced) the
