@@ -1,7 +1,10 @@
 /*
  * The robust engine (EN §7, DE §1, DE §3.2): RANSAC / MSAC / LMedS over the
- * plug-in model interface of robust.h, with PROSAC sampling, LO-RANSAC and M-estimator IRLS.
- * The built-in models (F, E, P, T) live in robust_models.c.
+ * plug-in model interface of robust.h, with SPRT, PROSAC sampling and LO-RANSAC: one
+ * algorithm, kept in one file because its parts share the engine's state and its inner
+ * loops. Its pieces that stand alone: rng.c (the PRNG), options.c (options, the model
+ * check, workspace sizes), mestimator.c (ρ, the IRLS weights, IRLS). The built-in models
+ * (F, E, P, T) live in src/models/.
  */
 #include <math.h>
 #include <stddef.h>
@@ -12,17 +15,12 @@
 #include "robust_internal.h"
 #include "porient/robust.h"
 
-#define MAX_SAMPLE 64
-#define MAX_DIM 256
-#define MAX_MODELS 64
 #define LO_REPS 8          /* least inner RANSAC samples of the final local optimisation */
 #define LO_FINAL_REPS 32   /* most inner samples per round of the final local optimisation */
 #define LO_FINAL_ROUNDS 10 /* most rounds of the final local optimisation */
 #define LO_FINAL_SHARE 16  /* its inner samples: at most one per this many samples drawn */
 #define LO_POLISH 2        /* IRLS steps after each inner refit */
 #define LO_ITER 10         /* most least-squares refits of the inliers per lo_iterate */
-#define ALIGN 16
-#define CHUNK 64           /* residuals computed per batch in the scoring passes */
 #define PROSAC_BETA 0.05   /* PROSAC: chance that a random match supports a wrong model */
 #define PROSAC_PSI 0.05    /* PROSAC: admitted chance that the support is random */
 #define PROSAC_EXACT 128   /* PROSAC: exact binomial tail up to this many points */
@@ -35,257 +33,11 @@
 #define RESCUE_SHARE 0.7   /* a runner-up with this share of the best's inliers is refitted */
 #define NO_MODEL_SAMPLES 10000 /* samples without any model before a run gives up (PO_STOP_NO_MODEL) */
 
-/* ---- PRNG: xoshiro256** seeded by splitmix64 (Blackman & Vigna), no global state ---- */
-
-static uint64_t splitmix64(uint64_t *x)
-{
-    uint64_t z = (*x += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-}
-
-void poi_rng_seed(poi_rng *r, unsigned long seed)
-{
-    uint64_t x = (uint64_t)seed;
-    int i;
-    for (i = 0; i < 4; i++)
-        r->s[i] = splitmix64(&x);
-}
-
-static uint64_t rotl(uint64_t x, int k)
-{
-    return (x << k) | (x >> (64 - k));
-}
-
-static uint64_t rng_next(poi_rng *r)
-{
-    uint64_t *s = r->s;
-    uint64_t result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return result;
-}
-
-/* uniform integer in [0, n), n ≥ 1 (53-bit fraction times n: bias below 2^-40 for n < 2^13) */
-size_t poi_rng_below(poi_rng *r, size_t n)
-{
-    double u = (double)(rng_next(r) >> 11) * (1.0 / 9007199254740992.0);
-    size_t k = (size_t)(u * (double)n);
-    return k < n ? k : n - 1;
-}
-
-/* ---- options ---- */
-
-void po_robust_options_init(po_robust_options *opt)
-{
-    if (!opt)
-        return;
-    memset(opt, 0, sizeof *opt);
-    opt->size = sizeof *opt;
-    opt->threshold = 1.0;
-    opt->confidence = 0.999;
-    opt->max_iterations = 0; /* automatic, sized by the confidence (auto_cap) */
-    opt->seed = 0x5eedUL;
-    opt->scoring = PO_SCORE_MSAC;
-    opt->local_optimization = 1;
-    opt->mestimator = PO_MEST_TUKEY;
-    opt->mestimator_scale = 0.0;
-    opt->degeneracy = 1;
-    opt->sprt = 1;
-}
-
-/* Defaults overwritten by the fields the caller's size covers (ABI growth, robust.h). */
-po_status poi_robust_resolve(const po_robust_options *in, po_robust_options *o)
-{
-    po_robust_options_init(o);
-    if (in) {
-        size_t s = in->size < sizeof *o ? in->size : sizeof *o;
-        if (in->size < sizeof(size_t))
-            return PO_EINVAL;
-        memcpy(o, in, s);
-        o->size = sizeof *o;
-    }
-    if (!(o->threshold > 0.0) || !isfinite(o->threshold) || !(o->confidence > 0.0) ||
-        !(o->confidence < 1.0) || o->scoring < PO_SCORE_MSAC ||
-        o->scoring > PO_SCORE_LMEDS || o->mestimator < PO_MEST_NONE ||
-        o->mestimator > PO_MEST_TUKEY || !(o->mestimator_scale >= 0.0) ||
-        !isfinite(o->mestimator_scale))
-        return PO_EINVAL;
-    return PO_OK;
-}
-
-/* the size of a po_robust_model compiled against the header before the residuals hook */
-#define MODEL_SIZE_0 offsetof(po_robust_model, residuals)
-
-static int model_valid(const po_robust_model *m)
-{
-    return m && m->size >= MODEL_SIZE_0 && m->sample_size >= 1 &&
-           m->sample_size <= MAX_SAMPLE && m->model_dim >= 1 && m->model_dim <= MAX_DIM &&
-           m->max_models >= 1 && m->max_models <= MAX_MODELS && m->minimal && m->residual &&
-           (m->min_refit == 0 || m->min_refit >= m->sample_size);
-}
-
-static size_t round_up(size_t b)
-{
-    return (b + ALIGN - 1) / ALIGN * ALIGN;
-}
-
-/* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
- * inl, idx and PROSAC's quality order), then the best model's inlier flags; 0 when n is
- * so large that the byte count would not fit in size_t (dim ≤ MAX_DIM, max_models ≤
- * MAX_MODELS bound the fixed part) */
-size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
-{
-    const size_t per = 2 * sizeof(double) + 4 * sizeof(size_t) + 1;
-    const size_t fixed = sizeof(double) * (max_models + 4) * dim + 4 * ALIGN;
-    if (n > (SIZE_MAX - fixed) / per)
-        return 0;
-    return round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
-           round_up(sizeof(size_t) * 4 * n) + round_up(n) + ALIGN;
-}
-
-/* the caller's model with the fields beyond its size NULL (ABI growth, robust.h): the
- * engine reads the copy only */
-static void model_read(const po_robust_model *in, po_robust_model *out)
-{
-    memset(out, 0, sizeof *out);
-    memcpy(out, in, in->size >= sizeof *out ? sizeof *out : MODEL_SIZE_0);
-}
-
-/* po_robust_workspace_size for a caller's model (0 if invalid); its NULL case, the
- * built-in models, is answered in robust_models.c: the engine does not know its models */
-size_t poi_model_workspace(const po_robust_model *model, size_t n)
-{
-    if (!model_valid(model))
-        return 0;
-    return poi_engine_workspace(model->model_dim, model->max_models, n);
-}
-
-/* ---- M-estimators (Rousseeuw & Leroy): ρ(r) and the IRLS weight ψ(r)/r, r ≥ 0 ---- */
-
-static double m_rho(int est, double r2, double c)
-{
-    double c2 = c * c, u2 = r2 / c2;
-    switch (est) {
-    case PO_MEST_HUBER:
-        return u2 <= 1.0 ? 0.5 * r2 : c * sqrt(r2) - 0.5 * c2;
-    case PO_MEST_CAUCHY:
-        return 0.5 * c2 * log1p(u2);
-    case PO_MEST_TUKEY:
-        if (u2 >= 1.0)
-            return c2 / 6.0;
-        return c2 / 6.0 * (1.0 - (1.0 - u2) * (1.0 - u2) * (1.0 - u2));
-    default:
-        return 0.5 * r2;
-    }
-}
-
-static double m_weight(int est, double r2, double c)
-{
-    double u2 = r2 / (c * c);
-    switch (est) {
-    case PO_MEST_HUBER:
-        return u2 <= 1.0 ? 1.0 : 1.0 / sqrt(u2);
-    case PO_MEST_CAUCHY:
-        return 1.0 / (1.0 + u2);
-    case PO_MEST_TUKEY:
-        return u2 >= 1.0 ? 0.0 : (1.0 - u2) * (1.0 - u2);
-    default:
-        return 1.0;
-    }
-}
-
-/* the residuals of observations i0..i0+cnt−1 (cnt ≤ CHUNK) under the model into r2: by
- * the model's residuals hook if it has one (one call, not one per observation) */
-static void model_residuals(const po_robust_model *m, void *user, const double *model,
-                            size_t i0, size_t cnt, double *r2)
-{
-    size_t j;
-    if (m->residuals) {
-        m->residuals(user, model, i0, cnt, r2);
-        return;
-    }
-    for (j = 0; j < cnt; j++)
-        r2[j] = m->residual(user, model, i0 + j);
-}
-
-/* Σ ρ(r_i) of the model and, in the same pass, its IRLS weights of nonzero value into
- * idx/w (*k of them) */
-static double m_cost_weights(const po_robust_model *m, void *user, size_t n, int est,
-                             double c, const double *model, size_t *idx, double *w, size_t *k)
-{
-    double s = 0.0, r[CHUNK];
-    size_t i0, i, j = 0;
-    for (i0 = 0; i0 < n; i0 += CHUNK) {
-        size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
-        model_residuals(m, user, model, i0, cnt, r);
-        for (i = 0; i < cnt; i++) {
-            double r2 = r[i], wi;
-            if (!isfinite(r2)) {
-                s += m_rho(est, 1e300, c);
-                continue;
-            }
-            s += m_rho(est, r2, c);
-            wi = m_weight(est, r2, c);
-            if (wi > 0.0) {
-                idx[j] = i0 + i;
-                w[j++] = wi;
-            }
-        }
-    }
-    *k = j;
-    return s;
-}
-
-static po_status irls(const po_robust_model *m, void *user, size_t n, int est, double c,
-                      int iterations, size_t *idx, double *w, double *model);
-
-po_status poi_irls(const po_robust_model *model, void *user, size_t n, int est, double c,
-                   int iterations, size_t *idx, double *w, double *model_inout)
-{
-    po_robust_model m;
-    model_read(model, &m);
-    return irls(&m, user, n, est, c, iterations, idx, w, model_inout);
-}
-
-/* IRLS over all n observations; idx (n) and w (n) are scratch. See po_robust_refine. The
- * residuals of each model give both its cost and the weights of the next step. m is
- * read (model_read). */
-static po_status irls(const po_robust_model *m, void *user, size_t n, int est, double c,
-                      int iterations, size_t *idx, double *w, double *model)
-{
-    double tmp[MAX_DIM], cost;
-    size_t min_refit = m->min_refit ? m->min_refit : m->sample_size, k;
-    int it;
-    cost = m_cost_weights(m, user, n, est, c, model, idx, w, &k);
-    for (it = 0; it < iterations; it++) {
-        double cnew;
-        if (k < min_refit)
-            return it == 0 ? PO_ETOOFEW : PO_OK;
-        memcpy(tmp, model, sizeof(double) * m->model_dim);
-        if (m->refit(user, k, idx, w, tmp) != PO_OK)
-            return it == 0 ? PO_EDEGENERATE : PO_OK;
-        cnew = m_cost_weights(m, user, n, est, c, tmp, idx, w, &k);
-        if (!(cnew < cost))
-            break; /* the weighted algebraic refit did not lower ρ: keep the better model */
-        memcpy(model, tmp, sizeof(double) * m->model_dim);
-        if (cnew > cost * (1.0 - 1e-10)) /* converged */
-            break;
-        cost = cnew;
-    }
-    return PO_OK;
-}
-
 /* ---- the engine ---- */
 
 typedef struct engine {
     const po_robust_model *m; /* &model */
-    po_robust_model model;    /* the caller's, read by model_read */
+    po_robust_model model;    /* the caller's, read by poi_model_read */
     void *user;
     size_t n, dim, min_refit;
     size_t cap;       /* the samples drawn at most: max_iterations or auto_cap */
@@ -315,10 +67,10 @@ typedef struct engine {
     size_t delta_n;
 } engine;
 
-/* the residuals of observations i0..i0+cnt−1 under the model into r2 (model_residuals) */
+/* the residuals of observations i0..i0+cnt−1 under the model into r2 (poi_model_residuals) */
 static void residuals(const engine *e, const double *model, size_t i0, size_t cnt, double *r2)
 {
-    model_residuals(e->m, e->user, model, i0, cnt, r2);
+    poi_model_residuals(e->m, e->user, model, i0, cnt, r2);
 }
 
 /* the k-th smallest of a[0..n−1] (k < n; a is reordered): Hoare's FIND, in Wirth's form */
@@ -611,7 +363,7 @@ static void polish(engine *e, double *model)
             for (j = 0; j < cnt; j++)
                 if (r[j] < 9.0 * e->t2) {
                     e->idx[k] = i0 + j;
-                    e->w[k++] = m_weight(PO_MEST_TUKEY, r[j], 3.0 * e->t);
+                    e->w[k++] = poi_m_weight(PO_MEST_TUKEY, r[j], 3.0 * e->t);
                 }
         }
         if (k < e->min_refit || e->m->refit(e->user, k, e->idx, e->w, model) != PO_OK)
@@ -1020,7 +772,7 @@ static void engine_layout(engine *e, void *ws)
     e->best = e->cand + e->m->max_models * e->dim;
     e->tmp = e->best + e->dim;
     e->lo = e->tmp + e->dim;
-    p += round_up(sizeof(double) * (2 * e->n + (e->m->max_models + 4) * e->dim));
+    p += poi_round_up(sizeof(double) * (2 * e->n + (e->m->max_models + 4) * e->dim));
     e->perm = (size_t *)(void *)p;
     e->inl = e->perm + e->n;
     e->idx = e->inl + e->n;
@@ -1211,7 +963,7 @@ static void final_mestimate(engine *e)
 {
     double c = e->o.mestimator_scale > 0.0 ? e->o.mestimator_scale : 3.0 * e->t;
     memcpy(e->tmp, e->best, sizeof(double) * e->dim);
-    if (irls(e->m, e->user, e->n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) == PO_OK &&
+    if (poi_irls_read(e->m, e->user, e->n, e->o.mestimator, c, 5, e->idx, e->w, e->tmp) == PO_OK &&
         poi_finite(e->tmp, e->dim))
         memcpy(e->best, e->tmp, sizeof(double) * e->dim);
 }
@@ -1317,7 +1069,7 @@ po_status poi_ransac_run(const po_robust_model *model, void *user, size_t n,
 {
     engine e;
     memset(&e, 0, sizeof e);
-    model_read(model, &e.model);
+    poi_model_read(model, &e.model);
     e.m = &e.model;
     e.user = user;
     e.n = n;
@@ -1340,7 +1092,7 @@ po_status po_ransac(const po_robust_model *model, void *user, size_t n,
     void *ws, *mem;
     size_t need;
     po_status st;
-    if (!model_valid(model) || !model_out)
+    if (!poi_model_valid(model) || !model_out)
         return PO_EINVAL;
     st = poi_robust_resolve(opt, &o);
     if (st != PO_OK)
@@ -1370,7 +1122,7 @@ po_status po_robust_refine(const po_robust_model *model, void *user, size_t n, i
     unsigned char *p;
     double *w, tmp[MAX_DIM];
     po_status st;
-    if (!model_valid(model) || !model->refit || !model_inout || !(c > 0.0) || !isfinite(c) ||
+    if (!poi_model_valid(model) || !model->refit || !model_inout || !(c > 0.0) || !isfinite(c) ||
         mestimator < PO_MEST_NONE || mestimator > PO_MEST_TUKEY || iterations < 1)
         return PO_EINVAL;
     if (n < (model->min_refit ? model->min_refit : model->sample_size))
