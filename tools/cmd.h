@@ -97,4 +97,13 @@ void pt_robust_text(const pt_estimate *e);
 void pt_robust_json(const pt_estimate *e);
 size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);
 
+/* ---- svg.c: the pictures of --svg FILE (dlt, fundamental) ------------------------------ */
+
+int pt_svg_dlt(const char *cmd, const char *path, const char *input, const double P[12],
+               size_t n, const double *x, const double *X, const unsigned char *mask,
+               size_t width, size_t height, double rms);
+int pt_svg_fundamental(const char *cmd, const char *path, const char *input,
+                       const double F[9], size_t n, const double *x1, const double *x2,
+                       const unsigned char *mask, size_t width, size_t height);
+
 #endif

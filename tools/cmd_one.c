@@ -56,7 +56,7 @@ static int check_name(const char *cmd, const char *s)
 
 int pt_cmd_dlt(int argc, char **argv)
 {
-    const char *cmd = "dlt", *file = NULL, *units = "unitless", *src;
+    const char *cmd = "dlt", *file = NULL, *units = "unitless", *src, *svg = NULL;
     char *v[2], name[PO_NAME_MAX] = "";
     int i, err = 0, json = 0, derived = 1, rc;
     size_t width = 0, height = 0, k, used = 0, widths[1] = {5};
@@ -91,6 +91,8 @@ int pt_cmd_dlt(int argc, char **argv)
                 units = v[0];
         } else if (pt_flag(argv[i], "--no-derived")) {
             derived = 0;
+        } else if (pt_opt(argc, argv, &i, "--svg", 1, v, &err)) {
+            svg = err ? NULL : v[0]; /* the picture of the residual vectors: svg.c */
         } else if ((rc = pt_file_arg(cmd, argv[i], &json, &file))) {
             return rc;
         }
@@ -149,6 +151,14 @@ int pt_cmd_dlt(int argc, char **argv)
         used = reprojection_errors(cam.P, rows.n, x, X, est.ransac ? est.mask : NULL, res,
                                    &sum, &emax);
         cam.has_krx = derived && po_decompose_krx(cam.P, cam.K, cam.R, cam.X0) == PO_OK;
+    }
+    if (st == PO_OK && svg) {
+        rc = pt_svg_dlt(cmd, svg, src, cam.P, rows.n, x, X, est.ransac ? est.mask : NULL,
+                        width, height, used ? sqrt(sum / (double)used) : 0.0);
+        if (rc) {
+            free(x), free(X), free(res), pt_estimate_free(&est), pt_rows_free(&rows);
+            return rc;
+        }
     }
     free(x), free(X);
     if (st) {

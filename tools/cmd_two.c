@@ -45,10 +45,11 @@ static void sampson_residuals(const double F[9], size_t n, const double *x1,
 
 int pt_cmd_fundamental(int argc, char **argv)
 {
-    const char *cmd = "fundamental", *file = NULL, *name;
-    int i, json = 0, rc;
+    const char *cmd = "fundamental", *file = NULL, *name, *svg = NULL;
+    char *v[2];
+    int i, json = 0, rc, err = 0;
     double F[9], *x1, *x2, *res;
-    size_t widths[1] = {4}, k;
+    size_t widths[1] = {4}, k, width = 0, height = 0;
     pt_rows rows;
     po_status st;
     pt_estimate est;
@@ -57,9 +58,16 @@ int pt_cmd_fundamental(int argc, char **argv)
         if (pt_robust_arg(&est, argc, argv, &i, &rc)) {
             if (rc)
                 return rc;
+        } else if (pt_opt(argc, argv, &i, "--svg", 1, v, &err)) {
+            svg = err ? NULL : v[0]; /* the picture of the epipolar lines: svg.c */
+        } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
+            if (!err && (rc = pt_parse_size(cmd, v, &width, &height)))
+                return rc;
         } else if ((rc = pt_file_arg(cmd, argv[i], &json, &file))) {
             return rc;
         }
+        if (err)
+            return pt_usage_error(cmd, "option '%s' needs a value", argv[i]);
     }
     if ((rc = pt_robust_check(&est)))
         return rc;
@@ -83,6 +91,9 @@ int pt_cmd_fundamental(int argc, char **argv)
         rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "Sampson distances");
         pt_outlier_hint(&est, res, pt_finite_only(res, rows.n), "Sampson distances");
     }
+    if (st == PO_OK && !rc && svg)
+        rc = pt_svg_fundamental(cmd, svg, name, F, rows.n, x1, x2,
+                                est.ransac ? est.mask : NULL, width, height);
     free(x1), free(x2), free(res);
     if (st == PO_OK && rc) {
         pt_estimate_free(&est), pt_rows_free(&rows);

@@ -47,7 +47,7 @@ static const char *const cmd_help[] = {
     "dlt",
     "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
     "                   [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
-    "                   [--seed S]] [--json] [FILE]\n"
+    "                   [--seed S]] [--svg FILE] [--json] [FILE]\n"
     "\n"
     "Resect one camera by the DLT (EN §4.2) from lines 'x y X Y Z' (an image point in\n"
     "pixels and its object point); at least 6 points. Writes the camera in the exchange\n"
@@ -58,6 +58,9 @@ static const char *const cmd_help[] = {
     "  --origin O    the points' image origin: corner, centre (default), image-centre\n"
     "  --yaxis Y     down (default) or up\n"
     "  --json        a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    "  --svg FILE    a picture (SVG) of the residual vectors x - P X over the image frame\n"
+    "                (--size; the points' extent without it), scaled, with a scale bar;\n"
+    "                outliers of --ransac in red\n"
     RANSAC_OPTIONS
     "--ransac: 6-point DLT samples, reprojection error.\n"
     RANSAC_REPORT,
@@ -93,12 +96,17 @@ static const char *const cmd_help[] = {
     "What each conversion loses is listed in include/porient/exchange.h.\n",
     "fundamental",
     "usage: porient fundamental [--ransac [--threshold T] [--confidence C]\n"
-    "                           [--max-iterations N] [--seed S]] [--json] [FILE]\n"
+    "                           [--max-iterations N] [--seed S]] [--svg FILE [--size W H]]\n"
+    "                           [--json] [FILE]\n"
     "\n"
     "Fundamental matrix (EN §5.2, x1^T F x2 = 0; OpenCV's F is its transpose) from lines\n"
     "'x1 y1 x2 y2': the 8-point method, or with --ransac the robust estimate. Prints F as\n"
     "three rows.\n"
     "  --json               a JSON object: n, F, warnings\n"
+    "  --svg FILE           a picture (SVG) of image 2: its points and the epipolar lines\n"
+    "                       F^T x1 (at most 100, spread over the points), clipped to the\n"
+    "                       frame; outliers of --ransac in red, their lines dashed\n"
+    "  --size W H           image 2's size in pixels for --svg (default: the points' extent)\n"
     RANSAC_OPTIONS
     "--ransac: 7-point samples, Sampson distance.\n"
     RANSAC_REPORT,

@@ -892,3 +892,128 @@ def test_residuals_file(tmp_path, cmd, ransac):
     r = run(cmd, *extra, "--residuals", tmp_path / "no" / "such" / "dir.txt", f)
     assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
     assert run(cmd, *extra, "--residuals", "-", f).returncode == 2
+
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+def svg_groups(path):
+    """The SVG file parsed (xml.etree): the root and its <g> elements by id."""
+    import xml.etree.ElementTree as ET
+    root = ET.parse(path).getroot()
+    assert root.tag == SVG + "svg"
+    return root, {g.get("id"): g for g in root.iter(SVG + "g")}
+
+
+def svg_lines(g):
+    return np.array([[float(e.get(a)) for a in ("x1", "y1", "x2", "y2")]
+                     for e in g.iter(SVG + "line")]).reshape(-1, 4)
+
+
+@pytest.mark.parametrize("ransac", [False, True])
+def test_dlt_svg(tmp_path, ransac):
+    """dlt --svg: one arrow per point from P X along s (x − P X), the outliers of --ransac
+    in their own group, the image frame of --size, a scale bar of a round length."""
+    obs = np.loadtxt(DATA / "samples" / "house-000.xyz")
+    if ransac:
+        obs[:20, :2] += 25.0  # 20 gross errors
+    f = tmp_path / "obs.xyz"
+    np.savetxt(f, obs)
+    out = tmp_path / "res.svg"
+    extra = ["--ransac", "--threshold", "2", "--seed", "3"] if ransac else []
+    r = run("dlt", *extra, "--size", "768", "576", "--svg", out, "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    root, g = svg_groups(out)
+    frame = [e for e in root.iter(SVG + "rect") if e.get("id") == "frame"][0]
+    assert (frame.get("class"), float(frame.get("width")), float(frame.get("height"))) == \
+        ("image", 768.0, 576.0)
+    title = root.find(SVG + "title").text
+    s = float(title.split("vectors x")[1])
+    assert f"{len(obs)} points" in title and s in (10, 20, 50, 100, 200)
+    P = np.reshape(j["P"], (3, 4))
+    at = project(P, obs[:, 2:])
+    mask = np.array(j["mask"], bool) if ransac else np.ones(len(obs), bool)
+    assert ("outliers" in g) == ransac
+    for key, sel in (("inliers", mask), ("outliers", ~mask)):
+        if key not in g:
+            continue
+        seg = svg_lines(g[key])
+        assert len(seg) == sel.sum()
+        np.testing.assert_allclose(seg[:, :2], at[sel], atol=2e-3)
+        np.testing.assert_allclose(seg[:, 2:] - seg[:, :2], s * (obs[sel, :2] - at[sel]),
+                                   atol=3e-3)
+    if ransac:
+        assert (~mask[:20]).all() and "(inliers)" in title
+        assert f"outliers ({(~mask).sum()})" in "".join(g["legend"].itertext())
+    else:
+        assert f"RMS {j['rms']:.3g} px" in title
+    bar = svg_lines(g["scale-bar"])
+    text = "".join(g["scale-bar"].itertext()).strip()
+    assert len(bar) == 1 and text.endswith(" px")
+    assert bar[0, 2] - bar[0, 0] == pytest.approx(s * float(text.split()[0]), abs=2e-3)
+    assert len(list(g["points"].iter(SVG + "circle"))) == len(obs)
+
+
+def test_fundamental_svg(tmp_path):
+    """fundamental --svg: image 2's points in two groups as --ransac's mask has them, and
+    its epipolar lines F^T x1 of 100 correspondences spread over the 298 (round(k 297 / 99)),
+    each segment on its line and crossing the frame; without --size, the points' extent."""
+    X, idx, corners = house_tracks()
+    both = (idx[:, 0] >= 0) & (idx[:, 2] >= 0)
+    x1, x2 = corners[0][idx[both, 0]], corners[2][idx[both, 2]].copy()
+    rng = np.random.default_rng(1)
+    n = len(x1)
+    bad = rng.choice(n, 30, replace=False)
+    x2[bad] = rng.uniform([0, 0], [768, 576], (30, 2))
+    f = tmp_path / "pairs.txt"
+    np.savetxt(f, np.hstack([x1, x2]))
+    out = tmp_path / "epi.svg"
+    r = run("fundamental", "--ransac", "--seed", "3", "--svg", out, "--size", "768", "576",
+            "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    F = np.reshape(j["F"], (3, 3))
+    mask = np.array(j["mask"], bool)
+    root, g = svg_groups(out)
+    assert len(list(g["points-inliers"].iter(SVG + "circle"))) == mask.sum()
+    assert len(list(g["points-outliers"].iter(SVG + "path"))) == (~mask).sum() > 0
+    which = np.floor(np.arange(100) * (n - 1) / 99 + 0.5).astype(int)
+    assert len(set(which)) == 100
+    l2 = np.hstack([x1, np.ones((n, 1))]) @ F  # l2 = F^T x1
+    l2 /= np.hypot(l2[:, 0], l2[:, 1])[:, None]
+    for key, sel in (("epipolar-inliers", mask), ("epipolar-outliers", ~mask)):
+        seg = svg_lines(g[key])
+        lines = l2[which[sel[which]]]
+        assert len(seg) == len(lines)  # nearly horizontal: all cross the image
+        for a, b in ((0, 1), (2, 3)):
+            assert np.abs(np.sum(lines[:, :2] * seg[:, [a, b]], axis=1) + lines[:, 2]).max() \
+                < 1e-2
+        assert seg[:, [0, 2]].min() >= 0 and seg[:, [0, 2]].max() <= 768
+    assert g["epipolar-outliers"].get("stroke-dasharray")
+    assert "100 of 298" in root.find(SVG + "title").text
+    # without --ransac one group each; without --size the frame is the points' extent
+    r = run("fundamental", "--svg", out, f)
+    assert r.returncode == 0, r.stderr
+    root, g = svg_groups(out)
+    assert "points-outliers" not in g and "epipolar-outliers" not in g
+    assert len(list(g["points-inliers"].iter(SVG + "circle"))) == n
+    frame = [e for e in root.iter(SVG + "rect") if e.get("id") == "frame"][0]
+    assert frame.get("class") == "extent"
+    x0, w = float(frame.get("x")), float(frame.get("width"))
+    assert x0 < x2[:, 0].min() and x0 + w > x2[:, 0].max()
+
+
+def test_svg_errors(tmp_path):
+    """--svg without a value is a usage error (2); a file that cannot be written, 74."""
+    sample = DATA / "samples" / "house-000.xyz"
+    assert run("dlt", sample, "--svg").returncode == 2
+    r = run("dlt", "--svg", tmp_path / "no" / "such.svg", sample)
+    assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
+    pairs = tmp_path / "p.txt"
+    rng = np.random.default_rng(0)
+    np.savetxt(pairs, rng.uniform(0, 100, (20, 4)))
+    assert run("fundamental", "--svg").returncode == 2
+    assert run("fundamental", "--size", "3", pairs).returncode == 2
+    r = run("fundamental", "--svg", tmp_path / "no" / "such.svg", pairs)
+    assert r.returncode == 74 and "such.svg" in r.stderr
