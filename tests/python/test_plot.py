@@ -328,3 +328,23 @@ def test_typed_and_documented(name):
     for p in sig.parameters:
         assert any(line.split(" : ")[0].replace(" ", "").split(",").count(p)
                    for line in doc.splitlines() if " : " in line and not line.startswith(" ")), p
+
+
+def test_make_pictures_and_readme(tmp_path):
+    """tools/make-pictures.py draws README's picture (and with --all the others) from the
+    bundled VGG data; README shows the committed one, small, with the command."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "make-pictures.py"), "--out",
+                        str(tmp_path), "--all"], env=env, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert names == ["house-000-001-002-transfer.png", "house-000-002-epipolar.png",
+                     "house-000-histogram.png", "house-000-residuals.png", "house-cameras.png"]
+    img = matplotlib.image.imread(tmp_path / "house-000-residuals.png")
+    committed = ROOT / "docs" / "img" / "house-000-residuals.png"
+    assert committed.stat().st_size < 150 * 1024
+    assert matplotlib.image.imread(committed).shape == img.shape
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "](docs/img/house-000-residuals.png)" in readme
+    assert "PYTHONPATH=bindings/python .venv/bin/python tools/make-pictures.py" in readme
