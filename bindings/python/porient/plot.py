@@ -19,6 +19,19 @@ x to the right, y down (the picture puts y = 0 at the top), x1ᵀ F x2 = 0, T(i,
   of a robust estimate in two colours.
 - `transfer_errors`: point-transfer errors of a trifocal tensor over the frame of image 3.
 - `cameras_3d`: cameras (centre and viewing pyramid) and object points in 3D.
+
+Example (tools/make-pictures.py draws these from the bundled VGG data)::
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import porient, porient.plot
+
+    P, info = porient.ransac_dlt(x, X, threshold=2.0)
+    fig = porient.plot.resection_residuals(P, x, X, info["inliers"], image_size=(768, 576))
+    fig.savefig("residuals.png")
+    h = porient.project_points(P, X)
+    r = x - h[:, :2] / h[:, 2:]                      # (n,2): two degrees of freedom each
+    porient.plot.residual_histogram(r[info["inliers"]]).savefig("histogram.png")
 """
 
 from __future__ import annotations
