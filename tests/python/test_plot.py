@@ -348,3 +348,19 @@ def test_make_pictures_and_readme(tmp_path):
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert "](docs/img/house-000-residuals.png)" in readme
     assert "PYTHONPATH=bindings/python .venv/bin/python tools/make-pictures.py" in readme
+
+
+def test_points_checked():
+    """No points, or a NaN point: the binding's errors, before anything is drawn."""
+    before = plt.get_fignums()
+    P = np.hstack([np.eye(3), np.zeros((3, 1))])
+    X = np.array([[0.0, 0, 5], [1, 0, 5], [0, 1, 5]])
+    x = project(P, X)
+    with pytest.raises(porient.InvalidArgumentError, match="no points"):
+        pplot.resection_residuals(P, np.zeros((0, 2)), np.zeros((0, 3)))
+    x[1, 0] = np.nan
+    with pytest.raises(porient.NonFiniteError, match="x: a point"):
+        pplot.resection_residuals(P, x, X)
+    with pytest.raises(porient.NonFiniteError):
+        pplot.epipolar_lines(np.eye(3), x, x)
+    assert plt.get_fignums() == before

@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import Error, InvalidArgumentError, mat, points2, points3
+from ._lib import Error, InvalidArgumentError, NonFiniteError, mat, points2, points3
 from .one_image import decompose_krx, project_points
 from .three_images import trifocal_transfer
 from .two_images import epipolar_line1, epipolar_line2, sampson_distance
@@ -79,9 +79,14 @@ def _axes(ax: Axes | None, figsize: tuple[float, float], **kw: Any) -> tuple[Fig
 
 
 def _euclidean(x: ArrayLike, name: str) -> NDArray[np.float64]:
-    """(n,2) Euclidean image points of (n,2) / (n,3) / (n,1,2) points."""
+    """(n,2) Euclidean image points of (n,2) / (n,3) / (n,1,2) points, n ≥ 1, finite."""
     h = points2(x, name)
-    return h[:, :2] / h[:, 2:]
+    if h.shape[0] == 0:
+        raise InvalidArgumentError(f"{name}: no points", 1)
+    e = h[:, :2] / h[:, 2:]
+    if not np.isfinite(e).all():
+        raise NonFiniteError(f"{name}: a point is NaN, infinite or at infinity", 2)
+    return e
 
 
 def _mask(inliers: ArrayLike | None, n: int) -> NDArray[np.bool_]:
@@ -210,6 +215,8 @@ def resection_residuals(P: ArrayLike, x: ArrayLike, X: ArrayLike,
     porient.InvalidArgumentError
         P is not (3, 4), x or X has another shape, their row counts or the number of
         inlier flags differ, image_size or scale is not positive.
+    porient.NonFiniteError
+        A point is NaN, infinite or at infinity (or projects there).
     ImportError
         matplotlib is not installed.
     """
@@ -454,7 +461,7 @@ def epipolar_lines(F: ArrayLike, x1: ArrayLike, x2: ArrayLike, inliers: ArrayLik
         F is not (3, 3), x1 or x2 has another shape, their row counts or the number of
         inlier flags differ, image_size is not positive, max_lines < 1.
     porient.NonFiniteError
-        An input has a NaN or infinite entry.
+        An input has a NaN or infinite entry, or a point is at infinity.
     ImportError
         matplotlib is not installed.
     """
@@ -538,6 +545,8 @@ def transfer_errors(T: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
         of inlier flags differ, image_size or scale is not positive.
     porient.DegenerateError
         The transfer of a point is undefined (x2 on the epipole).
+    porient.NonFiniteError
+        A point is NaN, infinite or at infinity.
     ImportError
         matplotlib is not installed.
     """
