@@ -1,4 +1,6 @@
-# part three (src/LAYERS): three images, EN §4 / DE §5: the trifocal tensor, transfer,
-# linear estimate (three_images.c); the algebraic, Euclidean and optimal estimates
+# part three (src/LAYERS): three images, EN §6 / DE §5: the tensor, transfer, residuals
+# (trifocal.c), extraction (extraction.c), orientation (orientation.c), the linear, algebraic
+# and Euclidean estimates (three_images.c), the maximum-likelihood estimate
 # (three_images_optimal.c)
-three_sources = files('three_images.c', 'three_images_optimal.c')
+three_sources = files('trifocal.c', 'extraction.c', 'orientation.c', 'three_images.c',
+  'three_images_optimal.c')

@@ -1,6 +1,9 @@
 /*
- * EN §6 (DE §5): the trifocal tensor. T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ
- * for P1 = [I | 0] (EN (5) / DE (22)), Hartley & Zisserman's T_i^{jk}.
+ * EN §6.2 (DE §5.2): the estimation of the trifocal tensor: linear from points and lines,
+ * the consistent tensor by Hartley's algebraic minimisation, the Euclidean parametrisation.
+ * T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ for P1 = [I | 0] (EN (5) / DE (22)).
+ * (Tensor, transfer, residuals: trifocal.c; extraction: extraction.c; orientation:
+ * orientation.c; the maximum-likelihood estimate: three_images_optimal.c.)
  */
 #include <float.h>
 #include <math.h>
@@ -10,6 +13,7 @@
 #include "internal.h"
 #include "la/lm.h"
 #include "linalg.h"
+#include "three_internal.h"
 #include "porient/three_images.h"
 #include "porient/geometry.h"
 
@@ -18,279 +22,6 @@
 #include "small_tmpl.h"
 #define LA_N 3
 #include "small_tmpl.h"
-
-#define N27 27 /* entries of the tensor */
-
-/* ---- small helpers ---- */
-
-static double dot27(const double *a, const double *b)
-{
-    double s = 0.0;
-    int i;
-    for (i = 0; i < N27; i++)
-        s += a[i] * b[i];
-    return s;
-}
-
-/* G = Σ_i x_i T_i (3×3 row-major): the contraction of T with a point of image 1 */
-static void contract1(const double T[27], const double x[3], double G[9])
-{
-    int m;
-    for (m = 0; m < 9; m++)
-        G[m] = x[0] * T[m] + x[1] * T[9 + m] + x[2] * T[18 + m];
-}
-
-/* l1_i = aᵀ T_i b: line transfer, EN (6) / DE (23) */
-static void transfer_line(const double T[27], const double a[3], const double b[3], double l[3])
-{
-    int i;
-    for (i = 0; i < 3; i++) {
-        const double *Ti = T + 9 * i;
-        l[i] = a[0] * poi_dot3(Ti, b) + a[1] * poi_dot3(Ti + 3, b) + a[2] * poi_dot3(Ti + 6, b);
-    }
-}
-
-/* the two lines through x parallel to the image axes: rows 0 and 1 of [x]× */
-static void axis_lines(const double x[3], double a[2][3])
-{
-    a[0][0] = 0.0;   a[0][1] = -x[2]; a[0][2] = x[1];
-    a[1][0] = x[2];  a[1][1] = 0.0;   a[1][2] = -x[0];
-}
-
-/* ---- EN §6.1 / DE §5.1 ---- */
-
-po_status po_trifocal_from_projections(const double P1[12], const double P2[12],
-                                       const double P3[12], double T[27])
-{
-    double M[9], Ai[9], det, Minv[9], c[3], R[12], S[12], out[27];
-    const double *Pk[2];
-    double *Qk[2];
-    int i, j, k, n;
-    if (!P1 || !P2 || !P3 || !T)
-        return PO_EINVAL;
-    if (!poi_finite(P1, 12) || !poi_finite(P2, 12) || !poi_finite(P3, 12))
-        return PO_ENONFINITE;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            M[3 * i + j] = P1[4 * i + j];
-    det = poi_det3(M);
-    if (!(fabs(det) > 1e-14 * pow(poi_norm(M, 9), 3.0)))
-        return PO_EDEGENERATE;
-    /* H = [M⁻¹, −M⁻¹p4; 0ᵀ, 1] maps P1 to [I | 0]; P2 H, P3 H give r and s */
-    poi_adj3(M, Ai);
-    for (i = 0; i < 9; i++)
-        Minv[i] = Ai[i] / det;
-    for (i = 0; i < 3; i++)
-        c[i] = -(Minv[3 * i] * P1[3] + Minv[3 * i + 1] * P1[7] + Minv[3 * i + 2] * P1[11]);
-    Pk[0] = P2; Pk[1] = P3; Qk[0] = R; Qk[1] = S;
-    for (n = 0; n < 2; n++)
-        for (i = 0; i < 3; i++) {
-            const double *p = Pk[n] + 4 * i;
-            for (j = 0; j < 3; j++)
-                Qk[n][4 * i + j] = p[0] * Minv[j] + p[1] * Minv[3 + j] + p[2] * Minv[6 + j];
-            Qk[n][4 * i + 3] = p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3];
-        }
-    /* EN (5) / DE (22): T_ijk = r_ji s_k4 − r_j4 s_ki (r_i the i-th column of R) */
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
-                out[9 * i + 3 * j + k] = R[4 * j + i] * S[4 * k + 3] - R[4 * j + 3] * S[4 * k + i];
-    if (!poi_finite(out, 27))
-        return PO_ENONFINITE; /* the products overflow (T is not scaled) */
-    memcpy(T, out, sizeof out);
-    return PO_OK;
-}
-
-po_status po_trifocal_transfer(const double T[27], const double x1[3], const double x2[3],
-                               double x3[3])
-{
-    double G[9], le[3] = {0.0, 0.0, 0.0}, l2[3], y[3], best = -1.0, cmax = 0.0, ny, out[3];
-    int a, k;
-    if (!T || !x1 || !x2 || !x3)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(x2, 3))
-        return PO_ENONFINITE;
-    contract1(T, x1, G);
-    /* epipolar line of x1 in image 2: the left null vector of G, the largest cross product
-     * of two of its columns (G has rank 2 for a consistent T) */
-    for (a = 0; a < 3; a++) {
-        int b = (a + 1) % 3;
-        const double ca[3] = {G[a], G[3 + a], G[6 + a]};
-        const double cb[3] = {G[b], G[3 + b], G[6 + b]};
-        double c[3], nc = poi_dot3(ca, ca), nrm;
-        poi_cross3(ca, cb, c);
-        nrm = poi_dot3(c, c);
-        if (nc > cmax)
-            cmax = nc;
-        if (nrm > best) {
-            best = nrm;
-            le[0] = c[0]; le[1] = c[1]; le[2] = c[2];
-        }
-    }
-    if (!(best > 1e-24 * cmax * cmax) || !(fabs(le[0]) + fabs(le[1]) > 0.0))
-        return PO_EDEGENERATE;
-    /* the line through x2 perpendicular to le = (a, b, c): (b·w, −a·w, a·v − b·u) */
-    l2[0] = le[1] * x2[2];
-    l2[1] = -le[0] * x2[2];
-    l2[2] = le[0] * x2[1] - le[1] * x2[0];
-    /* EN (7) / DE (25), l2 a line through x2: x3_k = Σ_ij x1_i l2_j T_ijk = (Gᵀ l2)_k */
-    for (k = 0; k < 3; k++)
-        y[k] = l2[0] * G[k] + l2[1] * G[3 + k] + l2[2] * G[6 + k];
-    ny = poi_norm(y, 3);
-    if (!(ny > 1e-14 * poi_norm(l2, 3) * sqrt(cmax)))
-        return PO_EDEGENERATE;
-    if (fabs(y[2]) > 1e-15 * ny) {
-        out[0] = y[0] / y[2]; out[1] = y[1] / y[2]; out[2] = 1.0;
-    } else {
-        out[0] = y[0] / ny; out[1] = y[1] / ny; out[2] = y[2] / ny;
-    }
-    if (!poi_finite(out, 3)) /* finite input whose products overflow */
-        return PO_ENONFINITE;
-    memcpy(x3, out, sizeof out);
-    return PO_OK;
-}
-
-po_status po_trifocal_transfer_line(const double T[27], const double l2[3], const double l3[3],
-                                    double l1[3])
-{
-    double l[3], n;
-    if (!T || !l2 || !l3 || !l1)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
-        return PO_ENONFINITE;
-    transfer_line(T, l2, l3, l); /* EN (6) */
-    if (!poi_finite(l, 3)) /* finite input whose products overflow */
-        return PO_ENONFINITE;
-    n = poi_norm(l, 3);
-    if (!(n > 1e-11 * poi_norm(T, 27) * poi_norm(l2, 3) * poi_norm(l3, 3)))
-        return PO_EDEGENERATE;
-    l1[0] = l[0] / n; l1[1] = l[1] / n; l1[2] = l[2] / n;
-    return PO_OK;
-}
-
-po_status po_trifocal_residual_ppp(const double T[27], const double x1[3], const double x2[3],
-                                   const double x3[3], double r[4])
-{
-    double G[9], a[2][3], b[2][3], v[4];
-    int s, t;
-    if (!T || !x1 || !x2 || !x3 || !r)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(x2, 3) || !poi_finite(x3, 3))
-        return PO_ENONFINITE;
-    contract1(T, x1, G);
-    axis_lines(x2, a);
-    axis_lines(x3, b);
-    for (s = 0; s < 2; s++)
-        for (t = 0; t < 2; t++)
-            v[2 * s + t] = poi_bilinear3(a[s], G, b[t]);
-    if (!poi_finite(v, 4))
-        return PO_ENONFINITE; /* the residual overflows (inputs near DBL_MAX) */
-    memcpy(r, v, sizeof v);
-    return PO_OK;
-}
-
-po_status po_trifocal_residual_pll(const double T[27], const double x1[3], const double l2[3],
-                                   const double l3[3], double *r)
-{
-    double G[9], v;
-    if (!T || !x1 || !l2 || !l3 || !r)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27) || !poi_finite(x1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
-        return PO_ENONFINITE;
-    contract1(T, x1, G);
-    v = poi_bilinear3(l2, G, l3);
-    if (!isfinite(v))
-        return PO_ENONFINITE; /* the residual overflows */
-    *r = v;
-    return PO_OK;
-}
-
-po_status po_trifocal_residual_lll(const double T[27], const double l1[3], const double l2[3],
-                                   const double l3[3], double r[3])
-{
-    double l[3], v[3];
-    if (!T || !l1 || !l2 || !l3 || !r)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27) || !poi_finite(l1, 3) || !poi_finite(l2, 3) || !poi_finite(l3, 3))
-        return PO_ENONFINITE;
-    transfer_line(T, l2, l3, l);
-    poi_cross3(l1, l, v); /* EN (4) / DE (21) expanded: b'·l''ᵀT3l''' − c'·l''ᵀT2l''' etc. */
-    if (!poi_finite(v, 3))
-        return PO_ENONFINITE; /* the residual overflows (a tensor scaled by 1e300) */
-    memcpy(r, v, sizeof v);
-    return PO_OK;
-}
-
-/* the plane Pᵀ l back-projecting the image line l */
-static void back_project_line(const double P[12], const double l[3], double A[4])
-{
-    int j;
-    for (j = 0; j < 4; j++)
-        A[j] = P[j] * l[0] + P[4 + j] * l[1] + P[8 + j] * l[2];
-}
-
-/* DE (10): x-coordinate plane A = u·3 − w·1, y-coordinate plane B = v·3 − w·2 */
-static void coordinate_planes(const double P[12], const double x[3], double A[4], double B[4])
-{
-    const double la[3] = {-x[2], 0.0, x[0]}, lb[3] = {0.0, -x[2], x[1]};
-    back_project_line(P, la, A);
-    back_project_line(P, lb, B);
-}
-
-static int finite_cams(const double *P1, const double *P2, const double *P3)
-{
-    return poi_finite(P1, 12) && poi_finite(P2, 12) && poi_finite(P3, 12);
-}
-
-po_status po_trifocal_residual_det_points(const double P1[12], const double P2[12],
-                                          const double P3[12], const double x1[3],
-                                          const double x2[3], const double x3[3], double r[3])
-{
-    double A1[4], B1[4], A2[4], B2[4], A3[4], B3[4], L[6], X[4], v[3];
-    if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3 || !r)
-        return PO_EINVAL;
-    if (!finite_cams(P1, P2, P3) || !poi_finite(x1, 3) || !poi_finite(x2, 3) ||
-        !poi_finite(x3, 3))
-        return PO_ENONFINITE;
-    coordinate_planes(P1, x1, A1, B1);
-    coordinate_planes(P2, x2, A2, B2);
-    coordinate_planes(P3, x3, A3, B3);
-    /* DE (24): the ray A1 ∩ B1 meets A2 in the point X; X must lie on B2, A3 and B3 */
-    po_meet_planes(A1, B1, L);
-    po_meet_line_plane(L, A2, X);
-    v[0] = poi_dot4(B2, X);
-    v[1] = poi_dot4(A3, X);
-    v[2] = poi_dot4(B3, X);
-    if (!poi_finite(v, 3))
-        return PO_ENONFINITE; /* the determinants overflow */
-    memcpy(r, v, sizeof v);
-    return PO_OK;
-}
-
-po_status po_trifocal_residual_det_lines(const double P1[12], const double P2[12],
-                                         const double P3[12], const double l1[3],
-                                         const double l2[3], const double l3[3], double r[3])
-{
-    double E1[4], E2[4], E3[4], L[6], X[4], v[3];
-    int i;
-    if (!P1 || !P2 || !P3 || !l1 || !l2 || !l3 || !r)
-        return PO_EINVAL;
-    if (!finite_cams(P1, P2, P3) || !poi_finite(l1, 3) || !poi_finite(l2, 3) ||
-        !poi_finite(l3, 3))
-        return PO_ENONFINITE;
-    back_project_line(P1, l1, E1);
-    back_project_line(P2, l2, E2);
-    back_project_line(P3, l3, E3);
-    /* DE (21), EN (4): the planes i (rows of P1), E1, E2, E3 meet in a point: X = E1 ∩ (E2 ∩ E3) */
-    po_meet_planes(E2, E3, L);
-    po_meet_line_plane(L, E1, X);
-    for (i = 0; i < 3; i++)
-        v[i] = poi_dot4(P1 + 4 * i, X);
-    if (!poi_finite(v, 3))
-        return PO_ENONFINITE; /* the determinants overflow */
-    memcpy(r, v, sizeof v);
-    return PO_OK;
-}
 
 /* ---- EN §6.2 / DE §5.2.1: linear estimation ---- */
 
@@ -492,9 +223,9 @@ static void acc_point(sink *sk, const double y1[3], const double y2[3], const do
     double p[4][3], q[4][9], w[4], a[2][3], b[2][3], G[9];
     int s, t;
     if (T)
-        contract1(T, y1, G);
-    axis_lines(y2, a);
-    axis_lines(y3, b);
+        poi_contract1(T, y1, G);
+    poi_axis_lines(y2, a);
+    poi_axis_lines(y3, b);
     for (s = 0; s < 2; s++)
         for (t = 0; t < 2; t++) {
             int e = 2 * s + t;
@@ -583,7 +314,7 @@ static void acc_line(sink *sk, const double m1[3], const double m2[3], const dou
         const double *dl[4], *base[4];
         double lam[3], t1[3], C[3] = {0.0, 0.0, 0.0}, vo, vr, nu, r[2], det, fl;
         int k;
-        transfer_line(T, m2, m3, lam);
+        poi_transfer_line(T, m2, m3, lam);
         r[0] = poi_dot3(p[0], lam);
         r[1] = poi_dot3(p[1], lam);
         nu = m1[0] * lam[0] + m1[1] * lam[1];
@@ -595,9 +326,9 @@ static void acc_line(sink *sk, const double m1[3], const double m2[3], const dou
         for (k = 0; k < 4; k++) {
             int img = k < 2 ? 1 : 2;
             if (k < 2)
-                transfer_line(T, dl[k], base[k], t1);
+                poi_transfer_line(T, dl[k], base[k], t1);
             else
-                transfer_line(T, base[k], dl[k], t1);
+                poi_transfer_line(T, base[k], dl[k], t1);
             line_variances(sig[img], h[img], &vo, &vr);
             add_cov2(C, poi_dot3(p[0], t1), poi_dot3(p[1], t1), k % 2 ? vr : vo);
         }
@@ -949,142 +680,6 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
     return PO_OK;
 }
 
-/* ---- extraction ---- */
-
-static po_status epipoles(const double T[27], double e2[3], double e3[3])
-{
-    double U[9], V[9], Ti[9], TiT[9], sv[3], s2, s3;
-    po_status st;
-    int i, j, k;
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++) {
-                Ti[3 * j + k] = T[9 * i + 3 * j + k];
-                TiT[3 * k + j] = T[9 * i + 3 * j + k];
-            }
-        if ((st = poi_nullvec_3(3, TiT, sv, U + 3 * i, NULL)) != PO_OK) /* uᵀ T_i = 0 */
-            return st;
-        if ((st = poi_nullvec_3(3, Ti, sv, V + 3 * i, NULL)) != PO_OK) /* T_i v = 0 */
-            return st;
-    }
-    if ((st = poi_nullvec_3(3, U, sv, e2, NULL)) != PO_OK)
-        return st;
-    if ((st = poi_nullvec_3(3, V, sv, e3, NULL)) != PO_OK)
-        return st;
-    s2 = poi_sign_of_largest(e2, 3);
-    s3 = poi_sign_of_largest(e3, 3);
-    for (i = 0; i < 3; i++) {
-        e2[i] *= s2;
-        e3[i] *= s3;
-    }
-    return PO_OK;
-}
-
-static po_status check_tensor(const double *T)
-{
-    if (!T)
-        return PO_EINVAL;
-    if (!poi_finite(T, 27))
-        return PO_ENONFINITE;
-    if (!(poi_norm(T, 27) > 0.0))
-        return PO_EDEGENERATE;
-    return PO_OK;
-}
-
-po_status po_trifocal_epipoles(const double T[27], double e2[3], double e3[3])
-{
-    double a[3], b[3], Tn[27];
-    po_status st = check_tensor(T);
-    if (st != PO_OK)
-        return st;
-    memcpy(Tn, T, sizeof Tn);
-    poi_scale_unit(Tn, 27);
-    if ((st = epipoles(Tn, a, b)) != PO_OK)
-        return st;
-    if (e2)
-        memcpy(e2, a, sizeof a);
-    if (e3)
-        memcpy(e3, b, sizeof b);
-    return PO_OK;
-}
-
-/* columns T_i e3 (c = 0) or T_iᵀ e2 (c = 1) as a 3×3 matrix X (column i) */
-static void tensor_columns(const double T[27], const double e[3], int transposed, double X[9])
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            X[3 * j + i] = transposed ? T[9 * i + j] * e[0] + T[9 * i + 3 + j] * e[1] +
-                                            T[9 * i + 6 + j] * e[2]
-                                      : poi_dot3(T + 9 * i + 3 * j, e);
-}
-
-po_status po_trifocal_fundamental(const double T[27], double F12[9], double F13[9])
-{
-    double e2[3], e3[3], X[9], S[9], F[9], A[9], B[9], Tn[27];
-    int i, j;
-    po_status st = check_tensor(T);
-    if (st != PO_OK)
-        return st;
-    memcpy(Tn, T, sizeof Tn);
-    poi_scale_unit(Tn, 27);
-    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
-        return st;
-    /* H&Z: F21 = [e2]× [T_1 e3, T_2 e3, T_3 e3]; porient's F12 = F21ᵀ */
-    tensor_columns(Tn, e3, 0, X);
-    po_skew(e2, S);
-    poi_matmul(3, 3, 3, S, X, F);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            A[3 * i + j] = F[3 * j + i];
-    tensor_columns(Tn, e2, 1, X);
-    po_skew(e3, S);
-    poi_matmul(3, 3, 3, S, X, F);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            B[3 * i + j] = F[3 * j + i];
-    if (!(poi_norm(A, 9) > 0.0) || !(poi_norm(B, 9) > 0.0))
-        return PO_EDEGENERATE;
-    poi_scale_unit(A, 9);
-    poi_scale_unit(B, 9);
-    if (F12)
-        memcpy(F12, A, sizeof A);
-    if (F13)
-        memcpy(F13, B, sizeof B);
-    return PO_OK;
-}
-
-po_status po_trifocal_projections(const double T[27], double P2[12], double P3[12])
-{
-    double e2[3], e3[3], X[9], Y[9], Q2[12], Q3[12], Tn[27];
-    int i, j;
-    po_status st;
-    if (!P2 || !P3)
-        return PO_EINVAL;
-    if ((st = check_tensor(T)) != PO_OK)
-        return st;
-    memcpy(Tn, T, sizeof Tn);
-    poi_scale_unit(Tn, 27);
-    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
-        return st;
-    /* H&Z 15.1.4: P2 = [[T_i e3] | e2], P3 = [(e3 e3ᵀ − I)[T_iᵀ e2] | e3] */
-    tensor_columns(Tn, e3, 0, X);
-    tensor_columns(Tn, e2, 1, Y);
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++) {
-            double y = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
-                       Y[3 * i + j];
-            Q2[4 * i + j] = X[3 * i + j];
-            Q3[4 * i + j] = y;
-        }
-        Q2[4 * i + 3] = e2[i];
-        Q3[4 * i + 3] = e3[i];
-    }
-    memcpy(P2, Q2, sizeof Q2);
-    memcpy(P3, Q3, sizeof Q3);
-    return PO_OK;
-}
-
 /* ---- consistent tensor: Hartley's algebraic minimisation ---- */
 
 /* f, g: an orthonormal basis of the plane orthogonal to the unit vector e */
@@ -1153,7 +748,7 @@ static po_status algebraic_fixed_epipoles(tri_work *wk, const double e2[3],
                 w += B[m][j] * y[5 * i + m];
             t[9 * i + j] = w;
         }
-    if (ref && dot27(t, ref) < 0.0)
+    if (ref && poi_dot27(t, ref) < 0.0)
         for (m = 0; m < N27; m++)
             t[m] = -t[m];
     return PO_OK;
@@ -1226,11 +821,11 @@ static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double 
     poi_lm lm;
     int i, j, rq;
     po_status st;
-    if ((st = epipoles(Tc, e, e + 3)) != PO_OK)
+    if ((st = poi_tensor_epipoles(Tc, e, e + 3)) != PO_OK)
         return st;
     if ((st = epipole_residual(w, e, Tc, t, res)) != PO_OK)
         return st;
-    poi_lm_start(&lm, &EPI_LM, 6, work, dot27(res, res));
+    poi_lm_start(&lm, &EPI_LM, 6, work, poi_dot27(res, res));
     while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
         if (rq == POI_LM_LINEARIZE) {
             const double h = 1e-7;
@@ -1248,7 +843,7 @@ static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double 
             for (i = 0; i < 6; i++)
                 en[i] = e[i] + lm.delta[i];
             if (epipole_residual(w, en, t, tt, rn) == PO_OK)
-                lm.trial = dot27(rn, rn);
+                lm.trial = poi_dot27(rn, rn);
         } else {
             memcpy(e, en, sizeof e);
             poi_scale_unit(e, 3);
@@ -1278,234 +873,6 @@ po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
         return st;
     poi_uncondition_T(in.c, t, T);
     poi_scale_unit(T, 27);
-    return PO_OK;
-}
-
-/* ---- relative orientation of the triplet with known calibrations ---- */
-
-/* out_abc = Σ_ijk A_ia B_bj C_ck T_ijk */
-static void tensor_transform(const double T[27], const double A[9], const double B[9],
-                             const double C[9], double out[27])
-{
-    double U[27];
-    int i, j, k, a, b, c;
-    for (i = 0; i < 3; i++) /* U_i = B T_i Cᵀ */
-        for (b = 0; b < 3; b++)
-            for (c = 0; c < 3; c++) {
-                double v = 0.0;
-                for (j = 0; j < 3; j++)
-                    for (k = 0; k < 3; k++)
-                        v += B[3 * b + j] * T[9 * i + 3 * j + k] * C[3 * c + k];
-                U[9 * i + 3 * b + c] = v;
-            }
-    for (a = 0; a < 3; a++)
-        for (b = 0; b < 9; b++)
-            out[9 * a + b] = A[a] * U[b] + A[3 + a] * U[9 + b] + A[6 + a] * U[18 + b];
-}
-
-/* the proper rotation nearest to ±M and the signed scale: M ≈ mu R */
-static po_status nearest_rotation(const double M[9], double R[9], double *mu)
-{
-    double s[3], U[9], Vt[9], A[9], sg = poi_det3(M) < 0.0 ? -1.0 : 1.0;
-    po_status st;
-    memcpy(A, M, sizeof A);
-    st = poi_svd_inplace(3, 3, A, s, U, Vt); /* not poi_svd: no 27×27 copy on the stack */
-    if (st != PO_OK)
-        return st;
-    poi_matmul(3, 3, 3, U, Vt, R);
-    if (poi_det3(R) < 0.0) { /* then det M < 0: −M is the scaled rotation */
-        int i;
-        for (i = 0; i < 9; i++)
-            R[i] = -R[i];
-    }
-    *mu = sg * (s[0] + s[1] + s[2]) / 3.0;
-    return PO_OK;
-}
-
-/* least squares Q + e vᵀ = mu R for (v, mu); returns the relative residual */
-static double fit_upgrade(const double Q[9], const double e[3], const double R[9], double v[3],
-                          double *mu)
-{
-    double A[36], b[9], N[16], r[4], res = 0.0;
-    int j, k, a, c;
-    for (j = 0; j < 3; j++)
-        for (k = 0; k < 3; k++) {
-            double *row = A + 4 * (3 * j + k);
-            row[0] = row[1] = row[2] = 0.0;
-            row[k] = e[j];
-            row[3] = -R[3 * j + k];
-            b[3 * j + k] = -Q[3 * j + k];
-        }
-    for (a = 0; a < 4; a++) {
-        r[a] = 0.0;
-        for (c = 0; c < 4; c++) {
-            N[4 * a + c] = 0.0;
-            for (j = 0; j < 9; j++)
-                N[4 * a + c] += A[4 * j + a] * A[4 * j + c];
-        }
-        for (j = 0; j < 9; j++)
-            r[a] += A[4 * j + a] * b[j];
-    }
-    if (poi_solve(4, N, r) != PO_OK)
-        return HUGE_VAL;
-    for (j = 0; j < 9; j++) {
-        double d = A[4 * j] * r[0] + A[4 * j + 1] * r[1] + A[4 * j + 2] * r[2] +
-                   A[4 * j + 3] * r[3] - b[j];
-        res += d * d;
-    }
-    v[0] = r[0]; v[1] = r[1]; v[2] = r[2];
-    *mu = r[3];
-    return sqrt(res) / poi_norm(Q, 9);
-}
-
-/* how many of the n point pairs triangulate in front of both cameras [I|0], [R|t]
- * (normalised coordinates): *front with the base t, *back with −t (all depths flip) */
-static void cheirality(size_t n, const double *x1, const double *x2, const double K1i[9],
-                       const double K2i[9], const double R[9], const double t[3],
-                       size_t *nfront, size_t *nback)
-{
-    size_t i, front = 0, back = 0;
-    for (i = 0; i < n; i++) {
-        double a[3], b[3], u[3], Ru[3], N11, N12, N22, r1, r2, d, l1, l2;
-        int k;
-        for (k = 0; k < 3; k++) {
-            a[k] = x1[3 * i + k] / x1[3 * i + 2];
-            b[k] = x2[3 * i + k] / x2[3 * i + 2];
-        }
-        for (k = 0; k < 3; k++) {
-            u[k] = poi_dot3(K1i + 3 * k, a);
-            Ru[k] = poi_dot3(K2i + 3 * k, b); /* n2, stored temporarily */
-        }
-        memcpy(b, Ru, sizeof b);
-        for (k = 0; k < 3; k++)
-            Ru[k] = poi_dot3(R + 3 * k, u);
-        /* l1 R n1 − l2 n2 = −t in least squares */
-        N11 = poi_dot3(Ru, Ru); N12 = -poi_dot3(Ru, b); N22 = poi_dot3(b, b);
-        r1 = -poi_dot3(Ru, t); r2 = poi_dot3(b, t);
-        d = N11 * N22 - N12 * N12;
-        if (!(fabs(d) > 1e-14 * N11 * N22))
-            continue; /* on the base line: no depth */
-        l1 = (N22 * r1 - N12 * r2) / d;
-        l2 = (N11 * r2 - N12 * r1) / d;
-        if (l1 * u[2] > 0.0 && l2 * b[2] > 0.0)
-            front++;
-        else if (l1 * u[2] < 0.0 && l2 * b[2] < 0.0)
-            back++;
-    }
-    *nfront = front;
-    *nback = back;
-}
-
-po_status po_trifocal_orientation(const double T[27], const double K1[9], const double K2[9],
-                                  const double K3[9], size_t n, const double *x1,
-                                  const double *x2, double R2[9], double X02[3], double R3[9],
-                                  double X03[3])
-{
-    /* the temporaries in blocks, whose stack slots the compiler can share (issue 8) */
-    double K1i[9], K2i[9], Tn[27], e2[3], e3[3], Q2[9], Q3[9], Rc[2][9];
-    double v[3] = {0, 0, 0}, vb[3], mu2 = 1.0, mub, mu3, Ra[9], Rb[9], t2[3], t3[3];
-    size_t best;
-    int i, j, c, sign = 0, fitted = 0;
-    po_status st;
-    if (!T || !K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03 || (n > 0 && (!x1 || !x2)) ||
-        !poi_count_ok(n))
-        return PO_EINVAL;
-    if (n == 0)
-        return PO_ETOOFEW;
-    if (!poi_finite(T, 27) || !poi_finite(K1, 9) || !poi_finite(K2, 9) ||
-        !poi_finite(K3, 9) || !poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n))
-        return PO_ENONFINITE;
-    if (!poi_inv3(K1, K1i, 1e-14) || !poi_inv3(K2, K2i, 1e-14))
-        return PO_EDEGENERATE;
-    { /* the tensor of the normalised coordinates n_k = K_k⁻¹ x_k */
-        double K3i[9];
-        if (!poi_inv3(K3, K3i, 1e-14))
-            return PO_EDEGENERATE;
-        tensor_transform(T, K1, K2i, K3i, Tn);
-    }
-    if (!poi_finite(Tn, 27)) /* overflow: NaN would reach the SVD (LAPACK loops on it) */
-        return PO_ENONFINITE;
-    if (!(poi_norm(Tn, 27) > 0.0))
-        return PO_EDEGENERATE;
-    poi_scale_unit(Tn, 27);
-    if ((st = epipoles(Tn, e2, e3)) != PO_OK)
-        return st;
-    /* projective cameras [I|0], [Q2 | e2], [Q3 | e3] (H&Z 15.1.4); the metric ones are
-     * [Q2 + e2 vᵀ | k e2] = [mu2 R2 | t2-part] for one v and k (P1 = [I|0] fixed) */
-    tensor_columns(Tn, e3, 0, Q2);
-    {
-        double Y[9];
-        tensor_columns(Tn, e2, 1, Y);
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                Q3[3 * i + j] = e3[i] * (e3[0] * Y[j] + e3[1] * Y[3 + j] + e3[2] * Y[6 + j]) -
-                                Y[3 * i + j];
-    }
-    { /* the two rotations of E = [e2]× Q2 (x2ᵀ E x1 = 0): U W Vᵀ and U Wᵀ Vᵀ */
-        const double W[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
-        double S[9], E[9], s[3], U[9], Vt[9], UW[9], Y[9];
-        po_skew(e2, S);
-        poi_matmul(3, 3, 3, S, Q2, E);
-        if ((st = poi_svd_inplace(3, 3, E, s, U, Vt)) != PO_OK) /* E not needed any more */
-            return st;
-        if (!(s[1] > 1e-8 * s[0]))
-            return PO_EDEGENERATE;
-        for (c = 0; c < 2; c++) {
-            if (c == 1)
-                for (i = 0; i < 3; i++) /* Wᵀ */
-                    for (j = 0; j < 3; j++)
-                        UW[3 * i + j] = W[3 * j + i];
-            else
-                memcpy(UW, W, sizeof W);
-            poi_matmul(3, 3, 3, U, UW, Y);
-            poi_matmul(3, 3, 3, Y, Vt, Rc[c]);
-            if (poi_det3(Rc[c]) < 0.0)
-                for (i = 0; i < 9; i++)
-                    Rc[c][i] = -Rc[c][i];
-        }
-    }
-    /* of the four solutions (two rotations, two signs of the base) the one with the points
-     * in front of cameras 1 and 2, as for an image pair; Q2 + e2 vᵀ = mu2 R2 fits both
-     * rotations (the twisted pair differs by −R + e2 wᵀ), so the tensor cannot choose */
-    best = 0;
-    for (c = 0; c < 2; c++) {
-        size_t nf, nb;
-        double res = fit_upgrade(Q2, e2, Rc[c], vb, &mub);
-        if (!(res < 0.3) || !(fabs(mub) > 0.0))
-            continue;
-        fitted = 1;
-        for (i = 0; i < 3; i++)
-            t2[i] = e2[i] * fabs(mub) / mub;
-        cheirality(n, x1, x2, K1i, K2i, Rc[c], t2, &nf, &nb);
-        if (nf > best || nb > best) {
-            best = nf > nb ? nf : nb;
-            sign = nf > nb ? 1 : -1;
-            memcpy(Ra, Rc[c], sizeof Ra);
-            memcpy(v, vb, sizeof v);
-            mu2 = mub;
-        }
-    }
-    if (2 * best <= n)
-        return fitted ? PO_ECHEIRALITY : PO_EDEGENERATE;
-    for (i = 0; i < 3; i++) /* Q3 + e3 vᵀ = mu3 R3 */
-        for (j = 0; j < 3; j++)
-            Q3[3 * i + j] += e3[i] * v[j];
-    if ((st = nearest_rotation(Q3, Rb, &mu3)) != PO_OK)
-        return st;
-    if (!(fabs(mu3) > 0.0))
-        return PO_EDEGENERATE;
-    /* k = |mu2|·sign: ‖t2‖ = 1, t3 on the same scale */
-    for (i = 0; i < 3; i++) {
-        t2[i] = sign * e2[i] * fabs(mu2) / mu2;
-        t3[i] = sign * e3[i] * fabs(mu2) / mu3;
-    }
-    /* X0 = −Rᵀ t */
-    for (i = 0; i < 3; i++) {
-        X02[i] = -(Ra[i] * t2[0] + Ra[3 + i] * t2[1] + Ra[6 + i] * t2[2]);
-        X03[i] = -(Rb[i] * t3[0] + Rb[3 + i] * t3[1] + Rb[6 + i] * t3[2]);
-    }
-    memcpy(R2, Ra, sizeof Ra);
-    memcpy(R3, Rb, sizeof Rb);
     return PO_OK;
 }
 
@@ -1570,7 +937,7 @@ static po_status euclid_residual(const euclid *e, const double K[27], const poi_
     poi_cond2_inverse(c, C1i);
     poi_cond2_matrix(c + 1, C2);
     poi_cond2_matrix(c + 2, C3);
-    tensor_transform(T, C1i, C2, C3, Tc);
+    poi_tensor_transform(T, C1i, C2, C3, Tc);
     poi_scale_unit(Tc, 27);
     packed_mul(R, Tc, r);
     return PO_OK;
@@ -1628,7 +995,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
     /* Levenberg–Marquardt over the 11 parameters on the same algebraic error */
     if ((st = euclid_residual(e, K, in.c, R, r)) != PO_OK)
         return st;
-    poi_lm_start(&lm, &EUCLID_LM, 11, w.u.lm.work, dot27(r, r));
+    poi_lm_start(&lm, &EUCLID_LM, 11, w.u.lm.work, poi_dot27(r, r));
     while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
         double *rn = w.u.lm.rn;
         euclid *en = &w.u.lm.en;
@@ -1657,7 +1024,7 @@ po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
             euclid_step(e, B, lm.delta, en);
             if ((st = euclid_residual(en, K, in.c, R, rn)) != PO_OK)
                 return st;
-            lm.trial = dot27(rn, rn);
+            lm.trial = poi_dot27(rn, rn);
         } else {
             *e = *en;
             memcpy(r, rn, sizeof(double) * N27);

@@ -4,7 +4,8 @@
  * Σ_i Σ_k ‖x_ik − π(P_k X_i)‖² (pixels) is minimised over P2, P3 (P1 = [I | 0] fixed) and
  * the points X_i by Levenberg–Marquardt, the 3×3 point blocks eliminated by the Schur
  * complement (a 24×24 reduced camera system, streamed point by point), started from
- * po_trifocal_algebraic, in Hartley-conditioned image coordinates.
+ * po_trifocal_algebraic, in Hartley-conditioned image coordinates. One algorithm (the bundle
+ * of the triplet and its point and line blocks), hence one file over 900 lines.
  * The conditioning scales each image by its own s_k; the residuals are divided by s_k
  * again, so that the minimum is that of the pixel cost (the maximum-likelihood one) and
  * conditioning only improves the numbers.

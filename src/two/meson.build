@@ -1,4 +1,5 @@
-# part two (src/LAYERS): two images, EN §3 / DE §4: F from two P, 7- and 8-point F, E
-# (two_images.c); relative orientation (relative.c)
+# part two (src/LAYERS): two images, EN §5 / DE §4: F from two P, 7- and 8-point F, E
+# (two_images.c: the 8-point F; epipolar.c, fundamental_7pt.c, focal.c, essential.c,
+# essential_5pt.c); relative orientation and triangulation (relative.c)
 two_sources = files('epipolar.c', 'two_images.c', 'fundamental_7pt.c', 'focal.c', 'essential.c',
   'essential_5pt.c', 'relative.c')
