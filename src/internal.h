@@ -12,6 +12,18 @@
 #include "porient/common.h"
 
 /*
+ * Relative tolerances, one name per meaning (each compares a quantity with the magnitudes it
+ * was computed from, so that it holds at any scale of the data). All are 1e-12: about 10⁴
+ * ulps, above the rounding of the small products and decompositions they judge, far below
+ * any quantity of a valid configuration.
+ */
+#define POI_TOL_RANK 1e-12     /* σ_k ≤ POI_TOL_RANK σ_1 (or λ): the rank is below k */
+#define POI_TOL_INFINITY 1e-12 /* |w| ≤ POI_TOL_INFINITY |x|: a homogeneous point at infinity */
+#define POI_TOL_SINGULAR 1e-12 /* |det M| ≤ POI_TOL_SINGULAR ‖M‖³ (3×3): M is singular */
+#define POI_TOL_VANISH 1e-12   /* ≤ POI_TOL_VANISH × the sum of the magnitudes of its terms: the
+                                * result of a cancellation is zero (a line through nothing) */
+
+/*
  * Build configuration for embedded users (meson options set these macros):
  * PORIENT_NO_MALLOC compiles out every malloc/free (functions that need memory then take a
  * caller-provided workspace only and return PO_EUNSUPPORTED without one);

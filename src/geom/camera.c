@@ -37,12 +37,13 @@ po_status po_calibration_to_params(const double K[9], double q[5])
         return PO_ENONFINITE;
     nk = poi_norm(K, 9);
     k33 = K[8];
-    if (!(fabs(k33) > 1e-12 * nk))
+    if (!(fabs(k33) > POI_TOL_SINGULAR * nk))
         return PO_EDEGENERATE;
-    if (fabs(K[3]) > 1e-12 * nk || fabs(K[6]) > 1e-12 * nk || fabs(K[7]) > 1e-12 * nk)
+    if (fabs(K[3]) > POI_TOL_SINGULAR * nk || fabs(K[6]) > POI_TOL_SINGULAR * nk ||
+        fabs(K[7]) > POI_TOL_SINGULAR * nk)
         return PO_EDEGENERATE;
     k11 = K[0] / k33;
-    if (!(fabs(k11) > 1e-12 * nk / fabs(k33)))
+    if (!(fabs(k11) > POI_TOL_SINGULAR * nk / fabs(k33)))
         return PO_EDEGENERATE;
     q[0] = k11;
     q[1] = (K[1] / k33) / k11;

@@ -20,6 +20,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "internal.h"
 #include "porient/common.h"
 
 /* x̃ = s (x − c) of an image (2D) and of object space (3D) */
@@ -120,7 +121,7 @@ static inline int poi_cond_at_infinity(const double *p, int dim)
     if (!(w > 0.0))
         return 1;
     for (k = 0; k + 1 < dim; k++) /* |w| > 1e-12 max|p_k|, without a call to fmax */
-        if (!(w > 1e-12 * fabs(p[k])))
+        if (!(w > POI_TOL_INFINITY * fabs(p[k])))
             return 1;
     return 0;
 }

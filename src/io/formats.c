@@ -504,7 +504,7 @@ static po_status colmap_text(size_t n, const po_camera *cams, int origin, int ya
         if ((st = po_decompose_krx(Pc, K, R, X0)))
             return st;
         if (K[1] != 0.0 && !(flags & PO_COLMAP_DROP_SKEW) &&
-            fabs(K[1]) > 1e-12 * K[0])
+            fabs(K[1]) > POI_TOL_SINGULAR * K[0])
             return PO_EUNSUPPORTED;
         for (j = 0; j < 3; j++) /* t = −R X0 */
             t[j] = -(R[3 * j] * X0[0] + R[3 * j + 1] * X0[1] + R[3 * j + 2] * X0[2]);

@@ -37,6 +37,10 @@
 
 #include "porient/common.h"
 
+/* the relative decrease of the cost below which a step counts as none: the minimum to
+ * double precision (the rel_tol of the policies that iterate to convergence) */
+#define POI_LM_REL_TOL 1e-12
+
 typedef struct poi_lm_policy {
     double lambda0;   /* first damping */
     double up;        /* λ ← λ up after a rejected step (> 1) */

@@ -28,7 +28,7 @@ po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], d
     }
     det = poi_det3(M);
     nm = poi_norm(M, 9);
-    if (!(fabs(det) > 1e-12 * nm * nm * nm))
+    if (!(fabs(det) > POI_TOL_SINGULAR * nm * nm * nm))
         return PO_EDEGENERATE; /* camera at infinity, or rank P < 3 */
     /* DE (13): X0 = −M⁻¹ p4 = −adj(M) p4 / det M */
     poi_adj3(M, A);

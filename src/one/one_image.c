@@ -401,7 +401,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             double iw, e[2];
             chk += xi[0] * 0.0 + xi[1] * 0.0 + xi[2] * 0.0 + Xi[0] * 0.0 + Xi[1] * 0.0 +
                    Xi[2] * 0.0 + Xi[3] * 0.0;
-            if (!(fabs(xi[2]) > 1e-12 * (fabs(xi[0]) + fabs(xi[1]))))
+            if (!(fabs(xi[2]) > POI_TOL_INFINITY * (fabs(xi[0]) + fabs(xi[1]))))
                 /* the two constraints need w' ≠ 0: an image point at infinity */
                 return poi_finite(x, 3 * n) && poi_finite(X, 4 * n) ? PO_EDEGENERATE
                                                                     : PO_ENONFINITE;
@@ -409,7 +409,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             e[0] = xi[0] * iw;
             e[1] = xi[1] * iw;
             poi_cond_acc_add(&a2, 2, e);
-            if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+            if (fabs(Xi[3]) > POI_TOL_INFINITY * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
                 double iW = 1.0 / Xi[3], E[3];
                 for (k = 0; k < 3; k++)
                     E[k] = Xi[k] * iW;
@@ -439,7 +439,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
                 double Xc[4], f = t2.s / xi[2], uu, vv, *q = pr[h];
                 uu = xi[0] * f - sc2[0];
                 vv = xi[1] * f - sc2[1];
-                if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+                if (fabs(Xi[3]) > POI_TOL_INFINITY * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
                     double g = t3.s / Xi[3];
                     Xc[0] = Xi[0] * g - sc3[0];
                     Xc[1] = Xi[1] * g - sc3[1];
@@ -790,7 +790,7 @@ static double refine_cost(size_t n, const double *x, const double *X, const poi_
  * singular damped system is degenerate input (the gauge term makes it regular otherwise). */
 static const poi_lm_policy REFINE_LM = {
     .lambda0 = 1e-4, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-8, .floor_clamps = 1,
-    .max_iter = 50, .accept_equal = 1, .rel_tol = 1e-12, .singular = PO_EDEGENERATE};
+    .max_iter = 50, .accept_equal = 1, .rel_tol = POI_LM_REL_TOL, .singular = PO_EDEGENERATE};
 
 po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12])
 {

@@ -63,7 +63,7 @@ po_status po_projection_centre(const double P[12], double X0[4])
     n = poi_norm(c, 4);
     {
         double np = poi_norm(P, 12);
-        if (!(n > 1e-12 * np * np * np))
+        if (!(n > POI_TOL_SINGULAR * np * np * np))
             return PO_EDEGENERATE;
     }
     if (c[3] < 0.0)

@@ -801,7 +801,7 @@ static void normal_equations(const double *J, const double r[27], int np, double
  * damped system: more damping. */
 static const poi_lm_policy EPI_LM = {
     .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 30,
-    .rel_tol = 1e-12, .damp_zero = 1.0, .singular = PO_OK};
+    .rel_tol = POI_LM_REL_TOL, .damp_zero = 1.0, .singular = PO_OK};
 
 /*
  * The algebraic minimisation on the conditioned problem (H&Z Alg. 16.2 with its final
@@ -949,7 +949,7 @@ static po_status euclid_residual(const euclid *e, const double K[27], const poi_
  * minimum. D = diag(N), applied as N_kk (1 + λ). A singular damped system: more damping. */
 static const poi_lm_policy EUCLID_LM = {
     .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 50,
-    .accept_equal = 1, .rel_tol = 1e-12, .damp_mul = 1, .singular = PO_OK};
+    .accept_equal = 1, .rel_tol = POI_LM_REL_TOL, .damp_mul = 1, .singular = PO_OK};
 
 po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
                                 const double *x3, size_t nlines, const double *l1,

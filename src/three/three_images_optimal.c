@@ -699,7 +699,7 @@ static po_status check_input(size_t n, const double *x1, const double *x2, const
  */
 static const poi_lm_policy BUNDLE_LM = {
     .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = MAX_LAMBDA, .floor = 1e-12,
-    .floor_clamps = 1, .max_iter = MAX_ITER, .rel_tol = 1e-12, .singular = PO_OK};
+    .floor_clamps = 1, .max_iter = MAX_ITER, .rel_tol = POI_LM_REL_TOL, .singular = PO_OK};
 
 static po_status bundle(const ml_problem *pb, double P[NC], double **X, double **Xn,
                         double *cost)

@@ -127,7 +127,7 @@ po_status poi_null_vectors_F(const double F[9], double e1[3], double e2[3])
     memcpy(A, F, sizeof A);
     if ((st = poi_nullvec_3(3, A, s, e2, e1)) != PO_OK)
         return st;
-    return s[1] > 1e-12 * s[0] ? PO_OK : PO_EDEGENERATE;
+    return s[1] > POI_TOL_RANK * s[0] ? PO_OK : PO_EDEGENERATE;
 }
 
 static void sign_last_nonneg(double e[3])
@@ -295,7 +295,7 @@ static int line_vanishes(const double F[9], const double u[3], int transposed,
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             s += fabs(transposed ? F[3 * j + i] : F[3 * i + j]) * fabs(u[j]);
-    return !(sqrt(l[0] * l[0] + l[1] * l[1]) > 1e-12 * s);
+    return !(sqrt(l[0] * l[0] + l[1] * l[1]) > POI_TOL_VANISH * s);
 }
 
 po_status po_sampson_distance(const double F[9], const double x1[3], const double x2[3],

@@ -107,7 +107,7 @@ po_status po_essential_project(const double M[9], double E[9])
     st = poi_svd(3, 3, M, s, U, Vt);
     if (st != PO_OK)
         return st;
-    if (!(s[1] > 1e-12 * s[0]))
+    if (!(s[1] > POI_TOL_RANK * s[0]))
         return PO_EDEGENERATE;
     /* E = U diag(1, 1, 0) V^T: the nearest matrix with singular values (σ, σ, 0) */
     for (i = 0; i < 3; i++)

@@ -85,7 +85,7 @@ po_status po_relative_orientation(const double E[9], size_t n, const double *x1,
     st = poi_svd(3, 3, E, s, U, NULL);
     if (st != PO_OK)
         return st;
-    if (!(s[1] > 1e-12 * s[0]))
+    if (!(s[1] > POI_TOL_RANK * s[0]))
         return PO_EDEGENERATE;
     for (i = 0; i < 3; i++)
         t[i] = U[3 * i + 2];
@@ -370,7 +370,7 @@ static int gradient_vanishes(const double F[9], const double u[3], int transpose
             n[i] += t;
             s += fabs(t);
         }
-    return !(sqrt(n[0] * n[0] + n[1] * n[1]) > 1e-12 * s);
+    return !(sqrt(n[0] * n[0] + n[1] * n[1]) > POI_TOL_VANISH * s);
 }
 
 /* both image points (finite) on their epipoles, the rare case niter2 flags as tiny */
@@ -421,7 +421,8 @@ static void niter2(const double F[9], const double x1[3], const double x2[3], do
 static int correct_points(const double F[9], const double x1[3], const double x2[3],
                           double y1[3], double y2[3])
 {
-    if (fabs(x1[2]) > 1e-12 * poi_norm(x1, 3) && fabs(x2[2]) > 1e-12 * poi_norm(x2, 3)) {
+    if (fabs(x1[2]) > POI_TOL_INFINITY * poi_norm(x1, 3) &&
+        fabs(x2[2]) > POI_TOL_INFINITY * poi_norm(x2, 3)) {
         int tiny;
         niter2(F, x1, x2, y1, y2, &tiny);
         if (tiny && on_epipoles(F, x1, x2)) {

@@ -394,7 +394,7 @@ static po_status f8_by_qr(size_t n, const double *x1, const double *x2, const po
 int poi_normal9_null(const double M[81], double f[9])
 {
     double lam2, lmax;
-    return poi_smallest_eig_9(M, f, &lam2, &lmax) == PO_OK && lam2 > 1e-12 * lmax;
+    return poi_smallest_eig_9(M, f, &lam2, &lmax) == PO_OK && lam2 > POI_TOL_RANK * lmax;
 }
 
 /*
