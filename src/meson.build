@@ -1,4 +1,4 @@
-# Embedded configurations (issue 8), set for the whole project so that the tests see
+# Embedded configurations, set for the whole project so that the tests see
 # what the library lacks: -Dmalloc=disabled, -Dstdio=disabled (see src/internal.h).
 if get_option('malloc').disabled()
   add_project_arguments('-DPORIENT_NO_MALLOC', language : 'c')

@@ -29,7 +29,7 @@ po_status poi_svd(int m, int n, const double *A, double *s, double *U, double *V
 
 /*
  * poi_svd for a caller that no longer needs A: A (row-major m×n, 1 ≤ m, n ≤ POI_MAXN) is
- * destroyed, used as the working matrix, so no copy of it goes on the stack (issue 8: a
+ * destroyed, used as the working matrix, so no copy of it goes on the stack (embedded stack bounds: a
  * 27×27 copy is 5.8 KiB). s, U, Vt as for poi_svd (U, Vt may be NULL), the same values.
  */
 po_status poi_svd_inplace(int m, int n, double *A, double *s, double *U, double *Vt);

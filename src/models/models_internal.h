@@ -21,7 +21,7 @@
 #define BUILTIN_MODELS 10
 
 /*
- * Many-to-one matches set aside (issue 12): a matcher without a ratio test, or repeated
+ * Many-to-one matches set aside: a matcher without a ratio test, or repeated
  * texture, maps many points of one image to ONE keypoint of the other. At most one of those
  * matches is right, yet an F (E) with its epipole on the shared point explains them all —
  * a point there lies on every epipolar line —, a T transferring every pair onto it, a rank-1

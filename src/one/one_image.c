@@ -610,7 +610,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         poi_qr_add(&q, r2);
     }
     /* the null vector pb (last row of Vt) of the factor, which the SVD destroys: no copy of
-     * it on the stack (issue 8) */
+     * it on the stack (the stack bound of embedded builds, tools/stack-usage.sh) */
     st = poi_svd_inplace(18, 18, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
@@ -709,7 +709,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     }
     if (!poi_finite(q.R, 144))
         return PO_EDEGENERATE; /* subnormal or huge coordinates: the conditioning overflowed */
-    /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (issue 8) */
+    /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (the stack
+     * bound of embedded builds) */
     st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;

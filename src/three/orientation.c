@@ -135,7 +135,8 @@ po_status po_trifocal_orientation(const double T[27], const double K1[9], const 
                                   const double *x2, double R2[9], double X02[3], double R3[9],
                                   double X03[3])
 {
-    /* the temporaries in blocks, whose stack slots the compiler can share (issue 8) */
+    /* the temporaries in blocks, whose stack slots the compiler can share (the
+     * stack bound of embedded builds) */
     double K1i[9], K2i[9], Tn[27], e2[3], e3[3], Q2[9], Q3[9], Rc[2][9];
     double v[3] = {0, 0, 0}, vb[3], mu2 = 1.0, mub, mu3, Ra[9], Rb[9], t2[3], t3[3];
     size_t best;

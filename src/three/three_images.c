@@ -457,7 +457,7 @@ typedef struct euclid {
 } euclid;
 
 /*
- * The big scratch of the estimators, one per public call, passed down (issue 8: stack use,
+ * The big scratch of the estimators, one per public call, passed down (embedded stack bounds:
  * no 27×27 matrix copied down the calls). R is the factor of the normal matrix (the
  * linear estimate's result, kept for the algebraic and Euclidean ones; before that it
  * holds the compact sums S, S3). It is upper triangular, and packed (pack_upper) for
