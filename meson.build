@@ -49,6 +49,10 @@ if get_option('tools')
   porient_installed += porient_tool
 endif
 subdir('bindings')
+# the man pages and the Doxygen reference (docs/meson.build); not in the wheel
+if not get_option('python_package')
+  subdir('docs')
+endif
 if get_option('tests')
   subdir('tests')
 endif
