@@ -2,7 +2,10 @@
 #  - the man pages, by tools/gen-man.py: section 3 from the doc comments of the public
 #    headers (porient(3), porient_GROUP(3) per header, po_FUNCTION(3) per PO_API function),
 #    section 1 from docs/porient-tool.md (porient(1)); built by default (`ninja man-pages`)
-#    and installed by `meson install` into mandir/man1 and mandir/man3.
+#    and installed by `meson install` into mandir/man1 and mandir/man3;
+#  - the HTML reference manual, by Doxygen from the same headers through
+#    tools/doxygen-filter.py (the reader gen-man.py uses): `ninja -C build docs-html`,
+#    not part of the default build, into build/docs/html; any warning fails it.
 docs_python = find_program('python3')
 docs_headers = files(
   '../include/porient.h',
@@ -31,4 +34,16 @@ if get_option('tests')
   # groff renders each without a warning
   test('man-pages', docs_python, args : [docs_gen_man, '--check', '--groff'] + docs_man_args,
     depends : porient_man, suite : 'docs')
+endif
+
+doxygen = find_program('doxygen', required : false)
+if doxygen.found()
+  doxyfile = configure_file(input : 'Doxyfile.in', output : 'Doxyfile',
+    configuration : {
+      'VERSION' : meson.project_version(),
+      'OUTDIR' : meson.current_build_dir(),
+      'TOP' : meson.project_source_root(),
+      'PYTHON' : docs_python.full_path(),
+    })
+  run_target('docs-html', command : [doxygen, doxyfile])
 endif
