@@ -47,3 +47,13 @@ if doxygen.found()
     })
   run_target('docs-html', command : [doxygen, doxyfile])
 endif
+
+if get_option('tests')
+  # debian/libporient0.symbols lists exactly the symbols and version nodes of
+  # src/porient.map (tools/gen-debian-symbols.py; dh_makeshlibs -c4 then compares it with
+  # the built library when the package is built)
+  test('debian-symbols', docs_python,
+    args : [files('../tools/gen-debian-symbols.py'), '--check', map_path, abi_major,
+      meson.project_source_root() / 'debian' / 'libporient0.symbols'],
+    suite : 'abi')
+endif
