@@ -1,30 +1,25 @@
 # Generated documentation (issue 17), from one source each so that it cannot drift:
 #  - the man pages, by tools/gen-man.py: section 3 from the doc comments of the public
 #    headers (porient(3), porient_GROUP(3) per header, po_FUNCTION(3) per PO_API function),
-#    section 1 from docs/porient-tool.md (porient(1)); built by default (`ninja man-pages`)
-#    and installed by `meson install` into mandir/man1 and mandir/man3;
+#    section 1 from docs/porient-tool.md (porient(1)); built by default
+#    (`meson compile man-pages`) and installed by `meson install` into mandir/man1 and
+#    mandir/man3;
 #  - the HTML reference manual, by Doxygen from the same headers through
 #    tools/doxygen-filter.py (the reader gen-man.py uses): `ninja -C build docs-html`,
 #    not part of the default build, into build/docs/html; any warning fails it.
 docs_python = find_program('python3')
-docs_headers = files(
-  '../include/porient.h',
-  '../include/porient/common.h', '../include/porient/geometry.h',
-  '../include/porient/camera.h', '../include/porient/one_image.h',
-  '../include/porient/two_images.h', '../include/porient/relative.h',
-  '../include/porient/three_images.h', '../include/porient/robust.h',
-  '../include/porient/exchange.h')
 docs_gen_man = files('../tools/gen-man.py')[0]
 docs_man_args = ['--version', meson.project_version(),
   meson.project_source_root() / 'include', meson.current_source_dir() / 'porient-tool.md',
   meson.current_build_dir()]
 # the outputs are the directories man1/ and man3/ (one page per function: the list
-# follows the headers, so it is not spelled out here); the script rewrites only the pages
-# whose text changed and removes those no longer generated
+# follows the headers, so it is not spelled out here); run on every build, as the Fortran
+# module is, so that a new header is seen too: the script rewrites only the pages whose
+# text changed and removes those no longer generated
 porient_man = custom_target('man-pages',
   output : ['man1', 'man3'],
   command : [docs_python, docs_gen_man] + docs_man_args,
-  depend_files : docs_headers + files('porient-tool.md', '../tools/headerdoc.py'),
+  build_always_stale : true,
   build_by_default : true,
   install : true, install_dir : get_option('mandir'), install_tag : 'man')
 porient_installed += porient_man

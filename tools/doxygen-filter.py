@@ -108,8 +108,8 @@ def main(argv):
         h = headerdoc.read_header(path)
         fc = h.file_comment()
         sys.stdout.write('/**\n * @mainpage porient\n *\n * <pre>\n%s\n * </pre>\n *\n'
-                         ' * The headers, each with its conventions, functions, types and macros, are '
-                         'listed under Files; porient.h includes them all.\n */\n'
+                         ' * The headers, each with its conventions, functions, types and macros,\n'
+                         ' * are listed under Files; porient.h includes them all.\n */\n'
                          % '\n'.join(' * ' + esc(ln) if ln else ' *' for ln in fc))
         return 0
     sys.stdout.write(convert(headerdoc.read_header(path)))

@@ -14,7 +14,8 @@ removed.
 
 --check writes nothing: it fails (exit 1) when a PO_API function of the headers has no page
 in OUTDIR or a page there differs from what the sources give now (the meson test
-`man-pages`); with --groff also when `groff -man -Tutf8 -ww` warns on a page. Non-ASCII characters are written as groff's \\[uXXXX], so that the pages need
+`man-pages`); with --groff also when `groff -man -Tutf8 -ww` warns on a page.
+Non-ASCII characters are written as groff's \\[uXXXX], so that the pages need
 no preconv (`groff -man -Tutf8 -ww` and `man -l` render them alike). Standard library only.
 """
 import os
@@ -131,7 +132,8 @@ def group_page(h):
 
 def function_page(decl, entry, h, version):
     lines = th(decl.name, 3, version)
-    lines += ['.SH NAME', '%s \\- %s' % (code(decl.name), esc(short(headerdoc.brief(entry.comment))))]
+    name = esc(short(headerdoc.brief(entry.comment)))
+    lines += ['.SH NAME', '%s \\- %s' % (code(decl.name), name)]
     lines += ['.SH SYNOPSIS'] + include_synopsis()
     lines += ['.PP', '.nf'] + [code(ln) for ln in decl.code] + ['.fi'] + link_line()
     lines += ['.SH DESCRIPTION'] + prose(entry.comment)
@@ -193,7 +195,8 @@ def overview_page(headers, umbrella, version):
     lines += ['.SH HEADERS', 'Each header has its page, the whole header with its conventions; '
               'each function has its own page.']
     for h in headers:
-        lines += ['.TP', '\\fB%s\\fR(3), \\fI<porient/%s>\\fR' % (code(group_page(h)), code(h.name)),
+        lines += ['.TP', '\\fB%s\\fR(3), \\fI<porient/%s>\\fR'
+                  % (code(group_page(h)), code(h.name)),
                   esc(headerdoc.brief(h.file_comment()))]
     lines += ['.SH FUNCTIONS']
     for h in headers:
@@ -202,7 +205,8 @@ def overview_page(headers, umbrella, version):
             continue
         lines += ['.SS ' + code(h.name)]
         for d, e in fns:
-            lines += ['.TP', '\\fB%s\\fR(3)' % code(d.name), esc(short(headerdoc.brief(e.comment), 200))]
+            lines += ['.TP', '\\fB%s\\fR(3)' % code(d.name),
+                      esc(short(headerdoc.brief(e.comment), 200))]
     lines += ['.SH STATUS CODES', 'Every function that can fail returns a \\fBpo_status\\fR '
               '(\\fBPO_OK\\fR = 0; the codes are listed in \\fBporient_common\\fR(3) and named '
               'by \\fBpo_strerror\\fR(3)); on an error its outputs are left untouched.']
@@ -359,7 +363,8 @@ def main(argv):
                 bad.append('%s: %s' % (rel, e.strerror))
                 continue
             if have != text:
-                bad.append('%s: out of date with the headers (rebuild: ninja man-pages)' % rel)
+                bad.append('%s: out of date with the headers (rebuild: meson compile -C BUILD '
+                           'man-pages)' % rel)
         if groff:
             bad += groff_warnings(outdir, sorted(r for r in want
                                                  if os.path.exists(os.path.join(outdir, r))))
