@@ -191,7 +191,10 @@ def overview_page(headers, umbrella, version):
     lines += ['.SH DESCRIPTION'] + prose(umbrella)
     common = [h for h in headers if h.name == 'common.h']
     if common:
-        lines += prose(common[0].file_comment())
+        # common.h's conventions, without its first paragraph (the header's own title)
+        fc = common[0].file_comment()
+        k = fc.index('') if '' in fc else len(fc)
+        lines += prose(fc[k + 1:])
     lines += ['.SH HEADERS', 'Each header has its page, the whole header with its conventions; '
               'each function has its own page.']
     for h in headers:
