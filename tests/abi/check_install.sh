@@ -21,6 +21,11 @@ case "$soname" in
   *) echo "FAIL: SONAME is '$soname'" >&2; exit 1 ;;
 esac
 test -f "$(pkg-config --variable=includedir porient)/porient.h"
+# the man pages (docs/meson.build): the overview, a function's page, the tool's
+for page in man3/porient.3 man3/po_dlt.3 man1/porient.1; do
+  [ -n "$(find "$dest" -path "*/man/$page" | head -n 1)" ] ||
+    { echo "FAIL: meson install did not install $page" >&2; exit 1; }
+done
 LD_LIBRARY_PATH="$libdir" "$dest/consumer"
 # the README's first example linked fully static with `pkg-config --static` alone (its
 # Libs.private must list LAPACK, BLAS, the Fortran runtime and libm in link order); skipped
