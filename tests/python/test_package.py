@@ -35,9 +35,16 @@ def test_library_of_another_version_is_refused(monkeypatch):
 
 
 def test_import_from_another_directory(tmp_path):
-    """`import porient` works from any directory (here a fresh one), with this environment."""
+    """`import porient` works from any directory (here a fresh one), with this environment
+    (its relative PYTHONPATH and PORIENT_LIBRARY made absolute: they name this directory's
+    files, as they did for this process)."""
+    env = dict(os.environ)
+    for var in ("PYTHONPATH", "PORIENT_LIBRARY"):
+        if env.get(var):
+            env[var] = os.pathsep.join(os.path.abspath(p) if p else p
+                                       for p in env[var].split(os.pathsep))
     r = subprocess.run([sys.executable, "-c", "import porient; print(porient.version())"],
-                       cwd=tmp_path, capture_output=True, text=True)
+                       cwd=tmp_path, env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == _lib.PACKAGE_VERSION
 
