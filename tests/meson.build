@@ -17,7 +17,12 @@ public_tests = {
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'camera' : 'geom/test_camera.c',
+  'epipolar' : 'two/test_epipolar.c',
   'two_images' : 'two/test_two_images.c',
+  'fundamental_7pt' : 'two/test_fundamental_7pt.c',
+  'focal' : 'two/test_focal.c',
+  'essential' : 'two/test_essential.c',
+  'essential_5pt' : 'two/test_essential_5pt.c',
   'relative' : 'two/test_relative.c',
   'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
@@ -30,6 +35,8 @@ public_tests = {
 }
 internal_tests = {
   'one_image' : 'one/test_one_image.c',
+  'projection' : 'one/test_projection.c',
+  'decompose' : 'one/test_decompose.c',
   'conditioning' : 'geom/test_conditioning.c',
   'linalg' : 'la/test_linalg.c',
   'lm' : 'la/test_lm.c',
@@ -37,15 +44,23 @@ internal_tests = {
   'kernels' : 'embedded/test_kernels.c',
 }
 
+two_fixtures = files('two/two_fixtures.c')
+relative_fixtures = files('two/relative_fixtures.c')
+public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
+  'fundamental_7pt' : two_fixtures, 'focal' : two_fixtures, 'essential' : relative_fixtures,
+  'essential_5pt' : relative_fixtures, 'relative' : relative_fixtures}
 foreach name, src : public_tests
-  exe = executable('test_' + name, src,
+  exe = executable('test_' + name, [src, public_extra.get(name, [])],
     c_args : test_c_args + ['-DPORIENT_MESON_VERSION="' + meson.project_version() + '"'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
 # With LAPACK the library has no built-in kernels (src/meson.build): the test that compares
 # them with LAPACK compiles them itself.
-internal_extra = {'kernels' : use_lapack ? linalg_builtin_src : []}
+# The scenes a part's tests share are compiled into each of them (tests/PART/PART_fixtures.c).
+one_fixtures = files('one/one_fixtures.c')
+internal_extra = {'kernels' : use_lapack ? linalg_builtin_src : [],
+  'one_image' : one_fixtures, 'projection' : one_fixtures, 'decompose' : one_fixtures}
 foreach name, src : internal_tests
   exe = executable('test_' + name, [src, internal_extra.get(name, [])],
     include_directories : porient_internal_inc, c_args : test_c_args,

@@ -1,7 +1,7 @@
 /*
- * One image (EN §3–4, DE §3): projection identities, DLT from points, lines and both,
- * decomposition into K, R, X0; real data from tests/data/vgg. The full-SVD reference DLT is
- * computed here with poi_svd (this test links the static library and sees src/).
+ * One image, EN §4 / DE §3.2: the DLT from points, lines and both, the refinement of P
+ * (src/one/one_image.c); real data from tests/data/vgg. The full-SVD reference DLT is computed
+ * here with poi_svd (this test links the static library and sees src/).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,296 +11,7 @@
 #include "one_image_internal.h"
 #include "porient.h"
 #include "testutil.h"
-
-#define MAXN 10000
-
-static double gX[4 * MAXN], gx[3 * MAXN];
-
-/* a random camera looking at the unit box around the origin from distance 4..8 */
-static void random_camera(tu_rng *r, double K[9], double R[9], double X0[3], double P[12])
-{
-    double target[3] = {0, 0, 0}, dir[3], n = 0, dist = tu_uniform(r, 4, 8);
-    int k;
-    for (k = 0; k < 3; k++) {
-        dir[k] = tu_gauss(r);
-        n += dir[k] * dir[k];
-    }
-    n = sqrt(n);
-    for (k = 0; k < 3; k++) {
-        X0[k] = dist * dir[k] / n;
-        target[k] = tu_uniform(r, -0.2, 0.2);
-    }
-    tu_random_K(r, K);
-    tu_look_at(X0, target, tu_uniform(r, -3, 3), R);
-    tu_compose(K, R, X0, P);
-}
-
-static void scene(tu_rng *r, size_t n, double P[12], double sigma)
-{
-    double K[9], R[9], X0[3], c[3] = {0, 0, 0}, h[3] = {1, 1, 1};
-    random_camera(r, K, R, X0, P);
-    tu_random_points(r, n, c, h, gX);
-    tu_project(P, n, gX, sigma, r, gx);
-}
-
-/* ---- composition and decomposition ---- */
-
-static void compose_matches_testutil(void **state)
-{
-    tu_rng r;
-    double K[9], R[9], X0[3], P[12], Q[12];
-    int t;
-    (void)state;
-    tu_seed(&r, 1);
-    for (t = 0; t < 20; t++) {
-        random_camera(&r, K, R, X0, P);
-        po_compose_krx(K, R, X0, Q);
-        assert_vec_near(Q, P, 12, 1e-12 * 1e4);
-    }
-}
-
-static void decompose_round_trip(void **state)
-{
-    tu_rng r;
-    double K[9], R[9], X0[3], P[12], K2[9], R2[9], X2[3], lam;
-    int t, k;
-    (void)state;
-    tu_seed(&r, 2);
-    for (t = 0; t < 200; t++) {
-        double l0 = (t % 2 ? -1.0 : 1.0) * tu_uniform(&r, 1e-3, 1e3);
-        random_camera(&r, K, R, X0, P);
-        for (k = 0; k < 12; k++)
-            P[k] *= l0;
-        assert_int_equal(po_decompose_krx_ex(P, 0, K2, R2, X2, &lam), PO_OK);
-        for (k = 0; k < 9; k++) {
-            assert_near(K2[k], K[k], 1e-10 * 1500);
-            assert_near(R2[k], R[k], 1e-10);
-        }
-        for (k = 0; k < 3; k++)
-            assert_near(X2[k], X0[k], 1e-10 * 8);
-        assert_rel(lam, l0, 1e-10);
-        assert_true(K2[0] > 0 && K2[4] > 0 && K2[8] == 1.0);
-        assert_near(tu_det3(R2), 1.0, 1e-12);
-        /* the plain variant gives the same */
-        assert_int_equal(po_decompose_krx(P, K2, R2, X2), PO_OK);
-        assert_near(K2[1], K[1], 1e-10 * 1500);
-    }
-}
-
-static void decompose_photogrammetric(void **state)
-{
-    tu_rng r;
-    double K[9], R[9], X0[3], P[12], Kp[9], Rp[9], Xp[3], lam, Q[12], q[5], q2[5];
-    int k;
-    (void)state;
-    tu_seed(&r, 3);
-    random_camera(&r, K, R, X0, P);
-    for (k = 0; k < 12; k++)
-        P[k] *= -2.5;
-    assert_int_equal(po_decompose_krx_ex(P, PO_KRX_PHOTOGRAMMETRIC, Kp, Rp, Xp, &lam), PO_OK);
-    assert_true(Kp[0] < 0 && Kp[4] < 0 && Kp[8] == 1.0);
-    assert_near(tu_det3(Rp), 1.0, 1e-12);
-    assert_rel(lam, -2.5, 1e-12);
-    /* R' = diag(−1, −1, 1) R: same viewing axis row, x and y flipped */
-    for (k = 0; k < 3; k++) {
-        assert_near(Rp[k], -R[k], 1e-12);
-        assert_near(Rp[3 + k], -R[3 + k], 1e-12);
-        assert_near(Rp[6 + k], R[6 + k], 1e-12);
-    }
-    /* P = λ K' R' [I | −X0] and the same s, m, xH, yH with c' = −c */
-    po_compose_krx(Kp, Rp, Xp, Q);
-    for (k = 0; k < 12; k++)
-        assert_near(lam * Q[k], P[k], 1e-9 * 1e4);
-    assert_int_equal(po_calibration_to_params(K, q), PO_OK);
-    assert_int_equal(po_calibration_to_params(Kp, q2), PO_OK);
-    assert_near(q2[0], -q[0], 1e-9);
-    for (k = 1; k < 5; k++)
-        assert_near(q2[k], q[k], 1e-9);
-}
-
-static void decompose_bad_input(void **state)
-{
-    double P[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}, K[9], R[9], X0[3], lam = 7;
-    double Pinf[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1}; /* affine camera: M singular */
-    double K0[9];
-    (void)state;
-    memset(K, 0, sizeof K);
-    memcpy(K0, K, sizeof K);
-    assert_int_equal(po_decompose_krx(NULL, K, R, X0), PO_EINVAL);
-    assert_int_equal(po_decompose_krx(P, NULL, R, X0), PO_EINVAL);
-    assert_int_equal(po_decompose_krx_ex(P, 4u, K, R, X0, &lam), PO_EINVAL);
-    assert_int_equal(po_decompose_krx(Pinf, K, R, X0), PO_EDEGENERATE);
-    assert_memory_equal(K, K0, sizeof K);
-    P[5] = NAN;
-    assert_int_equal(po_decompose_krx(P, K, R, X0), PO_ENONFINITE);
-    P[5] = INFINITY;
-    assert_int_equal(po_decompose_krx_ex(P, 0, K, R, X0, &lam), PO_ENONFINITE);
-    assert_near(lam, 7, 0);
-    memset(P, 0, sizeof P);
-    assert_int_equal(po_decompose_krx(P, K, R, X0), PO_EDEGENERATE);
-    /* optional outputs NULL */
-    {
-        double Q[12] = {2, 0, 0, 1, 0, 2, 0, 1, 0, 0, 1, 3};
-        assert_int_equal(po_decompose_krx_ex(Q, 0, NULL, NULL, X0, NULL), PO_OK);
-        assert_near(X0[2], -3, 1e-15);
-    }
-}
-
-/* ---- projection of points and lines, rays, planes ---- */
-
-static void centre_is_null_space(void **state)
-{
-    tu_rng r;
-    double K[9], R[9], X0[3], P[12], C[4], PC[3];
-    double Pr[12] = {1, 2, 3, 4, 2, 4, 6, 8, 0, 0, 1, 1};
-    int t;
-    (void)state;
-    tu_seed(&r, 4);
-    for (t = 0; t < 20; t++) {
-        random_camera(&r, K, R, X0, P);
-        assert_int_equal(po_projection_centre(P, C), PO_OK);
-        po_project_points(P, 1, C, PC);
-        assert_near(fabs(PC[0]) + fabs(PC[1]) + fabs(PC[2]), 0, 1e-11 * 1e4);
-        assert_near(C[0] / C[3], X0[0], 1e-10 * 8);
-        assert_near(C[1] / C[3], X0[1], 1e-10 * 8);
-        assert_near(C[2] / C[3], X0[2], 1e-10 * 8);
-    }
-    assert_int_equal(po_projection_centre(Pr, C), PO_EDEGENERATE); /* rank 2 */
-    assert_int_equal(po_projection_centre(NULL, C), PO_EINVAL);
-    Pr[0] = NAN;
-    assert_int_equal(po_projection_centre(Pr, C), PO_ENONFINITE);
-}
-
-static void line_projection_identities(void **state)
-{
-    tu_rng r;
-    double P[12], Pb[18], X[4], Y[4], L[6], l[3], x[3], y[3], xy[3], C[4];
-    int t, k;
-    (void)state;
-    tu_seed(&r, 5);
-    for (t = 0; t < 50; t++) {
-        scene(&r, 2, P, 0);
-        memcpy(X, gX, sizeof X);
-        memcpy(Y, gX + 4, sizeof Y);
-        X[3] = tu_uniform(&r, 0.5, 2); /* not only X4 = 1 */
-        po_join_points3(X, Y, L);
-        po_line_projection_matrix(P, Pb);
-        po_project_line(P, L, l);
-        po_project_points(P, 1, X, x);
-        po_project_points(P, 1, Y, y);
-        po_join_points2(x, y, xy);
-        /* DESIGN: P̄ (X ∧ Y) = (P X) × (P Y), exactly (not only up to scale) */
-        for (k = 0; k < 3; k++)
-            assert_near(l[k], xy[k], 1e-10 * fmax(1.0, fabs(xy[k])));
-        /* the rows of P̄ are the principal rays: each passes through the centre */
-        assert_int_equal(po_projection_centre(P, C), PO_OK);
-        for (k = 0; k < 3; k++) {
-            double Lr[6];
-            po_line_dual(Pb + 6 * k, Lr);
-            assert_true(po_incident_point_line3(C, Lr, 1e-12));
-        }
-    }
-}
-
-static void rays_and_planes(void **state)
-{
-    tu_rng r;
-    double P[12], Pb[18], C[4], x[3], Lr[6], A[4], l[3], y[3];
-    int t, i, j;
-    (void)state;
-    tu_seed(&r, 6);
-    for (t = 0; t < 50; t++) {
-        scene(&r, 3, P, 0);
-        assert_int_equal(po_projection_centre(P, C), PO_OK);
-        po_project_points(P, 1, gX, x);
-        po_projection_ray(P, x, Lr);
-        /* the ray L' = P̄ᵀ x' (dual) contains the centre and the object point */
-        assert_true(po_incident_point_line3(C, Lr, 1e-12));
-        assert_true(po_incident_point_line3(gX, Lr, 1e-12));
-        /* the projection plane of an image line holds the centre and both object points */
-        po_project_points(P, 1, gX + 4, y);
-        po_join_points2(x, y, l);
-        po_projection_plane(P, l, A);
-        assert_true(po_incident_point_plane(C, A, 1e-12));
-        assert_true(po_incident_point_plane(gX, A, 1e-12));
-        assert_true(po_incident_point_plane(gX + 4, A, 1e-12));
-        assert_false(po_incident_point_plane(gX + 8, A, 1e-6));
-        /* §3.3: P̄ᵀ P = A(X0) (as a map X ↦ X0 ∧ X, the ray of the image of X), up to one
-         * scale for the whole 6×4 matrix: compare dual(P̄ᵀ P) with A(X0) */
-        {
-            double PtP[24], D[24], AX[24], col[6], dcol[6];
-            po_line_projection_matrix(P, Pb);
-            for (i = 0; i < 6; i++)
-                for (j = 0; j < 4; j++)
-                    PtP[4 * i + j] = Pb[i] * P[j] + Pb[6 + i] * P[4 + j] + Pb[12 + i] * P[8 + j];
-            for (j = 0; j < 4; j++) {
-                for (i = 0; i < 6; i++)
-                    col[i] = PtP[4 * i + j];
-                po_line_dual(col, dcol);
-                for (i = 0; i < 6; i++)
-                    D[4 * i + j] = dcol[i];
-            }
-            po_join_matrix_point(C, AX);
-            assert_up_to_scale(D, AX, 24, 1e-10);
-        }
-    }
-}
-
-static void coordinate_planes_and_line_conditions(void **state)
-{
-    tu_rng r;
-    double P[12], C[4], x[3], A[4], B[4], L[6], Lr[6], AB[6], l[3], y[3], Ab[6], Bb[6];
-    int t;
-    (void)state;
-    tu_seed(&r, 7);
-    for (t = 0; t < 50; t++) {
-        scene(&r, 3, P, 0);
-        assert_int_equal(po_projection_centre(P, C), PO_OK);
-        po_project_points(P, 1, gX, x);
-        x[0] *= 3.0; x[1] *= 3.0; x[2] *= 3.0; /* homogeneous scale is irrelevant */
-        po_coordinate_planes(P, x, A, B);
-        /* DE (10): Aᵀ X = 0 and Bᵀ X = 0; both planes hold the centre */
-        assert_true(po_incident_point_plane(gX, A, 1e-12));
-        assert_true(po_incident_point_plane(gX, B, 1e-12));
-        assert_true(po_incident_point_plane(C, A, 1e-12));
-        assert_true(po_incident_point_plane(C, B, 1e-12));
-        assert_false(po_incident_point_plane(gX + 4, A, 1e-6));
-        /* A ∩ B is the projection ray */
-        po_meet_planes(A, B, AB);
-        po_projection_ray(P, x, Lr);
-        assert_up_to_scale(AB, Lr, 6, 1e-10);
-        /* DE (12): Āᵀ L = 0, B̄ᵀ L = 0 for the image line of L */
-        po_join_points3(gX, gX + 4, L);
-        po_project_points(P, 1, gX + 4, y);
-        po_join_points2(x, y, l);
-        po_line_conditions(P, l, Ab, Bb);
-        {
-            double na = sqrt(Ab[0] * Ab[0] + Ab[1] * Ab[1] + Ab[2] * Ab[2] + Ab[3] * Ab[3] +
-                             Ab[4] * Ab[4] + Ab[5] * Ab[5]);
-            double nl = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2] + L[3] * L[3] +
-                             L[4] * L[4] + L[5] * L[5]);
-            double ra = 0, rb = 0, M[6];
-            int k;
-            for (k = 0; k < 6; k++) {
-                ra += Ab[k] * L[k];
-                rb += Bb[k] * L[k];
-            }
-            assert_near(ra / (na * nl), 0, 1e-12);
-            assert_true(fabs(rb) <= 1e-11 * na * nl * 10);
-            /* …and not for another line */
-            po_join_points3(gX, gX + 8, M);
-            ra = 0;
-            for (k = 0; k < 6; k++)
-                ra += Ab[k] * M[k];
-            rb = 0;
-            for (k = 0; k < 6; k++)
-                rb += Bb[k] * M[k];
-            assert_true(fabs(ra) + fabs(rb) > 1e-6 * na * nl);
-        }
-    }
-}
-
-/* ---- DLT from points ---- */
+#include "one_fixtures.h"
 
 /* poi_dlt_w's rows: image coordinates scaled by 1/1000 (so P̃ = diag(1e-3, 1e-3, 1) P), object
  * points as they are */
@@ -593,8 +304,6 @@ static void dlt_twisted_cubic(void **state)
     }
 }
 
-/* ---- DLT from lines and from points and lines ---- */
-
 static void make_lines(tu_rng *r, const double P[12], size_t n, double *L, double *l,
                        double *YZ, double sigma)
 {
@@ -815,8 +524,6 @@ static void refine_projection(void **state)
     assert_memory_equal(Q, Q0, sizeof Q);
 }
 
-/* ---- real data: Oxford VGG Model House and Corridor ---- */
-
 static double *read_file(const char *rel, long *n)
 {
     double *v = NULL;
@@ -1008,14 +715,6 @@ static void vgg_corridor(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(compose_matches_testutil),
-        cmocka_unit_test(decompose_round_trip),
-        cmocka_unit_test(decompose_photogrammetric),
-        cmocka_unit_test(decompose_bad_input),
-        cmocka_unit_test(centre_is_null_space),
-        cmocka_unit_test(line_projection_identities),
-        cmocka_unit_test(rays_and_planes),
-        cmocka_unit_test(coordinate_planes_and_line_conditions),
         cmocka_unit_test(dlt_exact),
         cmocka_unit_test(dlt_noisy_matches_full_svd),
         cmocka_unit_test(dlt_garbage_matches_full_svd),

@@ -1,0 +1,208 @@
+/*
+ * Two images, EN §5.1 / DE §4.1: F from projections and orientations, epipoles, epipolar
+ * lines, canonical cameras, Sampson and symmetric distances (src/two/epipolar.c).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "porient.h"
+#include "testutil.h"
+#include "two_fixtures.h"
+
+static void f_from_projections_is_hz_transposed(void **state)
+{
+    double F[9], Ft[9];
+    int m;
+    unsigned long long s;
+    (void)state;
+    for (m = 0; m < 3; m++)
+        for (s = 1; s <= 20; s++) {
+            make_pair(100 * (unsigned long long)m + s, (enum motion)m, 20, 0, 0);
+            assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, F), PO_OK);
+            true_F(Ft);
+            assert_up_to_scale(F, Ft, 9, 1e-12);
+            assert_near(nrm(F, 9), 1.0, 1e-14);
+            /* DE (17) on the projected points */
+            assert_true(max_epi_dist(F, g_pair.n, g_pair.x1, g_pair.x2) < 1e-9);
+        }
+}
+
+static void f_from_orientation_matches_projections(void **state)
+{
+    double F[9], G[9], T[3];
+    int m, i;
+    unsigned long long s;
+    (void)state;
+    for (m = 0; m < 3; m++)
+        for (s = 1; s <= 10; s++) {
+            make_pair(200 * (unsigned long long)m + s, (enum motion)m, 8, 0, 0);
+            /* EN (3) with P1 = K1 R1 [I | −X01]: only the base T = X02 − X01 matters */
+            for (i = 0; i < 3; i++)
+                T[i] = g_pair.X02[i] - g_pair.X01[i];
+            assert_int_equal(po_fundamental_from_orientation(g_pair.K1, g_pair.R1, g_pair.K2, g_pair.R2, T, F),
+                             PO_OK);
+            assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, G), PO_OK);
+            assert_up_to_scale(F, G, 9, 1e-12);
+        }
+    {
+        double Z[3] = {0, 0, 0}, Kbad[9] = {1, 0, 0, 0, 1, 0, 0, 0, 0};
+        T[0] = 1; T[1] = 0; T[2] = 0;
+        assert_int_equal(po_fundamental_from_orientation(g_pair.K1, g_pair.R1, g_pair.K2, g_pair.R2, Z, F),
+                         PO_EDEGENERATE);
+        assert_int_equal(po_fundamental_from_orientation(Kbad, g_pair.R1, g_pair.K2, g_pair.R2, T, F),
+                         PO_EDEGENERATE);
+        assert_int_equal(po_fundamental_from_orientation(NULL, g_pair.R1, g_pair.K2, g_pair.R2, T, F),
+                         PO_EINVAL);
+        assert_int_equal(po_fundamental_from_orientation(g_pair.K1, g_pair.R1, g_pair.K2, g_pair.R2, T, NULL),
+                         PO_EINVAL);
+        T[1] = NAN;
+        assert_int_equal(po_fundamental_from_orientation(g_pair.K1, g_pair.R1, g_pair.K2, g_pair.R2, T, F),
+                         PO_ENONFINITE);
+    }
+}
+
+static void epipoles_and_lines(void **state)
+{
+    double F[9], e1[3], e2[3], p1[3], p2[3], l[3], C1[4], C2[4], Pe[3];
+    int m, i;
+    unsigned long long s;
+    (void)state;
+    for (m = 0; m < 3; m++)
+        for (s = 1; s <= 10; s++) {
+            make_pair(300 * (unsigned long long)m + s, (enum motion)m, 10, 0, 0);
+            assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, F), PO_OK);
+            assert_int_equal(po_epipoles_from_fundamental(F, e1, e2), PO_OK);
+            assert_int_equal(po_epipoles_from_projections(g_pair.P1, g_pair.P2, p1, p2), PO_OK);
+            /* the images of the centres, computed here from the centres */
+            centre(g_pair.P1, C1);
+            centre(g_pair.P2, C2);
+            for (i = 0; i < 3; i++)
+                Pe[i] = g_pair.P1[4 * i] * C2[0] + g_pair.P1[4 * i + 1] * C2[1] +
+                        g_pair.P1[4 * i + 2] * C2[2] + g_pair.P1[4 * i + 3] * C2[3];
+            assert_up_to_scale(p1, Pe, 3, 1e-12);
+            assert_up_to_scale(e1, Pe, 3, 1e-9);
+            for (i = 0; i < 3; i++)
+                Pe[i] = g_pair.P2[4 * i] * C1[0] + g_pair.P2[4 * i + 1] * C1[1] +
+                        g_pair.P2[4 * i + 2] * C1[2] + g_pair.P2[4 * i + 3] * C1[3];
+            assert_up_to_scale(p2, Pe, 3, 1e-12);
+            assert_up_to_scale(e2, Pe, 3, 1e-9);
+            assert_true(e1[2] >= 0 && e2[2] >= 0);
+            /* every epipolar line passes through the epipole and the corresponding point */
+            for (i = 0; i < 10; i++) {
+                assert_int_equal(po_epipolar_line1(F, g_pair.x2 + 3 * i, l), PO_OK);
+                assert_near(dot3(l, e1) / nrm(l, 3), 0, 1e-10);
+                assert_near(dot3(l, g_pair.x1 + 3 * i) / nrm(l, 2), 0, 1e-8); /* pixels */
+                assert_int_equal(po_epipolar_line2(F, g_pair.x1 + 3 * i, l), PO_OK);
+                assert_near(dot3(l, e2) / nrm(l, 3), 0, 1e-10);
+                assert_near(dot3(l, g_pair.x2 + 3 * i) / nrm(l, 2), 0, 1e-8);
+            }
+        }
+    {
+        double R1[9] = {1, 2, 0, 2, 4, 0, 0, 0, 0}, bad[9]; /* rank 1 */
+        memcpy(bad, F, sizeof bad);
+        assert_int_equal(po_epipoles_from_fundamental(R1, e1, e2), PO_EDEGENERATE);
+        assert_int_equal(po_epipoles_from_fundamental(F, NULL, e2), PO_OK);
+        assert_int_equal(po_epipoles_from_fundamental(NULL, e1, e2), PO_EINVAL);
+        bad[4] = INFINITY;
+        assert_int_equal(po_epipoles_from_fundamental(bad, e1, e2), PO_ENONFINITE);
+        assert_int_equal(po_epipolar_line1(bad, g_pair.x2, l), PO_ENONFINITE);
+        assert_int_equal(po_epipolar_line2(bad, g_pair.x1, l), PO_ENONFINITE);
+        assert_int_equal(po_epipolar_line1(F, NULL, l), PO_EINVAL);
+        assert_int_equal(po_epipolar_line2(F, g_pair.x1, NULL), PO_EINVAL);
+        /* equal centres */
+        assert_int_equal(po_epipoles_from_projections(g_pair.P1, g_pair.P1, p1, p2), PO_EDEGENERATE);
+        assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P1, F), PO_EDEGENERATE);
+        assert_int_equal(po_epipoles_from_projections(g_pair.P1, NULL, p1, p2), PO_EINVAL);
+        assert_int_equal(po_fundamental_from_projections(NULL, g_pair.P2, F), PO_EINVAL);
+        {
+            double Pb[12];
+            memcpy(Pb, g_pair.P2, sizeof Pb);
+            Pb[7] = NAN;
+            assert_int_equal(po_fundamental_from_projections(g_pair.P1, Pb, F), PO_ENONFINITE);
+            assert_int_equal(po_epipoles_from_projections(Pb, g_pair.P2, p1, p2), PO_ENONFINITE);
+        }
+    }
+}
+
+static void canonical_cameras(void **state)
+{
+    double F[9], P1[12], P2[12], G[9];
+    int m;
+    unsigned long long s;
+    (void)state;
+    for (m = 0; m < 3; m++)
+        for (s = 1; s <= 10; s++) {
+            make_pair(400 * (unsigned long long)m + s, (enum motion)m, 8, 0, 0);
+            assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, F), PO_OK);
+            assert_int_equal(po_cameras_from_fundamental(F, P1, P2), PO_OK);
+            assert_near(P1[0], 1, 0); assert_near(P1[5], 1, 0); assert_near(P1[10], 1, 0);
+            assert_near(P1[3] + P1[7] + P1[11] + P1[1] + P1[4] + P1[8], 0, 0);
+            assert_int_equal(po_fundamental_from_projections(P1, P2, G), PO_OK);
+            assert_up_to_scale(G, F, 9, 1e-10);
+        }
+    {
+        double R1[9] = {1, 0, 0, 0, 0, 0, 0, 0, 0};
+        assert_int_equal(po_cameras_from_fundamental(R1, P1, P2), PO_EDEGENERATE);
+        assert_int_equal(po_cameras_from_fundamental(NULL, P1, P2), PO_EINVAL);
+        assert_int_equal(po_cameras_from_fundamental(F, NULL, P2), PO_OK);
+        F[0] = NAN;
+        assert_int_equal(po_cameras_from_fundamental(F, P1, P2), PO_ENONFINITE);
+    }
+}
+
+static void residual_distances(void **state)
+{
+    /* F of a pure x-translation with K = I: x1ᵀ S(e_x) x2 = 0 ⇔ y1 = y2 (rectified pair).
+     * The epipolar lines are horizontal: d1 = |y1 − y2| = d2, Sampson = |y1 − y2| / √2. */
+    double F[9] = {0, 0, 0, 0, 0, -1, 0, 1, 0};
+    double x1[3] = {10, 20, 1}, x2[3] = {-7, 23, 1}, d, x1h[3] = {20, 40, 2};
+    double xinf[3] = {1, 2, 0};
+    (void)state;
+    assert_int_equal(po_symmetric_epipolar_distance(F, x1, x2, &d), PO_OK);
+    assert_near(d, 3 * sqrt(2.0), 1e-12);
+    assert_int_equal(po_sampson_distance(F, x1, x2, &d), PO_OK);
+    assert_near(d, 3 / sqrt(2.0), 1e-12);
+    /* homogeneous scale does not matter */
+    assert_int_equal(po_sampson_distance(F, x1h, x2, &d), PO_OK);
+    assert_near(d, 3 / sqrt(2.0), 1e-12);
+    /* a general F (scene): Sampson ≤ symmetric distance, both ~0 on exact points */
+    make_pair(7, GENERIC, 50, 0.5, 0);
+    {
+        double G[9], ds;
+        size_t i;
+        assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, G), PO_OK);
+        for (i = 0; i < g_pair.n; i++) {
+            assert_int_equal(po_sampson_distance(G, g_pair.x1 + 3 * i, g_pair.x2 + 3 * i, &d), PO_OK);
+            assert_int_equal(
+                po_symmetric_epipolar_distance(G, g_pair.x1 + 3 * i, g_pair.x2 + 3 * i, &ds), PO_OK);
+            assert_true(d <= ds + 1e-12);
+            assert_true(ds < 10);
+        }
+    }
+    assert_int_equal(po_sampson_distance(F, xinf, x2, &d), PO_EDEGENERATE);
+    assert_int_equal(po_symmetric_epipolar_distance(F, x1, xinf, &d), PO_EDEGENERATE);
+    assert_int_equal(po_sampson_distance(NULL, x1, x2, &d), PO_EINVAL);
+    assert_int_equal(po_symmetric_epipolar_distance(F, x1, x2, NULL), PO_EINVAL);
+    {
+        double Z[9] = {0};
+        assert_int_equal(po_sampson_distance(Z, x1, x2, &d), PO_EDEGENERATE);
+        assert_int_equal(po_symmetric_epipolar_distance(Z, x1, x2, &d), PO_EDEGENERATE);
+    }
+    x1[0] = NAN;
+    assert_int_equal(po_sampson_distance(F, x1, x2, &d), PO_ENONFINITE);
+    assert_int_equal(po_symmetric_epipolar_distance(F, x1, x2, &d), PO_ENONFINITE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(f_from_projections_is_hz_transposed),
+        cmocka_unit_test(f_from_orientation_matches_projections),
+        cmocka_unit_test(epipoles_and_lines),
+        cmocka_unit_test(canonical_cameras),
+        cmocka_unit_test(residual_distances),
+    };
+    return cmocka_run_group_tests_name("epipolar", tests, NULL, NULL);
+}
