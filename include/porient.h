@@ -17,5 +17,6 @@
 #include "porient/three_images.h" /* EN §6: trifocal tensor, transfer, estimation */
 #include "porient/robust.h"      /* EN §7: robust estimation over every model */
 #include "porient/exchange.h"    /* DE §3.1.2: P-matrix exchange format, camera files */
+#include "porient/distortion.h"  /* lens distortion: OpenCV, COLMAP, photogrammetric models */
 
 #endif /* PORIENT_H */

@@ -17,6 +17,7 @@ public_tests = {
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'camera' : 'geom/test_camera.c',
+  'distortion' : 'geom/test_distortion.c',
   'two_images' : 'two/test_two_images.c',
   'relative' : 'two/test_relative.c',
   'robust' : 'robust/test_robust.c',
