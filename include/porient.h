@@ -18,5 +18,6 @@
 #include "porient/robust.h"      /* EN §7: robust estimation over every model */
 #include "porient/exchange.h"    /* DE §3.1.2: P-matrix exchange format, camera files */
 #include "porient/distortion.h"  /* lens distortion: OpenCV, COLMAP, photogrammetric models */
+#include "porient/distortion_grid.h" /* lens models as DE §3.1.2 correction grids and back */
 
 #endif /* PORIENT_H */

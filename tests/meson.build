@@ -25,6 +25,7 @@ public_tests = {
   'scan' : 'io/test_scan.c',
   'print' : 'io/test_print.c',
   'grid' : 'io/test_grid.c',
+  'distortion_grid' : 'io/test_distortion_grid.c',
   'formats' : 'io/test_formats.c',
   'contracts' : 'test_contracts.c',
   'fuzz_findings' : 'test_fuzz_findings.c',
