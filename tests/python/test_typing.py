@@ -11,7 +11,7 @@ import pytest
 import porient
 import porient.opencv
 
-MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
+MODULES = ["_lib", "geometry", "exchange", "distortion", "camera", "one_image", "robust", "two_images",
            "relative", "three_images"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
