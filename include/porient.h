@@ -19,5 +19,6 @@
 #include "porient/exchange.h"    /* DE §3.1.2: P-matrix exchange format, camera files */
 #include "porient/distortion.h"  /* lens distortion: OpenCV, COLMAP, photogrammetric models */
 #include "porient/distortion_grid.h" /* lens models as DE §3.1.2 correction grids and back */
+#include "porient/colmap.h"      /* COLMAP sparse models, text and binary, every camera model */
 
 #endif /* PORIENT_H */

@@ -27,6 +27,7 @@ public_tests = {
   'grid' : 'io/test_grid.c',
   'distortion_grid' : 'io/test_distortion_grid.c',
   'formats' : 'io/test_formats.c',
+  'colmap' : 'io/test_colmap.c',
   'contracts' : 'test_contracts.c',
   'fuzz_findings' : 'test_fuzz_findings.c',
 }

@@ -11,8 +11,8 @@ import pytest
 import porient
 import porient.opencv
 
-MODULES = ["_lib", "geometry", "exchange", "distortion", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+MODULES = ["_lib", "geometry", "exchange", "distortion", "colmap", "camera", "one_image",
+           "robust", "two_images", "relative", "three_images"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 

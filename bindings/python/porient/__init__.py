@@ -16,6 +16,7 @@ from ._lib import fn as _fn, strerror  # noqa: F401
 from .geometry import *  # noqa: F401,F403
 from .exchange import *  # noqa: F401,F403
 from .distortion import *  # noqa: F401,F403
+from .colmap import *  # noqa: F401,F403
 from .camera import *  # noqa: F401,F403
 from .one_image import *  # noqa: F401,F403
 from .robust import *  # noqa: F401,F403
@@ -23,7 +24,7 @@ from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
 from .three_images import *  # noqa: F401,F403
 from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
-from . import (_lib, camera, distortion, exchange, geometry, one_image, relative, robust,
+from . import (_lib, camera, colmap, distortion, exchange, geometry, one_image, relative, robust,
                three_images, two_images)
 
 # the package's names: every module's own, and these (the form `__all__ += m.__all__` is the
@@ -33,6 +34,7 @@ __all__ += _lib.__all__
 __all__ += geometry.__all__
 __all__ += exchange.__all__
 __all__ += distortion.__all__
+__all__ += colmap.__all__
 __all__ += camera.__all__
 __all__ += one_image.__all__
 __all__ += robust.__all__
