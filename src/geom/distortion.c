@@ -103,21 +103,25 @@ po_status poi_lens_set(const po_distortion *d, poi_lens *L)
     L->fy = L->forward_distorts ? d->fy : 1.0;
     for (i = 0; i < np; i++)
         L->c[slots[d->model][i]] = d->p[i];
+    L->rational = d->model == PO_DIST_OPENCV_RATIONAL || d->model == PO_DIST_COLMAP_FULL_OPENCV;
     L->r2max = one_to_one_r2(L);
     return PO_OK;
 }
 
-int poi_lens_eval(const poi_lens *L, double x, double y, double f[2], double J[4],
-                  double D[2 * POI_NSLOT])
+/* the kernel, inlined into the Newton loop (the hot path of undistorting 10⁶ points) */
+static inline int lens_eval(const poi_lens *L, double x, double y, double f[2], double J[4],
+                            double D[2 * POI_NSLOT])
 {
     const double *c = L->c;
     double x2 = x * x, y2 = y * y, xy = x * y, r2 = x2 + y2;
     double a = 1.0 + r2 * (c[POI_K1] + r2 * (c[POI_K2] + r2 * c[POI_K3]));
-    double b = 1.0 + r2 * (c[POI_K4] + r2 * (c[POI_K5] + r2 * c[POI_K6]));
-    double g, ib;
-    if (!(b > 0.0))
-        return 0;
-    ib = 1.0 / b;
+    double b = 1.0, g, ib = 1.0;
+    if (L->rational) { /* no division for the polynomial models */
+        b = 1.0 + r2 * (c[POI_K4] + r2 * (c[POI_K5] + r2 * c[POI_K6]));
+        if (!(b > 0.0))
+            return 0;
+        ib = 1.0 / b;
+    }
     g = a * ib;
     f[0] = x * g + 2.0 * c[POI_P1] * xy + c[POI_P2] * (r2 + 2.0 * x2);
     f[1] = y * g + c[POI_P1] * (r2 + 2.0 * y2) + 2.0 * c[POI_P2] * xy;
@@ -145,9 +149,16 @@ int poi_lens_eval(const poi_lens *L, double x, double y, double f[2], double J[4
     return 1;
 }
 
+int poi_lens_eval(const poi_lens *L, double x, double y, double f[2], double J[4],
+                  double D[2 * POI_NSLOT])
+{
+    return lens_eval(L, x, y, f, J, D);
+}
+
 #define NEWTON_MAXIT 50    /* steps; a smooth lens needs 3 to 6 */
 #define NEWTON_HALVINGS 40 /* backtracking halvings of one step before it is a stall */
 #define NEWTON_STEP 1e-15  /* stop when the step is below this, relative to 1 + ‖x‖ */
+#define NEWTON_LAST 1e-9   /* a step below this (relative) is the last: see below */
 #define NEWTON_ACCEPT 1e-13 /* accept when the residual is below this, relative to 1 + ‖t‖ */
 
 /*
@@ -155,17 +166,22 @@ int poi_lens_eval(const poi_lens *L, double x, double y, double f[2], double J[4
  * decreases (a plain Newton step can overshoot across the fold of a strong barrel
  * distortion and converge to the wrong branch, or diverge). Started at x = t: the identity
  * is the model without distortion, and calibrated lenses are close to it.
+ * Once a full step is below NEWTON_LAST, Newton is in its quadratic regime and the step
+ * leaves an error of the order of its square, below rounding: the new point is taken after
+ * a check of its residual alone, without the Jacobian there (the one at the previous point,
+ * 1e-9 away, gives the determinant's sign). Should the residual not be small enough (near
+ * the fold, where convergence is only linear), the iteration goes on as before.
  */
 int poi_lens_solve(const poi_lens *L, const double t[2], double x[2])
 {
     double u = t[0], v = t[1], f[2], J[4], res, tn = 1.0 + fabs(t[0]) + fabs(t[1]);
     int it;
-    if (!poi_lens_eval(L, u, v, f, J, NULL))
+    if (!lens_eval(L, u, v, f, J, NULL))
         return 0;
     res = fabs(f[0] - t[0]) + fabs(f[1] - t[1]);
     for (it = 0; it < NEWTON_MAXIT; it++) {
         double r0 = f[0] - t[0], r1 = f[1] - t[1], det = J[0] * J[3] - J[1] * J[2];
-        double du, dv, lam = 1.0;
+        double du, dv, lam = 1.0, scale;
         int h;
         if (res == 0.0)
             break;
@@ -173,21 +189,32 @@ int poi_lens_solve(const poi_lens *L, const double t[2], double x[2])
             return 0;
         du = -(J[3] * r0 - J[1] * r1) / det;
         dv = -(J[0] * r1 - J[2] * r0) / det;
+        scale = 1.0 + fabs(u) + fabs(v);
+        if (fabs(du) + fabs(dv) <= NEWTON_LAST * scale && det > 0.0) {
+            double fn[2], rn;
+            if (lens_eval(L, u + du, v + dv, fn, NULL, NULL)) {
+                rn = fabs(fn[0] - t[0]) + fabs(fn[1] - t[1]);
+                if (rn <= NEWTON_ACCEPT * tn) {
+                    u += du, v += dv, res = rn;
+                    break; /* J is that of the previous point: det > 0 there */
+                }
+            }
+        }
         for (h = 0; h < NEWTON_HALVINGS; h++, lam *= 0.5) {
             double un = u + lam * du, vn = v + lam * dv, fn[2], Jn[4], rn;
-            if (!poi_lens_eval(L, un, vn, fn, Jn, NULL))
+            if (!lens_eval(L, un, vn, fn, Jn, NULL))
                 continue;
             rn = fabs(fn[0] - t[0]) + fabs(fn[1] - t[1]);
             if (rn < res || (rn == res && lam == 1.0)) {
                 u = un, v = vn, res = rn;
-                memcpy(f, fn, sizeof f);
-                memcpy(J, Jn, sizeof J);
+                f[0] = fn[0], f[1] = fn[1];
+                J[0] = Jn[0], J[1] = Jn[1], J[2] = Jn[2], J[3] = Jn[3];
                 break;
             }
         }
         if (h == NEWTON_HALVINGS)
             break; /* no decrease along the Newton direction: at the minimum of the residual */
-        if (fabs(lam * du) + fabs(lam * dv) <= NEWTON_STEP * (1.0 + fabs(u) + fabs(v)))
+        if (fabs(lam * du) + fabs(lam * dv) <= NEWTON_STEP * scale)
             break;
     }
     /* accepted only at a true root inside the one-to-one region */

@@ -17,6 +17,7 @@ typedef struct poi_lens {
     double c[POI_NSLOT];    /* k1 … k6, p1, p2 in OpenCV's meaning */
     int forward_distorts;   /* 1: the formula is ideal → observed (OpenCV, COLMAP) */
     double r2max;           /* the radial part is one-to-one for r² < r2max (may be +Inf) */
+    int rational;           /* k4, k5 or k6 nonzero: the denominator b is not 1 */
 } poi_lens;
 
 /* PO_OK and L from a checked d; PO_EINVAL / PO_ENONFINITE as the public functions */
