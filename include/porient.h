@@ -20,5 +20,6 @@
 #include "porient/distortion.h"  /* lens distortion: OpenCV, COLMAP, photogrammetric models */
 #include "porient/distortion_grid.h" /* lens models as DE §3.1.2 correction grids and back */
 #include "porient/colmap.h"      /* COLMAP sparse models, text and binary, every camera model */
+#include "porient/opencv_calib.h" /* OpenCV calibration files (FileStorage YAML/XML) */
 
 #endif /* PORIENT_H */

@@ -28,6 +28,7 @@ public_tests = {
   'distortion_grid' : 'io/test_distortion_grid.c',
   'formats' : 'io/test_formats.c',
   'colmap' : 'io/test_colmap.c',
+  'opencv_calib' : 'io/test_opencv_calib.c',
   'contracts' : 'test_contracts.c',
   'fuzz_findings' : 'test_fuzz_findings.c',
 }

@@ -17,7 +17,8 @@ import numpy as np
 from ._lib import InvalidArgumentError, ParseError, c_int, c_size, check, fn
 from .distortion import MODELS, Distortion, _Dist, distortion_nparams
 
-__all__ = ["read_colmap_model", "parse_colmap_model", "COLMAP_MODEL_NAMES"]
+__all__ = ["read_colmap_model", "parse_colmap_model", "COLMAP_MODEL_NAMES", "parse_opencv_matrix",
+           "read_opencv_calibration"]
 
 NAME_MAX = 256
 MAXPARAMS = 16
@@ -195,3 +196,81 @@ def read_colmap_model(path: str | os.PathLike[str], keep_unsupported: bool = Fal
                     pb = f.read()
             return parse_colmap_model(cb, ib, pb, binary, keep_unsupported)
     raise FileNotFoundError(f"no cameras.bin or cameras.txt in {base}")
+
+
+_cv_matrix = fn("po_opencv_read_matrix", c_int, ctypes.c_char_p, c_size, ctypes.c_char_p,
+                ctypes.POINTER(ctypes.c_double), c_size, ctypes.POINTER(c_size),
+                ctypes.POINTER(c_size), ctypes.POINTER(_PErr))
+_cv_calib = fn("po_opencv_read_calibration", c_int, ctypes.c_char_p, c_size,
+               ctypes.POINTER(ctypes.c_double), ctypes.POINTER(_Dist), ctypes.POINTER(c_size),
+               ctypes.POINTER(c_size), ctypes.POINTER(_PErr))
+
+
+def _cv_check(st: int, err: _PErr, what: str) -> None:
+    if st != 0:
+        msg = err.message.decode("utf-8", "replace")
+        if st == ParseError.status:
+            raise ParseError(f"{what}: line {err.line}: {msg}", st)
+        check(st, f"{what}: {msg}" if msg else what)
+
+
+def parse_opencv_matrix(text: str | bytes, name: str) -> np.ndarray:
+    """One opencv-matrix node of an OpenCV FileStorage text (po_opencv_read_matrix).
+
+    Parameters
+    ----------
+    text : str or bytes
+        The file's contents, YAML or XML.
+    name : str
+        The node's key.
+
+    Returns
+    -------
+    ndarray, shape (rows, cols)
+        Its values.
+    """
+    b = text.encode("utf-8") if isinstance(text, str) else bytes(text)
+    rows, cols, err = c_size(0), c_size(0), _PErr()
+    st = _cv_matrix(b, len(b), name.encode("utf-8"), None, 0, ctypes.byref(rows),
+                    ctypes.byref(cols), ctypes.byref(err))
+    if st != 12:  # PO_EWORKSPACE: the size is known
+        _cv_check(st, err, "parse_opencv_matrix")
+    out = np.zeros(rows.value * cols.value)
+    st = _cv_matrix(b, len(b), name.encode("utf-8"),
+                    out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), out.size,
+                    ctypes.byref(rows), ctypes.byref(cols), ctypes.byref(err))
+    _cv_check(st, err, "parse_opencv_matrix")
+    return out.reshape(rows.value, cols.value)
+
+
+def read_opencv_calibration(path: str | os.PathLike[str]
+                            ) -> tuple[np.ndarray, Distortion, tuple[int, int]]:
+    """An OpenCV calibration file (cv2.FileStorage YAML or XML; po_opencv_read_calibration).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file, with ``camera_matrix`` and ``distortion_coefficients`` (or cameraMatrix /
+        K, distCoeffs / dist_coeffs / D) and optionally ``image_width``, ``image_height``.
+
+    Returns
+    -------
+    K : ndarray, shape (3, 3)
+        The camera matrix (OpenCV's pixels: the centre of the top-left pixel at (0, 0)).
+    distortion : Distortion
+        "opencv" or "opencv_rational".
+    size : tuple of int
+        (width, height), (0, 0) when the file has none.
+    """
+    with open(os.fspath(path), "rb") as f:
+        b = f.read()
+    K = np.zeros(9)
+    d = _Dist()
+    w, h, err = c_size(0), c_size(0), _PErr()
+    st = _cv_calib(b, len(b), K.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
+                   ctypes.byref(d), ctypes.byref(w), ctypes.byref(h), ctypes.byref(err))
+    _cv_check(st, err, "read_opencv_calibration")
+    name = _MODEL_NAMES[int(d.model)]
+    dist = Distortion(name, d.fx, d.fy, d.cx, d.cy,
+                      tuple(d.p[k] for k in range(distortion_nparams(name))))
+    return K.reshape(3, 3), dist, (int(w.value), int(h.value))
