@@ -21,5 +21,6 @@
 #include "porient/distortion_grid.h" /* lens models as DE §3.1.2 correction grids and back */
 #include "porient/colmap.h"      /* COLMAP sparse models, text and binary, every camera model */
 #include "porient/opencv_calib.h" /* OpenCV calibration files (FileStorage YAML/XML) */
+#include "porient/bundler.h"     /* Bundler v0.3 bundle files, radial terms */
 
 #endif /* PORIENT_H */

@@ -29,6 +29,7 @@ public_tests = {
   'formats' : 'io/test_formats.c',
   'colmap' : 'io/test_colmap.c',
   'opencv_calib' : 'io/test_opencv_calib.c',
+  'bundler' : 'io/test_bundler.c',
   'contracts' : 'test_contracts.c',
   'fuzz_findings' : 'test_fuzz_findings.c',
 }

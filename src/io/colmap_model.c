@@ -12,6 +12,7 @@
 
 #include "exchange_internal.h"
 #include "internal.h"
+#include "longtext.h"
 #include "porient/colmap.h"
 #include "porient/distortion.h"
 
@@ -450,137 +451,20 @@ static po_status bin_pass(const unsigned char *cb, size_t cl, const unsigned cha
 
 /* ---- text ----------------------------------------------------------------------------- */
 
-typedef struct txt {
-    const char *b;
-    size_t len, pos, line;
-    const char *file;
-    const char *s; /* the current line [s, s + n) */
-    size_t n, at;  /* and the position of the next token in it */
-} txt;
-
-/* the next line (CR stripped); 0 at the end; -1 on a control character or NUL */
-static int txt_line(txt *t)
-{
-    size_t e = t->pos, i;
-    if (t->pos >= t->len)
-        return 0;
-    while (e < t->len && t->b[e] != '\n')
-        e++;
-    t->s = t->b + t->pos, t->n = e - t->pos, t->at = 0;
-    t->pos = e < t->len ? e + 1 : e;
-    t->line++;
-    if (t->n && t->s[t->n - 1] == '\r')
-        t->n--;
-    for (i = 0; i < t->n; i++) {
-        unsigned char ch = (unsigned char)t->s[i];
-        if ((ch < 0x20 && ch != '\t') || ch == 0x7f)
-            return -1;
-    }
-    return 1;
-}
-
-/* the next non-blank, non-comment line: 1, 0 at the end, -1 bad */
-static int txt_record(txt *t)
-{
-    int r;
-    while ((r = txt_line(t)) == 1) {
-        size_t i = 0;
-        while (i < t->n && (t->s[i] == ' ' || t->s[i] == '\t'))
-            i++;
-        if (i < t->n && t->s[i] != '#')
-            return 1;
-    }
-    return r;
-}
-
-static int txt_tok(txt *t, poi_tok *tok)
-{
-    while (t->at < t->n && (t->s[t->at] == ' ' || t->s[t->at] == '\t'))
-        t->at++;
-    if (t->at >= t->n)
-        return 0;
-    tok->s = t->s + t->at;
-    while (t->at < t->n && t->s[t->at] != ' ' && t->s[t->at] != '\t')
-        t->at++;
-    tok->n = (size_t)(t->s + t->at - tok->s);
-    return 1;
-}
-
-static size_t txt_ntok(const txt *t)
-{
-    txt c = *t;
-    poi_tok k;
-    size_t n = 0;
-    c.at = 0;
-    while (txt_tok(&c, &k))
-        n++;
-    return n;
-}
-
-static po_status txt_double(txt *t, double *v, po_parse_error *err)
-{
-    poi_tok k;
-    const char *why;
-    if (!txt_tok(t, &k))
-        return fail(err, t->line, "%s: a number missing", t->file);
-    if ((why = poi_scan_double(&k, v)))
-        return fail(err, t->line, "%s: %s", t->file, why);
-    return PO_OK;
-}
-
-/* a decimal integer, −1 allowed when minus1 (then *v = PO_COLMAP_NO_POINT) */
-static po_status txt_int(txt *t, size_t *v, int minus1, po_parse_error *err)
-{
-    poi_tok k;
-    size_t i, x = 0;
-    if (!txt_tok(t, &k))
-        return fail(err, t->line, "%s: an integer missing", t->file);
-    if (minus1 && k.n == 2 && k.s[0] == '-' && k.s[1] == '1') {
-        *v = PO_COLMAP_NO_POINT;
-        return PO_OK;
-    }
-    if (k.n == 0 || k.n > 19)
-        return fail(err, t->line, "%s: bad integer", t->file);
-    for (i = 0; i < k.n; i++) {
-        if (k.s[i] < '0' || k.s[i] > '9')
-            return fail(err, t->line, "%s: bad integer '%.*s'", t->file, (int)k.n, k.s);
-        if (x > (SIZE_MAX - 9) / 10) {
-            fail(err, t->line, "%s: integer exceeds size_t", t->file);
-            return PO_EUNSUPPORTED;
-        }
-        x = 10 * x + (size_t)(k.s[i] - '0');
-    }
-    *v = x;
-    return PO_OK;
-}
-
-static po_status txt_bad(const txt *t, po_parse_error *err)
-{
-    return fail(err, t->line, "%s: control character", t->file);
-}
-
-static po_status txt_end(txt *t, po_parse_error *err)
-{
-    poi_tok k;
-    if (txt_tok(t, &k))
-        return fail(err, t->line, "%s: more values than expected", t->file);
-    return PO_OK;
-}
-
-static po_status txt_cameras(txt *t, po_colmap_model *m, int fill, unsigned flags,
+static po_status txt_cameras(poi_txt *t, po_colmap_model *m, int fill, unsigned flags,
                              po_parse_error *err)
 {
     size_t n = 0;
     int r;
     po_status st;
-    while ((r = txt_record(t)) == 1) {
+    while ((r = poi_txt_record(t)) == 1) {
         po_colmap_camera c;
         poi_tok k;
         int mid, i;
         memset(&c, 0, sizeof c);
-        if ((st = txt_int(t, &c.camera_id, 0, err)))
+        if ((st = poi_txt_int(t, &c.camera_id, 0, err)))
             return st;
-        if (!txt_tok(t, &k))
+        if (!poi_txt_tok(t, &k))
             return fail(err, t->line, "%s: model missing", t->file);
         for (mid = 0; mid < NMODELS; mid++)
             if (poi_tok_is(&k, models[mid].name))
@@ -589,13 +473,13 @@ static po_status txt_cameras(txt *t, po_colmap_model *m, int fill, unsigned flag
             return fail(err, t->line, "%s: unknown model '%.*s'", t->file, (int)k.n, k.s);
         c.model_id = mid;
         c.nparams = (size_t)models[mid].np;
-        if ((st = txt_int(t, &c.width, 0, err)) || (st = txt_int(t, &c.height, 0, err)))
+        if ((st = poi_txt_int(t, &c.width, 0, err)) || (st = poi_txt_int(t, &c.height, 0, err)))
             return st;
-        if (txt_ntok(t) != 4 + c.nparams)
+        if (poi_txt_ntok(t) != 4 + c.nparams)
             return fail(err, t->line, "%s: %s has %d parameters", t->file, models[mid].name,
                         models[mid].np);
         for (i = 0; i < models[mid].np; i++)
-            if ((st = txt_double(t, &c.params[i], err)))
+            if ((st = poi_txt_double(t, &c.params[i], err)))
                 return st;
         if ((st = camera_finish(&c, flags, t->line, t->file, err)))
             return st;
@@ -604,50 +488,50 @@ static po_status txt_cameras(txt *t, po_colmap_model *m, int fill, unsigned flag
         n++;
     }
     if (r < 0)
-        return txt_bad(t, err);
+        return poi_txt_bad(t, err);
     m->ncameras = n;
     return PO_OK;
 }
 
-static po_status txt_images(txt *t, po_colmap_model *m, int fill, po_parse_error *err)
+static po_status txt_images(poi_txt *t, po_colmap_model *m, int fill, po_parse_error *err)
 {
     size_t n = 0, np = 0;
     int r;
     po_status st;
-    while ((r = txt_record(t)) == 1) {
+    while ((r = poi_txt_record(t)) == 1) {
         po_colmap_image im;
         poi_tok k;
         size_t i, ntok;
         memset(&im, 0, sizeof im);
-        if (txt_ntok(t) != 10)
+        if (poi_txt_ntok(t) != 10)
             return fail(err, t->line, "%s: expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID "
                         "NAME' (10 fields)", t->file);
-        if ((st = txt_int(t, &im.image_id, 0, err)))
+        if ((st = poi_txt_int(t, &im.image_id, 0, err)))
             return st;
         for (i = 0; i < 7; i++)
-            if ((st = txt_double(t, i < 4 ? &im.q[i] : &im.t[i - 4], err)))
+            if ((st = poi_txt_double(t, i < 4 ? &im.q[i] : &im.t[i - 4], err)))
                 return st;
-        if ((st = txt_int(t, &im.camera_id, 0, err)))
+        if ((st = poi_txt_int(t, &im.camera_id, 0, err)))
             return st;
-        txt_tok(t, &k);
+        poi_txt_tok(t, &k);
         if (k.n >= PO_NAME_MAX)
             return fail(err, t->line, "%s: name of %d bytes or more", t->file, PO_NAME_MAX);
         memcpy(im.name, k.s, k.n);
         /* the 2D points line, which may be empty but must be there */
-        if ((r = txt_line(t)) < 0)
-            return txt_bad(t, err);
+        if ((r = poi_txt_line(t)) < 0)
+            return poi_txt_bad(t, err);
         if (r == 0)
             return fail(err, t->line + 1, "%s: image %lu: the 2D points line is missing",
                         t->file, (unsigned long)im.image_id);
-        ntok = txt_ntok(t);
+        ntok = poi_txt_ntok(t);
         if (ntok % 3)
             return fail(err, t->line, "%s: 2D points come as X Y POINT3D_ID triples", t->file);
         im.first_point2d = np;
         im.npoints2d = ntok / 3;
         for (i = 0; i < im.npoints2d; i++) {
             po_colmap_point2d p;
-            if ((st = txt_double(t, &p.xy[0], err)) || (st = txt_double(t, &p.xy[1], err)) ||
-                (st = txt_int(t, &p.point3d_id, 1, err)))
+            if ((st = poi_txt_double(t, &p.xy[0], err)) || (st = poi_txt_double(t, &p.xy[1], err)) ||
+                (st = poi_txt_int(t, &p.point3d_id, 1, err)))
                 return st;
             if (fill)
                 m->points2d[np + i] = p;
@@ -658,48 +542,48 @@ static po_status txt_images(txt *t, po_colmap_model *m, int fill, po_parse_error
         n++;
     }
     if (r < 0)
-        return txt_bad(t, err);
+        return poi_txt_bad(t, err);
     m->nimages = n;
     m->npoints2d = np;
     return PO_OK;
 }
 
-static po_status txt_points(txt *t, po_colmap_model *m, int fill, po_parse_error *err)
+static po_status txt_points(poi_txt *t, po_colmap_model *m, int fill, po_parse_error *err)
 {
     size_t n = 0, nt = 0;
     int r;
     po_status st;
-    while ((r = txt_record(t)) == 1) {
+    while ((r = poi_txt_record(t)) == 1) {
         po_colmap_point3d p;
-        size_t i, ntok = txt_ntok(t), rgb;
+        size_t i, ntok = poi_txt_ntok(t), rgb;
         if (ntok < 8 || (ntok - 8) % 2)
             return fail(err, t->line, "%s: expected 'POINT3D_ID X Y Z R G B ERROR' and "
                         "IMAGE_ID POINT2D_IDX pairs", t->file);
-        if ((st = txt_int(t, &p.point3d_id, 0, err)))
+        if ((st = poi_txt_int(t, &p.point3d_id, 0, err)))
             return st;
         for (i = 0; i < 3; i++)
-            if ((st = txt_double(t, &p.X[i], err)))
+            if ((st = poi_txt_double(t, &p.X[i], err)))
                 return st;
         for (i = 0; i < 3; i++) {
-            if ((st = txt_int(t, &rgb, 0, err)))
+            if ((st = poi_txt_int(t, &rgb, 0, err)))
                 return st;
             if (rgb > 255)
                 return fail(err, t->line, "%s: colour above 255", t->file);
             p.rgb[i] = (unsigned char)rgb;
         }
-        if ((st = txt_double(t, &p.error, err)))
+        if ((st = poi_txt_double(t, &p.error, err)))
             return st;
         p.first_track = nt;
         p.track_length = (ntok - 8) / 2;
         for (i = 0; i < p.track_length; i++) {
             po_colmap_track tr;
-            if ((st = txt_int(t, &tr.image_id, 0, err)) ||
-                (st = txt_int(t, &tr.point2d_idx, 0, err)))
+            if ((st = poi_txt_int(t, &tr.image_id, 0, err)) ||
+                (st = poi_txt_int(t, &tr.point2d_idx, 0, err)))
                 return st;
             if (fill)
                 m->tracks[nt + i] = tr;
         }
-        if ((st = txt_end(t, err)))
+        if ((st = poi_txt_end(t, err)))
             return st;
         nt += p.track_length;
         if (fill)
@@ -707,7 +591,7 @@ static po_status txt_points(txt *t, po_colmap_model *m, int fill, po_parse_error
         n++;
     }
     if (r < 0)
-        return txt_bad(t, err);
+        return poi_txt_bad(t, err);
     m->npoints3d = n;
     m->ntracks = nt;
     return PO_OK;
@@ -717,7 +601,7 @@ static po_status txt_pass(const char *cb, size_t cl, const char *ib, size_t il,
                           const char *pb, size_t pl, unsigned flags, po_colmap_model *m,
                           int fill, po_parse_error *err)
 {
-    txt t;
+    poi_txt t;
     po_status st;
     memset(&t, 0, sizeof t);
     t.b = cb ? cb : "", t.len = cl, t.file = "cameras.txt";

@@ -71,3 +71,24 @@ def test_matrix_and_refusals(tmp_path: pathlib.Path) -> None:
     _write(p, np.zeros((1, 6)))
     with pytest.raises(po.ParseError, match="OpenCV has"):
         po.read_opencv_calibration(p)
+
+
+def test_bundler(tmp_path: pathlib.Path) -> None:
+    p = tmp_path / "bundle.out"
+    p.write_text("# Bundle file v0.3\n2 1\n700 -0.12 0.03\n1 0 0\n0 1 0\n0 0 1\n0.1 -0.2 -5\n"
+                 "0 0 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n0.5 0.25 -1\n10 20 30\n1 0 5 12.5 -3.25\n")
+    cams = po.read_bundler(p, [(640, 480), (640, 480)])
+    assert cams[0]["distortion"].model == "colmap_radial" and cams[1]["distortion"] is None
+    # Bundler's projection (p = −x_c/z_c, y up, from the image centre) = porient's lens
+    X = np.array([0.4, -0.3, 1.0])
+    xc = cams[0]["R"] @ X + cams[0]["t"]
+    pn = -xc[:2] / xc[2]
+    r2 = pn @ pn
+    rho = 1 - 0.12 * r2 + 0.03 * r2 * r2
+    ideal = [319.5 + 700 * pn[0], 239.5 - 700 * pn[1]]
+    obs = po.distort_points(cams[0]["distortion"], ideal)[0]
+    np.testing.assert_allclose(obs, [319.5 + 700 * rho * pn[0], 239.5 - 700 * rho * pn[1]],
+                               atol=1e-10)
+    p.write_text("# Bundle file v0.2\n0 0\n")
+    with pytest.raises(po.ParseError):
+        po.read_bundler(p)

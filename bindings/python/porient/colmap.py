@@ -18,7 +18,7 @@ from ._lib import InvalidArgumentError, ParseError, c_int, c_size, check, fn
 from .distortion import MODELS, Distortion, _Dist, distortion_nparams
 
 __all__ = ["read_colmap_model", "parse_colmap_model", "COLMAP_MODEL_NAMES", "parse_opencv_matrix",
-           "read_opencv_calibration"]
+           "read_opencv_calibration", "read_bundler"]
 
 NAME_MAX = 256
 MAXPARAMS = 16
@@ -274,3 +274,63 @@ def read_opencv_calibration(path: str | os.PathLike[str]
     dist = Distortion(name, d.fx, d.fy, d.cx, d.cy,
                       tuple(d.p[k] for k in range(distortion_nparams(name))))
     return K.reshape(3, 3), dist, (int(w.value), int(h.value))
+
+
+class _BCam(ctypes.Structure):
+    _fields_ = [("f", ctypes.c_double), ("k1", ctypes.c_double), ("k2", ctypes.c_double),
+                ("R", ctypes.c_double * 9), ("t", ctypes.c_double * 3)]
+
+
+_bundler_read = fn("po_bundler_read", c_int, ctypes.c_char_p, c_size, ctypes.POINTER(_BCam),
+                   c_size, ctypes.POINTER(c_size), ctypes.POINTER(_PErr))
+_bundler_dist = fn("po_bundler_distortion", c_int, ctypes.POINTER(_BCam), c_size, c_size,
+                   c_int, ctypes.POINTER(_Dist))
+
+
+def read_bundler(path: str | os.PathLike[str], sizes: list[tuple[int, int]] | None = None,
+                 origin: str = "centre") -> list[dict[str, Any]]:
+    """The cameras of a Bundler v0.3 bundle file (po_bundler_read, po_bundler_distortion).
+
+    Parameters
+    ----------
+    path : str or path-like
+        bundle.out. Its points are checked but not returned.
+    sizes : list of (width, height), optional
+        The image size of each camera (the bundle file has none; list.txt's images have):
+        with them, each camera gets its lens as a `Distortion` (COLMAP's RADIAL, the
+        principal point at the image centre).
+    origin : str
+        "centre" (OpenCV's pixels) or "corner" (COLMAP's) for those lenses; y down.
+
+    Returns
+    -------
+    list of dict
+        Per camera ``f``, ``k1``, ``k2``, ``R`` (3, 3) and ``t`` (3,) as stored (world →
+        camera, looking along −z) and ``distortion`` (None without sizes or for a camera
+        Bundler did not reconstruct, f = 0).
+    """
+    with open(os.fspath(path), "rb") as f:
+        b = f.read()
+    n, err = c_size(0), _PErr()
+    _cv_check(_bundler_read(b, len(b), None, 0, ctypes.byref(n), ctypes.byref(err)), err,
+              "read_bundler")
+    cams = (_BCam * max(n.value, 1))()
+    _cv_check(_bundler_read(b, len(b), cams, n.value, ctypes.byref(n), ctypes.byref(err)), err,
+              "read_bundler")
+    if sizes is not None and len(sizes) != n.value:
+        raise InvalidArgumentError(f"read_bundler: {n.value} cameras, {len(sizes)} sizes", 1)
+    org = {"corner": 0, "centre": 1}.get(origin)
+    if org is None:
+        raise InvalidArgumentError(f"read_bundler: origin {origin!r} not 'centre' or 'corner'", 1)
+    out = []
+    for i in range(n.value):
+        c = cams[i]
+        dist = None
+        if sizes is not None and c.f > 0:
+            d = _Dist()
+            check(_bundler_dist(ctypes.byref(c), int(sizes[i][0]), int(sizes[i][1]), org,
+                                ctypes.byref(d)), "read_bundler")
+            dist = Distortion("colmap_radial", d.fx, d.fy, d.cx, d.cy, (d.p[0], d.p[1]))
+        out.append({"f": c.f, "k1": c.k1, "k2": c.k2, "R": np.array(c.R[:]).reshape(3, 3),
+                    "t": np.array(c.t[:]), "distortion": dist})
+    return out
