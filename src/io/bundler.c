@@ -97,7 +97,8 @@ po_status po_bundler_read(const char *buf, size_t len, po_bundler_camera *cams, 
         }
     }
     if ((r = poi_txt_record(&t)) != 0)
-        return r < 0 ? poi_txt_bad(&t, err) : fail(err, t.line, "bundle: text after the last point");
+        return r < 0 ? poi_txt_bad(&t, err)
+                     : fail(err, t.line, "bundle: text after the last point");
     *ncams = nc;
     return PO_OK;
 }

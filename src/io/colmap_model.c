@@ -530,7 +530,8 @@ static po_status txt_images(poi_txt *t, po_colmap_model *m, int fill, po_parse_e
         im.npoints2d = ntok / 3;
         for (i = 0; i < im.npoints2d; i++) {
             po_colmap_point2d p;
-            if ((st = poi_txt_double(t, &p.xy[0], err)) || (st = poi_txt_double(t, &p.xy[1], err)) ||
+            if ((st = poi_txt_double(t, &p.xy[0], err)) ||
+                (st = poi_txt_double(t, &p.xy[1], err)) ||
                 (st = poi_txt_int(t, &p.point3d_id, 1, err)))
                 return st;
             if (fill)

@@ -122,12 +122,17 @@ class Distortion:
         if Km.shape != (3, 3):
             raise InvalidArgumentError(f"K must have shape (3,3), got {Km.shape}", 1)
         if d.size not in (4, 5, 8, 12, 14):
-            raise InvalidArgumentError(f"OpenCV has 4, 5, 8, 12 or 14 coefficients, got {d.size}", 1)
+            raise InvalidArgumentError(
+                f"OpenCV has 4, 5, 8, 12 or 14 coefficients, got {d.size}", 1)
         if Km[0, 1] != 0.0:
             raise UnsupportedError("K has a skew: no distortion model of porient takes it", 13)
         if d.size > 8 and np.any(d[8:] != 0.0):
-            raise UnsupportedError("thin-prism (s1…s4) or tilt (τx, τy) terms are not modelled", 13)
-        p = tuple(float(v) for v in d[:8]) if d.size >= 8 else tuple(float(v) for v in d) + (0.0,) * (5 - d.size)
+            raise UnsupportedError(
+                "thin-prism (s1…s4) or tilt (τx, τy) terms are not modelled", 13)
+        if d.size >= 8:
+            p = tuple(float(v) for v in d[:8])
+        else:  # 4 coefficients: k3 = 0
+            p = tuple(float(v) for v in d) + (0.0,) * (5 - d.size)
         model = "opencv_rational" if d.size >= 8 else "opencv"
         return cls(model, float(Km[0, 0]), float(Km[1, 1]), float(Km[0, 2]), float(Km[1, 2]), p)
 
