@@ -104,7 +104,9 @@ PO_API po_status po_distort_points(const po_distortion *d, size_t n, const doubl
  * Observed → ideal for n points (n×2, row-major; xd and x may alias). OpenCV/COLMAP
  * models: Newton's method on the 2×2 Jacobian from x = xd, each step backtracked (halved)
  * until the residual decreases, stopped when the step is below 1e-15 (1 + ‖x‖) in
- * normalised coordinates or after 50 steps; a point is accepted only where the residual is
+ * normalised coordinates, or once a step below 1e-9 (1 + ‖x‖) leaves an acceptable
+ * residual (quadratic convergence: its error is below rounding), or after 50 steps; a
+ * point is accepted only where the residual is
  * below 1e-13 (1 + ‖x_d‖), the Jacobian's determinant is positive and r² is below the
  * first radius where the radial part ρ(r) = r·a/b stops rising (found once per call by a
  * scan of r² in [1e-8, 1e8], ratio 1.05, and bisection): the one-to-one region around the
