@@ -17,5 +17,10 @@
 #include "porient/three_images.h" /* EN §6: trifocal tensor, transfer, estimation */
 #include "porient/robust.h"      /* EN §7: robust estimation over every model */
 #include "porient/exchange.h"    /* DE §3.1.2: P-matrix exchange format, camera files */
+#include "porient/distortion.h"  /* lens distortion: OpenCV, COLMAP, photogrammetric models */
+#include "porient/distortion_grid.h" /* lens models as DE §3.1.2 correction grids and back */
+#include "porient/colmap.h"      /* COLMAP sparse models, text and binary, every camera model */
+#include "porient/opencv_calib.h" /* OpenCV calibration files (FileStorage YAML/XML) */
+#include "porient/bundler.h"     /* Bundler v0.3 bundle files, radial terms */
 
 #endif /* PORIENT_H */
