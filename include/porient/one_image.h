@@ -193,6 +193,68 @@ PO_API po_status po_decompose_krx(const double P[12], double K[9], double R[9], 
 PO_API po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9],
                                      double R[9], double X0[3], double *lambda);
 
+/* ---- Uncertainty (issue 14; conventions in docs/uncertainty.md) ---------------------- */
+
+/*
+ * Observation precision of these functions: cov_x gives the 2×2 covariance of each image
+ * point (n×4, row-major, pixels², symmetric positive definite) or is NULL, and then sigma
+ * (pixels, > 0) applies to both coordinates of every point. Object points are certain.
+ * Covariances of homogeneous estimates are for the vector as returned (‖P‖ = 1 with its
+ * sign), singular (rank 11: the tangent space of ‖P‖ = 1), for the given (a-priori) sigma;
+ * the empirical covariance is σ0² times it.
+ */
+
+/**
+ * First-order covariance of the DLT's P (po_dlt, ‖P‖ = 1) from these observations: the
+ * propagation of the image noise through the eigenvector solution of the (conditioned,
+ * unweighted) constraints x'(3·X) − (1·X), y'(3·X) − (2·X) of EN §4.2,
+ * Σpp = N⁺ (Σ Aᵢᵀ Σeᵢ Aᵢ) N⁺ with N = AᵀA taken in the tangent space of ‖p‖ = 1 (H&Z 5.2;
+ * the "sandwich": the DLT does not weight its rows). Rank 11; vec P row-major.
+ *
+ * x, X     n×3 finite image points, n×4 object points, as for po_dlt
+ * cov_x    n×4 or NULL (sigma)
+ * P        3×4 estimate (any nonzero scale; the covariance is that of P/‖P‖ with P's sign)
+ * cov_P    out: 12×12 row-major
+ * sigma0   out (may be NULL): √(Ω / (2n − 11)), Ω = Σ rᵢᵀ Σxxᵢ⁻¹ rᵢ with rᵢ the
+ *          reprojection residual x − π(P X) (pixels); ≈ 1 when sigma is the true noise
+ * returns PO_OK, PO_EINVAL (NULL; sigma ≤ 0 or Inf; a cov_x not symmetric or not
+ * positive definite), PO_ETOOFEW (n < 6), PO_ENONFINITE (NaN/Inf), PO_EDEGENERATE (an
+ * image point at infinity, an object point on the principal plane of P, or a configuration
+ * that leaves P undetermined: an eigenvalue of the tangent normal matrix below 1e-12 of the
+ * largest, e.g. coplanar object points), PO_ELAPACK. Outputs untouched on error.
+ * Allocates nothing, O(n).
+ */
+PO_API po_status po_dlt_covariance(size_t n, const double *x, const double *X,
+                                   const double *cov_x, double sigma, const double P[12],
+                                   double cov_P[144], double *sigma0);
+
+/**
+ * Covariance of the maximum-likelihood P of po_refine_projection: the inverse of the
+ * Gauss–Newton normal matrix Σ Jᵢᵀ Σxxᵢ⁻¹ Jᵢ of the reprojection π(P X) at P, in the tangent
+ * space of ‖P‖ = 1 (the Cramér–Rao bound of the resection). Arguments, sigma0 and status
+ * codes as po_dlt_covariance (redundancy 2n − 11).
+ */
+PO_API po_status po_refine_projection_covariance(size_t n, const double *x, const double *X,
+                                                 const double *cov_x, double sigma,
+                                                 const double P[12], double cov_P[144],
+                                                 double *sigma0);
+
+/**
+ * Covariance of the 11 parameters of the decomposition P = λ K R [I | −X0] that
+ * po_decompose_krx returns, in this order: (c, s, m, xH, yH) as po_calibration_to_params,
+ * (ω, φ, κ) in radians as po_rotation_to_opk, (X0x, X0y, X0z); by the analytic Jacobian of
+ * the decomposition (Σ = J cov_P Jᵀ, J 11×12).
+ *
+ * P      3×4 (any scale and sign); cov_P its 12×12 covariance (for P as given: a P scaled
+ *        by μ has μ² cov_P), symmetric positive semi-definite
+ * cov    out: 11×11 row-major
+ * returns PO_OK, PO_EINVAL (NULL; cov_P not symmetric or with a negative eigenvalue),
+ * PO_ENONFINITE, PO_EDEGENERATE (as po_decompose_krx; gimbal lock |cos φ| < 1e-12, where
+ * ω and κ are not separately determined). Outputs untouched on error. Allocates nothing.
+ */
+PO_API po_status po_decompose_krx_covariance(const double P[12], const double cov_P[144],
+                                             double cov[121]);
+
 #ifdef __cplusplus
 }
 #endif
