@@ -20,6 +20,7 @@ public_tests = {
   'two_images' : 'two/test_two_images.c',
   'relative' : 'two/test_relative.c',
   'dlt_covariance' : 'one/test_dlt_covariance.c',
+  'fundamental_covariance' : 'two/test_fundamental_covariance.c',
   'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',

@@ -207,6 +207,69 @@ PO_API po_status po_triangulate_points(const double P1[12], const double P2[12],
                                        const double *x1, const double *x2, int optimal,
                                        double *X, size_t *ndegenerate);
 
+/* ---- Uncertainty (issue 14; conventions in docs/uncertainty.md) ---- */
+
+/*
+ * Observation precision as in two_images.h: cov1, cov2 n×4 (2×2 each) or NULL and sigma,
+ * here in the units of the REDUCED coordinates n = K^-1 x the estimators take (for
+ * K = diag(c, c, 1) and pixel noise σ, sigma = σ / c; in general the 2×2 covariance of n is
+ * A Σxx A^T with A the upper left 2×2 of K^-1).
+ */
+
+/**
+ * First-order covariance of the linear essential matrix (po_essential_8pt: the 8-point
+ * estimate on reduced points projected onto the essential manifold): the covariance of the
+ * unit linear estimate (as po_fundamental_covariance, without its rank-2 step) projected
+ * onto the 5-dimensional tangent of the essential manifold at E and scaled by ||E||.
+ * Rank 5; for vec E (row-major) as given.
+ *
+ * sigma0  out (may be NULL): √(Ω / (n − 5)), Ω the Sampson sum of po_fundamental_covariance
+ * returns as po_fundamental_covariance (n ≥ 8; PO_EDEGENERATE also for rank E < 2).
+ */
+PO_API po_status po_essential_covariance(size_t n, const double *x1, const double *x2,
+                                         const double *cov1, const double *cov2, double sigma,
+                                         const double E[9], double cov_E[81], double *sigma0);
+
+/**
+ * Covariance of the relative orientation (R, T) that po_relative_orientation takes from
+ * po_essential_8pt's E, in the 5-dof tangent basis
+ *     R = R̂ exp(S(θ)),  θ ∈ R³ (radians, a rotation vector in camera 1's frame),
+ *     T = T̂ + b1 τ1 + b2 τ2  (unit base; b1 = e_k × T̂ / ||·|| with k the axis of the smallest
+ *                             |T̂_k|, b2 = T̂ × b1),
+ * parameters in the order (θ1, θ2, θ3, τ1, τ2): with E = S(T) R^T (EN (3)),
+ * Σ = J⁺ Σ_EE J⁺ᵀ, J the 9×5 Jacobian of E in (θ, τ). The covariance of T itself is
+ * B^T Σττ B with B the 2×3 rows b1, b2.
+ *
+ * R, T     the estimate (T of any nonzero length; taken as unit)
+ * cov_RT   out: 5×5 row-major
+ * basis_T  out (may be NULL): b1, b2 (6 doubles)
+ * sigma0   out (may be NULL): as po_essential_covariance
+ * returns as po_essential_covariance; PO_EDEGENERATE also for T = 0.
+ */
+PO_API po_status po_relative_orientation_covariance(size_t n, const double *x1,
+                                                    const double *x2, const double *cov1,
+                                                    const double *cov2, double sigma,
+                                                    const double R[9], const double T[3],
+                                                    double cov_RT[25], double basis_T[6],
+                                                    double *sigma0);
+
+/**
+ * The Euclidean point of the optimal triangulation (po_triangulate_optimal) and its 3×3
+ * covariance, the cameras taken as certain: the point minimises the unweighted reprojection
+ * error, so to first order Σ = N^-1 (Σc Jcᵀ Σc Jc) N^-1 with N = Σc Jcᵀ Jc and Jc = ∂π(Pc X)/∂X
+ * — (Σc Jcᵀ Σc^-1 Jc)^-1, the maximum-likelihood bound, when both images have σ² I.
+ *
+ * cov_x1, cov_x2  2×2 covariance of each image point (pixels²) or NULL (sigma)
+ * X               out: the Euclidean point;  cov_X  out: 3×3 row-major
+ * returns PO_OK, PO_EINVAL (NULL, a bad covariance or sigma), PO_ENONFINITE, PO_EDEGENERATE
+ * (as po_triangulate_optimal; a point at infinity or on a principal plane; rays that do not
+ * fix the depth: an eigenvalue of N below 1e-12 of the largest). Outputs untouched on error.
+ */
+PO_API po_status po_triangulate_covariance(const double P1[12], const double P2[12],
+                                           const double x1[3], const double x2[3],
+                                           const double cov_x1[4], const double cov_x2[4],
+                                           double sigma, double X[3], double cov_X[9]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -199,6 +199,74 @@ PO_API po_status po_focal_lengths_from_fundamental(const double F[9], const doub
                                                    const double pp2[2], double *f1,
                                                    double *f2);
 
+/* ---- Uncertainty (issue 14; conventions in docs/uncertainty.md) ---------------------- */
+
+/*
+ * Observation precision: cov1, cov2 give the 2×2 covariance of each image point (n×4,
+ * row-major, pixels², symmetric positive definite) or are NULL, and then sigma (pixels,
+ * > 0) applies to both coordinates of every point of that image. Covariances of F are for
+ * the 9-vector vec F (row-major) exactly as given (unit norm, its sign), for the a-priori
+ * sigma; the empirical covariance is σ0² times it.
+ */
+
+/**
+ * First-order covariance of the 8-point F (po_fundamental_8pt: unit norm, rank 2) from these
+ * correspondences: the image noise propagated through the eigenvector of the conditioned,
+ * unweighted rows x1 ⊗ x2 (Σ = N⁺ (Σ σgᵢ² aᵢaᵢᵀ) N⁺ in the tangent of ‖f‖ = 1, σgᵢ² the
+ * variance of x1ᵀ F x2) and through the rank-2 step (the projection onto the tangent of
+ * det F = 0, taken in the conditioned coordinates where po_fundamental_8pt takes it), then
+ * through the unconditioning. Rank 7: the null space is spanned by vec F and vec(e1 e2ᵀ)
+ * (the epipoles, e1ᵀ F = 0, F e2 = 0). Zhang (1998), Csurka et al. (1997).
+ *
+ * x1, x2   n×3 finite image points each, n ≥ 8
+ * F        the estimate, unit norm (the covariance is that of F/‖F‖)
+ * cov_F    out: 9×9 row-major
+ * sigma0   out (may be NULL): √(Ω / (n − 7)), Ω = Σ dᵢ² / σdᵢ², dᵢ = x1ᵢᵀ F x2ᵢ and σdᵢ its
+ *          standard deviation from the image noise (Ω the sum of the squared Sampson
+ *          distances in units of σ)
+ * returns PO_OK, PO_EINVAL (NULL, sigma ≤ 0 or Inf, a cov not symmetric or not positive
+ * definite), PO_ETOOFEW (n < 8), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, F of
+ * rank < 2, a correspondence on both epipoles, or a configuration that leaves F undetermined:
+ * an eigenvalue of the tangent normal matrix below 1e-12 of the largest), PO_ELAPACK.
+ * Outputs untouched on error. Allocates nothing, O(n).
+ */
+PO_API po_status po_fundamental_covariance(size_t n, const double *x1, const double *x2,
+                                           const double *cov1, const double *cov2,
+                                           double sigma, const double F[9], double cov_F[81],
+                                           double *sigma0);
+
+/**
+ * The epipolar line l2 = Fᵀ x1 in image 2 of the point x1 of image 1 (x1ᵀ F x2 = 0, DE (18))
+ * and its 3×3 covariance Σll = J Σff Jᵀ + Fᵀ Σx1x1 F (J = ∂l2/∂f: ∂l2_j/∂F_ij = x1_i).
+ *
+ * cov_F   9×9 covariance of vec F (row-major) or NULL (F certain)
+ * x1      homogeneous point as given (not rescaled)
+ * cov_x1  its 3×3 covariance (homogeneous: diag(Σxx, 0) for a point with x1[2] = 1) or NULL
+ * returns PO_OK, PO_EINVAL (NULL F, x1, l2, cov_l2; a covariance not symmetric or with a
+ * negative eigenvalue), PO_ENONFINITE. Outputs untouched on error.
+ */
+PO_API po_status po_epipolar_line_covariance(const double F[9], const double cov_F[81],
+                                             const double x1[3], const double cov_x1[9],
+                                             double l2[3], double cov_l2[9]);
+
+/**
+ * Test of one correspondence against an uncertain F (Förstner 2000b): the residual
+ * d = x1ᵀ F x2 of the Euclidean points (x/x[2]), its variance
+ * σd² = l1ᵀ Σ1 l1 + l2ᵀ Σ2 l2 + (x1 ⊗ x2)ᵀ Σff (x1 ⊗ x2) (l1 = F x2, l2 = Fᵀ x1, first two
+ * coordinates), and statistic = d² / σd², χ²-distributed with 1 degree of freedom under the
+ * hypothesis that the points correspond (reject at α = 5 % when statistic > 3.841).
+ * The correspondence must be independent of the points F was estimated from.
+ *
+ * cov_F           9×9 covariance of vec F or NULL (F certain)
+ * cov_x1, cov_x2  2×2 covariance of each point (pixels²) or NULL (sigma)
+ * returns PO_OK, PO_EINVAL (NULL F, x1, x2, statistic; a bad covariance or sigma),
+ * PO_ENONFINITE, PO_EDEGENERATE (a point at infinity, σd = 0: both points on their epipoles
+ * with F certain).
+ */
+PO_API po_status po_test_epipolar(const double F[9], const double cov_F[81], const double x1[3],
+                                  const double x2[3], const double cov_x1[4],
+                                  const double cov_x2[4], double sigma, double *statistic);
+
 #ifdef __cplusplus
 }
 #endif
