@@ -12,7 +12,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+           "relative", "three_images", "uncertainty"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import c_double_p, c_size, check, fn, mat, points2, points3, ptr
+from .uncertainty import _robust_info
 
 __all__ = [
     "SCORE_MSAC", "SCORE_RANSAC", "SCORE_LMEDS",
@@ -229,7 +230,13 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
           confirmed);
         - ``cap``: int, the cap on the samples in force (max_iterations or the automatic
           one);
-        - ``confidence``: float, the confidence reached.
+        - ``confidence``: float, the confidence reached;
+        - ``sigma0``, ``covariance`` (`ransac_fundamental` and `ransac_dlt` only): the
+          first-order covariance of the linear estimate (8-point F, DLT) over the final
+          inliers at the returned model, for σ = 1 px (9×9 or 12×12, see
+          `porient.fundamental_covariance`, `porient.dlt_covariance`), and σ0, which then
+          estimates the noise in pixels (σ0² · covariance: the empirical covariance); None
+          when the inliers do not determine the model.
 
     Raises
     ------
@@ -253,6 +260,7 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
     info = _run(_c_ransac_f, "ransac_fundamental", a.shape[0], (a.shape[0], ptr(a), ptr(b)), F,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, degeneracy, quality, progress))
+    info.update(_robust_info("F", a, b, F, info["inliers"]))  # issue 14: σ0, covariance
     return F.reshape(3, 3), info
 
 
@@ -422,6 +430,7 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
     info = _run(_c_ransac_p, "ransac_dlt", n, (n, ptr(a), ptr(b)), P,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, True, quality, progress))
+    info.update(_robust_info("P", a, b, P, info["inliers"]))  # issue 14: σ0, covariance
     return P.reshape(3, 4), info
 
 
