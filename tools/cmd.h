@@ -97,4 +97,36 @@ void pt_robust_text(const pt_estimate *e);
 void pt_robust_json(const pt_estimate *e);
 size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);
 
+/* ---- the precision of an estimate (cmd_uncertainty.c, issue 14) ---- */
+typedef struct pt_uncertainty {
+    int ok;             /* a covariance could be computed */
+    double sigma;       /* --sigma, pixels */
+    double sigma0;      /* the variance factor's square root */
+    int nstd;
+    double std[11];     /* a posteriori: camera c s m xH yH omega phi kappa (rad) X0;
+                         * F its 9 entries; pair R (3 angles, deg) T (3) */
+} pt_uncertainty;
+
+/* --sigma PX: 1 if argv[*i] is it (*rc: a usage error's exit code, or 0) */
+int pt_sigma_arg(const char *cmd, int argc, char **argv, int *i, double *sigma, int *rc);
+/* the standard deviations of the 11 parameters of P from its covariance; 0 if refused */
+int pt_params_std(const double P[12], const double cov[144], double std[11]);
+/* the covariance of the DLT's P over the points mask flags (NULL: all), a posteriori, into
+ * cam->cov (cam->has_cov), σ0 and the parameters' standard deviations into u */
+void pt_camera_uncertainty(size_t n, const double *x, const double *X,
+                           const unsigned char *mask, double sigma, po_camera *cam,
+                           pt_uncertainty *u);
+void pt_camera_uncertainty_text(const char *cmd, const pt_uncertainty *u);
+/* σ0 and the standard deviations of F's entries (8-point covariance over the inliers) */
+void pt_fundamental_uncertainty(size_t n, const double *x1, const double *x2,
+                                const unsigned char *mask, double sigma, const double F[9],
+                                pt_uncertainty *u);
+/* σ0 and the standard deviations of R (3 angles of the tangent rotation, deg) and T from
+ * the reduced points n1, n2 (those used), pixel sigma through K1, K2 */
+void pt_pair_uncertainty(size_t n, const double *n1, const double *n2, const double K1[9],
+                         const double K2[9], double sigma, const double R[9], const double T[3],
+                         pt_uncertainty *u);
+/* the JSON members ", sigma, sigma0, std_..." of what: "camera", "F" or "pair" */
+void pt_uncertainty_json(const pt_uncertainty *u, const char *what);
+
 #endif

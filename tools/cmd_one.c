@@ -63,13 +63,17 @@ int pt_cmd_dlt(int argc, char **argv)
     po_exchange_header h;
     po_camera cam;
     pt_rows rows;
-    double *x, *X, *res, sum = 0.0, emax = 0.0, rms;
+    double *x, *X, *res, sum = 0.0, emax = 0.0, rms, sigma = 1.0;
     po_status st;
     pt_estimate est;
+    pt_uncertainty unc = {0};
     pt_estimate_init(&est, cmd);
     po_exchange_header_init(&h);
     for (i = 1; i < argc; i++) {
         if (pt_robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (pt_sigma_arg(cmd, argc, argv, &i, &sigma, &rc)) { /* issue 14 */
             if (rc)
                 return rc;
         } else if (pt_opt(argc, argv, &i, "--name", 1, v, &err)) {
@@ -149,6 +153,8 @@ int pt_cmd_dlt(int argc, char **argv)
         used = reprojection_errors(cam.P, rows.n, x, X, est.ransac ? est.mask : NULL, res,
                                    &sum, &emax);
         cam.has_krx = derived && po_decompose_krx(cam.P, cam.K, cam.R, cam.X0) == PO_OK;
+        /* issue 14: cov P (into the file), σ0, the parameters' standard deviations */
+        pt_camera_uncertainty(rows.n, x, X, est.ransac ? est.mask : NULL, sigma, &cam, &unc);
     }
     free(x), free(X);
     if (st) {
@@ -167,6 +173,7 @@ int pt_cmd_dlt(int argc, char **argv)
         pt_json_array(stdout, "P", cam.P, 12);
         if (cam.has_krx)
             pt_json_krx(cam.K, cam.R, cam.X0);
+        pt_uncertainty_json(&unc, "camera");
         pt_robust_json(&est);
         printf("}\n");
         rc = EX_OK;
@@ -176,6 +183,7 @@ int pt_cmd_dlt(int argc, char **argv)
             printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px%s\n",
                    (unsigned long)rows.n, src, rms, sqrt(emax),
                    est.ransac ? " (of the inliers)" : "");
+            pt_camera_uncertainty_text(cmd, &unc);
             pt_robust_text(&est);
         }
     }
@@ -210,7 +218,7 @@ int pt_cmd_decompose(int argc, char **argv)
     if (json)
         printf("[");
     for (k = 0; k < s.n; k++) {
-        double K[9], R[9], X0[3], opk[3], q[5], f = radians ? 1.0 : 45.0 / atan(1.0);
+        double K[9], R[9], X0[3], opk[3], q[5], f = radians ? 1.0 : 45.0 / atan(1.0), sd[11];
         po_status st = po_decompose_krx(s.cams[k].P, K, R, X0);
         if (st == PO_OK)
             st = po_rotation_to_opk(R, opk);
@@ -230,6 +238,15 @@ int pt_cmd_decompose(int argc, char **argv)
             pt_json_array(stdout, "omega_phi_kappa", opk, 3);
             printf(", \"angle_unit\": \"%s\", ", radians ? "rad" : "deg");
             pt_json_array(stdout, "c_s_m_xH_yH", q, 5);
+            if (s.cams[k].has_cov && pt_params_std(s.cams[k].P, s.cams[k].cov, sd)) {
+                sd[5] *= f, sd[6] *= f, sd[7] *= f; /* issue 14: from the file's cov P */
+                printf(", ");
+                pt_json_array(stdout, "std_c_s_m_xH_yH", sd, 5);
+                printf(", ");
+                pt_json_array(stdout, "std_omega_phi_kappa", sd + 5, 3);
+                printf(", ");
+                pt_json_array(stdout, "std_X0", sd + 8, 3);
+            }
             printf("}");
         } else {
             printf("image %s\n", s.cams[k].name);
@@ -238,6 +255,13 @@ int pt_cmd_decompose(int argc, char **argv)
             pt_print_row("X0", X0, 3);
             pt_print_row(radians ? "omega_phi_kappa_rad" : "omega_phi_kappa_deg", opk, 3);
             pt_print_row("c_s_m_xH_yH", q, 5);
+            if (s.cams[k].has_cov && pt_params_std(s.cams[k].P, s.cams[k].cov, sd)) {
+                sd[5] *= f, sd[6] *= f, sd[7] *= f; /* issue 14: from the file's cov P */
+                pt_print_row("std_c_s_m_xH_yH", sd, 5);
+                pt_print_row(radians ? "std_omega_phi_kappa_rad" : "std_omega_phi_kappa_deg",
+                             sd + 5, 3);
+                pt_print_row("std_X0", sd + 8, 3);
+            }
             printf("\n");
         }
     }

@@ -47,14 +47,18 @@ int pt_cmd_fundamental(int argc, char **argv)
 {
     const char *cmd = "fundamental", *file = NULL, *name;
     int i, json = 0, rc;
-    double F[9], *x1, *x2, *res;
+    double F[9], *x1, *x2, *res, sigma = 1.0;
     size_t widths[1] = {4}, k;
     pt_rows rows;
     po_status st;
     pt_estimate est;
+    pt_uncertainty unc = {0};
     pt_estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
         if (pt_robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (pt_sigma_arg(cmd, argc, argv, &i, &sigma, &rc)) { /* issue 14 */
             if (rc)
                 return rc;
         } else if ((rc = pt_file_arg(cmd, argv[i], &json, &file))) {
@@ -82,6 +86,8 @@ int pt_cmd_fundamental(int argc, char **argv)
         sampson_residuals(F, rows.n, x1, x2, res);
         rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "Sampson distances");
         pt_outlier_hint(&est, res, pt_finite_only(res, rows.n), "Sampson distances");
+        pt_fundamental_uncertainty(rows.n, x1, x2, est.ransac ? est.mask : NULL, sigma, F,
+                                   &unc); /* issue 14 */
     }
     free(x1), free(x2), free(res);
     if (st == PO_OK && rc) {
@@ -97,12 +103,20 @@ int pt_cmd_fundamental(int argc, char **argv)
     if (json) {
         printf("{\"n\": %lu, ", (unsigned long)rows.n);
         pt_json_array(stdout, "F", F, 9);
+        pt_uncertainty_json(&unc, "F");
         pt_robust_json(&est);
         printf("}\n");
     } else {
         printf("# fundamental matrix, x1^T F x2 = 0, row-major (OpenCV's F is F^T)\n");
         for (k = 0; k < 3; k++) {
             pt_print_doubles(stdout, F + 3 * k, 3, " ");
+            printf("\n");
+        }
+        if (unc.ok) { /* issue 14 */
+            printf("# sigma0 %.3f (a priori sigma %g px); standard deviations of F's entries, "
+                   "a posteriori:\n#", unc.sigma0, unc.sigma);
+            for (k = 0; k < 9; k++)
+                printf(" %.3g", unc.std[k]);
             printf("\n");
         }
         pt_robust_text(&est);
@@ -133,14 +147,18 @@ int pt_cmd_relori(int argc, char **argv)
     const char *cmd = "relori", *file = NULL, *name;
     char *v[1];
     int i, err = 0, json = 0, haveK = 0, haveK2 = 0, rc;
-    double K1[9], K2[9], E[9], F[9], R[9], T[3], *x1, *x2, *n1, *n2, *res;
+    double K1[9], K2[9], E[9], F[9], R[9], T[3], *x1, *x2, *n1, *n2, *res, sigma = 1.0;
     size_t widths[1] = {4}, nuse;
     pt_rows rows;
     po_status st;
     pt_estimate est;
+    pt_uncertainty unc = {0};
     pt_estimate_init(&est, cmd);
     for (i = 1; i < argc; i++) {
         if (pt_robust_arg(&est, argc, argv, &i, &rc)) {
+            if (rc)
+                return rc;
+        } else if (pt_sigma_arg(cmd, argc, argv, &i, &sigma, &rc)) { /* issue 14 */
             if (rc)
                 return rc;
         } else if (pt_opt(argc, argv, &i, "--K", 1, v, &err)) {
@@ -194,6 +212,8 @@ int pt_cmd_relori(int argc, char **argv)
     }
     if (st == PO_OK)
         st = po_relative_orientation(E, nuse, n1, n2, R, T);
+    if (st == PO_OK) /* issue 14: σ0, the standard deviations of R and T */
+        pt_pair_uncertainty(nuse, n1, n2, K1, K2, sigma, R, T, &unc);
     /* the Sampson distances in pixels under F = K1⁻ᵀ E K2⁻¹ */
     rc = EX_OK;
     if (st == PO_OK && po_fundamental_from_essential(E, K1, K2, F) == PO_OK) {
@@ -224,6 +244,7 @@ int pt_cmd_relori(int argc, char **argv)
         pt_json_array(stdout, "R", R, 9);
         printf(", ");
         pt_json_array(stdout, "T", T, 3);
+        pt_uncertainty_json(&unc, "pair");
         pt_robust_json(&est);
         printf("}\n");
     } else {
@@ -231,6 +252,12 @@ int pt_cmd_relori(int argc, char **argv)
         pt_print_row("E", E, 9);
         pt_print_row("R", R, 9);
         pt_print_row("T", T, 3);
+        if (unc.ok) { /* issue 14 */
+            printf("# sigma0 %.3f (a priori sigma %g px); standard deviations a posteriori "
+                   "(of the linear estimate):\n", unc.sigma0, unc.sigma);
+            pt_print_row("std_R_deg", unc.std, 3);
+            pt_print_row("std_T", unc.std + 3, 3);
+        }
         pt_robust_text(&est);
     }
     pt_estimate_free(&est);

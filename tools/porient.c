@@ -46,7 +46,7 @@
 static const char *const cmd_help[] = {
     "dlt",
     "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
-    "                   [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
+    "                   [--sigma PX] [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
     "                   [--seed S]] [--json] [FILE]\n"
     "\n"
     "Resect one camera by the DLT (EN §4.2) from lines 'x y X Y Z' (an image point in\n"
@@ -57,7 +57,10 @@ static const char *const cmd_help[] = {
     "  --size W H    image size in pixels (default 0 0: unknown)\n"
     "  --origin O    the points' image origin: corner, centre (default), image-centre\n"
     "  --yaxis Y     down (default) or up\n"
-    "  --json        a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    "  --sigma PX    image noise, pixels (default 1): prints sigma0 and the standard\n"
+    "                deviations of c, xH, yH, omega, phi, kappa, X0; cov P into the file\n"
+    "  --json        a JSON object instead: name, n, rms, P, K, R, X0, sigma, sigma0,\n"
+    "                std_..., warnings\n"
     RANSAC_OPTIONS
     "--ransac: 6-point DLT samples, reprojection error.\n"
     RANSAC_REPORT,
@@ -92,19 +95,21 @@ static const char *const cmd_help[] = {
     "                      or null)\n"
     "What each conversion loses is listed in include/porient/exchange.h.\n",
     "fundamental",
-    "usage: porient fundamental [--ransac [--threshold T] [--confidence C]\n"
+    "usage: porient fundamental [--sigma PX] [--ransac [--threshold T] [--confidence C]\n"
     "                           [--max-iterations N] [--seed S]] [--json] [FILE]\n"
     "\n"
     "Fundamental matrix (EN §5.2, x1^T F x2 = 0; OpenCV's F is its transpose) from lines\n"
     "'x1 y1 x2 y2': the 8-point method, or with --ransac the robust estimate. Prints F as\n"
     "three rows.\n"
-    "  --json               a JSON object: n, F, warnings\n"
+    "  --sigma PX           image noise, pixels (default 1): sigma0, std of F's entries\n"
+    "  --json               a JSON object: n, F, sigma, sigma0, std_F, warnings\n"
     RANSAC_OPTIONS
     "--ransac: 7-point samples, Sampson distance.\n"
     RANSAC_REPORT,
     "relori",
-    "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--ransac [--threshold T]\n"
-    "                      [--confidence C] [--max-iterations N] [--seed S]] [--json] [FILE]\n"
+    "usage: porient relori --K 'k11 ... k33' [--K2 '...'] [--sigma PX]\n"
+    "                      [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
+    "                      [--seed S]] [--json] [FILE]\n"
     "\n"
     "Relative orientation (EN §5.2) from lines 'x1 y1 x2 y2' in pixels and the calibration\n"
     "K (9 numbers, row-major; --K2 for a second camera): E by the linear 8-point method on\n"
@@ -113,7 +118,9 @@ static const char *const cmd_help[] = {
     "P1 = [I | 0], P2 = R [I | -T].\n"
     "  --K '9 numbers'      calibration of camera 1 (and 2 without --K2), upper triangular\n"
     "  --K2 '9 numbers'     calibration of camera 2\n"
-    "  --json               a JSON object: n, E, R, T, warnings\n"
+    "  --sigma PX           image noise, pixels (default 1): sigma0, std of R (deg), T\n"
+    "  --json               a JSON object: n, E, R, T, sigma, sigma0, std_R_deg, std_T,\n"
+    "                       warnings\n"
     RANSAC_OPTIONS
     RANSAC_REPORT,
     "trifocal",

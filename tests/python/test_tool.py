@@ -162,7 +162,9 @@ def test_fundamental_ransac_rejects_outliers(tmp_path):
     dist = np.abs(np.sum(h1[good] * l1, axis=1)) / np.hypot(l1[:, 0], l1[:, 1])
     assert np.median(dist) < 1.0
     r = run("fundamental", f)  # plain 8-point on the contaminated data still runs
-    assert r.returncode == 0 and len(r.stdout.splitlines()) == 4
+    # F's header and 3 rows, then σ0 and the standard deviations (issue 14)
+    assert r.returncode == 0 and len(r.stdout.splitlines()) == 6
+    assert r.stdout.splitlines()[4].startswith("# sigma0 ")
     assert "try --ransac" in r.stderr  # but not silently
 
 
@@ -272,6 +274,12 @@ def house_pairs(v1=0, v2=2):
     return corners[v1][idx[both, v1]], corners[v2][idx[both, v2]]
 
 
+# the precision members of the estimating commands' JSON (issue 14)
+UNC_CAMERA = {"sigma", "sigma0", "std_c_s_m_xH_yH", "std_omega_phi_kappa_deg", "std_X0"}
+UNC_F = {"sigma", "sigma0", "std_F"}
+UNC_PAIR = {"sigma", "sigma0", "std_R_deg", "std_T"}
+
+
 def test_every_command_writes_valid_json(tmp_path):
     """--json on every command parses with json.loads and has the documented keys."""
     x1, x2 = house_pairs()
@@ -291,15 +299,16 @@ def test_every_command_writes_valid_json(tmp_path):
     K = "670 0 390 0 670 290 0 0 1"
     cases = {
         "dlt": (["dlt", "--json", DATA / "samples" / "house-000.xyz"],
-                {"name", "n", "rms", "P", "K", "R", "X0", "warnings"}),
+                {"name", "n", "rms", "P", "K", "R", "X0", "warnings"} | UNC_CAMERA),
         "decompose": (["decompose", "--json", pcam], None),
         "convert": (["convert", "--json", "--from", "pcam", "--to", "pix4d", pcam],
                     {"from", "to", "n", "units", "origin", "yaxis", "offset", "cameras",
                      "files", "output"}),
-        "fundamental": (["fundamental", "--json", pairs], {"n", "F", "warnings"}),
+        "fundamental": (["fundamental", "--json", pairs], {"n", "F", "warnings"} | UNC_F),
         "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
-                               {"n", "F", "inliers", "mask", "ransac", "warnings"}),
-        "relori": (["relori", "--K", K, "--json", pairs], {"n", "E", "R", "T", "warnings"}),
+                               {"n", "F", "inliers", "mask", "ransac", "warnings"} | UNC_F),
+        "relori": (["relori", "--K", K, "--json", pairs],
+                   {"n", "E", "R", "T", "warnings"} | UNC_PAIR),
         "trifocal": (["trifocal", "--json", trip], {"method", "points", "lines", "segments",
                                                      "T", "warnings"}),
         "transfer": (["transfer", "--tensor", tensor, "--json", p01], None),
@@ -892,3 +901,81 @@ def test_residuals_file(tmp_path, cmd, ransac):
     r = run(cmd, *extra, "--residuals", tmp_path / "no" / "such" / "dir.txt", f)
     assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
     assert run(cmd, *extra, "--residuals", "-", f).returncode == 2
+
+
+def _noisy_resection(tmp_path, seed=11):
+    rng = np.random.default_rng(seed)
+    K = porient.calibration_from_params(800.0, 0.0, 0.0, 320.0, 240.0)
+    R = porient.rotation_from_opk(0.1, -0.2, 0.3)
+    P = porient.compose_krx(K, R, -R.T @ np.array([0.0, 0.0, 10.0]))
+    X = rng.uniform(-2, 2, (40, 3))
+    x = project(P, X) + 0.5 * rng.standard_normal((40, 2))
+    f = tmp_path / "res.txt"
+    np.savetxt(f, np.hstack([x, X]))
+    return f, x, X
+
+
+def test_dlt_prints_precision_and_writes_cov(tmp_path):
+    """issue 14: σ0, the parameters' standard deviations (a posteriori) and cov P in the
+    file, the same as the binding's dlt_covariance and decompose_krx_covariance give."""
+    f, x, X = _noisy_resection(tmp_path)
+    r = run("dlt", "--sigma", "0.5", "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    P = np.array(j["P"]).reshape(3, 4)
+    C, s0 = porient.dlt_covariance(x, X, P, sigma=0.5)
+    assert j["sigma"] == 0.5 and abs(j["sigma0"] - s0) < 1e-9 and 0.6 < s0 < 1.5
+    Q = porient.decompose_krx_covariance(P, s0 * s0 * C)
+    sd = np.sqrt(np.diag(Q))
+    np.testing.assert_allclose(j["std_c_s_m_xH_yH"], sd[:5], rtol=1e-8)
+    np.testing.assert_allclose(j["std_omega_phi_kappa_deg"], np.degrees(sd[5:8]), rtol=1e-8)
+    np.testing.assert_allclose(j["std_X0"], sd[8:], rtol=1e-8)
+    # text: the exchange file with its cov line, decompose reads the precision back
+    r = run("dlt", "--sigma", "0.5", f)
+    assert r.returncode == 0 and "\ncov " in r.stdout and "# dlt: sigma0 " in r.stdout
+    pcam = tmp_path / "cam.pcam"
+    pcam.write_text(r.stdout)
+    d = json.loads(run("decompose", "--json", pcam).stdout)[0]
+    np.testing.assert_allclose(d["std_c_s_m_xH_yH"], sd[:5], rtol=1e-6)
+    np.testing.assert_allclose(d["std_omega_phi_kappa"], np.degrees(sd[5:8]), rtol=1e-6)
+    t = run("decompose", pcam).stdout
+    assert "std_omega_phi_kappa_deg" in t and "std_X0" in t
+    # the default sigma is 1 px: σ0 doubles, the a-posteriori values stay
+    j1 = json.loads(run("dlt", "--json", f).stdout)
+    assert j1["sigma"] == 1 and abs(j1["sigma0"] - 0.5 * j["sigma0"]) < 1e-9
+    np.testing.assert_allclose(j1["std_X0"], j["std_X0"], rtol=1e-9)
+    for bad in ("0", "-1", "abc", "nan"):
+        assert run("dlt", "--sigma", bad, f).returncode == 2
+
+
+def test_fundamental_and_relori_print_precision(tmp_path):
+    rng = np.random.default_rng(12)
+    K = np.array([[800, 0, 320], [0, 800, 240], [0, 0, 1.0]])
+    R = porient.rotation_from_opk(0.05, -0.1, 0.2)
+    T = np.array([1.0, 0.2, 0.1])
+    Xc = rng.uniform([-2, -2, 6], [2, 2, 12], size=(60, 3))
+    P1 = K @ np.hstack([np.eye(3), np.zeros((3, 1))])
+    P2 = K @ R @ np.hstack([np.eye(3), -T[:, None]])
+    x1 = project(P1, Xc) + 0.5 * rng.standard_normal((60, 2))
+    x2 = project(P2, Xc) + 0.5 * rng.standard_normal((60, 2))
+    f = tmp_path / "pairs.txt"
+    np.savetxt(f, np.hstack([x1, x2]))
+    j = json.loads(run("fundamental", "--sigma", "0.5", "--json", f).stdout)
+    F = np.array(j["F"]).reshape(3, 3)
+    C, s0 = porient.fundamental_covariance(x1, x2, F, sigma=0.5)
+    assert abs(j["sigma0"] - s0) < 1e-9 and 0.6 < s0 < 1.5
+    np.testing.assert_allclose(j["std_F"], s0 * np.sqrt(np.diag(C)), rtol=1e-8)
+    Kt = " ".join(map(str, K.ravel()))
+    j = json.loads(run("relori", "--K", Kt, "--sigma", "0.5", "--json", f).stdout)
+    Ki = np.linalg.inv(K)
+    n1 = (Ki @ np.hstack([x1, np.ones((60, 1))]).T).T
+    n2 = (Ki @ np.hstack([x2, np.ones((60, 1))]).T).T
+    C, B, s0 = porient.relative_orientation_covariance(
+        n1, n2, np.array(j["R"]).reshape(3, 3), j["T"], 0.5 / 800)
+    assert abs(j["sigma0"] - s0) < 1e-6
+    np.testing.assert_allclose(j["std_R_deg"], np.degrees(s0 * np.sqrt(np.diag(C)[:3])),
+                               rtol=1e-6)
+    np.testing.assert_allclose(j["std_T"], s0 * np.sqrt(np.diag(B.T @ C[3:, 3:] @ B)),
+                               rtol=1e-6)
+    t = run("relori", "--K", Kt, f).stdout
+    assert "std_R_deg" in t and "std_T" in t and "# sigma0 " in t
