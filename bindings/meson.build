@@ -33,6 +33,7 @@ porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py
   'python/porient/camera.py', 'python/porient/exchange.py', 'python/porient/geometry.py',
   'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
   'python/porient/three_images.py', 'python/porient/two_images.py',
+  'python/porient/uncertainty.py',
   'python/porient/opencv.py',
   # PEP 561: the package ships its type hints (a wheel and `meson install` alike)
   'python/porient/py.typed')
