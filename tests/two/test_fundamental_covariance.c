@@ -654,6 +654,30 @@ static void bad_input(void **state)
                      PO_EINVAL);
     assert_int_equal(po_essential_covariance(5, s.x1, s.x2, NULL, NULL, 1, s.E, C, NULL),
                      PO_ETOOFEW);
+    memcpy(keep, C, sizeof C);
+    assert_int_equal(po_essential_covariance(s.n, s.x1, s.x2, NULL, NULL, 1, s.E, NULL, NULL),
+                     PO_EINVAL);
+    assert_int_equal(po_essential_covariance(s.n, s.x1, s.x2, NULL, NULL, 1, F, C, NULL),
+                     PO_EDEGENERATE); /* F: rank 1 here */
+    {
+        double En[9];
+        memcpy(En, s.E, sizeof En);
+        En[4] = NAN;
+        assert_int_equal(po_essential_covariance(s.n, s.x1, s.x2, NULL, NULL, 1, En, C, NULL),
+                         PO_ENONFINITE);
+        assert_int_equal(po_relative_orientation_covariance(s.n, s.x1, s.x2, NULL, NULL, -1,
+                                                            s.R, s.T, Q, NULL, NULL),
+                         PO_EINVAL);
+    }
+    assert_memory_equal(C, keep, sizeof C);
+    {
+        double xn[3] = {NAN, 1, 1};
+        assert_int_equal(po_triangulate_covariance(s.P1, s.P2, xn, s.x2, NULL, NULL, 1, X, CX),
+                         PO_ENONFINITE);
+        assert_int_equal(po_triangulate_covariance(s.P1, s.P1, s.x1, s.x1, NULL, NULL, 1, X,
+                                                   CX),
+                         PO_EDEGENERATE); /* equal centres */
+    }
     {
         double z25[25] = {0};
         assert_vec_near(Q, z25, 25, 0.0);
