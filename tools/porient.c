@@ -46,8 +46,8 @@
 static const char *const cmd_help[] = {
     "dlt",
     "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
-    "                   [--sigma PX] [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
-    "                   [--seed S]] [--json] [FILE]\n"
+    "                   [--sigma PX] [--ransac [--threshold T] [--confidence C]\n"
+    "                   [--max-iterations N] [--seed S]] [--json] [FILE]\n"
     "\n"
     "Resect one camera by the DLT (EN §4.2) from lines 'x y X Y Z' (an image point in\n"
     "pixels and its object point); at least 6 points. Writes the camera in the exchange\n"

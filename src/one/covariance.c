@@ -78,7 +78,8 @@ po_status poi_cov_check_psd(int n, const double *C)
 
 po_status poi_tangent_pinv(int n, const double *N, int k, const double *B, double *Ninv)
 {
-    double Pi[POI_COV_MAXN * POI_COV_MAXN], A[POI_COV_MAXN * POI_COV_MAXN], T[POI_COV_MAXN * POI_COV_MAXN];
+    double Pi[POI_COV_MAXN * POI_COV_MAXN], A[POI_COV_MAXN * POI_COV_MAXN];
+    double T[POI_COV_MAXN * POI_COV_MAXN];
     double Z[POI_COV_MAXN * POI_COV_MAXN], w[POI_COV_MAXN], tau = 0.0, wmax;
     int i, j, a, nt = 0;
     po_status st;
