@@ -25,6 +25,8 @@ public_tests = {
   'essential' : 'two/test_essential.c',
   'essential_5pt' : 'two/test_essential_5pt.c',
   'relative' : 'two/test_relative.c',
+  'dlt_covariance' : 'one/test_dlt_covariance.c',
+  'fundamental_covariance' : 'two/test_fundamental_covariance.c',
   'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',

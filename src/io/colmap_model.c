@@ -1,7 +1,7 @@
 /*
  * COLMAP sparse models, binary and text, with every camera model (include/porient/colmap.h).
  * The file layouts are those of COLMAP's src/colmap/scene/reconstruction_io.cc as
- * /work/shared/FORMATS.md summarises them; each reader makes two passes, one to count and
+ * docs/camera-files.md summarises them; each reader makes two passes, one to count and
  * check the sizes (so that a count the data cannot hold allocates nothing), one to fill.
  */
 #include <limits.h>

@@ -2,4 +2,4 @@
 # (two_images.c: the 8-point F; epipolar.c, fundamental_7pt.c, focal.c, essential.c,
 # essential_5pt.c); relative orientation and triangulation (relative.c)
 two_sources = files('epipolar.c', 'two_images.c', 'fundamental_7pt.c', 'focal.c', 'essential.c',
-  'essential_5pt.c', 'relative.c')
+  'essential_5pt.c', 'relative.c', 'fundamental_covariance.c', 'relative_covariance.c')

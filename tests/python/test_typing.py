@@ -12,7 +12,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "distortion", "colmap", "camera", "one_image",
-           "robust", "two_images", "relative", "three_images"]
+           "robust", "two_images", "relative", "three_images", "uncertainty"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
