@@ -5,7 +5,7 @@ from __future__ import annotations
 import ctypes
 import os
 import pathlib
-from typing import Any, Iterator, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -154,6 +154,17 @@ def fn(name: str, restype: Any, *argtypes: Any) -> Any:
     return f
 
 
+def fn_addr(name: str, restype: Any, pointers: int) -> Any:
+    """A handle of the C function `name` taking `pointers` pointer arguments as plain
+    addresses (c_void_p, ints): for loops over the rows of an array, where an address is an
+    addition and ptr()'s object per argument would be most of the cost. A handle of its own
+    (lib[name] is a new function object; fn's argtypes stay as they are)."""
+    f = lib[name]
+    f.restype = restype
+    f.argtypes = [ctypes.c_void_p] * pointers
+    return f
+
+
 _strerror = fn("po_strerror", ctypes.c_char_p, c_int)
 
 
@@ -183,10 +194,38 @@ def check(status: int, what: str = "") -> None:
         raise cls(f"{what}: {msg}" if what else msg, status)
 
 
+_from_buffer: Callable[[Any], Any] = ctypes.c_double.from_buffer  # takes an ndarray
+
+
 def ptr(a: NDArray[Any] | None) -> Any:
-    """Pointer to the data of a C-contiguous float64 array (None for None)."""
+    """The data of a C-contiguous float64 array as a C double* argument (None for None).
+
+    c_double.from_buffer(a) (a c_double over a's first element, which ctypes passes by
+    reference to a c_double_p parameter, and which holds a reference to a) costs ~0.4 µs;
+    a.ctypes.data_as costs ~3 µs (numpy's _ctypes object is built on every access), and
+    was most of the binding's own cost per call (tools/bench-python.py). from_buffer needs
+    a writable buffer of at least one double: a read-only or empty array (the caller's own,
+    passed through by np.ascontiguousarray) takes the slow way.
+    """
     if a is None:
         return None
+    try:
+        return _from_buffer(a)
+    except (TypeError, ValueError, BufferError):
+        return a.ctypes.data_as(c_double_p)
+
+
+def addr(a: NDArray[Any]) -> int:
+    """The address of a's data as an int, for fn_addr's handles (a must stay alive)."""
+    try:
+        return ctypes.addressof(_from_buffer(a))
+    except (TypeError, ValueError, BufferError):
+        return int(a.ctypes.data)
+
+
+def field_ptr(a: NDArray[Any]) -> Any:
+    """A POINTER(c_double) to a's data, for a struct field (ptr's c_double is an argument
+    only: a field of type c_double_p takes a pointer object)."""
     return a.ctypes.data_as(c_double_p)
 
 
@@ -234,19 +273,24 @@ def _point_rows(x: ArrayLike, dims: tuple[int, ...], name: str, what: str) -> ND
 def points2(x: ArrayLike, name: str = "points") -> NDArray[np.float64]:
     """Image points (n,2) Euclidean or (n,3) homogeneous (also (n,1,2), cv2's shape) ->
     contiguous (n,3) float64."""
-    a = _point_rows(x, (2, 3), name, "image points")
-    if a.shape[1] == 2:
-        a = np.hstack([a, np.ones((a.shape[0], 1))])
-    return np.ascontiguousarray(a)
+    return _homogeneous(_point_rows(x, (2, 3), name, "image points"), 2)
 
 
 def points3(X: ArrayLike, name: str = "object points") -> NDArray[np.float64]:
     """Object points (n,3) Euclidean or (n,4) homogeneous (also (n,1,3)) -> contiguous (n,4)
     float64."""
-    a = _point_rows(X, (3, 4), name, "object points")
-    if a.shape[1] == 3:
-        a = np.hstack([a, np.ones((a.shape[0], 1))])
-    return np.ascontiguousarray(a)
+    return _homogeneous(_point_rows(X, (3, 4), name, "object points"), 3)
+
+
+def _homogeneous(a: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+    """The rows a of k Euclidean or k+1 homogeneous coordinates as a contiguous (n, k+1)
+    array (a itself when it already is one); filled in place, a third of np.hstack's cost."""
+    if a.shape[1] == k + 1:
+        return np.ascontiguousarray(a)
+    out = np.empty((a.shape[0], k + 1))
+    out[:, :k] = a
+    out[:, k] = 1.0
+    return out
 
 
 def rows(x: ArrayLike, width: int, name: str = "argument") -> NDArray[np.float64]:

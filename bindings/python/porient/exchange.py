@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, ParseError, UnsupportedError, c_double_p, c_int,
-                   c_size, check, fn, matrix, ptr, vec)
+                   c_size, check, field_ptr, fn, matrix, ptr, vec)
 
 __all__ = [
     "read_cameras", "write_cameras", "parse_cameras", "parse_cameras_alloc", "format_cameras",
@@ -135,7 +135,7 @@ def _grid_struct(g, keep):
     if d.size != 2 * s.nx * s.ny:
         raise InvalidArgumentError("grid d must have ny·nx·2 values", 1)
     s.x0, s.y0, s.dx, s.dy = float(g["x0"]), float(g["y0"]), float(g["dx"]), float(g["dy"])
-    s.d = ptr(d)
+    s.d = field_ptr(d)
     return s
 
 

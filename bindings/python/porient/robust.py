@@ -15,7 +15,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import c_double_p, c_size, check, fn, mat, points2, points3, ptr
+from ._lib import c_double_p, c_size, check, field_ptr, fn, mat, points2, points3, ptr
 
 __all__ = [
     "SCORE_MSAC", "SCORE_RANSAC", "SCORE_LMEDS",
@@ -113,7 +113,7 @@ def _options(n: int, threshold: float, seed: int, confidence: float, max_iterati
         q = np.ascontiguousarray(quality, dtype=np.float64).reshape(-1)
         if q.size != n:
             raise ValueError(f"quality must have {n} entries, got {q.size}")
-        o.quality = ptr(q)
+        o.quality = field_ptr(q)
         keep.append(q)
     if progress is not None:
         cb = _PROGRESS(lambda _u, it, bound, inl: int(bool(progress(it, bound, inl))))

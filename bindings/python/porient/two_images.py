@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
-    points2, ptr, vec
+from ._lib import InvalidArgumentError, addr, c_double_p, c_int, c_int_p, c_size, check, fn, fn_addr, \
+    matrix, points2, ptr, vec
 
 __all__ = [
     "fundamental_from_projections", "fundamental_from_orientation",
@@ -30,12 +30,10 @@ _f_from_o = fn("po_fundamental_from_orientation", c_int, c_double_p, c_double_p,
 _ep_f = fn("po_epipoles_from_fundamental", c_int, c_double_p, c_double_p, c_double_p)
 _ep_p = fn("po_epipoles_from_projections", c_int, c_double_p, c_double_p, c_double_p,
            c_double_p)
-_line1 = fn("po_epipolar_line1", c_int, c_double_p, c_double_p, c_double_p)
-_line2 = fn("po_epipolar_line2", c_int, c_double_p, c_double_p, c_double_p)
 _cams = fn("po_cameras_from_fundamental", c_int, c_double_p, c_double_p, c_double_p)
-_sampson = fn("po_sampson_distance", c_int, c_double_p, c_double_p, c_double_p, c_double_p)
-_symm = fn("po_symmetric_epipolar_distance", c_int, c_double_p, c_double_p, c_double_p,
-           c_double_p)
+# by address (c_void_p): _dist calls them once per row
+_sampson = fn_addr("po_sampson_distance", c_int, 4)
+_symm = fn_addr("po_symmetric_epipolar_distance", c_int, 4)
 _f8 = fn("po_fundamental_8pt", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _f7 = fn("po_fundamental_7pt", c_int, c_double_p, c_double_p, c_double_p, c_int_p)
 _focal = fn("po_focal_lengths_from_fundamental", c_int, c_double_p, c_double_p, c_double_p,
@@ -159,11 +157,17 @@ def epipoles_from_projections(P1: ArrayLike,
     return e1, e2
 
 
-def _lines(f: Any, F: ArrayLike, x: ArrayLike, what: str) -> NDArray[np.float64]:
-    F, x = matrix(F, (3, 3), "F"), points2(x)
-    out = np.empty_like(x)
-    for i in range(x.shape[0]):
-        check(f(ptr(F), ptr(x[i]), ptr(out[i])), what)
+def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
+           what: str) -> NDArray[np.float64]:
+    """The epipolar lines F x (l1, of points of image 2) or Fᵀ x (l2, of image 1's) of all
+    rows of x at once: po_epipolar_line1/2 is this one matrix product per point, and one
+    ctypes call per point cost 20× cv2.computeCorrespondEpilines on 10 points; its checks
+    (finite input, no overflow) are made on the whole result here."""
+    Fm, xs = matrix(F, (3, 3), "F").reshape(3, 3), points2(x, argname)
+    out = xs @ Fm if transpose else xs @ Fm.T  # row i: (F x_i)ᵀ, (Fᵀ x_i)ᵀ
+    if not np.isfinite(out).all():
+        check(2, f"{what}: " + ("F has a NaN or infinite entry" if not np.isfinite(Fm).all()
+                                else f"{argname} has a NaN or infinite entry, or F x overflows"))
     return out
 
 
@@ -189,7 +193,7 @@ def epipolar_line1(F: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    return _lines(_line1, F, x2, "epipolar_line1")
+    return _lines(F, x2, False, "x2", "epipolar_line1")
 
 
 def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
@@ -214,7 +218,7 @@ def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    return _lines(_line2, F, x1, "epipolar_line2")
+    return _lines(F, x1, True, "x1", "epipolar_line2")
 
 
 def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -243,14 +247,19 @@ def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray
 
 
 def _dist(f: Any, F: ArrayLike, x1: ArrayLike, x2: ArrayLike, what: str) -> NDArray[np.float64]:
-    F, x1, x2 = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
-    if x1.shape != x2.shape:
-        raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
-    d = np.empty(x1.shape[0])
-    out = ctypes.c_double()
-    for i in range(x1.shape[0]):
-        check(f(ptr(F), ptr(x1[i]), ptr(x2[i]), ctypes.byref(out)), what)
-        d[i] = out.value
+    """d[i] = f(F, x1[i], x2[i]) for every row, f called through addresses (a c_void_p
+    handle of the C function: no pointer object per row and call); the first failing row
+    is named in the error."""
+    Fa, a, b = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
+    if a.shape != b.shape:
+        raise InvalidArgumentError(f"x1, x2: {a.shape[0]} and {b.shape[0]} points, they must "
+                                   "be as many", 1)
+    d = np.empty(a.shape[0])
+    pF, pa, pb, pd = addr(Fa), addr(a), addr(b), addr(d)
+    for i in range(a.shape[0]):
+        st = f(pF, pa + 24 * i, pb + 24 * i, pd + 8 * i)
+        if st:
+            check(st, f"{what}: correspondence {i}")
     return d
 
 
