@@ -87,6 +87,11 @@ class Error(Exception):
         if status is not None:
             self.status = status
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled with its message and status (porient.batch sends a failed item's
+        exception from a worker back to the caller)."""
+        return (type(self), (str(self), self.status))
+
 
 class InvalidArgumentError(Error, ValueError):
     status = 1
@@ -186,12 +191,68 @@ def strerror(status: int) -> str:
     return _strerror(int(status)).decode("utf-8")
 
 
-def check(status: int, what: str = "") -> None:
-    """Raise the exception of a status code (no-op for PO_OK)."""
-    if status != 0:
-        cls = _BY_STATUS.get(status, Error)
-        msg = strerror(status)
-        raise cls(f"{what}: {msg}" if what else msg, status)
+NONFINITE, TOOFEW = 2, 3
+
+
+def check(status: int, what: str = "",
+          arrays: Sequence[tuple[str, NDArray[Any] | None]] = (),
+          too_few: str | None = None) -> None:
+    """Raise the exception of a status code (no-op for PO_OK), its message saying which
+    argument and what was wrong where the caller can tell: for PO_ENONFINITE the first of
+    the named arrays with a NaN or infinite entry and where ("x1: row 3 is [nan 2. 1.]");
+    for PO_ETOOFEW the caller's too_few ("x1: 5 points, the 7-point solver needs 7"). The
+    library's description follows in parentheses."""
+    if status == 0:
+        return
+    cls = _BY_STATUS.get(status, Error)
+    msg = strerror(status)
+    detail = None
+    if status == NONFINITE:
+        detail = nonfinite_detail(arrays)
+    elif status == TOOFEW:
+        detail = too_few
+    if detail:
+        msg = f"{detail} ({msg})"
+    raise cls(f"{what}: {msg}" if what else msg, status)
+
+
+def nonfinite_detail(arrays: Sequence[tuple[str, NDArray[Any] | None]]) -> str | None:
+    """Where the first non-finite entry of the named arrays is, or None (all finite: then an
+    intermediate result overflowed)."""
+    for name, a in arrays:
+        if a is None:
+            continue
+        v = np.asarray(a, dtype=np.float64)
+        bad = ~np.isfinite(v)
+        if not bad.any():
+            continue
+        idx = tuple(int(k) for k in np.argwhere(bad)[0])
+        if v.ndim == 2 and v.shape[1] <= 4:  # point rows
+            return f"{name}: row {idx[0]} is {v[idx[0]]}, not finite"
+        where = idx[0] if len(idx) == 1 else idx
+        return f"{name}: entry {where} is {v[idx]}, not finite"
+    if arrays:
+        return "the inputs are finite, an intermediate result overflowed"
+    return None
+
+
+def too_few(name: str, have: int, need: int, solver: str, unit: str = "points") -> str | None:
+    """The message of too few observations ("x1: 5 points, the 7-point solver needs 7"), or
+    None when there are enough (the library's PO_ETOOFEW had another reason)."""
+    if have >= need:
+        return None
+    return f"{name}: {have} {unit}, {solver} needs {need}"
+
+
+def same_rows(*named: tuple[str, NDArray[Any]], unit: str = "points") -> int:
+    """The common number of rows of the named arrays; InvalidArgumentError naming them and
+    their counts when they differ ("x1, x2: 60 and 59 points, they must be as many")."""
+    counts = [int(a.shape[0]) for _, a in named]
+    if len(set(counts)) != 1:
+        names = ", ".join(n for n, _ in named)
+        have = ", ".join(str(c) for c in counts[:-1]) + f" and {counts[-1]}"
+        raise InvalidArgumentError(f"{names}: {have} {unit}, they must be as many", 1)
+    return counts[0]
 
 
 _from_buffer: Callable[[Any], Any] = ctypes.c_double.from_buffer  # takes an ndarray

@@ -5,6 +5,8 @@ returns ``(model, info)``: info is a dict of the run's statistics, with the same
 all, listed in `ransac_fundamental`'s Returns section. ``max_iterations=0`` (the default) is
 the library's automatic cap, sized by the confidence (robust.h). The same seed gives
 bit-identical results. F follows the library's convention x1ᵀ F x2 = 0 (OpenCV's F is Fᵀ).
+info["residuals"] holds every observation's residual (porient.residuals has their
+definitions and units).
 """
 
 from __future__ import annotations
@@ -15,7 +17,11 @@ from typing import Any, Callable, Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import c_double_p, c_size, check, field_ptr, fn, mat, points2, points3, ptr
+from ._lib import (InvalidArgumentError, NonFiniteError, TooFewError, c_double_p, c_size,
+                   check, field_ptr, fn, mat, nonfinite_detail, points2, points3, ptr,
+                   same_rows, too_few)
+from .residuals import (dlt_residuals, essential_residuals, fundamental_residuals,
+                        trifocal_residuals)
 
 __all__ = [
     "SCORE_MSAC", "SCORE_RANSAC", "SCORE_LMEDS",
@@ -97,6 +103,8 @@ def _options(n: int, threshold: float, seed: int, confidence: float, max_iterati
              progress: Callable[[int, int, int], bool] | None
              ) -> tuple[_Options, _Info, list[object]]:
     """A filled po_robust_options plus the objects that must stay alive during the call."""
+    _check_options(threshold, confidence, max_iterations, scoring, mestimator,
+                   mestimator_scale)
     o = _Options()
     _options_init(ctypes.byref(o))
     o.threshold = float(threshold)
@@ -112,7 +120,11 @@ def _options(n: int, threshold: float, seed: int, confidence: float, max_iterati
     if quality is not None:
         q = np.ascontiguousarray(quality, dtype=np.float64).reshape(-1)
         if q.size != n:
-            raise ValueError(f"quality must have {n} entries, got {q.size}")
+            raise InvalidArgumentError(f"quality: {q.size} entries, must have one per "
+                                       f"observation, {n}", 1)
+        bad = nonfinite_detail((("quality", q),))
+        if not np.isfinite(q).all():
+            raise NonFiniteError(str(bad), 2)
         o.quality = field_ptr(q)
         keep.append(q)
     if progress is not None:
@@ -125,6 +137,43 @@ def _options(n: int, threshold: float, seed: int, confidence: float, max_iterati
     return o, info, keep
 
 
+def _check_options(threshold: float, confidence: float, max_iterations: int, scoring: int,
+                   mestimator: int, mestimator_scale: float) -> None:
+    """The options the library would refuse with PO_EINVAL, refused here with a message
+    naming the option and its value."""
+    def bad(name: str, rule: str, value: Any) -> None:
+        raise InvalidArgumentError(f"{name}: must be {rule}, got {value!r}", 1)
+
+    if not (float(threshold) > 0 and np.isfinite(float(threshold))):
+        bad("threshold", "> 0 and finite", threshold)
+    if not 0 < float(confidence) < 1:
+        bad("confidence", "in (0, 1)", confidence)
+    if int(max_iterations) < 0:
+        bad("max_iterations", "≥ 0 (0: the automatic cap)", max_iterations)
+    if int(scoring) not in (SCORE_MSAC, SCORE_RANSAC, SCORE_LMEDS):
+        bad("scoring", "SCORE_MSAC (0), SCORE_RANSAC (1) or SCORE_LMEDS (2)", scoring)
+    if int(mestimator) not in (MEST_NONE, MEST_HUBER, MEST_CAUCHY, MEST_TUKEY):
+        bad("mestimator", "one of MEST_NONE, MEST_HUBER, MEST_CAUCHY, MEST_TUKEY (0..3)",
+            mestimator)
+    if not (float(mestimator_scale) >= 0 and np.isfinite(float(mestimator_scale))):
+        bad("mestimator_scale", "≥ 0 and finite (0: 3·threshold)", mestimator_scale)
+
+
+def _check_refine(what: str, name: str, n: int, need: int, solver: str, mestimator: int,
+                  c: float, iterations: int) -> None:
+    """The arguments of a refine_* the library would refuse, refused with their names."""
+    msg = too_few(name, n, need, solver)
+    if msg:
+        raise TooFewError(f"{what}: {msg}", 3)
+    if int(mestimator) not in (MEST_NONE, MEST_HUBER, MEST_CAUCHY, MEST_TUKEY):
+        raise InvalidArgumentError(f"{what}: mestimator: must be one of MEST_NONE, MEST_HUBER, "
+                                   f"MEST_CAUCHY, MEST_TUKEY (0..3), got {mestimator!r}", 1)
+    if not (float(c) > 0 and np.isfinite(float(c))):
+        raise InvalidArgumentError(f"{what}: c: must be > 0 and finite, got {c!r}", 1)
+    if int(iterations) < 1:
+        raise InvalidArgumentError(f"{what}: iterations: must be ≥ 1, got {iterations!r}", 1)
+
+
 def _info_dict(info: _Info, mask: NDArray[np.uint8]) -> dict[str, Any]:
     """The statistics of a run as the info dict of the module's docstring."""
     return {"inliers": mask.astype(bool), "n_inliers": int(info.n_inliers),
@@ -135,16 +184,24 @@ def _info_dict(info: _Info, mask: NDArray[np.uint8]) -> dict[str, Any]:
 
 
 def _run(cfun: Callable[..., int], what: str, n: int, args: tuple[Any, ...],
-         out: NDArray[np.float64], kw: dict[str, Any]) -> dict[str, Any]:
+         out: NDArray[np.float64], kw: dict[str, Any],
+         named: tuple[tuple[str, NDArray[np.float64]], ...] = (),
+         need: tuple[int, str] | None = None) -> dict[str, Any]:
     """Call the robust entry point cfun(*args, options, out, inliers, n_inliers) and return
-    the info dict (raises the porient.Error of a failure)."""
+    the info dict (raises the porient.Error of a failure; named are the point arrays, need
+    the minimal sample and its solver, for the messages: "x1: 5 points, the 7-point solver
+    needs 7")."""
+    if need is not None and named:
+        msg = too_few(named[0][0], n, need[0], need[1])
+        if msg:
+            raise TooFewError(f"{what}: {msg}", 3)
     o, info, keep = _options(n, **kw)
     mask = np.zeros(n, dtype=np.uint8)
     cnt = ctypes.c_size_t(0)
     st = cfun(*args, ctypes.byref(o), ptr(out), mask.ctypes.data_as(ctypes.c_char_p),
               ctypes.byref(cnt))
     del keep
-    check(st, what)
+    check(st, what, named)
     return _info_dict(info, mask)
 
 
@@ -229,7 +286,15 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
           confirmed);
         - ``cap``: int, the cap on the samples in force (max_iterations or the automatic
           one);
-        - ``confidence``: float, the confidence reached.
+        - ``confidence``: float, the confidence reached;
+        - ``residuals``: ndarray of float, shape (n,), every observation's residual under
+          the returned model, inlier or not, in the units of threshold (pixels): for F the
+          Sampson distance, for E the Sampson distance under F = K1⁻ᵀ E K2⁻¹, for P the
+          reprojection error ‖x − P X‖, for T the transfer error into image 3 (EN (7)),
+          for `ransac` √residual(model, i); NaN where an observation has none (a point at
+          infinity or on an epipole). ``rms`` is their root mean square over the inliers.
+          The values of the tool's ``--residuals FILE``; porient.fundamental_residuals
+          etc. compute them for any estimate.
 
     Raises
     ------
@@ -248,12 +313,16 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         progress returned True.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    _same_rows(a, b)
+    named = (("x1", a), ("x2", b))
+    n = _same_rows(*named)
     F = np.empty(9)
-    info = _run(_c_ransac_f, "ransac_fundamental", a.shape[0], (a.shape[0], ptr(a), ptr(b)), F,
+    info = _run(_c_ransac_f, "ransac_fundamental", n, (n, ptr(a), ptr(b)), F,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, degeneracy, quality, progress))
-    return F.reshape(3, 3), info
+                    mestimator, mestimator_scale, degeneracy, quality, progress),
+                named, (7, "the 7-point solver"))
+    model = F.reshape(3, 3)
+    info["residuals"] = fundamental_residuals(model, a, b)
+    return model, info
 
 
 _c_ransac_e = fn("po_ransac_essential", ctypes.c_int, c_size, c_double_p, c_double_p,
@@ -265,11 +334,10 @@ _c_ransac_t = fn("po_ransac_trifocal", ctypes.c_int, c_size, c_double_p, c_doubl
                  ctypes.POINTER(_Options), c_double_p, ctypes.c_char_p, _c_size_p)
 
 
-def _same_rows(*arrays: NDArray[np.float64]) -> int:
-    """The common number of rows of the point arrays (ValueError if they differ)."""
-    if len({a.shape[0] for a in arrays}) != 1:
-        raise ValueError("the point arrays must have the same number of rows")
-    return int(arrays[0].shape[0])
+def _same_rows(*named: tuple[str, NDArray[np.float64]]) -> int:
+    """The common number of rows of the named point arrays (InvalidArgumentError, a
+    ValueError, naming them and their counts if they differ)."""
+    return same_rows(*named)
 
 
 def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
@@ -342,13 +410,17 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
         progress returned True.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    n = _same_rows(a, b)
+    named = (("x1", a), ("x2", b))
+    n = _same_rows(*named)
     k1, k2 = mat(K1, 3, 3, "K1"), mat(K2, 3, 3, "K2")
     E = np.empty(9)
     info = _run(_c_ransac_e, "ransac_essential", n, (n, ptr(a), ptr(b), ptr(k1), ptr(k2)), E,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress))
-    return E.reshape(3, 3), info
+                    mestimator, mestimator_scale, True, quality, progress),
+                named + (("K1", k1), ("K2", k2)), (5, "the 5-point solver"))
+    model = E.reshape(3, 3)
+    info["residuals"] = essential_residuals(model, a, b, k1, k2)
+    return model, info
 
 
 def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0,
@@ -417,12 +489,16 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
         progress returned True.
     """
     a, b = points2(x, "x"), points3(X, "X")
-    n = _same_rows(a, b)
+    named = (("x", a), ("X", b))
+    n = _same_rows(*named)
     P = np.empty(12)
     info = _run(_c_ransac_p, "ransac_dlt", n, (n, ptr(a), ptr(b)), P,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress))
-    return P.reshape(3, 4), info
+                    mestimator, mestimator_scale, True, quality, progress),
+                named, (6, "the 6-point DLT"))
+    model = P.reshape(3, 4)
+    info["residuals"] = dlt_residuals(model, a, b)
+    return model, info
 
 
 def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: float = 1.0,
@@ -491,12 +567,16 @@ def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: floa
         progress returned True.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = _same_rows(a, b, c)
+    named = (("x1", a), ("x2", b), ("x3", c))
+    n = _same_rows(*named)
     T = np.empty(27)
     info = _run(_c_ransac_t, "ransac_trifocal", n, (n, ptr(a), ptr(b), ptr(c)), T,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress))
-    return T.reshape(3, 3, 3), info
+                    mestimator, mestimator_scale, True, quality, progress),
+                named, (7, "the linear 7-triplet solver"))
+    model = T.reshape(3, 3, 3)
+    info["residuals"] = trifocal_residuals(model, a, b, c)
+    return model, info
 
 
 _c_refine_f = fn("po_refine_fundamental", ctypes.c_int, c_size, c_double_p, c_double_p,
@@ -545,10 +625,13 @@ def refine_fundamental(x1: ArrayLike, x2: ArrayLike, F: ArrayLike, mestimator: i
         The first refit failed.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    n = _same_rows(a, b)
+    n = _same_rows(("x1", a), ("x2", b))
     out = mat(F, 3, 3, "F").reshape(-1)
+    _check_refine("refine_fundamental", "x1", n, 8, "the weighted 8-point refit", mestimator,
+                  c, iterations)
     check(_c_refine_f(n, ptr(a), ptr(b), int(mestimator), float(c), int(iterations), ptr(out)),
-          "refine_fundamental")
+          "refine_fundamental", (("x1", a), ("x2", b), ("F", out)),
+          "fewer than 8 correspondences of nonzero weight")
     return out.reshape(3, 3)
 
 
@@ -592,11 +675,15 @@ def refine_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
         The first refit failed, or K1 or K2 is singular.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    n = _same_rows(a, b)
+    n = _same_rows(("x1", a), ("x2", b))
     k1, k2 = mat(K1, 3, 3, "K1"), mat(K2, 3, 3, "K2")
     out = mat(E, 3, 3, "E").reshape(-1)
+    _check_refine("refine_essential", "x1", n, 6, "the weighted linear refit", mestimator, c,
+                  iterations)
     check(_c_refine_e(n, ptr(a), ptr(b), ptr(k1), ptr(k2), int(mestimator), float(c),
-                      int(iterations), ptr(out)), "refine_essential")
+                      int(iterations), ptr(out)), "refine_essential",
+          (("x1", a), ("x2", b), ("K1", k1), ("K2", k2), ("E", out)),
+          "fewer than 6 correspondences of nonzero weight")
     return out.reshape(3, 3)
 
 
@@ -638,10 +725,12 @@ def refine_dlt(x: ArrayLike, X: ArrayLike, P: ArrayLike, mestimator: int = MEST_
         The first refit failed.
     """
     a, b = points2(x, "x"), points3(X, "X")
-    n = _same_rows(a, b)
+    n = _same_rows(("x", a), ("X", b))
     out = mat(P, 3, 4, "P").reshape(-1)
+    _check_refine("refine_dlt", "x", n, 6, "the weighted DLT", mestimator, c, iterations)
     check(_c_refine_p(n, ptr(a), ptr(b), int(mestimator), float(c), int(iterations), ptr(out)),
-          "refine_dlt")
+          "refine_dlt", (("x", a), ("X", b), ("P", out)),
+          "fewer than 6 correspondences of nonzero weight")
     return out.reshape(3, 4)
 
 
@@ -682,12 +771,16 @@ def refine_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, T: ArrayLike,
         The first refit failed.
     """
     a, b, cc = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = _same_rows(a, b, cc)
+    n = _same_rows(("x1", a), ("x2", b), ("x3", cc))
     out = np.ascontiguousarray(T, dtype=np.float64).reshape(-1).copy()
     if out.size != 27:
-        raise ValueError("T must have 27 elements")
+        raise InvalidArgumentError(f"T: must have 27 elements (3, 3, 3), got shape "
+                                   f"{np.shape(T)}", 1)
+    _check_refine("refine_trifocal", "x1", n, 7, "the linear trifocal refit", mestimator, c,
+                  iterations)
     check(_c_refine_t(n, ptr(a), ptr(b), ptr(cc), int(mestimator), float(c), int(iterations),
-                      ptr(out)), "refine_trifocal")
+                      ptr(out)), "refine_trifocal", (("x1", a), ("x2", b), ("x3", cc), ("T", out)),
+          "fewer than 7 triplets of weight ≥ 0.5")
     return out.reshape(3, 3, 3)
 
 
@@ -889,7 +982,33 @@ def ransac(n: int, sample_size: int, model_dim: int,
                 (int(n),), out,
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, True, quality, progress))
+    info["residuals"] = _own_residuals(residual, residuals, out, int(n))
     return out, info
+
+
+def _own_residuals(residual: Callable[[NDArray[np.float64], int], float],
+                   residuals: Callable[[NDArray[np.float64], int, int], ArrayLike] | None,
+                   model: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """√ of the caller's squared residuals of the final model, per observation (in the
+    units of threshold); inf where the callable fails, as the engine counts it."""
+    r2 = np.full(n, np.inf)
+    if residuals is not None:
+        for i0 in range(0, n, 64):
+            k = min(64, n - i0)
+            try:
+                v = np.asarray(residuals(model.copy(), i0, k), dtype=np.float64).reshape(-1)
+                if v.size == k:
+                    r2[i0:i0 + k] = v
+            except Exception:  # noqa: BLE001 — outliers, as in the run
+                pass
+    else:
+        for i in range(n):
+            try:
+                r2[i] = float(residual(model.copy(), i))
+            except Exception:  # noqa: BLE001
+                pass
+    with np.errstate(invalid="ignore"):
+        return np.sqrt(r2)
 
 
 _c_ws_size = fn("po_robust_workspace_size", c_size, ctypes.POINTER(_Model), c_size)

@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import InvalidArgumentError, addr, c_double_p, c_int, c_int_p, c_size, check, fn, fn_addr, \
-    matrix, points2, ptr, vec
+from ._lib import (InvalidArgumentError, addr, c_double_p, c_int, c_int_p, c_size, check, fn,
+                   fn_addr, matrix, points2, ptr, vec)
 
 __all__ = [
     "fundamental_from_projections", "fundamental_from_orientation",
