@@ -190,8 +190,10 @@ def test_python_plugin_model_line():
                                max_iterations=200, residuals=residuals)
     assert calls and max(calls) <= 64
     assert np.array_equal(lb, l) and np.array_equal(binfo["inliers"], info["inliers"])
-    assert {k: v for k, v in binfo.items() if k != "inliers"} == \
-        {k: v for k, v in info.items() if k != "inliers"}
+    arrays = ("inliers", "residuals")
+    assert np.array_equal(binfo["residuals"], info["residuals"])
+    assert {k: v for k, v in binfo.items() if k not in arrays} == \
+        {k: v for k, v in info.items() if k not in arrays}
     calls.clear()
     lb2 = porient.robust_refine(n, 3, residual, refit, l + [0, 0, 1.5], c=2.0, sample_size=2,
                                 residuals=residuals)

@@ -2,6 +2,7 @@
 public function, numpydoc docstrings, the py.typed marker. mypy itself runs as the meson test
 python-types (tools/check-types.py)."""
 
+import importlib
 import inspect
 import pathlib
 import re
@@ -12,7 +13,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+           "relative", "three_images", "residuals"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
@@ -20,7 +21,13 @@ def _public_functions():
     """(qualified name, function) of every public function of the package and of
     porient.opencv."""
     out = []
-    for mod, names in ((porient, porient.__all__), (porient.opencv, porient.opencv.__all__)):
+    mods = [(porient, porient.__all__), (porient.opencv, porient.opencv.__all__)]
+    try:  # porient.batch, when its optional dependencies are installed
+        batch = importlib.import_module("porient.batch")
+        mods.append((batch, batch.__all__))
+    except ImportError:
+        pass
+    for mod, names in mods:
         for name in names:
             obj = getattr(mod, name)
             if inspect.isfunction(obj):
@@ -76,7 +83,7 @@ def test_numpydoc(name, f):
         documented = set()
         for line in sec.splitlines():
             if " : " in line and not line.startswith(" "):
-                documented |= {p.strip() for p in line.split(" : ")[0].split(",")}
+                documented |= {p.strip().lstrip("*") for p in line.split(" : ")[0].split(",")}
         assert set(params) <= documented, f"{name}: undocumented {set(params) - documented}"
     assert _section(doc, "Returns") is not None, f"{name}: no Returns section"
 

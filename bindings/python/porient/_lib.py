@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import errno
 import os
 import pathlib
 from typing import Any, Callable, Iterator, Sequence
@@ -13,6 +14,8 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "Error", "InvalidArgumentError", "NonFiniteError", "TooFewError", "DegenerateError",
     "NoConvergenceError", "OutOfMemoryError", "LapackError", "ParseError", "PorientIOError",
+    "PorientFileNotFoundError", "PorientPermissionError", "PorientIsADirectoryError",
+    "PorientNotADirectoryError",
     "CheiralityError", "CancelledError", "WorkspaceError", "UnsupportedError",
 ]
 
@@ -127,6 +130,60 @@ class ParseError(Error, ValueError):
 
 class PorientIOError(Error, OSError):
     status = 9
+
+
+class PorientFileNotFoundError(PorientIOError, FileNotFoundError):
+    """A file the library could not open because it does not exist (errno ENOENT): both a
+    porient.PorientIOError and Python's FileNotFoundError, with errno, strerror, filename."""
+
+
+class PorientPermissionError(PorientIOError, PermissionError):
+    """A file the library may not open (EACCES, EPERM): PorientIOError and PermissionError."""
+
+
+class PorientIsADirectoryError(PorientIOError, IsADirectoryError):
+    """A path the library could not open as a file because it is a directory (EISDIR)."""
+
+
+class PorientNotADirectoryError(PorientIOError, NotADirectoryError):
+    """A path through a file where a directory should be (ENOTDIR)."""
+
+
+def file_error(what: str, path: str | os.PathLike[str], write: bool) -> PorientIOError:
+    """The exception of the library's PO_EIO on path, as Python's own would be: the errno
+    of opening the file here the way the library did (read: open it; write: the checks
+    of creating it, without creating it), the matching subclass (PorientFileNotFoundError,
+    ...), errno, strerror and filename set, the message "what: [Errno 2] No such file or
+    directory: 'path'". A plain PorientIOError when Python can open it (the library failed
+    later, reading or writing)."""
+    name = os.fspath(path)
+    err: OSError | None = None
+    try:
+        if not write:
+            with open(name, "rb"):
+                pass
+        else:
+            parent = os.path.dirname(os.path.abspath(name))
+            if os.path.isdir(name):
+                err = OSError(errno.EISDIR, os.strerror(errno.EISDIR), name)
+            elif not os.path.exists(parent):
+                err = OSError(errno.ENOENT, os.strerror(errno.ENOENT), name)
+            elif not os.path.isdir(parent):
+                err = OSError(errno.ENOTDIR, os.strerror(errno.ENOTDIR), name)
+            elif not os.access(parent, os.W_OK) or (os.path.exists(name) and
+                                                    not os.access(name, os.W_OK)):
+                err = OSError(errno.EACCES, os.strerror(errno.EACCES), name)
+    except OSError as opened:
+        err = opened
+    if err is None or err.errno is None:
+        return PorientIOError(f"{what}: {name}: {strerror(9)}", 9)
+    cls: type[PorientIOError] = {
+        errno.ENOENT: PorientFileNotFoundError, errno.EACCES: PorientPermissionError,
+        errno.EPERM: PorientPermissionError, errno.EISDIR: PorientIsADirectoryError,
+        errno.ENOTDIR: PorientNotADirectoryError}.get(err.errno, PorientIOError)
+    out = cls(f"{what}: [Errno {err.errno}] {err.strerror}: {name!r}", 9)
+    out.errno, out.strerror, out.filename = err.errno, err.strerror, name
+    return out
 
 
 class CheiralityError(Error):

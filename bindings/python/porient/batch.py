@@ -121,7 +121,7 @@ def map_items(func: Callable[..., T], items: Sequence[Sequence[Any]],
         The cluster to run on; None: a LocalCluster for this call.
     chunk : int, optional
         Items per task; None: `default_chunk`.
-    **options
+    **options : keyword arguments
         Keyword arguments of every call.
 
     Returns
@@ -169,7 +169,7 @@ def fundamental(pairs: Sequence[tuple[ArrayLike, ArrayLike]], client: Client | N
         The cluster; None: a LocalCluster for this call (one worker per core).
     chunk : int, optional
         Pairs per task; None: `default_chunk`.
-    **ransac_options
+    **ransac_options : keyword arguments
         The keyword options of porient.ransac_fundamental (threshold, seed, confidence,
         max_iterations, scoring, ...; not progress, which cannot reach a worker), the same
         for every pair.
@@ -197,7 +197,7 @@ def essential(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike]]
         The cluster; None: a LocalCluster for this call.
     chunk : int, optional
         Pairs per task; None: `default_chunk`.
-    **ransac_options
+    **ransac_options : keyword arguments
         The keyword options of porient.ransac_essential, the same for every pair.
 
     Returns
@@ -239,7 +239,7 @@ def relative_orientation(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, 
         The cluster; None: a LocalCluster for this call.
     chunk : int, optional
         Pairs per task; None: `default_chunk`.
-    **ransac_options
+    **ransac_options : keyword arguments
         The keyword options of porient.ransac_essential, the same for every pair.
 
     Returns
@@ -264,7 +264,7 @@ def dlt(items: Sequence[tuple[ArrayLike, ArrayLike]], client: Client | None = No
         The cluster; None: a LocalCluster for this call.
     chunk : int, optional
         Images per task; None: `default_chunk`.
-    **ransac_options
+    **ransac_options : keyword arguments
         The keyword options of porient.ransac_dlt, the same for every image.
 
     Returns
@@ -288,7 +288,7 @@ def trifocal(triplets: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike]],
         The cluster; None: a LocalCluster for this call.
     chunk : int, optional
         Triplets per task; None: `default_chunk`.
-    **ransac_options
+    **ransac_options : keyword arguments
         The keyword options of porient.ransac_trifocal, the same for every triplet.
 
     Returns

@@ -17,8 +17,9 @@ from typing import Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import (InvalidArgumentError, ParseError, UnsupportedError, c_double_p, c_int,
-                   c_size, check, field_ptr, fn, matrix, ptr, vec)
+from ._lib import (InvalidArgumentError, ParseError, PorientIOError, UnsupportedError,
+                   c_double_p, c_int, c_size, check, field_ptr, file_error, fn, matrix, ptr,
+                   vec)
 
 __all__ = [
     "read_cameras", "write_cameras", "parse_cameras", "parse_cameras_alloc", "format_cameras",
@@ -309,6 +310,8 @@ def read_cameras(path: str | os.PathLike[str], with_header: bool = False
     try:
         return _read_allocated(lambda h, c, n, e: _read_path(p, h, c, n, e), str(path),
                                with_header)
+    except PorientIOError as e:  # as Python's own: FileNotFoundError, errno, filename
+        raise file_error("read_cameras", path, write=False) from e
     except UnsupportedError:  # a library built without malloc/stdio: read here, parse there
         with open(path, "rb") as f:
             return parse_cameras(f.read(), with_header)
@@ -416,6 +419,8 @@ def write_cameras(path: str | os.PathLike[str], cameras: Sequence[dict[str, Any]
         with open(path, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         return
+    if st == 9:  # PO_EIO: as Python's own (FileNotFoundError, PermissionError, ...)
+        raise file_error("write_cameras", path, write=True)
     check(st, f"write_cameras {path}")
 
 

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, matrix, mat, points2,
-                   points3, ptr, rows, vec)
+                   points3, ptr, rows, same_rows, too_few, vec)
 
 __all__ = [
     "compose_krx", "project_points", "projection_centre", "line_projection_matrix",
@@ -306,11 +306,11 @@ def dlt(x: ArrayLike, X: ArrayLike) -> NDArray[np.float64]:
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    x, X = points2(x, "image points"), points3(X)
-    if x.shape[0] != X.shape[0]:
-        raise InvalidArgumentError("x and X must have the same number of rows", 1)
+    x, X = points2(x, "x"), points3(X, "X")
+    same_rows(("x", x), ("X", X))
     P = np.empty((3, 4))
-    check(_dlt(x.shape[0], ptr(x), ptr(X), ptr(P)), "dlt")
+    check(_dlt(x.shape[0], ptr(x), ptr(X), ptr(P)), "dlt", (("x", x), ("X", X)),
+          too_few("x", x.shape[0], 6, "the DLT"))
     return P
 
 
@@ -342,10 +342,10 @@ def dlt_lines(l: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
         An input has a NaN or infinite entry.
     """
     l, L = rows(l, 3, "image lines"), rows(L, 6, "object lines")
-    if l.shape[0] != L.shape[0]:
-        raise InvalidArgumentError("l and L must have the same number of rows", 1)
+    same_rows(("l", l), ("L", L), unit="lines")
     P = np.empty((3, 4))
-    check(_dlt_lines(l.shape[0], ptr(l), ptr(L), ptr(P)), "dlt_lines")
+    check(_dlt_lines(l.shape[0], ptr(l), ptr(L), ptr(P)), "dlt_lines", (("l", l), ("L", L)),
+          too_few("l", l.shape[0], 9, "the DLT from lines", "lines"))
     return P
 
 
@@ -395,13 +395,16 @@ def dlt_points_lines(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | No
     else:
         l = rows(l, 3, "image lines")
         YZ = np.ascontiguousarray(np.hstack([points3(Y), points3(Z)]))  # type: ignore[arg-type]
-    if x.shape[0] != X.shape[0] or l.shape[0] != YZ.shape[0]:
-        raise InvalidArgumentError("row counts do not match", 1)
+    same_rows(("x", x), ("X", X))
+    same_rows(("l", l), ("Y, Z", YZ), unit="lines")
     wv = None if w is None else vec(w, l.shape[0], "w")
     P = np.empty((3, 4))
     check(_dlt_pl(x.shape[0], ptr(x) if x.size else None, ptr(X) if X.size else None,
                   l.shape[0], ptr(l) if l.size else None, ptr(YZ) if YZ.size else None,
-                  ptr(wv), ptr(P)), "dlt_points_lines")
+                  ptr(wv), ptr(P)), "dlt_points_lines",
+          (("x", x), ("X", X), ("l", l), ("Y, Z", YZ), ("w", wv)),
+          f"x, l: {x.shape[0]} points and {l.shape[0]} lines, 2 constraints each, the DLT "
+          "needs 11")
     return P
 
 
@@ -434,10 +437,10 @@ def refine_projection(x: ArrayLike, X: ArrayLike, P: ArrayLike) -> NDArray[np.fl
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    x, X, Q = points2(x, "image points"), points3(X), _P(P)
-    if x.shape[0] != X.shape[0]:
-        raise InvalidArgumentError("x and X must have the same number of rows", 1)
-    check(_refine(x.shape[0], ptr(x), ptr(X), ptr(Q)), "refine_projection")
+    x, X, Q = points2(x, "x"), points3(X, "X"), _P(P)
+    same_rows(("x", x), ("X", X))
+    check(_refine(x.shape[0], ptr(x), ptr(X), ptr(Q)), "refine_projection",
+          (("x", x), ("X", X), ("P", Q)), too_few("x", x.shape[0], 6, "the refinement"))
     return Q
 
 

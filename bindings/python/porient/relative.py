@@ -14,8 +14,8 @@ import ctypes
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
-    points2, ptr, vec
+from ._lib import (InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix,
+                   points2, ptr, same_rows, too_few, vec)
 
 __all__ = [
     "essential_from_orientation", "essential_from_fundamental", "fundamental_from_essential",
@@ -66,7 +66,7 @@ def essential_from_orientation(R: ArrayLike, T: ArrayLike) -> NDArray[np.float64
         An input has a NaN or infinite entry.
     """
     R, T, E = matrix(R, (3, 3), "R"), vec(T, 3, "T"), np.empty(9)
-    check(_e_from_o(ptr(R), ptr(T), ptr(E)), "essential_from_orientation")
+    check(_e_from_o(ptr(R), ptr(T), ptr(E)), "essential_from_orientation", (("R", R), ("T", T)))
     return E.reshape(3, 3)
 
 
@@ -94,7 +94,8 @@ def essential_from_fundamental(F: ArrayLike, K1: ArrayLike, K2: ArrayLike) -> ND
     """
     F, K1, K2 = (matrix(a, (3, 3), s) for a, s in ((F, "F"), (K1, "K1"), (K2, "K2")))
     E = np.empty(9)
-    check(_e_from_f(ptr(F), ptr(K1), ptr(K2), ptr(E)), "essential_from_fundamental")
+    check(_e_from_f(ptr(F), ptr(K1), ptr(K2), ptr(E)), "essential_from_fundamental",
+          (("F", F), ("K1", K1), ("K2", K2)))
     return E.reshape(3, 3)
 
 
@@ -124,7 +125,8 @@ def fundamental_from_essential(E: ArrayLike, K1: ArrayLike, K2: ArrayLike) -> ND
     """
     E, K1, K2 = (matrix(a, (3, 3), s) for a, s in ((E, "E"), (K1, "K1"), (K2, "K2")))
     F = np.empty(9)
-    check(_f_from_e(ptr(E), ptr(K1), ptr(K2), ptr(F)), "fundamental_from_essential")
+    check(_f_from_e(ptr(E), ptr(K1), ptr(K2), ptr(F)), "fundamental_from_essential",
+          (("E", E), ("K1", K1), ("K2", K2)))
     return F.reshape(3, 3)
 
 
@@ -152,17 +154,17 @@ def essential_project(M: ArrayLike) -> NDArray[np.float64]:
         An input has a NaN or infinite entry.
     """
     M, E = matrix(M, (3, 3), "M"), np.empty(9)
-    check(_project(ptr(M), ptr(E)), "essential_project")
+    check(_project(ptr(M), ptr(E)), "essential_project", (("M", M),))
     return E.reshape(3, 3)
 
 
 def _pair(x1: ArrayLike, x2: ArrayLike,
           n: int | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    if a.shape != b.shape:
-        raise InvalidArgumentError(f"x1 {a.shape} and x2 {b.shape} differ", 1)
+    same_rows(("x1", a), ("x2", b))
     if n is not None and a.shape[0] != n:
-        raise InvalidArgumentError(f"exactly {n} correspondences needed, got {a.shape[0]}", 1)
+        raise InvalidArgumentError(f"x1: {a.shape[0]} points, the {n}-point solver needs "
+                                   f"exactly {n}", 1)
     return a, b
 
 
@@ -191,7 +193,7 @@ def essential_5pt(x1: ArrayLike, x2: ArrayLike) -> list[NDArray[np.float64]]:
     """
     a, b = _pair(x1, x2, 5)
     E, ns = np.empty(90), c_int(0)
-    check(_e5(ptr(a), ptr(b), ptr(E), ctypes.byref(ns)), "essential_5pt")
+    check(_e5(ptr(a), ptr(b), ptr(E), ctypes.byref(ns)), "essential_5pt", (("x1", a), ("x2", b)))
     return [E[9 * k:9 * k + 9].reshape(3, 3).copy() for k in range(ns.value)]
 
 
@@ -220,7 +222,8 @@ def essential_8pt(x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     """
     a, b = _pair(x1, x2)
     E = np.empty(9)
-    check(_e8(a.shape[0], ptr(a), ptr(b), ptr(E)), "essential_8pt")
+    check(_e8(a.shape[0], ptr(a), ptr(b), ptr(E)), "essential_8pt", (("x1", a), ("x2", b)),
+          too_few("x1", a.shape[0], 8, "the 8-point algorithm"))
     return E.reshape(3, 3)
 
 
@@ -261,7 +264,8 @@ def relative_orientation(E: ArrayLike, x1: ArrayLike,
     E = matrix(E, (3, 3), "E")
     a, b = _pair(x1, x2)
     R, T = np.empty(9), np.empty(3)
-    check(_ro(ptr(E), a.shape[0], ptr(a), ptr(b), ptr(R), ptr(T)), "relative_orientation")
+    check(_ro(ptr(E), a.shape[0], ptr(a), ptr(b), ptr(R), ptr(T)), "relative_orientation",
+          (("E", E), ("x1", a), ("x2", b)), too_few("x1", a.shape[0], 1, "the cheirality test"))
     return R.reshape(3, 3), T
 
 
@@ -300,7 +304,8 @@ def triangulate_points(P1: ArrayLike, P2: ArrayLike, x1: ArrayLike, x2: ArrayLik
     a, b = _pair(x1, x2)
     X, nd = np.empty((a.shape[0], 4)), c_size(0)
     check(_tri_n(ptr(P1), ptr(P2), a.shape[0], ptr(a), ptr(b), int(bool(optimal)), ptr(X),
-                 ctypes.byref(nd)), "triangulate_points")
+                 ctypes.byref(nd)), "triangulate_points",
+          (("P1", P1), ("P2", P2), ("x1", a), ("x2", b)))
     return X, int(nd.value)
 
 
@@ -335,7 +340,8 @@ def triangulate(P1: ArrayLike, P2: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> N
         P1, P2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2")
         a, b = points2(x1, "x1")[0], points2(x2, "x2")[0]
         X = np.empty(4)
-        check(_tri(ptr(P1), ptr(P2), ptr(a), ptr(b), ptr(X)), "triangulate")
+        check(_tri(ptr(P1), ptr(P2), ptr(a), ptr(b), ptr(X)), "triangulate",
+              (("P1", P1), ("P2", P2), ("x1", a), ("x2", b)))
         return X
     return triangulate_points(P1, P2, x1, x2, False)[0]
 
@@ -376,6 +382,6 @@ def triangulate_optimal(P1: ArrayLike, P2: ArrayLike, x1: ArrayLike, x2: ArrayLi
         a, b = points2(x1, "x1")[0].copy(), points2(x2, "x2")[0].copy()
         X, c1, c2 = np.empty(4), np.empty(3), np.empty(3)
         check(_tri_opt(ptr(P1), ptr(P2), ptr(a), ptr(b), ptr(X), ptr(c1), ptr(c2)),
-              "triangulate_optimal")
+              "triangulate_optimal", (("P1", P1), ("P2", P2), ("x1", a), ("x2", b)))
         return X, c1, c2
     return triangulate_points(P1, P2, x1, x2, True)[0]

@@ -13,7 +13,8 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
+from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, matrix, points2,
+                   ptr, rows, same_rows, too_few, vec)
 
 __all__ = [
     "trifocal_from_projections", "trifocal_transfer", "trifocal_transfer_line",
@@ -133,7 +134,8 @@ def trifocal_transfer(T: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> NDArray[np.
     a, n = _points_each(x1, "x1")
     b, m = _points_each(x2, "x2")
     if n != m:
-        raise ValueError("x1 and x2 must have the same number of points")
+        raise InvalidArgumentError(f"x1, x2: {a.shape[0]} and {b.shape[0]} points, they "
+                                   "must be as many", 1)
     out = np.empty((n, 3))
     for i in range(n):
         check(_transfer(ptr(t), ptr(a[i]), ptr(b[i]), ptr(out[i])), "trifocal_transfer")
@@ -353,27 +355,33 @@ def _inputs(x1, x2, x3, lines):
         npts = 0
     else:
         pts = [points2(x, n) for x, n in ((x1, "x1"), (x2, "x2"), (x3, "x3"))]
-        npts = pts[0].shape[0]
-        if any(p.shape[0] != npts for p in pts):
-            raise ValueError("x1, x2, x3 must have the same number of points")
+        npts = same_rows(("x1", pts[0]), ("x2", pts[1]), ("x3", pts[2]))
     if lines is None:
         ls = [None, None, None]
         nl = 0
     else:
-        ls = [rows(l, 3, "lines") for l in lines]
-        if len(ls) != 3:
-            raise ValueError("lines must be (l1, l2, l3)")
-        nl = ls[0].shape[0]
-        if any(l.shape[0] != nl for l in ls):
-            raise ValueError("l1, l2, l3 must have the same number of lines")
+        if len(lines) != 3:
+            raise InvalidArgumentError(f"lines: must be (l1, l2, l3), got {len(lines)} "
+                                       "arrays", 1)
+        ls = [rows(l, 3, f"l{k + 1}") for k, l in enumerate(lines)]
+        nl = same_rows(("l1", ls[0]), ("l2", ls[1]), ("l3", ls[2]), unit="lines")
     return (npts, ptr(pts[0]), ptr(pts[1]), ptr(pts[2]), nl, ptr(ls[0]), ptr(ls[1]),
             ptr(ls[2])), (pts, ls)
+
+
+def _named(pts, ls):
+    """The point and line arrays by name, for the message of a non-finite entry."""
+    return tuple((f"{k}{i + 1}", a) for k, arrs in (("x", pts), ("l", ls))
+                 for i, a in enumerate(arrs))
 
 
 def _estimate(f, what, x1, x2, x3, lines):
     args, keep = _inputs(x1, x2, x3, lines)
     T = np.empty(27)
-    check(f(*args, ptr(T)), what)
+    pts, ls = keep
+    check(f(*args, ptr(T)), what, _named(pts, ls),
+          f"x1, lines: {args[0]} point triplets (4 constraints each) and {args[4]} line "
+          "triplets (2 each), the linear trifocal estimate needs 26 constraints")
     return T.reshape(3, 3, 3)
 
 
@@ -493,7 +501,8 @@ def trifocal_optimal(x1: ArrayLike, x2: ArrayLike,
     args, keep = _inputs(x1, x2, x3, None)
     T, P2, P3, rms = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double()
     check(_optimal(*args[:4], ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms)),
-          "trifocal_optimal")
+          "trifocal_optimal", _named(keep[0], [None, None, None]),
+          too_few("x1", args[0], 7, "the optimal trifocal estimate"))
     return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value
 
 
@@ -553,11 +562,13 @@ def trifocal_optimal_segments(x1: ArrayLike | None = None, x2: ArrayLike | None 
         m = 0
     else:
         if len(segments) != 3:
-            raise ValueError("segments must be (s1, s2, s3)")
+            raise InvalidArgumentError(f"segments: must be (s1, s2, s3), got {len(segments)} "
+                                       "arrays", 1)
         sa = [rows(q, 4, "segments") for q in segments]
         m = sa[0].shape[0]
         if any(q.shape[0] != m for q in sa):
-            raise ValueError("s1, s2, s3 must have the same number of segments")
+            raise InvalidArgumentError("s1, s2, s3: " + ", ".join(str(len(q)) for q in sa)
+                                       + " segments, they must be as many", 1)
         ss = list(sa)
     T, P2, P3, rms = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double()
     check(_optimal_seg(*args[:4], m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]), ptr(T), ptr(P2),
@@ -687,7 +698,8 @@ def trifocal_orientation(T: ArrayLike, K1: ArrayLike, K2: ArrayLike, K3: ArrayLi
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
     if a.shape[0] != b.shape[0]:
-        raise ValueError("x1 and x2 must have the same number of points")
+        raise InvalidArgumentError(f"x1, x2: {a.shape[0]} and {b.shape[0]} points, they "
+                                   "must be as many", 1)
     R2, X02, R3, X03 = np.empty(9), np.empty(3), np.empty(9), np.empty(3)
     K1, K2, K3 = (matrix(k, (3, 3), s) for k, s in ((K1, "K1"), (K2, "K2"), (K3, "K3")))
     check(_orientation(ptr(_tensor(T)), ptr(K1), ptr(K2), ptr(K3), a.shape[0], ptr(a), ptr(b),

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, addr, c_double_p, c_int, c_int_p, c_size, check, fn,
-                   fn_addr, matrix, points2, ptr, vec)
+                   fn_addr, matrix, points2, ptr, same_rows, too_few, vec)
 
 __all__ = [
     "fundamental_from_projections", "fundamental_from_orientation",
@@ -64,7 +64,8 @@ def fundamental_from_projections(P1: ArrayLike, P2: ArrayLike) -> NDArray[np.flo
         An input has a NaN or infinite entry.
     """
     P1, P2, F = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(9)
-    check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections")
+    check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections",
+          (("P1", P1), ("P2", P2)))
     return F.reshape(3, 3)
 
 
@@ -99,7 +100,8 @@ def fundamental_from_orientation(K1: ArrayLike, R1: ArrayLike, K2: ArrayLike, R2
     args = [matrix(a, (3, 3), s) for a, s in ((K1, "K1"), (R1, "R1"), (K2, "K2"), (R2, "R2"))]
     args.append(vec(T, 3, "T"))
     F = np.empty(9)
-    check(_f_from_o(*(ptr(a) for a in args), ptr(F)), "fundamental_from_orientation")
+    check(_f_from_o(*(ptr(a) for a in args), ptr(F)), "fundamental_from_orientation",
+          tuple(zip(("K1", "R1", "K2", "R2", "T"), args)))
     return F.reshape(3, 3)
 
 
@@ -124,7 +126,7 @@ def epipoles_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArra
         An input has a NaN or infinite entry.
     """
     F, e1, e2 = matrix(F, (3, 3), "F"), np.empty(3), np.empty(3)
-    check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental")
+    check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental", (("F", F),))
     return e1, e2
 
 
@@ -153,7 +155,8 @@ def epipoles_from_projections(P1: ArrayLike,
         An input has a NaN or infinite entry.
     """
     P1, P2, e1, e2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(3), np.empty(3)
-    check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections")
+    check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections",
+          (("P1", P1), ("P2", P2)))
     return e1, e2
 
 
@@ -166,8 +169,7 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
     Fm, xs = matrix(F, (3, 3), "F").reshape(3, 3), points2(x, argname)
     out = xs @ Fm if transpose else xs @ Fm.T  # row i: (F x_i)ᵀ, (Fᵀ x_i)ᵀ
     if not np.isfinite(out).all():
-        check(2, f"{what}: " + ("F has a NaN or infinite entry" if not np.isfinite(Fm).all()
-                                else f"{argname} has a NaN or infinite entry, or F x overflows"))
+        check(2, what, (("F", Fm.reshape(-1)), (argname, xs)))
     return out
 
 
@@ -242,7 +244,7 @@ def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray
         An input has a NaN or infinite entry.
     """
     F, P1, P2 = matrix(F, (3, 3), "F"), np.empty(12), np.empty(12)
-    check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental")
+    check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental", (("F", F),))
     return P1.reshape(3, 4), P2.reshape(3, 4)
 
 
@@ -251,15 +253,14 @@ def _dist(f: Any, F: ArrayLike, x1: ArrayLike, x2: ArrayLike, what: str) -> NDAr
     handle of the C function: no pointer object per row and call); the first failing row
     is named in the error."""
     Fa, a, b = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
-    if a.shape != b.shape:
-        raise InvalidArgumentError(f"x1, x2: {a.shape[0]} and {b.shape[0]} points, they must "
-                                   "be as many", 1)
+    same_rows(("x1", a), ("x2", b))
     d = np.empty(a.shape[0])
     pF, pa, pb, pd = addr(Fa), addr(a), addr(b), addr(d)
     for i in range(a.shape[0]):
         st = f(pF, pa + 24 * i, pb + 24 * i, pd + 8 * i)
         if st:
-            check(st, f"{what}: correspondence {i}")
+            check(st, f"{what}: correspondence {i}",
+                  (("F", Fa), ("x1", a[i:i + 1]), ("x2", b[i:i + 1])))
     return d
 
 
@@ -322,8 +323,7 @@ def symmetric_epipolar_distance(F: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> N
 
 def _pair(x1: ArrayLike, x2: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x1, x2 = points2(x1, "x1"), points2(x2, "x2")
-    if x1.shape != x2.shape:
-        raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
+    same_rows(("x1", x1), ("x2", x2))
     return x1, x2
 
 
@@ -354,7 +354,8 @@ def fundamental_8pt(x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     """
     x1, x2 = _pair(x1, x2)
     F = np.empty(9)
-    check(_f8(x1.shape[0], ptr(x1), ptr(x2), ptr(F)), "fundamental_8pt")
+    check(_f8(x1.shape[0], ptr(x1), ptr(x2), ptr(F)), "fundamental_8pt", (("x1", x1), ("x2", x2)),
+          too_few("x1", x1.shape[0], 8, "the 8-point algorithm"))
     return F.reshape(3, 3)
 
 
@@ -381,9 +382,11 @@ def fundamental_7pt(x1: ArrayLike, x2: ArrayLike) -> list[NDArray[np.float64]]:
     """
     x1, x2 = _pair(x1, x2)
     if x1.shape[0] != 7:
-        raise InvalidArgumentError("fundamental_7pt needs exactly 7 correspondences", 1)
+        raise InvalidArgumentError(f"fundamental_7pt: x1: {x1.shape[0]} points, the 7-point "
+                                   "solver needs exactly 7", 1)
     F, n = np.empty(27), ctypes.c_int(0)
-    check(_f7(ptr(x1), ptr(x2), ptr(F), ctypes.byref(n)), "fundamental_7pt")
+    check(_f7(ptr(x1), ptr(x2), ptr(F), ctypes.byref(n)), "fundamental_7pt",
+          (("x1", x1), ("x2", x2)))
     return [F[9 * k:9 * k + 9].reshape(3, 3).copy() for k in range(n.value)]
 
 
@@ -416,5 +419,5 @@ def focal_lengths_from_fundamental(F: ArrayLike, pp1: ArrayLike,
     F, pp1, pp2 = matrix(F, (3, 3), "F"), vec(pp1, 2, "pp1"), vec(pp2, 2, "pp2")
     f1, f2 = ctypes.c_double(), ctypes.c_double()
     check(_focal(ptr(F), ptr(pp1), ptr(pp2), ctypes.byref(f1), ctypes.byref(f2)),
-          "focal_lengths_from_fundamental")
+          "focal_lengths_from_fundamental", (("F", F), ("pp1", pp1), ("pp2", pp2)))
     return f1.value, f2.value
