@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import os
+import pickle
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Sequence, TypeVar, Union
 
@@ -72,16 +73,19 @@ def default_chunk(n_items: int, n_workers: int) -> int:
     return max(1, min(500, math.ceil(n_items / (4 * max(1, n_workers)))))
 
 
-def _run_chunk(func: Callable[..., Any], items: Sequence[tuple[Any, ...]],
-               options: dict[str, Any]) -> list[Any]:
-    """The task: func(*item, **options) for each item, its result or its exception."""
+def _run_chunk(func: Callable[..., Any], items: bytes, options: dict[str, Any]) -> bytes:
+    """The task: func(*item, **options) for each item of the pickled chunk, its result or
+    its exception, pickled. One pickle each way: dask's own serialisation of a list of
+    (array, dict of arrays) results, frame by frame, cost as much as the estimation of a
+    chunk of small pairs (measured: 200 pairs of 60 points, 0.9 s of work, 1.8 s end to
+    end; pickled, 1.0 s)."""
     out: list[Any] = []
-    for item in items:
+    for item in pickle.loads(items):
         try:
             out.append(func(*item, **options))
         except Exception as e:  # noqa: BLE001 — reported per item, in its place
             out.append(e)
-    return out
+    return pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 @contextmanager
@@ -144,13 +148,14 @@ def map_items(func: Callable[..., T], items: Sequence[Sequence[Any]],
     with _client(client) as c:
         size = int(chunk) if chunk is not None else default_chunk(len(items), _threads(c))
         starts = range(0, len(items), size)
-        futures = [c.submit(_run_chunk, func, items[s:s + size], options, pure=False)
-                   for s in starts]
+        futures = [c.submit(_run_chunk, func, pickle.dumps(items[s:s + size],
+                                                           protocol=pickle.HIGHEST_PROTOCOL),
+                            options, pure=False) for s in starts]
         results: list[Result[T]] = []
         for s, fut in zip(starts, futures):
             n = len(items[s:s + size])
             try:
-                part = fut.result()
+                part = pickle.loads(fut.result())
             except Exception as e:  # noqa: BLE001 — the whole task failed: each item says so
                 part = [e] * n
             results.extend(part)
