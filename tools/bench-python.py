@@ -128,16 +128,32 @@ def pairs_block(count: int, n: int = 60, outliers: float = 0.3, seed: int = 7
     return out
 
 
-def threads(count: int) -> None:
+def _work(part: list[tuple[np.ndarray, np.ndarray]]) -> None:
+    for a, b in part:
+        porient.ransac_fundamental(a, b, threshold=1.0, seed=1)
+
+
+def _spin(part: list[tuple[np.ndarray, np.ndarray]]) -> None:
+    """Pure Python work of about the same length (holds the GIL throughout): the control."""
+    s = 0
+    for _ in part:
+        for i in range(30000):
+            s += i
+
+
+def threads(count: int, rounds: int = 3) -> None:
+    """1 thread, 2 threads, 2 processes on the same split of the same pairs, interleaved,
+    the best of rounds each: 2 processes show what the machine gives two workers at the
+    moment (on a loaded machine less than 2), 2 threads what the released GIL gives, the
+    pure-Python control what a held GIL gives (≤ 1)."""
+    import multiprocessing as mp
+
     pairs = pairs_block(count)
 
-    def work(part: list[tuple[np.ndarray, np.ndarray]]) -> None:
-        for a, b in part:
-            porient.ransac_fundamental(a, b, threshold=1.0, seed=1)
-
-    def run(k: int) -> float:
+    def run(f: Callable[[Any], None], k: int, procs: bool) -> float:
         parts = [pairs[i::k] for i in range(k)]
-        ts = [threading.Thread(target=work, args=(p,)) for p in parts]
+        kind: Any = mp.get_context("fork").Process if procs else threading.Thread
+        ts = [kind(target=f, args=(p,)) for p in parts]
         t0 = time.perf_counter()
         for t in ts:
             t.start()
@@ -145,12 +161,16 @@ def threads(count: int) -> None:
             t.join()
         return time.perf_counter() - t0
 
-    work(pairs[:5])
-    best1 = min(run(1) for _ in range(3))
-    best2 = min(run(2) for _ in range(3))
-    print(f"robust fundamental of {count} pairs (n=60, 30% outliers): 1 thread {best1:.3f} s, "
-          f"2 threads {best2:.3f} s, speed-up {best1 / best2:.2f}× "
-          f"(os.cpu_count() = {os.cpu_count()}, load {os.getloadavg()[0]:.1f})")
+    _work(pairs[:5])
+    for f, what in ((_work, "robust fundamental"), (_spin, "pure-Python control")):
+        t1 = t2 = p2 = float("inf")
+        for _ in range(rounds):
+            t1 = min(t1, run(f, 1, False))
+            t2 = min(t2, run(f, 2, False))
+            p2 = min(p2, run(f, 2, True))
+        print(f"{what} of {count} pairs (n=60, 30% outliers): 1 thread {t1:.3f} s; "
+              f"2 threads {t2:.3f} s, speed-up {t1 / t2:.2f}×; 2 processes {p2:.3f} s, "
+              f"speed-up {t1 / p2:.2f}× (load {os.getloadavg()[0]:.1f})")
 
 
 def batch(count: int, chunk: int) -> None:
