@@ -38,7 +38,7 @@ def _convert(f: Any, a: ArrayLike, n: int, argname: str, shape: Any,
     out = np.empty(shape)
     status = f(ptr(a), ptr(out))
     if name:
-        check(status, name)
+        check(status, name, ((argname, a),))
     return out
 
 

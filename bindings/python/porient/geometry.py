@@ -335,7 +335,7 @@ def normalize(v: ArrayLike) -> NDArray[np.float64]:
         v is empty or has more than 64 elements.
     """
     a = np.array(v, dtype=np.float64).reshape(-1)
-    check(_normalize(a.size, ptr(a)), "normalize")
+    check(_normalize(a.size, ptr(a)), "normalize", (("v", a),))
     return a
 
 
@@ -362,7 +362,7 @@ def normalize_euclidean(v: ArrayLike) -> NDArray[np.float64]:
         v is empty or has more than 64 elements.
     """
     a = np.array(v, dtype=np.float64).reshape(-1)
-    check(_normalize_e(a.size, ptr(a)), "normalize_euclidean")
+    check(_normalize_e(a.size, ptr(a)), "normalize_euclidean", (("v", a),))
     return a
 
 
@@ -513,7 +513,7 @@ def conditioning2(x: ArrayLike) -> NDArray[np.float64]:
     from ._lib import points2
     a = points2(x)
     T = np.empty((3, 3))
-    check(_cond2(a.shape[0], ptr(a), ptr(T)), "conditioning2")
+    check(_cond2(a.shape[0], ptr(a), ptr(T)), "conditioning2", (("x", a),))
     return T
 
 
@@ -544,7 +544,7 @@ def conditioning3(X: ArrayLike) -> NDArray[np.float64]:
     from ._lib import points3
     a = points3(X)
     T = np.empty((4, 4))
-    check(_cond3(a.shape[0], ptr(a), ptr(T)), "conditioning3")
+    check(_cond3(a.shape[0], ptr(a), ptr(T)), "conditioning3", (("X", a),))
     return T
 
 

@@ -138,7 +138,8 @@ def trifocal_transfer(T: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> NDArray[np.
                                    "must be as many", 1)
     out = np.empty((n, 3))
     for i in range(n):
-        check(_transfer(ptr(t), ptr(a[i]), ptr(b[i]), ptr(out[i])), "trifocal_transfer")
+        check(_transfer(ptr(t), ptr(a[i]), ptr(b[i]), ptr(out[i])),
+              f"trifocal_transfer: point {i}", (("T", t), ("x1", a[i:i + 1]), ("x2", b[i:i + 1])))
     out = out[:, :2] / out[:, 2:]
     return out[0] if single else out
 
@@ -599,7 +600,8 @@ def trifocal_epipoles(T: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.flo
         An input has a NaN or infinite entry.
     """
     e2, e3 = np.empty(3), np.empty(3)
-    check(_epipoles(ptr(_tensor(T)), ptr(e2), ptr(e3)), "trifocal_epipoles")
+    t = _tensor(T)
+    check(_epipoles(ptr(t), ptr(e2), ptr(e3)), "trifocal_epipoles", (("T", t),))
     return e2, e3
 
 
