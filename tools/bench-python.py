@@ -200,8 +200,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", nargs="*", default=["overhead"],
                     choices=["overhead", "threads", "batch"])
-    ap.add_argument("--number", type=int, default=2000, help="calls per pass (overhead)")
-    ap.add_argument("--repeat", type=int, default=7, help="passes (overhead)")
+    # short passes, many of them: on a shared core a pass is often preempted, the best of
+    # many short ones is a clean one (long passes biased the ratio against the slower side)
+    ap.add_argument("--number", type=int, default=200, help="calls per pass (overhead)")
+    ap.add_argument("--repeat", type=int, default=60, help="passes (overhead)")
     ap.add_argument("--pairs", type=int, default=2000, help="pairs (threads, batch)")
     ap.add_argument("--chunk", type=int, default=100, help="pairs per task (batch)")
     a = ap.parse_args()

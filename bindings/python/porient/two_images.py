@@ -8,6 +8,7 @@ homogeneous arrays; matrices come back as (3,3) / (3,4) numpy arrays.
 from __future__ import annotations
 
 import ctypes
+import math
 from typing import Any
 
 import numpy as np
@@ -166,10 +167,19 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
     rows of x at once: po_epipolar_line1/2 is this one matrix product per point, and one
     ctypes call per point cost 20× cv2.computeCorrespondEpilines on 10 points; its checks
     (finite input, no overflow) are made on the whole result here."""
-    Fm, xs = matrix(F, (3, 3), "F").reshape(3, 3), points2(x, argname)
-    out = xs @ Fm if transpose else xs @ Fm.T  # row i: (F x_i)ᵀ, (Fᵀ x_i)ᵀ
-    if not np.isfinite(out).all():
-        check(2, what, (("F", Fm.reshape(-1)), (argname, xs)))
+    Fm = np.asarray(F, dtype=np.float64)
+    if Fm.shape != (3, 3):
+        Fm = matrix(F, (3, 3), "F")  # raises, naming F and its shape
+    a = np.asarray(x, dtype=np.float64)
+    G = Fm if transpose else Fm.T  # row i of the result: (F x_i)ᵀ, or (Fᵀ x_i)ᵀ
+    if a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), no copy
+        out = a @ G[:2] + G[2]
+    else:
+        xs = points2(x, argname)
+        out = xs @ G
+    # one sum first: a non-finite entry makes it non-finite (the exact test only then)
+    if not math.isfinite(out.sum()) and not np.isfinite(out).all():
+        check(2, what, (("F", Fm.reshape(-1)), (argname, points2(x, argname))))
     return out
 
 
