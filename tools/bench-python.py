@@ -141,6 +141,45 @@ def _spin(part: list[tuple[np.ndarray, np.ndarray]]) -> None:
             s += i
 
 
+def gil_released() -> None:
+    """Whether a Python thread runs while another is inside a library call: a second thread
+    makes 6 po_fundamental_8pt calls (10⁶ points each) while the main thread spins and
+    records its longest stall (the longest time between two loop iterations). With the GIL
+    held during a call (the control: the same C function through ctypes.PyDLL) the spinning
+    thread stalls for at least a whole call; with the GIL released (ctypes.CDLL, as the
+    binding calls it) only as long as the OS preempts it (short on an idle machine, up to
+    tens of ms on a loaded one)."""
+    import ctypes
+
+    from porient._lib import c_double_p, lib
+    rng = np.random.default_rng(0)
+    n = 1_000_000
+    a = np.c_[rng.uniform(0, 500, (n, 2)), np.ones(n)]
+    b = np.c_[rng.uniform(0, 500, (n, 2)), np.ones(n)]
+    F = np.empty(9)
+    pa, pb, pF = (v.ctypes.data_as(c_double_p) for v in (a, b, F))
+    stalls, call = {}, 0.0
+    for dll in (ctypes.CDLL, ctypes.PyDLL):
+        f = dll(lib._name)["po_fundamental_8pt"]
+        f.restype, f.argtypes = ctypes.c_int, [ctypes.c_size_t, c_double_p, c_double_p,
+                                               c_double_p]
+        t0 = time.perf_counter()
+        f(n, pa, pb, pF)
+        call = time.perf_counter() - t0
+        th = threading.Thread(target=lambda: [f(n, pa, pb, pF) for _ in range(6)])
+        th.start()
+        last, gap = time.perf_counter(), 0.0
+        while th.is_alive():
+            now = time.perf_counter()
+            gap, last = max(gap, now - last), now
+        th.join()
+        stalls[dll.__name__] = gap
+    print(f"GIL: longest stall of a spinning Python thread while another made 6 "
+          f"po_fundamental_8pt calls of {call * 1e3:.0f} ms: {stalls['CDLL'] * 1e3:.0f} ms "
+          f"through ctypes.CDLL (the binding: GIL released), {stalls['PyDLL'] * 1e3:.0f} ms "
+          f"through ctypes.PyDLL (the control: GIL held) (load {os.getloadavg()[0]:.1f})")
+
+
 def threads(count: int, rounds: int = 3) -> None:
     """1 thread, 2 threads, 2 processes on the same split of the same pairs, interleaved,
     the best of rounds each: 2 processes show what the machine gives two workers at the
@@ -161,6 +200,7 @@ def threads(count: int, rounds: int = 3) -> None:
             t.join()
         return time.perf_counter() - t0
 
+    gil_released()
     _work(pairs[:5])
     for f, what in ((_work, "robust fundamental"), (_spin, "pure-Python control")):
         t1 = t2 = p2 = float("inf")
