@@ -1,7 +1,7 @@
 /*
- * One image (EN §3–4, DE §3): projection of points and lines, rays and planes,
- * the DLT from points, from lines and from both, and the decomposition P → K, R, X0.
- * Conventions in include/porient/one_image.h.
+ * One image, EN §4 / DE §3.2: the DLT from points, from lines and from both, and the
+ * geometric refinement of P (reprojection error). Conventions in include/porient/one_image.h.
+ * (Projection: projection.c; the decomposition P → K, R, X0: decompose.c.)
  */
 #include <float.h>
 #include <math.h>
@@ -17,199 +17,6 @@
 
 /* singular-value ratio σ_min'/σ_max below which a system counts as degenerate */
 #define DEGENERATE_RATIO 1e-6
-
-/* ---- EN §3.1: points ---------------------------------------------------------------------- */
-
-void po_compose_krx(const double K[9], const double R[9], const double X0[3], double P[12])
-{
-    double KR[9];
-    int i;
-    poi_matmul(3, 3, 3, K, R, KR);
-    for (i = 0; i < 3; i++) {
-        /* DE (7): P = K R (I | −X0) */
-        P[4 * i + 0] = KR[3 * i + 0];
-        P[4 * i + 1] = KR[3 * i + 1];
-        P[4 * i + 2] = KR[3 * i + 2];
-        P[4 * i + 3] = -poi_dot3(KR + 3 * i, X0);
-    }
-}
-
-void po_project_points(const double P[12], size_t n, const double *X, double *x)
-{
-    size_t i;
-    for (i = 0; i < n; i++) {
-        const double *Xi = X + 4 * i;
-        double u = poi_dot4(P, Xi), v = poi_dot4(P + 4, Xi), w = poi_dot4(P + 8, Xi);
-        x[3 * i] = u;
-        x[3 * i + 1] = v;
-        x[3 * i + 2] = w;
-    }
-}
-
-po_status po_projection_centre(const double P[12], double X0[4])
-{
-    double c[4], cols[4][3], n;
-    int k, i;
-    if (!P || !X0)
-        return PO_EINVAL;
-    if (!poi_finite(P, 12))
-        return PO_ENONFINITE;
-    for (k = 0; k < 4; k++)
-        for (i = 0; i < 3; i++)
-            cols[k][i] = P[4 * i + k];
-    /* P X0 = 0: X0_k = (−1)^k det(P without column k) (Cramer / the 3×3 minors) */
-    {
-        double t[3];
-        poi_cross3(cols[2], cols[3], t);
-        c[0] = poi_dot3(cols[1], t);
-        c[1] = -poi_dot3(cols[0], t);
-        poi_cross3(cols[0], cols[1], t);
-        c[2] = poi_dot3(cols[3], t);
-        c[3] = -poi_dot3(cols[2], t);
-    }
-    n = poi_norm(c, 4);
-    {
-        double np = poi_norm(P, 12);
-        if (!(n > 1e-12 * np * np * np))
-            return PO_EDEGENERATE;
-    }
-    if (c[3] < 0.0)
-        n = -n;
-    for (k = 0; k < 4; k++)
-        X0[k] = c[k] / n;
-    return PO_OK;
-}
-
-/* ---- EN §3.2–3.3: lines ------------------------------------------------------------------- */
-
-void po_line_projection_matrix(const double P[12], double Pbar[18])
-{
-    /* DE (11): rows 2∧3, 3∧1, 1∧2 with the point-join formula of DE (1) */
-    po_join_points3(P + 4, P + 8, Pbar);
-    po_join_points3(P + 8, P, Pbar + 6);
-    po_join_points3(P, P + 4, Pbar + 12);
-}
-
-void po_project_line(const double P[12], const double L[6], double l[3])
-{
-    double Pb[18];
-    int i, k;
-    po_line_projection_matrix(P, Pb);
-    for (i = 0; i < 3; i++) {
-        double s = 0.0;
-        for (k = 0; k < 6; k++)
-            s += Pb[6 * i + k] * L[k];
-        l[i] = s;
-    }
-}
-
-void po_projection_ray(const double P[12], const double x[3], double L[6])
-{
-    double Pb[18], Lbar[6];
-    int k;
-    po_line_projection_matrix(P, Pb);
-    /* EN §3.3: L̄' = P̄ᵀ x' = u'·(2∧3) + v'·(3∧1) + w'·(1∧2), the ray in dual coordinates */
-    for (k = 0; k < 6; k++)
-        Lbar[k] = Pb[k] * x[0] + Pb[6 + k] * x[1] + Pb[12 + k] * x[2];
-    po_line_dual(Lbar, L);
-}
-
-void po_projection_plane(const double P[12], const double l[3], double A[4])
-{
-    int k;
-    /* EN §3.3: A' = Pᵀ l' = a'·1 + b'·2 + c'·3 */
-    for (k = 0; k < 4; k++)
-        A[k] = P[k] * l[0] + P[4 + k] * l[1] + P[8 + k] * l[2];
-}
-
-void po_coordinate_planes(const double P[12], const double x[3], double A[4], double B[4])
-{
-    int k;
-    for (k = 0; k < 4; k++) {
-        /* DE (10): A = u'·3 − w'·1, B = v'·3 − w'·2 */
-        A[k] = x[0] * P[8 + k] - x[2] * P[k];
-        B[k] = x[1] * P[8 + k] - x[2] * P[4 + k];
-    }
-}
-
-void po_line_conditions(const double P[12], const double l[3], double Abar[6], double Bbar[6])
-{
-    double Pb[18];
-    int k;
-    po_line_projection_matrix(P, Pb);
-    for (k = 0; k < 6; k++) {
-        /* DE (12): Ā = a'·3̄ − c'·1̄, B̄ = b'·3̄ − c'·2̄ */
-        Abar[k] = l[0] * Pb[12 + k] - l[2] * Pb[k];
-        Bbar[k] = l[1] * Pb[12 + k] - l[2] * Pb[6 + k];
-    }
-}
-
-/* ---- decomposition, DE (13)–(16) ----------------------------------------------- */
-
-po_status po_decompose_krx_ex(const double P[12], unsigned flags, double K[9], double R[9],
-                              double X0[3], double *lambda)
-{
-    double M[9], Kq[9], Q[9], A[9], p4[3], X[3], Ko[9], Ro[9], det, nm, lam, sg;
-    int i, j;
-    if (!P || (flags & ~PO_KRX_PHOTOGRAMMETRIC) != 0)
-        return PO_EINVAL;
-    if (!poi_finite(P, 12))
-        return PO_ENONFINITE;
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++)
-            M[3 * i + j] = P[4 * i + j];
-        p4[i] = P[4 * i + 3];
-    }
-    det = poi_det3(M);
-    nm = poi_norm(M, 9);
-    if (!(fabs(det) > 1e-12 * nm * nm * nm))
-        return PO_EDEGENERATE; /* camera at infinity, or rank P < 3 */
-    /* DE (13): X0 = −M⁻¹ p4 = −adj(M) p4 / det M */
-    poi_adj3(M, A);
-    for (i = 0; i < 3; i++)
-        X[i] = -poi_dot3(A + 3 * i, p4) / det;
-    /*
-     * M = λ K R. The RQ decomposition M = Kq Q (Q proper, Kq11, Kq22 ≥ 0) is unique up to
-     * Kq D, D Q with D = diag(±1, ±1, ±1), det D = +1. K33 = 1 and K11, K22 > 0 leave one
-     * choice: λ = Kq33, which has the sign of det M (det K > 0, det R = 1), and
-     * D = diag(sign λ, sign λ, 1), so K = Kq D / λ has a positive diagonal and R = D Q stays
-     * proper. (The Cholesky route of DE (14)–(15), K Kᵀ = M Mᵀ, gives the same K, R but
-     * squares the condition number of M.)
-     */
-    poi_rq3(M, Kq, Q);
-    lam = Kq[8];
-    sg = lam < 0.0 ? -1.0 : 1.0;
-    if (flags & PO_KRX_PHOTOGRAMMETRIC)
-        sg = -sg; /* c < 0: K D' and D' R with D' = diag(−1, −1, 1) on top of the above */
-    for (i = 0; i < 3; i++) {
-        Ko[3 * i + 0] = Kq[3 * i + 0] * sg / lam;
-        Ko[3 * i + 1] = Kq[3 * i + 1] * sg / lam;
-        Ko[3 * i + 2] = Kq[3 * i + 2] / lam;
-        Ro[i] = Q[i] * sg;
-        Ro[3 + i] = Q[3 + i] * sg;
-        Ro[6 + i] = Q[6 + i];
-    }
-    Ko[3] = Ko[6] = Ko[7] = 0.0;
-    Ko[8] = 1.0;
-    if (!poi_finite(X, 3) || !poi_finite(Ko, 9) || !poi_finite(Ro, 9))
-        return PO_ENONFINITE; /* finite input whose products overflow (det, adj(M) p4) */
-    if (K)
-        memcpy(K, Ko, sizeof Ko);
-    if (R)
-        memcpy(R, Ro, sizeof Ro);
-    if (X0)
-        memcpy(X0, X, sizeof X);
-    if (lambda)
-        *lambda = lam;
-    return PO_OK;
-}
-
-po_status po_decompose_krx(const double P[12], double K[9], double R[9], double X0[3])
-{
-    if (!K || !R || !X0)
-        return PO_EINVAL;
-    return po_decompose_krx_ex(P, 0u, K, R, X0, NULL);
-}
 
 /* ---- conditioning (conditioning.h: x̃ = s (x − c), RMS distance √2 and √3, streamed) ---- */
 
@@ -594,7 +401,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             double iw, e[2];
             chk += xi[0] * 0.0 + xi[1] * 0.0 + xi[2] * 0.0 + Xi[0] * 0.0 + Xi[1] * 0.0 +
                    Xi[2] * 0.0 + Xi[3] * 0.0;
-            if (!(fabs(xi[2]) > 1e-12 * (fabs(xi[0]) + fabs(xi[1]))))
+            if (!(fabs(xi[2]) > POI_TOL_INFINITY * (fabs(xi[0]) + fabs(xi[1]))))
                 /* the two constraints need w' ≠ 0: an image point at infinity */
                 return poi_finite(x, 3 * n) && poi_finite(X, 4 * n) ? PO_EDEGENERATE
                                                                     : PO_ENONFINITE;
@@ -602,7 +409,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
             e[0] = xi[0] * iw;
             e[1] = xi[1] * iw;
             poi_cond_acc_add(&a2, 2, e);
-            if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+            if (fabs(Xi[3]) > POI_TOL_INFINITY * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
                 double iW = 1.0 / Xi[3], E[3];
                 for (k = 0; k < 3; k++)
                     E[k] = Xi[k] * iW;
@@ -632,7 +439,7 @@ po_status po_dlt(size_t n, const double *x, const double *X, double P[12])
                 double Xc[4], f = t2.s / xi[2], uu, vv, *q = pr[h];
                 uu = xi[0] * f - sc2[0];
                 vv = xi[1] * f - sc2[1];
-                if (fabs(Xi[3]) > 1e-12 * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
+                if (fabs(Xi[3]) > POI_TOL_INFINITY * (fabs(Xi[0]) + fabs(Xi[1]) + fabs(Xi[2]))) {
                     double g = t3.s / Xi[3];
                     Xc[0] = Xi[0] * g - sc3[0];
                     Xc[1] = Xi[1] * g - sc3[1];
@@ -803,7 +610,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         poi_qr_add(&q, r2);
     }
     /* the null vector pb (last row of Vt) of the factor, which the SVD destroys: no copy of
-     * it on the stack (issue 8) */
+     * it on the stack (the stack bound of embedded builds, tools/stack-usage.sh) */
     st = poi_svd_inplace(18, 18, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
@@ -902,7 +709,8 @@ po_status po_dlt_points_lines(size_t np, const double *x, const double *X, size_
     }
     if (!poi_finite(q.R, 144))
         return PO_EDEGENERATE; /* subnormal or huge coordinates: the conditioning overflowed */
-    /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (issue 8) */
+    /* the null vector u (last row of Vt) of the factor, destroyed by the SVD (the stack
+     * bound of embedded builds) */
     st = poi_svd_inplace(12, 12, q.R, sv, NULL, Vt);
     if (st != PO_OK)
         return st;
@@ -983,7 +791,7 @@ static double refine_cost(size_t n, const double *x, const double *X, const poi_
  * singular damped system is degenerate input (the gauge term makes it regular otherwise). */
 static const poi_lm_policy REFINE_LM = {
     .lambda0 = 1e-4, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-8, .floor_clamps = 1,
-    .max_iter = 50, .accept_equal = 1, .rel_tol = 1e-12, .singular = PO_EDEGENERATE};
+    .max_iter = 50, .accept_equal = 1, .rel_tol = POI_LM_REL_TOL, .singular = PO_EDEGENERATE};
 
 po_status po_refine_projection(size_t n, const double *x, const double *X, double P[12])
 {
