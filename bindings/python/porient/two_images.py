@@ -8,13 +8,14 @@ homogeneous arrays; matrices come back as (3,3) / (3,4) numpy arrays.
 from __future__ import annotations
 
 import ctypes
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, matrix, \
-    points2, ptr, vec
+from ._lib import (InvalidArgumentError, addr, c_double_p, c_int, c_int_p, c_size, check, fn,
+                   fn_addr, matrix, points2, ptr, same_rows, too_few, vec)
 
 __all__ = [
     "fundamental_from_projections", "fundamental_from_orientation",
@@ -30,12 +31,10 @@ _f_from_o = fn("po_fundamental_from_orientation", c_int, c_double_p, c_double_p,
 _ep_f = fn("po_epipoles_from_fundamental", c_int, c_double_p, c_double_p, c_double_p)
 _ep_p = fn("po_epipoles_from_projections", c_int, c_double_p, c_double_p, c_double_p,
            c_double_p)
-_line1 = fn("po_epipolar_line1", c_int, c_double_p, c_double_p, c_double_p)
-_line2 = fn("po_epipolar_line2", c_int, c_double_p, c_double_p, c_double_p)
 _cams = fn("po_cameras_from_fundamental", c_int, c_double_p, c_double_p, c_double_p)
-_sampson = fn("po_sampson_distance", c_int, c_double_p, c_double_p, c_double_p, c_double_p)
-_symm = fn("po_symmetric_epipolar_distance", c_int, c_double_p, c_double_p, c_double_p,
-           c_double_p)
+# by address (c_void_p): _dist calls them once per row
+_sampson = fn_addr("po_sampson_distance", c_int, 4)
+_symm = fn_addr("po_symmetric_epipolar_distance", c_int, 4)
 _f8 = fn("po_fundamental_8pt", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _f7 = fn("po_fundamental_7pt", c_int, c_double_p, c_double_p, c_double_p, c_int_p)
 _focal = fn("po_focal_lengths_from_fundamental", c_int, c_double_p, c_double_p, c_double_p,
@@ -66,7 +65,8 @@ def fundamental_from_projections(P1: ArrayLike, P2: ArrayLike) -> NDArray[np.flo
         An input has a NaN or infinite entry.
     """
     P1, P2, F = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(9)
-    check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections")
+    check(_f_from_p(ptr(P1), ptr(P2), ptr(F)), "fundamental_from_projections",
+          (("P1", P1), ("P2", P2)))
     return F.reshape(3, 3)
 
 
@@ -101,7 +101,8 @@ def fundamental_from_orientation(K1: ArrayLike, R1: ArrayLike, K2: ArrayLike, R2
     args = [matrix(a, (3, 3), s) for a, s in ((K1, "K1"), (R1, "R1"), (K2, "K2"), (R2, "R2"))]
     args.append(vec(T, 3, "T"))
     F = np.empty(9)
-    check(_f_from_o(*(ptr(a) for a in args), ptr(F)), "fundamental_from_orientation")
+    check(_f_from_o(*(ptr(a) for a in args), ptr(F)), "fundamental_from_orientation",
+          tuple(zip(("K1", "R1", "K2", "R2", "T"), args)))
     return F.reshape(3, 3)
 
 
@@ -126,7 +127,7 @@ def epipoles_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArra
         An input has a NaN or infinite entry.
     """
     F, e1, e2 = matrix(F, (3, 3), "F"), np.empty(3), np.empty(3)
-    check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental")
+    check(_ep_f(ptr(F), ptr(e1), ptr(e2)), "epipoles_from_fundamental", (("F", F),))
     return e1, e2
 
 
@@ -155,15 +156,30 @@ def epipoles_from_projections(P1: ArrayLike,
         An input has a NaN or infinite entry.
     """
     P1, P2, e1, e2 = matrix(P1, (3, 4), "P1"), matrix(P2, (3, 4), "P2"), np.empty(3), np.empty(3)
-    check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections")
+    check(_ep_p(ptr(P1), ptr(P2), ptr(e1), ptr(e2)), "epipoles_from_projections",
+          (("P1", P1), ("P2", P2)))
     return e1, e2
 
 
-def _lines(f: Any, F: ArrayLike, x: ArrayLike, what: str) -> NDArray[np.float64]:
-    F, x = matrix(F, (3, 3), "F"), points2(x)
-    out = np.empty_like(x)
-    for i in range(x.shape[0]):
-        check(f(ptr(F), ptr(x[i]), ptr(out[i])), what)
+def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
+           what: str) -> NDArray[np.float64]:
+    """The epipolar lines F x (l1, of points of image 2) or Fᵀ x (l2, of image 1's) of all
+    rows of x at once: po_epipolar_line1/2 is this one matrix product per point, and one
+    ctypes call per point cost 20× cv2.computeCorrespondEpilines on 10 points; its checks
+    (finite input, no overflow) are made on the whole result here."""
+    Fm = np.asarray(F, dtype=np.float64)
+    if Fm.shape != (3, 3):
+        Fm = matrix(F, (3, 3), "F")  # raises, naming F and its shape
+    a = np.asarray(x, dtype=np.float64)
+    G = Fm if transpose else Fm.T  # row i of the result: (F x_i)ᵀ, or (Fᵀ x_i)ᵀ
+    if a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), no copy
+        out = a @ G[:2] + G[2]
+    else:
+        xs = points2(x, argname)
+        out = xs @ G
+    # one sum first: a non-finite entry makes it non-finite (the exact test only then)
+    if not math.isfinite(out.sum()) and not np.isfinite(out).all():
+        check(2, what, (("F", Fm.reshape(-1)), (argname, points2(x, argname))))
     return out
 
 
@@ -189,7 +205,7 @@ def epipolar_line1(F: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    return _lines(_line1, F, x2, "epipolar_line1")
+    return _lines(F, x2, False, "x2", "epipolar_line1")
 
 
 def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
@@ -214,7 +230,7 @@ def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    return _lines(_line2, F, x1, "epipolar_line2")
+    return _lines(F, x1, True, "x1", "epipolar_line2")
 
 
 def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -238,19 +254,23 @@ def cameras_from_fundamental(F: ArrayLike) -> tuple[NDArray[np.float64], NDArray
         An input has a NaN or infinite entry.
     """
     F, P1, P2 = matrix(F, (3, 3), "F"), np.empty(12), np.empty(12)
-    check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental")
+    check(_cams(ptr(F), ptr(P1), ptr(P2)), "cameras_from_fundamental", (("F", F),))
     return P1.reshape(3, 4), P2.reshape(3, 4)
 
 
 def _dist(f: Any, F: ArrayLike, x1: ArrayLike, x2: ArrayLike, what: str) -> NDArray[np.float64]:
-    F, x1, x2 = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
-    if x1.shape != x2.shape:
-        raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
-    d = np.empty(x1.shape[0])
-    out = ctypes.c_double()
-    for i in range(x1.shape[0]):
-        check(f(ptr(F), ptr(x1[i]), ptr(x2[i]), ctypes.byref(out)), what)
-        d[i] = out.value
+    """d[i] = f(F, x1[i], x2[i]) for every row, f called through addresses (a c_void_p
+    handle of the C function: no pointer object per row and call); the first failing row
+    is named in the error."""
+    Fa, a, b = matrix(F, (3, 3), "F"), points2(x1, "x1"), points2(x2, "x2")
+    same_rows(("x1", a), ("x2", b))
+    d = np.empty(a.shape[0])
+    pF, pa, pb, pd = addr(Fa), addr(a), addr(b), addr(d)
+    for i in range(a.shape[0]):
+        st = f(pF, pa + 24 * i, pb + 24 * i, pd + 8 * i)
+        if st:
+            check(st, f"{what}: correspondence {i}",
+                  (("F", Fa), ("x1", a[i:i + 1]), ("x2", b[i:i + 1])))
     return d
 
 
@@ -313,8 +333,7 @@ def symmetric_epipolar_distance(F: ArrayLike, x1: ArrayLike, x2: ArrayLike) -> N
 
 def _pair(x1: ArrayLike, x2: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x1, x2 = points2(x1, "x1"), points2(x2, "x2")
-    if x1.shape != x2.shape:
-        raise InvalidArgumentError("x1 and x2 must have the same number of points", 1)
+    same_rows(("x1", x1), ("x2", x2))
     return x1, x2
 
 
@@ -345,7 +364,8 @@ def fundamental_8pt(x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     """
     x1, x2 = _pair(x1, x2)
     F = np.empty(9)
-    check(_f8(x1.shape[0], ptr(x1), ptr(x2), ptr(F)), "fundamental_8pt")
+    check(_f8(x1.shape[0], ptr(x1), ptr(x2), ptr(F)), "fundamental_8pt", (("x1", x1), ("x2", x2)),
+          too_few("x1", x1.shape[0], 8, "the 8-point algorithm"))
     return F.reshape(3, 3)
 
 
@@ -372,9 +392,11 @@ def fundamental_7pt(x1: ArrayLike, x2: ArrayLike) -> list[NDArray[np.float64]]:
     """
     x1, x2 = _pair(x1, x2)
     if x1.shape[0] != 7:
-        raise InvalidArgumentError("fundamental_7pt needs exactly 7 correspondences", 1)
+        raise InvalidArgumentError(f"fundamental_7pt: x1: {x1.shape[0]} points, the 7-point "
+                                   "solver needs exactly 7", 1)
     F, n = np.empty(27), ctypes.c_int(0)
-    check(_f7(ptr(x1), ptr(x2), ptr(F), ctypes.byref(n)), "fundamental_7pt")
+    check(_f7(ptr(x1), ptr(x2), ptr(F), ctypes.byref(n)), "fundamental_7pt",
+          (("x1", x1), ("x2", x2)))
     return [F[9 * k:9 * k + 9].reshape(3, 3).copy() for k in range(n.value)]
 
 
@@ -407,5 +429,5 @@ def focal_lengths_from_fundamental(F: ArrayLike, pp1: ArrayLike,
     F, pp1, pp2 = matrix(F, (3, 3), "F"), vec(pp1, 2, "pp1"), vec(pp2, 2, "pp2")
     f1, f2 = ctypes.c_double(), ctypes.c_double()
     check(_focal(ptr(F), ptr(pp1), ptr(pp2), ctypes.byref(f1), ctypes.byref(f2)),
-          "focal_lengths_from_fundamental")
+          "focal_lengths_from_fundamental", (("F", F), ("pp1", pp1), ("pp2", pp2)))
     return f1.value, f2.value
