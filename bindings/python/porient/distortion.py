@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, NoConvergenceError, UnsupportedError, c_double_p,
-                   c_int, c_size, check, fn, ptr)
+                   c_int, c_size, check, field_ptr, fn, ptr)
 
 __all__ = [
     "Distortion", "MODELS", "distortion_nparams", "distort_points", "undistort_points",
@@ -252,7 +252,7 @@ def distortion_to_grid(d: Distortion, nx: int, ny: int, x0: float, y0: float, dx
     """
     s = d._struct()
     store = np.zeros(2 * int(nx) * int(ny))
-    g = _Grid(int(nx), int(ny), float(x0), float(y0), float(dx), float(dy), ptr(store))
+    g = _Grid(int(nx), int(ny), float(x0), float(y0), float(dx), float(dy), field_ptr(store))
     res = np.zeros(2)
     check(_to_grid(ctypes.byref(s), ctypes.byref(g), ptr(res)), "distortion_to_grid")
     return _grid_dict(g, store), res
@@ -284,7 +284,7 @@ def distortion_from_grid(grid: dict[str, Any], model: str, fx: float = 1.0, fy: 
     if store.size != 2 * nx * ny:
         raise InvalidArgumentError(f"grid d must have {2 * nx * ny} values, got {store.size}", 1)
     g = _Grid(nx, ny, float(grid["x0"]), float(grid["y0"]), float(grid["dx"]),
-              float(grid["dy"]), ptr(store))
+              float(grid["dy"]), field_ptr(store))
     n = distortion_nparams(model)
     out = Distortion(model, fx, fy, cx, cy, (0.0,) * n)
     s = out._struct()

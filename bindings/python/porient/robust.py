@@ -288,6 +288,12 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         - ``cap``: int, the cap on the samples in force (max_iterations or the automatic
           one);
         - ``confidence``: float, the confidence reached;
+        - ``sigma0``, ``covariance`` (`ransac_fundamental` and `ransac_dlt` only): the
+          first-order covariance of the linear estimate (8-point F, DLT) over the final
+          inliers at the returned model, for σ = 1 px (9×9 or 12×12, see
+          `porient.fundamental_covariance`, `porient.dlt_covariance`), and σ0, which then
+          estimates the noise in pixels (σ0² · covariance: the empirical covariance); None
+          when the inliers do not determine the model.
         - ``residuals``: ndarray of float, shape (n,), every observation's residual under
           the returned model, inlier or not, in the units of threshold (pixels): for F the
           Sampson distance, for E the Sampson distance under F = K1⁻ᵀ E K2⁻¹, for P the
@@ -296,7 +302,6 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
           infinity or on an epipole). ``rms`` is their root mean square over the inliers.
           The values of the tool's ``--residuals FILE``; porient.fundamental_residuals
           etc. compute them for any estimate.
-from .uncertainty import _robust_info
 
     Raises
     ------
@@ -322,10 +327,10 @@ from .uncertainty import _robust_info
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, degeneracy, quality, progress),
                 named, (7, "the 7-point solver"))
+    info.update(_robust_info("F", a, b, F, info["inliers"]))  # σ0, covariance
     model = F.reshape(3, 3)
     info["residuals"] = fundamental_residuals(model, a, b)
     return model, info
-from .uncertainty import _robust_info
 
 
 _c_ransac_e = fn("po_ransac_essential", ctypes.c_int, c_size, c_double_p, c_double_p,
@@ -499,10 +504,10 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, True, quality, progress),
                 named, (6, "the 6-point DLT"))
+    info.update(_robust_info("P", a, b, P, info["inliers"]))  # σ0, covariance
     model = P.reshape(3, 4)
     info["residuals"] = dlt_residuals(model, a, b)
     return model, info
-from .uncertainty import _robust_info
 
 
 def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: float = 1.0,
