@@ -16,6 +16,7 @@ public_tests = {
   'three_images' : 'three/test_three_images.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
+  'uncertain_tests' : 'geom/test_uncertain_tests.c',
   'camera' : 'geom/test_camera.c',
   'two_images' : 'two/test_two_images.c',
   'relative' : 'two/test_relative.c',

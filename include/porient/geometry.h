@@ -105,6 +105,68 @@ PO_API po_status po_conditioning2(size_t n, const double *x, double T[9]);
  */
 PO_API po_status po_conditioning3(size_t n, const double *X, double T[16]);
 
+/* ---- tests of relations between uncertain entities (Förstner 2000b, cited in DE §1) ---- */
+
+/*
+ * Each test takes two homogeneous entities with their covariances (row-major, of the
+ * vectors exactly as passed, in any scale: the statistic does not depend on it; NULL: the
+ * entity is certain) and writes the test statistic T = dᵀ Σdd⁻¹ d of the relation's
+ * independent constraints d, propagated to first order (Σdd = Ja Σaa Jaᵀ + Jb Σbb Jbᵀ).
+ * Under the hypothesis T is χ²-distributed with the degrees of freedom each function
+ * names; reject at significance α when T exceeds the χ² quantile 1 − α (α = 5%: 3.841 for
+ * 1 dof, 5.991 for 2). The covariances may be singular (a Euclidean point (u, v, 1) with
+ * its 2×2 covariance has diag(Σuv, 0), rank 2; a line l = a × b of two such points
+ * S(b)Σa S(b)ᵀ + S(a)Σb S(a)ᵀ), but not the reduced Σdd. Allocate nothing.
+ * returns PO_OK, PO_EINVAL (NULL entity or statistic; a covariance not symmetric to 1e-10
+ * relatively or with a negative eigenvalue below −1e-10 λmax; Σdd singular, its smallest
+ * eigenvalue ≤ 1e-12 of the bound ‖J‖²‖Σ‖ of what the covariances could give, e.g. both
+ * entities certain; a 3D line off the Plücker condition by more than 1e-8 ‖L‖²),
+ * PO_ENONFINITE (NaN/Inf in an entity or a covariance), PO_EDEGENERATE (a zero entity; the
+ * relation has no first-order test: the same 3D line twice). The statistic is untouched
+ * on error.
+ */
+
+/** Point x on line l in the plane: d = xᵀl, σd² = lᵀΣxx l + xᵀΣll x; χ², 1 dof. */
+PO_API po_status po_test_point_line2(const double x[3], const double cov_x[9], const double l[3],
+                                     const double cov_l[9], double *statistic);
+
+/** 3D point X on plane A: d = XᵀA, σd² = AᵀΣXX A + XᵀΣAA X; χ², 1 dof. */
+PO_API po_status po_test_point_plane(const double X[4], const double cov_X[16],
+                                     const double A[4], const double cov_A[16],
+                                     double *statistic);
+
+/**
+ * 3D point X on the Plücker line L (6×6 ΣLL): the plane d = X ∧ L = −B(L) X = Aᵀ(X) L̄
+ * (EN §2) vanishes. d has 4 entries but always lies in the pencil of planes through L (the
+ * column space of B(L)): its 2 coordinates in that pencil are tested; χ², 2 dof.
+ * The Plücker condition makes ΣLL of a valid line singular (rank ≤ 5; 4 for a unit line):
+ * the component of ΣLL along L̄, the normal of the Plücker quadric, moves L off the set of
+ * lines and is projected out (J := J (I − L̄L̄ᵀ/‖L‖²)), so ΣLL of rank 4, 5 or 6 gives the
+ * same test. L must satisfy the Plücker condition (|L1L4 + L2L5 + L3L6| ≤ 1e-8 ‖L‖²).
+ */
+PO_API po_status po_test_point_line3(const double X[4], const double cov_X[16],
+                                     const double L[6], const double cov_L[36],
+                                     double *statistic);
+
+/**
+ * Two Plücker lines L, M intersect (are coplanar): d = Lᵀ M̄ (EN §2), ∂d/∂L = M̄ᵀ,
+ * ∂d/∂M = L̄ᵀ, both projected onto the tangent spaces of the Plücker quadric as in
+ * po_test_point_line3; χ², 1 dof. Parallel lines intersect at infinity and pass.
+ * PO_EDEGENERATE for M ≅ L (the gradients vanish: no first-order test).
+ */
+PO_API po_status po_test_lines_intersect(const double L[6], const double cov_L[36],
+                                         const double M[6], const double cov_M[36],
+                                         double *statistic);
+
+/**
+ * Two 2D points identical: d = x × y (3 entries orthogonal to x and y), its 2 coordinates
+ * in the plane orthogonal to their mean direction x̂ ± ŷ; χ², 2 dof. For Euclidean points
+ * (u, 1), (v, 1) with 2×2 covariances this is (u − v)ᵀ(Σu + Σv)⁻¹(u − v) to first order.
+ */
+PO_API po_status po_test_points_equal2(const double x[3], const double cov_x[9],
+                                       const double y[3], const double cov_y[9],
+                                       double *statistic);
+
 #ifdef __cplusplus
 }
 #endif

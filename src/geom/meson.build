@@ -1,3 +1,4 @@
 # part geom (src/LAYERS): projective geometry of points, lines and planes (geometry.c), the
 # camera's calibration and rotation parameters (camera.c), the one conditioning (conditioning.c)
-geom_sources = files('geometry.c', 'camera.c', 'conditioning.c')
+# the tests of uncertain relations (uncertain_tests.c)
+geom_sources = files('geometry.c', 'camera.c', 'conditioning.c', 'uncertain_tests.c')

@@ -12,7 +12,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+           "relative", "three_images", "uncertain3"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 

@@ -21,9 +21,11 @@ from .robust import *  # noqa: F401,F403
 from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
 from .three_images import *  # noqa: F401,F403
+from .uncertain3 import *  # noqa: F401,F403
 from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
 from . import (_lib, camera, exchange, geometry, one_image, relative, robust, three_images,
                two_images)
+from . import uncertain3
 
 # the package's names: every module's own, and these (the form `__all__ += m.__all__` is the
 # one type checkers follow)
@@ -37,6 +39,7 @@ __all__ += robust.__all__
 __all__ += two_images.__all__
 __all__ += relative.__all__
 __all__ += three_images.__all__
+__all__ += uncertain3.__all__
 
 _version = _fn("po_version", _ctypes.c_char_p)
 
