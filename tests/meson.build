@@ -14,6 +14,7 @@ testutil = static_library('testutil', 'testutil.c',
 # users get); tests of internals link the static one.
 public_tests = {
   'three_images' : 'three/test_three_images.c',
+  'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'uncertain_tests' : 'geom/test_uncertain_tests.c',
@@ -53,6 +54,15 @@ foreach name, src : internal_tests
     link_with : testutil, dependencies : [porient_static_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
+
+# The long Monte Carlo runs (issue 14), not in the default run:
+#   meson test -C build --setup mc --suite mc
+add_test_setup('default', exclude_suites : ['mc'], is_default : true)
+add_test_setup('mc')
+test('trifocal_covariance_mc', executable('test_trifocal_covariance_mc',
+    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_MC_TRIALS=5000'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'mc', timeout : 600)
 
 # README's first example in C, built and run so it cannot rot (tests/python/test_readme.py
 # runs the Python one)

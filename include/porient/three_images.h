@@ -371,6 +371,58 @@ PO_API po_status po_trifocal_euclidean(size_t npts, const double *x1, const doub
                                        double R2[9], double X02[3], double R3[9],
                                        double X03[3]);
 
+/* ---- precision (issue 14; conventions of ../shared/UNCERTAINTY.md) ---- */
+
+/**
+ * Point transfer into image 3 (po_trifocal_transfer, EN (7) / DE (25)) with the 2×2
+ * covariance of the transferred point in pixels, to first order: Σx3 = J_T ΣTT J_Tᵀ +
+ * J_1 Σ11 J_1ᵀ + J_2 Σ22 J_2ᵀ with the exact Jacobians of po_trifocal_transfer (through
+ * the epipolar line of x1 and the line through x2 perpendicular to it).
+ * T, x1, x2 as po_trifocal_transfer (x1, x2 finite); cov_T: the 27×27 covariance of T as
+ * passed (scale and sign: a λ T has λ² ΣTT), e.g. from po_trifocal_optimal_covariance, or
+ * NULL (T certain); cov_x1, cov_x2: the 2×2 covariances of the pixel coordinates of x1,
+ * x2 (row-major), or NULL (certain). x3 out: the Euclidean pixel coordinates of the
+ * transferred point; cov_x3 out: its 2×2 covariance. Allocates nothing.
+ * returns PO_OK, PO_EINVAL (NULL T, x1, x2 or outputs; a covariance not symmetric or not
+ * positive semi-definite), PO_ENONFINITE, PO_EDEGENERATE (the codes of
+ * po_trifocal_transfer; x1, x2 or the transferred point at infinity). Outputs untouched
+ * on error.
+ */
+PO_API po_status po_trifocal_transfer_covariance(const double T[27], const double cov_T[729],
+                                                 const double x1[3], const double cov_x1[4],
+                                                 const double x2[3], const double cov_x2[4],
+                                                 double x3[2], double cov_x3[4]);
+
+/**
+ * Covariance of the maximum-likelihood tensor of po_trifocal_optimal from the normal
+ * equations of its bundle at P2, P3 (the cameras po_trifocal_optimal returns): each point
+ * X_i is re-estimated given the cameras (its ML position, as at the joint minimum), its
+ * 3×3 block eliminated (Schur complement), the 6 gauge freedoms of P1 = [I | 0]
+ * (H = [I 0; vᵀ λ], the scales of P2, P3) removed by the inner constraint (the inverse on
+ * their orthogonal complement), and the 24×24 camera covariance propagated to
+ * T = +T(I|0, P2, P3)/‖T‖, the tensor po_trifocal_optimal returns. cov_T (27×27) has rank
+ * 18 (the 18 dof of a consistent tensor; T itself and the 8 directions off the consistent
+ * tensors are in its null space), for the a-priori observation covariances: the empirical
+ * one is σ0² cov_T.
+ * x1, x2, x3: npts ≥ 7 triplets (npts×3, finite); cov1, cov2, cov3: the 2×2 covariances
+ * of the points of each image (npts×4, row-major), or NULL, and then sigma (pixels, > 0)
+ * applies to both coordinates of every point of that image.
+ * sigma0 out (may be NULL): √(Ω / (3 npts − 18)), Ω the weighted sum of the squared
+ * residuals (6 npts observations, 3 npts + 18 unknowns).
+ * Allocates nothing (about 40 KiB of stack), O(npts).
+ * returns PO_OK, PO_EINVAL (NULL; sigma ≤ 0 where a covariance is NULL; a point
+ * covariance not symmetric, not positive definite), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
+ * PO_EDEGENERATE (a point at infinity or projecting to infinity; the normal equations
+ * singular outside the gauge: the tensor is not determined by these points, e.g. too few
+ * or all on a plane with camera 1). Outputs untouched on error.
+ */
+PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
+                                                const double *x2, const double *x3,
+                                                const double *cov1, const double *cov2,
+                                                const double *cov3, double sigma,
+                                                const double P2[12], const double P3[12],
+                                                double cov_T[729], double *sigma0);
+
 #ifdef __cplusplus
 }
 #endif

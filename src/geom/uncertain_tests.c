@@ -16,7 +16,9 @@
 #include <string.h>
 
 #include "internal.h"
+#include "linalg.h"
 #include "porient/geometry.h"
+#include "uncertain.h"
 #define LA_N 3
 #include "small_tmpl.h"
 #define LA_N 4
@@ -45,28 +47,34 @@ static double maxabs(size_t n, const double *v)
     return m;
 }
 
-/* PO_OK for NULL (a certain entity) or a finite, symmetric, positive semi-definite n×n C */
-static po_status check_cov(int n, const double *C)
+po_status poi_check_cov(int n, const double *C)
 {
-    double S[36], w[6], V[36], m;
+    double S[36], w[POI_MAXN], V[36], m;
     int i, j;
     if (!C)
         return PO_OK;
+    if (n < 1 || n > POI_MAXN)
+        return PO_EINVAL;
     if (!poi_finite(C, (size_t)(n * n)))
         return PO_ENONFINITE;
     m = maxabs((size_t)(n * n), C);
     for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) {
+        for (j = 0; j < n; j++)
             if (fabs(C[n * i + j] - C[n * j + i]) > SYM_TOL * m)
                 return PO_EINVAL;
-            S[n * i + j] = 0.5 * (C[n * i + j] + C[n * j + i]);
-        }
-    if (n == 3)
-        poi_jacobi_3(S, NULL, 1e-32, 30, w, V);
-    else if (n == 4)
-        poi_jacobi_4(S, NULL, 1e-32, 30, w, V);
-    else
-        poi_jacobi_6(S, NULL, 1e-32, 30, w, V);
+    if (n == 3 || n == 4 || n == 6) {
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++)
+                S[n * i + j] = 0.5 * (C[n * i + j] + C[n * j + i]);
+        if (n == 3)
+            poi_jacobi_3(S, NULL, 1e-32, 30, w, V);
+        else if (n == 4)
+            poi_jacobi_4(S, NULL, 1e-32, 30, w, V);
+        else
+            poi_jacobi_6(S, NULL, 1e-32, 30, w, V);
+    } else if (poi_eig_sym(n, C, w, NULL) != PO_OK) {
+        return PO_EINVAL;
+    }
     if (w[0] < -PSD_TOL * fmax(w[n - 1], 0.0) || !(w[n - 1] >= 0.0))
         return PO_EINVAL;
     return PO_OK;
@@ -124,7 +132,7 @@ static po_status check_pair(int na, const double *a, const double *ca, int nb, c
         return PO_EINVAL;
     if (!poi_finite(a, (size_t)na) || !poi_finite(b, (size_t)nb))
         return PO_ENONFINITE;
-    if ((st = check_cov(na, ca)) != PO_OK || (st = check_cov(nb, cb)) != PO_OK)
+    if ((st = poi_check_cov(na, ca)) != PO_OK || (st = poi_check_cov(nb, cb)) != PO_OK)
         return st;
     if (!(poi_norm(a, (size_t)na) > 0.0) || !(poi_norm(b, (size_t)nb) > 0.0))
         return PO_EDEGENERATE;

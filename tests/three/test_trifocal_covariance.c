@@ -1,0 +1,487 @@
+/*
+ * Covariances of three-image results (three/trifocal_covariance.c): the analytic
+ * propagation against numerical Jacobians of the public functions themselves (central
+ * differences of po_trifocal_transfer; of po_trifocal_optimal over every observation), and
+ * Monte Carlo at σ = 0.5 px (../shared/UNCERTAINTY.md): the mean squared Mahalanobis
+ * distance of the estimates from the truth over the rank, and the mean σ0².
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "porient.h"
+#include "testutil.h"
+
+#define SIG 0.5
+
+
+typedef struct scene {
+    double P[3][12];
+} scene;
+
+/* three cameras at distance ~10 from the box around (0, 0, 10); base: the spread of
+ * their centres (2: well conditioned; small: a short base) */
+static void make_scene_k(tu_rng *r, double base, int pixels, scene *s)
+{
+    const double target[3] = {0.0, 0.0, 10.0};
+    int k, i;
+    for (k = 0; k < 3; k++) {
+        double K[9], R[9], X0[3], tg[3];
+        for (i = 0; i < 3; i++) {
+            X0[i] = tu_uniform(r, -base, base);
+            tg[i] = target[i] + tu_uniform(r, -0.5, 0.5);
+        }
+        tu_random_K(r, K);
+        if (!pixels) { /* normalised image coordinates: T is then well scaled */
+            memset(K, 0, sizeof K);
+            K[0] = K[4] = K[8] = 1.0;
+        }
+        tu_look_at(X0, tg, tu_uniform(r, -0.3, 0.3), R);
+        tu_compose(K, R, X0, s->P[k]);
+    }
+}
+
+static void make_scene(tu_rng *r, double base, scene *s)
+{
+    make_scene_k(r, base, 1, s);
+}
+
+/*
+ * The tensor in Hartley-conditioned coordinates of the images (x̃_k = A_k x_k from the
+ * points x_k, n×3, w = 1), T̃_ijk = Σ (A1⁻¹)_{i'i} A2_{jj'} A3_{kk'} T_{i'j'k'}, unit:
+ * J (27×27) the Jacobian of T ↦ T̃/‖T̃‖ at T. In pixels the entries of T differ by orders
+ * of magnitude and a rank-18 pseudo-inverse of its covariance is not computable; the
+ * Mahalanobis distance of a d in the range of Σ is the same in either coordinates.
+ */
+static void conditioning_jacobian(size_t n, const double *const x[3], const double T[27],
+                                  double J[729])
+{
+    double A[3][9], Ai1[9], M[729], Tc[27], nt;
+    size_t i;
+    int k, a, b;
+    for (k = 0; k < 3; k++) {
+        double cx = 0, cy = 0, d = 0, sc;
+        for (i = 0; i < n; i++) {
+            cx += x[k][3 * i] / (double)n;
+            cy += x[k][3 * i + 1] / (double)n;
+        }
+        for (i = 0; i < n; i++)
+            d += (pow(x[k][3 * i] - cx, 2) + pow(x[k][3 * i + 1] - cy, 2)) / (double)n;
+        sc = sqrt(2.0 / d);
+        memset(A[k], 0, sizeof A[k]);
+        A[k][0] = A[k][4] = sc;
+        A[k][2] = -sc * cx;
+        A[k][5] = -sc * cy;
+        A[k][8] = 1.0;
+    }
+    tu_inv3(A[0], Ai1);
+    for (a = 0; a < 27; a++)
+        for (b = 0; b < 27; b++) {
+            int ii = a / 9, jj = (a / 3) % 3, kk = a % 3;
+            int i2 = b / 9, j2 = (b / 3) % 3, k2 = b % 3;
+            M[27 * a + b] = Ai1[3 * i2 + ii] * A[1][3 * jj + j2] * A[2][3 * kk + k2];
+        }
+    for (a = 0; a < 27; a++) {
+        Tc[a] = 0.0;
+        for (b = 0; b < 27; b++)
+            Tc[a] += M[27 * a + b] * T[b];
+    }
+    nt = 0.0;
+    for (a = 0; a < 27; a++)
+        nt += Tc[a] * Tc[a];
+    nt = sqrt(nt);
+    for (a = 0; a < 27; a++)
+        Tc[a] /= nt;
+    for (b = 0; b < 27; b++) {
+        double tj = 0.0;
+        for (a = 0; a < 27; a++)
+            tj += Tc[a] * M[27 * a + b];
+        for (a = 0; a < 27; a++)
+            J[27 * a + b] = (M[27 * a + b] - Tc[a] * tj) / nt;
+    }
+}
+
+static void points(tu_rng *r, size_t n, double *X)
+{
+    const double c[3] = {0.0, 0.0, 10.0}, h[3] = {3.0, 3.0, 2.0};
+    tu_random_points(r, n, c, h, X);
+}
+
+static void unit_aligned(double *T, const double *ref)
+{
+    double n = 0.0, d = 0.0;
+    int i;
+    for (i = 0; i < 27; i++) {
+        n += T[i] * T[i];
+        d += T[i] * ref[i];
+    }
+    n = sqrt(n) * (d < 0.0 ? -1.0 : 1.0);
+    for (i = 0; i < 27; i++)
+        T[i] /= n;
+}
+
+/* dᵀ Σ⁺ d with the pseudo-inverse of rank `rank` (the test's own SVD) */
+static double mahalanobis(int n, const double *C, const double *d, int rank)
+{
+    double s[27], Vt[27 * 27], m = 0.0;
+    int k, i;
+    tu_svd((size_t)n, n, C, s, Vt);
+    for (k = 0; k < rank; k++) {
+        double p = 0.0;
+        for (i = 0; i < n; i++)
+            p += Vt[n * k + i] * d[i];
+        m += p * p / s[k];
+    }
+    return m;
+}
+
+static double max_abs(const double *v, int n)
+{
+    double m = 0.0;
+    int i;
+    for (i = 0; i < n; i++)
+        m = fmax(m, fabs(v[i]));
+    return m;
+}
+
+/* C = J Σ Jᵀ (J m×n, n ≤ 60) */
+static void propagate(int m, int n, const double *J, const double *S, double *C)
+{
+    double *JS = malloc(sizeof(double) * (size_t)(m * n));
+    int a, b, i;
+    for (a = 0; a < m; a++)
+        for (i = 0; i < n; i++) {
+            double s = 0.0;
+            for (b = 0; b < n; b++)
+                s += J[n * a + b] * S[n * b + i];
+            JS[n * a + i] = s;
+        }
+    for (a = 0; a < m; a++)
+        for (b = 0; b < m; b++) {
+            double s = 0.0;
+            for (i = 0; i < n; i++)
+                s += JS[n * a + i] * J[n * b + i];
+            C[m * a + b] = s;
+        }
+    free(JS);
+}
+
+/* ---- transfer ---- */
+
+static void transfer_matches_numerical(void **state)
+{
+    tu_rng r;
+    scene s;
+    int trial;
+    (void)state;
+    tu_seed(&r, 1431);
+    for (trial = 0; trial < 10; trial++) {
+        double X[4], T[27], x1[3], x2[3], x3[2], CT[729], A[27 * 27], C1[4], C2[4], Cx[4];
+        double J[2 * 31], Sall[31 * 31], Cn[4], ref[3];
+        int i, j, m;
+        make_scene_k(&r, 2.0, 0, &s);
+        points(&r, 1, X);
+        assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], s.P[2], T), PO_OK);
+        unit_aligned(T, T);
+        tu_project(s.P[0], 1, X, 0.0, &r, x1);
+        tu_project(s.P[1], 1, X, 0.0, &r, x2);
+        for (i = 0; i < 27 * 27; i++)
+            A[i] = 1e-5 * tu_gauss(&r);
+        for (i = 0; i < 27; i++)
+            for (j = 0; j < 27; j++) {
+                int k;
+                CT[27 * i + j] = 0.0;
+                for (k = 0; k < 27; k++)
+                    CT[27 * i + j] += A[27 * i + k] * A[27 * j + k];
+            }
+        C1[0] = 3e-7; C1[1] = C1[2] = 1e-7; C1[3] = 2e-7; /* (0.5 px)² at c = 1000 */
+        C2[0] = 2.5e-7; C2[1] = C2[2] = -0.5e-7; C2[3] = 4e-7;
+        assert_int_equal(po_trifocal_transfer_covariance(T, CT, x1, C1, x2, C2, x3, Cx), PO_OK);
+        assert_int_equal(po_trifocal_transfer(T, x1, x2, ref), PO_OK);
+        assert_near(x3[0], ref[0], 1e-12 * fabs(ref[0]) + 1e-12);
+        assert_near(x3[1], ref[1], 1e-12 * fabs(ref[1]) + 1e-12);
+        /* central differences of po_trifocal_transfer over T and the pixel coordinates */
+        for (m = 0; m < 31; m++) {
+            double Tp[27], Tm[27], ap[3], am[3], bp[3], bm[3], yp[3], ym[3], h;
+            memcpy(Tp, T, sizeof T); memcpy(Tm, T, sizeof T);
+            memcpy(ap, x1, sizeof ap); memcpy(am, x1, sizeof am);
+            memcpy(bp, x2, sizeof bp); memcpy(bm, x2, sizeof bm);
+            if (m < 27) {
+                h = 1e-6;
+                Tp[m] += h; Tm[m] -= h;
+            } else if (m < 29) {
+                h = 1e-6;
+                ap[m - 27] += h; am[m - 27] -= h;
+            } else {
+                h = 1e-6;
+                bp[m - 29] += h; bm[m - 29] -= h;
+            }
+            assert_int_equal(po_trifocal_transfer(Tp, ap, bp, yp), PO_OK);
+            assert_int_equal(po_trifocal_transfer(Tm, am, bm, ym), PO_OK);
+            J[m] = (yp[0] - ym[0]) / (2 * h);
+            J[31 + m] = (yp[1] - ym[1]) / (2 * h);
+        }
+        memset(Sall, 0, sizeof Sall);
+        for (i = 0; i < 27; i++)
+            for (j = 0; j < 27; j++)
+                Sall[31 * i + j] = CT[27 * i + j];
+        for (i = 0; i < 2; i++)
+            for (j = 0; j < 2; j++) {
+                Sall[31 * (27 + i) + 27 + j] = C1[2 * i + j];
+                Sall[31 * (29 + i) + 29 + j] = C2[2 * i + j];
+            }
+        propagate(2, 31, J, Sall, Cn);
+        for (i = 0; i < 4; i++)
+            assert_near(Cx[i], Cn[i], 1e-6 * max_abs(Cn, 4));
+    }
+}
+
+/* ---- the optimal tensor ---- */
+
+typedef struct mc_result {
+    double maha_T, maha_x3, sigma0_sq;
+    int runs;
+} mc_result;
+
+/* n points of a scene, σ noise in all images, N trials of po_trifocal_optimal with its
+ * covariance; a held-out point transferred with the tensor's and its points' covariances */
+static mc_result monte_carlo(unsigned long long seed, double base, size_t n, int N)
+{
+    tu_rng r;
+    scene s;
+    double *X = malloc(sizeof(double) * 4 * (n + 1)), *x[3], Ttrue[27], xh[3][3];
+    mc_result out = {0.0, 0.0, 0.0, 0};
+    int k, t;
+    tu_seed(&r, seed);
+    make_scene(&r, base, &s);
+    points(&r, n + 1, X);
+    assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], s.P[2], Ttrue), PO_OK);
+    unit_aligned(Ttrue, Ttrue);
+    for (k = 0; k < 3; k++) {
+        x[k] = malloc(sizeof(double) * 3 * n);
+        tu_project(s.P[k], 1, X + 4 * n, 0.0, &r, xh[k]);
+    }
+    for (t = 0; t < N; t++) {
+        double T[27], P2[12], P3[12], CT[729], s0, d[27], y1[3], y2[3], x3[2], C3[4], e[2];
+        double Cp[4] = {SIG * SIG, 0.0, 0.0, SIG * SIG};
+        int i;
+        for (k = 0; k < 3; k++)
+            tu_project(s.P[k], n, X, SIG, &r, x[k]);
+        if (po_trifocal_optimal(n, x[0], x[1], x[2], T, P2, P3, NULL) != PO_OK)
+            continue;
+        assert_int_equal(po_trifocal_optimal_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL,
+                                                        SIG, P2, P3, CT, &s0), PO_OK);
+        unit_aligned(T, Ttrue);
+        for (i = 0; i < 27; i++)
+            d[i] = T[i] - Ttrue[i];
+        {
+            double Jc[729], Cc[729], dc[27];
+            const double *xc[3];
+            int a, b;
+            xc[0] = x[0]; xc[1] = x[1]; xc[2] = x[2];
+            conditioning_jacobian(n, xc, T, Jc);
+            propagate(27, 27, Jc, CT, Cc);
+            for (a = 0; a < 27; a++) {
+                dc[a] = 0.0;
+                for (b = 0; b < 27; b++)
+                    dc[a] += Jc[27 * a + b] * d[b];
+            }
+            out.maha_T += mahalanobis(27, Cc, dc, 18);
+        }
+        out.sigma0_sq += s0 * s0;
+        for (i = 0; i < 2; i++) {
+            y1[i] = xh[0][i] + SIG * tu_gauss(&r);
+            y2[i] = xh[1][i] + SIG * tu_gauss(&r);
+        }
+        y1[2] = y2[2] = 1.0;
+        /* cov_T is of T as returned (unit, sign of po_trifocal_optimal): unit_aligned only
+         * flipped its sign, which leaves cov_T as it is */
+        assert_int_equal(po_trifocal_transfer_covariance(T, CT, y1, Cp, y2, Cp, x3, C3), PO_OK);
+        e[0] = x3[0] - xh[2][0];
+        e[1] = x3[1] - xh[2][1];
+        {
+            double det = C3[0] * C3[3] - C3[1] * C3[2];
+            out.maha_x3 += (C3[3] * e[0] * e[0] - 2 * C3[1] * e[0] * e[1] + C3[0] * e[1] * e[1]) /
+                           det;
+        }
+        out.runs++;
+    }
+    out.maha_T /= 18.0 * out.runs;
+    out.maha_x3 /= 2.0 * out.runs;
+    out.sigma0_sq /= out.runs;
+    for (k = 0; k < 3; k++)
+        free(x[k]);
+    free(X);
+    return out;
+}
+
+/* the long runs of the meson suite mc (-DPO_MC_TRIALS=5000) */
+#ifndef PO_MC_TRIALS
+#define PO_MC_TRIALS 1000
+#endif
+
+static void optimal_monte_carlo(void **state)
+{
+    mc_result good = monte_carlo(1432, 2.0, 30, PO_MC_TRIALS);
+    mc_result weak = monte_carlo(1433, 0.4, 9, PO_MC_TRIALS);
+    (void)state;
+    print_message("optimal, 30 points, base 2: %d runs, mean d²/18 = %.3f (T), d²/2 = %.3f "
+                  "(transfer), mean σ0² = %.4f\n", good.runs, good.maha_T, good.maha_x3,
+                  good.sigma0_sq);
+    print_message("optimal, 9 points, base 0.4 (weak): %d runs, mean d²/18 = %.3f (T), "
+                  "d²/2 = %.3f (transfer), mean σ0² = %.4f\n", weak.runs, weak.maha_T,
+                  weak.maha_x3, weak.sigma0_sq);
+    assert_true(good.runs >= PO_MC_TRIALS - PO_MC_TRIALS / 100);
+    assert_true(good.maha_T >= 0.9 && good.maha_T <= 1.1);
+    assert_true(good.maha_x3 >= 0.9 && good.maha_x3 <= 1.1);
+    assert_true(fabs(good.sigma0_sq - 1.0) <= 0.03);
+}
+
+/* exact data: the covariance equals σ² J Jᵀ with J the numerical Jacobian of
+ * po_trifocal_optimal over its 6n observations (the first-order covariance of the ML
+ * estimate is that propagation); also rank 18 */
+static void optimal_matches_numerical(void **state)
+{
+    enum { n = 10 };
+    tu_rng r;
+    scene s;
+    double X[4 * n], x[3][3 * n], T[27], P2[12], P3[12], CT[729], J[27 * 6 * n], Cn[729];
+    double sv[27], Vt[27 * 27], s0, S[6 * n * 6 * n], Jc[729], Cc[729], Cnc[729];
+    int k, i, c, m;
+    (void)state;
+    tu_seed(&r, 1434);
+    make_scene(&r, 2.0, &s);
+    points(&r, n, X);
+    for (k = 0; k < 3; k++)
+        tu_project(s.P[k], n, X, 0.0, &r, x[k]);
+    assert_int_equal(po_trifocal_optimal(n, x[0], x[1], x[2], T, P2, P3, NULL), PO_OK);
+    assert_int_equal(po_trifocal_optimal_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_OK);
+    assert_true(s0 < 1e-6);
+    {
+        const double *xc[3];
+        xc[0] = x[0]; xc[1] = x[1]; xc[2] = x[2];
+        conditioning_jacobian(n, xc, T, Jc);
+    }
+    propagate(27, 27, Jc, CT, Cc);
+    tu_svd(27, 27, Cc, sv, Vt);
+    print_message("conditioned cov_T: σ1 %.3e σ18 %.3e σ19 %.3e\n", sv[0], sv[17], sv[18]);
+    assert_true(sv[17] > 1e-6 * sv[0]);
+    assert_true(sv[18] < 1e-8 * sv[0]); /* the rounding of the pixel-scale computation */
+    for (m = 0; m < 6 * n; m++) {
+        double Tp[27], Tm[27], h = 1e-4;
+        k = m / (2 * n);
+        i = (m % (2 * n)) / 2;
+        c = m % 2;
+        x[k][3 * i + c] += h;
+        assert_int_equal(po_trifocal_optimal(n, x[0], x[1], x[2], Tp, NULL, NULL, NULL), PO_OK);
+        x[k][3 * i + c] -= 2 * h;
+        assert_int_equal(po_trifocal_optimal(n, x[0], x[1], x[2], Tm, NULL, NULL, NULL), PO_OK);
+        x[k][3 * i + c] += h;
+        unit_aligned(Tp, T);
+        unit_aligned(Tm, T);
+        for (c = 0; c < 27; c++)
+            J[6 * n * c + m] = (Tp[c] - Tm[c]) / (2 * h);
+    }
+    memset(S, 0, sizeof S);
+    for (m = 0; m < 6 * n; m++)
+        S[(6 * n + 1) * m] = SIG * SIG;
+    propagate(27, 6 * n, J, S, Cn);
+    propagate(27, 27, Jc, Cn, Cnc);
+    {
+        double err = 0.0, ref = max_abs(Cnc, 729);
+        for (i = 0; i < 729; i++)
+            err = fmax(err, fabs(Cc[i] - Cnc[i]));
+        print_message("optimal covariance vs numerical propagation: max |Δ| / max |Σ| = %.2e\n",
+                      err / ref);
+        /* measured 1.5e-4, the same for steps 1e-2…1e-4 px: the stopping rule of
+         * po_trifocal_optimal (relative decrease 1e-12) leaves a fixed fraction of its
+         * start's error in each perturbed estimate; the Monte Carlo checks the rest */
+        assert_true(err <= 1e-3 * ref);
+    }
+}
+
+static void bad_input(void **state)
+{
+    tu_rng r;
+    scene s;
+    double X[4 * 8], x[3][3 * 8], T[27], P2[12], P3[12], CT[729], s0 = 7.0, x3[2], C3[4];
+    double C[4] = {0.25, 0, 0, 0.25}, bad[4] = {0.25, 0.1, 0, 0.25}, cov[4 * 8], CTbad[729];
+    int k;
+    (void)state;
+    tu_seed(&r, 1435);
+    make_scene(&r, 2.0, &s);
+    points(&r, 8, X);
+    for (k = 0; k < 3; k++)
+        tu_project(s.P[k], 8, X, 0.0, &r, x[k]);
+    assert_int_equal(po_trifocal_optimal(8, x[0], x[1], x[2], T, P2, P3, NULL), PO_OK);
+    /* transfer */
+    assert_int_equal(po_trifocal_transfer_covariance(NULL, NULL, x[0], C, x[1], C, x3, C3),
+                     PO_EINVAL);
+    assert_int_equal(po_trifocal_transfer_covariance(T, NULL, x[0], C, x[1], C, x3, NULL),
+                     PO_EINVAL);
+    assert_int_equal(po_trifocal_transfer_covariance(T, NULL, x[0], bad, x[1], C, x3, C3),
+                     PO_EINVAL);
+    bad[1] = 0.0; bad[0] = -0.25;
+    assert_int_equal(po_trifocal_transfer_covariance(T, NULL, x[0], bad, x[1], C, x3, C3),
+                     PO_EINVAL);
+    bad[0] = NAN;
+    assert_int_equal(po_trifocal_transfer_covariance(T, NULL, x[0], bad, x[1], C, x3, C3),
+                     PO_ENONFINITE);
+    memset(CTbad, 0, sizeof CTbad);
+    CTbad[0] = -1.0;
+    assert_int_equal(po_trifocal_transfer_covariance(T, CTbad, x[0], C, x[1], C, x3, C3),
+                     PO_EINVAL);
+    {
+        double inf[3] = {1, 2, 0};
+        assert_int_equal(po_trifocal_transfer_covariance(T, NULL, inf, C, x[1], C, x3, C3),
+                         PO_EDEGENERATE);
+    }
+    /* optimal */
+    assert_int_equal(po_trifocal_optimal_covariance(8, NULL, x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_EINVAL);
+    assert_int_equal(po_trifocal_optimal_covariance(6, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_ETOOFEW);
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, 0.0,
+                                                    P2, P3, CT, &s0), PO_EINVAL);
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, NAN,
+                                                    P2, P3, CT, &s0), PO_ENONFINITE);
+    for (k = 0; k < 8; k++)
+        memcpy(cov + 4 * k, C, sizeof C);
+    cov[4 * 3 + 1] = 0.2; /* not symmetric */
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], cov, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_EINVAL);
+    cov[4 * 3 + 1] = 0.0;
+    cov[4 * 3 + 3] = 0.0; /* singular: no weight */
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], cov, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_EINVAL);
+    cov[4 * 3 + 3] = NAN;
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], cov, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_ENONFINITE);
+    x[1][5] = 0.0; /* a point at infinity */
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_EDEGENERATE);
+    x[1][5] = 1.0;
+    P3[7] = INFINITY;
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_ENONFINITE);
+    /* all points on one plane: the cameras (and T) are not determined by the points */
+    for (k = 0; k < 8; k++)
+        X[4 * k + 2] = 10.0;
+    for (k = 0; k < 3; k++)
+        tu_project(s.P[k], 8, X, 0.0, &r, x[k]);
+    P3[7] = 0.1;
+    assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                    P2, P3, CT, &s0), PO_EDEGENERATE);
+    assert_true(s0 == 7.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(transfer_matches_numerical),
+        cmocka_unit_test(optimal_matches_numerical),
+        cmocka_unit_test(optimal_monte_carlo),
+        cmocka_unit_test(bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
