@@ -15,6 +15,7 @@ testutil = static_library('testutil', 'testutil.c',
 public_tests = {
   'three_images' : 'three/test_three_images.c',
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
+  'segments_vce' : 'three/test_segments_vce.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'uncertain_tests' : 'geom/test_uncertain_tests.c',

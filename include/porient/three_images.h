@@ -423,6 +423,29 @@ PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
                                                 const double P2[12], const double P3[12],
                                                 double cov_T[729], double *sigma0);
 
+/**
+ * po_trifocal_optimal_segments with the weights of points and segments estimated from the
+ * data (variance components, Förstner 1979 / Koch): after the minimum with one σ, the
+ * variance factor of each group is σ̂g² = Ωg / rg (its squared residuals in pixels² over
+ * its share of the redundancy: 3 a point, 2 a segment, less the 18 camera unknowns in
+ * proportion), the segments' residuals are weighted by σ̂p² / σ̂s² (bounded to
+ * [1e-4, 1e4]) and the bundle minimised again from the current tensor, until the weight
+ * changes by less than 0.1% (at most 10 times). The minimum is then the maximum-likelihood
+ * one for a σ of the points and another of the segments' end points.
+ * factors out: σ̂p², σ̂s² (pixels², the variance factors of an a-priori σ of 1 px); with
+ * npts = 0 or nseg = 0 both are the one factor cost / (3 npts + 2 nseg − 18).
+ * rms out (may be NULL): as po_trifocal_optimal_segments, of the weighted residuals.
+ * Measured on Corridor 0–2 with the 20 seeded choices of ten points of the tests and all
+ * 69 segments: see tests/three/test_segments_vce.c.
+ * Allocation and codes as po_trifocal_optimal_segments; PO_EINVAL also for factors NULL.
+ */
+PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
+                                                  const double *x2, const double *x3,
+                                                  size_t nseg, const double *s1,
+                                                  const double *s2, const double *s3,
+                                                  double T[27], double P2[12], double P3[12],
+                                                  double *rms, double factors[2]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -40,6 +40,8 @@ typedef struct ml_problem {
     const double *x[3]; /* measured points, n×3, pixels */
     const double *s[3]; /* measured segments, m×4 (xa, ya, xb, yb), pixels */
     poi_cond2 c[3];      /* the conditioning of each image (conditioning.h) */
+    double wl;           /* √ of the segments' weight relative to the points (variance
+                          * components, three/segments_vce.c); 1: one σ for all */
 } ml_problem;
 
 #define NL 8 /* doubles per 3D line: two orthonormal 4-vectors A, B spanning it */
@@ -234,7 +236,7 @@ static int line_linearise(const ml_problem *pb, const double P[NC], const double
         h = hypot(l[0], l[1]);
         if (!(h > 0.0))
             return 0; /* the line through the centre of camera k */
-        f = 1.0 / (h * pb->c[k].s);
+        f = pb->wl / (h * pb->c[k].s);
         for (e = 0; e < 2; e++) {
             double z[3], d, u[3], ga[3], gb[3];
             seg_end(pb, k, j, e, z);
@@ -776,7 +778,8 @@ static int line_start(const ml_problem *pb, const double P[NC], size_t j, double
  * current and the trial state. Outputs written only on success; cost in pixels².
  */
 static po_status optimal_from(const ml_problem *pb, const double T0[27], double *mem,
-                              double T[27], double P2[12], double P3[12], double *cost_out)
+                              double T[27], double P2[12], double P3[12], double *cost_out,
+                              double *cost_lines)
 {
     double Q2[12], Q3[12], P[NC], Tn[27], cost, nt, dot;
     double *X = mem, *Xn = mem + 3 * pb->n + NL * pb->m;
@@ -798,6 +801,9 @@ static po_status optimal_from(const ml_problem *pb, const double T0[27], double 
     st = bundle(pb, P, &X, &Xn, &cost);
     if (st != PO_OK)
         return st;
+    if (cost_lines) /* the segments' share of the cost, unweighted (pixels²) */
+        for (*cost_lines = 0.0, i = 0; i < pb->m; i++)
+            *cost_lines += line_cost(pb, P, X + 3 * pb->n + NL * i, i) / (pb->wl * pb->wl);
     /* back to pixels: P_k = C_k⁻¹ P̃_k diag(C_1, 1), P1 = [I | 0] again */
     condition_camera(&pb->c[1], &pb->c[0], P, 1, Q2);
     condition_camera(&pb->c[2], &pb->c[0], P + 12, 1, Q3);
@@ -887,6 +893,7 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
         return PO_EUNSUPPORTED;
     pb.n = npts;
     pb.m = 0;
+    pb.wl = 1.0;
     pb.x[0] = x1;
     pb.x[1] = x2;
     pb.x[2] = x3;
@@ -906,7 +913,7 @@ po_status po_trifocal_optimal(size_t npts, const double *x1, const double *x2,
         return PO_ENOMEM;
     Tr = mem + 6 * npts;
     Q = Tr + 27;
-    st = optimal_from(&pb, T0, mem, Tr, Q, Q + 12, &cost);
+    st = optimal_from(&pb, T0, mem, Tr, Q, Q + 12, &cost, NULL);
     if (st != PO_OK) {
         poi_free(mem);
         return st;
@@ -963,10 +970,18 @@ static po_status check_segments(size_t n, const double *const x[3], size_t m,
     return PO_OK;
 }
 
-po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const double *x2,
-                                       const double *x3, size_t nseg, const double *s1,
-                                       const double *s2, const double *s3, double T[27],
-                                       double P2[12], double P3[12], double *rms)
+/* the variance component iterations of po_trifocal_optimal_segments_vce: at most VCE_ITER
+ * re-weighted minima, stopped when the weight changes by less than VCE_TOL relatively; the
+ * weight bounded to [1/VCE_MAX, VCE_MAX] (a group whose residuals vanish, e.g. exact data,
+ * must not take all the weight) */
+#define VCE_ITER 10
+#define VCE_TOL 1e-3
+#define VCE_MAX 1e4
+
+static po_status optimal_segments(size_t npts, const double *x1, const double *x2,
+                                  const double *x3, size_t nseg, const double *s1,
+                                  const double *s2, const double *s3, double T[27],
+                                  double P2[12], double P3[12], double *rms, double factors[2])
 {
     ml_problem pb, pp;
     double *mem, *l, *T0, *Ta, *Pa, *Tb, *Pb, ca = HUGE_VAL, cb = HUGE_VAL;
@@ -986,6 +1001,7 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
         return PO_EUNSUPPORTED;
     pb.n = npts;
     pb.m = nseg;
+    pb.wl = 1.0;
     for (k = 0; k < 3; k++)
         if (poi_cond2_segments(npts, pb.x[k], nseg, pb.s[k], &pb.c[k]) != PO_OK)
             return PO_EDEGENERATE;
@@ -1014,7 +1030,7 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
     st = po_trifocal_algebraic(npts, x1, x2, x3, nseg, nseg ? l : NULL,
                                nseg ? l + 3 * nseg : NULL, nseg ? l + 6 * nseg : NULL, T0);
     if (st == PO_OK)
-        st = optimal_from(&pb, T0, mem, Ta, Pa, Pa + 12, &ca);
+        st = optimal_from(&pb, T0, mem, Ta, Pa, Pa + 12, &ca, NULL);
     /*
      * A second start where the points allow one (npts ≥ 7): the ML tensor of the points
      * alone (exactly po_trifocal_optimal), then the bundle with the segments from it; the
@@ -1031,8 +1047,8 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
             if (poi_cond2_points(npts, pp.x[k], 0, &pp.c[k]) != PO_OK)
                 break;
         if (k == 3 && po_trifocal_algebraic(npts, x1, x2, x3, 0, NULL, NULL, NULL, Tb) == PO_OK &&
-            optimal_from(&pp, Tb, mem, Tb, NULL, NULL, &cb) == PO_OK &&
-            optimal_from(&pb, Tb, mem, Tb, Pb, Pb + 12, &cb) == PO_OK && !(cb >= ca)) {
+            optimal_from(&pp, Tb, mem, Tb, NULL, NULL, &cb, NULL) == PO_OK &&
+            optimal_from(&pb, Tb, mem, Tb, Pb, Pb + 12, &cb, NULL) == PO_OK && !(cb >= ca)) {
             double dot = 0.0;
             for (k = 0; k < 27; k++)
                 dot += Tb[k] * T0[k];
@@ -1057,6 +1073,45 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
             homography_rms(npts, x1, x3) <= 1.5 * sigma)
             st = PO_EDEGENERATE;
     }
+    /*
+     * Variance components (Förstner 1979; Koch 1999, §3.6): the variance factor of each
+     * group, σ̂g² = Ωg / rg, its squared residuals over its share of the redundancy, and
+     * the segments reweighted by σ̂p² / σ̂s² until the weight settles. The redundancy of a
+     * group: its observations less its own unknowns (points 6 − 3, segments 6 − 4 each),
+     * less its share of the 18 camera unknowns in proportion (Förstner's approximation of
+     * the redundancy numbers, exact when the groups determine the cameras equally well).
+     * Each step re-minimises from the current tensor (its cameras, points and lines anew).
+     * After the test of a rotation-only camera above, which takes the one-σ minimum.
+     */
+    if (st == PO_OK && factors && npts > 0 && nseg > 0) {
+        double raw_p = 3.0 * (double)npts, raw_s = 2.0 * (double)nseg, keep, rp, rs;
+        double sp2 = 1.0, ss2 = 1.0, Tv[27], Pv[NC], cv, cl;
+        int it;
+        keep = 1.0 - 18.0 / (raw_p + raw_s);
+        rp = raw_p * keep;
+        rs = raw_s * keep;
+        for (it = 0; it < VCE_ITER && keep > 0.0; it++) {
+            double w, wold = pb.wl * pb.wl;
+            if (optimal_from(&pb, Ta, mem, Tv, Pv, Pv + 12, &cv, &cl) != PO_OK)
+                break;
+            memcpy(Ta, Tv, sizeof Tv);
+            memcpy(Pa, Pv, sizeof Pv);
+            ca = cv;
+            sp2 = fmax(cv - wold * cl, 0.0) / rp;
+            ss2 = cl / rs;
+            if (!(ss2 > 0.0) || !(sp2 > 0.0))
+                break;
+            w = fmin(fmax(sp2 / ss2, 1.0 / VCE_MAX), VCE_MAX);
+            pb.wl = sqrt(w);
+            if (fabs(w - wold) <= VCE_TOL * wold)
+                break;
+        }
+        factors[0] = sp2;
+        factors[1] = ss2;
+    } else if (st == PO_OK && factors) {
+        double r = 3.0 * (double)npts + 2.0 * (double)nseg - 18.0;
+        factors[0] = factors[1] = r > 0.0 ? ca / r : 0.0;
+    }
     if (st == PO_OK) {
         memcpy(T, Ta, 27 * sizeof(double));
         if (P2)
@@ -1067,5 +1122,29 @@ po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const doub
             *rms = sqrt(ca / (6.0 * (double)(npts + nseg)));
     }
     poi_free(mem);
+    return st;
+}
+
+po_status po_trifocal_optimal_segments(size_t npts, const double *x1, const double *x2,
+                                       const double *x3, size_t nseg, const double *s1,
+                                       const double *s2, const double *s3, double T[27],
+                                       double P2[12], double P3[12], double *rms)
+{
+    return optimal_segments(npts, x1, x2, x3, nseg, s1, s2, s3, T, P2, P3, rms, NULL);
+}
+
+po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1, const double *x2,
+                                           const double *x3, size_t nseg, const double *s1,
+                                           const double *s2, const double *s3, double T[27],
+                                           double P2[12], double P3[12], double *rms,
+                                           double factors[2])
+{
+    double f[2];
+    po_status st;
+    if (!factors)
+        return PO_EINVAL;
+    st = optimal_segments(npts, x1, x2, x3, nseg, s1, s2, s3, T, P2, P3, rms, f);
+    if (st == PO_OK)
+        memcpy(factors, f, sizeof f);
     return st;
 }

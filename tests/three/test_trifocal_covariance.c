@@ -239,7 +239,7 @@ static void transfer_matches_numerical(void **state)
 
 typedef struct mc_result {
     double maha_T, maha_x3, sigma0_sq;
-    int runs;
+    int runs, cov_failed; /* cov_failed: estimates whose covariance was refused */
 } mc_result;
 
 /* n points of a scene, σ noise in all images, N trials of po_trifocal_optimal with its
@@ -249,7 +249,7 @@ static mc_result monte_carlo(unsigned long long seed, double base, size_t n, int
     tu_rng r;
     scene s;
     double *X = malloc(sizeof(double) * 4 * (n + 1)), *x[3], Ttrue[27], xh[3][3];
-    mc_result out = {0.0, 0.0, 0.0, 0};
+    mc_result out = {0.0, 0.0, 0.0, 0, 0};
     int k, t;
     tu_seed(&r, seed);
     make_scene(&r, base, &s);
@@ -268,8 +268,14 @@ static mc_result monte_carlo(unsigned long long seed, double base, size_t n, int
             tu_project(s.P[k], n, X, SIG, &r, x[k]);
         if (po_trifocal_optimal(n, x[0], x[1], x[2], T, P2, P3, NULL) != PO_OK)
             continue;
-        assert_int_equal(po_trifocal_optimal_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL,
-                                                        SIG, P2, P3, CT, &s0), PO_OK);
+        k = po_trifocal_optimal_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG, P2, P3,
+                                           CT, &s0);
+        if (k != PO_OK) {
+            print_message("trial %d: covariance refused, status %d\n", t, k);
+            assert_int_equal(k, PO_EDEGENERATE);
+            out.cov_failed++;
+            continue;
+        }
         unit_aligned(T, Ttrue);
         for (i = 0; i < 27; i++)
             d[i] = T[i] - Ttrue[i];
@@ -330,7 +336,10 @@ static void optimal_monte_carlo(void **state)
     print_message("optimal, 9 points, base 0.4 (weak): %d runs, mean d²/18 = %.3f (T), "
                   "d²/2 = %.3f (transfer), mean σ0² = %.4f\n", weak.runs, weak.maha_T,
                   weak.maha_x3, weak.sigma0_sq);
+    print_message("covariance refused: %d (good), %d (weak)\n", good.cov_failed,
+                  weak.cov_failed);
     assert_true(good.runs >= PO_MC_TRIALS - PO_MC_TRIALS / 100);
+    assert_true(good.cov_failed == 0);
     assert_true(good.maha_T >= 0.9 && good.maha_T <= 1.1);
     assert_true(good.maha_x3 >= 0.9 && good.maha_x3 <= 1.1);
     assert_true(fabs(good.sigma0_sq - 1.0) <= 0.03);
