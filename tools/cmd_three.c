@@ -138,13 +138,31 @@ static po_status estimate_tensor(pt_estimate *est, int method, double *p, size_t
     return st;
 }
 
+/* --method optimal from points: σ0 (a-priori σ = 1 px) and the standard deviations
+ * σ0 √diag Σ of the entries of T (po_trifocal_optimal_covariance at the cameras of T, any
+ * frame with P1 = [I | 0]: the covariance of T does not depend on it); 0 if not available */
+static int optimal_precision(size_t np, const double *p, const double T[27], double *sigma0,
+                             double sd[27])
+{
+    double P2[12], P3[12], cov[729];
+    int k;
+    if (po_trifocal_projections(T, P2, P3) != PO_OK ||
+        po_trifocal_optimal_covariance(np, p, p + 3 * np, p + 6 * np, NULL, NULL, NULL, 1.0, P2,
+                                       P3, cov, sigma0) != PO_OK)
+        return 0;
+    for (k = 0; k < 27; k++)
+        sd[k] = *sigma0 * sqrt(cov[28 * k] > 0.0 ? cov[28 * k] : 0.0);
+    return 1;
+}
+
 int pt_cmd_trifocal(int argc, char **argv)
 {
     static const char *const methods[] = {"algebraic", "linear", "optimal", NULL};
     const char *cmd = "trifocal", *file = NULL, *name;
     char *val[1];
     int i, json = 0, rc, err = 0, method = 0, sampled = 0;
-    double T[27], *p, *l, *sg, *res, *p0 = NULL, rms = 0.0;
+    double T[27], *p, *l, *sg, *res, *p0 = NULL, rms = 0.0, sigma0 = 0.0, sd[27];
+    int have_sd = 0;
     size_t widths[3] = {6, 9, 12}, k, np, nl, ns;
     pt_rows rows;
     po_status st;
@@ -197,6 +215,8 @@ int pt_cmd_trifocal(int argc, char **argv)
     if (p0)
         memcpy(p0, p, 9 * np * sizeof *p0);
     st = estimate_tensor(&est, method, p, np, l, nl, sg, ns, T, &rms, &sampled);
+    if (st == PO_OK && method == 2 && ns == 0 && !est.ransac)
+        have_sd = optimal_precision(np, p, T, &sigma0, sd);
     rc = st == PO_OK && p0 ? write_point_residuals(&est, &rows, T, np, p0, res) : EX_OK;
     if (st == PO_OK && !est.ransac) {
         transfer_residuals(T, np, p, res);
@@ -226,6 +246,12 @@ int pt_cmd_trifocal(int argc, char **argv)
             printf(", \"rms\": ");
             pt_print_doubles(stdout, &rms, 1, "");
         }
+        if (have_sd) {
+            printf(", \"sigma0\": ");
+            pt_print_doubles(stdout, &sigma0, 1, "");
+            printf(", ");
+            pt_json_array(stdout, "sd_T", sd, 27);
+        }
         pt_robust_json(&est);
         printf("}\n");
     } else {
@@ -237,6 +263,15 @@ int pt_cmd_trifocal(int argc, char **argv)
         for (k = 0; k < 3; k++) {
             pt_print_doubles(stdout, T + 9 * k, 9, " ");
             printf("\n");
+        }
+        if (have_sd) {
+            printf("# sigma0 %.4g px (a-priori 1 px); standard deviations of T (sigma0 "
+                   "sqrt(diag cov)):\n", sigma0);
+            for (k = 0; k < 3; k++) {
+                printf("# ");
+                pt_print_doubles(stdout, sd + 9 * k, 9, " ");
+                printf("\n");
+            }
         }
         pt_robust_text(&est);
     }

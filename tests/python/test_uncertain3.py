@@ -88,3 +88,97 @@ def test_bad_input():
         porient.test_point_line2(x, np.eye(2), l, None)  # shape
     with pytest.raises(porient.DegenerateError):
         porient.test_points_equal2([0, 0, 0], c, x, c)
+
+
+def _scene(rng, n):
+    """Three cameras of a box of points around (0, 0, 10), pixels."""
+    def cam(c):
+        z = -c / np.linalg.norm(c)
+        x = np.cross([0.0, 1, 0], z)
+        x /= np.linalg.norm(x)
+        R = np.vstack([x, np.cross(z, x), z])
+        K = np.array([[800.0, 0, 320], [0, 800, 240], [0, 0, 1]])
+        return K @ R @ np.hstack([np.eye(3), -c.reshape(3, 1)])
+    centres = [np.array([0.0, 0, 0]), np.array([1.5, 0.3, 0.5]), np.array([-1.2, 1.0, 0.2])]
+    target = np.array([0.0, 0, 10])
+    Ps = [cam(c - target) for c in centres]
+    for P, c in zip(Ps, centres):
+        P[:, 3] = -P[:, :3] @ c
+    X = np.hstack([rng.uniform(-3, 3, (n, 2)), rng.uniform(8, 12, (n, 1)), np.ones((n, 1))])
+    xs = [(P @ X.T).T for P in Ps]
+    return Ps, X, [x[:, :2] / x[:, 2:] for x in xs]
+
+
+def test_trifocal_covariances():
+    rng = np.random.default_rng(141)
+    Ps, X, xs = _scene(rng, 20)
+    noisy = [x + 0.5 * rng.standard_normal(x.shape) for x in xs]
+    T, P2, P3, _ = porient.trifocal_optimal(*noisy)
+    cov_T, s0 = porient.trifocal_optimal_covariance(*noisy, P2, P3, sigma=0.5)
+    assert cov_T.shape == (27, 27)
+    assert 0.3 < s0 < 2.0
+    sv = np.linalg.svd(cov_T, compute_uv=False)
+    assert sv[18] < 1e-8 * sv[0]
+    assert abs(T.reshape(-1) @ cov_T @ T.reshape(-1)) < 1e-10 * sv[0]  # T in the null space
+    c = np.diag([0.25, 0.25])
+    x3, cov_x3 = porient.trifocal_transfer_covariance(T, noisy[0][0], noisy[1][0], cov_T, c, c)
+    np.testing.assert_allclose(x3, porient.trifocal_transfer(T, noisy[0][0], noisy[1][0]),
+                               rtol=1e-12)
+    assert cov_x3.shape == (2, 2) and np.all(np.linalg.eigvalsh(cov_x3) > 0)
+    # x1 alone: J Σ Jᵀ by central differences of trifocal_transfer
+    h = 1e-4
+    J = np.zeros((2, 2))
+    for i in range(2):
+        d = np.zeros(2)
+        d[i] = h
+        J[:, i] = (porient.trifocal_transfer(T, noisy[0][0] + d, noisy[1][0]) -
+                   porient.trifocal_transfer(T, noisy[0][0] - d, noisy[1][0])) / (2 * h)
+    _, c1 = porient.trifocal_transfer_covariance(T, noisy[0][0], noisy[1][0], None, c, None)
+    np.testing.assert_allclose(c1, J @ c @ J.T, rtol=1e-6)
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_optimal_covariance(*noisy, P2, P3, sigma=0.0)
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_optimal_covariance(*(x[:6] for x in noisy), P2, P3)
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_transfer_covariance(T, noisy[0][0], noisy[1][0], None, -c, None)
+
+
+def test_segments_vce_finds_the_noise_ratio():
+    rng = np.random.default_rng(142)
+    Ps, X, xs = _scene(rng, 30)
+    # segments: pieces of 3D lines between pairs of random points
+    Y = np.hstack([rng.uniform(-3, 3, (25, 2)), rng.uniform(8, 12, (25, 1)), np.ones((25, 1))])
+    Z = np.hstack([rng.uniform(-3, 3, (25, 2)), rng.uniform(8, 12, (25, 1)), np.ones((25, 1))])
+    segs = []
+    for P in Ps:
+        a, b = (P @ Y.T).T, (P @ Z.T).T
+        s = np.hstack([a[:, :2] / a[:, 2:], b[:, :2] / b[:, 2:]])
+        segs.append(s + 1.0 * rng.standard_normal(s.shape))  # σ = 1 px on the end points
+    noisy = [x + 0.3 * rng.standard_normal(x.shape) for x in xs]  # σ = 0.3 px on the points
+    T, P2, P3, rms, f = porient.trifocal_optimal_segments_vce(*noisy, segs)
+    assert T.shape == (3, 3, 3) and f.shape == (2,)
+    # the factors estimate σp² = 0.09 and σs² = 1 (the distance across the line only: each
+    # end point's noise normal to its line, variance σ²)
+    assert 0.05 < f[0] < 0.15
+    assert 0.6 < f[1] < 1.5
+    with pytest.raises(ValueError):
+        porient.trifocal_optimal_segments_vce(*noisy, segs[:2])
+
+
+def test_tool_trifocal_prints_sigma0(tmp_path):
+    """porient trifocal --method optimal: σ0 and the standard deviations of T."""
+    import json
+    from test_tool import run
+    rng = np.random.default_rng(143)
+    _, _, xs = _scene(rng, 25)
+    noisy = [x + 0.5 * rng.standard_normal(x.shape) for x in xs]
+    f = tmp_path / "trip.txt"
+    np.savetxt(f, np.hstack(noisy))
+    j = json.loads(run("trifocal", "--method", "optimal", "--json", f).stdout)
+    cov_T, s0 = porient.trifocal_optimal_covariance(
+        *noisy, *porient.trifocal_projections(np.array(j["T"]).reshape(3, 3, 3)), sigma=1.0)
+    assert j["sigma0"] == pytest.approx(s0, rel=1e-6)
+    assert 0.3 < j["sigma0"] < 0.8  # the noise, 0.5 px
+    np.testing.assert_allclose(j["sd_T"], s0 * np.sqrt(np.diag(cov_T)), rtol=1e-5)
+    text = run("trifocal", "--method", "optimal", f).stdout
+    assert "# sigma0" in text

@@ -10,16 +10,17 @@ significance α = 5% reject when T > 3.841 (1 dof) or T > 5.991 (2 dof).
 from __future__ import annotations
 
 import ctypes
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lib import c_double_p, c_int, check, fn, matrix, ptr, vec
+from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
 
 __all__ = [
     "test_point_line2", "test_point_plane", "test_point_line3", "test_lines_intersect",
-    "test_points_equal2",
+    "test_points_equal2", "trifocal_transfer_covariance", "trifocal_optimal_covariance",
+    "trifocal_optimal_segments_vce",
 ]
 
 
@@ -208,3 +209,199 @@ def test_points_equal2(x: ArrayLike, cov_x: ArrayLike | None, y: ArrayLike,
         An entity is zero (or, for lines, the relation has no first-order test).
     """
     return _run(_points_equal2, x, cov_x, 3, y, cov_y, 3, "test_points_equal2")
+
+
+# ---- three images ----
+
+_transfer_cov = fn("po_trifocal_transfer_covariance", c_int, c_double_p, c_double_p, c_double_p,
+                   c_double_p, c_double_p, c_double_p, c_double_p, c_double_p)
+_optimal_cov = fn("po_trifocal_optimal_covariance", c_int, c_size, c_double_p, c_double_p,
+                  c_double_p, c_double_p, c_double_p, c_double_p, ctypes.c_double, c_double_p,
+                  c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double))
+_optimal_seg_vce = fn("po_trifocal_optimal_segments_vce", c_int, c_size, c_double_p, c_double_p,
+                      c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
+                      c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double), c_double_p)
+
+
+def _point3(x: ArrayLike, name: str) -> NDArray[np.float64]:
+    a = points2(x, name)
+    if a.shape[0] != 1:
+        raise ValueError(f"{name} must be one point")
+    return np.ascontiguousarray(a[0])
+
+
+def trifocal_transfer_covariance(T: ArrayLike, x1: ArrayLike, x2: ArrayLike,
+                                 cov_T: ArrayLike | None = None,
+                                 cov_x1: ArrayLike | None = None,
+                                 cov_x2: ArrayLike | None = None
+                                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Point transfer into image 3 (as `porient.trifocal_transfer`) with its covariance.
+
+    First-order propagation with the exact Jacobian of the transfer (through the epipolar
+    line of x1 and the line through x2 perpendicular to it).
+
+    Parameters
+    ----------
+    T : array_like, shape (3, 3, 3)
+        Trifocal tensor, T[i, j, k] = T(i,j,k).
+    x1, x2 : array_like, shape (2,) or (3,)
+        One point of image 1 and of image 2 (pixels, finite).
+    cov_T : array_like, shape (27, 27), optional
+        Covariance of T as passed (row/column 9i + 3j + k), e.g. from
+        `trifocal_optimal_covariance`; None: T certain.
+    cov_x1, cov_x2 : array_like, shape (2, 2), optional
+        Covariances of the pixel coordinates of x1, x2; None: certain.
+
+    Returns
+    -------
+    x3 : ndarray, shape (2,)
+        The transferred point, pixels.
+    cov_x3 : ndarray, shape (2, 2)
+        Its covariance, pixels².
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape is wrong; a covariance is not symmetric or not positive semi-definite.
+    ValueError
+        x1 or x2 is more than one point.
+    porient.DegenerateError
+        The transfer is undefined, or a point (also the transferred one) is at infinity.
+    porient.NonFiniteError
+        NaN or Inf in an input.
+    """
+    t = matrix(T, (3, 3, 3), "T")
+    a, b = _point3(x1, "x1"), _point3(x2, "x2")
+    ct = _cov(cov_T, 27, "cov_T")
+    c1, c2 = _cov(cov_x1, 2, "cov_x1"), _cov(cov_x2, 2, "cov_x2")
+    x3, c3 = np.empty(2), np.empty(4)
+    check(_transfer_cov(ptr(t), ptr(ct), ptr(a), ptr(c1), ptr(b), ptr(c2), ptr(x3), ptr(c3)),
+          "trifocal_transfer_covariance")
+    return x3, c3.reshape(2, 2)
+
+
+def _point_covs(c: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] | None:
+    if c is None:
+        return None
+    a = np.ascontiguousarray(np.asarray(c, dtype=np.float64).reshape(-1, 4) if
+                             np.ndim(c) == 3 else rows(c, 4, name))
+    if a.shape[0] != n:
+        raise ValueError(f"{name} must have one 2×2 covariance per point")
+    return a
+
+
+def trifocal_optimal_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, P2: ArrayLike,
+                                P3: ArrayLike, sigma: float = 1.0,
+                                cov1: ArrayLike | None = None, cov2: ArrayLike | None = None,
+                                cov3: ArrayLike | None = None
+                                ) -> tuple[NDArray[np.float64], float]:
+    """Covariance of the maximum-likelihood tensor of `porient.trifocal_optimal`.
+
+    From the normal equations of its bundle at P2, P3 (points eliminated, the 6 gauge
+    freedoms of P1 = [I|0] removed), propagated to the unit tensor it returns; rank 18.
+
+    Parameters
+    ----------
+    x1, x2, x3 : array_like, shape (n, 2) or (n, 3)
+        The n ≥ 7 point triplets given to trifocal_optimal.
+    P2, P3 : array_like, shape (3, 4)
+        The cameras trifocal_optimal returned.
+    sigma : float, optional
+        Standard deviation (pixels) of each coordinate where cov1/cov2/cov3 is None.
+    cov1, cov2, cov3 : array_like, shape (n, 4) or (n, 2, 2), optional
+        2×2 covariances of the points of each image.
+
+    Returns
+    -------
+    cov_T : ndarray, shape (27, 27)
+        Covariance of T (row/column 9i + 3j + k) for the given sigma/covariances; the
+        empirical one is sigma0² cov_T.
+    sigma0 : float
+        √(Ω / (3n − 18)), the estimated standard deviation of unit weight.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape is wrong, sigma ≤ 0, or a point covariance is not positive definite.
+    ValueError
+        The counts differ.
+    porient.TooFewError
+        Fewer than 7 points.
+    porient.DegenerateError
+        A point at infinity, or the tensor is not determined by the points.
+    porient.NonFiniteError
+        NaN or Inf in an input.
+    """
+    a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
+    n = a.shape[0]
+    if b.shape[0] != n or c.shape[0] != n:
+        raise ValueError("x1, x2, x3 must have the same number of points")
+    q2, q3 = matrix(P2, (3, 4), "P2"), matrix(P3, (3, 4), "P3")
+    cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
+                                                 (cov3, "cov3"))]
+    out, s0 = np.empty(729), ctypes.c_double()
+    check(_optimal_cov(n, ptr(a), ptr(b), ptr(c), ptr(cs[0]), ptr(cs[1]), ptr(cs[2]),
+                       float(sigma), ptr(q2), ptr(q3), ptr(out), ctypes.byref(s0)),
+          "trifocal_optimal_covariance")
+    return out.reshape(27, 27), s0.value
+
+
+def trifocal_optimal_segments_vce(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
+                                  segments: Sequence[ArrayLike]
+                                  ) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                             NDArray[np.float64], float, NDArray[np.float64]]:
+    """`porient.trifocal_optimal_segments` with points and segments weighted by their data.
+
+    Variance components: the variance factor of each group from its residuals, the
+    segments re-weighted by σ̂p²/σ̂s² until the weight settles.
+
+    Parameters
+    ----------
+    x1, x2, x3 : array_like, shape (n, 2) or (n, 3)
+        Point triplets (pixels).
+    segments : tuple of three array_like, each shape (m, 4)
+        Segments (xa, ya, xb, yb) of images 1, 2, 3; row j of each the same 3D line.
+
+    Returns
+    -------
+    T : ndarray, shape (3, 3, 3)
+        Trifocal tensor, unit norm.
+    P2, P3 : ndarray, shape (3, 4)
+        Cameras 2 and 3 (P1 = [I|0]).
+    rms : float
+        RMS of the weighted residuals, pixels.
+    factors : ndarray, shape (2,)
+        σ̂p², σ̂s²: the variance factors (pixels²) of the points and the segments' end points.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        An array has another shape.
+    ValueError
+        The counts of the three images differ, or segments is not three arrays.
+    porient.TooFewError
+        Fewer than 26 constraints.
+    porient.DegenerateError
+        Degenerate data (see trifocal_optimal_segments).
+    porient.OutOfMemoryError
+        The work space could not be allocated.
+    porient.UnsupportedError
+        The library was built without malloc.
+    porient.NonFiniteError
+        NaN or Inf in an input.
+    """
+    a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
+    n = a.shape[0]
+    if b.shape[0] != n or c.shape[0] != n:
+        raise ValueError("x1, x2, x3 must have the same number of points")
+    if len(segments) != 3:
+        raise ValueError("segments must be (s1, s2, s3)")
+    ss = [rows(q, 4, "segments") for q in segments]
+    m = ss[0].shape[0]
+    if any(q.shape[0] != m for q in ss):
+        raise ValueError("s1, s2, s3 must have the same number of segments")
+    T, P2, P3, rms, f = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double(), np.empty(2)
+    check(_optimal_seg_vce(n, ptr(a), ptr(b), ptr(c), m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]),
+                           ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms), ptr(f)),
+          "trifocal_optimal_segments_vce")
+    return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value, f
