@@ -308,30 +308,40 @@ static void tensor_jacobian(const double R[12], const double S[12], double J[27 
 }
 
 /*
- * The covariance of the cameras in the inner gauge: Σcc = Z (Zᵀ S Z)⁻¹ Zᵀ with Z (24×18)
- * an orthonormal basis of the complement of the gauge directions (eigenvectors of Q Qᵀ
- * of eigenvalue 0); Zᵀ S Z is equilibrated (its diagonal to 1) before its Cholesky
- * factor, as the entries of P in pixels differ by orders of magnitude. 0 if Zᵀ S Z is not
- * positive definite, a pivot (squared) of the equilibrated factor ≤ 1e-12: the tensor is
- * not determined.
+ * The covariance of the cameras in an inner gauge: the camera parameters are first scaled
+ * to a unit diagonal of S (δ = D δ̃, D = diag(S)^−½: the entries of P in pixels differ by
+ * orders of magnitude), then Σ̃ = Z (Zᵀ S̃ Z)⁻¹ Zᵀ with Z (24×18) an orthonormal basis of
+ * the complement of the scaled gauge directions D⁻¹q (eigenvectors of eigenvalue 0 of
+ * their Gram matrix), Σcc = D Σ̃ D. For a gauge-invariant quantity (T up to its scale) any
+ * complement gives the same covariance; this one is the best conditioned. 0 if Zᵀ S̃ Z is
+ * not positive definite, or a pivot (squared) of its Cholesky factor is ≤ PIVOT_TOL: the
+ * tensor is not determined.
  */
+#define PIVOT_TOL 1e-14
+
 static int gauge_free_inverse(const double *S, const double Q[NG][NC], double *Scc,
                               double *work)
 {
-    double *QQ = work, *Z = work + NC * NC, *M = Z + NC * NC, w[NC], d[NR], *Minv = M + NR * NR;
+    double *QQ = work, *Z = work + NC * NC, *M = Z + NC * NC, w[NC], d[NC], *Minv = M + NR * NR;
+    double e[NR];
     int i, j, g;
+    for (i = 0; i < NC; i++) {
+        if (!(S[NC * i + i] > 0.0))
+            return 0;
+        d[i] = 1.0 / sqrt(S[NC * i + i]);
+    }
     for (i = 0; i < NC; i++)
         for (j = 0; j < NC; j++) {
             double s = 0.0;
             for (g = 0; g < NG; g++)
                 s += Q[g][i] * Q[g][j];
-            QQ[NC * i + j] = s;
+            QQ[NC * i + j] = s / (d[i] * d[j]);
         }
     if (poi_eig_sym(NC, QQ, w, Z) != PO_OK)
         return 0;
     if (!(w[NR - 1] <= 1e-10 * w[NC - 1]) || !(w[NR] > 1e-10 * w[NC - 1]))
         return 0; /* the gauge directions are not 6 independent ones */
-    /* M = Zᵀ S Z with Z's first 18 rows (eigenvalue 0) */
+    /* M = Zᵀ S̃ Z with Z's first 18 rows (eigenvalue 0), S̃ = D S D */
     for (i = 0; i < NR; i++)
         for (j = 0; j < NR; j++) {
             double s = 0.0;
@@ -339,31 +349,22 @@ static int gauge_free_inverse(const double *S, const double Q[NG][NC], double *S
             for (p = 0; p < NC; p++) {
                 double sp = 0.0;
                 for (q = 0; q < NC; q++)
-                    sp += S[NC * p + q] * Z[NC * j + q];
-                s += Z[NC * i + p] * sp;
+                    sp += S[NC * p + q] * d[q] * Z[NC * j + q];
+                s += Z[NC * i + p] * d[p] * sp;
             }
             M[NR * i + j] = s;
         }
-    for (i = 0; i < NR; i++) {
-        if (!(M[NR * i + i] > 0.0))
-            return 0;
-        d[i] = 1.0 / sqrt(M[NR * i + i]);
-    }
-    for (i = 0; i < NR; i++)
-        for (j = 0; j < NR; j++)
-            M[NR * i + j] *= d[i] * d[j];
     if (!poi_cholesky(NR, M))
         return 0;
-    for (i = 0; i < NR; i++) /* a pivot of the equilibrated matrix ≤ 1e-12: not determined */
-        if (!(M[NR * i + i] > 1e-6))
+    for (i = 0; i < NR; i++) /* relative to the unit diagonal of S̃ */
+        if (!(M[NR * i + i] * M[NR * i + i] > PIVOT_TOL))
             return 0;
-    for (j = 0; j < NR; j++) { /* Minv column j = d_j · D (D M D)⁻¹ e_j */
-        double e[NR];
+    for (j = 0; j < NR; j++) { /* column j of M⁻¹ */
         memset(e, 0, sizeof e);
         e[j] = 1.0;
         poi_cholesky_solve(NR, M, e);
         for (i = 0; i < NR; i++)
-            Minv[NR * i + j] = d[i] * e[i] * d[j];
+            Minv[NR * i + j] = e[i];
     }
     for (i = 0; i < NC; i++)
         for (j = 0; j < NC; j++) {
@@ -375,7 +376,7 @@ static int gauge_free_inverse(const double *S, const double Q[NG][NC], double *S
                     sq += Minv[NR * p + q] * Z[NC * q + j];
                 s += Z[NC * p + i] * sq;
             }
-            Scc[NC * i + j] = s;
+            Scc[NC * i + j] = d[i] * s * d[j];
         }
     return 1;
 }

@@ -473,12 +473,23 @@ static void bad_input(void **state)
     P3[7] = INFINITY;
     assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
                                                     P2, P3, CT, &s0), PO_ENONFINITE);
-    /* all points on one plane: the cameras (and T) are not determined by the points */
-    for (k = 0; k < 8; k++)
-        X[4 * k + 2] = 10.0;
-    for (k = 0; k < 3; k++)
-        tu_project(s.P[k], 8, X, 0.0, &r, x[k]);
-    P3[7] = 0.1;
+    /* all points on one plane (exact, in the frame of P1 = [I | 0], P2, P3): the cameras
+     * P_k + a_k πᵀ see them alike, T is not determined by the points */
+    P3[7] = 0.0;
+    assert_int_equal(po_trifocal_optimal(8, x[0], x[1], x[2], T, P2, P3, NULL), PO_OK);
+    {
+        static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+        const double *Pk[3];
+        Pk[0] = I34; Pk[1] = P2; Pk[2] = P3;
+        for (k = 0; k < 8; k++) { /* on the plane 0.1 u + 0.2 v + w − 0.05 t = 0 */
+            X[4 * k] = tu_uniform(&r, -0.5, 0.5);
+            X[4 * k + 1] = tu_uniform(&r, -0.5, 0.5);
+            X[4 * k + 3] = tu_uniform(&r, 0.5, 2.0);
+            X[4 * k + 2] = 0.05 * X[4 * k + 3] - 0.1 * X[4 * k] - 0.2 * X[4 * k + 1];
+        }
+        for (k = 0; k < 3; k++)
+            tu_project(Pk[k], 8, X, 0.0, &r, x[k]);
+    }
     assert_int_equal(po_trifocal_optimal_covariance(8, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
                                                     P2, P3, CT, &s0), PO_EDEGENERATE);
     assert_true(s0 == 7.0);
