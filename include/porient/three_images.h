@@ -446,6 +446,39 @@ PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
                                                   double T[27], double P2[12], double P3[12],
                                                   double *rms, double factors[2]);
 
+/**
+ * Covariance of the linear tensor of po_trifocal_linear from npts ≥ 7 point triplets alone
+ * (its unweighted algebraic estimate in Hartley-conditioned coordinates), to first order:
+ * the eigenvector solution t of N = Σ Aᵢᵀ Aᵢ perturbed by the observation noise,
+ * δt = −(N − λ1 I)⁺ Σ Aᵢᵀ δrᵢ, so Σtt = N⁺ (Σ Aᵢᵀ Σrr,i Aᵢ) N⁺ with Σrr,i = Jᵢ Σobs,i Jᵢᵀ the
+ * covariance of the four constraints of point i (H&Z 2004, 5.2; Förstner & Wrobel 4.9),
+ * then propagated through the de-conditioning to the unit tensor with the sign of T.
+ * The rows move with the data too (N t changes by Σ (r_e ∂a_e + a_e ∂r_e), r_e the
+ * residuals): the exact first-order derivative at the data, equal to central differences
+ * of po_trifocal_linear (the data-dependent conditioning aside, a second-order effect).
+ * cov_T (27×27) has rank 26 (T itself in its null space; the linear tensor is not
+ * consistent), its smallest singular values orders below the largest (the directions off
+ * the consistent tensors are weakly excited by the noise at first order) and optimistic:
+ * Monte Carlo, 30 points at 0.5 px, mean Mahalanobis² / 26 = 1.14, over the 18 largest
+ * directions / 18 = 0.99 (tests/three/test_trifocal_covariance.c). Inputs as po_trifocal_optimal_covariance; T the tensor
+ * po_trifocal_linear returned for these points (its sign is used).
+ * sigma0 out (may be NULL): √(Ω / (3 npts − 18)), Ω = Σ rᵢᵀ Σrr,i⁺ rᵢ the squared
+ * residuals of the constraints weighted by the pseudo-inverse of their covariance (the
+ * four constraints of a triplet carry three conditions of its six coordinates: Σrr,i has
+ * rank 3), 3 npts − 18 the redundancy of the triplets; a direct estimate's residuals
+ * exceed an optimal estimate's, so σ0² is above 1 by a few percent (measured 1.02).
+ * Allocates nothing (about 45 KiB of stack), O(npts).
+ * returns PO_OK, PO_EINVAL, PO_ETOOFEW (npts < 7), PO_ENONFINITE, PO_EDEGENERATE (a point
+ * at infinity; all points of an image coincide; the null vector of N not unique; a point
+ * whose constraints carry fewer than three conditions). Outputs untouched on error.
+ */
+PO_API po_status po_trifocal_linear_covariance(size_t npts, const double *x1,
+                                               const double *x2, const double *x3,
+                                               const double *cov1, const double *cov2,
+                                               const double *cov3, double sigma,
+                                               const double T[27], double cov_T[729],
+                                               double *sigma0);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,10 +9,13 @@
 #include <math.h>
 #include <string.h>
 
+#include "conditioning.h"
 #include "internal.h"
 #include "linalg.h"
 #include "porient/three_images.h"
 #include "uncertain.h"
+#define LA_N 4
+#include "small_tmpl.h"
 
 #define NC 24 /* camera parameters of the bundle: P2, P3 (P1 = [I | 0]) */
 #define NG 6  /* gauge freedoms: H = [I 0; vᵀ λ] (4) and the scales of P2, P3 (2) */
@@ -510,6 +513,242 @@ po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const do
                     sp += Scc[NC * p + q] * JT[NC * b + q];
                 s += JT[NC * a + p] * sp;
             }
+            out[27 * a + b] = out[27 * b + a] = s;
+        }
+    if (!poi_finite(out, 729))
+        return PO_ENONFINITE;
+    memcpy(cov_T, out, sizeof out);
+    if (sigma0)
+        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
+    return PO_OK;
+}
+
+/* ---- the linear tensor ---- */
+
+/*
+ * One point triplet (conditioned, w = 1) with the conditioned tensor t: the rows
+ * A (4×27) = x̃1 ⊗ a_s ⊗ b_t of po_trifocal_residual_ppp (a_s, b_t the lines through x̃2,
+ * x̃3 parallel to the axes), the residuals r = A t and their Jacobian J (4×6) by
+ * (u1, v1, u2, v2, u3, v3).
+ */
+static void ppp_rows(const double t[27], const double y[3][3], double A[4 * 27], double r[4],
+                     double J[4 * 6])
+{
+    double a[2][3], b[2][3], G[9];
+    int s, q, e, i, j, k;
+    a[0][0] = 0.0;      a[0][1] = -y[1][2]; a[0][2] = y[1][1];
+    a[1][0] = y[1][2];  a[1][1] = 0.0;      a[1][2] = -y[1][0];
+    b[0][0] = 0.0;      b[0][1] = -y[2][2]; b[0][2] = y[2][1];
+    b[1][0] = y[2][2];  b[1][1] = 0.0;      b[1][2] = -y[2][0];
+    contract(t, y[0], G);
+    for (s = 0; s < 2; s++)
+        for (q = 0; q < 2; q++) {
+            double col2 = a[s][0] * G[2] + a[s][1] * G[5] + a[s][2] * G[8]; /* aᵀ G e3 */
+            double row2 = G[6] * b[q][0] + G[7] * b[q][1] + G[8] * b[q][2]; /* e3ᵀ G b */
+            e = 2 * s + q;
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 3; j++)
+                    for (k = 0; k < 3; k++)
+                        A[27 * e + 9 * i + 3 * j + k] = y[0][i] * a[s][j] * b[q][k];
+            r[e] = poi_bilinear3(a[s], G, b[q]);
+            J[6 * e + 0] = poi_bilinear3(a[s], t, b[q]);
+            J[6 * e + 1] = poi_bilinear3(a[s], t + 9, b[q]);
+            /* a_0 = (0, −w, v), a_1 = (w, 0, −u): ∂a_0/∂v = e3, ∂a_1/∂u = −e3 */
+            J[6 * e + 2] = s == 1 ? -row2 : 0.0;
+            J[6 * e + 3] = s == 0 ? row2 : 0.0;
+            J[6 * e + 4] = q == 1 ? -col2 : 0.0;
+            J[6 * e + 5] = q == 0 ? col2 : 0.0;
+        }
+}
+
+/* ∂a_e/∂(u1, v1, u2, v2, u3, v3) of the row a_e = x̃1 ⊗ a_s ⊗ b_q (e = 2s + q) */
+static void row_derivatives(const double y[3][3], int e, double da[6][27])
+{
+    double a[2][3], b[2][3], dl[2][2][3]; /* dl[s][coordinate]: ∂a_s/∂(u, v) */
+    const double *p[3];
+    double e1[3] = {1, 0, 0}, e2[3] = {0, 1, 0};
+    int s = e / 2, q = e % 2, o, i, j, k;
+    a[0][0] = 0.0;      a[0][1] = -y[1][2]; a[0][2] = y[1][1];
+    a[1][0] = y[1][2];  a[1][1] = 0.0;      a[1][2] = -y[1][0];
+    b[0][0] = 0.0;      b[0][1] = -y[2][2]; b[0][2] = y[2][1];
+    b[1][0] = y[2][2];  b[1][1] = 0.0;      b[1][2] = -y[2][0];
+    memset(dl, 0, sizeof dl);
+    dl[0][1][2] = 1.0;  /* a_0 = (0, −w, v) */
+    dl[1][0][2] = -1.0; /* a_1 = (w, 0, −u) */
+    for (o = 0; o < 6; o++) {
+        p[0] = y[0];
+        p[1] = a[s];
+        p[2] = b[q];
+        if (o < 2)
+            p[0] = o == 0 ? e1 : e2;
+        else if (o < 4)
+            p[1] = dl[s][o - 2];
+        else
+            p[2] = dl[q][o - 4];
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                for (k = 0; k < 3; k++)
+                    da[o][9 * i + 3 * j + k] = p[0][i] * p[1][j] * p[2][k];
+    }
+}
+
+po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const double *x2,
+                                        const double *x3, const double *cov1,
+                                        const double *cov2, const double *cov3, double sigma,
+                                        const double T[27], double cov_T[729], double *sigma0)
+{
+    const double *x[3], *cov[3];
+    poi_cond2 c[3];
+    double N[729], B[729], w[27], V[729], t[27], U[729], Tu[27], nt, dot, omega = 0.0;
+    double Np[729], out[729], Jn[729];
+    size_t i;
+    int k, a, b, e;
+    po_status st;
+    x[0] = x1; x[1] = x2; x[2] = x3;
+    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
+    if (!T)
+        return PO_EINVAL;
+    if ((st = check_ml(npts, x, cov, sigma, T, T, cov_T)) != PO_OK) /* n ≥ 7: 4n ≥ 26 */
+        return st;
+    if (!poi_finite(T, 27))
+        return PO_ENONFINITE;
+    for (k = 0; k < 3; k++)
+        if (poi_cond2_points(npts, x[k], 0, &c[k]) != PO_OK)
+            return PO_EDEGENERATE;
+    /* the normal matrix of the algebraic estimate and its smallest eigenvector: the
+     * conditioned linear tensor of po_trifocal_linear (points alone: unweighted) */
+    memset(N, 0, sizeof N);
+    for (i = 0; i < npts; i++) {
+        double y[3][3], A[4 * 27], r[4], J[24];
+        for (k = 0; k < 3; k++)
+            poi_cond2_apply_affine(&c[k], x[k] + 3 * i, y[k]);
+        memset(t, 0, sizeof t);
+        ppp_rows(t, (const double(*)[3])y, A, r, J);
+        for (e = 0; e < 4; e++)
+            for (a = 0; a < 27; a++)
+                for (b = 0; b < 27; b++)
+                    N[27 * a + b] += A[27 * e + a] * A[27 * e + b];
+    }
+    if ((st = poi_eig_sym(27, N, w, V)) != PO_OK)
+        return st;
+    if (!(w[1] - w[0] > 1e-11 * w[26]))
+        return PO_EDEGENERATE; /* the null vector is not unique */
+    memcpy(t, V, sizeof t);
+    /* N⁺ on t⊥ for the perturbation of the eigenvector: δt = −(N − λ1 I)⁺ Aᵀ δr */
+    memset(Np, 0, sizeof Np);
+    for (k = 1; k < 27; k++)
+        for (a = 0; a < 27; a++)
+            for (b = 0; b < 27; b++)
+                Np[27 * a + b] += V[27 * k + a] * V[27 * k + b] / (w[k] - w[0]);
+    /* B = Σ Aᵢᵀ Σrr,i Aᵢ, Σrr,i = Jᵢ Σobs,i Jᵢᵀ (conditioned: σ̃ = s σ); Ω = Σ rᵀ Σrr⁻¹ r */
+    memset(B, 0, sizeof B);
+    for (i = 0; i < npts; i++) {
+        double y[3][3], A[4 * 27], r[4], J[24], Srr[16], L[4], z4[16];
+        for (k = 0; k < 3; k++)
+            poi_cond2_apply_affine(&c[k], x[k] + 3 * i, y[k]);
+        ppp_rows(t, (const double(*)[3])y, A, r, J);
+        for (a = 0; a < 4; a++)
+            for (b = 0; b < 4; b++) {
+                double s = 0.0;
+                for (k = 0; k < 3; k++) {
+                    double C[4], s2 = c[k].s * c[k].s;
+                    if (cov[k])
+                        memcpy(C, cov[k] + 4 * i, sizeof C);
+                    else {
+                        C[0] = C[3] = sigma * sigma;
+                        C[1] = C[2] = 0.0;
+                    }
+                    s += s2 * (J[6 * a + 2 * k] * (C[0] * J[6 * b + 2 * k] +
+                                                   C[1] * J[6 * b + 2 * k + 1]) +
+                               J[6 * a + 2 * k + 1] * (C[2] * J[6 * b + 2 * k] +
+                                                       C[3] * J[6 * b + 2 * k + 1]));
+                }
+                Srr[4 * a + b] = s;
+            }
+        /* K (27×6) = Σ_e (r_e ∂a_e/∂obs + a_e J_e): the first-order change of N t with the
+         * point's six coordinates (the rows move too, by r_e, nonzero with noise) */
+        {
+            double K[27 * 6], Ky[27 * 6], da[6][27];
+            int o;
+            for (e = 0; e < 4; e++) {
+                row_derivatives((const double(*)[3])y, e, da);
+                for (a = 0; a < 27; a++)
+                    for (o = 0; o < 6; o++)
+                        K[6 * a + o] = (e ? K[6 * a + o] : 0.0) + r[e] * da[o][a] +
+                                       A[27 * e + a] * J[6 * e + o];
+            }
+            /* B += K Σobs Kᵀ, Σobs = diag of the three conditioned 2×2 covariances */
+            for (a = 0; a < 27; a++)
+                for (k = 0; k < 3; k++) {
+                    double C[4], s2 = c[k].s * c[k].s;
+                    if (cov[k])
+                        memcpy(C, cov[k] + 4 * i, sizeof C);
+                    else {
+                        C[0] = C[3] = sigma * sigma;
+                        C[1] = C[2] = 0.0;
+                    }
+                    Ky[6 * a + 2 * k] = s2 * (K[6 * a + 2 * k] * C[0] + K[6 * a + 2 * k + 1] * C[2]);
+                    Ky[6 * a + 2 * k + 1] = s2 * (K[6 * a + 2 * k] * C[1] +
+                                                  K[6 * a + 2 * k + 1] * C[3]);
+                }
+            for (a = 0; a < 27; a++)
+                for (b = 0; b < 27; b++) {
+                    double q = 0.0;
+                    for (o = 0; o < 6; o++)
+                        q += Ky[6 * a + o] * K[6 * b + o];
+                    B[27 * a + b] += q;
+                }
+        }
+        /* the four constraints of a point triplet carry three conditions of its data (six
+         * coordinates, three dof of the point): Σrr has rank 3, Ω uses its pseudo-inverse */
+        poi_jacobi_4(Srr, NULL, 1e-32, 30, L, z4);
+        if (!(L[1] > 1e-10 * L[3]))
+            return PO_EDEGENERATE; /* fewer than three conditions: a point at an epipole */
+        for (k = 1; k < 4; k++) {
+            double p = z4[4 * k] * r[0] + z4[4 * k + 1] * r[1] + z4[4 * k + 2] * r[2] +
+                       z4[4 * k + 3] * r[3];
+            omega += p * p / L[k];
+        }
+    }
+    /* back to pixels: T = U t / ‖U t‖ with the sign of the given T; U by its columns */
+    for (b = 0; b < 27; b++) {
+        double eb[27], col[27];
+        memset(eb, 0, sizeof eb);
+        eb[b] = 1.0;
+        poi_uncondition_T(c, eb, col);
+        for (a = 0; a < 27; a++)
+            U[27 * a + b] = col[a];
+    }
+    for (a = 0; a < 27; a++) {
+        Tu[a] = 0.0;
+        for (b = 0; b < 27; b++)
+            Tu[a] += U[27 * a + b] * t[b];
+    }
+    nt = poi_norm(Tu, 27);
+    for (dot = 0.0, a = 0; a < 27; a++)
+        dot += Tu[a] * T[a];
+    if (!(nt > 0.0))
+        return PO_EDEGENERATE;
+    if (dot < 0.0)
+        nt = -nt;
+    for (a = 0; a < 27; a++)
+        Tu[a] /= nt;
+    /* Jn = (I − T Tᵀ) U / ‖U t‖ · Np (the whole first-order map from Aᵀδr to δT) */
+    for (b = 0; b < 27; b++) {
+        double tu = 0.0;
+        for (a = 0; a < 27; a++)
+            tu += Tu[a] * U[27 * a + b];
+        for (a = 0; a < 27; a++)
+            V[27 * a + b] = (U[27 * a + b] - Tu[a] * tu) / nt;
+    }
+    poi_matmul(27, 27, 27, V, Np, Jn);
+    /* cov_T = Jn B Jnᵀ */
+    poi_matmul(27, 27, 27, Jn, B, N);
+    for (a = 0; a < 27; a++)
+        for (b = a; b < 27; b++) {
+            double s = 0.0;
+            for (k = 0; k < 27; k++)
+                s += N[27 * a + k] * Jn[27 * b + k];
             out[27 * a + b] = out[27 * b + a] = s;
         }
     if (!poi_finite(out, 729))

@@ -182,3 +182,20 @@ def test_tool_trifocal_prints_sigma0(tmp_path):
     np.testing.assert_allclose(j["sd_T"], s0 * np.sqrt(np.diag(cov_T)), rtol=1e-5)
     text = run("trifocal", "--method", "optimal", f).stdout
     assert "# sigma0" in text
+
+
+def test_trifocal_linear_covariance():
+    rng = np.random.default_rng(144)
+    _, _, xs = _scene(rng, 20)
+    noisy = [x + 0.5 * rng.standard_normal(x.shape) for x in xs]
+    T = porient.trifocal_linear(*noisy)
+    cov_T, s0 = porient.trifocal_linear_covariance(*noisy, T, sigma=0.5)
+    assert cov_T.shape == (27, 27)
+    np.testing.assert_allclose(cov_T, cov_T.T, atol=1e-12 * np.abs(cov_T).max())
+    assert abs(T.reshape(-1) @ cov_T @ T.reshape(-1)) < 1e-10 * np.abs(cov_T).max()
+    assert 0.3 < s0 < 2.0
+    covs = np.tile([0.25, 0, 0, 0.25], (20, 1))
+    cov_b, s0b = porient.trifocal_linear_covariance(*noisy, T, 1.0, covs, covs, covs)
+    np.testing.assert_allclose(cov_b, cov_T, rtol=1e-9, atol=1e-14 * np.abs(cov_T).max())
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_linear_covariance(*(x[:6] for x in noisy), T)

@@ -409,6 +409,136 @@ static void optimal_matches_numerical(void **state)
     }
 }
 
+/* ---- the linear tensor ---- */
+
+/* exact data: cov_T = σ² J Jᵀ with J the numerical Jacobian of po_trifocal_linear over the
+ * 6n observations (deterministic linear algebra: central differences are accurate) */
+static void linear_matches_numerical(void **state)
+{
+    enum { n = 12 };
+    tu_rng r;
+    scene s;
+    double X[4 * n], x[3][3 * n], T[27], CT[729], J[27 * 6 * n], Cn[729], S[6 * n * 6 * n];
+    double Jc[729], Cc[729], Cnc[729], sv[27], Vt[729], s0, err = 0.0, ref;
+    const double *xc[3];
+    int k, i, c, m;
+    (void)state;
+    tu_seed(&r, 1441);
+    make_scene(&r, 2.0, &s);
+    points(&r, n, X);
+    for (k = 0; k < 3; k++)
+        tu_project(s.P[k], n, X, 0.0, &r, x[k]);
+    assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, T), PO_OK);
+    assert_int_equal(po_trifocal_linear_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                   T, CT, &s0), PO_OK);
+    assert_true(s0 < 1e-6);
+    for (m = 0; m < 6 * n; m++) {
+        double Tp[27], Tm[27], h = 1e-4;
+        k = m / (2 * n);
+        i = (m % (2 * n)) / 2;
+        c = m % 2;
+        x[k][3 * i + c] += h;
+        assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tp), PO_OK);
+        x[k][3 * i + c] -= 2 * h;
+        assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tm), PO_OK);
+        x[k][3 * i + c] += h;
+        unit_aligned(Tp, T);
+        unit_aligned(Tm, T);
+        for (c = 0; c < 27; c++)
+            J[6 * n * c + m] = (Tp[c] - Tm[c]) / (2 * h);
+    }
+    memset(S, 0, sizeof S);
+    for (m = 0; m < 6 * n; m++)
+        S[(6 * n + 1) * m] = SIG * SIG;
+    propagate(27, 6 * n, J, S, Cn);
+    xc[0] = x[0]; xc[1] = x[1]; xc[2] = x[2];
+    conditioning_jacobian(n, xc, T, Jc);
+    propagate(27, 27, Jc, CT, Cc);
+    propagate(27, 27, Jc, Cn, Cnc);
+    ref = max_abs(Cnc, 729);
+    for (i = 0; i < 729; i++)
+        err = fmax(err, fabs(Cc[i] - Cnc[i]));
+    print_message("linear covariance vs numerical propagation: max |Δ| / max |Σ| = %.2e\n",
+                  err / ref);
+    assert_true(err <= 1e-6 * ref);
+    tu_svd(27, 27, Cc, sv, Vt);
+    print_message("conditioned linear cov_T, exact data: σ1 %.3e σ18 %.3e σ19 %.3e σ25 %.3e "
+                  "σ26 %.3e σ27 %.3e\n", sv[0], sv[17], sv[18], sv[24], sv[25], sv[26]);
+    /* exact data: no clean rank below 26 (measured σ19..σ24 decaying from 5e-8 to 1e-12
+     * of σ1 4.7e-4: the directions off the consistent tensors are weakly excited), T
+     * itself the null vector */
+    assert_true(sv[17] > 1e-6 * sv[0]);
+    assert_true(sv[26] < 1e-12 * sv[0]);
+}
+
+/* Monte Carlo of the linear tensor: N trials, d²/18 (the 18 directions of the consistent
+ * tensors), d²/26 (all) and σ0² */
+static void linear_mc(unsigned long long seed, double base, size_t n, int N, double maha[2],
+                      double *s0sq)
+{
+    tu_rng r;
+    scene s;
+    double *X = malloc(sizeof(double) * 4 * n), *x[3], Ttrue[27];
+    int k, t, runs = 0;
+    tu_seed(&r, seed);
+    make_scene(&r, base, &s);
+    points(&r, n, X);
+    assert_int_equal(po_trifocal_from_projections(s.P[0], s.P[1], s.P[2], Ttrue), PO_OK);
+    unit_aligned(Ttrue, Ttrue);
+    for (k = 0; k < 3; k++)
+        x[k] = malloc(sizeof(double) * 3 * n);
+    maha[0] = maha[1] = *s0sq = 0.0;
+    for (t = 0; t < N; t++) {
+        double T[27], CT[729], s0, d[27], Jc[729], Cc[729], dc[27];
+        const double *xc[3];
+        int a, b;
+        for (k = 0; k < 3; k++)
+            tu_project(s.P[k], n, X, SIG, &r, x[k]);
+        assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, T), PO_OK);
+        assert_int_equal(po_trifocal_linear_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL,
+                                                       SIG, T, CT, &s0), PO_OK);
+        unit_aligned(T, Ttrue);
+        for (a = 0; a < 27; a++)
+            d[a] = T[a] - Ttrue[a];
+        xc[0] = x[0]; xc[1] = x[1]; xc[2] = x[2];
+        conditioning_jacobian(n, xc, T, Jc);
+        propagate(27, 27, Jc, CT, Cc);
+        for (a = 0; a < 27; a++) {
+            dc[a] = 0.0;
+            for (b = 0; b < 27; b++)
+                dc[a] += Jc[27 * a + b] * d[b];
+        }
+        maha[0] += mahalanobis(27, Cc, dc, 18);
+        maha[1] += mahalanobis(27, Cc, dc, 26);
+        *s0sq += s0 * s0;
+        runs++;
+    }
+    maha[0] /= 18.0 * runs;
+    maha[1] /= 26.0 * runs;
+    *s0sq /= runs;
+    for (k = 0; k < 3; k++)
+        free(x[k]);
+    free(X);
+}
+
+static void linear_monte_carlo(void **state)
+{
+    double mg[2], sg, mw[2], sw;
+    (void)state;
+    linear_mc(1437, 2.0, 30, PO_MC_TRIALS, mg, &sg);
+    linear_mc(1438, 0.4, 9, PO_MC_TRIALS, mw, &sw);
+    print_message("linear, 30 points, base 2: mean d²/18 = %.3f (rank 18), d²/26 = %.3f "
+                  "(rank 26), mean σ0² = %.4f\n", mg[0], mg[1], sg);
+    print_message("linear, 9 points, base 0.4 (weak): mean d²/18 = %.3f, d²/26 = %.3f, mean "
+                  "σ0² = %.4f\n", mw[0], mw[1], sw);
+    /* the directions off the consistent tensors are weakly excited at first order (their
+     * variances orders below the others) and their first-order variances optimistic:
+     * measured 1.14 in d²/26, 0.99 in d²/18 over the 18 largest */
+    assert_true(mg[0] >= 0.9 && mg[0] <= 1.1);
+    assert_true(mg[1] >= 0.9 && mg[1] <= 1.2);
+    assert_true(fabs(sg - 1.0) <= 0.07);
+}
+
 static void bad_input(void **state)
 {
     tu_rng r;
@@ -501,6 +631,8 @@ int main(void)
         cmocka_unit_test(transfer_matches_numerical),
         cmocka_unit_test(optimal_matches_numerical),
         cmocka_unit_test(optimal_monte_carlo),
+        cmocka_unit_test(linear_matches_numerical),
+        cmocka_unit_test(linear_monte_carlo),
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -20,6 +20,7 @@ from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, ro
 __all__ = [
     "test_point_line2", "test_point_plane", "test_point_line3", "test_lines_intersect",
     "test_points_equal2", "trifocal_transfer_covariance", "trifocal_optimal_covariance",
+    "trifocal_linear_covariance",
     "trifocal_optimal_segments_vce",
 ]
 
@@ -218,6 +219,9 @@ _transfer_cov = fn("po_trifocal_transfer_covariance", c_int, c_double_p, c_doubl
 _optimal_cov = fn("po_trifocal_optimal_covariance", c_int, c_size, c_double_p, c_double_p,
                   c_double_p, c_double_p, c_double_p, c_double_p, ctypes.c_double, c_double_p,
                   c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double))
+_linear_cov = fn("po_trifocal_linear_covariance", c_int, c_size, c_double_p, c_double_p,
+                 c_double_p, c_double_p, c_double_p, c_double_p, ctypes.c_double, c_double_p,
+                 c_double_p, ctypes.POINTER(ctypes.c_double))
 _optimal_seg_vce = fn("po_trifocal_optimal_segments_vce", c_int, c_size, c_double_p, c_double_p,
                       c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
                       c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double), c_double_p)
@@ -343,6 +347,60 @@ def trifocal_optimal_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, P2:
     check(_optimal_cov(n, ptr(a), ptr(b), ptr(c), ptr(cs[0]), ptr(cs[1]), ptr(cs[2]),
                        float(sigma), ptr(q2), ptr(q3), ptr(out), ctypes.byref(s0)),
           "trifocal_optimal_covariance")
+    return out.reshape(27, 27), s0.value
+
+
+def trifocal_linear_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, T: ArrayLike,
+                               sigma: float = 1.0, cov1: ArrayLike | None = None,
+                               cov2: ArrayLike | None = None, cov3: ArrayLike | None = None
+                               ) -> tuple[NDArray[np.float64], float]:
+    """Covariance of the linear tensor of `porient.trifocal_linear` from points alone.
+
+    First-order propagation of the observation noise through its eigenvector solution
+    (in Hartley-conditioned coordinates), to the unit tensor with the sign of T; rank 26.
+
+    Parameters
+    ----------
+    x1, x2, x3 : array_like, shape (n, 2) or (n, 3)
+        The n ≥ 7 point triplets given to trifocal_linear.
+    T : array_like, shape (3, 3, 3)
+        The tensor trifocal_linear returned (its sign is used).
+    sigma : float, optional
+        Standard deviation (pixels) of each coordinate where cov1/cov2/cov3 is None.
+    cov1, cov2, cov3 : array_like, shape (n, 4) or (n, 2, 2), optional
+        2×2 covariances of the points of each image.
+
+    Returns
+    -------
+    cov_T : ndarray, shape (27, 27)
+        Covariance of T (row/column 9i + 3j + k).
+    sigma0 : float
+        √(Ω / (3n − 18)) from the constraints' residuals.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape is wrong, sigma ≤ 0, or a point covariance is not positive definite.
+    ValueError
+        The counts differ.
+    porient.TooFewError
+        Fewer than 7 points.
+    porient.DegenerateError
+        Degenerate points (at infinity, coincident, the solution not unique).
+    porient.NonFiniteError
+        NaN or Inf in an input.
+    """
+    a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
+    n = a.shape[0]
+    if b.shape[0] != n or c.shape[0] != n:
+        raise ValueError("x1, x2, x3 must have the same number of points")
+    t = matrix(T, (3, 3, 3), "T")
+    cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
+                                                 (cov3, "cov3"))]
+    out, s0 = np.empty(729), ctypes.c_double()
+    check(_linear_cov(n, ptr(a), ptr(b), ptr(c), ptr(cs[0]), ptr(cs[1]), ptr(cs[2]),
+                      float(sigma), ptr(t), ptr(out), ctypes.byref(s0)),
+          "trifocal_linear_covariance")
     return out.reshape(27, 27), s0.value
 
 
