@@ -56,12 +56,23 @@ foreach name, src : internal_tests
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
 
+# the linear tensor's covariance: the same source, its own program (tests/three/...)
+test('trifocal_linear_covariance', executable('test_trifocal_linear_covariance',
+    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_LINEAR_ONLY'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'c', timeout : 120)
+
 # The long Monte Carlo runs (issue 14), not in the default run:
 #   meson test -C build --setup mc --suite mc
 add_test_setup('default', exclude_suites : ['mc'], is_default : true)
 add_test_setup('mc')
 test('trifocal_covariance_mc', executable('test_trifocal_covariance_mc',
     'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_MC_TRIALS=5000'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'mc', timeout : 600)
+test('trifocal_linear_covariance_mc', executable('test_trifocal_linear_covariance_mc',
+    'three/test_trifocal_covariance.c',
+    c_args : test_c_args + ['-DPO_MC_TRIALS=5000', '-DPO_LINEAR_ONLY'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
   env : test_env, suite : 'mc', timeout : 600)
 

@@ -625,15 +625,25 @@ static void bad_input(void **state)
     assert_true(s0 == 7.0);
 }
 
+/* one source, two programs of the default suite (each under ~10 s of CPU): the transfer
+ * and the optimal tensor; with -DPO_LINEAR_ONLY the linear tensor */
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(transfer_matches_numerical),
         cmocka_unit_test(optimal_matches_numerical),
         cmocka_unit_test(optimal_monte_carlo),
-        cmocka_unit_test(linear_matches_numerical),
-        cmocka_unit_test(linear_monte_carlo),
         cmocka_unit_test(bad_input),
     };
+    const struct CMUnitTest linear[] = {
+        cmocka_unit_test(linear_matches_numerical),
+        cmocka_unit_test(linear_monte_carlo),
+    };
+#ifdef PO_LINEAR_ONLY
+    (void)tests;
+    return cmocka_run_group_tests(linear, NULL, NULL);
+#else
+    (void)linear;
     return cmocka_run_group_tests(tests, NULL, NULL);
+#endif
 }
