@@ -436,7 +436,12 @@ PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
  * npts = 0 or nseg = 0 both are the one factor cost / (3 npts + 2 nseg − 18).
  * rms out (may be NULL): as po_trifocal_optimal_segments, of the weighted residuals.
  * Measured on Corridor 0–2 with the 20 seeded choices of ten points of the tests and all
- * 69 segments: see tests/three/test_segments_vce.c.
+ * 69 segments (tests/three/test_segments_vce.c), the median transfer error of the 399
+ * other points against po_trifocal_optimal of the ten alone: one σ (po_trifocal_optimal_
+ * segments) median 0.763, worst 0.971; with the variance components median 0.740, worst
+ * 0.996, better than one σ in 11 of the 20 (σ̂s² ≈ 0.016 px² throughout, σ̂p² 0.011–0.11
+ * from the ten points' residuals). Slower than po_trifocal_optimal_segments by one bundle
+ * (from the current tensor) an iteration.
  * Allocation and codes as po_trifocal_optimal_segments; PO_EINVAL also for factors NULL.
  */
 PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
