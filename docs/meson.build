@@ -1,4 +1,4 @@
-# Generated documentation (issue 17), from one source each so that it cannot drift:
+# Generated documentation, from one source each so that it cannot drift:
 #  - the man pages, by tools/gen-man.py: section 3 from the doc comments of the public
 #    headers (porient(3), porient_GROUP(3) per header, po_FUNCTION(3) per PO_API function),
 #    section 1 from docs/porient-tool.md (porient(1)); built by default

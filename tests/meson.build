@@ -14,8 +14,11 @@ testutil = static_library('testutil', 'testutil.c',
 # users get); tests of internals link the static one.
 public_tests = {
   'three_images' : 'three/test_three_images.c',
+  'trifocal_covariance' : 'three/test_trifocal_covariance.c',
+  'segments_vce' : 'three/test_segments_vce.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
+  'uncertain_tests' : 'geom/test_uncertain_tests.c',
   'camera' : 'geom/test_camera.c',
   'epipolar' : 'two/test_epipolar.c',
   'distortion' : 'geom/test_distortion.c',
@@ -74,6 +77,26 @@ foreach name, src : internal_tests
     link_with : testutil, dependencies : [porient_static_dep, cmocka_dep, m_dep])
   test(name, exe, env : test_env, suite : 'c', timeout : 120)
 endforeach
+
+# the linear tensor's covariance: the same source, its own program (tests/three/...)
+test('trifocal_linear_covariance', executable('test_trifocal_linear_covariance',
+    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_LINEAR_ONLY'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'c', timeout : 120)
+
+# The long Monte Carlo runs (issue 14), not in the default run:
+#   meson test -C build --setup mc --suite mc
+add_test_setup('default', exclude_suites : ['mc'], is_default : true)
+add_test_setup('mc')
+test('trifocal_covariance_mc', executable('test_trifocal_covariance_mc',
+    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_MC_TRIALS=5000'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'mc', timeout : 600)
+test('trifocal_linear_covariance_mc', executable('test_trifocal_linear_covariance_mc',
+    'three/test_trifocal_covariance.c',
+    c_args : test_c_args + ['-DPO_MC_TRIALS=5000', '-DPO_LINEAR_ONLY'],
+    link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
+  env : test_env, suite : 'mc', timeout : 600)
 
 # README's first example in C, built and run so it cannot rot (tests/python/test_readme.py
 # runs the Python one)

@@ -371,6 +371,119 @@ PO_API po_status po_trifocal_euclidean(size_t npts, const double *x1, const doub
                                        double R2[9], double X02[3], double R3[9],
                                        double X03[3]);
 
+/* ---- precision (conventions: docs/uncertainty.md) ---- */
+
+/**
+ * Point transfer into image 3 (po_trifocal_transfer, EN (7) / DE (25)) with the 2×2
+ * covariance of the transferred point in pixels, to first order: Σx3 = J_T ΣTT J_Tᵀ +
+ * J_1 Σ11 J_1ᵀ + J_2 Σ22 J_2ᵀ with the exact Jacobians of po_trifocal_transfer (through
+ * the epipolar line of x1 and the line through x2 perpendicular to it).
+ * T, x1, x2 as po_trifocal_transfer (x1, x2 finite); cov_T: the 27×27 covariance of T as
+ * passed (scale and sign: a λ T has λ² ΣTT), e.g. from po_trifocal_optimal_covariance, or
+ * NULL (T certain); cov_x1, cov_x2: the 2×2 covariances of the pixel coordinates of x1,
+ * x2 (row-major), or NULL (certain). x3 out: the Euclidean pixel coordinates of the
+ * transferred point; cov_x3 out: its 2×2 covariance. Allocates nothing.
+ * returns PO_OK, PO_EINVAL (NULL T, x1, x2 or outputs; a covariance not symmetric or not
+ * positive semi-definite), PO_ENONFINITE, PO_EDEGENERATE (the codes of
+ * po_trifocal_transfer; x1, x2 or the transferred point at infinity). Outputs untouched
+ * on error.
+ */
+PO_API po_status po_trifocal_transfer_covariance(const double T[27], const double cov_T[729],
+                                                 const double x1[3], const double cov_x1[4],
+                                                 const double x2[3], const double cov_x2[4],
+                                                 double x3[2], double cov_x3[4]);
+
+/**
+ * Covariance of the maximum-likelihood tensor of po_trifocal_optimal from the normal
+ * equations of its bundle at P2, P3 (the cameras po_trifocal_optimal returns): each point
+ * X_i is re-estimated given the cameras (its ML position, as at the joint minimum), its
+ * 3×3 block eliminated (Schur complement), the 6 gauge freedoms of P1 = [I | 0]
+ * (H = [I 0; vᵀ λ], the scales of P2, P3) removed by the inner constraint (the inverse on
+ * their orthogonal complement), and the 24×24 camera covariance propagated to
+ * T = +T(I|0, P2, P3)/‖T‖, the tensor po_trifocal_optimal returns. cov_T (27×27) has rank
+ * 18 (the 18 dof of a consistent tensor; T itself and the 8 directions off the consistent
+ * tensors are in its null space), for the a-priori observation covariances: the empirical
+ * one is σ0² cov_T.
+ * x1, x2, x3: npts ≥ 7 triplets (npts×3, finite); cov1, cov2, cov3: the 2×2 covariances
+ * of the points of each image (npts×4, row-major), or NULL, and then sigma (pixels, > 0)
+ * applies to both coordinates of every point of that image.
+ * sigma0 out (may be NULL): √(Ω / (3 npts − 18)), Ω the weighted sum of the squared
+ * residuals (6 npts observations, 3 npts + 18 unknowns).
+ * Allocates nothing (about 40 KiB of stack), O(npts).
+ * returns PO_OK, PO_EINVAL (NULL; sigma ≤ 0 where a covariance is NULL; a point
+ * covariance not symmetric, not positive definite), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
+ * PO_EDEGENERATE (a point at infinity or projecting to infinity; the normal equations
+ * singular outside the gauge: the tensor is not determined by these points, e.g. too few
+ * or all on a plane with camera 1). Outputs untouched on error.
+ */
+PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
+                                                const double *x2, const double *x3,
+                                                const double *cov1, const double *cov2,
+                                                const double *cov3, double sigma,
+                                                const double P2[12], const double P3[12],
+                                                double cov_T[729], double *sigma0);
+
+/**
+ * po_trifocal_optimal_segments with the weights of points and segments estimated from the
+ * data (variance components, Förstner 1979 / Koch): after the minimum with one σ, the
+ * variance factor of each group is σ̂g² = Ωg / rg (its squared residuals in pixels² over
+ * its share of the redundancy: 3 a point, 2 a segment, less the 18 camera unknowns in
+ * proportion), the segments' residuals are weighted by σ̂p² / σ̂s² (bounded to
+ * [1e-4, 1e4]) and the bundle minimised again from the current tensor, until the weight
+ * changes by less than 0.1% (at most 10 times). The minimum is then the maximum-likelihood
+ * one for a σ of the points and another of the segments' end points.
+ * factors out: σ̂p², σ̂s² (pixels², the variance factors of an a-priori σ of 1 px); with
+ * npts = 0 or nseg = 0 both are the one factor cost / (3 npts + 2 nseg − 18).
+ * rms out (may be NULL): as po_trifocal_optimal_segments, of the weighted residuals.
+ * Measured on Corridor 0–2 with the 20 seeded choices of ten points of the tests and all
+ * 69 segments (tests/three/test_segments_vce.c), the median transfer error of the 399
+ * other points against po_trifocal_optimal of the ten alone: one σ (po_trifocal_optimal_
+ * segments) median 0.763, worst 0.971; with the variance components median 0.740, worst
+ * 0.996, better than one σ in 11 of the 20 (σ̂s² ≈ 0.016 px² throughout, σ̂p² 0.011–0.11
+ * from the ten points' residuals). Slower than po_trifocal_optimal_segments by one bundle
+ * (from the current tensor) an iteration.
+ * Allocation and codes as po_trifocal_optimal_segments; PO_EINVAL also for factors NULL.
+ */
+PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
+                                                  const double *x2, const double *x3,
+                                                  size_t nseg, const double *s1,
+                                                  const double *s2, const double *s3,
+                                                  double T[27], double P2[12], double P3[12],
+                                                  double *rms, double factors[2]);
+
+/**
+ * Covariance of the linear tensor of po_trifocal_linear from npts ≥ 7 point triplets alone
+ * (its unweighted algebraic estimate in Hartley-conditioned coordinates), to first order:
+ * the eigenvector solution t of N = Σ Aᵢᵀ Aᵢ perturbed by the observation noise,
+ * δt = −(N − λ1 I)⁺ Σ Aᵢᵀ δrᵢ, so Σtt = N⁺ (Σ Aᵢᵀ Σrr,i Aᵢ) N⁺ with Σrr,i = Jᵢ Σobs,i Jᵢᵀ the
+ * covariance of the four constraints of point i (H&Z 2004, 5.2; Förstner & Wrobel 4.9),
+ * then propagated through the de-conditioning to the unit tensor with the sign of T.
+ * The rows move with the data too (N t changes by Σ (r_e ∂a_e + a_e ∂r_e), r_e the
+ * residuals): the exact first-order derivative at the data, equal to central differences
+ * of po_trifocal_linear (the data-dependent conditioning aside, a second-order effect).
+ * cov_T (27×27) has rank 26 (T itself in its null space; the linear tensor is not
+ * consistent), its smallest singular values orders below the largest (the directions off
+ * the consistent tensors are weakly excited by the noise at first order) and optimistic:
+ * Monte Carlo, 30 points at 0.5 px, mean Mahalanobis² / 26 = 1.14, over the 18 largest
+ * directions / 18 = 0.99 (tests/three/test_trifocal_covariance.c). Inputs as po_trifocal_optimal_covariance; T the tensor
+ * po_trifocal_linear returned for these points (its sign is used).
+ * sigma0 out (may be NULL): √(Ω / (3 npts − 18)), Ω = Σ rᵢᵀ Σrr,i⁺ rᵢ the squared
+ * residuals of the constraints weighted by the pseudo-inverse of their covariance (the
+ * four constraints of a triplet carry three conditions of its six coordinates: Σrr,i has
+ * rank 3), 3 npts − 18 the redundancy of the triplets; a direct estimate's residuals
+ * exceed an optimal estimate's, so σ0² is above 1 by a few percent (measured 1.02).
+ * Allocates nothing (about 45 KiB of stack), O(npts).
+ * returns PO_OK, PO_EINVAL, PO_ETOOFEW (npts < 7), PO_ENONFINITE, PO_EDEGENERATE (a point
+ * at infinity; all points of an image coincide; the null vector of N not unique; a point
+ * whose constraints carry fewer than three conditions). Outputs untouched on error.
+ */
+PO_API po_status po_trifocal_linear_covariance(size_t npts, const double *x1,
+                                               const double *x2, const double *x3,
+                                               const double *cov1, const double *cov2,
+                                               const double *cov3, double sigma,
+                                               const double T[27], double cov_T[729],
+                                               double *sigma0);
+
 #ifdef __cplusplus
 }
 #endif

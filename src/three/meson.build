@@ -2,5 +2,6 @@
 # (trifocal.c), extraction (extraction.c), orientation (orientation.c), the linear, algebraic
 # and Euclidean estimates (three_images.c), the maximum-likelihood estimate
 # (three_images_optimal.c)
+# the covariances of the transfer and the optimal tensor (trifocal_covariance.c)
 three_sources = files('trifocal.c', 'extraction.c', 'orientation.c', 'three_images.c',
-  'three_images_optimal.c')
+  'three_images_optimal.c', 'trifocal_covariance.c')

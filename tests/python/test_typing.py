@@ -14,7 +14,7 @@ import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "distortion", "colmap", "camera", "one_image",
            "robust", "two_images", "relative", "three_images", "uncertainty",
-           "residuals"]
+           "residuals", "uncertain3"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
