@@ -14,6 +14,7 @@
 #include "porient/one_image.h"   /* EN §3-4: projection, DLT, K R X0 decomposition */
 #include "porient/two_images.h"  /* EN §5.1-5.2: fundamental matrix, 7/8-point, focal lengths */
 #include "porient/relative.h"    /* EN §5.1-5.2: essential matrix, 5-point, relative orientation, triangulation */
+#include "porient/homography.h"    /* issue 15: the plane homography, pose from a plane, decomposition */
 #include "porient/three_images.h" /* EN §6: trifocal tensor, transfer, estimation */
 #include "porient/robust.h"      /* EN §7: robust estimation over every model */
 #include "porient/exchange.h"    /* DE §3.1.2: P-matrix exchange format, camera files */

@@ -19,6 +19,7 @@ public_tests = {
   'camera' : 'geom/test_camera.c',
   'two_images' : 'two/test_two_images.c',
   'relative' : 'two/test_relative.c',
+  'homography' : 'two/test_homography.c',
   'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',
