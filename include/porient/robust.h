@@ -387,6 +387,26 @@ PO_API po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2
                                     const double *x3, const po_robust_options *opt,
                                     double T[27], unsigned char *inliers, size_t *n_inliers);
 
+/**
+ * Robust homography (homography.h, issue 15) from n ≥ 4 correspondences, x2 ≅ H x1: the
+ * four-point form of po_homography in the engine (on points conditioned once over all n;
+ * samples with three collinear points in an image, or whose four triples change their
+ * orientation differently under H — no plane in front of both cameras gives them — are
+ * dropped before scoring), residual the transfer error into image 2, ‖x2 − H x1‖ in pixels
+ * (OpenCV's findHomography reprojection error: the same threshold means the same there),
+ * refit the weighted normalised DLT over ≥ 4 points. No set-aside of many-to-one matches
+ * (a homography of full rank maps no two points onto one).
+ *
+ * x1, x2   n×3 homogeneous image points (pixels); points at infinity count as outliers
+ * H        out: 3×3, x2 ≅ H x1, ‖H‖_F = 1, det H > 0 (as po_homography)
+ * returns as po_ransac_fundamental (PO_ETOOFEW for n < 4; PO_EDEGENERATE also when the
+ * finite points of an image have no spread). Allocates as there: po_robust_workspace_size(
+ * NULL, n) bytes suffice.
+ */
+PO_API po_status po_ransac_homography(size_t n, const double *x1, const double *x2,
+                                      const po_robust_options *opt, double H[9],
+                                      unsigned char *inliers, size_t *n_inliers);
+
 /*
  * M-estimation of the built-in models over all n observations (IRLS as po_robust_refine,
  * with the model's residual and weighted refit as in the po_ransac_* functions above):

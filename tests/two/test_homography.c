@@ -535,6 +535,118 @@ static void test_decompose_special(void **state)
     assert_memory_equal(R, Rc, sizeof Rc);
 }
 
+/* ---- the robust estimate ---- */
+
+/* n correspondences of H0, σ-noisy, the first nout of them replaced by random pairs */
+static void outlier_scene(tu_rng *r, double H0[9], size_t n, size_t nout, double sigma,
+                          double *x1, double *x2)
+{
+    size_t i;
+    random_H(r, H0);
+    scene(r, H0, n, x1, x2);
+    for (i = 0; i < n; i++) {
+        x2[3 * i] += sigma * tu_gauss(r);
+        x2[3 * i + 1] += sigma * tu_gauss(r);
+        if (i < nout) {
+            x2[3 * i] = tu_uniform(r, 0, 640);
+            x2[3 * i + 1] = tu_uniform(r, 0, 480);
+        }
+    }
+}
+
+static void test_ransac(void **state)
+{
+    static double x1[3 * 400], x2[3 * 400], y[3];
+    static unsigned char in[400], in2[400];
+    tu_rng r;
+    int trial;
+    (void)state;
+    tu_seed(&r, 404);
+    for (trial = 0; trial < 4; trial++) {
+        size_t n = 400, nout = trial < 2 ? 160 : 280, i, ni, ni2, wrong = 0;
+        double H0[9], H[9], H2[9], G[9], err = 0.0;
+        po_robust_options o;
+        po_robust_info info;
+        outlier_scene(&r, H0, n, nout, 0.5, x1, x2);
+        po_robust_options_init(&o);
+        o.threshold = 2.0;
+        info.size = sizeof info;
+        o.info = &info;
+        assert_int_equal(po_ransac_homography(n, x1, x2, &o, H, in, &ni), PO_OK);
+        check_normalised(H);
+        /* the true inliers found (a random outlier may fall within the threshold) */
+        for (i = 0; i < n; i++)
+            wrong += (size_t)(in[i] != (i >= nout));
+        assert_true(wrong <= 4);
+        assert_int_equal(info.n_inliers, ni);
+        /* the image of the image centre within 0.3 px of the truth */
+        {
+            double c[3] = {320, 240, 1}, y0[3];
+            apply(H0, c, y0);
+            apply(H, c, y);
+            err = hypot(y[0] - y0[0], y[1] - y0[1]);
+            assert_true(err < 0.3);
+        }
+        /* near the DLT of the true inliers */
+        assert_int_equal(po_homography(n - nout, x1 + 3 * nout, x2 + 3 * nout, G), PO_OK);
+        assert_up_to_scale(H, G, 9, 1e-3);
+        /* bit-identical for the same seed, in the caller's workspace of the documented size */
+        {
+            size_t sz = po_robust_workspace_size(NULL, n);
+            void *ws = malloc(sz);
+            assert_non_null(ws);
+            o.workspace = ws;
+            o.workspace_size = sz;
+            assert_int_equal(po_ransac_homography(n, x1, x2, &o, H2, in2, &ni2), PO_OK);
+            assert_memory_equal(H, H2, sizeof H);
+            assert_memory_equal(in, in2, n);
+            o.workspace_size = sz / 4;
+            assert_int_equal(po_ransac_homography(n, x1, x2, &o, H2, in2, &ni2),
+                             PO_EWORKSPACE);
+            free(ws);
+        }
+    }
+}
+
+static void test_ransac_bad(void **state)
+{
+    double x1[30], x2[30], H0[9], H[9];
+    po_robust_options o;
+    unsigned char in[10];
+    size_t ni = 99;
+    tu_rng r;
+    (void)state;
+    tu_seed(&r, 8);
+    random_H(&r, H0);
+    scene(&r, H0, 10, x1, x2);
+    memset(H, 0, sizeof H);
+    assert_int_equal(po_ransac_homography(10, NULL, x2, NULL, H, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_ransac_homography(10, x1, NULL, NULL, H, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_ransac_homography(10, x1, x2, NULL, NULL, NULL, NULL), PO_EINVAL);
+    assert_int_equal(po_ransac_homography(3, x1, x2, NULL, H, NULL, NULL), PO_ETOOFEW);
+    po_robust_options_init(&o);
+    o.threshold = -1;
+    assert_int_equal(po_ransac_homography(10, x1, x2, &o, H, NULL, NULL), PO_EINVAL);
+    x1[4] = NAN;
+    assert_int_equal(po_ransac_homography(10, x1, x2, NULL, H, NULL, NULL), PO_ENONFINITE);
+    x1[4] = 100;
+    {
+        double s[30];
+        int i;
+        for (i = 0; i < 30; i++)
+            s[i] = i % 3 == 2 ? 1.0 : 5.0;
+        assert_int_equal(po_ransac_homography(10, s, x2, NULL, H, NULL, NULL), PO_EDEGENERATE);
+    }
+    assert_vec_near(H, (double[9]){0}, 9, 0.0);
+    /* a point at infinity is an outlier; exact data otherwise */
+    apply(H0, x1 + 3, x2 + 3);
+    x1[29] = 0.0;
+    assert_int_equal(po_ransac_homography(10, x1, x2, NULL, H, in, &ni), PO_OK);
+    assert_int_equal(ni, 9);
+    assert_int_equal(in[9], 0);
+    assert_up_to_scale(H, H0, 9, 1e-9);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -549,6 +661,8 @@ int main(void)
         cmocka_unit_test(test_pose_bad),
         cmocka_unit_test(test_decompose),
         cmocka_unit_test(test_decompose_special),
+        cmocka_unit_test(test_ransac),
+        cmocka_unit_test(test_ransac_bad),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
