@@ -2,6 +2,7 @@
 public function, numpydoc docstrings, the py.typed marker. mypy itself runs as the meson test
 python-types (tools/check-types.py)."""
 
+import importlib
 import inspect
 import pathlib
 import re
@@ -12,7 +13,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+           "relative", "three_images", "homography"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
@@ -39,7 +40,8 @@ def test_all_names_exist_once():
     assert [n for n in names if not hasattr(porient, n)] == []
     expected = {"version", "strerror", "opencv"}
     for m in MODULES:
-        expected |= set(getattr(porient, m).__all__)
+        # the module, not the attribute: porient.homography is the function of that name
+        expected |= set(importlib.import_module(f"porient.{m}").__all__)
     assert set(names) == expected
     assert [n for n in porient.opencv.__all__ if not hasattr(porient.opencv, n)] == []
 

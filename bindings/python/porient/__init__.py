@@ -21,6 +21,7 @@ from .robust import *  # noqa: F401,F403
 from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
 from .three_images import *  # noqa: F401,F403
+from .homography import *  # noqa: F401,F403
 from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
 from . import (_lib, camera, exchange, geometry, one_image, relative, robust, three_images,
                two_images)
@@ -37,6 +38,9 @@ __all__ += robust.__all__
 __all__ += two_images.__all__
 __all__ += relative.__all__
 __all__ += three_images.__all__
+# the module homography's names spelled out: its function homography shadows the module
+# (porient.homography is the function), so `homography.__all__` is not reachable here
+__all__ += ["homography", "ransac_homography", "homography_to_pose", "homography_decompose"]
 
 _version = _fn("po_version", _ctypes.c_char_p)
 
