@@ -116,6 +116,17 @@ static const char *const cmd_help[] = {
     "  --json               a JSON object: n, E, R, T, warnings\n"
     RANSAC_OPTIONS
     RANSAC_REPORT,
+    "homography",
+    "usage: porient homography [--ransac [--threshold T] [--confidence C]\n"
+    "                          [--max-iterations N] [--seed S]] [--json] [FILE]\n"
+    "\n"
+    "Plane homography x2 = H x1 (up to scale; OpenCV's findHomography orientation) from\n"
+    "lines 'x1 y1 x2 y2': the normalised DLT, or with --ransac the robust estimate.\n"
+    "Prints H as three rows, unit Frobenius norm, det H > 0.\n"
+    "  --json               a JSON object: n, H, warnings\n"
+    RANSAC_OPTIONS
+    "--ransac: 4-point samples, transfer error |x2 - H x1| into image 2.\n"
+    RANSAC_REPORT,
     "trifocal",
     "usage: porient trifocal [--method M] [--ransac [--threshold T] [--confidence C]\n"
     "                        [--max-iterations N] [--seed S]] [--json] [FILE]\n"
@@ -160,6 +171,7 @@ static void usage(FILE *f)
             "  convert      between the exchange format and VGG, Pix4D, COLMAP files\n"
             "  fundamental  fundamental matrix from 'x1 y1 x2 y2'\n"
             "  relori       relative orientation with known K\n"
+            "  homography   plane homography x2 = H x1 from 'x1 y1 x2 y2'\n"
             "  trifocal     trifocal tensor from point and line triplets\n"
             "  transfer     point transfer into a third image\n"
             "\n"
@@ -167,8 +179,8 @@ static void usage(FILE *f)
             "  --version   print the library version and exit\n"
             "  --help      print this help and exit ('porient COMMAND --help' for a command)\n"
             "\n"
-            "dlt, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
-            "--threshold, --confidence, --max-iterations and --seed.\n"
+            "dlt, fundamental, relori, homography and trifocal take --ransac (robust estimate)\n"
+            "with --threshold, --confidence, --max-iterations and --seed.\n"
             "Options as GNU's: '--threshold 2' or '--threshold=2'; '--' ends the options.\n"
             "--format F (every command): numbers as the shortest text that reads back\n"
             "exactly (the default, 'shortest') or in the printf conversion F, e.g. %%.6f.\n"
@@ -237,6 +249,7 @@ int main(int argc, char **argv)
                 {"convert", pt_cmd_convert},
                 {"fundamental", pt_cmd_fundamental},
                 {"relori", pt_cmd_relori},
+                {"homography", pt_cmd_homography},
                 {"trifocal", pt_cmd_trifocal},
                 {"transfer", pt_cmd_transfer}};
     size_t i;

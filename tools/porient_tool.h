@@ -61,6 +61,7 @@ int pt_cmd_decompose(int argc, char **argv);
 int pt_cmd_convert(int argc, char **argv);
 int pt_cmd_fundamental(int argc, char **argv);
 int pt_cmd_relori(int argc, char **argv);
+int pt_cmd_homography(int argc, char **argv); /* cmd_homography.c */
 int pt_cmd_trifocal(int argc, char **argv);
 int pt_cmd_transfer(int argc, char **argv);
 

@@ -892,3 +892,41 @@ def test_residuals_file(tmp_path, cmd, ransac):
     r = run(cmd, *extra, "--residuals", tmp_path / "no" / "such" / "dir.txt", f)
     assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
     assert run(cmd, *extra, "--residuals", "-", f).returncode == 2
+
+
+def test_homography(tmp_path):
+    """`porient homography`: the DLT on exact pairs and --ransac on pairs with outliers give
+    the H that made them (x2 ≅ H x1, ‖H‖ = 1, det H > 0); too few and collinear points
+    are refused."""
+    rng = np.random.default_rng(15)
+    H0 = np.array([[1.05, 0.04, 12.0], [-0.03, 0.97, -8.0], [2e-4, -1e-4, 1.0]])
+    x1 = rng.uniform([0, 0], [640, 480], (120, 2))
+    h = np.c_[x1, np.ones(120)] @ H0.T
+    x2 = h[:, :2] / h[:, 2:]
+    f = tmp_path / "pairs.txt"
+    np.savetxt(f, np.hstack([x1, x2]), header="x1 y1 x2 y2")
+    r = run("homography", "--json", f)
+    assert r.returncode == 0, r.stderr
+    H = np.array(json.loads(r.stdout)["H"]).reshape(3, 3)
+    assert np.abs(H / H[2, 2] - H0).max() < 1e-9
+    assert abs(np.linalg.norm(H) - 1) < 1e-12 and np.linalg.det(H) > 0
+    x2o = x2 + 0.3 * rng.standard_normal(x2.shape)
+    x2o[:40] = rng.uniform([0, 0], [640, 480], (40, 2))
+    np.savetxt(f, np.hstack([x1, x2o]))
+    r = run("homography", "--ransac", "--threshold", "1.5", "--seed", "2", "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    mask = np.array(j["mask"], bool)
+    assert (mask != (np.arange(120) >= 40)).sum() <= 2 and j["inliers"] == mask.sum()
+    H = np.array(j["H"]).reshape(3, 3)
+    c = H @ [320, 240, 1]
+    c0 = H0 @ [320, 240, 1]
+    assert np.linalg.norm(c[:2] / c[2] - c0[:2] / c0[2]) < 0.3
+    t = run("homography", "--ransac", "--threshold", "1.5", "--seed", "2", f)
+    assert t.returncode == 0 and "# ransac:" in t.stdout
+    assert len([l for l in t.stdout.splitlines() if not l.startswith("#")]) == 3
+    assert run("homography", "--seed", "2", f).returncode == 2  # --seed without --ransac
+    np.savetxt(f, np.hstack([x1, x2])[:3])
+    assert run("homography", f).returncode == 65
+    np.savetxt(f, [[0, 0, 1, 1], [1, 1, 5, 2], [2, 2, 3, 7], [0, 5, 9, 9]])
+    assert run("homography", f).returncode == 65
