@@ -46,11 +46,13 @@ static int h_minimal(void *user, const size_t *idx, double *H)
  * error of findHomography), pixels; NaN (an outlier) for a point at infinity */
 static inline double transfer2(const double H[9], const double *p)
 {
-    double w = H[6] * p[0] + H[7] * p[1] + H[8];
-    double dx = (H[0] * p[0] + H[1] * p[1] + H[2]) / w - p[2];
-    double dy = (H[3] * p[0] + H[4] * p[1] + H[5]) / w - p[3];
+    double iw = 1.0 / (H[6] * p[0] + H[7] * p[1] + H[8]); /* one division, not two */
+    double dx = (H[0] * p[0] + H[1] * p[1] + H[2]) * iw - p[2];
+    double dy = (H[3] * p[0] + H[4] * p[1] + H[5]) * iw - p[3];
     double r = dx * dx + dy * dy;
-    return isfinite(r) ? r : HUGE_VAL;
+    /* NaN and ∞ to HUGE_VAL by one comparison (NaN compares false): a select, not a
+     * branch, so that h_residuals' loop vectorises */
+    return r < HUGE_VAL ? r : HUGE_VAL;
 }
 
 static double h_residual(void *user, const double *H, size_t i)
@@ -68,33 +70,18 @@ static void h_residuals(void *user, const double *H, size_t i0, size_t cnt, doub
         r2[j] = transfer2(H, p + 4 * j);
 }
 
-/* observation idx[i] of a refit, conditioned */
-typedef struct h_subset {
-    const hdata *d;
-    const size_t *idx;
-} h_subset;
-
-static void subset_row(const void *ctx, size_t i, double ab[4])
-{
-    const h_subset *s = (const h_subset *)ctx;
-    memcpy(ab, s->d->cuv + 4 * s->idx[i], sizeof(double) * 4);
-}
-
-/* the weighted normalised DLT (poi_homography_w) over the subset, in the conditioning of
+/* the weighted normalised DLT (poi_homography_cuv) over the subset, in the conditioning of
  * all points (the subsets are the inliers: spread alike); points at infinity left out by
  * weight 0 would still be rows, so a subset holding one is refused */
 static int h_refit(void *user, size_t k, const size_t *idx, const double *w, double *H)
 {
     const hdata *d = (const hdata *)user;
-    h_subset s;
     double h[9];
     size_t i;
     for (i = 0; i < k; i++)
         if (!isfinite(d->cuv[4 * idx[i]]) || !isfinite(d->cuv[4 * idx[i] + 2]))
             return PO_EDEGENERATE;
-    s.d = d;
-    s.idx = idx;
-    if (k < 4 || poi_homography_w(k, subset_row, &s, w, h) != PO_OK ||
+    if (k < 4 || poi_homography_cuv(k, d->cuv, idx, w, h) != PO_OK ||
         !poi_homography_finish(&d->c1, &d->c2, h, H))
         return PO_EDEGENERATE;
     return PO_OK;

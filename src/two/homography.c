@@ -90,23 +90,26 @@ int poi_homography_4pt(const double *const u[4], int oriented, double h[9])
 /* ---- the normalised DLT ------------------------------------------------------------- */
 
 /* the 24 moment sums of the normal matrix: a = (x1, y1, 1) of image 1, m = the six entries
- * of a aᵀ; M = Σ w m, Cu = Σ w u2 m, Cv = Σ w v2 m, D = Σ w (u2² + v2²) m */
+ * of a aᵀ; s[0..5] = M = Σ w m, s[6..11] = Cu = Σ w u2 m, s[12..17] = Cv = Σ w v2 m,
+ * s[18..23] = D = Σ w (u2² + v2²) m */
 typedef struct h_moments {
-    double M[6], Cu[6], Cv[6], D[6];
+    double s[24];
 } h_moments;
 
-static void moments_add(h_moments *mo, const double ab[4], double w)
+static inline void moments_add(h_moments *mo, const double ab[4], double w)
 {
-    double x = ab[0], y = ab[1], u = ab[2], v = ab[3], m[6], r = u * u + v * v;
-    int k;
+    double x = ab[0], y = ab[1], u = ab[2], v = ab[3], m[6], f[4];
+    int j, k;
     m[0] = w * x * x; m[1] = w * x * y; m[2] = w * x;
     m[3] = w * y * y; m[4] = w * y;     m[5] = w;
-    for (k = 0; k < 6; k++) {
-        mo->M[k] += m[k];
-        mo->Cu[k] += u * m[k];
-        mo->Cv[k] += v * m[k];
-        mo->D[k] += r * m[k];
-    }
+    f[0] = 1.0;
+    f[1] = u;
+    f[2] = v;
+    f[3] = u * u + v * v;
+    /* one flat loop of 24 products (vectorises) */
+    for (j = 0; j < 4; j++)
+        for (k = 0; k < 6; k++)
+            mo->s[6 * j + k] += f[j] * m[k];
 }
 
 /*
@@ -121,10 +124,10 @@ static void normal_matrix(const h_moments *mo, double N[81])
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             int s = sym[3 * i + j];
-            N[9 * i + j] = N[9 * (3 + i) + 3 + j] = mo->M[s];
-            N[9 * i + 6 + j] = N[9 * (6 + j) + i] = -mo->Cu[s];
-            N[9 * (3 + i) + 6 + j] = N[9 * (6 + j) + 3 + i] = -mo->Cv[s];
-            N[9 * (6 + i) + 6 + j] = mo->D[s];
+            N[9 * i + j] = N[9 * (3 + i) + 3 + j] = mo->s[s];
+            N[9 * i + 6 + j] = N[9 * (6 + j) + i] = -mo->s[6 + s];
+            N[9 * (3 + i) + 6 + j] = N[9 * (6 + j) + 3 + i] = -mo->s[12 + s];
+            N[9 * (6 + i) + 6 + j] = mo->s[18 + s];
         }
 }
 
@@ -206,29 +209,22 @@ static po_status dlt_by_qr(size_t n, poi_h_row_fn row, const void *ctx, const do
     return poi_qr_null(9, R, Vt, h);
 }
 
-po_status poi_homography_w(size_t n, poi_h_row_fn row, const void *ctx, const double *w,
-                           double h[9])
+/* the solve of the moments mo (of the n observations of row, weights w): N's smallest
+ * eigenvector, kept when its predicted error ε tr/λ8 is small; else (a far point, rank
+ * below 8) the SVD of the rows, which also tests the rank on σ */
+static po_status moments_solve(const h_moments *mo, size_t n, poi_h_row_fn row,
+                               const void *ctx, const double *w, double h[9])
 {
-    h_moments mo;
     double N[81], v[9], lam2 = 0.0, tr = 0.0;
-    size_t i;
     int k;
     po_status st;
-    memset(&mo, 0, sizeof mo);
-    for (i = 0; i < n; i++) {
-        double ab[4];
-        row(ctx, i, ab);
-        moments_add(&mo, ab, w ? fmax(w[i], 0.0) : 1.0);
-    }
-    normal_matrix(&mo, N);
+    normal_matrix(mo, N);
     for (k = 0; k < 9; k++)
         tr += N[10 * k];
     if (!(tr > 0.0) || !isfinite(tr))
         return PO_EDEGENERATE;
     if ((st = smallest_eigvec(N, tr, v, &lam2)) != PO_OK)
         return st;
-    /* N's vector is kept when its predicted error ε tr/λ8 is small; else (a far point,
-     * rank below 8) the SVD of the rows, which also tests the rank on σ */
     if (!poi_normal_accurate(lam2, tr, POI_NORMAL_TOL) &&
         (st = dlt_by_qr(n, row, ctx, w, v)) != PO_OK)
         return st;
@@ -236,6 +232,47 @@ po_status poi_homography_w(size_t n, poi_h_row_fn row, const void *ctx, const do
         return PO_EDEGENERATE;
     memcpy(h, v, sizeof v);
     return PO_OK;
+}
+
+po_status poi_homography_w(size_t n, poi_h_row_fn row, const void *ctx, const double *w,
+                           double h[9])
+{
+    h_moments mo;
+    size_t i;
+    memset(&mo, 0, sizeof mo);
+    for (i = 0; i < n; i++) {
+        double ab[4];
+        row(ctx, i, ab);
+        moments_add(&mo, ab, w ? fmax(w[i], 0.0) : 1.0);
+    }
+    return moments_solve(&mo, n, row, ctx, w, h);
+}
+
+/* the rows idx[i] of cuv, for the QR path of poi_homography_cuv */
+typedef struct cuv_rows {
+    const double *cuv;
+    const size_t *idx;
+} cuv_rows;
+
+static void cuv_row(const void *ctx, size_t i, double ab[4])
+{
+    const cuv_rows *c = (const cuv_rows *)ctx;
+    memcpy(ab, c->cuv + 4 * (c->idx ? c->idx[i] : i), sizeof(double) * 4);
+}
+
+po_status poi_homography_cuv(size_t n, const double *cuv, const size_t *idx, const double *w,
+                             double h[9])
+{
+    h_moments mo;
+    cuv_rows c;
+    size_t i;
+    memset(&mo, 0, sizeof mo);
+    /* the moments in the loop itself, not through a row callback: the refit's hot loop */
+    for (i = 0; i < n; i++)
+        moments_add(&mo, cuv + 4 * (idx ? idx[i] : i), w ? fmax(w[i], 0.0) : 1.0);
+    c.cuv = cuv;
+    c.idx = idx;
+    return moments_solve(&mo, n, cuv_row, &c, w, h);
 }
 
 int poi_homography_finish(const poi_cond2 *c1, const poi_cond2 *c2, const double Hc[9],

@@ -38,6 +38,11 @@ int poi_homography_4pt(const double *const u[4], int oriented, double h[9]);
 po_status poi_homography_w(size_t n, poi_h_row_fn row, const void *ctx, const double *w,
                            double h[9]);
 
+/* poi_homography_w over the rows idx[i] (idx NULL: i) of cuv, n×4 conditioned (x1, y1, x2,
+ * y2), without a call per row (the robust refit) */
+po_status poi_homography_cuv(size_t n, const double *cuv, const size_t *idx, const double *w,
+                             double h[9]);
+
 /*
  * H = T2⁻¹ H̃ T1 (x2 ≅ H x1 for x̃2 ≅ H̃ x̃1, image 1 conditioned by c1, image 2 by c2),
  * ‖H‖_F = 1, det H > 0. 0 (H untouched) when H̃ is singular, |det H̃| ≤ POI_H_SINGULAR
