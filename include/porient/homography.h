@@ -39,7 +39,8 @@ extern "C" {
  * x̃1 of point 4; B, μ alike in image 2): the DLT's unique null vector, at a tenth of the
  * cost. No geometric refinement: H minimises the algebraic error of the conditioned points
  * (OpenCV's findHomography polishes its DLT by Levenberg–Marquardt on the transfer error
- * into image 2: on noisy points the two differ at the noise level).
+ * into image 2: on noisy points the two differ at the noise level; po_refine_homography
+ * below is that polish).
  *
  * n       number of correspondences, ≥ 4
  * x1, x2  n×3 homogeneous image points each, x2[i] ≅ H x1[i], finite, not at infinity
@@ -53,6 +54,26 @@ extern "C" {
  *         other), PO_ELAPACK.
  */
 PO_API po_status po_homography(size_t n, const double *x1, const double *x2, double H[9]);
+
+/**
+ * Maximum-likelihood refinement of H for points exact in image 1 (a target's known plane
+ * coordinates; Hartley & Zisserman 2004, (4.6), the transfer error): H minimising
+ * Σ ‖x2 − π(H x1)‖² by Levenberg–Marquardt (src/la/lm.h; H in conditioned coordinates,
+ * its 9 entries with the unit norm as gauge, the analytic Jacobian), from the caller's H.
+ * The cost of OpenCV's findHomography refinement (its LM stops after 10 iterations; this
+ * one at convergence, a relative gain below 1e-12), and the residual of po_ransac_homography.
+ *
+ * n       number of correspondences, ≥ 4
+ * x1, x2  n×3 homogeneous image points each, finite, not at infinity
+ * H       in: the start (e.g. po_homography's), any scale and sign; out: refined, ‖H‖_F = 1,
+ *         det H > 0
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 4), PO_ENONFINITE (NaN/Inf),
+ *         PO_EDEGENERATE (a point at infinity; an image's points coincide; the start zero or
+ *         mapping points to both sides of the line at infinity; the result singular), H
+ *         untouched on error.
+ */
+PO_API po_status po_refine_homography(size_t n, const double *x1, const double *x2,
+                                      double H[9]);
 
 /**
  * Resection of a calibrated camera from a plane: the object plane is Z = 0 of the object

@@ -9,6 +9,7 @@
 #include "conditioning.h"
 #include "homography_internal.h"
 #include "internal.h"
+#include "la/lm.h"
 #include "linalg.h"
 #include "porient/homography.h"
 
@@ -353,5 +354,127 @@ po_status po_homography(size_t n, const double *x1, const double *x2, double H[9
     }
     if (!poi_homography_finish(&d.c1, &d.c2, h, H))
         return PO_EDEGENERATE;
+    return PO_OK;
+}
+
+/* ---- po_refine_homography: the transfer error by Levenberg–Marquardt ----------------- */
+
+/* the damping of la/lm.h: λ from 1e-3, ×10 / ÷10, six rejected steps end an iteration; at
+ * most 30 linearisations (from the DLT it takes 3 to 6), converged when a step gains less
+ * than 1e-12 of the cost */
+static const poi_lm_policy H_REFINE_LM = {
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = HUGE_VAL, .floor = 1e-12,
+    .max_tries = 6, .max_iter = 30, .rel_tol = 1e-12, .damp_add = 1e-12, .damp_zero = 1e-12,
+    .singular = PO_EDEGENERATE};
+
+/* Σ ‖x̃2 − π(H̃ x̃1)‖² over the conditioned points (conditioned image 2: the pixel cost
+ * times s2², the same minimiser); with N and g (not NULL) also JᵀJ and −Jᵀr of the
+ * residuals' Jacobian in h: ∂r_u/∂h1 = x̃1ᵀ/w, ∂r_u/∂h3 = −ũ' x̃1ᵀ/w, likewise v with h2.
+ * HUGE_VAL when a point maps to or beyond infinity (w ≤ 0 with the start's sign of w). */
+static double transfer_cost(const h_points *d, size_t n, const double h[9], double wsign,
+                            double N[81], double g[9])
+{
+    double cost = 0.0;
+    size_t i;
+    int a, b;
+    if (N) {
+        memset(N, 0, sizeof(double) * 81);
+        memset(g, 0, sizeof(double) * 9);
+    }
+    for (i = 0; i < n; i++) {
+        double ab[4], x[3], p, q, w, iw, ru, rv, J[2][9];
+        point_row(d, i, ab);
+        x[0] = ab[0];
+        x[1] = ab[1];
+        x[2] = 1.0;
+        p = poi_dot3(h, x);
+        q = poi_dot3(h + 3, x);
+        w = poi_dot3(h + 6, x) * wsign;
+        if (!(w > 0.0))
+            return HUGE_VAL;
+        iw = wsign / w;
+        ru = p * iw - ab[2];
+        rv = q * iw - ab[3];
+        cost += ru * ru + rv * rv;
+        if (!N)
+            continue;
+        for (a = 0; a < 3; a++) {
+            J[0][a] = x[a] * iw;
+            J[0][3 + a] = 0.0;
+            J[0][6 + a] = -p * iw * x[a] * iw;
+            J[1][a] = 0.0;
+            J[1][3 + a] = x[a] * iw;
+            J[1][6 + a] = -q * iw * x[a] * iw;
+        }
+        for (a = 0; a < 9; a++) {
+            g[a] -= J[0][a] * ru + J[1][a] * rv;
+            for (b = 0; b <= a; b++)
+                N[9 * a + b] += J[0][a] * J[0][b] + J[1][a] * J[1][b];
+        }
+    }
+    if (N)
+        for (a = 0; a < 9; a++)
+            for (b = a + 1; b < 9; b++)
+                N[9 * a + b] = N[9 * b + a];
+    return isfinite(cost) ? cost : HUGE_VAL;
+}
+
+po_status po_refine_homography(size_t n, const double *x1, const double *x2, double H[9])
+{
+    h_points d;
+    double h[9], ht[9], work[POI_LM_WORK(9)], wsign, c0;
+    poi_lm lm;
+    int rq, k;
+    po_status st;
+    if (!x1 || !x2 || !H || !poi_count_ok(n))
+        return PO_EINVAL;
+    if (n < 4)
+        return PO_ETOOFEW;
+    if (!poi_finite(x1, 3 * n) || !poi_finite(x2, 3 * n) || !poi_finite(H, 9))
+        return PO_ENONFINITE;
+    if ((st = poi_cond2_points(n, x1, 0, &d.c1)) != PO_OK ||
+        (st = poi_cond2_points(n, x2, 0, &d.c2)) != PO_OK)
+        return st == PO_ETOOFEW ? PO_EDEGENERATE : st;
+    d.x1 = x1;
+    d.x2 = x2;
+    /* the start in conditioned coordinates, unit: the gauge of the 8 dof in 9 numbers */
+    poi_condition_H(&d.c2, &d.c1, H, h);
+    if (!(poi_scale_unit(h, 9) > 0.0) || !poi_finite(h, 9))
+        return PO_EDEGENERATE;
+    /* the side of infinity of the points: the sign of the start's w of the first point
+     * (the trial steps must not carry a point across the line at infinity) */
+    {
+        double ab[4], x[3];
+        point_row(&d, 0, ab);
+        x[0] = ab[0];
+        x[1] = ab[1];
+        x[2] = 1.0;
+        wsign = poi_dot3(h + 6, x) < 0.0 ? -1.0 : 1.0;
+    }
+    c0 = transfer_cost(&d, n, h, wsign, NULL, NULL);
+    if (!(c0 < HUGE_VAL))
+        return PO_EDEGENERATE; /* the start maps points to both sides of infinity */
+    poi_lm_start(&lm, &H_REFINE_LM, 9, work, c0);
+    lm.gauge = h;
+    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
+        if (rq == POI_LM_LINEARIZE) {
+            double N[81], g[9];
+            transfer_cost(&d, n, h, wsign, N, g);
+            memcpy(lm.N, N, sizeof N);
+            memcpy(lm.g, g, sizeof g);
+        } else if (rq == POI_LM_TRIAL) {
+            for (k = 0; k < 9; k++)
+                ht[k] = h[k] + lm.delta[k];
+            poi_scale_unit(ht, 9);
+            lm.trial = transfer_cost(&d, n, ht, wsign, NULL, NULL);
+        } else if (rq == POI_LM_ACCEPT) {
+            memcpy(h, ht, sizeof h);
+        }
+    }
+    if (lm.status != PO_OK)
+        return lm.status;
+    if (!poi_homography_finish(&d.c1, &d.c2, h, ht))
+        return PO_EDEGENERATE;
+    memcpy(H, ht, sizeof ht);
     return PO_OK;
 }

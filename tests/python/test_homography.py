@@ -81,6 +81,30 @@ def test_noisy_vs_numpy_and_opencv():
     assert np.linalg.norm(transfer(H, centre) - transfer(Hcv, centre)) < 0.1
 
 
+def test_refine_vs_scipy_and_opencv():
+    scipy_opt = pytest.importorskip("scipy.optimize")
+    rng = np.random.default_rng(8)
+    H0 = plane_pair(rng)[3]
+    x1 = rng.uniform([0, 0], [640, 480], (100, 2))
+    x2 = transfer(H0, x1) + 0.7 * rng.standard_normal((100, 2))
+    H = porient.refine_homography(x1, x2, porient.homography(x1, x2))
+    assert abs(np.linalg.norm(H) - 1) < 1e-14 and np.linalg.det(H) > 0
+
+    def res(h):
+        return (transfer(h.reshape(3, 3), x1) - x2).ravel()
+    G0 = porient.homography(x1, x2)
+    ls = scipy_opt.least_squares(res, (G0 / G0[2, 2]).ravel(), method="lm", xtol=1e-15,
+                                 ftol=1e-15, gtol=1e-15)
+    G = ls.x.reshape(3, 3)
+    centre = np.array([[320.0, 240.0], [0.0, 0.0], [640.0, 480.0]])
+    assert np.abs(transfer(H, centre) - transfer(G, centre)).max() < 1e-7
+    assert (res(H.ravel()) ** 2).sum() <= (res(G.ravel()) ** 2).sum() * (1 + 1e-12)
+    Hcv, _ = cv2.findHomography(x1, x2, 0)
+    assert np.abs(transfer(H, centre) - transfer(Hcv, centre)).max() < 1e-3
+    with pytest.raises(porient.TooFewError):
+        porient.refine_homography(x1[:3], x2[:3], H)
+
+
 @pytest.mark.parametrize("method", ["RANSAC", "USAC_MAGSAC"])
 def test_ransac_vs_opencv(method):
     rng = np.random.default_rng(11)

@@ -306,6 +306,88 @@ static void test_bad_input(void **state)
     assert_near(H[0] / H[8], 1.0, 1e-12);
 }
 
+/* ---- the refinement ---- */
+
+/* Σ ‖x2 − π(H x1)‖², pixels */
+static double transfer_cost(const double H[9], size_t n, const double *x1, const double *x2)
+{
+    double c = 0.0, y[3];
+    size_t i;
+    for (i = 0; i < n; i++) {
+        apply(H, x1 + 3 * i, y);
+        c += pow(y[0] - x2[3 * i], 2) + pow(y[1] - x2[3 * i + 1], 2);
+    }
+    return c;
+}
+
+static void test_refine(void **state)
+{
+    static double x1[3 * 200], x2[3 * 200];
+    tu_rng r;
+    int trial;
+    (void)state;
+    tu_seed(&r, 44);
+    for (trial = 0; trial < 5; trial++) {
+        size_t n = trial == 0 ? 4 : 60, i;
+        double H0[9], H[9], G[9], c, cd;
+        int k;
+        random_H(&r, H0);
+        scene(&r, H0, n, x1, x2);
+        /* exact data: stays exact */
+        memcpy(H, H0, sizeof H);
+        for (k = 0; k < 9; k++)
+            H[k] *= -2.0;
+        assert_int_equal(po_refine_homography(n, x1, x2, H), PO_OK);
+        assert_up_to_scale(H, H0, 9, 1e-10);
+        check_normalised(H);
+        if (n == 4)
+            continue;
+        for (i = 0; i < n; i++) {
+            x2[3 * i] += 0.8 * tu_gauss(&r);
+            x2[3 * i + 1] += 0.8 * tu_gauss(&r);
+        }
+        assert_int_equal(po_homography(n, x1, x2, G), PO_OK);
+        memcpy(H, G, sizeof H);
+        assert_int_equal(po_refine_homography(n, x1, x2, H), PO_OK);
+        c = transfer_cost(H, n, x1, x2);
+        cd = transfer_cost(G, n, x1, x2);
+        assert_true(c <= cd);
+        /* a minimum: no perturbation along any entry (relative 1e-6, either side) lowers
+         * the cost beyond rounding */
+        for (k = 0; k < 9; k++) {
+            double P[9];
+            int sgn;
+            for (sgn = -1; sgn <= 1; sgn += 2) {
+                memcpy(P, H, sizeof P);
+                P[k] += sgn * 1e-6 * (fabs(H[k]) + 1e-6);
+                assert_true(transfer_cost(P, n, x1, x2) >= c * (1.0 - 1e-12));
+            }
+        }
+    }
+}
+
+static void test_refine_bad(void **state)
+{
+    double x1[15] = {0, 0, 1, 10, 0, 1, 10, 10, 1, 0, 10, 1, 3, 4, 1}, x2[15], H[9] = {1, 0, 0, 0,
+                                                                                    1, 0, 0, 0, 1};
+    double Z[9] = {0};
+    (void)state;
+    memcpy(x2, x1, sizeof x2);
+    assert_int_equal(po_refine_homography(5, NULL, x2, H), PO_EINVAL);
+    assert_int_equal(po_refine_homography(5, x1, x2, NULL), PO_EINVAL);
+    assert_int_equal(po_refine_homography(3, x1, x2, H), PO_ETOOFEW);
+    assert_int_equal(po_refine_homography(5, x1, x2, Z), PO_EDEGENERATE);
+    H[4] = NAN;
+    assert_int_equal(po_refine_homography(5, x1, x2, H), PO_ENONFINITE);
+    H[4] = 1.0;
+    H[6] = -0.2; /* the line at infinity through the points: w < 0 for some */
+    assert_int_equal(po_refine_homography(5, x1, x2, H), PO_EDEGENERATE);
+    assert_near(H[6], -0.2, 0.0);
+    H[6] = 0.0;
+    assert_int_equal(po_refine_homography(5, x1, x2, H), PO_OK);
+    assert_near(H[0] / H[8], 1.0, 1e-12);
+}
+
 /* ---- pose from a plane ---- */
 
 static void test_pose(void **state)
@@ -657,6 +739,8 @@ int main(void)
         cmocka_unit_test(test_minimal_pixels),
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_refine),
+        cmocka_unit_test(test_refine_bad),
         cmocka_unit_test(test_pose),
         cmocka_unit_test(test_pose_bad),
         cmocka_unit_test(test_decompose),

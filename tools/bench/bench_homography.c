@@ -32,6 +32,14 @@ static void run_dlt(void *p)
     po_homography(a->n, a->x1, a->x2, a->H);
 }
 
+/* the DLT and its polish by the transfer error: what findHomography(0) computes */
+static void run_dlt_refined(void *p)
+{
+    hb_arg *a = (hb_arg *)p;
+    if (po_homography(a->n, a->x1, a->x2, a->H) == PO_OK)
+        po_refine_homography(a->n, a->x1, a->x2, a->H);
+}
+
 static void run_ransac(void *p)
 {
     hb_arg *a = (hb_arg *)p;
@@ -116,8 +124,13 @@ void bench_homography(void)
         snprintf(name, sizeof name, "po_homography n=%zu", ns[t]);
         mine = bench_run(name, run_dlt, &a, 1, peer);
         (void)mine;
-        printf("%-44s (transfer RMS %.4f px; OpenCV refines by LM, porient does not)\n", "",
+        printf("%-44s (transfer RMS %.4f px: the algebraic DLT, OpenCV's is refined)\n", "",
                inlier_rms(a.H, ns[t], 0, x1, x2));
+        if (ns[t] > 4) { /* like with like: DLT + LM against findHomography(0) */
+            snprintf(name, sizeof name, "po_homography+po_refine_homography n=%zu", ns[t]);
+            bench_run(name, run_dlt_refined, &a, 1, peer);
+            printf("%-44s (transfer RMS %.4f px)\n", "", inlier_rms(a.H, ns[t], 0, x1, x2));
+        }
     }
     for (t = 0; t < 2; t++)
         for (b = 0; b < 2; b++) {

@@ -40,7 +40,8 @@ __all__ += relative.__all__
 __all__ += three_images.__all__
 # the module homography's names spelled out: its function homography shadows the module
 # (porient.homography is the function), so `homography.__all__` is not reachable here
-__all__ += ["homography", "ransac_homography", "homography_to_pose", "homography_decompose"]
+__all__ += ["homography", "refine_homography", "ransac_homography", "homography_to_pose",
+            "homography_decompose"]
 
 _version = _fn("po_version", _ctypes.c_char_p)
 

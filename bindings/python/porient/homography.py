@@ -19,11 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 from ._lib import c_double_p, c_int, c_int_p, c_size, check, fn, matrix, points2, ptr
 from .robust import MEST_TUKEY, SCORE_MSAC, _c_size_p, _kw, _Options, _run, _same_rows
 
-__all__ = ["homography", "ransac_homography", "homography_to_pose", "homography_decompose"]
+__all__ = ["homography", "refine_homography", "ransac_homography", "homography_to_pose",
+           "homography_decompose"]
 
 _h = fn("po_homography", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _h_ransac = fn("po_ransac_homography", c_int, c_size, c_double_p, c_double_p,
                ctypes.POINTER(_Options), c_double_p, ctypes.c_char_p, _c_size_p)
+_h_refine = fn("po_refine_homography", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _h_pose = fn("po_homography_to_pose", c_int, c_double_p, c_double_p, c_double_p, c_double_p)
 _h_dec = fn("po_homography_decompose", c_int, c_double_p, c_double_p, c_double_p, c_size,
             c_double_p, c_double_p, c_double_p, c_double_p, c_int_p)
@@ -67,6 +69,46 @@ def homography(x1: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     H = np.empty(9)
     check(_h(n, ptr(a), ptr(b), ptr(H)), "homography")
     return H.reshape(3, 3)
+
+
+def refine_homography(x1: ArrayLike, x2: ArrayLike, H: ArrayLike) -> NDArray[np.float64]:
+    """H minimising the transfer error Σ ‖x2 − π(H x1)‖² (points exact in image 1), by
+    Levenberg–Marquardt from the start H.
+
+    The cost of ``cv2.findHomography(x1, x2, 0)``'s refinement (which stops after 10
+    iterations; this one at convergence).
+
+    Parameters
+    ----------
+    x1, x2 : array_like, shape (n, 2), (n, 3) or (n, 1, 2)
+        Corresponding image points (pixels), n ≥ 4.
+    H : array_like, shape (3, 3)
+        The start, e.g. ``homography(x1, x2)``; any scale and sign.
+
+    Returns
+    -------
+    H : ndarray, shape (3, 3)
+        The refined H, unit Frobenius norm, det H > 0.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        An input has another shape.
+    ValueError
+        x1 and x2 have different numbers of points.
+    porient.TooFewError
+        n < 4.
+    porient.NonFiniteError
+        An input is NaN or infinite.
+    porient.DegenerateError
+        A point at infinity, coincident points, a start that maps points to both sides of
+        the line at infinity, or a singular result.
+    """
+    a, b = points2(x1, "x1"), points2(x2, "x2")
+    n = _same_rows(a, b)
+    Hf = matrix(H, (3, 3), "H")
+    check(_h_refine(n, ptr(a), ptr(b), ptr(Hf)), "refine_homography")
+    return Hf.reshape(3, 3)
 
 
 def ransac_homography(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, seed: int = 0,
