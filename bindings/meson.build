@@ -34,6 +34,7 @@ porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py
   'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
   'python/porient/three_images.py', 'python/porient/two_images.py',
   'python/porient/opencv.py',
+  'python/porient/homography.py',
   # PEP 561: the package ships its type hints (a wheel and `meson install` alike)
   'python/porient/py.typed')
 porient_py = import('python').find_installation(required : get_option('python_package'))
