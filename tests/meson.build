@@ -30,6 +30,7 @@ public_tests = {
   'relative' : 'two/test_relative.c',
   'dlt_covariance' : 'one/test_dlt_covariance.c',
   'fundamental_covariance' : 'two/test_fundamental_covariance.c',
+  'homography' : 'two/test_homography.c',
   'robust' : 'robust/test_robust.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',

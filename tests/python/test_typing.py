@@ -14,7 +14,7 @@ import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "distortion", "colmap", "camera", "one_image",
            "robust", "two_images", "relative", "three_images", "uncertainty",
-           "residuals", "uncertain3"]
+           "residuals", "uncertain3", "homography"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
@@ -47,7 +47,8 @@ def test_all_names_exist_once():
     assert [n for n in names if not hasattr(porient, n)] == []
     expected = {"version", "strerror", "opencv"}
     for m in MODULES:
-        expected |= set(getattr(porient, m).__all__)
+        # the module, not the attribute: porient.homography is the function of that name
+        expected |= set(importlib.import_module(f"porient.{m}").__all__)
     assert set(names) == expected
     assert [n for n in porient.opencv.__all__ if not hasattr(porient.opencv, n)] == []
 

@@ -86,5 +86,7 @@ int main(int argc, char **argv)
         bench_robust();
     if (!only || strcmp(only, "distortion") == 0)
         bench_distortion();
+    if (!only || strcmp(only, "homography") == 0)
+        bench_homography();
     return 0;
 }

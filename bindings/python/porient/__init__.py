@@ -26,6 +26,7 @@ from .three_images import *  # noqa: F401,F403
 from .uncertainty import *  # noqa: F401,F403
 from .residuals import *  # noqa: F401,F403
 from .uncertain3 import *  # noqa: F401,F403
+from .homography import *  # noqa: F401,F403
 from . import opencv  # noqa: F401  (porient.opencv: OpenCV's conventions, cv2-shaped calls)
 from . import (_lib, camera, colmap, distortion, exchange, geometry, one_image, relative,
                residuals, robust, three_images, two_images, uncertain3, uncertainty)
@@ -47,6 +48,10 @@ __all__ += three_images.__all__
 __all__ += uncertainty.__all__
 __all__ += residuals.__all__
 __all__ += uncertain3.__all__
+# the module homography's names spelled out: its function homography shadows the module
+# (porient.homography is the function), so `homography.__all__` is not reachable here
+__all__ += ["homography", "refine_homography", "ransac_homography", "homography_to_pose",
+            "homography_decompose"]
 
 _version = _fn("po_version", _ctypes.c_char_p)
 
