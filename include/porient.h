@@ -12,6 +12,7 @@
 #include "porient/geometry.h"    /* EN §2: homogeneous geometry, Plücker lines */
 #include "porient/camera.h"      /* EN §3: calibration K, rotations */
 #include "porient/one_image.h"   /* EN §3-4: projection, DLT, K R X0 decomposition */
+#include "porient/resection.h"   /* EN §4 calibrated: P3P, PnP, ML and robust resection */
 #include "porient/two_images.h"  /* EN §5.1-5.2: fundamental matrix, 7/8-point, focal lengths */
 #include "porient/relative.h"    /* EN §5.1-5.2: essential matrix, 5-point, relative orientation, triangulation */
 #include "porient/three_images.h" /* EN §6: trifocal tensor, transfer, estimation */

@@ -14,6 +14,7 @@ testutil = static_library('testutil', 'testutil.c',
 # users get); tests of internals link the static one.
 public_tests = {
   'three_images' : 'three/test_three_images.c',
+  'resection' : 'one/test_resection.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'camera' : 'geom/test_camera.c',

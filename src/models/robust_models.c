@@ -16,12 +16,14 @@
 #include "la/lm.h"
 #include "linalg.h"
 #include "one_image_internal.h"
+#include "resection_internal.h"
 #include "robust_internal.h"
 #include "two_images_internal.h"
 #include "porient/robust.h"
 #include "porient/geometry.h"
 #include "porient/one_image.h"
 #include "porient/relative.h"
+#include "porient/resection.h"
 #include "porient/three_images.h"
 #include "porient/two_images.h"
 
@@ -31,7 +33,8 @@
 #define BUILTIN_MODELS 10
 
 /* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
- * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n),
+ * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n;
+ * the resection: 2n + 3n),
  * then the set-aside of many-to-one matches (aside_layout: n doubles, 7n indices, n bytes) */
 static size_t builtin_workspace(size_t n)
 {
@@ -1494,6 +1497,141 @@ static void t_keep(void *user, const aside *a, size_t k, double *scratch)
     ((tdata *)user)->map = a->keep;
 }
 
+/* ---- R, X0 by P3P with known K (issue 15, resection.h) ---- */
+
+typedef struct rdata {
+    size_t n;
+    double *uv;      /* n×2 pixels */
+    double *Xe;      /* n×3 Euclidean object points (NaN at infinity: an outlier) */
+    double K[9], Ki[9]; /* K / K33 and its inverse */
+    double t2;       /* threshold²: the sample check's tolerance (pixels) */
+} rdata;
+
+/* P3P on the sample: up to 4 models (R row-major, X0) */
+static int r_minimal(void *user, const size_t *idx, double *models)
+{
+    const rdata *d = (const rdata *)user;
+    double y[9], Xe[9], R[36], X0[12];
+    int k, n;
+    for (k = 0; k < 3; k++) {
+        const double h[3] = {d->uv[2 * idx[k]], d->uv[2 * idx[k] + 1], 1.0};
+        double r[3];
+        poi_matvec3(d->Ki, h, r);
+        if (!poi_unit_ray(r, y + 3 * k))
+            return 0;
+        memcpy(Xe + 3 * k, d->Xe + 3 * idx[k], sizeof(double) * 3);
+    }
+    n = poi_p3p(y, Xe, R, X0);
+    for (k = 0; k < n; k++) {
+        memcpy(models + 12 * k, R + 9 * k, sizeof(double) * 9);
+        memcpy(models + 12 * k + 9, X0 + 3 * k, sizeof(double) * 3);
+    }
+    return n > 0 ? n : 0;
+}
+
+/* the sample check: a repeated image point (repeated_point, pixels) */
+static int r_degenerate(void *user, const size_t *idx)
+{
+    const rdata *d = (const rdata *)user;
+    return repeated_point(d->uv, 2, 0, 3, idx, d->t2);
+}
+
+/* reprojection error² in pixels; a point behind the camera is an outlier (HUGE_VAL) */
+static double r_residual(void *user, const double *M, size_t i)
+{
+    const rdata *d = (const rdata *)user;
+    const double *X = d->Xe + 3 * i, *K = d->K;
+    const double a = X[0] - M[9], b = X[1] - M[10], c = X[2] - M[11];
+    const double z = M[6] * a + M[7] * b + M[8] * c;
+    double xn, yn, du, dv, r;
+    if (!(z > 0.0))
+        return HUGE_VAL;
+    xn = (M[0] * a + M[1] * b + M[2] * c) / z;
+    yn = (M[3] * a + M[4] * b + M[5] * c) / z;
+    du = K[0] * xn + K[1] * yn + K[2] - d->uv[2 * i];
+    dv = K[4] * yn + K[5] - d->uv[2 * i + 1];
+    r = du * du + dv * dv;
+    return isfinite(r) ? r : HUGE_VAL;
+}
+
+/* the weighted maximum-likelihood pose on the subset from the current one (the LM of
+ * po_refine_resection, K fixed) */
+static int r_refit(void *user, size_t k, const size_t *idx, const double *w, double *M)
+{
+    const rdata *d = (const rdata *)user;
+    double K[9], R[9], X0[3];
+    poi_resect_obs o;
+    if (k < 4)
+        return PO_EDEGENERATE;
+    o.x = d->uv;
+    o.X = d->Xe;
+    o.idx = idx;
+    o.w = w;
+    o.k = k;
+    o.euclid = 1;
+    memcpy(K, d->K, sizeof K);
+    memcpy(R, M, sizeof R);
+    memcpy(X0, M + 9, sizeof X0);
+    if (poi_resection_lm(&o, 0, K, R, X0, NULL) != PO_OK)
+        return PO_EDEGENERATE;
+    memcpy(M, R, sizeof R);
+    memcpy(M + 9, X0, sizeof X0);
+    return PO_OK;
+}
+
+/* K / K33 and its inverse (PO_EDEGENERATE: K33 = 0 or K singular) */
+static po_status r_prepare(void *user, const builtin_in *in)
+{
+    rdata *d = (rdata *)user;
+    int i;
+    if (in->K[0][8] == 0.0)
+        return PO_EDEGENERATE;
+    for (i = 0; i < 9; i++)
+        d->K[i] = in->K[0][i] / in->K[0][8];
+    d->K[3] = d->K[6] = d->K[7] = 0.0;
+    d->K[8] = 1.0;
+    return poi_inv3(d->K, d->Ki, 0.0) ? PO_OK : PO_EDEGENERATE;
+}
+
+static void r_setup(void *user, const builtin_in *in, size_t n, double *scratch,
+                    const po_robust_options *o)
+{
+    rdata *d = (rdata *)user;
+    const double *X = in->a[1];
+    size_t i;
+    d->n = n;
+    d->uv = scratch;
+    d->Xe = scratch + 2 * n;
+    d->t2 = o->threshold * o->threshold;
+    for (i = 0; i < n; i++) {
+        euclid2(in->a[0] + 3 * i, d->uv + 2 * i);
+        d->Xe[3 * i] = X[4 * i] / X[4 * i + 3];
+        d->Xe[3 * i + 1] = X[4 * i + 1] / X[4 * i + 3];
+        d->Xe[3 * i + 2] = X[4 * i + 2] / X[4 * i + 3];
+    }
+}
+
+static const po_robust_model r_model = {
+    .size = sizeof(po_robust_model),
+    .sample_size = 3,
+    .model_dim = 12,
+    .max_models = 4,
+    .min_refit = 4,
+    .minimal = r_minimal,
+    .residual = r_residual,
+    .refit = r_refit,
+    .degenerate = r_degenerate,
+};
+
+static void r_keep(void *user, const aside *a, size_t k, double *scratch)
+{
+    rdata *d = (rdata *)user;
+    (void)scratch;
+    aside_compact(a, k, 2, d->uv);
+    aside_compact(a, k, 3, d->Xe);
+    d->n = k;
+}
+
 /* ---- M-estimation of the built-in models over all observations ---- */
 
 /* IRLS of a set-up built-in model: the weights and indices in the engine part of ws */
@@ -1548,6 +1686,10 @@ static const builtin builtin_t = {
     .model = &t_model, .arrays = 3, .cols = {3, 3, 3}, .calib = 0, .out = 27,
     .prepare = NULL, .setup = t_setup, .keep = t_keep, .degensac = 0, .start = NULL,
 };
+static const builtin builtin_r = {
+    .model = &r_model, .arrays = 2, .cols = {3, 4, 0}, .calib = 1, .out = 12,
+    .prepare = r_prepare, .setup = r_setup, .keep = r_keep, .degensac = 0, .start = NULL,
+};
 
 /* the data of any built-in model */
 typedef union builtin_data {
@@ -1555,6 +1697,7 @@ typedef union builtin_data {
     edata e;
     pdata p;
     tdata t;
+    rdata r;
 } builtin_data;
 
 /* the arguments every entry point checks first: no NULL array or output, a valid count */
@@ -1709,4 +1852,23 @@ po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const
 {
     const builtin_in in = {{x1, x2, x3}, {NULL, NULL}};
     return builtin_refine(&builtin_t, n, &in, mestimator, c, iterations, T);
+}
+
+po_status po_ransac_resection(size_t n, const double *x, const double *X, const double K[9],
+                              const po_robust_options *opt, double R[9], double X0[3],
+                              unsigned char *inliers, size_t *n_inliers)
+{
+    const builtin_in in = {{x, X, NULL}, {K, NULL}};
+    double M[12];
+    po_status st;
+    if (!R || !X0)
+        return PO_EINVAL;
+    if (x && X && K && n < 4 && poi_count_ok(n))
+        return PO_ETOOFEW; /* the sample of 3 and one observation to check it */
+    st = builtin_ransac(&builtin_r, n, &in, opt, M, inliers, n_inliers);
+    if (st == PO_OK) {
+        memcpy(R, M, sizeof(double) * 9);
+        memcpy(X0, M + 9, sizeof(double) * 3);
+    }
+    return st;
 }
