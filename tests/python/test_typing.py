@@ -5,6 +5,7 @@ python-types (tools/check-types.py)."""
 import inspect
 import pathlib
 import re
+import sys
 
 import pytest
 
@@ -12,7 +13,7 @@ import porient
 import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "camera", "one_image", "robust", "two_images",
-           "relative", "three_images"]
+           "relative", "three_images", "resection"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 
@@ -39,7 +40,8 @@ def test_all_names_exist_once():
     assert [n for n in names if not hasattr(porient, n)] == []
     expected = {"version", "strerror", "opencv"}
     for m in MODULES:
-        expected |= set(getattr(porient, m).__all__)
+        # by sys.modules: porient.resection is the function that shadows its module
+        expected |= set(sys.modules["porient." + m].__all__)
     assert set(names) == expected
     assert [n for n in porient.opencv.__all__ if not hasattr(porient.opencv, n)] == []
 

@@ -17,6 +17,9 @@ from .geometry import *  # noqa: F401,F403
 from .exchange import *  # noqa: F401,F403
 from .camera import *  # noqa: F401,F403
 from .one_image import *  # noqa: F401,F403
+from .resection import *  # noqa: F401,F403
+# porient.resection is the function (po_resection), which shadows its module's name here
+from .resection import __all__ as _resection_all
 from .robust import *  # noqa: F401,F403
 from .two_images import *  # noqa: F401,F403
 from .relative import *  # noqa: F401,F403
@@ -33,6 +36,7 @@ __all__ += geometry.__all__
 __all__ += exchange.__all__
 __all__ += camera.__all__
 __all__ += one_image.__all__
+__all__ += _resection_all
 __all__ += robust.__all__
 __all__ += two_images.__all__
 __all__ += relative.__all__
