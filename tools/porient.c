@@ -61,6 +61,23 @@ static const char *const cmd_help[] = {
     RANSAC_OPTIONS
     "--ransac: 6-point DLT samples, reprojection error.\n"
     RANSAC_REPORT,
+    "resect",
+    "usage: porient resect --K 'k11 ... k33' [--name NAME] [--size W H]\n"
+    "                      [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
+    "                      [--seed S]] [--json] [FILE]\n"
+    "\n"
+    "Spatial resection with known calibration (EN §4.2, DE §3.3) from lines 'x y X Y Z'\n"
+    "(an image point in pixels and its object point); at least 4 points, planar or not:\n"
+    "R, X0 of least reprojection error with every point in front (P3P starts, then\n"
+    "Levenberg-Marquardt). Writes the camera P = K R [I | -X0] in the exchange format with\n"
+    "K, R, X0 and the reprojection RMS (of the inliers with --ransac) as a comment.\n"
+    "  --K '9 numbers'  the calibration, row-major, upper triangular\n"
+    "  --name NAME      image name (default: the file name without directory and extension)\n"
+    "  --size W H       image size in pixels (default 0 0: unknown)\n"
+    "  --json           a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    RANSAC_OPTIONS
+    "--ransac: P3P samples, reprojection error (a point behind the camera is an outlier).\n"
+    RANSAC_REPORT,
     "decompose",
     "usage: porient decompose [--from pcam|vgg] [--radians] [--json] [FILE...]\n"
     "\n"
@@ -156,6 +173,7 @@ static void usage(FILE *f)
             "\n"
             "commands:\n"
             "  dlt          resect a camera from 'x y X Y Z' lines (exchange format out)\n"
+            "  resect       resect a camera with known K from 'x y X Y Z' lines\n"
             "  decompose    camera file -> K, R, X0, omega-phi-kappa\n"
             "  convert      between the exchange format and VGG, Pix4D, COLMAP files\n"
             "  fundamental  fundamental matrix from 'x1 y1 x2 y2'\n"
@@ -167,7 +185,7 @@ static void usage(FILE *f)
             "  --version   print the library version and exit\n"
             "  --help      print this help and exit ('porient COMMAND --help' for a command)\n"
             "\n"
-            "dlt, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
+            "dlt, resect, fundamental, relori and trifocal take --ransac (robust estimate) with\n"
             "--threshold, --confidence, --max-iterations and --seed.\n"
             "Options as GNU's: '--threshold 2' or '--threshold=2'; '--' ends the options.\n"
             "--format F (every command): numbers as the shortest text that reads back\n"
@@ -234,6 +252,7 @@ int main(int argc, char **argv)
         int (*run)(int, char **);
     } cmds[] = {{"dlt", pt_cmd_dlt},
                 {"decompose", pt_cmd_decompose},
+                {"resect", pt_cmd_resect},
                 {"convert", pt_cmd_convert},
                 {"fundamental", pt_cmd_fundamental},
                 {"relori", pt_cmd_relori},

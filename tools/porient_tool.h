@@ -58,6 +58,7 @@ void pt_json_string(FILE *f, const char *s);
 
 int pt_cmd_dlt(int argc, char **argv);
 int pt_cmd_decompose(int argc, char **argv);
+int pt_cmd_resect(int argc, char **argv);
 int pt_cmd_convert(int argc, char **argv);
 int pt_cmd_fundamental(int argc, char **argv);
 int pt_cmd_relori(int argc, char **argv);

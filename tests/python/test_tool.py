@@ -892,3 +892,65 @@ def test_residuals_file(tmp_path, cmd, ransac):
     r = run(cmd, *extra, "--residuals", tmp_path / "no" / "such" / "dir.txt", f)
     assert r.returncode == 74 and "cannot write: No such file or directory" in r.stderr
     assert run(cmd, *extra, "--residuals", "-", f).returncode == 2
+
+
+def test_resect_planar_ransac_and_model_house(tmp_path):
+    """resect (issue 15): a planar target (where dlt refuses) to 1e-9, --ransac on 50%
+    outliers, --json; Model House view 0 mirrored into a right-handed scene (VGG README:
+    X → −X, P → P diag(−1, −1, −1, 1)) with the K of the given camera: the RMS of the given
+    camera within 2%; the exit codes."""
+    rng = np.random.default_rng(15)
+    K = np.array([[800, 0, 320], [0, 790, 240], [0, 0, 1.0]])
+    Ks = " ".join(map(str, K.ravel()))
+    R = porient.rotation_from_opk(0.3, -0.2, 0.1)
+    C = np.array([0.5, -0.3, -6.0])
+    XY = rng.uniform(-2, 2, (30, 2))
+    X = np.column_stack([XY, np.zeros(30)])
+    P = K @ R @ np.hstack([np.eye(3), -C[:, None]])
+    f = tmp_path / "plane.xyz"
+    np.savetxt(f, np.hstack([project(P, X), X]), fmt="%.17g")
+    assert run("dlt", f).returncode == 65
+    r = run("resect", "--K", Ks, "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    np.testing.assert_allclose(np.array(j["R"]).reshape(3, 3), R, atol=1e-9)
+    np.testing.assert_allclose(j["X0"], C, atol=1e-9)
+    r = run("resect", "--K", Ks, f)
+    assert r.returncode == 0 and r.stdout.startswith("porient-cameras 1.0\n"), r.stderr
+    cam = porient.parse_cameras(r.stdout)[0]
+    np.testing.assert_allclose(cam["P"] / np.linalg.norm(cam["P"]), P / np.linalg.norm(P),
+                               atol=1e-9)
+    # --ransac on half outliers
+    x = project(P, X) + 0.3 * rng.standard_normal((30, 2))
+    bad = np.arange(30) % 2 == 1
+    x[bad] = rng.uniform([0, 0], [640, 480], (int(bad.sum()), 2))
+    np.savetxt(f, np.hstack([x, X]), fmt="%.17g")
+    r = run("resect", "--K", Ks, "--ransac", "--threshold", "2", "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert abs(np.array(j["X0"]) - C).max() < 0.1
+    assert np.array_equal(np.array(j["mask"], bool), ~bad)
+    # Model House view 0, mirrored
+    Xh, idx, corners = house_tracks()
+    seen = idx[:, 0] >= 0
+    xh, Xm = corners[0][idx[seen, 0]], -Xh[seen]
+    Pm = np.loadtxt(HOUSE / "3D" / "house.000.P") @ np.diag([-1.0, -1, -1, 1])
+    Kh, _, _ = porient.decompose_krx(Pm)
+    np.savetxt(f, np.hstack([xh, Xm]), fmt="%.17g")
+    r = run("resect", "--K", " ".join(repr(float(v)) for v in Kh.ravel()), "--json", f)
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    rms_given = np.sqrt(np.mean(np.sum((project(Pm, Xm) - xh) ** 2, axis=1)))
+    assert j["rms"] <= 1.02 * rms_given, (j["rms"], rms_given)
+    # exit codes: --K missing or bad 2, too few or collinear 65, missing input 66
+    assert run("resect", f).returncode == 2
+    assert run("resect", "--K", "1 2 3", f).returncode == 2
+    few = tmp_path / "few.xyz"
+    np.savetxt(few, np.hstack([project(P, X[:3]), X[:3]]))
+    assert run("resect", "--K", Ks, few).returncode == 65
+    line = tmp_path / "line.xyz"
+    L = np.column_stack([np.arange(6.0), 2 * np.arange(6.0), 5 + np.arange(6.0)])
+    np.savetxt(line, np.hstack([rng.uniform(0, 600, (6, 2)), L]))
+    r = run("resect", "--K", Ks, line)
+    assert r.returncode == 65 and str(line) in r.stderr
+    assert run("resect", "--K", Ks, tmp_path / "nope.xyz").returncode == 66
