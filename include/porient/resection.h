@@ -50,7 +50,7 @@ PO_API po_status po_resection_p3p(const double x[9], const double X[12], double 
  * Method (src/one/resection.c): P3P on up to four well-spread triples of the points (the
  * farthest pair, the point farthest from its line, the point farthest from that triangle's
  * plane — or from its corners when the points are planar), every solution scored on up to
- * 64 spread points, and the best few refined by Levenberg–Marquardt (poi_lm, rotation by
+ * 32 spread points, and the best few refined by Levenberg–Marquardt (poi_lm, rotation by
  * Rodrigues) on all points; the lowest cost is returned. Coverage: on noise-free data the
  * true pose is one of the P3P solutions of every triple; with noise, the P3P poses of
  * spread triples lie in the basin of the global minimum unless the noise is a sizeable part

@@ -32,7 +32,22 @@
 #include "resection_internal.h"
 #include "porient/resection.h"
 
-#define TWO_PI 6.283185307179586476925286766559
+
+/* v / ‖v‖ by the plain norm, ‖v‖ returned (0: v left): the hot path of a solver called
+ * millions of times in RANSAC, where poi_scale_unit's overflow-safe norm (a division per
+ * entry) costs a tenth of the time; the vectors here are differences of the caller's
+ * points and rays, far from overflow (|v| < 1e150) */
+static double unit3(double v[3])
+{
+    const double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (s > 0.0) {
+        const double r = 1.0 / s;
+        v[0] *= r;
+        v[1] *= r;
+        v[2] *= r;
+    }
+    return s;
+}
 
 /* the real roots of the monic t³ + a t² + b t + c (1 or 3), each polished by two Newton
  * steps of the cubic itself (the closed forms lose digits near a double root) */
@@ -41,10 +56,12 @@ static int cubic_roots(double a, double b, double c, double t[3])
     const double Q = (a * a - 3.0 * b) / 9.0, R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
     int n, k, it;
     if (R * R < Q * Q * Q) {
-        const double th = acos(R / sqrt(Q * Q * Q)), s = -2.0 * sqrt(Q);
-        t[0] = s * cos(th / 3.0) - a / 3.0;
-        t[1] = s * cos((th + TWO_PI) / 3.0) - a / 3.0;
-        t[2] = s * cos((th - TWO_PI) / 3.0) - a / 3.0;
+        /* cos((θ ± 2π)/3) from cos(θ/3), sin(θ/3): one acos, one cos, one sin */
+        const double th = acos(R / sqrt(Q * Q * Q)) / 3.0, s = -2.0 * sqrt(Q);
+        const double cs = cos(th), sn = sin(th), h = 0.86602540378443864676; /* √3/2 */
+        t[0] = s * cs - a / 3.0;
+        t[1] = s * (-0.5 * cs - h * sn) - a / 3.0;
+        t[2] = s * (-0.5 * cs + h * sn) - a / 3.0;
         n = 3;
     } else {
         double A = -cbrt(fabs(R) + sqrt(R * R - Q * Q * Q));
@@ -79,7 +96,7 @@ static double null_vector3(const double A[9], double v[3])
         }
     }
     memcpy(v, c[m], sizeof(double) * 3);
-    return poi_scale_unit(v, 3);
+    return unit3(v);
 }
 
 /* the sum of the principal 2×2 minors (the second invariant: σa σb for a singular A) */
@@ -159,7 +176,7 @@ static void refine_depths(double l[3], const double s[3], const double a[3])
     residuals(l, s, a, r);
     e = poi_dot3(r, r);
     for (it = 0; it < 5 && e > 0.0; it++) {
-        double J[9], Ji[9], d[3], ln[3], rn[3], en;
+        double J[9], A[9], d[3], ln[3], rn[3], en, det, id;
         int k;
         J[0] = 2.0 * (l[0] - l[1]) + s[0] * l[1];
         J[1] = 2.0 * (l[1] - l[0]) + s[0] * l[0];
@@ -170,11 +187,15 @@ static void refine_depths(double l[3], const double s[3], const double a[3])
         J[6] = 0.0;
         J[7] = 2.0 * (l[1] - l[2]) + s[2] * l[2];
         J[8] = 2.0 * (l[2] - l[1]) + s[2] * l[1];
-        if (!poi_inv3(J, Ji, 0.0))
+        /* d = J⁻¹ r by the adjugate */
+        det = poi_det3(J);
+        if (!(fabs(det) > 0.0))
             return;
-        poi_matvec3(Ji, r, d);
+        id = 1.0 / det;
+        poi_adj3(J, A);
+        poi_matvec3(A, r, d);
         for (k = 0; k < 3; k++)
-            ln[k] = l[k] - d[k];
+            ln[k] = l[k] - id * d[k];
         residuals(ln, s, a, rn);
         en = poi_dot3(rn, rn);
         if (!(en <= e))
@@ -218,7 +239,7 @@ static int plane_candidates(const double D[9], const double S[9], double asum,
         double d[3], Sd[3], q, s;
         for (i = 0; i < 3; i++)
             d[i] = ab[k][0] * p[i] + ab[k][1] * v[i];
-        if (poi_scale_unit(d, 3) == 0.0)
+        if (unit3(d) == 0.0)
             continue;
         poi_matvec3(S, d, Sd);
         q = poi_dot3(d, Sd);
@@ -245,8 +266,8 @@ static void triangle_frame(const double P[9], double F[9])
         d2[i] = P[i] - P[6 + i];
     }
     poi_cross3(F, d2, F + 6);
-    poi_scale_unit(F, 3);
-    poi_scale_unit(F + 6, 3);
+    unit3(F);
+    unit3(F + 6);
     poi_cross3(F + 6, F, F + 3);
 }
 
@@ -334,7 +355,7 @@ int poi_p3p(const double y[9], const double Xe[9], double R[36], double X0[12])
     if (sa == 0.0 || null_vector3(E, ea) == 0.0)
         return 0;
     poi_cross3(p, ea, eb);
-    poi_scale_unit(eb, 3);
+    unit3(eb);
     /* λᵀ D0 λ = σa (eaᵀλ)² + σb (ebᵀλ)² = 0: eaᵀλ = ± s ebᵀλ, two planes through p, each
      * spanned by p and v± = s ea ± eb (normal ea ∓ s eb); semidefinite D0 (s = 0): one */
     s = -sb / sa > 0.0 ? sqrt(-sb / sa) : 0.0;
@@ -352,7 +373,7 @@ int poi_p3p(const double y[9], const double Xe[9], double R[36], double X0[12])
             double v[3];
             for (i = 0; i < 3; i++)
                 v[i] = s * ea[i] + (k ? -eb[i] : eb[i]);
-            poi_scale_unit(v, 3);
+            unit3(v);
             nc += plane_candidates(D, S, asum, p, v, L + 3 * nc);
         }
     }

@@ -13,7 +13,7 @@
 #include "porient/resection.h"
 
 /* the observation i of o: the pixel u and the homogeneous object point Xh */
-static void obs_get(const poi_resect_obs *o, size_t i, double u[2], double Xh[4])
+static inline void obs_get(const poi_resect_obs *o, size_t i, double u[2], double Xh[4])
 {
     const size_t j = o->idx ? o->idx[i] : i;
     if (o->euclid) {
@@ -37,7 +37,7 @@ static void obs_get(const poi_resect_obs *o, size_t i, double u[2], double Xh[4]
  * its negative are one point; at infinity X4 = 0 the direction as given), and its pixel
  * (u, v) through K (K33 = 1). 0 if it is not strictly in front (Xc3 ≤ 0) or not finite.
  */
-static int project(const double K[9], const double R[9], const double X0[3], const double *X,
+static inline int project(const double K[9], const double R[9], const double X0[3], const double *X,
                    double Xc[3], double uv[2])
 {
     double d[3], s = X[3] < 0.0 ? -1.0 : 1.0, xn, yn;
@@ -54,12 +54,13 @@ static int project(const double K[9], const double R[9], const double X0[3], con
     return isfinite(uv[0]) && isfinite(uv[1]);
 }
 
-double poi_resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
-                          const double X0[3])
+/* the cost, or a value > bail as soon as the partial sum exceeds it (HUGE_VAL: all) */
+static double cost_bail(const poi_resect_obs *o, const double K[9], const double R[9],
+                        const double X0[3], double bail)
 {
     double c = 0.0;
     size_t i;
-    for (i = 0; i < o->k; i++) {
+    for (i = 0; i < o->k && c <= bail; i++) {
         double Xc[3], uv[2], u[2], Xh[4], du, dv;
         obs_get(o, i, u, Xh);
         if (!project(K, R, X0, Xh, Xc, uv))
@@ -71,16 +72,26 @@ double poi_resection_cost(const poi_resect_obs *o, const double K[9], const doub
     return isfinite(c) ? c : HUGE_VAL;
 }
 
+double poi_resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
+                          const double X0[3])
+{
+    return cost_bail(o, K, R, X0, HUGE_VAL);
+}
+
 /*
  * The damping of the resection's LM: λ from 1e-3, ×10 on a rejected step, ÷10 on an
- * accepted one down to 1e-12; λ above 1e10 (no descent) or 100 linearisations end it, as
- * does a step decreasing the cost by ≤ 1e-12 of it (rounding level of a pixel cost).
+ * accepted one down to 1e-12; three rejected steps in a row or λ above 1e10 (no descent:
+ * at the minimum a Gauss–Newton step only rounds, and raising λ from 1e-12 to the cap
+ * would cost 22 more evaluations of the cost) or 100 linearisations end it, as does a step
+ * decreasing the cost by ≤ 1e-10 of it (near the minimum the steps converge
+ * quadratically: the next one would gain ~1e-20).
  * D = diag(N) (Marquardt's scaling: ω in radians, X0 in object units, c and xH, yH in
  * pixels have no common unit); a zero diagonal (a parameter the data do not see) gets 1.
  */
 static const poi_lm_policy RESECTION_LM = {
     .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e10, .floor = 1e-12, .floor_clamps = 1,
-    .max_iter = 100, .accept_equal = 0, .rel_tol = 1e-12, .damp_add = 0.0, .damp_zero = 1.0,
+    .max_tries = 3, .max_iter = 100, .accept_equal = 0, .rel_tol = 1e-10, .damp_add = 0.0,
+    .damp_zero = 1.0,
     .singular = PO_OK};
 
 /* the trial state: R ← exp(S(δω)) R, X0 ← X0 + δX0, c ← c + δc (K12, K22 scaled with it:
@@ -365,17 +376,18 @@ static int triple_poses(const double *x, const double *X, const double Ki[9], co
 
 /* the starts refined: the best by the spread score, and those within this factor of it */
 #define START_FACTOR 4.0
-#define SCORE_POINTS 64
+#define SCORE_POINTS 32
 
 po_status po_resection(size_t n, const double *x, const double *X, const double K[9],
                        double R[9], double X0[3])
 {
     static const int tri[4][3] = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
     double Kn[9], Ki[9], Rs[16 * 9], Xs[16 * 3], score[16], Rb[9], Xb[3], cb = HUGE_VAL,
-        extent = 0.0;
+        extent = 0.0, best;
     size_t q[4], sidx[SCORE_POINTS], i;
     poi_resect_obs all, sub;
-    int ns = 0, t, k, order[16], done[16], nd = 0;
+    double Rr[16 * 9], Xr[16 * 3]; /* the minima found */
+    int ns = 0, t, k, order[16], nd = 0;
     if (!x || !X || !K || !R || !X0 || !poi_count_ok(n))
         return PO_EINVAL;
     if (n < 4)
@@ -407,8 +419,12 @@ po_status po_resection(size_t n, const double *x, const double *X, const double 
     sub.k = n < SCORE_POINTS ? n : SCORE_POINTS;
     for (i = 0; i < sub.k; i++)
         sidx[i] = i * n / sub.k;
-    for (k = 0; k < ns; k++) {
-        score[k] = poi_resection_cost(&sub, Kn, Rs + 9 * k, Xs + 3 * k);
+    /* branch and bound: a pose is only scored to where it exceeds START_FACTOR times the
+     * best so far (it would not be refined) */
+    for (k = 0, best = HUGE_VAL; k < ns; k++) {
+        score[k] = cost_bail(&sub, Kn, Rs + 9 * k, Xs + 3 * k, START_FACTOR * best);
+        if (score[k] < best)
+            best = score[k];
         order[k] = k;
     }
     for (k = 1; k < ns; k++) /* insertion sort by score (stable: ties in P3P order) */
@@ -427,24 +443,33 @@ po_status po_resection(size_t n, const double *x, const double *X, const double 
         const int j = order[k];
         double Rj[9], Xj[3], Kj[9], c;
         int dup = 0;
-        if (k > 0 && !(score[j] <= START_FACTOR * score[order[0]]))
+        /* another start only if it fits the scored points nearly as well as the refined
+         * minimum fits them on average: a start of the same basin fits its three points
+         * exactly and the others worse than the minimum, one of another basin far worse */
+        if (k > 0 && !(score[j] <= START_FACTOR * score[order[0]] &&
+                       score[j] / (double)sub.k <= START_FACTOR * cb / (double)n))
             break;
-        /* a start near one already refined (the same solution from another triple) */
+        /* a start near a minimum already found (the same solution from another triple, in
+         * its basin: the distinct solutions of P3P are far apart, a mirror or a turn) */
         for (t = 0; t < nd && !dup; t++) {
-            const double *Rd = Rs + 9 * done[t], *Xd = Xs + 3 * done[t];
+            const double *Rd = Rr + 9 * t, *Xd = Xr + 3 * t;
             double dr = 0.0;
             int l;
             for (l = 0; l < 9; l++)
                 dr += fabs(Rd[l] - Rs[9 * j + l]);
-            dup = dr < 1e-3 && sqrt(dist2(Xd, Xs + 3 * j)) < 1e-3 * extent;
+            dup = dr < 0.05 && sqrt(dist2(Xd, Xs + 3 * j)) < 0.02 * extent;
         }
         if (dup)
             continue;
-        done[nd++] = j;
         memcpy(Rj, Rs + 9 * j, sizeof Rj);
         memcpy(Xj, Xs + 3 * j, sizeof Xj);
         memcpy(Kj, Kn, sizeof Kj);
-        if (poi_resection_lm(&all, 0, Kj, Rj, Xj, &c) == PO_OK && c < cb) {
+        if (poi_resection_lm(&all, 0, Kj, Rj, Xj, &c) != PO_OK)
+            continue;
+        memcpy(Rr + 9 * nd, Rj, sizeof Rj);
+        memcpy(Xr + 3 * nd, Xj, sizeof Xj);
+        nd++;
+        if (c < cb) {
             cb = c;
             memcpy(Rb, Rj, sizeof Rb);
             memcpy(Xb, Xj, sizeof Xb);
