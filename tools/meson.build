@@ -6,14 +6,14 @@ porient_tool = executable('porient', 'porient.c', 'cmd_common.c', 'cameras.c',
 # The benchmark: built, never run by `meson test` (speed is not a unit test).
 bench_sources = files('bench/bench.c', 'bench/bench_geometry.c', 'bench/bench_one_image.c',
   'bench/bench_two_images.c', 'bench/bench_relative.c', 'bench/bench_three_images.c',
-  'bench/bench_robust.c')
+  'bench/bench_robust.c', 'bench/bench_resection.c')
 bench_deps = [porient_dep, m_dep]
 bench_c_args = []
 # OpenCV peers (C++), built when opencv4 is found: same-run ratios
 opencv_dep = dependency('opencv4', required : false)
 if opencv_dep.found() and add_languages('cpp', required : false, native : false)
   bench_sources += files('bench/bench_two_images_cv.cpp', 'bench/bench_relative_cv.cpp',
-    'bench/bench_robust_cv.cpp')
+    'bench/bench_robust_cv.cpp', 'bench/bench_resection_cv.cpp')
   bench_deps += opencv_dep
   bench_c_args += ['-DPORIENT_BENCH_OPENCV']
 endif
@@ -21,7 +21,7 @@ endif
 opengv_lib = meson.get_compiler('c').find_library('opengv', required : false)
 eigen_dep = dependency('eigen3', required : false)
 if opengv_lib.found() and eigen_dep.found() and add_languages('cpp', required : false, native : false)
-  bench_sources += files('bench/bench_relative_gv.cpp')
+  bench_sources += files('bench/bench_relative_gv.cpp', 'bench/bench_resection_gv.cpp')
   bench_deps += [opengv_lib, eigen_dep]
   bench_c_args += ['-DPORIENT_BENCH_OPENGV']
 endif

@@ -84,5 +84,7 @@ int main(int argc, char **argv)
         bench_three_images();
     if (!only || strcmp(only, "robust") == 0)
         bench_robust();
+    if (!only || strcmp(only, "resection") == 0)
+        bench_resection();
     return 0;
 }

@@ -19,5 +19,6 @@ void bench_two_images(void);
 void bench_relative(void);
 void bench_three_images(void);
 void bench_robust(void);
+void bench_resection(void);
 
 #endif
