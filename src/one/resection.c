@@ -72,8 +72,10 @@ static double cost_bail(const poi_resect_obs *o, const double K[9], const double
     return isfinite(c) ? c : HUGE_VAL;
 }
 
-double poi_resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
-                          const double X0[3])
+/* Σ w ‖x − π(K R (X − X0))‖² over the observations, HUGE_VAL if a point is behind the
+ * camera (or on its principal plane) or a term is not finite */
+static double resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
+                             const double X0[3])
 {
     return cost_bail(o, K, R, X0, HUGE_VAL);
 }
@@ -206,7 +208,7 @@ po_status poi_resection_lm(const poi_resect_obs *o, unsigned flags, double K[9],
     memcpy(Kt, K, sizeof Kt);
     memcpy(Rt, R, sizeof Rt);
     memcpy(Xt, X0, sizeof Xt);
-    poi_lm_start(&lm, &RESECTION_LM, np, work, poi_resection_cost(o, Kc, Rc, Xc));
+    poi_lm_start(&lm, &RESECTION_LM, np, work, resection_cost(o, Kc, Rc, Xc));
     if (!isfinite(lm.cost))
         return PO_EDEGENERATE;
     while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
@@ -214,7 +216,7 @@ po_status poi_resection_lm(const poi_resect_obs *o, unsigned flags, double K[9],
             normal_equations(o, flags, np, Kc, Rc, Xc, lm.N, lm.g);
         } else if (rq == POI_LM_TRIAL) {
             apply_step(lm.delta, flags, Kc, Rc, Xc, Kt, Rt, Xt);
-            lm.trial = poi_resection_cost(o, Kt, Rt, Xt);
+            lm.trial = resection_cost(o, Kt, Rt, Xt);
         } else {
             memcpy(Kc, Kt, sizeof Kc);
             memcpy(Rc, Rt, sizeof Rc);

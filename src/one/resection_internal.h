@@ -30,11 +30,6 @@ typedef struct poi_resect_obs {
     int euclid;
 } poi_resect_obs;
 
-/* Σ w ‖x − π(K R (X − X0))‖² over the observations, HUGE_VAL if a point is behind the
- * camera (or on its principal plane) or a term is not finite */
-double poi_resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
-                          const double X0[3]);
-
 /*
  * Levenberg–Marquardt on that cost (po_refine_resection) from R, X0 (K / K33 with K33 = 1
  * expected), over R, X0 and, by flags (PO_RESECT_FOCAL, PO_RESECT_PRINCIPAL), c and
