@@ -31,7 +31,8 @@ run_command('ln', '-sfn', meson.current_source_dir() / 'python' / 'porient',
 # site-packages, where the package loads the library of libdir by its SONAME
 porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py',
   'python/porient/camera.py', 'python/porient/exchange.py', 'python/porient/geometry.py',
-  'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/robust.py',
+  'python/porient/one_image.py', 'python/porient/relative.py', 'python/porient/resection.py',
+  'python/porient/robust.py',
   'python/porient/three_images.py', 'python/porient/two_images.py',
   'python/porient/opencv.py',
   # PEP 561: the package ships its type hints (a wheel and `meson install` alike)

@@ -1559,7 +1559,8 @@ static double r_residual(void *user, const double *M, size_t i)
 static int r_refit(void *user, size_t k, const size_t *idx, const double *w, double *M)
 {
     const rdata *d = (const rdata *)user;
-    double K[9], R[9], X0[3];
+    double K[9], RX[12]; /* R then X0, one copy of the model (GCC's -Warray-bounds under
+                          * -fsanitize misread two copies from M and M + 9) */
     poi_resect_obs o;
     if (k < 4)
         return PO_EDEGENERATE;
@@ -1570,12 +1571,10 @@ static int r_refit(void *user, size_t k, const size_t *idx, const double *w, dou
     o.k = k;
     o.euclid = 1;
     memcpy(K, d->K, sizeof K);
-    memcpy(R, M, sizeof R);
-    memcpy(X0, M + 9, sizeof X0);
-    if (poi_resection_lm(&o, 0, K, R, X0, NULL) != PO_OK)
+    memcpy(RX, M, sizeof RX);
+    if (poi_resection_lm(&o, 0, K, RX, RX + 9, NULL) != PO_OK)
         return PO_EDEGENERATE;
-    memcpy(M, R, sizeof R);
-    memcpy(M + 9, X0, sizeof X0);
+    memcpy(M, RX, sizeof RX);
     return PO_OK;
 }
 
