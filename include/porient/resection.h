@@ -61,8 +61,8 @@ PO_API po_status po_resection_p3p(const double x[9], const double X[12], double 
  * K   3×3 calibration;  R, X0  out
  * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n < 4), PO_ENONFINITE, PO_EDEGENERATE (K
  * singular or not upper triangular, an image point at infinity, an object point at
- * infinity, collinear object points, or no camera with every point in front), PO_ENOMEM
- * (never: no allocation). Outputs untouched on error. O(n), no allocation.
+ * infinity, collinear object points, or no camera with every point in front). Outputs
+ * untouched on error. O(n), no allocation.
  */
 PO_API po_status po_resection(size_t n, const double *x, const double *X, const double K[9],
                               double R[9], double X0[3]);
