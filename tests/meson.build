@@ -16,6 +16,7 @@ public_tests = {
   'three_images' : 'three/test_three_images.c',
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'segments_vce' : 'three/test_segments_vce.c',
+  'resection' : 'one/test_resection.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'uncertain_tests' : 'geom/test_uncertain_tests.c',

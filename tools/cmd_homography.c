@@ -1,5 +1,5 @@
 /*
- * The homography command of the porient tool (issue 15): H with x2 ≅ H x1 from
+ * The homography command of the porient tool: H with x2 ≅ H x1 from
  * 'x1 y1 x2 y2' rows, by the normalised DLT or, with --ransac, the robust estimate.
  */
 #include <math.h>

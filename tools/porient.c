@@ -67,6 +67,23 @@ static const char *const cmd_help[] = {
     RANSAC_OPTIONS
     "--ransac: 6-point DLT samples, reprojection error.\n"
     RANSAC_REPORT,
+    "resect",
+    "usage: porient resect --K 'k11 ... k33' [--name NAME] [--size W H]\n"
+    "                      [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
+    "                      [--seed S]] [--json] [FILE]\n"
+    "\n"
+    "Spatial resection with known calibration (EN §4.2, DE §3.3) from lines 'x y X Y Z'\n"
+    "(an image point in pixels and its object point); at least 4 points, planar or not:\n"
+    "R, X0 of least reprojection error with every point in front (P3P starts, then\n"
+    "Levenberg-Marquardt). Writes the camera P = K R [I | -X0] in the exchange format with\n"
+    "K, R, X0 and the reprojection RMS (of the inliers with --ransac) as a comment.\n"
+    "  --K '9 numbers'  the calibration, row-major, upper triangular\n"
+    "  --name NAME      image name (default: the file name without directory and extension)\n"
+    "  --size W H       image size in pixels (default 0 0: unknown)\n"
+    "  --json           a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    RANSAC_OPTIONS
+    "--ransac: P3P samples, reprojection error (a point behind the camera is an outlier).\n"
+    RANSAC_REPORT,
     "decompose",
     "usage: porient decompose [--from pcam|vgg] [--radians] [--json] [FILE...]\n"
     "\n"
@@ -182,6 +199,7 @@ static void usage(FILE *f)
             "\n"
             "commands:\n"
             "  dlt          resect a camera from 'x y X Y Z' lines (exchange format out)\n"
+            "  resect       resect a camera with known K from 'x y X Y Z' lines\n"
             "  decompose    camera file -> K, R, X0, omega-phi-kappa\n"
             "  convert      between the exchange format and VGG, Pix4D, COLMAP files\n"
             "  fundamental  fundamental matrix from 'x1 y1 x2 y2'\n"
@@ -194,8 +212,8 @@ static void usage(FILE *f)
             "  --version   print the library version and exit\n"
             "  --help      print this help and exit ('porient COMMAND --help' for a command)\n"
             "\n"
-            "dlt, fundamental, relori, homography and trifocal take --ransac (robust estimate)\n"
-            "with --threshold, --confidence, --max-iterations and --seed.\n"
+             "dlt, resect, fundamental, relori, homography and trifocal take --ransac (robust\n"
+             "estimate) with --threshold, --confidence, --max-iterations and --seed.\n"
             "Options as GNU's: '--threshold 2' or '--threshold=2'; '--' ends the options.\n"
             "--format F (every command): numbers as the shortest text that reads back\n"
             "exactly (the default, 'shortest') or in the printf conversion F, e.g. %%.6f.\n"
@@ -261,6 +279,7 @@ int main(int argc, char **argv)
         int (*run)(int, char **);
     } cmds[] = {{"dlt", pt_cmd_dlt},
                 {"decompose", pt_cmd_decompose},
+                {"resect", pt_cmd_resect},
                 {"convert", pt_cmd_convert},
                 {"fundamental", pt_cmd_fundamental},
                 {"relori", pt_cmd_relori},

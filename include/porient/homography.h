@@ -1,5 +1,5 @@
 /*
- * The plane-induced homography (issue 15; EN §1 names planar objects and the calibrated
+ * The plane-induced homography (EN §1 names planar objects and the calibrated
  * case among the motivations): its estimation from n ≥ 4 point correspondences, the
  * resection of a calibrated camera from a plane, and the decomposition of a calibrated
  * homography into its motions and plane normals.

@@ -388,7 +388,7 @@ PO_API po_status po_ransac_trifocal(size_t n, const double *x1, const double *x2
                                     double T[27], unsigned char *inliers, size_t *n_inliers);
 
 /**
- * Robust homography (homography.h, issue 15) from n ≥ 4 correspondences, x2 ≅ H x1: the
+ * Robust homography (homography.h) from n ≥ 4 correspondences, x2 ≅ H x1: the
  * four-point form of po_homography in the engine (on points conditioned once over all n;
  * samples with three collinear points in an image, or whose four triples change their
  * orientation differently under H — no plane in front of both cameras gives them — are

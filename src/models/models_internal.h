@@ -144,17 +144,26 @@ typedef struct tdata {
     double t2;                  /* threshold²: the sample check's tolerance (pixels) */
 } tdata;
 
+typedef struct rdata {
+    size_t n;
+    double *uv;      /* n×2 pixels */
+    double *Xe;      /* n×3 Euclidean object points (NaN at infinity: an outlier) */
+    double K[9], Ki[9]; /* K / K33 and its inverse */
+    double t2;       /* threshold²: the sample check's tolerance (pixels) */
+} rdata;
+
 /* the data of any built-in model */
 typedef union builtin_data {
     fdata f;
     edata e;
     pdata p;
     tdata t;
+    rdata r;
 } builtin_data;
 
 
 /* the table entries (model_*.c) and F's own robust run with DEGENSAC (model_f.c) */
-extern const builtin poi_builtin_f, poi_builtin_e, poi_builtin_p, poi_builtin_t;
+extern const builtin poi_builtin_f, poi_builtin_e, poi_builtin_p, poi_builtin_t, poi_builtin_r;
 po_status poi_f_run(builtin_run *r, double *G, unsigned char *inliers, size_t *n_inliers);
 
 /* small pieces the models share, inline: they run per observation */

@@ -14,9 +14,11 @@
 #include "models_internal.h"
 #include "robust_internal.h"
 #include "porient/robust.h"
+#include "porient/resection.h"
 
 /* engine arrays for the largest built-in model, then 12n doubles and n indices of scratch
- * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n),
+ * (F: 4n + n indices + n + n indices + 4n conditioned; E: 10n; P: 2n + 7n; T: 2n + 9n;
+ * the resection: 2n + 3n),
  * then the set-aside of many-to-one matches (aside_layout: n doubles, 7n indices, n bytes) */
 static size_t builtin_workspace(size_t n)
 {
@@ -417,4 +419,23 @@ po_status po_refine_trifocal(size_t n, const double *x1, const double *x2, const
 {
     const builtin_in in = {{x1, x2, x3}, {NULL, NULL}};
     return builtin_refine(&poi_builtin_t, n, &in, mestimator, c, iterations, T);
+}
+
+po_status po_ransac_resection(size_t n, const double *x, const double *X, const double K[9],
+                              const po_robust_options *opt, double R[9], double X0[3],
+                              unsigned char *inliers, size_t *n_inliers)
+{
+    const builtin_in in = {{x, X, NULL}, {K, NULL}};
+    double M[12];
+    po_status st;
+    if (!R || !X0)
+        return PO_EINVAL;
+    if (x && X && K && n < 4 && poi_count_ok(n))
+        return PO_ETOOFEW; /* the sample of 3 and one observation to check it */
+    st = builtin_ransac(&poi_builtin_r, n, &in, opt, M, inliers, n_inliers);
+    if (st == PO_OK) {
+        memcpy(R, M, sizeof(double) * 9);
+        memcpy(X0, M + 9, sizeof(double) * 3);
+    }
+    return st;
 }

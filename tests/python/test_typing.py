@@ -6,6 +6,7 @@ import importlib
 import inspect
 import pathlib
 import re
+import sys
 
 import pytest
 
@@ -14,7 +15,8 @@ import porient.opencv
 
 MODULES = ["_lib", "geometry", "exchange", "distortion", "colmap", "camera", "one_image",
            "robust", "two_images", "relative", "three_images", "uncertainty",
-           "residuals", "uncertain3", "homography"]
+           "residuals", "uncertain3", "homography",
+           "resection"]
 PACKAGE = pathlib.Path(porient.__file__).resolve().parent
 
 

@@ -88,5 +88,7 @@ int main(int argc, char **argv)
         bench_distortion();
     if (!only || strcmp(only, "homography") == 0)
         bench_homography();
+    if (!only || strcmp(only, "resection") == 0)
+        bench_resection();
     return 0;
 }

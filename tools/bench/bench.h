@@ -21,5 +21,6 @@ void bench_three_images(void);
 void bench_robust(void);
 void bench_distortion(void);
 void bench_homography(void); /* bench_homography.c */
+void bench_resection(void);
 
 #endif

@@ -1,4 +1,4 @@
-"""The plane homography (issue 15): x2 ≅ H x1, its robust estimate, the pose of a calibrated
+"""The plane homography: x2 ≅ H x1, its robust estimate, the pose of a calibrated
 camera from a plane, and the decomposition of a calibrated H into motions and normals.
 
 H has the orientation of OpenCV's and Hartley & Zisserman's (``cv2.findHomography(x1, x2)``
