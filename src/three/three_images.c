@@ -1,9 +1,10 @@
 /*
- * EN §6.2 (DE §5.2): the estimation of the trifocal tensor: linear from points and lines,
- * the consistent tensor by Hartley's algebraic minimisation, the Euclidean parametrisation.
- * T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ for P1 = [I | 0] (EN (5) / DE (22)).
- * (Tensor, transfer, residuals: trifocal.c; extraction: extraction.c; orientation:
- * orientation.c; the maximum-likelihood estimate: three_images_optimal.c.)
+ * EN §6.2 (DE §5.2.1): the linear estimate of the trifocal tensor from points and lines,
+ * and the conditioned solve the algebraic (algebraic.c) and Euclidean (euclidean.c) estimates
+ * start from (three_estimate.h). T(i,j,k) at 9i + 3j + k, T_i = r_i s4ᵀ − r4 s_iᵀ for
+ * P1 = [I | 0] (EN (5) / DE (22)). (Tensor, transfer, residuals: trifocal.c; extraction:
+ * extraction.c; orientation: orientation.c; the maximum-likelihood estimate:
+ * three_images_optimal.c.)
  */
 #include <float.h>
 #include <math.h>
@@ -13,6 +14,7 @@
 #include "internal.h"
 #include "la/lm.h"
 #include "linalg.h"
+#include "three_estimate.h"
 #include "three_internal.h"
 #include "porient/three_images.h"
 #include "porient/geometry.h"
@@ -368,12 +370,6 @@ static void acc_line(sink *sk, const double m1[3], const double m2[3], const dou
     sink_rows(sk, 2, (const double(*)[3])pw, (const double(*)[9])q, w, 0);
 }
 
-typedef struct tri_input {
-    size_t np, nl;
-    const double *x[3], *l[3];
-    poi_cond2 c[3];
-} tri_input;
-
 /* the points (pts) and/or lines into the sink, weighted with T (NULL: unweighted) */
 static void accumulate(const tri_input *in, int pts, int lines, const double *T, sink *sk)
 {
@@ -451,72 +447,6 @@ static int smallest_eigvec(const double *N, double t[27], double *lam2, double *
     return 1;
 }
 
-/* the Euclidean state: cameras K1[I|0], K2 R2 [I | −X02], K3 R3 [I | −X03], ‖X02‖ = 1 */
-typedef struct euclid {
-    double R2[9], X02[3], R3[9], X03[3];
-} euclid;
-
-/*
- * The big scratch of the estimators, one per public call, passed down (embedded stack bounds:
- * no 27×27 matrix copied down the calls). R is the factor of the normal matrix (the
- * linear estimate's result, kept for the algebraic and Euclidean ones; before that it
- * holds the compact sums S, S3). It is upper triangular, and packed (pack_upper) for
- * those two: the rest of R (R + NPACK) is then free for the algebraic minimisation's
- * Jacobian and its poi_lm work, and then for the Euclidean one's and the algebraic tensor.
- * The union is used by one stage at a time:
- * the linear estimate's normal matrix N (in qr.R) or, for an ill-conditioned system, its
- * streaming QR factor; then the algebraic minimisation's R U' and its SVD; then the
- * Euclidean one's normal equations.
- */
-typedef struct tri_work {
-    double R[N27 * N27 + 1]; /* + 1: the union starts 16-byte aligned (vector loads) */
-    union {
-        poi_qr qr;
-        struct {
-            double RU[N27 * 15], Vt[15 * 15];
-        } alg;
-        struct {
-            double work[POI_LM_WORK(11)], r[27], rn[27], rj[27], Ta[27], K[27];
-            double pj[11], B[6];
-            euclid e, en;
-        } lm;
-    } u;
-} tri_work;
-
-#define NPACK (N27 * (N27 + 1) / 2) /* entries of a packed upper triangular 27×27 matrix */
-
-/* the Euclidean estimate's Jacobian and tensor fit behind the packed R (a compile-time check) */
-typedef char poi_tri_tail_fits[NPACK + N27 * 11 + N27 <= N27 * N27 ? 1 : -1];
-
-/* where row k of a packed upper triangular matrix starts (its entries from the diagonal) */
-static int packed_row(int k)
-{
-    return k * N27 - k * (k - 1) / 2;
-}
-
-/* the upper triangle of the row-major 27×27 R packed row by row into R[0..NPACK) (in
- * place: no entry is overwritten before it is read) */
-static void pack_upper(double *R)
-{
-    int k, j, o = 0;
-    for (k = 0; k < N27; k++)
-        for (j = k; j < N27; j++)
-            R[o++] = R[k * N27 + j];
-}
-
-/* r = R t for the packed upper triangular R (the zeros below the diagonal skipped) */
-static void packed_mul(const double *Rp, const double t[27], double r[27])
-{
-    int i, j;
-    for (i = 0; i < N27; i++) {
-        const double *row = Rp + packed_row(i) - i; /* row[j], j ≥ i */
-        double v = 0.0;
-        for (j = i; j < N27; j++)
-            v += row[j] * t[j];
-        r[i] = v;
-    }
-}
-
 /*
  * The normal matrix's vector is kept while ε tr N/λ2 ≤ TRI_NORMAL_TOL (λ2 > 1e-5 tr N: the
  * eigenvector error ≈ ε λmax/λ2 stays below 1e-10). Looser than POI_NORMAL_TOL: 100 exact
@@ -581,7 +511,7 @@ static po_status solve_rows(const tri_input *in, int pts, int lines, const doubl
     return PO_OK;
 }
 
-static po_status check_input(size_t npts, const double *x1, const double *x2, const double *x3,
+po_status poi_trifocal_check_input(size_t npts, const double *x1, const double *x2, const double *x3,
                              size_t nlines, const double *l1, const double *l2,
                              const double *l3, const double *T)
 {
@@ -613,7 +543,7 @@ static po_status check_input(size_t npts, const double *x1, const double *x2, co
  * residuals of each kind (variance components, each sum divided by its share of the
  * redundancy).
  */
-static po_status linear_conditioned(tri_input *in, int want_R, tri_work *w, double Tc[27])
+po_status poi_trifocal_linear_conditioned(tri_input *in, int want_R, tri_work *w, double Tc[27])
 {
     double ssq[2], cnt[2], fline, Tn[27];
     po_status st;
@@ -651,7 +581,7 @@ static po_status linear_conditioned(tri_input *in, int want_R, tri_work *w, doub
     return PO_OK;
 }
 
-static void set_input(tri_input *in, size_t npts, const double *x1, const double *x2,
+void poi_trifocal_set_input(tri_input *in, size_t npts, const double *x1, const double *x2,
                       const double *x3, size_t nlines, const double *l1, const double *l2,
                       const double *l3)
 {
@@ -668,11 +598,11 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
     tri_input in;
     tri_work w;
     double Tc[27];
-    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
+    po_status st = poi_trifocal_check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
     if (st != PO_OK)
         return st;
-    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    st = linear_conditioned(&in, 0, &w, Tc);
+    poi_trifocal_set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
+    st = poi_trifocal_linear_conditioned(&in, 0, &w, Tc);
     if (st != PO_OK)
         return st;
     poi_uncondition_T(in.c, Tc, T);
@@ -680,362 +610,3 @@ po_status po_trifocal_linear(size_t npts, const double *x1, const double *x2,
     return PO_OK;
 }
 
-/* ---- consistent tensor: Hartley's algebraic minimisation ---- */
-
-/* f, g: an orthonormal basis of the plane orthogonal to the unit vector e */
-static void complement(const double e[3], double f[3], double g[3])
-{
-    double a[3] = {0.0, 0.0, 0.0};
-    int i, m = 0;
-    for (i = 1; i < 3; i++)
-        if (fabs(e[i]) < fabs(e[m]))
-            m = i;
-    a[m] = 1.0;
-    poi_cross3(e, a, f);
-    poi_scale_unit(f, 3);
-    poi_cross3(e, f, g);
-}
-
-/*
- * For fixed unit epipoles e2, e3: the tensor T_i = a_i e3ᵀ − e2 b_iᵀ (a, b the 18 camera
- * entries) minimising ‖R t‖ subject to ‖t‖ = 1 (H&Z Alg. 16.2, steps (ii)–(iii)). The
- * tensors of that form span, per T_i, the 5 orthonormal matrices e2 e3ᵀ, f1 e3ᵀ, f2 e3ᵀ,
- * e2 g1ᵀ, e2 g2ᵀ (f, g completing e2, e3 to orthonormal bases; a_i + λ e2, b_i + λ e3 give
- * the same T_i): the orthonormal basis U' (27×15) of H&Z's range of E, built directly
- * (block diagonal: the blocks B are all of it that is stored); then t = U' y with y the
- * unit null vector of R U'. t's sign follows ref (may be NULL). wk: R, and the scratch
- * for R U'.
- */
-static po_status algebraic_fixed_epipoles(tri_work *wk, const double e2[3],
-                                          const double e3[3], const double *ref, double t[27])
-{
-    const double *R = wk->R;
-    double *RU = wk->u.alg.RU, *Vt = wk->u.alg.Vt, sv[15], u[3][3], v[3][3], B[5][9];
-    const double *y = Vt + 14 * 15;
-    int i, j, k, m;
-    po_status st;
-    memcpy(u[0], e2, sizeof u[0]);
-    memcpy(v[0], e3, sizeof v[0]);
-    complement(e2, u[1], u[2]);
-    complement(e3, v[1], v[2]);
-    for (j = 0; j < 3; j++)
-        for (k = 0; k < 3; k++) {
-            B[0][3 * j + k] = u[0][j] * v[0][k];
-            B[1][3 * j + k] = u[1][j] * v[0][k];
-            B[2][3 * j + k] = u[2][j] * v[0][k];
-            B[3][3 * j + k] = u[0][j] * v[1][k];
-            B[4][3 * j + k] = u[0][j] * v[2][k];
-        }
-    /* min ‖R U' y‖ subject to ‖y‖ = 1 (then ‖t‖ = ‖U' y‖ = 1); U' is block diagonal, R
-     * packed upper triangular: row k of R from column k on */
-    for (k = 0; k < N27; k++)
-        for (i = 0; i < 3; i++)
-            for (m = 0; m < 5; m++) {
-                const double *Rk = R + packed_row(k) - k + 9 * i; /* Rk[j], 9i + j ≥ k */
-                double w = 0.0;
-                for (j = k > 9 * i ? k - 9 * i : 0; j < 9; j++)
-                    w += Rk[j] * B[m][j];
-                RU[k * 15 + 5 * i + m] = w;
-            }
-    if ((st = poi_svd_inplace(N27, 15, RU, sv, NULL, Vt)) != PO_OK) /* RU no longer needed */
-        return st;
-    if (!(sv[13] > 1e-9 * sv[0]))
-        return PO_EDEGENERATE;
-    for (i = 0; i < 3; i++) /* t = U' y, block by block */
-        for (j = 0; j < 9; j++) {
-            double w = 0;
-            for (m = 0; m < 5; m++)
-                w += B[m][j] * y[5 * i + m];
-            t[9 * i + j] = w;
-        }
-    if (ref && poi_dot27(t, ref) < 0.0)
-        for (m = 0; m < N27; m++)
-            t[m] = -t[m];
-    return PO_OK;
-}
-
-/* the residual vector R t of the best tensor for the epipoles (e2, e3) = e[0..5] */
-static po_status epipole_residual(tri_work *w, const double e[6], const double *ref,
-                                  double t[27], double res[27])
-{
-    double a[3], b[3];
-    int i;
-    po_status st;
-    for (i = 0; i < 3; i++) {
-        a[i] = e[i];
-        b[i] = e[3 + i];
-    }
-    if (!(poi_norm(a, 3) > 0.0) || !(poi_norm(b, 3) > 0.0))
-        return PO_EDEGENERATE;
-    poi_scale_unit(a, 3);
-    poi_scale_unit(b, 3);
-    if ((st = algebraic_fixed_epipoles(w, a, b, ref, t)) != PO_OK)
-        return st;
-    packed_mul(w->R, t, res);
-    return PO_OK;
-}
-
-/* the Gauss–Newton normal equations N = JᵀJ, g = −Jᵀr of the 27 residuals r with the
- * 27×np Jacobian J (row-major) */
-static void normal_equations(const double *J, const double r[27], int np, double *N,
-                             double *g)
-{
-    int i, j, k;
-    for (i = 0; i < np; i++) {
-        g[i] = 0.0;
-        for (k = 0; k < N27; k++)
-            g[i] -= J[k * np + i] * r[k];
-        for (j = 0; j < np; j++) {
-            double v = 0.0;
-            for (k = 0; k < N27; k++)
-                v += J[k * np + i] * J[k * np + j];
-            N[np * i + j] = v;
-        }
-    }
-}
-
-/* the damping of the algebraic minimisation: λ from 1e-3 (the start is the linear
- * tensor's epipoles, close), ×10 per rejected step up to 1e8, ÷10 while above 1e-6; a step
- * must lower the error; 30 linearisations (each costs 7 SVDs of 27×15), a relative
- * decrease ≤ 1e-12 is the minimum. D = diag(N), 1 where a column of J is 0. A singular
- * damped system: more damping. */
-static const poi_lm_policy EPI_LM = {
-    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 30,
-    .rel_tol = POI_LM_REL_TOL, .damp_zero = 1.0, .singular = PO_OK};
-
-/*
- * The algebraic minimisation on the conditioned problem (H&Z Alg. 16.2 with its final
- * iteration): Tc (linear) and the factor R in, the consistent conditioned tensor t out.
- * Starting from the epipoles of Tc, Levenberg–Marquardt over the 6 entries of e2, e3
- * (each normalised to unit length inside the residual, so the scale directions are left
- * to the damping; numerical Jacobian) minimises ‖R t(e2, e3)‖, t(e2, e3) from
- * algebraic_fixed_epipoles. Never worse than the first pass: steps are taken only when
- * they lower the error. R is w->R; the rest of w is scratch.
- */
-static po_status algebraic_conditioned(tri_work *w, const double Tc[27], double t[27])
-{
-    double e[6], res[27], tt[27], en[6], rn[27];
-    /* R packed: after it the Jacobian and the driver's work, off the stack (the chain of
-     * po_trifocal_euclidean is within 1 KiB of tools/stack-usage.sh's 16 KiB) */
-    double *J = w->R + NPACK, *work = J + N27 * 6;
-    poi_lm lm;
-    int i, j, rq;
-    po_status st;
-    if ((st = poi_tensor_epipoles(Tc, e, e + 3)) != PO_OK)
-        return st;
-    if ((st = epipole_residual(w, e, Tc, t, res)) != PO_OK)
-        return st;
-    poi_lm_start(&lm, &EPI_LM, 6, work, poi_dot27(res, res));
-    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
-        if (rq == POI_LM_LINEARIZE) {
-            const double h = 1e-7;
-            for (j = 0; j < 6; j++) {
-                double ej[6], rj[27];
-                memcpy(ej, e, sizeof ej);
-                ej[j] += h;
-                if ((st = epipole_residual(w, ej, t, tt, rj)) != PO_OK)
-                    return st;
-                for (i = 0; i < N27; i++)
-                    J[i * 6 + j] = (rj[i] - res[i]) / h;
-            }
-            normal_equations(J, res, 6, lm.N, lm.g);
-        } else if (rq == POI_LM_TRIAL) {
-            for (i = 0; i < 6; i++)
-                en[i] = e[i] + lm.delta[i];
-            if (epipole_residual(w, en, t, tt, rn) == PO_OK)
-                lm.trial = poi_dot27(rn, rn);
-        } else {
-            memcpy(e, en, sizeof e);
-            poi_scale_unit(e, 3);
-            poi_scale_unit(e + 3, 3);
-            memcpy(t, tt, sizeof tt);
-            memcpy(res, rn, sizeof res);
-        }
-    }
-    return PO_OK;
-}
-
-po_status po_trifocal_algebraic(size_t npts, const double *x1, const double *x2,
-                                const double *x3, size_t nlines, const double *l1,
-                                const double *l2, const double *l3, double T[27])
-{
-    tri_input in;
-    tri_work w;
-    double Tc[27], t[27];
-    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
-    if (st != PO_OK)
-        return st;
-    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    if ((st = linear_conditioned(&in, 1, &w, Tc)) != PO_OK)
-        return st;
-    pack_upper(w.R);
-    if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
-        return st;
-    poi_uncondition_T(in.c, t, T);
-    poi_scale_unit(T, 27);
-    return PO_OK;
-}
-
-/* ---- Euclidean parametrisation: 11 orientation parameters (EN §6.2, DE §5.2.3) ---- */
-
-/* the state moved by the 11 parameters p: rotation vectors of cameras 2, 3 (applied on the
- * left), a step of X02 in its tangent plane (basis B), a step of X03 */
-static void euclid_step(const euclid *e, const double B[6], const double p[11], euclid *out)
-{
-    double dR[9];
-    int i;
-    poi_rotation_exp(p, dR);
-    poi_matmul(3, 3, 3, dR, e->R2, out->R2);
-    poi_rotation_exp(p + 3, dR);
-    poi_matmul(3, 3, 3, dR, e->R3, out->R3);
-    for (i = 0; i < 3; i++) {
-        out->X02[i] = e->X02[i] + p[6] * B[i] + p[7] * B[3 + i];
-        out->X03[i] = e->X03[i] + p[8 + i];
-    }
-    poi_scale_unit(out->X02, 3);
-}
-
-static void euclid_projection(const double K[9], const double R[9], const double X0[3],
-                              double P[12])
-{
-    double KR[9];
-    int i;
-    poi_matmul(3, 3, 3, K, R, KR);
-    for (i = 0; i < 3; i++) {
-        P[4 * i] = KR[3 * i]; P[4 * i + 1] = KR[3 * i + 1]; P[4 * i + 2] = KR[3 * i + 2];
-        P[4 * i + 3] = -poi_dot3(KR + 3 * i, X0);
-    }
-}
-
-/* the tensor of the state in image coordinates (unit norm) */
-static po_status euclid_tensor(const euclid *e, const double K[27], double T[27])
-{
-    double P1[12] = {0}, P2[12], P3[12];
-    int i;
-    po_status st;
-    for (i = 0; i < 3; i++) {
-        P1[4 * i] = K[3 * i]; P1[4 * i + 1] = K[3 * i + 1]; P1[4 * i + 2] = K[3 * i + 2];
-    }
-    euclid_projection(K + 9, e->R2, e->X02, P2);
-    euclid_projection(K + 18, e->R3, e->X03, P3);
-    if ((st = po_trifocal_from_projections(P1, P2, P3, T)) != PO_OK)
-        return st;
-    poi_scale_unit(T, 27);
-    return PO_OK;
-}
-
-/* the algebraic residual R t̃ / ‖t̃‖ of the state, t̃ its tensor in conditioned coordinates
- * (R packed upper triangular) */
-static po_status euclid_residual(const euclid *e, const double K[27], const poi_cond2 c[3],
-                                 const double *R, double r[27])
-{
-    double T[27], Tc[27], C1i[9], C2[9], C3[9];
-    po_status st = euclid_tensor(e, K, T);
-    if (st != PO_OK)
-        return st;
-    /* t̃ = T ×1 C1⁻ᵀ ×2 C2 ×3 C3, the inverse of poi_uncondition_T */
-    poi_cond2_inverse(c, C1i);
-    poi_cond2_matrix(c + 1, C2);
-    poi_cond2_matrix(c + 2, C3);
-    poi_tensor_transform(T, C1i, C2, C3, Tc);
-    poi_scale_unit(Tc, 27);
-    packed_mul(R, Tc, r);
-    return PO_OK;
-}
-
-/* the damping of the Euclidean refinement: λ from 1e-3 (the start is the algebraic
- * tensor's orientation), ×10 per rejected step up to 1e8, ÷10 while above 1e-6; a step
- * keeping the error is taken; 50 linearisations, a relative decrease ≤ 1e-12 is the
- * minimum. D = diag(N), applied as N_kk (1 + λ). A singular damped system: more damping. */
-static const poi_lm_policy EUCLID_LM = {
-    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e8, .floor = 1e-6, .max_iter = 50,
-    .accept_equal = 1, .rel_tol = POI_LM_REL_TOL, .damp_mul = 1, .singular = PO_OK};
-
-po_status po_trifocal_euclidean(size_t npts, const double *x1, const double *x2,
-                                const double *x3, size_t nlines, const double *l1,
-                                const double *l2, const double *l3, const double K1[9],
-                                const double K2[9], const double K3[9], double T[27],
-                                double R2[9], double X02[3], double R3[9], double X03[3])
-{
-    tri_input in;
-    tri_work w;
-    const double *R = w.R;
-    /* after the algebraic estimate: in the scratch of the earlier stages */
-    double *Ta = w.u.lm.Ta, *r = w.u.lm.r, *K = w.u.lm.K, *B = w.u.lm.B, *J = w.R + NPACK;
-    euclid *e = &w.u.lm.e;
-    double Tc[27], *t = w.R + NPACK + N27 * 11, Ki[9]; /* t: after R is packed */
-    poi_lm lm;
-    int i, j, rq;
-    po_status st = check_input(npts, x1, x2, x3, nlines, l1, l2, l3, T);
-    if (st != PO_OK)
-        return st;
-    if (!K1 || !K2 || !K3 || !R2 || !X02 || !R3 || !X03)
-        return PO_EINVAL;
-    if (npts == 0)
-        return PO_ETOOFEW; /* the sign of the base needs points */
-    if (!poi_finite(K1, 9) || !poi_finite(K2, 9) || !poi_finite(K3, 9))
-        return PO_ENONFINITE;
-    if (!poi_inv3(K1, Ki, 1e-14) || !poi_inv3(K2, Ki, 1e-14) || !poi_inv3(K3, Ki, 1e-14))
-        return PO_EDEGENERATE;
-    /* approximate values: the algebraic tensor and its orientation */
-    set_input(&in, npts, x1, x2, x3, nlines, l1, l2, l3);
-    if ((st = linear_conditioned(&in, 1, &w, Tc)) != PO_OK)
-        return st;
-    pack_upper(w.R);
-    if ((st = algebraic_conditioned(&w, Tc, t)) != PO_OK)
-        return st;
-    poi_uncondition_T(in.c, t, Ta);
-    poi_scale_unit(Ta, 27);
-    memcpy(K, K1, 9 * sizeof(double));
-    memcpy(K + 9, K2, 9 * sizeof(double));
-    memcpy(K + 18, K3, 9 * sizeof(double));
-    if ((st = po_trifocal_orientation(Ta, K1, K2, K3, npts, x1, x2, e->R2, e->X02, e->R3,
-                                      e->X03)) != PO_OK)
-        return st;
-    /* Levenberg–Marquardt over the 11 parameters on the same algebraic error */
-    if ((st = euclid_residual(e, K, in.c, R, r)) != PO_OK)
-        return st;
-    poi_lm_start(&lm, &EUCLID_LM, 11, w.u.lm.work, poi_dot27(r, r));
-    while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
-        double *rn = w.u.lm.rn;
-        euclid *en = &w.u.lm.en;
-        if (rq == POI_LM_LINEARIZE) {
-            const double h = 1e-7;
-            /* the tangent basis of X02 */
-            double a[3] = {1, 0, 0};
-            if (fabs(e->X02[0]) > 0.6) {
-                a[0] = 0; a[1] = 1;
-            }
-            poi_cross3(e->X02, a, B);
-            poi_scale_unit(B, 3);
-            poi_cross3(e->X02, B, B + 3);
-            for (j = 0; j < 11; j++) {
-                double *pj = w.u.lm.pj, *rj = w.u.lm.rj;
-                memset(pj, 0, sizeof(double) * 11);
-                pj[j] = h;
-                euclid_step(e, B, pj, en);
-                if ((st = euclid_residual(en, K, in.c, R, rj)) != PO_OK)
-                    return st;
-                for (i = 0; i < N27; i++)
-                    J[i * 11 + j] = (rj[i] - r[i]) / h;
-            }
-            normal_equations(J, r, 11, lm.N, lm.g);
-        } else if (rq == POI_LM_TRIAL) {
-            euclid_step(e, B, lm.delta, en);
-            if ((st = euclid_residual(en, K, in.c, R, rn)) != PO_OK)
-                return st;
-            lm.trial = poi_dot27(rn, rn);
-        } else {
-            *e = *en;
-            memcpy(r, rn, sizeof(double) * N27);
-        }
-    }
-    if ((st = euclid_tensor(e, K, t)) != PO_OK)
-        return st;
-    memcpy(T, t, sizeof(double) * N27);
-    memcpy(R2, e->R2, sizeof e->R2);
-    memcpy(X02, e->X02, sizeof e->X02);
-    memcpy(R3, e->R3, sizeof e->R3);
-    memcpy(X03, e->X03, sizeof e->X03);
-    return PO_OK;
-}
