@@ -13,7 +13,11 @@ testutil = static_library('testutil', 'testutil.c',
 # One CMocka program per source file, in the folder of its part (src/LAYERS). Public-API tests link the shared library (what
 # users get); tests of internals link the static one.
 public_tests = {
+  'trifocal' : 'three/test_trifocal.c',
   'three_images' : 'three/test_three_images.c',
+  'extraction' : 'three/test_extraction.c',
+  'orientation' : 'three/test_orientation.c',
+  'three_images_optimal' : 'three/test_three_images_optimal.c',
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'segments_vce' : 'three/test_segments_vce.c',
   'resection' : 'one/test_resection.c',
@@ -61,6 +65,10 @@ relative_fixtures = files('two/relative_fixtures.c')
 public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
   'fundamental_7pt' : two_fixtures, 'focal' : two_fixtures, 'essential' : relative_fixtures,
   'essential_5pt' : relative_fixtures, 'relative' : relative_fixtures}
+three_fixtures = files('three/three_fixtures.c')
+foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal']
+  public_extra += {t : three_fixtures}
+endforeach
 foreach name, src : public_tests
   exe = executable('test_' + name, [src, public_extra.get(name, [])],
     c_args : test_c_args + ['-DPORIENT_MESON_VERSION="' + meson.project_version() + '"'],
