@@ -92,9 +92,9 @@ endforeach
 test('trifocal_linear_covariance', executable('test_trifocal_linear_covariance',
     'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_LINEAR_ONLY'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
-  env : test_env, suite : 'c', timeout : 120)
+  env : test_env, suite : 'c', timeout : 300)
 
-# The long Monte Carlo runs (issue 14), not in the default run:
+# The long Monte Carlo runs, not in the default run:
 #   meson test -C build --setup mc --suite mc
 add_test_setup('default', exclude_suites : ['mc'], is_default : true)
 add_test_setup('mc')

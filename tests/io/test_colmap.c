@@ -63,6 +63,9 @@ static void build(buf *c, buf *im, buf *p)
 
 static void test_binary(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     buf c, im, p;
     po_colmap_model *m = NULL;
     po_parse_error err;
@@ -106,6 +109,9 @@ static void test_binary(void **state)
 
 static void test_binary_bad(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     buf c, im, p, b;
     po_colmap_model *m = NULL;
     po_parse_error err;
@@ -181,6 +187,9 @@ static void test_binary_bad(void **state)
 
 static void test_text(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     static const char cams[] = "# comment\n"
                                "1 RADIAL 640 480 500 320 240 -0.05 0.01\n"
                                "2 OPENCV 640 480 510 505 319.5 241.25 -0.1 0.02 1e-3 -5e-4\r\n";

@@ -552,6 +552,9 @@ static void test_refine_resection_bad_input(void **state)
 
 static void test_ransac_resection(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     tu_rng r;
     int it;
     (void)state;
@@ -586,6 +589,9 @@ static void test_ransac_resection(void **state)
 
 static void test_ransac_resection_bad_input(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     tu_rng r;
     scene s;
     double R[9], X0[3], K[9];

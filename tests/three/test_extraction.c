@@ -10,7 +10,6 @@
 #include "three_fixtures.h"
 
 /* camera [I|0] and the other two transformed by H with P1 H = [I|0] */
-static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
 static void extraction_exact(void **state)
 {

@@ -116,6 +116,9 @@ static double held_out_error(const double T[27], const size_t pick[10])
 
 static void corridor_held_out(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     static double x[3][3 * 10];
     double rs[NCHOICE], rv[NCHOICE], worst_v = 0.0, worst_s = 0.0, med_s, med_v;
     tu_rng r;

@@ -11,7 +11,6 @@
 #include "three_fixtures.h"
 
 /* camera [I|0] and the other two transformed by H with P1 H = [I|0] */
-static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
 static corr g_corr; /* large: not on the stack */
 

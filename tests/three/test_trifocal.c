@@ -57,7 +57,6 @@ static void hz_tensor(const double P1[12], const double P2[12], const double P3[
 }
 
 /* camera [I|0] and the other two transformed by H with P1 H = [I|0] */
-static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
 static void from_projections_equals_hz(void **state)
 {

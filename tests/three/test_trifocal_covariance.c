@@ -327,6 +327,9 @@ static mc_result monte_carlo(unsigned long long seed, double base, size_t n, int
 
 static void optimal_monte_carlo(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     mc_result good = monte_carlo(1432, 2.0, 30, PO_MC_TRIALS);
     mc_result weak = monte_carlo(1433, 0.4, 9, PO_MC_TRIALS);
     (void)state;
@@ -350,6 +353,9 @@ static void optimal_monte_carlo(void **state)
  * estimate is that propagation); also rank 18 */
 static void optimal_matches_numerical(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     enum { n = 10 };
     tu_rng r;
     scene s;
@@ -541,6 +547,9 @@ static void linear_monte_carlo(void **state)
 
 static void bad_input(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     tu_rng r;
     scene s;
     double X[4 * 8], x[3][3 * 8], T[27], P2[12], P3[12], CT[729], s0 = 7.0, x3[2], C3[4];

@@ -7,6 +7,8 @@
 #include "testutil.h"
 #include "three_fixtures.h"
 
+const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
 /* three cameras looking at the box around (0, 0, 10); collinear: centres on one line
  * (a strip, spacing varied), else in general position */
 void make_scene(tu_rng *r, int collinear, scene *s)

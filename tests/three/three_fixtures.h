@@ -64,4 +64,7 @@ void load_vgg(const char *set, const char *prefix, int nviews, vgg *g);
  * in image 1 from the line transferred from images 2 and 3 */
 double line_transfer_error(const double T[27], const vgg *g);
 
+/* P1 = [I | 0] */
+extern const double I34[12];
+
 #endif

@@ -638,6 +638,9 @@ static void outlier_scene(tu_rng *r, double H0[9], size_t n, size_t nout, double
 
 static void test_ransac(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     static double x1[3 * 400], x2[3 * 400], y[3];
     static unsigned char in[400], in2[400];
     tu_rng r;
@@ -692,6 +695,9 @@ static void test_ransac(void **state)
 
 static void test_ransac_bad(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* the functions it calls allocate: PO_EUNSUPPORTED without malloc */
+#endif
     double x1[30], x2[30], H0[9], H[9];
     po_robust_options o;
     unsigned char in[10];
