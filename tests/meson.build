@@ -37,6 +37,11 @@ public_tests = {
   'fundamental_covariance' : 'two/test_fundamental_covariance.c',
   'homography' : 'two/test_homography.c',
   'robust' : 'robust/test_robust.c',
+  'model_f' : 'models/test_model_f.c',
+  'model_e' : 'models/test_model_e.c',
+  'model_p' : 'models/test_model_p.c',
+  'model_t' : 'models/test_model_t.c',
+  'robust_models' : 'models/test_robust_models.c',
   'exchange' : 'io/test_exchange.c',
   'scan' : 'io/test_scan.c',
   'print' : 'io/test_print.c',
@@ -68,6 +73,10 @@ public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
 three_fixtures = files('three/three_fixtures.c')
 foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal']
   public_extra += {t : three_fixtures}
+endforeach
+models_fixtures = files('models/models_fixtures.c')
+foreach t : ['robust', 'model_f', 'model_e', 'model_p', 'model_t', 'robust_models']
+  public_extra += {t : models_fixtures}
 endforeach
 foreach name, src : public_tests
   exe = executable('test_' + name, [src, public_extra.get(name, [])],
