@@ -97,6 +97,34 @@ PO_API po_status po_epipolar_line1(const double F[9], const double x2[3], double
 PO_API po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3]);
 
 /**
+ * Epipolar lines in image 1 of n points of image 2: row i of l1 is F x2_i, exactly what
+ * po_epipolar_line1 gives for the row (no normalisation, EN §5.1). A point on the epipole e2
+ * (F e2 = 0) gets its line F x2_i ≈ 0 (rounding noise, not necessarily exact zeros) and the
+ * call still returns PO_OK, as po_epipolar_line1 does for it: a vanishing line is a property
+ * of the row, not an error of the batch; test |l1_i| against |F| |x2_i| to find such rows.
+ *
+ * F   3×3, x1ᵀ F x2 = 0, any scale
+ * n   number of points; n = 0 is an empty batch (PO_OK, nothing written)
+ * x2  n×3 homogeneous points, row-major
+ * l1  out: n×3 lines, row-major; may be the same array as x2 (in place)
+ * returns PO_OK, PO_EINVAL (NULL F, x2 or l1, even for n = 0; 3n overflows size_t),
+ * PO_ENONFINITE (NaN/Inf in F or x2: l1 untouched; or a product F x2_i overflows: the rows
+ * before the first such i written, the others untouched). Allocates nothing, O(n).
+ */
+PO_API po_status po_epipolar_lines1(const double F[9], size_t n, const double *x2, double *l1);
+
+/**
+ * Epipolar lines in image 2 of n points of image 1: row i of l2 is Fᵀ x1_i (DE (18); with
+ * OpenCV's F_cv, F_cv x1_i, cv2.computeCorrespondEpilines(x1, 1, F_cv) before its
+ * normalisation), exactly what po_epipolar_line2 gives for the row. A point on the epipole
+ * e1 (e1ᵀ F = 0) gets its line ≈ 0 and PO_OK, as for po_epipolar_lines1.
+ *
+ * n, x1, l2 as n, x2, l1 of po_epipolar_lines1 (l2 may be x1)
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE as po_epipolar_lines1.
+ */
+PO_API po_status po_epipolar_lines2(const double F[9], size_t n, const double *x1, double *l2);
+
+/**
  * Canonical cameras of F: P1 = [I | 0], P2 = [S(e2) Fᵀ | e2] with e2 the epipole of image 2
  * (F e2 = 0). This is Hartley & Zisserman's P' = [[e']× F_hz | e'] written for F_hz = Fᵀ;
  * the pair reproduces F: po_fundamental_from_projections(P1, P2) ≅ F (up to scale).

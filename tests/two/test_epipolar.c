@@ -195,6 +195,103 @@ static void residual_distances(void **state)
     assert_int_equal(po_symmetric_epipolar_distance(F, x1, x2, &d), PO_ENONFINITE);
 }
 
+/* po_epipolar_lines1/2: each row equals the single-point function and the product written
+ * out here; the lines pass through the corresponding points (DE (17)); a point on the
+ * epipole gives a vanishing row and PO_OK; bad input leaves the output untouched. */
+static void epipolar_lines_batch(void **state)
+{
+    enum { N = 12 };
+    double F[9], e1[3], e2[3], x1[3 * N], x2[3 * N], l1[3 * N], l2[3 * N], l[3], w[3 * N];
+    double sentinel[3 * N];
+    size_t i, j, k, n = 10;
+    (void)state;
+    make_pair(901, (enum motion)0, n, 0, 0);
+    assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, F), PO_OK);
+    assert_int_equal(po_epipoles_from_fundamental(F, e1, e2), PO_OK);
+    memcpy(x1, g_pair.x1, 3 * n * sizeof(double));
+    memcpy(x2, g_pair.x2, 3 * n * sizeof(double));
+    /* two more rows: image 2's and image 1's epipole, scaled, in both batches */
+    for (k = 0; k < 3; k++) {
+        x2[3 * n + k] = 3.0 * e2[k];
+        x1[3 * n + k] = 3.0 * e1[k];
+        x2[3 * n + 3 + k] = -2.0 * e2[k];
+        x1[3 * n + 3 + k] = -2.0 * e1[k];
+    }
+    n += 2;
+    assert_int_equal(po_epipolar_lines1(F, n, x2, l1), PO_OK);
+    assert_int_equal(po_epipolar_lines2(F, n, x1, l2), PO_OK);
+    for (i = 0; i < n; i++) {
+        double a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++) {
+                a[j] += F[3 * j + k] * x2[3 * i + k];
+                b[j] += F[3 * k + j] * x1[3 * i + k];
+            }
+        assert_int_equal(po_epipolar_line1(F, x2 + 3 * i, l), PO_OK);
+        assert_memory_equal(l, l1 + 3 * i, sizeof l);
+        assert_int_equal(po_epipolar_line2(F, x1 + 3 * i, l), PO_OK);
+        assert_memory_equal(l, l2 + 3 * i, sizeof l);
+        for (j = 0; j < 3; j++) {
+            assert_near(l1[3 * i + j], a[j], 1e-14 * (fabs(a[j]) + nrm(x2 + 3 * i, 3)));
+            assert_near(l2[3 * i + j], b[j], 1e-14 * (fabs(b[j]) + nrm(x1 + 3 * i, 3)));
+        }
+        if (i < n - 2) { /* x1 on l1 and x2 on l2 */
+            double d1 = 0, d2 = 0;
+            for (j = 0; j < 3; j++) {
+                d1 += x1[3 * i + j] * l1[3 * i + j];
+                d2 += x2[3 * i + j] * l2[3 * i + j];
+            }
+            assert_true(fabs(d1) < 1e-9 * nrm(x1 + 3 * i, 3) * nrm(l1 + 3 * i, 3));
+            assert_true(fabs(d2) < 1e-9 * nrm(x2 + 3 * i, 3) * nrm(l2 + 3 * i, 3));
+        } else { /* on the epipole: the line vanishes to rounding, the batch succeeds */
+            assert_true(nrm(l1 + 3 * i, 3) < 1e-12 * nrm(x2 + 3 * i, 3));
+            assert_true(nrm(l2 + 3 * i, 3) < 1e-12 * nrm(x1 + 3 * i, 3));
+        }
+    }
+    /* in place: x and l the same array */
+    memcpy(w, x2, 3 * n * sizeof(double));
+    assert_int_equal(po_epipolar_lines1(F, n, w, w), PO_OK);
+    assert_memory_equal(w, l1, 3 * n * sizeof(double));
+    memcpy(w, x1, 3 * n * sizeof(double));
+    assert_int_equal(po_epipolar_lines2(F, n, w, w), PO_OK);
+    assert_memory_equal(w, l2, 3 * n * sizeof(double));
+    /* n = 0: an empty batch, nothing written */
+    for (i = 0; i < 3 * N; i++)
+        sentinel[i] = w[i] = 7.0;
+    assert_int_equal(po_epipolar_lines1(F, 0, x2, w), PO_OK);
+    assert_int_equal(po_epipolar_lines2(F, 0, x1, w), PO_OK);
+    assert_memory_equal(w, sentinel, sizeof w);
+    /* NULL, even for n = 0; a size whose 3n overflows */
+    assert_int_equal(po_epipolar_lines1(NULL, n, x2, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1(F, n, NULL, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines2(F, n, x1, NULL), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines2(F, 0, NULL, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1(F, (size_t)-1 / 2, x2, w), PO_EINVAL);
+    /* NaN/Inf in F or in any row: PO_ENONFINITE, nothing written */
+    {
+        double bad[9];
+        memcpy(bad, F, sizeof bad);
+        bad[4] = NAN;
+        assert_int_equal(po_epipolar_lines1(bad, n, x2, w), PO_ENONFINITE);
+        assert_int_equal(po_epipolar_lines2(bad, n, x1, w), PO_ENONFINITE);
+        x2[3 * (n - 1) + 1] = INFINITY;
+        x1[3 * 5 + 2] = NAN;
+        assert_int_equal(po_epipolar_lines1(F, n, x2, w), PO_ENONFINITE);
+        assert_int_equal(po_epipolar_lines2(F, n, x1, w), PO_ENONFINITE);
+        assert_memory_equal(w, sentinel, sizeof w);
+    }
+    /* an overflowing product in row 2: rows 0 and 1 written, the rest untouched */
+    {
+        double big[9] = {1e300, 1e300, 0, 0, 1, 0, 0, 0, 1}, xs[9] = {1, 0, 1, 0, 1, 1, 1e10, 1e10, 1};
+        assert_int_equal(po_epipolar_lines1(big, 3, xs, w), PO_ENONFINITE);
+        assert_true(w[0] == 1e300 && w[3] == 1e300 && w[6] == 7.0 && w[8] == 7.0);
+        for (i = 0; i < 3 * N; i++)
+            w[i] = 7.0;
+        assert_int_equal(po_epipolar_line1(big, xs + 6, w), PO_ENONFINITE);
+        assert_memory_equal(w, sentinel, sizeof w);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -203,6 +300,7 @@ int main(void)
         cmocka_unit_test(epipoles_and_lines),
         cmocka_unit_test(canonical_cameras),
         cmocka_unit_test(residual_distances),
+        cmocka_unit_test(epipolar_lines_batch),
     };
     return cmocka_run_group_tests_name("epipolar", tests, NULL, NULL);
 }
