@@ -300,3 +300,36 @@ def test_8pt_one_far_correspondence(which, far):
         assert sampson_rms(F, x1, x2) <= 10 * sampson_rms(svd_8pt(x1, x2), x1, x2) + floor
         E = porient.essential_8pt(x1, x2)  # the same 8-point (E then projected)
         assert np.isfinite(E).all()
+
+
+def test_epipolar_lines_batch_shapes_epipole_and_bad_rows():
+    """epipolar_line1/2 in one call of po_epipolar_lines1/2: every input shape gives the
+    products F x / Fᵀ x written out here; a point on the epipole gets a vanishing line, no
+    error; the caller's arrays are not written; a NaN row is named."""
+    rng = np.random.default_rng(16)
+    F = rng.standard_normal((3, 3))
+    u, s, vt = np.linalg.svd(F)
+    F = u @ np.diag([s[0], s[1], 0.0]) @ vt  # rank 2: e1 = u[:, 2], e2 = vt[2]
+    x = rng.uniform(-500, 500, (7, 2))
+    xh = np.hstack([x, np.ones((7, 1))])
+    keep = xh.copy()
+    for arg in (x, xh, x.reshape(-1, 1, 2), x.tolist(), x.astype(np.float32), xh[0]):
+        h = np.asarray(arg, dtype=np.float64).reshape(-1, np.shape(arg)[-1])
+        h = h if h.shape[1] == 3 else np.hstack([h, np.ones((len(h), 1))])
+        np.testing.assert_allclose(porient.epipolar_line1(F, arg), h @ F.T, rtol=1e-12,
+                                   atol=1e-9)
+        np.testing.assert_allclose(porient.epipolar_line2(F.T.copy().T, arg), h @ F,
+                                   rtol=1e-12, atol=1e-9)  # F not C-contiguous
+    assert np.array_equal(xh, keep)
+    assert porient.epipolar_line1(F, np.empty((0, 2))).shape == (0, 3)
+    on = np.vstack([xh, 4.0 * vt[2]])
+    l1 = porient.epipolar_line1(F, on)
+    assert np.linalg.norm(l1[-1]) < 1e-12 * np.linalg.norm(F) * 4.0
+    l2 = porient.epipolar_line2(F, np.vstack([xh, -3.0 * u[:, 2]]))
+    assert np.linalg.norm(l2[-1]) < 1e-12 * np.linalg.norm(F) * 3.0
+    bad = x.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(porient.NonFiniteError, match=r"epipolar_line2: x1: row 3"):
+        porient.epipolar_line2(F, bad)
+    with pytest.raises(porient.InvalidArgumentError, match=r"F must have shape \(3,3\)"):
+        porient.epipolar_line1(F[:2], x)

@@ -8,7 +8,6 @@ homogeneous arrays; matrices come back as (3,3) / (3,4) numpy arrays.
 from __future__ import annotations
 
 import ctypes
-import math
 from typing import Any
 
 import numpy as np
@@ -161,25 +160,37 @@ def epipoles_from_projections(P1: ArrayLike,
     return e1, e2
 
 
+_lines1 = fn("po_epipolar_lines1", c_int, c_double_p, c_size, c_double_p, c_double_p)
+_lines2 = fn("po_epipolar_lines2", c_int, c_double_p, c_size, c_double_p, c_double_p)
+_XY, _W = (slice(None), slice(None, 2)), (slice(None), 2)  # [:, :2] and [:, 2], built once
+
+
 def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
            what: str) -> NDArray[np.float64]:
     """The epipolar lines F x (l1, of points of image 2) or Fᵀ x (l2, of image 1's) of all
-    rows of x at once: po_epipolar_line1/2 is this one matrix product per point, and one
-    ctypes call per point cost 20× cv2.computeCorrespondEpilines on 10 points; its checks
-    (finite input, no overflow) are made on the whole result here."""
+    rows of x in one call of po_epipolar_lines1/2 (one ctypes call per point cost 20×
+    cv2.computeCorrespondEpilines on 10 points, numpy's products 4.5×). The fixed cost is
+    what matters at small n: Euclidean (n,2) points are made homogeneous in the output
+    array itself and the C function works in place on it (one buffer, one ptr); an F or x
+    that already is a C-contiguous float64 array is passed as it is."""
     Fm = np.asarray(F, dtype=np.float64)
-    if Fm.shape != (3, 3):
-        Fm = matrix(F, (3, 3), "F")  # raises, naming F and its shape
+    if Fm.shape != (3, 3) or not Fm.flags.c_contiguous:
+        Fm = matrix(F, (3, 3), "F")  # raises naming F and its shape; else a contiguous copy
     a = np.asarray(x, dtype=np.float64)
-    G = Fm if transpose else Fm.T  # row i of the result: (F x_i)ᵀ, or (Fᵀ x_i)ᵀ
-    if a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), no copy
-        out = a @ G[:2] + G[2]
+    call = _lines2 if transpose else _lines1
+    if a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), in place
+        n = a.shape[0]
+        out = np.empty((n, 3))
+        out[_XY] = a
+        out[_W] = 1.0
+        p = ptr(out)
+        st = call(ptr(Fm), n, p, p)
     else:
         xs = points2(x, argname)
-        out = xs @ G
-    # one sum first: a non-finite entry makes it non-finite (the exact test only then)
-    if not math.isfinite(out.sum()) and not np.isfinite(out).all():
-        check(2, what, (("F", Fm.reshape(-1)), (argname, points2(x, argname))))
+        out = np.empty(xs.shape)
+        st = call(ptr(Fm), xs.shape[0], ptr(xs), ptr(out))
+    if st:
+        check(st, what, (("F", Fm.reshape(-1)), (argname, points2(x, argname))))
     return out
 
 
@@ -196,14 +207,15 @@ def epipolar_line1(F: ArrayLike, x2: ArrayLike) -> NDArray[np.float64]:
     Returns
     -------
     l1 : ndarray, shape (n, 3)
-        Homogeneous epipolar lines in image 1, unnormalised.
+        Homogeneous epipolar lines in image 1, unnormalised; a point on the epipole gets
+        a line ≈ 0 (rounding noise), no error.
 
     Raises
     ------
     porient.InvalidArgumentError
         F is not (3, 3), or x2 has another shape.
     porient.NonFiniteError
-        An input has a NaN or infinite entry.
+        An input has a NaN or infinite entry, or a product overflows.
     """
     return _lines(F, x2, False, "x2", "epipolar_line1")
 
@@ -221,14 +233,15 @@ def epipolar_line2(F: ArrayLike, x1: ArrayLike) -> NDArray[np.float64]:
     Returns
     -------
     l2 : ndarray, shape (n, 3)
-        Homogeneous epipolar lines in image 2, unnormalised.
+        Homogeneous epipolar lines in image 2, unnormalised; a point on the epipole gets
+        a line ≈ 0 (rounding noise), no error.
 
     Raises
     ------
     porient.InvalidArgumentError
         F is not (3, 3), or x1 has another shape.
     porient.NonFiniteError
-        An input has a NaN or infinite entry.
+        An input has a NaN or infinite entry, or a product overflows.
     """
     return _lines(F, x1, True, "x1", "epipolar_line2")
 
