@@ -186,7 +186,8 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
         p = ptr(out)
         st = call(ptr(Fm), n, p, p)
     else:
-        xs = points2(x, argname)
+        ok = a.ndim == 2 and a.shape[1] == 3 and a.flags.c_contiguous
+        xs = a if ok else points2(x, argname)  # (n,3) as it is; the other shapes checked
         out = np.empty(xs.shape)
         st = call(ptr(Fm), xs.shape[0], ptr(xs), ptr(out))
     if st:
