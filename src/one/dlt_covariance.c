@@ -61,6 +61,9 @@ static void condition_X(const poi_cond3 *S, const double X[4], double Y[4])
  * Σ Jᵢᵀ (s² Σxxᵢ)⁻¹ Jᵢ of the reprojection π(P X) at P (the minimum of po_refine_projection).
  * Both pseudo-inverses in the tangent space ‖p̃‖ = 1; then p = vec(T⁻¹ P̃ S)/‖·‖ by the Jacobian
  * of the unconditioning and the normalisation.
+ * Three 12×12 buffers hold the six matrices, each reused once its content is dead (the
+ * stack limit, issue 8): N, then Ni S (non-ml), then L, then the result; S, then Sp
+ * (non-ml) or J (ml); Ni, then Sp (ml) or J (non-ml). cov_P is written only on success.
  */
 static po_status projection_covariance(size_t n, const double *x, const double *X,
                                        const double *cov_x, double sigma, const double P[12],
@@ -68,7 +71,8 @@ static po_status projection_covariance(size_t n, const double *x, const double *
 {
     poi_cond2 ct;
     poi_cond3 cX;
-    double pc[12], N[144], S[144], Ni[144], Sp[144], L[144], J[144], q[12], eta, om = 0.0;
+    double pc[12], N[144], S[144], Ni[144], q[12], eta, om = 0.0;
+    double *Sp, *L, *J;
     size_t i;
     int a, b;
     po_status st;
@@ -125,12 +129,15 @@ static po_status projection_covariance(size_t n, const double *x, const double *
     if ((st = poi_tangent_pinv(12, N, 1, pc, Ni)) != PO_OK)
         return st;
     if (ml) {
-        memcpy(Sp, Ni, sizeof Ni);
+        Sp = Ni;
+        J = S;
     } else {
-        double T[144];
-        poi_matmul(12, 12, 12, Ni, S, T);
-        poi_matmul(12, 12, 12, T, Ni, Sp);
+        poi_matmul(12, 12, 12, Ni, S, N);
+        poi_matmul(12, 12, 12, N, Ni, S);
+        Sp = S;
+        J = Ni;
     }
+    L = N;
     /* L: vec P̃ ↦ vec(T⁻¹ P̃ S), column by column; J = (I − p pᵀ) L / ‖L p̃‖ */
     for (b = 0; b < 12; b++) {
         double e[12] = {0}, c[12];
@@ -151,9 +158,10 @@ static po_status projection_covariance(size_t n, const double *x, const double *
                 s += ((a == k ? 1.0 : 0.0) - q[a] * q[k]) * L[12 * k + b];
             J[12 * a + b] = s / eta;
         }
-    poi_propagate(12, 12, J, Sp, cov_P);
-    if (!poi_finite(cov_P, 144))
+    poi_propagate(12, 12, J, Sp, N);
+    if (!poi_finite(N, 144))
         return PO_ENONFINITE;
+    memcpy(cov_P, N, sizeof N);
     *omega = om;
     return PO_OK;
 }
@@ -180,13 +188,12 @@ static po_status projection_entry(size_t n, const double *x, const double *X,
                                   const double *cov_x, double sigma, const double P[12],
                                   int ml, double cov_P[144], double *sigma0)
 {
-    double C[144], om;
+    double om;
     po_status st = check_projection_args(n, x, X, cov_x, sigma, P, cov_P);
     if (st != PO_OK)
         return st;
-    if ((st = projection_covariance(n, x, X, cov_x, sigma, P, ml, C, &om)) != PO_OK)
+    if ((st = projection_covariance(n, x, X, cov_x, sigma, P, ml, cov_P, &om)) != PO_OK)
         return st;
-    memcpy(cov_P, C, sizeof C);
     if (sigma0)
         *sigma0 = sqrt(om / (double)(2 * n - 11)); /* redundancy 2n − 11 */
     return PO_OK;

@@ -28,7 +28,7 @@ static po_status linear_covariance(size_t n, const double *x1, const double *x2,
                                    const poi_cond2 *c1, const poi_cond2 *c2, const double f[9],
                                    double Sff[81], double *omega)
 {
-    double N[81], S[81], Ni[81], T[81], om = 0.0;
+    double N[81], S[81], Ni[81], om = 0.0; /* N holds Ni S once N⁺ is taken (stack, issue 8) */
     size_t i;
     int a, b;
     po_status st;
@@ -63,8 +63,8 @@ static po_status linear_covariance(size_t n, const double *x1, const double *x2,
     }
     if ((st = poi_tangent_pinv(9, N, 1, f, Ni)) != PO_OK)
         return st;
-    poi_matmul(9, 9, 9, Ni, S, T);
-    poi_matmul(9, 9, 9, T, Ni, Sff);
+    poi_matmul(9, 9, 9, Ni, S, N);
+    poi_matmul(9, 9, 9, N, Ni, Sff);
     *omega = om;
     return PO_OK;
 }
@@ -122,7 +122,7 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
                                          double *omega)
 {
     poi_cond2 c1, c2;
-    double fc[9], Sff[81], J[81], C[81];
+    double fc[9];
     po_status st;
     /* the 8-point F's conditioning (centroid, mean distance √2): its rank-2 step is taken
      * there, and the derivative of that step depends on the metric it is taken in */
@@ -132,7 +132,7 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
     poi_condition_F(&c1, &c2, M, fc);
     if (!(poi_scale_unit(fc, 9) > 0.0))
         return PO_EDEGENERATE;
-    if ((st = linear_covariance(n, x1, x2, cov1, cov2, sigma, &c1, &c2, fc, Sff, omega)) !=
+    if ((st = linear_covariance(n, x1, x2, cov1, cov2, sigma, &c1, &c2, fc, cov, omega)) !=
         PO_OK)
         return st;
     if (rank2) {
@@ -151,15 +151,20 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
         for (a = 0; a < 9; a++)
             for (b = 0; b < 9; b++)
                 Pg[9 * a + b] = (a == b ? 1.0 : 0.0) - g[a] * g[b];
-        poi_propagate(9, 9, Pg, Sff, T);
-        memcpy(Sff, T, sizeof T);
+        poi_propagate(9, 9, Pg, cov, T);
+        memcpy(cov, T, sizeof T);
     }
-    if ((st = uncondition_jacobian(&c1, &c2, fc, J)) != PO_OK)
-        return st;
-    poi_propagate(9, 9, J, Sff, C);
-    if (!poi_finite(C, 81))
+    {
+        /* J and the result in their own block, cov the Σ of f̃ until here: the stack slots
+         * of the blocks above are reused (the stack limit, issue 8) */
+        double J[81], C[81];
+        if ((st = uncondition_jacobian(&c1, &c2, fc, J)) != PO_OK)
+            return st;
+        poi_propagate(9, 9, J, cov, C);
+        memcpy(cov, C, sizeof C);
+    }
+    if (!poi_finite(cov, 81))
         return PO_ENONFINITE;
-    memcpy(cov, C, sizeof C);
     return PO_OK;
 }
 

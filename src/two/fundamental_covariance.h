@@ -18,7 +18,8 @@ po_status poi_epipolar_args(size_t n, size_t nmin, const double *x1, const doubl
  * The first-order covariance (9×9, of M/‖M‖ with M's sign) of the linear estimate of
  * x1ᵀ M x2 = 0 from n correspondences (EN §5.2): rank2 = 1 with the 8-point F's rank-2
  * step (rank 7), rank2 = 0 without (rank 8); *omega the Sampson sum Σ gᵢ²/σgᵢ².
- * PO_EDEGENERATE when the configuration leaves M undetermined.
+ * PO_EDEGENERATE when the configuration leaves M undetermined. cov is also the scratch
+ * of the intermediate Σ: it may be written when the status is not PO_OK.
  */
 po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const double *x2,
                                          const double *cov1, const double *cov2, double sigma,
