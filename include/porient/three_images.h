@@ -409,12 +409,15 @@ PO_API po_status po_trifocal_transfer_covariance(const double T[27], const doubl
  * applies to both coordinates of every point of that image.
  * sigma0 out (may be NULL): √(Ω / (3 npts − 18)), Ω the weighted sum of the squared
  * residuals (6 npts observations, 3 npts + 18 unknowns).
- * Allocates nothing (about 40 KiB of stack), O(npts).
+ * Allocates one block of about 34 KiB (the 24×24 and 27×24 matrices, off the stack); in a
+ * build without malloc (-Dmalloc=disabled) it returns PO_EUNSUPPORTED after the checks of
+ * the arguments. O(npts).
  * returns PO_OK, PO_EINVAL (NULL; sigma ≤ 0 where a covariance is NULL; a point
  * covariance not symmetric, not positive definite), PO_ETOOFEW (npts < 7), PO_ENONFINITE,
  * PO_EDEGENERATE (a point at infinity or projecting to infinity; the normal equations
  * singular outside the gauge: the tensor is not determined by these points, e.g. too few
- * or all on a plane with camera 1). Outputs untouched on error.
+ * or all on a plane with camera 1), PO_ENOMEM, PO_EUNSUPPORTED. Outputs untouched on
+ * error.
  */
 PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
                                                 const double *x2, const double *x3,
@@ -472,10 +475,13 @@ PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
  * four constraints of a triplet carry three conditions of its six coordinates: Σrr,i has
  * rank 3), 3 npts − 18 the redundancy of the triplets; a direct estimate's residuals
  * exceed an optimal estimate's, so σ0² is above 1 by a few percent (measured 1.02).
- * Allocates nothing (about 45 KiB of stack), O(npts).
+ * Allocates one block of 7 27×27 matrices (40 KiB, off the stack); in a build without
+ * malloc (-Dmalloc=disabled) it returns PO_EUNSUPPORTED after the checks of the
+ * arguments. O(npts).
  * returns PO_OK, PO_EINVAL, PO_ETOOFEW (npts < 7), PO_ENONFINITE, PO_EDEGENERATE (a point
  * at infinity; all points of an image coincide; the null vector of N not unique; a point
- * whose constraints carry fewer than three conditions). Outputs untouched on error.
+ * whose constraints carry fewer than three conditions), PO_ENOMEM, PO_EUNSUPPORTED.
+ * Outputs untouched on error.
  */
 PO_API po_status po_trifocal_linear_covariance(size_t npts, const double *x1,
                                                const double *x2, const double *x3,

@@ -985,7 +985,7 @@ static po_status optimal_segments(size_t npts, const double *x1, const double *x
                                   double P2[12], double P3[12], double *rms, double factors[2])
 {
     ml_problem pb, pp;
-    double *mem, *l, *T0, *Ta, *Pa, *Tb, *Pb, ca = HUGE_VAL, cb = HUGE_VAL;
+    double *mem, *l, *T0, *Ta, *Pa, *Tb, *Pb, *Tv, *Pv, ca = HUGE_VAL, cb = HUGE_VAL;
     size_t j, nz;
     int k;
     po_status st;
@@ -1008,12 +1008,13 @@ static po_status optimal_segments(size_t npts, const double *x1, const double *x
             return PO_EDEGENERATE;
     /* the state (points, lines) twice, the homogeneous lines l_k = a_k × b_k of the start
      * (‖(l1, l2)‖ the segment's length, as po_trifocal_linear weighs them), and the tensors
-     * and cameras of the two starts (off the stack, which po_trifocal_algebraic needs) */
+     * and cameras of the two starts and of a variance component step (off the stack,
+     * which po_trifocal_algebraic needs) */
     nz = 3 * npts + NL * nseg;
     if (npts > ((size_t)-1) / (64 * sizeof(double)) ||
         nseg > ((size_t)-1) / (64 * sizeof(double)))
         return PO_ENOMEM;
-    mem = (double *)poi_malloc((2 * nz + 9 * nseg + 3 * 27 + 2 * NC) * sizeof(double));
+    mem = (double *)poi_malloc((2 * nz + 9 * nseg + 4 * 27 + 3 * NC) * sizeof(double));
     if (!mem)
         return PO_ENOMEM;
     l = mem + 2 * nz;
@@ -1022,6 +1023,8 @@ static po_status optimal_segments(size_t npts, const double *x1, const double *x
     Pa = Ta + 27;
     Tb = Pa + NC;
     Pb = Tb + 27;
+    Tv = Pb + NC;
+    Pv = Tv + 27;
     for (k = 0; k < 3; k++)
         for (j = 0; j < nseg; j++) {
             const double *sg = pb.s[k] + 4 * j;
@@ -1086,7 +1089,7 @@ static po_status optimal_segments(size_t npts, const double *x1, const double *x
      */
     if (st == PO_OK && factors && npts > 0 && nseg > 0) {
         double raw_p = 3.0 * (double)npts, raw_s = 2.0 * (double)nseg, keep, rp, rs;
-        double sp2 = 1.0, ss2 = 1.0, Tv[27], Pv[NC], cv, cl;
+        double sp2 = 1.0, ss2 = 1.0, cv, cl;
         int it;
         keep = 1.0 - 18.0 / (raw_p + raw_s);
         rp = raw_p * keep;
@@ -1095,8 +1098,8 @@ static po_status optimal_segments(size_t npts, const double *x1, const double *x
             double w, wold = pb.wl * pb.wl;
             if (optimal_from(&pb, Ta, mem, Tv, Pv, Pv + 12, &cv, &cl) != PO_OK)
                 break;
-            memcpy(Ta, Tv, sizeof Tv);
-            memcpy(Pa, Pv, sizeof Pv);
+            memcpy(Ta, Tv, 27 * sizeof(double));
+            memcpy(Pa, Pv, NC * sizeof(double));
             ca = cv;
             sp2 = fmax(cv - wold * cl, 0.0) / rp;
             ss2 = cl / rs;

@@ -414,25 +414,25 @@ static po_status check_ml(size_t n, const double *const x[3], const double *cons
     return PO_OK;
 }
 
-po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const double *x2,
-                                         const double *x3, const double *cov1,
-                                         const double *cov2, const double *cov3, double sigma,
-                                         const double P2[12], const double P3[12],
-                                         double cov_T[729], double *sigma0)
+/* the doubles of ml_covariance's heap block: S, Scc, JT, the work of gauge_free_inverse,
+ * the result (off the stack: 34 KiB) */
+#define ML_MEM (2 * NC * NC + 27 * NC + 2 * NC * NC + 2 * NR * NR + 729)
+
+/* po_trifocal_optimal_covariance after its checks; mem: ML_MEM doubles */
+static po_status ml_covariance(size_t npts, const double *const x[3],
+                               const double *const cov[3], double sigma, const double P2[12],
+                               const double P3[12], double cov_T[729], double *sigma0,
+                               double *mem)
 {
     static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-    const double *x[3], *cov[3], *P[3];
-    double S[NC * NC], Scc[NC * NC], Q[NG][NC], JT[27 * NC], T[27], nT, omega = 0.0;
-    double work[2 * NC * NC + 2 * NR * NR], out[729];
+    const double *P[3];
+    double *S = mem, *Scc = S + NC * NC, *JT = Scc + NC * NC, *work = JT + 27 * NC;
+    double *out = work + 2 * NC * NC + 2 * NR * NR, Q[NG][NC], T[27], nT, omega = 0.0;
     size_t i;
     int k, a, b, c;
     po_status st;
-    x[0] = x1; x[1] = x2; x[2] = x3;
-    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
-    if ((st = check_ml(npts, x, cov, sigma, P2, P3, cov_T)) != PO_OK)
-        return st;
     P[0] = I34; P[1] = P2; P[2] = P3;
-    memset(S, 0, sizeof S);
+    memset(S, 0, sizeof(double) * NC * NC);
     /* the reduced camera system, point by point: S = Σ (Ncc − Wc V⁻¹ Wcᵀ) */
     for (i = 0; i < npts; i++) {
         const double *xi[3];
@@ -517,10 +517,33 @@ po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const do
         }
     if (!poi_finite(out, 729))
         return PO_ENONFINITE;
-    memcpy(cov_T, out, sizeof out);
+    memcpy(cov_T, out, sizeof(double) * 729);
     if (sigma0)
         *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
     return PO_OK;
+}
+
+po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const double *x2,
+                                         const double *x3, const double *cov1,
+                                         const double *cov2, const double *cov3, double sigma,
+                                         const double P2[12], const double P3[12],
+                                         double cov_T[729], double *sigma0)
+{
+    const double *x[3], *cov[3];
+    double *mem;
+    po_status st;
+    x[0] = x1; x[1] = x2; x[2] = x3;
+    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
+    if ((st = check_ml(npts, x, cov, sigma, P2, P3, cov_T)) != PO_OK)
+        return st;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    mem = (double *)poi_malloc(ML_MEM * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    st = ml_covariance(npts, x, cov, sigma, P2, P3, cov_T, sigma0, mem);
+    poi_free(mem);
+    return st;
 }
 
 /* ---- the linear tensor ---- */
@@ -592,32 +615,25 @@ static void row_derivatives(const double y[3][3], int e, double da[6][27])
     }
 }
 
-po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const double *x2,
-                                        const double *x3, const double *cov1,
-                                        const double *cov2, const double *cov3, double sigma,
-                                        const double T[27], double cov_T[729], double *sigma0)
+/* po_trifocal_linear_covariance after its checks; mem: 7 · 729 doubles (N, B, V, U, Np,
+ * Jn, the result: off the stack, 40 KiB) */
+static po_status linear_covariance(size_t npts, const double *const x[3],
+                                   const double *const cov[3], double sigma,
+                                   const double T[27], double cov_T[729], double *sigma0,
+                                   double *mem)
 {
-    const double *x[3], *cov[3];
     poi_cond2 c[3];
-    double N[729], B[729], w[27], V[729], t[27], U[729], Tu[27], nt, dot, omega = 0.0;
-    double Np[729], out[729], Jn[729];
+    double *N = mem, *B = N + 729, *V = B + 729, *U = V + 729, *Np = U + 729, *Jn = Np + 729;
+    double *out = Jn + 729, w[27], t[27], Tu[27], nt, dot, omega = 0.0;
     size_t i;
     int k, a, b, e;
     po_status st;
-    x[0] = x1; x[1] = x2; x[2] = x3;
-    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
-    if (!T)
-        return PO_EINVAL;
-    if ((st = check_ml(npts, x, cov, sigma, T, T, cov_T)) != PO_OK) /* n ≥ 7: 4n ≥ 26 */
-        return st;
-    if (!poi_finite(T, 27))
-        return PO_ENONFINITE;
     for (k = 0; k < 3; k++)
         if (poi_cond2_points(npts, x[k], 0, &c[k]) != PO_OK)
             return PO_EDEGENERATE;
     /* the normal matrix of the algebraic estimate and its smallest eigenvector: the
      * conditioned linear tensor of po_trifocal_linear (points alone: unweighted) */
-    memset(N, 0, sizeof N);
+    memset(N, 0, sizeof(double) * 729);
     for (i = 0; i < npts; i++) {
         double y[3][3], A[4 * 27], r[4], J[24];
         for (k = 0; k < 3; k++)
@@ -635,13 +651,13 @@ po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const dou
         return PO_EDEGENERATE; /* the null vector is not unique */
     memcpy(t, V, sizeof t);
     /* N⁺ on t⊥ for the perturbation of the eigenvector: δt = −(N − λ1 I)⁺ Aᵀ δr */
-    memset(Np, 0, sizeof Np);
+    memset(Np, 0, sizeof(double) * 729);
     for (k = 1; k < 27; k++)
         for (a = 0; a < 27; a++)
             for (b = 0; b < 27; b++)
                 Np[27 * a + b] += V[27 * k + a] * V[27 * k + b] / (w[k] - w[0]);
     /* B = Σ Aᵢᵀ Σrr,i Aᵢ, Σrr,i = Jᵢ Σobs,i Jᵢᵀ (conditioned: σ̃ = s σ); Ω = Σ rᵀ Σrr⁻¹ r */
-    memset(B, 0, sizeof B);
+    memset(B, 0, sizeof(double) * 729);
     for (i = 0; i < npts; i++) {
         double y[3][3], A[4 * 27], r[4], J[24], Srr[16], L[4], z4[16];
         for (k = 0; k < 3; k++)
@@ -753,8 +769,34 @@ po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const dou
         }
     if (!poi_finite(out, 729))
         return PO_ENONFINITE;
-    memcpy(cov_T, out, sizeof out);
+    memcpy(cov_T, out, sizeof(double) * 729);
     if (sigma0)
         *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
     return PO_OK;
+}
+
+po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const double *x2,
+                                        const double *x3, const double *cov1,
+                                        const double *cov2, const double *cov3, double sigma,
+                                        const double T[27], double cov_T[729], double *sigma0)
+{
+    const double *x[3], *cov[3];
+    double *mem;
+    po_status st;
+    x[0] = x1; x[1] = x2; x[2] = x3;
+    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
+    if (!T)
+        return PO_EINVAL;
+    if ((st = check_ml(npts, x, cov, sigma, T, T, cov_T)) != PO_OK) /* n ≥ 7: 4n ≥ 26 */
+        return st;
+    if (!poi_finite(T, 27))
+        return PO_ENONFINITE;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    mem = (double *)poi_malloc(7 * 729 * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    st = linear_covariance(npts, x, cov, sigma, T, cov_T, sigma0, mem);
+    poi_free(mem);
+    return st;
 }

@@ -435,6 +435,14 @@ static void linear_matches_numerical(void **state)
     for (k = 0; k < 3; k++)
         tu_project(s.P[k], n, X, 0.0, &r, x[k]);
     assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, T), PO_OK);
+#ifdef PORIENT_NO_MALLOC
+    /* its 27×27 matrices are allocated: refused after the checks of the arguments */
+    assert_int_equal(po_trifocal_linear_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                   T, CT, &s0), PO_EUNSUPPORTED);
+    assert_int_equal(po_trifocal_linear_covariance(6, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
+                                                   T, CT, &s0), PO_ETOOFEW);
+    skip();
+#endif
     assert_int_equal(po_trifocal_linear_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
                                                    T, CT, &s0), PO_OK);
     assert_true(s0 < 1e-6);
@@ -529,6 +537,9 @@ static void linear_mc(unsigned long long seed, double base, size_t n, int N, dou
 
 static void linear_monte_carlo(void **state)
 {
+#ifdef PORIENT_NO_MALLOC
+    skip(); /* po_trifocal_linear_covariance allocates: PO_EUNSUPPORTED without malloc */
+#endif
     double mg[2], sg, mw[2], sw;
     (void)state;
     linear_mc(1437, 2.0, 30, PO_MC_TRIALS, mg, &sg);
