@@ -58,7 +58,7 @@ def member_docs(code, owner):
     the members that have none."""
     text = '\n'.join(x for ln in code for x in split_members(ln))
     # trailing comments after a member, an enumerator or a macro value
-    text = re.sub(r'([;,]|\w)([ \t]+)/\*(?!\*)', r'\1\2/**<', text)
+    text = re.sub(r'([;,)]|\w)([ \t]+)/\*(?!\*)', r'\1\2/**<', text)
     text = re.sub(r'(\{\s*)/\*(?!\*)', r'\1/**<', text)
     out = []
     for ln in text.split('\n'):
