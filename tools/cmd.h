@@ -97,6 +97,10 @@ void pt_robust_text(const pt_estimate *e);
 void pt_robust_json(const pt_estimate *e);
 size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);
 
+/* cmd_one.c: an image name as the exchange format takes it (1 to PO_NAME_MAX − 1 bytes, no
+ * white space, control character or '#'); a usage error (2) saying which rule it breaks */
+int pt_check_name(const char *cmd, const char *s);
+
 /* ---- svg.c: the pictures of --svg FILE (dlt, fundamental) ------------------------------ */
 
 int pt_svg_dlt(const char *cmd, const char *path, const char *input, const double P[12],

@@ -40,7 +40,7 @@ static size_t reprojection_errors(const double P[12], size_t n, const double *x,
 /* an image name as the exchange format takes it (DE §3.1.2 files, docs/exchange-format.md):
  * 1 to PO_NAME_MAX − 1 bytes, no white space, control character or '#'; a usage error
  * (exit 2) that says which rule it breaks, never cut or changed silently */
-static int check_name(const char *cmd, const char *s)
+int pt_check_name(const char *cmd, const char *s)
 {
     size_t n = strlen(s), k;
     if (n == 0)
@@ -77,7 +77,7 @@ int pt_cmd_dlt(int argc, char **argv)
             if (rc)
                 return rc;
         } else if (pt_opt(argc, argv, &i, "--name", 1, v, &err)) {
-            if (!err && (rc = check_name(cmd, v[0])))
+            if (!err && (rc = pt_check_name(cmd, v[0])))
                 return rc;
             if (!err)
                 snprintf(name, sizeof name, "%s", v[0]);

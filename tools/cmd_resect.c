@@ -58,6 +58,8 @@ int pt_cmd_resect(int argc, char **argv)
             if (!err && !(haveK = pt_parse_numbers(v[0], K, 9)))
                 return pt_usage_error(cmd, "--K needs 9 numbers, not '%s'", v[0]);
         } else if (pt_opt(argc, argv, &i, "--name", 1, v, &err)) {
+            if (!err && (rc = pt_check_name(cmd, v[0]))) /* as dlt: never cut or changed */
+                return rc;
             if (!err)
                 snprintf(name, sizeof name, "%s", v[0]);
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {

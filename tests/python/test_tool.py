@@ -759,8 +759,9 @@ def test_option_values_checked_never_changed(tmp_path):
     house = DATA / "samples" / "house-000.xyz"
     for name, why in (("x" * 256, "longer than 255 bytes"), ("a b", "white space"),
                       ("a#b", "white space"), ("", "must not be empty")):
-        r = run("dlt", "--name", name, house)
-        assert r.returncode == 2 and why in r.stderr, (name, r.stderr)
+        for cmd in (("dlt",), ("resect", "--K", "1000 0 384 0 1000 288 0 0 1")):
+            r = run(*cmd, "--name", name, house)
+            assert r.returncode == 2 and why in r.stderr, (cmd, name, r.stderr)
     assert run("dlt", "--name", "x" * 255, house).returncode == 0
     for seed in ("-1", "18446744073709551616", "1e3"):
         r = run("fundamental", "--ransac", "--seed", seed, house)
