@@ -333,3 +333,19 @@ def test_epipolar_lines_batch_shapes_epipole_and_bad_rows():
         porient.epipolar_line2(F, bad)
     with pytest.raises(porient.InvalidArgumentError, match=r"F must have shape \(3,3\)"):
         porient.epipolar_line1(F[:2], x)
+
+
+def test_epipolar_line_of_one_point():
+    """A single point (shape (2,) or (3,)) goes through po_epipolar_line1/2 and gives the same
+    (1, 3) line as the batch of one row; a NaN is named."""
+    F = np.array([[1e-6, -3e-4, 0.02], [2e-4, 5e-6, -0.3], [-0.01, 0.25, 1.0]])
+    for x in ([120.0, 45.5], [240.0, 91.0, 2.0]):
+        h = np.append(x, 1.0) if len(x) == 2 else np.asarray(x)
+        for f, want in ((porient.epipolar_line1, F @ h), (porient.epipolar_line2, F.T @ h)):
+            one = f(F, x)
+            assert one.shape == (1, 3)
+            np.testing.assert_allclose(one[0], want, rtol=1e-13, atol=1e-15)
+            np.testing.assert_array_equal(one, f(F, np.atleast_2d(x)))
+    with pytest.raises(porient.NonFiniteError):
+        porient.epipolar_line1(F, [np.nan, 1.0])
+

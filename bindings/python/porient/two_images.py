@@ -160,6 +160,8 @@ def epipoles_from_projections(P1: ArrayLike,
     return e1, e2
 
 
+_line1 = fn("po_epipolar_line1", c_int, c_double_p, c_double_p, c_double_p)
+_line2 = fn("po_epipolar_line2", c_int, c_double_p, c_double_p, c_double_p)
 _lines1 = fn("po_epipolar_lines1", c_int, c_double_p, c_size, c_double_p, c_double_p)
 _lines2 = fn("po_epipolar_lines2", c_int, c_double_p, c_size, c_double_p, c_double_p)
 _XY, _W = (slice(None), slice(None, 2)), (slice(None), 2)  # [:, :2] and [:, 2], built once
@@ -178,7 +180,12 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
         Fm = matrix(F, (3, 3), "F")  # raises naming F and its shape; else a contiguous copy
     a = np.asarray(x, dtype=np.float64)
     call = _lines2 if transpose else _lines1
-    if a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), in place
+    if a.ndim == 1 and a.shape[0] in (2, 3):  # one point: the single-point C function
+        xh = np.ones(3)
+        xh[:a.shape[0]] = a
+        out = np.empty((1, 3))
+        st = (_line2 if transpose else _line1)(ptr(Fm), ptr(xh), ptr(out))
+    elif a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), in place
         n = a.shape[0]
         out = np.empty((n, 3))
         out[_XY] = a
