@@ -6,7 +6,9 @@
 #     stdio: builds the static library, checks with nm that it references neither the
 #     allocator nor stdio, links examples/baremetal, runs it on the emulated MPS2 board
 #     (qemu-system-arm, semihosting) and reports the code sizes.
-# Installs the Debian packages it needs when they are missing (as root); libc6-dev-armhf-cross
+# Installs the Debian packages it needs when they are missing (with sudo when not run as
+# root, as tools/bootstrap does), then checks that the ARM Linux cross compiler links and
+# qemu-arm runs a program before the long builds; libc6-dev-armhf-cross
 # is named although gcc-arm-linux-gnueabihf recommends it: --no-install-recommends drops it,
 # and without it the cross compiler cannot link a program.
 # usage: tools/cross-test.sh [BUILD-PREFIX]   (default: build-cross → build-cross-arm, …)
@@ -24,12 +26,25 @@ for p in gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user qemu-system-arm
          libnewlib-arm-none-eabi libcmocka-dev:armhf; do
   have "$p" || need_pkgs="$need_pkgs $p"
 done
+sudo=
+[ "$(id -u)" = 0 ] || sudo=sudo
 if [ -n "$need_pkgs" ]; then
   echo "== installing:$need_pkgs"
-  dpkg --print-foreign-architectures | grep -qx armhf || dpkg --add-architecture armhf
-  apt-get update -q >/dev/null
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $need_pkgs >/dev/null
+  dpkg --print-foreign-architectures | grep -qx armhf || $sudo dpkg --add-architecture armhf
+  $sudo apt-get update -q >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $need_pkgs >/dev/null
 fi
+# the failure of a fresh machine (issue 17: "arm-linux-gnueabihf-gcc can not compile
+# programs"), said at once and plainly rather than by meson after the set-up
+probe=$(mktemp -d)
+printf '#include <stdio.h>\nint main(void) { puts("ok"); return 0; }\n' >"$probe/probe.c"
+if ! arm-linux-gnueabihf-gcc "$probe/probe.c" -o "$probe/probe" ||
+   [ "$(qemu-arm -L /usr/arm-linux-gnueabihf "$probe/probe")" != ok ]; then
+  rm -rf "$probe"
+  echo "cross-test: arm-linux-gnueabihf-gcc cannot link, or qemu-arm cannot run, a program" >&2
+  exit 1
+fi
+rm -rf "$probe"
 
 setup() { # dir, meson options...
   d=$1; shift
