@@ -16,6 +16,7 @@
 
 extern const char *const pt_origins[]; /* --origin words, indexed by PO_ORIGIN_* */
 extern const char *const pt_yaxes[];   /* --yaxis words, indexed by PO_YAXIS_* */
+extern const char *const pt_units[];   /* --units words: the exchange format's units */
 
 int pt_opt(int argc, char **argv, int *i, const char *name, int nval, char **val, int *err);
 int pt_flag(const char *arg, const char *name);

@@ -60,6 +60,9 @@ int pt_word(const char *s, const char *const *words)
 
 const char *const pt_origins[] = {"corner", "centre", "image-centre", NULL};
 const char *const pt_yaxes[] = {"down", "up", NULL};
+/* the units line of the exchange format (docs/exchange-format.md): checked here, so that a
+ * bad --units is a usage error (2), not the writer's "invalid argument" (65) */
+const char *const pt_units[] = {"m", "mm", "cm", "km", "ft", "us-ft", "in", "unitless", NULL};
 
 int pt_parse_size(const char *cmd, char **v, size_t *w, size_t *h)
 {

@@ -105,8 +105,9 @@ int pt_cmd_dlt(int argc, char **argv)
     }
     if ((rc = pt_robust_check(&est)))
         return rc;
-    if (strlen(units) >= sizeof h.units)
-        return pt_usage_error(cmd, "unknown --units '%s'", units);
+    if (strlen(units) >= sizeof h.units || pt_word(units, pt_units) < 0)
+        return pt_usage_error(cmd, "unknown --units '%s' (m, mm, cm, km, ft, us-ft, in, "
+                              "unitless)", units);
     strcpy(h.units, units);
     if (!name[0])
         pt_basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);

@@ -45,7 +45,8 @@
 
 static const char *const cmd_help[] = {
     "dlt",
-    "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--no-derived]\n"
+    "usage: porient dlt [--name NAME] [--size W H] [--origin O] [--yaxis Y] [--units U]\n"
+    "                   [--no-derived]\n"
     "                   [--sigma PX] [--ransac [--threshold T] [--confidence C]\n"
     "                   [--max-iterations N] [--seed S]] [--svg FILE] [--json] [FILE]\n"
     "\n"
@@ -57,6 +58,8 @@ static const char *const cmd_help[] = {
     "  --size W H    image size in pixels (default 0 0: unknown)\n"
     "  --origin O    the points' image origin: corner, centre (default), image-centre\n"
     "  --yaxis Y     down (default) or up\n"
+    "  --units U     the object points' unit: m, mm, cm, km, ft, us-ft, in, unitless\n"
+    "                (default)\n"
     "  --sigma PX    image noise, pixels (default 1): prints sigma0 and the standard\n"
     "                deviations of c, xH, yH, omega, phi, kappa, X0; cov P into the file\n"
     "  --json        a JSON object instead: name, n, rms, P, K, R, X0, sigma, sigma0,\n"
@@ -218,7 +221,7 @@ static void usage(FILE *f)
             "--format F (every command): numbers as the shortest text that reads back\n"
             "exactly (the default, 'shortest') or in the printf conversion F, e.g. %%.6f.\n"
             "An input is read whole, up to PORIENT_MAX_INPUT bytes (environment; k, M, G\n"
-            "suffixes; default 1G).\n"
+            "suffixes; default 1G; another value is a usage error).\n"
             "\n"
             "exit status: 0 success, 2 usage, 65 bad data, 66 missing input, 70 internal\n"
             "error, 74 input/output error. A warning on stderr (RANSAC stopped below its\n"
@@ -358,26 +361,32 @@ int pt_exit_code(po_status st)
 /*
  * The most bytes one input may have: PORIENT_MAX_INPUT (bytes, with an optional k, M or G
  * suffix) or 1 GiB. An input is read whole (the parsers are strict, from memory), so
- * without a bound /dev/zero or a runaway pipe would exhaust the memory.
+ * without a bound /dev/zero or a runaway pipe would exhaust the memory. A value that is not
+ * such a size (negative, a fraction, an unknown suffix, zero, beyond a quarter of the
+ * address space or overflowing with its suffix) gives 0: the caller refuses it as a usage
+ * error rather than reading with another limit than the one asked for.
  */
 static size_t max_input(void)
 {
     const char *s = getenv("PORIENT_MAX_INPUT");
     char *end;
-    unsigned long long v;
-    if (!s || !*s || !(*s >= '0' && *s <= '9'))
+    unsigned long long v, top = (unsigned long long)((size_t)-1 / 4);
+    unsigned shift = 0;
+    if (!s || !*s) /* unset or empty: the default, as an empty variable usually means */
         return (size_t)1 << 30;
+    if (!(*s >= '0' && *s <= '9'))
+        return 0;
     errno = 0;
     v = strtoull(s, &end, 10);
     if (*end == 'k' || *end == 'K')
-        v <<= 10, end++;
+        shift = 10, end++;
     else if (*end == 'M')
-        v <<= 20, end++;
+        shift = 20, end++;
     else if (*end == 'G')
-        v <<= 30, end++;
-    if (*end || errno || v == 0 || v > (unsigned long long)((size_t)-1 / 4))
-        return (size_t)1 << 30;
-    return (size_t)v;
+        shift = 30, end++;
+    if (*end || errno || v == 0 || v > (top >> shift))
+        return 0;
+    return (size_t)(v << shift);
 }
 
 int pt_load(const char *cmd, const char *path, pt_input *in)
@@ -387,6 +396,12 @@ int pt_load(const char *cmd, const char *path, pt_input *in)
     int is_stdin = !path || strcmp(path, "-") == 0;
     in->name = is_stdin ? "<stdin>" : path;
     in->len = 0;
+    in->buf = NULL;
+    if (limit == 0) {
+        fprintf(stderr, "porient %s: bad PORIENT_MAX_INPUT '%s' (a positive number of bytes, "
+                "optionally with a k, M or G suffix)\n", cmd, getenv("PORIENT_MAX_INPUT"));
+        return EX_USAGE;
+    }
     in->buf = malloc(cap);
     if (!in->buf) {
         fprintf(stderr, "porient %s: out of memory\n", cmd);
