@@ -49,12 +49,15 @@ int pt_print_exchange(const char *cmd, const po_exchange_header *h, size_t n,
     return rc;
 }
 
-const char *const pt_formats[] = {"pcam", "vgg", "pix4d", "colmap", NULL};
+const char *const pt_formats[] = {"pcam", "vgg", "pix4d", "colmap", "opencv", "bundler",
+                                   NULL};
 
 void pt_camset_free(pt_camset *s)
 {
     free(s->cams);
+    free(s->lens);
     s->cams = NULL;
+    s->lens = NULL;
     s->n = 0;
 }
 
@@ -306,6 +309,15 @@ void pt_json_cameras(const pt_camset *s, int origin, int yaxis)
                    pt_num(g->y0, b1), pt_num(g->dx, b2), pt_num(g->dy, b3));
             pt_print_doubles(stdout, g->d, 2 * g->nx * g->ny, ", ");
             printf("]}");
+        }
+        if (s->lens && s->lens[k].model != PO_DIST_NONE) {
+            /* the lens the grid was made of (cmd_import.c), and the grid's residual */
+            const pt_lens *l = &s->lens[k];
+            printf(", \"lens\": {\"model\": \"%s\", ", pt_lens_name(l->model));
+            pt_json_array(stdout, "params", l->p, l->np);
+            printf(", ");
+            pt_json_array(stdout, "grid_residual", l->residual, 2);
+            printf("}");
         }
         printf("}");
     }

@@ -34,14 +34,41 @@ void pt_json_krx(const double K[9], const double R[9], const double X0[3]);
 
 /* ---- cameras.c: cameras in and out of the supported formats ---------------------------- */
 
-enum { PT_FMT_PCAM, PT_FMT_VGG, PT_FMT_PIX4D, PT_FMT_COLMAP };
+enum { PT_FMT_PCAM, PT_FMT_VGG, PT_FMT_PIX4D, PT_FMT_COLMAP, PT_FMT_OPENCV, PT_FMT_BUNDLER };
 extern const char *const pt_formats[]; /* --from/--to words, indexed by PT_FMT_* */
+
+/* the lens a camera came with (cmd_import.c), for the report and --json */
+typedef struct pt_lens {
+    int model;            /* po_distortion_model; PO_DIST_NONE: no lens, no grid */
+    size_t np;            /* parameters in p */
+    double p[PO_DISTORTION_MAXP];
+    double residual[2];   /* the grid against the lens: largest, RMS (pixels) */
+} pt_lens;
 
 typedef struct pt_camset {
     po_exchange_header h;
     po_camera *cams; /* one block: the cameras, then their grids */
     size_t n;
+    pt_lens *lens;   /* NULL, or one per camera (cmd_import.c) */
 } pt_camset;
+
+/* ---- cmd_import.c: COLMAP models (text, binary), OpenCV calibrations, Bundler files ---- */
+
+/* the --grid NX NY of convert (0 0: the default, 64 nodes along the longer side) */
+typedef struct pt_import_opts {
+    int origin, yaxis;    /* of the output; < 0: the format's default */
+    size_t width, height; /* --size, 0 0: none */
+    size_t grid_nx, grid_ny;
+} pt_import_opts;
+
+int pt_read_colmap_model(const char *cmd, char **files, int nfiles, const pt_import_opts *o,
+                         pt_camset *s);
+int pt_read_opencv(const char *cmd, char **files, int nfiles, const pt_import_opts *o,
+                   pt_camset *s);
+int pt_read_bundler(const char *cmd, char **files, int nfiles, const pt_import_opts *o,
+                    pt_camset *s);
+void pt_note_dropped(const char *cmd, const pt_camset *s, const char *to);
+const char *pt_lens_name(int model);
 
 void pt_camset_free(pt_camset *s);
 int pt_read_cameras(const char *cmd, int fmt, char **files, int nfiles,

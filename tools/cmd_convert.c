@@ -77,7 +77,7 @@ typedef struct convert_args {
     const char *offset_in, *offset_out, *outdir;
     char *files[PT_MAXPOS];
     int from, to, nfiles, origin, yaxis, drop_skew, json;
-    size_t width, height;
+    size_t width, height, grid_nx, grid_ny;
 } convert_args;
 
 /* what convert produced: the text for stdout, the files written, and the image convention
@@ -117,6 +117,11 @@ static int convert_parse(const char *cmd, int argc, char **argv, convert_args *a
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
             if (!err && (rc = pt_parse_size(cmd, v, &a->width, &a->height)))
                 return rc;
+        } else if (pt_opt(argc, argv, &i, "--grid", 2, v, &err)) {
+            if (!err && ((rc = pt_parse_size(cmd, v, &a->grid_nx, &a->grid_ny)) ||
+                         a->grid_nx < 2 || a->grid_ny < 2 || a->grid_nx > PO_GRID_MAX ||
+                         a->grid_ny > PO_GRID_MAX))
+                return rc ? rc : pt_usage_error(cmd, "--grid: 2 to 64 nodes each way%s", "");
         } else if (pt_flag(argv[i], "--drop-skew")) {
             a->drop_skew = 1;
         } else if ((rc = pt_files_arg(cmd, argv[i], &a->json, a->files, &a->nfiles))) {
@@ -127,6 +132,9 @@ static int convert_parse(const char *cmd, int argc, char **argv, convert_args *a
     }
     if (a->from < 0 || a->to < 0)
         return pt_usage_error(cmd, "--from and --to are required%s", "");
+    if (a->to == PT_FMT_OPENCV || a->to == PT_FMT_BUNDLER)
+        return pt_usage_error(cmd, "--to %s: opencv and bundler are input formats only",
+                              pt_formats[a->to]);
     return EX_OK;
 }
 
@@ -148,6 +156,7 @@ static int to_vgg(const char *cmd, const convert_args *a, pt_camset *s, convert_
     po_status st;
     int rc = EX_OK;
     pt_drop_offset(cmd, s, "vgg");
+    pt_note_dropped(cmd, s, "vgg");
     if (s->n != 1 && !a->outdir)
         return pt_usage_error(cmd, "vgg output of several images needs --output-dir%s", "");
     for (k = 0; k < s->n && rc == EX_OK; k++) {
@@ -180,6 +189,7 @@ static int to_pix4d(const char *cmd, const convert_args *a, pt_camset *s, conver
         return rc;
     out->origin = PO_ORIGIN_CORNER;
     out->yaxis = PO_YAXIS_DOWN;
+    pt_note_dropped(cmd, s, "pmatrix.txt");
     if (s->h.has_offset && !a->offset_out) {
         pt_drop_offset(cmd, s, "pmatrix.txt without --offset-out");
     } else if (s->h.has_offset) {
@@ -211,6 +221,7 @@ static int to_colmap(const char *cmd, const convert_args *a, pt_camset *s, conve
     if (!a->outdir)
         return pt_usage_error(cmd, "colmap output needs --output-dir%s", "");
     pt_drop_offset(cmd, s, "colmap");
+    pt_note_dropped(cmd, s, "colmap (PINHOLE)");
     st = po_colmap_write(s->n, s->cams, s->h.origin, s->h.yaxis, fl, NULL, 0, &need, NULL, 0,
                          &need2);
     if (st == PO_EWORKSPACE) {
@@ -272,9 +283,24 @@ int pt_cmd_convert(int argc, char **argv)
     int rc;
     if ((rc = convert_parse(cmd, argc, argv, &a)))
         return rc;
-    if ((rc = pt_read_cameras(cmd, a.from, a.files, a.nfiles, a.offset_in, a.origin, a.yaxis,
-                              a.width, a.height, &s)))
+    if (a.from == PT_FMT_COLMAP || a.from == PT_FMT_OPENCV || a.from == PT_FMT_BUNDLER) {
+        /* the importers of every lens model (cmd_import.c) */
+        pt_import_opts o;
+        o.origin = a.origin, o.yaxis = a.yaxis;
+        o.width = a.width, o.height = a.height;
+        o.grid_nx = a.grid_nx, o.grid_ny = a.grid_ny;
+        memset(&s, 0, sizeof s);
+        po_exchange_header_init(&s.h);
+        strcpy(s.h.units, "unitless");
+        rc = a.from == PT_FMT_COLMAP   ? pt_read_colmap_model(cmd, a.files, a.nfiles, &o, &s)
+             : a.from == PT_FMT_OPENCV ? pt_read_opencv(cmd, a.files, a.nfiles, &o, &s)
+                                       : pt_read_bundler(cmd, a.files, a.nfiles, &o, &s);
+        if (rc)
+            return pt_camset_free(&s), rc;
+    } else if ((rc = pt_read_cameras(cmd, a.from, a.files, a.nfiles, a.offset_in, a.origin,
+                                     a.yaxis, a.width, a.height, &s))) {
         return rc;
+    }
     memset(&out, 0, sizeof out);
     out.origin = s.h.origin;
     out.yaxis = s.h.yaxis;

@@ -1,0 +1,67 @@
+"""The tool's conventions of issue 17 that the checklist (docs/checklist-issue17.md) found
+not to hold, each fixed and kept so here: a bad PORIENT_MAX_INPUT is a usage error (it was
+silently replaced by the default), a bad `dlt --units` is a usage error (it was the writer's
+"invalid argument", 65), and porient(1) names every option that `porient COMMAND --help`
+lists (it missed dlt's --no-derived and convert's file options)."""
+
+import os
+import pathlib
+import re
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DATA = pathlib.Path(os.environ.get("PORIENT_TEST_DATA", ROOT / "tests" / "data"))
+HOUSE0 = DATA / "samples" / "house-000.xyz"
+COMMANDS = ("dlt", "resect", "decompose", "convert", "fundamental", "relori", "homography",
+            "trifocal", "transfer")
+
+
+def tool_path():
+    env = os.environ.get("PORIENT_TOOL")
+    if env and pathlib.Path(env).exists():
+        return env
+    for b in sorted(ROOT.glob("build*/tools/porient")):
+        return str(b)
+    pytest.skip("porient tool not built")
+
+
+def run(*args, env=None):
+    return subprocess.run([tool_path(), *map(str, args)], capture_output=True, text=True,
+                          timeout=120, env=env)
+
+
+@pytest.mark.parametrize("value", ["abc", "-5", "0", "1.5M", "12X", "1 k",
+                                   "17179869185G", "99999999999999999999999"])
+def test_bad_max_input_is_a_usage_error(value):
+    r = run("dlt", HOUSE0, env=dict(os.environ, PORIENT_MAX_INPUT=value))
+    assert r.returncode == 2 and "bad PORIENT_MAX_INPUT" in r.stderr, (value, r.stderr)
+    assert r.stdout == ""
+
+
+@pytest.mark.parametrize("value, code", [("", 0), ("1M", 0), ("64k", 0), ("1G", 0),
+                                         ("100", 65)])
+def test_good_max_input(value, code):
+    r = run("dlt", HOUSE0, env=dict(os.environ, PORIENT_MAX_INPUT=value))
+    assert r.returncode == code, (value, r.stderr)
+
+
+def test_dlt_units_checked():
+    r = run("dlt", "--units", "metre", HOUSE0)
+    assert r.returncode == 2 and "unknown --units 'metre'" in r.stderr
+    for u in ("m", "mm", "us-ft", "unitless"):
+        r = run("dlt", "--units", u, HOUSE0)
+        assert r.returncode == 0 and f"\nunits {u}\n" in r.stdout, (u, r.stderr)
+
+
+@pytest.mark.parametrize("cmd", COMMANDS)
+def test_man_page_source_names_every_option(cmd):
+    """docs/porient-tool.md is porient(1)'s source (tools/gen-man.py): each option of the
+    command's --help appears there."""
+    page = (ROOT / "docs" / "porient-tool.md").read_text(encoding="utf-8")
+    r = run(cmd, "--help")
+    assert r.returncode == 0
+    missing = sorted({o for o in re.findall(r"--[a-z][a-z0-9-]*", r.stdout)
+                      if f"`{o}" not in page and f" {o}" not in page})
+    assert not missing, missing
