@@ -632,6 +632,19 @@ int pt_set_number_format(const char *s)
 }
 
 /*
+ * %g writes an integer with fewer significant digits than its exponent in exponent form
+ * (500 as 5e+02, 1200 as 1.2e+03); below 10¹⁶ it is written out as the integer it is, as
+ * Python's repr and JavaScript do. Such a v is an integer below 2⁵³, so %.0f is exact.
+ */
+static const char *pt_num_integral(double v, char *buf)
+{
+    const char *e = strchr(buf, 'e');
+    if (e && atoi(e + 1) >= 0 && atoi(e + 1) < 16)
+        snprintf(buf, PT_NUM_MAX, "%.0f", v);
+    return buf;
+}
+
+/*
  * v as the tool prints numbers: by default the shortest of %.1g … %.17g that strtod reads
  * back as v exactly (0.003835059289802767, not %.17g's 0.0038350592898027669: the same
  * double, the digits a reader expects), or in the --format conversion. buf: PT_NUM_MAX.
@@ -650,7 +663,7 @@ const char *pt_num(double v, char *buf)
     for (p = 1; p < 17; p++) {
         snprintf(buf, PT_NUM_MAX, "%.*g", p, v);
         if (strtod(buf, NULL) == v)
-            return buf;
+            return pt_num_integral(v, buf);
     }
     snprintf(buf, PT_NUM_MAX, "%.17g", v);
     return buf;

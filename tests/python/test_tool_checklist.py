@@ -65,3 +65,18 @@ def test_man_page_source_names_every_option(cmd):
     missing = sorted({o for o in re.findall(r"--[a-z][a-z0-9-]*", r.stdout)
                       if f"`{o}" not in page and f" {o}" not in page})
     assert not missing, missing
+
+
+def test_round_numbers_are_written_out():
+    """The shortest round trip of 520 is %.2g's '5.2e+02': printed as 520 (as Python's repr
+    would), exponent form only from 1e16 on or for small magnitudes."""
+    calib = DATA / "cameras" / "opencv-calib.yml"
+    r = run("convert", "--from", "opencv", "--to", "pcam", "--json", calib)
+    assert r.returncode == 0 and '"P": [520, 0, 319.5, 0, 0, 518, 239.5, 0, 0, 0, 1, 0]' in r.stdout
+    pcam = subprocess.run([tool_path(), "convert", "--from", "opencv", "--to", "pcam", calib],
+                          capture_output=True, text=True).stdout
+    r = subprocess.run([tool_path(), "decompose"], input=pcam, capture_output=True, text=True)
+    assert r.returncode == 0 and "e+0" not in r.stdout and "\nK 520 0 319.5 0 518 239.5 0 0 1\n" in r.stdout
+    r = subprocess.run([tool_path(), "decompose", "--format", "%.3g"], input=pcam,
+                       capture_output=True, text=True)
+    assert "K 520 0 320 0 518 240 0 0 1" in r.stdout  # --format is as asked, untouched
