@@ -270,8 +270,7 @@ int pt_drop_offset(const char *cmd, pt_camset *s, const char *to)
     size_t k;
     if (!s->h.has_offset)
         return EX_OK;
-    fprintf(stderr, "porient %s: %s has no offset: it is folded into P (digits may be lost)\n",
-            cmd, to);
+    pt_note(cmd, "%s has no offset: it is folded into P (digits may be lost)", to);
     for (k = 0; k < s->n; k++)
         po_camera_remove_offset(s->cams[k].P, s->h.offset, s->cams[k].P);
     s->h.has_offset = 0;

@@ -68,6 +68,9 @@ int pt_read_opencv(const char *cmd, char **files, int nfiles, const pt_import_op
 int pt_read_bundler(const char *cmd, char **files, int nfiles, const pt_import_opts *o,
                     pt_camset *s);
 void pt_note_dropped(const char *cmd, const pt_camset *s, const char *to);
+void pt_json_notes(void); /* "warnings": the losses said on stderr by convert */
+/* a loss of convert on stderr ("porient CMD: ..."), kept for pt_json_notes */
+void pt_note(const char *cmd, const char *fmt, ...);
 const char *pt_lens_name(int model);
 
 void pt_camset_free(pt_camset *s);

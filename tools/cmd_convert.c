@@ -264,7 +264,9 @@ static void convert_json(const convert_args *a, const pt_camset *s, const conver
         printf("%s", k ? ", " : "");
         pt_json_string(stdout, out->written.path[k] ? out->written.path[k] : "");
     }
-    printf("], \"output\": ");
+    printf("], ");
+    pt_json_notes();
+    printf(", \"output\": ");
     if (out->text.n)
         pt_json_string(stdout, out->text.s);
     else

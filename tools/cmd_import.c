@@ -14,6 +14,7 @@
 #define _POSIX_C_SOURCE 200809L /* stat */
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,37 @@
 #include "cmd.h"
 #include "porient.h"
 #include "porient_tool.h"
+
+/* the losses said on stderr, kept for --json's "warnings" (without the "porient convert: "
+ * prefix); the list lives as long as the process, which converts once */
+#define PT_MAX_NOTES 64
+static char *notes[PT_MAX_NOTES];
+static size_t nnotes;
+
+void pt_note(const char *cmd, const char *fmt, ...)
+{
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "porient %s: %s\n", cmd, buf);
+    if (nnotes < PT_MAX_NOTES && (notes[nnotes] = malloc(strlen(buf) + 1)) != NULL)
+        strcpy(notes[nnotes++], buf);
+}
+
+void pt_json_notes(void)
+{
+    size_t k;
+    printf("\"warnings\": [");
+    for (k = 0; k < nnotes; k++) {
+        printf("%s", k ? ", " : "");
+        pt_json_string(stdout, notes[k]);
+        free(notes[k]);
+    }
+    printf("]");
+    nnotes = 0;
+}
 
 const char *pt_lens_name(int model)
 {
@@ -358,8 +390,8 @@ int pt_read_colmap_model(const char *cmd, char **files, int nfiles, const pt_imp
         return import_error(cmd, where, &e, st);
     }
     if (m->npoints2d || m->npoints3d)
-        fprintf(stderr, "porient %s: %s: the model's %lu 3D points and %lu 2D points are not "
-                "converted (the exchange format holds cameras only)\n", cmd, paths[1],
+        pt_note(cmd, "%s: the model's %lu 3D points and %lu 2D points are not converted (the "
+             "exchange format holds cameras only)", paths[1],
                 (unsigned long)m->npoints3d, (unsigned long)m->npoints2d);
     rc = colmap_cameras(cmd, paths[1], m, o, s);
     po_colmap_model_free(m);
@@ -430,8 +462,7 @@ int pt_read_opencv(const char *cmd, char **files, int nfiles, const pt_import_op
         for (j = 0; j < 3; j++)
             memcpy(ic[k].cam.P + 4 * j, K + 3 * j, 3 * sizeof(double));
         ic[k].origin = PO_ORIGIN_CENTRE;
-        fprintf(stderr, "porient %s: %s: a calibration file has no pose: P = K [I | 0]\n", cmd,
-                in.name);
+        pt_note(cmd, "%s: a calibration file has no pose: P = K [I | 0]", in.name);
     }
     if (rc == EX_OK)
         rc = finish(cmd, o, ic, (size_t)nfiles, s);
@@ -528,8 +559,8 @@ int pt_read_bundler(const char *cmd, char **files, int nfiles, const pt_import_o
         size_t i, j, l;
         import_cam c = ic[k];
         if (b->f <= 0.0) {
-            fprintf(stderr, "porient %s: %s: camera %lu (%s) was not reconstructed (f = 0): "
-                    "left out\n", cmd, in.name, (unsigned long)k, c.cam.name);
+            pt_note(cmd, "%s: camera %lu (%s) was not reconstructed (f = 0): left out", in.name,
+                 (unsigned long)k, c.cam.name);
             continue;
         }
         Kb[0] = b->f, Kb[2] = -w / 2;
@@ -570,10 +601,9 @@ void pt_note_dropped(const char *cmd, const pt_camset *s, const char *to)
         ncov += s->cams[k].has_cov != 0;
     }
     if (ngrid)
-        fprintf(stderr, "porient %s: %s cannot carry correction grids: the lens distortion "
-                "of %lu camera(s) is dropped (P alone is the pinhole part)\n", cmd, to,
-                (unsigned long)ngrid);
+        pt_note(cmd, "%s cannot carry correction grids: the lens distortion of %lu camera(s) is "
+             "dropped (P alone is the pinhole part)", to, (unsigned long)ngrid);
     if (ncov)
-        fprintf(stderr, "porient %s: %s cannot carry covariances: those of %lu camera(s) are "
-                "dropped\n", cmd, to, (unsigned long)ncov);
+        pt_note(cmd, "%s cannot carry covariances: those of %lu camera(s) are dropped", to,
+             (unsigned long)ncov);
 }

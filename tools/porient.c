@@ -124,8 +124,8 @@ static const char *const cmd_help[] = {
     "  --json              a JSON object instead of the text on stdout: from, to, n,\n"
     "                      units, origin, yaxis, offset, cameras (name, size, P as handed\n"
     "                      to the target format, grid, lens: model, params, grid_residual\n"
-    "                      [max, RMS] in pixels), files (those written), output (the text\n"
-    "                      or null)\n"
+    "                      [max, RMS] in pixels), files (those written), warnings (the\n"
+    "                      losses said on stderr), output (the text or null)\n"
     "What each conversion loses is listed in docs/exchange-format.md and\n"
     "docs/camera-files.md.\n",
     "fundamental",

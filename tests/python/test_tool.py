@@ -303,7 +303,7 @@ def test_every_command_writes_valid_json(tmp_path):
         "decompose": (["decompose", "--json", pcam], None),
         "convert": (["convert", "--json", "--from", "pcam", "--to", "pix4d", pcam],
                     {"from", "to", "n", "units", "origin", "yaxis", "offset", "cameras",
-                     "files", "output"}),
+                     "files", "warnings", "output"}),
         "fundamental": (["fundamental", "--json", pairs], {"n", "F", "warnings"} | UNC_F),
         "fundamental-ransac": (["fundamental", "--ransac", "--json", pairs],
                                {"n", "F", "inliers", "mask", "ransac", "warnings"} | UNC_F),

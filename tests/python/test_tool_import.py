@@ -191,6 +191,12 @@ def test_targets_without_grids_say_what_they_drop(tmp_path):
     r = run("convert", "--from", "colmap", "--to", "colmap", "--output-dir", tmp_path,
             CAMS / "colmap-txt")
     assert r.returncode == 0 and "colmap (PINHOLE) cannot carry correction grids" in r.stderr
+    # --json lists the same losses as "warnings" (without the "porient convert: " prefix)
+    r = run("convert", "--from", "colmap", "--to", "vgg", "--output-dir", tmp_path, "--json",
+            CAMS / "colmap-bin")
+    said = [l.split(": ", 1)[1] for l in r.stderr.splitlines() if "not converted" in l
+            or "cannot carry" in l]
+    assert r.returncode == 0 and json.loads(r.stdout)["warnings"] == said and len(said) == 2
 
 
 # ---- OpenCV --------------------------------------------------------------------------------
