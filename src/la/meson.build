@@ -4,7 +4,7 @@
 # from the built-in Jacobi kernels (linalg_builtin.c). With LAPACK nothing calls the kernels,
 # so they are left out of the library (tools/check-reachable.sh fails on unreachable code);
 # tests/embedded/test_kernels.c compiles them itself to compare them with LAPACK.
-la_sources = files('linalg_common.c', 'lm.c')
+la_sources = files('linalg_common.c', 'lm.c', 'poly_roots.c')
 linalg_builtin_src = files('linalg_builtin.c')
 if use_lapack
   la_sources += files('linalg.c')
