@@ -21,6 +21,7 @@ public_tests = {
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'segments_vce' : 'three/test_segments_vce.c',
   'resection' : 'one/test_resection.c',
+  'resection_lines' : 'one/test_resection_lines.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
   'uncertain_tests' : 'geom/test_uncertain_tests.c',

@@ -67,6 +67,63 @@ PO_API po_status po_resection_p3p(const double x[9], const double X[12], double 
 PO_API po_status po_resection(size_t n, const double *x, const double *X, const double K[9],
                               double R[9], double X0[3]);
 
+/**
+ * P3L: the spatial resection from three straight lines, all its real solutions (≤ 8): the
+ * direction constraints nᵀ R d = 0 of the three lines reduced to a polynomial of degree 8 in
+ * tan(γ/2), R = Cᵀ Rz(γ) Rx(β) W in frames that turn the first line's n to e_z and d to e_x
+ * (the parametrisation of Xu et al. 2017), its real roots by Sturm bisection, each polished
+ * by Newton on (γ, β); X0 then linear from the three plane constraints nᵀ R (p − X0) = 0
+ * (src/one/resection_lines.c).
+ *
+ * l    3×3 reduced homogeneous image lines (Kᵀ l of the lines l in pixels; any scale and
+ *      sign, not the line at infinity)
+ * L    3×6 Plücker object lines (direction L1..L3 ≠ 0, moment L4..L6; geometry.h)
+ * R    out: nsol rotations, row-major 3×3 each (R[9k..9k+8])
+ * X0   out: nsol centres (X0[3k..3k+2]), P_k = K R_k [I | −X0_k]
+ * nsol out: 0–8. Order: by increasing γ (deterministic for given input). No cheirality
+ *      test: an infinite line is seen by a camera in any orientation.
+ * returns PO_OK, PO_EINVAL (NULL), PO_ENONFINITE, PO_EDEGENERATE (a line at infinity or off
+ * the Plücker condition by more than 1e-8 ‖d‖ ‖m‖, an image line at infinity, parallel
+ * lines (the rotation about their direction is free), image lines through one point
+ * (object lines through one point or the centre: X0 is free)). Outputs untouched on error;
+ * only the first nsol entries written. No allocation.
+ */
+PO_API po_status po_resection_p3l(const double l[9], const double L[18], double R[72],
+                                  double X0[24], int *nsol);
+
+/**
+ * PnL: the least-squares resection with known K from n_l straight lines, alone or with n_x
+ * points (n_l + n_x ≥ 3; n_x may be 0, then x, X may be NULL): R, X0 minimising
+ *
+ *     Σ_points ‖x_i − π(K R (X_i − X0))‖²  +  Σ_lines c² sin² θ_j,
+ *
+ * θ_j the angle between the observed projection plane (normal Kᵀ l_j) and the plane through
+ * the centre and L_j, c = √(K11 K22). Both planes pass through the centre, so the error
+ * needs no end points (what an infinite image line measures): c sin θ is about the pixel
+ * distance of the two image lines near the principal point, so points and lines are weighed
+ * alike. Every point must be in front of the camera (cheirality); lines have no side.
+ *
+ * Method: the minimal solver of po_resection_p3l on samples of three lines, two lines and a
+ * point, one line and two points (the same elimination of X0) and Lambda Twist on three
+ * points, a few spread samples of each type that the data allow; every pose scored on all
+ * data, the best four refined by Levenberg–Marquardt over R (Rodrigues increments) and X0;
+ * the lowest cost returned. With exactly minimal data (three lines; two lines and a point;
+ * ...) the result is one of the ≤ 8 exact solutions: po_resection_p3l gives all.
+ *
+ * l   n_l×3 homogeneous image lines (pixels);  L  n_l×6 Plücker object lines
+ * x   n_x×3 homogeneous image points (pixels, w ≠ 0);  X  n_x×4 object points (X4 ≠ 0)
+ * K   3×3 calibration;  R, X0  out (P = K R [I | −X0])
+ * returns PO_OK, PO_EINVAL (NULL), PO_ETOOFEW (n_l + n_x < 3), PO_ENONFINITE,
+ * PO_EDEGENERATE (K singular or not upper triangular, a line at infinity or off the
+ * Plücker condition, an image line at infinity, a point at infinity, no start, or a pose
+ * the data do not fix: the normal matrix at the result with λmin / λmax ≤ 1e-10 (X0 in
+ * units of the distance to the scene) — parallel lines alone, lines through one point
+ * alone, lines through the centre). Outputs untouched on error. O(n), no allocation.
+ */
+PO_API po_status po_resection_lines(size_t n_l, const double *l, const double *L, size_t n_x,
+                                    const double *x, const double *X, const double K[9],
+                                    double R[9], double X0[3]);
+
 /* flags of po_refine_resection: the interior parameters estimated with R, X0 */
 #define PO_RESECT_FOCAL 1u     /* c (K11 and K22 scaled together; skew and aspect kept) */
 #define PO_RESECT_PRINCIPAL 2u /* xH, yH (K13, K23) */

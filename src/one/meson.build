@@ -2,4 +2,4 @@
 # decomposition of P, the covariances, P3P and the resection with known K; one file per topic
 one_sources = files('projection.c', 'decompose.c', 'one_image.c', 'covariance.c',
   'dlt_covariance.c',
-  'p3p.c', 'resection.c')
+  'p3p.c', 'resection.c', 'resection_lines.c')

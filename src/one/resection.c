@@ -530,3 +530,22 @@ po_status po_refine_resection(size_t n, const double *x, const double *X, unsign
         *rms = sqrt(c / (double)n);
     return PO_OK;
 }
+
+/* ---- for the resection from lines and points (resection_lines.c) ---- */
+
+int poi_resection_calibration(const double K[9], double Kn[9], double Ki[9])
+{
+    return calibration(K, Kn, Ki);
+}
+
+double poi_resection_points_cost(const poi_resect_obs *o, const double K[9], const double R[9],
+                                 const double X0[3], double bail)
+{
+    return cost_bail(o, K, R, X0, bail);
+}
+
+void poi_resection_points_normal(const poi_resect_obs *o, const double K[9], const double R[9],
+                                 const double X0[3], double N[36], double g[6])
+{
+    normal_equations(o, 0, 6, K, R, X0, N, g);
+}

@@ -39,4 +39,15 @@ typedef struct poi_resect_obs {
 po_status poi_resection_lm(const poi_resect_obs *o, unsigned flags, double K[9], double R[9],
                            double X0[3], double *cost);
 
+/* for resection_lines.c: the checks and the point terms of po_resection (resection.c) */
+/* K / K33 into Kn and its inverse Ki; 0 unless upper triangular and regular */
+int poi_resection_calibration(const double K[9], double Kn[9], double Ki[9]);
+/* Σ w ‖x − π(K R (X − X0))‖², a value > bail once the partial sum exceeds it, HUGE_VAL for
+ * a point behind the camera (Kn of poi_resection_calibration) */
+double poi_resection_points_cost(const poi_resect_obs *o, const double K[9], const double R[9],
+                                 const double X0[3], double bail);
+/* N = JᵀJ (6×6, row-major) and g = −Jᵀr of that cost over (δω, δX0), R ← exp(S(δω)) R */
+void poi_resection_points_normal(const poi_resect_obs *o, const double K[9], const double R[9],
+                                 const double X0[3], double N[36], double g[6]);
+
 #endif /* PORIENT_RESECTION_INTERNAL_H */
