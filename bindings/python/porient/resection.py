@@ -15,12 +15,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lib import (InvalidArgumentError, c_double_p, c_int, c_int_p, c_size, check, fn, mat,
-                   points2, points3, ptr)
+                   points2, points3, ptr, rows, same_rows, too_few)
 from .robust import (MEST_TUKEY, SCORE_MSAC, _Options, _c_size_p, _info_dict, _kw,
                      _options)
 
 __all__ = [
     "resection_p3p", "resection", "refine_resection", "ransac_resection",
+    "resection_p3l", "resection_lines",
     "RESECT_FOCAL", "RESECT_PRINCIPAL",
 ]
 
@@ -236,3 +237,116 @@ def ransac_resection(x: ArrayLike, X: ArrayLike, K: ArrayLike, threshold: float 
     del keep
     check(st, "ransac_resection")
     return R.reshape(3, 3), X0, _info_dict(info, mask)
+
+
+_p3l = fn("po_resection_p3l", c_int, c_double_p, c_double_p, c_double_p, c_double_p, c_int_p)
+_pnl = fn("po_resection_lines", c_int, c_size, c_double_p, c_double_p, c_size, c_double_p,
+          c_double_p, c_double_p, c_double_p, c_double_p)
+
+
+def resection_p3l(l: ArrayLike, L: ArrayLike
+                  ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
+    """Every real solution (≤ 8) of the resection from three straight lines (P3L).
+
+    Parameters
+    ----------
+    l : array_like, shape (3, 3)
+        Reduced homogeneous image lines Kᵀ l (l in pixels), any scale and sign.
+    L : array_like, shape (3, 6)
+        Plücker object lines (direction, moment), row i the line whose image is l[i].
+
+    Returns
+    -------
+    list of (R, X0)
+        The solutions in a deterministic order: R (3, 3) world → camera, X0 (3,) the
+        centre, P = K R [I | −X0]. No cheirality test (a line has no side).
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        Not three lines of a valid shape.
+    porient.DegenerateError
+        A line at infinity or off the Plücker condition, parallel lines, image lines through
+        one point (object lines through one point or the centre).
+    porient.NonFiniteError
+        A NaN or infinite entry.
+    """
+    a, b = rows(l, 3, "l"), rows(L, 6, "L")
+    same_rows(("l", a), ("L", b), unit="lines")
+    if a.shape[0] != 3:
+        raise InvalidArgumentError(f"l: {a.shape[0]} lines, P3L takes exactly three", 1)
+    R = np.empty(72)
+    X0 = np.empty(24)
+    nsol = ctypes.c_int(0)
+    check(_p3l(ptr(a), ptr(b), ptr(R), ptr(X0), ctypes.byref(nsol)), "resection_p3l",
+          (("l", a), ("L", b)))
+    return [(R[9 * k:9 * k + 9].reshape(3, 3).copy(), X0[3 * k:3 * k + 3].copy())
+            for k in range(nsol.value)]
+
+
+def resection_lines(l: ArrayLike, L: ArrayLike, K: ArrayLike, x: ArrayLike | None = None,
+                    X: ArrayLike | None = None
+                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The least-squares resection with known K from straight lines, alone or with points
+    (PnL), n_lines + n_points ≥ 3.
+
+    Minimises Σ ‖x − π(K R (X − X0))‖² over the points (pixels) plus Σ c² sin² θ over the
+    lines, θ the angle between the observed projection plane Kᵀ l and the plane through the
+    centre and L, c = √(K11 K22) (about the pixel distance of the image lines near the
+    principal point; no end points needed). Minimal samples (3 lines, 2 lines + 1 point,
+    1 line + 2 points, 3 points) scored on all data, the best refined by Levenberg–Marquardt.
+    Every point in front of the camera.
+
+    Parameters
+    ----------
+    l : array_like, shape (n, 3)
+        Homogeneous image lines in pixels (n may be 0 with points).
+    L : array_like, shape (n, 6)
+        Plücker object lines (direction, moment), row i the line whose image is l[i].
+    K : array_like, shape (3, 3)
+        Calibration matrix (upper triangular, any scale).
+    x : array_like, shape (m, 2) or (m, 3), optional
+        Image points in pixels.
+    X : array_like, shape (m, 3) or (m, 4), optional
+        Object points (finite), row j the point whose image is x[j].
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3)
+        Rotation world → camera.
+    X0 : ndarray, shape (3,)
+        Projection centre; P = K R [I | −X0].
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape is wrong, the row counts differ, or only one of x, X is given.
+    porient.TooFewError
+        Fewer than three lines and points together.
+    porient.DegenerateError
+        K singular or not upper triangular, a line or point at infinity, a line off the
+        Plücker condition, or a configuration that leaves the pose free (parallel lines
+        alone, lines through one point alone, lines through the centre).
+    porient.NonFiniteError
+        A NaN or infinite entry.
+    """
+    a = rows(l, 3, "l") if np.size(l) else np.empty((0, 3))
+    b = rows(L, 6, "L") if np.size(L) else np.empty((0, 6))
+    same_rows(("l", a), ("L", b), unit="lines")
+    if (x is None) != (X is None):
+        raise InvalidArgumentError("x and X: give both or neither", 1)
+    xp = points2(x, "x") if x is not None and np.size(x) else None
+    Xp = points3(X, "X") if X is not None and np.size(X) else None
+    if (xp is None) != (Xp is None):
+        raise InvalidArgumentError("x and X must have the same number of rows", 1)
+    nx = 0
+    if xp is not None and Xp is not None:
+        nx = same_rows(("x", xp), ("X", Xp))
+    Km = mat(K, 3, 3, "K")
+    R = np.empty(9)
+    X0 = np.empty(3)
+    n = a.shape[0] + nx
+    check(_pnl(a.shape[0], ptr(a), ptr(b), nx, ptr(xp), ptr(Xp), ptr(Km), ptr(R), ptr(X0)),
+          "resection_lines", (("l", a), ("L", b), ("x", xp), ("X", Xp), ("K", Km)),
+          too_few("l, x", n, 3, "the resection from lines and points", "lines and points"))
+    return R.reshape(3, 3), X0
