@@ -30,6 +30,9 @@ int pt_load_rows(const char *cmd, const char *file, const size_t *widths, size_t
                  int keep_going, pt_rows *rows, const char **name);
 void pt_print_row(const char *label, const double *v, size_t n);
 void pt_json_krx(const double K[9], const double R[9], const double X0[3]);
+/* cmd_resect_lines.c: resect --lines FILE [points FILE] (po_resection_lines) */
+int pt_resect_lines(const char *cmd, const char *lines_file, const char *points_file,
+                    const double K[9], const char *name, size_t width, size_t height, int json);
 
 /* ---- cameras.c: cameras in and out of the supported formats ---------------------------- */
 

@@ -38,7 +38,7 @@ static size_t errors(const double P[12], size_t n, const double *x, const double
 
 int pt_cmd_resect(int argc, char **argv)
 {
-    const char *cmd = "resect", *file = NULL, *src;
+    const char *cmd = "resect", *file = NULL, *src, *lines = NULL;
     char *v[2], name[PO_NAME_MAX] = "";
     int i, err = 0, json = 0, haveK = 0, rc;
     size_t width = 0, height = 0, k, used = 0, widths[1] = {5};
@@ -62,6 +62,9 @@ int pt_cmd_resect(int argc, char **argv)
                 return rc;
             if (!err)
                 snprintf(name, sizeof name, "%s", v[0]);
+        } else if (pt_opt(argc, argv, &i, "--lines", 1, v, &err)) {
+            if (!err)
+                lines = v[0]; /* cmd_resect_lines.c */
         } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
             if (!err && (rc = pt_parse_size(cmd, v, &width, &height)))
                 return rc;
@@ -77,6 +80,13 @@ int pt_cmd_resect(int argc, char **argv)
         return pt_usage_error(cmd, "--K is required%s", "");
     if (!name[0])
         pt_basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);
+    if (lines) {
+        if (est.ransac || est.residuals)
+            return pt_usage_error(cmd, "--lines takes neither --ransac nor --residuals%s", "");
+        rc = pt_resect_lines(cmd, lines, file, K, name, width, height, json);
+        pt_estimate_free(&est);
+        return rc;
+    }
     if ((rc = pt_load_rows(cmd, file, widths, 1, 0, &rows, &src)))
         return rc;
     if (rows.n < 4) {

@@ -70,7 +70,7 @@ static const char *const cmd_help[] = {
     "resect",
     "usage: porient resect --K 'k11 ... k33' [--name NAME] [--size W H]\n"
     "                      [--ransac [--threshold T] [--confidence C] [--max-iterations N]\n"
-    "                      [--seed S]] [--json] [FILE]\n"
+    "                      [--seed S]] [--lines LINES] [--json] [FILE]\n"
     "\n"
     "Spatial resection with known calibration (EN §4.2, DE §3.3) from lines 'x y X Y Z'\n"
     "(an image point in pixels and its object point); at least 4 points, planar or not:\n"
@@ -81,6 +81,10 @@ static const char *const cmd_help[] = {
     "  --name NAME      image name (default: the file name without directory and extension)\n"
     "  --size W H       image size in pixels (default 0 0: unknown)\n"
     "  --json           a JSON object instead: name, n, rms, P, K, R, X0, warnings\n"
+    "  --lines LINES    also straight lines 'a b c L1 .. L6' (image line in pixels, Plucker\n"
+    "                   object line: direction, moment), FILE's points optional; lines and\n"
+    "                   points together >= 3 (po_resection_lines); JSON: name, n_lines,\n"
+    "                   n_points, rms_lines, rms_points, P, K, R, X0; no --ransac\n"
     RANSAC_OPTIONS
     "--ransac: P3P samples, reprojection error (a point behind the camera is an outlier).\n"
     RANSAC_REPORT,
