@@ -403,6 +403,28 @@ static void test_p3l_bad_input(void **state)
         reduced_lines(q.K, q.l, n, 3);
         assert_int_equal(po_resection_p3l(n, q.L, R, X0, &nsol), PO_EDEGENERATE);
     }
+    /* three lines through one point: X0 is free along its ray */
+    {
+        pscene q = s;
+        double P[12], Q[4], qq[3];
+        int i, k;
+        tu_compose(q.K, q.R, q.X0, P);
+        view_point(&r, &q, Q);
+        Q[3] = 1;
+        project(P, Q, qq);
+        for (i = 0; i < 3; i++) {
+            double Z[4], z[3];
+            view_point(&r, &q, Z);
+            Z[3] = 1;
+            for (k = 0; k < 3; k++)
+                q.L[6 * i + k] = Z[k] - Q[k];
+            cross(Q, Z, q.L + 6 * i + 3);
+            project(P, Z, z);
+            cross(qq, z, q.l + 3 * i);
+        }
+        reduced_lines(q.K, q.l, n, 3);
+        assert_int_equal(po_resection_p3l(n, q.L, R, X0, &nsol), PO_EDEGENERATE);
+    }
     assert_int_equal(nsol, 77);
     assert_memory_equal(R, R0, sizeof R);
 }
