@@ -20,6 +20,7 @@ public_tests = {
   'three_images_optimal' : 'three/test_three_images_optimal.c',
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'segments_vce' : 'three/test_segments_vce.c',
+  'linear_vce' : 'three/test_linear_vce.c',
   'resection' : 'one/test_resection.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',
@@ -71,7 +72,8 @@ public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
   'fundamental_7pt' : two_fixtures, 'focal' : two_fixtures, 'essential' : relative_fixtures,
   'essential_5pt' : relative_fixtures, 'relative' : relative_fixtures}
 three_fixtures = files('three/three_fixtures.c')
-foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal']
+foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal',
+    'linear_vce']
   public_extra += {t : three_fixtures}
 endforeach
 models_fixtures = files('models/models_fixtures.c')

@@ -455,6 +455,43 @@ PO_API po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1,
                                                   double *rms, double factors[2]);
 
 /**
+ * po_trifocal_linear with the weights of points and lines estimated from the data
+ * (variance components, Förstner 1979 / Koch 1999 §3.6) instead of the hand-set factor.
+ * The rows of each point and each line are weighted by the inverse of their first-order
+ * variances at the current estimate exactly as po_trifocal_linear weighs them (same
+ * input, conditioning, start from the points alone), so that each group's rows have one
+ * variance σg² for an a-priori σ of 1 px; then σ̂g² = Ωg / rg with Ωg = tᵀ Ng t the
+ * group's weighted squared residuals at the new estimate t and rg = ng − tr(N⁺ Ng fg)
+ * its redundancy share (ng: 4 rows a point, 2 a line; N⁺ in the tangent space of ‖t‖ = 1;
+ * the shares sum to ng,p + ng,l − 26), the lines reweighted by fl = σ̂p² / σ̂l² (bounded to
+ * [1e-4, 1e4]) and the system solved again with the weights of the new estimate, until fl
+ * changes by less than 0.1% (at most 20 times).
+ * factors out: σ̂p², σ̂l² (pixels², the variance factors of the points' and the lines'
+ * rows); with npts = 0 or nlines = 0 both are the one factor Ω / (4 npts + 2 nlines − 26).
+ * The factors are relative to po_trifocal_linear's first-order model, whose bound on the
+ * weights and uncertain segment position inflate the a-priori variances: on synthetic
+ * scenes with one σ of 0.5 px σ̂p² ≈ 0.03–0.12, σ̂l² ≈ 0.05–0.2 px².
+ * Measured (tests/three/test_linear_vce.c), median transfer error of the other points
+ * against po_trifocal_linear of the ten points alone: synthetic scenes, ten points + 60
+ * segments at 0.5 px, 20 seeds: median 0.50 (po_trifocal_linear with the lines 0.68),
+ * worst 0.89; Corridor 0–2, the 20 seeded choices of ten points with its 69 lines: median
+ * 1.35, worst 3.8 (po_trifocal_linear 0.891, worst 1.25): the residuals give the lines
+ * σ̂l² ≈ 0.005–0.012 against σ̂p² ≈ 0.004–0.24, weights under which the linear (and the
+ * algebraic) tensor fits the lines at the cost of the point transfer. The VGG lines'
+ * errors are not those of the first-order model; prefer po_trifocal_linear there, or
+ * po_trifocal_optimal_segments_vce, whose variance components do improve the transfer.
+ * Allocates one block of 4 27×27 matrices (23 KiB, off the stack); in a build without
+ * malloc (-Dmalloc=disabled) it returns PO_EUNSUPPORTED after the checks of the
+ * arguments. Slower than po_trifocal_linear: three accumulations of the rows a step.
+ * returns the codes of po_trifocal_linear; PO_EINVAL also for factors NULL; PO_ENOMEM,
+ * PO_EUNSUPPORTED. Outputs untouched on error.
+ */
+PO_API po_status po_trifocal_linear_vce(size_t npts, const double *x1, const double *x2,
+                                        const double *x3, size_t nlines, const double *l1,
+                                        const double *l2, const double *l3, double T[27],
+                                        double factors[2]);
+
+/**
  * Covariance of the linear tensor of po_trifocal_linear from npts ≥ 7 point triplets alone
  * (its unweighted algebraic estimate in Hartley-conditioned coordinates), to first order:
  * the eigenvector solution t of N = Σ Aᵢᵀ Aᵢ perturbed by the observation noise,

@@ -6,4 +6,4 @@
 # the covariances of the transfer and the optimal tensor (trifocal_covariance.c)
 three_sources = files('trifocal.c', 'extraction.c', 'orientation.c', 'three_images.c',
   'algebraic.c', 'euclidean.c',
-  'three_images_optimal.c', 'trifocal_covariance.c')
+  'three_images_optimal.c', 'trifocal_covariance.c', 'linear_vce.c')

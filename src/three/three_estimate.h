@@ -95,6 +95,10 @@ void poi_trifocal_set_input(tri_input *in, size_t npts, const double *x1, const 
                       const double *x3, size_t nlines, const double *l1, const double *l2,
                       const double *l3);
 po_status poi_trifocal_linear_conditioned(tri_input *in, int want_R, tri_work *w, double Tc[27]);
+/* three_images.c: the linear estimate with the variance components of points and lines
+ * (mem: 4 27×27 matrices; factors σ̂p², σ̂l² in px²; *iters the reweighting steps) */
+po_status poi_trifocal_linear_vce_conditioned(tri_input *in, tri_work *w, double *mem,
+                                              double Tc[27], double factors[2], int *iters);
 
 /* algebraic.c: the normal equations of the LM steps; the algebraic minimisation in the
  * conditioned coordinates from the linear Tc (the Euclidean estimate's start) */

@@ -581,6 +581,139 @@ po_status poi_trifocal_linear_conditioned(tri_input *in, int want_R, tri_work *w
     return PO_OK;
 }
 
+/*
+ * The weighted normal matrix N (27×27, row-major) of one group (points or lines) with the
+ * weights from T (conditioned) at the lines' factor fline, built as solve_rows builds it
+ * (the compact sums in w->R).
+ */
+static void group_normal(const tri_input *in, int pts, int lines, const double *T,
+                         double fline, tri_work *w, double *N)
+{
+    sink sk;
+    memset(&sk, 0, sizeof sk);
+    memset(w->R, 0, sizeof(double) * (NS + 6 * 36));
+    sk.S = w->R;
+    sk.S3 = w->R + NS;
+    sk.fline = fline;
+    accumulate(in, pts, lines, T, &sk);
+    expand_compact(sk.S, sk.S3, N);
+}
+
+/*
+ * The redundancy share of the points in the estimate t of N = Np + f Nl (Förstner 1979:
+ * r_g = n_g − tr(N⁺ N_g), N⁺ the inverse in the tangent space of ‖t‖ = 1): with
+ * Y = N + tr(N) t tᵀ (positive definite, N⁺ = P Y⁻¹ P, P = I − t tᵀ) the trace is
+ * tr(Y⁻¹ P Np P). Scratch: Y and B (27×27 each; N may be B: it is read into Y first).
+ * −1 if Y is not positive definite.
+ */
+static double points_share(const double *N, const double *Np, const double t[27], double *Y,
+                           double *B)
+{
+    double tr = 0.0, h = 0.0, Pt[N27], col[N27];
+    int i, j;
+    for (i = 0; i < N27; i++)
+        tr += N[i * N27 + i];
+    for (i = 0; i < N27; i++)
+        for (j = 0; j < N27; j++)
+            Y[i * N27 + j] = N[i * N27 + j] + tr * t[i] * t[j];
+    if (!poi_chol_27(Y))
+        return -1.0;
+    /* B = P Np P = Np − t (Np t)ᵀ − (Np t) tᵀ + (tᵀ Np t) t tᵀ */
+    for (i = 0; i < N27; i++) {
+        Pt[i] = 0.0;
+        for (j = 0; j < N27; j++)
+            Pt[i] += Np[i * N27 + j] * t[j];
+    }
+    {
+        double q = poi_dot_27(t, Pt);
+        for (i = 0; i < N27; i++)
+            for (j = 0; j < N27; j++)
+                B[i * N27 + j] = Np[i * N27 + j] - t[i] * Pt[j] - Pt[i] * t[j] +
+                                 q * t[i] * t[j];
+    }
+    for (j = 0; j < N27; j++) {
+        for (i = 0; i < N27; i++)
+            col[i] = B[i * N27 + j];
+        poi_chol_solve_27(Y, col);
+        h += col[j];
+    }
+    return h;
+}
+
+/*
+ * Variance components of the mixed linear estimate (Förstner 1979; Koch 1999, §3.6): the
+ * rows of each point and of each line weighted by the inverse of their first-order
+ * covariance at the current estimate (as poi_trifocal_linear_conditioned: homoscedastic
+ * within the group, variance σg² for an a-priori σ of one pixel), the variance factor of
+ * each group σ̂g² = Ωg / rg from its weighted squared residuals Ωg = tᵀ Ng t at the new
+ * estimate and its redundancy share rg = ng − tr(N⁺ Ng fg), the lines reweighted by
+ * σ̂p² / σ̂l², until the ratio settles (VCE_TOL, at most VCE_ITER steps; the ratio
+ * bounded to [1/VCE_MAX, VCE_MAX]). mem: 4 27×27 matrices. factors: σ̂p², σ̂l² (px²);
+ * *iters the steps taken.
+ */
+#define VCE_ITER 20
+#define VCE_TOL 1e-3
+#define VCE_MAX 1e4
+
+po_status poi_trifocal_linear_vce_conditioned(tri_input *in, tri_work *w, double *mem,
+                                              double Tc[27], double factors[2], int *iters)
+{
+    double *Np = mem, *Nl = mem + N27 * N27, *Y = Nl + N27 * N27, *B = Y + N27 * N27;
+    double fline = 1.0, Tn[27], sp2 = 1.0, sl2 = 1.0;
+    double np4 = 4.0 * (double)in->np, nl2 = 2.0 * (double)in->nl;
+    po_status st;
+    int k, it;
+    for (k = 0; k < 3; k++)
+        if (make_cond(in->np, in->x[k], in->nl, in->l[k], &in->c[k]) != PO_OK)
+            return PO_EDEGENERATE;
+    if (in->np >= 7)
+        st = solve_rows(in, 1, 0, NULL, 1.0, 0, Tc, w, NULL, NULL);
+    else if (in->nl >= 13)
+        st = solve_rows(in, 0, 1, NULL, 1.0, 0, Tc, w, NULL, NULL);
+    else
+        st = solve_rows(in, 1, 1, NULL, 1.0, 0, Tc, w, NULL, NULL);
+    if (st != PO_OK)
+        return st;
+    *iters = 0;
+    for (it = 0; it < VCE_ITER; it++) {
+        double h, op, ol, rp, rl, fnew;
+        int i;
+        if ((st = solve_rows(in, 1, 1, Tc, fline, 0, Tn, w, NULL, NULL)) != PO_OK)
+            return st;
+        group_normal(in, 1, 0, Tc, 1.0, w, Np);
+        group_normal(in, 0, 1, Tc, 1.0, w, Nl);
+        memcpy(Tc, Tn, sizeof Tn);
+        *iters = it + 1;
+        op = poi_quad_27(Np, Tn);
+        ol = poi_quad_27(Nl, Tn);
+        for (i = 0; i < N27 * N27; i++)
+            B[i] = Np[i] + fline * Nl[i]; /* N, in B: points_share reads it before B */
+        h = points_share(B, Np, Tn, Y, B);
+        if (h < 0.0)
+            return PO_EDEGENERATE;
+        rp = np4 - h;
+        rl = nl2 - (26.0 - h);
+        if (in->np == 0 || in->nl == 0 || !(rp > 0.0) || !(rl > 0.0)) {
+            double r = np4 + nl2 - 26.0;
+            sp2 = sl2 = r > 0.0 ? (op + fline * ol) / r : 0.0;
+            break;
+        }
+        sp2 = op / rp;
+        sl2 = ol / rl;
+        if (!(sp2 > 0.0) || !(sl2 > 0.0))
+            break;
+        fnew = fmin(fmax(sp2 / sl2, 1.0 / VCE_MAX), VCE_MAX);
+        if (fabs(fnew - fline) <= VCE_TOL * fline) {
+            fline = fnew;
+            break;
+        }
+        fline = fnew;
+    }
+    factors[0] = sp2;
+    factors[1] = sl2;
+    return PO_OK;
+}
+
 void poi_trifocal_set_input(tri_input *in, size_t npts, const double *x1, const double *x2,
                       const double *x3, size_t nlines, const double *l1, const double *l2,
                       const double *l3)
