@@ -514,3 +514,42 @@ def test_linear_one_far_triplet(far):
         floor = 1e-11 + 1e-15 * np.abs(x[2]).max()
         assert transfer_rms(porient.trifocal_linear(*x)) <= \
             10 * transfer_rms(numpy_linear(*x)) + floor
+
+
+def test_linear_vce_factors_follow_the_noise():
+    """po_trifocal_linear_vce: exact data stays exact; the variance factors scale with the
+    square of the noise (the same draws doubled: ×4 to first order), and noise on the lines'
+    end points alone raised by 2 raises σ̂l²/σ̂p² by about 4."""
+    P = scene()
+    T = porient.trifocal_from_projections(*P)
+    X, Y, Z = points(30), points(40), points(40)
+    x = [project(Pk, X) for Pk in P]
+    ya = [project(Pk, Y) for Pk in P]
+    zb = [project(Pk, Z) for Pk in P]
+    l = [np.cross(a, b) for a, b in zip(ya, zb)]
+    Te, f = porient.trifocal_linear_vce(*x, lines=l)
+    assert same_up_to_scale(Te, T, 1e-8)
+    nx = [np.hstack([rng.normal(0, 0.3, (30, 2)), np.zeros((30, 1))]) for _ in P]
+    na = [np.hstack([rng.normal(0, 0.3, (40, 2)), np.zeros((40, 1))]) for _ in P]
+    nb = [np.hstack([rng.normal(0, 0.3, (40, 2)), np.zeros((40, 1))]) for _ in P]
+
+    def run(sp, sl):
+        xs = [a + sp * n for a, n in zip(x, nx)]
+        ls = [np.cross(a + sl * m, b + sl * n) for a, b, m, n in zip(ya, zb, na, nb)]
+        return porient.trifocal_linear_vce(*xs, lines=ls)
+
+    _, f1 = run(1.0, 1.0)
+    _, f2 = run(2.0, 2.0)
+    _, f3 = run(1.0, 2.0)
+    assert np.all(f1 > 0)
+    assert np.allclose(f2 / f1, 4.0, rtol=0.1)
+    assert 3.0 < (f3[1] / f3[0]) / (f1[1] / f1[0]) < 5.0
+    Tp, fp = porient.trifocal_linear_vce(*[a + n for a, n in zip(x, nx)])
+    assert fp[0] == fp[1] > 0
+    assert same_up_to_scale(Tp, porient.trifocal_linear(*[a + n for a, n in zip(x, nx)]), 0.05)
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_linear_vce(*[a[:6] for a in x])
+    with pytest.raises(porient.NonFiniteError):
+        porient.trifocal_linear_vce(x[0] * np.nan, x[1], x[2])
+    with pytest.raises(ValueError):
+        porient.trifocal_linear_vce(x[0], x[1][:5], x[2])

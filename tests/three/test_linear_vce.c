@@ -97,7 +97,13 @@ static void corridor_held_out(void **state)
      * success (median, worst): weight bound 0.1/0.03 instead of 0.3 (1.32, 4.2; 1.25, 4.5),
      * a quarter of the segment-position spread (1.69, 3.7), each point's four constraints
      * whitened jointly by their rank-3 covariance (1.31, 4.0), po_trifocal_algebraic from
-     * the VCE weights (1.53, 3.4; a tenth of the VCE line weight 1.34, 4.9). */
+     * the VCE weights (1.53, 3.4; a tenth of the VCE line weight 1.34, 4.9); a third
+     * component for the lines, the bound on their weight (a length-independent variance),
+     * with Förstner's iteration fk ← fk vᵀWQkWv / tr(WQkWQvv) (1.53, 4.1); the FNS
+     * correction of the weights' dependence on t (Chojnacki et al. 2000; the bias of the
+     * reweighted eigenvector grows with the weight of the lines) with the VCE factor
+     * (1.105, 2.4; FNS does not converge in 30 steps for a third of the choices) and with
+     * fixed factors 0.03, 0.3, 1 (0.928, 1.27; 0.916, 1.71; 1.046, 2.1). */
     assert_true(med_v > 1.0 && med_v < 2.0);
 }
 

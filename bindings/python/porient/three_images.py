@@ -22,7 +22,7 @@ __all__ = [
     "trifocal_residual_det_points", "trifocal_residual_det_lines", "trifocal_linear",
     "trifocal_algebraic", "trifocal_epipoles", "trifocal_fundamental", "trifocal_projections",
     "trifocal_orientation", "trifocal_euclidean", "trifocal_optimal",
-    "trifocal_optimal_segments",
+    "trifocal_optimal_segments", "trifocal_linear_vce",
 ]
 
 _from_p = fn("po_trifocal_from_projections", c_int, c_double_p, c_double_p, c_double_p,
@@ -43,6 +43,7 @@ _det_l = fn("po_trifocal_residual_det_lines", c_int, c_double_p, c_double_p, c_d
 _est_args = (c_size, c_double_p, c_double_p, c_double_p, c_size, c_double_p, c_double_p,
              c_double_p, c_double_p)
 _linear = fn("po_trifocal_linear", c_int, *_est_args)
+_linear_vce = fn("po_trifocal_linear_vce", c_int, *_est_args, c_double_p)
 _euclidean = fn("po_trifocal_euclidean", c_int, *_est_args[:-1], c_double_p, c_double_p,
                 c_double_p, c_double_p, c_double_p, c_double_p, c_double_p, c_double_p)
 _algebraic = fn("po_trifocal_algebraic", c_int, *_est_args)
@@ -422,6 +423,60 @@ def trifocal_linear(x1: ArrayLike | None = None, x2: ArrayLike | None = None,
         An input has a NaN or infinite entry.
     """
     return _estimate(_linear, "trifocal_linear", x1, x2, x3, lines)
+
+
+def trifocal_linear_vce(x1: ArrayLike | None = None, x2: ArrayLike | None = None,
+                        x3: ArrayLike | None = None,
+                        lines: Sequence[ArrayLike] | None = None
+                        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """`porient.trifocal_linear` with points and lines weighted by their data.
+
+    Variance components (Förstner 1979): the rows weighted by their first-order variances
+    as trifocal_linear weighs them, the variance factor of each group from its residuals
+    and its redundancy share, the lines re-weighted by σ̂p²/σ̂l² until the ratio settles.
+    Better than trifocal_linear where the lines' errors are those of their end points
+    (synthetic scenes); worse on the VGG Corridor lines (see the C documentation).
+
+    Parameters
+    ----------
+    x1, x2, x3 : array_like, shape (n, 2), (n, 3) or (n, 1, 2), optional
+        Corresponding image points (pixels) of images 1, 2, 3.
+    lines : tuple of three array_like, each shape (m, 3), optional
+        Corresponding lines (l1, l2, l3), each the cross product of its segment's end
+        points (x, y, 1).
+
+    Returns
+    -------
+    T : ndarray, shape (3, 3, 3)
+        Trifocal tensor, unit Frobenius norm.
+    factors : ndarray, shape (2,)
+        σ̂p², σ̂l²: the variance factors (pixels²) of the points' and the lines' rows; one
+        factor for both when only one kind is given.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        An array has another shape.
+    ValueError
+        The point (or line) counts of the three images differ, or lines is not three arrays.
+    porient.TooFewError
+        Fewer than 26 constraints (4 a point, 2 a line).
+    porient.DegenerateError
+        A point is at infinity, or the configuration does not determine T.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    porient.OutOfMemoryError
+        The work space could not be allocated.
+    porient.UnsupportedError
+        The library was built without malloc.
+    """
+    args, keep = _inputs(x1, x2, x3, lines)
+    T, f = np.empty(27), np.empty(2)
+    pts, ls = keep
+    check(_linear_vce(*args, ptr(T), ptr(f)), "trifocal_linear_vce", _named(pts, ls),
+          f"x1, lines: {args[0]} point triplets (4 constraints each) and {args[4]} line "
+          "triplets (2 each), the linear trifocal estimate needs 26 constraints")
+    return T.reshape(3, 3, 3), f
 
 
 def trifocal_algebraic(x1: ArrayLike | None = None, x2: ArrayLike | None = None,
