@@ -35,6 +35,7 @@ public_tests = {
   'essential_5pt' : 'two/test_essential_5pt.c',
   'relative' : 'two/test_relative.c',
   'dlt_covariance' : 'one/test_dlt_covariance.c',
+  'dlt_vce' : 'one/test_dlt_vce.c',
   'fundamental_covariance' : 'two/test_fundamental_covariance.c',
   'homography' : 'two/test_homography.c',
   'robust' : 'robust/test_robust.c',

@@ -150,6 +150,34 @@ PO_API po_status po_dlt_points_lines(size_t np, const double *x, const double *X
                                      double P[12]);
 
 /**
+ * po_dlt_points_lines with the lines' weight estimated from the data (variance components,
+ * Förstner 1979 / Koch 1999 §3.6) instead of given: starting from w = 1, the variance
+ * factor of each group σ̂g² = Ωg / rg from its squared residuals in pixels (the points'
+ * reprojection errors, 2 a point; the distances of the projected Y_j, Z_j from l_j, 2 a
+ * line; the rows of po_dlt_points_lines are both times the same conditioned depth) over
+ * its share of the redundancy (rg = ng (1 − 11 / (2 np + 2 nl)), Förstner's approximation
+ * of the redundancy numbers), and the estimate repeated with w_j = σ̂p / σ̂l for every line
+ * (the ratio bounded to [1e-4, 1e4]) until the weight changes by less than 0.1% (at most
+ * 20 estimates). Lines should be l = xa × xb of their segments' end points.
+ * Input as po_dlt_points_lines (without w); P out: ‖P‖ = 1. factors out: σ̂p², σ̂l²
+ * (pixels²); with np = 0 or nl = 0 both the one factor Ω / (2 np + 2 nl − 11).
+ * Measured (tests/one/test_dlt_vce.c), median reprojection error of the other points
+ * against po_dlt of ten points alone, 20 seeded choices of ten with all the view's lines:
+ * Corridor view 0 (69 lines) w = 1 0.775, variance components 0.805; view 5 0.633, 0.627;
+ * view 10 0.519, 0.512 (the lines' distances and the points' errors have similar variances
+ * there: equal weights are already close); synthetic, end points three times noisier than
+ * the points: 0.530 → 0.442 px (σ̂l²/σ̂p² ≈ 12), equal noise: unchanged (ratio ≈ 1.1).
+ * Allocates nl doubles (the weights) when both kinds are given; in a build without malloc
+ * (-Dmalloc=disabled) it returns PO_EUNSUPPORTED then.
+ * returns the codes of po_dlt_points_lines; PO_EINVAL also for factors NULL;
+ * PO_EDEGENERATE also for a point that projects to infinity; PO_ENOMEM, PO_EUNSUPPORTED.
+ * Outputs untouched on error.
+ */
+PO_API po_status po_dlt_points_lines_vce(size_t np, const double *x, const double *X,
+                                         size_t nl, const double *l, const double *YZ,
+                                         double P[12], double factors[2]);
+
+/**
  * Geometric refinement of P: minimises the reprojection error Σ ‖x_i − π(P X_i)‖² (pixels)
  * from the start P (e.g. po_dlt's) by Levenberg–Marquardt over the 12 entries with the
  * gauge ‖P‖ = 1, in Hartley-conditioned coordinates (the same minimiser). The linear DLT
