@@ -291,3 +291,32 @@ def test_dlt_one_far_point_or_line(far):
         # points and lines, the far point among 6 points with 4 ordinary lines
         Pm = porient.dlt_points_lines(x[-6:], X[-6:], l[:4], E[:4, 0], E[:4, 1])
         assert rms(Pm, X[-6:], x[-6:]) <= 1e-12 * np.abs(x).max()
+
+
+def test_dlt_points_lines_vce():
+    """po_dlt_points_lines_vce: exact data gives P; points alone the one factor Ω/(2n − 11)
+    of the reprojection errors (numpy); lines three times noisier than the points get the
+    larger factor."""
+    _, _, _, P = random_camera()
+    X = rng.uniform(-1, 1, (30, 3))
+    E = rng.uniform(-1, 1, (40, 2, 3))
+    a = np.array([project(P, e) for e in E])  # (40, 2, 2) end points
+    l = np.array([np.cross(np.r_[p, 1], np.r_[q, 1]) for p, q in a])
+    Pe, f = porient.dlt_points_lines_vce(project(P, X), X, l, E[:, 0], E[:, 1])
+    assert same_up_to_scale(Pe, P, 1e-9)
+    x = project(P, X) + rng.normal(0, 0.5, (30, 2))
+    Pp, fp = porient.dlt_points_lines_vce(x, X, None, None, None)
+    omega = ((project(Pp, X) - x) ** 2).sum()
+    assert fp[0] == fp[1]
+    assert abs(fp[0] - omega / (2 * 30 - 11)) < 1e-9 * fp[0]
+    assert same_up_to_scale(Pp, porient.dlt_points_lines(x, X, None, None, None), 1e-12)
+    an = a + rng.normal(0, 1.5, a.shape)
+    ln = np.array([np.cross(np.r_[p, 1], np.r_[q, 1]) for p, q in an])
+    _, fn = porient.dlt_points_lines_vce(x, X, ln, E[:, 0], E[:, 1])
+    assert fn[1] > 3 * fn[0]
+    with pytest.raises(porient.TooFewError):
+        porient.dlt_points_lines_vce(x[:2], X[:2], l[:2], E[:2, 0], E[:2, 1])
+    with pytest.raises(porient.NonFiniteError):
+        porient.dlt_points_lines_vce(x * np.nan, X, l, E[:, 0], E[:, 1])
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.dlt_points_lines_vce(x[:5], X, l, E[:, 0], E[:, 1])

@@ -19,7 +19,8 @@ from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, m
 __all__ = [
     "compose_krx", "project_points", "projection_centre", "line_projection_matrix",
     "project_line", "projection_ray", "projection_plane", "coordinate_planes",
-    "line_conditions", "dlt", "dlt_lines", "dlt_points_lines", "refine_projection",
+    "line_conditions", "dlt", "dlt_lines", "dlt_points_lines", "dlt_points_lines_vce",
+    "refine_projection",
     "decompose_krx",
     "decompose_krx_ex", "KRX_PHOTOGRAMMETRIC",
 ]
@@ -39,6 +40,8 @@ _dlt = fn("po_dlt", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _dlt_lines = fn("po_dlt_lines", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _dlt_pl = fn("po_dlt_points_lines", c_int, c_size, c_double_p, c_double_p, c_size,
              c_double_p, c_double_p, c_double_p, c_double_p)
+_dlt_pl_vce = fn("po_dlt_points_lines_vce", c_int, c_size, c_double_p, c_double_p, c_size,
+                 c_double_p, c_double_p, c_double_p, c_double_p)
 _refine = fn("po_refine_projection", c_int, c_size, c_double_p, c_double_p, c_double_p)
 _decomp = fn("po_decompose_krx", c_int, c_double_p, c_double_p, c_double_p, c_double_p)
 _decomp_ex = fn("po_decompose_krx_ex", c_int, c_double_p, ctypes.c_uint, c_double_p,
@@ -406,6 +409,69 @@ def dlt_points_lines(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | No
           f"x, l: {x.shape[0]} points and {l.shape[0]} lines, 2 constraints each, the DLT "
           "needs 11")
     return P
+
+
+def dlt_points_lines_vce(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | None,
+                         Y: ArrayLike | None, Z: ArrayLike | None
+                         ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """`porient.dlt_points_lines` with the lines' weight estimated from the data.
+
+    Variance components (Förstner 1979): the variance factors of the points' reprojection
+    errors and of the lines' point-to-line distances (pixels²) over their redundancy
+    shares, the lines re-weighted by σ̂p/σ̂l until the weight settles.
+
+    Parameters
+    ----------
+    x : array_like, shape (n, 2) or (n, 3), or None
+        Image points (None or empty: lines only).
+    X : array_like, shape (n, 3) or (n, 4), or None
+        Object points of x.
+    l : array_like, shape (m, 3), or None
+        Image lines, each the cross product of its segment's end points (x, y, 1).
+    Y, Z : array_like, shape (m, 3) or (m, 4), or None
+        Two object points on the 3D line of each l[i].
+
+    Returns
+    -------
+    P : ndarray, shape (3, 4)
+        The projection matrix, Frobenius norm 1.
+    factors : ndarray, shape (2,)
+        σ̂p², σ̂l² (pixels²); one factor for both when only one kind is given.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        An array has another shape, or the row counts differ.
+    porient.TooFewError
+        Fewer than 11 constraints (2 a point, 2 a line), or fewer than 4 points and lines.
+    porient.DegenerateError
+        The configuration does not determine P, or a point projects to infinity.
+    porient.NonFiniteError
+        An input has a NaN or infinite entry.
+    porient.OutOfMemoryError
+        The weights could not be allocated.
+    porient.UnsupportedError
+        The library was built without malloc (points and lines together).
+    """
+    if x is None or len(x) == 0:  # type: ignore[arg-type]
+        x, X = np.zeros((0, 3)), np.zeros((0, 4))
+    else:
+        x, X = points2(x, "image points"), points3(X)  # type: ignore[arg-type]
+    if l is None or len(l) == 0:  # type: ignore[arg-type]
+        l, YZ = np.zeros((0, 3)), np.zeros((0, 8))
+    else:
+        l = rows(l, 3, "image lines")
+        YZ = np.ascontiguousarray(np.hstack([points3(Y), points3(Z)]))  # type: ignore[arg-type]
+    same_rows(("x", x), ("X", X))
+    same_rows(("l", l), ("Y, Z", YZ), unit="lines")
+    P, f = np.empty((3, 4)), np.empty(2)
+    check(_dlt_pl_vce(x.shape[0], ptr(x) if x.size else None, ptr(X) if X.size else None,
+                      l.shape[0], ptr(l) if l.size else None, ptr(YZ) if YZ.size else None,
+                      ptr(P), ptr(f)), "dlt_points_lines_vce",
+          (("x", x), ("X", X), ("l", l), ("Y, Z", YZ)),
+          f"x, l: {x.shape[0]} points and {l.shape[0]} lines, 2 constraints each, the DLT "
+          "needs 11")
+    return P, f
 
 
 def refine_projection(x: ArrayLike, X: ArrayLike, P: ArrayLike) -> NDArray[np.float64]:
