@@ -229,6 +229,26 @@ static inline double poi_scale_unit(double *v, size_t n)
 }
 
 /*
+ * u0, u1: an orthonormal basis of the plane orthogonal to the unit 3-vector m (the null
+ * space of mᵀ): u0 = m × e_k / ‖·‖ with e_k the axis of the smallest |m_k| (the first of
+ * equal ones; the least parallel to m, so the cross product is far from 0), u1 = m × u0
+ * (unit as m is). The one copy behind the tests of uncertain relations, the line DLT, the
+ * algebraic trifocal estimate and the base basis of the relative orientation's covariance.
+ */
+static inline void poi_complement3(const double m[3], double u0[3], double u1[3])
+{
+    double e[3] = {0.0, 0.0, 0.0};
+    int i, k = 0;
+    for (i = 1; i < 3; i++)
+        if (fabs(m[i]) < fabs(m[k]))
+            k = i;
+    e[k] = 1.0;
+    poi_cross3(m, e, u0);
+    poi_scale_unit(u0, 3);
+    poi_cross3(m, u0, u1);
+}
+
+/*
  * R = exp(S(r)) = I + a S + b S², a = sin θ / θ, b = (1 − cos θ) / θ², θ = ‖r‖ (Rodrigues).
  * Below θ = 1e-4 both by their series to θ⁴ (truncation < 1e-28): (1 − cos θ) / θ² would
  * lose half its digits there. Behind po_rotation_from_axis_angle.

@@ -294,22 +294,6 @@ po_status po_test_point_line3(const double X[4], const double cov_X[16], const d
     return statistic(2, dr, Srr, bound, statistic_out);
 }
 
-/* an orthonormal basis u0, u1 of the plane orthogonal to the unit 3-vector m */
-static void complement3(const double m[3], double u0[3], double u1[3])
-{
-    double e[3] = {0.0, 0.0, 0.0}, n;
-    int k = 0, i;
-    for (i = 1; i < 3; i++) /* the axis least parallel to m */
-        if (fabs(m[i]) < fabs(m[k]))
-            k = i;
-    e[k] = 1.0;
-    poi_cross3(m, e, u0);
-    n = poi_norm(u0, 3);
-    for (i = 0; i < 3; i++)
-        u0[i] /= n;
-    poi_cross3(m, u0, u1);
-}
-
 po_status po_test_points_equal2(const double x[3], const double cov_x[9], const double y[3],
                                 const double cov_y[9], double *statistic_out)
 {
@@ -340,7 +324,7 @@ po_status po_test_points_equal2(const double x[3], const double cov_x[9], const 
     nx = poi_norm(m, 3);
     for (i = 0; i < 3; i++)
         m[i] /= nx;
-    complement3(m, u0, u1);
+    poi_complement3(m, u0, u1);
     reduce2(3, u0, u1, d, Sdd, dr, Srr);
     return statistic(2, dr, Srr, bound, statistic_out);
 }

@@ -494,22 +494,6 @@ static void unit_line(double *v, size_t n)
         v[k] /= nr;
 }
 
-/* two orthonormal vectors e1, e2 orthogonal to the unit vector l */
-static void orth_complement(const double l[3], double e1[3], double e2[3])
-{
-    double a[3] = {0.0, 0.0, 0.0}, n;
-    int k, kmin = 0;
-    for (k = 1; k < 3; k++)
-        if (fabs(l[k]) < fabs(l[kmin]))
-            kmin = k;
-    a[kmin] = 1.0;
-    poi_cross3(l, a, e1);
-    n = poi_norm(e1, 3);
-    for (k = 0; k < 3; k++)
-        e1[k] /= n;
-    poi_cross3(l, e1, e2);
-}
-
 /*
  * Plane through two rays given in dual coordinates (rows of P̄): the null vector of
  * (B(D1); B(D2)) (8×4), as B(L̄) A = 0 iff the plane A contains L (A ∩ L = −B(L̄) A, EN §2).
@@ -600,7 +584,7 @@ po_status po_dlt_lines(size_t n, const double *l, const double *L, double P[12])
         unit_line(lc, 3);
         poi_cond3_apply_line(&t3, L + 6 * i, Lc);
         unit_line(Lc, 6);
-        orth_complement(lc, e1, e2);
+        poi_complement3(lc, e1, e2);
         for (k = 0; k < 3; k++)
             for (j = 0; j < 6; j++) {
                 r1[6 * k + j] = e1[k] * Lc[j];

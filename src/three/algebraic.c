@@ -20,20 +20,6 @@
 
 /* ---- consistent tensor: Hartley's algebraic minimisation ---- */
 
-/* f, g: an orthonormal basis of the plane orthogonal to the unit vector e */
-static void complement(const double e[3], double f[3], double g[3])
-{
-    double a[3] = {0.0, 0.0, 0.0};
-    int i, m = 0;
-    for (i = 1; i < 3; i++)
-        if (fabs(e[i]) < fabs(e[m]))
-            m = i;
-    a[m] = 1.0;
-    poi_cross3(e, a, f);
-    poi_scale_unit(f, 3);
-    poi_cross3(e, f, g);
-}
-
 /*
  * For fixed unit epipoles e2, e3: the tensor T_i = a_i e3ᵀ − e2 b_iᵀ (a, b the 18 camera
  * entries) minimising ‖R t‖ subject to ‖t‖ = 1 (H&Z Alg. 16.2, steps (ii)–(iii)). The
@@ -54,8 +40,8 @@ static po_status algebraic_fixed_epipoles(tri_work *wk, const double e2[3],
     po_status st;
     memcpy(u[0], e2, sizeof u[0]);
     memcpy(v[0], e3, sizeof v[0]);
-    complement(e2, u[1], u[2]);
-    complement(e3, v[1], v[2]);
+    poi_complement3(e2, u[1], u[2]);
+    poi_complement3(e3, v[1], v[2]);
     for (j = 0; j < 3; j++)
         for (k = 0; k < 3; k++) {
             B[0][3 * j + k] = u[0][j] * v[0][k];

@@ -73,18 +73,15 @@ po_status po_essential_covariance(size_t n, const double *x1, const double *x2,
 
 void poi_base_basis(const double T[3], double B[6])
 {
-    double e[3] = {0, 0, 0}, b1[3], b2[3];
-    int k = 0, i;
-    for (i = 1; i < 3; i++)
-        if (fabs(T[i]) < fabs(T[k]))
-            k = i;
-    e[k] = 1.0;
-    poi_cross3(e, T, b1);
-    poi_scale_unit(b1, 3);
-    poi_cross3(T, b1, b2);
-    poi_scale_unit(b2, 3);
-    memcpy(B, b1, sizeof b1);
-    memcpy(B + 3, b2, sizeof b2);
+    double u0[3], u1[3];
+    int i;
+    /* e_k × T = −(T × e_k) and T × b1 = −(T × u0): poi_complement3's basis, negated */
+    poi_complement3(T, u0, u1);
+    for (i = 0; i < 3; i++) {
+        B[i] = -u0[i];
+        B[3 + i] = -u1[i];
+    }
+    poi_scale_unit(B + 3, 3);
 }
 
 po_status po_relative_orientation_covariance(size_t n, const double *x1, const double *x2,
