@@ -6,6 +6,8 @@
 #ifndef PORIENT_THREE_INTERNAL_H
 #define PORIENT_THREE_INTERNAL_H
 
+#include <string.h>
+
 #include "internal.h"
 #include "porient/common.h"
 
@@ -54,5 +56,43 @@ void poi_tensor_columns(const double T[27], const double e[3], int transposed, d
 /* orientation.c: out_abc = Σ_ijk A_ia B_bj C_ck T_ijk (the tensor under image homographies) */
 void poi_tensor_transform(const double T[27], const double A[9], const double B[9],
                           const double C[9], double out[27]);
+
+/*
+ * out := (I − t tᵀ) J / n, column by column, for J 27×m (row-major; out may be J): the
+ * first-order map of the normalisation t = u / n, n = ‖u‖, applied to ∂u (the covariances
+ * of the unit tensor, trifocal_covariance.c).
+ */
+static inline void poi_unit_jacobian27(const double t[27], double n, int m, const double *J,
+                                       double *out)
+{
+    int a, b;
+    for (b = 0; b < m; b++) {
+        double tj = 0.0;
+        for (a = 0; a < N27; a++)
+            tj += t[a] * J[m * a + b];
+        for (a = 0; a < N27; a++)
+            out[m * a + b] = (J[m * a + b] - t[a] * tj) / n;
+    }
+}
+
+/*
+ * The tail of the tensor covariances (trifocal_covariance.c): S (27×27) from its upper
+ * triangle, finite or PO_ENONFINITE, copied to cov_T; σ0 = √(Ω / (3 npts − 18)) when sigma0
+ * is not NULL, 3 npts − 18 the redundancy of the triplets.
+ */
+static inline po_status poi_trifocal_cov_finish(double S[729], size_t npts, double omega,
+                                                double cov_T[729], double *sigma0)
+{
+    int a, b;
+    for (a = 0; a < N27; a++)
+        for (b = a + 1; b < N27; b++)
+            S[N27 * b + a] = S[N27 * a + b];
+    if (!poi_finite(S, 729))
+        return PO_ENONFINITE;
+    memcpy(cov_T, S, sizeof(double) * 729);
+    if (sigma0)
+        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
+    return PO_OK;
+}
 
 #endif /* PORIENT_THREE_INTERNAL_H */

@@ -13,6 +13,7 @@
 #include "internal.h"
 #include "linalg.h"
 #include "porient/three_images.h"
+#include "three_internal.h"
 #include "uncertain.h"
 #define LA_N 4
 #include "small_tmpl.h"
@@ -496,13 +497,7 @@ static po_status ml_covariance(size_t npts, const double *const x[3],
     for (a = 0; a < 27; a++)
         T[a] /= nT;
     tensor_jacobian(P2, P3, JT);
-    for (b = 0; b < NC; b++) {
-        double tj = 0.0;
-        for (a = 0; a < 27; a++)
-            tj += T[a] * JT[NC * a + b];
-        for (a = 0; a < 27; a++)
-            JT[NC * a + b] = (JT[NC * a + b] - T[a] * tj) / nT; /* column b in place */
-    }
+    poi_unit_jacobian27(T, nT, NC, JT, JT);
     for (a = 0; a < 27; a++)
         for (b = a; b < 27; b++) {
             double s = 0.0;
@@ -513,14 +508,9 @@ static po_status ml_covariance(size_t npts, const double *const x[3],
                     sp += Scc[NC * p + q] * JT[NC * b + q];
                 s += JT[NC * a + p] * sp;
             }
-            out[27 * a + b] = out[27 * b + a] = s;
+            out[27 * a + b] = s;
         }
-    if (!poi_finite(out, 729))
-        return PO_ENONFINITE;
-    memcpy(cov_T, out, sizeof(double) * 729);
-    if (sigma0)
-        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
-    return PO_OK;
+    return poi_trifocal_cov_finish(out, npts, omega, cov_T, sigma0);
 }
 
 po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const double *x2,
@@ -750,13 +740,7 @@ static po_status linear_covariance(size_t npts, const double *const x[3],
     for (a = 0; a < 27; a++)
         Tu[a] /= nt;
     /* Jn = (I − T Tᵀ) U / ‖U t‖ · Np (the whole first-order map from Aᵀδr to δT) */
-    for (b = 0; b < 27; b++) {
-        double tu = 0.0;
-        for (a = 0; a < 27; a++)
-            tu += Tu[a] * U[27 * a + b];
-        for (a = 0; a < 27; a++)
-            V[27 * a + b] = (U[27 * a + b] - Tu[a] * tu) / nt;
-    }
+    poi_unit_jacobian27(Tu, nt, 27, U, V);
     poi_matmul(27, 27, 27, V, Np, Jn);
     /* cov_T = Jn B Jnᵀ */
     poi_matmul(27, 27, 27, Jn, B, N);
@@ -765,14 +749,9 @@ static po_status linear_covariance(size_t npts, const double *const x[3],
             double s = 0.0;
             for (k = 0; k < 27; k++)
                 s += N[27 * a + k] * Jn[27 * b + k];
-            out[27 * a + b] = out[27 * b + a] = s;
+            out[27 * a + b] = s;
         }
-    if (!poi_finite(out, 729))
-        return PO_ENONFINITE;
-    memcpy(cov_T, out, sizeof(double) * 729);
-    if (sigma0)
-        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
-    return PO_OK;
+    return poi_trifocal_cov_finish(out, npts, omega, cov_T, sigma0);
 }
 
 po_status po_trifocal_linear_covariance(size_t npts, const double *x1, const double *x2,
