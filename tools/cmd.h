@@ -101,6 +101,28 @@ size_t pt_keep_flagged(double *x, size_t n, const unsigned char *mask);
  * white space, control character or '#'); a usage error (2) saying which rule it breaks */
 int pt_check_name(const char *cmd, const char *s);
 
+/* ---- cmd_points.c: the 'x y X Y Z' point files of dlt and resect ---------------------- */
+
+typedef struct pt_xX {
+    pt_rows rows;
+    const char *src; /* the input's name, for messages */
+    double *x;       /* n×3 image points, w = 1 */
+    double *X;       /* n×4 object points, W = 1 */
+    double *res;     /* n reprojection errors */
+} pt_xX;
+
+int pt_read_xX(const char *cmd, const char *file, size_t min, const char *what, pt_xX *d);
+void pt_xX_free(pt_xX *d);
+int pt_camera_arg(const char *cmd, int argc, char **argv, int *i, char name[PO_NAME_MAX],
+                  size_t *width, size_t *height, int *err, int *rc);
+void pt_xX_camera(po_camera *cam, const char *name, size_t width, size_t height);
+size_t pt_reprojection_errors(const double P[12], size_t n, const double *x, const double *X,
+                              const unsigned char *mask, double *res, double *sum,
+                              double *emax);
+void pt_xX_json_head(const po_camera *cam, size_t n, double rms);
+int pt_xX_text(const char *cmd, const po_exchange_header *h, const po_camera *cam, size_t n,
+               const char *src, double rms, double emax, int ransac);
+
 /* ---- svg.c: the pictures of --svg FILE (dlt, fundamental) ------------------------------ */
 
 int pt_svg_dlt(const char *cmd, const char *path, const char *input, const double P[12],

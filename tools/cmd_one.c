@@ -13,30 +13,6 @@
 
 /* ---- dlt ------------------------------------------------------------------------------ */
 
-/* the reprojection errors of the points used (all, or those mask flags) into res; returns
- * their count, with the sum and the largest of their squares */
-static size_t reprojection_errors(const double P[12], size_t n, const double *x,
-                                  const double *X, const unsigned char *mask, double *res,
-                                  double *sum, double *emax)
-{
-    size_t k, used = 0;
-    for (k = 0; k < n; k++) {
-        const double *Xk = X + 4 * k;
-        double u = P[0] * Xk[0] + P[1] * Xk[1] + P[2] * Xk[2] + P[3];
-        double w = P[8] * Xk[0] + P[9] * Xk[1] + P[10] * Xk[2] + P[11];
-        double vv = P[4] * Xk[0] + P[5] * Xk[1] + P[6] * Xk[2] + P[7];
-        double e2 = (u / w - x[3 * k]) * (u / w - x[3 * k]) +
-                    (vv / w - x[3 * k + 1]) * (vv / w - x[3 * k + 1]);
-        if (mask && !mask[k])
-            continue;
-        res[used++] = sqrt(e2);
-        *sum += e2;
-        if (e2 > *emax)
-            *emax = e2;
-    }
-    return used;
-}
-
 /* an image name as the exchange format takes it (DE §3.1.2 files, docs/exchange-format.md):
  * 1 to PO_NAME_MAX − 1 bytes, no white space, control character or '#'; a usage error
  * (exit 2) that says which rule it breaks, never cut or changed silently */
@@ -56,14 +32,14 @@ int pt_check_name(const char *cmd, const char *s)
 
 int pt_cmd_dlt(int argc, char **argv)
 {
-    const char *cmd = "dlt", *file = NULL, *units = "unitless", *src, *svg = NULL;
+    const char *cmd = "dlt", *file = NULL, *units = "unitless", *svg = NULL;
     char *v[2], name[PO_NAME_MAX] = "";
     int i, err = 0, json = 0, derived = 1, rc;
-    size_t width = 0, height = 0, k, used = 0, widths[1] = {5};
+    size_t width = 0, height = 0, used = 0;
     po_exchange_header h;
     po_camera cam;
-    pt_rows rows;
-    double *x, *X, *res, sum = 0.0, emax = 0.0, rms, sigma = 1.0;
+    pt_xX d;
+    double sum = 0.0, emax = 0.0, rms, sigma = 1.0;
     po_status st;
     pt_estimate est;
     pt_uncertainty unc = {0};
@@ -76,13 +52,8 @@ int pt_cmd_dlt(int argc, char **argv)
         } else if (pt_sigma_arg(cmd, argc, argv, &i, &sigma, &rc)) {
             if (rc)
                 return rc;
-        } else if (pt_opt(argc, argv, &i, "--name", 1, v, &err)) {
-            if (!err && (rc = pt_check_name(cmd, v[0])))
-                return rc;
-            if (!err)
-                snprintf(name, sizeof name, "%s", v[0]);
-        } else if (pt_opt(argc, argv, &i, "--size", 2, v, &err)) {
-            if (!err && (rc = pt_parse_size(cmd, v, &width, &height)))
+        } else if (pt_camera_arg(cmd, argc, argv, &i, name, &width, &height, &err, &rc)) {
+            if (rc)
                 return rc;
         } else if (pt_opt(argc, argv, &i, "--origin", 1, v, &err)) {
             if (!err && (h.origin = pt_word(v[0], pt_origins)) < 0)
@@ -110,77 +81,53 @@ int pt_cmd_dlt(int argc, char **argv)
     strcpy(h.units, units);
     if (!name[0])
         pt_basename_noext(file && strcmp(file, "-") ? file : "camera", name, sizeof name);
-    if ((rc = pt_load_rows(cmd, file, widths, 1, 0, &rows, &src)))
+    if ((rc = pt_read_xX(cmd, file, 6, "the DLT", &d)))
         return rc;
-    if (rows.n < 6) {
-        fprintf(stderr, "porient %s: %s: %lu points, the DLT needs at least 6\n", cmd, src,
-                (unsigned long)rows.n);
-        pt_rows_free(&rows);
-        return EX_DATAERR;
-    }
-    x = malloc(rows.n * 3 * sizeof *x);
-    X = malloc(rows.n * 4 * sizeof *X);
-    res = malloc(rows.n * sizeof *res);
-    if (!x || !X || !res) {
-        free(x), free(X), free(res), pt_rows_free(&rows);
-        return EX_SOFTWARE;
-    }
-    for (k = 0; k < rows.n; k++) {
-        const double *r = rows.v + rows.stride * k;
-        x[3 * k] = r[0], x[3 * k + 1] = r[1], x[3 * k + 2] = 1.0;
-        X[4 * k] = r[2], X[4 * k + 1] = r[3], X[4 * k + 2] = r[4], X[4 * k + 3] = 1.0;
-    }
-    po_camera_init(&cam);
-    snprintf(cam.name, sizeof cam.name, "%s", name);
-    cam.width = width;
-    cam.height = height;
+    pt_xX_camera(&cam, name, width, height);
     if (est.ransac) {
-        const po_robust_options *o = pt_robust_begin(&est, rows.n);
-        st = o ? po_ransac_dlt(rows.n, x, X, o, cam.P, est.mask, &est.n_inliers) : PO_ENOMEM;
+        const po_robust_options *o = pt_robust_begin(&est, d.rows.n);
+        st = o ? po_ransac_dlt(d.rows.n, d.x, d.X, o, cam.P, est.mask, &est.n_inliers)
+               : PO_ENOMEM;
         if (o)
             pt_robust_end(&est, st);
     } else {
-        st = po_dlt(rows.n, x, X, cam.P);
+        st = po_dlt(d.rows.n, d.x, d.X, cam.P);
     }
     if (st == PO_OK && est.residuals) { /* every point's error, inlier or not */
         double s2 = 0.0, m2 = 0.0;
-        reprojection_errors(cam.P, rows.n, x, X, NULL, res, &s2, &m2);
-        rc = pt_write_residuals(&est, &rows, NULL, res, rows.n, "reprojection errors");
+        pt_reprojection_errors(cam.P, d.rows.n, d.x, d.X, NULL, d.res, &s2, &m2);
+        rc = pt_write_residuals(&est, &d.rows, NULL, d.res, d.rows.n, "reprojection errors");
         if (rc) {
-            free(x), free(X), free(res), pt_estimate_free(&est), pt_rows_free(&rows);
+            pt_xX_free(&d), pt_estimate_free(&est);
             return rc;
         }
     }
     if (st == PO_OK) {
-        used = reprojection_errors(cam.P, rows.n, x, X, est.ransac ? est.mask : NULL, res,
-                                   &sum, &emax);
+        used = pt_reprojection_errors(cam.P, d.rows.n, d.x, d.X, est.ransac ? est.mask : NULL,
+                                      d.res, &sum, &emax);
         cam.has_krx = derived && po_decompose_krx(cam.P, cam.K, cam.R, cam.X0) == PO_OK;
         /* cov P (into the file), σ0, the parameters' standard deviations */
-        pt_camera_uncertainty(rows.n, x, X, est.ransac ? est.mask : NULL, sigma, &cam, &unc);
+        pt_camera_uncertainty(d.rows.n, d.x, d.X, est.ransac ? est.mask : NULL, sigma, &cam,
+                              &unc);
     }
     if (st == PO_OK && svg) {
-        rc = pt_svg_dlt(cmd, svg, src, cam.P, rows.n, x, X, est.ransac ? est.mask : NULL,
-                        width, height, used ? sqrt(sum / (double)used) : 0.0);
+        rc = pt_svg_dlt(cmd, svg, d.src, cam.P, d.rows.n, d.x, d.X,
+                        est.ransac ? est.mask : NULL, width, height,
+                        used ? sqrt(sum / (double)used) : 0.0);
         if (rc) {
-            free(x), free(X), free(res), pt_estimate_free(&est), pt_rows_free(&rows);
+            pt_xX_free(&d), pt_estimate_free(&est);
             return rc;
         }
     }
-    free(x), free(X);
     if (st) {
-        fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, src, po_strerror(st));
-        free(res), pt_estimate_free(&est), pt_rows_free(&rows);
+        fprintf(stderr, "porient %s: %s: DLT failed: %s\n", cmd, d.src, po_strerror(st));
+        pt_xX_free(&d), pt_estimate_free(&est);
         return pt_exit_code(st);
     }
     rms = used ? sqrt(sum / (double)used) : 0.0;
-    pt_outlier_hint(&est, res, used, "reprojection errors");
-    free(res);
+    pt_outlier_hint(&est, d.res, used, "reprojection errors");
     if (json) {
-        char b0[PT_NUM_MAX];
-        printf("{\"name\": ");
-        pt_json_string(stdout, cam.name);
-        printf(", \"n\": %lu, \"rms\": %s, ", (unsigned long)rows.n, pt_num(rms, b0));
-        pt_json_array(stdout, "P", cam.P, 12);
+        pt_xX_json_head(&cam, d.rows.n, rms);
         if (cam.has_krx)
             pt_json_krx(cam.K, cam.R, cam.X0);
         pt_uncertainty_json(&unc, "camera");
@@ -188,17 +135,14 @@ int pt_cmd_dlt(int argc, char **argv)
         printf("}\n");
         rc = EX_OK;
     } else {
-        rc = pt_print_exchange(cmd, &h, 1, &cam, 0);
+        rc = pt_xX_text(cmd, &h, &cam, d.rows.n, d.src, rms, emax, est.ransac);
         if (rc == EX_OK) {
-            printf("# dlt: %lu points of %s, reprojection RMS %.3f px, max %.3f px%s\n",
-                   (unsigned long)rows.n, src, rms, sqrt(emax),
-                   est.ransac ? " (of the inliers)" : "");
             pt_camera_uncertainty_text(cmd, &unc);
             pt_robust_text(&est);
         }
     }
     pt_estimate_free(&est);
-    pt_rows_free(&rows);
+    pt_xX_free(&d);
     return rc;
 }
 

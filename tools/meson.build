@@ -1,7 +1,7 @@
 # one file per command group; cmd.h is what they share, porient_tool.h what porient.c gives
 porient_tool = executable('porient', 'porient.c', 'cmd_common.c', 'cameras.c',
   'cmd_robust.c', 'cmd_one.c', 'cmd_resect.c', 'cmd_convert.c', 'cmd_two.c', 'cmd_three.c',
-  'svg.c', 'cmd_uncertainty.c', 'cmd_homography.c',
+  'svg.c', 'cmd_uncertainty.c', 'cmd_homography.c', 'cmd_points.c',
   dependencies : [porient_dep, m_dep], install : true)
 
 # The benchmark: built, never run by `meson test` (speed is not a unit test).
