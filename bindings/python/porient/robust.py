@@ -320,15 +320,12 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         progress returned True.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    named = (("x1", a), ("x2", b))
-    n = _same_rows(*named)
-    F = np.empty(9)
-    info = _run(_c_ransac_f, "ransac_fundamental", n, (n, ptr(a), ptr(b)), F,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, degeneracy, quality, progress),
-                named, (7, "the 7-point solver"))
-    info.update(_robust_info("F", a, b, F, info["inliers"]))  # σ0, covariance
-    model = F.reshape(3, 3)
+    model, info = _builtin(_c_ransac_f, "ransac_fundamental", (("x1", a), ("x2", b)), (),
+                           (3, 3), (7, "the 7-point solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, degeneracy,
+                               quality, progress))
+    info.update(_robust_info("F", a, b, model, info["inliers"]))  # σ0, covariance
     info["residuals"] = fundamental_residuals(model, a, b)
     return model, info
 
@@ -346,6 +343,22 @@ def _same_rows(*named: tuple[str, NDArray[np.float64]]) -> int:
     """The common number of rows of the named point arrays (InvalidArgumentError, a
     ValueError, naming them and their counts if they differ)."""
     return same_rows(*named)
+
+
+def _builtin(cfun: Callable[..., int], what: str,
+             named: tuple[tuple[str, NDArray[np.float64]], ...],
+             extra: tuple[tuple[str, NDArray[np.float64]], ...], shape: tuple[int, ...],
+             need: tuple[int, str], kw: dict[str, Any]
+             ) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """One built-in robust estimate (po_ransac_fundamental, _essential, _dlt, _trifocal):
+    cfun(n, the named point arrays, the extra arrays (K1, K2), options, model, inliers,
+    n_inliers) run through _run; returns the model in shape and the info dict. The wrappers
+    differ only in this table row and in what they add to info."""
+    n = _same_rows(*named)
+    out = np.empty(int(np.prod(shape)))
+    args = (n,) + tuple(ptr(arr) for _, arr in named + extra)
+    info = _run(cfun, what, n, args, out, kw, named + extra, need)
+    return out.reshape(shape), info
 
 
 def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
@@ -419,14 +432,13 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
     named = (("x1", a), ("x2", b))
-    n = _same_rows(*named)
+    _same_rows(*named)  # before K1, K2: the message of a count mismatch comes first
     k1, k2 = mat(K1, 3, 3, "K1"), mat(K2, 3, 3, "K2")
-    E = np.empty(9)
-    info = _run(_c_ransac_e, "ransac_essential", n, (n, ptr(a), ptr(b), ptr(k1), ptr(k2)), E,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named + (("K1", k1), ("K2", k2)), (5, "the 5-point solver"))
-    model = E.reshape(3, 3)
+    model, info = _builtin(_c_ransac_e, "ransac_essential", named, (("K1", k1), ("K2", k2)),
+                           (3, 3), (5, "the 5-point solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
     info["residuals"] = essential_residuals(model, a, b, k1, k2)
     return model, info
 
@@ -497,15 +509,12 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
         progress returned True.
     """
     a, b = points2(x, "x"), points3(X, "X")
-    named = (("x", a), ("X", b))
-    n = _same_rows(*named)
-    P = np.empty(12)
-    info = _run(_c_ransac_p, "ransac_dlt", n, (n, ptr(a), ptr(b)), P,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named, (6, "the 6-point DLT"))
-    info.update(_robust_info("P", a, b, P, info["inliers"]))  # σ0, covariance
-    model = P.reshape(3, 4)
+    model, info = _builtin(_c_ransac_p, "ransac_dlt", (("x", a), ("X", b)), (), (3, 4),
+                           (6, "the 6-point DLT"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
+    info.update(_robust_info("P", a, b, model, info["inliers"]))  # σ0, covariance
     info["residuals"] = dlt_residuals(model, a, b)
     return model, info
 
@@ -576,14 +585,11 @@ def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: floa
         progress returned True.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    named = (("x1", a), ("x2", b), ("x3", c))
-    n = _same_rows(*named)
-    T = np.empty(27)
-    info = _run(_c_ransac_t, "ransac_trifocal", n, (n, ptr(a), ptr(b), ptr(c)), T,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named, (7, "the linear 7-triplet solver"))
-    model = T.reshape(3, 3, 3)
+    model, info = _builtin(_c_ransac_t, "ransac_trifocal", (("x1", a), ("x2", b), ("x3", c)),
+                           (), (3, 3, 3), (7, "the linear 7-triplet solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
     info["residuals"] = trifocal_residuals(model, a, b, c)
     return model, info
 
