@@ -15,6 +15,7 @@ from typing import Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._checks import one_point, same_count, square_cov
 from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
 
 __all__ = [
@@ -37,14 +38,10 @@ _lines_intersect = _test_fn("po_test_lines_intersect")
 _points_equal2 = _test_fn("po_test_points_equal2")
 
 
-def _cov(c: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] | None:
-    return None if c is None else matrix(c, (n, n), name)
-
-
 def _run(f: Any, a: ArrayLike, ca: ArrayLike | None, na: int, b: ArrayLike,
          cb: ArrayLike | None, nb: int, what: str) -> float:
     av, bv = vec(a, na, "first entity"), vec(b, nb, "second entity")
-    cav, cbv = _cov(ca, na, "first covariance"), _cov(cb, nb, "second covariance")
+    cav, cbv = square_cov(ca, na, "first covariance"), square_cov(cb, nb, "second covariance")
     out = ctypes.c_double()
     check(f(ptr(av), ptr(cav), ptr(bv), ptr(cbv), ctypes.byref(out)), what)
     return float(out.value)
@@ -227,13 +224,6 @@ _optimal_seg_vce = fn("po_trifocal_optimal_segments_vce", c_int, c_size, c_doubl
                       c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double), c_double_p)
 
 
-def _point3(x: ArrayLike, name: str) -> NDArray[np.float64]:
-    a = points2(x, name)
-    if a.shape[0] != 1:
-        raise ValueError(f"{name} must be one point")
-    return np.ascontiguousarray(a[0])
-
-
 def trifocal_transfer_covariance(T: ArrayLike, x1: ArrayLike, x2: ArrayLike,
                                  cov_T: ArrayLike | None = None,
                                  cov_x1: ArrayLike | None = None,
@@ -275,9 +265,9 @@ def trifocal_transfer_covariance(T: ArrayLike, x1: ArrayLike, x2: ArrayLike,
         NaN or Inf in an input.
     """
     t = matrix(T, (3, 3, 3), "T")
-    a, b = _point3(x1, "x1"), _point3(x2, "x2")
-    ct = _cov(cov_T, 27, "cov_T")
-    c1, c2 = _cov(cov_x1, 2, "cov_x1"), _cov(cov_x2, 2, "cov_x2")
+    (a,), (b,) = one_point(("x1", x1)), one_point(("x2", x2))
+    ct = square_cov(cov_T, 27, "cov_T")
+    c1, c2 = square_cov(cov_x1, 2, "cov_x1"), square_cov(cov_x2, 2, "cov_x2")
     x3, c3 = np.empty(2), np.empty(4)
     check(_transfer_cov(ptr(t), ptr(ct), ptr(a), ptr(c1), ptr(b), ptr(c2), ptr(x3), ptr(c3)),
           "trifocal_transfer_covariance")
@@ -337,9 +327,7 @@ def trifocal_optimal_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, P2:
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     q2, q3 = matrix(P2, (3, 4), "P2"), matrix(P3, (3, 4), "P3")
     cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
                                                  (cov3, "cov3"))]
@@ -391,9 +379,7 @@ def trifocal_linear_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, T: A
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     t = matrix(T, (3, 3, 3), "T")
     cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
                                                  (cov3, "cov3"))]
@@ -449,15 +435,11 @@ def trifocal_optimal_segments_vce(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     if len(segments) != 3:
         raise ValueError("segments must be (s1, s2, s3)")
     ss = [rows(q, 4, "segments") for q in segments]
-    m = ss[0].shape[0]
-    if any(q.shape[0] != m for q in ss):
-        raise ValueError("s1, s2, s3 must have the same number of segments")
+    m = same_count("segments", ("s1", ss[0]), ("s2", ss[1]), ("s3", ss[2]))
     T, P2, P3, rms, f = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double(), np.empty(2)
     check(_optimal_seg_vce(n, ptr(a), ptr(b), ptr(c), m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]),
                            ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms), ptr(f)),

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._checks import one_point, same_count, square_cov
 from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, mat, points2,
                    points3, ptr, vec)
 
@@ -62,17 +63,10 @@ def _cov2(cov: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] | Non
     return a.reshape(n, 4).copy()
 
 
-def _sq(C: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] | None:
-    """An n×n covariance as a flat contiguous copy, or None."""
-    return None if C is None else mat(C, n, n, name).reshape(-1)
-
-
 def _projection(f: Any, what: str, x: ArrayLike, X: ArrayLike, P: ArrayLike, sigma: float,
                 cov: ArrayLike | None) -> tuple[NDArray[np.float64], float]:
     a, b = points2(x, "x"), points3(X, "X")
-    if a.shape[0] != b.shape[0]:
-        raise InvalidArgumentError("x and X must have the same number of rows", 1)
-    n = a.shape[0]
+    n = same_count("rows", ("x", a), ("X", b))
     c = _cov2(cov, n, "cov")
     Pm = mat(P, 3, 4, "P")
     C = np.empty((12, 12))
@@ -178,7 +172,7 @@ def decompose_krx_covariance(P: ArrayLike, cov_P: ArrayLike) -> NDArray[np.float
         P has a singular left 3×3, or φ = ±π/2 (gimbal lock).
     """
     Pm = mat(P, 3, 4, "P")
-    C = _sq(cov_P, 12, "cov_P")
+    C = square_cov(cov_P, 12, "cov_P")
     out = np.empty((11, 11))
     check(_krxc(ptr(Pm), ptr(C), ptr(out)), "decompose_krx_covariance")
     return out
@@ -187,9 +181,7 @@ def decompose_krx_covariance(P: ArrayLike, cov_P: ArrayLike) -> NDArray[np.float
 def _pair(x1: ArrayLike, x2: ArrayLike, cov1: ArrayLike | None, cov2: ArrayLike | None
           ) -> tuple[int, NDArray[np.float64], NDArray[np.float64], Any, Any]:
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    if a.shape[0] != b.shape[0]:
-        raise InvalidArgumentError("x1 and x2 must have the same number of rows", 1)
-    n = a.shape[0]
+    n = same_count("rows", ("x1", a), ("x2", b))
     return n, a, b, _cov2(cov1, n, "cov1"), _cov2(cov2, n, "cov2")
 
 
@@ -343,17 +335,15 @@ def epipolar_line_covariance(F: ArrayLike, x1: ArrayLike, cov_F: ArrayLike | Non
         NaN or Inf.
     """
     Fm = mat(F, 3, 3, "F")
-    x = points2(x1, "x1").reshape(-1)
-    if x.size != 3:
-        raise InvalidArgumentError("x1 must be one point", 1)
+    (x,) = one_point(("x1", x1))
     cx = None
     if cov_x1 is not None:
         c = np.asarray(cov_x1, dtype=np.float64)
         if c.shape == (2, 2):
             c = np.pad(c, ((0, 1), (0, 1)))
-        cx = _sq(c, 3, "cov_x1")
+        cx = square_cov(c, 3, "cov_x1")
     l2, C = np.empty(3), np.empty((3, 3))
-    check(_elc(ptr(Fm), ptr(_sq(cov_F, 9, "cov_F")), ptr(x), ptr(cx), ptr(l2), ptr(C)),
+    check(_elc(ptr(Fm), ptr(square_cov(cov_F, 9, "cov_F")), ptr(x), ptr(cx), ptr(l2), ptr(C)),
           "epipolar_line_covariance")
     return l2, C
 
@@ -391,12 +381,10 @@ def test_epipolar(F: ArrayLike, x1: ArrayLike, x2: ArrayLike, cov_F: ArrayLike |
         A point at infinity, or σd = 0.
     """
     Fm = mat(F, 3, 3, "F")
-    a, b = points2(x1, "x1").reshape(-1), points2(x2, "x2").reshape(-1)
-    if a.size != 3 or b.size != 3:
-        raise InvalidArgumentError("x1 and x2 must be one point each", 1)
+    a, b = one_point(("x1", x1), ("x2", x2))
     c1, c2 = _cov2(cov_x1, 1, "cov_x1"), _cov2(cov_x2, 1, "cov_x2")
     t = np.empty(1)
-    check(_tep(ptr(Fm), ptr(_sq(cov_F, 9, "cov_F")), ptr(a), ptr(b), ptr(c1), ptr(c2),
+    check(_tep(ptr(Fm), ptr(square_cov(cov_F, 9, "cov_F")), ptr(a), ptr(b), ptr(c1), ptr(c2),
                float(sigma), ptr(t)), "test_epipolar")
     return float(t[0])
 
@@ -436,9 +424,7 @@ def triangulate_covariance(P1: ArrayLike, P2: ArrayLike, x1: ArrayLike, x2: Arra
         The rays do not fix the point (on the base line), or a point at infinity.
     """
     p1, p2 = mat(P1, 3, 4, "P1"), mat(P2, 3, 4, "P2")
-    a, b = points2(x1, "x1").reshape(-1), points2(x2, "x2").reshape(-1)
-    if a.size != 3 or b.size != 3:
-        raise InvalidArgumentError("x1 and x2 must be one point each", 1)
+    a, b = one_point(("x1", x1), ("x2", x2))
     c1, c2 = _cov2(cov_x1, 1, "cov_x1"), _cov2(cov_x2, 1, "cov_x2")
     X, C = np.empty(3), np.empty((3, 3))
     check(_trc(ptr(p1), ptr(p2), ptr(a), ptr(b), ptr(c1), ptr(c2), float(sigma), ptr(X),
