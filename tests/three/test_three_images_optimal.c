@@ -129,6 +129,23 @@ static double dot_n(const double *a, const double *b, int n)
         s += a[i] * b[i];
     return s;
 }
+
+/* What an ML tensor Te with its cameras P2, P3 and RMS must be on exact data c of the true
+ * tensor T, from points (optimal_exact) or points and segments (optimal_segments_exact):
+ * T to 1e-9 up to scale, RMS 0, P2 and P3 reproduce Te as a positive multiple, and the
+ * algebraic tensor of c has Te's sign */
+static void assert_exact_ml(const corr *c, const double T[27], const double Te[27],
+                            const double P2[12], const double P3[12], double rms)
+{
+    double Tp[27], Ta[27];
+    assert_up_to_scale(Te, T, 27, 1e-9);
+    assert_true(rms >= 0.0 && rms < 1e-9);
+    assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
+    assert_up_to_scale(Tp, Te, 27, 1e-12);
+    assert_true(dot_n(Tp, Te, 27) > 0.0); /* a positive multiple */
+    assert_int_equal(estimate(c, 1, Ta), PO_OK);
+    assert_true(dot_n(Ta, Te, 27) > 0.0); /* the algebraic tensor's sign */
+}
 #endif
 
 static po_status optimal(const corr *c, double T[27], double P2[12], double P3[12],
@@ -166,18 +183,12 @@ static void optimal_exact(void **state)
     for (col = 0; col < 2; col++)
         for (c = 0; c < 4; c++) {
             scene s;
-            double T[27], Te[27], Tp[27], Ta[27], P2[12], P3[12], rms = -1.0;
+            double T[27], Te[27], Tp[27], P2[12], P3[12], rms = -1.0;
             make_scene(&r, col, &s);
             true_tensor(&s, T);
             make_corr(&r, &s, ns[c], 0, 0.0, &g_corr);
             assert_int_equal(optimal(&g_corr, Te, P2, P3, &rms), PO_OK);
-            assert_up_to_scale(Te, T, 27, 1e-9);
-            assert_true(rms >= 0.0 && rms < 1e-9);
-            assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
-            assert_up_to_scale(Tp, Te, 27, 1e-12);
-            assert_true(dot_n(Tp, Te, 27) > 0.0); /* a positive multiple */
-            assert_int_equal(estimate(&g_corr, 1, Ta), PO_OK);
-            assert_true(dot_n(Ta, Te, 27) > 0.0); /* the algebraic tensor's sign */
+            assert_exact_ml(&g_corr, T, Te, P2, P3, rms);
             assert_near(sqrt(dot4(P2, P2) + dot4(P2 + 4, P2 + 4) + dot4(P2 + 8, P2 + 8)), 1.0,
                         1e-12);
             /* optional outputs */
@@ -605,13 +616,7 @@ static void optimal_segments_exact(void **state)
             (void)Tp;
 #else
             assert_int_equal(optimal_seg(&g_seg, Te, P2, P3, &rms), PO_OK);
-            assert_up_to_scale(Te, T, 27, 1e-9);
-            assert_true(rms >= 0.0 && rms < 1e-9);
-            assert_int_equal(po_trifocal_from_projections(I34, P2, P3, Tp), PO_OK);
-            assert_up_to_scale(Tp, Te, 27, 1e-12);
-            assert_true(dot_n(Tp, Te, 27) > 0.0);
-            assert_int_equal(estimate(&g_seg.c, 1, Tp), PO_OK);
-            assert_true(dot_n(Tp, Te, 27) > 0.0); /* the sign of the algebraic tensor */
+            assert_exact_ml(&g_seg.c, T, Te, P2, P3, rms);
             if (cases[c][1] == 0) {
                 assert_int_equal(optimal(&g_seg.c, Tp, NULL, NULL, NULL), PO_OK);
                 assert_vec_near(Tp, Te, 27, 0.0);
