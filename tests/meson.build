@@ -71,7 +71,8 @@ public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
   'fundamental_7pt' : two_fixtures, 'focal' : two_fixtures, 'essential' : relative_fixtures,
   'essential_5pt' : relative_fixtures, 'relative' : relative_fixtures}
 three_fixtures = files('three/three_fixtures.c')
-foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal']
+foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal',
+    'segments_vce']
   public_extra += {t : three_fixtures}
 endforeach
 models_fixtures = files('models/models_fixtures.c')
