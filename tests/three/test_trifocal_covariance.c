@@ -348,6 +348,51 @@ static void optimal_monte_carlo(void **state)
     assert_true(fabs(good.sigma0_sq - 1.0) <= 0.03);
 }
 
+/* a tensor estimate from n point triplets (po_trifocal_optimal, po_trifocal_linear) */
+typedef po_status (*tensor_estimate)(size_t n, const double *x1, const double *x2,
+                                     const double *x3, double T[27]);
+
+static po_status optimal_tensor(size_t n, const double *x1, const double *x2, const double *x3,
+                                double T[27])
+{
+    return po_trifocal_optimal(n, x1, x2, x3, T, NULL, NULL, NULL);
+}
+
+static po_status linear_tensor(size_t n, const double *x1, const double *x2, const double *x3,
+                               double T[27])
+{
+    return po_trifocal_linear(n, x1, x2, x3, 0, NULL, NULL, NULL, T);
+}
+
+/* Cn = σ² J Jᵀ, J the numerical Jacobian of est over the 6n coordinates of x (central
+ * differences, step 1e-4 px; each perturbed tensor unit and aligned with T), the
+ * propagation the covariance functions must match; J (27 × 6n) and S (6n × 6n) are the
+ * caller's scratch, x is restored */
+static void numerical_covariance(tensor_estimate est, int n, double *const x[3],
+                                 const double T[27], double *J, double *S, double Cn[729])
+{
+    int k, i, c, m;
+    for (m = 0; m < 6 * n; m++) {
+        double Tp[27], Tm[27], h = 1e-4;
+        k = m / (2 * n);
+        i = (m % (2 * n)) / 2;
+        c = m % 2;
+        x[k][3 * i + c] += h;
+        assert_int_equal(est((size_t)n, x[0], x[1], x[2], Tp), PO_OK);
+        x[k][3 * i + c] -= 2 * h;
+        assert_int_equal(est((size_t)n, x[0], x[1], x[2], Tm), PO_OK);
+        x[k][3 * i + c] += h;
+        unit_aligned(Tp, T);
+        unit_aligned(Tm, T);
+        for (c = 0; c < 27; c++)
+            J[6 * n * c + m] = (Tp[c] - Tm[c]) / (2 * h);
+    }
+    memset(S, 0, sizeof(double) * (size_t)(36 * n * n));
+    for (m = 0; m < 6 * n; m++)
+        S[(6 * n + 1) * m] = SIG * SIG;
+    propagate(27, 6 * n, J, S, Cn);
+}
+
 /* exact data: the covariance equals σ² J Jᵀ with J the numerical Jacobian of
  * po_trifocal_optimal over its 6n observations (the first-order covariance of the ML
  * estimate is that propagation); also rank 18 */
@@ -361,7 +406,7 @@ static void optimal_matches_numerical(void **state)
     scene s;
     double X[4 * n], x[3][3 * n], T[27], P2[12], P3[12], CT[729], J[27 * 6 * n], Cn[729];
     double sv[27], Vt[27 * 27], s0, S[6 * n * 6 * n], Jc[729], Cc[729], Cnc[729];
-    int k, i, c, m;
+    int k, i;
     (void)state;
     tu_seed(&r, 1434);
     make_scene(&r, 2.0, &s);
@@ -382,25 +427,10 @@ static void optimal_matches_numerical(void **state)
     print_message("conditioned cov_T: σ1 %.3e σ18 %.3e σ19 %.3e\n", sv[0], sv[17], sv[18]);
     assert_true(sv[17] > 1e-6 * sv[0]);
     assert_true(sv[18] < 1e-8 * sv[0]); /* the rounding of the pixel-scale computation */
-    for (m = 0; m < 6 * n; m++) {
-        double Tp[27], Tm[27], h = 1e-4;
-        k = m / (2 * n);
-        i = (m % (2 * n)) / 2;
-        c = m % 2;
-        x[k][3 * i + c] += h;
-        assert_int_equal(po_trifocal_optimal(n, x[0], x[1], x[2], Tp, NULL, NULL, NULL), PO_OK);
-        x[k][3 * i + c] -= 2 * h;
-        assert_int_equal(po_trifocal_optimal(n, x[0], x[1], x[2], Tm, NULL, NULL, NULL), PO_OK);
-        x[k][3 * i + c] += h;
-        unit_aligned(Tp, T);
-        unit_aligned(Tm, T);
-        for (c = 0; c < 27; c++)
-            J[6 * n * c + m] = (Tp[c] - Tm[c]) / (2 * h);
+    {
+        double *const xs[3] = {x[0], x[1], x[2]};
+        numerical_covariance(optimal_tensor, n, xs, T, J, S, Cn);
     }
-    memset(S, 0, sizeof S);
-    for (m = 0; m < 6 * n; m++)
-        S[(6 * n + 1) * m] = SIG * SIG;
-    propagate(27, 6 * n, J, S, Cn);
     propagate(27, 27, Jc, Cn, Cnc);
     {
         double err = 0.0, ref = max_abs(Cnc, 729);
@@ -427,7 +457,7 @@ static void linear_matches_numerical(void **state)
     double X[4 * n], x[3][3 * n], T[27], CT[729], J[27 * 6 * n], Cn[729], S[6 * n * 6 * n];
     double Jc[729], Cc[729], Cnc[729], sv[27], Vt[729], s0, err = 0.0, ref;
     const double *xc[3];
-    int k, i, c, m;
+    int k, i;
     (void)state;
     tu_seed(&r, 1441);
     make_scene(&r, 2.0, &s);
@@ -446,25 +476,10 @@ static void linear_matches_numerical(void **state)
     assert_int_equal(po_trifocal_linear_covariance(n, x[0], x[1], x[2], NULL, NULL, NULL, SIG,
                                                    T, CT, &s0), PO_OK);
     assert_true(s0 < 1e-6);
-    for (m = 0; m < 6 * n; m++) {
-        double Tp[27], Tm[27], h = 1e-4;
-        k = m / (2 * n);
-        i = (m % (2 * n)) / 2;
-        c = m % 2;
-        x[k][3 * i + c] += h;
-        assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tp), PO_OK);
-        x[k][3 * i + c] -= 2 * h;
-        assert_int_equal(po_trifocal_linear(n, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tm), PO_OK);
-        x[k][3 * i + c] += h;
-        unit_aligned(Tp, T);
-        unit_aligned(Tm, T);
-        for (c = 0; c < 27; c++)
-            J[6 * n * c + m] = (Tp[c] - Tm[c]) / (2 * h);
+    {
+        double *const xs[3] = {x[0], x[1], x[2]};
+        numerical_covariance(linear_tensor, n, xs, T, J, S, Cn);
     }
-    memset(S, 0, sizeof S);
-    for (m = 0; m < 6 * n; m++)
-        S[(6 * n + 1) * m] = SIG * SIG;
-    propagate(27, 6 * n, J, S, Cn);
     xc[0] = x[0]; xc[1] = x[1]; xc[2] = x[2];
     conditioning_jacobian(n, xc, T, Jc);
     propagate(27, 27, Jc, CT, Cc);
