@@ -17,6 +17,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._doc import fill
 from ._lib import (InvalidArgumentError, NonFiniteError, TooFewError, c_double_p, c_size,
                    check, field_ptr, fn, mat, nonfinite_detail, points2, points3, ptr,
                    same_rows, too_few)
@@ -218,10 +219,44 @@ def _kw(threshold: float, seed: int, confidence: float, max_iterations: int, sco
                 progress=progress)
 
 
+# the options of the four built-in estimators ransac_fundamental, _essential, _dlt and
+# _trifocal, the same words in each docstring (_doc.fill); the sampling ones also ransac's
+_SAMPLING_OPTIONS = """
+seed : int, optional
+    Seed of the sampling: the same seed gives bit-identical results.
+confidence : float, optional
+    Requested probability of having drawn an all-inlier sample, in (0, 1).
+max_iterations : int, optional
+    Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
+scoring : int, optional
+    SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
+"""
+_FINAL_OPTIONS = """
+local_optimization : bool, optional
+    LO-RANSAC on each new best model.
+mestimator : int, optional
+    MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
+    on the inliers only).
+mestimator_scale : float, optional
+    The M-estimator's constant c, pixels; 0: 3·threshold.
+"""
+_MATCH_OPTIONS = """
+quality : array_like, shape (n,), optional
+    Match qualities, larger is better: PROSAC draws from the best matches first. None:
+    uniform sampling.
+progress : callable, optional
+    progress(iteration, bound, inliers), called once per sample with the samples drawn,
+    the current bound on them and the best inlier count; returning True cancels the run.
+"""
+_builtin_doc = fill(sampling_options=_SAMPLING_OPTIONS, final_options=_FINAL_OPTIONS,
+                    match_options=_MATCH_OPTIONS)
+
+
 _c_ransac_f = fn("po_ransac_fundamental", ctypes.c_int, c_size, c_double_p, c_double_p,
                  ctypes.POINTER(_Options), c_double_p, ctypes.c_char_p, _c_size_p)
 
 
+@_builtin_doc
 def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, seed: int = 0,
                        confidence: float = 0.999, max_iterations: int = 0,
                        scoring: int = SCORE_MSAC, local_optimization: bool = True,
@@ -239,29 +274,11 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         row i of x1 corresponds to row i of x2.
     threshold : float, optional
         Inlier threshold on the Sampson distance, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
+    {sampling_options}
+    {final_options}
     degeneracy : bool, optional
         DEGENSAC's plane-and-parallax and the checks for repeated points.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {match_options}
 
     Returns
     -------
@@ -361,6 +378,7 @@ def _builtin(cfun: Callable[..., int], what: str,
     return out.reshape(shape), info
 
 
+@_builtin_doc
 def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
                      threshold: float = 1.0, seed: int = 0, confidence: float = 0.999,
                      max_iterations: int = 0, scoring: int = SCORE_MSAC,
@@ -382,27 +400,9 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
         Calibration matrices of images 1 and 2.
     threshold : float, optional
         Inlier threshold on the Sampson distance under F = K1⁻ᵀ E K2⁻¹, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -443,6 +443,7 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
     return model, info
 
 
+@_builtin_doc
 def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0,
                confidence: float = 0.999, max_iterations: int = 0, scoring: int = SCORE_MSAC,
                local_optimization: bool = True, mestimator: int = MEST_TUKEY,
@@ -462,27 +463,9 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
         Object points, Euclidean or homogeneous; row i of X corresponds to row i of x.
     threshold : float, optional
         Inlier threshold on the reprojection error ‖x − P X‖, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -519,6 +502,7 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
     return model, info
 
 
+@_builtin_doc
 def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: float = 1.0,
                     seed: int = 0, confidence: float = 0.999, max_iterations: int = 0,
                     scoring: int = SCORE_MSAC, local_optimization: bool = True,
@@ -538,27 +522,9 @@ def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: floa
         row i of each corresponds.
     threshold : float, optional
         Inlier threshold on the point transfer error into image 3, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -886,6 +852,7 @@ class _PyModel:
         self.model = m
 
 
+@fill(sampling_options=_SAMPLING_OPTIONS)
 def ransac(n: int, sample_size: int, model_dim: int,
            minimal: Callable[[NDArray[np.uintp]], Iterable[ArrayLike]],
            residual: Callable[[NDArray[np.float64], int], float],
@@ -939,14 +906,7 @@ def ransac(n: int, sample_size: int, model_dim: int,
         The fewest observations refit accepts (≥ sample_size); 0: sample_size.
     threshold : float, optional
         Inlier threshold: residual ≤ threshold² is an inlier; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
+    {sampling_options}
     local_optimization : bool, optional
         LO-RANSAC on each new best model (needs refit).
     mestimator : int, optional
