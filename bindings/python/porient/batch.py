@@ -42,6 +42,7 @@ except ImportError as e:  # pragma: no cover — the optional dependency is miss
                       "(or dask and distributed)") from e
 
 from . import relative, robust
+from ._doc import fill
 
 __all__ = ["fundamental", "essential", "relative_orientation", "dlt", "trifocal", "map_items",
            "default_chunk"]
@@ -189,6 +190,21 @@ def fundamental(pairs: Sequence[tuple[ArrayLike, ArrayLike]], client: Client | N
     return map_items(robust.ransac_fundamental, pairs, client, chunk, **ransac_options)
 
 
+# the parameters of the two batches of calibrated pairs, essential and relative_orientation
+# (the same words in both docstrings, _doc.fill)
+_CALIBRATED_PAIRS = """
+items : sequence of (x1, x2, K1, K2)
+    Pixel correspondences and the two calibration matrices of each pair.
+client : distributed.Client, optional
+    The cluster; None: a LocalCluster for this call.
+chunk : int, optional
+    Pairs per task; None: `default_chunk`.
+**ransac_options : keyword arguments
+    The keyword options of porient.ransac_essential, the same for every pair.
+"""
+
+
+@fill(calibrated_pairs=_CALIBRATED_PAIRS)
 def essential(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike]],
               client: Client | None = None, *, chunk: int | None = None,
               **ransac_options: Any) -> list[Result[Model]]:
@@ -196,14 +212,7 @@ def essential(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike]]
 
     Parameters
     ----------
-    items : sequence of (x1, x2, K1, K2)
-        Pixel correspondences and the two calibration matrices of each pair.
-    client : distributed.Client, optional
-        The cluster; None: a LocalCluster for this call.
-    chunk : int, optional
-        Pairs per task; None: `default_chunk`.
-    **ransac_options : keyword arguments
-        The keyword options of porient.ransac_essential, the same for every pair.
+    {calibrated_pairs}
 
     Returns
     -------
@@ -230,6 +239,7 @@ def _reduced(x: ArrayLike, K: ArrayLike) -> NDArray[np.float64]:
     return np.linalg.solve(matrix(K, (3, 3), "K").reshape(3, 3), points2(x, "x").T).T
 
 
+@fill(calibrated_pairs=_CALIBRATED_PAIRS)
 def relative_orientation(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike]],
                          client: Client | None = None, *, chunk: int | None = None,
                          **ransac_options: Any) -> list[Result[tuple[Any, ...]]]:
@@ -238,14 +248,7 @@ def relative_orientation(items: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike, 
 
     Parameters
     ----------
-    items : sequence of (x1, x2, K1, K2)
-        Pixel correspondences and the two calibration matrices of each pair.
-    client : distributed.Client, optional
-        The cluster; None: a LocalCluster for this call.
-    chunk : int, optional
-        Pairs per task; None: `default_chunk`.
-    **ransac_options : keyword arguments
-        The keyword options of porient.ransac_essential, the same for every pair.
+    {calibrated_pairs}
 
     Returns
     -------
