@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import one_point, same_count, square_cov
+from ._doc import fill
 from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
 
 __all__ = [
@@ -47,6 +48,20 @@ def _run(f: Any, a: ArrayLike, ca: ArrayLike | None, na: int, b: ArrayLike,
     return float(out.value)
 
 
+# what each test of a relation raises (the same words in the five docstrings, _doc.fill)
+_TEST_RAISES = """
+porient.InvalidArgumentError
+    A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
+    covariances leave the constraint without variance (e.g. both entities certain).
+porient.NonFiniteError
+    NaN or Inf in an entity or a covariance.
+porient.DegenerateError
+    An entity is zero (or, for lines, the relation has no first-order test).
+"""
+_test_doc = fill(test_raises=_TEST_RAISES)
+
+
+@_test_doc
 def test_point_line2(x: ArrayLike, cov_x: ArrayLike | None, l: ArrayLike,
                      cov_l: ArrayLike | None) -> float:
     """Test statistic of a 2D point x on a line l: d = xᵀl, T = d²/σd², χ² with 1 dof.
@@ -69,17 +84,12 @@ def test_point_line2(x: ArrayLike, cov_x: ArrayLike | None, l: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_line2, x, cov_x, 3, l, cov_l, 3, "test_point_line2")
 
 
+@_test_doc
 def test_point_plane(X: ArrayLike, cov_X: ArrayLike | None, A: ArrayLike,
                      cov_A: ArrayLike | None) -> float:
     """Test statistic of a 3D point X on a plane A: d = XᵀA, χ² with 1 dof.
@@ -102,17 +112,12 @@ def test_point_plane(X: ArrayLike, cov_X: ArrayLike | None, A: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_plane, X, cov_X, 4, A, cov_A, 4, "test_point_plane")
 
 
+@_test_doc
 def test_point_line3(X: ArrayLike, cov_X: ArrayLike | None, L: ArrayLike,
                      cov_L: ArrayLike | None) -> float:
     """Test statistic of a 3D point X on a Plücker line L, χ² with 2 dof.
@@ -139,17 +144,12 @@ def test_point_line3(X: ArrayLike, cov_X: ArrayLike | None, L: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_line3, X, cov_X, 4, L, cov_L, 6, "test_point_line3")
 
 
+@_test_doc
 def test_lines_intersect(L: ArrayLike, cov_L: ArrayLike | None, M: ArrayLike,
                          cov_M: ArrayLike | None) -> float:
     """Test statistic of two Plücker lines intersecting: d = Lᵀ M̄, χ² with 1 dof.
@@ -168,17 +168,12 @@ def test_lines_intersect(L: ArrayLike, cov_L: ArrayLike | None, M: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_lines_intersect, L, cov_L, 6, M, cov_M, 6, "test_lines_intersect")
 
 
+@_test_doc
 def test_points_equal2(x: ArrayLike, cov_x: ArrayLike | None, y: ArrayLike,
                        cov_y: ArrayLike | None) -> float:
     """Test statistic of two 2D points being identical: d = x × y reduced, χ² with 2 dof.
@@ -198,13 +193,7 @@ def test_points_equal2(x: ArrayLike, cov_x: ArrayLike | None, y: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_points_equal2, x, cov_x, 3, y, cov_y, 3, "test_points_equal2")
 
