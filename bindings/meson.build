@@ -38,6 +38,7 @@ porient_py_sources = files('python/porient/__init__.py', 'python/porient/_lib.py
   'python/porient/colmap.py', 'python/porient/uncertainty.py', 'python/porient/residuals.py',
   'python/porient/batch.py', 'python/porient/uncertain3.py',
   'python/porient/homography.py',
+  'python/porient/_checks.py', 'python/porient/_doc.py', # shared checks, docstring pieces
   # PEP 561: the package ships its type hints (a wheel and `meson install` alike)
   'python/porient/py.typed')
 porient_py = import('python').find_installation(required : get_option('python_package'))
