@@ -75,7 +75,7 @@ public_extra = {'epipolar' : two_fixtures, 'two_images' : two_fixtures,
   'essential_5pt' : relative_fixtures, 'relative' : relative_fixtures}
 three_fixtures = files('three/three_fixtures.c')
 foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_images_optimal',
-    'linear_vce']
+    'linear_vce', 'segments_vce']
   public_extra += {t : three_fixtures}
 endforeach
 models_fixtures = files('models/models_fixtures.c')

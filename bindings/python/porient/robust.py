@@ -17,6 +17,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._doc import fill
 from ._lib import (InvalidArgumentError, NonFiniteError, TooFewError, c_double_p, c_size,
                    check, field_ptr, fn, mat, nonfinite_detail, points2, points3, ptr,
                    same_rows, too_few)
@@ -218,10 +219,44 @@ def _kw(threshold: float, seed: int, confidence: float, max_iterations: int, sco
                 progress=progress)
 
 
+# the options of the four built-in estimators ransac_fundamental, _essential, _dlt and
+# _trifocal, the same words in each docstring (_doc.fill); the sampling ones also ransac's
+_SAMPLING_OPTIONS = """
+seed : int, optional
+    Seed of the sampling: the same seed gives bit-identical results.
+confidence : float, optional
+    Requested probability of having drawn an all-inlier sample, in (0, 1).
+max_iterations : int, optional
+    Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
+scoring : int, optional
+    SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
+"""
+_FINAL_OPTIONS = """
+local_optimization : bool, optional
+    LO-RANSAC on each new best model.
+mestimator : int, optional
+    MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
+    on the inliers only).
+mestimator_scale : float, optional
+    The M-estimator's constant c, pixels; 0: 3·threshold.
+"""
+_MATCH_OPTIONS = """
+quality : array_like, shape (n,), optional
+    Match qualities, larger is better: PROSAC draws from the best matches first. None:
+    uniform sampling.
+progress : callable, optional
+    progress(iteration, bound, inliers), called once per sample with the samples drawn,
+    the current bound on them and the best inlier count; returning True cancels the run.
+"""
+_builtin_doc = fill(sampling_options=_SAMPLING_OPTIONS, final_options=_FINAL_OPTIONS,
+                    match_options=_MATCH_OPTIONS)
+
+
 _c_ransac_f = fn("po_ransac_fundamental", ctypes.c_int, c_size, c_double_p, c_double_p,
                  ctypes.POINTER(_Options), c_double_p, ctypes.c_char_p, _c_size_p)
 
 
+@_builtin_doc
 def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, seed: int = 0,
                        confidence: float = 0.999, max_iterations: int = 0,
                        scoring: int = SCORE_MSAC, local_optimization: bool = True,
@@ -239,29 +274,11 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         row i of x1 corresponds to row i of x2.
     threshold : float, optional
         Inlier threshold on the Sampson distance, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
+    {sampling_options}
+    {final_options}
     degeneracy : bool, optional
         DEGENSAC's plane-and-parallax and the checks for repeated points.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {match_options}
 
     Returns
     -------
@@ -320,15 +337,12 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         progress returned True.
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
-    named = (("x1", a), ("x2", b))
-    n = _same_rows(*named)
-    F = np.empty(9)
-    info = _run(_c_ransac_f, "ransac_fundamental", n, (n, ptr(a), ptr(b)), F,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, degeneracy, quality, progress),
-                named, (7, "the 7-point solver"))
-    info.update(_robust_info("F", a, b, F, info["inliers"]))  # σ0, covariance
-    model = F.reshape(3, 3)
+    model, info = _builtin(_c_ransac_f, "ransac_fundamental", (("x1", a), ("x2", b)), (),
+                           (3, 3), (7, "the 7-point solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, degeneracy,
+                               quality, progress))
+    info.update(_robust_info("F", a, b, model, info["inliers"]))  # σ0, covariance
     info["residuals"] = fundamental_residuals(model, a, b)
     return model, info
 
@@ -348,6 +362,23 @@ def _same_rows(*named: tuple[str, NDArray[np.float64]]) -> int:
     return same_rows(*named)
 
 
+def _builtin(cfun: Callable[..., int], what: str,
+             named: tuple[tuple[str, NDArray[np.float64]], ...],
+             extra: tuple[tuple[str, NDArray[np.float64]], ...], shape: tuple[int, ...],
+             need: tuple[int, str], kw: dict[str, Any]
+             ) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """One built-in robust estimate (po_ransac_fundamental, _essential, _dlt, _trifocal):
+    cfun(n, the named point arrays, the extra arrays (K1, K2), options, model, inliers,
+    n_inliers) run through _run; returns the model in shape and the info dict. The wrappers
+    differ only in this table row and in what they add to info."""
+    n = _same_rows(*named)
+    out = np.empty(int(np.prod(shape)))
+    args = (n,) + tuple(ptr(arr) for _, arr in named + extra)
+    info = _run(cfun, what, n, args, out, kw, named + extra, need)
+    return out.reshape(shape), info
+
+
+@_builtin_doc
 def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
                      threshold: float = 1.0, seed: int = 0, confidence: float = 0.999,
                      max_iterations: int = 0, scoring: int = SCORE_MSAC,
@@ -369,27 +400,9 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
         Calibration matrices of images 1 and 2.
     threshold : float, optional
         Inlier threshold on the Sampson distance under F = K1⁻ᵀ E K2⁻¹, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -419,18 +432,18 @@ def ransac_essential(x1: ArrayLike, x2: ArrayLike, K1: ArrayLike, K2: ArrayLike,
     """
     a, b = points2(x1, "x1"), points2(x2, "x2")
     named = (("x1", a), ("x2", b))
-    n = _same_rows(*named)
+    _same_rows(*named)  # before K1, K2: the message of a count mismatch comes first
     k1, k2 = mat(K1, 3, 3, "K1"), mat(K2, 3, 3, "K2")
-    E = np.empty(9)
-    info = _run(_c_ransac_e, "ransac_essential", n, (n, ptr(a), ptr(b), ptr(k1), ptr(k2)), E,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named + (("K1", k1), ("K2", k2)), (5, "the 5-point solver"))
-    model = E.reshape(3, 3)
+    model, info = _builtin(_c_ransac_e, "ransac_essential", named, (("K1", k1), ("K2", k2)),
+                           (3, 3), (5, "the 5-point solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
     info["residuals"] = essential_residuals(model, a, b, k1, k2)
     return model, info
 
 
+@_builtin_doc
 def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0,
                confidence: float = 0.999, max_iterations: int = 0, scoring: int = SCORE_MSAC,
                local_optimization: bool = True, mestimator: int = MEST_TUKEY,
@@ -450,27 +463,9 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
         Object points, Euclidean or homogeneous; row i of X corresponds to row i of x.
     threshold : float, optional
         Inlier threshold on the reprojection error ‖x − P X‖, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -497,19 +492,17 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
         progress returned True.
     """
     a, b = points2(x, "x"), points3(X, "X")
-    named = (("x", a), ("X", b))
-    n = _same_rows(*named)
-    P = np.empty(12)
-    info = _run(_c_ransac_p, "ransac_dlt", n, (n, ptr(a), ptr(b)), P,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named, (6, "the 6-point DLT"))
-    info.update(_robust_info("P", a, b, P, info["inliers"]))  # σ0, covariance
-    model = P.reshape(3, 4)
+    model, info = _builtin(_c_ransac_p, "ransac_dlt", (("x", a), ("X", b)), (), (3, 4),
+                           (6, "the 6-point DLT"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
+    info.update(_robust_info("P", a, b, model, info["inliers"]))  # σ0, covariance
     info["residuals"] = dlt_residuals(model, a, b)
     return model, info
 
 
+@_builtin_doc
 def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: float = 1.0,
                     seed: int = 0, confidence: float = 0.999, max_iterations: int = 0,
                     scoring: int = SCORE_MSAC, local_optimization: bool = True,
@@ -529,27 +522,9 @@ def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: floa
         row i of each corresponds.
     threshold : float, optional
         Inlier threshold on the point transfer error into image 3, pixels; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
-    local_optimization : bool, optional
-        LO-RANSAC on each new best model.
-    mestimator : int, optional
-        MEST_* of the final IRLS refinement over all observations (MEST_NONE: least squares
-        on the inliers only).
-    mestimator_scale : float, optional
-        The M-estimator's constant c, pixels; 0: 3·threshold.
-    quality : array_like, shape (n,), optional
-        Match qualities, larger is better: PROSAC draws from the best matches first. None:
-        uniform sampling.
-    progress : callable, optional
-        progress(iteration, bound, inliers), called once per sample with the samples drawn,
-        the current bound on them and the best inlier count; returning True cancels the run.
+    {sampling_options}
+    {final_options}
+    {match_options}
 
     Returns
     -------
@@ -576,14 +551,11 @@ def ransac_trifocal(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, threshold: floa
         progress returned True.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    named = (("x1", a), ("x2", b), ("x3", c))
-    n = _same_rows(*named)
-    T = np.empty(27)
-    info = _run(_c_ransac_t, "ransac_trifocal", n, (n, ptr(a), ptr(b), ptr(c)), T,
-                _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
-                    mestimator, mestimator_scale, True, quality, progress),
-                named, (7, "the linear 7-triplet solver"))
-    model = T.reshape(3, 3, 3)
+    model, info = _builtin(_c_ransac_t, "ransac_trifocal", (("x1", a), ("x2", b), ("x3", c)),
+                           (), (3, 3, 3), (7, "the linear 7-triplet solver"),
+                           _kw(threshold, seed, confidence, max_iterations, scoring,
+                               local_optimization, mestimator, mestimator_scale, True, quality,
+                               progress))
     info["residuals"] = trifocal_residuals(model, a, b, c)
     return model, info
 
@@ -880,6 +852,7 @@ class _PyModel:
         self.model = m
 
 
+@fill(sampling_options=_SAMPLING_OPTIONS)
 def ransac(n: int, sample_size: int, model_dim: int,
            minimal: Callable[[NDArray[np.uintp]], Iterable[ArrayLike]],
            residual: Callable[[NDArray[np.float64], int], float],
@@ -933,14 +906,7 @@ def ransac(n: int, sample_size: int, model_dim: int,
         The fewest observations refit accepts (≥ sample_size); 0: sample_size.
     threshold : float, optional
         Inlier threshold: residual ≤ threshold² is an inlier; > 0.
-    seed : int, optional
-        Seed of the sampling: the same seed gives bit-identical results.
-    confidence : float, optional
-        Requested probability of having drawn an all-inlier sample, in (0, 1).
-    max_iterations : int, optional
-        Cap on the minimal samples drawn; 0: the automatic cap, sized by the confidence.
-    scoring : int, optional
-        SCORE_MSAC, SCORE_RANSAC or SCORE_LMEDS.
+    {sampling_options}
     local_optimization : bool, optional
         LO-RANSAC on each new best model (needs refit).
     mestimator : int, optional

@@ -15,6 +15,8 @@ from typing import Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._checks import one_point, same_count, square_cov
+from ._doc import fill
 from ._lib import c_double_p, c_int, c_size, check, fn, matrix, points2, ptr, rows, vec
 
 __all__ = [
@@ -37,19 +39,29 @@ _lines_intersect = _test_fn("po_test_lines_intersect")
 _points_equal2 = _test_fn("po_test_points_equal2")
 
 
-def _cov(c: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] | None:
-    return None if c is None else matrix(c, (n, n), name)
-
-
 def _run(f: Any, a: ArrayLike, ca: ArrayLike | None, na: int, b: ArrayLike,
          cb: ArrayLike | None, nb: int, what: str) -> float:
     av, bv = vec(a, na, "first entity"), vec(b, nb, "second entity")
-    cav, cbv = _cov(ca, na, "first covariance"), _cov(cb, nb, "second covariance")
+    cav, cbv = square_cov(ca, na, "first covariance"), square_cov(cb, nb, "second covariance")
     out = ctypes.c_double()
     check(f(ptr(av), ptr(cav), ptr(bv), ptr(cbv), ctypes.byref(out)), what)
     return float(out.value)
 
 
+# what each test of a relation raises (the same words in the five docstrings, _doc.fill)
+_TEST_RAISES = """
+porient.InvalidArgumentError
+    A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
+    covariances leave the constraint without variance (e.g. both entities certain).
+porient.NonFiniteError
+    NaN or Inf in an entity or a covariance.
+porient.DegenerateError
+    An entity is zero (or, for lines, the relation has no first-order test).
+"""
+_test_doc = fill(test_raises=_TEST_RAISES)
+
+
+@_test_doc
 def test_point_line2(x: ArrayLike, cov_x: ArrayLike | None, l: ArrayLike,
                      cov_l: ArrayLike | None) -> float:
     """Test statistic of a 2D point x on a line l: d = xᵀl, T = d²/σd², χ² with 1 dof.
@@ -72,17 +84,12 @@ def test_point_line2(x: ArrayLike, cov_x: ArrayLike | None, l: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_line2, x, cov_x, 3, l, cov_l, 3, "test_point_line2")
 
 
+@_test_doc
 def test_point_plane(X: ArrayLike, cov_X: ArrayLike | None, A: ArrayLike,
                      cov_A: ArrayLike | None) -> float:
     """Test statistic of a 3D point X on a plane A: d = XᵀA, χ² with 1 dof.
@@ -105,17 +112,12 @@ def test_point_plane(X: ArrayLike, cov_X: ArrayLike | None, A: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_plane, X, cov_X, 4, A, cov_A, 4, "test_point_plane")
 
 
+@_test_doc
 def test_point_line3(X: ArrayLike, cov_X: ArrayLike | None, L: ArrayLike,
                      cov_L: ArrayLike | None) -> float:
     """Test statistic of a 3D point X on a Plücker line L, χ² with 2 dof.
@@ -142,17 +144,12 @@ def test_point_line3(X: ArrayLike, cov_X: ArrayLike | None, L: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_point_line3, X, cov_X, 4, L, cov_L, 6, "test_point_line3")
 
 
+@_test_doc
 def test_lines_intersect(L: ArrayLike, cov_L: ArrayLike | None, M: ArrayLike,
                          cov_M: ArrayLike | None) -> float:
     """Test statistic of two Plücker lines intersecting: d = Lᵀ M̄, χ² with 1 dof.
@@ -171,17 +168,12 @@ def test_lines_intersect(L: ArrayLike, cov_L: ArrayLike | None, M: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_lines_intersect, L, cov_L, 6, M, cov_M, 6, "test_lines_intersect")
 
 
+@_test_doc
 def test_points_equal2(x: ArrayLike, cov_x: ArrayLike | None, y: ArrayLike,
                        cov_y: ArrayLike | None) -> float:
     """Test statistic of two 2D points being identical: d = x × y reduced, χ² with 2 dof.
@@ -201,13 +193,7 @@ def test_points_equal2(x: ArrayLike, cov_x: ArrayLike | None, y: ArrayLike,
 
     Raises
     ------
-    porient.InvalidArgumentError
-        A shape is wrong; a covariance is not symmetric or not positive semi-definite; the
-        covariances leave the constraint without variance (e.g. both entities certain).
-    porient.NonFiniteError
-        NaN or Inf in an entity or a covariance.
-    porient.DegenerateError
-        An entity is zero (or, for lines, the relation has no first-order test).
+    {test_raises}
     """
     return _run(_points_equal2, x, cov_x, 3, y, cov_y, 3, "test_points_equal2")
 
@@ -225,13 +211,6 @@ _linear_cov = fn("po_trifocal_linear_covariance", c_int, c_size, c_double_p, c_d
 _optimal_seg_vce = fn("po_trifocal_optimal_segments_vce", c_int, c_size, c_double_p, c_double_p,
                       c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
                       c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double), c_double_p)
-
-
-def _point3(x: ArrayLike, name: str) -> NDArray[np.float64]:
-    a = points2(x, name)
-    if a.shape[0] != 1:
-        raise ValueError(f"{name} must be one point")
-    return np.ascontiguousarray(a[0])
 
 
 def trifocal_transfer_covariance(T: ArrayLike, x1: ArrayLike, x2: ArrayLike,
@@ -275,9 +254,9 @@ def trifocal_transfer_covariance(T: ArrayLike, x1: ArrayLike, x2: ArrayLike,
         NaN or Inf in an input.
     """
     t = matrix(T, (3, 3, 3), "T")
-    a, b = _point3(x1, "x1"), _point3(x2, "x2")
-    ct = _cov(cov_T, 27, "cov_T")
-    c1, c2 = _cov(cov_x1, 2, "cov_x1"), _cov(cov_x2, 2, "cov_x2")
+    (a,), (b,) = one_point(("x1", x1)), one_point(("x2", x2))
+    ct = square_cov(cov_T, 27, "cov_T")
+    c1, c2 = square_cov(cov_x1, 2, "cov_x1"), square_cov(cov_x2, 2, "cov_x2")
     x3, c3 = np.empty(2), np.empty(4)
     check(_transfer_cov(ptr(t), ptr(ct), ptr(a), ptr(c1), ptr(b), ptr(c2), ptr(x3), ptr(c3)),
           "trifocal_transfer_covariance")
@@ -337,9 +316,7 @@ def trifocal_optimal_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, P2:
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     q2, q3 = matrix(P2, (3, 4), "P2"), matrix(P3, (3, 4), "P3")
     cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
                                                  (cov3, "cov3"))]
@@ -391,9 +368,7 @@ def trifocal_linear_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, T: A
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     t = matrix(T, (3, 3, 3), "T")
     cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
                                                  (cov3, "cov3"))]
@@ -449,15 +424,11 @@ def trifocal_optimal_segments_vce(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
         NaN or Inf in an input.
     """
     a, b, c = points2(x1, "x1"), points2(x2, "x2"), points2(x3, "x3")
-    n = a.shape[0]
-    if b.shape[0] != n or c.shape[0] != n:
-        raise ValueError("x1, x2, x3 must have the same number of points")
+    n = same_count("points", ("x1", a), ("x2", b), ("x3", c))
     if len(segments) != 3:
         raise ValueError("segments must be (s1, s2, s3)")
     ss = [rows(q, 4, "segments") for q in segments]
-    m = ss[0].shape[0]
-    if any(q.shape[0] != m for q in ss):
-        raise ValueError("s1, s2, s3 must have the same number of segments")
+    m = same_count("segments", ("s1", ss[0]), ("s2", ss[1]), ("s3", ss[2]))
     T, P2, P3, rms, f = np.empty(27), np.empty(12), np.empty(12), ctypes.c_double(), np.empty(2)
     check(_optimal_seg_vce(n, ptr(a), ptr(b), ptr(c), m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]),
                            ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms), ptr(f)),
