@@ -24,7 +24,10 @@ import statistics
 import subprocess
 import sys
 
-GROUPS = ['geometry', 'one_image', 'two_images', 'relative', 'robust', 'three_images']
+GROUPS = ['geometry', 'one_image', 'two_images', 'relative', 'robust', 'three_images',
+          'distortion', 'homography', 'resection', 'resection.p3p', 'resection.pnp',
+          'resection.ransac']
+DEFAULT = GROUPS[:9]  # the parts of resection only when asked for
 LINE = re.compile(r'^(\S.*?)\s+([0-9.]+) ns\s+\[')
 
 
@@ -55,7 +58,7 @@ def main():
         if g not in GROUPS:
             sys.exit(f"unknown group {g!r}: one of {', '.join(GROUPS)}")
     print(f"{'benchmark':<52} {'new/base':>8}  {'range':>13}")
-    for g in a.groups or GROUPS:
+    for g in a.groups or DEFAULT:
         ratios = {}
         order = []
         for r in range(a.rounds):

@@ -90,5 +90,7 @@ int main(int argc, char **argv)
         bench_homography();
     if (!only || strcmp(only, "resection") == 0)
         bench_resection();
+    else if (strncmp(only, "resection.", 10) == 0) /* one part: p3p, pnp or ransac */
+        bench_resection_part(only + 10);
     return 0;
 }

@@ -22,5 +22,6 @@ void bench_robust(void);
 void bench_distortion(void);
 void bench_homography(void); /* bench_homography.c */
 void bench_resection(void);
+void bench_resection_part(const char *part); /* "p3p", "pnp" or "ransac" alone */
 
 #endif

@@ -327,3 +327,17 @@ void bench_resection(void)
     bench_pnp();
     bench_ransac();
 }
+
+/* one part alone (porient-bench resection.pnp): the RANSAC part with its peers' 80% runs
+ * takes minutes, too long to repeat for an A/B of P3P or PnP */
+void bench_resection_part(const char *part)
+{
+    if (strcmp(part, "p3p") == 0)
+        bench_p3p();
+    else if (strcmp(part, "pnp") == 0)
+        bench_pnp();
+    else if (strcmp(part, "ransac") == 0)
+        bench_ransac();
+    else
+        printf("unknown part resection.%s: p3p, pnp or ransac\n", part);
+}
