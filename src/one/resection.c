@@ -25,9 +25,9 @@ static inline void obs_get(const poi_resect_obs *o, size_t i, double u[2], doubl
         Xh[2] = X[2];
         Xh[3] = 1.0;
     } else {
-        const double *x = o->x + 3 * j;
-        u[0] = x[0] / x[2];
-        u[1] = x[1] / x[2];
+        const double *x = o->x + 3 * j, iw = 1.0 / x[2]; /* one division, not two */
+        u[0] = x[0] * iw;
+        u[1] = x[1] * iw;
         memcpy(Xh, o->X + 4 * j, sizeof(double) * 4);
     }
 }
@@ -40,15 +40,16 @@ static inline void obs_get(const poi_resect_obs *o, size_t i, double u[2], doubl
 static inline int project(const double K[9], const double R[9], const double X0[3], const double *X,
                    double Xc[3], double uv[2])
 {
-    double d[3], s = X[3] < 0.0 ? -1.0 : 1.0, xn, yn;
+    double d[3], s = X[3] < 0.0 ? -1.0 : 1.0, xn, yn, iz;
     int k;
     for (k = 0; k < 3; k++)
         d[k] = s * (X[k] - X[3] * X0[k]);
     poi_matvec3(R, d, Xc);
     if (!(Xc[2] > 0.0))
         return 0;
-    xn = Xc[0] / Xc[2];
-    yn = Xc[1] / Xc[2];
+    iz = 1.0 / Xc[2];
+    xn = Xc[0] * iz;
+    yn = Xc[1] * iz;
     uv[0] = K[0] * xn + K[1] * yn + K[2];
     uv[1] = K[4] * yn + K[5];
     return isfinite(uv[0]) && isfinite(uv[1]);
@@ -199,6 +200,93 @@ static void normal_equations(const poi_resect_obs *o, unsigned flags, int np, co
     }
 }
 
+/*
+ * The pose alone (np = 6), the same N and g as normal_equations, accumulated in the camera
+ * frame: with p = Xc / Xc3 the rows of ∂(u, v)/∂(ω, X0) are h T, h = [p × q, |X4| j] for
+ * j = q / Xc3 the pixel gradient (q = (K11, K12, −K11 xn − K12 yn) for u, (0, K22, −K22 yn)
+ * for v) and T = diag(I, −R), so N = Tᵀ (Σ w h hᵀ) T and g = Tᵀ (−Σ w h r): the cross
+ * products need no division by Xc3 and Rᵀ j is taken once on the sums instead of per point
+ * (a third of the flops of the general form, where the iterations of PnP spend their time).
+ */
+static void normal_equations_pose(const poi_resect_obs *o, const double K[9], const double R[9],
+                                  const double X0[3], double N[36], double g[6])
+{
+    double H[21] = {0}, gc[6] = {0}, A[3][3], B[3][3], C[3][3], BR[9], CR[9];
+    size_t i;
+    int a, b, k;
+    for (i = 0; i < o->k; i++) {
+        const double w = o->w ? o->w[i] : 1.0;
+        double Xc[3], uv[2], u[2], X[4], r[2], iz, s4, xn, yn, ea, eb, wr0, wr1;
+        double hu0, hu1, hu2, hu3, hu4, hu5, hv0, hv1, hv2, hv4, hv5;
+        obs_get(o, i, u, X);
+        if (!project(K, R, X0, X, Xc, uv) || !(w > 0.0))
+            continue;
+        iz = 1.0 / Xc[2];
+        s4 = fabs(X[3]) * iz;
+        xn = Xc[0] * iz;
+        yn = Xc[1] * iz;
+        r[0] = uv[0] - u[0];
+        r[1] = uv[1] - u[1];
+        ea = K[0] * xn + K[1] * yn;
+        eb = K[4] * yn;
+        /* the rows hu (for u) and hv (for v) in scalars: written to an array and read
+         * back as pairs they stalled on store forwarding */
+        hu0 = -yn * ea - K[1];
+        hu1 = K[0] + xn * ea;
+        hu2 = xn * K[1] - yn * K[0];
+        hu3 = s4 * K[0];
+        hu4 = s4 * K[1];
+        hu5 = -s4 * ea;
+        hv0 = -yn * eb - K[4];
+        hv1 = xn * eb;
+        hv2 = xn * K[4];
+        hv4 = s4 * K[4];
+        hv5 = -s4 * eb;
+        wr0 = w * r[0];
+        wr1 = w * r[1];
+        gc[0] -= hu0 * wr0 + hv0 * wr1;
+        gc[1] -= hu1 * wr0 + hv1 * wr1;
+        gc[2] -= hu2 * wr0 + hv2 * wr1;
+        gc[3] -= hu3 * wr0;
+        gc[4] -= hu4 * wr0 + hv4 * wr1;
+        gc[5] -= hu5 * wr0 + hv5 * wr1;
+        H[0] += w * (hu0 * hu0 + hv0 * hv0);
+        H[1] += w * (hu1 * hu0 + hv1 * hv0); H[2] += w * (hu1 * hu1 + hv1 * hv1);
+        H[3] += w * (hu2 * hu0 + hv2 * hv0); H[4] += w * (hu2 * hu1 + hv2 * hv1);
+        H[5] += w * (hu2 * hu2 + hv2 * hv2);
+        H[6] += w * (hu3 * hu0); H[7] += w * (hu3 * hu1); H[8] += w * (hu3 * hu2);
+        H[9] += w * (hu3 * hu3);
+        H[10] += w * (hu4 * hu0 + hv4 * hv0); H[11] += w * (hu4 * hu1 + hv4 * hv1);
+        H[12] += w * (hu4 * hu2 + hv4 * hv2); H[13] += w * (hu4 * hu3);
+        H[14] += w * (hu4 * hu4 + hv4 * hv4);
+        H[15] += w * (hu5 * hu0 + hv5 * hv0); H[16] += w * (hu5 * hu1 + hv5 * hv1);
+        H[17] += w * (hu5 * hu2 + hv5 * hv2); H[18] += w * (hu5 * hu3);
+        H[19] += w * (hu5 * hu4 + hv5 * hv4); H[20] += w * (hu5 * hu5 + hv5 * hv5);
+    }
+    /* the blocks of Σ w h hᵀ: A (ω ω), B (ω t), C (t t), from the packed lower triangle */
+    for (a = 0, k = 0; a < 6; a++)
+        for (b = 0; b <= a; b++, k++) {
+            if (a < 3)
+                A[a][b] = A[b][a] = H[k];
+            else if (b < 3)
+                B[b][a - 3] = H[k];
+            else
+                C[a - 3][b - 3] = C[b - 3][a - 3] = H[k];
+        }
+    poi_matmul(3, 3, 3, &B[0][0], R, BR);
+    poi_matmul(3, 3, 3, &C[0][0], R, CR);
+    for (a = 0; a < 3; a++) {
+        g[a] = gc[a];
+        g[3 + a] = -(R[a] * gc[3] + R[3 + a] * gc[4] + R[6 + a] * gc[5]);
+        for (b = 0; b < 3; b++) {
+            N[6 * a + b] = A[a][b];
+            N[6 * a + 3 + b] = N[6 * (3 + b) + a] = -BR[3 * a + b];
+            /* Rᵀ C R */
+            N[6 * (3 + a) + 3 + b] = R[a] * CR[b] + R[3 + a] * CR[3 + b] + R[6 + a] * CR[6 + b];
+        }
+    }
+}
+
 static int param_count(unsigned flags)
 {
     return 6 + ((flags & PO_RESECT_FOCAL) ? 1 : 0) + ((flags & PO_RESECT_PRINCIPAL) ? 2 : 0);
@@ -222,7 +310,10 @@ po_status poi_resection_lm(const poi_resect_obs *o, unsigned flags, double K[9],
         return PO_EDEGENERATE;
     while ((rq = poi_lm_next(&lm)) != POI_LM_DONE) {
         if (rq == POI_LM_LINEARIZE) {
-            normal_equations(o, flags, np, Kc, Rc, Xc, lm.N, lm.g);
+            if (np == 6)
+                normal_equations_pose(o, Kc, Rc, Xc, lm.N, lm.g);
+            else
+                normal_equations(o, flags, np, Kc, Rc, Xc, lm.N, lm.g);
         } else if (rq == POI_LM_TRIAL) {
             apply_step(lm.delta, flags, Kc, Rc, Xc, Kt, Rt, Xt);
             lm.trial = resection_cost(o, Kt, Rt, Xt);
@@ -275,9 +366,10 @@ static int points_usable(size_t n, const double *x, const double *X, int need_fi
 
 static void euclid3(const double *X, double e[3])
 {
-    e[0] = X[0] / X[3];
-    e[1] = X[1] / X[3];
-    e[2] = X[2] / X[3];
+    const double iw = 1.0 / X[3]; /* one division, not three: spread_points runs 5 passes */
+    e[0] = X[0] * iw;
+    e[1] = X[1] * iw;
+    e[2] = X[2] * iw;
 }
 
 static double dist2(const double a[3], const double b[3])
