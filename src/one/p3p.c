@@ -279,15 +279,17 @@ static void triangle_frame(const double P[9], double F[9])
 static void pose_from_depths(const double y[9], const double Xe[9], const double Fx[9],
                              const double l[3], double R[9], double X0[3])
 {
-    double Y[9], Fy[9], Fyt[9], Yc[3], RtY[3];
-    int i;
+    double Y[9], Fy[9], Yc[3], RtY[3];
+    int i, j;
     for (i = 0; i < 9; i++)
         Y[i] = l[i / 3] * y[i];
     for (i = 0; i < 3; i++)
         Yc[i] = (Y[i] + Y[3 + i] + Y[6 + i]) / 3.0;
     triangle_frame(Y, Fy);
-    poi_transpose3(Fy, Fyt);
-    poi_matmul(3, 3, 3, Fyt, Fx, R);
+    /* R = Fyᵀ Fx written out (the general poi_matmul's loops cost a tenth of the solver) */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            R[3 * i + j] = Fy[i] * Fx[j] + Fy[3 + i] * Fx[3 + j] + Fy[6 + i] * Fx[6 + j];
     poi_matTvec3(R, Yc, RtY);
     for (i = 0; i < 3; i++)
         X0[i] = (Xe[i] + Xe[3 + i] + Xe[6 + i]) / 3.0 - RtY[i];
@@ -416,14 +418,22 @@ int poi_p3p(const double y[9], const double Xe[9], double R[36], double X0[12])
 /* the unit ray of a reduced image point, towards +z (the camera looks along +z) */
 int poi_unit_ray(const double x[3], double y[3])
 {
-    double s = poi_norm(x, 3);
+    double s = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
     int i;
+    /* the plain norm and one division where the squares neither overflow nor underflow,
+     * the scaled poi_norm otherwise (P3P calls this for every ray, in RANSAC millions of
+     * times) */
+    if (s > 1e-280 && s < 1e280)
+        s = sqrt(s);
+    else
+        s = poi_norm(x, 3);
     if (!(s > 0.0))
         return 0;
     if (x[2] < 0.0)
         s = -s;
+    s = 1.0 / s;
     for (i = 0; i < 3; i++)
-        y[i] = x[i] / s;
+        y[i] = x[i] * s;
     return 1;
 }
 
@@ -439,7 +449,7 @@ po_status po_resection_p3p(const double x[9], const double X[12], double R[36], 
     for (i = 0; i < 3; i++) {
         if (!poi_unit_ray(x + 3 * i, y + 3 * i) || X[4 * i + 3] == 0.0)
             return PO_EDEGENERATE;
-        for (k = 0; k < 3; k++)
+        for (k = 0; k < 3; k++) /* a division each: X4 may be tiny, its reciprocal Inf */
             Xe[3 * i + k] = X[4 * i + k] / X[4 * i + 3];
     }
     if (!poi_finite(Xe, 9))
