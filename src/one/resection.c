@@ -73,11 +73,39 @@ static double cost_bail(const poi_resect_obs *o, const double K[9], const double
     return isfinite(c) ? c : HUGE_VAL;
 }
 
+/* cost_bail for all n homogeneous points, unweighted, no bail (the LM of po_resection
+ * and po_refine_resection): the same sum in the same order, with the branches on the
+ * observation's form out of the loop (a fifth of the instructions per point) */
+static double cost_plain(size_t n, const double *x, const double *X, const double K[9],
+                         const double R[9], const double X0[3])
+{
+    double c = 0.0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        /* project's point, unsigned: the sign of X4 flips Xc, not Xc1/Xc3, Xc2/Xc3; a term
+         * that is not finite makes c so, which the end tests */
+        const double *xi = x + 3 * i, *Xi = X + 4 * i, iw = 1.0 / xi[2];
+        const double d0 = Xi[0] - Xi[3] * X0[0], d1 = Xi[1] - Xi[3] * X0[1],
+                     d2 = Xi[2] - Xi[3] * X0[2];
+        const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
+        const double xn = (R[0] * d0 + R[1] * d1 + R[2] * d2) * iz,
+                     yn = (R[3] * d0 + R[4] * d1 + R[5] * d2) * iz;
+        const double du = K[0] * xn + K[1] * yn + K[2] - xi[0] * iw,
+                     dv = K[4] * yn + K[5] - xi[1] * iw;
+        if (!((Xi[3] < 0.0 ? -z : z) > 0.0))
+            return HUGE_VAL;
+        c += du * du + dv * dv;
+    }
+    return isfinite(c) ? c : HUGE_VAL;
+}
+
 /* Σ w ‖x − π(K R (X − X0))‖² over the observations, HUGE_VAL if a point is behind the
  * camera (or on its principal plane) or a term is not finite */
 static double resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
                              const double X0[3])
 {
+    if (!o->idx && !o->w && !o->euclid)
+        return cost_plain(o->k, o->x, o->X, K, R, X0);
     return cost_bail(o, K, R, X0, HUGE_VAL);
 }
 
@@ -200,6 +228,49 @@ static void normal_equations(const poi_resect_obs *o, unsigned flags, int np, co
     }
 }
 
+/* one point's share of Σ w h hᵀ (packed lower triangle H) and −Σ w h r (gc) for
+ * normal_equations_pose: p = (xn, yn, 1), s4 = |X4| / Xc3, residual (r0, r1) in pixels; a
+ * weight w enters as √w on both rows, that is on K11, K12, K22 (the rows are linear in
+ * them) and on r */
+static inline void pose_point(const double K[9], double xn, double yn, double s4, double r0,
+                              double r1, double H[21], double gc[6])
+{
+    double ea, eb, hu0, hu1, hu2, hu3, hu4, hu5, hv0, hv1, hv2, hv4, hv5;
+    ea = K[0] * xn + K[1] * yn;
+    eb = K[4] * yn;
+    /* the rows hu (for u) and hv (for v) in scalars: written to an array and read
+     * back as pairs they stalled on store forwarding */
+    hu0 = -yn * ea - K[1];
+    hu1 = K[0] + xn * ea;
+    hu2 = xn * K[1] - yn * K[0];
+    hu3 = s4 * K[0];
+    hu4 = s4 * K[1];
+    hu5 = -s4 * ea;
+    hv0 = -yn * eb - K[4];
+    hv1 = xn * eb;
+    hv2 = xn * K[4];
+    hv4 = s4 * K[4];
+    hv5 = -s4 * eb;
+    gc[0] -= hu0 * r0 + hv0 * r1;
+    gc[1] -= hu1 * r0 + hv1 * r1;
+    gc[2] -= hu2 * r0 + hv2 * r1;
+    gc[3] -= hu3 * r0;
+    gc[4] -= hu4 * r0 + hv4 * r1;
+    gc[5] -= hu5 * r0 + hv5 * r1;
+    H[0] += hu0 * hu0 + hv0 * hv0;
+    H[1] += hu1 * hu0 + hv1 * hv0; H[2] += hu1 * hu1 + hv1 * hv1;
+    H[3] += hu2 * hu0 + hv2 * hv0; H[4] += hu2 * hu1 + hv2 * hv1;
+    H[5] += hu2 * hu2 + hv2 * hv2;
+    H[6] += hu3 * hu0; H[7] += hu3 * hu1; H[8] += hu3 * hu2;
+    H[9] += hu3 * hu3;
+    H[10] += hu4 * hu0 + hv4 * hv0; H[11] += hu4 * hu1 + hv4 * hv1;
+    H[12] += hu4 * hu2 + hv4 * hv2; H[13] += hu4 * hu3;
+    H[14] += hu4 * hu4 + hv4 * hv4;
+    H[15] += hu5 * hu0 + hv5 * hv0; H[16] += hu5 * hu1 + hv5 * hv1;
+    H[17] += hu5 * hu2 + hv5 * hv2; H[18] += hu5 * hu3;
+    H[19] += hu5 * hu4 + hv5 * hv4; H[20] += hu5 * hu5 + hv5 * hv5;
+}
+
 /*
  * The pose alone (np = 6), the same N and g as normal_equations, accumulated in the camera
  * frame: with p = Xc / Xc3 the rows of ∂(u, v)/∂(ω, X0) are h T, h = [p × q, |X4| j] for
@@ -211,57 +282,43 @@ static void normal_equations(const poi_resect_obs *o, unsigned flags, int np, co
 static void normal_equations_pose(const poi_resect_obs *o, const double K[9], const double R[9],
                                   const double X0[3], double N[36], double g[6])
 {
-    double H[21] = {0}, gc[6] = {0}, A[3][3], B[3][3], C[3][3], BR[9], CR[9];
+    double H[21] = {0}, gc[6] = {0}, A[3][3], B[3][3], C[3][3], BR[9], CR[9], Kw[9];
+    const int plain = !o->idx && !o->w && !o->euclid;
     size_t i;
     int a, b, k;
+    memcpy(Kw, K, sizeof Kw);
     for (i = 0; i < o->k; i++) {
-        const double w = o->w ? o->w[i] : 1.0;
-        double Xc[3], uv[2], u[2], X[4], r[2], iz, s4, xn, yn, ea, eb, wr0, wr1;
-        double hu0, hu1, hu2, hu3, hu4, hu5, hv0, hv1, hv2, hv4, hv5;
-        obs_get(o, i, u, X);
-        if (!project(K, R, X0, X, Xc, uv) || !(w > 0.0))
-            continue;
-        iz = 1.0 / Xc[2];
-        s4 = fabs(X[3]) * iz;
-        xn = Xc[0] * iz;
-        yn = Xc[1] * iz;
-        r[0] = uv[0] - u[0];
-        r[1] = uv[1] - u[1];
-        ea = K[0] * xn + K[1] * yn;
-        eb = K[4] * yn;
-        /* the rows hu (for u) and hv (for v) in scalars: written to an array and read
-         * back as pairs they stalled on store forwarding */
-        hu0 = -yn * ea - K[1];
-        hu1 = K[0] + xn * ea;
-        hu2 = xn * K[1] - yn * K[0];
-        hu3 = s4 * K[0];
-        hu4 = s4 * K[1];
-        hu5 = -s4 * ea;
-        hv0 = -yn * eb - K[4];
-        hv1 = xn * eb;
-        hv2 = xn * K[4];
-        hv4 = s4 * K[4];
-        hv5 = -s4 * eb;
-        wr0 = w * r[0];
-        wr1 = w * r[1];
-        gc[0] -= hu0 * wr0 + hv0 * wr1;
-        gc[1] -= hu1 * wr0 + hv1 * wr1;
-        gc[2] -= hu2 * wr0 + hv2 * wr1;
-        gc[3] -= hu3 * wr0;
-        gc[4] -= hu4 * wr0 + hv4 * wr1;
-        gc[5] -= hu5 * wr0 + hv5 * wr1;
-        H[0] += w * (hu0 * hu0 + hv0 * hv0);
-        H[1] += w * (hu1 * hu0 + hv1 * hv0); H[2] += w * (hu1 * hu1 + hv1 * hv1);
-        H[3] += w * (hu2 * hu0 + hv2 * hv0); H[4] += w * (hu2 * hu1 + hv2 * hv1);
-        H[5] += w * (hu2 * hu2 + hv2 * hv2);
-        H[6] += w * (hu3 * hu0); H[7] += w * (hu3 * hu1); H[8] += w * (hu3 * hu2);
-        H[9] += w * (hu3 * hu3);
-        H[10] += w * (hu4 * hu0 + hv4 * hv0); H[11] += w * (hu4 * hu1 + hv4 * hv1);
-        H[12] += w * (hu4 * hu2 + hv4 * hv2); H[13] += w * (hu4 * hu3);
-        H[14] += w * (hu4 * hu4 + hv4 * hv4);
-        H[15] += w * (hu5 * hu0 + hv5 * hv0); H[16] += w * (hu5 * hu1 + hv5 * hv1);
-        H[17] += w * (hu5 * hu2 + hv5 * hv2); H[18] += w * (hu5 * hu3);
-        H[19] += w * (hu5 * hu4 + hv5 * hv4); H[20] += w * (hu5 * hu5 + hv5 * hv5);
+        double xn, yn, s4, r0, r1;
+        if (plain) { /* all points, unweighted: cost_plain's form */
+            const double *xi = o->x + 3 * i, *Xi = o->X + 4 * i, iw = 1.0 / xi[2];
+            const double d0 = Xi[0] - Xi[3] * X0[0], d1 = Xi[1] - Xi[3] * X0[1],
+                         d2 = Xi[2] - Xi[3] * X0[2];
+            const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
+            xn = (R[0] * d0 + R[1] * d1 + R[2] * d2) * iz;
+            yn = (R[3] * d0 + R[4] * d1 + R[5] * d2) * iz;
+            r0 = K[0] * xn + K[1] * yn + K[2] - xi[0] * iw;
+            r1 = K[4] * yn + K[5] - xi[1] * iw;
+            s4 = fabs(Xi[3] * iz);
+            if (!((Xi[3] < 0.0 ? -z : z) > 0.0) || !isfinite(r0) || !isfinite(r1))
+                continue;
+        } else {
+            const double w = o->w ? o->w[i] : 1.0;
+            double Xc[3], uv[2], u[2], X[4], iz, sw;
+            obs_get(o, i, u, X);
+            if (!project(K, R, X0, X, Xc, uv) || !(w > 0.0))
+                continue;
+            iz = 1.0 / Xc[2];
+            xn = Xc[0] * iz;
+            yn = Xc[1] * iz;
+            s4 = fabs(X[3]) * iz;
+            sw = o->w ? sqrt(w) : 1.0;
+            Kw[0] = sw * K[0];
+            Kw[1] = sw * K[1];
+            Kw[4] = sw * K[4];
+            r0 = sw * (uv[0] - u[0]);
+            r1 = sw * (uv[1] - u[1]);
+        }
+        pose_point(Kw, xn, yn, s4, r0, r1, H, gc);
     }
     /* the blocks of Σ w h hᵀ: A (ω ω), B (ω t), C (t t), from the packed lower triangle */
     for (a = 0, k = 0; a < 6; a++)
