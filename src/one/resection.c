@@ -84,7 +84,8 @@ static double cost_plain(size_t n, const double *x, const double *X, const doubl
     for (i = 0; i < n; i++) {
         /* project's point, unsigned: the sign of X4 flips Xc, not Xc1/Xc3, Xc2/Xc3; a term
          * that is not finite makes c so, which the end tests */
-        const double *xi = x + 3 * i, *Xi = X + 4 * i, iw = 1.0 / xi[2];
+        const double *xi = x + 3 * i, *Xi = X + 4 * i;
+        const double iw = xi[2] == 1.0 ? 1.0 : 1.0 / xi[2]; /* no division for w = 1 */
         const double d0 = Xi[0] - Xi[3] * X0[0], d1 = Xi[1] - Xi[3] * X0[1],
                      d2 = Xi[2] - Xi[3] * X0[2];
         const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
@@ -290,7 +291,8 @@ static void normal_equations_pose(const poi_resect_obs *o, const double K[9], co
     for (i = 0; i < o->k; i++) {
         double xn, yn, s4, r0, r1;
         if (plain) { /* all points, unweighted: cost_plain's form */
-            const double *xi = o->x + 3 * i, *Xi = o->X + 4 * i, iw = 1.0 / xi[2];
+            const double *xi = o->x + 3 * i, *Xi = o->X + 4 * i;
+            const double iw = xi[2] == 1.0 ? 1.0 : 1.0 / xi[2];
             const double d0 = Xi[0] - Xi[3] * X0[0], d1 = Xi[1] - Xi[3] * X0[1],
                          d2 = Xi[2] - Xi[3] * X0[2];
             const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
@@ -423,7 +425,9 @@ static int points_usable(size_t n, const double *x, const double *X, int need_fi
 
 static void euclid3(const double *X, double e[3])
 {
-    const double iw = 1.0 / X[3]; /* one division, not three: spread_points runs 5 passes */
+    /* one division, not three, and none for the common X4 = 1 (spread_points runs five
+     * passes over the points) */
+    const double iw = X[3] == 1.0 ? 1.0 : 1.0 / X[3];
     e[0] = X[0] * iw;
     e[1] = X[1] * iw;
     e[2] = X[2] * iw;
