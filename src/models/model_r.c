@@ -49,22 +49,37 @@ static int r_degenerate(void *user, const size_t *idx)
     return poi_repeated_point(d->uv, 2, 0, 3, idx, d->t2);
 }
 
-/* reprojection error² in pixels; a point behind the camera is an outlier (HUGE_VAL) */
+/* reprojection error² in pixels of the point X (Euclidean) at the pixel u; a point behind
+ * the camera is an outlier (HUGE_VAL). One division, not two, and selects instead of
+ * branches (NaN compares false), so that r_residuals' loop has none */
+static inline double reprojection2(const double *M, const double K[9], const double *X,
+                                   const double *u)
+{
+    const double a = X[0] - M[9], b = X[1] - M[10], c = X[2] - M[11];
+    const double z = M[6] * a + M[7] * b + M[8] * c, iz = 1.0 / z;
+    const double xn = (M[0] * a + M[1] * b + M[2] * c) * iz;
+    const double yn = (M[3] * a + M[4] * b + M[5] * c) * iz;
+    const double du = K[0] * xn + K[1] * yn + K[2] - u[0];
+    const double dv = K[4] * yn + K[5] - u[1];
+    const double r = du * du + dv * dv;
+    return z > 0.0 && r < HUGE_VAL ? r : HUGE_VAL;
+}
+
 static double r_residual(void *user, const double *M, size_t i)
 {
     const rdata *d = (const rdata *)user;
-    const double *X = d->Xe + 3 * i, *K = d->K;
-    const double a = X[0] - M[9], b = X[1] - M[10], c = X[2] - M[11];
-    const double z = M[6] * a + M[7] * b + M[8] * c;
-    double xn, yn, du, dv, r;
-    if (!(z > 0.0))
-        return HUGE_VAL;
-    xn = (M[0] * a + M[1] * b + M[2] * c) / z;
-    yn = (M[3] * a + M[4] * b + M[5] * c) / z;
-    du = K[0] * xn + K[1] * yn + K[2] - d->uv[2 * i];
-    dv = K[4] * yn + K[5] - d->uv[2 * i + 1];
-    r = du * du + dv * dv;
-    return isfinite(r) ? r : HUGE_VAL;
+    return reprojection2(M, d->K, d->Xe + 3 * i, d->uv + 2 * i);
+}
+
+/* the scoring passes' batch: one call per chunk, not one per point (the engine's scoring
+ * of every P3P solution on all points is most of RANSAC's time) */
+static void r_residuals(void *user, const double *M, size_t i0, size_t cnt, double *r2)
+{
+    const rdata *d = (const rdata *)user;
+    const double *X = d->Xe + 3 * i0, *u = d->uv + 2 * i0;
+    size_t j;
+    for (j = 0; j < cnt; j++)
+        r2[j] = reprojection2(M, d->K, X + 3 * j, u + 2 * j);
 }
 
 /* the weighted maximum-likelihood pose on the subset from the current one (the LM of
@@ -131,6 +146,7 @@ static const po_robust_model r_model = {
     .min_refit = 4,
     .minimal = r_minimal,
     .residual = r_residual,
+    .residuals = r_residuals,
     .refit = r_refit,
     .degenerate = r_degenerate,
 };
