@@ -100,6 +100,28 @@ static double cost_plain(size_t n, const double *x, const double *X, const doubl
     return isfinite(c) ? c : HUGE_VAL;
 }
 
+/* cost_bail for Euclidean observations (the refit of the RANSAC model: pixels n×2, points
+ * n×3, a subset idx, weights w), no bail: the same sum in the same order */
+static double cost_euclid(const poi_resect_obs *o, const double K[9], const double R[9],
+                          const double X0[3])
+{
+    double c = 0.0;
+    size_t i;
+    for (i = 0; i < o->k; i++) {
+        const size_t j = o->idx ? o->idx[i] : i;
+        const double *xi = o->x + 2 * j, *Xi = o->X + 3 * j;
+        const double d0 = Xi[0] - X0[0], d1 = Xi[1] - X0[1], d2 = Xi[2] - X0[2];
+        const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
+        const double xn = (R[0] * d0 + R[1] * d1 + R[2] * d2) * iz,
+                     yn = (R[3] * d0 + R[4] * d1 + R[5] * d2) * iz;
+        const double du = K[0] * xn + K[1] * yn + K[2] - xi[0], dv = K[4] * yn + K[5] - xi[1];
+        if (!(z > 0.0))
+            return HUGE_VAL;
+        c += (o->w ? o->w[i] : 1.0) * (du * du + dv * dv);
+    }
+    return isfinite(c) ? c : HUGE_VAL;
+}
+
 /* Σ w ‖x − π(K R (X − X0))‖² over the observations, HUGE_VAL if a point is behind the
  * camera (or on its principal plane) or a term is not finite */
 static double resection_cost(const poi_resect_obs *o, const double K[9], const double R[9],
@@ -107,6 +129,8 @@ static double resection_cost(const poi_resect_obs *o, const double K[9], const d
 {
     if (!o->idx && !o->w && !o->euclid)
         return cost_plain(o->k, o->x, o->X, K, R, X0);
+    if (o->euclid)
+        return cost_euclid(o, K, R, X0);
     return cost_bail(o, K, R, X0, HUGE_VAL);
 }
 
