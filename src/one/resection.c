@@ -327,6 +327,24 @@ static void normal_equations_pose(const poi_resect_obs *o, const double K[9], co
             s4 = fabs(Xi[3] * iz);
             if (!((Xi[3] < 0.0 ? -z : z) > 0.0) || !isfinite(r0) || !isfinite(r1))
                 continue;
+        } else if (o->euclid) { /* the RANSAC refit: cost_euclid's form, a weight as √w */
+            const size_t j = o->idx ? o->idx[i] : i;
+            const double *xi = o->x + 2 * j, *Xi = o->X + 3 * j, w = o->w ? o->w[i] : 1.0;
+            const double d0 = Xi[0] - X0[0], d1 = Xi[1] - X0[1], d2 = Xi[2] - X0[2];
+            const double z = R[6] * d0 + R[7] * d1 + R[8] * d2, iz = 1.0 / z;
+            const double sw = o->w ? sqrt(w) : 1.0;
+            xn = (R[0] * d0 + R[1] * d1 + R[2] * d2) * iz;
+            yn = (R[3] * d0 + R[4] * d1 + R[5] * d2) * iz;
+            r0 = K[0] * xn + K[1] * yn + K[2] - xi[0];
+            r1 = K[4] * yn + K[5] - xi[1];
+            s4 = iz;
+            if (!(z > 0.0) || !(w > 0.0) || !isfinite(r0) || !isfinite(r1))
+                continue;
+            Kw[0] = sw * K[0];
+            Kw[1] = sw * K[1];
+            Kw[4] = sw * K[4];
+            r0 *= sw;
+            r1 *= sw;
         } else {
             const double w = o->w ? o->w[i] : 1.0;
             double Xc[3], uv[2], u[2], X[4], iz, sw;
