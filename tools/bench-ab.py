@@ -27,7 +27,7 @@ import sys
 GROUPS = ['geometry', 'one_image', 'two_images', 'relative', 'robust', 'three_images',
           'distortion', 'homography', 'resection', 'resection.p3p', 'resection.pnp',
           'resection.ransac']
-DEFAULT = GROUPS[:9]  # the parts of resection only when asked for
+DEFAULT = GROUPS[:6]  # the newer groups (minutes for resection) only when asked for
 LINE = re.compile(r'^(\S.*?)\s+([0-9.]+) ns\s+\[')
 
 
