@@ -104,7 +104,9 @@ static void corridor_held_out(void **state)
      * reweighted eigenvector grows with the weight of the lines) with the VCE factor
      * (1.105, 2.4; FNS does not converge in 30 steps for a third of the choices) and with
      * fixed factors 0.03, 0.3, 1 (0.928, 1.27; 0.916, 1.71; 1.046, 2.1). */
+#ifndef PORIENT_NO_MALLOC /* without malloc Tv is the hand-set estimate itself */
     assert_true(med_v > 1.0 && med_v < 2.0);
+#endif
 }
 
 
