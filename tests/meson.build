@@ -20,6 +20,7 @@ public_tests = {
   'three_images_optimal' : 'three/test_three_images_optimal.c',
   'trifocal_covariance' : 'three/test_trifocal_covariance.c',
   'segments_vce' : 'three/test_segments_vce.c',
+  'segments_covariance' : 'three/test_segments_covariance.c',
   'resection' : 'one/test_resection.c',
   'status' : 'test_status.c',
   'geometry' : 'geom/test_geometry.c',

@@ -427,6 +427,40 @@ PO_API po_status po_trifocal_optimal_covariance(size_t npts, const double *x1,
                                                 double cov_T[729], double *sigma0);
 
 /**
+ * Covariance of the maximum-likelihood tensor of po_trifocal_optimal_segments (and of
+ * po_trifocal_optimal_segments_vce) from the normal equations of its bundle at P2, P3 (the
+ * cameras it returns), as po_trifocal_optimal_covariance: each point and each 3D line is
+ * re-estimated given the cameras (its ML position, as at the joint minimum), its 3×3 point
+ * or 4×4 line block (the chart of the line's two orthonormal 4-vectors) eliminated (Schur
+ * complement), the 6 gauge freedoms of P1 = [I | 0] removed by the inner constraint, the
+ * 24×24 camera covariance propagated to T = +T(I|0, P2, P3)/‖T‖. cov_T (27×27) has rank
+ * 18, for the a-priori precisions: the empirical covariance is σ0² cov_T.
+ * x1, x2, x3, cov1, cov2, cov3, sigma: the npts point triplets and their precision as in
+ * po_trifocal_optimal_covariance (sigma unused when npts = 0); s1, s2, s3: the nseg
+ * segment triplets (nseg×4, xa, ya, xb, yb, pixels) as po_trifocal_optimal_segments;
+ * sigma_seg (pixels, > 0): the standard deviation of each end point's distance from its
+ * line (= that of its coordinates for isotropic noise); the weights of
+ * po_trifocal_optimal_segments are sigma_seg = sigma, those of the _vce variant
+ * sigma_seg = sigma · √(σ̂s² / σ̂p²) of its factors.
+ * sigma0 out (may be NULL): √(Ω / (3 npts + 2 nseg − 18)), Ω the weighted squared residuals
+ * (6 npts + 6 nseg observations, 3 npts + 4 nseg + 18 unknowns).
+ * Allocates one block of about 34 KiB; in a build without malloc it returns
+ * PO_EUNSUPPORTED after the checks of the arguments. O(npts + nseg).
+ * returns PO_OK, PO_EINVAL (NULL P2, P3, cov_T, or x or s NULL with a nonzero count;
+ * sigma ≤ 0 where a point covariance is NULL; sigma_seg ≤ 0 with segments; a point
+ * covariance not symmetric or not positive definite), PO_ETOOFEW (4 npts + 2 nseg < 26
+ * or 3 npts + 2 nseg ≤ 18), PO_ENONFINITE, PO_EDEGENERATE (a point at infinity or
+ * projecting to infinity; a segment of zero length; a 3D line through a camera centre;
+ * the normal equations singular outside the gauge), PO_ENOMEM, PO_EUNSUPPORTED. Outputs
+ * untouched on error.
+ */
+PO_API po_status po_trifocal_optimal_segments_covariance(
+    size_t npts, const double *x1, const double *x2, const double *x3, const double *cov1,
+    const double *cov2, const double *cov3, double sigma, size_t nseg, const double *s1,
+    const double *s2, const double *s3, double sigma_seg, const double P2[12],
+    const double P3[12], double cov_T[729], double *sigma0);
+
+/**
  * po_trifocal_optimal_segments with the weights of points and segments estimated from the
  * data (variance components, Förstner 1979 / Koch): after the minimum with one σ, the
  * variance factor of each group is σ̂g² = Ωg / rg (its squared residuals in pixels² over

@@ -25,6 +25,7 @@
 #include "la/lm.h"
 #include "linalg.h"
 #include "porient/three_images.h"
+#include "three_internal.h"
 
 #define LA_N 4
 #include "small_tmpl.h"
@@ -1151,4 +1152,91 @@ po_status po_trifocal_optimal_segments_vce(size_t npts, const double *x1, const 
     if (st == PO_OK)
         memcpy(factors, f, sizeof f);
     return st;
+}
+
+/*
+ * For the covariance of po_trifocal_optimal_segments (trifocal_covariance.c): the lines'
+ * part of the normal equations of its bundle at the cameras P = (P2, P3) in pixels
+ * (P1 = [I | 0]), each line at its ML position given the cameras (as at the joint
+ * minimum): the line of the back-projected planes of its three image lines (the two
+ * smallest eigenvectors of Σ πk πkᵀ), then Gauss–Newton in the 4-parameter chart of
+ * line_complement. S (24×24, both triangles) += Σ (Jcᵀ Jc − W V⁻¹ Wᵀ), omega += Σ r², the
+ * residuals the end-point distances in units of sigma_s. 0 if a line is not determined
+ * (through a camera centre, or its block singular).
+ */
+int poi_segments_normals(size_t m, const double *const s[3], double sigma_s,
+                         const double P2[12], const double P3[12], double *S, double *omega)
+{
+    ml_problem pb;
+    double P[NC];
+    size_t j;
+    int k, a, b, e, it;
+    memset(&pb, 0, sizeof pb);
+    pb.m = m;
+    for (k = 0; k < 3; k++) {
+        pb.s[k] = s[k];
+        pb.c[k].s = 1.0; /* pixels: no conditioning */
+    }
+    pb.wl = 1.0 / sigma_s;
+    memcpy(P, P2, 12 * sizeof(double));
+    memcpy(P + 12, P3, 12 * sizeof(double));
+    for (j = 0; j < m; j++) {
+        double M[16] = {0}, w[4], Z[16], L[NL], Y[NC * 4];
+        ml_llin Q;
+        ml_lblock B;
+        for (k = 0; k < 3; k++) { /* π_k = P_kᵀ l_k, l_k = a × b with ‖(l1, l2)‖ = 1 */
+            const double *Pk = k ? P + 12 * (k - 1) : I34, *sg = s[k] + 4 * j;
+            const double pa[3] = {sg[0], sg[1], 1.0}, pq[3] = {sg[2], sg[3], 1.0};
+            double l[3], pl[4], h;
+            poi_cross3(pa, pq, l);
+            h = hypot(l[0], l[1]);
+            if (!(h > 0.0))
+                return 0;
+            for (b = 0; b < 4; b++)
+                pl[b] = (Pk[b] * l[0] + Pk[4 + b] * l[1] + Pk[8 + b] * l[2]) / h;
+            for (a = 0; a < 4; a++)
+                for (b = 0; b < 4; b++)
+                    M[4 * a + b] += pl[a] * pl[b];
+        }
+        if (poi_eig_sym(4, M, w, Z) != PO_OK)
+            return 0;
+        memcpy(L, Z, sizeof L);
+        if (!line_orthonormalise(L))
+            return 0;
+        for (it = 0; it < 50; it++) {
+            double d[4], step;
+            if (!line_linearise(&pb, P, L, j, &Q) || !line_block(&Q, 0.0, &B))
+                return 0;
+            for (a = 0; a < 4; a++)
+                d[a] = -poi_dot4(B.Vi + 4 * a, B.g);
+            for (b = 0; b < 4; b++) {
+                L[b] += d[0] * Q.E[0][b] + d[1] * Q.E[1][b];
+                L[4 + b] += d[2] * Q.E[0][b] + d[3] * Q.E[1][b];
+            }
+            if (!line_orthonormalise(L))
+                return 0;
+            step = fabs(d[0]) + fabs(d[1]) + fabs(d[2]) + fabs(d[3]);
+            if (step < 1e-15)
+                break;
+        }
+        /* the block at the minimum */
+        if (!line_linearise(&pb, P, L, j, &Q) || !line_block(&Q, 0.0, &B))
+            return 0;
+        for (k = 0; k < 3; k++)
+            for (e = 0; e < 2; e++)
+                *omega += poi_sq(Q.r[k][e]);
+        for (k = 0; k < 2; k++)
+            for (e = 0; e < 2; e++) {
+                const double *J = Q.Jc[k][e];
+                double *Sk = S + (NC + 1) * 12 * k;
+                for (a = 0; a < 12; a++)
+                    for (b = 0; b < 12; b++)
+                        Sk[NC * a + b] += J[a] * J[b];
+            }
+        poi_matmul(NC, 4, 4, B.W, B.Vi, Y);
+        for (a = 0; a < NC; a++)
+            for (b = 0; b < NC; b++)
+                S[NC * a + b] -= poi_dot4(Y + 4 * a, B.W + 4 * b);
+    }
+    return 1;
 }

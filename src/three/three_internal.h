@@ -55,4 +55,10 @@ void poi_tensor_columns(const double T[27], const double e[3], int transposed, d
 void poi_tensor_transform(const double T[27], const double A[9], const double B[9],
                           const double C[9], double out[27]);
 
+/* three_images_optimal.c: the lines' part of the normal equations of the segments' bundle
+ * at the pixel cameras P2, P3 (each line at its ML position given them), added to S
+ * (24×24) and its squared residuals (units of sigma_s) to omega; 0 if not determined */
+int poi_segments_normals(size_t m, const double *const s[3], double sigma_s,
+                         const double P2[12], const double P3[12], double *S, double *omega);
+
 #endif /* PORIENT_THREE_INTERNAL_H */

@@ -13,6 +13,7 @@
 #include "internal.h"
 #include "linalg.h"
 #include "porient/three_images.h"
+#include "three_internal.h"
 #include "uncertain.h"
 #define LA_N 4
 #include "small_tmpl.h"
@@ -420,9 +421,10 @@ static po_status check_ml(size_t n, const double *const x[3], const double *cons
 
 /* po_trifocal_optimal_covariance after its checks; mem: ML_MEM doubles */
 static po_status ml_covariance(size_t npts, const double *const x[3],
-                               const double *const cov[3], double sigma, const double P2[12],
-                               const double P3[12], double cov_T[729], double *sigma0,
-                               double *mem)
+                               const double *const cov[3], double sigma, size_t nseg,
+                               const double *const seg[3], double sigma_seg,
+                               const double P2[12], const double P3[12], double cov_T[729],
+                               double *sigma0, double *mem)
 {
     static const double I34[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     const double *P[3];
@@ -484,6 +486,9 @@ static po_status ml_covariance(size_t npts, const double *const x[3],
                 S[NC * a + b] -= s;
             }
     }
+    /* the segments of po_trifocal_optimal_segments: their 4×4 line blocks likewise */
+    if (nseg && !poi_segments_normals(nseg, seg, sigma_seg, P2, P3, S, &omega))
+        return PO_EDEGENERATE;
     gauge_directions(P2, P3, Q);
     if (!gauge_free_inverse(S, (const double(*)[NC])Q, Scc, work))
         return PO_EDEGENERATE;
@@ -519,7 +524,7 @@ static po_status ml_covariance(size_t npts, const double *const x[3],
         return PO_ENONFINITE;
     memcpy(cov_T, out, sizeof(double) * 729);
     if (sigma0)
-        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
+        *sigma0 = sqrt(omega / (3.0 * (double)npts + 2.0 * (double)nseg - 18.0));
     return PO_OK;
 }
 
@@ -541,7 +546,76 @@ po_status po_trifocal_optimal_covariance(size_t npts, const double *x1, const do
     mem = (double *)poi_malloc(ML_MEM * sizeof(double));
     if (!mem)
         return PO_ENOMEM;
-    st = ml_covariance(npts, x, cov, sigma, P2, P3, cov_T, sigma0, mem);
+    st = ml_covariance(npts, x, cov, sigma, 0, NULL, 1.0, P2, P3, cov_T, sigma0, mem);
+    poi_free(mem);
+    return st;
+}
+
+/* the checks of po_trifocal_optimal_segments_covariance, in the order of the documented
+ * codes (those of the points as check_ml's) */
+static po_status check_segments_ml(size_t n, const double *const x[3],
+                                   const double *const cov[3], double sigma, size_t m,
+                                   const double *const s[3], double sigma_seg,
+                                   const double *P2, const double *P3, const double *out)
+{
+    size_t i;
+    int k;
+    if (!P2 || !P3 || !out || !poi_count_ok(n) || !poi_count_ok(m))
+        return PO_EINVAL;
+    for (k = 0; k < 3; k++)
+        if ((n && !x[k]) || (m && !s[k]))
+            return PO_EINVAL;
+    if (4 * n + 2 * m < 26 || 3 * n + 2 * m <= 18) /* determined, and redundant */
+        return PO_ETOOFEW;
+    if (!poi_finite(P2, 12) || !poi_finite(P3, 12))
+        return PO_ENONFINITE;
+    if (m && !(sigma_seg > 0.0 && isfinite(sigma_seg)))
+        return isnan(sigma_seg) ? PO_ENONFINITE : PO_EINVAL;
+    for (k = 0; k < 3; k++) {
+        if ((n && !poi_finite(x[k], 3 * n)) || (m && !poi_finite(s[k], 4 * m)))
+            return PO_ENONFINITE;
+        if (n && !cov[k] && !(sigma > 0.0 && isfinite(sigma)))
+            return isnan(sigma) ? PO_ENONFINITE : PO_EINVAL;
+        for (i = 0; cov[k] && i < n; i++) {
+            po_status st = poi_check_cov(2, cov[k] + 4 * i);
+            if (st != PO_OK)
+                return st;
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        for (i = 0; i < n; i++)
+            if (x[k][3 * i + 2] == 0.0)
+                return PO_EDEGENERATE;
+        for (i = 0; i < m; i++) {
+            const double *sg = s[k] + 4 * i;
+            if (sg[0] == sg[2] && sg[1] == sg[3])
+                return PO_EDEGENERATE; /* a segment of zero length */
+        }
+    }
+    return PO_OK;
+}
+
+po_status po_trifocal_optimal_segments_covariance(
+    size_t npts, const double *x1, const double *x2, const double *x3, const double *cov1,
+    const double *cov2, const double *cov3, double sigma, size_t nseg, const double *s1,
+    const double *s2, const double *s3, double sigma_seg, const double P2[12],
+    const double P3[12], double cov_T[729], double *sigma0)
+{
+    const double *x[3], *cov[3], *s[3];
+    double *mem;
+    po_status st;
+    x[0] = x1; x[1] = x2; x[2] = x3;
+    cov[0] = cov1; cov[1] = cov2; cov[2] = cov3;
+    s[0] = s1; s[1] = s2; s[2] = s3;
+    st = check_segments_ml(npts, x, cov, sigma, nseg, s, sigma_seg, P2, P3, cov_T);
+    if (st != PO_OK)
+        return st;
+    if (!POI_HAVE_MALLOC)
+        return PO_EUNSUPPORTED;
+    mem = (double *)poi_malloc(ML_MEM * sizeof(double));
+    if (!mem)
+        return PO_ENOMEM;
+    st = ml_covariance(npts, x, cov, sigma, nseg, s, sigma_seg, P2, P3, cov_T, sigma0, mem);
     poi_free(mem);
     return st;
 }

@@ -199,3 +199,37 @@ def test_trifocal_linear_covariance():
     np.testing.assert_allclose(cov_b, cov_T, rtol=1e-9, atol=1e-14 * np.abs(cov_T).max())
     with pytest.raises(porient.TooFewError):
         porient.trifocal_linear_covariance(*(x[:6] for x in noisy), T)
+
+
+def test_trifocal_optimal_segments_covariance():
+    rng = np.random.default_rng(145)
+    Ps, X, xs = _scene(rng, 10)
+    Y = np.hstack([rng.uniform(-3, 3, (12, 2)), rng.uniform(8, 12, (12, 1)), np.ones((12, 1))])
+    Z = np.hstack([rng.uniform(-3, 3, (12, 2)), rng.uniform(8, 12, (12, 1)), np.ones((12, 1))])
+    segs = []
+    for P in Ps:
+        a, b = (P @ Y.T).T, (P @ Z.T).T
+        s = np.hstack([a[:, :2] / a[:, 2:], b[:, :2] / b[:, 2:]])
+        segs.append(s + 0.5 * rng.standard_normal(s.shape))
+    noisy = [x + 0.5 * rng.standard_normal(x.shape) for x in xs]
+    T, P2, P3, _ = porient.trifocal_optimal_segments(*noisy, segs)
+    cov_T, s0 = porient.trifocal_optimal_segments_covariance(*noisy, segs, P2, P3, sigma=0.5)
+    assert cov_T.shape == (27, 27)
+    assert 0.3 < s0 < 2.0
+    assert abs(T.reshape(-1) @ cov_T @ T.reshape(-1)) < 1e-10 * np.abs(cov_T).max()
+    # without segments: trifocal_optimal_covariance of the points
+    T0, Q2, Q3, _ = porient.trifocal_optimal(*noisy)
+    c0, s00 = porient.trifocal_optimal_covariance(*noisy, Q2, Q3, sigma=0.5)
+    c1, s01 = porient.trifocal_optimal_segments_covariance(
+        *noisy, [np.zeros((0, 4))] * 3, Q2, Q3, sigma=0.5)
+    np.testing.assert_allclose(c1, c0, rtol=1e-12, atol=1e-12 * np.abs(c0).max())
+    assert s01 == pytest.approx(s00, rel=1e-12)
+    # sigma_seg scales the segments' share: doubling both doubles sd
+    c2, s2 = porient.trifocal_optimal_segments_covariance(*noisy, segs, P2, P3, sigma=1.0,
+                                                          sigma_seg=1.0)
+    np.testing.assert_allclose(c2, 4 * cov_T, rtol=1e-8, atol=1e-10 * np.abs(c2).max())
+    with pytest.raises(porient.InvalidArgumentError):
+        porient.trifocal_optimal_segments_covariance(*noisy, segs, P2, P3, sigma_seg=0.0)
+    with pytest.raises(porient.TooFewError):
+        porient.trifocal_optimal_segments_covariance(*(x[:3] for x in noisy),
+                                                     [q[:2] for q in segs], P2, P3)

@@ -21,7 +21,7 @@ __all__ = [
     "test_point_line2", "test_point_plane", "test_point_line3", "test_lines_intersect",
     "test_points_equal2", "trifocal_transfer_covariance", "trifocal_optimal_covariance",
     "trifocal_linear_covariance",
-    "trifocal_optimal_segments_vce",
+    "trifocal_optimal_segments_vce", "trifocal_optimal_segments_covariance",
 ]
 
 
@@ -222,6 +222,11 @@ _optimal_cov = fn("po_trifocal_optimal_covariance", c_int, c_size, c_double_p, c
 _linear_cov = fn("po_trifocal_linear_covariance", c_int, c_size, c_double_p, c_double_p,
                  c_double_p, c_double_p, c_double_p, c_double_p, ctypes.c_double, c_double_p,
                  c_double_p, ctypes.POINTER(ctypes.c_double))
+_optimal_seg_cov = fn("po_trifocal_optimal_segments_covariance", c_int, c_size, c_double_p,
+                      c_double_p, c_double_p, c_double_p, c_double_p, c_double_p,
+                      ctypes.c_double, c_size, c_double_p, c_double_p, c_double_p,
+                      ctypes.c_double, c_double_p, c_double_p, c_double_p,
+                      ctypes.POINTER(ctypes.c_double))
 _optimal_seg_vce = fn("po_trifocal_optimal_segments_vce", c_int, c_size, c_double_p, c_double_p,
                       c_double_p, c_size, c_double_p, c_double_p, c_double_p, c_double_p,
                       c_double_p, c_double_p, ctypes.POINTER(ctypes.c_double), c_double_p)
@@ -463,3 +468,82 @@ def trifocal_optimal_segments_vce(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
                            ptr(T), ptr(P2), ptr(P3), ctypes.byref(rms), ptr(f)),
           "trifocal_optimal_segments_vce")
     return T.reshape(3, 3, 3), P2.reshape(3, 4), P3.reshape(3, 4), rms.value, f
+
+
+def trifocal_optimal_segments_covariance(x1: ArrayLike, x2: ArrayLike, x3: ArrayLike,
+                                         segments: Sequence[ArrayLike], P2: ArrayLike,
+                                         P3: ArrayLike, sigma: float = 1.0,
+                                         sigma_seg: float | None = None,
+                                         cov1: ArrayLike | None = None,
+                                         cov2: ArrayLike | None = None,
+                                         cov3: ArrayLike | None = None
+                                         ) -> tuple[NDArray[np.float64], float]:
+    """Covariance of the ML tensor of `porient.trifocal_optimal_segments` (or its _vce).
+
+    From the normal equations of its bundle at P2, P3 (points and 3D lines eliminated, the
+    6 gauge freedoms of P1 = [I|0] removed), propagated to the unit tensor; rank 18.
+
+    Parameters
+    ----------
+    x1, x2, x3 : array_like, shape (n, 2) or (n, 3)
+        The point triplets given to the estimate (n may be 0).
+    segments : tuple of three array_like, each shape (m, 4)
+        The segments (xa, ya, xb, yb) given to the estimate.
+    P2, P3 : array_like, shape (3, 4)
+        The cameras the estimate returned.
+    sigma : float, optional
+        Standard deviation (pixels) of each point coordinate where cov1/cov2/cov3 is None.
+    sigma_seg : float, optional
+        Standard deviation (pixels) of each end point's distance from its line; None:
+        sigma (the weights of trifocal_optimal_segments). For the _vce variant
+        sigma * sqrt(factors[1] / factors[0]).
+    cov1, cov2, cov3 : array_like, shape (n, 4) or (n, 2, 2), optional
+        2×2 covariances of the points of each image.
+
+    Returns
+    -------
+    cov_T : ndarray, shape (27, 27)
+        Covariance of T (row/column 9i + 3j + k); the empirical one is sigma0² cov_T.
+    sigma0 : float
+        √(Ω / (3n + 2m − 18)), the estimated standard deviation of unit weight.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape is wrong, a sigma ≤ 0, or a point covariance is not positive definite.
+    ValueError
+        The counts differ, or segments is not three arrays.
+    porient.TooFewError
+        4n + 2m < 26 or 3n + 2m ≤ 18.
+    porient.DegenerateError
+        A point at infinity, a segment of zero length, a line through a camera centre, or
+        the tensor not determined.
+    porient.OutOfMemoryError
+        The work space could not be allocated.
+    porient.UnsupportedError
+        The library was built without malloc.
+    porient.NonFiniteError
+        NaN or Inf in an input.
+    """
+    pts = [np.zeros((0, 3)) if np.size(v) == 0 else points2(v, name)
+           for v, name in ((x1, "x1"), (x2, "x2"), (x3, "x3"))]
+    n = pts[0].shape[0]
+    if pts[1].shape[0] != n or pts[2].shape[0] != n:
+        raise ValueError("x1, x2, x3 must have the same number of points")
+    if len(segments) != 3:
+        raise ValueError("segments must be (s1, s2, s3)")
+    ss = [rows(q, 4, "segments") for q in segments]
+    m = ss[0].shape[0]
+    if any(q.shape[0] != m for q in ss):
+        raise ValueError("s1, s2, s3 must have the same number of segments")
+    q2, q3 = matrix(P2, (3, 4), "P2"), matrix(P3, (3, 4), "P3")
+    cs = [_point_covs(v, n, name) for v, name in ((cov1, "cov1"), (cov2, "cov2"),
+                                                 (cov3, "cov3"))]
+    xp = [ptr(v) if n else None for v in pts]
+    sg = float(sigma if sigma_seg is None else sigma_seg)
+    out, s0 = np.empty(729), ctypes.c_double()
+    check(_optimal_seg_cov(n, xp[0], xp[1], xp[2], ptr(cs[0]), ptr(cs[1]), ptr(cs[2]),
+                           float(sigma), m, ptr(ss[0]), ptr(ss[1]), ptr(ss[2]), sg, ptr(q2),
+                           ptr(q3), ptr(out), ctypes.byref(s0)),
+          "trifocal_optimal_segments_covariance")
+    return out.reshape(27, 27), s0.value
