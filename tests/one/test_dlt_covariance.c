@@ -301,6 +301,16 @@ static void mc_dlt_weak(void **state)
     mc_case("DLT, weak (8 points)", 8, 2.0, 0, 0.07, 0);
 }
 
+/* the fewest points at which the parameters' first-order covariance holds (d²/11 1.045;
+ * 8 points: 4.48, 12: 1.78, 20: 1.22 — the curvature of the decomposition against the
+ * smallest directions of its covariance; P itself and the linearised parameter error
+ * J (P̂ − P) follow the prediction at 8 points: docs/uncertainty.md) */
+static void mc_dlt_weakest(void **state)
+{
+    (void)state;
+    mc_case("DLT, 30 points", 30, 2.0, 0, 0.07, 1);
+}
+
 static void mc_ml_good(void **state)
 {
     (void)state;
@@ -388,6 +398,7 @@ int main(void)
         cmocka_unit_test(decompose_matches_numerical_jacobian),
         cmocka_unit_test(mc_dlt_good),
         cmocka_unit_test(mc_dlt_weak),
+        cmocka_unit_test(mc_dlt_weakest),
         cmocka_unit_test(mc_ml_good),
         cmocka_unit_test(mc_ml_weak),
         cmocka_unit_test(bad_input),

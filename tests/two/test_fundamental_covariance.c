@@ -390,6 +390,15 @@ static void mc_F_weak(void **state)
     mc_F("short base, 12 pts", 12, b, 1000, 0);
 }
 
+/* the short base of mc_F_weak with the points at which first order holds (d²/7 1.02;
+ * 12 points: 6.0, heavy-tailed, 20: 1.11, 30: 1.15: docs/uncertainty.md) */
+static void mc_F_short_base(void **state)
+{
+    double b[3] = {0.3, 0.06, 0.0};
+    (void)state;
+    mc_F("short base, 50 pts", 50, b, 1000, 1);
+}
+
 /* E (d²/5 with the tangent of the essential manifold) and R, T (d²/5, full rank) */
 static void mc_RT(const char *name, size_t n, const double b[3], int trials, int strict)
 {
@@ -693,6 +702,7 @@ int main(void)
         cmocka_unit_test(epipolar_line_and_test_values),
         cmocka_unit_test(mc_F_good),
         cmocka_unit_test(mc_F_weak),
+        cmocka_unit_test(mc_F_short_base),
         cmocka_unit_test(mc_RT_good),
         cmocka_unit_test(mc_RT_weak),
         cmocka_unit_test(mc_triangulate),
