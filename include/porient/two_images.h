@@ -264,6 +264,28 @@ PO_API po_status po_fundamental_covariance(size_t n, const double *x1, const dou
                                            double *sigma0);
 
 /**
+ * Covariance of the weighted 8-point F of the robust refits (po_ransac_fundamental's final
+ * refit and IRLS, po_refine_fundamental: the rows √wᵢ (x̃1ᵢ ⊗ x̃2ᵢ)ᵀ, then the rank-2
+ * step), to first order with the weights held fixed (their dependence on the data moves F
+ * at second order only: it multiplies the residuals): Σ = N⁺ (Σ wᵢ² σdᵢ² aᵢaᵢᵀ) N⁺,
+ * N = Σ wᵢ aᵢaᵢᵀ, through the rank-2 step and the unconditioning as po_fundamental_covariance,
+ * in the refit's conditioning (centroid and RMS distance √2 over all n observations, the
+ * outliers too). For w ≡ 1 the same estimator as po_fundamental_8pt up to that conditioning.
+ * w: n weights ≥ 0 (0: an outlier, out of the sums); the M-estimator's weights of the
+ * returned F (e.g. Tukey (1 − (d/c)²)², d the Sampson distance), or 1 for the inliers of a
+ * refit without M-estimation. Other arguments as po_fundamental_covariance.
+ * sigma0 out (may be NULL): √(Ω / (Σ wᵢ − 7)), Ω = Σ wᵢ dᵢ² / σdᵢ².
+ * returns the codes of po_fundamental_covariance; PO_EINVAL also for w NULL or a negative
+ * weight, PO_ENONFINITE for a NaN weight, PO_ETOOFEW for fewer than 8 positive weights or
+ * Σ wᵢ ≤ 7. Outputs untouched on error. Allocates nothing, O(n).
+ */
+PO_API po_status po_fundamental_covariance_weighted(size_t n, const double *x1,
+                                                    const double *x2, const double *w,
+                                                    const double *cov1, const double *cov2,
+                                                    double sigma, const double F[9],
+                                                    double cov_F[81], double *sigma0);
+
+/**
  * The epipolar line l2 = Fᵀ x1 in image 2 of the point x1 of image 1 (x1ᵀ F x2 = 0, DE (18))
  * and its 3×3 covariance Σll = J Σff Jᵀ + Fᵀ Σx1x1 F (J = ∂l2/∂f: ∂l2_j/∂F_ij = x1_i).
  *

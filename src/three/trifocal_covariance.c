@@ -577,9 +577,12 @@ static po_status check_segments_ml(size_t n, const double *const x[3],
         if (n && !cov[k] && !(sigma > 0.0 && isfinite(sigma)))
             return isnan(sigma) ? PO_ENONFINITE : PO_EINVAL;
         for (i = 0; cov[k] && i < n; i++) {
-            po_status st = poi_check_cov(2, cov[k] + 4 * i);
+            const double *c = cov[k] + 4 * i;
+            po_status st = poi_check_cov(2, c);
             if (st != PO_OK)
                 return st;
+            if (!(c[0] * c[3] - c[1] * c[2] > 0.0)) /* singular: no weight (point_weight) */
+                return PO_EINVAL;
         }
     }
     for (k = 0; k < 3; k++) {

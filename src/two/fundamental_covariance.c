@@ -24,9 +24,9 @@
  * the squared Sampson distances in units of their σ (invariant to the conditioning).
  */
 static po_status linear_covariance(size_t n, const double *x1, const double *x2,
-                                   const double *cov1, const double *cov2, double sigma,
-                                   const poi_cond2 *c1, const poi_cond2 *c2, const double f[9],
-                                   double Sff[81], double *omega)
+                                   const double *w, const double *cov1, const double *cov2,
+                                   double sigma, const poi_cond2 *c1, const poi_cond2 *c2,
+                                   const double f[9], double Sff[81], double *omega)
 {
     double N[81], S[81], Ni[81], om = 0.0; /* N holds Ni S once N⁺ is taken (stack, issue 8) */
     size_t i;
@@ -35,7 +35,9 @@ static po_status linear_covariance(size_t n, const double *x1, const double *x2,
     memset(N, 0, sizeof N);
     memset(S, 0, sizeof S);
     for (i = 0; i < n; i++) {
-        double p[3], q[3], l1[3], l2[3], r[9], C1[4], C2[4], g, vg;
+        double p[3], q[3], l1[3], l2[3], r[9], C1[4], C2[4], g, vg, wi = w ? w[i] : 1.0;
+        if (!(wi > 0.0))
+            continue; /* a row of weight 0 (a robust refit's outlier) */
         poi_cond2_apply(c1, x1 + 3 * i, p);
         poi_cond2_apply(c2, x2 + 3 * i, q);
         poi_matvec3(f, q, l1);
@@ -51,14 +53,15 @@ static po_status linear_covariance(size_t n, const double *x1, const double *x2,
                   l2[1] * (C2[2] * l2[0] + C2[3] * l2[1]));
         if (!(vg > 0.0))
             return PO_EDEGENERATE; /* both points on their epipoles */
-        om += g * g / vg;
+        om += wi * g * g / vg;
         for (a = 0; a < 3; a++)
             for (b = 0; b < 3; b++)
                 r[3 * a + b] = p[a] * q[b];
+        /* weighted rows √wᵢ aᵢ (the robust refit's): N = Σ wᵢ aᵢaᵢᵀ, S = Σ wᵢ² σgᵢ² aᵢaᵢᵀ */
         for (a = 0; a < 9; a++)
             for (b = 0; b < 9; b++) {
-                N[9 * a + b] += r[a] * r[b];
-                S[9 * a + b] += vg * r[a] * r[b];
+                N[9 * a + b] += wi * r[a] * r[b];
+                S[9 * a + b] += wi * wi * vg * r[a] * r[b];
             }
     }
     if ((st = poi_tangent_pinv(9, N, 1, f, Ni)) != PO_OK)
@@ -121,19 +124,29 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
                                          const double M[9], int rank2, double cov[81],
                                          double *omega)
 {
+    /* the 8-point F's conditioning (centroid, mean distance √2): its rank-2 step is taken
+     * there, and the derivative of that step depends on the metric it is taken in */
+    return poi_linear_epipolar_covariance_w(n, x1, x2, NULL, POI_COND_MEAN, cov1, cov2, sigma,
+                                            M, rank2, cov, omega);
+}
+
+po_status poi_linear_epipolar_covariance_w(size_t n, const double *x1, const double *x2,
+                                           const double *w, int cond_flags,
+                                           const double *cov1, const double *cov2,
+                                           double sigma, const double M[9], int rank2,
+                                           double cov[81], double *omega)
+{
     poi_cond2 c1, c2;
     double fc[9];
     po_status st;
-    /* the 8-point F's conditioning (centroid, mean distance √2): its rank-2 step is taken
-     * there, and the derivative of that step depends on the metric it is taken in */
-    if ((st = poi_cond2_points(n, x1, POI_COND_MEAN, &c1)) != PO_OK ||
-        (st = poi_cond2_points(n, x2, POI_COND_MEAN, &c2)) != PO_OK)
+    if ((st = poi_cond2_points(n, x1, cond_flags, &c1)) != PO_OK ||
+        (st = poi_cond2_points(n, x2, cond_flags, &c2)) != PO_OK)
         return st == PO_ETOOFEW ? PO_EDEGENERATE : st;
     poi_condition_F(&c1, &c2, M, fc);
     if (!(poi_scale_unit(fc, 9) > 0.0))
         return PO_EDEGENERATE;
-    if ((st = linear_covariance(n, x1, x2, cov1, cov2, sigma, &c1, &c2, fc, cov, omega)) !=
-        PO_OK)
+    if ((st = linear_covariance(n, x1, x2, w, cov1, cov2, sigma, &c1, &c2, fc, cov,
+                                omega)) != PO_OK)
         return st;
     if (rank2) {
         /* F = U diag(σ1, σ2, 0) Vᵀ of the linear estimate (EN §5.2): to first order the
@@ -184,6 +197,39 @@ po_status po_fundamental_covariance(size_t n, const double *x1, const double *x2
     memcpy(cov_F, C, sizeof C);
     if (sigma0)
         *sigma0 = sqrt(om / (double)(n - 7)); /* redundancy n − 7 */
+    return PO_OK;
+}
+
+po_status po_fundamental_covariance_weighted(size_t n, const double *x1, const double *x2,
+                                             const double *w, const double *cov1,
+                                             const double *cov2, double sigma,
+                                             const double F[9], double cov_F[81],
+                                             double *sigma0)
+{
+    double C[81], om, sw = 0.0;
+    size_t i, k = 0;
+    po_status st = poi_epipolar_args(n, 8, x1, x2, cov1, cov2, sigma, F);
+    if (st == PO_OK && (!cov_F || !w))
+        st = PO_EINVAL;
+    if (st != PO_OK)
+        return st;
+    if (!poi_finite(w, n))
+        return PO_ENONFINITE;
+    for (i = 0; i < n; i++) {
+        if (w[i] < 0.0)
+            return PO_EINVAL;
+        sw += w[i];
+        k += w[i] > 0.0;
+    }
+    if (k < 8 || !(sw > 7.0))
+        return PO_ETOOFEW;
+    /* the robust refit's conditioning: RMS over all the observations (model_f's f_setup) */
+    if ((st = poi_linear_epipolar_covariance_w(n, x1, x2, w, 0, cov1, cov2, sigma, F, 1, C,
+                                               &om)) != PO_OK)
+        return st;
+    memcpy(cov_F, C, sizeof C);
+    if (sigma0)
+        *sigma0 = sqrt(om / (sw - 7.0)); /* redundancy Σ wᵢ − 7 */
     return PO_OK;
 }
 

@@ -26,6 +26,15 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
                                          const double M[9], int rank2, double cov[81],
                                          double *omega);
 
+/* the same for the weighted linear estimate (rows √wᵢ aᵢ, w NULL: 1; wᵢ = 0 leaves point
+ * i out of the sums but not out of the conditioning), conditioned with cond_flags
+ * (POI_COND_MEAN: the 8-point F's; 0: RMS, the robust refit's); *omega Σ wᵢ gᵢ²/σgᵢ² */
+po_status poi_linear_epipolar_covariance_w(size_t n, const double *x1, const double *x2,
+                                           const double *w, int cond_flags,
+                                           const double *cov1, const double *cov2,
+                                           double sigma, const double M[9], int rank2,
+                                           double cov[81], double *omega);
+
 /* the basis (b1, b2) of the directions orthogonal to the unit base T: b1 = e_k × T / ‖·‖
  * with k the axis of the smallest |T_k|, b2 = T × b1 (po_relative_orientation_covariance) */
 void poi_base_basis(const double T[3], double B[6]);

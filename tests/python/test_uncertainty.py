@@ -210,3 +210,62 @@ def test_bad_input() -> None:
         po.fundamental_covariance(x, x[:9], np.eye(3))
     with pytest.raises(po.InvalidArgumentError):
         po.dlt_covariance(x, X, P, cov=np.eye(2))
+
+
+def _f_scene(rng: np.random.Generator, n: int):
+    K = np.array([[800.0, 0, 320], [0, 800, 240], [0, 0, 1]])
+    a = np.array([0.05, -0.1, 0.08])
+    th = np.linalg.norm(a)
+    S = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]]) / th
+    R = np.eye(3) + np.sin(th) * S + (1 - np.cos(th)) * S @ S
+    P1 = K @ np.hstack([np.eye(3), np.zeros((3, 1))])
+    P2 = K @ R @ np.hstack([np.eye(3), -np.array([[1.0], [0.2], [0.1]])])
+    X = np.column_stack([rng.uniform(-2, 2, (n, 2)), rng.uniform(6, 12, n), np.ones(n)])
+    x1, x2 = (P1 @ X.T).T, (P2 @ X.T).T
+    return po.fundamental_from_projections(P1, P2), x1[:, :2] / x1[:, 2:], x2[:, :2] / x2[:, 2:]
+
+
+def test_fundamental_covariance_weighted() -> None:
+    rng = np.random.default_rng(21)
+    F0, x1, x2 = _f_scene(rng, 30)
+    y1 = x1 + 0.5 * rng.standard_normal(x1.shape)
+    y2 = x2 + 0.5 * rng.standard_normal(x2.shape)
+    F = po.fundamental_8pt(y1, y2)
+    C0, s0 = po.fundamental_covariance(y1, y2, F, 0.5)
+    C1, s1 = po.fundamental_covariance_weighted(y1, y2, np.ones(30), F, 0.5)
+    # w ≡ 1: the same estimator up to the conditioning (RMS instead of the mean distance)
+    np.testing.assert_allclose(C1, C0, rtol=0, atol=1e-2 * np.abs(C0).max())
+    assert s1 == pytest.approx(s0, rel=1e-12)
+    # weights scale: w ≡ 2 gives the same F, covariance and a σ0 of the weighted residuals
+    C2, _ = po.fundamental_covariance_weighted(y1, y2, 2 * np.ones(30), F, 0.5)
+    np.testing.assert_allclose(C2, C1, rtol=1e-9, atol=1e-12 * np.abs(C1).max())
+    w = np.ones(30)
+    w[3] = -1.0
+    with pytest.raises(po.InvalidArgumentError):
+        po.fundamental_covariance_weighted(y1, y2, w, F, 0.5)
+    with pytest.raises(ValueError):
+        po.fundamental_covariance_weighted(y1, y2, w[:5], F, 0.5)
+    with pytest.raises(po.TooFewError):
+        po.fundamental_covariance_weighted(y1, y2, np.r_[np.ones(7), np.zeros(23)], F, 0.5)
+
+
+def test_ransac_fundamental_covariance_monte_carlo() -> None:
+    """info's covariance is that of the returned F (the Tukey IRLS refit): 400 trials,
+    50 matches at σ = 0.5 px, 15 of them moved 20–60 px across their epipolar lines."""
+    rng = np.random.default_rng(22)
+    F0, x1, x2 = _f_scene(rng, 50)
+    d2, s02 = [], []
+    for k in range(400):
+        y1 = x1 + 0.5 * rng.standard_normal(x1.shape)
+        y2 = x2 + 0.5 * rng.standard_normal(x2.shape)
+        for i in range(35, 50):
+            l = F0.T @ np.array([x1[i, 0], x1[i, 1], 1.0])
+            y2[i] += rng.choice([-1, 1]) * rng.uniform(20, 60) * l[:2] / np.linalg.norm(l[:2])
+        F, info = po.ransac_fundamental(y1, y2, threshold=1.5, seed=k)
+        f = F.reshape(-1)
+        d = f - F0.reshape(-1) * np.sign(F0.reshape(-1) @ f)
+        _, s, Vt = np.linalg.svd(0.25 * info["covariance"])
+        d2.append(sum((Vt[i] @ d) ** 2 / s[i] for i in range(7)))
+        s02.append(info["sigma0"] ** 2 / 0.25)
+    assert 0.9 <= np.mean(d2) / 7 <= 1.1
+    assert abs(np.mean(s02) - 1.0) <= 0.07

@@ -540,6 +540,113 @@ static void mc_triangulate(void **state)
 
 /* ---- bad input ---------------------------------------------------------------------- */
 
+/*
+ * The weighted F of the robust refit: exact inliers and far outliers, one Tukey IRLS step
+ * of po_refine_fundamental (the refit of po_ransac_fundamental) from a start F0 off the
+ * truth, whose Sampson distances give the weights (0 for the outliers, beyond c); the
+ * covariance with those weights equals the central differences of that step over the
+ * inliers' coordinates (the weights' own motion multiplies the residuals of the refit:
+ * second order). From the exact F as start the step is not smooth: the IRLS keeps the start
+ * wherever the refit does not lower the M-estimator's cost. Bad input.
+ */
+static void weighted_matches_refine(void **state)
+{
+    pair s;
+    double b[3] = {1.0, 0.2, 0.1}, x1[3 * MAXPT], x2[3 * MAXPT], w[MAXPT], C[81], Cn[81], s0;
+    double F[9], F0[9], Fp[9], Fm[9], J[9 * 4 * MAXPT], Cs[81], c = 10.0;
+    size_t n = 30, nin = 24, i;
+    int k, u, v;
+    ct_rng r;
+    (void)state;
+    make_pair(&s, n, b, 5);
+    memcpy(x1, s.x1, sizeof x1);
+    memcpy(x2, s.x2, sizeof x2);
+    ct_seed(&r, 6);
+    for (i = nin; i < n; i++) { /* outliers: 40–80 px off */
+        x2[3 * i] += 40.0 + 40.0 * ct_uniform(&r);
+        x2[3 * i + 1] -= 40.0 + 40.0 * ct_uniform(&r);
+    }
+    for (k = 0; k < 9; k++) /* a start off the truth by a few pixels */
+        F0[k] = s.F[k] * (1.0 + 2e-3 * (ct_uniform(&r) - 0.5));
+    for (i = 0; i < n; i++) {
+        double d;
+        assert_int_equal(po_sampson_distance(F0, x1 + 3 * i, x2 + 3 * i, &d), PO_OK);
+        w[i] = fabs(d) < c ? pow(1.0 - d * d / (c * c), 2) : 0.0;
+        if (i < nin)
+            assert_true(w[i] > 0.5 && w[i] < 1.0);
+        else
+            assert_true(w[i] == 0.0);
+    }
+    memcpy(F, F0, sizeof F);
+    assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, c, 1, F), PO_OK);
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_OK);
+    assert_true(s0 < 1e-6);
+    memset(Cn, 0, sizeof Cn);
+    for (i = 0; i < nin; i++)
+        for (k = 0; k < 4; k++) {
+            double *p = (k < 2 ? x1 : x2) + 3 * i + (k % 2), p0 = *p, h = 1e-4;
+            *p = p0 + h;
+            memcpy(Fp, F0, sizeof F);
+            assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, c, 1, Fp), PO_OK);
+            *p = p0 - h;
+            memcpy(Fm, F0, sizeof F);
+            assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, c, 1, Fm), PO_OK);
+            *p = p0;
+            align(Fp, F, 9);
+            align(Fm, F, 9);
+            for (u = 0; u < 9; u++)
+                J[4 * MAXPT * u + 4 * i + (size_t)k] = (Fp[u] - Fm[u]) / (2.0 * h);
+        }
+    for (u = 0; u < 9; u++)
+        for (v = 0; v < 9; v++)
+            for (i = 0; i < 4 * nin; i++)
+                Cn[9 * u + v] += 0.25 * J[4 * MAXPT * u + i] * J[4 * MAXPT * v + i];
+    printf("weighted F vs central differences of po_refine_fundamental: %.2e\n",
+           ct_rel_diff(C, Cn, 81));
+    assert_true(ct_rel_diff(C, Cn, 81) < 1e-6);
+    /* bad input; outputs untouched */
+    for (k = 0; k < 81; k++)
+        Cs[k] = C[k] = 3.0;
+    s0 = -1.0;
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, NULL, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_EINVAL);
+    w[3] = -1.0;
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_EINVAL);
+    w[3] = NAN;
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_ENONFINITE);
+    for (i = 0; i < n; i++)
+        w[i] = i < 7 ? 1.0 : 0.0;
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_ETOOFEW);
+    for (i = 0; i < n; i++)
+        w[i] = 1.0;
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.0, F, C,
+                                                        &s0), PO_EINVAL);
+    {
+        double cv[4 * MAXPT];
+        for (i = 0; i < n; i++) {
+            cv[4 * i] = cv[4 * i + 3] = 0.25;
+            cv[4 * i + 1] = cv[4 * i + 2] = 0.0;
+        }
+        cv[1] = 0.1; /* not symmetric */
+        assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, cv, NULL, 0.5, F, C,
+                                                            &s0), PO_EINVAL);
+        cv[1] = 0.0;
+        cv[0] = NAN;
+        assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, cv, NULL, 0.5, F, C,
+                                                            &s0), PO_ENONFINITE);
+    }
+    x1[5] = 0.0; /* a point at infinity */
+    assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
+                                                        &s0), PO_EDEGENERATE);
+    for (k = 0; k < 81; k++)
+        assert_true(C[k] == Cs[k]);
+    assert_true(s0 == -1.0);
+}
+
 static void bad_input(void **state)
 {
     pair s;
@@ -703,6 +810,7 @@ int main(void)
         cmocka_unit_test(mc_F_good),
         cmocka_unit_test(mc_F_weak),
         cmocka_unit_test(mc_F_short_base),
+        cmocka_unit_test(weighted_matches_refine),
         cmocka_unit_test(mc_RT_good),
         cmocka_unit_test(mc_RT_weak),
         cmocka_unit_test(mc_triangulate),

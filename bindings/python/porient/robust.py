@@ -22,7 +22,7 @@ from ._lib import (InvalidArgumentError, NonFiniteError, TooFewError, c_double_p
                    same_rows, too_few)
 from .residuals import (dlt_residuals, essential_residuals, fundamental_residuals,
                         trifocal_residuals)
-from .uncertainty import _robust_info
+from .uncertainty import _m_weights, _robust_info
 
 __all__ = [
     "SCORE_MSAC", "SCORE_RANSAC", "SCORE_LMEDS",
@@ -289,9 +289,11 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
           one);
         - ``confidence``: float, the confidence reached;
         - ``sigma0``, ``covariance`` (`ransac_fundamental` and `ransac_dlt` only): the
-          first-order covariance of the linear estimate (8-point F, DLT) over the final
-          inliers at the returned model, for σ = 1 px (9×9 or 12×12, see
-          `porient.fundamental_covariance`, `porient.dlt_covariance`), and σ0, which then
+          first-order covariance for σ = 1 px of the returned F, the weighted 8-point of
+          the final refit with the M-estimator's weights of F (the inliers' 1 without
+          M-estimation; `porient.fundamental_covariance_weighted`, 9×9), of P that of the
+          DLT over the final inliers at the returned model (`porient.dlt_covariance`,
+          12×12), and σ0, which then
           estimates the noise in pixels (σ0² · covariance: the empirical covariance); None
           when the inliers do not determine the model.
         - ``residuals``: ndarray of float, shape (n,), every observation's residual under
@@ -327,9 +329,14 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, degeneracy, quality, progress),
                 named, (7, "the 7-point solver"))
-    info.update(_robust_info("F", a, b, F, info["inliers"]))  # σ0, covariance
     model = F.reshape(3, 3)
     info["residuals"] = fundamental_residuals(model, a, b)
+    # σ0 and the covariance of the final refit: its IRLS weights at the returned F (the
+    # inliers' 1 without M-estimation)
+    w = (_m_weights(mestimator, info["residuals"],
+                    mestimator_scale if mestimator_scale > 0 else 3.0 * threshold)
+         if mestimator != MEST_NONE else info["inliers"].astype(np.float64))
+    info.update(_robust_info("F", a, b, F, info["inliers"], w))  # σ0, covariance
     return model, info
 
 

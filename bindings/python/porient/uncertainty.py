@@ -22,7 +22,7 @@ from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, m
 
 __all__ = [
     "dlt_covariance", "refine_projection_covariance", "decompose_krx_covariance",
-    "fundamental_covariance", "epipolar_line_covariance", "test_epipolar",
+    "fundamental_covariance", "fundamental_covariance_weighted", "epipolar_line_covariance", "test_epipolar",
     "essential_covariance", "relative_orientation_covariance", "triangulate_covariance",
     "CHI2_1_95",
 ]
@@ -38,6 +38,9 @@ _krxc = fn("po_decompose_krx_covariance", c_int, c_double_p, c_double_p, c_doubl
 _F_ARGS = (c_size, c_double_p, c_double_p, c_double_p, c_double_p,
            ctypes.c_double, c_double_p, c_double_p, c_double_p)
 _fc = fn("po_fundamental_covariance", c_int, *_F_ARGS)
+_fcw = fn("po_fundamental_covariance_weighted", c_int, c_size, c_double_p, c_double_p,
+          c_double_p, c_double_p, c_double_p, ctypes.c_double, c_double_p, c_double_p,
+          c_double_p)
 _ec = fn("po_essential_covariance", c_int, *_F_ARGS)
 _rtc = fn("po_relative_orientation_covariance", c_int, c_size, c_double_p, c_double_p,
           c_double_p, c_double_p, ctypes.c_double, c_double_p, c_double_p,
@@ -239,6 +242,78 @@ def fundamental_covariance(x1: ArrayLike, x2: ArrayLike, F: ArrayLike, sigma: fl
         F undetermined by the configuration, rank F < 2, or a point at infinity.
     """
     return _epipolar(_fc, "fundamental_covariance", x1, x2, F, sigma, cov1, cov2)
+
+
+def fundamental_covariance_weighted(x1: ArrayLike, x2: ArrayLike, w: ArrayLike, F: ArrayLike,
+                                    sigma: float = 1.0, cov1: ArrayLike | None = None,
+                                    cov2: ArrayLike | None = None
+                                    ) -> tuple[NDArray[np.float64], float]:
+    """First-order covariance of the weighted 8-point F of the robust refits and σ0.
+
+    The refit of `porient.ransac_fundamental` and `porient.refine_fundamental`: rows
+    √wᵢ (x̃1ᵢ ⊗ x̃2ᵢ)ᵀ conditioned over all the observations, then the rank-2 step; the
+    weights held fixed (their dependence on the data acts at second order).
+
+    Parameters
+    ----------
+    x1, x2 : array_like, shape (n, 2) or (n, 3)
+        All the correspondences the refit saw (the outliers too: they condition it).
+    w : array_like, shape (n,)
+        Weights ≥ 0: the M-estimator's weights of the returned F, or 1 for the inliers and
+        0 for the others of a refit without M-estimation.
+    F : array_like, shape (3, 3)
+        The estimate (unit norm, rank 2).
+    sigma : float, optional
+        Standard deviation of each coordinate, pixels (where cov1 / cov2 is None).
+    cov1, cov2 : array_like, shape (n, 2, 2) or (n, 4), optional
+        Covariances of the points of image 1 and 2.
+
+    Returns
+    -------
+    cov_F : ndarray, shape (9, 9)
+        Covariance of vec F (row-major), rank 7.
+    sigma0 : float
+        √(Ω / (Σ wᵢ − 7)), Ω = Σ wᵢ dᵢ² / σdᵢ² (Sampson distances in units of sigma).
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape, sigma ≤ 0, a negative weight, or a covariance not symmetric positive
+        definite.
+    ValueError
+        w does not have n entries.
+    porient.TooFewError
+        Fewer than 8 positive weights, or Σ wᵢ ≤ 7.
+    porient.NonFiniteError
+        NaN or Inf.
+    porient.DegenerateError
+        F undetermined by the weighted configuration, rank F < 2, or a point at infinity.
+    """
+    n, a, b, c1, c2 = _pair(x1, x2, cov1, cov2)
+    ww = np.ascontiguousarray(np.asarray(w, dtype=np.float64).reshape(-1))
+    if ww.shape[0] != n:
+        raise ValueError("w must have one weight per correspondence")
+    Fm = mat(F, 3, 3, "F")
+    C = np.empty((9, 9))
+    s0 = np.empty(1)
+    check(_fcw(n, ptr(a), ptr(b), ptr(ww), ptr(c1), ptr(c2), float(sigma), ptr(Fm), ptr(C),
+               ptr(s0)), "fundamental_covariance_weighted")
+    return C, float(s0[0])
+
+
+def _m_weights(mestimator: int, r: NDArray[np.float64], c: float) -> NDArray[np.float64]:
+    """The IRLS weights of the robust engine (robust_internal.h poi_m_weight) of the
+    residuals r (pixels), 0 where r is NaN: MEST_HUBER 1, MEST_CAUCHY 2, MEST_TUKEY 3."""
+    u2 = np.where(np.isfinite(r), (np.nan_to_num(r) / c) ** 2, np.inf)
+    if mestimator == 1:
+        w = np.where(u2 <= 1.0, 1.0, 1.0 / np.sqrt(u2))
+    elif mestimator == 2:
+        w = 1.0 / (1.0 + u2)
+    elif mestimator == 3:
+        w = np.where(u2 >= 1.0, 0.0, (1.0 - u2) ** 2)
+    else:
+        w = np.ones_like(u2)
+    return np.where(np.isfinite(r), w, 0.0)
 
 
 def essential_covariance(x1: ArrayLike, x2: ArrayLike, E: ArrayLike, sigma: float,
@@ -447,17 +522,24 @@ def triangulate_covariance(P1: ArrayLike, P2: ArrayLike, x1: ArrayLike, x2: Arra
 
 
 def _robust_info(kind: str, a: NDArray[np.float64], b: NDArray[np.float64],
-                 model: NDArray[np.float64], inliers: NDArray[np.bool_]) -> dict[str, Any]:
-    """``sigma0`` and ``covariance`` of a robust P or F for its info dict: the first-order
-    covariance of the linear estimate (DLT, 8-point F) over the final inliers at the returned
-    model, for sigma = 1 px, so that sigma0 estimates the noise in pixels and
-    sigma0² · covariance is the empirical covariance; both None when the inliers do not
-    determine the model."""
+                 model: NDArray[np.float64], inliers: NDArray[np.bool_],
+                 weights: NDArray[np.float64] | None = None) -> dict[str, Any]:
+    """``sigma0`` and ``covariance`` of a robust P or F for its info dict, for sigma = 1 px,
+    so that sigma0 estimates the noise in pixels and sigma0² · covariance is the empirical
+    covariance; both None when the inliers do not determine the model. F: the covariance of
+    the final refit itself, the weighted 8-point with `weights` (the M-estimator's of the
+    returned F, or the inliers' 1 without M-estimation) over the finite correspondences (its
+    conditioning); P: the linear estimate (DLT) over the final inliers at the returned model."""
     from ._lib import Error
     idx = np.flatnonzero(inliers)
     try:
         if kind == "P":
             C, s0 = dlt_covariance(a[idx], b[idx], model.reshape(3, 4), 1.0)
+        elif weights is not None:
+            fin = np.flatnonzero(np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1) &
+                                 (a[:, 2] != 0) & (b[:, 2] != 0))
+            C, s0 = fundamental_covariance_weighted(a[fin], b[fin], weights[fin],
+                                                    model.reshape(3, 3), 1.0)
         else:
             C, s0 = fundamental_covariance(a[idx], b[idx], model.reshape(3, 3), 1.0)
     except Error:
