@@ -229,6 +229,24 @@ PO_API po_status po_dlt_covariance(size_t n, const double *x, const double *X,
                                    double cov_P[144], double *sigma0);
 
 /**
+ * Covariance of the weighted DLT of the robust refits (po_ransac_dlt's final refit and IRLS,
+ * po_refine_dlt: the DLT's rows times √wᵢ), to first order with the weights held fixed:
+ * the sandwich of po_dlt_covariance with N = Σ wᵢ Ãᵢᵀ Ãᵢ and Σ wᵢ² Ãᵢᵀ Σeᵢ Ãᵢ. The refit
+ * conditions over the observations of positive weight: pass those (w > 0) for the same
+ * conditioning (to first order P's covariance does not depend on it).
+ * w: n weights ≥ 0 (the M-estimator's weights of the returned P, or 1 for the inliers of a
+ * refit without M-estimation). Other arguments as po_dlt_covariance.
+ * sigma0 out (may be NULL): √(Ω / (2 Σ wᵢ − 11)), Ω = Σ wᵢ rᵢᵀ Σxxᵢ⁻¹ rᵢ.
+ * returns the codes of po_dlt_covariance; PO_EINVAL also for w NULL or a negative weight,
+ * PO_ENONFINITE for a NaN weight, PO_ETOOFEW for fewer than 6 positive weights or
+ * 2 Σ wᵢ ≤ 11. Outputs untouched on error. Allocates nothing, O(n).
+ */
+PO_API po_status po_dlt_covariance_weighted(size_t n, const double *x, const double *X,
+                                            const double *w, const double *cov_x,
+                                            double sigma, const double P[12],
+                                            double cov_P[144], double *sigma0);
+
+/**
  * Covariance of the maximum-likelihood P of po_refine_projection: the inverse of the
  * Gauss–Newton normal matrix Σ Jᵢᵀ Σxxᵢ⁻¹ Jᵢ of the reprojection π(P X) at P, in the tangent
  * space of ‖P‖ = 1 (the Cramér–Rao bound of the resection). Arguments, sigma0 and status

@@ -66,8 +66,9 @@ static void condition_X(const poi_cond3 *S, const double X[4], double Y[4])
  * (non-ml) or J (ml); Ni, then Sp (ml) or J (non-ml). cov_P is written only on success.
  */
 static po_status projection_covariance(size_t n, const double *x, const double *X,
-                                       const double *cov_x, double sigma, const double P[12],
-                                       int ml, double cov_P[144], double *omega)
+                                       const double *w, const double *cov_x, double sigma,
+                                       const double P[12], int ml, double cov_P[144],
+                                       double *omega)
 {
     poi_cond2 ct;
     poi_cond3 cX;
@@ -86,6 +87,7 @@ static po_status projection_covariance(size_t n, const double *x, const double *
     memset(S, 0, sizeof S);
     for (i = 0; i < n; i++) {
         double u[3], Y[4], C[4], W[4], r[2][12], d, nu, nv, res[2], wc[4];
+        double wi = w ? w[i] : 1.0; /* the weighted DLT of the robust refit: rows √wᵢ */
         int j, k;
         poi_cond2_apply(&ct, x + 3 * i, u);
         condition_X(&cX, X + 4 * i, Y);
@@ -98,7 +100,8 @@ static po_status projection_covariance(size_t n, const double *x, const double *
         poi_cov2_inverse(C, W);
         res[0] = (u[0] - nu) / ct.s; /* pixels */
         res[1] = (u[1] - nv) / ct.s;
-        om += res[0] * (W[0] * res[0] + W[1] * res[1]) + res[1] * (W[2] * res[0] + W[3] * res[1]);
+        om += wi * (res[0] * (W[0] * res[0] + W[1] * res[1]) +
+                    res[1] * (W[2] * res[0] + W[3] * res[1]));
         memset(r, 0, sizeof r);
         for (k = 0; k < 4; k++) {
             r[0][k] = -Y[k];
@@ -120,9 +123,9 @@ static po_status projection_covariance(size_t n, const double *x, const double *
             for (j = 0; j < 2; j++)
                 for (a = 0; a < 12; a++)
                     for (b = 0; b < 12; b++) {
-                        N[12 * a + b] += r[j][a] * r[j][b];
+                        N[12 * a + b] += wi * r[j][a] * r[j][b];
                         for (k = 0; k < 2; k++)
-                            S[12 * a + b] += wc[2 * j + k] * r[j][a] * r[k][b];
+                            S[12 * a + b] += wi * wi * wc[2 * j + k] * r[j][a] * r[k][b];
                     }
         }
     }
@@ -192,7 +195,7 @@ static po_status projection_entry(size_t n, const double *x, const double *X,
     po_status st = check_projection_args(n, x, X, cov_x, sigma, P, cov_P);
     if (st != PO_OK)
         return st;
-    if ((st = projection_covariance(n, x, X, cov_x, sigma, P, ml, cov_P, &om)) != PO_OK)
+    if ((st = projection_covariance(n, x, X, NULL, cov_x, sigma, P, ml, cov_P, &om)) != PO_OK)
         return st;
     if (sigma0)
         *sigma0 = sqrt(om / (double)(2 * n - 11)); /* redundancy 2n − 11 */
@@ -212,6 +215,34 @@ po_status po_refine_projection_covariance(size_t n, const double *x, const doubl
                                           double *sigma0)
 {
     return projection_entry(n, x, X, cov_x, sigma, P, 1, cov_P, sigma0);
+}
+
+po_status po_dlt_covariance_weighted(size_t n, const double *x, const double *X,
+                                     const double *w, const double *cov_x, double sigma,
+                                     const double P[12], double cov_P[144], double *sigma0)
+{
+    double om, sw = 0.0;
+    size_t i, k = 0;
+    po_status st = check_projection_args(n, x, X, cov_x, sigma, P, cov_P);
+    if (st == PO_OK && !w)
+        st = PO_EINVAL;
+    if (st != PO_OK)
+        return st;
+    if (!poi_finite(w, n))
+        return PO_ENONFINITE;
+    for (i = 0; i < n; i++) {
+        if (w[i] < 0.0)
+            return PO_EINVAL;
+        sw += w[i];
+        k += w[i] > 0.0;
+    }
+    if (k < 6 || !(2.0 * sw > 11.0))
+        return PO_ETOOFEW;
+    if ((st = projection_covariance(n, x, X, w, cov_x, sigma, P, 0, cov_P, &om)) != PO_OK)
+        return st;
+    if (sigma0)
+        *sigma0 = sqrt(om / (2.0 * sw - 11.0)); /* redundancy 2 Σ wᵢ − 11 */
+    return PO_OK;
 }
 
 /* ---- the parameters of the decomposition ----------------------------------------- */

@@ -323,6 +323,94 @@ static void mc_ml_weak(void **state)
     mc_case("refine, weak (8 points)", 8, 2.0, 1, 0.03, 0);
 }
 
+/*
+ * The weighted DLT of the robust refit: one Tukey IRLS step of po_refine_dlt from a start
+ * off the truth on exact points, whose reprojection errors give the weights; the covariance
+ * with those weights equals the central differences of that step. Bad input.
+ */
+static void weighted_matches_refine(void **state)
+{
+    scene s;
+    double x[3 * MAXPT], w[MAXPT], P0[12], P[12], Pp[12], Pm[12], C[144], Cn[144], Cs[144];
+    double J[12 * 2 * MAXPT], s0, c = 10.0;
+    size_t n = 20, i;
+    int k, a, b;
+    ct_rng r;
+    (void)state;
+    make_scene(&s, n, 2.0, 31);
+    memcpy(x, s.x, sizeof x);
+    ct_seed(&r, 32);
+    for (k = 0; k < 12; k++)
+        P0[k] = s.P[k] * (1.0 + 4e-3 * (ct_uniform(&r) - 0.5));
+    for (i = 0; i < n; i++) {
+        double y[3], d2;
+        po_project_points(P0, 1, s.X + 4 * i, y);
+        d2 = pow(y[0] / y[2] - x[3 * i], 2) + pow(y[1] / y[2] - x[3 * i + 1], 2);
+        w[i] = d2 < c * c ? pow(1.0 - d2 / (c * c), 2) : 0.0;
+        assert_true(w[i] > 0.3 && w[i] < 1.0);
+    }
+    memcpy(P, P0, sizeof P);
+    assert_int_equal(po_refine_dlt(n, x, s.X, PO_MEST_TUKEY, c, 1, P), PO_OK);
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, 0.5, P, C, &s0), PO_OK);
+    assert_true(s0 < 1e-6);
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 2; k++) {
+            double h = 1e-4;
+            x[3 * i + k] = s.x[3 * i + k] + h;
+            memcpy(Pp, P0, sizeof P);
+            assert_int_equal(po_refine_dlt(n, x, s.X, PO_MEST_TUKEY, c, 1, Pp), PO_OK);
+            x[3 * i + k] = s.x[3 * i + k] - h;
+            memcpy(Pm, P0, sizeof P);
+            assert_int_equal(po_refine_dlt(n, x, s.X, PO_MEST_TUKEY, c, 1, Pm), PO_OK);
+            x[3 * i + k] = s.x[3 * i + k];
+            align(Pp, P, 12);
+            align(Pm, P, 12);
+            for (a = 0; a < 12; a++)
+                J[2 * MAXPT * a + 2 * i + (size_t)k] = (Pp[a] - Pm[a]) / (2.0 * h);
+        }
+    memset(Cn, 0, sizeof Cn);
+    for (a = 0; a < 12; a++)
+        for (b = 0; b < 12; b++)
+            for (i = 0; i < 2 * n; i++)
+                Cn[12 * a + b] += 0.25 * J[2 * MAXPT * a + i] * J[2 * MAXPT * b + i];
+    printf("weighted DLT vs central differences of po_refine_dlt: %.2e\n", ct_rel_diff(C, Cn, 144));
+    assert_true(ct_rel_diff(C, Cn, 144) < 1e-6);
+    for (k = 0; k < 144; k++)
+        Cs[k] = C[k] = 5.0;
+    s0 = -1.0;
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, NULL, NULL, 0.5, P, C, &s0),
+                     PO_EINVAL);
+    w[2] = -0.5;
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, 0.5, P, C, &s0), PO_EINVAL);
+    w[2] = NAN;
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, 0.5, P, C, &s0),
+                     PO_ENONFINITE);
+    for (i = 0; i < n; i++)
+        w[i] = i < 5 ? 1.0 : 0.0;
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, 0.5, P, C, &s0),
+                     PO_ETOOFEW);
+    for (i = 0; i < n; i++)
+        w[i] = 1.0;
+    assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, -1.0, P, C, &s0),
+                     PO_EINVAL);
+    {
+        double cv[4 * MAXPT];
+        for (i = 0; i < n; i++) {
+            cv[4 * i] = cv[4 * i + 3] = 0.25;
+            cv[4 * i + 1] = cv[4 * i + 2] = 0.0;
+        }
+        cv[4] = 0.0; /* singular */
+        assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, cv, 0.5, P, C, &s0),
+                         PO_EINVAL);
+        cv[4] = NAN;
+        assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, cv, 0.5, P, C, &s0),
+                         PO_ENONFINITE);
+    }
+    for (k = 0; k < 144; k++)
+        assert_true(C[k] == Cs[k]);
+    assert_true(s0 == -1.0);
+}
+
 static void bad_input(void **state)
 {
     scene s;
@@ -399,6 +487,7 @@ int main(void)
         cmocka_unit_test(mc_dlt_good),
         cmocka_unit_test(mc_dlt_weak),
         cmocka_unit_test(mc_dlt_weakest),
+        cmocka_unit_test(weighted_matches_refine),
         cmocka_unit_test(mc_ml_good),
         cmocka_unit_test(mc_ml_weak),
         cmocka_unit_test(bad_input),

@@ -269,3 +269,30 @@ def test_ransac_fundamental_covariance_monte_carlo() -> None:
         s02.append(info["sigma0"] ** 2 / 0.25)
     assert 0.9 <= np.mean(d2) / 7 <= 1.1
     assert abs(np.mean(s02) - 1.0) <= 0.07
+
+
+def test_ransac_dlt_covariance_monte_carlo() -> None:
+    """info's covariance is that of the returned P (the Tukey IRLS refit of the DLT): 400
+    trials, 40 points at σ = 0.5 px, 8 of them moved 30–60 px."""
+    x, X, P = _resection_scene(40, seed=23)
+    rng = np.random.default_rng(24)
+    p0 = P.reshape(-1) / np.linalg.norm(P)
+    d2, s02 = [], []
+    for k in range(400):
+        xn = x + 0.5 * rng.standard_normal(x.shape)
+        ang = rng.uniform(0, 2 * np.pi, 8)
+        xn[:8] += rng.uniform(30, 60, (8, 1)) * np.column_stack([np.cos(ang), np.sin(ang)])
+        Pe, info = po.ransac_dlt(xn, X, threshold=1.5, seed=k)
+        p = Pe.reshape(-1)
+        d = p - p0 * np.sign(p0 @ p)
+        _, s, Vt = np.linalg.svd(0.25 * info["covariance"])
+        d2.append(sum((Vt[i] @ d) ** 2 / s[i] for i in range(11)))
+        s02.append(info["sigma0"] ** 2 / 0.25)
+    assert 0.9 <= np.mean(d2) / 11 <= 1.1
+    assert abs(np.mean(s02) - 1.0) <= 0.07
+    w = np.ones(40)
+    C1, _ = po.dlt_covariance_weighted(x, X, w, P, 0.5)
+    C0, _ = po.dlt_covariance(x, X, P, 0.5)
+    np.testing.assert_allclose(C1, C0, rtol=1e-9, atol=1e-12 * np.abs(C0).max())
+    with pytest.raises(po.InvalidArgumentError):
+        po.dlt_covariance_weighted(x, X, -w, P, 0.5)

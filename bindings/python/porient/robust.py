@@ -291,9 +291,8 @@ def ransac_fundamental(x1: ArrayLike, x2: ArrayLike, threshold: float = 1.0, see
         - ``sigma0``, ``covariance`` (`ransac_fundamental` and `ransac_dlt` only): the
           first-order covariance for σ = 1 px of the returned F, the weighted 8-point of
           the final refit with the M-estimator's weights of F (the inliers' 1 without
-          M-estimation; `porient.fundamental_covariance_weighted`, 9×9), of P that of the
-          DLT over the final inliers at the returned model (`porient.dlt_covariance`,
-          12×12), and σ0, which then
+          M-estimation; `porient.fundamental_covariance_weighted`, 9×9), of P likewise
+          the weighted DLT (`porient.dlt_covariance_weighted`, 12×12), and σ0, which then
           estimates the noise in pixels (σ0² · covariance: the empirical covariance); None
           when the inliers do not determine the model.
         - ``residuals``: ndarray of float, shape (n,), every observation's residual under
@@ -511,9 +510,12 @@ def ransac_dlt(x: ArrayLike, X: ArrayLike, threshold: float = 1.0, seed: int = 0
                 _kw(threshold, seed, confidence, max_iterations, scoring, local_optimization,
                     mestimator, mestimator_scale, True, quality, progress),
                 named, (6, "the 6-point DLT"))
-    info.update(_robust_info("P", a, b, P, info["inliers"]))  # σ0, covariance
     model = P.reshape(3, 4)
     info["residuals"] = dlt_residuals(model, a, b)
+    w = (_m_weights(mestimator, info["residuals"],
+                    mestimator_scale if mestimator_scale > 0 else 3.0 * threshold)
+         if mestimator != MEST_NONE else info["inliers"].astype(np.float64))
+    info.update(_robust_info("P", a, b, P, info["inliers"], w))  # σ0, covariance
     return model, info
 
 

@@ -21,7 +21,7 @@ from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, m
                    points3, ptr, vec)
 
 __all__ = [
-    "dlt_covariance", "refine_projection_covariance", "decompose_krx_covariance",
+    "dlt_covariance", "dlt_covariance_weighted", "refine_projection_covariance", "decompose_krx_covariance",
     "fundamental_covariance", "fundamental_covariance_weighted", "epipolar_line_covariance", "test_epipolar",
     "essential_covariance", "relative_orientation_covariance", "triangulate_covariance",
     "CHI2_1_95",
@@ -33,6 +33,8 @@ CHI2_1_95 = 3.841458820694124
 _P_ARGS = (c_size, c_double_p, c_double_p, c_double_p, ctypes.c_double,
            c_double_p, c_double_p, c_double_p)
 _dltc = fn("po_dlt_covariance", c_int, *_P_ARGS)
+_dltcw = fn("po_dlt_covariance_weighted", c_int, c_size, c_double_p, c_double_p, c_double_p,
+            c_double_p, ctypes.c_double, c_double_p, c_double_p, c_double_p)
 _refc = fn("po_refine_projection_covariance", c_int, *_P_ARGS)
 _krxc = fn("po_decompose_krx_covariance", c_int, c_double_p, c_double_p, c_double_p)
 _F_ARGS = (c_size, c_double_p, c_double_p, c_double_p, c_double_p,
@@ -120,6 +122,67 @@ def dlt_covariance(x: ArrayLike, X: ArrayLike, P: ArrayLike, sigma: float = 1.0,
         The configuration leaves P undetermined (e.g. coplanar object points).
     """
     return _projection(_dltc, "dlt_covariance", x, X, P, sigma, cov)
+
+
+def dlt_covariance_weighted(x: ArrayLike, X: ArrayLike, w: ArrayLike, P: ArrayLike,
+                            sigma: float = 1.0, cov: ArrayLike | None = None
+                            ) -> tuple[NDArray[np.float64], float]:
+    """First-order covariance of the weighted DLT of the robust refits and σ0.
+
+    The refit of `porient.ransac_dlt` and `porient.refine_dlt`: the DLT's rows times √wᵢ,
+    the weights held fixed (their dependence on the data acts at second order).
+
+    Parameters
+    ----------
+    x : array_like, shape (n, 2) or (n, 3)
+        Image points (pixels): those of positive weight (the refit's conditioning).
+    X : array_like, shape (n, 3) or (n, 4)
+        Object points (certain).
+    w : array_like, shape (n,)
+        Weights ≥ 0: the M-estimator's weights of the returned P, or 1 for the inliers of a
+        refit without M-estimation.
+    P : array_like, shape (3, 4)
+        The estimate (‖P‖ = 1).
+    sigma : float, optional
+        Standard deviation of each image coordinate, pixels (used when cov is None).
+    cov : array_like, shape (n, 2, 2) or (n, 4), optional
+        The 2×2 covariance of each image point, pixels².
+
+    Returns
+    -------
+    cov_P : ndarray, shape (12, 12)
+        Covariance of vec P (row-major), rank 11.
+    sigma0 : float
+        √(Ω / (2 Σ wᵢ − 11)), Ω the weighted reprojection residuals.
+
+    Raises
+    ------
+    porient.InvalidArgumentError
+        A shape, sigma ≤ 0, a negative weight, or a covariance not symmetric positive
+        definite.
+    ValueError
+        w does not have n entries.
+    porient.TooFewError
+        Fewer than 6 positive weights, or 2 Σ wᵢ ≤ 11.
+    porient.NonFiniteError
+        NaN or Inf in the input.
+    porient.DegenerateError
+        The weighted configuration leaves P undetermined.
+    """
+    a, b = points2(x, "x"), points3(X, "X")
+    if a.shape[0] != b.shape[0]:
+        raise InvalidArgumentError("x and X must have the same number of rows", 1)
+    n = a.shape[0]
+    ww = np.ascontiguousarray(np.asarray(w, dtype=np.float64).reshape(-1))
+    if ww.shape[0] != n:
+        raise ValueError("w must have one weight per point")
+    c = _cov2(cov, n, "cov")
+    Pm = mat(P, 3, 4, "P")
+    C = np.empty((12, 12))
+    s0 = np.empty(1)
+    check(_dltcw(n, ptr(a), ptr(b), ptr(ww), ptr(c), float(sigma), ptr(Pm), ptr(C), ptr(s0)),
+          "dlt_covariance_weighted")
+    return C, float(s0[0])
 
 
 def refine_projection_covariance(x: ArrayLike, X: ArrayLike, P: ArrayLike, sigma: float = 1.0,
@@ -529,11 +592,16 @@ def _robust_info(kind: str, a: NDArray[np.float64], b: NDArray[np.float64],
     covariance; both None when the inliers do not determine the model. F: the covariance of
     the final refit itself, the weighted 8-point with `weights` (the M-estimator's of the
     returned F, or the inliers' 1 without M-estimation) over the finite correspondences (its
-    conditioning); P: the linear estimate (DLT) over the final inliers at the returned model."""
+    conditioning); P likewise the weighted DLT over the observations of positive weight (its
+    conditioning); without weights the unweighted linear estimate over the inliers."""
     from ._lib import Error
     idx = np.flatnonzero(inliers)
     try:
-        if kind == "P":
+        if kind == "P" and weights is not None:
+            pos = np.flatnonzero(weights > 0)
+            C, s0 = dlt_covariance_weighted(a[pos], b[pos], weights[pos], model.reshape(3, 4),
+                                            1.0)
+        elif kind == "P":
             C, s0 = dlt_covariance(a[idx], b[idx], model.reshape(3, 4), 1.0)
         elif weights is not None:
             fin = np.flatnonzero(np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1) &
