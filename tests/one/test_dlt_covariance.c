@@ -349,6 +349,7 @@ static void weighted_matches_refine(void **state)
         w[i] = d2 < c * c ? pow(1.0 - d2 / (c * c), 2) : 0.0;
         assert_true(w[i] > 0.3 && w[i] < 1.0);
     }
+#ifndef PORIENT_NO_MALLOC
     memcpy(P, P0, sizeof P);
     assert_int_equal(po_refine_dlt(n, x, s.X, PO_MEST_TUKEY, c, 1, P), PO_OK);
     assert_int_equal(po_dlt_covariance_weighted(n, x, s.X, w, NULL, 0.5, P, C, &s0), PO_OK);
@@ -375,6 +376,10 @@ static void weighted_matches_refine(void **state)
                 Cn[12 * a + b] += 0.25 * J[2 * MAXPT * a + i] * J[2 * MAXPT * b + i];
     printf("weighted DLT vs central differences of po_refine_dlt: %.2e\n", ct_rel_diff(C, Cn, 144));
     assert_true(ct_rel_diff(C, Cn, 144) < 1e-6);
+#else
+    memcpy(P, s.P, sizeof P); /* po_refine_dlt allocates: PO_EUNSUPPORTED */
+    (void)Pp; (void)Pm; (void)J; (void)Cn; (void)a; (void)b;
+#endif
     for (k = 0; k < 144; k++)
         Cs[k] = C[k] = 5.0;
     s0 = -1.0;

@@ -577,6 +577,7 @@ static void weighted_matches_refine(void **state)
         else
             assert_true(w[i] == 0.0);
     }
+#ifndef PORIENT_NO_MALLOC
     memcpy(F, F0, sizeof F);
     assert_int_equal(po_refine_fundamental(n, x1, x2, PO_MEST_TUKEY, c, 1, F), PO_OK);
     assert_int_equal(po_fundamental_covariance_weighted(n, x1, x2, w, NULL, NULL, 0.5, F, C,
@@ -605,6 +606,10 @@ static void weighted_matches_refine(void **state)
     printf("weighted F vs central differences of po_refine_fundamental: %.2e\n",
            ct_rel_diff(C, Cn, 81));
     assert_true(ct_rel_diff(C, Cn, 81) < 1e-6);
+#else
+    memcpy(F, s.F, sizeof F); /* po_refine_fundamental allocates: PO_EUNSUPPORTED */
+    (void)F0; (void)Fp; (void)Fm; (void)J; (void)Cn; (void)u; (void)v;
+#endif
     /* bad input; outputs untouched */
     for (k = 0; k < 81; k++)
         Cs[k] = C[k] = 3.0;
