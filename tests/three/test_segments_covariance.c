@@ -279,7 +279,7 @@ static void matches_numerical(void **state)
     assert_true(sv[17] > 1e-6 * sv[0]);
     assert_true(sv[18] < 1e-8 * sv[0]);
     for (q = 0; q < nobs; q++) {
-        double Tp[27], Tm[27], h = 1e-4, *v;
+        double Tp[27], Tm[27], h = 1e-3, *v;
         if (q < 6 * n) {
             int k = q / (2 * n), i = (q % (2 * n)) / 2;
             v = o.x[k] + 3 * i + q % 2;
@@ -308,7 +308,9 @@ static void matches_numerical(void **state)
             err = fmax(err, fabs(Cc[i] - Cnc[i]));
         print_message("segments' covariance vs numerical propagation: max |Δ| / max |Σ| = "
                       "%.2e\n", err / ref);
-        assert_true(err <= 1e-6 * ref); /* measured 3.2e-7 */
+        /* measured 2.1e-7 (LAPACK), 4.4e-7 (the built-in kernels): the stopping rule of the
+         * bundle; with h = 1e-4 px 3.2e-7 and 1.4e-6 */
+        assert_true(err <= 1e-6 * ref);
     }
     free(J);
     free(S);
