@@ -77,10 +77,10 @@ static inline void poi_unit_jacobian27(const double t[27], double n, int m, cons
 
 /*
  * The tail of the tensor covariances (trifocal_covariance.c): S (27×27) from its upper
- * triangle, finite or PO_ENONFINITE, copied to cov_T; σ0 = √(Ω / (3 npts − 18)) when sigma0
- * is not NULL, 3 npts − 18 the redundancy of the triplets.
+ * triangle, finite or PO_ENONFINITE, copied to cov_T; σ0 = √(Ω / r) when sigma0 is not
+ * NULL, r the redundancy (3 npts − 18 for triplets, + 2 per segment triplet).
  */
-static inline po_status poi_trifocal_cov_finish(double S[729], size_t npts, double omega,
+static inline po_status poi_trifocal_cov_finish(double S[729], double r, double omega,
                                                 double cov_T[729], double *sigma0)
 {
     int a, b;
@@ -91,8 +91,13 @@ static inline po_status poi_trifocal_cov_finish(double S[729], size_t npts, doub
         return PO_ENONFINITE;
     memcpy(cov_T, S, sizeof(double) * 729);
     if (sigma0)
-        *sigma0 = sqrt(omega / (3.0 * (double)npts - 18.0));
+        *sigma0 = sqrt(omega / r);
     return PO_OK;
 }
+/* three_images_optimal.c: the lines' part of the normal equations of the segments' bundle
+ * at the pixel cameras P2, P3 (each line at its ML position given them), added to S
+ * (24×24) and its squared residuals (units of sigma_s) to omega; 0 if not determined */
+int poi_segments_normals(size_t m, const double *const s[3], double sigma_s,
+                         const double P2[12], const double P3[12], double *S, double *omega);
 
 #endif /* PORIENT_THREE_INTERNAL_H */
