@@ -8,6 +8,10 @@
 #include "internal.h"
 #include "porient/camera.h"
 
+/* |cos φ| up to this: gimbal lock, ω and κ not separately determined (cos φ of a
+ * rotation rounds at ~1e-16); then κ = 0 and ω takes the whole turn */
+#define GIMBAL_TOL 1e-12
+
 po_status po_calibration_from_params(double c, double s, double m, double xH, double yH,
                                      double K[9])
 {
@@ -106,7 +110,7 @@ po_status po_rotation_to_opk(const double R[9], double opk[3])
     r13 = R[6];                                 /* Rcw[0][2] */
     cp = hypot(R[7], R[8]);                     /* |cos φ| from Rcw23, Rcw33 */
     phi = atan2(r13, cp);
-    if (cp > 1e-12) {
+    if (cp > GIMBAL_TOL) {
         omega = atan2(-R[7], R[8]);             /* −Rcw23, Rcw33 */
         kappa = atan2(-R[3], R[0]);             /* −Rcw12, Rcw11 */
     } else {

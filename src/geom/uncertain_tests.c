@@ -218,8 +218,8 @@ po_status po_test_lines_intersect(const double L[6], const double cov_L[36], con
     plucker_project(1, M, Lb);
     /* the same line twice (M ≅ L): both gradients vanish on the tangent spaces, the
      * relation has no first-order test */
-    if (!(poi_norm(Mb, 6) > 1e-12 * poi_norm(M, 6)) ||
-        !(poi_norm(Lb, 6) > 1e-12 * poi_norm(L, 6)))
+    if (!(poi_norm(Mb, 6) > POI_TOL_VANISH * poi_norm(M, 6)) ||
+        !(poi_norm(Lb, 6) > POI_TOL_VANISH * poi_norm(L, 6)))
         return PO_EDEGENERATE;
     add_sandwich(1, 6, Mb, cov_L, &S, &bound);
     add_sandwich(1, 6, Lb, cov_M, &S, &bound);

@@ -11,6 +11,12 @@
 #include "internal.h"
 #include "porient/exchange.h"
 
+/* a cell's inversion: a cell coordinate within CELL_EPS outside [0, 1] is inside, a
+ * coefficient CELL_EPS below the others is 0 (the bilinear form degenerates to linear) */
+#define CELL_EPS 1e-12
+/* Newton's inversion stops at GRID_TOL of the grid spacing: far below a pixel */
+#define GRID_TOL 1e-12
+
 static int grid_ok(const po_grid *g)
 {
     return g && g->d && g->nx >= 2 && g->ny >= 2 && g->nx <= PO_GRID_MAX &&
@@ -178,7 +184,7 @@ static int solve_region(const po_grid *g, const double x[2], long ci, long cj, d
     size_t i = ci < 0 ? 0 : xout ? g->nx - 2 : (size_t)ci;
     size_t j = cj < 0 ? 0 : yout ? g->ny - 2 : (size_t)cj;
     double X = g->x0 + (double)i * g->dx, Y = g->y0 + (double)j * g->dy;
-    double a[2], b[2], c[2], e[2], u[2], v = 0.0, eps = 1e-12;
+    double a[2], b[2], c[2], e[2], u[2], v = 0.0, eps = CELL_EPS;
     int k, nu = 0, r;
     /* Δ = a + b u + c v + e u v on the cell (i, j) */
     for (k = 0; k < 2; k++) {
@@ -264,7 +270,7 @@ po_status po_uncorrect_point(const po_grid *grid, const double x[2], double xa[2
         return PO_EINVAL;
     if (!poi_finite(x, 2) || !poi_finite(grid->d, 2 * grid->nx * grid->ny))
         return PO_ENONFINITE;
-    tol = 1e-12 * (grid->dx > grid->dy ? grid->dx : grid->dy);
+    tol = GRID_TOL * (grid->dx > grid->dy ? grid->dx : grid->dy);
     if (newton(grid, x, x, 50, tol, xa))
         return PO_OK;
     /*

@@ -40,6 +40,12 @@
 /* the relative decrease of the cost below which a step counts as none: the minimum to
  * double precision (the rel_tol of the policies that iterate to convergence) */
 #define POI_LM_REL_TOL 1e-12
+/* the lowest λ of the policies that decrease it to a floor: λ D_kk then changes a step
+ * by about 1e-12, below what the cost can show (its rounding is ~1e-16 relative) */
+#define POI_LM_LAMBDA_FLOOR 1e-12
+/* damp_add / damp_zero of the dense policies: a flat direction (N_kk = 0) still gets a
+ * regular damped system, a 1e-12 shift of N_kk changes no step that the data determine */
+#define POI_LM_DAMP_FLAT 1e-12
 
 typedef struct poi_lm_policy {
     double lambda0;   /* first damping */

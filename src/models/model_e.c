@@ -115,7 +115,8 @@ static void e_param(const double R0[9], const double t0[3], const double b1[3],
  */
 static const poi_lm_policy E_REFIT_LM = {
     .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = HUGE_VAL, .floor = 1e-9,
-    .max_tries = 6, .max_iter = 8, .rel_tol = 1e-10, .damp_add = 1e-12, .damp_zero = 1e-12,
+    .max_tries = 6, .max_iter = 8, .rel_tol = 1e-10, .damp_add = POI_LM_DAMP_FLAT,
+    .damp_zero = POI_LM_DAMP_FLAT,
     .singular = PO_EDEGENERATE};
 
 static int e_refit(void *user, size_t k, const size_t *idx, const double *w, double *EF)

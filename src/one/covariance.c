@@ -9,6 +9,11 @@
 #include "internal.h"
 #include "linalg.h"
 
+/* a 2×2 covariance is symmetric when |C12 − C21| ≤ COV_SYM_TOL max(C11, C22): the
+ * rounding of one written in decimal or computed as J Σ Jᵀ, far below an asymmetry
+ * made by mistake */
+#define COV_SYM_TOL 1e-12
+
 po_status poi_cov2_check(size_t n, const double *cov, double sigma)
 {
     size_t i;
@@ -22,7 +27,7 @@ po_status poi_cov2_check(size_t n, const double *cov, double sigma)
     for (i = 0; i < n; i++) {
         const double *C = cov + 4 * i;
         double d = fmax(fabs(C[0]), fabs(C[3]));
-        if (!(C[0] > 0.0) || !(C[3] > 0.0) || fabs(C[1] - C[2]) > 1e-12 * d)
+        if (!(C[0] > 0.0) || !(C[3] > 0.0) || fabs(C[1] - C[2]) > COV_SYM_TOL * d)
             return PO_EINVAL;
         /* positive definite: det > 0 with margin for rounding (a singular 2×2 is refused) */
         if (!(C[0] * C[3] - C[1] * C[2] > 1e-14 * d * d))
@@ -123,7 +128,7 @@ po_status poi_tangent_pinv(int n, const double *N, int k, const double *B, doubl
         if (along > 0.5)
             continue;
         nt++;
-        if (!(w[a] > 1e-12 * wmax))
+        if (!(w[a] > POI_TOL_RANK * wmax))
             return PO_EDEGENERATE;
         for (i = 0; i < n; i++)
             for (j = 0; j < n; j++)

@@ -13,6 +13,10 @@
 #include "porient/camera.h"
 #include "porient/one_image.h"
 
+/* |cos φ| below: gimbal lock, ω and κ not separately determined (cos φ of a rotation
+ * rounds at ~1e-16; the Jacobian of ω, φ, κ grows as 1 / cos φ) */
+#define GIMBAL_TOL 1e-12
+
 /* P̃ = T P S⁻¹ (the inverse of poi_uncondition_P): T = [s I, −s c; 0ᵀ, 1] of the image,
  * S⁻¹ = [I/s, c; 0ᵀ, 1] of object space, so that P̃ X̃ = T P X */
 static void condition_P(const poi_cond2 *t, const poi_cond3 *S, const double P[12],
@@ -90,7 +94,7 @@ static po_status projection_covariance(size_t n, const double *x, const double *
         poi_cond2_apply(&ct, x + 3 * i, u);
         condition_X(&cX, X + 4 * i, Y);
         d = poi_dot4(pc + 8, Y);
-        if (!(fabs(d) > 1e-12 * poi_norm(pc + 8, 4) * poi_norm(Y, 4)))
+        if (!(fabs(d) > POI_TOL_INFINITY * poi_norm(pc + 8, 4) * poi_norm(Y, 4)))
             return PO_EDEGENERATE; /* X on the principal plane: no image point */
         nu = poi_dot4(pc, Y) / d;
         nv = poi_dot4(pc + 4, Y) / d;
@@ -291,7 +295,7 @@ po_status po_decompose_krx_covariance(const double P[12], const double cov_P[144
         return st;
     if ((st = po_rotation_to_opk(R, opk)) != PO_OK)
         return st;
-    if (fabs(cos(opk[1])) < 1e-12)
+    if (fabs(cos(opk[1])) < GIMBAL_TOL)
         return PO_EDEGENERATE; /* gimbal lock: ω and κ not separately determined */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
@@ -303,7 +307,7 @@ po_status po_decompose_krx_covariance(const double P[12], const double cov_P[144
         double co = cos(opk[0]), so = sin(opk[0]), cp = cos(opk[1]), sp = sin(opk[1]);
         double Am[9] = {1.0, 0.0, sp, 0.0, co, -so * cp, 0.0, so, co * cp};
         memcpy(A, Am, sizeof A);
-        if (!poi_inv3(A, Ai, 1e-12))
+        if (!poi_inv3(A, Ai, POI_TOL_SINGULAR))
             return PO_EDEGENERATE;
     }
     for (j = 0; j < 12; j++) {

@@ -91,7 +91,7 @@ static double resection_cost(const poi_resect_obs *o, const double K[9], const d
  * pixels have no common unit); a zero diagonal (a parameter the data do not see) gets 1.
  */
 static const poi_lm_policy RESECTION_LM = {
-    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e10, .floor = 1e-12, .floor_clamps = 1,
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = 1e10, .floor = POI_LM_LAMBDA_FLOOR, .floor_clamps = 1,
     .max_tries = 3, .max_iter = 100, .accept_equal = 0, .rel_tol = 1e-10, .damp_add = 0.0,
     .damp_zero = 1.0,
     .singular = PO_OK};
@@ -244,13 +244,17 @@ po_status poi_resection_lm(const poi_resect_obs *o, unsigned flags, double K[9],
 
 /* ---- checks of the public entry points ---- */
 
+/* an entry below the diagonal of K up to this fraction of ‖K‖ counts as 0: a K that was
+ * printed and read back, or computed from a decomposition, holds rounding there */
+#define K_LOWER_TOL 1e-12
+
 /* K / K33 into Kn; 0 unless upper triangular (|K21|, |K31|, |K32| ≤ 1e-12 ‖K‖) and regular */
 static int calibration(const double K[9], double Kn[9], double Ki[9])
 {
     const double s = poi_norm(K, 9);
     int i;
-    if (K[8] == 0.0 || fabs(K[3]) > 1e-12 * s || fabs(K[6]) > 1e-12 * s ||
-        fabs(K[7]) > 1e-12 * s)
+    if (K[8] == 0.0 || fabs(K[3]) > K_LOWER_TOL * s || fabs(K[6]) > K_LOWER_TOL * s ||
+        fabs(K[7]) > K_LOWER_TOL * s)
         return 0;
     for (i = 0; i < 9; i++)
         Kn[i] = K[i] / K[8];

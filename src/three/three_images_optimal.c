@@ -29,6 +29,10 @@
 #define LA_N 4
 #include "small_tmpl.h"
 
+/* a point's (or line's) block V gets V_SHIFT tr V on its diagonal before it is factored:
+ * a point seen along one ray only still factors; 1e-12 changes no determined step */
+#define V_SHIFT 1e-12
+
 #define NC 24         /* camera parameters: the 12 + 12 entries of P2, P3 */
 #define NG 6          /* gauge freedoms left by P1 = [I | 0] */
 #define MAX_ITER 200  /* Levenberg–Marquardt iterations (accepted steps) */
@@ -318,7 +322,7 @@ static int point_block(const ml_lin *L, double lambda, ml_block *B)
                         B->W[3 * (12 * k + a) + q] += j * L->Jp[k + 1][r][q];
             }
     {
-        double D[9], eps = 1e-12 * (B->V[0] + B->V[4] + B->V[8]);
+        double D[9], eps = V_SHIFT * (B->V[0] + B->V[4] + B->V[8]);
         memcpy(D, B->V, sizeof D);
         for (a = 0; a < 3; a++)
             D[4 * a] = (D[4 * a] + eps) * (1.0 + lambda);
@@ -357,7 +361,7 @@ static int line_block(const ml_llin *Q, double lambda, ml_lblock *B)
                 for (q = 0; q < 4; q++)
                     B->W[4 * (12 * k + a) + q] += Q->Jc[k][r][a] * Q->Jl[k + 1][r][q];
     memcpy(D, B->V, sizeof D);
-    eps = 1e-12 * (D[0] + D[5] + D[10] + D[15]);
+    eps = V_SHIFT * (D[0] + D[5] + D[10] + D[15]);
     for (a = 0; a < 4; a++)
         D[5 * a] = (D[5 * a] + eps) * (1.0 + lambda);
     if (!poi_cholesky(4, D))
@@ -537,7 +541,7 @@ static int camera_step(const ml_problem *pb, const double P[NC], const double *X
     for (a = 0; a < NC; a++)
         dmax = fmax(dmax, du[a]);
     for (a = 0; a < NC; a++) { /* damping by U's diagonal (floored), symmetric fill */
-        S[(NC + 1) * a] += lambda * fmax(du[a], 1e-12 * dmax);
+        S[(NC + 1) * a] += lambda * fmax(du[a], POI_LM_DAMP_FLAT * dmax);
         rhs[a] -= gc[a];
         for (b = 0; b < a; b++)
             S[NC * a + b] = S[NC * b + a];
@@ -700,7 +704,7 @@ static po_status check_input(size_t n, const double *x1, const double *x2, const
  * down to 1e-12; a step must lower the cost; a relative decrease < 1e-12 is the minimum.
  */
 static const poi_lm_policy BUNDLE_LM = {
-    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = MAX_LAMBDA, .floor = 1e-12,
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = MAX_LAMBDA, .floor = POI_LM_LAMBDA_FLOOR,
     .floor_clamps = 1, .max_iter = MAX_ITER, .rel_tol = POI_LM_REL_TOL, .singular = PO_OK};
 
 static po_status bundle(const ml_problem *pb, double P[NC], double **X, double **Xn,

@@ -143,7 +143,7 @@ po_status poi_linear_epipolar_covariance(size_t n, const double *x1, const doubl
         int a, b;
         if ((st = poi_svd(3, 3, fc, s, U, Vt)) != PO_OK)
             return st == PO_ENONFINITE ? st : PO_ELAPACK;
-        if (!(s[1] > 1e-12 * s[0]))
+        if (!(s[1] > POI_TOL_RANK * s[0]))
             return PO_EDEGENERATE;
         for (a = 0; a < 3; a++)
             for (b = 0; b < 3; b++)

@@ -363,8 +363,9 @@ po_status po_homography(size_t n, const double *x1, const double *x2, double H[9
  * most 30 linearisations (from the DLT it takes 3 to 6), converged when a step gains less
  * than 1e-12 of the cost */
 static const poi_lm_policy H_REFINE_LM = {
-    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = HUGE_VAL, .floor = 1e-12,
-    .max_tries = 6, .max_iter = 30, .rel_tol = 1e-12, .damp_add = 1e-12, .damp_zero = 1e-12,
+    .lambda0 = 1e-3, .up = 10.0, .down = 10.0, .cap = HUGE_VAL, .floor = POI_LM_LAMBDA_FLOOR,
+    .max_tries = 6, .max_iter = 30, .rel_tol = POI_LM_REL_TOL, .damp_add = POI_LM_DAMP_FLAT,
+    .damp_zero = POI_LM_DAMP_FLAT,
     .singular = PO_EDEGENERATE};
 
 /* Σ ‖x̃2 − π(H̃ x̃1)‖² over the conditioned points (conditioned image 2: the pixel cost

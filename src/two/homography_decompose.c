@@ -10,7 +10,7 @@
 #include "porient/homography.h"
 
 /* K singular: |det K| ≤ 1e-12 ‖K‖³ (poi_inv3) */
-#define K_RTOL 1e-12
+#define K_RTOL POI_TOL_SINGULAR
 /* H̄ singular: σ3 ≤ 1e-10 σ1 (a plane through a projection centre) */
 #define H_RANK_TOL 1e-10
 /* σ1 − σ3 ≤ ROT_TOL (σ2 = 1): a rotation; σ1 − 1 or 1 − σ3 ≤ ROT_TOL: two solutions */
@@ -69,7 +69,7 @@ po_status po_homography_to_pose(const double H[9], const double K[9], double R[9
         return PO_EDEGENERATE;
     lam = 2.0 / (n1 + n2);
     /* the sign: the object origin in front, t3 > 0 */
-    if (!(fabs(t[2]) > 1e-12 * poi_norm(t, 3)))
+    if (!(fabs(t[2]) > POI_TOL_INFINITY * poi_norm(t, 3))) /* the origin's image at infinity */
         return PO_EDEGENERATE;
     if (t[2] < 0.0)
         lam = -lam;

@@ -27,7 +27,7 @@ static po_status essential_projector(const double E[9], double Pt[81])
     po_status st;
     if ((st = poi_svd(3, 3, E, s, U, Vt)) != PO_OK)
         return st == PO_ENONFINITE ? st : PO_ELAPACK;
-    if (!(s[1] > 1e-12 * s[0]))
+    if (!(s[1] > POI_TOL_RANK * s[0]))
         return PO_EDEGENERATE;
     for (a = 0; a < 3; a++)
         for (b = 0; b < 3; b++) {
@@ -172,7 +172,7 @@ static int projection_jacobian(const double P[12], const double X[3], double J[6
     int i, k;
     for (i = 0; i < 3; i++)
         y[i] = P[4 * i] * X[0] + P[4 * i + 1] * X[1] + P[4 * i + 2] * X[2] + P[4 * i + 3];
-    if (!(fabs(y[2]) > 1e-12 * (fabs(y[0]) + fabs(y[1]) + fabs(y[2]))))
+    if (!(fabs(y[2]) > POI_TOL_INFINITY * (fabs(y[0]) + fabs(y[1]) + fabs(y[2]))))
         return 0;
     for (i = 0; i < 2; i++)
         for (k = 0; k < 3; k++)
@@ -199,7 +199,7 @@ po_status po_triangulate_covariance(const double P1[12], const double P2[12],
             return st;
     if ((st = po_triangulate_optimal(P1, P2, x1, x2, Xh, NULL, NULL)) != PO_OK)
         return st;
-    if (!(fabs(Xh[3]) > 1e-12)) /* ‖Xh‖ = 1: a point at infinity has no Euclidean form */
+    if (!(fabs(Xh[3]) > POI_TOL_INFINITY)) /* ‖Xh‖ = 1: a point at infinity has no Euclidean form */
         return PO_EDEGENERATE;
     for (k = 0; k < 3; k++)
         Xe[k] = Xh[k] / Xh[3];
@@ -223,7 +223,7 @@ po_status po_triangulate_covariance(const double P1[12], const double P2[12],
     }
     if ((st = poi_eig_sym(3, N, w, NULL)) != PO_OK)
         return st == PO_ENONFINITE ? st : PO_ELAPACK;
-    if (!(w[0] > 1e-12 * w[2]) || !poi_inv3(N, Ni, 0.0))
+    if (!(w[0] > POI_TOL_RANK * w[2]) || !poi_inv3(N, Ni, 0.0))
         return PO_EDEGENERATE; /* the rays do not fix the point in depth (on the base line) */
     poi_matmul(3, 3, 3, Ni, S, T);
     poi_matmul(3, 3, 3, T, Ni, C);
