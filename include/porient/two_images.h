@@ -125,6 +125,36 @@ PO_API po_status po_epipolar_lines1(const double F[9], size_t n, const double *x
 PO_API po_status po_epipolar_lines2(const double F[9], size_t n, const double *x1, double *l2);
 
 /**
+ * Epipolar lines in image 1 of n points of image 2 given as rows of dim coordinates:
+ * dim = 3 homogeneous (exactly po_epipolar_lines1), dim = 2 Euclidean, the row (u, v)
+ * standing for the point (u, v, 1) — row i of l1 is then F (u_i, v_i, 1), bit for bit what
+ * po_epipolar_lines1 gives for the homogenised row, without the caller's homogenised copy
+ * (OpenCV's (n,2) point arrays as they are).
+ *
+ * F    3×3, x1ᵀ F x2 = 0, any scale
+ * n    number of points; n = 0 is an empty batch (PO_OK, nothing written)
+ * dim  2 or 3: the coordinates per row of x2
+ * x2   n×dim points, row-major
+ * l1   out: n×3 lines, row-major; may be the same array as x2 when dim = 3, must not
+ *      overlap x2 when dim = 2
+ * returns PO_OK, PO_EINVAL (NULL F, x2 or l1, even for n = 0; dim not 2 or 3; 3n overflows
+ * size_t), PO_ENONFINITE as po_epipolar_lines1. Allocates nothing, O(n).
+ */
+PO_API po_status po_epipolar_lines1_dim(const double F[9], size_t n, size_t dim,
+                                        const double *x2, double *l1);
+
+/**
+ * Epipolar lines in image 2 of n points of image 1 given as rows of dim coordinates: row i
+ * of l2 is Fᵀ x1_i (DE (18)), x1_i = (u_i, v_i, 1) for dim = 2; dim = 3 is exactly
+ * po_epipolar_lines2.
+ *
+ * n, dim, x1, l2 as n, dim, x2, l1 of po_epipolar_lines1_dim
+ * returns PO_OK, PO_EINVAL, PO_ENONFINITE as po_epipolar_lines1_dim.
+ */
+PO_API po_status po_epipolar_lines2_dim(const double F[9], size_t n, size_t dim,
+                                        const double *x1, double *l2);
+
+/**
  * Canonical cameras of F: P1 = [I | 0], P2 = [S(e2) Fᵀ | e2] with e2 the epipole of image 2
  * (F e2 = 0). This is Hartley & Zisserman's P' = [[e']× F_hz | e'] written for F_hz = Fᵀ;
  * the pair reproduces F: po_fundamental_from_projections(P1, P2) ≅ F (up to scale).

@@ -197,27 +197,36 @@ po_status po_epipoles_from_projections(const double P1[12], const double P2[12],
     return PO_OK;
 }
 
-/* The one kernel of the epipolar lines of n homogeneous points: l_i = F x_i (image 1's
- * lines of image 2's points, EN §5.1) or Fᵀ x_i (transposed: image 2's, DE (18)). All inputs
- * are checked before anything is written; a row goes through a local copy, so x and l may
- * be the same array, and an overflowing product stops the loop with the rows before it
- * written and the rest untouched. No normalisation: a point on the epipole gets its
- * (near-)zero line like any other, PO_OK — F x is well defined, only the line it stands for
- * is not, and a batch must not fail for one such row (the caller tests |l| if it cares). */
-static po_status epipolar_lines(const double F[9], size_t n, const double *x, double *l,
-                                int transposed)
+/* The one kernel of the epipolar lines of n points, rows of dim = 3 homogeneous or dim = 2
+ * Euclidean coordinates (u, v standing for (u, v, 1): the binding's (n,2) arrays without a
+ * homogenised copy; F (u, v, 1) is the same sum of products, bit for bit): l_i = F x_i
+ * (image 1's lines of image 2's points, EN §5.1) or Fᵀ x_i (transposed: image 2's, DE (18)).
+ * All inputs are checked before anything is written; a row goes through a local copy, so
+ * x and l may be the same array (dim = 3), and an overflowing product stops the loop with
+ * the rows before it written and the rest untouched. No normalisation: a point on the
+ * epipole gets its (near-)zero line like any other, PO_OK — F x is well defined, only the
+ * line it stands for is not, and a batch must not fail for one such row (the caller tests
+ * |l| if it cares). */
+static po_status epipolar_lines(const double F[9], size_t n, size_t dim, const double *x,
+                                double *l, int transposed)
 {
-    double r[3];
+    double r[3], h[3] = {0.0, 0.0, 1.0};
     size_t i;
-    if (!F || !x || !l || n > ((size_t)-1) / 3)
+    if (!F || !x || !l || (dim != 2 && dim != 3) || n > ((size_t)-1) / 3)
         return PO_EINVAL;
-    if (!poi_finite(F, 9) || !poi_finite(x, 3 * n))
+    if (!poi_finite(F, 9) || !poi_finite(x, dim * n))
         return PO_ENONFINITE;
     for (i = 0; i < n; i++) {
+        const double *xi = x + dim * i;
+        if (dim == 2) {
+            h[0] = xi[0];
+            h[1] = xi[1];
+            xi = h;
+        }
         if (transposed)
-            poi_matTvec3(F, x + 3 * i, r);
+            poi_matTvec3(F, xi, r);
         else
-            poi_matvec3(F, x + 3 * i, r);
+            poi_matvec3(F, xi, r);
         if (!poi_finite(r, 3))
             return PO_ENONFINITE; /* the product overflows */
         memcpy(l + 3 * i, r, sizeof r);
@@ -227,22 +236,34 @@ static po_status epipolar_lines(const double F[9], size_t n, const double *x, do
 
 po_status po_epipolar_lines1(const double F[9], size_t n, const double *x2, double *l1)
 {
-    return epipolar_lines(F, n, x2, l1, 0);
+    return epipolar_lines(F, n, 3, x2, l1, 0);
 }
 
 po_status po_epipolar_lines2(const double F[9], size_t n, const double *x1, double *l2)
 {
-    return epipolar_lines(F, n, x1, l2, 1);
+    return epipolar_lines(F, n, 3, x1, l2, 1);
+}
+
+po_status po_epipolar_lines1_dim(const double F[9], size_t n, size_t dim, const double *x2,
+                                 double *l1)
+{
+    return epipolar_lines(F, n, dim, x2, l1, 0);
+}
+
+po_status po_epipolar_lines2_dim(const double F[9], size_t n, size_t dim, const double *x1,
+                                 double *l2)
+{
+    return epipolar_lines(F, n, dim, x1, l2, 1);
 }
 
 po_status po_epipolar_line1(const double F[9], const double x2[3], double l1[3])
 {
-    return epipolar_lines(F, 1, x2, l1, 0);
+    return epipolar_lines(F, 1, 3, x2, l1, 0);
 }
 
 po_status po_epipolar_line2(const double F[9], const double x1[3], double l2[3])
 {
-    return epipolar_lines(F, 1, x1, l2, 1);
+    return epipolar_lines(F, 1, 3, x1, l2, 1);
 }
 
 po_status po_cameras_from_fundamental(const double F[9], double P1[12], double P2[12])

@@ -349,3 +349,23 @@ def test_epipolar_line_of_one_point():
     with pytest.raises(porient.NonFiniteError):
         porient.epipolar_line1(F, [np.nan, 1.0])
 
+
+
+def test_epipolar_lines_euclidean_rows_bit_for_bit():
+    """Euclidean (n,2) rows go as they are to po_epipolar_lines1/2_dim (dim = 2): the lines
+    equal bit for bit those of the homogenised (n,3) rows, for a C-contiguous array, a strided
+    view (xh[:, :2]) and a Fortran-ordered copy; the caller's array is not written."""
+    rng = np.random.default_rng(1616)
+    F = rng.standard_normal((3, 3))
+    x = rng.uniform(-800, 800, (25, 2))
+    xh = np.hstack([x, np.ones((25, 1))])
+    keep = x.copy()
+    for f in (porient.epipolar_line1, porient.epipolar_line2):
+        want = f(F, xh)
+        for arg in (x, xh[:, :2], np.asfortranarray(x)):
+            np.testing.assert_array_equal(f(F, arg), want)
+    assert np.array_equal(x, keep)
+    bad = x.copy()
+    bad[11, 0] = np.inf
+    with pytest.raises(porient.NonFiniteError, match=r"epipolar_line1: x2: row 11"):
+        porient.epipolar_line1(F, bad)

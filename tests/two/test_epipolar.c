@@ -292,6 +292,73 @@ static void epipolar_lines_batch(void **state)
     }
 }
 
+/* po_epipolar_lines1/2_dim: dim = 2 rows (u, v) give bit for bit the lines of the
+ * homogenised rows (u, v, 1) by po_epipolar_lines1/2, and F (u, v, 1) written out here;
+ * dim = 3 is po_epipolar_lines1/2 itself (also in place); a dim other than 2 or 3, NULL,
+ * NaN/Inf and an overflowing size are refused with the output untouched. */
+static void epipolar_lines_dim(void **state)
+{
+    enum { N = 10 };
+    double F[9], u1[2 * N], u2[2 * N], h1[3 * N], h2[3 * N], l1[3 * N], l2[3 * N];
+    double m1[3 * N], m2[3 * N], w[3 * N], sentinel[3 * N];
+    size_t i, j, n = N;
+    (void)state;
+    make_pair(902, (enum motion)0, n, 0, 0);
+    assert_int_equal(po_fundamental_from_projections(g_pair.P1, g_pair.P2, F), PO_OK);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < 2; j++) { /* Euclidean rows and their homogenised copies */
+            u1[2 * i + j] = g_pair.x1[3 * i + j] / g_pair.x1[3 * i + 2];
+            u2[2 * i + j] = g_pair.x2[3 * i + j] / g_pair.x2[3 * i + 2];
+            h1[3 * i + j] = u1[2 * i + j];
+            h2[3 * i + j] = u2[2 * i + j];
+            h1[3 * i + 2] = h2[3 * i + 2] = 1.0;
+        }
+    assert_int_equal(po_epipolar_lines1(F, n, h2, l1), PO_OK);
+    assert_int_equal(po_epipolar_lines2(F, n, h1, l2), PO_OK);
+    assert_int_equal(po_epipolar_lines1_dim(F, n, 2, u2, m1), PO_OK);
+    assert_int_equal(po_epipolar_lines2_dim(F, n, 2, u1, m2), PO_OK);
+    assert_memory_equal(m1, l1, sizeof m1);
+    assert_memory_equal(m2, l2, sizeof m2);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < 3; j++) { /* F x2 and Fᵀ x1 with x = (u, v, 1) */
+            double a = F[3 * j] * u2[2 * i] + F[3 * j + 1] * u2[2 * i + 1] + F[3 * j + 2];
+            double b = F[j] * u1[2 * i] + F[3 + j] * u1[2 * i + 1] + F[6 + j];
+            assert_near(m1[3 * i + j], a, 1e-14 * (fabs(a) + nrm(h2 + 3 * i, 3)));
+            assert_near(m2[3 * i + j], b, 1e-14 * (fabs(b) + nrm(h1 + 3 * i, 3)));
+        }
+    /* dim = 3: po_epipolar_lines1/2, in place too */
+    assert_int_equal(po_epipolar_lines1_dim(F, n, 3, h2, m1), PO_OK);
+    assert_memory_equal(m1, l1, sizeof m1);
+    memcpy(w, h1, sizeof w);
+    assert_int_equal(po_epipolar_lines2_dim(F, n, 3, w, w), PO_OK);
+    assert_memory_equal(w, l2, sizeof w);
+    /* bad input: nothing written */
+    for (i = 0; i < 3 * N; i++)
+        sentinel[i] = w[i] = 7.0;
+    assert_int_equal(po_epipolar_lines1_dim(F, n, 1, u2, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines2_dim(F, n, 4, h1, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1_dim(F, 0, 0, u2, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1_dim(NULL, n, 2, u2, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines2_dim(F, n, 2, NULL, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines2_dim(F, 0, 2, u1, NULL), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1_dim(F, (size_t)-1 / 2, 2, u2, w), PO_EINVAL);
+    assert_int_equal(po_epipolar_lines1_dim(F, 0, 2, u2, w), PO_OK);
+    assert_memory_equal(w, sentinel, sizeof w);
+    u2[2 * 7 + 1] = NAN;
+    assert_int_equal(po_epipolar_lines1_dim(F, n, 2, u2, w), PO_ENONFINITE);
+    u1[2 * (n - 1)] = INFINITY;
+    assert_int_equal(po_epipolar_lines2_dim(F, n, 2, u1, w), PO_ENONFINITE);
+    F[2] = NAN;
+    assert_int_equal(po_epipolar_lines2_dim(F, 1, 2, h1, w), PO_ENONFINITE);
+    assert_memory_equal(w, sentinel, sizeof w);
+    /* an overflowing product in row 1: row 0 written, the rest untouched */
+    {
+        double big[9] = {1e300, 1e300, 0, 0, 1, 0, 0, 0, 1}, xs[4] = {1, 0, 1e10, 1e10};
+        assert_int_equal(po_epipolar_lines1_dim(big, 2, 2, xs, w), PO_ENONFINITE);
+        assert_true(w[0] == 1e300 && w[3] == 7.0 && w[5] == 7.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -301,6 +368,7 @@ int main(void)
         cmocka_unit_test(canonical_cameras),
         cmocka_unit_test(residual_distances),
         cmocka_unit_test(epipolar_lines_batch),
+        cmocka_unit_test(epipolar_lines_dim),
     };
     return cmocka_run_group_tests_name("epipolar", tests, NULL, NULL);
 }

@@ -164,7 +164,14 @@ _line1 = fn("po_epipolar_line1", c_int, c_double_p, c_double_p, c_double_p)
 _line2 = fn("po_epipolar_line2", c_int, c_double_p, c_double_p, c_double_p)
 _lines1 = fn("po_epipolar_lines1", c_int, c_double_p, c_size, c_double_p, c_double_p)
 _lines2 = fn("po_epipolar_lines2", c_int, c_double_p, c_size, c_double_p, c_double_p)
-_XY, _W = (slice(None), slice(None, 2)), (slice(None), 2)  # [:, :2] and [:, 2], built once
+_lines1_dim = fn("po_epipolar_lines1_dim", c_int, c_double_p, c_size, c_size, c_double_p,
+                 c_double_p)
+_lines2_dim = fn("po_epipolar_lines2_dim", c_int, c_double_p, c_size, c_size, c_double_p,
+                 c_double_p)
+
+
+_fb: Any = ctypes.c_double.from_buffer  # ptr()'s fast way, without its call
+_ND, _F64 = np.ndarray, np.dtype(np.float64)
 
 
 def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
@@ -172,9 +179,24 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
     """The epipolar lines F x (l1, of points of image 2) or Fᵀ x (l2, of image 1's) of all
     rows of x in one call of po_epipolar_lines1/2 (one ctypes call per point cost 20×
     cv2.computeCorrespondEpilines on 10 points, numpy's products 4.5×). The fixed cost is
-    what matters at small n: Euclidean (n,2) points are made homogeneous in the output
-    array itself and the C function works in place on it (one buffer, one ptr); an F or x
-    that already is a C-contiguous float64 array is passed as it is."""
+    what matters at small n: Euclidean (n,2) points go as they are to
+    po_epipolar_lines1/2_dim with dim = 2, which reads (u, v) as (u, v, 1) (the homogenised
+    copy in numpy cost 3× cv2.computeCorrespondEpilines per call, tools/bench-python.py);
+    an F or x that already is a C-contiguous float64 array is passed as it is.
+
+    The first branch is cv2's usual call, float64 arrays F (3,3) and x (n,2), in as few
+    Python operations as it takes: from_buffer raises for a non-contiguous, read-only or
+    empty array (then the general way below), the dtype is checked because from_buffer
+    does not look at it."""
+    if (type(F) is _ND and type(x) is _ND and x.ndim == 2 and F.shape == (3, 3)
+            and x.shape[1] == 2 and x.dtype == _F64 and F.dtype == _F64):
+        n = x.shape[0]
+        out = np.empty((n, 3))
+        try:
+            if not (_lines2_dim if transpose else _lines1_dim)(_fb(F), n, 2, _fb(x), _fb(out)):
+                return out
+        except (TypeError, ValueError, BufferError):
+            pass  # the general way below; it also names the argument of an error
     Fm = np.asarray(F, dtype=np.float64)
     if Fm.shape != (3, 3) or not Fm.flags.c_contiguous:
         Fm = matrix(F, (3, 3), "F")  # raises naming F and its shape; else a contiguous copy
@@ -185,13 +207,12 @@ def _lines(F: ArrayLike, x: ArrayLike, transpose: bool, argname: str,
         xh[:a.shape[0]] = a
         out = np.empty((1, 3))
         st = (_line2 if transpose else _line1)(ptr(Fm), ptr(xh), ptr(out))
-    elif a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1), in place
+    elif a.ndim == 2 and a.shape[1] == 2:  # Euclidean (n,2): x_i = (u, v, 1) in C
+        if not a.flags.c_contiguous:
+            a = np.ascontiguousarray(a)
         n = a.shape[0]
         out = np.empty((n, 3))
-        out[_XY] = a
-        out[_W] = 1.0
-        p = ptr(out)
-        st = call(ptr(Fm), n, p, p)
+        st = (_lines2_dim if transpose else _lines1_dim)(ptr(Fm), n, 2, ptr(a), ptr(out))
     else:
         ok = a.ndim == 2 and a.shape[1] == 3 and a.flags.c_contiguous
         xs = a if ok else points2(x, argname)  # (n,3) as it is; the other shapes checked
