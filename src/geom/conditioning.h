@@ -96,6 +96,7 @@ static inline void poi_cond_acc_init(poi_cond_acc *a)
 
 static inline void poi_cond_acc_add(poi_cond_acc *a, int e, const double *p)
 {
+    double q = 0.0;
     int k;
     if (a->n == 0)
         for (k = 0; k < e; k++)
@@ -103,8 +104,12 @@ static inline void poi_cond_acc_add(poi_cond_acc *a, int e, const double *p)
     for (k = 0; k < e; k++) {
         double d = p[k] - a->o[k];
         a->m[k] += d;
-        a->ss += d * d;
+        q += d * d;
     }
+    /* |d|² first, then one addition to the sum: the rounding of the DLTs' own sums before
+     * they shared this accumulator (their scales bit for bit as before), and one step of
+     * the loop-carried chain per point instead of e */
+    a->ss += q;
     a->n++;
 }
 
