@@ -19,6 +19,11 @@ map_file = files('porient.map')[0]
 map_path = meson.current_source_dir() / 'porient.map'
 
 porient_c_args = ['-DPORIENT_BUILDING_DLL']
+# functions on 64-byte boundaries, loops on 32: without it the speed of a small function
+# depends on where the linker happens to put it (po_meet_line_plane +25 %, po_join_points3
+# +10 % against 50d82c2 with instruction-for-instruction the same code, 1.00 with it;
+# docs/bench-ab-issue13.md); ~5 % more text, the same instructions and results
+porient_c_args += cc.get_supported_arguments(['-falign-functions=64', '-falign-loops=32'])
 porient_link_args = cc.get_supported_link_arguments(['-Wl,--version-script=' + map_path])
 # --no-undefined always, except under sanitizers: clang does not link its ASan runtime
 # into shared libraries, the executable provides it.
