@@ -79,6 +79,10 @@ foreach t : ['trifocal', 'three_images', 'extraction', 'orientation', 'three_ima
     'linear_vce', 'segments_vce']
   public_extra += {t : three_fixtures}
 endforeach
+covariance_fixtures = files('three/covariance_fixtures.c')
+foreach t : ['trifocal_covariance', 'segments_covariance']
+  public_extra += {t : covariance_fixtures}
+endforeach
 models_fixtures = files('models/models_fixtures.c')
 foreach t : ['robust', 'model_f', 'model_e', 'model_p', 'model_t', 'robust_models']
   public_extra += {t : models_fixtures}
@@ -104,7 +108,7 @@ endforeach
 
 # the linear tensor's covariance: the same source, its own program (tests/three/...)
 test('trifocal_linear_covariance', executable('test_trifocal_linear_covariance',
-    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_LINEAR_ONLY'],
+    ['three/test_trifocal_covariance.c', covariance_fixtures], c_args : test_c_args + ['-DPO_LINEAR_ONLY'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
   env : test_env, suite : 'c', timeout : 300)
 
@@ -113,11 +117,11 @@ test('trifocal_linear_covariance', executable('test_trifocal_linear_covariance',
 add_test_setup('default', exclude_suites : ['mc'], is_default : true)
 add_test_setup('mc')
 test('trifocal_covariance_mc', executable('test_trifocal_covariance_mc',
-    'three/test_trifocal_covariance.c', c_args : test_c_args + ['-DPO_MC_TRIALS=5000'],
+    ['three/test_trifocal_covariance.c', covariance_fixtures], c_args : test_c_args + ['-DPO_MC_TRIALS=5000'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
   env : test_env, suite : 'mc', timeout : 600)
 test('trifocal_linear_covariance_mc', executable('test_trifocal_linear_covariance_mc',
-    'three/test_trifocal_covariance.c',
+    ['three/test_trifocal_covariance.c', covariance_fixtures],
     c_args : test_c_args + ['-DPO_MC_TRIALS=5000', '-DPO_LINEAR_ONLY'],
     link_with : testutil, dependencies : [porient_dep, cmocka_dep, m_dep]),
   env : test_env, suite : 'mc', timeout : 600)
