@@ -272,6 +272,29 @@ static inline void poi_rotation_exp(const double r[3], double R[9])
         R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * S[i] + b * S2[i];
 }
 
+/*
+ * The weights w[0 .. n-1] of a weighted estimate (the robust refits' covariances): finite
+ * (else PO_ENONFINITE) and ≥ 0 (else PO_EINVAL); their sum into *sum and the number of
+ * positive ones into *npos.
+ */
+static inline po_status poi_weights_check(size_t n, const double *w, double *sum,
+                                          size_t *npos)
+{
+    size_t i, k = 0;
+    double sw = 0.0;
+    if (!poi_finite(w, n))
+        return PO_ENONFINITE;
+    for (i = 0; i < n; i++) {
+        if (w[i] < 0.0)
+            return PO_EINVAL;
+        sw += w[i];
+        k += w[i] > 0.0;
+    }
+    *sum = sw;
+    *npos = k;
+    return PO_OK;
+}
+
 /* Determinant of the 4×4 matrix whose rows (or columns) are a, b, c, d. */
 double poi_det4(const double a[4], const double b[4], const double c[4], const double d[4]);
 

@@ -10,15 +10,6 @@
 
 #include "poly_roots.h"
 
-/* the largest magnitude of c[0 .. n-1] */
-static double max_abs(const double *c, int n)
-{
-    double m = 0.0;
-    int i;
-    for (i = 0; i < n; i++)
-        m = fabs(c[i]) > m ? fabs(c[i]) : m;
-    return m;
-}
 /*
  * Real roots of a polynomial of degree <= 10 in an interval [lo, hi) by derivative
  * isolation: the roots of p^(j) separate the intervals where p^(j-1) is monotone, so
@@ -157,12 +148,12 @@ static int sturm_build(const double *p, int d, sturm_seq *S)
 {
     double prev[ROOT_MAXD + 1], cur[ROOT_MAXD + 1], rem[ROOT_MAXD + 1], m;
     int i, k, n;
-    m = max_abs(p, d + 1);
+    m = poi_max_abs(p, d + 1);
     for (i = 0; i <= d; i++)
         prev[i] = p[i] / m;
     for (i = 1; i <= d; i++)
         cur[i - 1] = (double)i * p[i];
-    m = max_abs(cur, d);
+    m = poi_max_abs(cur, d);
     for (i = 0; i < d; i++)
         cur[i] /= m;
     S->d = d;
@@ -176,7 +167,7 @@ static int sturm_build(const double *p, int d, sturm_seq *S)
         be = (prev[n] - al * cur[n - 1]) / cur[n];
         for (i = 0; i < n; i++)
             rem[i] = prev[i] - be * cur[i] - (i > 0 ? al * cur[i - 1] : 0.0);
-        mr = max_abs(rem, n);
+        mr = poi_max_abs(rem, n);
         /* the remainder must be of degree n - 1 and well above the rounding of prev */
         if (!(mr > 1e-13) || !(fabs(rem[n - 1]) > 1e-9 * mr) || !(fabs(al) < 1e12))
             return 0;

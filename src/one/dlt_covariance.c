@@ -226,20 +226,14 @@ po_status po_dlt_covariance_weighted(size_t n, const double *x, const double *X,
                                      const double P[12], double cov_P[144], double *sigma0)
 {
     double om, sw = 0.0;
-    size_t i, k = 0;
+    size_t k = 0;
     po_status st = check_projection_args(n, x, X, cov_x, sigma, P, cov_P);
     if (st == PO_OK && !w)
         st = PO_EINVAL;
     if (st != PO_OK)
         return st;
-    if (!poi_finite(w, n))
-        return PO_ENONFINITE;
-    for (i = 0; i < n; i++) {
-        if (w[i] < 0.0)
-            return PO_EINVAL;
-        sw += w[i];
-        k += w[i] > 0.0;
-    }
+    if ((st = poi_weights_check(n, w, &sw, &k)) != PO_OK)
+        return st;
     if (k < 6 || !(2.0 * sw > 11.0))
         return PO_ETOOFEW;
     if ((st = projection_covariance(n, x, X, w, cov_x, sigma, P, 0, cov_P, &om)) != PO_OK)

@@ -65,17 +65,6 @@ static void frame_with(const double u[3], int k, double Q[9])
     }
 }
 
-/* c = a b (ascending coefficients, degrees da, db) */
-static void pmul(const double *a, int da, const double *b, int db, double *c)
-{
-    int i, j;
-    for (i = 0; i <= da + db; i++)
-        c[i] = 0.0;
-    for (i = 0; i <= da; i++)
-        for (j = 0; j <= db; j++)
-            c[i + j] += a[i] * b[j];
-}
-
 /* the affine form f = (f_cos, f_sin, f_1) of γ, its value and its derivative */
 static double aff(const double f[3], double cg, double sg)
 {
@@ -118,8 +107,8 @@ static void cross_quad(const double p[3], const double q[3], const double r[3],
 {
     double t[5];
     int i;
-    pmul(p, 2, q, 2, out);
-    pmul(r, 2, s, 2, t);
+    poi_poly_mul(p, 2, q, 2, out);
+    poi_poly_mul(r, 2, s, 2, t);
     for (i = 0; i < 5; i++)
         out[i] -= t[i];
 }
@@ -217,9 +206,9 @@ static int rotations(const double a1[3], const double b1[3], const double M2[9],
     cross_quad(q[1][0], q[0][2], q[0][0], q[1][2], A);
     cross_quad(q[0][0], q[1][1], q[1][0], q[0][1], B);
     cross_quad(q[0][1], q[1][2], q[1][1], q[0][2], D);
-    pmul(A, 4, A, 4, P);
-    pmul(B, 4, B, 4, t1);
-    pmul(D, 4, D, 4, t2);
+    poi_poly_mul(A, 4, A, 4, P);
+    poi_poly_mul(B, 4, B, 4, t1);
+    poi_poly_mul(D, 4, D, 4, t2);
     for (i = 0; i < 9; i++) {
         P[i] += t1[i] - t2[i];
         big = fabs(P[i]) > big ? fabs(P[i]) : big;

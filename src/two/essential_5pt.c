@@ -14,15 +14,6 @@
 #include "two_images_internal.h"
 #include "porient/relative.h"
 
-/* the largest magnitude of c[0 .. n-1] */
-static double max_abs(const double *c, int n)
-{
-    double m = 0.0;
-    int i;
-    for (i = 0; i < n; i++)
-        m = fabs(c[i]) > m ? fabs(c[i]) : m;
-    return m;
-}
 
 /* ---- EN §5.2: five-point solver (Nistér 2004) --------------------------------------- */
 
@@ -39,7 +30,7 @@ static int nullspace5(const double x1[15], const double x2[15], double N[4][9])
     for (r = 0; r < 5; r++) {
         const double *a = x1 + 3 * r, *b = x2 + 3 * r;
         /* any positive scale will do: the largest magnitude (no square root) */
-        double na = max_abs(a, 3), nb = max_abs(b, 3); /* not fmax: a call at -O2 */
+        double na = poi_max_abs(a, 3), nb = poi_max_abs(b, 3); /* not fmax: a call at -O2 */
         if (!(na > 0.0) || !(nb > 0.0))
             return 0;
         for (i = 0; i < 3; i++)
@@ -230,17 +221,6 @@ static int gauss_jordan(double M[10][20])
     return 1;
 }
 
-/* c = a b for polynomials in z, coefficients ascending (c has da + db + 1 entries). */
-static void zmul(const double *a, int da, const double *b, int db, double *c)
-{
-    int i, j;
-    for (i = 0; i <= da + db; i++)
-        c[i] = 0.0;
-    for (i = 0; i <= da; i++)
-        for (j = 0; j <= db; j++)
-            c[i + j] += a[i] * b[j];
-}
-
 /*
  * Rows of B(z), Nistér's 3×3 polynomial matrix: <k> = <e> - z<f>, <l> = <g> - z<h>,
  * <m> = <i> - z<j>, each a·x + b·y + c with deg a = deg b = 3 and deg c = 4, ascending.
@@ -351,25 +331,25 @@ po_status po_essential_5pt(const double x1[15], const double x2[15], double E[90
         bz_row(M[4 + 2 * r] + 10, M[5 + 2 * r] + 10, px[r], py[r], p1[r]);
     /* det B(z), degree 10, by the first row's cofactors */
     memset(a10, 0, sizeof a10);
-    zmul(py[1], 3, p1[2], 4, t7);
-    zmul(p1[1], 4, py[2], 3, tmp);
+    poi_poly_mul(py[1], 3, p1[2], 4, t7);
+    poi_poly_mul(p1[1], 4, py[2], 3, tmp);
     for (k = 0; k < 8; k++)
         t7[k] -= tmp[k];
-    zmul(px[0], 3, t7, 7, tmp);
+    poi_poly_mul(px[0], 3, t7, 7, tmp);
     for (k = 0; k < 11; k++)
         a10[k] += tmp[k];
-    zmul(px[1], 3, p1[2], 4, t7);
-    zmul(p1[1], 4, px[2], 3, tmp);
+    poi_poly_mul(px[1], 3, p1[2], 4, t7);
+    poi_poly_mul(p1[1], 4, px[2], 3, tmp);
     for (k = 0; k < 8; k++)
         t7[k] -= tmp[k];
-    zmul(py[0], 3, t7, 7, tmp);
+    poi_poly_mul(py[0], 3, t7, 7, tmp);
     for (k = 0; k < 11; k++)
         a10[k] -= tmp[k];
-    zmul(px[1], 3, py[2], 3, t6);
-    zmul(py[1], 3, px[2], 3, tmp);
+    poi_poly_mul(px[1], 3, py[2], 3, t6);
+    poi_poly_mul(py[1], 3, px[2], 3, tmp);
     for (k = 0; k < 7; k++)
         t6[k] -= tmp[k];
-    zmul(p1[0], 4, t6, 6, tmp);
+    poi_poly_mul(p1[0], 4, t6, 6, tmp);
     for (k = 0; k < 11; k++)
         a10[k] += tmp[k];
     poi_real_roots(a10, 10, roots, &nr);

@@ -207,20 +207,14 @@ po_status po_fundamental_covariance_weighted(size_t n, const double *x1, const d
                                              double *sigma0)
 {
     double C[81], om, sw = 0.0;
-    size_t i, k = 0;
+    size_t k = 0;
     po_status st = poi_epipolar_args(n, 8, x1, x2, cov1, cov2, sigma, F);
     if (st == PO_OK && (!cov_F || !w))
         st = PO_EINVAL;
     if (st != PO_OK)
         return st;
-    if (!poi_finite(w, n))
-        return PO_ENONFINITE;
-    for (i = 0; i < n; i++) {
-        if (w[i] < 0.0)
-            return PO_EINVAL;
-        sw += w[i];
-        k += w[i] > 0.0;
-    }
+    if ((st = poi_weights_check(n, w, &sw, &k)) != PO_OK)
+        return st;
     if (k < 8 || !(sw > 7.0))
         return PO_ETOOFEW;
     /* the robust refit's conditioning: RMS over all the observations (model_f's f_setup) */
