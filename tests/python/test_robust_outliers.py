@@ -29,8 +29,9 @@ def magsac(x1, x2):
 
 # ---- real matches: the Middlebury motorcycle pair of scikit-image ----
 
-@pytest.fixture(scope="module")
-def motorcycle():
+def motorcycle_matches():
+    """SIFT nearest-neighbour matches of the motorcycle pair: x1, x2, Lowe's ratio, and
+    which are true (also for tools/robust-real.py)."""
     data = pytest.importorskip("skimage.data")
     left, right, disp = data.stereo_motorcycle()
     g1 = cv2.cvtColor(left, cv2.COLOR_RGB2GRAY)
@@ -48,6 +49,11 @@ def motorcycle():
     true = (np.abs(x1[:, 1] - x2[:, 1]) < 1.5) & np.isfinite(d) & \
         (np.abs(x1[:, 0] - x2[:, 0] - d) < 3)
     return x1, x2, ratio, true
+
+
+@pytest.fixture(scope="module")
+def motorcycle():
+    return motorcycle_matches()
 
 
 def motorcycle_case(motorcycle, ratio_max, outliers, seed):
