@@ -174,6 +174,24 @@ static double fdist2(const double *a, const double *b)
     return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
 }
 
+/*
+ * The MSAC cost marginalised over the threshold: Σ ρ(r_i) with ρ the truncated quadratic
+ * min(r², s²)/s² averaged over s uniform in (0, t]: ρ = 2u − u² for u = r/t < 1, else 1.
+ * Between two finished models it judges the fit of the tight core as well as the
+ * consensus at t (in the spirit of MAGSAC's σ-consensus: no single threshold), where the
+ * cost at t alone differs by a few tenths of a percent on real matches (see poi_f_run).
+ */
+static double f_marg(const fdata *d, const double F[9])
+{
+    double s = 0.0, t = sqrt(d->t2);
+    size_t i;
+    for (i = 0; i < d->n; i++) {
+        double r2 = poi_sampson2(F, d->uv + 4 * i), u = sqrt(r2) / t;
+        s += r2 < d->t2 ? u * (2.0 - u) : 1.0; /* NaN: 1 */
+    }
+    return s;
+}
+
 static double f_msac(const fdata *d, const double F[9], double bail)
 {
     double s = 0.0;
@@ -546,21 +564,38 @@ static void f_keep(void *user, const aside *a, size_t k, double *scratch)
     f_condition(d);
 }
 
-/* the run of F: a degenerate run (f_many_to_one) is done again with many-to-one matches set
+/*
+ * The run of F: a degenerate run (f_many_to_one) is done again with many-to-one matches set
  * aside (aside: its pass over the points cost 10% of a run at 30% outliers, so only then)
- * and the sample check on every sample; a planar result is refused (DEGENSAC) */
+ * and the sample check on every sample; a planar result is refused (DEGENSAC). The first
+ * run's F is kept if it explains the kept matches better than the second's (f_marg over
+ * them): a run is marked degenerate when one of its bests came from a sample with a
+ * repeated point, also when its final F is not one (raw SIFT matches of the motorcycle
+ * pair thinned to 90% outliers, seed 5 of test_robust_outliers: the first run's F has 0.98
+ * times USAC_MAGSAC's true-match error, the second's 1.17 times; over the 980 kept matches
+ * f_marg 855.6 against 859.2, while the MSAC cost, 805.5 against 803.0, is blind to the
+ * difference); a degenerate F draws its consensus from the matches set aside, and loses.
+ */
 po_status poi_f_run(builtin_run *r, double *G, unsigned char *inliers, size_t *n_inliers)
 {
     fdata *d = (fdata *)r->d;
     po_robust_model m = f_model;
     aside a;
     size_t i, n = r->n, nk = n, k = 0;
+    double G1[9];
+    int first = 0; /* the first run's F is kept: the statistics are the second's */
     po_status st = poi_ransac_run(&m, d, n, &r->o, r->ws, G, NULL, NULL);
     if ((st == PO_OK || st == PO_EDEGENERATE) && r->o.degeneracy &&
         f_many_to_one(d, st == PO_OK ? G : NULL)) {
+        po_status st1 = st;
+        memcpy(G1, G, sizeof G1);
         nk = poi_set_aside(r, &a);
         m.degenerate = f_degenerate;
         st = poi_ransac_run(&m, d, nk, &r->o, r->ws, G, NULL, NULL);
+        if (st1 == PO_OK && st == PO_OK && f_marg(d, G1) < f_marg(d, G)) {
+            memcpy(G, G1, sizeof G1);
+            first = 1;
+        }
     }
     if (st == PO_OK && r->o.degeneracy && f_planar(d, G, r->o.threshold))
         st = PO_EDEGENERATE;
@@ -568,7 +603,7 @@ po_status poi_f_run(builtin_run *r, double *G, unsigned char *inliers, size_t *n
         st = PO_EDEGENERATE;
     if (st != PO_OK)
         return st;
-    if (nk < n) { /* the marks over all matches */
+    if (nk < n || first) { /* the marks over all matches (and the first run's statistics) */
         f_setup(d, r->in, n, r->scratch, &r->o);
         poi_marks_all(&m, d, n, d->t2, G, inliers, n_inliers, r->o.info);
         return PO_OK;
