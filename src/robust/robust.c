@@ -31,6 +31,7 @@
 #define CAP_MAX 1e7        /* at most this (models of large samples) */
 #define CONFIRM_FRAC 0.25  /* a confirming model explains this share of the best's inliers */
 #define RESCUE_SHARE 0.7   /* a runner-up with this share of the best's inliers is refitted */
+#define PREV_MARGIN 0.02   /* a dethroned best this close in cost gets the final LO too */
 #define NO_MODEL_SAMPLES 10000 /* samples without any model before a run gives up (PO_STOP_NO_MODEL) */
 
 /* ---- the engine ---- */
@@ -57,6 +58,8 @@ typedef struct engine {
     double best_cost;
     size_t best_count;
     int have_best;
+    double prev[MAX_DIM]; /* the best that the last sampled new best dethroned (see finish) */
+    double prev_cost;     /* its cost (HUGE_VAL: none) */
     size_t models, los;
     size_t accepts;  /* new bests so far */
     size_t lo_stamp; /* accepts when lo_iterate last finished: its result is still the best */
@@ -806,6 +809,7 @@ static void run_init(engine *e, void *ws, prosac *ps)
     e->have_best = 0;
     e->best_cost = HUGE_VAL;
     e->best_count = 0;
+    e->prev_cost = HUGE_VAL;
 }
 
 /*
@@ -819,7 +823,7 @@ static int hypothesis(engine *e, const double *c, const size_t *smp, size_t insi
                       size_t count_before)
 {
     const po_robust_model *m = e->m;
-    double cost;
+    double cost, old_cost;
     size_t count;
     int sp = e->sprt ? sprt_pass(e, c, &cost, &count) : 2;
     if (sp == 0) {
@@ -834,8 +838,15 @@ static int hypothesis(engine *e, const double *c, const size_t *smp, size_t insi
           (double)(count - m->sample_size) >=
               CONFIRM_FRAC * (double)(count_before - m->sample_size))))
         e->confirmed = 2; /* confirms the best of this sample's draw */
+    if (e->have_best) /* e->lo is free here: kept in case this hypothesis dethrones the best */
+        memcpy(e->lo, e->best, sizeof(double) * e->dim);
+    old_cost = e->have_best ? e->best_cost : HUGE_VAL;
     if (!accept_scored(e, c, cost, count, 0) && !rescue(e, c, count))
         return 0;
+    if (isfinite(old_cost)) {
+        memcpy(e->prev, e->lo, sizeof(double) * e->dim);
+        e->prev_cost = old_cost;
+    }
     if (e->o.degeneracy && m->improve) {
         memcpy(e->tmp, e->best, sizeof(double) * e->dim);
         if (m->improve(e->user, smp, e->t, e->tmp))
@@ -995,6 +1006,37 @@ static void final_marks(engine *e, size_t it, int stop, double *model_out,
     fill_info(e, e->o.info, it, stop, n_in, n_in ? sqrt(ss / (double)n_in) : 0.0, msac);
 }
 
+/*
+ * The full local optimisation of the final best, and of the best it dethroned when that
+ * came within PREV_MARGIN of its cost; the lower cost wins. At 90% real outliers the MSAC
+ * cost has neighbouring basins a few tenths of a percent apart: a best in the lower one,
+ * lightly optimised in the sampling loop, can lose to a sample from the other (raw SIFT
+ * matches of the motorcycle pair, seed 2 of test_robust_outliers: 1190.5 against 1182.2
+ * when dethroned, 1178.7 against 1180.6 after the full LO, 0.99 against 1.28 times
+ * USAC_MAGSAC's true-match error).
+ */
+static void final_lo(engine *e, size_t it)
+{
+    double prev_cost = e->prev_cost;
+    int cand = isfinite(prev_cost) && prev_cost <= (1.0 + PREV_MARGIN) * e->best_cost &&
+               e->m->refit != NULL;
+    local_optimize(e, 1, it);
+    if (cand) {
+        double kept_cost = e->best_cost;
+        size_t kept_count = e->best_count;
+        memcpy(e->tmp, e->best, sizeof(double) * e->dim);
+        memcpy(e->best, e->prev, sizeof(double) * e->dim);
+        e->best_cost = prev_cost;
+        e->lo_stamp = e->accepts + 1; /* lo_iterate runs on it */
+        local_optimize(e, 1, it);
+        if (!(e->best_cost < kept_cost)) {
+            memcpy(e->best, e->tmp, sizeof(double) * e->dim);
+            e->best_cost = kept_cost;
+            e->best_count = kept_count;
+        }
+    }
+}
+
 /* after it samples: the final local optimisation, refit and M-estimation, the outputs */
 static po_status finish(engine *e, size_t it, double *model_out, unsigned char *inliers,
                         size_t *n_inliers)
@@ -1011,7 +1053,7 @@ static po_status finish(engine *e, size_t it, double *model_out, unsigned char *
      * runs, rarer; the best may have come straight from a minimal sample; and on weakly
      * determined pairs the inner samples still gain: VGG 0-3 of test_robust) */
     if (e->have_best && e->o.local_optimization)
-        local_optimize(e, 1, it);
+        final_lo(e, it);
     if (!e->have_best) {
         fill_info(e, e->o.info, it, PO_STOP_NO_MODEL, 0, 0.0, 0.0);
         return PO_EDEGENERATE;

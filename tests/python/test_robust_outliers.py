@@ -102,6 +102,7 @@ def test_fundamental_real_matches_vs_magsac(motorcycle, ratio_max, outliers, see
     (1.0, 0),   # raw, thinned to 90% outliers: 1419 matches, 142 true
     (1.0, 9),   # a thinning whose sampling-loop best lies in a basin of higher MSAC cost
     (1.0, 5),   # a run redone for a repeated point whose first F is the better (model_f.c)
+    (1.0, 2),   # the best dethroned by a sample from a neighbouring basin is the better
     (0.8, 0),   # ratio-tested, 90%: 188 matches, 19 true
     (0.8, 4),   # a false consensus (101 inliers against 111) ends the sampling loop
 ])
