@@ -65,17 +65,17 @@ size_t poi_round_up(size_t b)
     return (b + ALIGN - 1) / ALIGN * ALIGN;
 }
 
-/* workspace of the engine: doubles first (w, res, models), then the index arrays (perm,
+/* workspace of the engine: doubles first (w, res, models, best, tmp, lo, prev), then the index arrays (perm,
  * inl, idx and PROSAC's quality order), then the best model's inlier flags; 0 when n is
  * so large that the byte count would not fit in size_t (dim ≤ MAX_DIM, max_models ≤
  * MAX_MODELS bound the fixed part) */
 size_t poi_engine_workspace(size_t dim, size_t max_models, size_t n)
 {
     const size_t per = 2 * sizeof(double) + 4 * sizeof(size_t) + 1;
-    const size_t fixed = sizeof(double) * (max_models + 4) * dim + 4 * ALIGN;
+    const size_t fixed = sizeof(double) * (max_models + 5) * dim + 4 * ALIGN;
     if (n > (SIZE_MAX - fixed) / per)
         return 0;
-    return poi_round_up(sizeof(double) * (2 * n + (max_models + 4) * dim)) +
+    return poi_round_up(sizeof(double) * (2 * n + (max_models + 5) * dim)) +
            poi_round_up(sizeof(size_t) * 4 * n) + poi_round_up(n) + ALIGN;
 }
 

@@ -58,7 +58,7 @@ typedef struct engine {
     double best_cost;
     size_t best_count;
     int have_best;
-    double prev[MAX_DIM]; /* the best that the last sampled new best dethroned (see finish) */
+    double *prev;         /* the best that the last sampled new best dethroned (final_lo) */
     double prev_cost;     /* its cost (HUGE_VAL: none) */
     size_t models, los;
     size_t accepts;  /* new bests so far */
@@ -775,7 +775,8 @@ static void engine_layout(engine *e, void *ws)
     e->best = e->cand + e->m->max_models * e->dim;
     e->tmp = e->best + e->dim;
     e->lo = e->tmp + e->dim;
-    p += poi_round_up(sizeof(double) * (2 * e->n + (e->m->max_models + 4) * e->dim));
+    e->prev = e->lo + e->dim;
+    p += poi_round_up(sizeof(double) * (2 * e->n + (e->m->max_models + 5) * e->dim));
     e->perm = (size_t *)(void *)p;
     e->inl = e->perm + e->n;
     e->idx = e->inl + e->n;
