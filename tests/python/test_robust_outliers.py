@@ -105,18 +105,26 @@ def test_fundamental_real_matches_vs_magsac(motorcycle, ratio_max, outliers, see
     (1.0, 2),   # the best dethroned by a sample from a neighbouring basin is the better
     (0.8, 0),   # ratio-tested, 90%: 188 matches, 19 true
     (0.8, 4),   # a false consensus (101 inliers against 111) ends the sampling loop
+    pytest.param(0.8, 6, marks=pytest.mark.xfail(strict=True, reason=(
+        "1.13 times USAC_MAGSAC's error: the MSAC optimum at t itself (1.06-1.16 over "
+        "twelve engine seeds), not a search failure; see the docstring"))),
 ])
 def test_fundamental_real_matches_90_percent(motorcycle, ratio_max, seed):
     """At 90% real outliers porient's F is within 5% of USAC_MAGSAC's true-match Sampson
     RMS. The best of the sampling loop often lies in a neighbouring basin of the MSAC cost,
     which a polish of it does not leave; the repeated rounds of the final local optimisation
     reach the lower one (these two thinnings: 1.06 and 3.4 times USAC_MAGSAC's error with a
-    single round of eight inner samples). Over thirty thinnings each, 57 of 60 cases are
-    within 5% (54 before the refit of runners-up in robust.c, rescue); raw seeds 2 (1.28)
-    and 5 (1.17) and ratio-tested seed 6 (1.14) are not, and USAC_MAGSAC is more than 5%
-    worse than porient on 29 of the 60. No bound against the exact F here: with 19 true
-    matches both estimators are up to 1.3 times its error, and USAC_MAGSAC 3.5 times on
-    some thinnings."""
+    single round of eight inner samples). Over thirty thinnings each (tools/robust-real.py),
+    59 of 60 cases are within 5% (54 before the refit of runners-up in robust.c, rescue;
+    57 before the final LO of a dethroned best, robust.c final_lo, raw seed 2: 1.28 → 0.98,
+    and the first run's F kept after a many-to-one rerun, model_f.c poi_f_run, raw seed 5:
+    1.17 → 0.98), and USAC_MAGSAC is more than 5% worse than porient on 29 of the 60.
+    Ratio-tested seed 6 is not (1.13, xfail): 111 inliers of which 19 true, and the MSAC
+    cost at t prefers porient's F (90.3 against 92.0 for USAC_MAGSAC's) over every engine
+    seed; the cost averaged over thresholds in (0, t] prefers USAC_MAGSAC's, and scoring the
+    final LO by it reaches 1.07. No bound against the exact F here: with 19 true matches
+    both estimators are up to 1.3 times its error, and USAC_MAGSAC 3.5 times on some
+    thinnings."""
     x1, x2, true = motorcycle_case(motorcycle, ratio_max, 0.9, seed)
     assert abs((~true).mean() - 0.9) < 0.01
     F, info = porient.ransac_fundamental(x1, x2, threshold=1.0)
