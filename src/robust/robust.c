@@ -839,9 +839,13 @@ static int hypothesis(engine *e, const double *c, const size_t *smp, size_t insi
           (double)(count - m->sample_size) >=
               CONFIRM_FRAC * (double)(count_before - m->sample_size))))
         e->confirmed = 2; /* confirms the best of this sample's draw */
-    if (e->have_best) /* e->lo is free here: kept in case this hypothesis dethrones the best */
+    /* the best kept in e->lo (free here) if this hypothesis may dethrone it: by its cost or
+     * as a runner-up to rescue (not on every hypothesis: most lose) */
+    old_cost = e->have_best && ((isfinite(cost) && cost < e->best_cost) ||
+                                (double)count >= RESCUE_SHARE * (double)e->best_count)
+                   ? e->best_cost : HUGE_VAL;
+    if (isfinite(old_cost))
         memcpy(e->lo, e->best, sizeof(double) * e->dim);
-    old_cost = e->have_best ? e->best_cost : HUGE_VAL;
     if (!accept_scored(e, c, cost, count, 0) && !rescue(e, c, count))
         return 0;
     if (isfinite(old_cost)) {
