@@ -11,24 +11,11 @@ import numpy as np
 import pytest
 
 import porient
+from toolrun import run, tool_path
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = pathlib.Path(os.environ.get("PORIENT_TEST_DATA", ROOT / "tests" / "data"))
 HOUSE = DATA / "vgg" / "model_house"
-
-
-def tool_path():
-    env = os.environ.get("PORIENT_TOOL")
-    if env and pathlib.Path(env).exists():
-        return env
-    for b in sorted(ROOT.glob("build*/tools/porient")):
-        return str(b)
-    pytest.skip("porient tool not built")
-
-
-def run(*args, stdin=None):
-    return subprocess.run([tool_path(), *map(str, args)], input=stdin, capture_output=True,
-                          text=True, timeout=120)
 
 
 def house_tracks():

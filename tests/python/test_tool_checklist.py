@@ -11,25 +11,13 @@ import subprocess
 
 import pytest
 
+from toolrun import run, tool_path
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = pathlib.Path(os.environ.get("PORIENT_TEST_DATA", ROOT / "tests" / "data"))
 HOUSE0 = DATA / "samples" / "house-000.xyz"
 COMMANDS = ("dlt", "resect", "decompose", "convert", "fundamental", "relori", "homography",
             "trifocal", "transfer")
-
-
-def tool_path():
-    env = os.environ.get("PORIENT_TOOL")
-    if env and pathlib.Path(env).exists():
-        return env
-    for b in sorted(ROOT.glob("build*/tools/porient")):
-        return str(b)
-    pytest.skip("porient tool not built")
-
-
-def run(*args, env=None):
-    return subprocess.run([tool_path(), *map(str, args)], capture_output=True, text=True,
-                          timeout=120, env=env)
 
 
 @pytest.mark.parametrize("value", ["abc", "-5", "0", "1.5M", "12X", "1 k",

@@ -9,32 +9,18 @@ import json
 import os
 import pathlib
 import re
-import subprocess
 
 import numpy as np
 import pytest
 
 import porient as po
+from toolrun import run
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = pathlib.Path(os.environ.get("PORIENT_TEST_DATA", ROOT / "tests" / "data"))
 CAMS = DATA / "cameras"
 REPORT = re.compile(r"porient convert: (\S+): (\S+) lens as a (\d+) x (\d+) correction grid; "
                     r"residual of the grid against the lens: max (\S+) px, RMS (\S+) px")
-
-
-def tool_path():
-    env = os.environ.get("PORIENT_TOOL")
-    if env and pathlib.Path(env).exists():
-        return env
-    for b in sorted(ROOT.glob("build*/tools/porient")):
-        return str(b)
-    pytest.skip("porient tool not built")
-
-
-def run(*args, stdin=None):
-    return subprocess.run([tool_path(), *map(str, args)], input=stdin, capture_output=True,
-                          text=True, timeout=120)
 
 
 def convert(*args, stdin=None):

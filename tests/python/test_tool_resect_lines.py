@@ -2,31 +2,12 @@
 points give the camera of porient.resection_lines; bad use exits with a usage error."""
 
 import json
-import os
-import pathlib
-import subprocess
 
 import numpy as np
-import pytest
 
 import porient
 from test_resection_lines import K, scene
-
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-
-
-def tool_path():
-    env = os.environ.get("PORIENT_TOOL")
-    if env and pathlib.Path(env).exists():
-        return env
-    for b in sorted(ROOT.glob("build*/tools/porient")):
-        return str(b)
-    pytest.skip("porient tool not built")
-
-
-def run(*args):
-    return subprocess.run([tool_path(), *map(str, args)], capture_output=True, text=True,
-                          timeout=120)
+from toolrun import run
 
 
 def test_resect_lines(tmp_path):
