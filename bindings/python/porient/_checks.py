@@ -1,7 +1,8 @@
 """The argument checks the uncertainty modules share (uncertainty.py: one and two images;
 uncertain3.py: the tests of relations and the three-image precision): a covariance matrix
-or None, one point per argument, the same count in corresponding arrays. One copy, so that
-both modules name a bad argument alike; the messages are the ones the modules gave."""
+or None, one point per argument, the same count in corresponding arrays, the weights of a
+weighted estimate. One copy, so that both modules name a bad argument alike; the messages
+are the ones the modules gave."""
 
 from __future__ import annotations
 
@@ -42,3 +43,12 @@ def same_count(noun: str, *named: tuple[str, NDArray[np.float64]]) -> int:
         names = tuple(name for name, _ in named)
         raise InvalidArgumentError(f"{_listed(names)} must have the same number of {noun}", 1)
     return int(n)
+
+
+def weight_vector(w: ArrayLike, n: int, per: str) -> NDArray[np.float64]:
+    """The weights w of a weighted estimate as a contiguous flat copy; ValueError "w must
+    have one weight per point" (per "point") unless there are n."""
+    ww = np.ascontiguousarray(np.asarray(w, dtype=np.float64).reshape(-1))
+    if ww.shape[0] != n:
+        raise ValueError(f"w must have one weight per {per}")
+    return ww

@@ -352,6 +352,27 @@ def dlt_lines(l: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
     return P
 
 
+def _points_lines(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | None,
+                  Y: ArrayLike | None, Z: ArrayLike | None
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
+                             NDArray[np.float64]]:
+    """x, X, l and [Y Z] (m×8) of dlt_points_lines and its VCE variant as contiguous
+    arrays, the row counts checked. None or empty x (l): no points (no lines), zero-row
+    arrays; X (Y, Z) of None is refused by points3."""
+    if x is None or len(x) == 0:  # type: ignore[arg-type]
+        x, X = np.zeros((0, 3)), np.zeros((0, 4))
+    else:
+        x, X = points2(x, "image points"), points3(X)  # type: ignore[arg-type]
+    if l is None or len(l) == 0:  # type: ignore[arg-type]
+        l, YZ = np.zeros((0, 3)), np.zeros((0, 8))
+    else:
+        l = rows(l, 3, "image lines")
+        YZ = np.ascontiguousarray(np.hstack([points3(Y), points3(Z)]))  # type: ignore[arg-type]
+    same_rows(("x", x), ("X", X))
+    same_rows(("l", l), ("Y, Z", YZ), unit="lines")
+    return x, X, l, YZ
+
+
 def dlt_points_lines(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | None,
                      Y: ArrayLike | None, Z: ArrayLike | None,
                      w: ArrayLike | None = None) -> NDArray[np.float64]:
@@ -388,18 +409,7 @@ def dlt_points_lines(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike | No
     porient.NonFiniteError
         An input has a NaN or infinite entry.
     """
-    # None or empty: no points (no lines); X (Y, Z) of None is refused by points3
-    if x is None or len(x) == 0:  # type: ignore[arg-type]
-        x, X = np.zeros((0, 3)), np.zeros((0, 4))
-    else:
-        x, X = points2(x, "image points"), points3(X)  # type: ignore[arg-type]
-    if l is None or len(l) == 0:  # type: ignore[arg-type]
-        l, YZ = np.zeros((0, 3)), np.zeros((0, 8))
-    else:
-        l = rows(l, 3, "image lines")
-        YZ = np.ascontiguousarray(np.hstack([points3(Y), points3(Z)]))  # type: ignore[arg-type]
-    same_rows(("x", x), ("X", X))
-    same_rows(("l", l), ("Y, Z", YZ), unit="lines")
+    x, X, l, YZ = _points_lines(x, X, l, Y, Z)
     wv = None if w is None else vec(w, l.shape[0], "w")
     P = np.empty((3, 4))
     check(_dlt_pl(x.shape[0], ptr(x) if x.size else None, ptr(X) if X.size else None,
@@ -453,17 +463,7 @@ def dlt_points_lines_vce(x: ArrayLike | None, X: ArrayLike | None, l: ArrayLike 
     porient.UnsupportedError
         The library was built without malloc (points and lines together).
     """
-    if x is None or len(x) == 0:  # type: ignore[arg-type]
-        x, X = np.zeros((0, 3)), np.zeros((0, 4))
-    else:
-        x, X = points2(x, "image points"), points3(X)  # type: ignore[arg-type]
-    if l is None or len(l) == 0:  # type: ignore[arg-type]
-        l, YZ = np.zeros((0, 3)), np.zeros((0, 8))
-    else:
-        l = rows(l, 3, "image lines")
-        YZ = np.ascontiguousarray(np.hstack([points3(Y), points3(Z)]))  # type: ignore[arg-type]
-    same_rows(("x", x), ("X", X))
-    same_rows(("l", l), ("Y, Z", YZ), unit="lines")
+    x, X, l, YZ = _points_lines(x, X, l, Y, Z)
     P, f = np.empty((3, 4)), np.empty(2)
     check(_dlt_pl_vce(x.shape[0], ptr(x) if x.size else None, ptr(X) if X.size else None,
                       l.shape[0], ptr(l) if l.size else None, ptr(YZ) if YZ.size else None,

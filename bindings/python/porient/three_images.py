@@ -377,13 +377,19 @@ def _named(pts, ls):
                  for i, a in enumerate(arrs))
 
 
+def _check_linear(status, what, args, keep):
+    """check() of a linear estimate from _inputs' args and keep: the message of too few
+    constraints counts the triplets of each kind."""
+    pts, ls = keep
+    check(status, what, _named(pts, ls),
+          f"x1, lines: {args[0]} point triplets (4 constraints each) and {args[4]} line "
+          "triplets (2 each), the linear trifocal estimate needs 26 constraints")
+
+
 def _estimate(f, what, x1, x2, x3, lines):
     args, keep = _inputs(x1, x2, x3, lines)
     T = np.empty(27)
-    pts, ls = keep
-    check(f(*args, ptr(T)), what, _named(pts, ls),
-          f"x1, lines: {args[0]} point triplets (4 constraints each) and {args[4]} line "
-          "triplets (2 each), the linear trifocal estimate needs 26 constraints")
+    _check_linear(f(*args, ptr(T)), what, args, keep)
     return T.reshape(3, 3, 3)
 
 
@@ -472,10 +478,7 @@ def trifocal_linear_vce(x1: ArrayLike | None = None, x2: ArrayLike | None = None
     """
     args, keep = _inputs(x1, x2, x3, lines)
     T, f = np.empty(27), np.empty(2)
-    pts, ls = keep
-    check(_linear_vce(*args, ptr(T), ptr(f)), "trifocal_linear_vce", _named(pts, ls),
-          f"x1, lines: {args[0]} point triplets (4 constraints each) and {args[4]} line "
-          "triplets (2 each), the linear trifocal estimate needs 26 constraints")
+    _check_linear(_linear_vce(*args, ptr(T), ptr(f)), "trifocal_linear_vce", args, keep)
     return T.reshape(3, 3, 3), f
 
 

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._checks import one_point, same_count, square_cov
+from ._checks import one_point, same_count, square_cov, weight_vector
 from ._lib import (InvalidArgumentError, c_double_p, c_int, c_size, check, fn, mat, points2,
                    points3, ptr, vec)
 
@@ -167,9 +167,7 @@ def dlt_covariance_weighted(x: ArrayLike, X: ArrayLike, w: ArrayLike, P: ArrayLi
     if a.shape[0] != b.shape[0]:
         raise InvalidArgumentError("x and X must have the same number of rows", 1)
     n = a.shape[0]
-    ww = np.ascontiguousarray(np.asarray(w, dtype=np.float64).reshape(-1))
-    if ww.shape[0] != n:
-        raise ValueError("w must have one weight per point")
+    ww = weight_vector(w, n, "point")
     c = _cov2(cov, n, "cov")
     Pm = mat(P, 3, 4, "P")
     C = np.empty((12, 12))
@@ -345,9 +343,7 @@ def fundamental_covariance_weighted(x1: ArrayLike, x2: ArrayLike, w: ArrayLike, 
         F undetermined by the weighted configuration, rank F < 2, or a point at infinity.
     """
     n, a, b, c1, c2 = _pair(x1, x2, cov1, cov2)
-    ww = np.ascontiguousarray(np.asarray(w, dtype=np.float64).reshape(-1))
-    if ww.shape[0] != n:
-        raise ValueError("w must have one weight per correspondence")
+    ww = weight_vector(w, n, "correspondence")
     Fm = mat(F, 3, 3, "F")
     C = np.empty((9, 9))
     s0 = np.empty(1)
