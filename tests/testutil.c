@@ -520,3 +520,57 @@ double tu_random_double(tu_rng *r)
     } while (!isfinite(d));
     return d;
 }
+
+double *tu_read_data(const char *rel, long *n)
+{
+    double *v = NULL;
+    *n = tu_read_doubles(tu_data_path(rel), &v);
+    assert_true(*n > 0);
+    return v;
+}
+
+long tu_read_nview(const char *rel, int nviews, int *idx, long maxrows)
+{
+    FILE *f = fopen(tu_data_path(rel), "r");
+    long row = 0;
+    char tok[64];
+    int col = 0;
+    assert_non_null(f);
+    while (fscanf(f, "%63s", tok) == 1) {
+        idx[row * nviews + col] = (tok[0] == '*') ? -1 : atoi(tok);
+        if (++col == nviews) {
+            col = 0;
+            if (++row == maxrows)
+                break;
+        }
+    }
+    fclose(f);
+    return row;
+}
+
+double tu_median(double *v, size_t n)
+{
+    size_t i, j;
+    for (i = 1; i < n; i++)
+        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double tu_rot_dist(const double A[9], const double B[9])
+{
+    double d = 0;
+    int k;
+    for (k = 0; k < 9; k++)
+        d = fmax(d, fabs(A[k] - B[k]));
+    return d;
+}
+
+double tu_vec_dist(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}

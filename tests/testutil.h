@@ -107,4 +107,19 @@ char *tu_slurp(const char *path, size_t *len);
 /* a double from random bits, finite (any exponent, subnormals, ±0 included) */
 double tu_random_double(tu_rng *r);
 
+/* ---- shared by the tests of several parts (each copied them before) ---- */
+
+/* the doubles of tests/data/REL (tu_read_doubles), failing the test if there are none;
+ * malloc'ed (free it), *n their count */
+double *tu_read_data(const char *rel, long *n);
+/* a VGG nview file below tests/data ('*' for "not seen": -1): up to maxrows rows of
+ * nviews indices into idx (row-major); returns the rows read */
+long tu_read_nview(const char *rel, int nviews, int *idx, long maxrows);
+/* the median of v[0..n) (n ≥ 1), sorting v in place */
+double tu_median(double *v, size_t n);
+/* max |A_k − B_k| of two rotations (3×3) */
+double tu_rot_dist(const double A[9], const double B[9]);
+/* the Euclidean distance of two 3-vectors */
+double tu_vec_dist(const double *a, const double *b);
+
 #endif

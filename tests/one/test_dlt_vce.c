@@ -20,33 +20,6 @@
 
 static double gx[3 * MAXP], gX[4 * MAXP], gl[3 * MAXL], gYZ[8 * MAXL];
 
-static double *read_file(const char *rel, long *n)
-{
-    double *v = NULL;
-    *n = tu_read_doubles(tu_data_path(rel), &v);
-    assert_true(*n > 0);
-    return v;
-}
-
-static long read_nview(const char *rel, int nviews, int *idx, long maxrows)
-{
-    FILE *f = fopen(tu_data_path(rel), "r");
-    long row = 0;
-    char tok[64];
-    int col = 0;
-    assert_non_null(f);
-    while (fscanf(f, "%63s", tok) == 1) {
-        idx[row * nviews + col] = (tok[0] == '*') ? -1 : atoi(tok);
-        if (++col == nviews) {
-            col = 0;
-            if (++row == maxrows)
-                break;
-        }
-    }
-    fclose(f);
-    return row;
-}
-
 /* view v of Corridor: its points (m) and lines (ml) with their 3D points and lines */
 static void load_view(int v, size_t *m, size_t *ml)
 {
@@ -55,16 +28,16 @@ static void load_view(int v, size_t *m, size_t *ml)
     long np, nl3, nc, ns, i;
     char path[128];
     int k;
-    p3d = read_file("vgg/corridor/3D/bt.p3d", &np);
+    p3d = tu_read_data("vgg/corridor/3D/bt.p3d", &np);
     np /= 3;
-    l3d = read_file("vgg/corridor/3D/bt.l3d", &nl3);
+    l3d = tu_read_data("vgg/corridor/3D/bt.l3d", &nl3);
     nl3 /= 6;
-    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
-    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
     snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
-    corners = read_file(path, &nc);
+    corners = tu_read_data(path, &nc);
     snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
-    segs = read_file(path, &ns);
+    segs = tu_read_data(path, &ns);
     *m = *ml = 0;
     for (i = 0; i < np && *m < MAXP; i++) {
         int c = idx[i * 11 + v];
@@ -99,18 +72,6 @@ static void load_view(int v, size_t *m, size_t *ml)
     free(l3d);
 }
 
-static double median(double *v, size_t n)
-{
-    size_t i, j;
-    for (i = 1; i < n; i++)
-        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1];
-            v[j - 1] = t;
-        }
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* median reprojection error (pixels) of the m points not picked */
 static double held_out(const double P[12], size_t m, const size_t pick[10])
 {
@@ -128,7 +89,7 @@ static double held_out(const double P[12], size_t m, const size_t pick[10])
                    P[4 * i + 2] * gX[4 * n + 2] + P[4 * i + 3] * gX[4 * n + 3];
         e[k++] = hypot(y[0] / y[2] - gx[3 * n], y[1] / y[2] - gx[3 * n + 1]);
     }
-    return median(e, k);
+    return tu_median(e, k);
 }
 
 static void corridor_held_out(void **state)
@@ -173,8 +134,8 @@ static void corridor_held_out(void **state)
                               "variance components ×%.3f (σ̂p² %.3g, σ̂l² %.3g px²)\n",
                               views[vi], c, ep, re[c], rv[c], f[0], f[1]);
         }
-        me = median(re, NCHOICE);
-        mv = median(rv, NCHOICE);
+        me = tu_median(re, NCHOICE);
+        mv = tu_median(rv, NCHOICE);
         print_message("corridor view %d (%zu points, %zu lines), 20 choices of ten points: "
                       "held-out reprojection to the ten alone: w = 1 median %.3f (worst %.3f), "
                       "variance components median %.3f (worst %.3f)\n", views[vi], m, ml, me,
@@ -263,13 +224,13 @@ static void synthetic(void **state)
         }
         print_message("synthetic, lines' noise %s the points': w = 1 median %.4f px, variance "
                       "components %.4f px, σ̂l²/σ̂p² median %.3f\n", pass ? "=" : "3 ×",
-                      median(q[0], NCHOICE), median(q[1], NCHOICE), median(rt, NCHOICE));
+                      tu_median(q[0], NCHOICE), tu_median(q[1], NCHOICE), tu_median(rt, NCHOICE));
         if (pass == 0) {
-            assert_true(median(q[1], NCHOICE) < median(q[0], NCHOICE));
-            assert_true(median(rt, NCHOICE) > 3.0);
+            assert_true(tu_median(q[1], NCHOICE) < tu_median(q[0], NCHOICE));
+            assert_true(tu_median(rt, NCHOICE) > 3.0);
         } else {
-            assert_true(median(q[1], NCHOICE) < 1.01 * median(q[0], NCHOICE));
-            assert_true(median(rt, NCHOICE) < 2.0);
+            assert_true(tu_median(q[1], NCHOICE) < 1.01 * tu_median(q[0], NCHOICE));
+            assert_true(tu_median(rt, NCHOICE) < 2.0);
         }
     }
 }

@@ -524,34 +524,6 @@ static void refine_projection(void **state)
     assert_memory_equal(Q, Q0, sizeof Q);
 }
 
-static double *read_file(const char *rel, long *n)
-{
-    double *v = NULL;
-    *n = tu_read_doubles(tu_data_path(rel), &v);
-    assert_true(*n > 0);
-    return v;
-}
-
-/* nview-corners with '*' for "not seen": parse the integers by hand */
-static long read_nview(const char *rel, int nviews, int *idx, long maxrows)
-{
-    FILE *f = fopen(tu_data_path(rel), "r");
-    long row = 0;
-    char tok[64];
-    int col = 0;
-    assert_non_null(f);
-    while (fscanf(f, "%63s", tok) == 1) {
-        idx[row * nviews + col] = (tok[0] == '*') ? -1 : atoi(tok);
-        if (++col == nviews) {
-            col = 0;
-            if (++row == maxrows)
-                break;
-        }
-    }
-    fclose(f);
-    return row;
-}
-
 static void vgg_set(const char *dir, const char *prefix, int nviews)
 {
     static int idx[800 * 11];
@@ -560,20 +532,20 @@ static void vgg_set(const char *dir, const char *prefix, int nviews)
     long np, nc, rows, i;
     int v, k;
     snprintf(path, sizeof path, "vgg/%s/3D/%sp3d", dir, prefix);
-    p3d = read_file(path, &np);
+    p3d = tu_read_data(path, &np);
     np /= 3;
     snprintf(path, sizeof path, "vgg/%s/2D/%snview-corners", dir, prefix);
-    rows = read_nview(path, nviews, idx, np);
+    rows = tu_read_nview(path, nviews, idx, np);
     assert_int_equal(rows, np);
     for (v = 0; v < nviews; v++) {
         double *Pv, rms_given, rms_dlt, rms_ref;
         long n12;
         size_t m = 0;
         snprintf(path, sizeof path, "vgg/%s/3D/%s%03d.P", dir, prefix, v);
-        Pv = read_file(path, &n12);
+        Pv = tu_read_data(path, &n12);
         assert_int_equal(n12, 12);
         snprintf(path, sizeof path, "vgg/%s/2D/%s%03d.corners", dir, prefix, v);
-        corners = read_file(path, &nc);
+        corners = tu_read_data(path, &nc);
         for (i = 0; i < np; i++) {
             int c = idx[i * nviews + v];
             if (c < 0 || 2 * c + 1 >= nc)
@@ -629,21 +601,21 @@ static void vgg_corridor_lines_help(void **state)
     long np, nl3, nc, ns, i;
     int v, k, t;
     (void)state;
-    p3d = read_file("vgg/corridor/3D/bt.p3d", &np);
+    p3d = tu_read_data("vgg/corridor/3D/bt.p3d", &np);
     np /= 3;
-    l3d = read_file("vgg/corridor/3D/bt.l3d", &nl3);
+    l3d = tu_read_data("vgg/corridor/3D/bt.l3d", &nl3);
     nl3 /= 6;
-    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
-    assert_int_equal(read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
     for (v = 0; v < 11; v++) {
         char path[128];
         size_t m = 0, ml = 0;
         tu_rng r;
         int wins = 0;
         snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
-        corners = read_file(path, &nc);
+        corners = tu_read_data(path, &nc);
         snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
-        segs = read_file(path, &ns);
+        segs = tu_read_data(path, &ns);
         for (i = 0; i < np; i++) {
             int c = idx[i * 11 + v];
             if (c < 0 || 2 * c + 1 >= nc)

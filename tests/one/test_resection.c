@@ -73,21 +73,6 @@ static void reduced(const double K[9], const double *x, double *y, size_t n)
         tu_mat3_vec(Ki, x + 3 * i, y + 3 * i);
 }
 
-static double rot_dist(const double A[9], const double B[9])
-{
-    double d = 0;
-    int k;
-    for (k = 0; k < 9; k++)
-        d = fmax(d, fabs(A[k] - B[k]));
-    return d;
-}
-
-static double vec_dist(const double *a, const double *b)
-{
-    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 /* the camera depth of the homogeneous X */
 static double depth(const double R[9], const double X0[3], const double *X)
 {
@@ -116,7 +101,7 @@ static double p3p_condition(const double *y, const double *X, const double X0[3]
     double l[3], c[3], J[9], sv[3], Y[9];
     int k;
     for (k = 0; k < 3; k++) {
-        l[k] = vec_dist(X + 4 * k, X0);
+        l[k] = tu_vec_dist(X + 4 * k, X0);
         memcpy(Y + 3 * k, y + 3 * k, sizeof(double) * 3);
         {
             double q = sqrt(Y[3 * k] * Y[3 * k] + Y[3 * k + 1] * Y[3 * k + 1] +
@@ -160,16 +145,16 @@ static void p3p_check(const scene *s, const size_t t[3], double tol)
         double RRt[9], Rt[9], P[12], I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         tu_mat3_transpose(R + 9 * i, Rt);
         tu_mat3_mul(R + 9 * i, Rt, RRt);
-        assert_true(rot_dist(RRt, I) < 1e-12);
+        assert_true(tu_rot_dist(RRt, I) < 1e-12);
         assert_near(tu_det3(R + 9 * i), 1.0, 1e-12);
         for (k = 0; k < 3; k++)
             assert_true(depth(R + 9 * i, X0 + 3 * i, X + 4 * k) > 0);
         tu_compose(s->K, R + 9 * i, X0 + 3 * i, P);
         assert_true(tu_reproj_rms(P, 3, X, x) < 1e-6);
         if (i > 0) /* increasing depth of the first point, λ1 = ‖X1 − X0‖ */
-            assert_true(vec_dist(X, X0 + 3 * i) >= vec_dist(X, X0 + 3 * (i - 1)) - 1e-12);
-        best = fmin(best, rot_dist(R + 9 * i, s->R));
-        bestc = fmin(bestc, vec_dist(X0 + 3 * i, s->X0));
+            assert_true(tu_vec_dist(X, X0 + 3 * i) >= tu_vec_dist(X, X0 + 3 * (i - 1)) - 1e-12);
+        best = fmin(best, tu_rot_dist(R + 9 * i, s->R));
+        bestc = fmin(bestc, tu_vec_dist(X0 + 3 * i, s->X0));
     }
     /* the accuracy the instance allows: 1e-10 up to a condition of 1e4 (the random
      * scenes, near which lie the rare ones with 1e4–1e6), then in proportion */
@@ -306,8 +291,8 @@ static void check_exact(size_t n, int planar, double offplane, unsigned long lon
         double R[9], X0[3];
         make_scene(&r, n, planar, offplane, 0.0, &s);
         assert_int_equal(po_resection(n, s.x, s.X, s.K, R, X0), PO_OK);
-        assert_true(rot_dist(R, s.R) < 1e-10);
-        assert_true(vec_dist(X0, s.X0) < 1e-9);
+        assert_true(tu_rot_dist(R, s.R) < 1e-10);
+        assert_true(tu_vec_dist(X0, s.X0) < 1e-9);
     }
 }
 
@@ -418,7 +403,7 @@ static void test_resection_cheirality(void **state)
             for (i = 0; i < 20; i++)
                 assert_true(depth(R, X0, Xb + 4 * i) > 0);
             /* not the camera behind which they are */
-            assert_true(rot_dist(R, s.R) > 1e-3 || vec_dist(X0, s.X0) > 1e-3);
+            assert_true(tu_rot_dist(R, s.R) > 1e-3 || tu_vec_dist(X0, s.X0) > 1e-3);
             ok++;
         }
         /* the true camera of points in front is found whatever way it looks */
@@ -514,8 +499,8 @@ static void test_refine_resection(void **state)
         }
         assert_int_equal(po_refine_resection(30, s.x, s.X, flags, K, R, X0, &rms), PO_OK);
         assert_true(rms >= 0 && rms < 1e-8);
-        assert_true(rot_dist(R, s.R) < 1e-10);
-        assert_true(vec_dist(X0, s.X0) < 1e-9);
+        assert_true(tu_rot_dist(R, s.R) < 1e-10);
+        assert_true(tu_vec_dist(X0, s.X0) < 1e-9);
         assert_vec_near(K, s.K, 9, 1e-7);
     }
 }
@@ -579,8 +564,8 @@ static void test_ransac_resection(void **state)
         opt.threshold = 2.0;
         opt.seed = 7u + (unsigned)it;
         assert_int_equal(po_ransac_resection(n, s.x, s.X, s.K, &opt, R, X0, in, &nin), PO_OK);
-        assert_true(rot_dist(R, s.R) < 5e-3);
-        assert_true(vec_dist(X0, s.X0) < 5e-2);
+        assert_true(tu_rot_dist(R, s.R) < 5e-3);
+        assert_true(tu_vec_dist(X0, s.X0) < 5e-2);
         for (i = 0; i < n; i++)
             agree += in[i] == truth[i];
         assert_true(agree >= n * 9 / 10);
@@ -610,7 +595,7 @@ static void test_ransac_resection_bad_input(void **state)
     assert_int_equal(po_ransac_resection(10, s.x, s.X, K, NULL, R, X0, NULL, NULL), PO_ENONFINITE);
     assert_int_equal(po_ransac_resection(10, s.x, s.X, s.K, NULL, R, X0, NULL, &nin), PO_OK);
     assert_int_equal((int)nin, 10);
-    assert_true(rot_dist(R, s.R) < 1e-9);
+    assert_true(tu_rot_dist(R, s.R) < 1e-9);
 }
 
 /* ---- VGG: resection with the K of each given camera ---- */

@@ -91,25 +91,10 @@ static void make_scene(tu_rng *r, size_t nl, size_t nx, double sigma, pscene *s)
     }
 }
 
-static double rot_dist(const double A[9], const double B[9])
-{
-    double d = 0;
-    int k;
-    for (k = 0; k < 9; k++)
-        d = fmax(d, fabs(A[k] - B[k]));
-    return d;
-}
-
-static double vec_dist(const double *a, const double *b)
-{
-    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 /* the error of the pose relative to the truth: max |ΔR|, |ΔX0| / |X0 − scene| ~ 1 */
 static double pose_err(const pscene *s, const double R[9], const double X0[3])
 {
-    return fmax(rot_dist(R, s->R), vec_dist(X0, s->X0) / 7.0);
+    return fmax(tu_rot_dist(R, s->R), tu_vec_dist(X0, s->X0) / 7.0);
 }
 
 /* ---- the documented cost, written out independently ---- */
@@ -322,7 +307,7 @@ static void test_p3l_exact(void **state)
                                 (h * sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2])) <
                             1e-8);
                 assert_true(fabs(n[3 * i] * Rq[0] + n[3 * i + 1] * Rq[1] + n[3 * i + 2] * Rq[2]) /
-                                (h * vec_dist(q, (double[3]){0, 0, 0}) + 1e-300) <
+                                (h * tu_vec_dist(q, (double[3]){0, 0, 0}) + 1e-300) <
                             1e-8);
             }
             best = fmin(best, pose_err(&s, R + 9 * k, X0 + 3 * k));

@@ -33,7 +33,7 @@ static double held_out_error(const double T[27], const size_t pick[10])
                        y[1] / y[2] - g_vgg.c.x[2][3 * n + 1] / g_vgg.c.x[2][3 * n + 2]);
     }
     assert_true(m > g_vgg.c.np / 2);
-    return median(e, m);
+    return tu_median(e, m);
 }
 
 static void corridor_held_out(void **state)
@@ -41,24 +41,15 @@ static void corridor_held_out(void **state)
     static double x[3][3 * 10];
     double rl[NCHOICE], rv[NCHOICE], worst_l = 0.0, worst_v = 0.0, med_l, med_v;
     tu_rng r;
-    int c, k;
+    int c;
     (void)state;
     load_vgg("corridor", "bt", 11, &g_vgg);
     assert_int_equal((int)g_vgg.c.nl, 69);
     tu_seed(&r, 1705);
     for (c = 0; c < NCHOICE; c++) {
-        size_t pick[10], i, j;
+        size_t pick[10];
         double Tp[27], Tl[27], Tv[27], f[2] = {0.0, 0.0}, ep;
-        for (i = 0; i < 10; i++) { /* the choice of test_three_images_optimal.c */
-            int fresh;
-            do {
-                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g_vgg.c.np);
-                for (fresh = 1, j = 0; j < i; j++)
-                    fresh &= pick[j] != pick[i];
-            } while (!fresh || pick[i] >= g_vgg.c.np);
-            for (k = 0; k < 3; k++)
-                memcpy(x[k] + 3 * i, g_vgg.c.x[k] + 3 * pick[i], 3 * sizeof(double));
-        }
+        pick_ten(&r, &g_vgg.c, pick, x);
         assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tp),
                          PO_OK);
         assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], g_vgg.c.nl, g_vgg.c.l[0],
@@ -80,8 +71,8 @@ static void corridor_held_out(void **state)
                       "components ×%.3f (σ̂p² %.4g, σ̂l² %.4g)\n", c, ep, rl[c], rv[c], f[0],
                       f[1]);
     }
-    med_l = median(rl, NCHOICE);
-    med_v = median(rv, NCHOICE);
+    med_l = tu_median(rl, NCHOICE);
+    med_v = tu_median(rv, NCHOICE);
     print_message("corridor 0–2, 20 choices of ten points + 69 lines, held-out transfer to "
                   "the ten points alone: hand-set factor median %.3f (worst %.3f), variance "
                   "components median %.3f (worst %.3f)\n", med_l, worst_l, med_v, worst_v);
@@ -144,13 +135,13 @@ static void synthetic(void **state)
                       "(σ̂p² %.4g σ̂l² %.4g)\n", c, ep, rl[c], rv[c], f[0], f[1]);
     }
     print_message("synthetic: hand-set median %.3f, vce median %.3f, ratio σ̂p²/σ̂l² median "
-                  "%.3f\n", median(rl, NCHOICE), median(rv, NCHOICE), median(fs, NCHOICE));
+                  "%.3f\n", tu_median(rl, NCHOICE), tu_median(rv, NCHOICE), tu_median(fs, NCHOICE));
     for (c = 0; c < NCHOICE; c++) {
         worst = fmax(worst, rv[c]);
         better += rv[c] < rl[c];
     }
     /* measured: median 0.498 against 0.677, better in 18 of 20, worst 0.891 */
-    assert_true(median(rv, NCHOICE) < median(rl, NCHOICE));
+    assert_true(tu_median(rv, NCHOICE) < tu_median(rl, NCHOICE));
     assert_true(better >= 15);
     assert_true(worst < 1.0);
 }

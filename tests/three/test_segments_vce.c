@@ -34,7 +34,7 @@ static double held_out_error(const double T[27], const size_t pick[10])
         e[m++] = hypot(y[0] - g.c.x[2][3 * n], y[1] - g.c.x[2][3 * n + 1]);
     }
     assert_true(m > g.c.np / 2);
-    return median(e, m);
+    return tu_median(e, m);
 }
 
 static void corridor_held_out(void **state)
@@ -45,24 +45,15 @@ static void corridor_held_out(void **state)
     static double x[3][3 * 10];
     double rs[NCHOICE], rv[NCHOICE], worst_v = 0.0, worst_s = 0.0, med_s, med_v;
     tu_rng r;
-    int c, k;
+    int c;
     (void)state;
     load_vgg("corridor", "bt", 11, &g);
     assert_int_equal((int)g.c.nl, 69);
     tu_seed(&r, 1705);
     for (c = 0; c < NCHOICE; c++) {
-        size_t pick[10], i, j;
+        size_t pick[10];
         double Tp[27], Ts[27], Tv[27], f[2], ep;
-        for (i = 0; i < 10; i++) { /* the choice of test_three_images.c */
-            int fresh;
-            do {
-                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g.c.np);
-                for (fresh = 1, j = 0; j < i; j++)
-                    fresh &= pick[j] != pick[i];
-            } while (!fresh || pick[i] >= g.c.np);
-            for (k = 0; k < 3; k++)
-                memcpy(x[k] + 3 * i, g.c.x[k] + 3 * pick[i], 3 * sizeof(double));
-        }
+        pick_ten(&r, &g.c, pick, x);
         assert_int_equal(po_trifocal_optimal(10, x[0], x[1], x[2], Tp, NULL, NULL, NULL), PO_OK);
         assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], g.c.nl, g.seg[0],
                                                       g.seg[1], g.seg[2], Ts, NULL, NULL, NULL),
@@ -78,8 +69,8 @@ static void corridor_held_out(void **state)
         print_message("choice %2d: points alone %.3f px, segments ×%.3f, variance components "
                       "×%.3f (σ̂p² %.3f, σ̂s² %.3f px²)\n", c, ep, rs[c], rv[c], f[0], f[1]);
     }
-    med_s = median(rs, NCHOICE);
-    med_v = median(rv, NCHOICE);
+    med_s = tu_median(rs, NCHOICE);
+    med_v = tu_median(rv, NCHOICE);
     print_message("corridor 0–2, 20 choices of ten points + 69 segments, held-out transfer "
                   "to the ten points alone: one σ median %.3f (worst %.3f), variance "
                   "components median %.3f (worst %.3f)\n", med_s, worst_s, med_v, worst_v);

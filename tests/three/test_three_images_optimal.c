@@ -494,23 +494,14 @@ static void vgg_corridor_random_ten_points_and_lines(void **state)
     static double x[3][3 * 10];
     double ratio[NCHOICE], worst = 0.0, med;
     tu_rng r;
-    int c, k, nworse = 0;
+    int c, nworse = 0;
     (void)state;
     load_vgg("corridor", "bt", 11, &g_vgg);
     tu_seed(&r, 1705);
     for (c = 0; c < NCHOICE; c++) {
-        size_t pick[10], i, j;
+        size_t pick[10];
         double Tp[27], Tm[27];
-        for (i = 0; i < 10; i++) { /* ten distinct triplets */
-            int fresh;
-            do {
-                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g_vgg.c.np);
-                for (fresh = 1, j = 0; j < i; j++)
-                    fresh &= pick[j] != pick[i];
-            } while (!fresh || pick[i] >= g_vgg.c.np);
-            for (k = 0; k < 3; k++)
-                memcpy(x[k] + 3 * i, g_vgg.c.x[k] + 3 * pick[i], 3 * sizeof(double));
-        }
+        pick_ten(&r, &g_vgg.c, pick, x);
         assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], 0, NULL, NULL, NULL, Tp),
                          PO_OK);
         assert_int_equal(po_trifocal_linear(10, x[0], x[1], x[2], g_vgg.c.nl, g_vgg.c.l[0],
@@ -520,7 +511,7 @@ static void vgg_corridor_random_ten_points_and_lines(void **state)
             worst = ratio[c];
         nworse += ratio[c] > 1.0;
     }
-    med = median(ratio, NCHOICE);
+    med = tu_median(ratio, NCHOICE);
     print_message("corridor, 20 random choices of 10 points + 69 lines: transfer ratio to the "
                   "points alone median %.3f, worst %.3f\n", med, worst);
     assert_true(med <= 0.9);
@@ -829,23 +820,14 @@ static void vgg_corridor_random_ten_points_optimal_segments(void **state)
     static double x[3][3 * 10];
     double ratio[NCHOICE], worst = 0.0, med;
     tu_rng r;
-    int c, k, nbetter = 0;
+    int c, nbetter = 0;
     (void)state;
     load_vgg("corridor", "bt", 11, &g_vgg);
     tu_seed(&r, 1705);
     for (c = 0; c < NCHOICE; c++) {
-        size_t pick[10], i, j;
+        size_t pick[10];
         double Tp[27], Tm[27];
-        for (i = 0; i < 10; i++) { /* the same ten as vgg_corridor_random_ten_points_... */
-            int fresh;
-            do {
-                pick[i] = (size_t)tu_uniform(&r, 0.0, (double)g_vgg.c.np);
-                for (fresh = 1, j = 0; j < i; j++)
-                    fresh &= pick[j] != pick[i];
-            } while (!fresh || pick[i] >= g_vgg.c.np);
-            for (k = 0; k < 3; k++)
-                memcpy(x[k] + 3 * i, g_vgg.c.x[k] + 3 * pick[i], 3 * sizeof(double));
-        }
+        pick_ten(&r, &g_vgg.c, pick, x);
         assert_int_equal(po_trifocal_optimal(10, x[0], x[1], x[2], Tp, NULL, NULL, NULL),
                          PO_OK);
         assert_int_equal(po_trifocal_optimal_segments(10, x[0], x[1], x[2], g_vgg.c.nl,
@@ -856,7 +838,7 @@ static void vgg_corridor_random_ten_points_optimal_segments(void **state)
         worst = fmax(worst, ratio[c]);
         nbetter += ratio[c] < 1.0;
     }
-    med = median(ratio, NCHOICE);
+    med = tu_median(ratio, NCHOICE);
     print_message("corridor, 20 random choices of 10 points + 69 segments, ML: transfer ratio "
                   "to the ML of the points alone median %.3f, better in %d, worst %.3f\n", med,
                   nbetter, worst);

@@ -111,18 +111,6 @@ po_status estimate(const corr *c, int algebraic, double T[27])
         c->np, x[0], x[1], x[2], c->nl, l[0], l[1], l[2], T);
 }
 
-double median(double *v, size_t n)
-{
-    size_t i, j;
-    for (i = 1; i < n; i++)
-        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1];
-            v[j - 1] = t;
-        }
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* median point transfer error (pixels) of T on the point triplets of c */
 double transfer_error(const double T[27], const corr *c)
 {
@@ -135,7 +123,7 @@ double transfer_error(const double T[27], const corr *c)
         e[m++] = hypot(y[0] - c->x[2][3 * n], y[1] - c->x[2][3 * n + 1]);
     }
     assert_true(m > c->np / 2);
-    return median(e, m);
+    return tu_median(e, m);
 }
 
 /* count the text lines of a file */
@@ -257,5 +245,21 @@ double line_transfer_error(const double T[27], const vgg *g)
         e[m++] = 0.5 * (d0 + d1);
     }
     assert_true(m > g->c.nl / 2);
-    return median(e, m);
+    return tu_median(e, m);
+}
+
+void pick_ten(tu_rng *r, const corr *c, size_t pick[10], double x[3][3 * 10])
+{
+    size_t i, j;
+    int k;
+    for (i = 0; i < 10; i++) {
+        int fresh;
+        do {
+            pick[i] = (size_t)tu_uniform(r, 0.0, (double)c->np);
+            for (fresh = 1, j = 0; j < i; j++)
+                fresh &= pick[j] != pick[i];
+        } while (!fresh || pick[i] >= c->np);
+        for (k = 0; k < 3; k++)
+            memcpy(x[k] + 3 * i, c->x[k] + 3 * pick[i], 3 * sizeof(double));
+    }
 }

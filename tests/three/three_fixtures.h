@@ -41,8 +41,6 @@ void make_corr(tu_rng *r, const scene *s, size_t np, size_t nl, double sigma, co
 
 po_status estimate(const corr *c, int algebraic, double T[27]);
 
-double median(double *v, size_t n);
-
 /* median point transfer error (pixels) of T on the point triplets of c */
 double transfer_error(const double T[27], const corr *c);
 
@@ -51,6 +49,10 @@ typedef struct vgg {
     corr c;           /* all point and line triplets seen in the three views */
     double seg[3][4 * MAXC]; /* the line segments' end points */
 } vgg;
+
+/* ten distinct point triplets of c drawn with r (the held-out choice of the VGG tests):
+ * their indices in pick, their points in x[k], 3 × 10 each */
+void pick_ten(tu_rng *r, const corr *c, size_t pick[10], double x[3][3 * 10]);
 
 /* count the text lines of a file */
 long count_lines(const char *path);
