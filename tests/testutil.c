@@ -574,3 +574,56 @@ double tu_vec_dist(const double *a, const double *b)
     return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                 (a[2] - b[2]) * (a[2] - b[2]));
 }
+
+void tu_corridor_view(int v, size_t maxp, size_t maxl, double *x, double *X, double *l,
+                      double *YZ, size_t *m, size_t *ml)
+{
+    static int idx[800 * 11], lidx[128 * 11];
+    double *p3d, *l3d, *corners, *segs;
+    long np, nl3, nc, ns, i;
+    char path[128];
+    int k;
+    p3d = tu_read_data("vgg/corridor/3D/bt.p3d", &np);
+    np /= 3;
+    l3d = tu_read_data("vgg/corridor/3D/bt.l3d", &nl3);
+    nl3 /= 6;
+    assert_true(np <= 800 && nl3 <= 128);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
+    snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
+    corners = tu_read_data(path, &nc);
+    snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
+    segs = tu_read_data(path, &ns);
+    *m = *ml = 0;
+    for (i = 0; i < np && *m < maxp; i++) {
+        int c = idx[i * 11 + v];
+        if (c < 0 || 2 * c + 1 >= nc)
+            continue;
+        for (k = 0; k < 3; k++)
+            X[4 * *m + k] = p3d[3 * i + k];
+        X[4 * *m + 3] = 1;
+        x[3 * *m] = corners[2 * c];
+        x[3 * *m + 1] = corners[2 * c + 1];
+        x[3 * *m + 2] = 1;
+        (*m)++;
+    }
+    for (i = 0; i < nl3 && *ml < maxl; i++) {
+        int c = lidx[i * 11 + v];
+        double a[3], b[3];
+        if (c < 0 || 4 * c + 3 >= ns)
+            continue;
+        a[0] = segs[4 * c]; a[1] = segs[4 * c + 1]; a[2] = 1;
+        b[0] = segs[4 * c + 2]; b[1] = segs[4 * c + 3]; b[2] = 1;
+        po_join_points2(a, b, l + 3 * *ml);
+        for (k = 0; k < 3; k++) {
+            YZ[8 * *ml + k] = l3d[6 * i + k];
+            YZ[8 * *ml + 4 + k] = l3d[6 * i + 3 + k];
+        }
+        YZ[8 * *ml + 3] = YZ[8 * *ml + 7] = 1;
+        (*ml)++;
+    }
+    free(corners);
+    free(segs);
+    free(p3d);
+    free(l3d);
+}

@@ -121,5 +121,10 @@ double tu_median(double *v, size_t n);
 double tu_rot_dist(const double A[9], const double B[9]);
 /* the Euclidean distance of two 3-vectors */
 double tu_vec_dist(const double *a, const double *b);
+/* view v (0..10) of VGG Corridor: its corners seen with their 3D points as x (m×3) and X
+ * (m×4), at most maxp; its segments as lines l (ml×3, the join of the end points) with two
+ * 3D points of their line as YZ (ml×8: Y then Z), at most maxl */
+void tu_corridor_view(int v, size_t maxp, size_t maxl, double *x, double *X, double *l,
+                      double *YZ, size_t *m, size_t *ml);
 
 #endif

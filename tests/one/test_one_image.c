@@ -596,53 +596,13 @@ static void vgg_set(const char *dir, const char *prefix, int nviews)
  * the image line through the segment's end points): the reprojection RMS over all points. */
 static void vgg_corridor_lines_help(void **state)
 {
-    static int idx[800 * 11], lidx[100 * 11];
-    double *p3d, *l3d, *corners, *segs;
-    long np, nl3, nc, ns, i;
     int v, k, t;
     (void)state;
-    p3d = tu_read_data("vgg/corridor/3D/bt.p3d", &np);
-    np /= 3;
-    l3d = tu_read_data("vgg/corridor/3D/bt.l3d", &nl3);
-    nl3 /= 6;
-    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
-    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
     for (v = 0; v < 11; v++) {
-        char path[128];
         size_t m = 0, ml = 0;
         tu_rng r;
         int wins = 0;
-        snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
-        corners = tu_read_data(path, &nc);
-        snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
-        segs = tu_read_data(path, &ns);
-        for (i = 0; i < np; i++) {
-            int c = idx[i * 11 + v];
-            if (c < 0 || 2 * c + 1 >= nc)
-                continue;
-            for (k = 0; k < 3; k++)
-                gX[4 * m + k] = p3d[3 * i + k];
-            gX[4 * m + 3] = 1;
-            gx[3 * m] = corners[2 * c];
-            gx[3 * m + 1] = corners[2 * c + 1];
-            gx[3 * m + 2] = 1;
-            m++;
-        }
-        for (i = 0; i < nl3; i++) {
-            int c = lidx[i * 11 + v];
-            double a[3], b[3];
-            if (c < 0 || 4 * c + 3 >= ns)
-                continue;
-            a[0] = segs[4 * c]; a[1] = segs[4 * c + 1]; a[2] = 1;
-            b[0] = segs[4 * c + 2]; b[1] = segs[4 * c + 3]; b[2] = 1;
-            po_join_points2(a, b, gl + 3 * ml);
-            for (k = 0; k < 3; k++) {
-                gYZ[8 * ml + k] = l3d[6 * i + k];
-                gYZ[8 * ml + 4 + k] = l3d[6 * i + 3 + k];
-            }
-            gYZ[8 * ml + 3] = gYZ[8 * ml + 7] = 1;
-            ml++;
-        }
+        tu_corridor_view(v, MAXN, 2000, gx, gX, gl, gYZ, &m, &ml);
         assert_true(ml >= 30);
         tu_seed(&r, 100 + (unsigned long long)v);
         for (t = 0; t < 11; t++) {
@@ -665,11 +625,7 @@ static void vgg_corridor_lines_help(void **state)
             /* with all points, the lines do not hurt */
             assert_true(tu_reproj_rms(Pl, m, gX, gx) <= 1.02 * tu_reproj_rms(Pp, m, gX, gx));
         }
-        free(corners);
-        free(segs);
     }
-    free(p3d);
-    free(l3d);
 }
 
 static void vgg_model_house(void **state)
