@@ -520,3 +520,110 @@ double tu_random_double(tu_rng *r)
     } while (!isfinite(d));
     return d;
 }
+
+double *tu_read_data(const char *rel, long *n)
+{
+    double *v = NULL;
+    *n = tu_read_doubles(tu_data_path(rel), &v);
+    assert_true(*n > 0);
+    return v;
+}
+
+long tu_read_nview(const char *rel, int nviews, int *idx, long maxrows)
+{
+    FILE *f = fopen(tu_data_path(rel), "r");
+    long row = 0;
+    char tok[64];
+    int col = 0;
+    assert_non_null(f);
+    while (fscanf(f, "%63s", tok) == 1) {
+        idx[row * nviews + col] = (tok[0] == '*') ? -1 : atoi(tok);
+        if (++col == nviews) {
+            col = 0;
+            if (++row == maxrows)
+                break;
+        }
+    }
+    fclose(f);
+    return row;
+}
+
+double tu_median(double *v, size_t n)
+{
+    size_t i, j;
+    for (i = 1; i < n; i++)
+        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double tu_rot_dist(const double A[9], const double B[9])
+{
+    double d = 0;
+    int k;
+    for (k = 0; k < 9; k++)
+        d = fmax(d, fabs(A[k] - B[k]));
+    return d;
+}
+
+double tu_vec_dist(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+void tu_corridor_view(int v, size_t maxp, size_t maxl, double *x, double *X, double *l,
+                      double *YZ, size_t *m, size_t *ml)
+{
+    static int idx[800 * 11], lidx[128 * 11];
+    double *p3d, *l3d, *corners, *segs;
+    long np, nl3, nc, ns, i;
+    char path[128];
+    int k;
+    p3d = tu_read_data("vgg/corridor/3D/bt.p3d", &np);
+    np /= 3;
+    l3d = tu_read_data("vgg/corridor/3D/bt.l3d", &nl3);
+    nl3 /= 6;
+    assert_true(np <= 800 && nl3 <= 128);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-corners", 11, idx, np), np);
+    assert_int_equal(tu_read_nview("vgg/corridor/2D/bt.nview-lines", 11, lidx, nl3), nl3);
+    snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.corners", v);
+    corners = tu_read_data(path, &nc);
+    snprintf(path, sizeof path, "vgg/corridor/2D/bt.%03d.lines", v);
+    segs = tu_read_data(path, &ns);
+    *m = *ml = 0;
+    for (i = 0; i < np && *m < maxp; i++) {
+        int c = idx[i * 11 + v];
+        if (c < 0 || 2 * c + 1 >= nc)
+            continue;
+        for (k = 0; k < 3; k++)
+            X[4 * *m + k] = p3d[3 * i + k];
+        X[4 * *m + 3] = 1;
+        x[3 * *m] = corners[2 * c];
+        x[3 * *m + 1] = corners[2 * c + 1];
+        x[3 * *m + 2] = 1;
+        (*m)++;
+    }
+    for (i = 0; i < nl3 && *ml < maxl; i++) {
+        int c = lidx[i * 11 + v];
+        double a[3], b[3];
+        if (c < 0 || 4 * c + 3 >= ns)
+            continue;
+        a[0] = segs[4 * c]; a[1] = segs[4 * c + 1]; a[2] = 1;
+        b[0] = segs[4 * c + 2]; b[1] = segs[4 * c + 3]; b[2] = 1;
+        po_join_points2(a, b, l + 3 * *ml);
+        for (k = 0; k < 3; k++) {
+            YZ[8 * *ml + k] = l3d[6 * i + k];
+            YZ[8 * *ml + 4 + k] = l3d[6 * i + 3 + k];
+        }
+        YZ[8 * *ml + 3] = YZ[8 * *ml + 7] = 1;
+        (*ml)++;
+    }
+    free(corners);
+    free(segs);
+    free(p3d);
+    free(l3d);
+}
