@@ -252,39 +252,23 @@ static void add_outer(double z, const double a[3], const double b[3], double M[9
 }
 
 /*
- * The left null space of the k×3 matrix of the t-coefficients c_i (3 < k ≤ 5), k − 3 unit
- * vectors z (rows of Z, k entries each) by Gram–Schmidt; 0 if the c_i do not span R³
+ * The left null space of the k×3 matrix C of the t-coefficients c_i (3 < k ≤ 5): the last
+ * k − 3 left singular vectors of C (rows of Z, k entries each, unit); 0 if the c_i do not
+ * span R³ (third singular value below 1e-9 of the first)
  */
 static int left_null(int k, const pl_row *T, double Z[2][5])
 {
-    double Q[5][5];
-    int nq = 0, i, j, e, nz = 0;
-    /* the three columns first (they must be independent), then the unit vectors */
-    for (j = 0; j < 3 + k && nq < k; j++) {
-        double v[5], nv;
+    double C[15], s[3], U[25];
+    int i, j;
+    for (i = 0; i < k; i++)
+        for (j = 0; j < 3; j++)
+            C[3 * i + j] = T[i].c[j];
+    if (poi_svd(k, 3, C, s, U, NULL) != PO_OK || !(s[2] > 1e-9 * s[0]))
+        return 0;
+    for (j = 3; j < k; j++)
         for (i = 0; i < k; i++)
-            v[i] = j < 3 ? T[i].c[j] : (i == j - 3 ? 1.0 : 0.0);
-        for (e = 0; e < 2; e++) /* twice: Gram–Schmidt reorthogonalised */
-            for (i = 0; i < nq; i++) {
-                double dq = 0.0;
-                int l;
-                for (l = 0; l < k; l++)
-                    dq += Q[i][l] * v[l];
-                for (l = 0; l < k; l++)
-                    v[l] -= dq * Q[i][l];
-            }
-        nv = poi_norm(v, (size_t)k);
-        if (j < 3 && !(nv > 1e-9 * (poi_norm(T[0].c, 3) + poi_norm(T[1].c, 3))))
-            return 0;
-        if (j >= 3 && !(nv > 0.5))
-            continue;
-        for (i = 0; i < k; i++)
-            Q[nq][i] = v[i] / nv;
-        if (j >= 3)
-            memcpy(Z[nz++], Q[nq], sizeof(double) * (size_t)k);
-        nq++;
-    }
-    return nz == k - 3;
+            Z[j - 3][i] = U[k * i + j];
+    return 1;
 }
 
 /* t from the rows T (least squares: 3 ≤ k rows), X0 = −Rᵀ t; 0 if they do not fix t */
